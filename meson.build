@@ -1,0 +1,51 @@
+project('colony', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 0.63',
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE',
+  '-DCL_VERSION="' + meson.project_version() + '"', language : 'c')
+# fp-contract off: results must be bit-identical between builds and runs
+add_project_arguments(cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno'), language : 'c')
+
+m_dep = cc.find_library('m', required : true)
+yaml_dep = dependency('yaml-0.1')
+hdf5_dep = dependency('hdf5', language : 'c')
+
+inc = include_directories('src')
+
+# Each layer is its own static library; dependencies point one way:
+# cli -> runner -> io -> core; effects and analysis depend on core alone.
+core_lib = static_library('colony_core',
+  'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
+  'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
+  'src/core/scene.c', 'src/core/sim.c', 'src/core/initial.c',
+  dependencies : m_dep)
+core_dep = declare_dependency(link_with : core_lib, dependencies : m_dep, include_directories : inc)
+
+effects_lib = static_library('colony_effects',
+  'src/effects/registry.c', 'src/effects/confine_plane.c', 'src/effects/confine_sphere.c',
+  'src/effects/contact.c', 'src/effects/noise.c', 'src/effects/wall.c', 'src/effects/channel.c',
+  'src/effects/growth.c', 'src/effects/division.c',
+  dependencies : core_dep)
+effects_dep = declare_dependency(link_with : effects_lib, dependencies : core_dep)
+
+analysis_lib = static_library('colony_analysis', 'src/analysis/growth_rate.c', dependencies : core_dep)
+analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_dep)
+
+io_lib = static_library('colony_io',
+  'src/io/strbuf.c', 'src/io/ytree.c', 'src/io/units.c', 'src/io/scene_schema.c', 'src/io/scene_yaml.c',
+  'src/io/fsutil.c', 'src/io/result_h5.c',
+  dependencies : [core_dep, yaml_dep, hdf5_dep])
+io_dep = declare_dependency(link_with : io_lib, dependencies : [core_dep, yaml_dep, hdf5_dep])
+
+runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', dependencies : [io_dep, effects_dep, analysis_dep])
+runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, effects_dep, analysis_dep])
+
+colony = executable('colony',
+  'src/cli/main.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
+  dependencies : runner_dep, install : true)
+
+subdir('tests')

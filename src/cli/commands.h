@@ -1,0 +1,10 @@
+/* commands.h: the subcommand table's entries (one cmd_*.c each). */
+#ifndef CL_COMMANDS_H
+#define CL_COMMANDS_H
+int cmd_simulate(int argc, char **argv);
+int cmd_schema(int argc, char **argv);
+int cmd_growth(int argc, char **argv);
+/* Prints err as "file:line:column: error: ..." with the source line and a caret. */
+struct cl_error;
+void cli_report(const struct cl_error *err);
+#endif

@@ -1,0 +1,56 @@
+/* colony: a checkpointable batch runner for growing bacterial monolayers.
+ * main dispatches to one cmd_*.c per subcommand through a table (git-style). */
+#include "commands.h"
+#include "../core/error.h"
+#include <stdio.h>
+#include <string.h>
+
+#ifndef CL_VERSION
+#define CL_VERSION "unknown"
+#endif
+
+static const struct { const char *name; int (*fn)(int, char **); const char *summary; } COMMANDS[] = {
+    {"simulate", cmd_simulate, "run one scene file and write its HDF5 result"},
+    {"schema", cmd_schema, "print the JSON Schema of scene files"},
+    {"growth", cmd_growth, "print the predicted colony growth rate for division length and growth rates"},
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: colony <command> [options]\n\ncommands:\n");
+    for (size_t i = 0; i < sizeof COMMANDS / sizeof *COMMANDS; i++) fprintf(f, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
+    fprintf(f, "\n`colony <command> --help` describes a command. `colony --version` prints the version.\n");
+}
+
+void cli_report(const cl_error *err)
+{
+    char buf[1400];
+    cl_error_format(err, buf, sizeof buf);
+    fprintf(stderr, "colony: error: %s\n", buf);
+    if (!err->file[0] || err->line <= 0) return;
+    FILE *f = fopen(err->file, "r");
+    if (!f) return;
+    char line[512];
+    int n = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (++n < err->line) continue;
+        line[strcspn(line, "\r\n")] = 0;
+        fprintf(stderr, "  %5d | %s\n        | %*s^\n", n, line, err->column > 0 ? err->column - 1 : 0, "");
+        break;
+    }
+    fclose(f);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    if (!strcmp(argv[1], "--version")) { printf("colony %s\n", CL_VERSION); return 0; }
+    for (size_t i = 0; i < sizeof COMMANDS / sizeof *COMMANDS; i++)
+        if (!strcmp(argv[1], COMMANDS[i].name)) return COMMANDS[i].fn(argc - 1, argv + 1);
+    fprintf(stderr, "colony: unknown command '%s'\n\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

@@ -1,0 +1,59 @@
+#include "cells.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define GROW(ptr, count) do { void *p_ = realloc((ptr), (count) * sizeof *(ptr)); if (!p_) return -1; (ptr) = p_; } while (0)
+
+int cl_cells_reserve(cl_cells *c, size_t cap)
+{
+    if (cap <= c->cap) return 0;
+    GROW(c->id, cap); GROW(c->parent, cap);
+    GROW(c->x, 3 * cap); GROW(c->u, 3 * cap);
+    GROW(c->l, cap); GROW(c->g, cap); GROW(c->birth, cap);
+    GROW(c->f, 3 * cap); GROW(c->t, 3 * cap);
+    GROW(c->v, 3 * cap); GROW(c->w, 3 * cap);
+    c->cap = cap;
+    return 0;
+}
+
+size_t cl_cells_push(cl_cells *c, uint64_t id, uint64_t parent, const double x[3], const double u[3],
+                     double l, double g, double birth)
+{
+    if (c->n == c->cap && cl_cells_reserve(c, c->cap ? 2 * c->cap : 64) != 0) return (size_t)-1;
+    size_t i = c->n++;
+    c->id[i] = id; c->parent[i] = parent;
+    memcpy(c->x + 3 * i, x, 3 * sizeof *x);
+    memcpy(c->u + 3 * i, u, 3 * sizeof *u);
+    c->l[i] = l; c->g[i] = g; c->birth[i] = birth;
+    memset(c->f + 3 * i, 0, 3 * sizeof *c->f);
+    memset(c->t + 3 * i, 0, 3 * sizeof *c->t);
+    memset(c->v + 3 * i, 0, 3 * sizeof *c->v);
+    memset(c->w + 3 * i, 0, 3 * sizeof *c->w);
+    return i;
+}
+
+void cl_cells_remove(cl_cells *c, size_t i)
+{
+    size_t last = c->n - 1;
+    if (i != last) {
+        c->id[i] = c->id[last]; c->parent[i] = c->parent[last];
+        memcpy(c->x + 3 * i, c->x + 3 * last, 3 * sizeof *c->x);
+        memcpy(c->u + 3 * i, c->u + 3 * last, 3 * sizeof *c->u);
+        memcpy(c->f + 3 * i, c->f + 3 * last, 3 * sizeof *c->f);
+        memcpy(c->t + 3 * i, c->t + 3 * last, 3 * sizeof *c->t);
+        memcpy(c->v + 3 * i, c->v + 3 * last, 3 * sizeof *c->v);
+        memcpy(c->w + 3 * i, c->w + 3 * last, 3 * sizeof *c->w);
+        c->l[i] = c->l[last]; c->g[i] = c->g[last]; c->birth[i] = c->birth[last];
+    }
+    c->n = last;
+}
+
+void cl_cells_free(cl_cells *c)
+{
+    free(c->id); free(c->parent); free(c->x); free(c->u); free(c->l); free(c->g); free(c->birth);
+    free(c->f); free(c->t); free(c->v); free(c->w);
+    memset(c, 0, sizeof *c);
+}
+
+double cl_cell_area(double l, double d0) { return l * d0 + 0.25 * M_PI * d0 * d0; }

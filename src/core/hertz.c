@@ -1,0 +1,73 @@
+#include "hertz.h"
+#include "segment.h"
+#include "vec3.h"
+
+double cl_hertz_magnitude(double h, double d0, double stiffness)
+{
+    return h > 0.0 ? stiffness * sqrt(d0) * h * sqrt(h) : 0.0;
+}
+
+/* A unit normal for touching or crossing backbones: perpendicular to u_j in
+ * the tangent plane, on the side of x_i; failing that, along x_i - x_j in
+ * the tangent plane; failing that (identical cells), perpendicular to u_i. */
+static void fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
+                            const double n_in[3], double N[3])
+{
+    double d[3], p[3], n[3];
+    if (n_in) {
+        cl_copy(n_in, n);
+    } else { /* on a sphere centred at the origin: the normal at x_i */
+        cl_copy(xi, n);
+        cl_scale(1.0 / cl_norm(n), n);
+    }
+    cl_sub(xi, xj, d);
+    cl_axpy(d, -cl_dot(d, n), n, d);
+    cl_cross(n, uj, p);
+    double pn = cl_norm(p), side = cl_dot(p, d);
+    if (pn > 1e-12 && fabs(side) > 1e-12 * pn) {
+        cl_scale((side > 0 ? 1.0 : -1.0) / pn, p);
+        cl_copy(p, N);
+        return;
+    }
+    double dn = cl_norm(d);
+    if (dn > 1e-12) {
+        cl_scale(1.0 / dn, d);
+        cl_copy(d, N);
+        return;
+    }
+    cl_cross(n, ui, p);
+    pn = cl_norm(p);
+    if (pn > 1e-12) {
+        cl_scale(1.0 / pn, p);
+        cl_copy(p, N);
+        return;
+    }
+    N[0] = 1.0; N[1] = 0.0; N[2] = 0.0;
+}
+
+int cl_hertz_pair(const double xi[3], const double ui[3], double li,
+                  const double xj[3], const double uj[3], double lj,
+                  double d0, double stiffness, const double n_surf[3], cl_contact *out)
+{
+    cl_closest cp;
+    cl_segment_closest(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, &cp);
+    double h = d0 - cp.r;
+    if (!(h > 0.0)) return 0;
+    double pi[3], pj[3], N[3];
+    cl_axpy(xi, cp.s, ui, pi);
+    cl_axpy(xj, cp.t, uj, pj);
+    if (cp.r > 1e-12 * d0) {
+        cl_sub(pi, pj, N);
+        cl_scale(1.0 / cp.r, N);
+    } else {
+        fallback_normal(xi, ui, xj, uj, n_surf, N);
+    }
+    double mag = cl_hertz_magnitude(h, d0, stiffness);
+    out->f[0] = mag * N[0]; out->f[1] = mag * N[1]; out->f[2] = mag * N[2];
+    double ci[3], cj[3];
+    cl_axpy(xi, cp.sc, ui, ci);
+    cl_axpy(xj, cp.tc, uj, cj);
+    out->c[0] = 0.5 * (ci[0] + cj[0]); out->c[1] = 0.5 * (ci[1] + cj[1]); out->c[2] = 0.5 * (ci[2] + cj[2]);
+    out->h = h;
+    return 1;
+}

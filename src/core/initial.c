@@ -1,0 +1,121 @@
+#include "initial.h"
+#include "rng.h"
+#include "segment.h"
+#include "surface.h"
+#include "vec3.h"
+#include <math.h>
+
+double cl_newborn_length(const cl_scene *sc)
+{
+    return sc->division.on ? 0.5 * (sc->division.length - sc->cells.diameter) : 2.0 * sc->cells.diameter;
+}
+
+/* Axis at position x for an angle from the local first basis vector:
+ * x-hat on the plane, theta-hat on the sphere. */
+static void axis_at(const cl_scene *sc, const double x[3], double angle, double u[3])
+{
+    double e1[3] = {1, 0, 0}, e2[3] = {0, 1, 0};
+    if (sc->surface.kind == CL_SURFACE_SPHERE) cl_sphere_basis(x, e1, e2);
+    for (int d = 0; d < 3; d++) u[d] = cos(angle) * e1[d] + sin(angle) * e2[d];
+}
+
+static int add_cell(cl_sim *s, double x[3], double angle, double length, cl_error *err)
+{
+    const cl_scene *sc = s->scene;
+    double u[3];
+    if (sc->surface.kind == CL_SURFACE_SPHERE) {
+        if (cl_norm(x) == 0.0) { x[0] = 0; x[1] = 0; x[2] = sc->surface.radius; }
+        axis_at(sc, x, angle, u);
+        cl_sphere_project(x, u, sc->surface.radius);
+    } else {
+        x[2] = 0.0;
+        axis_at(sc, x, angle, u);
+    }
+    uint64_t id = cl_sim_new_id(s);
+    if (cl_cells_push(&s->c, id, 0, x, u, length, cl_sim_growth_rate(s, id), 0.0) == (size_t)-1)
+        return cl_fail(err, CL_ENOMEM, "out of memory placing cells");
+    return 0;
+}
+
+/* True when a cell at (x, u, l) would overlap one already placed. */
+static int overlaps(const cl_sim *s, const double x[3], const double u[3], double l)
+{
+    for (size_t j = 0; j < s->c.n; j++) {
+        cl_closest cp;
+        cl_segment_closest(x, u, 0.5 * l, s->c.x + 3 * j, s->c.u + 3 * j, 0.5 * s->c.l[j], &cp);
+        if (cp.r < s->d0) return 1;
+    }
+    return 0;
+}
+
+static int place_random(cl_sim *s, cl_error *err)
+{
+    const cl_scene *sc = s->scene;
+    double len = sc->initial.length;
+    for (int k = 0; k < sc->initial.count; k++) {
+        int placed = 0;
+        for (uint64_t tries = 0; tries < 10000 && !placed; tries++) {
+            cl_rng4 r = cl_philox(sc->seed, (uint64_t)k, tries, CL_RNG_INITIAL);
+            double a = cl_u01_53(r.v[0], r.v[1]), b = cl_u01(r.v[2]), ang = 2.0 * M_PI * cl_u01(r.v[3]);
+            double x[3], u[3];
+            if (sc->surface.kind == CL_SURFACE_SPHERE) {
+                /* uniform on the cap of geodesic radius `radius` about the north pole */
+                double R = sc->surface.radius, tmax = fmin(sc->initial.radius / R, M_PI);
+                double ct = 1.0 - a * (1.0 - cos(tmax)), st = sqrt(fmax(0.0, 1.0 - ct * ct)), ph = 2.0 * M_PI * b;
+                x[0] = R * st * cos(ph); x[1] = R * st * sin(ph); x[2] = R * ct;
+            } else {
+                double rr = sc->initial.radius * sqrt(a), ph = 2.0 * M_PI * b;
+                x[0] = rr * cos(ph); x[1] = rr * sin(ph); x[2] = 0.0;
+            }
+            axis_at(sc, x, ang, u);
+            if (!overlaps(s, x, u, len)) {
+                int rc = add_cell(s, x, ang, len, err);
+                if (rc) return rc;
+                placed = 1;
+            }
+        }
+        if (!placed)
+            return cl_fail(err, CL_EINPUT, "initial: could not place %d non-overlapping cells in a region of radius %g um (placed %d)",
+                           sc->initial.count, sc->initial.radius, k);
+    }
+    return 0;
+}
+
+static int place_ring(cl_sim *s, cl_error *err)
+{
+    const cl_scene *sc = s->scene;
+    int n = sc->initial.count;
+    for (int k = 0; k < n; k++) {
+        double ph = 2.0 * M_PI * k / n;
+        double x[3] = {sc->initial.radius * cos(ph), sc->initial.radius * sin(ph), 0.0};
+        double ang;
+        if (sc->initial.orientation == CL_ORIENT_TANGENTIAL) ang = ph + 0.5 * M_PI;
+        else if (sc->initial.orientation == CL_ORIENT_RADIAL) ang = ph;
+        else ang = 2.0 * M_PI * cl_u01(cl_philox(sc->seed, (uint64_t)k, 0, CL_RNG_INITIAL).v[0]);
+        int rc = add_cell(s, x, ang, sc->initial.length, err);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+int cl_initial_place(cl_sim *s, cl_error *err)
+{
+    const cl_scene *sc = s->scene;
+    switch (sc->initial.kind) {
+    case CL_INIT_SINGLE: {
+        double x[3] = {sc->initial.position[0], sc->initial.position[1], sc->initial.position[2]};
+        return add_cell(s, x, sc->initial.angle, sc->initial.length, err);
+    }
+    case CL_INIT_LIST:
+        for (int k = 0; k < sc->initial.ncells; k++) {
+            const cl_init_cell *ic = &sc->initial.cells[k];
+            double x[3] = {ic->x[0], ic->x[1], ic->x[2]};
+            int rc = add_cell(s, x, ic->angle, ic->length, err);
+            if (rc) return rc;
+        }
+        return 0;
+    case CL_INIT_RING: return place_ring(s, err);
+    case CL_INIT_RANDOM: return place_random(s, err);
+    }
+    return cl_fail(err, CL_EINTERNAL, "unknown initial kind %d", sc->initial.kind);
+}

@@ -1,0 +1,57 @@
+/* scene.h: a decoded scene, in internal units (um, h, Pa; forces in
+ * Pa*um^2 = pN). Plain data: io/scene_yaml.c fills it from a YAML file,
+ * effects read their parameters from it, the core reads the geometry. */
+#ifndef CL_SCENE_H
+#define CL_SCENE_H
+#include <stdint.h>
+
+typedef enum { CL_SURFACE_PLANE = 0, CL_SURFACE_SPHERE = 1 } cl_surface_kind;
+typedef enum { CL_NOISE_PER_STEP = 0, CL_NOISE_WHITE = 1 } cl_noise_form;
+typedef enum { CL_INIT_SINGLE = 0, CL_INIT_LIST = 1, CL_INIT_RING = 2, CL_INIT_RANDOM = 3 } cl_init_kind;
+typedef enum { CL_ORIENT_RANDOM = 0, CL_ORIENT_TANGENTIAL = 1, CL_ORIENT_RADIAL = 2 } cl_orientation;
+
+typedef struct {
+    double x[3];
+    double angle;  /* rad, from the local first basis vector toward the second */
+    double length;
+} cl_init_cell;
+
+typedef struct cl_scene {
+    char name[128];
+    char source[512];          /* file the scene came from */
+    uint64_t seed;
+
+    struct { int kind; double radius; } surface;
+    struct { double diameter, drag; } cells;
+
+    struct { int on; double rate, spread; } growth;
+    struct { int on; double length; } division;
+    struct { int on; double stiffness; } contact;
+    struct { int on; int form; double amplitude, reference_dt; } noise;
+    struct { int on; double period, outlet; } channel;
+    struct { int on; double radius, stiffness; } wall;
+
+    struct { int method; double dt; } integrator;
+    struct { double skin; } neighbours;
+
+    struct {
+        int kind;
+        double position[3];    /* single */
+        double angle;          /* single, rad */
+        double length;         /* single, ring, random: backbone length */
+        int count;             /* ring, random */
+        double radius;         /* ring: radius of the ring; random: radius of the region */
+        int orientation;       /* ring, random */
+        cl_init_cell *cells;   /* list */
+        int ncells;
+    } initial;
+
+    struct { double coverage, time; long cells, steps; } stop;
+    struct { double frame_every, series_every; int stress; } output;
+} cl_scene;
+
+void cl_scene_free(cl_scene *s);
+/* Area of the surface the coverage is measured against; 0 where there is
+ * none (a free colony on the plane). */
+double cl_scene_reference_area(const cl_scene *s);
+#endif

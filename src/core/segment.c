@@ -1,0 +1,70 @@
+#include "segment.h"
+#include "vec3.h"
+
+static inline double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+/* |r + s ui - t uj|^2 written with the precomputed dot products. */
+static inline double dist2(double rr, double d1, double d2, double c, double s, double t)
+{
+    double v = rr + s * s + t * t + 2.0 * s * d1 - 2.0 * t * d2 - 2.0 * s * t * c;
+    return v > 0.0 ? v : 0.0;
+}
+
+void cl_segment_closest(const double xi[3], const double ui[3], double hi,
+                        const double xj[3], const double uj[3], double hj, cl_closest *out)
+{
+    double r[3];
+    cl_sub(xi, xj, r);
+    double d1 = cl_dot(ui, r), d2 = cl_dot(uj, r), c = cl_dot(ui, uj), rr = cl_dot(r, r);
+    double sin2 = 1.0 - c * c;
+    if (sin2 < 0.0) sin2 = 0.0;
+
+    double best_s = 0, best_t = 0, best = -1.0;
+    /* interior stationary point */
+    if (sin2 > 1e-300) {
+        double s = (c * d2 - d1) / sin2, t = (d2 - c * d1) / sin2;
+        if (s >= -hi && s <= hi && t >= -hj && t <= hj) {
+            best = dist2(rr, d1, d2, c, s, t);
+            best_s = s; best_t = t;
+        }
+    }
+    /* edges s = +-hi with the best t, and t = +-hj with the best s */
+    for (int k = 0; k < 4; k++) {
+        double s, t;
+        if (k < 2) {
+            s = k == 0 ? -hi : hi;
+            t = clampd(d2 + c * s, -hj, hj);
+        } else {
+            t = k == 2 ? -hj : hj;
+            s = clampd(-d1 + c * t, -hi, hi);
+        }
+        double v = dist2(rr, d1, d2, c, s, t);
+        if (best < 0.0 || v < best) { best = v; best_s = s; best_t = t; }
+    }
+    /* the quadratic form loses digits for large |r|; recompute the distance
+     * from the points themselves */
+    double pi[3], pj[3], dv[3];
+    cl_axpy(xi, best_s, ui, pi);
+    cl_axpy(xj, best_t, uj, pj);
+    cl_sub(pi, pj, dv);
+    out->r = cl_norm(dv);
+    out->s = best_s;
+    out->t = best_t;
+    out->sc = best_s;
+    out->tc = best_t;
+
+    if (sin2 < CL_PARALLEL_BLEND) {
+        /* overlap of segment j's projection onto axis i */
+        double a = -d1 - c * hj, b = -d1 + c * hj;
+        double lo = a < b ? a : b, hi2 = a < b ? b : a;
+        if (lo < -hi) lo = -hi;
+        if (hi2 > hi) hi2 = hi;
+        if (lo <= hi2) {
+            double sm = 0.5 * (lo + hi2);
+            double tm = clampd(d2 + c * sm, -hj, hj);
+            double beta = sin2 / CL_PARALLEL_BLEND;
+            out->sc = beta * best_s + (1.0 - beta) * sm;
+            out->tc = beta * best_t + (1.0 - beta) * tm;
+        }
+    }
+}

@@ -1,0 +1,205 @@
+#include "sim.h"
+#include "rng.h"
+#include "sha256.h"
+#include "vec3.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int cl_sim_init(cl_sim *s, const cl_scene *scene, cl_error *err)
+{
+    memset(s, 0, sizeof *s);
+    s->scene = scene;
+    s->dt = scene->integrator.dt;
+    s->d0 = scene->cells.diameter;
+    s->drag = scene->cells.drag;
+    s->next_id = 1;
+    s->want_virial = scene->output.stress;
+    s->ref_area = cl_scene_reference_area(scene);
+    if (cl_cells_reserve(&s->c, 64) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for cells");
+    cl_nlist_init(&s->nl, s->d0, scene->neighbours.skin, scene->surface.kind == CL_SURFACE_SPHERE,
+                  scene->channel.on, scene->channel.period);
+    return 0;
+}
+
+int cl_sim_add_effect(cl_sim *s, const cl_effect_ops *ops, cl_error *err)
+{
+    if (ops->version != CL_EFFECT_API_VERSION)
+        return cl_fail(err, CL_EINTERNAL, "effect '%s' was built for effect API %d, not %d", ops->name, ops->version, CL_EFFECT_API_VERSION);
+    if (s->neffects == CL_MAX_EFFECTS) return cl_fail(err, CL_EINTERNAL, "too many effects");
+    void *ctx = NULL;
+    cl_stage_fn stage[CL_NSTAGES];
+    for (int st = 0; st < CL_NSTAGES; st++) stage[st] = ops->stage[st];
+    if (ops->init) {
+        int rc = ops->init(s, &ctx, stage, err);
+        if (rc != 0) return rc;
+    }
+    s->effect[s->neffects] = ops;
+    s->effect_ctx[s->neffects] = ctx;
+    s->neffects++;
+    for (int st = 0; st < CL_NSTAGES; st++) {
+        if (!stage[st]) continue;
+        int k = s->nstage[st]++;
+        s->stage[st][k].fn = stage[st];
+        s->stage[st][k].ctx = ctx;
+    }
+    if (ops->needs & CL_NEEDS_NEIGHBOURS) s->use_nlist = 1;
+    return 0;
+}
+
+static int ensure_virial(cl_sim *s)
+{
+    if (!s->want_virial || s->c.n <= s->virial_cap) return 0;
+    size_t cap = s->c.cap;
+    double *v = realloc(s->virial, 9 * cap * sizeof *v);
+    if (!v) return -1;
+    s->virial = v;
+    s->virial_cap = cap;
+    return 0;
+}
+
+int cl_sim_ready(cl_sim *s, cl_error *err)
+{
+    if (ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
+    if (s->use_nlist && cl_nlist_build(&s->nl, &s->c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    return 0;
+}
+
+static void run_stage(cl_sim *s, int st)
+{
+    for (int k = 0; k < s->nstage[st]; k++) s->stage[st][k].fn(s->stage[st][k].ctx, s);
+}
+
+/* Explicit Euler for overdamped rods: dx/dt = F/(l zeta),
+ * omega = 12 tau/(l^3 zeta), du/dt = omega x u, u renormalised. */
+static void euler_move(cl_sim *s)
+{
+    cl_cells *c = &s->c;
+    double dt = s->dt, inv_drag = 1.0 / s->drag;
+    for (size_t i = 0; i < c->n; i++) {
+        double l = c->l[i];
+        double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
+        double *x = c->x + 3 * i, *u = c->u + 3 * i, *v = c->v + 3 * i, *w = c->w + 3 * i;
+        const double *f = c->f + 3 * i, *t = c->t + 3 * i;
+        for (int d = 0; d < 3; d++) { v[d] = mob * f[d]; w[d] = rmob * t[d]; x[d] += dt * v[d]; }
+        double du[3];
+        cl_cross(w, u, du);
+        cl_axpy(u, dt, du, u);
+        cl_scale(1.0 / cl_norm(u), u);
+    }
+}
+
+int cl_sim_step(cl_sim *s, cl_error *err)
+{
+    cl_cells *c = &s->c;
+    memset(c->f, 0, 3 * c->n * sizeof *c->f);
+    memset(c->t, 0, 3 * c->n * sizeof *c->t);
+    if (s->want_virial) memset(s->virial, 0, 9 * c->n * sizeof *s->virial);
+    run_stage(s, CL_STAGE_FORCE);
+    run_stage(s, CL_STAGE_CONSTRAIN);
+    euler_move(s);
+    run_stage(s, CL_STAGE_GROW);
+    s->topology_changed = 0;
+    run_stage(s, CL_STAGE_TOPOLOGY);
+    run_stage(s, CL_STAGE_POST);
+    s->step++;
+    s->t = (double)s->step * s->dt;
+    if (s->topology_changed && ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
+    if (s->use_nlist && (s->topology_changed || cl_nlist_stale(&s->nl, c))) {
+        if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    }
+    return 0;
+}
+
+void cl_sim_free(cl_sim *s)
+{
+    for (int k = 0; k < s->neffects; k++)
+        if (s->effect[k]->fini) s->effect[k]->fini(s->effect_ctx[k]);
+    cl_cells_free(&s->c);
+    cl_nlist_free(&s->nl);
+    free(s->virial);
+    memset(s, 0, sizeof *s);
+}
+
+double cl_sim_total_area(const cl_sim *s)
+{
+    double a = 0.0;
+    for (size_t i = 0; i < s->c.n; i++) a += cl_cell_area(s->c.l[i], s->d0);
+    return a;
+}
+
+double cl_sim_coverage(const cl_sim *s) { return s->ref_area > 0.0 ? cl_sim_total_area(s) / s->ref_area : 0.0; }
+
+uint64_t cl_sim_new_id(cl_sim *s) { return s->next_id++; }
+
+double cl_sim_growth_rate(const cl_sim *s, uint64_t id)
+{
+    const cl_scene *sc = s->scene;
+    if (!sc->growth.on) return 0.0;
+    cl_rng4 r = cl_philox(sc->seed, id, 0, CL_RNG_GROWTH_RATE);
+    double u = cl_u01_53(r.v[0], r.v[1]);
+    return sc->growth.rate * (1.0 + sc->growth.spread * (2.0 * u - 1.0));
+}
+
+long cl_sim_find_nonfinite(const cl_sim *s)
+{
+    const cl_cells *c = &s->c;
+    for (size_t i = 0; i < c->n; i++) {
+        double acc = c->l[i] + c->g[i];
+        for (int d = 0; d < 3; d++) acc += c->x[3 * i + d] + c->u[3 * i + d];
+        if (!isfinite(acc)) return (long)i;
+    }
+    return -1;
+}
+
+static void put_u64(cl_sha256 *h, uint64_t v)
+{
+    unsigned char b[8];
+    for (int k = 0; k < 8; k++) b[k] = (unsigned char)(v >> (8 * k));
+    cl_sha256_update(h, b, 8);
+}
+
+static void put_f64(cl_sha256 *h, double v)
+{
+    uint64_t bits;
+    if (v == 0.0) v = 0.0; /* -0 and +0 are the same state */
+    memcpy(&bits, &v, 8);
+    put_u64(h, bits);
+}
+
+typedef struct { uint64_t id; size_t i; } id_index;
+static int by_id(const void *a, const void *b)
+{
+    uint64_t x = ((const id_index *)a)->id, y = ((const id_index *)b)->id;
+    return x < y ? -1 : (x > y);
+}
+
+void cl_sim_digest(const cl_sim *s, unsigned char out[32])
+{
+    const cl_cells *c = &s->c;
+    id_index *order = malloc((c->n ? c->n : 1) * sizeof *order);
+    cl_sha256 h;
+    cl_sha256_init(&h);
+    cl_sha256_update(&h, "colony-state-v1", 15);
+    put_u64(&h, s->step);
+    put_f64(&h, s->t);
+    put_u64(&h, c->n);
+    put_u64(&h, s->next_id);
+    put_u64(&h, s->removed);
+    if (order) {
+        for (size_t i = 0; i < c->n; i++) { order[i].id = c->id[i]; order[i].i = i; }
+        qsort(order, c->n, sizeof *order, by_id);
+        for (size_t k = 0; k < c->n; k++) {
+            size_t i = order[k].i;
+            put_u64(&h, c->id[i]);
+            put_u64(&h, c->parent[i]);
+            for (int d = 0; d < 3; d++) put_f64(&h, c->x[3 * i + d]);
+            for (int d = 0; d < 3; d++) put_f64(&h, c->u[3 * i + d]);
+            put_f64(&h, c->l[i]);
+            put_f64(&h, c->g[i]);
+            put_f64(&h, c->birth[i]);
+        }
+        free(order);
+    }
+    cl_sha256_final(&h, out);
+}

@@ -1,0 +1,56 @@
+/* division: a cell whose backbone exceeds l_d splits into two daughters on
+ * its axis, conserving tip-to-tip length: each daughter has l' = (l - d0)/2,
+ * centred at x +- ((l' + d0)/2) u, with a fresh growth rate. The first
+ * daughter takes the parent's slot, the second is appended. */
+#include "effects.h"
+#include "../core/vec3.h"
+
+typedef struct { double length; } division_ctx;
+
+static int division_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
+{
+    (void)stage;
+    if (!(s->scene->division.length > s->d0))
+        return cl_fail(err, CL_EINPUT, "division length %g um must exceed the cell diameter %g um", s->scene->division.length, s->d0);
+    *ctx = (void *)&s->scene->division.length;
+    return 0;
+}
+
+void cl_cell_divide(cl_sim *s, size_t i)
+{
+    cl_cells *c = &s->c;
+    double l = c->l[i], lp = 0.5 * (l - s->d0), off = 0.5 * (lp + s->d0);
+    double x[3], u[3], xa[3], xb[3];
+    cl_copy(c->x + 3 * i, x);
+    cl_copy(c->u + 3 * i, u);
+    cl_axpy(x, off, u, xa);
+    cl_axpy(x, -off, u, xb);
+    if (c->n == c->cap && cl_cells_reserve(c, 2 * c->cap) != 0) return; /* out of memory: retried next step */
+    uint64_t parent = c->id[i], ia = cl_sim_new_id(s), ib = cl_sim_new_id(s);
+    double birth = (double)(s->step + 1) * s->dt;
+    size_t j = cl_cells_push(c, ib, parent, xb, u, lp, cl_sim_growth_rate(s, ib), birth);
+    (void)j;
+    c->id[i] = ia;
+    c->parent[i] = parent;
+    cl_copy(xa, c->x + 3 * i);
+    c->l[i] = lp;
+    c->g[i] = cl_sim_growth_rate(s, ia);
+    c->birth[i] = birth;
+    s->divisions++;
+    s->topology_changed = 1;
+}
+
+static void divide_long_cells(void *ctx, cl_sim *s)
+{
+    double ld = *(const double *)ctx;
+    size_t n0 = s->c.n;
+    for (size_t i = 0; i < n0; i++)
+        if (s->c.l[i] > ld) cl_cell_divide(s, i);
+}
+
+const cl_effect_ops cl_effect_division = {
+    .version = CL_EFFECT_API_VERSION,
+    .name = "division",
+    .init = division_init,
+    .stage = {[CL_STAGE_TOPOLOGY] = divide_long_cells},
+};

@@ -1,0 +1,73 @@
+/* noise: a random force at each cell's centre, in its tangent plane.
+ *   per_step (the paper's): every step, a random direction and a magnitude
+ *     uniform in [0, eta0]; its effect on motion grows with the step count,
+ *     so results depend on dt.
+ *   white (dt-consistent): a Gaussian force of variance
+ *     eta0^2 * dt_ref / (6 dt) per tangent component, so the displacement
+ *     variance over a fixed time does not depend on dt; at dt = dt_ref its
+ *     mean square equals the per-step form's (eta0^2 / 3).
+ * Directions are taken in the basis (u, n x u) of the cell's own axis,
+ * which is defined everywhere, poles included. Draws are keyed by
+ * (seed, cell id, step). */
+#include "effects.h"
+#include "../core/rng.h"
+#include "../core/vec3.h"
+#include <stdlib.h>
+
+typedef struct { double amplitude, sigma; uint64_t seed; } noise_ctx;
+
+static inline void noise_kernel(const noise_ctx *k, cl_sim *s, const int sphere, const int white)
+{
+    cl_cells *c = &s->c;
+    for (size_t i = 0; i < c->n; i++) {
+        cl_rng4 r = cl_philox(k->seed, c->id[i], s->step, CL_RNG_NOISE);
+        double a, b;
+        if (white) {
+            double rad = k->sigma * sqrt(-2.0 * log(cl_u01(r.v[0]))), ph = 2.0 * M_PI * cl_u01(r.v[1]);
+            a = rad * cos(ph);
+            b = rad * sin(ph);
+        } else {
+            double mag = k->amplitude * cl_u01(r.v[0]), ph = 2.0 * M_PI * cl_u01(r.v[1]);
+            a = mag * cos(ph);
+            b = mag * sin(ph);
+        }
+        const double *u = c->u + 3 * i;
+        double n[3] = {0.0, 0.0, 1.0}, p[3];
+        if (sphere) {
+            cl_copy(c->x + 3 * i, n);
+            cl_scale(1.0 / cl_norm(n), n);
+        }
+        cl_cross(n, u, p);
+        double *f = c->f + 3 * i;
+        for (int d = 0; d < 3; d++) f[d] += a * u[d] + b * p[d];
+    }
+}
+
+static void noise_plane_step(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 0, 0); }
+static void noise_plane_white(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 0, 1); }
+static void noise_sphere_step(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 1, 0); }
+static void noise_sphere_white(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 1, 1); }
+
+static int noise_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
+{
+    static const cl_stage_fn kernels[2][2] = {{noise_plane_step, noise_plane_white}, {noise_sphere_step, noise_sphere_white}};
+    const cl_scene *sc = s->scene;
+    noise_ctx *k = malloc(sizeof *k);
+    if (!k) return cl_fail(err, CL_ENOMEM, "out of memory");
+    k->amplitude = sc->noise.amplitude;
+    k->sigma = sc->noise.amplitude * sqrt(sc->noise.reference_dt / (6.0 * s->dt));
+    k->seed = sc->seed;
+    stage[CL_STAGE_FORCE] = kernels[sc->surface.kind == CL_SURFACE_SPHERE][sc->noise.form == CL_NOISE_WHITE];
+    *ctx = k;
+    return 0;
+}
+
+static void noise_fini(void *ctx) { free(ctx); }
+
+const cl_effect_ops cl_effect_noise = {
+    .version = CL_EFFECT_API_VERSION,
+    .name = "noise",
+    .init = noise_init,
+    .stage = {[CL_STAGE_FORCE] = noise_plane_step},
+    .fini = noise_fini,
+};

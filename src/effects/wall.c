@@ -1,0 +1,64 @@
+/* wall: a rigid circular wall of radius R_w centred at the origin (flat
+ * scenes, for inward growth). Each cap whose sphere crosses the wall feels a
+ * Hertz force toward the centre, with overlap h = |p| + d0/2 - R_w for the
+ * cap centre p, applied at the cap's contact point on the wall. */
+#include "effects.h"
+#include "../core/hertz.h"
+#include "../core/vec3.h"
+#include <stdlib.h>
+
+typedef struct { double radius, stiffness; } wall_ctx;
+
+static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
+{
+    cl_cells *c = &s->c;
+    const double d0 = s->d0, Rw = k->radius;
+    for (size_t i = 0; i < c->n; i++) {
+        const double *x = c->x + 3 * i, *u = c->u + 3 * i;
+        double h2 = 0.5 * c->l[i];
+        for (int end = -1; end <= 1; end += 2) {
+            double p[3];
+            cl_axpy(x, end * h2, u, p);
+            double rp = sqrt(p[0] * p[0] + p[1] * p[1]);
+            double h = rp + 0.5 * d0 - Rw;
+            if (!(h > 0.0) || rp == 0.0) continue;
+            double mag = cl_hertz_magnitude(h, d0, k->stiffness);
+            double nh[3] = {p[0] / rp, p[1] / rp, 0.0};
+            double f[3] = {-mag * nh[0], -mag * nh[1], 0.0};
+            double cpt[3], r[3], tq[3];
+            cl_axpy(p, 0.5 * d0, nh, cpt);
+            cl_sub(cpt, x, r);
+            cl_cross(r, f, tq);
+            for (int d = 0; d < 3; d++) { c->f[3 * i + d] += f[d]; c->t[3 * i + d] += tq[d]; }
+            if (virial) {
+                double *W = s->virial + 9 * i;
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 3; b++) W[3 * a + b] += r[a] * f[b];
+            }
+        }
+    }
+}
+
+static void wall_force(void *ctx, cl_sim *s) { wall_kernel(ctx, s, 0); }
+static void wall_force_virial(void *ctx, cl_sim *s) { wall_kernel(ctx, s, 1); }
+
+static int wall_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
+{
+    wall_ctx *k = malloc(sizeof *k);
+    if (!k) return cl_fail(err, CL_ENOMEM, "out of memory");
+    k->radius = s->scene->wall.radius;
+    k->stiffness = s->scene->wall.stiffness;
+    stage[CL_STAGE_FORCE] = s->want_virial ? wall_force_virial : wall_force;
+    *ctx = k;
+    return 0;
+}
+
+static void wall_fini(void *ctx) { free(ctx); }
+
+const cl_effect_ops cl_effect_wall = {
+    .version = CL_EFFECT_API_VERSION,
+    .name = "wall",
+    .init = wall_init,
+    .stage = {[CL_STAGE_FORCE] = wall_force},
+    .fini = wall_fini,
+};

@@ -1,0 +1,347 @@
+#include "result_h5.h"
+#include "fsutil.h"
+#include <hdf5.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#ifndef CL_VERSION
+#define CL_VERSION "unknown"
+#endif
+
+enum { E_POSITION, E_AXIS, E_LENGTH, E_GROWTH, E_ID, E_PARENT, E_BIRTH, E_VELOCITY, E_VIRIAL, NELEM };
+static const struct { const char *name; int dim; int is_int; const char *unit; } ELEM[NELEM] = {
+    [E_POSITION] = {"position", 3, 0, "um"}, [E_AXIS] = {"axis", 3, 0, ""}, [E_LENGTH] = {"length", 1, 0, "um"},
+    [E_GROWTH] = {"growth_rate", 1, 0, "um/h"}, [E_ID] = {"id", 1, 1, ""}, [E_PARENT] = {"parent", 1, 1, ""},
+    [E_BIRTH] = {"birth_time", 1, 0, "h"}, [E_VELOCITY] = {"velocity", 3, 0, "um/h"}, [E_VIRIAL] = {"virial", 9, 0, "Pa*um^3"},
+};
+
+struct cl_result {
+    hid_t file;
+    hid_t value[NELEM];
+    hid_t step, time;
+    int nelem;
+    hsize_t frames, nmax;
+    /* time series, kept in memory and written at close */
+    double *ts_t, *ts_n, *ts_cov, *ts_area, *ts_removed;
+    long long *ts_step;
+    size_t ts_len, ts_cap;
+    char *tmp, *path;
+};
+
+static herr_t innermost(unsigned n, const H5E_error2_t *e, void *data)
+{
+    (void)n;
+    snprintf((char *)data, 256, "%s", e->desc ? e->desc : "");
+    return 0;
+}
+
+static int h5fail(cl_error *err, const char *path, const char *what)
+{
+    char msg[256] = "";
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, msg);
+    return cl_fail_at(err, CL_EIO, path, 0, 0, "HDF5: cannot %s%s%s", what, msg[0] ? ": " : "", msg);
+}
+
+static int attr_str(hid_t loc, const char *name, const char *value)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(value) + 1);
+    H5Tset_strpad(t, H5T_STR_NULLTERM);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = a < 0 || H5Awrite(a, t, value) < 0 ? -1 : 0;
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    return rc;
+}
+
+static int attr_num(hid_t loc, const char *name, hid_t type, const void *v, hsize_t n)
+{
+    hid_t sp = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, NULL);
+    hid_t a = H5Acreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = a < 0 || H5Awrite(a, type, v) < 0 ? -1 : 0;
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(sp);
+    return rc;
+}
+
+static hid_t group(hid_t loc, const char *name) { return H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT); }
+
+/* An extensible dataset of rank 1..3 with chunking and a fill value. */
+static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *chunk, const void *fill)
+{
+    hsize_t dims[3] = {0, 0, 0}, maxd[3] = {H5S_UNLIMITED, H5S_UNLIMITED, H5S_UNLIMITED};
+    if (rank == 3) maxd[2] = chunk[2];
+    hid_t sp = H5Screate_simple(rank, dims, maxd);
+    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(pl, rank, chunk);
+    if (fill) H5Pset_fill_value(pl, type, fill);
+    hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    H5Pclose(pl);
+    H5Sclose(sp);
+    return d;
+}
+
+int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err)
+{
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    cl_result *r = calloc(1, sizeof *r);
+    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
+    r->path = strdup(path);
+    size_t tl = strlen(path) + 32;
+    r->tmp = malloc(tl);
+    if (!r->path || !r->tmp) { free(r->path); free(r->tmp); free(r); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    snprintf(r->tmp, tl, "%s.tmp.%ld", path, (long)getpid());
+    r->file = H5Fcreate(r->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (r->file < 0) { int rc = h5fail(err, r->tmp, "create the result file"); free(r->path); free(r->tmp); free(r); return rc; }
+    int bad = 0;
+    hid_t h5md = group(r->file, "h5md");
+    int version[2] = {1, 1};
+    bad |= attr_num(h5md, "version", H5T_NATIVE_INT, version, 2);
+    hid_t g = group(h5md, "author");
+    bad |= attr_str(g, "name", "colony user");
+    H5Gclose(g);
+    g = group(h5md, "creator");
+    bad |= attr_str(g, "name", "colony");
+    bad |= attr_str(g, "version", CL_VERSION);
+    H5Gclose(g);
+    H5Gclose(h5md);
+
+    hid_t parts = group(r->file, "particles");
+    hid_t cells = group(parts, "cells");
+    hid_t box = group(cells, "box");
+    int three = 3;
+    bad |= attr_num(box, "dimension", H5T_NATIVE_INT, &three, 1);
+    {
+        const cl_scene *sc = sim->scene;
+        const char *bnd[3] = {"none", sc->channel.on ? "periodic" : "none", "none"};
+        hid_t t = H5Tcopy(H5T_C_S1);
+        H5Tset_size(t, 9);
+        char buf[3][9];
+        for (int i = 0; i < 3; i++) snprintf(buf[i], 9, "%s", bnd[i]);
+        hsize_t n3 = 3;
+        hid_t sp = H5Screate_simple(1, &n3, NULL);
+        hid_t a = H5Acreate2(box, "boundary", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= a < 0 || H5Awrite(a, t, buf) < 0;
+        if (a >= 0) H5Aclose(a);
+        H5Sclose(sp);
+        H5Tclose(t);
+        if (sc->channel.on) {
+            double edges[3] = {2.0 * sc->channel.outlet, sc->channel.period, 0.0};
+            hid_t es = H5Screate_simple(1, &n3, NULL);
+            hid_t e = H5Dcreate2(box, "edges", H5T_NATIVE_DOUBLE, es, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            bad |= e < 0 || H5Dwrite(e, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges) < 0;
+            if (e >= 0) H5Dclose(e);
+            H5Sclose(es);
+        }
+    }
+    H5Gclose(box);
+    r->nelem = sim->want_virial ? NELEM : E_VIRIAL;
+    double nan = NAN;
+    long long minus1 = -1;
+    for (int e = 0; e < r->nelem; e++) {
+        hid_t eg = group(cells, ELEM[e].name);
+        if (e == 0) {
+            hsize_t ch = 256;
+            r->step = extensible(eg, "step", H5T_NATIVE_LLONG, 1, &ch, NULL);
+            r->time = extensible(eg, "time", H5T_NATIVE_DOUBLE, 1, &ch, NULL);
+            bad |= attr_str(r->time, "unit", "h");
+        } else {
+            bad |= H5Lcreate_hard(r->file, "/particles/cells/position/step", eg, "step", H5P_DEFAULT, H5P_DEFAULT) < 0;
+            bad |= H5Lcreate_hard(r->file, "/particles/cells/position/time", eg, "time", H5P_DEFAULT, H5P_DEFAULT) < 0;
+        }
+        hsize_t chunk[3] = {1, 1024, (hsize_t)ELEM[e].dim};
+        int rank = ELEM[e].dim > 1 ? 3 : 2;
+        r->value[e] = extensible(eg, "value", ELEM[e].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, rank, chunk,
+                                 ELEM[e].is_int ? (const void *)&minus1 : (const void *)&nan);
+        if (r->value[e] < 0) bad = 1;
+        else if (ELEM[e].unit[0]) bad |= attr_str(r->value[e], "unit", ELEM[e].unit);
+        H5Gclose(eg);
+    }
+    H5Gclose(cells);
+    H5Gclose(parts);
+    hid_t col = group(r->file, "colony");
+    bad |= attr_str(col, "scene", scene_json ? scene_json : "{}");
+    bad |= attr_str(col, "code_version", CL_VERSION);
+    unsigned long long seed = sim->scene->seed;
+    bad |= attr_num(col, "seed", H5T_NATIVE_ULLONG, &seed, 1);
+    H5Gclose(col);
+    *out = r;
+    if (bad || r->step < 0 || r->time < 0) {
+        int rc = h5fail(err, r->tmp, "lay out the result file");
+        cl_result_abort(r);
+        *out = NULL;
+        return rc;
+    }
+    return 0;
+}
+
+static int write_rows(hid_t d, hid_t type, hsize_t frame, hsize_t nmax, hsize_t n, int dim, const void *data)
+{
+    int rank = dim > 1 ? 3 : 2;
+    hsize_t size[3] = {frame + 1, nmax, (hsize_t)dim};
+    if (H5Dset_extent(d, size) < 0) return -1;
+    if (n == 0) return 0;
+    hid_t fs = H5Dget_space(d);
+    hsize_t start[3] = {frame, 0, 0}, count[3] = {1, n, (hsize_t)dim};
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+    hid_t ms = H5Screate_simple(rank, count, NULL);
+    herr_t rc = H5Dwrite(d, type, ms, fs, H5P_DEFAULT, data);
+    H5Sclose(ms);
+    H5Sclose(fs);
+    return rc < 0 ? -1 : 0;
+}
+
+static int append1(hid_t d, hid_t type, hsize_t at, const void *v)
+{
+    hsize_t size = at + 1, start = at, one = 1;
+    if (H5Dset_extent(d, &size) < 0) return -1;
+    hid_t fs = H5Dget_space(d);
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &one, NULL);
+    hid_t ms = H5Screate_simple(1, &one, NULL);
+    herr_t rc = H5Dwrite(d, type, ms, fs, H5P_DEFAULT, v);
+    H5Sclose(ms);
+    H5Sclose(fs);
+    return rc < 0 ? -1 : 0;
+}
+
+int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
+{
+    const cl_cells *c = &sim->c;
+    hsize_t n = c->n, f = r->frames;
+    if (n > r->nmax) r->nmax = n;
+    long long *ids = malloc((n ? n : 1) * sizeof *ids), *par = malloc((n ? n : 1) * sizeof *par);
+    if (!ids || !par) { free(ids); free(par); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    for (size_t i = 0; i < n; i++) { ids[i] = (long long)c->id[i]; par[i] = (long long)c->parent[i]; }
+    const void *src[NELEM] = {c->x, c->u, c->l, c->g, ids, par, c->birth, c->v, sim->virial};
+    int bad = 0;
+    for (int e = 0; e < r->nelem && !bad; e++)
+        bad |= write_rows(r->value[e], ELEM[e].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, f, r->nmax, n, ELEM[e].dim, src[e]);
+    free(ids);
+    free(par);
+    long long step = (long long)sim->step;
+    double t = sim->t;
+    if (!bad) bad |= append1(r->step, H5T_NATIVE_LLONG, f, &step) | append1(r->time, H5T_NATIVE_DOUBLE, f, &t);
+    if (bad) return h5fail(err, r->tmp, "write a frame");
+    r->frames++;
+    return 0;
+}
+
+int cl_result_series(cl_result *r, const cl_sim *sim, cl_error *err)
+{
+    if (r->ts_len == r->ts_cap) {
+        size_t cap = r->ts_cap ? 2 * r->ts_cap : 1024;
+        double **arrs[5] = {&r->ts_t, &r->ts_n, &r->ts_cov, &r->ts_area, &r->ts_removed};
+        for (int k = 0; k < 5; k++) {
+            double *p = realloc(*arrs[k], cap * sizeof *p);
+            if (!p) return cl_fail(err, CL_ENOMEM, "out of memory");
+            *arrs[k] = p;
+        }
+        long long *s = realloc(r->ts_step, cap * sizeof *s);
+        if (!s) return cl_fail(err, CL_ENOMEM, "out of memory");
+        r->ts_step = s;
+        r->ts_cap = cap;
+    }
+    size_t k = r->ts_len++;
+    r->ts_step[k] = (long long)sim->step;
+    r->ts_t[k] = sim->t;
+    r->ts_n[k] = (double)sim->c.n;
+    r->ts_area[k] = cl_sim_total_area(sim);
+    r->ts_cov[k] = sim->ref_area > 0 ? r->ts_area[k] / sim->ref_area : NAN;
+    r->ts_removed[k] = (double)sim->removed;
+    return 0;
+}
+
+static int write_1d(hid_t loc, const char *name, hid_t type, hsize_t n, const void *data)
+{
+    hid_t sp = H5Screate_simple(1, &n, NULL);
+    hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = d < 0 || (n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
+    if (d >= 0) H5Dclose(d);
+    H5Sclose(sp);
+    return rc;
+}
+
+static int write_series(cl_result *r)
+{
+    hid_t obs = group(r->file, "observables");
+    if (obs < 0) return -1;
+    const char *names[4] = {"cells", "coverage", "area", "removed"};
+    const char *units[4] = {"", "", "um^2", ""};
+    const double *vals[4] = {r->ts_n, r->ts_cov, r->ts_area, r->ts_removed};
+    int bad = 0;
+    for (int k = 0; k < 4; k++) {
+        hid_t g = group(obs, names[k]);
+        bad |= g < 0;
+        if (g < 0) continue;
+        if (k == 0) {
+            bad |= write_1d(g, "step", H5T_NATIVE_LLONG, r->ts_len, r->ts_step);
+            bad |= write_1d(g, "time", H5T_NATIVE_DOUBLE, r->ts_len, r->ts_t);
+        } else {
+            bad |= H5Lcreate_hard(r->file, "/observables/cells/step", g, "step", H5P_DEFAULT, H5P_DEFAULT) < 0;
+            bad |= H5Lcreate_hard(r->file, "/observables/cells/time", g, "time", H5P_DEFAULT, H5P_DEFAULT) < 0;
+        }
+        bad |= write_1d(g, "value", H5T_NATIVE_DOUBLE, r->ts_len, vals[k]);
+        if (units[k][0]) {
+            hid_t d = H5Dopen2(g, "value", H5P_DEFAULT);
+            bad |= attr_str(d, "unit", units[k]);
+            H5Dclose(d);
+        }
+        H5Gclose(g);
+    }
+    H5Gclose(obs);
+    return bad ? -1 : 0;
+}
+
+static void release(cl_result *r)
+{
+    for (int e = 0; e < r->nelem; e++) if (r->value[e] > 0) H5Dclose(r->value[e]);
+    if (r->step > 0) H5Dclose(r->step);
+    if (r->time > 0) H5Dclose(r->time);
+    if (r->file > 0) H5Fclose(r->file);
+    r->file = -1;
+    free(r->ts_t); free(r->ts_n); free(r->ts_cov); free(r->ts_area); free(r->ts_removed); free(r->ts_step);
+}
+
+int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, double wall_s, cl_error *err)
+{
+    int bad = write_series(r);
+    hid_t col = H5Gopen2(r->file, "colony", H5P_DEFAULT);
+    bad |= col < 0;
+    if (col >= 0) {
+        bad |= attr_str(col, "digest", digest_hex);
+        long long steps = (long long)sim->step;
+        bad |= attr_num(col, "steps", H5T_NATIVE_LLONG, &steps, 1);
+        bad |= attr_num(col, "wall_s", H5T_NATIVE_DOUBLE, &wall_s, 1);
+        double t = sim->t;
+        bad |= attr_num(col, "time", H5T_NATIVE_DOUBLE, &t, 1);
+        H5Gclose(col);
+    }
+    if (bad) {
+        int rc = h5fail(err, r->tmp, "write the summary");
+        cl_result_abort(r);
+        return rc;
+    }
+    H5Fflush(r->file, H5F_SCOPE_GLOBAL);
+    release(r);
+    int rc = cl_publish_file(r->tmp, r->path, err);
+    if (rc) unlink(r->tmp);
+    free(r->tmp);
+    free(r->path);
+    free(r);
+    return rc;
+}
+
+void cl_result_abort(cl_result *r)
+{
+    if (!r) return;
+    release(r);
+    unlink(r->tmp);
+    free(r->tmp);
+    free(r->path);
+    free(r);
+}

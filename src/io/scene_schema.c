@@ -1,0 +1,122 @@
+#include "scene_schema.h"
+#include "../core/scene.h"
+#include <math.h>
+#include <string.h>
+
+#define OFF(f) ((long)offsetof(cl_scene, f))
+#define SZ(f) ((int)sizeof(((cl_scene *)0)->f))
+#define NOLIM NAN, NAN, 0, 0
+#define POS 0.0, NAN, 1, 0
+#define NONNEG 0.0, NAN, 0, 0
+
+static const cl_key surface_keys[] = {
+    {"kind", CL_K_ENUM, 0, NOLIM, "plane|sphere", NULL, OFF(surface.kind), 0, NULL, 1, "the surface the cells live on"},
+    {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(surface.radius), 0, NULL, 0, "sphere radius R (sphere only)"},
+    {NULL}};
+
+static const cl_key cells_keys[] = {
+    {"diameter", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(cells.diameter), 0, "1 um", 0, "cell diameter d0"},
+    {"drag", CL_K_QTY, CL_DIM_DRAG, POS, NULL, NULL, OFF(cells.drag), 0, "200 Pa*h", 0, "drag per length zeta"},
+    {NULL}};
+
+static const cl_key growth_keys[] = {
+    {"rate", CL_K_QTY, CL_DIM_SPEED, NONNEG, NULL, NULL, OFF(growth.rate), 0, "3 um/h", 0, "mean elongation rate g0"},
+    {"spread", CL_K_NUMBER, 0, 0.0, 1.0, 0, 1, NULL, NULL, OFF(growth.spread), 0, "0.5", 0,
+     "relative half-width w: each newborn's rate is uniform in [g0(1-w), g0(1+w)]"},
+    {NULL}};
+
+static const cl_key division_keys[] = {
+    {"length", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(division.length), 0, "6 um", 0,
+     "division length l_d: a backbone longer than this splits in two"},
+    {NULL}};
+
+static const cl_key contact_keys[] = {
+    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, POS, NULL, NULL, OFF(contact.stiffness), 0, "4 MPa", 0, "Hertz modulus Y"},
+    {NULL}};
+
+static const cl_key noise_keys[] = {
+    {"form", CL_K_ENUM, 0, NOLIM, "per_step|white", NULL, OFF(noise.form), 0, "per_step", 0,
+     "per_step: the paper's (depends on dt); white: dt-consistent"},
+    {"amplitude", CL_K_QTY, CL_DIM_FORCE, NONNEG, NULL, NULL, OFF(noise.amplitude), 0, "1000 pN", 0,
+     "eta0: the largest per-step noise force (not given in the paper)"},
+    {"reference_dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(noise.reference_dt), 0, "0.072 s", 0,
+     "white form: the step at which it matches the per-step form's mean square"},
+    {NULL}};
+
+static const cl_key channel_keys[] = {
+    {"width", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(channel.period), 0, NULL, 1, "period L_y of the channel in y"},
+    {"outlet", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(channel.outlet), 0, NULL, 1, "outlets at x = +-x_o remove cells"},
+    {NULL}};
+
+static const cl_key wall_keys[] = {
+    {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(wall.radius), 0, NULL, 1, "radius R_w of the circular wall"},
+    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, POS, NULL, NULL, OFF(wall.stiffness), 0, "4 MPa", 0, "Hertz modulus of the wall contact"},
+    {NULL}};
+
+static const cl_key effects_keys[] = {
+    {"growth", CL_K_MAP, 0, NOLIM, NULL, growth_keys, OFF(growth.on), 0, NULL, 0, "cells elongate: dl/dt = g"},
+    {"division", CL_K_MAP, 0, NOLIM, NULL, division_keys, OFF(division.on), 0, NULL, 0, "cells divide at l_d, conserving tip-to-tip length"},
+    {"contact", CL_K_MAP, 0, NOLIM, NULL, contact_keys, OFF(contact.on), 0, NULL, 0, "Hertzian repulsion between cells"},
+    {"noise", CL_K_MAP, 0, NOLIM, NULL, noise_keys, OFF(noise.on), 0, NULL, 0, "random force at each cell's centre"},
+    {"channel", CL_K_MAP, 0, NOLIM, NULL, channel_keys, OFF(channel.on), 0, NULL, 0, "flat channel: periodic in y, outlets at +-x_o"},
+    {"wall", CL_K_MAP, 0, NOLIM, NULL, wall_keys, OFF(wall.on), 0, NULL, 0, "rigid circular wall (inward growth)"},
+    {NULL}};
+
+static const cl_key integrator_keys[] = {
+    {"method", CL_K_ENUM, 0, NOLIM, "euler", NULL, OFF(integrator.method), 0, "euler", 0, "explicit Euler (the paper's)"},
+    {"dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt), 0, "0.072 s", 0, "time step"},
+    {NULL}};
+
+static const cl_key neighbours_keys[] = {
+    {"skin", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(neighbours.skin), 0, "0.5 um", 0,
+     "Verlet skin: lists are rebuilt when a tip moves by half of it"},
+    {NULL}};
+
+static const cl_key initial_keys[] = {
+    {"kind", CL_K_ENUM, 0, NOLIM, "single|list|ring|random", NULL, OFF(initial.kind), 0, NULL, 1, "how the first cells are placed"},
+    {"position", CL_K_VEC, CL_DIM_LENGTH, NOLIM, NULL, NULL, OFF(initial.position), 0, NULL, 0,
+     "single: centre [x, y] or [x, y, z] (default: origin, or the north pole on a sphere)"},
+    {"angle", CL_K_QTY, CL_DIM_ANGLE, NOLIM, NULL, NULL, OFF(initial.angle), 0, NULL, 0,
+     "single: axis angle from x-hat (plane) or theta-hat (sphere), default 0 deg"},
+    {"length", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(initial.length), 0, NULL, 0,
+     "single, ring, random: backbone length (default: a newborn's, (l_d - d0)/2)"},
+    {"count", CL_K_INT, 0, 1.0, 10000000.0, 0, 0, NULL, NULL, OFF(initial.count), SZ(initial.count), NULL, 0, "ring, random: number of cells"},
+    {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(initial.radius), 0, NULL, 0,
+     "ring: radius of the ring; random: radius of the region (geodesic on a sphere)"},
+    {"orientation", CL_K_ENUM, 0, NOLIM, "random|tangential|radial", NULL, OFF(initial.orientation), 0, NULL, 0,
+     "ring: cell axes (default tangential)"},
+    {"cells", CL_K_CELLS, 0, NOLIM, NULL, NULL, -1, 0, NULL, 0, "list: [{position: [x, y], angle: a, length: l}, ...]"},
+    {NULL}};
+
+static const cl_key stop_keys[] = {
+    {"coverage", CL_K_NUMBER, 0, POS, NULL, NULL, OFF(stop.coverage), 0, NULL, 0, "stop when total cell area / surface area reaches this"},
+    {"cells", CL_K_INT, 0, 1.0, 1e9, 0, 0, NULL, NULL, OFF(stop.cells), SZ(stop.cells), NULL, 0, "stop when the colony has this many cells"},
+    {"time", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(stop.time), 0, NULL, 0, "stop at this simulated time"},
+    {"steps", CL_K_INT, 0, 1.0, 1e15, 0, 0, NULL, NULL, OFF(stop.steps), SZ(stop.steps), NULL, 0, "stop after this many steps"},
+    {NULL}};
+
+static const cl_key output_keys[] = {
+    {"frame_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.frame_every), 0, "1 h", 0, "simulated time between particle frames"},
+    {"series_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.series_every), 0, "0.01 h", 0, "simulated time between time-series rows"},
+    {"stress", CL_K_BOOL, 0, NOLIM, NULL, NULL, OFF(output.stress), 0, "false", 0, "accumulate per-cell virial stress and write it with each frame"},
+    {NULL}};
+
+const cl_key cl_scene_keys[] = {
+    {"name", CL_K_STRING, 0, NOLIM, NULL, NULL, OFF(name), SZ(name), "scene", 0, "a name for the run"},
+    {"seed", CL_K_INT, 0, 0.0, 18446744073709551615.0, 0, 0, NULL, NULL, OFF(seed), SZ(seed), "1", 0, "random seed"},
+    {"surface", CL_K_MAP, 0, NOLIM, NULL, surface_keys, -1, 0, NULL, 1, "the surface"},
+    {"cells", CL_K_MAP, 0, NOLIM, NULL, cells_keys, -1, 0, NULL, 0, "cell shape and drag"},
+    {"effects", CL_K_MAP, 0, NOLIM, NULL, effects_keys, -1, 0, NULL, 1, "the effects to run; only those listed run"},
+    {"integrator", CL_K_MAP, 0, NOLIM, NULL, integrator_keys, -1, 0, NULL, 0, "time stepping"},
+    {"neighbours", CL_K_MAP, 0, NOLIM, NULL, neighbours_keys, -1, 0, NULL, 0, "neighbour search"},
+    {"initial", CL_K_MAP, 0, NOLIM, NULL, initial_keys, -1, 0, NULL, 1, "initial condition"},
+    {"stop", CL_K_MAP, 0, NOLIM, NULL, stop_keys, -1, 0, NULL, 1, "stop conditions (the first one met ends the run)"},
+    {"output", CL_K_MAP, 0, NOLIM, NULL, output_keys, -1, 0, NULL, 0, "output cadence"},
+    {NULL}};
+
+const cl_key *cl_key_find(const cl_key *table, const char *name)
+{
+    for (const cl_key *k = table; k->name; k++)
+        if (strcmp(k->name, name) == 0) return k;
+    return NULL;
+}

@@ -1,0 +1,604 @@
+#include "scene_yaml.h"
+#include "scene_schema.h"
+#include "strbuf.h"
+#include "units.h"
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Where each key was given, for errors found after decoding. */
+typedef struct { const cl_key *key; const cl_ynode *value; const char *file; int line, column; } seen_key;
+typedef struct {
+    seen_key seen[128];
+    int nseen;
+    cl_error *err;
+} decoder;
+
+static const seen_key *seen(const decoder *d, const cl_key *k)
+{
+    for (int i = 0; i < d->nseen; i++)
+        if (d->seen[i].key == k) return &d->seen[i];
+    return NULL;
+}
+
+static int fail_node(decoder *d, const cl_ynode *n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail_node(decoder *d, const cl_ynode *n, const char *fmt, ...)
+{
+    char msg[700];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return cl_fail_at(d->err, CL_EINPUT, n ? n->file : "", n ? n->line : 0, n ? n->column : 0, "%s", msg);
+}
+
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63) return 99;
+    size_t prev[64], cur[64];
+    for (size_t j = 0; j <= lb; j++) prev[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        cur[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
+            size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
+            cur[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+        }
+        memcpy(prev, cur, (lb + 1) * sizeof *prev);
+    }
+    return prev[lb];
+}
+
+/* "did you mean 'x'?" or "expected one of a, b, c" */
+static void suggest(const cl_key *table, const char *name, char *buf, size_t size)
+{
+    const char *best = NULL;
+    size_t bd = 99;
+    for (const cl_key *k = table; k->name; k++) {
+        size_t dd = edit_distance(name, k->name);
+        if (dd < bd) { bd = dd; best = k->name; }
+    }
+    size_t lim = strlen(name) / 2 + 1;
+    if (best && bd <= (lim < 3 ? lim : 3)) { snprintf(buf, size, "did you mean '%s'?", best); return; }
+    size_t off = (size_t)snprintf(buf, size, "expected one of:");
+    for (const cl_key *k = table; k->name && off < size; k++) off += (size_t)snprintf(buf + off, size - off, " %s", k->name);
+}
+
+static int choice_index(const char *choices, const char *v)
+{
+    int idx = 0;
+    const char *p = choices;
+    size_t lv = strlen(v);
+    while (*p) {
+        const char *e = strchr(p, '|');
+        size_t l = e ? (size_t)(e - p) : strlen(p);
+        if (l == lv && strncmp(p, v, l) == 0) return idx;
+        idx++;
+        if (!e) break;
+        p = e + 1;
+    }
+    return -1;
+}
+
+static int check_range(decoder *d, const cl_key *k, const cl_ynode *n, double v, const char *shown)
+{
+    int bad = 0;
+    if (!isnan(k->lo) && (k->lo_open ? !(v > k->lo) : !(v >= k->lo))) bad = 1;
+    if (!isnan(k->hi) && (k->hi_open ? !(v < k->hi) : !(v <= k->hi))) bad = 1;
+    if (!bad) return 0;
+    char range[128];
+    const char *unit = k->type == CL_K_QTY ? cl_dim_unit(k->dim) : "";
+    if (!isnan(k->lo) && !isnan(k->hi))
+        snprintf(range, sizeof range, "%s%g%s%s, %g%s%s%s", k->lo_open ? "(" : "[", k->lo, *unit ? " " : "", unit, k->hi, *unit ? " " : "", unit, k->hi_open ? ")" : "]");
+    else if (!isnan(k->lo))
+        snprintf(range, sizeof range, "%s %g%s%s", k->lo_open ? ">" : ">=", k->lo, *unit ? " " : "", unit);
+    else
+        snprintf(range, sizeof range, "%s %g%s%s", k->hi_open ? "<" : "<=", k->hi, *unit ? " " : "", unit);
+    return fail_node(d, n, "%s = %s is out of range (expected %s)", k->name, shown, range);
+}
+
+static int need_scalar(decoder *d, const cl_key *k, const cl_ynode *n, const char *what)
+{
+    if (n->kind == CL_Y_SCALAR) return 0;
+    return fail_node(d, n, "%s must be %s, not a %s", k->name, what, n->kind == CL_Y_MAP ? "map" : "list");
+}
+
+static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *base, const char *where);
+
+static int decode_vec(decoder *d, const cl_key *k, const cl_ynode *n, double *out)
+{
+    if (n->kind != CL_Y_SEQ || n->n < 2 || n->n > 3)
+        return fail_node(d, n, "%s must be a list of 2 or 3 %ss, such as [1 um, 2 um]", k->name, cl_dim_name(k->dim) + 2);
+    out[0] = out[1] = out[2] = 0.0;
+    for (size_t i = 0; i < n->n; i++) {
+        const cl_ynode *it = n->items[i];
+        char why[256];
+        if (it->kind != CL_Y_SCALAR) return fail_node(d, it, "%s[%zu] must be %s, such as '%s'", k->name, i, cl_dim_name(k->dim), cl_dim_example(k->dim));
+        if (cl_parse_quantity(it->text, k->dim, &out[i], why, sizeof why) != 0) return fail_node(d, it, "%s[%zu]: %s", k->name, i, why);
+    }
+    return 0;
+}
+
+static const cl_key cell_keys[] = {
+    {"position", CL_K_VEC, CL_DIM_LENGTH, NAN, NAN, 0, 0, NULL, NULL, (long)offsetof(cl_init_cell, x), 0, NULL, 1, "centre"},
+    {"angle", CL_K_QTY, CL_DIM_ANGLE, NAN, NAN, 0, 0, NULL, NULL, (long)offsetof(cl_init_cell, angle), 0, "0 deg", 0, "axis angle"},
+    {"length", CL_K_QTY, CL_DIM_LENGTH, 0.0, NAN, 1, 0, NULL, NULL, (long)offsetof(cl_init_cell, length), 0, NULL, 0, "backbone length"},
+    {NULL}};
+
+static int decode_cells(decoder *d, const cl_key *k, const cl_ynode *n, cl_scene *sc)
+{
+    if (n->kind != CL_Y_SEQ || n->n == 0) return fail_node(d, n, "%s must be a non-empty list of cells, such as [{position: [0 um, 0 um]}]", k->name);
+    free(sc->initial.cells);
+    sc->initial.cells = calloc(n->n, sizeof *sc->initial.cells);
+    if (!sc->initial.cells) return cl_fail(d->err, CL_ENOMEM, "out of memory");
+    sc->initial.ncells = (int)n->n;
+    for (size_t i = 0; i < n->n; i++) {
+        cl_init_cell *c = &sc->initial.cells[i];
+        c->length = NAN;
+        char where[64];
+        snprintf(where, sizeof where, "initial.cells[%zu]", i);
+        int rc = decode_map(d, cell_keys, n->items[i], (char *)c, where);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+static int parse_int_text(const char *t, long double *v)
+{
+    errno = 0;
+    char *end;
+    while (isspace((unsigned char)*t)) t++;
+    if (*t == '-') {
+        long long x = strtoll(t, &end, 10);
+        if (errno || end == t || *end) return -1;
+        *v = (long double)x;
+    } else {
+        unsigned long long x = strtoull(t, &end, 10);
+        if (errno || end == t || *end) return -1;
+        *v = (long double)x;
+    }
+    return 0;
+}
+
+static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *base)
+{
+    void *field = base + k->off;
+    char why[300];
+    switch (k->type) {
+    case CL_K_NUMBER: {
+        if (need_scalar(d, k, n, "a number")) return CL_EINPUT;
+        char *end;
+        double v = strtod(n->text, &end);
+        while (isspace((unsigned char)*end)) end++;
+        if (!n->plain || end == n->text || *end || !isfinite(v)) return fail_node(d, n, "%s must be a plain number, such as 1.3 (got '%s')", k->name, n->text);
+        if (check_range(d, k, n, v, n->text)) return CL_EINPUT;
+        *(double *)field = v;
+        return 0;
+    }
+    case CL_K_INT: {
+        if (need_scalar(d, k, n, "a whole number")) return CL_EINPUT;
+        long double v;
+        if (!n->plain || parse_int_text(n->text, &v) != 0) return fail_node(d, n, "%s must be a whole number (got '%s')", k->name, n->text);
+        if (check_range(d, k, n, (double)v, n->text)) return CL_EINPUT;
+        if (k->size == 4) *(int *)field = (int)v;
+        else if (k->size == 8 && k->lo >= 0 && strcmp(k->name, "seed") == 0) *(uint64_t *)field = (uint64_t)strtoull(n->text, NULL, 10);
+        else *(long *)field = (long)v;
+        return 0;
+    }
+    case CL_K_QTY: {
+        if (need_scalar(d, k, n, cl_dim_name(k->dim))) return CL_EINPUT;
+        double v;
+        if (cl_parse_quantity(n->text, k->dim, &v, why, sizeof why) != 0) return fail_node(d, n, "%s: %s", k->name, why);
+        if (check_range(d, k, n, v, n->text)) return CL_EINPUT;
+        *(double *)field = v;
+        return 0;
+    }
+    case CL_K_ENUM: {
+        if (need_scalar(d, k, n, "a name")) return CL_EINPUT;
+        int idx = choice_index(k->choices, n->text);
+        if (idx < 0) return fail_node(d, n, "%s: unknown value '%s' (expected one of: %s)", k->name, n->text, k->choices);
+        *(int *)field = idx;
+        return 0;
+    }
+    case CL_K_BOOL: {
+        if (need_scalar(d, k, n, "true or false")) return CL_EINPUT;
+        const char *t = n->text;
+        if (!strcmp(t, "true") || !strcmp(t, "yes") || !strcmp(t, "on")) *(int *)field = 1;
+        else if (!strcmp(t, "false") || !strcmp(t, "no") || !strcmp(t, "off")) *(int *)field = 0;
+        else return fail_node(d, n, "%s must be true or false (got '%s')", k->name, t);
+        return 0;
+    }
+    case CL_K_STRING: {
+        if (need_scalar(d, k, n, "a string")) return CL_EINPUT;
+        if (strlen(n->text) >= (size_t)k->size) return fail_node(d, n, "%s is longer than %d characters", k->name, k->size - 1);
+        snprintf((char *)field, (size_t)k->size, "%s", n->text);
+        return 0;
+    }
+    case CL_K_VEC: return decode_vec(d, k, n, (double *)field);
+    case CL_K_CELLS: return decode_cells(d, k, n, (cl_scene *)base);
+    case CL_K_MAP: {
+        if (k->off >= 0) *(int *)field = 1;
+        /* `noise:` with nothing after it, or `noise: {}`, switches the effect on with its defaults */
+        if (n->kind == CL_Y_SCALAR && n->plain && (n->text[0] == 0 || !strcmp(n->text, "~") || !strcmp(n->text, "null"))) return 0;
+        return decode_map(d, k->sub, n, base, k->name);
+    }
+    }
+    return cl_fail(d->err, CL_EINTERNAL, "bad key type");
+}
+
+static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *base, const char *where)
+{
+    if (n->kind != CL_Y_MAP) return fail_node(d, n, "%s must be a map of keys (expected keys such as '%s')", where, table[0].name);
+    for (size_t i = 0; i < n->n; i++) {
+        const cl_key *k = cl_key_find(table, n->keys[i]);
+        if (!k) {
+            char hint[400];
+            suggest(table, n->keys[i], hint, sizeof hint);
+            return cl_fail_at(d->err, CL_EINPUT, n->file, n->key_line[i], n->key_column[i], "unknown key '%s' in %s (%s)", n->keys[i], where, hint);
+        }
+        if (d->nseen < (int)(sizeof d->seen / sizeof *d->seen))
+            d->seen[d->nseen++] = (seen_key){k, n->items[i], n->file, n->key_line[i], n->key_column[i]};
+        int rc = decode_value(d, k, n->items[i], base);
+        if (rc) return rc;
+    }
+    for (const cl_key *k = table; k->name; k++) {
+        if (!k->required || cl_ymap_get(n, k->name)) continue;
+        return fail_node(d, n, "missing key '%s' in %s (%s)", k->name, where, k->doc);
+    }
+    return 0;
+}
+
+/* Fills every default (effect parameters too; they matter only when on). */
+static int apply_defaults(decoder *d, const cl_key *table, char *base)
+{
+    for (const cl_key *k = table; k->name; k++) {
+        if (k->type == CL_K_MAP) {
+            int rc = apply_defaults(d, k->sub, base);
+            if (rc) return rc;
+            continue;
+        }
+        if (!k->dflt) continue;
+        cl_ynode n = {.kind = CL_Y_SCALAR, .text = (char *)k->dflt, .plain = 1, .file = "(default)", .line = 0, .column = 0};
+        int rc = decode_value(d, k, &n, base);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+/* Errors found after decoding point at the key that is wrong. */
+static int fail_key(decoder *d, const cl_key *k, const cl_ynode *fallback, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+static int fail_key(decoder *d, const cl_key *k, const cl_ynode *fallback, const char *fmt, ...)
+{
+    char msg[700];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    const seen_key *s = k ? seen(d, k) : NULL;
+    if (s) return cl_fail_at(d->err, CL_EINPUT, s->file, s->line, s->column, "%s", msg);
+    return fail_node(d, fallback, "%s", msg);
+}
+
+static const cl_key *key_at(const char *path)
+{
+    const cl_key *table = cl_scene_keys, *k = NULL;
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", path);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ".", &save); tok; tok = strtok_r(NULL, ".", &save)) {
+        if (!table) return NULL;
+        k = cl_key_find(table, tok);
+        if (!k) return NULL;
+        table = k->sub;
+    }
+    return k;
+}
+
+static double longest_cell(const cl_scene *sc)
+{
+    double l = 0.0;
+    if (sc->division.on) l = sc->division.length;
+    if (sc->initial.kind == CL_INIT_LIST) {
+        for (int i = 0; i < sc->initial.ncells; i++)
+            if (sc->initial.cells[i].length > l) l = sc->initial.cells[i].length;
+    } else if (sc->initial.length > l) {
+        l = sc->initial.length;
+    }
+    return l;
+}
+
+static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
+{
+    const int sphere = sc->surface.kind == CL_SURFACE_SPHERE;
+    const double d0 = sc->cells.diameter;
+    const cl_key *K;
+    /* surface */
+    if (sphere && !seen(d, key_at("surface.radius")))
+        return fail_key(d, key_at("surface"), root, "a sphere needs surface.radius (such as 'radius: 14 um')");
+    if (!sphere && seen(d, key_at("surface.radius")))
+        return fail_key(d, key_at("surface.radius"), root, "surface.radius is only for a sphere (surface.kind is plane; use effects.wall for a circular boundary)");
+    if (sphere && sc->channel.on) return fail_key(d, key_at("effects.channel"), root, "a channel (with outlets) needs surface.kind: plane, not sphere");
+    if (sphere && sc->wall.on) return fail_key(d, key_at("effects.wall"), root, "a circular wall needs surface.kind: plane, not sphere");
+    if (sc->channel.on && sc->wall.on)
+        return fail_key(d, key_at("effects.wall"), root, "a circular wall cannot be combined with a channel (choose effects.channel or effects.wall)");
+    /* division */
+    if (sc->division.on && !(sc->division.length > d0))
+        return fail_key(d, (K = key_at("effects.division.length")) && seen(d, K) ? K : key_at("effects.division"), root,
+                        "division length %g um must exceed the cell diameter %g um (daughters would be born with l' = (l_d - d0)/2 <= 0)",
+                        sc->division.length, d0);
+    /* initial */
+    if (!seen(d, key_at("initial.length"))) sc->initial.length = sc->division.on ? 0.5 * (sc->division.length - d0) : 2.0 * d0;
+    {
+        static const char *const used[] = {
+            [CL_INIT_SINGLE] = "position angle length",
+            [CL_INIT_LIST] = "cells",
+            [CL_INIT_RING] = "count radius length orientation",
+            [CL_INIT_RANDOM] = "count radius length",
+        };
+        static const char *const kinds[] = {"single", "list", "ring", "random"};
+        for (const char *const *nm = (const char *const[]){"position", "angle", "length", "count", "radius", "orientation", "cells", NULL}; *nm; nm++) {
+            char path[64];
+            snprintf(path, sizeof path, "initial.%s", *nm);
+            K = key_at(path);
+            const char *u = used[sc->initial.kind];
+            const char *hit = strstr(u, *nm);
+            if (seen(d, K) && !hit) return fail_key(d, K, root, "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm, kinds[sc->initial.kind], u);
+        }
+        int kind = sc->initial.kind;
+        if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) && (!seen(d, key_at("initial.count")) || !seen(d, key_at("initial.radius"))))
+            return fail_key(d, key_at("initial.kind"), root, "initial kind '%s' needs count and radius", kinds[kind]);
+        if (kind == CL_INIT_LIST && !seen(d, key_at("initial.cells")))
+            return fail_key(d, key_at("initial.kind"), root, "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
+        if (kind == CL_INIT_RING && sphere) return fail_key(d, key_at("initial.kind"), root, "initial kind 'ring' is for flat scenes (place cells near a wall)");
+        if (kind == CL_INIT_RING && !seen(d, key_at("initial.orientation"))) sc->initial.orientation = CL_ORIENT_TANGENTIAL;
+        if (kind == CL_INIT_LIST)
+            for (int i = 0; i < sc->initial.ncells; i++)
+                if (isnan(sc->initial.cells[i].length)) sc->initial.cells[i].length = sc->initial.length;
+        if (kind == CL_INIT_SINGLE && !sphere && seen(d, K = key_at("initial.position")) && sc->initial.position[2] != 0.0)
+            return fail_key(d, K, root, "initial.position has z = %g um, but the plane is z = 0", sc->initial.position[2]);
+    }
+    /* bounded flat geometries: cells must start inside */
+    if (sc->wall.on || sc->channel.on) {
+        int n = sc->initial.kind == CL_INIT_LIST ? sc->initial.ncells : 1;
+        for (int i = 0; i < n; i++) {
+            const double *x = sc->initial.kind == CL_INIT_LIST ? sc->initial.cells[i].x : sc->initial.position;
+            double reach = sc->initial.kind == CL_INIT_RING || sc->initial.kind == CL_INIT_RANDOM ? sc->initial.radius : hypot(x[0], x[1]);
+            if (sc->wall.on && reach >= sc->wall.radius)
+                return fail_key(d, key_at(sc->initial.kind == CL_INIT_LIST ? "initial.cells" : (sc->initial.kind == CL_INIT_SINGLE ? "initial.position" : "initial.radius")), root,
+                                "initial cells at %g um from the centre lie outside the wall of radius %g um", reach, sc->wall.radius);
+            double xr = sc->initial.kind == CL_INIT_LIST || sc->initial.kind == CL_INIT_SINGLE ? fabs(x[0]) : sc->initial.radius;
+            if (sc->channel.on && xr >= sc->channel.outlet)
+                return fail_key(d, key_at("effects.channel.outlet"), root, "initial cells reach x = %g um, beyond the outlets at +-%g um", xr, sc->channel.outlet);
+        }
+    }
+    double lmax = longest_cell(sc);
+    if (sc->channel.on && sc->channel.period <= 2.0 * (lmax + d0))
+        return fail_key(d, key_at("effects.channel.width"), root, "channel width %g um must exceed twice the longest cell's tip-to-tip length (%g um)", sc->channel.period, 2.0 * (lmax + d0));
+    /* the paper's condition for attaching rods by their centres to a sphere */
+    if (sphere) {
+        double R = sc->surface.radius, lift = sqrt(R * R + 0.25 * lmax * lmax) - R;
+        if (!(lift < 0.5 * d0))
+            return fail_key(d, key_at("surface.radius"), root,
+                            "sphere radius %g um is too small for cells of length %g um: their tips lift %.3g um off the surface, "
+                            "which must stay below d0/2 = %g um (expected a radius above %.3g um)",
+                            R, lmax, lift, 0.5 * d0, (0.25 * lmax * lmax - 0.25 * d0 * d0) / d0);
+    }
+    /* stop */
+    if (sc->stop.coverage == 0 && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
+        return fail_key(d, key_at("stop"), root, "stop needs at least one of coverage, cells, time, steps");
+    if (sc->stop.coverage > 0 && cl_scene_reference_area(sc) == 0.0)
+        return fail_key(d, key_at("stop.coverage"), root, "stop.coverage needs a bounded surface (a sphere, a wall or a channel); a free colony has none (use cells or time)");
+    if (!seen(d, key_at("wall.stiffness")) && sc->contact.on && !seen(d, key_at("effects.wall.stiffness"))) sc->wall.stiffness = sc->contact.stiffness;
+    return 0;
+}
+
+int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err)
+{
+    decoder *d = calloc(1, sizeof *d);
+    if (!d) return cl_fail(err, CL_ENOMEM, "out of memory");
+    d->err = err;
+    memset(sc, 0, sizeof *sc);
+    int rc = apply_defaults(d, cl_scene_keys, (char *)sc);
+    if (!rc && !doc->root) rc = cl_fail_at(err, CL_EINPUT, doc->file, 1, 1, "empty scene (expected keys surface, effects, initial, stop)");
+    if (!rc) rc = decode_map(d, cl_scene_keys, doc->root, (char *)sc, "the scene");
+    if (!rc) rc = validate(d, sc, doc->root);
+    if (!rc) snprintf(sc->source, sizeof sc->source, "%s", doc->file);
+    free(d);
+    if (rc) cl_scene_free(sc);
+    return rc;
+}
+
+int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int nsets, cl_error *err)
+{
+    cl_ydoc doc;
+    int rc = cl_ydoc_load_file(&doc, path, err);
+    if (rc) return rc;
+    for (int i = 0; i < nsets && !rc; i++) {
+        const char *eq = strchr(sets[i], '=');
+        if (!eq) { rc = cl_fail_at(err, CL_EINPUT, "--set", 1, 1, "'%s' is not key.path=value", sets[i]); break; }
+        char key[256];
+        snprintf(key, sizeof key, "%.*s", (int)(eq - sets[i]), sets[i]);
+        rc = cl_ydoc_set(&doc, key, eq + 1, err);
+    }
+    if (!rc) rc = cl_scene_decode(sc, &doc, err);
+    cl_ydoc_free(&doc);
+    return rc;
+}
+
+/* ---- JSON: the canonical scene and the schema ---- */
+
+static void json_str(cl_strbuf *b, const char *s)
+{
+    cl_strbuf_add(b, "\"");
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\') cl_strbuf_addf(b, "\\%c", *s);
+        else if ((unsigned char)*s < 0x20) cl_strbuf_addf(b, "\\u%04x", *s);
+        else cl_strbuf_addf(b, "%c", *s);
+    }
+    cl_strbuf_add(b, "\"");
+}
+
+static void enum_name(const char *choices, int idx, char *out, size_t size)
+{
+    const char *p = choices;
+    for (int i = 0; i < idx && p; i++) { p = strchr(p, '|'); if (p) p++; }
+    if (!p) { snprintf(out, size, "?"); return; }
+    const char *e = strchr(p, '|');
+    snprintf(out, size, "%.*s", (int)(e ? e - p : (long)strlen(p)), p);
+}
+
+static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl_scene *sc);
+
+static void json_map(cl_strbuf *b, const cl_key *table, const char *base, const cl_scene *sc)
+{
+    cl_strbuf_add(b, "{");
+    int first = 1;
+    for (const cl_key *k = table; k->name; k++) {
+        if (k->type == CL_K_MAP && k->off >= 0 && !*(const int *)(base + k->off)) continue;
+        if (k->type == CL_K_CELLS && sc->initial.kind != CL_INIT_LIST) continue;
+        if (!first) cl_strbuf_add(b, ",");
+        first = 0;
+        json_str(b, k->name);
+        cl_strbuf_add(b, ":");
+        json_value(b, k, base, sc);
+    }
+    cl_strbuf_add(b, "}");
+}
+
+static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl_scene *sc)
+{
+    const void *f = base + k->off;
+    char tmp[64];
+    switch (k->type) {
+    case CL_K_NUMBER: cl_strbuf_addf(b, "%.17g", *(const double *)f); break;
+    case CL_K_INT:
+        if (k->size == 4) cl_strbuf_addf(b, "%d", *(const int *)f);
+        else if (strcmp(k->name, "seed") == 0) cl_strbuf_addf(b, "%llu", (unsigned long long)*(const uint64_t *)f);
+        else cl_strbuf_addf(b, "%ld", *(const long *)f);
+        break;
+    case CL_K_QTY: snprintf(tmp, sizeof tmp, "%.17g %s", *(const double *)f, cl_dim_unit(k->dim)); json_str(b, tmp); break;
+    case CL_K_ENUM: enum_name(k->choices, *(const int *)f, tmp, sizeof tmp); json_str(b, tmp); break;
+    case CL_K_BOOL: cl_strbuf_add(b, *(const int *)f ? "true" : "false"); break;
+    case CL_K_STRING: json_str(b, (const char *)f); break;
+    case CL_K_VEC: {
+        const double *v = f;
+        cl_strbuf_add(b, "[");
+        for (int i = 0; i < 3; i++) {
+            snprintf(tmp, sizeof tmp, "%.17g %s", v[i], cl_dim_unit(k->dim));
+            if (i) cl_strbuf_add(b, ",");
+            json_str(b, tmp);
+        }
+        cl_strbuf_add(b, "]");
+        break;
+    }
+    case CL_K_CELLS:
+        cl_strbuf_add(b, "[");
+        for (int i = 0; i < sc->initial.ncells; i++) {
+            if (i) cl_strbuf_add(b, ",");
+            json_map(b, cell_keys, (const char *)&sc->initial.cells[i], sc);
+        }
+        cl_strbuf_add(b, "]");
+        break;
+    case CL_K_MAP: json_map(b, k->sub, base, sc); break;
+    }
+}
+
+char *cl_scene_to_json(const cl_scene *sc)
+{
+    cl_strbuf b = {0};
+    json_map(&b, cl_scene_keys, (const char *)sc, sc);
+    return cl_strbuf_take(&b);
+}
+
+static void schema_props(cl_strbuf *b, const cl_key *table, int indent);
+
+static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
+{
+    cl_strbuf_addf(b, "{\n%*s\"description\": ", ind + 2, "");
+    char doc[600];
+    if (k->type == CL_K_QTY || k->type == CL_K_VEC)
+        snprintf(doc, sizeof doc, "%s; %s with its unit, such as '%s'", k->doc, cl_dim_name(k->dim), cl_dim_example(k->dim));
+    else
+        snprintf(doc, sizeof doc, "%s", k->doc);
+    json_str(b, doc);
+    switch (k->type) {
+    case CL_K_NUMBER:
+    case CL_K_INT:
+        cl_strbuf_addf(b, ",\n%*s\"type\": \"%s\"", ind + 2, "", k->type == CL_K_INT ? "integer" : "number");
+        if (!isnan(k->lo)) cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "", k->lo_open ? "exclusiveMinimum" : "minimum", k->lo);
+        if (!isnan(k->hi)) cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "", k->hi_open ? "exclusiveMaximum" : "maximum", k->hi);
+        break;
+    case CL_K_QTY:
+        cl_strbuf_addf(b, ",\n%*s\"type\": \"string\",\n%*s\"pattern\": \"^\\\\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\\\\s*\\\\S+\"", ind + 2, "", ind + 2, "");
+        break;
+    case CL_K_ENUM: {
+        cl_strbuf_addf(b, ",\n%*s\"enum\": [", ind + 2, "");
+        char name[64];
+        int i = 0;
+        for (;; i++) {
+            enum_name(k->choices, i, name, sizeof name);
+            if (!strcmp(name, "?")) break;
+            if (i) cl_strbuf_add(b, ", ");
+            json_str(b, name);
+        }
+        cl_strbuf_add(b, "]");
+        break;
+    }
+    case CL_K_BOOL: cl_strbuf_addf(b, ",\n%*s\"type\": \"boolean\"", ind + 2, ""); break;
+    case CL_K_STRING: cl_strbuf_addf(b, ",\n%*s\"type\": \"string\"", ind + 2, ""); break;
+    case CL_K_VEC: cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 2,\n%*s\"maxItems\": 3,\n%*s\"items\": {\"type\": \"string\"}", ind + 2, "", ind + 2, "", ind + 2, "", ind + 2, ""); break;
+    case CL_K_CELLS:
+        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 1,\n%*s\"items\": ", ind + 2, "", ind + 2, "", ind + 2, "");
+        schema_props(b, cell_keys, ind + 2);
+        break;
+    case CL_K_MAP:
+        cl_strbuf_add(b, ",\n");
+        cl_strbuf_addf(b, "%*s\"anyOf\": [{\"type\": \"null\"}, ", ind + 2, "");
+        schema_props(b, k->sub, ind + 2);
+        cl_strbuf_add(b, "]");
+        break;
+    }
+    if (k->dflt) {
+        cl_strbuf_addf(b, ",\n%*s\"default\": ", ind + 2, "");
+        if (k->type == CL_K_NUMBER || k->type == CL_K_INT || k->type == CL_K_BOOL) cl_strbuf_add(b, k->dflt);
+        else json_str(b, k->dflt);
+    }
+    cl_strbuf_addf(b, "\n%*s}", ind, "");
+}
+
+static void schema_props(cl_strbuf *b, const cl_key *table, int ind)
+{
+    cl_strbuf_addf(b, "{\n%*s\"type\": \"object\",\n%*s\"additionalProperties\": false,\n%*s\"properties\": {", ind + 2, "", ind + 2, "", ind + 2, "");
+    int first = 1;
+    for (const cl_key *k = table; k->name; k++) {
+        cl_strbuf_addf(b, "%s\n%*s", first ? "" : ",", ind + 4, "");
+        first = 0;
+        json_str(b, k->name);
+        cl_strbuf_add(b, ": ");
+        schema_key(b, k, ind + 4);
+    }
+    cl_strbuf_addf(b, "\n%*s}", ind + 2, "");
+    int nreq = 0;
+    for (const cl_key *k = table; k->name; k++) {
+        if (!k->required) continue;
+        cl_strbuf_addf(b, nreq++ ? ", " : ",\n%*s\"required\": [", ind + 2, "");
+        json_str(b, k->name);
+    }
+    if (nreq) cl_strbuf_add(b, "]");
+    cl_strbuf_addf(b, "\n%*s}", ind, "");
+}
+
+char *cl_scene_json_schema(void)
+{
+    cl_strbuf b = {0};
+    cl_strbuf_add(&b, "{\n  \"$schema\": \"https://json-schema.org/draft/2020-12/schema\",\n  \"title\": \"colony scene\",\n"
+                      "  \"description\": \"A scene for `colony simulate`. Generated by `colony schema scene` from src/io/scene_schema.c.\",\n  \"allOf\": [");
+    schema_props(&b, cl_scene_keys, 2);
+    cl_strbuf_add(&b, "]\n}\n");
+    return cl_strbuf_take(&b);
+}

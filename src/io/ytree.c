@@ -1,0 +1,290 @@
+#include "ytree.h"
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+typedef struct {
+    yaml_parser_t p;
+    const char *file;
+    cl_error *err;
+} builder;
+
+static cl_ynode *node_new(cl_ykind kind, const char *file, const yaml_mark_t *m)
+{
+    cl_ynode *n = calloc(1, sizeof *n);
+    if (!n) return NULL;
+    n->kind = kind;
+    n->file = file;
+    n->line = (int)m->line + 1;
+    n->column = (int)m->column + 1;
+    return n;
+}
+
+static void node_free(cl_ynode *n)
+{
+    if (!n) return;
+    free(n->text);
+    for (size_t k = 0; k < n->n; k++) {
+        if (n->keys) free(n->keys[k]);
+        node_free(n->items[k]);
+    }
+    free(n->keys); free(n->key_line); free(n->key_column); free(n->items);
+    free(n);
+}
+
+static int node_append(cl_ynode *parent, char *key, int kl, int kc, cl_ynode *child)
+{
+    size_t m = parent->n + 1;
+    cl_ynode **items = realloc(parent->items, m * sizeof *items);
+    if (!items) return -1;
+    parent->items = items;
+    if (parent->kind == CL_Y_MAP) {
+        char **keys = realloc(parent->keys, m * sizeof *keys);
+        if (!keys) return -1;
+        parent->keys = keys;
+        int *a = realloc(parent->key_line, m * sizeof *a);
+        if (!a) return -1;
+        parent->key_line = a;
+        if (!(a = realloc(parent->key_column, m * sizeof *a))) return -1;
+        parent->key_column = a;
+        parent->keys[parent->n] = key;
+        parent->key_line[parent->n] = kl;
+        parent->key_column[parent->n] = kc;
+    }
+    parent->items[parent->n] = child;
+    parent->n = m;
+    return 0;
+}
+
+static int parse_error(builder *b)
+{
+    const yaml_parser_t *p = &b->p;
+    yaml_mark_t m = p->problem_mark;
+    if (p->error == YAML_MEMORY_ERROR) return cl_fail(b->err, CL_ENOMEM, "out of memory reading YAML");
+    return cl_fail_at(b->err, CL_EINPUT, b->file, (int)m.line + 1, (int)m.column + 1, "YAML syntax error: %s%s%s",
+                      p->problem ? p->problem : "malformed document", p->context ? " " : "", p->context ? p->context : "");
+}
+
+/* Reads one node whose first event is *ev (consumed by the caller). */
+static int build(builder *b, yaml_event_t *ev, cl_ynode **out)
+{
+    *out = NULL;
+    switch (ev->type) {
+    case YAML_ALIAS_EVENT:
+        return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
+                          "YAML aliases are not supported (write the value out)");
+    case YAML_SCALAR_EVENT: {
+        if (ev->data.scalar.anchor)
+            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
+                              "YAML anchors are not supported (write the value out)");
+        cl_ynode *n = node_new(CL_Y_SCALAR, b->file, &ev->start_mark);
+        if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
+        n->text = strdup((const char *)ev->data.scalar.value);
+        n->plain = ev->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+        if (!n->text) { node_free(n); return cl_fail(b->err, CL_ENOMEM, "out of memory"); }
+        *out = n;
+        return 0;
+    }
+    case YAML_SEQUENCE_START_EVENT:
+    case YAML_MAPPING_START_EVENT: {
+        int is_map = ev->type == YAML_MAPPING_START_EVENT;
+        if ((is_map ? ev->data.mapping_start.anchor : ev->data.sequence_start.anchor))
+            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
+                              "YAML anchors are not supported (write the value out)");
+        cl_ynode *n = node_new(is_map ? CL_Y_MAP : CL_Y_SEQ, b->file, &ev->start_mark);
+        if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
+        for (;;) {
+            yaml_event_t e;
+            if (!yaml_parser_parse(&b->p, &e)) { node_free(n); return parse_error(b); }
+            if (e.type == YAML_SEQUENCE_END_EVENT || e.type == YAML_MAPPING_END_EVENT) { yaml_event_delete(&e); break; }
+            char *key = NULL;
+            int kl = 0, kc = 0;
+            if (is_map) {
+                if (e.type != YAML_SCALAR_EVENT) {
+                    int rc = cl_fail_at(b->err, CL_EINPUT, b->file, (int)e.start_mark.line + 1, (int)e.start_mark.column + 1,
+                                        "a key must be a plain name, not a list or map");
+                    yaml_event_delete(&e);
+                    node_free(n);
+                    return rc;
+                }
+                kl = (int)e.start_mark.line + 1;
+                kc = (int)e.start_mark.column + 1;
+                if (cl_ymap_get(n, (const char *)e.data.scalar.value)) {
+                    int rc = cl_fail_at(b->err, CL_EINPUT, b->file, kl, kc, "duplicate key '%s'", (const char *)e.data.scalar.value);
+                    yaml_event_delete(&e);
+                    node_free(n);
+                    return rc;
+                }
+                key = strdup((const char *)e.data.scalar.value);
+                yaml_event_delete(&e);
+                if (!key) { node_free(n); return cl_fail(b->err, CL_ENOMEM, "out of memory"); }
+                if (!yaml_parser_parse(&b->p, &e)) { free(key); node_free(n); return parse_error(b); }
+            }
+            cl_ynode *child;
+            int rc = build(b, &e, &child);
+            yaml_event_delete(&e);
+            if (rc == 0 && node_append(n, key, kl, kc, child) != 0) { node_free(child); rc = cl_fail(b->err, CL_ENOMEM, "out of memory"); }
+            if (rc) { if (rc != CL_ENOMEM || key) free(key); node_free(n); return rc; }
+        }
+        *out = n;
+        return 0;
+    }
+    default:
+        return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1, "unexpected YAML event");
+    }
+}
+
+/* Parses a stream holding at most one document. */
+static int load(builder *b, cl_ynode **root)
+{
+    *root = NULL;
+    int rc = 0, docs = 0;
+    for (;;) {
+        yaml_event_t e;
+        if (!yaml_parser_parse(&b->p, &e)) return parse_error(b);
+        yaml_event_type_t t = e.type;
+        if (t == YAML_STREAM_END_EVENT) { yaml_event_delete(&e); break; }
+        if (t == YAML_DOCUMENT_START_EVENT && ++docs > 1) {
+            rc = cl_fail_at(b->err, CL_EINPUT, b->file, (int)e.start_mark.line + 1, (int)e.start_mark.column + 1,
+                            "only one YAML document is allowed here");
+            yaml_event_delete(&e);
+            break;
+        }
+        if (t == YAML_SCALAR_EVENT || t == YAML_SEQUENCE_START_EVENT || t == YAML_MAPPING_START_EVENT || t == YAML_ALIAS_EVENT) {
+            rc = build(b, &e, root);
+            yaml_event_delete(&e);
+            if (rc) break;
+            continue;
+        }
+        yaml_event_delete(&e);
+    }
+    if (rc) { node_free(*root); *root = NULL; }
+    return rc;
+}
+
+int cl_ydoc_load_string(cl_ydoc *doc, const char *text, const char *name, cl_error *err)
+{
+    memset(doc, 0, sizeof *doc);
+    doc->file = strdup(name);
+    if (!doc->file) return cl_fail(err, CL_ENOMEM, "out of memory");
+    builder b = {.file = doc->file, .err = err};
+    if (!yaml_parser_initialize(&b.p)) { cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    yaml_parser_set_input_string(&b.p, (const unsigned char *)text, strlen(text));
+    int rc = load(&b, &doc->root);
+    yaml_parser_delete(&b.p);
+    if (rc) cl_ydoc_free(doc);
+    return rc;
+}
+
+int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err)
+{
+    memset(doc, 0, sizeof *doc);
+    FILE *f = fopen(path, "rb");
+    if (!f) return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+    doc->file = strdup(path);
+    if (!doc->file) { fclose(f); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    builder b = {.file = doc->file, .err = err};
+    if (!yaml_parser_initialize(&b.p)) { fclose(f); cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    yaml_parser_set_input_file(&b.p, f);
+    int rc = load(&b, &doc->root);
+    yaml_parser_delete(&b.p);
+    fclose(f);
+    if (rc) cl_ydoc_free(doc);
+    return rc;
+}
+
+void cl_ydoc_free(cl_ydoc *doc)
+{
+    node_free(doc->root);
+    free(doc->file);
+    for (size_t k = 0; k < doc->nset; k++) free(doc->set_names[k]);
+    free(doc->set_names);
+    memset(doc, 0, sizeof *doc);
+}
+
+cl_ynode *cl_ymap_get(const cl_ynode *map, const char *key)
+{
+    if (!map || map->kind != CL_Y_MAP) return NULL;
+    for (size_t k = 0; k < map->n; k++)
+        if (strcmp(map->keys[k], key) == 0) return map->items[k];
+    return NULL;
+}
+
+static void retarget(cl_ynode *n, const char *file)
+{
+    n->file = file;
+    for (size_t k = 0; k < n->n; k++) retarget(n->items[k], file);
+}
+
+int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err)
+{
+    if (!path[0]) return cl_fail_at(err, CL_EINPUT, "--set", 1, 1, "empty key path (expected key.path=value)");
+    cl_ydoc vd;
+    char name[300];
+    snprintf(name, sizeof name, "--set %s", path);
+    int rc = cl_ydoc_load_string(&vd, text, name, err);
+    if (rc) return rc;
+    cl_ynode *val = vd.root;
+    vd.root = NULL;
+    if (!val) { /* an empty value is an empty string */
+        yaml_mark_t m = {0, 0, 0};
+        val = node_new(CL_Y_SCALAR, NULL, &m);
+        if (val) val->text = strdup("");
+    }
+    if (!val) { cl_ydoc_free(&vd); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    /* errors in the value point at the --set argument: the document owns its name */
+    char **names = realloc(doc->set_names, (doc->nset + 1) * sizeof *names);
+    if (!names) { node_free(val); cl_ydoc_free(&vd); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    doc->set_names = names;
+    doc->set_names[doc->nset] = vd.file;
+    vd.file = NULL;
+    retarget(val, doc->set_names[doc->nset++]);
+    if (!doc->root) {
+        yaml_mark_t m = {0, 0, 0};
+        doc->root = node_new(CL_Y_MAP, doc->file, &m);
+    }
+    cl_ynode *cur = doc->root;
+    char *p = strdup(path);
+    if (!p) { node_free(val); cl_ydoc_free(&vd); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    char *save = NULL;
+    char *tok = strtok_r(p, ".", &save);
+    rc = 0;
+    while (tok) {
+        char *next = strtok_r(NULL, ".", &save);
+        if (cur->kind != CL_Y_MAP) {
+            rc = cl_fail_at(err, CL_EINPUT, cur->file, cur->line, cur->column, "--set %s: '%s' is not a map", path, tok);
+            break;
+        }
+        size_t k;
+        for (k = 0; k < cur->n && strcmp(cur->keys[k], tok) != 0; k++) {}
+        if (!next) {
+            if (k < cur->n) {
+                node_free(cur->items[k]);
+                cur->items[k] = val;
+            } else {
+                char *key = strdup(tok);
+                if (!key || node_append(cur, key, cur->line, cur->column, val) != 0) { free(key); rc = cl_fail(err, CL_ENOMEM, "out of memory"); break; }
+            }
+            val = NULL;
+            break;
+        }
+        if (k == cur->n) {
+            yaml_mark_t m = {0, (size_t)(cur->line > 0 ? cur->line - 1 : 0), (size_t)(cur->column > 0 ? cur->column - 1 : 0)};
+            cl_ynode *child = node_new(CL_Y_MAP, doc->file, &m);
+            char *key = strdup(tok);
+            if (!child || !key || node_append(cur, key, cur->line, cur->column, child) != 0) {
+                free(key); node_free(child);
+                rc = cl_fail(err, CL_ENOMEM, "out of memory");
+                break;
+            }
+        }
+        cur = cur->items[k];
+        tok = next;
+    }
+    free(p);
+    node_free(val);
+    cl_ydoc_free(&vd);
+    return rc;
+}

@@ -1,0 +1,41 @@
+/* ytree.h: a YAML document as a tree that remembers where every node came
+ * from (file, 1-based line and column), so decoders can point at the exact
+ * place of a mistake. Built from libyaml's event stream. Anchors and aliases
+ * are refused (a scene should read the same to a person as to the program),
+ * and so are duplicate keys. */
+#ifndef CL_YTREE_H
+#define CL_YTREE_H
+#include "../core/error.h"
+#include <stddef.h>
+
+typedef enum { CL_Y_SCALAR, CL_Y_SEQ, CL_Y_MAP } cl_ykind;
+
+typedef struct cl_ynode {
+    cl_ykind kind;
+    char *text;            /* scalar text */
+    int plain;             /* scalar was unquoted */
+    const char *file;      /* owned by the tree's root */
+    int line, column;
+    size_t n;              /* children: items, or keys and values */
+    char **keys;           /* map keys */
+    int *key_line, *key_column;
+    struct cl_ynode **items; /* seq items or map values */
+} cl_ynode;
+
+typedef struct cl_ydoc {
+    char *file;
+    cl_ynode *root;        /* NULL for an empty document */
+    char **set_names;      /* "--set key.path": where overridden values came from */
+    size_t nset;
+} cl_ydoc;
+
+int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err);
+int cl_ydoc_load_string(cl_ydoc *doc, const char *text, const char *name, cl_error *err);
+void cl_ydoc_free(cl_ydoc *doc);
+
+/* The value under key in a map, or NULL. */
+cl_ynode *cl_ymap_get(const cl_ynode *map, const char *key);
+/* Parses `text` as a YAML value and puts it at the dotted path, creating
+ * maps on the way: the `--set key.path=value` of the command line. */
+int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err);
+#endif

@@ -1,0 +1,21 @@
+# Unit tests: each program checks many things and exits non-zero on any failure.
+core_only = ['test_core_primitives', 'test_contact_geometry']
+with_io = ['test_forces', 'test_dynamics', 'test_growth_rate']
+foreach t : core_only
+  test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
+       suite : 'unit', timeout : 600)
+endforeach
+foreach t : with_io
+  test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),
+       suite : 'unit', timeout : 900)
+endforeach
+
+# CLI tests
+bash = find_program('bash')
+foreach f : run_command('sh', '-c', 'ls ' + meson.current_source_dir() / 'scenes/bad/*.yaml', check : true).stdout().strip().split('\n')
+  name = f.split('/')[-1].replace('.yaml', '')
+  test('bad_scene_' + name, bash, args : [files('cli/bad_scene.sh'), colony, f], suite : 'cli',
+       workdir : meson.current_source_dir() / '..')
+endforeach
+test('simulate', bash, args : [files('cli/simulate.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
+test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)

@@ -1,0 +1,3 @@
+# expect: 2:7: YAML anchors are not supported
+base: &b {kind: plane}
+surface: *b
