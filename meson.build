@@ -2,7 +2,7 @@ project('colony', 'c',
   version : '0.1.0',
   license : 'MIT',
   meson_version : '>= 0.63',
-  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release'])
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release', 'b_lto=true'])
 
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE',

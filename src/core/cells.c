@@ -57,3 +57,30 @@ void cl_cells_free(cl_cells *c)
 }
 
 double cl_cell_area(double l, double d0) { return l * d0 + 0.25 * M_PI * d0 * d0; }
+
+static int permute_array(void *arr, size_t width, size_t n, const uint32_t *order, void *tmp)
+{
+    char *a = arr, *t = tmp;
+    for (size_t k = 0; k < n; k++) memcpy(t + k * width, a + (size_t)order[k] * width, width);
+    memcpy(a, t, n * width);
+    return 0;
+}
+
+int cl_cells_permute(cl_cells *c, const uint32_t *order)
+{
+    void *tmp = malloc((c->n ? c->n : 1) * 3 * sizeof(double));
+    if (!tmp) return -1;
+    permute_array(c->id, sizeof *c->id, c->n, order, tmp);
+    permute_array(c->parent, sizeof *c->parent, c->n, order, tmp);
+    permute_array(c->x, 3 * sizeof *c->x, c->n, order, tmp);
+    permute_array(c->u, 3 * sizeof *c->u, c->n, order, tmp);
+    permute_array(c->l, sizeof *c->l, c->n, order, tmp);
+    permute_array(c->g, sizeof *c->g, c->n, order, tmp);
+    permute_array(c->birth, sizeof *c->birth, c->n, order, tmp);
+    permute_array(c->f, 3 * sizeof *c->f, c->n, order, tmp);
+    permute_array(c->t, 3 * sizeof *c->t, c->n, order, tmp);
+    permute_array(c->v, 3 * sizeof *c->v, c->n, order, tmp);
+    permute_array(c->w, 3 * sizeof *c->w, c->n, order, tmp);
+    free(tmp);
+    return 0;
+}

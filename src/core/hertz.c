@@ -7,36 +7,36 @@ double cl_hertz_magnitude(double h, double d0, double stiffness)
     return h > 0.0 ? stiffness * sqrt(d0) * h * sqrt(h) : 0.0;
 }
 
-/* A unit normal for touching or crossing backbones: perpendicular to u_j in
- * the tangent plane, on the side of x_i; failing that, along x_i - x_j in
- * the tangent plane; failing that (identical cells), perpendicular to u_i. */
+/* A unit normal for touching or crossing backbones, in the tangent plane
+ * and antisymmetric under swapping the cells: along x_i - x_j; failing that
+ * (centres together), along n x (u_i - u_j); failing that (identical
+ * cells), n x u_i. */
 static void fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
                             const double n_in[3], double N[3])
 {
-    double d[3], p[3], n[3];
+    double d[3], p[3], n[3], du[3];
     if (n_in) {
         cl_copy(n_in, n);
-    } else { /* on a sphere centred at the origin: the normal at x_i */
-        cl_copy(xi, n);
+    } else { /* on a sphere centred at the origin: the normal at the pair */
+        cl_add(xi, xj, n);
+        if (cl_norm(n) == 0.0) cl_copy(xi, n);
         cl_scale(1.0 / cl_norm(n), n);
     }
     cl_sub(xi, xj, d);
     cl_axpy(d, -cl_dot(d, n), n, d);
-    cl_cross(n, uj, p);
-    double pn = cl_norm(p), side = cl_dot(p, d);
-    if (pn > 1e-12 && fabs(side) > 1e-12 * pn) {
-        cl_scale((side > 0 ? 1.0 : -1.0) / pn, p);
-        cl_copy(p, N);
-        return;
-    }
     double dn = cl_norm(d);
     if (dn > 1e-12) {
         cl_scale(1.0 / dn, d);
         cl_copy(d, N);
         return;
     }
-    cl_cross(n, ui, p);
-    pn = cl_norm(p);
+    cl_sub(ui, uj, du);
+    cl_cross(n, du, p);
+    double pn = cl_norm(p);
+    if (pn <= 1e-12) {
+        cl_cross(n, ui, p);
+        pn = cl_norm(p);
+    }
     if (pn > 1e-12) {
         cl_scale(1.0 / pn, p);
         cl_copy(p, N);
@@ -50,7 +50,7 @@ int cl_hertz_pair(const double xi[3], const double ui[3], double li,
                   double d0, double stiffness, const double n_surf[3], cl_contact *out)
 {
     cl_closest cp;
-    cl_segment_closest(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, &cp);
+    if (!cl_segment_within(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, d0, &cp)) return 0;
     double h = d0 - cp.r;
     if (!(h > 0.0)) return 0;
     double pi[3], pj[3], N[3];

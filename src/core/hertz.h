@@ -3,7 +3,8 @@
  * Y sqrt(d0) h^(3/2) N, N the unit vector from j's closest point to i's, and
  * j feels the opposite force; both act at the contact point c, the midpoint
  * of the two (parallel-blended) contact points. Where the backbones touch or
- * cross (r = 0) N falls back to a direction in the surface's tangent plane. */
+ * cross (r = 0) N falls back to a direction in the surface's tangent plane,
+ * still antisymmetric in i and j (hertz.c). */
 #ifndef CL_HERTZ_H
 #define CL_HERTZ_H
 
@@ -14,7 +15,7 @@ typedef struct {
 } cl_contact;
 
 /* n_surf: the surface normal near the pair, used only when r = 0; NULL
- * means a sphere centred at the origin (the normal is x_i / |x_i|).
+ * means a sphere centred at the origin (the normal there, along x_i + x_j).
  * Returns 1 when the cells overlap (and fills *out), 0 otherwise. */
 int cl_hertz_pair(const double xi[3], const double ui[3], double li,
                   const double xj[3], const double uj[3], double lj,

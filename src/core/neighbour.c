@@ -16,7 +16,7 @@ void cl_nlist_init(cl_nlist *nl, double d0, double skin, int dim3, int periodic_
 
 void cl_nlist_free(cl_nlist *nl)
 {
-    free(nl->start); free(nl->nbr); free(nl->tip0);
+    free(nl->nbr); free(nl->tip0); free(nl->pair_i); free(nl->inc_start); free(nl->inc);
     free(nl->bin_of); free(nl->bin_order); free(nl->bin_start);
     memset(nl, 0, sizeof *nl);
 }
@@ -25,9 +25,9 @@ static int reserve_cells(cl_nlist *nl, size_t n)
 {
     if (n <= nl->cap_cells) return 0;
     size_t cap = n + n / 2 + 64;
-    void *a = realloc(nl->start, (cap + 1) * sizeof *nl->start);
+    void *a = realloc(nl->inc_start, (cap + 1) * sizeof *nl->inc_start);
     if (!a) return -1;
-    nl->start = a;
+    nl->inc_start = a;
     if (!(a = realloc(nl->tip0, 6 * cap * sizeof *nl->tip0))) return -1;
     nl->tip0 = a;
     if (!(a = realloc(nl->bin_of, cap * sizeof *nl->bin_of))) return -1;
@@ -38,27 +38,67 @@ static int reserve_cells(cl_nlist *nl, size_t n)
     return 0;
 }
 
-static int push_nbr(cl_nlist *nl, uint32_t j)
+/* Pairs are stored lower id first, so a pair's force is computed the same
+ * way whatever the cells' places in memory. */
+static int push_pair(cl_nlist *nl, const cl_cells *c, uint32_t i, uint32_t j)
 {
+    if (c->id[i] > c->id[j]) { uint32_t t = i; i = j; j = t; }
     if (nl->nnbr == nl->cap_nbr) {
         size_t cap = nl->cap_nbr ? 2 * nl->cap_nbr : 1024;
         void *a = realloc(nl->nbr, cap * sizeof *nl->nbr);
         if (!a) return -1;
         nl->nbr = a;
+        if (!(a = realloc(nl->pair_i, cap * sizeof *nl->pair_i))) return -1;
+        nl->pair_i = a;
         nl->cap_nbr = cap;
     }
+    nl->pair_i[nl->nnbr] = i;
     nl->nbr[nl->nnbr++] = j;
     return 0;
 }
 
-static void sort_u32(uint32_t *a, size_t n)
+static inline uint64_t partner_id(const cl_nlist *nl, const cl_cells *c, uint32_t e)
 {
-    for (size_t i = 1; i < n; i++) {
-        uint32_t v = a[i];
-        size_t k = i;
-        while (k > 0 && a[k - 1] > v) { a[k] = a[k - 1]; k--; }
-        a[k] = v;
+    uint32_t p = e >> 1;
+    return c->id[(e & 1) ? nl->pair_i[p] : nl->nbr[p]];
+}
+
+/* Every cell's incident pairs, sorted by partner id (insertion sort: the
+ * lists are short). */
+static int build_incidence(cl_nlist *nl, const cl_cells *c)
+{
+    size_t n = c->n;
+    if (2 * nl->nnbr > nl->cap_inc) {
+        size_t cap = 2 * nl->nnbr + 1024;
+        void *a = realloc(nl->inc, cap * sizeof *nl->inc);
+        if (!a) return -1;
+        nl->inc = a;
+        nl->cap_inc = cap;
     }
+    uint32_t *st = nl->inc_start;
+    memset(st, 0, (n + 1) * sizeof *st);
+    for (size_t p = 0; p < nl->nnbr; p++) { st[nl->pair_i[p] + 1]++; st[nl->nbr[p] + 1]++; }
+    for (size_t i = 0; i < n; i++) st[i + 1] += st[i];
+    uint32_t *fill = malloc((n ? n : 1) * sizeof *fill);
+    if (!fill) return -1;
+    memcpy(fill, st, n * sizeof *fill);
+    for (size_t p = 0; p < nl->nnbr; p++) {
+        nl->inc[fill[nl->pair_i[p]]++] = (uint32_t)(p << 1);
+        nl->inc[fill[nl->nbr[p]]++] = (uint32_t)(p << 1) | 1u;
+    }
+    free(fill);
+    for (size_t i = 0; i < n; i++) {
+        uint32_t *a = nl->inc + st[i];
+        size_t m = st[i + 1] - st[i];
+        for (size_t k = 1; k < m; k++) {
+            uint32_t v = a[k];
+            uint64_t key = partner_id(nl, c, v);
+            size_t q = k;
+            while (q > 0 && partner_id(nl, c, a[q - 1]) > key) { a[q] = a[q - 1]; q--; }
+            a[q] = v;
+        }
+    }
+    return 0;
 }
 
 static inline long bin_coord(double v, double lo, double size, long nb)
@@ -75,7 +115,7 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
     if (reserve_cells(nl, n) != 0) return -1;
     nl->nnbr = 0;
     nl->builds++;
-    if (n == 0) { nl->start[0] = 0; return 0; }
+    if (n == 0) { nl->inc_start[0] = 0; return 0; }
 
     double lmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < n; i++) {
@@ -144,7 +184,6 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
     }
     double cut = nl->d0 + nl->skin;
     for (size_t i = 0; i < n; i++) {
-        nl->start[i] = (uint32_t)nl->nnbr;
         uint32_t b = nl->bin_of[i];
         long k0 = b % nb[0], k1 = (b / nb[0]) % nb[1], k2 = b / (nb[0] * nb[1]);
         const double *xi = c->x + 3 * i, *ui = c->u + 3 * i;
@@ -169,16 +208,14 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
                         if (cl_norm2(r) > lim * lim) continue;
                         cl_sub(xi, r, xj);
                         cl_closest cp;
-                        cl_segment_closest(xi, ui, 0.5 * c->l[i], xj, c->u + 3 * j, 0.5 * c->l[j], &cp);
-                        if (cp.r < cut && push_nbr(nl, j) != 0) return -1;
+                        if (cl_segment_within(xi, ui, 0.5 * c->l[i], xj, c->u + 3 * j, 0.5 * c->l[j], cut, &cp) && push_pair(nl, c, (uint32_t)i, j) != 0)
+                            return -1;
                     }
                 }
             }
         }
-        sort_u32(nl->nbr + nl->start[i], nl->nnbr - nl->start[i]);
     }
-    nl->start[n] = (uint32_t)nl->nnbr;
-    return 0;
+    return build_incidence(nl, c);
 }
 
 int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)

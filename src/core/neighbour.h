@@ -2,14 +2,17 @@
  * uniform grid of bins (2D on the plane, periodic in y for the channel,
  * 3D for the sphere).
  *
- * The list is a half list in index order: for each cell i, the cells j > i
- * whose backbones were within d0 + skin at the last build, sorted by j. A
- * pair can only come into contact after one of its tips has moved by more
- * than skin/2, so the list is rebuilt when the largest tip displacement since
- * the build exceeds skin/2, and after any division or removal. Force loops
- * walk i ascending and each list ascending, so every cell sums its contact
- * forces in ascending partner index whatever the list holds besides: results
- * do not depend on when the list was rebuilt. */
+ * The list holds each pair of cells whose backbones were within d0 + skin
+ * at the last build once, the cell of lower id first. A pair can only come
+ * into contact after one of its tips has moved by more than skin/2, so the
+ * list is rebuilt when the largest tip displacement since the build exceeds
+ * skin/2, and after any division or removal.
+ *
+ * Beside it, every cell's incident pairs sorted by the partner's id (inc):
+ * force loops compute each pair once, then every cell sums its pairs in
+ * ascending partner id. Pairs not in contact add nothing, so a cell's sums
+ * do not depend on when the list was rebuilt, on what else it holds, nor on
+ * where cells sit in memory. */
 #ifndef CL_NEIGHBOUR_H
 #define CL_NEIGHBOUR_H
 #include "cells.h"
@@ -21,9 +24,11 @@ typedef struct cl_nlist {
     int dim3;            /* bin in 3D (sphere) instead of x-y */
     int periodic_y;
     double period_y;
-    uint32_t *start;     /* n + 1 offsets into nbr */
-    uint32_t *nbr;
-    size_t nnbr, cap_nbr, cap_cells;
+    uint32_t *pair_i;    /* pair p joins cells pair_i[p] and nbr[p], */
+    uint32_t *nbr;       /* the one of lower id first */
+    uint32_t *inc_start; /* n + 1 offsets into inc */
+    uint32_t *inc;       /* (pair << 1) | side, side 1 when the cell is the pair's j */
+    size_t nnbr, cap_nbr, cap_cells, cap_inc;
     double *tip0;        /* 6n: both tips of every cell at the last build */
     uint32_t *bin_of, *bin_order, *bin_start;
     size_t cap_bins;

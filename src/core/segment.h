@@ -25,4 +25,9 @@ typedef struct {
 
 void cl_segment_closest(const double xi[3], const double ui[3], double hi,
                         const double xj[3], const double uj[3], double hj, cl_closest *out);
+/* As cl_segment_closest, but returns 0 without filling *out when the
+ * backbones are certainly farther apart than rcut (the common case in a
+ * contact loop, which then skips the square root and the contact point). */
+int cl_segment_within(const double xi[3], const double ui[3], double hi,
+                      const double xj[3], const double uj[3], double hj, double rcut, cl_closest *out);
 #endif

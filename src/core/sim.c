@@ -104,9 +104,16 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     run_stage(s, CL_STAGE_POST);
     s->step++;
     s->t = (double)s->step * s->dt;
+    if (s->failed_alloc) return cl_fail(err, CL_ENOMEM, "out of memory at step %llu", (unsigned long long)s->step);
     if (s->topology_changed && ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
     if (s->use_nlist && (s->topology_changed || cl_nlist_stale(&s->nl, c))) {
         if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+        /* now and then, put cells that are close in space close in memory */
+        if (c->n >= CL_SORT_MIN_CELLS && s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS) {
+            if (cl_cells_permute(c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, c) != 0)
+                return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
+            s->sorted_at = s->nl.builds;
+        }
     }
     return 0;
 }
@@ -121,11 +128,14 @@ void cl_sim_free(cl_sim *s)
     memset(s, 0, sizeof *s);
 }
 
+/* The sum of lengths in fixed point (2^-32 um), exact and so independent
+ * of the order of the cells: the coverage that stops a run cannot depend on
+ * memory order. */
 double cl_sim_total_area(const cl_sim *s)
 {
-    double a = 0.0;
-    for (size_t i = 0; i < s->c.n; i++) a += cl_cell_area(s->c.l[i], s->d0);
-    return a;
+    int64_t sum = 0;
+    for (size_t i = 0; i < s->c.n; i++) sum += (int64_t)llround(s->c.l[i] * 4294967296.0);
+    return (double)s->c.n * cl_cell_area(0.0, s->d0) + s->d0 * ((double)sum / 4294967296.0);
 }
 
 double cl_sim_coverage(const cl_sim *s) { return s->ref_area > 0.0 ? cl_sim_total_area(s) / s->ref_area : 0.0; }

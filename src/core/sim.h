@@ -19,6 +19,8 @@
 
 #define CL_EFFECT_API_VERSION 1
 #define CL_MAX_EFFECTS 16
+#define CL_SORT_MIN_CELLS 1024
+#define CL_SORT_EVERY_BUILDS 16
 
 typedef struct cl_sim cl_sim;
 typedef void (*cl_stage_fn)(void *ctx, cl_sim *sim);
@@ -50,6 +52,8 @@ struct cl_sim {
     void *effect_ctx[CL_MAX_EFFECTS];
     int neffects;
     int use_nlist, topology_changed;
+    int failed_alloc;       /* an effect ran out of memory this step */
+    uint64_t sorted_at;     /* nl.builds at the last spatial sort */
     cl_nlist nl;
     /* Per-cell virial sum W_i = sum_j (c_ij - x_i) (x) F_ij (9 per cell,
      * row-major), kept only when the scene asks for stress. */

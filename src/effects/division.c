@@ -4,6 +4,8 @@
  * daughter takes the parent's slot, the second is appended. */
 #include "effects.h"
 #include "../core/vec3.h"
+#include <stdlib.h>
+#include <string.h>
 
 typedef struct { double length; } division_ctx;
 
@@ -40,12 +42,29 @@ void cl_cell_divide(cl_sim *s, size_t i)
     s->topology_changed = 1;
 }
 
+/* Cells that divide in the same step do so in ascending id, so the new ids
+ * do not depend on where the cells sit in memory. */
 static void divide_long_cells(void *ctx, cl_sim *s)
 {
     double ld = *(const double *)ctx;
-    size_t n0 = s->c.n;
-    for (size_t i = 0; i < n0; i++)
-        if (s->c.l[i] > ld) cl_cell_divide(s, i);
+    size_t n0 = s->c.n, m = 0;
+    size_t buf[64], *due = buf;
+    for (size_t i = 0; i < n0; i++) {
+        if (!(s->c.l[i] > ld)) continue;
+        if (m == 64 && due == buf) {
+            due = malloc(n0 * sizeof *due);
+            if (!due) { s->failed_alloc = 1; return; }
+            memcpy(due, buf, sizeof buf);
+        }
+        due[m++] = i;
+    }
+    for (size_t a = 1; a < m; a++) {
+        size_t v = due[a], q = a;
+        while (q > 0 && s->c.id[due[q - 1]] > s->c.id[v]) { due[q] = due[q - 1]; q--; }
+        due[q] = v;
+    }
+    for (size_t a = 0; a < m; a++) cl_cell_divide(s, due[a]);
+    if (due != buf) free(due);
 }
 
 const cl_effect_ops cl_effect_division = {

@@ -10,6 +10,7 @@
  * which is defined everywhere, poles included. Draws are keyed by
  * (seed, cell id, step). */
 #include "effects.h"
+#include "../core/fastmath.h"
 #include "../core/rng.h"
 #include "../core/vec3.h"
 #include <stdlib.h>
@@ -23,13 +24,15 @@ static inline void noise_kernel(const noise_ctx *k, cl_sim *s, const int sphere,
         cl_rng4 r = cl_philox(k->seed, c->id[i], s->step, CL_RNG_NOISE);
         double a, b;
         if (white) {
-            double rad = k->sigma * sqrt(-2.0 * log(cl_u01(r.v[0]))), ph = 2.0 * M_PI * cl_u01(r.v[1]);
-            a = rad * cos(ph);
-            b = rad * sin(ph);
+            double rad = k->sigma * sqrt(-2.0 * log(cl_u01(r.v[0]))), sn, cs;
+            cl_sincos_turn(cl_u01(r.v[1]) - 0x1p-32, &sn, &cs);
+            a = rad * cs;
+            b = rad * sn;
         } else {
-            double mag = k->amplitude * cl_u01(r.v[0]), ph = 2.0 * M_PI * cl_u01(r.v[1]);
-            a = mag * cos(ph);
-            b = mag * sin(ph);
+            double mag = k->amplitude * cl_u01(r.v[0]), sn, cs;
+            cl_sincos_turn(cl_u01(r.v[1]) - 0x1p-32, &sn, &cs);
+            a = mag * cs;
+            b = mag * sn;
         }
         const double *u = c->u + 3 * i;
         double n[3] = {0.0, 0.0, 1.0}, p[3];

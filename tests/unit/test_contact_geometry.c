@@ -109,6 +109,24 @@ int main(void)
         CHECK(c.s >= -hi && c.s <= hi && c.t >= -hj && c.t <= hj, "trial %d: parameters outside the segments", trial);
     }
 
+    /* swapping the cells of a pair flips the force and keeps the contact
+     * point, parallel, nearly parallel and generic alike */
+    for (int trial = 0; trial < 200; trial++) {
+        double xi[3] = {0, 0, 0}, xj[3] = {2 * frand(&seed) - 1, 0.5 + 0.4 * frand(&seed), 0}, z[3] = {0, 0, 1};
+        double th = trial % 4 == 0 ? 0 : pow(10.0, -12 * frand(&seed)), a0 = 2 * M_PI * frand(&seed);
+        double ui[3] = {cos(a0), sin(a0), 0}, uj[3] = {cos(a0 + th), sin(a0 + th), 0};
+        double li = 1 + 4 * frand(&seed), lj = 1 + 4 * frand(&seed);
+        cl_contact p, q;
+        int hp = cl_hertz_pair(xi, ui, li, xj, uj, lj, 1.0, 4e6, z, &p), hq = cl_hertz_pair(xj, uj, lj, xi, ui, li, 1.0, 4e6, z, &q);
+        CHECK(hp == hq, "trial %d: contact seen from both sides", trial);
+        if (!hp) continue;
+        double fs = cl_norm(p.f);
+        for (int d = 0; d < 3; d++) {
+            CHECK(fabs(p.f[d] + q.f[d]) <= 1e-12 * fs, "trial %d: force antisymmetric: %g %g (h %g, angle %g)", trial, p.f[d], q.f[d], p.h, th);
+            CHECK(fabs(p.c[d] - q.c[d]) <= 1e-12, "trial %d: contact point symmetric (%g)", trial, p.c[d] - q.c[d]);
+        }
+    }
+
     /* the Hertz force by hand: parallel rods 0.9 apart, h = 0.1 */
     {
         double xi[3] = {0, 0.9, 0}, xj[3] = {0.5, 0, 0}, u[3] = {1, 0, 0}, z[3] = {0, 0, 1};

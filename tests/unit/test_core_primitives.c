@@ -1,6 +1,7 @@
 /* Core primitives with known answers: Philox and SHA-256 test vectors.
  * Links the core library alone, which also proves the core needs neither
  * libyaml, HDF5 nor SQLite. */
+#include "core/fastmath.h"
 #include "core/rng.h"
 #include "core/sha256.h"
 #include "t.h"
@@ -27,6 +28,15 @@ int main(void)
     for (int i = 0; i < n; i++) { double u = cl_u01_53(cl_philox(3, (uint64_t)i, 0, 1).v[0], cl_philox(3, (uint64_t)i, 0, 1).v[1]); s += u; s2 += u * u; }
     CHECK_NEAR(s / n, 0.5, 4 * sqrt(1.0 / 12 / n), "uniform mean");
     CHECK_NEAR(s2 / n - (s / n) * (s / n), 1.0 / 12, 0.002, "uniform variance");
+
+    /* the noise's sine and cosine of a turn match libm */
+    double worst = 0;
+    for (int i = 0; i <= 100000; i++) {
+        double u = i / 100001.0, sn, cs;
+        cl_sincos_turn(u, &sn, &cs);
+        worst = fmax(worst, fmax(fabs(sn - sin(2 * M_PI * u)), fabs(cs - cos(2 * M_PI * u))));
+    }
+    CHECK(worst < 1e-13, "sincos_turn error %g", worst);
 
     const char *msgs[] = {"abc", "", "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"};
     const char *want[] = {"ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad",

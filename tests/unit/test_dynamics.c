@@ -121,6 +121,36 @@ int main(void)
     CHECK(strcmp(d1, d3) != 0, "another seed, another digest");
     CHECK(strcmp(d1, d4) == 0, "digest independent of neighbour-list rebuilds: %s %s", d1, d4);
 
+    /* memory order: a colony big enough to be sorted in space (>= 1024 cells),
+     * run with two skins (so other rebuild and sort times), and once with its
+     * cells shuffled in memory half-way, ends in the same state */
+    {
+        const char *big = "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
+                          "initial: {kind: random, count: 1500, radius: 90 um, length: 5.9 um}\nstop: {steps: 1}\nintegrator: {dt: 0.18 s}\nseed: 9\n";
+        char ya[65], yb[65], yc[65];
+        snprintf(yaml, sizeof yaml, "%sneighbours: {skin: 0.5 um}\n", big);
+        run_digest(yaml, 4000, ya);
+        snprintf(yaml, sizeof yaml, "%sneighbours: {skin: 0.25 um}\n", big);
+        run_digest(yaml, 4000, yb);
+        snprintf(yaml, sizeof yaml, "%sneighbours: {skin: 0.5 um}\n", big);
+        if (make_sim(&s, &sc, yaml) == 0) {
+            run_steps(&s, 2000);
+            CHECK(s.sorted_at > 0, "cells were sorted in space during the run");
+            uint32_t *order = malloc(s.c.n * sizeof *order);
+            for (size_t i = 0; i < s.c.n; i++) order[i] = (uint32_t)i;
+            for (size_t i = s.c.n - 1; i > 0; i--) { size_t j = (size_t)(urand() * (double)(i + 1)); uint32_t t = order[i]; order[i] = order[j]; order[j] = t; }
+            cl_cells_permute(&s.c, order);
+            cl_nlist_build(&s.nl, &s.c);
+            free(order);
+            run_steps(&s, 2000);
+            digest(&s, yc);
+            cl_sim_free(&s);
+            cl_scene_free(&sc);
+        } else CHECK(0, "big scene");
+        CHECK(strcmp(ya, yb) == 0, "digest independent of skin with sorting: %s %s", ya, yb);
+        CHECK(strcmp(ya, yc) == 0, "digest independent of memory order: %s %s", ya, yc);
+    }
+
     /* the channel removes and counts cells past its outlets */
     if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, channel: {width: 16 um, outlet: 10 um}}\n"
                           "integrator: {dt: 0.18 s}\ninitial: {kind: random, count: 6, radius: 4 um}\nstop: {steps: 1}\n") == 0) {

@@ -1,7 +1,8 @@
 /* Contact forces from the neighbour list against an O(N^2) reference on
  * dense random configurations (flat, periodic channel, sphere), also after
  * the colony has moved and the list has been rebuilt; momentum and angular
- * momentum balance of every pair. */
+ * momentum balance of every pair. The reference sums in index order, the
+ * list in partner-id order, so they agree to rounding, not bit for bit. */
 #include "core/hertz.h"
 #include "core/neighbour.h"
 #include "core/surface.h"
@@ -15,8 +16,9 @@ static void reference_forces(const cl_sim *s, double period, int sphere, double 
     const double z[3] = {0, 0, 1};
     memset(F, 0, 3 * c->n * sizeof *F);
     memset(T, 0, 3 * c->n * sizeof *T);
-    for (size_t i = 0; i < c->n; i++)
-        for (size_t j = i + 1; j < c->n; j++) {
+    for (size_t a = 0; a < c->n; a++)
+        for (size_t b = a + 1; b < c->n; b++) {
+            size_t i = c->id[a] < c->id[b] ? a : b, j = i == a ? b : a; /* the list's convention: lower id first */
             double r[3], xj[3];
             cl_sub(c->x + 3 * i, c->x + 3 * j, r);
             if (period > 0) r[1] = cl_min_image(r[1], period);

@@ -1,0 +1,23 @@
+/* fastmath.h: sine and cosine of a random turn, without libm.
+ * Noise draws one direction per cell per step; libm's sincos was a sixth of
+ * a sphere run. For an angle 2 pi u (u in [0, 1)) this reduces to an octant
+ * and sums the Taylor series to degree 13/14 (error below 3e-14), with
+ * plain arithmetic only, so it gives the same bits on every machine. */
+#ifndef CL_FASTMATH_H
+#define CL_FASTMATH_H
+#include <math.h>
+
+static inline void cl_sincos_turn(double u, double *s, double *c)
+{
+    int k = (int)floor(4.0 * u + 0.5);
+    double x = 2.0 * M_PI * (u - 0.25 * k), x2 = x * x;
+    double sx = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0))))));
+    double cx = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))));
+    switch (k & 3) {
+    case 0: *s = sx; *c = cx; break;
+    case 1: *s = cx; *c = -sx; break;
+    case 2: *s = -sx; *c = -cx; break;
+    default: *s = -cx; *c = sx; break;
+    }
+}
+#endif
