@@ -32,12 +32,14 @@ effects_lib = static_library('colony_effects',
   dependencies : core_dep)
 effects_dep = declare_dependency(link_with : effects_lib, dependencies : core_dep)
 
-analysis_lib = static_library('colony_analysis', 'src/analysis/growth_rate.c', dependencies : core_dep)
+analysis_lib = static_library('colony_analysis',
+  'src/analysis/growth_rate.c', 'src/analysis/welford.c', 'src/analysis/theory.c', 'src/analysis/frame.c', 'src/analysis/derived.c',
+  dependencies : core_dep)
 analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_dep)
 
 io_lib = static_library('colony_io',
   'src/io/strbuf.c', 'src/io/ytree.c', 'src/io/units.c', 'src/io/scene_schema.c', 'src/io/scene_yaml.c',
-  'src/io/fsutil.c', 'src/io/result_h5.c',
+  'src/io/fsutil.c', 'src/io/result_h5.c', 'src/io/result_read.c',
   dependencies : [core_dep, yaml_dep, hdf5_dep])
 io_dep = declare_dependency(link_with : io_lib, dependencies : [core_dep, yaml_dep, hdf5_dep])
 
@@ -46,6 +48,7 @@ runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, 
 
 colony = executable('colony',
   'src/cli/main.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
+  'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c',
   dependencies : runner_dep, install : true)
 
 subdir('tests')

@@ -13,4 +13,5 @@ effects:
 integrator: {method: euler, dt: 0.072 s}
 initial: {kind: single}
 stop: {coverage: 1.0}
-output: {frame_every: 0.5 h, series_every: 0.05 h, stress: true}
+output: {frame_every: 0.5 h, series_every: 0.05 h}
+analysis: {coverages: [0.2, 0.4, 0.6, 0.8, 1.0], observables: [order, velocity, density, pressure, strain]}

@@ -4,6 +4,8 @@
 int cmd_simulate(int argc, char **argv);
 int cmd_schema(int argc, char **argv);
 int cmd_growth(int argc, char **argv);
+int cmd_inspect(int argc, char **argv);
+int cmd_theory(int argc, char **argv);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */
 struct cl_error;
 void cli_report(const struct cl_error *err);

@@ -11,6 +11,8 @@
 
 static const struct { const char *name; int (*fn)(int, char **); const char *summary; } COMMANDS[] = {
     {"simulate", cmd_simulate, "run one scene file and write its HDF5 result"},
+    {"inspect", cmd_inspect, "print a result file's analysed frames, per-slice tables and derived quantities"},
+    {"theory", cmd_theory, "print the strain-element theory's predictions for a geometry"},
     {"schema", cmd_schema, "print the JSON Schema of scene files"},
     {"growth", cmd_growth, "print the predicted colony growth rate for division length and growth rates"},
 };

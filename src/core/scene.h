@@ -9,6 +9,8 @@ typedef enum { CL_SURFACE_PLANE = 0, CL_SURFACE_SPHERE = 1 } cl_surface_kind;
 typedef enum { CL_NOISE_PER_STEP = 0, CL_NOISE_WHITE = 1 } cl_noise_form;
 typedef enum { CL_INIT_SINGLE = 0, CL_INIT_LIST = 1, CL_INIT_RING = 2, CL_INIT_RANDOM = 3 } cl_init_kind;
 typedef enum { CL_ORIENT_RANDOM = 0, CL_ORIENT_TANGENTIAL = 1, CL_ORIENT_RADIAL = 2 } cl_orientation;
+/* Observables an analysis can compute (bits, in the order of the scene's names). */
+enum { CL_OBS_ORDER = 1u << 0, CL_OBS_VELOCITY = 1u << 1, CL_OBS_DENSITY = 1u << 2, CL_OBS_PRESSURE = 1u << 3, CL_OBS_STRAIN = 1u << 4 };
 
 typedef struct {
     double x[3];
@@ -48,6 +50,16 @@ typedef struct cl_scene {
 
     struct { double coverage, time; long cells, steps; } stop;
     struct { double frame_every, series_every; int stress; } output;
+    struct {
+        int on;
+        double coverages[16];  /* analyse at the first step where coverage reaches each */
+        int ncoverages;
+        double every;          /* and every this much simulated time (0: never) */
+        unsigned observables;  /* CL_OBS_* bits */
+        int slices;            /* sphere, inward, channel: number of slices */
+        double bin_width;      /* free colony: width of the rings in r */
+        double bulk_min_coverage; /* frames used for rho_dot/rho */
+    } analysis;
 } cl_scene;
 
 void cl_scene_free(cl_scene *s);

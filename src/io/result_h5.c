@@ -297,6 +297,55 @@ static int write_series(cl_result *r)
     return bad ? -1 : 0;
 }
 
+/* Opens group_path, creating it and its parents as needed. */
+static hid_t group_path_open(hid_t file, const char *path)
+{
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", path);
+    hid_t cur = H5Gopen2(file, "/", H5P_DEFAULT);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, "/", &save); tok && cur >= 0; tok = strtok_r(NULL, "/", &save)) {
+        hid_t next = H5Lexists(cur, tok, H5P_DEFAULT) > 0 ? H5Gopen2(cur, tok, H5P_DEFAULT) : group(cur, tok);
+        H5Gclose(cur);
+        cur = next;
+    }
+    return cur;
+}
+
+int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err)
+{
+    hid_t g = group_path_open(r->file, group_path);
+    if (g < 0) return h5fail(err, r->tmp, "create a table group");
+    int bad = 0;
+    char cols[1024] = "";
+    size_t off = 0;
+    for (int c = 0; c < t->ncols; c++) {
+        const cl_column *col = &t->col[c];
+        hid_t type = col->idata ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE;
+        bad |= write_1d(g, col->name, type, t->nrows, col->idata ? (const void *)col->idata : (const void *)col->data);
+        if (col->unit && col->unit[0]) {
+            hid_t d = H5Dopen2(g, col->name, H5P_DEFAULT);
+            bad |= d < 0 || attr_str(d, "unit", col->unit);
+            if (d >= 0) H5Dclose(d);
+        }
+        off += (size_t)snprintf(cols + off, off < sizeof cols ? sizeof cols - off : 0, "%s%s", c ? "," : "", col->name);
+    }
+    bad |= attr_str(g, "columns", cols);
+    for (int a = 0; a < t->nattrs; a++) bad |= attr_num(g, t->attr[a].name, H5T_NATIVE_DOUBLE, &t->attr[a].value, 1);
+    H5Gclose(g);
+    return bad ? h5fail(err, r->tmp, "write a table") : 0;
+}
+
+int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value, cl_error *err)
+{
+    hid_t g = group_path_open(r->file, group_path);
+    if (g < 0) return h5fail(err, r->tmp, "create a group");
+    int bad = H5Aexists(g, name) > 0 ? H5Adelete(g, name) < 0 : 0;
+    bad |= attr_str(g, name, value);
+    H5Gclose(g);
+    return bad ? h5fail(err, r->tmp, "write an attribute") : 0;
+}
+
 static void release(cl_result *r)
 {
     for (int e = 0; e < r->nelem; e++) if (r->value[e] > 0) H5Dclose(r->value[e]);

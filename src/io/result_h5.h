@@ -19,12 +19,19 @@
 #define CL_RESULT_H5_H
 #include "../core/error.h"
 #include "../core/sim.h"
+#include "../core/table.h"
 
 typedef struct cl_result cl_result;
 
 int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err);
 int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err);
 int cl_result_series(cl_result *r, const cl_sim *sim, cl_error *err);
+/* Writes a table under group_path (created with its parents): one 1-D
+ * dataset per column with a `unit` attribute, the table's attributes on the
+ * group, and a `columns` attribute listing the columns in order. */
+int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err);
+/* A string attribute on an existing or new group. */
+int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value, cl_error *err);
 /* Writes the digest and summary, closes, fsyncs and renames into place. */
 int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, double wall_s, cl_error *err);
 /* Removes the temporary file of an unfinished result. */

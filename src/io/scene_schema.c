@@ -101,6 +101,19 @@ static const cl_key output_keys[] = {
     {"stress", CL_K_BOOL, 0, NOLIM, NULL, NULL, OFF(output.stress), 0, "false", 0, "accumulate per-cell virial stress and write it with each frame"},
     {NULL}};
 
+static const cl_key analysis_keys[] = {
+    {"coverages", CL_K_NUMLIST, 0, POS, NULL, NULL, OFF(analysis.coverages), (int)OFF(analysis.ncoverages), "[0.2, 0.4, 0.6, 0.8, 1.0]", 0,
+     "analyse at the first step where coverage reaches each of these (at most 16; [] for none)"},
+    {"every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(analysis.every), 0, NULL, 0, "also analyse every this much simulated time"},
+    {"observables", CL_K_ENUMSET, 0, NOLIM, "order|velocity|density|pressure|strain", NULL, OFF(analysis.observables), 0,
+     "[order, velocity, density, pressure, strain]", 0, "what to compute (pressure switches on the per-cell virial)"},
+    {"slices", CL_K_INT, 0, 1.0, 10000.0, 0, 0, NULL, NULL, OFF(analysis.slices), SZ(analysis.slices), "20", 0,
+     "number of slices: equal-area on a sphere, rings inside a wall, bins in x in a channel"},
+    {"bin_width", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.bin_width), 0, "2 um", 0, "free colony: width of the rings in r"},
+    {"bulk_min_coverage", CL_K_NUMBER, 0, NONNEG, NULL, NULL, OFF(analysis.bulk_min_coverage), 0, "0.6", 0,
+     "frames at or above this coverage give rho_dot/rho"},
+    {NULL}};
+
 const cl_key cl_scene_keys[] = {
     {"name", CL_K_STRING, 0, NOLIM, NULL, NULL, OFF(name), SZ(name), "scene", 0, "a name for the run"},
     {"seed", CL_K_INT, 0, 0.0, 18446744073709551615.0, 0, 0, NULL, NULL, OFF(seed), SZ(seed), "1", 0, "random seed"},
@@ -112,6 +125,8 @@ const cl_key cl_scene_keys[] = {
     {"initial", CL_K_MAP, 0, NOLIM, NULL, initial_keys, -1, 0, NULL, 1, "initial condition"},
     {"stop", CL_K_MAP, 0, NOLIM, NULL, stop_keys, -1, 0, NULL, 1, "stop conditions (the first one met ends the run)"},
     {"output", CL_K_MAP, 0, NOLIM, NULL, output_keys, -1, 0, NULL, 0, "output cadence"},
+    {"analysis", CL_K_MAP, 0, NOLIM, NULL, analysis_keys, OFF(analysis.on), 0, NULL, 0,
+     "analysed frames: per-cell observables and per-slice tables (see schemas/result-h5.md)"},
     {NULL}};
 
 const cl_key *cl_key_find(const cl_key *table, const char *name)

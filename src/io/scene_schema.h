@@ -8,7 +8,10 @@
 #include "units.h"
 #include <stddef.h>
 
-typedef enum { CL_K_NUMBER, CL_K_INT, CL_K_QTY, CL_K_ENUM, CL_K_BOOL, CL_K_STRING, CL_K_MAP, CL_K_VEC, CL_K_CELLS } cl_ktype;
+/* CL_K_NUMLIST: a list of up to 16 plain numbers in range, stored as double[16]
+ * at off and its count as an int at `size` (an offset, for this type);
+ * CL_K_ENUMSET: a list of names from choices, stored as a bit mask. */
+typedef enum { CL_K_NUMBER, CL_K_INT, CL_K_QTY, CL_K_ENUM, CL_K_BOOL, CL_K_STRING, CL_K_MAP, CL_K_VEC, CL_K_CELLS, CL_K_NUMLIST, CL_K_ENUMSET } cl_ktype;
 
 typedef struct cl_key {
     const char *name;

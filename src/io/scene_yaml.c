@@ -220,6 +220,35 @@ static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *ba
         return 0;
     }
     case CL_K_VEC: return decode_vec(d, k, n, (double *)field);
+    case CL_K_NUMLIST: {
+        if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of numbers, such as [0.2, 0.6, 1.0]", k->name);
+        if (n->n > 16) return fail_node(d, n, "%s holds %zu values; at most 16 are allowed", k->name, n->n);
+        double *out = field;
+        for (size_t i = 0; i < n->n; i++) {
+            const cl_ynode *it = n->items[i];
+            char *end;
+            double v = it->kind == CL_Y_SCALAR ? strtod(it->text, &end) : 0.0;
+            if (it->kind != CL_Y_SCALAR || !it->plain || end == it->text || *end || !isfinite(v))
+                return fail_node(d, it, "%s[%zu] must be a plain number", k->name, i);
+            if (check_range(d, k, it, v, it->text)) return CL_EINPUT;
+            if (i > 0 && !(v > out[i - 1])) return fail_node(d, it, "%s must be increasing (%g after %g)", k->name, v, out[i - 1]);
+            out[i] = v;
+        }
+        *(int *)(base + k->size) = (int)n->n;
+        return 0;
+    }
+    case CL_K_ENUMSET: {
+        if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of names from: %s", k->name, k->choices);
+        unsigned mask = 0;
+        for (size_t i = 0; i < n->n; i++) {
+            const cl_ynode *it = n->items[i];
+            int idx = it->kind == CL_Y_SCALAR ? choice_index(k->choices, it->text) : -1;
+            if (idx < 0) return fail_node(d, it, "%s: unknown value '%s' (expected names from: %s)", k->name, it->kind == CL_Y_SCALAR ? it->text : "?", k->choices);
+            mask |= 1u << idx;
+        }
+        *(unsigned *)field = mask;
+        return 0;
+    }
     case CL_K_CELLS: return decode_cells(d, k, n, (cl_scene *)base);
     case CL_K_MAP: {
         if (k->off >= 0) *(int *)field = 1;
@@ -263,8 +292,17 @@ static int apply_defaults(decoder *d, const cl_key *table, char *base)
             continue;
         }
         if (!k->dflt) continue;
-        cl_ynode n = {.kind = CL_Y_SCALAR, .text = (char *)k->dflt, .plain = 1, .file = "(default)", .line = 0, .column = 0};
-        int rc = decode_value(d, k, &n, base);
+        int rc;
+        if (k->type == CL_K_NUMLIST || k->type == CL_K_ENUMSET) {
+            cl_ydoc doc;
+            rc = cl_ydoc_load_string(&doc, k->dflt, "(default)", d->err);
+            if (rc) return rc;
+            rc = decode_value(d, k, doc.root, base);
+            cl_ydoc_free(&doc);
+        } else {
+            cl_ynode n = {.kind = CL_Y_SCALAR, .text = (char *)k->dflt, .plain = 1, .file = "(default)", .line = 0, .column = 0};
+            rc = decode_value(d, k, &n, base);
+        }
         if (rc) return rc;
     }
     return 0;
@@ -393,7 +431,18 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
         return fail_key(d, key_at("stop"), root, "stop needs at least one of coverage, cells, time, steps");
     if (sc->stop.coverage > 0 && cl_scene_reference_area(sc) == 0.0)
         return fail_key(d, key_at("stop.coverage"), root, "stop.coverage needs a bounded surface (a sphere, a wall or a channel); a free colony has none (use cells or time)");
-    if (!seen(d, key_at("wall.stiffness")) && sc->contact.on && !seen(d, key_at("effects.wall.stiffness"))) sc->wall.stiffness = sc->contact.stiffness;
+    if (sc->wall.on && sc->contact.on && !seen(d, key_at("effects.wall.stiffness"))) sc->wall.stiffness = sc->contact.stiffness;
+    /* analysis */
+    if (sc->analysis.on) {
+        if (sc->analysis.ncoverages > 0 && cl_scene_reference_area(sc) == 0.0) {
+            if (seen(d, K = key_at("analysis.coverages")))
+                return fail_key(d, K, root, "analysis.coverages needs a bounded surface; a free colony has no coverage (use analysis.every, and coverages: [])");
+            sc->analysis.ncoverages = 0; /* the default list does not apply to a free colony */
+        }
+        if (sc->analysis.ncoverages == 0 && sc->analysis.every == 0)
+            return fail_key(d, key_at("analysis"), root, "analysis needs coverages or every (when to analyse)");
+        if (sc->analysis.observables & CL_OBS_PRESSURE) sc->output.stress = 1;
+    }
     return 0;
 }
 
@@ -505,6 +554,27 @@ static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl
         cl_strbuf_add(b, "]");
         break;
     case CL_K_MAP: json_map(b, k->sub, base, sc); break;
+    case CL_K_NUMLIST: {
+        const double *v = f;
+        int cnt = *(const int *)(base + k->size);
+        cl_strbuf_add(b, "[");
+        for (int i = 0; i < cnt; i++) cl_strbuf_addf(b, "%s%.17g", i ? "," : "", v[i]);
+        cl_strbuf_add(b, "]");
+        break;
+    }
+    case CL_K_ENUMSET: {
+        unsigned mask = *(const unsigned *)f;
+        cl_strbuf_add(b, "[");
+        for (int i = 0, first = 1; i < 32; i++) {
+            if (!(mask & (1u << i))) continue;
+            enum_name(k->choices, i, tmp, sizeof tmp);
+            if (!first) cl_strbuf_add(b, ",");
+            first = 0;
+            json_str(b, tmp);
+        }
+        cl_strbuf_add(b, "]");
+        break;
+    }
     }
 }
 
@@ -556,6 +626,21 @@ static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
         cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 1,\n%*s\"items\": ", ind + 2, "", ind + 2, "", ind + 2, "");
         schema_props(b, cell_keys, ind + 2);
         break;
+    case CL_K_NUMLIST:
+        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"maxItems\": 16,\n%*s\"items\": {\"type\": \"number\", \"exclusiveMinimum\": 0}", ind + 2, "", ind + 2, "", ind + 2, "");
+        break;
+    case CL_K_ENUMSET: {
+        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": [", ind + 2, "", ind + 2, "");
+        char name[64];
+        for (int i = 0;; i++) {
+            enum_name(k->choices, i, name, sizeof name);
+            if (!strcmp(name, "?")) break;
+            if (i) cl_strbuf_add(b, ", ");
+            json_str(b, name);
+        }
+        cl_strbuf_add(b, "]}");
+        break;
+    }
     case CL_K_MAP:
         cl_strbuf_add(b, ",\n");
         cl_strbuf_addf(b, "%*s\"anyOf\": [{\"type\": \"null\"}, ", ind + 2, "");
@@ -566,6 +651,20 @@ static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
     if (k->dflt) {
         cl_strbuf_addf(b, ",\n%*s\"default\": ", ind + 2, "");
         if (k->type == CL_K_NUMBER || k->type == CL_K_INT || k->type == CL_K_BOOL) cl_strbuf_add(b, k->dflt);
+        else if (k->type == CL_K_ENUMSET) { /* [a, b] -> ["a", "b"] */
+            cl_strbuf_add(b, "[");
+            char buf[256];
+            snprintf(buf, sizeof buf, "%s", k->dflt + 1);
+            buf[strcspn(buf, "]")] = 0;
+            char *save = NULL;
+            int first = 1;
+            for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
+                if (!first) cl_strbuf_add(b, ", ");
+                first = 0;
+                json_str(b, tok);
+            }
+            cl_strbuf_add(b, "]");
+        } else if (k->type == CL_K_NUMLIST) cl_strbuf_add(b, k->dflt);
         else json_str(b, k->dflt);
     }
     cl_strbuf_addf(b, "\n%*s}", ind, "");

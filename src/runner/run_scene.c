@@ -1,4 +1,6 @@
 #include "run_scene.h"
+#include "../analysis/derived.h"
+#include "../analysis/frame.h"
 #include "../core/sha256.h"
 #include "../effects/effects.h"
 #include "../io/fsutil.h"
@@ -43,8 +45,105 @@ static double eta_s(const cl_scene *sc, const cl_sim *s, double cov, double cov0
     return cs / cell_steps_per_s;
 }
 
+typedef struct {
+    cl_frame *frames;
+    size_t n, cap;
+    double *ts_t, *ts_n;
+    size_t ts_len, ts_cap;
+    int next_cov;
+    double next_every;
+} analysis_state;
+
+static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double target, int by_time, cl_error *err)
+{
+    if (a->n == a->cap) {
+        size_t cap = a->cap ? 2 * a->cap : 16;
+        cl_frame *f = realloc(a->frames, cap * sizeof *f);
+        if (!f) return cl_fail(err, CL_ENOMEM, "out of memory");
+        a->frames = f;
+        a->cap = cap;
+    }
+    cl_frame *f = &a->frames[a->n];
+    if (cl_frame_compute(f, s, target, by_time) != 0) return cl_fail(err, CL_ENOMEM, "out of memory analysing a frame");
+    a->n++;
+    cl_table cells, slices;
+    cl_frame_tables(f, &cells, &slices);
+    char path[128];
+    snprintf(path, sizeof path, "/analysis/frames/%03zu/cells", a->n - 1);
+    int rc = cl_result_table(res, path, &cells, err);
+    snprintf(path, sizeof path, "/analysis/frames/%03zu/slices", a->n - 1);
+    if (!rc) rc = cl_result_table(res, path, &slices, err);
+    cl_frame_release_arrays(f);
+    return rc;
+}
+
+static int series_point(analysis_state *a, const cl_sim *s)
+{
+    if (a->ts_len == a->ts_cap) {
+        size_t cap = a->ts_cap ? 2 * a->ts_cap : 1024;
+        double *t = realloc(a->ts_t, cap * sizeof *t);
+        if (!t) return -1;
+        a->ts_t = t;
+        double *n = realloc(a->ts_n, cap * sizeof *n);
+        if (!n) return -1;
+        a->ts_n = n;
+        a->ts_cap = cap;
+    }
+    a->ts_t[a->ts_len] = s->t;
+    a->ts_n[a->ts_len++] = (double)s->c.n;
+    return 0;
+}
+
+/* Frames due now: every coverage target reached, and the time cadence. */
+static int analyse_due(analysis_state *a, cl_result *res, const cl_sim *s, double cov, cl_error *err)
+{
+    const cl_scene *sc = s->scene;
+    int rc = 0;
+    while (!rc && a->next_cov < sc->analysis.ncoverages && cov >= sc->analysis.coverages[a->next_cov])
+        rc = take_frame(a, res, s, sc->analysis.coverages[a->next_cov++], 0, err);
+    if (!rc && sc->analysis.every > 0 && s->t >= a->next_every * (1.0 - 1e-12)) {
+        rc = take_frame(a, res, s, a->next_every, 1, err);
+        while (a->next_every <= s->t * (1.0 + 1e-12)) a->next_every += sc->analysis.every;
+    }
+    return rc;
+}
+
+static const char *observable_list(unsigned obs, char *buf, size_t size)
+{
+    static const char *const names[] = {"order", "velocity", "density", "pressure", "strain"};
+    size_t off = 0;
+    buf[0] = 0;
+    for (int i = 0; i < 5; i++)
+        if (obs & (1u << i)) off += (size_t)snprintf(buf + off, off < size ? size - off : 0, "%s%s", off ? "," : "", names[i]);
+    return buf;
+}
+
+static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, cl_run_summary *sum, cl_error *err)
+{
+    cl_derived d;
+    cl_derived_compute(&d, sc, a->ts_t, a->ts_n, a->ts_len, a->frames, a->n);
+    cl_table t = {.name = "analysis"};
+    cl_table_attr(&t, "k_g", "1/h", d.k_g);
+    cl_table_attr(&t, "rho_rate", "1/h", d.rho_rate);
+    cl_table_attr(&t, "gamma", "", d.gamma);
+    cl_table_attr(&t, "density_strain", "1/h", d.density_strain);
+    cl_table_attr(&t, "rho_frames", "", d.rho_frames);
+    cl_table_attr(&t, "k_g_paper", "1/h", d.k_g_paper);
+    cl_table_attr(&t, "k_g_euler_lotka", "1/h", d.k_g_euler_lotka);
+    cl_table_attr(&t, "frames", "", (double)a->n);
+    int rc = cl_result_table(res, "/analysis", &t, err);
+    char obs[128];
+    if (!rc) rc = cl_result_group_attr(res, "/analysis", "geometry", cl_geometry_name(cl_scene_geometry(sc)), err);
+    if (!rc) rc = cl_result_group_attr(res, "/analysis", "observables", observable_list(sc->analysis.observables, obs, sizeof obs), err);
+    sum->k_g = d.k_g;
+    sum->rho_rate = d.rho_rate;
+    sum->gamma = d.gamma;
+    return rc;
+}
+
 int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, cl_error *err)
 {
+    analysis_state an = {0};
     memset(sum, 0, sizeof *sum);
     cl_sim s;
     int rc = cl_scene_compile(&s, sc, err);
@@ -72,11 +171,17 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
                 goto done;
             }
             if ((rc = cl_result_series(res, &s, err)) != 0) goto done;
+            if (series_point(&an, &s) != 0) { rc = cl_fail(err, CL_ENOMEM, "out of memory"); goto done; }
             while (next_series <= s.t * (1.0 + 1e-12)) next_series += sc->output.series_every;
         }
         if (res && (s.t >= next_frame * (1.0 - 1e-12) || stop)) {
             if ((rc = cl_result_frame(res, &s, err)) != 0) goto done;
             while (next_frame <= s.t * (1.0 + 1e-12)) next_frame += sc->output.frame_every;
+        }
+        if (res && sc->analysis.on) {
+            double ta = now_s();
+            if ((rc = analyse_due(&an, res, &s, cov, err)) != 0) goto done;
+            sum->analysis_s += now_s() - ta;
         }
         if (stop) break;
         cell_steps += s.c.n;
@@ -108,12 +213,17 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
     sum->cells = s.c.n;
     sum->removed = s.removed;
     sum->rebuilds = s.nl.builds;
+    sum->frames = (int)an.n;
+    if (res && sc->analysis.on && (rc = write_derived(&an, res, sc, sum, err)) != 0) goto done;
     if (res) {
         rc = cl_result_close(res, &s, sum->digest, sum->wall_s, err);
         res = NULL;
     }
 done:
     if (res) cl_result_abort(res);
+    free(an.frames);
+    free(an.ts_t);
+    free(an.ts_n);
     cl_sim_free(&s);
     return rc;
 }

@@ -16,6 +16,9 @@ typedef struct {
     double wall_s, t, coverage;
     uint64_t steps, cell_steps, removed, rebuilds;
     size_t cells;
+    int frames;            /* analysed frames */
+    double analysis_s;     /* wall time spent analysing and writing frames */
+    double k_g, rho_rate, gamma;
     char digest[65];
     char result[1100];
 } cl_run_summary;

@@ -1,0 +1,154 @@
+#include "result_read.h"
+#include <hdf5.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static herr_t innermost(unsigned n, const H5E_error2_t *e, void *data)
+{
+    (void)n;
+    snprintf((char *)data, 256, "%s", e->desc ? e->desc : "");
+    return 0;
+}
+
+static int h5fail(cl_error *err, const char *path, const char *what)
+{
+    char msg[256] = "";
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, msg);
+    return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot %s%s%s", what, msg[0] ? ": " : "", msg);
+}
+
+static int read_str_attr(hid_t obj, const char *name, char *out, size_t size)
+{
+    out[0] = 0;
+    if (H5Aexists(obj, name) <= 0) return -1;
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    hid_t t = H5Aget_type(a);
+    int rc = -1;
+    if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
+        size_t n = H5Tget_size(t);
+        char *buf = calloc(n + 1, 1);
+        if (buf && H5Aread(a, t, buf) >= 0) { snprintf(out, size, "%s", buf); rc = 0; }
+        free(buf);
+    }
+    H5Tclose(t);
+    H5Aclose(a);
+    return rc;
+}
+
+typedef struct { cl_rtable *t; } attr_ctx;
+
+static herr_t each_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data)
+{
+    (void)info;
+    cl_rtable *t = ((attr_ctx *)data)->t;
+    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    hid_t ty = H5Aget_type(a);
+    H5T_class_t cls = H5Tget_class(ty);
+    if ((cls == H5T_FLOAT || cls == H5T_INTEGER) && t->nattrs < CL_RT_MAX) {
+        double v;
+        if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0) {
+            snprintf(t->attr_name[t->nattrs], sizeof t->attr_name[0], "%s", name);
+            t->attr[t->nattrs++] = v;
+        }
+    } else if (cls == H5T_STRING && t->nsattrs < 8 && strcmp(name, "columns") != 0) {
+        snprintf(t->sattr_name[t->nsattrs], sizeof t->sattr_name[0], "%s", name);
+        H5Tclose(ty);
+        H5Aclose(a);
+        read_str_attr(loc, name, t->sattr[t->nsattrs], sizeof t->sattr[0]);
+        t->nsattrs++;
+        return 0;
+    }
+    H5Tclose(ty);
+    H5Aclose(a);
+    return 0;
+}
+
+int cl_rtable_read(const char *file, const char *group, cl_rtable *t, cl_error *err)
+{
+    memset(t, 0, sizeof *t);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return h5fail(err, file, "open the result file");
+    if (H5Lexists(f, group, H5P_DEFAULT) <= 0 && strcmp(group, "/") != 0) {
+        H5Fclose(f);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "no %s in this file", group);
+    }
+    hid_t g = H5Gopen2(f, group, H5P_DEFAULT);
+    if (g < 0) { H5Fclose(f); return h5fail(err, file, "open a table"); }
+    char cols[4096];
+    read_str_attr(g, "columns", cols, sizeof cols);
+    int rc = 0;
+    char *save = NULL;
+    for (char *tok = strtok_r(cols, ",", &save); tok && t->ncols < CL_RT_MAX; tok = strtok_r(NULL, ",", &save)) {
+        hid_t d = H5Dopen2(g, tok, H5P_DEFAULT);
+        if (d < 0) { rc = h5fail(err, file, "open a column"); break; }
+        hid_t sp = H5Dget_space(d);
+        hsize_t n = 0;
+        H5Sget_simple_extent_dims(sp, &n, NULL);
+        H5Sclose(sp);
+        double *v = malloc((n ? n : 1) * sizeof *v);
+        if (!v || (n && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)) {
+            free(v);
+            H5Dclose(d);
+            rc = h5fail(err, file, "read a column");
+            break;
+        }
+        int c = t->ncols++;
+        snprintf(t->col_name[c], sizeof t->col_name[0], "%s", tok);
+        read_str_attr(d, "unit", t->col_unit[c], sizeof t->col_unit[0]);
+        t->col[c] = v;
+        t->nrows = n;
+        H5Dclose(d);
+    }
+    attr_ctx ctx = {t};
+    if (!rc) H5Aiterate2(g, H5_INDEX_NAME, H5_ITER_INC, NULL, each_attr, &ctx);
+    H5Gclose(g);
+    H5Fclose(f);
+    if (rc) cl_rtable_free(t);
+    return rc;
+}
+
+void cl_rtable_free(cl_rtable *t)
+{
+    for (int c = 0; c < t->ncols; c++) free(t->col[c]);
+    memset(t, 0, sizeof *t);
+}
+
+const double *cl_rtable_col(const cl_rtable *t, const char *name)
+{
+    for (int c = 0; c < t->ncols; c++)
+        if (!strcmp(t->col_name[c], name)) return t->col[c];
+    return NULL;
+}
+
+double cl_rtable_attr(const cl_rtable *t, const char *name)
+{
+    for (int a = 0; a < t->nattrs; a++)
+        if (!strcmp(t->attr_name[a], name)) return t->attr[a];
+    return NAN;
+}
+
+const char *cl_rtable_sattr(const cl_rtable *t, const char *name)
+{
+    for (int a = 0; a < t->nsattrs; a++)
+        if (!strcmp(t->sattr_name[a], name)) return t->sattr[a];
+    return NULL;
+}
+
+int cl_result_frame_count(const char *file, int *count, cl_error *err)
+{
+    *count = 0;
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return h5fail(err, file, "open the result file");
+    if (H5Lexists(f, "/analysis", H5P_DEFAULT) > 0 && H5Lexists(f, "/analysis/frames", H5P_DEFAULT) > 0) {
+        hid_t g = H5Gopen2(f, "/analysis/frames", H5P_DEFAULT);
+        H5G_info_t info;
+        if (g >= 0 && H5Gget_info(g, &info) >= 0) *count = (int)info.nlinks;
+        if (g >= 0) H5Gclose(g);
+    }
+    H5Fclose(f);
+    return 0;
+}
