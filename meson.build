@@ -28,7 +28,7 @@ core_dep = declare_dependency(link_with : core_lib, dependencies : m_dep, includ
 effects_lib = static_library('colony_effects',
   'src/effects/registry.c', 'src/effects/confine_plane.c', 'src/effects/confine_sphere.c',
   'src/effects/contact.c', 'src/effects/noise.c', 'src/effects/wall.c', 'src/effects/channel.c',
-  'src/effects/growth.c', 'src/effects/division.c',
+  'src/effects/growth.c', 'src/effects/division.c', 'src/effects/velocity_average.c',
   dependencies : core_dep)
 effects_dep = declare_dependency(link_with : effects_lib, dependencies : core_dep)
 

@@ -1,6 +1,6 @@
 # Unit tests: each program checks many things and exits non-zero on any failure.
 core_only = ['test_core_primitives', 'test_contact_geometry']
-with_io = ['test_forces', 'test_dynamics', 'test_growth_rate']
+with_io = ['test_forces', 'test_dynamics', 'test_growth_rate', 'test_analysis']
 foreach t : core_only
   test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
        suite : 'unit', timeout : 600)
@@ -8,6 +8,12 @@ endforeach
 foreach t : with_io
   test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),
        suite : 'unit', timeout : 900)
+endforeach
+
+# Physics on real colonies: slower, so they run in the release build only
+foreach t : ['test_sphere_colony']
+  test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),
+       suite : 'physics', timeout : 900)
 endforeach
 
 # CLI tests
@@ -18,4 +24,5 @@ foreach f : run_command('sh', '-c', 'ls ' + meson.current_source_dir() / 'scenes
        workdir : meson.current_source_dir() / '..')
 endforeach
 test('simulate', bash, args : [files('cli/simulate.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
+test('inspect', bash, args : [files('cli/inspect.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)

@@ -193,8 +193,10 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
     }
     double bulk_area_sum = 0.0, bulk_region = 0.0;
     const double *W = s->want_virial ? s->virial : NULL;
+    const int averaged = sc->analysis.velocity_window > 0;
     for (size_t i = 0; i < n; i++) {
-        const double *x = c->x + 3 * i, *u = c->u + 3 * i, *v = c->v + 3 * i, *w = c->w + 3 * i;
+        const double *x = c->x + 3 * i, *u = c->u + 3 * i;
+        const double *v = (averaged ? c->va : c->v) + 3 * i, *w = (averaged ? c->wa : c->w) + 3 * i;
         double e1[3], e2[3], nrm[3];
         local_basis(geom, x, f->centre, e1, e2, nrm);
         double ca = cl_dot(u, e1), sa = cl_dot(u, e2), a = cl_cell_area(c->l[i], d0);

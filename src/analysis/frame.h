@@ -9,6 +9,8 @@
  *   elements G = g/(l + d0) diag(cos^2 a, sin^2 a) and
  *   A = alpha_dot sin a cos a diag(1, -1) with alpha_dot = omega.n, and the
  *   virial stress sigma = -W/a (compression positive) with p = (s11 + s22)/2.
+ *   Velocities and omega are running averages over analysis.velocity_window
+ *   (effects/velocity_average.c), or the last step's when that is 0.
  * Where the basis is undefined (a cell exactly at a pole or at the colony
  * centre) it is the limit along phi = 0: e1 = x-hat (theta-hat = -x-hat at
  * the south pole), e2 = y-hat.

@@ -13,6 +13,7 @@ int cl_cells_reserve(cl_cells *c, size_t cap)
     GROW(c->l, cap); GROW(c->g, cap); GROW(c->birth, cap);
     GROW(c->f, 3 * cap); GROW(c->t, 3 * cap);
     GROW(c->v, 3 * cap); GROW(c->w, 3 * cap);
+    GROW(c->va, 3 * cap); GROW(c->wa, 3 * cap);
     c->cap = cap;
     return 0;
 }
@@ -30,6 +31,8 @@ size_t cl_cells_push(cl_cells *c, uint64_t id, uint64_t parent, const double x[3
     memset(c->t + 3 * i, 0, 3 * sizeof *c->t);
     memset(c->v + 3 * i, 0, 3 * sizeof *c->v);
     memset(c->w + 3 * i, 0, 3 * sizeof *c->w);
+    memset(c->va + 3 * i, 0, 3 * sizeof *c->va);
+    memset(c->wa + 3 * i, 0, 3 * sizeof *c->wa);
     return i;
 }
 
@@ -44,6 +47,8 @@ void cl_cells_remove(cl_cells *c, size_t i)
         memcpy(c->t + 3 * i, c->t + 3 * last, 3 * sizeof *c->t);
         memcpy(c->v + 3 * i, c->v + 3 * last, 3 * sizeof *c->v);
         memcpy(c->w + 3 * i, c->w + 3 * last, 3 * sizeof *c->w);
+        memcpy(c->va + 3 * i, c->va + 3 * last, 3 * sizeof *c->va);
+        memcpy(c->wa + 3 * i, c->wa + 3 * last, 3 * sizeof *c->wa);
         c->l[i] = c->l[last]; c->g[i] = c->g[last]; c->birth[i] = c->birth[last];
     }
     c->n = last;
@@ -52,7 +57,7 @@ void cl_cells_remove(cl_cells *c, size_t i)
 void cl_cells_free(cl_cells *c)
 {
     free(c->id); free(c->parent); free(c->x); free(c->u); free(c->l); free(c->g); free(c->birth);
-    free(c->f); free(c->t); free(c->v); free(c->w);
+    free(c->f); free(c->t); free(c->v); free(c->w); free(c->va); free(c->wa);
     memset(c, 0, sizeof *c);
 }
 
@@ -81,6 +86,8 @@ int cl_cells_permute(cl_cells *c, const uint32_t *order)
     permute_array(c->t, 3 * sizeof *c->t, c->n, order, tmp);
     permute_array(c->v, 3 * sizeof *c->v, c->n, order, tmp);
     permute_array(c->w, 3 * sizeof *c->w, c->n, order, tmp);
+    permute_array(c->va, 3 * sizeof *c->va, c->n, order, tmp);
+    permute_array(c->wa, 3 * sizeof *c->wa, c->n, order, tmp);
     free(tmp);
     return 0;
 }

@@ -16,6 +16,7 @@ typedef struct cl_cells {
     double *l, *g, *birth;  /* backbone length, growth rate, birth time */
     double *f, *t;          /* 3n: force and torque accumulators of the current step */
     double *v, *w;          /* 3n: velocity and angular velocity of the last step */
+    double *va, *wa;        /* 3n: their running averages (effects/velocity_average.c) */
 } cl_cells;
 
 int cl_cells_reserve(cl_cells *c, size_t cap);

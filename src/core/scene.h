@@ -59,6 +59,7 @@ typedef struct cl_scene {
         int slices;            /* sphere, inward, channel: number of slices */
         double bin_width;      /* free colony: width of the rings in r */
         double bulk_min_coverage; /* frames used for rho_dot/rho */
+        double velocity_window;   /* running average of v and omega (0: the last step's) */
     } analysis;
 } cl_scene;
 

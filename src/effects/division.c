@@ -31,7 +31,9 @@ void cl_cell_divide(cl_sim *s, size_t i)
     uint64_t parent = c->id[i], ia = cl_sim_new_id(s), ib = cl_sim_new_id(s);
     double birth = (double)(s->step + 1) * s->dt;
     size_t j = cl_cells_push(c, ib, parent, xb, u, lp, cl_sim_growth_rate(s, ib), birth);
-    (void)j;
+    /* daughters inherit the parent's averaged motion */
+    memcpy(c->va + 3 * j, c->va + 3 * i, 3 * sizeof *c->va);
+    memcpy(c->wa + 3 * j, c->wa + 3 * i, 3 * sizeof *c->wa);
     c->id[i] = ia;
     c->parent[i] = parent;
     cl_copy(xa, c->x + 3 * i);

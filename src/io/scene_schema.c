@@ -110,6 +110,8 @@ static const cl_key analysis_keys[] = {
     {"slices", CL_K_INT, 0, 1.0, 10000.0, 0, 0, NULL, NULL, OFF(analysis.slices), SZ(analysis.slices), "20", 0,
      "number of slices: equal-area on a sphere, rings inside a wall, bins in x in a channel"},
     {"bin_width", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.bin_width), 0, "2 um", 0, "free colony: width of the rings in r"},
+    {"velocity_window", CL_K_QTY, CL_DIM_TIME, NONNEG, NULL, NULL, OFF(analysis.velocity_window), 0, "0.05 h", 0,
+     "velocities and rotation rates are running averages over this time (0 s: the last step's)"},
     {"bulk_min_coverage", CL_K_NUMBER, 0, NONNEG, NULL, NULL, OFF(analysis.bulk_min_coverage), 0, "0.6", 0,
      "frames at or above this coverage give rho_dot/rho"},
     {NULL}};
