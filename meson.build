@@ -13,6 +13,12 @@ add_project_arguments(cc.get_supported_arguments('-ffp-contract=off', '-fno-math
 m_dep = cc.find_library('m', required : true)
 yaml_dep = dependency('yaml-0.1')
 hdf5_dep = dependency('hdf5', language : 'c')
+sqlite_dep = dependency('sqlite3')
+
+# schemas/db.sql compiled in as a string, so the program and the file cannot drift
+embed = executable('embed', 'tools/embed/embed.c', native : true)
+db_schema_c = custom_target('db_schema', input : 'schemas/db.sql', output : 'db_schema.c',
+  command : [embed, 'cl_db_schema_sql', '@INPUT@', '@OUTPUT@'])
 
 inc = include_directories('src')
 
@@ -39,16 +45,18 @@ analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_
 
 io_lib = static_library('colony_io',
   'src/io/strbuf.c', 'src/io/ytree.c', 'src/io/units.c', 'src/io/scene_schema.c', 'src/io/scene_yaml.c',
-  'src/io/fsutil.c', 'src/io/result_h5.c', 'src/io/result_read.c',
-  dependencies : [core_dep, yaml_dep, hdf5_dep])
-io_dep = declare_dependency(link_with : io_lib, dependencies : [core_dep, yaml_dep, hdf5_dep])
+  'src/io/fsutil.c', 'src/io/result_h5.c', 'src/io/result_read.c', 'src/io/db.c', 'src/io/sweep.c', db_schema_c,
+  dependencies : [core_dep, yaml_dep, hdf5_dep, sqlite_dep])
+io_dep = declare_dependency(link_with : io_lib, dependencies : [core_dep, yaml_dep, hdf5_dep, sqlite_dep])
 
-runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', dependencies : [io_dep, effects_dep, analysis_dep])
+runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
+  dependencies : [io_dep, effects_dep, analysis_dep])
 runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, effects_dep, analysis_dep])
 
 colony = executable('colony',
   'src/cli/main.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
-  'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c',
+  'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
+  'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c',
   dependencies : runner_dep, install : true)
 
 subdir('tests')

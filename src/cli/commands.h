@@ -6,6 +6,11 @@ int cmd_schema(int argc, char **argv);
 int cmd_growth(int argc, char **argv);
 int cmd_inspect(int argc, char **argv);
 int cmd_theory(int argc, char **argv);
+int cmd_submit(int argc, char **argv);
+int cmd_run(int argc, char **argv);
+int cmd_status(int argc, char **argv);
+int cmd_query(int argc, char **argv);
+int cmd_aggregate(int argc, char **argv);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */
 struct cl_error;
 void cli_report(const struct cl_error *err);

@@ -11,6 +11,11 @@
 
 static const struct { const char *name; int (*fn)(int, char **); const char *summary; } COMMANDS[] = {
     {"simulate", cmd_simulate, "run one scene file and write its HDF5 result"},
+    {"submit", cmd_submit, "validate a sweep file and record its jobs in the database"},
+    {"run", cmd_run, "run the database's jobs with N workers, checkpointing, until none is left"},
+    {"status", cmd_status, "jobs by status per sweep, running jobs' progress, last errors, ETA"},
+    {"query", cmd_query, "run SQL on a read-only connection to the database"},
+    {"aggregate", cmd_aggregate, "ensemble statistics over the seeds of each parameter group"},
     {"inspect", cmd_inspect, "print a result file's analysed frames, per-slice tables and derived quantities"},
     {"theory", cmd_theory, "print the strain-element theory's predictions for a geometry"},
     {"schema", cmd_schema, "print the JSON Schema of scene files"},

@@ -5,6 +5,9 @@
 #include "../core/error.h"
 
 int cl_publish_file(const char *tmp, const char *final_path, cl_error *err);
+/* Copies src to dst (created or truncated) and fsyncs it. fault (tests):
+ * 1 = SIGKILL this process half-way, 2 = fail half-way as ENOSPC would. */
+int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err);
 /* mkdir -p; 0 when it exists or was made. */
 int cl_mkdir_p(const char *dir, cl_error *err);
 #endif

@@ -1,5 +1,8 @@
 #include "result_h5.h"
 #include "fsutil.h"
+#include "../core/sha256.h"
+#include <errno.h>
+#include <fcntl.h>
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
@@ -256,6 +259,13 @@ int cl_result_series(cl_result *r, const cl_sim *sim, cl_error *err)
     return 0;
 }
 
+void cl_result_series_data(const cl_result *r, const double **t, const double **n, size_t *len)
+{
+    *t = r->ts_t;
+    *n = r->ts_n;
+    *len = r->ts_len;
+}
+
 static int write_1d(hid_t loc, const char *name, hid_t type, hsize_t n, const void *data)
 {
     hid_t sp = H5Screate_simple(1, &n, NULL);
@@ -393,4 +403,234 @@ void cl_result_abort(cl_result *r)
     free(r->tmp);
     free(r->path);
     free(r);
+}
+
+/* ---- checkpoints ---- */
+
+static void close_handles(cl_result *r)
+{
+    for (int e = 0; e < r->nelem; e++) if (r->value[e] > 0) H5Dclose(r->value[e]);
+    if (r->step > 0) H5Dclose(r->step);
+    if (r->time > 0) H5Dclose(r->time);
+    if (r->file > 0) H5Fclose(r->file);
+    r->file = r->step = r->time = -1;
+    for (int e = 0; e < NELEM; e++) r->value[e] = -1;
+}
+
+static int open_handles(cl_result *r)
+{
+    r->file = H5Fopen(r->tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+    if (r->file < 0) return -1;
+    r->step = H5Dopen2(r->file, "/particles/cells/position/step", H5P_DEFAULT);
+    r->time = H5Dopen2(r->file, "/particles/cells/position/time", H5P_DEFAULT);
+    r->nelem = H5Lexists(r->file, "/particles/cells/virial", H5P_DEFAULT) > 0 ? NELEM : E_VIRIAL;
+    for (int e = 0; e < r->nelem; e++) {
+        char path[128];
+        snprintf(path, sizeof path, "/particles/cells/%s/value", ELEM[e].name);
+        r->value[e] = H5Dopen2(r->file, path, H5P_DEFAULT);
+        if (r->value[e] < 0) return -1;
+    }
+    if (r->step < 0 || r->time < 0) return -1;
+    hid_t sp = H5Dget_space(r->value[E_POSITION]);
+    hsize_t dims[3] = {0, 0, 0};
+    H5Sget_simple_extent_dims(sp, dims, NULL);
+    H5Sclose(sp);
+    r->frames = dims[0];
+    r->nmax = dims[1];
+    return 0;
+}
+
+int cl_file_sha256(const char *path, char hex[65], cl_error *err)
+{
+    int fd = open(path, O_RDONLY);
+    if (fd < 0) return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+    cl_sha256 h;
+    cl_sha256_init(&h);
+    char buf[1 << 16];
+    ssize_t k;
+    while ((k = read(fd, buf, sizeof buf)) > 0) cl_sha256_update(&h, buf, (size_t)k);
+    close(fd);
+    if (k < 0) return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot read: %s", strerror(errno));
+    unsigned char d[32];
+    cl_sha256_final(&h, d);
+    cl_sha256_hex(d, hex);
+    return 0;
+}
+
+static int put_array(hid_t g, const char *name, hid_t type, size_t n, int width, const void *data)
+{
+    hsize_t dims[2] = {(hsize_t)n, (hsize_t)width};
+    hid_t sp = H5Screate_simple(width > 1 ? 2 : 1, dims, NULL);
+    hid_t d = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int rc = d < 0 || (n > 0 && data && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
+    if (d >= 0) H5Dclose(d);
+    H5Sclose(sp);
+    return rc;
+}
+
+static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, size_t count, int *bad)
+{
+    void *buf = malloc(count ? count * elem_size : 1);
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    if (!buf || d < 0 || (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)) *bad = 1;
+    if (d >= 0) H5Dclose(d);
+    return buf;
+}
+
+static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
+{
+    hid_t g = group(file, "checkpoint");
+    if (g < 0) return -1;
+    int bad = 0;
+    unsigned long long u;
+#define PUTU(name, v) (u = (unsigned long long)(v), bad |= attr_num(g, name, H5T_NATIVE_ULLONG, &u, 1))
+#define PUTD(name, v) do { double d_ = (v); bad |= attr_num(g, name, H5T_NATIVE_DOUBLE, &d_, 1); } while (0)
+    PUTU("step", st->step); PUTU("next_id", st->next_id); PUTU("removed", st->removed); PUTU("divisions", st->divisions);
+    PUTU("cell_steps", st->cell_steps); PUTU("n", st->n); PUTU("nframes", st->nframes); PUTU("next_cov", (unsigned long long)st->next_cov);
+    PUTD("t", st->t); PUTD("wall_s", st->wall_s); PUTD("next_every", st->next_every); PUTD("next_frame", st->next_frame); PUTD("next_series", st->next_series);
+#undef PUTU
+#undef PUTD
+    bad |= attr_str(g, "key", st->key);
+    bad |= attr_str(g, "code_version", CL_VERSION);
+    bad |= put_array(g, "id", H5T_NATIVE_ULLONG, st->n, 1, st->id);
+    bad |= put_array(g, "parent", H5T_NATIVE_ULLONG, st->n, 1, st->parent);
+    const double *v3[] = {st->x, st->u, st->v, st->w, st->va, st->wa};
+    const char *n3[] = {"x", "u", "v", "w", "va", "wa"};
+    for (int k = 0; k < 6; k++) bad |= put_array(g, n3[k], H5T_NATIVE_DOUBLE, st->n, 3, v3[k]);
+    bad |= put_array(g, "l", H5T_NATIVE_DOUBLE, st->n, 1, st->l);
+    bad |= put_array(g, "g", H5T_NATIVE_DOUBLE, st->n, 1, st->g);
+    bad |= put_array(g, "birth", H5T_NATIVE_DOUBLE, st->n, 1, st->birth);
+    bad |= put_array(g, "f_time", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_time);
+    bad |= put_array(g, "f_coverage", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_coverage);
+    bad |= put_array(g, "f_rho_bulk", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_rho_bulk);
+    bad |= put_array(g, "f_n", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_n);
+    unsigned long long tl = r->ts_len;
+    bad |= attr_num(g, "series_len", H5T_NATIVE_ULLONG, &tl, 1);
+    bad |= put_array(g, "ts_step", H5T_NATIVE_LLONG, r->ts_len, 1, r->ts_step);
+    const double *ts[] = {r->ts_t, r->ts_n, r->ts_cov, r->ts_area, r->ts_removed};
+    const char *tn[] = {"ts_t", "ts_n", "ts_cov", "ts_area", "ts_removed"};
+    for (int k = 0; k < 5; k++) bad |= put_array(g, tn[k], H5T_NATIVE_DOUBLE, r->ts_len, 1, ts[k]);
+    H5Gclose(g);
+    return bad ? -1 : 0;
+}
+
+int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault, char sha256[65], cl_error *err)
+{
+    H5Fflush(r->file, H5F_SCOPE_GLOBAL);
+    close_handles(r);
+    char tmp[1200], prev[1200];
+    snprintf(tmp, sizeof tmp, "%s.tmp", ckpt_path);
+    snprintf(prev, sizeof prev, "%s.prev", ckpt_path);
+    int rc = cl_copy_file(r->tmp, tmp, fault, err);
+    if (!rc) {
+        hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+        if (f < 0 || write_state(f, r, st) != 0) rc = h5fail(err, tmp, "write the checkpoint state");
+        if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = h5fail(err, tmp, "close the checkpoint");
+        if (rc) unlink(tmp);
+    }
+    if (!rc) {
+        /* keep the previous checkpoint beside the new one */
+        if (access(ckpt_path, F_OK) == 0 && rename(ckpt_path, prev) != 0) rc = cl_fail_at(err, CL_EIO, prev, 0, 0, "cannot keep the previous checkpoint: %s", strerror(errno));
+        if (!rc) rc = cl_publish_file(tmp, ckpt_path, err);
+        if (!rc) rc = cl_file_sha256(ckpt_path, sha256, err);
+    }
+    if (open_handles(r) != 0) {
+        int r2 = h5fail(err, r->tmp, "reopen the working result file");
+        return rc ? rc : r2;
+    }
+    return rc;
+}
+
+static int get_attr(hid_t g, const char *name, hid_t type, void *out)
+{
+    if (H5Aexists(g, name) <= 0) return 1;
+    hid_t a = H5Aopen(g, name, H5P_DEFAULT);
+    if (a < 0) return 1;
+    int bad = H5Aread(a, type, out) < 0;
+    H5Aclose(a);
+    return bad;
+}
+
+int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err)
+{
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    memset(st, 0, sizeof *st);
+    cl_result *r = calloc(1, sizeof *r);
+    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
+    r->path = strdup(path);
+    size_t tl = strlen(path) + 32;
+    r->tmp = malloc(tl);
+    if (!r->path || !r->tmp) { free(r->path); free(r->tmp); free(r); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    snprintf(r->tmp, tl, "%s.tmp.%ld", path, (long)getpid());
+    r->file = r->step = r->time = -1;
+    int rc = cl_copy_file(ckpt_path, r->tmp, 0, err);
+    hid_t f = -1, g = -1;
+    int bad = 0;
+    if (!rc) {
+        f = H5Fopen(r->tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+        g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
+        if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
+    }
+    if (!rc) {
+        unsigned long long u = 0;
+        double d = 0;
+#define GETU(name, dst) (bad |= get_attr(g, name, H5T_NATIVE_ULLONG, &u), (dst) = u)
+#define GETD(name, dst) (bad |= get_attr(g, name, H5T_NATIVE_DOUBLE, &d), (dst) = d)
+        GETU("step", st->step); GETU("next_id", st->next_id); GETU("removed", st->removed); GETU("divisions", st->divisions);
+        GETU("cell_steps", st->cell_steps); GETU("n", st->n); GETU("nframes", st->nframes); GETU("next_cov", st->next_cov);
+        GETD("t", st->t); GETD("wall_s", st->wall_s); GETD("next_every", st->next_every); GETD("next_frame", st->next_frame); GETD("next_series", st->next_series);
+        size_t tsl = 0;
+        GETU("series_len", tsl);
+#undef GETU
+#undef GETD
+        char key[80] = "";
+        hid_t a = H5Aopen(g, "key", H5P_DEFAULT);
+        if (a >= 0) {
+            hid_t t = H5Aget_type(a);
+            if (H5Tget_size(t) < sizeof key) H5Aread(a, t, key);
+            H5Tclose(t);
+            H5Aclose(a);
+        }
+        snprintf(st->key, sizeof st->key, "%s", key);
+        size_t n = st->n;
+        st->id = get_array(g, "id", H5T_NATIVE_ULLONG, 8, n, &bad);
+        st->parent = get_array(g, "parent", H5T_NATIVE_ULLONG, 8, n, &bad);
+        double **v3[] = {&st->x, &st->u, &st->v, &st->w, &st->va, &st->wa};
+        const char *n3[] = {"x", "u", "v", "w", "va", "wa"};
+        for (int k = 0; k < 6; k++) *v3[k] = get_array(g, n3[k], H5T_NATIVE_DOUBLE, 8, 3 * n, &bad);
+        st->l = get_array(g, "l", H5T_NATIVE_DOUBLE, 8, n, &bad);
+        st->g = get_array(g, "g", H5T_NATIVE_DOUBLE, 8, n, &bad);
+        st->birth = get_array(g, "birth", H5T_NATIVE_DOUBLE, 8, n, &bad);
+        st->f_time = get_array(g, "f_time", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+        st->f_coverage = get_array(g, "f_coverage", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+        st->f_rho_bulk = get_array(g, "f_rho_bulk", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+        st->f_n = get_array(g, "f_n", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+        r->ts_len = r->ts_cap = tsl;
+        r->ts_step = get_array(g, "ts_step", H5T_NATIVE_LLONG, 8, tsl, &bad);
+        double **ts[] = {&r->ts_t, &r->ts_n, &r->ts_cov, &r->ts_area, &r->ts_removed};
+        const char *tn[] = {"ts_t", "ts_n", "ts_cov", "ts_area", "ts_removed"};
+        for (int k = 0; k < 5; k++) *ts[k] = get_array(g, tn[k], H5T_NATIVE_DOUBLE, 8, tsl, &bad);
+        if (bad) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
+    }
+    if (g >= 0) H5Gclose(g);
+    if (f >= 0) {
+        if (!rc) H5Ldelete(f, "checkpoint", H5P_DEFAULT); /* the working file is the result so far */
+        H5Fclose(f);
+    }
+    if (!rc && open_handles(r) != 0) rc = h5fail(err, r->tmp, "open the working result file");
+    if (rc) {
+        cl_ckpt_state_free(st);
+        cl_result_abort(r);
+        return rc;
+    }
+    *out = r;
+    return 0;
+}
+
+void cl_ckpt_state_free(cl_ckpt_state *st)
+{
+    free(st->id); free(st->parent); free(st->x); free(st->u); free(st->l); free(st->g); free(st->birth);
+    free(st->v); free(st->w); free(st->va); free(st->wa);
+    free(st->f_time); free(st->f_coverage); free(st->f_rho_bulk); free(st->f_n);
+    memset(st, 0, sizeof *st);
 }

@@ -32,6 +32,38 @@ int cl_result_series(cl_result *r, const cl_sim *sim, cl_error *err);
 int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err);
 /* A string attribute on an existing or new group. */
 int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value, cl_error *err);
+/* The state a checkpoint holds besides the result so far (which it copies):
+ * the cells, the counters, and the runner's analysis bookkeeping. */
+typedef struct {
+    uint64_t step, next_id, removed, divisions, cell_steps;
+    double t, wall_s;
+    size_t n;
+    uint64_t *id, *parent;
+    double *x, *u, *l, *g, *birth, *v, *w, *va, *wa;
+    int next_cov;                /* coverage targets already analysed */
+    double next_every, next_frame, next_series;
+    size_t nframes;              /* analysed frames, and their scalars: */
+    double *f_time, *f_coverage, *f_rho_bulk, *f_n;
+    char key[65];                /* the job's key: a checkpoint resumes only its own job */
+} cl_ckpt_state;
+
+/* Publishes a checkpoint at ckpt_path: closes the working file, copies it
+ * with the state added to ckpt_path.tmp, fsyncs, keeps the previous
+ * checkpoint as ckpt_path.prev, renames into place, fsyncs the directory,
+ * reopens the working file. Fills sha256 with the checksum of the published
+ * file. fault: for tests, 1 = die by SIGKILL half-way through the copy,
+ * 2 = fail as if the disk were full; 0 in normal use. */
+int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault, char sha256[65], cl_error *err);
+/* Starts a working result file from a checkpoint; fills *st (arrays
+ * malloc'd, free with cl_ckpt_state_free). */
+int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err);
+void cl_ckpt_state_free(cl_ckpt_state *st);
+/* SHA-256 of a file's bytes; 0 on success. */
+int cl_file_sha256(const char *path, char hex[65], cl_error *err);
+
+/* The time series so far (t and N), for fits. */
+void cl_result_series_data(const cl_result *r, const double **t, const double **n, size_t *len);
+
 /* Writes the digest and summary, closes, fsyncs and renames into place. */
 int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, double wall_s, cl_error *err);
 /* Removes the temporary file of an unfinished result. */

@@ -10,6 +10,24 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The initial keys each kind uses (the rest are refused, and left out of
+ * the canonical JSON). */
+static const char *const INITIAL_USES[] = {
+    [CL_INIT_SINGLE] = "kind position angle length",
+    [CL_INIT_LIST] = "kind cells",
+    [CL_INIT_RING] = "kind count radius length orientation",
+    [CL_INIT_RANDOM] = "kind count radius length",
+};
+
+static int initial_uses(int kind, const char *name)
+{
+    const char *u = INITIAL_USES[kind];
+    size_t l = strlen(name);
+    for (const char *p = strstr(u, name); p; p = strstr(p + 1, name))
+        if ((p == u || p[-1] == ' ') && (p[l] == ' ' || p[l] == 0)) return 1;
+    return 0;
+}
+
 /* Where each key was given, for errors found after decoding. */
 typedef struct { const cl_key *key; const cl_ynode *value; const char *file; int line, column; } seen_key;
 typedef struct {
@@ -372,20 +390,14 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
     /* initial */
     if (!seen(d, key_at("initial.length"))) sc->initial.length = sc->division.on ? 0.5 * (sc->division.length - d0) : 2.0 * d0;
     {
-        static const char *const used[] = {
-            [CL_INIT_SINGLE] = "position angle length",
-            [CL_INIT_LIST] = "cells",
-            [CL_INIT_RING] = "count radius length orientation",
-            [CL_INIT_RANDOM] = "count radius length",
-        };
+        const char *const *used = INITIAL_USES;
         static const char *const kinds[] = {"single", "list", "ring", "random"};
         for (const char *const *nm = (const char *const[]){"position", "angle", "length", "count", "radius", "orientation", "cells", NULL}; *nm; nm++) {
             char path[64];
             snprintf(path, sizeof path, "initial.%s", *nm);
             K = key_at(path);
-            const char *u = used[sc->initial.kind];
-            const char *hit = strstr(u, *nm);
-            if (seen(d, K) && !hit) return fail_key(d, K, root, "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm, kinds[sc->initial.kind], u);
+            if (seen(d, K) && !initial_uses(sc->initial.kind, *nm))
+                return fail_key(d, K, root, "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm, kinds[sc->initial.kind], used[sc->initial.kind] + 5);
         }
         int kind = sc->initial.kind;
         if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) && (!seen(d, key_at("initial.count")) || !seen(d, key_at("initial.radius"))))
@@ -503,13 +515,37 @@ static void enum_name(const char *choices, int idx, char *out, size_t size)
 
 static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl_scene *sc);
 
+/* The shortest decimal that reads back as the same double. */
+static void shortest(char *out, size_t size, double v)
+{
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(out, size, "%.*g", prec, v);
+        if (strtod(out, NULL) == v) return;
+    }
+}
+
+static const cl_key *initial_keys_table(void) { return key_at("initial")->sub; }
+
+/* A key with no default holding 0 was not given (0 is out of range for
+ * all of them, or means "never"). */
+static int unset_optional(const cl_key *k, const char *base)
+{
+    if (k->dflt) return 0;
+    const void *f = base + k->off;
+    if (k->type == CL_K_NUMBER || k->type == CL_K_QTY) return *(const double *)f == 0.0;
+    if (k->type == CL_K_INT) return k->size == 4 ? *(const int *)f == 0 : *(const long *)f == 0;
+    if (k->type == CL_K_VEC) { const double *v = f; return v[0] == 0 && v[1] == 0 && v[2] == 0; }
+    return 0;
+}
+
 static void json_map(cl_strbuf *b, const cl_key *table, const char *base, const cl_scene *sc)
 {
     cl_strbuf_add(b, "{");
     int first = 1;
     for (const cl_key *k = table; k->name; k++) {
         if (k->type == CL_K_MAP && k->off >= 0 && !*(const int *)(base + k->off)) continue;
-        if (k->type == CL_K_CELLS && sc->initial.kind != CL_INIT_LIST) continue;
+        if (table == initial_keys_table() && !initial_uses(sc->initial.kind, k->name)) continue;
+        if (k->type != CL_K_MAP && k->type != CL_K_CELLS && unset_optional(k, base)) continue;
         if (!first) cl_strbuf_add(b, ",");
         first = 0;
         json_str(b, k->name);
@@ -524,13 +560,19 @@ static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl
     const void *f = base + k->off;
     char tmp[64];
     switch (k->type) {
-    case CL_K_NUMBER: cl_strbuf_addf(b, "%.17g", *(const double *)f); break;
+    case CL_K_NUMBER: shortest(tmp, sizeof tmp, *(const double *)f); cl_strbuf_add(b, tmp); break;
     case CL_K_INT:
         if (k->size == 4) cl_strbuf_addf(b, "%d", *(const int *)f);
         else if (strcmp(k->name, "seed") == 0) cl_strbuf_addf(b, "%llu", (unsigned long long)*(const uint64_t *)f);
         else cl_strbuf_addf(b, "%ld", *(const long *)f);
         break;
-    case CL_K_QTY: snprintf(tmp, sizeof tmp, "%.17g %s", *(const double *)f, cl_dim_unit(k->dim)); json_str(b, tmp); break;
+    case CL_K_QTY: {
+        char num[40];
+        shortest(num, sizeof num, *(const double *)f);
+        snprintf(tmp, sizeof tmp, "%s %s", num, cl_dim_unit(k->dim));
+        json_str(b, tmp);
+        break;
+    }
     case CL_K_ENUM: enum_name(k->choices, *(const int *)f, tmp, sizeof tmp); json_str(b, tmp); break;
     case CL_K_BOOL: cl_strbuf_add(b, *(const int *)f ? "true" : "false"); break;
     case CL_K_STRING: json_str(b, (const char *)f); break;
@@ -538,7 +580,9 @@ static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl
         const double *v = f;
         cl_strbuf_add(b, "[");
         for (int i = 0; i < 3; i++) {
-            snprintf(tmp, sizeof tmp, "%.17g %s", v[i], cl_dim_unit(k->dim));
+            char num[40];
+            shortest(num, sizeof num, v[i]);
+            snprintf(tmp, sizeof tmp, "%s %s", num, cl_dim_unit(k->dim));
             if (i) cl_strbuf_add(b, ",");
             json_str(b, tmp);
         }
@@ -558,7 +602,11 @@ static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl
         const double *v = f;
         int cnt = *(const int *)(base + k->size);
         cl_strbuf_add(b, "[");
-        for (int i = 0; i < cnt; i++) cl_strbuf_addf(b, "%s%.17g", i ? "," : "", v[i]);
+        for (int i = 0; i < cnt; i++) {
+            char num[40];
+            shortest(num, sizeof num, v[i]);
+            cl_strbuf_addf(b, "%s%s", i ? "," : "", num);
+        }
         cl_strbuf_add(b, "]");
         break;
     }
@@ -576,6 +624,37 @@ static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl
         break;
     }
     }
+}
+
+int cl_scene_check_path(const char *path, char *hint, unsigned long size)
+{
+    const cl_key *table = cl_scene_keys;
+    char buf[256], where[256] = "the scene";
+    snprintf(buf, sizeof buf, "%s", path);
+    char *save = NULL;
+    hint[0] = 0;
+    for (char *tok = strtok_r(buf, ".", &save); tok; tok = strtok_r(NULL, ".", &save)) {
+        if (!table) { snprintf(hint, size, "%s takes no sub-keys", where); return -1; }
+        const cl_key *k = cl_key_find(table, tok);
+        if (!k) {
+            char s2[400];
+            suggest(table, tok, s2, sizeof s2);
+            snprintf(hint, size, "no key '%s' in %s: %s", tok, where, s2);
+            return -1;
+        }
+        snprintf(where, sizeof where, "%s", k->name);
+        table = k->type == CL_K_MAP ? k->sub : NULL;
+    }
+    return 0;
+}
+
+char *cl_scene_path_json(const cl_scene *sc, const char *path)
+{
+    const cl_key *k = key_at(path);
+    if (!k) return NULL;
+    cl_strbuf b = {0};
+    json_value(&b, k, (const char *)sc, sc);
+    return cl_strbuf_take(&b);
 }
 
 char *cl_scene_to_json(const cl_scene *sc)

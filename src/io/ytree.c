@@ -218,6 +218,85 @@ static void retarget(cl_ynode *n, const char *file)
     for (size_t k = 0; k < n->n; k++) retarget(n->items[k], file);
 }
 
+cl_ynode *cl_ynode_copy(const cl_ynode *n)
+{
+    if (!n) return NULL;
+    cl_ynode *c = calloc(1, sizeof *c);
+    if (!c) return NULL;
+    *c = *n;
+    c->text = NULL; c->keys = NULL; c->key_line = NULL; c->key_column = NULL; c->items = NULL; c->n = 0;
+    if (n->text && !(c->text = strdup(n->text))) { node_free(c); return NULL; }
+    for (size_t k = 0; k < n->n; k++) {
+        cl_ynode *child = cl_ynode_copy(n->items[k]);
+        char *key = n->kind == CL_Y_MAP ? strdup(n->keys[k]) : NULL;
+        if (!child || (n->kind == CL_Y_MAP && !key) || node_append(c, key, n->kind == CL_Y_MAP ? n->key_line[k] : 0, n->kind == CL_Y_MAP ? n->key_column[k] : 0, child) != 0) {
+            free(key); node_free(child); node_free(c);
+            return NULL;
+        }
+    }
+    return c;
+}
+
+void cl_ynode_free(cl_ynode *n) { node_free(n); }
+
+/* Puts val (owned) at the dotted path, creating maps on the way. */
+static int put_at_path(cl_ydoc *doc, const char *path, cl_ynode *val, cl_error *err)
+{
+    if (!doc->root) {
+        yaml_mark_t m = {0, 0, 0};
+        doc->root = node_new(CL_Y_MAP, doc->file, &m);
+        if (!doc->root) { node_free(val); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    }
+    cl_ynode *cur = doc->root;
+    char *p = strdup(path);
+    if (!p) { node_free(val); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    char *save = NULL;
+    char *tok = strtok_r(p, ".", &save);
+    int rc = 0;
+    while (tok) {
+        char *next = strtok_r(NULL, ".", &save);
+        if (cur->kind != CL_Y_MAP) {
+            rc = cl_fail_at(err, CL_EINPUT, val->file, val->line, val->column, "%s: '%s' is not a map in the scene", path, tok);
+            break;
+        }
+        size_t k;
+        for (k = 0; k < cur->n && strcmp(cur->keys[k], tok) != 0; k++) {}
+        if (!next) {
+            if (k < cur->n) {
+                node_free(cur->items[k]);
+                cur->items[k] = val;
+            } else {
+                char *key = strdup(tok);
+                if (!key || node_append(cur, key, val->line, val->column, val) != 0) { free(key); rc = cl_fail(err, CL_ENOMEM, "out of memory"); break; }
+            }
+            val = NULL;
+            break;
+        }
+        if (k == cur->n) {
+            yaml_mark_t m = {0, (size_t)(val->line > 0 ? val->line - 1 : 0), (size_t)(val->column > 0 ? val->column - 1 : 0)};
+            cl_ynode *child = node_new(CL_Y_MAP, val->file, &m);
+            char *key = strdup(tok);
+            if (!child || !key || node_append(cur, key, val->line, val->column, child) != 0) {
+                free(key); node_free(child);
+                rc = cl_fail(err, CL_ENOMEM, "out of memory");
+                break;
+            }
+        }
+        cur = cur->items[k];
+        tok = next;
+    }
+    free(p);
+    node_free(val);
+    return rc;
+}
+
+int cl_ydoc_set_node(cl_ydoc *doc, const char *path, const cl_ynode *value, cl_error *err)
+{
+    cl_ynode *val = cl_ynode_copy(value);
+    if (!val) return cl_fail(err, CL_ENOMEM, "out of memory");
+    return put_at_path(doc, path, val, err);
+}
+
 int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err)
 {
     if (!path[0]) return cl_fail_at(err, CL_EINPUT, "--set", 1, 1, "empty key path (expected key.path=value)");
@@ -241,50 +320,6 @@ int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err)
     doc->set_names[doc->nset] = vd.file;
     vd.file = NULL;
     retarget(val, doc->set_names[doc->nset++]);
-    if (!doc->root) {
-        yaml_mark_t m = {0, 0, 0};
-        doc->root = node_new(CL_Y_MAP, doc->file, &m);
-    }
-    cl_ynode *cur = doc->root;
-    char *p = strdup(path);
-    if (!p) { node_free(val); cl_ydoc_free(&vd); return cl_fail(err, CL_ENOMEM, "out of memory"); }
-    char *save = NULL;
-    char *tok = strtok_r(p, ".", &save);
-    rc = 0;
-    while (tok) {
-        char *next = strtok_r(NULL, ".", &save);
-        if (cur->kind != CL_Y_MAP) {
-            rc = cl_fail_at(err, CL_EINPUT, cur->file, cur->line, cur->column, "--set %s: '%s' is not a map", path, tok);
-            break;
-        }
-        size_t k;
-        for (k = 0; k < cur->n && strcmp(cur->keys[k], tok) != 0; k++) {}
-        if (!next) {
-            if (k < cur->n) {
-                node_free(cur->items[k]);
-                cur->items[k] = val;
-            } else {
-                char *key = strdup(tok);
-                if (!key || node_append(cur, key, cur->line, cur->column, val) != 0) { free(key); rc = cl_fail(err, CL_ENOMEM, "out of memory"); break; }
-            }
-            val = NULL;
-            break;
-        }
-        if (k == cur->n) {
-            yaml_mark_t m = {0, (size_t)(cur->line > 0 ? cur->line - 1 : 0), (size_t)(cur->column > 0 ? cur->column - 1 : 0)};
-            cl_ynode *child = node_new(CL_Y_MAP, doc->file, &m);
-            char *key = strdup(tok);
-            if (!child || !key || node_append(cur, key, cur->line, cur->column, child) != 0) {
-                free(key); node_free(child);
-                rc = cl_fail(err, CL_ENOMEM, "out of memory");
-                break;
-            }
-        }
-        cur = cur->items[k];
-        tok = next;
-    }
-    free(p);
-    node_free(val);
     cl_ydoc_free(&vd);
-    return rc;
+    return put_at_path(doc, path, val, err);
 }

@@ -38,4 +38,10 @@ cl_ynode *cl_ymap_get(const cl_ynode *map, const char *key);
 /* Parses `text` as a YAML value and puts it at the dotted path, creating
  * maps on the way: the `--set key.path=value` of the command line. */
 int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err);
+/* The same with a copy of a node from another tree (which must outlive doc:
+ * the copy keeps pointing at its file name, so errors point at it). */
+int cl_ydoc_set_node(cl_ydoc *doc, const char *path, const cl_ynode *value, cl_error *err);
+/* A deep copy of a tree, sharing file names with the original. */
+cl_ynode *cl_ynode_copy(const cl_ynode *n);
+void cl_ynode_free(cl_ynode *n);
 #endif

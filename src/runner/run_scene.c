@@ -46,23 +46,27 @@ static double eta_s(const cl_scene *sc, const cl_sim *s, double cov, double cov0
 }
 
 typedef struct {
-    cl_frame *frames;
+    cl_frame *frames;   /* only their scalars are kept once written */
     size_t n, cap;
-    double *ts_t, *ts_n;
-    size_t ts_len, ts_cap;
     int next_cov;
     double next_every;
 } analysis_state;
 
+static int frames_reserve(analysis_state *a, size_t n, cl_error *err)
+{
+    if (n <= a->cap) return 0;
+    size_t cap = a->cap ? 2 * a->cap : 16;
+    while (cap < n) cap *= 2;
+    cl_frame *f = realloc(a->frames, cap * sizeof *f);
+    if (!f) return cl_fail(err, CL_ENOMEM, "out of memory");
+    a->frames = f;
+    a->cap = cap;
+    return 0;
+}
+
 static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double target, int by_time, cl_error *err)
 {
-    if (a->n == a->cap) {
-        size_t cap = a->cap ? 2 * a->cap : 16;
-        cl_frame *f = realloc(a->frames, cap * sizeof *f);
-        if (!f) return cl_fail(err, CL_ENOMEM, "out of memory");
-        a->frames = f;
-        a->cap = cap;
-    }
+    if (frames_reserve(a, a->n + 1, err)) return CL_ENOMEM;
     cl_frame *f = &a->frames[a->n];
     if (cl_frame_compute(f, s, target, by_time) != 0) return cl_fail(err, CL_ENOMEM, "out of memory analysing a frame");
     a->n++;
@@ -75,23 +79,6 @@ static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double
     if (!rc) rc = cl_result_table(res, path, &slices, err);
     cl_frame_release_arrays(f);
     return rc;
-}
-
-static int series_point(analysis_state *a, const cl_sim *s)
-{
-    if (a->ts_len == a->ts_cap) {
-        size_t cap = a->ts_cap ? 2 * a->ts_cap : 1024;
-        double *t = realloc(a->ts_t, cap * sizeof *t);
-        if (!t) return -1;
-        a->ts_t = t;
-        double *n = realloc(a->ts_n, cap * sizeof *n);
-        if (!n) return -1;
-        a->ts_n = n;
-        a->ts_cap = cap;
-    }
-    a->ts_t[a->ts_len] = s->t;
-    a->ts_n[a->ts_len++] = (double)s->c.n;
-    return 0;
 }
 
 /* Frames due now: every coverage target reached, and the time cadence. */
@@ -121,7 +108,10 @@ static const char *observable_list(unsigned obs, char *buf, size_t size)
 static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, cl_run_summary *sum, cl_error *err)
 {
     cl_derived d;
-    cl_derived_compute(&d, sc, a->ts_t, a->ts_n, a->ts_len, a->frames, a->n);
+    const double *ts_t, *ts_n;
+    size_t ts_len;
+    cl_result_series_data(res, &ts_t, &ts_n, &ts_len);
+    cl_derived_compute(&d, sc, ts_t, ts_n, ts_len, a->frames, a->n);
     cl_table t = {.name = "analysis"};
     cl_table_attr(&t, "k_g", "1/h", d.k_g);
     cl_table_attr(&t, "rho_rate", "1/h", d.rho_rate);
@@ -138,6 +128,91 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     sum->k_g = d.k_g;
     sum->rho_rate = d.rho_rate;
     sum->gamma = d.gamma;
+    sum->rho_frames = d.rho_frames;
+    sum->k_g_paper = d.k_g_paper;
+    sum->k_g_euler_lotka = d.k_g_euler_lotka;
+    sum->density_strain = d.density_strain;
+    return rc;
+}
+
+static void progress_of(const cl_sim *s, double cov, double wall, cl_run_progress *p)
+{
+    p->step = s->step;
+    p->t = s->t;
+    p->coverage = cov;
+    p->cells = s->c.n;
+    p->wall_s = wall;
+}
+
+/* The runner's whole state, as a checkpoint stores it. */
+static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opts *o, double next_frame, double next_series,
+                     uint64_t cell_steps, double wall, cl_ckpt_state *st, double *fbuf)
+{
+    memset(st, 0, sizeof *st);
+    const cl_cells *c = &s->c;
+    st->step = s->step; st->t = s->t; st->next_id = s->next_id; st->removed = s->removed; st->divisions = s->divisions;
+    st->cell_steps = cell_steps; st->wall_s = wall; st->n = c->n;
+    st->id = c->id; st->parent = c->parent; st->x = c->x; st->u = c->u; st->l = c->l; st->g = c->g; st->birth = c->birth;
+    st->v = c->v; st->w = c->w; st->va = c->va; st->wa = c->wa;
+    st->next_cov = an->next_cov; st->next_every = an->next_every; st->next_frame = next_frame; st->next_series = next_series;
+    st->nframes = an->n;
+    st->f_time = fbuf; st->f_coverage = fbuf + an->n; st->f_rho_bulk = fbuf + 2 * an->n; st->f_n = fbuf + 3 * an->n;
+    for (size_t k = 0; k < an->n; k++) {
+        fbuf[k] = an->frames[k].time;
+        fbuf[an->n + k] = an->frames[k].coverage;
+        fbuf[2 * an->n + k] = an->frames[k].rho_bulk;
+        fbuf[3 * an->n + k] = (double)an->frames[k].n;
+    }
+    snprintf(st->key, sizeof st->key, "%s", o->key ? o->key : "");
+}
+
+static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_error *err)
+{
+    cl_cells *c = &s->c;
+    if (cl_cells_reserve(c, st->n + 64) != 0) return cl_fail(err, CL_ENOMEM, "out of memory");
+    c->n = st->n;
+    memcpy(c->id, st->id, st->n * sizeof *c->id);
+    memcpy(c->parent, st->parent, st->n * sizeof *c->parent);
+    memcpy(c->x, st->x, 3 * st->n * sizeof *c->x);
+    memcpy(c->u, st->u, 3 * st->n * sizeof *c->u);
+    memcpy(c->v, st->v, 3 * st->n * sizeof *c->v);
+    memcpy(c->w, st->w, 3 * st->n * sizeof *c->w);
+    memcpy(c->va, st->va, 3 * st->n * sizeof *c->va);
+    memcpy(c->wa, st->wa, 3 * st->n * sizeof *c->wa);
+    memcpy(c->l, st->l, st->n * sizeof *c->l);
+    memcpy(c->g, st->g, st->n * sizeof *c->g);
+    memcpy(c->birth, st->birth, st->n * sizeof *c->birth);
+    s->step = st->step; s->t = st->t; s->next_id = st->next_id; s->removed = st->removed; s->divisions = st->divisions;
+    an->next_cov = st->next_cov;
+    an->next_every = st->next_every;
+    if (frames_reserve(an, st->nframes, err)) return CL_ENOMEM;
+    for (size_t k = 0; k < st->nframes; k++) {
+        memset(&an->frames[k], 0, sizeof an->frames[k]);
+        an->frames[k].time = st->f_time[k];
+        an->frames[k].coverage = st->f_coverage[k];
+        an->frames[k].rho_bulk = st->f_rho_bulk[k];
+        an->frames[k].n = (size_t)st->f_n[k];
+    }
+    an->n = st->nframes;
+    return cl_sim_ready(s, err);
+}
+
+static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state *an, const cl_run_opts *o, double next_frame, double next_series,
+                          uint64_t cell_steps, double wall, double cov, int count, cl_error *err)
+{
+    cl_ckpt_state st;
+    double *fbuf = malloc((4 * an->n + 1) * sizeof *fbuf);
+    if (!fbuf) return cl_fail(err, CL_ENOMEM, "out of memory");
+    state_of(s, an, o, next_frame, next_series, cell_steps, wall, &st, fbuf);
+    int fault = count == o->fault_kill_at ? 1 : (count == o->fault_enospc_at ? 2 : 0);
+    char sha[65];
+    int rc = cl_result_checkpoint(res, &st, o->checkpoint, fault, sha, err);
+    free(fbuf);
+    if (!rc && o->on_checkpoint) {
+        cl_run_progress p;
+        progress_of(s, cov, wall, &p);
+        rc = o->on_checkpoint(o->ctx, o->checkpoint, sha, &p, err);
+    }
     return rc;
 }
 
@@ -149,17 +224,34 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
     int rc = cl_scene_compile(&s, sc, err);
     if (rc) return rc;
     cl_result *res = NULL;
+    double next_frame = 0.0, next_series = 0.0, wall_before = 0.0;
+    uint64_t cell_steps = 0;
     if (o->out_dir) {
         if ((rc = cl_mkdir_p(o->out_dir, err)) != 0) goto done;
         snprintf(sum->result, sizeof sum->result, "%s/result.h5", o->out_dir);
+    }
+    if (o->resume && o->checkpoint && o->out_dir) {
+        cl_ckpt_state st;
+        if ((rc = cl_result_resume(&res, sum->result, o->checkpoint, &st, err)) != 0) goto done;
+        if (o->key && strcmp(st.key, o->key) != 0)
+            rc = cl_fail_at(err, CL_EINPUT, o->checkpoint, 0, 0, "checkpoint belongs to job %.16s, not %.16s", st.key, o->key);
+        if (!rc) rc = restore(&s, &an, &st, err);
+        next_frame = st.next_frame;
+        next_series = st.next_series;
+        cell_steps = st.cell_steps;
+        wall_before = st.wall_s;
+        sum->resumed_at_step_valid = 1;
+        sum->resumed_at_step = st.step;
+        cl_ckpt_state_free(&st);
+        if (rc) goto done;
+    } else if (o->out_dir) {
         char *json = cl_scene_to_json(sc);
         rc = cl_result_open(&res, sum->result, &s, json, err);
         free(json);
         if (rc) goto done;
     }
-    double t0 = now_s(), last_draw = t0, cov0 = cl_sim_coverage(&s);
-    double next_frame = 0.0, next_series = 0.0;
-    uint64_t cell_steps = 0;
+    double t0 = now_s(), last_draw = t0, last_ckpt = t0, last_beat = t0, cov0 = cl_sim_coverage(&s);
+    uint64_t ckpt_step = s.step;
     double cov = cov0;
     for (;;) {
         int stop = reached_stop(sc, &s, cov);
@@ -171,7 +263,6 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
                 goto done;
             }
             if ((rc = cl_result_series(res, &s, err)) != 0) goto done;
-            if (series_point(&an, &s) != 0) { rc = cl_fail(err, CL_ENOMEM, "out of memory"); goto done; }
             while (next_series <= s.t * (1.0 + 1e-12)) next_series += sc->output.series_every;
         }
         if (res && (s.t >= next_frame * (1.0 - 1e-12) || stop)) {
@@ -184,18 +275,37 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
             sum->analysis_s += now_s() - ta;
         }
         if (stop) break;
+        /* a consistent point: everything due for this step is written */
+        int interrupted = o->stop && *o->stop;
+        if (res && o->checkpoint && (interrupted || (s.step & 255) == 0)) {
+            double t = now_s();
+            int due = interrupted || (o->ckpt_every_steps > 0 && s.step - ckpt_step >= (uint64_t)o->ckpt_every_steps) ||
+                      (o->ckpt_every_seconds > 0 && t - last_ckpt >= o->ckpt_every_seconds);
+            if (due && s.step != ckpt_step) {
+                if ((rc = checkpoint_now(res, &s, &an, o, next_frame, next_series, cell_steps, wall_before + t - t0, cov, ++sum->checkpoints, err)) != 0) goto done;
+                ckpt_step = s.step;
+                last_ckpt = now_s();
+            }
+            if (o->on_heartbeat && t - last_beat >= o->heartbeat_s) {
+                cl_run_progress p;
+                progress_of(&s, cov, wall_before + t - t0, &p);
+                if ((rc = o->on_heartbeat(o->ctx, &p, err)) != 0) goto done;
+                last_beat = t;
+            }
+        }
+        if (interrupted) { rc = cl_fail(err, CL_EINTR, "interrupted at step %llu (t = %g h)", (unsigned long long)s.step, s.t); goto done; }
         cell_steps += s.c.n;
         if ((rc = cl_sim_step(&s, err)) != 0) goto done;
         cov = cl_sim_coverage(&s);
         if (o->progress && (s.step & 255) == 0) {
             double t = now_s();
             if (t - last_draw > 0.25) {
-                double rate = (double)cell_steps / (t - t0);
+                double rate = (double)cell_steps / (t - t0 + wall_before);
                 double eta = eta_s(sc, &s, cov, cov0, rate);
                 char etab[32];
                 if (isfinite(eta)) snprintf(etab, sizeof etab, "%.0f s", eta); else snprintf(etab, sizeof etab, "?");
                 fprintf(stderr, "\r  t=%.3f h  cells=%zu  coverage=%.3f  steps/s=%.0f  cell-steps/s=%.3g  ETA %s   ",
-                        s.t, s.c.n, cov, (double)s.step / (t - t0), rate, etab);
+                        s.t, s.c.n, cov, (double)s.step / (t - t0 + wall_before), rate, etab);
                 fflush(stderr);
                 last_draw = t;
             }
@@ -205,7 +315,7 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
     unsigned char dg[32];
     cl_sim_digest(&s, dg);
     cl_sha256_hex(dg, sum->digest);
-    sum->wall_s = now_s() - t0;
+    sum->wall_s = wall_before + now_s() - t0;
     sum->t = s.t;
     sum->coverage = cov;
     sum->steps = s.step;
@@ -222,8 +332,6 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
 done:
     if (res) cl_result_abort(res);
     free(an.frames);
-    free(an.ts_t);
-    free(an.ts_n);
     cl_sim_free(&s);
     return rc;
 }

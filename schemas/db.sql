@@ -1,0 +1,96 @@
+-- colony's job database (SQLite). Version 1.
+-- This file is compiled into the program (src/io/db.c applies it to a new
+-- database and records PRAGMA user_version = 1); a database of a newer
+-- version is refused. Queries in the README rely on the jobs table's
+-- columns key, sweep, status, params, digest and error.
+
+CREATE TABLE sweeps (
+    name        TEXT PRIMARY KEY,
+    file        TEXT NOT NULL,          -- the sweep file it was submitted from
+    ckpt_every_steps INTEGER NOT NULL,  -- checkpoint every this many steps
+    ckpt_every_seconds REAL NOT NULL,   -- or this many wall-clock seconds, whichever comes first
+    created     TEXT NOT NULL           -- UTC, ISO 8601
+);
+
+CREATE TABLE jobs (
+    id          INTEGER PRIMARY KEY,
+    key         TEXT NOT NULL UNIQUE,   -- SHA-256 of the canonical scene JSON
+    sweep       TEXT NOT NULL REFERENCES sweeps(name),
+    status      TEXT NOT NULL DEFAULT 'pending'
+                CHECK (status IN ('pending', 'running', 'interrupted', 'done', 'failed')),
+    params      TEXT NOT NULL,          -- canonical JSON of the swept parameters (path -> value)
+    grp         TEXT NOT NULL,          -- canonical JSON of the swept parameters less the seed
+    seed        INTEGER NOT NULL,
+    scene       TEXT NOT NULL,          -- canonical JSON of the whole decoded scene
+    attempts    INTEGER NOT NULL DEFAULT 0,
+    lease_owner TEXT,                   -- host:pid of the worker running it
+    lease_expires REAL,                 -- unix time
+    step        INTEGER,                -- progress
+    sim_time    REAL,                   -- h
+    coverage    REAL,
+    cells       INTEGER,
+    wall_s      REAL,                   -- wall time spent on the job, all attempts
+    dir         TEXT NOT NULL,          -- the job's directory (checkpoints, result)
+    checkpoint  TEXT,                   -- path of the last good checkpoint
+    checkpoint_sha256 TEXT,
+    checkpoint_prev_sha256 TEXT,        -- of the one before, kept beside it
+    result      TEXT,                   -- path of result.h5 when done
+    digest      TEXT,                   -- SHA-256 of the final state
+    error       TEXT,                   -- why it failed (or was interrupted)
+    code_version TEXT,
+    created     TEXT NOT NULL,
+    started     TEXT,
+    finished    TEXT,
+    updated     TEXT
+);
+CREATE INDEX jobs_claim ON jobs(status, id);
+CREATE INDEX jobs_sweep ON jobs(sweep, grp);
+
+CREATE TABLE events (
+    id          INTEGER PRIMARY KEY,
+    job         INTEGER REFERENCES jobs(id),
+    time        TEXT NOT NULL,
+    kind        TEXT NOT NULL,          -- submitted, claimed, checkpoint, resumed, interrupted, done, failed, ...
+    message     TEXT
+);
+CREATE INDEX events_job ON events(job);
+
+CREATE TABLE summaries (                -- per-job derived quantities
+    job         INTEGER PRIMARY KEY REFERENCES jobs(id),
+    k_g         REAL,                   -- 1/h, fitted from ln N(t)
+    rho_rate    REAL,                   -- rho_dot/rho, 1/h
+    gamma       REAL,
+    density_strain REAL,
+    k_g_paper   REAL,
+    k_g_euler_lotka REAL,
+    cells       INTEGER,
+    sim_time    REAL,
+    steps       INTEGER,
+    wall_s      REAL
+);
+
+CREATE TABLE slice_stats (              -- per job, frame, slice and observable: the slice mean
+    job         INTEGER NOT NULL REFERENCES jobs(id),
+    frame       INTEGER NOT NULL,
+    target      REAL NOT NULL,          -- the frame's target coverage (or time)
+    slice       INTEGER NOT NULL,
+    coord       REAL NOT NULL,          -- theta (rad), r or x (um)
+    observable  TEXT NOT NULL,
+    n           REAL NOT NULL,          -- cells in the slice
+    value       REAL NOT NULL,
+    PRIMARY KEY (job, frame, slice, observable)
+);
+
+CREATE TABLE ensembles (                -- colony aggregate: over the seeds of a group
+    sweep       TEXT NOT NULL,
+    grp         TEXT NOT NULL,
+    target      REAL NOT NULL,
+    slice       INTEGER NOT NULL,
+    coord       REAL NOT NULL,
+    observable  TEXT NOT NULL,
+    seeds       INTEGER NOT NULL,       -- jobs (seeds) that contributed
+    mean        REAL NOT NULL,
+    std         REAL NOT NULL,
+    sem         REAL NOT NULL,
+    PRIMARY KEY (sweep, grp, target, slice, observable)
+);

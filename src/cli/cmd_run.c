@@ -1,0 +1,95 @@
+#include "commands.h"
+#include "../io/db.h"
+#include "../runner/worker.h"
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+/* Set by SIGINT/SIGTERM: the running job finishes its step, checkpoints,
+ * is marked interrupted, and the worker exits. */
+static volatile sig_atomic_t stop_requested;
+static void on_signal(int sig) { (void)sig; stop_requested = 1; }
+
+static void install(void (*handler)(int))
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+static int worker(const cl_worker_opts *o)
+{
+    cl_error err;
+    cl_error_clear(&err);
+    cl_worker_counts n;
+    int rc = cl_worker_run(o, &stop_requested, &n, &err);
+    if (rc) { cli_report(&err); return 1; }
+    if (!o->quiet) fprintf(stderr, "colony run: worker %ld: %zu done, %zu failed, %zu interrupted\n", (long)getpid(), n.done, n.failed, n.interrupted);
+    return n.interrupted > 0 ? 3 : 0;
+}
+
+int cmd_run(int argc, char **argv)
+{
+    cl_worker_opts o = {.lease_s = 60};
+    const char *dbflag = NULL, *ls = getenv("COLONY_LEASE_S");
+    if (ls && atof(ls) > 0) o.lease_s = atof(ls);
+    int nproc = 1;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: colony run [-j N] [--sweep NAME] [--limit K] [--retry-failed] [--db FILE] [--quiet]\n\n"
+                   "Starts N worker processes that claim jobs (pending, interrupted, or running with an expired lease),\n"
+                   "run them with periodic checkpoints (the sweep's checkpoint cadence), and record results and\n"
+                   "summaries; exits when no work is left. SIGINT/SIGTERM: the running jobs checkpoint and are marked\n"
+                   "interrupted; a later `colony run` resumes them. A killed worker's jobs are taken over when their\n"
+                   "lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n\n"
+                   "example:\n  colony run -j 2 --sweep demo\n");
+            return 0;
+        } else if (!strcmp(argv[i], "-j") && i + 1 < argc) nproc = atoi(argv[++i]);
+        else if (!strncmp(argv[i], "-j", 2) && argv[i][2]) nproc = atoi(argv[i] + 2);
+        else if (!strcmp(argv[i], "--sweep") && i + 1 < argc) o.sweep = argv[++i];
+        else if (!strcmp(argv[i], "--limit") && i + 1 < argc) o.limit = atol(argv[++i]);
+        else if (!strcmp(argv[i], "--retry-failed")) o.retry_failed = 1;
+        else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
+        else if (!strcmp(argv[i], "--quiet")) o.quiet = 1;
+        else { fprintf(stderr, "colony run: unexpected argument '%s' (see colony run --help)\n", argv[i]); return 2; }
+    }
+    if (nproc < 1 || nproc > 256) { fprintf(stderr, "colony run: -j takes 1 to 256\n"); return 2; }
+    o.db_path = cl_db_default_path(dbflag);
+    /* fail early and clearly on a bad database */
+    cl_db db;
+    cl_error err;
+    if (cl_db_open(&db, o.db_path, 0, 0, &err)) { cli_report(&err); return 1; }
+    cl_db_close(&db);
+    install(on_signal);
+    if (nproc == 1) return worker(&o);
+    pid_t kids[256];
+    for (int k = 0; k < nproc; k++) {
+        pid_t p = fork();
+        if (p < 0) { perror("colony run: fork"); nproc = k; break; }
+        if (p == 0) _exit(worker(&o));
+        kids[k] = p;
+    }
+    int worst = 0, forwarded = 0;
+    for (int done = 0; done < nproc;) {
+        int status;
+        pid_t p = waitpid(-1, &status, 0);
+        if (p < 0) {
+            if (errno == EINTR) {
+                if (stop_requested && !forwarded) { for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM); forwarded = 1; }
+                continue;
+            }
+            break;
+        }
+        done++;
+        int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+        if (code > worst) worst = code;
+    }
+    return worst;
+}

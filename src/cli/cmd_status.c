@@ -1,0 +1,71 @@
+#include "commands.h"
+#include "../io/db.h"
+#include <stdio.h>
+#include <string.h>
+
+int cmd_status(int argc, char **argv)
+{
+    const char *dbflag = NULL, *sweep = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: colony status [--sweep NAME] [--db FILE]\n\n"
+                   "Counts jobs by status per sweep, shows the progress of running jobs, the last error of failed or\n"
+                   "interrupted ones, and an estimate of the time left.\n\nexample:\n  colony status --sweep demo\n");
+            return 0;
+        } else if (!strcmp(argv[i], "--sweep") && i + 1 < argc) sweep = argv[++i];
+        else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
+        else { fprintf(stderr, "colony status: unexpected argument '%s'\n", argv[i]); return 2; }
+    }
+    cl_db db;
+    cl_error err;
+    if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
+    sqlite3_busy_timeout(db.h, db.busy_ms);
+    sqlite3_stmt *st;
+    const char *q = "SELECT sweep, count(*), sum(status = 'pending'), sum(status = 'running'), sum(status = 'interrupted'), "
+                    "sum(status = 'done'), sum(status = 'failed'), avg(CASE WHEN status = 'done' THEN wall_s END) "
+                    "FROM jobs WHERE (?1 IS NULL OR sweep = ?1) GROUP BY sweep ORDER BY sweep";
+    if (sqlite3_prepare_v2(db.h, q, -1, &st, NULL) != SQLITE_OK) { cl_db_fail(&db, sqlite3_errcode(db.h), "read the jobs", &err); cli_report(&err); cl_db_close(&db); return 1; }
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+    printf("%-20s %6s %8s %8s %11s %6s %7s %12s\n", "sweep", "jobs", "pending", "running", "interrupted", "done", "failed", "ETA");
+    int rows = 0;
+    while (sqlite3_step(st) == SQLITE_ROW) {
+        rows++;
+        int jobs = sqlite3_column_int(st, 1), pend = sqlite3_column_int(st, 2), run = sqlite3_column_int(st, 3), intr = sqlite3_column_int(st, 4);
+        int done = sqlite3_column_int(st, 5), fail = sqlite3_column_int(st, 6);
+        double mean = sqlite3_column_double(st, 7);
+        char eta[32] = "-";
+        int left = pend + run + intr;
+        if (left == 0) snprintf(eta, sizeof eta, "finished");
+        else if (done > 0 && mean > 0) snprintf(eta, sizeof eta, "~%.0f s", mean * left / (run > 0 ? run : 1));
+        printf("%-20s %6d %8d %8d %11d %6d %7d %12s\n", sqlite3_column_text(st, 0), jobs, pend, run, intr, done, fail, eta);
+    }
+    sqlite3_finalize(st);
+    if (rows == 0) printf("(no jobs%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
+    q = "SELECT key, sweep, step, sim_time, coverage, cells, lease_owner, lease_expires < (julianday('now') - 2440587.5) * 86400.0 FROM jobs "
+        "WHERE status = 'running' AND (?1 IS NULL OR sweep = ?1) ORDER BY id";
+    if (sqlite3_prepare_v2(db.h, q, -1, &st, NULL) == SQLITE_OK) {
+        if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+        int first = 1;
+        while (sqlite3_step(st) == SQLITE_ROW) {
+            if (first) printf("\nrunning:\n");
+            first = 0;
+            printf("  %.16s %-12s step %-9lld t = %-8.3g h coverage %-6.3f cells %-6d %s%s\n", sqlite3_column_text(st, 0), sqlite3_column_text(st, 1),
+                   sqlite3_column_int64(st, 2), sqlite3_column_double(st, 3), sqlite3_column_double(st, 4), sqlite3_column_int(st, 5),
+                   sqlite3_column_text(st, 6) ? (const char *)sqlite3_column_text(st, 6) : "", sqlite3_column_int(st, 7) ? " (lease expired: will be resumed)" : "");
+        }
+        sqlite3_finalize(st);
+    }
+    q = "SELECT key, sweep, status, error FROM jobs WHERE status IN ('failed', 'interrupted') AND error IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY updated DESC LIMIT 10";
+    if (sqlite3_prepare_v2(db.h, q, -1, &st, NULL) == SQLITE_OK) {
+        if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+        int first = 1;
+        while (sqlite3_step(st) == SQLITE_ROW) {
+            if (first) printf("\nlast errors:\n");
+            first = 0;
+            printf("  %.16s %-12s %-11s %s\n", sqlite3_column_text(st, 0), sqlite3_column_text(st, 1), sqlite3_column_text(st, 2), sqlite3_column_text(st, 3));
+        }
+        sqlite3_finalize(st);
+    }
+    cl_db_close(&db);
+    return 0;
+}

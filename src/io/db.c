@@ -1,0 +1,155 @@
+#include "db.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+extern const char cl_db_schema_sql[]; /* schemas/db.sql, embedded by the build */
+
+const char *cl_db_default_path(const char *flag)
+{
+    if (flag && flag[0]) return flag;
+    const char *env = getenv("COLONY_DB");
+    return env && env[0] ? env : "colony.db";
+}
+
+void cl_db_now(char out[32])
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    struct tm tm;
+    gmtime_r(&ts.tv_sec, &tm);
+    strftime(out, 32, "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
+double cl_db_unix_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int cl_db_fail(cl_db *db, int rc, const char *what, cl_error *err)
+{
+    if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED)
+        return cl_fail_at(err, CL_EIO, db->path, 0, 0,
+                          "database is locked: waited %d ms to %s (another colony command or an sqlite3 shell holds a write transaction; "
+                          "try again, or raise COLONY_BUSY_TIMEOUT_MS)",
+                          db->busy_ms, what);
+    return cl_fail_at(err, CL_EIO, db->path, 0, 0, "cannot %s: %s", what, db->h ? sqlite3_errmsg(db->h) : sqlite3_errstr(rc));
+}
+
+int cl_db_exec(cl_db *db, const char *sql, cl_error *err)
+{
+    char *msg = NULL;
+    int rc = sqlite3_exec(db->h, sql, NULL, NULL, &msg);
+    if (rc != SQLITE_OK) {
+        int r;
+        if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) r = cl_db_fail(db, rc, "write", err);
+        else r = cl_fail_at(err, CL_EIO, db->path, 0, 0, "SQL error: %s", msg ? msg : sqlite3_errstr(rc));
+        sqlite3_free(msg);
+        return r;
+    }
+    return 0;
+}
+
+int cl_db_begin(cl_db *db, cl_error *err) { return cl_db_exec(db, "BEGIN IMMEDIATE", err); }
+int cl_db_commit(cl_db *db, cl_error *err) { return cl_db_exec(db, "COMMIT", err); }
+void cl_db_rollback(cl_db *db) { sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL); }
+
+static int user_version(cl_db *db, int *v)
+{
+    sqlite3_stmt *st;
+    if (sqlite3_prepare_v2(db->h, "PRAGMA user_version", -1, &st, NULL) != SQLITE_OK) return -1;
+    int rc = sqlite3_step(st);
+    *v = rc == SQLITE_ROW ? sqlite3_column_int(st, 0) : 0;
+    sqlite3_finalize(st);
+    return rc == SQLITE_ROW ? 0 : rc;
+}
+
+/* Migrations from version k to k + 1, for k = 1 .. CL_DB_VERSION - 1 (none yet). */
+static const char *const MIGRATIONS[] = {NULL};
+
+int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)
+{
+    memset(db, 0, sizeof *db);
+    snprintf(db->path, sizeof db->path, "%s", path);
+    const char *env = getenv("COLONY_BUSY_TIMEOUT_MS");
+    db->busy_ms = env && atoi(env) >= 0 ? atoi(env) : 10000;
+    struct stat stt;
+    int exists = stat(path, &stt) == 0;
+    if (!exists && !create)
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0, "no such database (submit a sweep first: colony submit SWEEP.yaml, or give --db)");
+    int flags = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    int rc = sqlite3_open_v2(path, &db->h, flags, NULL);
+    if (rc != SQLITE_OK) { int r = cl_db_fail(db, rc, "open the database", err); cl_db_close(db); return r; }
+    sqlite3_busy_timeout(db->h, db->busy_ms);
+    sqlite3_extended_result_codes(db->h, 0);
+    int v = 0;
+    if ((rc = user_version(db, &v)) != 0) {
+        int r = rc == SQLITE_NOTADB ? cl_fail_at(err, CL_EINPUT, path, 0, 0, "not a colony database (not an SQLite file)") : cl_db_fail(db, rc, "read the schema version", err);
+        cl_db_close(db);
+        return r;
+    }
+    if (v > CL_DB_VERSION) {
+        cl_db_close(db);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "database schema version %d is newer than this colony understands (%d): use a newer colony, or another --db", v, CL_DB_VERSION);
+    }
+    if (readonly) {
+        if (v == 0) { cl_db_close(db); return cl_fail_at(err, CL_EINPUT, path, 0, 0, "not a colony database (no schema)"); }
+        return 0;
+    }
+    if ((rc = cl_db_exec(db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL", err)) != 0) { cl_db_close(db); return rc; }
+    if (v == CL_DB_VERSION) return 0;
+    /* create or migrate, in one transaction */
+    if ((rc = cl_db_begin(db, err)) != 0) { cl_db_close(db); return rc; }
+    if ((rc = user_version(db, &v)) == 0 && v == 0) {
+        /* a file that already holds tables but no version is not ours */
+        sqlite3_stmt *st;
+        int tables = 0;
+        if (sqlite3_prepare_v2(db->h, "SELECT count(*) FROM sqlite_master", -1, &st, NULL) == SQLITE_OK) {
+            if (sqlite3_step(st) == SQLITE_ROW) tables = sqlite3_column_int(st, 0);
+            sqlite3_finalize(st);
+        }
+        if (tables > 0) {
+            cl_db_rollback(db);
+            cl_db_close(db);
+            return cl_fail_at(err, CL_EINPUT, path, 0, 0, "not a colony database (it has tables but no colony schema version)");
+        }
+        rc = cl_db_exec(db, cl_db_schema_sql, err);
+        v = CL_DB_VERSION;
+    } else {
+        for (; rc == 0 && v < CL_DB_VERSION; v++)
+            if (MIGRATIONS[v - 1]) rc = cl_db_exec(db, MIGRATIONS[v - 1], err);
+    }
+    char sql[64];
+    snprintf(sql, sizeof sql, "PRAGMA user_version = %d", CL_DB_VERSION);
+    if (!rc) rc = cl_db_exec(db, sql, err);
+    if (!rc) rc = cl_db_commit(db, err);
+    if (rc) { cl_db_rollback(db); cl_db_close(db); }
+    return rc;
+}
+
+void cl_db_close(cl_db *db)
+{
+    if (db->h) sqlite3_close(db->h);
+    db->h = NULL;
+}
+
+int cl_db_event(cl_db *db, int64_t job, const char *kind, const char *message, cl_error *err)
+{
+    sqlite3_stmt *st;
+    char now[32];
+    cl_db_now(now);
+    int rc = sqlite3_prepare_v2(db->h, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, ?, ?)", -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "log an event", err);
+    if (job > 0) sqlite3_bind_int64(st, 1, job); else sqlite3_bind_null(st, 1);
+    sqlite3_bind_text(st, 2, now, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 3, kind, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 4, message ? message : "", -1, SQLITE_TRANSIENT);
+    rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    return rc == SQLITE_DONE ? 0 : cl_db_fail(db, rc, "log an event", err);
+}

@@ -1,0 +1,37 @@
+/* db.h: the job database (SQLite, schemas/db.sql).
+ * Opened in WAL mode with a busy timeout (COLONY_BUSY_TIMEOUT_MS, default
+ * 10 s); every transaction that may write starts with BEGIN IMMEDIATE, so
+ * writers queue at the start instead of failing half-way. A new database
+ * gets the schema and PRAGMA user_version; an older one is migrated; a newer
+ * one is refused. The default path is ./colony.db, or $COLONY_DB. */
+#ifndef CL_DB_H
+#define CL_DB_H
+#include "../core/error.h"
+#include <sqlite3.h>
+#include <stdint.h>
+
+#define CL_DB_VERSION 1
+
+typedef struct cl_db {
+    sqlite3 *h;
+    char path[1024];
+    int busy_ms;
+} cl_db;
+
+const char *cl_db_default_path(const char *flag);
+/* readonly: open with SQLITE_OPEN_READONLY (for colony query); create: make
+ * the file and schema when missing (submit does; others need an existing one). */
+int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err);
+void cl_db_close(cl_db *db);
+int cl_db_exec(cl_db *db, const char *sql, cl_error *err);
+int cl_db_begin(cl_db *db, cl_error *err);
+int cl_db_commit(cl_db *db, cl_error *err);
+void cl_db_rollback(cl_db *db);
+/* Fills err from the connection's last error, naming the database. */
+int cl_db_fail(cl_db *db, int rc, const char *what, cl_error *err);
+/* Appends to the event log (outside or inside a transaction). */
+int cl_db_event(cl_db *db, int64_t job, const char *kind, const char *message, cl_error *err);
+/* Current UTC time, ISO 8601, and unix seconds. */
+void cl_db_now(char out[32]);
+double cl_db_unix_now(void);
+#endif

@@ -1,0 +1,337 @@
+#include "sweep.h"
+#include "../core/sha256.h"
+#include "scene_yaml.h"
+#include "strbuf.h"
+#include <ctype.h>
+#include <libgen.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_AXES 32
+
+typedef struct {
+    const char *path;
+    const cl_ynode *key_node;     /* for errors: the axis' own node */
+    int key_line, key_column;
+    const char *file;
+    const cl_ynode **values;
+    size_t n;
+} axis;
+
+typedef struct {
+    axis ax[MAX_AXES];
+    int nax;
+    axis zip[MAX_AXES];
+    int nzip;
+    axis set[MAX_AXES];           /* fixed values: n = 1 */
+    int nset;
+} case_spec;
+
+typedef struct {
+    cl_sweep *sw;
+    cl_ydoc doc;                  /* the sweep file */
+    cl_ydoc base;                 /* the base scene */
+    cl_ynode **owned;             /* synthetic nodes (ranges) */
+    size_t nowned, capowned;
+    const cl_ynode **valbuf;      /* value arrays of axes */
+    cl_error *err;
+} loader;
+
+static int fail(loader *L, const char *file, int line, int col, const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+static int fail(loader *L, const char *file, int line, int col, const char *fmt, ...)
+{
+    char msg[700];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return cl_fail_at(L->err, CL_EINPUT, file, line, col, "%s", msg);
+}
+
+static cl_ynode *own(loader *L, cl_ynode *n)
+{
+    if (!n) return NULL;
+    if (L->nowned == L->capowned) {
+        size_t cap = L->capowned ? 2 * L->capowned : 64;
+        cl_ynode **o = realloc(L->owned, cap * sizeof *o);
+        if (!o) { cl_ynode_free(n); return NULL; }
+        L->owned = o;
+        L->capowned = cap;
+    }
+    L->owned[L->nowned++] = n;
+    return n;
+}
+
+/* An axis from `path: [values]` or `path: {from: a, to: b}`. */
+static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixed)
+{
+    const char *path = map->keys[i];
+    const cl_ynode *v = map->items[i];
+    a->path = path;
+    a->file = map->file;
+    a->key_line = map->key_line[i];
+    a->key_column = map->key_column[i];
+    a->key_node = v;
+    char hint[500];
+    if (cl_scene_check_path(path, hint, sizeof hint) != 0)
+        return fail(L, map->file, a->key_line, a->key_column, "unknown parameter path '%s' (%s)", path, hint);
+    if (fixed) {
+        a->values = malloc(sizeof *a->values);
+        if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+        a->values[0] = v;
+        a->n = 1;
+        return 0;
+    }
+    if (v->kind == CL_Y_SEQ) {
+        if (v->n == 0) return fail(L, map->file, a->key_line, a->key_column, "axis '%s' is empty (expected a list of values)", path);
+        a->values = malloc(v->n * sizeof *a->values);
+        if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+        for (size_t k = 0; k < v->n; k++) a->values[k] = v->items[k];
+        a->n = v->n;
+        return 0;
+    }
+    if (v->kind == CL_Y_MAP) {
+        const cl_ynode *from = cl_ymap_get(v, "from"), *to = cl_ymap_get(v, "to");
+        for (size_t k = 0; k < v->n; k++)
+            if (strcmp(v->keys[k], "from") && strcmp(v->keys[k], "to"))
+                return fail(L, v->file, v->key_line[k], v->key_column[k], "unknown key '%s' in a range (expected from and to)", v->keys[k]);
+        if (!from || !to) return fail(L, v->file, v->line, v->column, "a range needs from and to, such as {from: 1, to: 48}");
+        char *e1, *e2;
+        long a0 = from->kind == CL_Y_SCALAR ? strtol(from->text, &e1, 10) : 0, b0 = to->kind == CL_Y_SCALAR ? strtol(to->text, &e2, 10) : 0;
+        if (from->kind != CL_Y_SCALAR || *e1 || e1 == from->text) return fail(L, from->file, from->line, from->column, "from must be a whole number");
+        if (to->kind != CL_Y_SCALAR || *e2 || e2 == to->text) return fail(L, to->file, to->line, to->column, "to must be a whole number");
+        if (b0 < a0) return fail(L, to->file, to->line, to->column, "axis '%s' is empty: to (%ld) is below from (%ld)", path, b0, a0);
+        if (b0 - a0 >= 1000000) return fail(L, to->file, to->line, to->column, "a range of %ld values is too long", b0 - a0 + 1);
+        a->n = (size_t)(b0 - a0 + 1);
+        a->values = malloc(a->n * sizeof *a->values);
+        if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+        for (long x = a0; x <= b0; x++) {
+            cl_ynode *n = cl_ynode_copy(from);
+            if (!n || !own(L, n)) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+            free(n->text);
+            n->text = malloc(32);
+            if (!n->text) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+            snprintf(n->text, 32, "%ld", x);
+            a->values[x - a0] = n;
+        }
+        return 0;
+    }
+    return fail(L, map->file, a->key_line, a->key_column, "axis '%s' must be a list of values or a range {from, to}", path);
+}
+
+static int read_axes(loader *L, const cl_ynode *n, axis *out, int *count, int fixed, const char *what)
+{
+    if (!n) return 0;
+    if (n->kind != CL_Y_MAP) return fail(L, n->file, n->line, n->column, "%s must be a map of parameter paths", what);
+    for (size_t i = 0; i < n->n; i++) {
+        if (*count == MAX_AXES) return fail(L, n->file, n->key_line[i], n->key_column[i], "too many parameters in %s (at most %d)", what, MAX_AXES);
+        int rc = read_axis(L, n, i, &out[*count], fixed);
+        (*count)++;
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+static void free_case(case_spec *c)
+{
+    for (int i = 0; i < c->nax; i++) free(c->ax[i].values);
+    for (int i = 0; i < c->nzip; i++) free(c->zip[i].values);
+    for (int i = 0; i < c->nset; i++) free(c->set[i].values);
+}
+
+typedef struct { const char *path; const cl_ynode *value; } assignment;
+
+static int by_path(const void *a, const void *b) { return strcmp(((const assignment *)a)->path, ((const assignment *)b)->path); }
+
+static int add_job(loader *L, assignment *as, int nas)
+{
+    cl_sweep *sw = L->sw;
+    cl_ydoc d = {0};
+    d.file = L->base.file;
+    d.root = cl_ynode_copy(L->base.root);
+    if (L->base.root && !d.root) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    int rc = 0;
+    for (int i = 0; i < nas && !rc; i++) rc = cl_ydoc_set_node(&d, as[i].path, as[i].value, L->err);
+    cl_scene sc;
+    if (!rc) rc = cl_scene_decode(&sc, &d, L->err);
+    d.file = NULL; /* owned by the base */
+    cl_ydoc_free(&d);
+    if (rc) return rc;
+    qsort(as, (size_t)nas, sizeof *as, by_path);
+    cl_strbuf p = {0}, g = {0};
+    cl_strbuf_add(&p, "{");
+    cl_strbuf_add(&g, "{");
+    int gfirst = 1;
+    for (int i = 0; i < nas; i++) {
+        if (i > 0 && !strcmp(as[i].path, as[i - 1].path)) continue;
+        char *v = cl_scene_path_json(&sc, as[i].path);
+        cl_strbuf_addf(&p, "%s\"%s\":%s", i ? "," : "", as[i].path, v ? v : "null");
+        if (strcmp(as[i].path, "seed") != 0) {
+            cl_strbuf_addf(&g, "%s\"%s\":%s", gfirst ? "" : ",", as[i].path, v ? v : "null");
+            gfirst = 0;
+        }
+        free(v);
+    }
+    cl_strbuf_add(&p, "}");
+    cl_strbuf_add(&g, "}");
+    cl_job_spec js = {.params = cl_strbuf_take(&p), .grp = cl_strbuf_take(&g), .scene = cl_scene_to_json(&sc), .seed = sc.seed};
+    cl_scene_free(&sc);
+    if (!js.params || !js.grp || !js.scene) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+    unsigned char dg[32];
+    cl_sha256 h;
+    cl_sha256_init(&h);
+    cl_sha256_update(&h, js.scene, strlen(js.scene));
+    cl_sha256_final(&h, dg);
+    cl_sha256_hex(dg, js.key);
+    /* the same job twice in one sweep (overlapping cases) counts once */
+    for (size_t k = 0; k < sw->njobs; k++)
+        if (!strcmp(sw->jobs[k].key, js.key)) { free(js.params); free(js.grp); free(js.scene); return 0; }
+    cl_job_spec *jobs = realloc(sw->jobs, (sw->njobs + 1) * sizeof *jobs);
+    if (!jobs) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+    sw->jobs = jobs;
+    sw->jobs[sw->njobs++] = js;
+    return 0;
+}
+
+/* Expands one case: set values, the product of all axes, times the zip. */
+static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
+{
+    const axis *ax[2 * MAX_AXES], *zp[2 * MAX_AXES];
+    int nax = 0, nzip = 0;
+    for (int i = 0; i < top->nax; i++) ax[nax++] = &top->ax[i];
+    for (int i = 0; cs && i < cs->nax; i++) ax[nax++] = &cs->ax[i];
+    for (int i = 0; i < top->nzip; i++) zp[nzip++] = &top->zip[i];
+    for (int i = 0; cs && i < cs->nzip; i++) zp[nzip++] = &cs->zip[i];
+    size_t zlen = nzip ? zp[0]->n : 1;
+    for (int i = 1; i < nzip; i++)
+        if (zp[i]->n != zlen)
+            return fail(L, zp[i]->file, zp[i]->key_line, zp[i]->key_column, "zipped axis '%s' has %zu values, but '%s' has %zu (zipped axes need equal lengths)",
+                        zp[i]->path, zp[i]->n, zp[0]->path, zlen);
+    size_t idx[2 * MAX_AXES] = {0};
+    assignment as[5 * MAX_AXES];
+    for (;;) {
+        for (size_t z = 0; z < zlen; z++) {
+            int nas = 0;
+            for (int i = 0; i < top->nset; i++) as[nas++] = (assignment){top->set[i].path, top->set[i].values[0]};
+            for (int i = 0; cs && i < cs->nset; i++) as[nas++] = (assignment){cs->set[i].path, cs->set[i].values[0]};
+            for (int i = 0; i < nzip; i++) as[nas++] = (assignment){zp[i]->path, zp[i]->values[z]};
+            for (int i = 0; i < nax; i++) as[nas++] = (assignment){ax[i]->path, ax[i]->values[idx[i]]};
+            /* a later assignment of the same path wins: keep the last of each */
+            assignment uniq[5 * MAX_AXES];
+            int nu = 0;
+            for (int i = nas - 1; i >= 0; i--) {
+                int dup = 0;
+                for (int k = 0; k < nu; k++) dup |= !strcmp(uniq[k].path, as[i].path);
+                if (!dup) uniq[nu++] = as[i];
+            }
+            int rc = add_job(L, uniq, nu);
+            if (rc) return rc;
+        }
+        int k = nax - 1;
+        while (k >= 0 && ++idx[k] == ax[k]->n) idx[k--] = 0;
+        if (k < 0) break;
+    }
+    return 0;
+}
+
+static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
+{
+    static const char *const top_keys[] = {"sweep", "scene", "checkpoint", "axes", "zip", "cases", "set", NULL};
+    static const char *const case_keys[] = {"set", "axes", "zip", NULL};
+    const char *const *keys = top ? top_keys : case_keys;
+    if (n->kind != CL_Y_MAP) return fail(L, n->file, n->line, n->column, "%s must be a map", top ? "a sweep" : "a case");
+    for (size_t i = 0; i < n->n; i++) {
+        int ok = 0;
+        for (const char *const *k = keys; *k; k++) ok |= !strcmp(*k, n->keys[i]);
+        if (!ok) {
+            char list[200] = "";
+            for (const char *const *k = keys; *k; k++) { strcat(list, " "); strcat(list, *k); }
+            return fail(L, n->file, n->key_line[i], n->key_column[i], "unknown key '%s' in %s (expected one of:%s)", n->keys[i], top ? "the sweep" : "a case", list);
+        }
+    }
+    int rc = read_axes(L, cl_ymap_get(n, "set"), c->set, &c->nset, 1, "set");
+    if (!rc) rc = read_axes(L, cl_ymap_get(n, "axes"), c->ax, &c->nax, 0, "axes");
+    if (!rc) rc = read_axes(L, cl_ymap_get(n, "zip"), c->zip, &c->nzip, 0, "zip");
+    return rc;
+}
+
+int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
+{
+    memset(sw, 0, sizeof *sw);
+    snprintf(sw->file, sizeof sw->file, "%s", path);
+    sw->ckpt_steps = 100000;
+    sw->ckpt_seconds = 60.0;
+    loader L = {.sw = sw, .err = err};
+    int rc = cl_ydoc_load_file(&L.doc, path, err);
+    if (rc) return rc;
+    const cl_ynode *root = L.doc.root;
+    case_spec top = {0};
+    if (!root) { rc = cl_fail_at(err, CL_EINPUT, path, 1, 1, "empty sweep (expected keys sweep, scene, axes)"); goto out; }
+    if ((rc = read_case(&L, root, &top, 1)) != 0) goto out;
+    const cl_ynode *name = cl_ymap_get(root, "sweep"), *scene = cl_ymap_get(root, "scene"), *ck = cl_ymap_get(root, "checkpoint");
+    if (!name || name->kind != CL_Y_SCALAR || !name->text[0]) { rc = fail(&L, path, name ? name->line : root->line, name ? name->column : root->column, "the sweep needs a name: sweep: NAME"); goto out; }
+    for (const char *c = name->text; *c; c++)
+        if (!isalnum((unsigned char)*c) && *c != '-' && *c != '_' && *c != '.') { rc = fail(&L, path, name->line, name->column, "sweep name '%s' may hold letters, digits, '-', '_' and '.' only", name->text); goto out; }
+    snprintf(sw->name, sizeof sw->name, "%s", name->text);
+    if (!scene) { rc = fail(&L, path, root->line, root->column, "missing key 'scene' (a scene file's path, or an inline scene)"); goto out; }
+    if (scene->kind == CL_Y_SCALAR) {
+        char dirbuf[1024], full[2100];
+        snprintf(dirbuf, sizeof dirbuf, "%s", path);
+        if (scene->text[0] == '/') snprintf(full, sizeof full, "%s", scene->text);
+        else snprintf(full, sizeof full, "%s/%s", dirname(dirbuf), scene->text);
+        cl_error e2;
+        if (cl_ydoc_load_file(&L.base, full, &e2) != 0) {
+            if (e2.line > 0) *err = e2, rc = e2.code;
+            else rc = fail(&L, path, scene->line, scene->column, "cannot read the scene '%s' (%s)", full, e2.msg);
+            goto out;
+        }
+    } else if (scene->kind == CL_Y_MAP) {
+        L.base.file = strdup(path);
+        L.base.root = cl_ynode_copy(scene);
+        if (!L.base.file || !L.base.root) { rc = cl_fail(err, CL_ENOMEM, "out of memory"); goto out; }
+    } else { rc = fail(&L, path, scene->line, scene->column, "scene must be a path or a map"); goto out; }
+    if (ck) {
+        if (ck->kind != CL_Y_MAP) { rc = fail(&L, path, ck->line, ck->column, "checkpoint must be a map {every_steps: K, every_seconds: W}"); goto out; }
+        for (size_t i = 0; i < ck->n; i++) {
+            const cl_ynode *v = ck->items[i];
+            char *end;
+            double x = v->kind == CL_Y_SCALAR ? strtod(v->text, &end) : -1;
+            int bad = v->kind != CL_Y_SCALAR || *end || end == v->text || !(x > 0);
+            if (!strcmp(ck->keys[i], "every_steps") && !bad && x == (double)(long)x) sw->ckpt_steps = (long)x;
+            else if (!strcmp(ck->keys[i], "every_seconds") && !bad) sw->ckpt_seconds = x;
+            else if (strcmp(ck->keys[i], "every_steps") && strcmp(ck->keys[i], "every_seconds")) {
+                rc = fail(&L, path, ck->key_line[i], ck->key_column[i], "unknown key '%s' in checkpoint (expected every_steps, every_seconds)", ck->keys[i]);
+                goto out;
+            } else { rc = fail(&L, path, v->line, v->column, "checkpoint.%s must be a positive %s", ck->keys[i], strcmp(ck->keys[i], "every_steps") ? "number of seconds" : "whole number"); goto out; }
+        }
+    }
+    const cl_ynode *cases = cl_ymap_get(root, "cases");
+    if (cases) {
+        if (cases->kind != CL_Y_SEQ || cases->n == 0) { rc = fail(&L, path, cases->line, cases->column, "cases must be a non-empty list of {set, axes, zip}"); goto out; }
+        for (size_t i = 0; i < cases->n && !rc; i++) {
+            case_spec cs = {0};
+            rc = read_case(&L, cases->items[i], &cs, 0);
+            if (!rc) rc = expand_case(&L, &top, &cs);
+            free_case(&cs);
+        }
+    } else {
+        rc = expand_case(&L, &top, NULL);
+    }
+out:
+    free_case(&top);
+    for (size_t i = 0; i < L.nowned; i++) cl_ynode_free(L.owned[i]);
+    free(L.owned);
+    cl_ydoc_free(&L.base);
+    cl_ydoc_free(&L.doc);
+    if (rc) cl_sweep_free(sw);
+    return rc;
+}
+
+void cl_sweep_free(cl_sweep *sw)
+{
+    for (size_t i = 0; i < sw->njobs; i++) { free(sw->jobs[i].params); free(sw->jobs[i].grp); free(sw->jobs[i].scene); }
+    free(sw->jobs);
+    sw->jobs = NULL;
+    sw->njobs = 0;
+}

@@ -1,0 +1,46 @@
+/* sweep.h: sweep files: a base scene and the parameters to vary.
+ *
+ *   sweep: demo                     # name
+ *   scene: scenes/demo.yaml         # base scene: a path (relative to this file) or an inline map
+ *   checkpoint: {every_steps: 100000, every_seconds: 60}
+ *   axes:                           # cartesian product, last axis fastest
+ *     effects.division.length: [4 um, 6 um]
+ *     seed: {from: 1, to: 3}        # integer range, inclusive
+ *   zip:                            # advance together (equal lengths), times the axes
+ *     surface.radius: [12 um, 14 um]
+ *     stop.coverage: [0.9, 1.0]
+ *   cases:                          # the sweep is the union of its cases
+ *     - {set: {effects.division.length: 6 um}, axes: {seed: {from: 1, to: 48}}}
+ *     - {set: {effects.division.length: 3 um}, axes: {seed: {from: 1, to: 12}}}
+ *
+ * Expansion is deterministic. Every job's scene is decoded and validated
+ * (errors point at the sweep file's line and column where the value came
+ * from); its key is the SHA-256 of its canonical scene JSON, so the same
+ * parameters always give the same key whatever their spelling. */
+#ifndef CL_SWEEP_H
+#define CL_SWEEP_H
+#include "../core/error.h"
+#include "ytree.h"
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct {
+    char key[65];
+    char *params;    /* canonical JSON {"path": value, ...}, paths sorted */
+    char *grp;       /* the same without "seed" */
+    char *scene;     /* canonical JSON of the decoded scene */
+    uint64_t seed;
+} cl_job_spec;
+
+typedef struct {
+    char name[128];
+    char file[1024];
+    long ckpt_steps;
+    double ckpt_seconds;
+    cl_job_spec *jobs;
+    size_t njobs;
+} cl_sweep;
+
+int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err);
+void cl_sweep_free(cl_sweep *sw);
+#endif

@@ -1,0 +1,18 @@
+/* aggregate.h: ensemble statistics over the seeds of each parameter group.
+ * Jobs of a sweep are grouped by their swept parameters less the seed
+ * (jobs.grp); for every group, frame target, slice and observable, the
+ * done jobs' slice means are combined with Welford's method into n, mean,
+ * standard deviation and standard error (table ensembles, replaced for the
+ * sweep in one transaction). A slice where a job had no cells adds nothing,
+ * except to rho_local, whose value 0 there is a measurement. Works on a
+ * partly finished sweep: each group says how many seeds it holds. */
+#ifndef CL_AGGREGATE_H
+#define CL_AGGREGATE_H
+#include "../io/db.h"
+#include <stdio.h>
+
+typedef struct { size_t groups, jobs_done, jobs_total, rows; } cl_aggregate_counts;
+
+/* csv: when not NULL, the ensemble rows are also written there. */
+int cl_aggregate(cl_db *db, const char *sweep, FILE *csv, FILE *report, cl_aggregate_counts *counts, cl_error *err);
+#endif

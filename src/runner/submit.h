@@ -1,0 +1,14 @@
+/* submit.h: recording a sweep's jobs in the database, in one transaction. */
+#ifndef CL_SUBMIT_H
+#define CL_SUBMIT_H
+#include "../io/db.h"
+#include "../io/sweep.h"
+
+typedef struct { size_t added, existing; } cl_submit_counts;
+
+/* Jobs whose key is already in the database are left as they are. With
+ * dry_run nothing is written. runs_dir: where job directories go. */
+int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, int verbose, cl_submit_counts *counts, cl_error *err);
+/* The directory for job directories next to a database: <db dir>/runs. */
+void cl_runs_dir(const char *db_path, char *out, size_t size);
+#endif

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# Exact resume: a job stopped by SIGTERM, and another by SIGKILL, at several
+# points (including in the middle of a checkpoint write, and a disk that
+# fills during one), then resumed, ends with the same final-state digest as
+# the same job run uninterrupted. A corrupted checkpoint falls back to the
+# previous one.
+set -u
+colony=$1 root=$2
+tmp=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+fail=0
+check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+export COLONY_LEASE_S=1
+sweep=$root/tests/sweeps/resume.yaml
+q() { "$colony" query --db "$1" --format csv "$2" | tail -n +2; }
+
+# the reference: uninterrupted
+"$colony" submit "$sweep" --db "$tmp/ref.db" >/dev/null
+"$colony" run --db "$tmp/ref.db" --quiet || { echo "reference run failed"; exit 1; }
+ref=$(q "$tmp/ref.db" "SELECT digest FROM jobs")
+check '[ ${#ref} -eq 64 ]' "reference digest: $ref"
+# the same scene through colony simulate gives the same digest
+sim=$("$colony" simulate "$root/jobs/scenes/demo.yaml" --set stop.coverage=0.6 --no-output --quiet | sed 's/.*digest=//')
+check '[ "$sim" = "$ref" ]' "simulate and run agree: $sim vs $ref"
+
+finish() { # db: run until done (resuming), at most 6 times
+  for i in 1 2 3 4 5 6; do
+    st=$(q "$1" "SELECT status FROM jobs")
+    [ "$st" = done ] && return 0
+    sleep 1.1 # let a dead worker's lease expire
+    "$colony" run --db "$1" --quiet
+  done
+}
+
+n=0
+for sig in TERM KILL; do
+  for delay in 0.3 0.7 1.2; do
+    n=$((n + 1)); db=$tmp/s$n.db
+    "$colony" submit "$sweep" --db "$db" >/dev/null
+    "$colony" run --db "$db" --quiet & pid=$!
+    sleep $delay
+    kill -$sig $pid 2>/dev/null
+    wait $pid 2>/dev/null
+    st=$(q "$db" "SELECT status FROM jobs")
+    if [ "$sig" = TERM ]; then
+      check '[ "$st" = interrupted ] || [ "$st" = done ]' "SIGTERM after ${delay}s leaves the job interrupted (got $st)"
+      [ "$st" = interrupted ] && check '[ -n "$(q "$db" "SELECT checkpoint FROM jobs")" ]' "SIGTERM writes a checkpoint"
+    fi
+    finish "$db"
+    d=$(q "$db" "SELECT digest FROM jobs")
+    check '[ "$d" = "$ref" ]' "SIG$sig after ${delay}s, resumed: digest $d vs $ref"
+    resumed=$(q "$db" "SELECT count(*) FROM events WHERE kind = 'resumed'")
+    [ "$st" != done ] && check '[ "$resumed" -ge 1 ] || [ "$sig" = KILL ]' "resume logged (SIG$sig after ${delay}s)"
+  done
+done
+
+# killed in the middle of writing checkpoint 3: the previous one is intact
+db=$tmp/k.db
+"$colony" submit "$sweep" --db "$db" >/dev/null
+( COLONY_FAULT=ckpt-kill=3 "$colony" run --db "$db" --quiet 2>/dev/null ) 2>/dev/null
+check '[ "$(q "$db" "SELECT status FROM jobs")" = running ]' "killed during a checkpoint write: job still marked running"
+check 'ls "$(q "$db" "SELECT dir FROM jobs")"/checkpoint.h5.tmp >/dev/null 2>&1' "the half-written checkpoint is left as .tmp"
+finish "$db"
+check '[ "$(q "$db" "SELECT digest FROM jobs")" = "$ref" ]' "killed during a checkpoint write, resumed: same digest"
+check '[ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'resumed'"'"'")" -ge 1 ]' "resumed from the previous checkpoint"
+
+# the disk fills during checkpoint 2: the job is interrupted, resumable
+db=$tmp/f.db
+"$colony" submit "$sweep" --db "$db" >/dev/null
+COLONY_FAULT=ckpt-enospc=2 "$colony" run --db "$db" --quiet 2>/dev/null
+check '[ "$(q "$db" "SELECT status FROM jobs")" = interrupted ]' "disk full: job interrupted"
+check 'q "$db" "SELECT error FROM jobs" | grep -q "No space left"' "disk full: the error says so: $(q "$db" "SELECT error FROM jobs")"
+finish "$db"
+check '[ "$(q "$db" "SELECT digest FROM jobs")" = "$ref" ]' "disk full, resumed: same digest"
+
+# a corrupted checkpoint: the previous one is used, and the event says why
+db=$tmp/c.db
+"$colony" submit "$sweep" --db "$db" >/dev/null
+"$colony" run --db "$db" --quiet & pid=$!
+sleep 1.0; kill -TERM $pid; wait $pid 2>/dev/null
+if [ "$(q "$db" "SELECT status FROM jobs")" = interrupted ]; then
+  ck=$(q "$db" "SELECT checkpoint FROM jobs")
+  check '[ -f "$ck.prev" ]' "the previous checkpoint is kept beside the last"
+  truncate -s 1000 "$ck"
+  "$colony" run --db "$db" --quiet
+  check '[ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'checkpoint-fallback'"'"'")" -ge 1 ]' "corrupted checkpoint detected and logged: $(q "$db" "SELECT kind || ': ' || message FROM events WHERE kind LIKE 'checkpoint-%'")"
+  finish "$db"
+  check '[ "$(q "$db" "SELECT digest FROM jobs")" = "$ref" ]' "resumed from the previous checkpoint: same digest"
+else
+  echo "note: job finished before SIGTERM; corrupted-checkpoint case not exercised"; fail=1
+fi
+exit $fail
