@@ -56,7 +56,7 @@ runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, 
 colony = executable('colony',
   'src/cli/main.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
-  'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c',
+  'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_scene.c',
   dependencies : runner_dep, install : true)
 
 subdir('tests')

@@ -7,6 +7,7 @@ int cmd_growth(int argc, char **argv);
 int cmd_inspect(int argc, char **argv);
 int cmd_theory(int argc, char **argv);
 int cmd_submit(int argc, char **argv);
+int cmd_scene(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_status(int argc, char **argv);
 int cmd_query(int argc, char **argv);

@@ -18,6 +18,7 @@ static const struct { const char *name; int (*fn)(int, char **); const char *sum
     {"aggregate", cmd_aggregate, "ensemble statistics over the seeds of each parameter group"},
     {"inspect", cmd_inspect, "print a result file's analysed frames, per-slice tables and derived quantities"},
     {"theory", cmd_theory, "print the strain-element theory's predictions for a geometry"},
+    {"scene", cmd_scene, "check a scene and print it decoded, as canonical JSON"},
     {"schema", cmd_schema, "print the JSON Schema of scene files"},
     {"growth", cmd_growth, "print the predicted colony growth rate for division length and growth rates"},
 };
