@@ -11,8 +11,8 @@ double cl_hertz_magnitude(double h, double d0, double stiffness)
  * and antisymmetric under swapping the cells: along x_i - x_j; failing that
  * (centres together), along n x (u_i - u_j); failing that (identical
  * cells), n x u_i. */
-static void fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
-                            const double n_in[3], double N[3])
+void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
+                              const double n_in[3], double N[3])
 {
     double d[3], p[3], n[3], du[3];
     if (n_in) {
@@ -49,25 +49,5 @@ int cl_hertz_pair(const double xi[3], const double ui[3], double li,
                   const double xj[3], const double uj[3], double lj,
                   double d0, double stiffness, const double n_surf[3], cl_contact *out)
 {
-    cl_closest cp;
-    if (!cl_segment_within(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, d0, &cp)) return 0;
-    double h = d0 - cp.r;
-    if (!(h > 0.0)) return 0;
-    double pi[3], pj[3], N[3];
-    cl_axpy(xi, cp.s, ui, pi);
-    cl_axpy(xj, cp.t, uj, pj);
-    if (cp.r > 1e-12 * d0) {
-        cl_sub(pi, pj, N);
-        cl_scale(1.0 / cp.r, N);
-    } else {
-        fallback_normal(xi, ui, xj, uj, n_surf, N);
-    }
-    double mag = cl_hertz_magnitude(h, d0, stiffness);
-    out->f[0] = mag * N[0]; out->f[1] = mag * N[1]; out->f[2] = mag * N[2];
-    double ci[3], cj[3];
-    cl_axpy(xi, cp.sc, ui, ci);
-    cl_axpy(xj, cp.tc, uj, cj);
-    out->c[0] = 0.5 * (ci[0] + cj[0]); out->c[1] = 0.5 * (ci[1] + cj[1]); out->c[2] = 0.5 * (ci[2] + cj[2]);
-    out->h = h;
-    return 1;
+    return cl_hertz_pair_inline(xi, ui, li, xj, uj, lj, d0, stiffness, n_surf, out);
 }

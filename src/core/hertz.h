@@ -23,4 +23,38 @@ int cl_hertz_pair(const double xi[3], const double ui[3], double li,
 
 /* Magnitude of the Hertz force at overlap h (0 for h <= 0). */
 double cl_hertz_magnitude(double h, double d0, double stiffness);
+
+/* The normal for touching or crossing backbones (hertz.c). */
+void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
+                              const double n_surf[3], double N[3]);
+
+/* cl_hertz_pair's body, inline for the contact kernel's inner loop. */
+#include "segment.h"
+#include "vec3.h"
+static inline int cl_hertz_pair_inline(const double xi[3], const double ui[3], double li,
+                                       const double xj[3], const double uj[3], double lj,
+                                       double d0, double stiffness, const double n_surf[3], cl_contact *out)
+{
+    cl_closest cp;
+    if (!cl_segment_within(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, d0, &cp)) return 0;
+    double h = d0 - cp.r;
+    if (!(h > 0.0)) return 0;
+    double pi[3], pj[3], N[3];
+    cl_axpy(xi, cp.s, ui, pi);
+    cl_axpy(xj, cp.t, uj, pj);
+    if (cp.r > 1e-12 * d0) {
+        cl_sub(pi, pj, N);
+        cl_scale(1.0 / cp.r, N);
+    } else {
+        cl_hertz_fallback_normal(xi, ui, xj, uj, n_surf, N);
+    }
+    double mag = stiffness * sqrt(d0) * h * sqrt(h);
+    out->f[0] = mag * N[0]; out->f[1] = mag * N[1]; out->f[2] = mag * N[2];
+    double ci[3], cj[3];
+    cl_axpy(xi, cp.sc, ui, ci);
+    cl_axpy(xj, cp.tc, uj, cj);
+    out->c[0] = 0.5 * (ci[0] + cj[0]); out->c[1] = 0.5 * (ci[1] + cj[1]); out->c[2] = 0.5 * (ci[2] + cj[2]);
+    out->h = h;
+    return 1;
+}
 #endif

@@ -16,7 +16,7 @@ void cl_nlist_init(cl_nlist *nl, double d0, double skin, int dim3, int periodic_
 
 void cl_nlist_free(cl_nlist *nl)
 {
-    free(nl->nbr); free(nl->tip0); free(nl->pair_i); free(nl->inc_start); free(nl->inc);
+    free(nl->pair_i); free(nl->pair_j); free(nl->next_i); free(nl->next_j); free(nl->head); free(nl->tip0);
     free(nl->bin_of); free(nl->bin_order); free(nl->bin_start);
     memset(nl, 0, sizeof *nl);
 }
@@ -25,9 +25,9 @@ static int reserve_cells(cl_nlist *nl, size_t n)
 {
     if (n <= nl->cap_cells) return 0;
     size_t cap = n + n / 2 + 64;
-    void *a = realloc(nl->inc_start, (cap + 1) * sizeof *nl->inc_start);
+    void *a = realloc(nl->head, (cap + 1) * sizeof *nl->head);
     if (!a) return -1;
-    nl->inc_start = a;
+    nl->head = a;
     if (!(a = realloc(nl->tip0, 6 * cap * sizeof *nl->tip0))) return -1;
     nl->tip0 = a;
     if (!(a = realloc(nl->bin_of, cap * sizeof *nl->bin_of))) return -1;
@@ -38,67 +38,46 @@ static int reserve_cells(cl_nlist *nl, size_t n)
     return 0;
 }
 
-/* Pairs are stored lower id first, so a pair's force is computed the same
- * way whatever the cells' places in memory. */
-static int push_pair(cl_nlist *nl, const cl_cells *c, uint32_t i, uint32_t j)
+static int push_pair(cl_nlist *nl, uint32_t i, uint32_t j)
 {
-    if (c->id[i] > c->id[j]) { uint32_t t = i; i = j; j = t; }
-    if (nl->nnbr == nl->cap_nbr) {
-        size_t cap = nl->cap_nbr ? 2 * nl->cap_nbr : 1024;
-        void *a = realloc(nl->nbr, cap * sizeof *nl->nbr);
-        if (!a) return -1;
-        nl->nbr = a;
+    if (nl->npairs == nl->cap_pairs) {
+        size_t cap = nl->cap_pairs ? 2 * nl->cap_pairs : 1024;
+        void *a;
         if (!(a = realloc(nl->pair_i, cap * sizeof *nl->pair_i))) return -1;
         nl->pair_i = a;
-        nl->cap_nbr = cap;
+        if (!(a = realloc(nl->pair_j, cap * sizeof *nl->pair_j))) return -1;
+        nl->pair_j = a;
+        if (!(a = realloc(nl->next_i, cap * sizeof *nl->next_i))) return -1;
+        nl->next_i = a;
+        if (!(a = realloc(nl->next_j, cap * sizeof *nl->next_j))) return -1;
+        nl->next_j = a;
+        nl->cap_pairs = cap;
     }
-    nl->pair_i[nl->nnbr] = i;
-    nl->nbr[nl->nnbr++] = j;
+    size_t p = nl->npairs++;
+    nl->pair_i[p] = i;
+    nl->pair_j[p] = j;
+    nl->next_i[p] = nl->head[i];
+    nl->head[i] = (uint32_t)p;
+    nl->next_j[p] = nl->head[j];
+    nl->head[j] = (uint32_t)p;
     return 0;
 }
 
-static inline uint64_t partner_id(const cl_nlist *nl, const cl_cells *c, uint32_t e)
-{
-    uint32_t p = e >> 1;
-    return c->id[(e & 1) ? nl->pair_i[p] : nl->nbr[p]];
-}
+/* The next pair after p in cell c's adjacency list. */
+static inline uint32_t next_of(const cl_nlist *nl, uint32_t p, uint32_t c) { return (nl->pair_i[p] & ~CL_NL_DEAD) == c ? nl->next_i[p] : nl->next_j[p]; }
 
-/* Every cell's incident pairs, sorted by partner id (insertion sort: the
- * lists are short). */
-static int build_incidence(cl_nlist *nl, const cl_cells *c)
+/* True when the backbones of cells a and b are within d0 + skin now. */
+static int within_reach(const cl_nlist *nl, const cl_cells *c, uint32_t a, uint32_t b)
 {
-    size_t n = c->n;
-    if (2 * nl->nnbr > nl->cap_inc) {
-        size_t cap = 2 * nl->nnbr + 1024;
-        void *a = realloc(nl->inc, cap * sizeof *nl->inc);
-        if (!a) return -1;
-        nl->inc = a;
-        nl->cap_inc = cap;
-    }
-    uint32_t *st = nl->inc_start;
-    memset(st, 0, (n + 1) * sizeof *st);
-    for (size_t p = 0; p < nl->nnbr; p++) { st[nl->pair_i[p] + 1]++; st[nl->nbr[p] + 1]++; }
-    for (size_t i = 0; i < n; i++) st[i + 1] += st[i];
-    uint32_t *fill = malloc((n ? n : 1) * sizeof *fill);
-    if (!fill) return -1;
-    memcpy(fill, st, n * sizeof *fill);
-    for (size_t p = 0; p < nl->nnbr; p++) {
-        nl->inc[fill[nl->pair_i[p]]++] = (uint32_t)(p << 1);
-        nl->inc[fill[nl->nbr[p]]++] = (uint32_t)(p << 1) | 1u;
-    }
-    free(fill);
-    for (size_t i = 0; i < n; i++) {
-        uint32_t *a = nl->inc + st[i];
-        size_t m = st[i + 1] - st[i];
-        for (size_t k = 1; k < m; k++) {
-            uint32_t v = a[k];
-            uint64_t key = partner_id(nl, c, v);
-            size_t q = k;
-            while (q > 0 && partner_id(nl, c, a[q - 1]) > key) { a[q] = a[q - 1]; q--; }
-            a[q] = v;
-        }
-    }
-    return 0;
+    const double cut = nl->d0 + nl->skin, *xa = c->x + 3 * a;
+    double r[3], xb[3];
+    cl_sub(xa, c->x + 3 * b, r);
+    if (nl->periodic_y) r[1] = cl_min_image(r[1], nl->period_y);
+    double lim = 0.5 * (c->l[a] + c->l[b]) + cut;
+    if (cl_norm2(r) > lim * lim) return 0;
+    cl_sub(xa, r, xb);
+    cl_closest cp;
+    return cl_segment_within(xa, c->u + 3 * a, 0.5 * c->l[a], xb, c->u + 3 * b, 0.5 * c->l[b], cut, &cp);
 }
 
 static inline long bin_coord(double v, double lo, double size, long nb)
@@ -113,9 +92,10 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
 {
     size_t n = c->n;
     if (reserve_cells(nl, n) != 0) return -1;
-    nl->nnbr = 0;
     nl->builds++;
-    if (n == 0) { nl->inc_start[0] = 0; return 0; }
+    for (size_t i = 0; i < n; i++) nl->head[i] = CL_NL_END;
+    nl->npairs = 0;
+    if (n == 0) return 0;
 
     double lmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < n; i++) {
@@ -208,14 +188,14 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
                         if (cl_norm2(r) > lim * lim) continue;
                         cl_sub(xi, r, xj);
                         cl_closest cp;
-                        if (cl_segment_within(xi, ui, 0.5 * c->l[i], xj, c->u + 3 * j, 0.5 * c->l[j], cut, &cp) && push_pair(nl, c, (uint32_t)i, j) != 0)
+                        if (cl_segment_within(xi, ui, 0.5 * c->l[i], xj, c->u + 3 * j, 0.5 * c->l[j], cut, &cp) && push_pair(nl, (uint32_t)i, j) != 0)
                             return -1;
                     }
                 }
             }
         }
     }
-    return build_incidence(nl, c);
+    return 0;
 }
 
 int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
@@ -230,5 +210,35 @@ int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
         }
         if (cl_norm2(a) > lim2 || cl_norm2(b) > lim2) return 1;
     }
+    return 0;
+}
+
+int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h)
+{
+    if (reserve_cells(nl, c->n) != 0) return -1;
+    double *ti = nl->tip0 + 6 * i, *tm = nl->tip0 + 6 * m;
+    double plus[3], minus[3];
+    for (int d = 0; d < 3; d++) { plus[d] = ti[d]; minus[d] = ti[3 + d]; }
+    /* points of the mother's reference backbone at the daughters' inner ends */
+    double fa = h > 0 ? (h - 0.5 * nl->d0) / (2.0 * h) : 0.5, fb = h > 0 ? (h + 0.5 * nl->d0) / (2.0 * h) : 0.5;
+    for (int d = 0; d < 3; d++) {
+        ti[3 + d] = plus[d] + fa * (minus[d] - plus[d]);
+        tm[d] = plus[d] + fb * (minus[d] - plus[d]);
+        tm[3 + d] = minus[d];
+    }
+    nl->head[m] = CL_NL_END;
+    uint32_t ci = (uint32_t)i, cm = (uint32_t)m;
+    /* each daughter keeps those of her mother's partners that are within
+     * d0 + skin of her now: as at a build, no other can reach her before the
+     * list goes stale. The first keeps the mother's pairs (the others die),
+     * the second gets copies. */
+    for (uint32_t p = nl->head[ci]; p != CL_NL_END; p = next_of(nl, p, ci)) {
+        if (nl->pair_i[p] & CL_NL_DEAD) continue;
+        uint32_t j = nl->pair_i[p] == ci ? nl->pair_j[p] : nl->pair_i[p];
+        if (within_reach(nl, c, cm, j) && push_pair(nl, cm, j) != 0) return -1;
+        if (!within_reach(nl, c, ci, j)) { nl->pair_i[p] |= CL_NL_DEAD; nl->pair_j[p] |= CL_NL_DEAD; }
+    }
+    if (push_pair(nl, ci, cm) != 0) return -1;
+    nl->patches++;
     return 0;
 }

@@ -106,13 +106,24 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     s->t = (double)s->step * s->dt;
     if (s->failed_alloc) return cl_fail(err, CL_ENOMEM, "out of memory at step %llu", (unsigned long long)s->step);
     if (s->topology_changed && ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
-    if (s->use_nlist && (s->topology_changed || cl_nlist_stale(&s->nl, c))) {
-        if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
-        /* now and then, put cells that are close in space close in memory */
-        if (c->n >= CL_SORT_MIN_CELLS && s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS) {
-            if (cl_cells_permute(c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, c) != 0)
-                return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
-            s->sorted_at = s->nl.builds;
+    if (s->overflow)
+        return cl_fail(err, CL_ENUMERIC, "numerical failure at step %llu: a contact force or torque exceeded 1e9 pN (the step is far too large "
+                                         "for the contact stiffness; lower dt)", (unsigned long long)s->step);
+    if (s->use_nlist) {
+        /* now and then, put cells that are close in space close in memory:
+         * after many rebuilds, or once many newborns were appended */
+        size_t grown = (size_t)(s->nl.patches - s->sorted_patches);
+        int sort_due = c->n >= CL_SORT_MIN_CELLS &&
+                       (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= (c->n / 8 > 1024 ? c->n / 8 : 1024));
+        if (sort_due || s->rebuild_due || cl_nlist_stale(&s->nl, c)) {
+            s->rebuild_due = 0;
+            if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+            if (sort_due) {
+                if (cl_cells_permute(c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, c) != 0)
+                    return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
+                s->sorted_at = s->nl.builds;
+                s->sorted_patches = s->nl.patches;
+            }
         }
     }
     return 0;
@@ -134,13 +145,27 @@ void cl_sim_free(cl_sim *s)
 double cl_sim_total_area(const cl_sim *s)
 {
     int64_t sum = 0;
-    for (size_t i = 0; i < s->c.n; i++) sum += (int64_t)llround(s->c.l[i] * 4294967296.0);
+    for (size_t i = 0; i < s->c.n; i++) sum += (int64_t)llrint(s->c.l[i] * 4294967296.0);
     return (double)s->c.n * cl_cell_area(0.0, s->d0) + s->d0 * ((double)sum / 4294967296.0);
 }
 
 double cl_sim_coverage(const cl_sim *s) { return s->ref_area > 0.0 ? cl_sim_total_area(s) / s->ref_area : 0.0; }
 
 uint64_t cl_sim_new_id(cl_sim *s) { return s->next_id++; }
+
+void cl_sim_cell_divided(cl_sim *s, size_t i, size_t m, double h)
+{
+    s->topology_changed = 1;
+    if (s->use_nlist && cl_nlist_divided(&s->nl, &s->c, i, m, h) != 0) s->failed_alloc = 1;
+}
+
+void cl_sim_remove_cell(cl_sim *s, size_t k)
+{
+    cl_cells_remove(&s->c, k);
+    s->removed++;
+    s->topology_changed = 1;
+    s->rebuild_due = 1; /* removals renumber cells: rebuild rather than patch twice */
+}
 
 double cl_sim_growth_rate(const cl_sim *s, uint64_t id)
 {

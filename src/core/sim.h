@@ -53,7 +53,10 @@ struct cl_sim {
     int neffects;
     int use_nlist, topology_changed;
     int failed_alloc;       /* an effect ran out of memory this step */
+    int overflow;           /* a force too large for the fixed-point sums: unstable */
+    int rebuild_due;        /* a removal: rebuild the neighbour list after this step */
     uint64_t sorted_at;     /* nl.builds at the last spatial sort */
+    uint64_t sorted_patches; /* nl.patches then */
     cl_nlist nl;
     /* Per-cell virial sum W_i = sum_j (c_ij - x_i) (x) F_ij (9 per cell,
      * row-major), kept only when the scene asks for stress. */
@@ -74,6 +77,9 @@ void cl_sim_free(cl_sim *s);
 double cl_sim_total_area(const cl_sim *s);
 /* Total area over the reference area; 0 where there is none. */
 double cl_sim_coverage(const cl_sim *s);
+/* Topology changes that keep the neighbour list in step (effects call these). */
+void cl_sim_cell_divided(cl_sim *s, size_t i, size_t m, double mother_half_length);
+void cl_sim_remove_cell(cl_sim *s, size_t k);
 /* A fresh cell id and its growth rate, drawn from (seed, id). */
 uint64_t cl_sim_new_id(cl_sim *s);
 double cl_sim_growth_rate(const cl_sim *s, uint64_t id);

@@ -11,11 +11,7 @@ static void remove_past_outlets(void *ctx, cl_sim *s)
     const double xo = s->scene->channel.outlet;
     cl_cells *c = &s->c;
     for (size_t k = c->n; k-- > 0;) {
-        if (fabs(c->x[3 * k]) > xo) {
-            cl_cells_remove(c, k);
-            s->removed++;
-            s->topology_changed = 1;
-        }
+        if (fabs(c->x[3 * k]) > xo) cl_sim_remove_cell(s, k);
     }
 }
 

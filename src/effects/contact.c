@@ -1,34 +1,31 @@
 /* contact: Hertzian repulsion between overlapping cells (core/hertz.c).
- * Two passes: every listed pair is computed once into a pair buffer, then
- * every cell gathers its pairs in ascending partner id (core/neighbour.h),
- * so its force, torque and virial do not depend on memory order or on the
- * list's rebuild times. Four kernels are compiled from one body, for open or
- * periodic-in-y geometry and with or without the per-cell virial, and init
- * picks one: the inner loops carry no flag for either. */
+ * One pass over the neighbour list's pairs. Each pair is computed with its
+ * lower-id cell first, and every cell's force, torque and virial are summed
+ * exactly, in 64-bit fixed point (2^-28 pN, 2^-28 pN um): integer sums do not
+ * depend on the order of the pairs, so results depend neither on when the
+ * list was rebuilt or patched nor on where cells sit in memory. A value too
+ * large for it (over 1e9, a numerical blow-up) stops the run.
+ * Four kernels are compiled from one body, for open or periodic-in-y
+ * geometry and with or without the per-cell virial, and init picks one:
+ * the inner loop carries no flag for either. */
 #include "effects.h"
 #include "../core/hertz.h"
 #include "../core/vec3.h"
 #include <stdlib.h>
+#include <string.h>
 
-typedef struct {
-    double f[3];   /* force on the pair's i */
-    double ri[3];  /* contact point less x_i */
-    double rj[3];  /* contact point less x_j (its image nearest i) */
-    int on;
-} pair_force;
+#define FX_SCALE 268435456.0 /* 2^28 */
+#define FX_LIMIT 1e9
 
 typedef struct {
     double stiffness, period;
     int sphere;
-    pair_force *pf;
+    int64_t *acc;   /* per cell: F (3), torque (3), then W (9) with the virial */
     size_t cap;
 } contact_ctx;
 
-static inline void add_outer(double *W, const double r[3], const double f[3], double sign)
-{
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) W[3 * a + b] += sign * r[a] * f[b];
-}
+/* to fixed point; the caller has checked the magnitude */
+static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
 
 static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial)
 {
@@ -36,18 +33,21 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     const cl_nlist *nl = &s->nl;
     const double d0 = s->d0, Y = k->stiffness;
     const double zhat[3] = {0.0, 0.0, 1.0};
-    if (nl->nnbr > k->cap) {
-        size_t cap = nl->nnbr + nl->nnbr / 2 + 256;
-        pair_force *pf = realloc(k->pf, cap * sizeof *pf);
-        if (!pf) { s->failed_alloc = 1; return; }
-        k->pf = pf;
+    const size_t width = virial ? 15 : 6;
+    if (c->n * width > k->cap) {
+        size_t cap = c->n * width + c->n * width / 2 + 64;
+        int64_t *acc = realloc(k->acc, cap * sizeof *acc);
+        if (!acc) { s->failed_alloc = 1; return; }
+        k->acc = acc;
         k->cap = cap;
     }
-    for (size_t m = 0; m < nl->nnbr; m++) {
-        uint32_t i = nl->pair_i[m], j = nl->nbr[m];
+    memset(k->acc, 0, c->n * width * sizeof *k->acc);
+    int overflow = 0;
+    for (size_t m = 0; m < nl->npairs; m++) {
+        uint32_t i = nl->pair_i[m], j = nl->pair_j[m];
+        if (i & CL_NL_DEAD) continue;
+        if (c->id[i] > c->id[j]) { uint32_t t = i; i = j; j = t; }
         const double *xi = c->x + 3 * i;
-        pair_force *p = &k->pf[m];
-        p->on = 0;
         double r[3], xj[3];
         cl_sub(xi, c->x + 3 * j, r);
         if (periodic) r[1] = cl_min_image(r[1], k->period);
@@ -55,26 +55,40 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         if (cl_norm2(r) >= lim * lim) continue;
         cl_sub(xi, r, xj);
         cl_contact ct;
-        if (!cl_hertz_pair(xi, c->u + 3 * i, c->l[i], xj, c->u + 3 * j, c->l[j], d0, Y, k->sphere ? NULL : zhat, &ct)) continue;
-        p->on = 1;
-        cl_copy(ct.f, p->f);
-        cl_sub(ct.c, xi, p->ri);
-        cl_sub(ct.c, xj, p->rj);
+        if (!cl_hertz_pair_inline(xi, c->u + 3 * i, c->l[i], xj, c->u + 3 * j, c->l[j], d0, Y, k->sphere ? NULL : zhat, &ct)) continue;
+        double ri[3], rj[3], ti[3], tj[3];
+        cl_sub(ct.c, xi, ri);
+        cl_sub(ct.c, xj, rj);
+        /* every sum term is at most |F| (1 + the longer lever arm) */
+        double bound = cl_norm(ct.f) * (1.0 + fmax(cl_norm(ri), cl_norm(rj)));
+        if (!(bound < FX_LIMIT)) { overflow = 1; continue; }
+        cl_cross(ri, ct.f, ti);
+        cl_cross(rj, ct.f, tj);
+        int64_t *ai = k->acc + width * i, *aj = k->acc + width * j;
+        for (int d = 0; d < 3; d++) {
+            int64_t f = fx(ct.f[d]);
+            ai[d] += f;
+            aj[d] -= f;
+            ai[3 + d] += fx(ti[d]);
+            aj[3 + d] -= fx(tj[d]);
+        }
+        if (virial)
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++) {
+                    ai[6 + 3 * a + b] += fx(ri[a] * ct.f[b]);
+                    aj[6 + 3 * a + b] -= fx(rj[a] * ct.f[b]);
+                }
     }
     for (size_t i = 0; i < c->n; i++) {
-        double *fi = c->f + 3 * i, *ti = c->t + 3 * i;
-        for (uint32_t e = nl->inc_start[i]; e < nl->inc_start[i + 1]; e++) {
-            uint32_t code = nl->inc[e];
-            const pair_force *p = &k->pf[code >> 1];
-            if (!p->on) continue;
-            double sign = (code & 1) ? -1.0 : 1.0, tq[3];
-            const double *arm = (code & 1) ? p->rj : p->ri;
-            for (int d = 0; d < 3; d++) fi[d] += sign * p->f[d];
-            cl_cross(arm, p->f, tq);
-            for (int d = 0; d < 3; d++) ti[d] += sign * tq[d];
-            if (virial) add_outer(s->virial + 9 * i, arm, p->f, sign);
+        const int64_t *a = k->acc + width * i;
+        for (int d = 0; d < 3; d++) {
+            c->f[3 * i + d] += (double)a[d] / FX_SCALE;
+            c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
         }
+        if (virial)
+            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[6 + q] / FX_SCALE;
     }
+    if (overflow) s->overflow = 1;
 }
 
 static void contact_open(void *ctx, cl_sim *s) { contact_kernel(ctx, s, 0, 0); }
@@ -85,7 +99,7 @@ static void contact_periodic_virial(void *ctx, cl_sim *s) { contact_kernel(ctx, 
 static void contact_fini(void *ctx)
 {
     contact_ctx *k = ctx;
-    free(k->pf);
+    free(k->acc);
     free(k);
 }
 

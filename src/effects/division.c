@@ -41,7 +41,7 @@ void cl_cell_divide(cl_sim *s, size_t i)
     c->g[i] = cl_sim_growth_rate(s, ia);
     c->birth[i] = birth;
     s->divisions++;
-    s->topology_changed = 1;
+    cl_sim_cell_divided(s, i, j, 0.5 * l);
 }
 
 /* Cells that divide in the same step do so in ascending id, so the new ids
