@@ -28,4 +28,5 @@ test('inspect', bash, args : [files('cli/inspect.sh'), colony, meson.project_sou
 test('sweeps', bash, args : [files('cli/sweeps.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('concurrency', bash, args : [files('cli/concurrency.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('resume', bash, args : [files('cli/resume.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600, is_parallel : false)
+test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_source_root()], suite : 'cli')
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)

@@ -60,7 +60,8 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         cl_sub(ct.c, xi, ri);
         cl_sub(ct.c, xj, rj);
         /* every sum term is at most |F| (1 + the longer lever arm) */
-        double bound = cl_norm(ct.f) * (1.0 + fmax(cl_norm(ri), cl_norm(rj)));
+        double lri = cl_norm2(ri), lrj = cl_norm2(rj);
+        double bound = cl_norm(ct.f) * (1.0 + sqrt(lri > lrj ? lri : lrj));
         if (!(bound < FX_LIMIT)) { overflow = 1; continue; }
         cl_cross(ri, ct.f, ti);
         cl_cross(rj, ct.f, tj);

@@ -3,6 +3,7 @@
 #include "../core/sha256.h"
 #include <errno.h>
 #include <fcntl.h>
+#include "h5util.h"
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
@@ -34,19 +35,6 @@ struct cl_result {
     char *tmp, *path;
 };
 
-static herr_t innermost(unsigned n, const H5E_error2_t *e, void *data)
-{
-    (void)n;
-    snprintf((char *)data, 256, "%s", e->desc ? e->desc : "");
-    return 0;
-}
-
-static int h5fail(cl_error *err, const char *path, const char *what)
-{
-    char msg[256] = "";
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, msg);
-    return cl_fail_at(err, CL_EIO, path, 0, 0, "HDF5: cannot %s%s%s", what, msg[0] ? ": " : "", msg);
-}
 
 static int attr_str(hid_t loc, const char *name, const char *value)
 {
@@ -89,18 +77,26 @@ static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const
     return d;
 }
 
-int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err)
+/* A result writer for path, working under path.tmp.<pid>. */
+static cl_result *result_new(const char *path)
 {
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    cl_h5_quiet();
     cl_result *r = calloc(1, sizeof *r);
-    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
+    if (!r) return NULL;
     r->path = strdup(path);
     size_t tl = strlen(path) + 32;
     r->tmp = malloc(tl);
-    if (!r->path || !r->tmp) { free(r->path); free(r->tmp); free(r); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!r->path || !r->tmp) { free(r->path); free(r->tmp); free(r); return NULL; }
     snprintf(r->tmp, tl, "%s.tmp.%ld", path, (long)getpid());
+    return r;
+}
+
+int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err)
+{
+    cl_result *r = result_new(path);
+    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
     r->file = H5Fcreate(r->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (r->file < 0) { int rc = h5fail(err, r->tmp, "create the result file"); free(r->path); free(r->tmp); free(r); return rc; }
+    if (r->file < 0) { int rc = cl_h5_fail(err, r->tmp, "create the result file"); free(r->path); free(r->tmp); free(r); return rc; }
     int bad = 0;
     hid_t h5md = group(r->file, "h5md");
     int version[2] = {1, 1};
@@ -175,7 +171,7 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
     H5Gclose(col);
     *out = r;
     if (bad || r->step < 0 || r->time < 0) {
-        int rc = h5fail(err, r->tmp, "lay out the result file");
+        int rc = cl_h5_fail(err, r->tmp, "lay out the result file");
         cl_result_abort(r);
         *out = NULL;
         return rc;
@@ -229,7 +225,7 @@ int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
     long long step = (long long)sim->step;
     double t = sim->t;
     if (!bad) bad |= append1(r->step, H5T_NATIVE_LLONG, f, &step) | append1(r->time, H5T_NATIVE_DOUBLE, f, &t);
-    if (bad) return h5fail(err, r->tmp, "write a frame");
+    if (bad) return cl_h5_fail(err, r->tmp, "write a frame");
     r->frames++;
     return 0;
 }
@@ -325,7 +321,7 @@ static hid_t group_path_open(hid_t file, const char *path)
 int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err)
 {
     hid_t g = group_path_open(r->file, group_path);
-    if (g < 0) return h5fail(err, r->tmp, "create a table group");
+    if (g < 0) return cl_h5_fail(err, r->tmp, "create a table group");
     int bad = 0;
     char cols[1024] = "";
     size_t off = 0;
@@ -343,17 +339,17 @@ int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_
     bad |= attr_str(g, "columns", cols);
     for (int a = 0; a < t->nattrs; a++) bad |= attr_num(g, t->attr[a].name, H5T_NATIVE_DOUBLE, &t->attr[a].value, 1);
     H5Gclose(g);
-    return bad ? h5fail(err, r->tmp, "write a table") : 0;
+    return bad ? cl_h5_fail(err, r->tmp, "write a table") : 0;
 }
 
 int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value, cl_error *err)
 {
     hid_t g = group_path_open(r->file, group_path);
-    if (g < 0) return h5fail(err, r->tmp, "create a group");
+    if (g < 0) return cl_h5_fail(err, r->tmp, "create a group");
     int bad = H5Aexists(g, name) > 0 ? H5Adelete(g, name) < 0 : 0;
     bad |= attr_str(g, name, value);
     H5Gclose(g);
-    return bad ? h5fail(err, r->tmp, "write an attribute") : 0;
+    return bad ? cl_h5_fail(err, r->tmp, "write an attribute") : 0;
 }
 
 static void release(cl_result *r)
@@ -381,7 +377,7 @@ int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, dou
         H5Gclose(col);
     }
     if (bad) {
-        int rc = h5fail(err, r->tmp, "write the summary");
+        int rc = cl_h5_fail(err, r->tmp, "write the summary");
         cl_result_abort(r);
         return rc;
     }
@@ -524,8 +520,8 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
     int rc = cl_copy_file(r->tmp, tmp, fault, err);
     if (!rc) {
         hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
-        if (f < 0 || write_state(f, r, st) != 0) rc = h5fail(err, tmp, "write the checkpoint state");
-        if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = h5fail(err, tmp, "close the checkpoint");
+        if (f < 0 || write_state(f, r, st) != 0) rc = cl_h5_fail(err, tmp, "write the checkpoint state");
+        if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the checkpoint");
         if (rc) unlink(tmp);
     }
     if (!rc) {
@@ -535,7 +531,7 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
         if (!rc) rc = cl_file_sha256(ckpt_path, sha256, err);
     }
     if (open_handles(r) != 0) {
-        int r2 = h5fail(err, r->tmp, "reopen the working result file");
+        int r2 = cl_h5_fail(err, r->tmp, "reopen the working result file");
         return rc ? rc : r2;
     }
     return rc;
@@ -553,15 +549,9 @@ static int get_attr(hid_t g, const char *name, hid_t type, void *out)
 
 int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err)
 {
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     memset(st, 0, sizeof *st);
-    cl_result *r = calloc(1, sizeof *r);
+    cl_result *r = result_new(path);
     if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
-    r->path = strdup(path);
-    size_t tl = strlen(path) + 32;
-    r->tmp = malloc(tl);
-    if (!r->path || !r->tmp) { free(r->path); free(r->tmp); free(r); return cl_fail(err, CL_ENOMEM, "out of memory"); }
-    snprintf(r->tmp, tl, "%s.tmp.%ld", path, (long)getpid());
     r->file = r->step = r->time = -1;
     int rc = cl_copy_file(ckpt_path, r->tmp, 0, err);
     hid_t f = -1, g = -1;
@@ -617,7 +607,7 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
         if (!rc) H5Ldelete(f, "checkpoint", H5P_DEFAULT); /* the working file is the result so far */
         H5Fclose(f);
     }
-    if (!rc && open_handles(r) != 0) rc = h5fail(err, r->tmp, "open the working result file");
+    if (!rc && open_handles(r) != 0) rc = cl_h5_fail(err, r->tmp, "open the working result file");
     if (rc) {
         cl_ckpt_state_free(st);
         cl_result_abort(r);

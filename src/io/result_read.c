@@ -1,23 +1,11 @@
 #include "result_read.h"
+#include "h5util.h"
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static herr_t innermost(unsigned n, const H5E_error2_t *e, void *data)
-{
-    (void)n;
-    snprintf((char *)data, 256, "%s", e->desc ? e->desc : "");
-    return 0;
-}
-
-static int h5fail(cl_error *err, const char *path, const char *what)
-{
-    char msg[256] = "";
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, msg);
-    return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot %s%s%s", what, msg[0] ? ": " : "", msg);
-}
 
 static int read_str_attr(hid_t obj, const char *name, char *out, size_t size)
 {
@@ -68,22 +56,22 @@ static herr_t each_attr(hid_t loc, const char *name, const H5A_info_t *info, voi
 int cl_rtable_read(const char *file, const char *group, cl_rtable *t, cl_error *err)
 {
     memset(t, 0, sizeof *t);
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    cl_h5_quiet();
     hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) return h5fail(err, file, "open the result file");
+    if (f < 0) return cl_h5_fail(err, file, "open the result file");
     if (H5Lexists(f, group, H5P_DEFAULT) <= 0 && strcmp(group, "/") != 0) {
         H5Fclose(f);
         return cl_fail_at(err, CL_EINPUT, file, 0, 0, "no %s in this file", group);
     }
     hid_t g = H5Gopen2(f, group, H5P_DEFAULT);
-    if (g < 0) { H5Fclose(f); return h5fail(err, file, "open a table"); }
+    if (g < 0) { H5Fclose(f); return cl_h5_fail(err, file, "open a table"); }
     char cols[4096];
     read_str_attr(g, "columns", cols, sizeof cols);
     int rc = 0;
     char *save = NULL;
     for (char *tok = strtok_r(cols, ",", &save); tok && t->ncols < CL_RT_MAX; tok = strtok_r(NULL, ",", &save)) {
         hid_t d = H5Dopen2(g, tok, H5P_DEFAULT);
-        if (d < 0) { rc = h5fail(err, file, "open a column"); break; }
+        if (d < 0) { rc = cl_h5_fail(err, file, "open a column"); break; }
         hid_t sp = H5Dget_space(d);
         hsize_t n = 0;
         H5Sget_simple_extent_dims(sp, &n, NULL);
@@ -92,7 +80,7 @@ int cl_rtable_read(const char *file, const char *group, cl_rtable *t, cl_error *
         if (!v || (n && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)) {
             free(v);
             H5Dclose(d);
-            rc = h5fail(err, file, "read a column");
+            rc = cl_h5_fail(err, file, "read a column");
             break;
         }
         int c = t->ncols++;
@@ -140,9 +128,9 @@ const char *cl_rtable_sattr(const cl_rtable *t, const char *name)
 int cl_result_frame_count(const char *file, int *count, cl_error *err)
 {
     *count = 0;
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    cl_h5_quiet();
     hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) return h5fail(err, file, "open the result file");
+    if (f < 0) return cl_h5_fail(err, file, "open the result file");
     if (H5Lexists(f, "/analysis", H5P_DEFAULT) > 0 && H5Lexists(f, "/analysis/frames", H5P_DEFAULT) > 0) {
         hid_t g = H5Gopen2(f, "/analysis/frames", H5P_DEFAULT);
         H5G_info_t info;

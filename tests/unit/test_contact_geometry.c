@@ -121,6 +121,18 @@ int main(void)
         CHECK(hp == hq, "trial %d: contact seen from both sides", trial);
         if (!hp) continue;
         double fs = cl_norm(p.f);
+        /* angular momentum about the origin: x_i x F + (c - x_i) x F + x_j x (-F) + (c - x_j) x (-F) = 0 */
+        {
+            double ri[3], rj[3], a[3], b[3], e[3], g[3], L[3];
+            cl_sub(p.c, xi, ri);
+            cl_sub(p.c, xj, rj);
+            cl_cross(xi, p.f, a);
+            cl_cross(ri, p.f, b);
+            cl_cross(xj, p.f, e);
+            cl_cross(rj, p.f, g);
+            for (int d = 0; d < 3; d++) L[d] = a[d] + b[d] - e[d] - g[d];
+            CHECK(cl_norm(L) <= 1e-9 * fs * (1 + cl_norm(xj)), "trial %d: pair conserves angular momentum (%g)", trial, cl_norm(L));
+        }
         for (int d = 0; d < 3; d++) {
             CHECK(fabs(p.f[d] + q.f[d]) <= 1e-12 * fs, "trial %d: force antisymmetric: %g %g (h %g, angle %g)", trial, p.f[d], q.f[d], p.h, th);
             CHECK(fabs(p.c[d] - q.c[d]) <= 1e-12, "trial %d: contact point symmetric (%g)", trial, p.c[d] - q.c[d]);

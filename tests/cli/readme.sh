@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The README documents every scene key the decoder accepts.
+set -u
+colony=$1 root=$2
+fail=0
+for k in $("$colony" schema scene | /usr/bin/python3 -c '
+import json, sys
+s = json.load(sys.stdin)
+def walk(n, p):
+    for k, v in n.get("properties", {}).items():
+        print(p + k)
+        for a in v.get("anyOf", []):
+            if a.get("type") == "object": walk(a, p + k + ".")
+        it = v.get("items")
+        if isinstance(it, dict) and it.get("type") == "object": walk(it, p + k + "[].")
+walk(s["allOf"][0], "")'); do
+  grep -qF "| \`$k\` |" "$root/README.md" || { echo "README.md does not document scene key $k"; fail=1; }
+done
+exit $fail
