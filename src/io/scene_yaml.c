@@ -530,7 +530,7 @@ static const cl_key *initial_keys_table(void) { return key_at("initial")->sub; }
  * all of them, or means "never"). */
 static int unset_optional(const cl_key *k, const char *base)
 {
-    if (k->dflt) return 0;
+    if (k->dflt || k->required) return 0;
     const void *f = base + k->off;
     if (k->type == CL_K_NUMBER || k->type == CL_K_QTY) return *(const double *)f == 0.0;
     if (k->type == CL_K_INT) return k->size == 4 ? *(const int *)f == 0 : *(const long *)f == 0;

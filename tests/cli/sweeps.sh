@@ -152,11 +152,30 @@ assert sum(1 for _ in csv.DictReader(open(sys.argv[2]))) == len(ens), "CSV rows"
 assert len(ens) > 100, "too few ensemble rows to test"
 print(f"aggregates match a direct computation: {len(ens)} rows")
 PY
+# a job that goes numerically wrong is marked failed with the reason and the
+# step, and writes no result
+cat >"$tmp/blow.yaml" <<'YAML'
+sweep: blow
+scene:
+  surface: {kind: plane}
+  effects: {contact: {}, wall: {radius: 5 um}}
+  integrator: {dt: 0.01 h}
+  initial: {kind: ring, count: 12, radius: 4.2 um, length: 2.5 um}
+  stop: {steps: 100000}
+axes: {seed: [1]}
+YAML
+"$colony" submit "$tmp/blow.yaml" --db "$db" >/dev/null
+"$colony" run --db "$db" --sweep blow --quiet
+check '[ "$(q "SELECT status FROM jobs WHERE sweep = '"'"'blow'"'"'")" = failed ]' "unstable job marked failed"
+check 'q "SELECT error FROM jobs WHERE sweep = '"'"'blow'"'"'" | grep -q "numerical failure at step [0-9]"' "failure names the step: $(q "SELECT error FROM jobs WHERE sweep = 'blow'")"
+check '[ -z "$(q "SELECT result FROM jobs WHERE sweep = '"'"'blow'"'"'")" ] && [ ! -e "$(q "SELECT dir FROM jobs WHERE sweep = '"'"'blow'"'"'")/result.h5" ]' "no result written for a failed job"
+"$colony" status --db "$db" --sweep blow | grep -q "numerical failure" || { echo "FAILED: status shows the last error"; fail=1; }
+
 # query formats
 "$colony" query --db "$db" --format json "SELECT key, status, digest FROM jobs WHERE sweep = 't'" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert len(d) == 6 and all(len(r["digest"]) == 64 for r in d)' || { echo "FAILED: query json"; fail=1; }
 check '[ "$("$colony" query --db "$db" --format csv "SELECT key, sweep, status, params, digest, error FROM jobs" | head -1)" = "key,sweep,status,params,digest,error" ]' "query csv header and the README's stable columns"
 "$colony" query --db "$db" "DELETE FROM jobs" 2>"$tmp/err" && fail=1
 check 'grep -qi "readonly\|read-only" "$tmp/err"' "query is read-only: $(cat "$tmp/err")"
-"$colony" status --db "$db" >"$tmp/st" || fail=1
+"$colony" status --db "$db" --sweep t >"$tmp/st" || fail=1
 check 'grep -qE "^t +6 +0 +0 +0 +6 +0 +finished" "$tmp/st"' "status counts: $(cat "$tmp/st")"
 exit $fail
