@@ -56,7 +56,7 @@ int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err)
     int rc = 0;
     for (;;) {
         if (fault && done >= size / 2) {
-            if (fault == 1) { fsync(out); raise(SIGKILL); }
+            if (fault == 1) { fsync(out); raise(SIGKILL); } /* leave the half-written file on disk */
             rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot write: %s", strerror(ENOSPC));
             break;
         }
@@ -71,7 +71,6 @@ int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err)
         if (rc) break;
         done += k;
     }
-    if (!rc && fsync(out) != 0) rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot fsync: %s", strerror(errno));
     if (close(out) != 0 && !rc) rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot close: %s", strerror(errno));
     close(in);
     if (rc) unlink(dst);

@@ -5,7 +5,8 @@
 #include "../core/error.h"
 
 int cl_publish_file(const char *tmp, const char *final_path, cl_error *err);
-/* Copies src to dst (created or truncated) and fsyncs it. fault (tests):
+/* Copies src to dst (created or truncated), without fsync: the caller
+ * publishes it (cl_publish_file fsyncs) or uses it as scratch. fault (tests):
  * 1 = SIGKILL this process half-way, 2 = fail half-way as ENOSPC would. */
 int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err);
 /* mkdir -p; 0 when it exists or was made. */

@@ -260,7 +260,7 @@ int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
 {
     memset(sw, 0, sizeof *sw);
     snprintf(sw->file, sizeof sw->file, "%s", path);
-    sw->ckpt_steps = 100000;
+    sw->ckpt_steps = 0; /* by default by wall time only: the cost stays a fixed fraction of any job */
     sw->ckpt_seconds = 60.0;
     loader L = {.sw = sw, .err = err};
     int rc = cl_ydoc_load_file(&L.doc, path, err);

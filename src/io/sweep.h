@@ -2,7 +2,7 @@
  *
  *   sweep: demo                     # name
  *   scene: scenes/demo.yaml         # base scene: a path (relative to this file) or an inline map
- *   checkpoint: {every_steps: 100000, every_seconds: 60}
+ *   checkpoint: {every_steps: 100000, every_seconds: 60}   # default: every 60 s only
  *   axes:                           # cartesian product, last axis fastest
  *     effects.division.length: [4 um, 6 um]
  *     seed: {from: 1, to: 3}        # integer range, inclusive
