@@ -1,6 +1,7 @@
 #include "commands.h"
 #include "../io/db.h"
 #include "../runner/aggregate.h"
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -28,7 +29,7 @@ int cmd_aggregate(int argc, char **argv)
     FILE *out = NULL;
     if (csv) {
         snprintf(tmp, sizeof tmp, "%s.tmp", csv);
-        if (!(out = fopen(tmp, "w"))) { fprintf(stderr, "colony: error: %s: cannot write\n", tmp); cl_db_close(&db); return 1; }
+        if (!(out = fopen(tmp, "w"))) { fprintf(stderr, "colony: error: %s: cannot write: %s\n", tmp, strerror(errno)); cl_db_close(&db); return 1; }
     }
     cl_aggregate_counts n;
     int rc = cl_aggregate(&db, sweep, out, stdout, &n, &err);
