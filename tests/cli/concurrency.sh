@@ -3,10 +3,7 @@
 # exactly once: no job lost, none run twice, result rows unique.
 set -u
 colony=$1 root=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+. "$(dirname "$0")/lib.sh"
 cat >"$tmp/many.yaml" <<YAML
 sweep: many
 scene: $root/jobs/scenes/demo.yaml

@@ -3,10 +3,7 @@
 # format with the issue's columns, no NaN anywhere, flat geometries' names.
 set -u
 colony=$1 scenes=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+. "$(dirname "$0")/lib.sh"
 py=/usr/bin/python3
 
 "$colony" simulate "$scenes/demo.yaml" --out "$tmp/s" --quiet >"$tmp/sum" || { echo "simulate failed"; exit 1; }

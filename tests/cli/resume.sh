@@ -6,10 +6,7 @@
 # previous one.
 set -u
 colony=$1 root=$2
-tmp=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
-fail=0
-check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+. "$(dirname "$0")/lib.sh"
 export COLONY_LEASE_S=1
 sweep=$root/tests/sweeps/resume.yaml
 q() { "$colony" query --db "$1" --format csv "$2" | tail -n +2; }

@@ -5,10 +5,7 @@
 # usage: simulate.sh COLONY SCENE_DIR
 set -u
 colony=$1 scenes=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+. "$(dirname "$0")/lib.sh"
 
 sim() { "$colony" simulate "$scenes/sphere.yaml" --set stop.coverage=0.05 --set output.frame_every=0.5h --quiet "$@"; }
 line1=$(sim --out "$tmp/a") || { echo "simulate failed"; exit 1; }

@@ -5,10 +5,7 @@
 # equal a direct computation from the per-job rows; query's formats.
 set -u
 colony=$1 root=$2
-tmp=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
-fail=0
-check() { if ! eval "$1"; then echo "FAILED: $2"; fail=1; fi; }
+. "$(dirname "$0")/lib.sh"
 db=$tmp/c.db
 scene=$root/jobs/scenes/demo.yaml
 q() { "$colony" query --db "$db" --format csv "$1" | tail -n +2; }
