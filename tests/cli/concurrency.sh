@@ -9,7 +9,7 @@ sweep: many
 scene: $root/jobs/scenes/demo.yaml
 checkpoint: {every_steps: 30000}
 axes:
-  stop.coverage: [0.15]
+  stop.coverage: [0.2]
   seed: {from: 1, to: 12}
 YAML
 db=$tmp/c.db
@@ -23,6 +23,7 @@ check '[ "$(q "SELECT count(*) FROM jobs WHERE status = '"'"'done'"'"'")" = 12 ]
 check '[ "$(q "SELECT max(attempts) FROM jobs")" = 1 ]' "no job claimed twice (max attempts $(q "SELECT max(attempts) FROM jobs"))"
 check '[ "$(q "SELECT count(*) FROM events WHERE kind = '"'"'claimed'"'"'")" = 12 ]' "12 claims in the event log"
 check '[ "$(q "SELECT count(*) FROM summaries")" = 12 ]' "one summary per job"
+check '[ "$(q "SELECT count(*) FROM slice_stats")" -gt 0 ]' "slice rows recorded"
 check '[ "$(q "SELECT count(*) FROM (SELECT job, frame, slice, observable, count(*) c FROM slice_stats GROUP BY 1, 2, 3, 4 HAVING c > 1)")" = 0 ]' "slice rows unique"
 check '[ -z "$(ls "$tmp"/runs/*/result.h5.tmp.* 2>/dev/null)" ]' "no temporary result files left"
 check '[ "$(ls "$tmp"/runs/*/result.h5 | wc -l)" = 12 ]' "12 result files"
