@@ -19,7 +19,6 @@ int cmd_status(int argc, char **argv)
     cl_db db;
     cl_error err;
     if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
-    sqlite3_busy_timeout(db.h, db.busy_ms);
     sqlite3_stmt *st;
     const char *q = "SELECT sweep, count(*), sum(status = 'pending'), sum(status = 'running'), sum(status = 'interrupted'), "
                     "sum(status = 'done'), sum(status = 'failed'), avg(CASE WHEN status = 'done' THEN wall_s END) "

@@ -2,11 +2,6 @@
 #include "segment.h"
 #include "vec3.h"
 
-double cl_hertz_magnitude(double h, double d0, double stiffness)
-{
-    return h > 0.0 ? stiffness * sqrt(d0) * h * sqrt(h) : 0.0;
-}
-
 /* A unit normal for touching or crossing backbones, in the tangent plane
  * and antisymmetric under swapping the cells: along x_i - x_j; failing that
  * (centres together), along n x (u_i - u_j); failing that (identical

@@ -21,8 +21,13 @@ int cl_hertz_pair(const double xi[3], const double ui[3], double li,
                   const double xj[3], const double uj[3], double lj,
                   double d0, double stiffness, const double n_surf[3], cl_contact *out);
 
+#include <math.h>
+
 /* Magnitude of the Hertz force at overlap h (0 for h <= 0). */
-double cl_hertz_magnitude(double h, double d0, double stiffness);
+static inline double cl_hertz_magnitude(double h, double d0, double stiffness)
+{
+    return h > 0.0 ? stiffness * sqrt(d0) * h * sqrt(h) : 0.0;
+}
 
 /* The normal for touching or crossing backbones (hertz.c). */
 void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
@@ -48,7 +53,7 @@ static inline int cl_hertz_pair_inline(const double xi[3], const double ui[3], d
     } else {
         cl_hertz_fallback_normal(xi, ui, xj, uj, n_surf, N);
     }
-    double mag = stiffness * sqrt(d0) * h * sqrt(h);
+    double mag = cl_hertz_magnitude(h, d0, stiffness);
     out->f[0] = mag * N[0]; out->f[1] = mag * N[1]; out->f[2] = mag * N[2];
     double ci[3], cj[3];
     cl_axpy(xi, cp.sc, ui, ci);
