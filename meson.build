@@ -27,7 +27,7 @@ inc = include_directories('src')
 core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
-  'src/core/scene.c', 'src/core/sim.c', 'src/core/initial.c',
+  'src/core/scene.c', 'src/core/sim.c', 'src/core/integrator.c', 'src/core/initial.c',
   dependencies : m_dep)
 core_dep = declare_dependency(link_with : core_lib, dependencies : m_dep, include_directories : inc)
 

@@ -1,6 +1,7 @@
--- colony's job database (SQLite). Version 1.
+-- colony's job database (SQLite). Version 2 (version 1 lacked the summaries'
+-- guard columns; src/io/db.c migrates it).
 -- This file is compiled into the program (src/io/db.c applies it to a new
--- database and records PRAGMA user_version = 1); a database of a newer
+-- database and records PRAGMA user_version = 2); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
 
@@ -66,7 +67,12 @@ CREATE TABLE summaries (                -- per-job derived quantities
     cells       INTEGER,
     sim_time    REAL,
     steps       INTEGER,
-    wall_s      REAL
+    wall_s      REAL,
+    stability   REAL,                   -- guards: largest dt * contact relaxation rate (unstable past 2)
+    max_overlap REAL,                   -- um, the largest overlap seen
+    dt_min      REAL,                   -- h, the smallest and largest step taken
+    dt_max      REAL,
+    rejected    INTEGER                 -- adaptive: steps repeated at a smaller dt
 );
 
 CREATE TABLE slice_stats (              -- per job, frame, slice and observable: the slice mean

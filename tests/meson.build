@@ -1,6 +1,6 @@
 # Unit tests: each program checks many things and exits non-zero on any failure.
 core_only = ['test_core_primitives', 'test_contact_geometry']
-with_io = ['test_forces', 'test_dynamics', 'test_growth_rate', 'test_analysis']
+with_io = ['test_forces', 'test_dynamics', 'test_growth_rate', 'test_analysis', 'test_stability']
 foreach t : core_only
   test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
        suite : 'unit', timeout : 600)
@@ -11,7 +11,7 @@ foreach t : with_io
 endforeach
 
 # Physics on real colonies: slower, so they run in the release build only
-foreach t : ['test_sphere_colony']
+foreach t : ['test_sphere_colony', 'test_integrators']
   test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),
        suite : 'physics', timeout : 900)
 endforeach
@@ -30,3 +30,4 @@ test('concurrency', bash, args : [files('cli/concurrency.sh'), colony, meson.pro
 test('resume', bash, args : [files('cli/resume.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600, is_parallel : false)
 test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_source_root()], suite : 'cli')
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)

@@ -4,9 +4,13 @@
  * (effects/registry.c) adds each listed effect's functions to per-stage
  * arrays once; cl_sim_step then walks only those arrays:
  *
- *   zero F, T -> FORCE -> CONSTRAIN -> explicit Euler move -> GROW
- *            -> TOPOLOGY -> POST -> t += dt -> neighbour list upkeep
+ *   zero F, T -> FORCE -> CONSTRAIN -> move -> GROW
+ *            -> TOPOLOGY -> POST -> t += dt -> guards -> neighbour list upkeep
  *
+ * The move is the scene's integrator (integrator.c): explicit Euler, Heun
+ * (FORCE and CONSTRAIN run twice, at the start and at the Euler predictor),
+ * or adaptive Heun, which repeats a step at a smaller dt when its error
+ * estimate exceeds the tolerance.
  * Every per-cell loop lives inside one stage function, so an effect a scene
  * does not list costs nothing, and the core has no branch on it. */
 #ifndef CL_SIM_H
@@ -28,6 +32,40 @@ typedef enum { CL_STAGE_FORCE, CL_STAGE_CONSTRAIN, CL_STAGE_GROW, CL_STAGE_TOPOL
 
 enum { CL_NEEDS_NEIGHBOURS = 1u << 0 };
 
+/* What one force evaluation saw. Contact relaxation rates (1/h) bracket
+ * the fastest mode of the linearised contact dynamics, lambda: the fastest
+ * single contact (the rate at which that pair's overlap would relax alone)
+ * is a lower bound, and the largest cell sum over its contacts (s->rate,
+ * Gershgorin) an upper bound. An explicit step is unstable past
+ * dt * lambda = 2, so dt * pair_rate > 2 is surely unstable (the guard) and
+ * dt * rate < 2 surely stable (what the variable steps keep to). Also the
+ * largest overlaps between cells and with the wall, with their cells. */
+typedef struct {
+    double pair_rate, pair_overlap;
+    uint64_t pair_i, pair_j;
+    double rate;
+    uint64_t rate_i;
+    double overlap;
+    uint64_t overlap_i, overlap_j;
+    double wall_overlap;
+    uint64_t wall_i;
+} cl_contact_watch;
+
+/* The guards' figures over the run so far (written into the results). */
+typedef struct {
+    double stability;       /* largest dt * pair_rate (a lower bound on dt * lambda) */
+    uint64_t stability_step;
+    double stability_bound; /* largest dt * rate (an upper bound) */
+    double overlap;         /* largest overlap, um */
+    uint64_t overlap_step;
+    double radius_error;    /* worst | |x| - R | (sphere) or |z| (plane), um */
+    double axis_error;      /* worst | |u| - 1 | */
+    double dt_lo, dt_hi;    /* smallest and largest step taken, h */
+    uint64_t rejected;      /* adaptive: steps repeated at a smaller dt */
+    uint64_t floored;       /* adaptive: steps kept at dt_min with an error above the tolerance */
+} cl_guard_record;
+
+
 typedef struct cl_effect_ops {
     int version;            /* CL_EFFECT_API_VERSION */
     const char *name;
@@ -43,8 +81,15 @@ typedef struct cl_effect_ops {
 struct cl_sim {
     const cl_scene *scene;
     cl_cells c;
-    double t, dt;
+    double t, dt;           /* dt: the step being taken (adaptive: the next one between steps) */
     uint64_t step, next_id, removed, divisions;
+    uint64_t draw;          /* key of the random draws of the current attempt (= step at a fixed dt) */
+    double dt_next;         /* the integrator's choice for the next step */
+    double t_end;           /* adaptive: do not step past this time (0: no limit) */
+    cl_contact_watch watch; /* this step's contacts, when watch_due */
+    int watch_due;          /* compute the watch this step (every step at a variable dt, every 8th at a fixed one) */
+    cl_guard_record guard;
+    struct { double *x0, *u0, *l0, *v1, *w1, *k1, *k2, *vir1; size_t cap; } scratch; /* integrator.c */
     double d0, drag;
     struct { cl_stage_fn fn; void *ctx; } stage[CL_NSTAGES][CL_MAX_EFFECTS];
     int nstage[CL_NSTAGES];
@@ -63,6 +108,8 @@ struct cl_sim {
     int want_virial;
     double *virial;
     size_t virial_cap;
+    double *rate;           /* per cell: its contacts' summed relaxation rate, 1/h (contact.c) */
+    size_t rate_cap;
     double ref_area;        /* the coverage's denominator; 0 when undefined */
 };
 
@@ -72,6 +119,18 @@ int cl_sim_add_effect(cl_sim *s, const cl_effect_ops *ops, cl_error *err);
 /* Call after effects are added and cells placed: builds the neighbour list. */
 int cl_sim_ready(cl_sim *s, cl_error *err);
 int cl_sim_step(cl_sim *s, cl_error *err);
+/* Zeroes forces, torques and virials and runs the FORCE and CONSTRAIN
+ * stages at the current state (s->watch records the contacts). */
+void cl_sim_evaluate_forces(cl_sim *s);
+/* Rebuilds the neighbour list if a cell moved too far since it was built. */
+void cl_sim_refresh_neighbours(cl_sim *s);
+/* The move of one step (integrator.c); sets s->dt to the step taken and
+ * s->dt_next to the next one. */
+int cl_integrate(cl_sim *s, cl_error *err);
+/* The invariants checked now and then (cheap, O(N)): any non-finite field,
+ * | |x| - R | on a sphere or |z| on the plane, | |u| - 1 |. Updates
+ * s->guard and fails with CL_ENUMERIC naming the cell when one is broken. */
+int cl_sim_check_invariants(cl_sim *s, cl_error *err);
 void cl_sim_free(cl_sim *s);
 
 double cl_sim_total_area(const cl_sim *s);
@@ -83,6 +142,8 @@ void cl_sim_remove_cell(cl_sim *s, size_t k);
 /* A fresh cell id and its growth rate, drawn from (seed, id). */
 uint64_t cl_sim_new_id(cl_sim *s);
 double cl_sim_growth_rate(const cl_sim *s, uint64_t id);
+/* Time at the end of the step being taken: (step + 1) dt at a fixed dt. */
+double cl_sim_time_after_step(const cl_sim *s);
 /* Index of the first cell with a non-finite field, or -1. */
 long cl_sim_find_nonfinite(const cl_sim *s);
 /* SHA-256 of the canonical state: step, time, counters, and every cell's

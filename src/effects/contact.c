@@ -5,6 +5,16 @@
  * depend on the order of the pairs, so results depend neither on when the
  * list was rebuilt or patched nor on where cells sit in memory. A value too
  * large for it (over 1e9, a numerical blow-up) stops the run.
+ * Each contact also adds its relaxation rate to both cells' s->rate: the
+ * rate at which this pair's overlap would relax alone, linearised,
+ *   rate_ij = k_h (m_i + m_j),  k_h = dF/dh = 3 F / (2 h),
+ *   m = (1 + 12 |r x N|^2 / l^2) / (l zeta)  (translation plus rotation
+ *   about the centre, r the lever arm). A cell's sum over its contacts
+ * bounds (Gershgorin) how fast its neighbourhood relaxes; the guards and
+ * the variable-step integrators compare the largest with dt. It is summed
+ * in fixed point too, so the steps it sets do not depend on memory order.
+ * The fixed-step schemes ask for it every 8th step only (it costs ~10% of
+ * the kernel); an instability grows over many steps, so it is still seen.
  * Four kernels are compiled from one body, for open or periodic-in-y
  * geometry and with or without the per-cell virial, and init picks one:
  * the inner loop carries no flag for either. */
@@ -27,13 +37,15 @@ typedef struct {
 /* to fixed point; the caller has checked the magnitude */
 static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
 
-static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial)
+static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial, const int watching)
 {
     cl_cells *c = &s->c;
     const cl_nlist *nl = &s->nl;
-    const double d0 = s->d0, Y = k->stiffness;
+    const double d0 = s->d0, Y = k->stiffness, drag = s->drag;
+    cl_contact_watch watch = s->watch;
     const double zhat[3] = {0.0, 0.0, 1.0};
-    const size_t width = virial ? 15 : 6;
+    const size_t width = virial ? 16 : 7; /* F, torque, rate, (W) */
+    if (watching && !s->rate) { s->failed_alloc = 1; return; }
     if (c->n * width > k->cap) {
         size_t cap = c->n * width + c->n * width / 2 + 64;
         int64_t *acc = realloc(k->acc, cap * sizeof *acc);
@@ -61,11 +73,22 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         cl_sub(ct.c, xj, rj);
         /* every sum term is at most |F| (1 + the longer lever arm) */
         double lri = cl_norm2(ri), lrj = cl_norm2(rj);
-        double bound = cl_norm(ct.f) * (1.0 + sqrt(lri > lrj ? lri : lrj));
+        double fm = cl_norm(ct.f);
+        double bound = fm * (1.0 + sqrt(lri > lrj ? lri : lrj));
         if (!(bound < FX_LIMIT)) { overflow = 1; continue; }
         cl_cross(ri, ct.f, ti);
         cl_cross(rj, ct.f, tj);
         int64_t *ai = k->acc + width * i, *aj = k->acc + width * j;
+        if (watching) {
+            double li = c->l[i], lj = c->l[j], f2 = fm * fm, li3 = li * li * li, lj3 = lj * lj * lj;
+            double num = 1.5 * fm * ((li * li * f2 + 12.0 * cl_norm2(ti)) * lj3 + (lj * lj * f2 + 12.0 * cl_norm2(tj)) * li3);
+            double den = f2 * ct.h * li3 * lj3 * drag;
+            double rate = den > 0.0 && num < FX_LIMIT * den ? num / den : FX_LIMIT;
+            ai[6] += fx(rate);
+            aj[6] += fx(rate);
+            if (rate > watch.pair_rate) { watch.pair_rate = rate; watch.pair_overlap = ct.h; watch.pair_i = c->id[i]; watch.pair_j = c->id[j]; }
+            if (ct.h > watch.overlap) { watch.overlap = ct.h; watch.overlap_i = c->id[i]; watch.overlap_j = c->id[j]; }
+        }
         for (int d = 0; d < 3; d++) {
             int64_t f = fx(ct.f[d]);
             ai[d] += f;
@@ -76,8 +99,8 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         if (virial)
             for (int a = 0; a < 3; a++)
                 for (int b = 0; b < 3; b++) {
-                    ai[6 + 3 * a + b] += fx(ri[a] * ct.f[b]);
-                    aj[6 + 3 * a + b] -= fx(rj[a] * ct.f[b]);
+                    ai[7 + 3 * a + b] += fx(ri[a] * ct.f[b]);
+                    aj[7 + 3 * a + b] -= fx(rj[a] * ct.f[b]);
                 }
     }
     for (size_t i = 0; i < c->n; i++) {
@@ -87,15 +110,20 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
         }
         if (virial)
-            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[6 + q] / FX_SCALE;
+            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[7 + q] / FX_SCALE;
+        if (watching) s->rate[i] += (double)a[6] / FX_SCALE;
     }
     if (overflow) s->overflow = 1;
+    s->watch = watch;
 }
 
-static void contact_open(void *ctx, cl_sim *s) { contact_kernel(ctx, s, 0, 0); }
-static void contact_periodic(void *ctx, cl_sim *s) { contact_kernel(ctx, s, 1, 0); }
-static void contact_open_virial(void *ctx, cl_sim *s) { contact_kernel(ctx, s, 0, 1); }
-static void contact_periodic_virial(void *ctx, cl_sim *s) { contact_kernel(ctx, s, 1, 1); }
+/* the watch is computed on the steps that ask for it (sim.h: watch_due) */
+#define WATCHED(name, periodic, virial) \
+    static void name(void *ctx, cl_sim *s) { if (s->watch_due) contact_kernel(ctx, s, periodic, virial, 1); else contact_kernel(ctx, s, periodic, virial, 0); }
+WATCHED(contact_open, 0, 0)
+WATCHED(contact_periodic, 1, 0)
+WATCHED(contact_open_virial, 0, 1)
+WATCHED(contact_periodic_virial, 1, 1)
 
 static void contact_fini(void *ctx)
 {

@@ -29,7 +29,7 @@ void cl_cell_divide(cl_sim *s, size_t i)
     cl_axpy(x, -off, u, xb);
     if (c->n == c->cap && cl_cells_reserve(c, 2 * c->cap) != 0) return; /* out of memory: retried next step */
     uint64_t parent = c->id[i], ia = cl_sim_new_id(s), ib = cl_sim_new_id(s);
-    double birth = (double)(s->step + 1) * s->dt;
+    double birth = cl_sim_time_after_step(s);
     size_t j = cl_cells_push(c, ib, parent, xb, u, lp, cl_sim_growth_rate(s, ib), birth);
     /* daughters inherit the parent's averaged motion */
     memcpy(c->va + 3 * j, c->va + 3 * i, 3 * sizeof *c->va);

@@ -8,20 +8,26 @@
  *     mean square equals the per-step form's (eta0^2 / 3).
  * Directions are taken in the basis (u, n x u) of the cell's own axis,
  * which is defined everywhere, poles included. Draws are keyed by
- * (seed, cell id, step). */
+ * (seed, cell id, draw): the attempt, which is the step at a fixed dt (both
+ * stages of a Heun step see the same force); the white form's variance
+ * follows the step the integrator is taking. */
 #include "effects.h"
 #include "../core/fastmath.h"
 #include "../core/rng.h"
 #include "../core/vec3.h"
 #include <stdlib.h>
 
-typedef struct { double amplitude, sigma; uint64_t seed; } noise_ctx;
+typedef struct { double amplitude, reference_dt, sigma, sigma_dt; uint64_t seed; } noise_ctx;
 
-static inline void noise_kernel(const noise_ctx *k, cl_sim *s, const int sphere, const int white)
+static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const int white)
 {
     cl_cells *c = &s->c;
+    if (white && s->dt != k->sigma_dt) {
+        k->sigma = k->amplitude * sqrt(k->reference_dt / (6.0 * s->dt));
+        k->sigma_dt = s->dt;
+    }
     for (size_t i = 0; i < c->n; i++) {
-        cl_rng4 r = cl_philox(k->seed, c->id[i], s->step, CL_RNG_NOISE);
+        cl_rng4 r = cl_philox(k->seed, c->id[i], s->draw, CL_RNG_NOISE);
         double a, b;
         if (white) {
             double rad = k->sigma * sqrt(-2.0 * log(cl_u01(r.v[0]))), sn, cs;
@@ -58,7 +64,9 @@ static int noise_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_e
     noise_ctx *k = malloc(sizeof *k);
     if (!k) return cl_fail(err, CL_ENOMEM, "out of memory");
     k->amplitude = sc->noise.amplitude;
-    k->sigma = sc->noise.amplitude * sqrt(sc->noise.reference_dt / (6.0 * s->dt));
+    k->reference_dt = sc->noise.reference_dt;
+    k->sigma_dt = 0.0;
+    k->sigma = 0.0;
     k->seed = sc->seed;
     stage[CL_STAGE_FORCE] = kernels[sc->surface.kind == CL_SURFACE_SPHERE][sc->noise.form == CL_NOISE_WHITE];
     *ctx = k;

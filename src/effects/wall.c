@@ -12,7 +12,9 @@ typedef struct { double radius, stiffness; } wall_ctx;
 static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
 {
     cl_cells *c = &s->c;
-    const double d0 = s->d0, Rw = k->radius;
+    const double d0 = s->d0, Rw = k->radius, inv_drag = 1.0 / s->drag;
+    const int watching = s->watch_due;
+    if (watching && !s->rate) { s->failed_alloc = 1; return; }
     for (size_t i = 0; i < c->n; i++) {
         const double *x = c->x + 3 * i, *u = c->u + 3 * i;
         double h2 = 0.5 * c->l[i];
@@ -30,6 +32,13 @@ static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
             cl_sub(cpt, x, r);
             cl_cross(r, f, tq);
             for (int d = 0; d < 3; d++) { c->f[3 * i + d] += f[d]; c->t[3 * i + d] += tq[d]; }
+            if (watching) { /* the cap's relaxation rate against a rigid wall (contact.c) */
+                double l = c->l[i], m = (1.0 + 12.0 * cl_norm2(tq) / (mag * mag * l * l)) / l;
+                double rate = 1.5 * mag / h * m * inv_drag;
+                s->rate[i] += rate;
+                if (rate > s->watch.pair_rate) { s->watch.pair_rate = rate; s->watch.pair_overlap = h; s->watch.pair_i = c->id[i]; s->watch.pair_j = 0; }
+                if (h > s->watch.wall_overlap) { s->watch.wall_overlap = h; s->watch.wall_i = c->id[i]; }
+            }
             if (virial) {
                 double *W = s->virial + 9 * i;
                 for (int a = 0; a < 3; a++)

@@ -68,8 +68,13 @@ static int user_version(cl_db *db, int *v)
     return rc == SQLITE_ROW ? 0 : rc;
 }
 
-/* Migrations from version k to k + 1, for k = 1 .. CL_DB_VERSION - 1 (none yet). */
-static const char *const MIGRATIONS[] = {NULL};
+/* Migrations from version k to k + 1, for k = 1 .. CL_DB_VERSION - 1. */
+static const char *const MIGRATIONS[] = {
+    /* 1 -> 2: the run-time guards' figures */
+    "ALTER TABLE summaries ADD COLUMN stability REAL; ALTER TABLE summaries ADD COLUMN max_overlap REAL; "
+    "ALTER TABLE summaries ADD COLUMN dt_min REAL; ALTER TABLE summaries ADD COLUMN dt_max REAL; "
+    "ALTER TABLE summaries ADD COLUMN rejected INTEGER",
+};
 
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)
 {

@@ -484,6 +484,13 @@ static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
     PUTU("step", st->step); PUTU("next_id", st->next_id); PUTU("removed", st->removed); PUTU("divisions", st->divisions);
     PUTU("cell_steps", st->cell_steps); PUTU("n", st->n); PUTU("nframes", st->nframes); PUTU("next_cov", (unsigned long long)st->next_cov);
     PUTD("t", st->t); PUTD("wall_s", st->wall_s); PUTD("next_every", st->next_every); PUTD("next_frame", st->next_frame); PUTD("next_series", st->next_series);
+    PUTD("dt", st->dt); PUTU("draw", st->draw);
+    const cl_guard_record *gr = &st->guard;
+    PUTD("guard_stability", gr->stability); PUTU("guard_stability_step", gr->stability_step);
+    PUTD("guard_overlap", gr->overlap); PUTU("guard_overlap_step", gr->overlap_step);
+    PUTD("guard_radius_error", gr->radius_error); PUTD("guard_axis_error", gr->axis_error);
+    PUTD("guard_dt_lo", gr->dt_lo); PUTD("guard_dt_hi", gr->dt_hi); PUTU("guard_rejected", gr->rejected);
+    PUTU("guard_floored", gr->floored); PUTD("guard_stability_bound", gr->stability_bound);
 #undef PUTU
 #undef PUTD
     bad |= attr_str(g, "key", st->key);
@@ -569,6 +576,13 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
         GETU("step", st->step); GETU("next_id", st->next_id); GETU("removed", st->removed); GETU("divisions", st->divisions);
         GETU("cell_steps", st->cell_steps); GETU("n", st->n); GETU("nframes", st->nframes); GETU("next_cov", st->next_cov);
         GETD("t", st->t); GETD("wall_s", st->wall_s); GETD("next_every", st->next_every); GETD("next_frame", st->next_frame); GETD("next_series", st->next_series);
+        GETD("dt", st->dt); GETU("draw", st->draw);
+        cl_guard_record *gr = &st->guard;
+        GETD("guard_stability", gr->stability); GETU("guard_stability_step", gr->stability_step);
+        GETD("guard_overlap", gr->overlap); GETU("guard_overlap_step", gr->overlap_step);
+        GETD("guard_radius_error", gr->radius_error); GETD("guard_axis_error", gr->axis_error);
+        GETD("guard_dt_lo", gr->dt_lo); GETD("guard_dt_hi", gr->dt_hi); GETU("guard_rejected", gr->rejected);
+        GETU("guard_floored", gr->floored); GETD("guard_stability_bound", gr->stability_bound);
         size_t tsl = 0;
         GETU("series_len", tsl);
 #undef GETU

@@ -37,6 +37,9 @@ int cl_result_group_attr(cl_result *r, const char *group_path, const char *name,
 typedef struct {
     uint64_t step, next_id, removed, divisions, cell_steps;
     double t, wall_s;
+    double dt;                   /* the next step (adaptive) */
+    uint64_t draw;               /* the random draws' key */
+    cl_guard_record guard;
     size_t n;
     uint64_t *id, *parent;
     double *x, *u, *l, *g, *birth, *v, *w, *va, *wa;

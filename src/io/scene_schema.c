@@ -63,8 +63,24 @@ static const cl_key effects_keys[] = {
     {NULL}};
 
 static const cl_key integrator_keys[] = {
-    {"method", CL_K_ENUM, 0, NOLIM, "euler", NULL, OFF(integrator.method), 0, "euler", 0, "explicit Euler (the paper's)"},
-    {"dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt), 0, "0.072 s", 0, "time step"},
+    {"method", CL_K_ENUM, 0, NOLIM, "euler|heun|adaptive|euler_stable", NULL, OFF(integrator.method), 0, "euler", 0,
+     "euler: explicit Euler at a fixed dt (the paper's); heun: explicit trapezoid (2nd order) at a fixed dt; "
+     "adaptive: Heun with an embedded Euler error estimate, dt set by tolerance; "
+     "euler_stable: explicit Euler, each step's dt set by the stability bound (safety x guards.stability / fastest contact rate)"},
+    {"dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt), 0, "0.072 s", 0, "time step (adaptive: the first step)"},
+    {"tolerance", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(integrator.tolerance), 0, "0.001 um", 0,
+     "adaptive: the largest estimated error of one step in any cell's centre or tip position"},
+    {"dt_min", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt_min), 0, "0.001 s", 0, "adaptive, euler_stable: the smallest step"},
+    {"dt_max", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt_max), 0, "60 s", 0, "adaptive, euler_stable: the largest step"},
+    {"safety", CL_K_NUMBER, 0, 0.0, 1.0, 1, 0, NULL, NULL, OFF(integrator.safety), 0, "0.5", 0,
+     "adaptive, euler_stable: steps stay below this fraction of the stability bound"},
+    {NULL}};
+
+static const cl_key guards_keys[] = {
+    {"stability", CL_K_NUMBER, 0, POS, NULL, NULL, OFF(guards.stability), 0, "2", 0,
+     "stop when dt times the fastest contact's relaxation rate exceeds this (2 is the explicit schemes' stability limit)"},
+    {"max_overlap", CL_K_QTY, CL_DIM_LENGTH, NONNEG, NULL, NULL, OFF(guards.max_overlap), 0, "0 um", 0,
+     "stop when any overlap exceeds this (0 um: no limit; overlaps are always reported)"},
     {NULL}};
 
 static const cl_key neighbours_keys[] = {
@@ -99,6 +115,8 @@ static const cl_key output_keys[] = {
     {"frame_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.frame_every), 0, "1 h", 0, "simulated time between particle frames"},
     {"series_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.series_every), 0, "0.01 h", 0, "simulated time between time-series rows"},
     {"stress", CL_K_BOOL, 0, NOLIM, NULL, NULL, OFF(output.stress), 0, "false", 0, "accumulate per-cell virial stress and write it with each frame"},
+    {"analysis_frames", CL_K_BOOL, 0, NOLIM, NULL, NULL, OFF(output.analysis_frames), 0, "false", 0,
+     "also write a particle frame at every analysed frame (pictures at the coverage targets)"},
     {NULL}};
 
 static const cl_key analysis_keys[] = {
@@ -123,6 +141,7 @@ const cl_key cl_scene_keys[] = {
     {"cells", CL_K_MAP, 0, NOLIM, NULL, cells_keys, -1, 0, NULL, 0, "cell shape and drag"},
     {"effects", CL_K_MAP, 0, NOLIM, NULL, effects_keys, -1, 0, NULL, 1, "the effects to run; only those listed run"},
     {"integrator", CL_K_MAP, 0, NOLIM, NULL, integrator_keys, -1, 0, NULL, 0, "time stepping"},
+    {"guards", CL_K_MAP, 0, NOLIM, NULL, guards_keys, -1, 0, NULL, 0, "run-time checks that stop an unstable run"},
     {"neighbours", CL_K_MAP, 0, NOLIM, NULL, neighbours_keys, -1, 0, NULL, 0, "neighbour search"},
     {"initial", CL_K_MAP, 0, NOLIM, NULL, initial_keys, -1, 0, NULL, 1, "initial condition"},
     {"stop", CL_K_MAP, 0, NOLIM, NULL, stop_keys, -1, 0, NULL, 1, "stop conditions (the first one met ends the run)"},

@@ -28,6 +28,16 @@ static int initial_uses(int kind, const char *name)
     return 0;
 }
 
+/* Whether an integrator key is read by the method: method and dt by all,
+ * tolerance by adaptive, the step's bounds and safety by both variable ones. */
+static int integrator_uses(int method, const char *name)
+{
+    if (!strcmp(name, "tolerance")) return method == CL_INTEGRATOR_ADAPTIVE;
+    if (!strcmp(name, "dt_min") || !strcmp(name, "dt_max") || !strcmp(name, "safety")) return cl_integrator_variable(method);
+    return 1;
+}
+static const char *const INTEGRATOR_NAMES[] = {"euler", "heun", "adaptive", "euler_stable"};
+
 /* Where each key was given, for errors found after decoding. */
 typedef struct { const cl_key *key; const cl_ynode *value; const char *file; int line, column; } seen_key;
 typedef struct {
@@ -387,6 +397,23 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
         return fail_key(d, (K = key_at("effects.division.length")) && seen(d, K) ? K : key_at("effects.division"), root,
                         "division length %g um must exceed the cell diameter %g um (daughters would be born with l' = (l_d - d0)/2 <= 0)",
                         sc->division.length, d0);
+    /* integrator */
+    for (const char *const *nm = (const char *const[]){"tolerance", "dt_min", "dt_max", "safety", NULL}; *nm; nm++) {
+        char path[64];
+        snprintf(path, sizeof path, "integrator.%s", *nm);
+        if (seen(d, K = key_at(path)) && !integrator_uses(sc->integrator.method, *nm))
+            return fail_key(d, K, root, "integrator.%s is not used by method %s (%s)", *nm, INTEGRATOR_NAMES[sc->integrator.method],
+                            !strcmp(*nm, "tolerance") ? "only adaptive has a tolerance" : "it steps at a fixed dt");
+    }
+    if (cl_integrator_variable(sc->integrator.method)) {
+        if (!(sc->integrator.dt_min < sc->integrator.dt_max))
+            return fail_key(d, key_at("integrator.dt_min"), root, "integrator.dt_min (%g s) must be below dt_max (%g s)", sc->integrator.dt_min * 3600.0,
+                            sc->integrator.dt_max * 3600.0);
+        if (sc->noise.on && sc->noise.form == CL_NOISE_PER_STEP)
+            return fail_key(d, (K = key_at("effects.noise.form")) && seen(d, K) ? K : key_at("effects.noise"), root,
+                            "integrator %s changes dt, and per_step noise depends on dt: use noise form: white (dt-consistent)",
+                            INTEGRATOR_NAMES[sc->integrator.method]);
+    }
     /* initial */
     if (!seen(d, key_at("initial.length"))) sc->initial.length = sc->division.on ? 0.5 * (sc->division.length - d0) : 2.0 * d0;
     {
@@ -525,6 +552,7 @@ static void shortest(char *out, size_t size, double v)
 }
 
 static const cl_key *initial_keys_table(void) { return key_at("initial")->sub; }
+static const cl_key *integrator_keys_table(void) { return key_at("integrator")->sub; }
 
 /* A key with no default holding 0 was not given (0 is out of range for
  * all of them, or means "never"). */
@@ -545,6 +573,7 @@ static void json_map(cl_strbuf *b, const cl_key *table, const char *base, const 
     for (const cl_key *k = table; k->name; k++) {
         if (k->type == CL_K_MAP && k->off >= 0 && !*(const int *)(base + k->off)) continue;
         if (table == initial_keys_table() && !initial_uses(sc->initial.kind, k->name)) continue;
+        if (table == integrator_keys_table() && !integrator_uses(sc->integrator.method, k->name)) continue;
         if (k->type != CL_K_MAP && k->type != CL_K_CELLS && unset_optional(k, base)) continue;
         if (!first) cl_strbuf_add(b, ",");
         first = 0;

@@ -67,6 +67,10 @@ static int frames_reserve(analysis_state *a, size_t n, cl_error *err)
 static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double target, int by_time, cl_error *err)
 {
     if (frames_reserve(a, a->n + 1, err)) return CL_ENOMEM;
+    if (s->scene->output.analysis_frames) {
+        int rc = cl_result_frame(res, s, err);
+        if (rc) return rc;
+    }
     cl_frame *f = &a->frames[a->n];
     if (cl_frame_compute(f, s, target, by_time) != 0) return cl_fail(err, CL_ENOMEM, "out of memory analysing a frame");
     a->n++;
@@ -135,6 +139,25 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     return rc;
 }
 
+/* The guards' figures over the whole run, as attributes of /guards. */
+static int write_guards(cl_result *res, const cl_sim *s, cl_error *err)
+{
+    const cl_guard_record *g = &s->guard;
+    cl_table t = {.name = "guards"};
+    cl_table_attr(&t, "stability", "", g->stability);
+    cl_table_attr(&t, "stability_step", "", (double)g->stability_step);
+    cl_table_attr(&t, "stability_bound", "", g->stability_bound);
+    cl_table_attr(&t, "max_overlap", "um", g->overlap);
+    cl_table_attr(&t, "max_overlap_step", "", (double)g->overlap_step);
+    cl_table_attr(&t, "radius_error", "um", g->radius_error);
+    cl_table_attr(&t, "axis_error", "", g->axis_error);
+    cl_table_attr(&t, "dt_min", "h", g->dt_lo);
+    cl_table_attr(&t, "dt_max", "h", g->dt_hi);
+    cl_table_attr(&t, "rejected_steps", "", (double)g->rejected);
+    cl_table_attr(&t, "floored_steps", "", (double)g->floored);
+    return cl_result_table(res, "/guards", &t, err);
+}
+
 static void progress_of(const cl_sim *s, double cov, double wall, cl_run_progress *p)
 {
     p->step = s->step;
@@ -152,6 +175,7 @@ static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opt
     const cl_cells *c = &s->c;
     st->step = s->step; st->t = s->t; st->next_id = s->next_id; st->removed = s->removed; st->divisions = s->divisions;
     st->cell_steps = cell_steps; st->wall_s = wall; st->n = c->n;
+    st->dt = s->dt; st->draw = s->draw; st->guard = s->guard;
     st->id = c->id; st->parent = c->parent; st->x = c->x; st->u = c->u; st->l = c->l; st->g = c->g; st->birth = c->birth;
     st->v = c->v; st->w = c->w; st->va = c->va; st->wa = c->wa;
     st->next_cov = an->next_cov; st->next_every = an->next_every; st->next_frame = next_frame; st->next_series = next_series;
@@ -183,6 +207,7 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
     memcpy(c->g, st->g, st->n * sizeof *c->g);
     memcpy(c->birth, st->birth, st->n * sizeof *c->birth);
     s->step = st->step; s->t = st->t; s->next_id = st->next_id; s->removed = st->removed; s->divisions = st->divisions;
+    s->dt = s->dt_next = st->dt; s->draw = st->draw; s->guard = st->guard;
     an->next_cov = st->next_cov;
     an->next_every = st->next_every;
     if (frames_reserve(an, st->nframes, err)) return CL_ENOMEM;
@@ -250,18 +275,14 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
         free(json);
         if (rc) goto done;
     }
+    if (sc->stop.time > 0) s.t_end = sc->stop.time;
     double t0 = now_s(), last_draw = t0, last_ckpt = t0, last_beat = t0, cov0 = cl_sim_coverage(&s);
     uint64_t ckpt_step = s.step;
     double cov = cov0;
     for (;;) {
         int stop = reached_stop(sc, &s, cov);
         if (res && (s.t >= next_series * (1.0 - 1e-12) || stop)) {
-            long bad = cl_sim_find_nonfinite(&s);
-            if (bad >= 0) {
-                rc = cl_fail(err, CL_ENUMERIC, "numerical failure at step %llu (t = %g h): cell %llu has a non-finite position, axis or length",
-                             (unsigned long long)s.step, s.t, (unsigned long long)s.c.id[bad]);
-                goto done;
-            }
+            if ((rc = cl_sim_check_invariants(&s, err)) != 0) goto done;
             if ((rc = cl_result_series(res, &s, err)) != 0) goto done;
             while (next_series <= s.t * (1.0 + 1e-12)) next_series += sc->output.series_every;
         }
@@ -324,6 +345,8 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
     sum->removed = s.removed;
     sum->rebuilds = s.nl.builds;
     sum->frames = (int)an.n;
+    sum->guard = s.guard;
+    if (res && (rc = write_guards(res, &s, err)) != 0) goto done;
     if (res && sc->analysis.on && (rc = write_derived(&an, res, sc, sum, err)) != 0) goto done;
     if (res) {
         rc = cl_result_close(res, &s, sum->digest, sum->wall_s, err);

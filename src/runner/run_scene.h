@@ -4,6 +4,7 @@
 #define CL_RUN_SCENE_H
 #include "../core/error.h"
 #include "../core/scene.h"
+#include "../core/sim.h"
 #include <stddef.h>
 #include <stdint.h>
 
@@ -45,6 +46,7 @@ typedef struct {
     uint64_t resumed_at_step;
     double rho_frames, k_g_paper, k_g_euler_lotka, density_strain;
     int checkpoints;
+    cl_guard_record guard; /* the run-time guards' figures */
 } cl_run_summary;
 
 int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, cl_error *err);

@@ -213,8 +213,8 @@ static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
     cl_run_progress p = {sum->steps, sum->t, sum->coverage, sum->wall_s, sum->cells};
     rc = update_owned(c, "status = 'done', lease_owner = NULL, result = ?10, digest = ?11, finished = ?1", &p, sum->result, sum->digest, err);
     sqlite3_stmt *st = NULL;
-    if (!rc) rc = sqlite3_prepare_v2(db->h, "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka, cells, sim_time, steps, wall_s) "
-                                            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", -1, &st, NULL) == SQLITE_OK ? 0 : cl_db_fail(db, sqlite3_errcode(db->h), "record a summary", err);
+    if (!rc) rc = sqlite3_prepare_v2(db->h, "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka, cells, sim_time, steps, wall_s, "
+                                            "stability, max_overlap, dt_min, dt_max, rejected) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", -1, &st, NULL) == SQLITE_OK ? 0 : cl_db_fail(db, sqlite3_errcode(db->h), "record a summary", err);
     if (!rc) {
         sqlite3_bind_int64(st, 1, c->job->id);
         double v[6] = {sum->k_g, sum->rho_rate, sum->gamma, sum->density_strain, sum->k_g_paper, sum->k_g_euler_lotka};
@@ -226,6 +226,11 @@ static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
         sqlite3_bind_double(st, 9, sum->t);
         sqlite3_bind_int64(st, 10, (sqlite3_int64)sum->steps);
         sqlite3_bind_double(st, 11, c->job->wall_before + sum->wall_s);
+        sqlite3_bind_double(st, 12, sum->guard.stability);
+        sqlite3_bind_double(st, 13, sum->guard.overlap);
+        sqlite3_bind_double(st, 14, sum->guard.dt_lo);
+        sqlite3_bind_double(st, 15, sum->guard.dt_hi);
+        sqlite3_bind_int64(st, 16, (sqlite3_int64)sum->guard.rejected);
         if (sqlite3_step(st) != SQLITE_DONE) rc = cl_db_fail(db, sqlite3_errcode(db->h), "record a summary", err);
     }
     if (st) sqlite3_finalize(st);

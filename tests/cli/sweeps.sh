@@ -164,9 +164,9 @@ YAML
 "$colony" submit "$tmp/blow.yaml" --db "$db" >/dev/null
 "$colony" run --db "$db" --sweep blow --quiet
 check '[ "$(q "SELECT status FROM jobs WHERE sweep = '"'"'blow'"'"'")" = failed ]' "unstable job marked failed"
-check 'q "SELECT error FROM jobs WHERE sweep = '"'"'blow'"'"'" | grep -q "numerical failure at step [0-9]"' "failure names the step: $(q "SELECT error FROM jobs WHERE sweep = 'blow'")"
+check 'q "SELECT error FROM jobs WHERE sweep = '"'"'blow'"'"'" | grep -q "unstable at step [0-9]"' "failure names the step: $(q "SELECT error FROM jobs WHERE sweep = 'blow'")"
 check '[ -z "$(q "SELECT result FROM jobs WHERE sweep = '"'"'blow'"'"'")" ] && [ ! -e "$(q "SELECT dir FROM jobs WHERE sweep = '"'"'blow'"'"'")/result.h5" ]' "no result written for a failed job"
-"$colony" status --db "$db" --sweep blow | grep -q "numerical failure" || { echo "FAILED: status shows the last error"; fail=1; }
+"$colony" status --db "$db" --sweep blow | grep -q "unstable at step" || { echo "FAILED: status shows the last error"; fail=1; }
 
 # query formats
 "$colony" query --db "$db" --format json "SELECT key, status, digest FROM jobs WHERE sweep = 't'" | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert len(d) == 6 and all(len(r["digest"]) == 64 for r in d)' || { echo "FAILED: query json"; fail=1; }

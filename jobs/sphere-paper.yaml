@@ -1,0 +1,19 @@
+# The paper's spherical colonies (issue 6; docs/reproduction.md): one cell at
+# the north pole of a sphere of radius 14 um, grown until coverage 1.3, every
+# parameter from the paper's table (jobs/scenes/sphere.yaml: d0 = 1 um,
+# g0 = 3 um/h, Y = 4 MPa, zeta = 200 Pa h, dt = 0.072 s, the paper's
+# per-step noise); 48 seeds at l_d = 6 um and 12 at l_d = 3 um, analysed at
+# coverages 0.2 ... 1.0, with particle frames at those coverages for the
+# pictures. tools/reproduce runs it; tools/figures draws it.
+sweep: sphere-paper
+scene: scenes/sphere.yaml
+checkpoint: {every_seconds: 60}
+set:
+  output.frame_every: 4 h
+  output.analysis_frames: true
+  analysis: {coverages: [0.2, 0.4, 0.6, 0.8, 1.0]}
+cases:
+  - set: {effects.division.length: 6 um}
+    axes: {seed: {from: 1, to: 48}}
+  - set: {effects.division.length: 3 um}
+    axes: {seed: {from: 1, to: 12}}
