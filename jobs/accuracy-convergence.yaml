@@ -7,7 +7,7 @@ scene: scenes/convergence.yaml
 checkpoint: {every_seconds: 60}
 cases:
   - set: {name: reference, integrator.method: heun, integrator.dt: 0.0009 s}
-  - axes: {integrator.method: [euler, heun], integrator.dt: [0.144 s, 0.072 s, 0.036 s, 0.018 s, 0.009 s]}
+  - axes: {integrator.method: [euler, heun, implicit], integrator.dt: [0.144 s, 0.072 s, 0.036 s, 0.018 s, 0.009 s]}
   - set: {integrator.method: euler_stable}
     axes: {integrator.safety: [0.9, 0.5, 0.25, 0.125]}
   - set: {integrator.method: adaptive}

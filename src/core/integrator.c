@@ -20,6 +20,19 @@
  *          within [dt_min, dt_max]; one evaluation per step, no repeats. First
  *          order; it spends small steps only where a stiff contact needs them.
  *
+ * implicit linearly implicit (semi-implicit) Euler on the contacts: with q the
+ *          cells' displacements and rotations over the step, mu their
+ *          mobilities and K = sum over contacts of k B^T B the normal contact
+ *          stiffness (k = dF/dh, B q the change of the pair's overlap),
+ *            (I + dt mu K) q = dt mu F(x0),
+ *          solved by conjugate gradients on the symmetric form
+ *          (I + dt mu^1/2 K mu^1/2) y = dt mu^1/2 F, q = mu^1/2 y, within the
+ *          confinement's tangent plane. First order, A-stable for the
+ *          linearised contacts, so dt is set by accuracy, not by the stiffest
+ *          contact; noise and everything but the contacts' normal stiffness
+ *          stay explicit. Cost: one force evaluation and a few passes over
+ *          the contacts per step.
+ *
  * Both explicit schemes are stable for dt * rate < 2 on a single contact
  * (the real-axis stability interval of Euler and of Heun). Each stage's
  * axis is renormalised, so |u| = 1 holds to rounding in every scheme.
@@ -158,6 +171,124 @@ static void restore_start(cl_sim *s)
     cl_sim_refresh_neighbours(s);
 }
 
+/* y = A p for the implicit step: p + dt D P K D p, D = mu^1/2 per cell
+ * (translation mt, rotation mr), P the confinement's projection. */
+static void implicit_apply(const cl_sim *s, double dt, const double *mt, const double *mr, const double *nrm, const double *p, double *out, double *w)
+{
+    const size_t n = s->c.n;
+    for (size_t i = 0; i < n; i++)
+        for (int d = 0; d < 3; d++) { w[6 * i + d] = mt[i] * p[6 * i + d]; w[6 * i + 3 + d] = mr[i] * p[6 * i + 3 + d]; }
+    memset(out, 0, 6 * n * sizeof *out);
+    for (size_t e = 0; e < s->njac; e++) {
+        const cl_jac_entry *J = &s->jac[e];
+        const double *wi = w + 6 * (size_t)J->i;
+        double ci[3], rel[3];
+        cl_cross(wi + 3, J->ri, ci);
+        for (int d = 0; d < 3; d++) rel[d] = wi[d] + ci[d];
+        if (J->j != CL_JAC_WALL) {
+            const double *wj = w + 6 * (size_t)J->j;
+            double cj[3];
+            cl_cross(wj + 3, J->rj, cj);
+            for (int d = 0; d < 3; d++) rel[d] -= wj[d] + cj[d];
+        }
+        double g = J->k * cl_dot(J->N, rel), f[3] = {g * J->N[0], g * J->N[1], g * J->N[2]}, t[3];
+        double *oi = out + 6 * (size_t)J->i;
+        cl_cross(J->ri, f, t);
+        for (int d = 0; d < 3; d++) { oi[d] += f[d]; oi[3 + d] += t[d]; }
+        if (J->j != CL_JAC_WALL) {
+            double *oj = out + 6 * (size_t)J->j;
+            cl_cross(J->rj, f, t);
+            for (int d = 0; d < 3; d++) { oj[d] -= f[d]; oj[3 + d] -= t[d]; }
+        }
+    }
+    for (size_t i = 0; i < n; i++) {
+        double *o = out + 6 * i;
+        const double *nv = nrm + 3 * i;
+        double fn = cl_dot(o, nv), tn = cl_dot(o + 3, nv);
+        for (int d = 0; d < 3; d++) {
+            o[d] = p[6 * i + d] + dt * mt[i] * (o[d] - fn * nv[d]);
+            o[3 + d] = p[6 * i + 3 + d] + dt * mr[i] * tn * nv[d];
+        }
+    }
+}
+
+static double dot_n(const double *a, const double *b, size_t m)
+{
+    double s = 0.0;
+    for (size_t k = 0; k < m; k++) s += a[k] * b[k];
+    return s;
+}
+
+#define CG_TOLERANCE 1e-8
+#define CG_MAX_ITERATIONS 200
+
+static int implicit_move(cl_sim *s, double dt, cl_error *err)
+{
+    cl_cells *c = &s->c;
+    const size_t n = c->n, m = 6 * n;
+    s->njac = 0;
+    s->jac_failed = 0;
+    s->jac_on = 1;
+    cl_sim_evaluate_forces(s);
+    s->jac_on = 0;
+    if (s->jac_failed) return cl_fail(err, CL_ENOMEM, "out of memory for the implicit step");
+    size_t need = 6 * m + 5 * n;
+    if (need > s->cg_cap) {
+        double *p = realloc(s->cg, (need + need / 2) * sizeof *p);
+        if (!p) return cl_fail(err, CL_ENOMEM, "out of memory for the implicit step");
+        s->cg = p;
+        s->cg_cap = need + need / 2;
+    }
+    double *b = s->cg, *y = b + m, *r = y + m, *p = r + m, *Ap = p + m, *W = Ap + m, *mt = W + m, *mr = mt + n, *nrm = mr + n;
+    const int sphere = s->scene->surface.kind == CL_SURFACE_SPHERE;
+    const double inv_drag = 1.0 / s->drag;
+    for (size_t i = 0; i < n; i++) {
+        double l = c->l[i];
+        mt[i] = sqrt(inv_drag / l);
+        mr[i] = sqrt(12.0 * inv_drag / (l * l * l));
+        double *nv = nrm + 3 * i;
+        if (sphere) {
+            cl_copy(c->x + 3 * i, nv);
+            cl_scale(1.0 / cl_norm(nv), nv);
+        } else {
+            nv[0] = 0.0; nv[1] = 0.0; nv[2] = 1.0;
+        }
+        for (int d = 0; d < 3; d++) { b[6 * i + d] = dt * mt[i] * c->f[3 * i + d]; b[6 * i + 3 + d] = dt * mr[i] * c->t[3 * i + d]; }
+    }
+    /* conjugate gradients from the explicit step */
+    memcpy(y, b, m * sizeof *y);
+    implicit_apply(s, dt, mt, mr, nrm, y, Ap, W);
+    for (size_t k = 0; k < m; k++) r[k] = b[k] - Ap[k];
+    memcpy(p, r, m * sizeof *p);
+    double rr = dot_n(r, r, m), bb = dot_n(b, b, m), limit = CG_TOLERANCE * CG_TOLERANCE * (bb > 0 ? bb : 1.0);
+    int it = 0;
+    while (rr > limit && it < CG_MAX_ITERATIONS) {
+        implicit_apply(s, dt, mt, mr, nrm, p, Ap, W);
+        double alpha = rr / dot_n(p, Ap, m);
+        for (size_t k = 0; k < m; k++) { y[k] += alpha * p[k]; r[k] -= alpha * Ap[k]; }
+        double rr1 = dot_n(r, r, m);
+        for (size_t k = 0; k < m; k++) p[k] = r[k] + (rr1 / rr) * p[k];
+        rr = rr1;
+        it++;
+    }
+    s->guard.iterations += (uint64_t)it;
+    if (rr > limit) s->guard.floored++;
+    for (size_t i = 0; i < n; i++) {
+        double *x = c->x + 3 * i, *u = c->u + 3 * i, *v = c->v + 3 * i, *wv = c->w + 3 * i;
+        for (int d = 0; d < 3; d++) {
+            double dx = mt[i] * y[6 * i + d], dth = mr[i] * y[6 * i + 3 + d];
+            v[d] = dx / dt;
+            wv[d] = dth / dt;
+            x[d] += dx;
+        }
+        double du[3];
+        cl_cross(wv, u, du);
+        cl_axpy(u, dt, du, u);
+        cl_scale(1.0 / cl_norm(u), u);
+    }
+    return 0;
+}
+
 static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 int cl_integrate(cl_sim *s, cl_error *err)
@@ -187,6 +318,12 @@ int cl_integrate(cl_sim *s, cl_error *err)
             s->guard.rejected++;
             s->dt = bound;
         }
+    }
+    if (method == CL_INTEGRATOR_IMPLICIT) {
+        int rc = implicit_move(s, s->dt, err);
+        s->draw++;
+        s->dt_next = s->dt;
+        return rc;
     }
     if (method != CL_INTEGRATOR_ADAPTIVE) {
         cl_sim_evaluate_forces(s);

@@ -54,6 +54,10 @@ static int ensure_virial(cl_sim *s)
     size_t cap = s->c.cap;
     double *v = realloc(s->virial, 9 * cap * sizeof *v);
     if (!v) return -1;
+    /* zero, not garbage, until the first force evaluation fills it (a
+     * frame analysed at step 0 reads it: uninitialised, its pressure could
+     * be NaN, which the database refuses) */
+    memset(v + 9 * s->virial_cap, 0, 9 * (cap - s->virial_cap) * sizeof *v);
     s->virial = v;
     s->virial_cap = cap;
     return 0;
@@ -102,7 +106,7 @@ double cl_sim_time_after_step(const cl_sim *s)
     return cl_integrator_variable(s->scene->integrator.method) ? s->t + s->dt : (double)(s->step + 1) * s->dt;
 }
 
-static const char *const method_names[] = {"euler", "heun", "adaptive", "euler_stable"};
+static const char *const method_names[] = {"euler", "heun", "adaptive", "euler_stable", "implicit"};
 
 /* The per-step guards, on what the integrator's force evaluations saw. */
 static int check_step(cl_sim *s, double dt, cl_error *err)
@@ -121,7 +125,7 @@ static int check_step(cl_sim *s, double dt, cl_error *err)
     char deep[96];
     if (w->wall_overlap > w->overlap) snprintf(deep, sizeof deep, "overlap %.3g d0 between cell %llu and the wall", w->wall_overlap / s->d0, (unsigned long long)w->wall_i);
     else snprintf(deep, sizeof deep, "overlap %.3g d0 between cells %llu and %llu", w->overlap / s->d0, (unsigned long long)w->overlap_i, (unsigned long long)w->overlap_j);
-    if (stab > sc->guards.stability) {
+    if (stab > sc->guards.stability && sc->integrator.method != CL_INTEGRATOR_IMPLICIT) {
         double tau_s = 3600.0 / w->pair_rate;
         char pair[96];
         if (w->pair_j == 0) snprintf(pair, sizeof pair, "the contact of cell %llu with the wall", (unsigned long long)w->pair_i);
@@ -227,6 +231,8 @@ void cl_sim_free(cl_sim *s)
     cl_nlist_free(&s->nl);
     free(s->virial);
     free(s->rate);
+    free(s->jac);
+    free(s->cg);
     free(s->scratch.x0); free(s->scratch.u0); free(s->scratch.l0); free(s->scratch.v1);
     free(s->scratch.w1); free(s->scratch.k1); free(s->scratch.k2); free(s->scratch.vir1);
     memset(s, 0, sizeof *s);

@@ -20,6 +20,7 @@
 #include "neighbour.h"
 #include "scene.h"
 #include <stdint.h>
+#include <stdlib.h>
 
 #define CL_EFFECT_API_VERSION 1
 #define CL_MAX_EFFECTS 16
@@ -62,9 +63,17 @@ typedef struct {
     double axis_error;      /* worst | |u| - 1 | */
     double dt_lo, dt_hi;    /* smallest and largest step taken, h */
     uint64_t rejected;      /* adaptive: steps repeated at a smaller dt */
-    uint64_t floored;       /* adaptive: steps kept at dt_min with an error above the tolerance */
+    uint64_t floored;       /* adaptive: steps kept at dt_min with an error above the tolerance;
+                               implicit: steps whose linear solve stopped short of its tolerance */
+    uint64_t iterations;    /* implicit: conjugate-gradient iterations, all steps */
 } cl_guard_record;
 
+
+/* One contact's linearisation for the implicit step (integrator.c): the
+ * normal N (from j to i), the lever arms from each centre to the contact
+ * point, and the stiffness k = dF/dh; j = CL_JAC_WALL for the wall. */
+#define CL_JAC_WALL UINT32_MAX
+typedef struct { uint32_t i, j; double k, N[3], ri[3], rj[3]; } cl_jac_entry;
 
 typedef struct cl_effect_ops {
     int version;            /* CL_EFFECT_API_VERSION */
@@ -90,6 +99,13 @@ struct cl_sim {
     int watch_due;          /* compute the watch this step (every step at a variable dt, every 8th at a fixed one) */
     cl_guard_record guard;
     struct { double *x0, *u0, *l0, *v1, *w1, *k1, *k2, *vir1; size_t cap; } scratch; /* integrator.c */
+    /* the implicit step: contacts record their linearisation when jac_on */
+    int jac_on;
+    cl_jac_entry *jac;
+    size_t njac, jac_cap;
+    int jac_failed;
+    double *cg;             /* the implicit step's solver vectors */
+    size_t cg_cap;
     double d0, drag;
     struct { cl_stage_fn fn; void *ctx; } stage[CL_NSTAGES][CL_MAX_EFFECTS];
     int nstage[CL_NSTAGES];
@@ -112,6 +128,21 @@ struct cl_sim {
     size_t rate_cap;
     double ref_area;        /* the coverage's denominator; 0 when undefined */
 };
+
+/* Records a contact's linearisation (when the implicit step asks: jac_on). */
+static inline void cl_sim_record_contact(cl_sim *s, uint32_t i, uint32_t j, double k, const double N[3], const double ri[3], const double rj[3])
+{
+    if (s->njac == s->jac_cap) {
+        size_t cap = s->jac_cap ? 2 * s->jac_cap : 1024;
+        cl_jac_entry *p = (cl_jac_entry *)realloc(s->jac, cap * sizeof *p);
+        if (!p) { s->jac_failed = 1; return; }
+        s->jac = p;
+        s->jac_cap = cap;
+    }
+    cl_jac_entry *e = &s->jac[s->njac++];
+    e->i = i; e->j = j; e->k = k;
+    for (int d = 0; d < 3; d++) { e->N[d] = N[d]; e->ri[d] = ri[d]; e->rj[d] = rj ? rj[d] : 0.0; }
+}
 
 /* Sets up an empty simulation of the scene (no effects yet). */
 int cl_sim_init(cl_sim *s, const cl_scene *scene, cl_error *err);

@@ -89,6 +89,10 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             if (rate > watch.pair_rate) { watch.pair_rate = rate; watch.pair_overlap = ct.h; watch.pair_i = c->id[i]; watch.pair_j = c->id[j]; }
             if (ct.h > watch.overlap) { watch.overlap = ct.h; watch.overlap_i = c->id[i]; watch.overlap_j = c->id[j]; }
         }
+        if (s->jac_on && fm > 0.0) {
+            double N[3] = {ct.f[0] / fm, ct.f[1] / fm, ct.f[2] / fm};
+            cl_sim_record_contact(s, i, j, 1.5 * fm / ct.h, N, ri, rj);
+        }
         for (int d = 0; d < 3; d++) {
             int64_t f = fx(ct.f[d]);
             ai[d] += f;

@@ -32,6 +32,10 @@ static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
             cl_sub(cpt, x, r);
             cl_cross(r, f, tq);
             for (int d = 0; d < 3; d++) { c->f[3 * i + d] += f[d]; c->t[3 * i + d] += tq[d]; }
+            if (s->jac_on) {
+                double N[3] = {-nh[0], -nh[1], 0.0};
+                cl_sim_record_contact(s, (uint32_t)i, CL_JAC_WALL, 1.5 * mag / h, N, r, NULL);
+            }
             if (watching) { /* the cap's relaxation rate against a rigid wall (contact.c) */
                 double l = c->l[i], m = (1.0 + 12.0 * cl_norm2(tq) / (mag * mag * l * l)) / l;
                 double rate = 1.5 * mag / h * m * inv_drag;

@@ -120,7 +120,7 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
         const char *bnd[3] = {"none", sc->channel.on ? "periodic" : "none", "none"};
         hid_t t = H5Tcopy(H5T_C_S1);
         H5Tset_size(t, 9);
-        char buf[3][9];
+        char buf[3][9] = {{0}};
         for (int i = 0; i < 3; i++) snprintf(buf[i], 9, "%s", bnd[i]);
         hsize_t n3 = 3;
         hid_t sp = H5Screate_simple(1, &n3, NULL);
@@ -490,7 +490,7 @@ static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
     PUTD("guard_overlap", gr->overlap); PUTU("guard_overlap_step", gr->overlap_step);
     PUTD("guard_radius_error", gr->radius_error); PUTD("guard_axis_error", gr->axis_error);
     PUTD("guard_dt_lo", gr->dt_lo); PUTD("guard_dt_hi", gr->dt_hi); PUTU("guard_rejected", gr->rejected);
-    PUTU("guard_floored", gr->floored); PUTD("guard_stability_bound", gr->stability_bound);
+    PUTU("guard_floored", gr->floored); PUTD("guard_stability_bound", gr->stability_bound); PUTU("guard_iterations", gr->iterations);
 #undef PUTU
 #undef PUTD
     bad |= attr_str(g, "key", st->key);
@@ -582,7 +582,7 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
         GETD("guard_overlap", gr->overlap); GETU("guard_overlap_step", gr->overlap_step);
         GETD("guard_radius_error", gr->radius_error); GETD("guard_axis_error", gr->axis_error);
         GETD("guard_dt_lo", gr->dt_lo); GETD("guard_dt_hi", gr->dt_hi); GETU("guard_rejected", gr->rejected);
-        GETU("guard_floored", gr->floored); GETD("guard_stability_bound", gr->stability_bound);
+        GETU("guard_floored", gr->floored); GETD("guard_stability_bound", gr->stability_bound); GETU("guard_iterations", gr->iterations);
         size_t tsl = 0;
         GETU("series_len", tsl);
 #undef GETU

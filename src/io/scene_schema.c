@@ -63,10 +63,11 @@ static const cl_key effects_keys[] = {
     {NULL}};
 
 static const cl_key integrator_keys[] = {
-    {"method", CL_K_ENUM, 0, NOLIM, "euler|heun|adaptive|euler_stable", NULL, OFF(integrator.method), 0, "euler", 0,
+    {"method", CL_K_ENUM, 0, NOLIM, "euler|heun|adaptive|euler_stable|implicit", NULL, OFF(integrator.method), 0, "euler", 0,
      "euler: explicit Euler at a fixed dt (the paper's); heun: explicit trapezoid (2nd order) at a fixed dt; "
      "adaptive: Heun with an embedded Euler error estimate, dt set by tolerance; "
-     "euler_stable: explicit Euler, each step's dt set by the stability bound (safety x guards.stability / fastest contact rate)"},
+     "euler_stable: explicit Euler, each step's dt set by the stability bound (safety x guards.stability / fastest contact rate); "
+     "implicit: linearly implicit Euler on the contacts' normal stiffness at a fixed dt (A-stable: dt set by accuracy)"},
     {"dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt), 0, "0.072 s", 0, "time step (adaptive: the first step)"},
     {"tolerance", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(integrator.tolerance), 0, "0.001 um", 0,
      "adaptive: the largest estimated error of one step in any cell's centre or tip position"},

@@ -36,7 +36,7 @@ static int integrator_uses(int method, const char *name)
     if (!strcmp(name, "dt_min") || !strcmp(name, "dt_max") || !strcmp(name, "safety")) return cl_integrator_variable(method);
     return 1;
 }
-static const char *const INTEGRATOR_NAMES[] = {"euler", "heun", "adaptive", "euler_stable"};
+static const char *const INTEGRATOR_NAMES[] = {"euler", "heun", "adaptive", "euler_stable", "implicit"};
 
 /* Where each key was given, for errors found after decoding. */
 typedef struct { const cl_key *key; const cl_ynode *value; const char *file; int line, column; } seen_key;

@@ -155,6 +155,7 @@ static int write_guards(cl_result *res, const cl_sim *s, cl_error *err)
     cl_table_attr(&t, "dt_max", "h", g->dt_hi);
     cl_table_attr(&t, "rejected_steps", "", (double)g->rejected);
     cl_table_attr(&t, "floored_steps", "", (double)g->floored);
+    cl_table_attr(&t, "solver_iterations", "", (double)g->iterations);
     return cl_result_table(res, "/guards", &t, err);
 }
 

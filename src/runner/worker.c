@@ -186,7 +186,11 @@ static int record_slices(cl_db *db, int64_t job, const char *result, cl_error *e
         if (isnan(target)) target = cl_rtable_attr(&t, "target_time");
         const double *coord = t.ncols > 0 ? t.col[0] : NULL, *n = cl_rtable_col(&t, "n");
         for (int c = 3; c < t.ncols && !rc; c++) { /* after the coordinate, area and n */
-            for (size_t k = 0; k < t.nrows; k++) {
+            for (size_t k = 0; k < t.nrows && !rc; k++) {
+                if (!isfinite(t.col[c][k])) { /* the analysis must not make one; say so rather than break the table */
+                    rc = cl_fail(err, CL_ENUMERIC, "analysis frame %d, slice %zu: %s is not finite (%g) in %s", f, k, t.col_name[c], t.col[c][k], result);
+                    break;
+                }
                 sqlite3_reset(st);
                 sqlite3_bind_int64(st, 1, job);
                 sqlite3_bind_int(st, 2, f);

@@ -5,7 +5,7 @@
 # figure is drawn, every panel has data, the report is written, and a
 # database without the sweeps is refused by name.
 set -u
-colony=$1 root=$2
+colony=$(cd "$(dirname "$1")" && pwd)/$(basename "$1") root=$2
 . "$(dirname "$0")/lib.sh"
 db=$tmp/fig.db
 mkdir -p "$tmp/scenes"
@@ -33,7 +33,7 @@ axes: {seed: [1, 2]}
 YAML
 cat > "$tmp/t-flat-channel.yaml" <<'YAML'
 sweep: t-flat-channel
-scene: {surface: {kind: plane}, effects: {growth: {}, division: {}, contact: {}, noise: {}, channel: {width: 14 um, outlet: 12 um}},
+scene: {surface: {kind: plane}, effects: {growth: {}, division: {}, contact: {}, noise: {}, channel: {width: 16 um, outlet: 12 um}},
         initial: {kind: random, count: 6, radius: 5 um}, stop: {time: 9 h},
         analysis: {every: 1 h, coverages: [], slices: 8, observables: [order, velocity, density, strain]}}
 axes: {seed: [1, 2]}

@@ -148,6 +148,22 @@ static void test_edges(const char *tmp)
            sum.guard.dt_lo * 3600, sum.guard.dt_hi * 3600, (unsigned long long)sum.guard.rejected, sum.guard.stability);
 }
 
+/* Before the first step the virial is zero, not garbage: a frame analysed
+ * at step 0 reads it (its pressure was once NaN now and then, which the
+ * database refuses) */
+static void test_virial_at_start(void)
+{
+    cl_scene sc;
+    cl_sim s;
+    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {contact: {}}\noutput: {stress: true}\n"
+                          "initial: {kind: random, count: 50, radius: 10 um}\nstop: {steps: 1}\n") != 0) { CHECK(0, "scene"); return; }
+    int zero = 1;
+    for (size_t q = 0; q < 9 * s.c.n; q++) zero &= s.virial[q] == 0.0;
+    CHECK(zero, "virial zero before the first force evaluation");
+    cl_sim_free(&s);
+    cl_scene_free(&sc);
+}
+
 static void test_guard_messages(void)
 {
     cl_scene sc;
@@ -199,6 +215,7 @@ int main(void)
     test_poles_pipeline(tmp);
     test_edges(tmp);
     test_guard_messages();
+    test_virial_at_start();
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
