@@ -171,14 +171,43 @@ static void restore_start(cl_sim *s)
     cl_sim_refresh_neighbours(s);
 }
 
+/* Order-independent sums for the implicit step. The neighbour list's pair
+ * order and the cells' memory order change with rebuilds, spatial sorts and
+ * resumes; the other schemes' results do not depend on them (contact.c sums
+ * in fixed point), and neither may this one's. So every sum here is taken in
+ * 64-bit fixed point at a scale fitted to its largest term: each term is
+ * rounded once, the integer sum is exact, and the result is the same in any
+ * order (relative resolution ~ n 2^-62 of the largest term). */
+static double fx_scale(double maxabs, size_t terms)
+{
+    if (!(maxabs > 0.0) || !isfinite(maxabs)) return 0.0;
+    int e;
+    frexp(maxabs * (double)(terms + 1), &e);
+    return ldexp(1.0, 61 - e);
+}
+
+static double dot_n(const double *a, const double *b, size_t m)
+{
+    double mx = 0.0;
+    for (size_t k = 0; k < m; k++) { double t = fabs(a[k] * b[k]); if (t > mx) mx = t; }
+    double sc = fx_scale(mx, m);
+    if (sc == 0.0) return mx == 0.0 ? 0.0 : NAN;
+    int64_t acc = 0;
+    for (size_t k = 0; k < m; k++) acc += (int64_t)llrint(a[k] * b[k] * sc);
+    return (double)acc / sc;
+}
+
 /* y = A p for the implicit step: p + dt D P K D p, D = mu^1/2 per cell
- * (translation mt, rotation mr), P the confinement's projection. */
-static void implicit_apply(const cl_sim *s, double dt, const double *mt, const double *mr, const double *nrm, const double *p, double *out, double *w)
+ * (translation mt, rotation mr), P the confinement's projection. The
+ * contacts' contributions are computed per entry (g), then summed per cell
+ * in fixed point. */
+static void implicit_apply(const cl_sim *s, double dt, const double *mt, const double *mr, const double *nrm, const double *p, double *out, double *w,
+                           double *g, int64_t *acc)
 {
     const size_t n = s->c.n;
     for (size_t i = 0; i < n; i++)
         for (int d = 0; d < 3; d++) { w[6 * i + d] = mt[i] * p[6 * i + d]; w[6 * i + 3 + d] = mr[i] * p[6 * i + 3 + d]; }
-    memset(out, 0, 6 * n * sizeof *out);
+    double mx = 0.0;
     for (size_t e = 0; e < s->njac; e++) {
         const cl_jac_entry *J = &s->jac[e];
         const double *wi = w + 6 * (size_t)J->i;
@@ -191,18 +220,28 @@ static void implicit_apply(const cl_sim *s, double dt, const double *mt, const d
             cl_cross(wj + 3, J->rj, cj);
             for (int d = 0; d < 3; d++) rel[d] -= wj[d] + cj[d];
         }
-        double g = J->k * cl_dot(J->N, rel), f[3] = {g * J->N[0], g * J->N[1], g * J->N[2]}, t[3];
-        double *oi = out + 6 * (size_t)J->i;
+        g[e] = J->k * cl_dot(J->N, rel);
+        /* |force| = |g|, |torque| <= |g| |r| */
+        double lever = 1.0 + fmax(cl_norm(J->ri), cl_norm(J->rj));
+        if (fabs(g[e]) * lever > mx) mx = fabs(g[e]) * lever;
+    }
+    double sc = fx_scale(mx, 64); /* a cell has far fewer than 64 contacts */
+    memset(acc, 0, 6 * n * sizeof *acc);
+    for (size_t e = 0; e < s->njac && sc > 0.0; e++) {
+        const cl_jac_entry *J = &s->jac[e];
+        double f[3] = {g[e] * J->N[0], g[e] * J->N[1], g[e] * J->N[2]}, t[3];
+        int64_t *ai = acc + 6 * (size_t)J->i;
         cl_cross(J->ri, f, t);
-        for (int d = 0; d < 3; d++) { oi[d] += f[d]; oi[3 + d] += t[d]; }
+        for (int d = 0; d < 3; d++) { ai[d] += (int64_t)llrint(f[d] * sc); ai[3 + d] += (int64_t)llrint(t[d] * sc); }
         if (J->j != CL_JAC_WALL) {
-            double *oj = out + 6 * (size_t)J->j;
+            int64_t *aj = acc + 6 * (size_t)J->j;
             cl_cross(J->rj, f, t);
-            for (int d = 0; d < 3; d++) { oj[d] -= f[d]; oj[3 + d] -= t[d]; }
+            for (int d = 0; d < 3; d++) { aj[d] -= (int64_t)llrint(f[d] * sc); aj[3 + d] -= (int64_t)llrint(t[d] * sc); }
         }
     }
     for (size_t i = 0; i < n; i++) {
         double *o = out + 6 * i;
+        for (int q = 0; q < 6; q++) o[q] = sc > 0.0 ? (double)acc[6 * i + q] / sc : 0.0;
         const double *nv = nrm + 3 * i;
         double fn = cl_dot(o, nv), tn = cl_dot(o + 3, nv);
         for (int d = 0; d < 3; d++) {
@@ -210,13 +249,6 @@ static void implicit_apply(const cl_sim *s, double dt, const double *mt, const d
             o[3 + d] = p[6 * i + 3 + d] + dt * mr[i] * tn * nv[d];
         }
     }
-}
-
-static double dot_n(const double *a, const double *b, size_t m)
-{
-    double s = 0.0;
-    for (size_t k = 0; k < m; k++) s += a[k] * b[k];
-    return s;
 }
 
 #define CG_TOLERANCE 1e-8
@@ -232,14 +264,15 @@ static int implicit_move(cl_sim *s, double dt, cl_error *err)
     cl_sim_evaluate_forces(s);
     s->jac_on = 0;
     if (s->jac_failed) return cl_fail(err, CL_ENOMEM, "out of memory for the implicit step");
-    size_t need = 6 * m + 5 * n;
+    size_t need = 6 * m + 5 * n + s->njac + m; /* ..., g per contact, acc (int64, same size as double) */
     if (need > s->cg_cap) {
         double *p = realloc(s->cg, (need + need / 2) * sizeof *p);
         if (!p) return cl_fail(err, CL_ENOMEM, "out of memory for the implicit step");
         s->cg = p;
         s->cg_cap = need + need / 2;
     }
-    double *b = s->cg, *y = b + m, *r = y + m, *p = r + m, *Ap = p + m, *W = Ap + m, *mt = W + m, *mr = mt + n, *nrm = mr + n;
+    double *b = s->cg, *y = b + m, *r = y + m, *p = r + m, *Ap = p + m, *W = Ap + m, *mt = W + m, *mr = mt + n, *nrm = mr + n, *g = nrm + 3 * n;
+    int64_t *acc = (int64_t *)(g + s->njac);
     const int sphere = s->scene->surface.kind == CL_SURFACE_SPHERE;
     const double inv_drag = 1.0 / s->drag;
     for (size_t i = 0; i < n; i++) {
@@ -257,14 +290,16 @@ static int implicit_move(cl_sim *s, double dt, cl_error *err)
     }
     /* conjugate gradients from the explicit step */
     memcpy(y, b, m * sizeof *y);
-    implicit_apply(s, dt, mt, mr, nrm, y, Ap, W);
+    implicit_apply(s, dt, mt, mr, nrm, y, Ap, W, g, acc);
     for (size_t k = 0; k < m; k++) r[k] = b[k] - Ap[k];
     memcpy(p, r, m * sizeof *p);
     double rr = dot_n(r, r, m), bb = dot_n(b, b, m), limit = CG_TOLERANCE * CG_TOLERANCE * (bb > 0 ? bb : 1.0);
     int it = 0;
     while (rr > limit && it < CG_MAX_ITERATIONS) {
-        implicit_apply(s, dt, mt, mr, nrm, p, Ap, W);
-        double alpha = rr / dot_n(p, Ap, m);
+        implicit_apply(s, dt, mt, mr, nrm, p, Ap, W, g, acc);
+        double pAp = dot_n(p, Ap, m);
+        if (!(pAp > 0.0)) break; /* converged to rounding (or a broken state: the guards will say) */
+        double alpha = rr / pAp;
         for (size_t k = 0; k < m; k++) { y[k] += alpha * p[k]; r[k] -= alpha * Ap[k]; }
         double rr1 = dot_n(r, r, m);
         for (size_t k = 0; k < m; k++) p[k] = r[k] + (rr1 / rr) * p[k];

@@ -86,4 +86,21 @@ if [ "$(q "$db" "SELECT status FROM jobs")" = interrupted ]; then
 else
   echo "note: job finished before SIGTERM; corrupted-checkpoint case not exercised"; fail=1
 fi
+
+# adaptive, euler_stable and implicit steps: stopped twice by SIGTERM on one
+# worker, then resumed, each job ends in its uninterrupted digest
+vs=$root/tests/sweeps/resume-variable.yaml
+"$colony" submit "$vs" --db "$tmp/vref.db" >/dev/null
+"$colony" run -j 2 --db "$tmp/vref.db" --quiet
+db=$tmp/v.db
+"$colony" submit "$vs" --db "$db" >/dev/null
+for delay in 0.4 0.8; do
+  "$colony" run --db "$db" --quiet & pid=$!
+  sleep $delay; kill -TERM $pid 2>/dev/null; wait $pid 2>/dev/null
+done
+check '[ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'interrupted'"'"'")" -ge 1 ]' "variable steps: interrupted at least once"
+finish "$db"
+got=$(q "$db" "SELECT params || digest FROM jobs ORDER BY key")
+want=$(q "$tmp/vref.db" "SELECT params || digest FROM jobs ORDER BY key")
+check '[ -n "$want" ] && [ "$got" = "$want" ]' "variable steps resumed: same digests (got $got, want $want)"
 exit $fail

@@ -3,6 +3,7 @@
  * through the whole pipeline, parameters at the edge of validity, a channel
  * that loses every cell, a lone cell; and the guards' messages. Short runs:
  * this program also runs under the sanitizers. */
+#include "core/sha256.h"
 #include "helpers.h"
 #include "runner/run_scene.h"
 #include <string.h>
@@ -206,6 +207,47 @@ static void test_guard_messages(void)
     cl_scene_free(&sc);
 }
 
+static void state_digest(const cl_sim *s, char hex[65])
+{
+    unsigned char d[32];
+    cl_sim_digest(s, d);
+    cl_sha256_hex(d, hex);
+}
+
+/* Every integrator's result is independent of the neighbour list's skin
+ * (other rebuild times and pair orders) and of the cells' memory order:
+ * the implicit step's solver sums in fixed point, like the contacts. */
+static void test_order_independence(void)
+{
+    static const char *const methods[] = {"euler", "heun", "adaptive, tolerance: 0.01 um", "euler_stable", "implicit, dt: 0.36 s"};
+    for (int m = 0; m < 5; m++) {
+        char yaml[1024], a[65] = "", b[65] = "", c[65] = "";
+        for (int run = 0; run < 3; run++) {
+            snprintf(yaml, sizeof yaml,
+                     "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {form: white}}\n"
+                     "initial: {kind: random, count: 70, radius: 19 um, length: 5.9 um}\nstop: {steps: 1}\nseed: 4\n"
+                     "integrator: {method: %s}\nneighbours: {skin: %s}\n", methods[m], run == 1 ? "0.25 um" : "0.5 um");
+            cl_scene sc;
+            cl_sim s;
+            if (make_sim(&s, &sc, yaml) != 0) { CHECK(0, "scene %s", methods[m]); return; }
+            run_steps(&s, 300);
+            if (run == 2) {
+                uint32_t *order = malloc(s.c.n * sizeof *order);
+                for (size_t i = 0; i < s.c.n; i++) order[i] = (uint32_t)(s.c.n - 1 - i);
+                cl_cells_permute(&s.c, order);
+                cl_nlist_build(&s.nl, &s.c);
+                free(order);
+            }
+            run_steps(&s, 300);
+            state_digest(&s, run == 0 ? a : run == 1 ? b : c);
+            cl_sim_free(&s);
+            cl_scene_free(&sc);
+        }
+        CHECK(strcmp(a, b) == 0, "%s: digest independent of the skin: %s %s", methods[m], a, b);
+        CHECK(strcmp(a, c) == 0, "%s: digest independent of memory order: %s %s", methods[m], a, c);
+    }
+}
+
 int main(void)
 {
     char tmp[] = "/tmp/colony-stability-XXXXXX";
@@ -216,6 +258,7 @@ int main(void)
     test_edges(tmp);
     test_guard_messages();
     test_virial_at_start();
+    test_order_independence();
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
