@@ -25,4 +25,4 @@ cases:
   - set: {integrator.method: adaptive, integrator.tolerance: 0.1 um}
     axes: {seed: {from: 1, to: 4}}
   - set: {integrator.method: implicit}
-    axes: {integrator.dt: [0.36 s, 0.72 s, 1.44 s], seed: {from: 1, to: 12}}
+    axes: {integrator.dt: [0.144 s, 0.216 s, 0.36 s, 0.72 s, 1.44 s], seed: {from: 1, to: 12}}

@@ -60,7 +60,7 @@ for f in fig2ab-sphere-pictures fig2cf-profiles-6um fig2cf-profiles-3um fig3-the
   check '[ -s "$out/$f.png" ] && head -c 8 "$out/$f.png" | grep -q PNG' "$f.png written"
 done
 check 'grep -q "2a coverage 0.2 from x: [1-9]" "$tmp/panels.txt"' "pictures hold cells: $(grep '^panel 2a' "$tmp/panels.txt" | head -1)"
-/usr/bin/python3 "$root/tools/figures" report --db "$db" --out "$out" --colony "$colony" --prefix t- --doc "$tmp/repro.md" --wall 12 \
+/usr/bin/python3 "$root/tools/figures" report --db "$db" --out "$out" --colony "$colony" --prefix t- --doc "$tmp/repro.md" --jobs 2 \
   --command test > /dev/null 2> "$tmp/report.err"
 check '[ $? -eq 0 ] && grep -q "k_g measured" "$tmp/repro.md" && grep -q "| 6 um | 2 |" "$tmp/repro.md"' "report written: $(cat "$tmp/report.err")"
 check 'grep -q "fig4-strain.png" "$tmp/repro.md"' "report shows the figures"
