@@ -15,5 +15,9 @@ set:
 cases:
   - set: {effects.division.length: 6 um}
     axes: {seed: {from: 1, to: 48}}
-  - set: {effects.division.length: 3 um}
+  # the paper's dt = 0.072 s is unstable for l_d = 3 um: its shorter cells
+  # turn faster, and all 12 trials were stopped by the guard near t = 7 h
+  # (a contact relaxing in 0.03 s, dt x lambda = 2.1-2.4); half the step
+  # keeps dt x lambda below 1.7 (measured; docs/reproduction.md)
+  - set: {effects.division.length: 3 um, integrator.dt: 0.036 s}
     axes: {seed: {from: 1, to: 12}}

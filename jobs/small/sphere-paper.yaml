@@ -10,5 +10,5 @@ set:
 cases:
   - set: {effects.division.length: 6 um}
     axes: {seed: {from: 1, to: 4}}
-  - set: {effects.division.length: 3 um}
+  - set: {effects.division.length: 3 um, integrator.dt: 0.036 s}  # as in jobs/sphere-paper.yaml
     axes: {seed: {from: 1, to: 2}}
