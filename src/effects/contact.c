@@ -44,8 +44,10 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     const double d0 = s->d0, Y = k->stiffness, drag = s->drag;
     cl_contact_watch watch = s->watch;
     const double zhat[3] = {0.0, 0.0, 1.0};
-    const size_t width = virial ? 16 : 7; /* F, torque, rate, (W) */
+    /* per cell: F, torque, then the rate when watching, then W with the virial */
+    const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
     if (watching && !s->rate) { s->failed_alloc = 1; return; }
+    const int linearise = s->jac_on; /* the implicit step asks for each contact's linearisation */
     if (c->n * width > k->cap) {
         size_t cap = c->n * width + c->n * width / 2 + 64;
         int64_t *acc = realloc(k->acc, cap * sizeof *acc);
@@ -89,7 +91,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             if (rate > watch.pair_rate) { watch.pair_rate = rate; watch.pair_overlap = ct.h; watch.pair_i = c->id[i]; watch.pair_j = c->id[j]; }
             if (ct.h > watch.overlap) { watch.overlap = ct.h; watch.overlap_i = c->id[i]; watch.overlap_j = c->id[j]; }
         }
-        if (s->jac_on && fm > 0.0) {
+        if (linearise && fm > 0.0) {
             double N[3] = {ct.f[0] / fm, ct.f[1] / fm, ct.f[2] / fm};
             cl_sim_record_contact(s, i, j, 1.5 * fm / ct.h, N, ri, rj);
         }
@@ -103,8 +105,8 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         if (virial)
             for (int a = 0; a < 3; a++)
                 for (int b = 0; b < 3; b++) {
-                    ai[7 + 3 * a + b] += fx(ri[a] * ct.f[b]);
-                    aj[7 + 3 * a + b] -= fx(rj[a] * ct.f[b]);
+                    ai[vo + 3 * a + b] += fx(ri[a] * ct.f[b]);
+                    aj[vo + 3 * a + b] -= fx(rj[a] * ct.f[b]);
                 }
     }
     for (size_t i = 0; i < c->n; i++) {
@@ -114,7 +116,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
         }
         if (virial)
-            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[7 + q] / FX_SCALE;
+            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
         if (watching) s->rate[i] += (double)a[6] / FX_SCALE;
     }
     if (overflow) s->overflow = 1;
