@@ -7,10 +7,12 @@
  *   zero F, T -> FORCE -> CONSTRAIN -> move -> GROW
  *            -> TOPOLOGY -> POST -> t += dt -> guards -> neighbour list upkeep
  *
- * The move is the scene's integrator (integrator.c): explicit Euler, Heun
- * (FORCE and CONSTRAIN run twice, at the start and at the Euler predictor),
- * or adaptive Heun, which repeats a step at a smaller dt when its error
- * estimate exceeds the tolerance.
+ * The move is the scene's integrator (integrator.c): explicit Euler; Heun
+ * (FORCE and CONSTRAIN run twice, at the start and at the Euler predictor);
+ * adaptive Heun, which repeats a step at a smaller dt when its error
+ * estimate exceeds the tolerance; Euler at a stability-bounded dt; or the
+ * linearly implicit step, which also asks the contacts for their
+ * linearisation (jac_on).
  * Every per-cell loop lives inside one stage function, so an effect a scene
  * does not list costs nothing, and the core has no branch on it. */
 #ifndef CL_SIM_H
@@ -62,7 +64,7 @@ typedef struct {
     double radius_error;    /* worst | |x| - R | (sphere) or |z| (plane), um */
     double axis_error;      /* worst | |u| - 1 | */
     double dt_lo, dt_hi;    /* smallest and largest step taken, h */
-    uint64_t rejected;      /* adaptive: steps repeated at a smaller dt */
+    uint64_t rejected;      /* adaptive: steps repeated at a smaller dt; euler_stable: re-evaluated at a stiffer bound */
     uint64_t floored;       /* adaptive: steps kept at dt_min with an error above the tolerance;
                                implicit: steps whose linear solve stopped short of its tolerance */
     uint64_t iterations;    /* implicit: conjugate-gradient iterations, all steps */
@@ -94,7 +96,7 @@ struct cl_sim {
     uint64_t step, next_id, removed, divisions;
     uint64_t draw;          /* key of the random draws of the current attempt (= step at a fixed dt) */
     double dt_next;         /* the integrator's choice for the next step */
-    double t_end;           /* adaptive: do not step past this time (0: no limit) */
+    double t_end;           /* variable steps: do not step past this time (0: no limit) */
     cl_contact_watch watch; /* this step's contacts, when watch_due */
     int watch_due;          /* compute the watch this step (every step at a variable dt, every 8th at a fixed one) */
     cl_guard_record guard;
