@@ -60,17 +60,14 @@ static void velocities(cl_sim *s)
     }
 }
 
-/* velocities() and the move in one pass */
 static void euler_move(cl_sim *s, double dt)
 {
     cl_cells *c = &s->c;
-    const double inv_drag = 1.0 / s->drag;
+    velocities(s);
     for (size_t i = 0; i < c->n; i++) {
-        double l = c->l[i];
-        double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
-        double *x = c->x + 3 * i, *u = c->u + 3 * i, *v = c->v + 3 * i, *w = c->w + 3 * i;
-        const double *f = c->f + 3 * i, *t = c->t + 3 * i;
-        for (int d = 0; d < 3; d++) { v[d] = mob * f[d]; w[d] = rmob * t[d]; x[d] += dt * v[d]; }
+        double *x = c->x + 3 * i, *u = c->u + 3 * i;
+        const double *v = c->v + 3 * i, *w = c->w + 3 * i;
+        for (int d = 0; d < 3; d++) x[d] += dt * v[d];
         double du[3];
         cl_cross(w, u, du);
         cl_axpy(u, dt, du, u);
