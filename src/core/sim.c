@@ -275,17 +275,6 @@ double cl_sim_growth_rate(const cl_sim *s, uint64_t id)
     return sc->growth.rate * (1.0 + sc->growth.spread * (2.0 * u - 1.0));
 }
 
-long cl_sim_find_nonfinite(const cl_sim *s)
-{
-    const cl_cells *c = &s->c;
-    for (size_t i = 0; i < c->n; i++) {
-        double acc = c->l[i] + c->g[i];
-        for (int d = 0; d < 3; d++) acc += c->x[3 * i + d] + c->u[3 * i + d];
-        if (!isfinite(acc)) return (long)i;
-    }
-    return -1;
-}
-
 static void put_u64(cl_sha256 *h, uint64_t v)
 {
     unsigned char b[8];

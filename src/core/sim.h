@@ -177,8 +177,6 @@ uint64_t cl_sim_new_id(cl_sim *s);
 double cl_sim_growth_rate(const cl_sim *s, uint64_t id);
 /* Time at the end of the step being taken: (step + 1) dt at a fixed dt. */
 double cl_sim_time_after_step(const cl_sim *s);
-/* Index of the first cell with a non-finite field, or -1. */
-long cl_sim_find_nonfinite(const cl_sim *s);
 /* SHA-256 of the canonical state: step, time, counters, and every cell's
  * id, parent, position, axis, length, growth rate and birth time, cells in
  * ascending id, numbers as little-endian IEEE 754 bytes. */

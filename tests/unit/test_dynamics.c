@@ -89,7 +89,7 @@ int main(void)
         CHECK(worst_r <= 1e-12, "| |x| - R | = %g", worst_r);
         CHECK(worst_u <= 1e-12, "|u.n| = %g", worst_u);
         CHECK(worst_n <= 1e-12, "| |u| - 1 | = %g", worst_n);
-        CHECK(cl_sim_find_nonfinite(&s) < 0, "finite");
+        CHECK(cl_sim_check_invariants(&s, &(cl_error){0}) == 0, "finite, on the sphere, unit axes");
         cl_sim_free(&s);
         cl_scene_free(&sc);
     } else CHECK(0, "sphere scene");
@@ -100,7 +100,7 @@ int main(void)
         CHECK(s.c.x[2] == 14.0 && s.c.x[0] == 0 && s.c.x[1] == 0, "starts at the north pole");
         CHECK_NEAR(s.c.u[0], 1, 0, "axis along x-hat (theta-hat's limit at the pole)");
         run_steps(&s, 20000);
-        CHECK(cl_sim_find_nonfinite(&s) < 0, "finite after leaving the pole");
+        CHECK(cl_sim_check_invariants(&s, &(cl_error){0}) == 0, "finite after leaving the pole");
         cl_sim_free(&s);
         cl_scene_free(&sc);
     } else CHECK(0, "pole scene");
