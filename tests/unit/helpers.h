@@ -1,6 +1,7 @@
 /* helpers.h: building simulations from inline YAML in tests. */
 #ifndef HELPERS_H
 #define HELPERS_H
+#include "core/sha256.h"
 #include "core/vec3.h"
 #include "effects/effects.h"
 #include "io/scene_yaml.h"
@@ -39,6 +40,14 @@ static inline int run_steps(cl_sim *s, long n)
     for (long k = 0; k < n; k++)
         if (cl_sim_step(s, &err)) { fprintf(stderr, "step error: %s\n", err.msg); return -1; }
     return 0;
+}
+
+/* The final-state digest of a simulation, as hex. */
+static inline void sim_digest_hex(const cl_sim *s, char hex[65])
+{
+    unsigned char d[32];
+    cl_sim_digest(s, d);
+    cl_sha256_hex(d, hex);
 }
 
 static unsigned t_rand_state = 2463534242u;

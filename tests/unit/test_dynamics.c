@@ -1,15 +1,7 @@
 /* Growth, division, confinement and determinism. */
 #include "analysis/growth_rate.h"
-#include "core/sha256.h"
 #include "helpers.h"
 #include <string.h>
-
-static void digest(const cl_sim *s, char hex[65])
-{
-    unsigned char d[32];
-    cl_sim_digest(s, d);
-    cl_sha256_hex(d, hex);
-}
 
 static void run_digest(const char *yaml, long steps, char hex[65])
 {
@@ -18,7 +10,7 @@ static void run_digest(const char *yaml, long steps, char hex[65])
     hex[0] = 0;
     if (make_sim(&s, &sc, yaml) != 0) { CHECK(0, "scene"); return; }
     run_steps(&s, steps);
-    digest(&s, hex);
+    sim_digest_hex(&s, hex);
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
@@ -143,7 +135,7 @@ int main(void)
             cl_nlist_build(&s.nl, &s.c);
             free(order);
             run_steps(&s, 2000);
-            digest(&s, yc);
+            sim_digest_hex(&s, yc);
             cl_sim_free(&s);
             cl_scene_free(&sc);
         } else CHECK(0, "big scene");

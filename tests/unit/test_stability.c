@@ -3,7 +3,6 @@
  * through the whole pipeline, parameters at the edge of validity, a channel
  * that loses every cell, a lone cell; and the guards' messages. Short runs:
  * this program also runs under the sanitizers. */
-#include "core/sha256.h"
 #include "helpers.h"
 #include "runner/run_scene.h"
 #include <string.h>
@@ -207,13 +206,6 @@ static void test_guard_messages(void)
     cl_scene_free(&sc);
 }
 
-static void state_digest(const cl_sim *s, char hex[65])
-{
-    unsigned char d[32];
-    cl_sim_digest(s, d);
-    cl_sha256_hex(d, hex);
-}
-
 /* Every integrator's result is independent of the neighbour list's skin
  * (other rebuild times and pair orders) and of the cells' memory order:
  * the implicit step's solver sums in fixed point, like the contacts. */
@@ -239,7 +231,7 @@ static void test_order_independence(void)
                 free(order);
             }
             run_steps(&s, 300);
-            state_digest(&s, run == 0 ? a : run == 1 ? b : c);
+            sim_digest_hex(&s, run == 0 ? a : run == 1 ? b : c);
             cl_sim_free(&s);
             cl_scene_free(&sc);
         }
