@@ -53,10 +53,17 @@ runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runn
   dependencies : [io_dep, effects_dep, analysis_dep])
 runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, effects_dep, analysis_dep])
 
+# export and render: the particle frames for other tools, and pictures (cairo)
+cairo_dep = dependency('cairo')
+viewers_lib = static_library('colony_viewers', 'src/io/result_frames.c', 'src/io/export.c', 'src/io/export_xdmf.c',
+  'src/io/export_xyz.c', 'src/io/export_lammps.c', 'src/io/render.c', dependencies : [io_dep, cairo_dep])
+viewers_dep = declare_dependency(link_with : viewers_lib, dependencies : [io_dep, cairo_dep])
+
 colony = executable('colony',
   'src/cli/main.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
   'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_scene.c',
-  dependencies : runner_dep, install : true)
+  'src/cli/cmd_export.c', 'src/cli/cmd_render.c',
+  dependencies : [runner_dep, viewers_dep], install : true)
 
 subdir('tests')

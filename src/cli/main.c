@@ -20,6 +20,8 @@ static const struct { const char *name; int (*fn)(int, char **); const char *sum
     {"theory", cmd_theory, "print the strain-element theory's predictions for a geometry"},
     {"scene", cmd_scene, "check a scene and print it decoded, as canonical JSON"},
     {"schema", cmd_schema, "print the JSON Schema of scene files"},
+    {"export", cmd_export, "write a result's frames for ParaView (XDMF), OVITO, VMD or MDAnalysis (XYZ, LAMMPS dump)"},
+    {"render", cmd_render, "draw a result's frame (or every frame, a movie) as a PNG picture of capsules"},
     {"growth", cmd_growth, "print the predicted colony growth rate for division length and growth rates"},
 };
 

@@ -1,0 +1,255 @@
+#include "render.h"
+#include "fsutil.h"
+#include <cairo.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int cl_view_parse(const char *s, double v[3])
+{
+    static const struct { const char *name; double v[3]; } V[] = {
+        {"+x", {1, 0, 0}}, {"-x", {-1, 0, 0}}, {"+y", {0, 1, 0}}, {"-y", {0, -1, 0}}, {"+z", {0, 0, 1}}, {"-z", {0, 0, -1}}, {"top", {0, 0, 1}},
+        {"x", {1, 0, 0}}, {"y", {0, 1, 0}}, {"z", {0, 0, 1}},
+    };
+    for (size_t i = 0; i < sizeof V / sizeof *V; i++)
+        if (!strcmp(s, V[i].name)) { memcpy(v, V[i].v, sizeof V[i].v); return 0; }
+    return -1;
+}
+
+int cl_color_parse(const char *s, cl_color_by *by)
+{
+    if (!strcmp(s, "S")) *by = CL_COLOR_S;
+    else if (!strcmp(s, "growth")) *by = CL_COLOR_GROWTH;
+    else if (!strcmp(s, "pressure")) *by = CL_COLOR_PRESSURE;
+    else return -1;
+    return 0;
+}
+
+const char *cl_color_label(cl_color_by by)
+{
+    return by == CL_COLOR_S ? "S = cos 2a" : by == CL_COLOR_GROWTH ? "g (um/h)" : "pressure (Pa)";
+}
+
+double cl_order_S(const double u[3], const double e[3])
+{
+    double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], ue = u[0] * e[0] + u[1] * e[1] + u[2] * e[2];
+    return uu > 0 ? 2.0 * ue * ue / uu - 1.0 : 0.0;
+}
+
+void cl_reference_direction(cl_geometry g, const double x[3], const double centre[3], double e[3])
+{
+    if (g == CL_GEOM_CHANNEL) { e[0] = 1; e[1] = 0; e[2] = 0; return; }
+    if (g == CL_GEOM_SPHERE) {
+        double rho = hypot(x[0], x[1]), r = sqrt(rho * rho + x[2] * x[2]);
+        double ct = r > 0 ? x[2] / r : 1, st = r > 0 ? rho / r : 0;
+        double cp = rho > 0 ? x[0] / rho : 1, sp = rho > 0 ? x[1] / rho : 0;
+        e[0] = ct * cp; e[1] = ct * sp; e[2] = -st;
+        return;
+    }
+    double dx = x[0] - centre[0], dy = x[1] - centre[1], r = hypot(dx, dy);
+    e[0] = r > 0 ? dx / r : 1; e[1] = r > 0 ? dy / r : 0; e[2] = 0;
+}
+
+double cl_cell_pressure(const double W[9], const double x[3], cl_geometry g, double l, double d0)
+{
+    double n[3] = {0, 0, 1};
+    if (g == CL_GEOM_SPHERE) {
+        double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        if (r > 0) for (int d = 0; d < 3; d++) n[d] = x[d] / r;
+    }
+    double tr = W[0] + W[4] + W[8], nWn = 0;
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) nWn += n[a] * W[3 * a + b] * n[b];
+    double area = l * d0 + M_PI * d0 * d0 / 4.0;
+    return -(tr - nWn) / (2.0 * area);
+}
+
+int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, double *val, cl_error *err)
+{
+    if (by == CL_COLOR_PRESSURE && !c->virial)
+        return cl_fail_at(err, CL_EINPUT, f->path, 0, 0, "this result has no per-cell virial, so no pressure (run the scene with output.stress: true, or an analysis with the pressure observable)");
+    double centre[3] = {0, 0, 0};
+    if (f->geometry == CL_GEOM_PLANE && c->n) {
+        for (size_t i = 0; i < c->n; i++) for (int d = 0; d < 2; d++) centre[d] += c->x[3 * i + d];
+        for (int d = 0; d < 2; d++) centre[d] /= (double)c->n;
+    }
+    for (size_t i = 0; i < c->n; i++) {
+        if (by == CL_COLOR_GROWTH) val[i] = c->g[i];
+        else if (by == CL_COLOR_PRESSURE) val[i] = cl_cell_pressure(c->virial + 9 * i, c->x + 3 * i, f->geometry, c->l[i], f->diameter);
+        else {
+            double e[3];
+            cl_reference_direction(f->geometry, c->x + 3 * i, centre, e);
+            val[i] = cl_order_S(c->u + 3 * i, e);
+        }
+    }
+    return 0;
+}
+
+void cl_color_range(const cl_frames *f, cl_color_by by, const double *val, size_t n, double *lo, double *hi)
+{
+    if (by == CL_COLOR_S) { *lo = -1; *hi = 1; return; }
+    if (by == CL_COLOR_GROWTH) {
+        *lo = f->growth_rate * (1 - f->growth_spread);
+        *hi = f->growth_rate * (1 + f->growth_spread);
+        if (*hi <= *lo) { *lo = 0; *hi = 2 * f->growth_rate > 0 ? 2 * f->growth_rate : 1; }
+        return;
+    }
+    *lo = 0;
+    *hi = 0;
+    for (size_t i = 0; i < n; i++) if (isfinite(val[i]) && val[i] > *hi) *hi = val[i];
+    if (*hi <= 0) *hi = 1;
+}
+
+/* Colour maps as piecewise-linear control points over [0, 1]. */
+static void colormap(cl_color_by by, double s, double rgb[3])
+{
+    static const double diverging[3][3] = {{0.230, 0.299, 0.754}, {0.865, 0.865, 0.865}, {0.706, 0.016, 0.150}};
+    static const double viridis[6][3] = {{0.267, 0.005, 0.329}, {0.254, 0.265, 0.530}, {0.164, 0.471, 0.558},
+                                         {0.135, 0.659, 0.518}, {0.478, 0.821, 0.318}, {0.993, 0.906, 0.144}};
+    const double (*cp)[3] = by == CL_COLOR_S ? diverging : viridis;
+    int m = by == CL_COLOR_S ? 3 : 6;
+    if (!isfinite(s)) { rgb[0] = rgb[1] = rgb[2] = 0.5; return; }
+    s = s < 0 ? 0 : s > 1 ? 1 : s;
+    double pos = s * (m - 1);
+    int k = (int)pos;
+    if (k >= m - 1) k = m - 2;
+    double t = pos - k;
+    for (int d = 0; d < 3; d++) rgb[d] = cp[k][d] + t * (cp[k + 1][d] - cp[k][d]);
+}
+
+typedef struct { double depth; size_t i; } order_key;
+static int by_depth(const void *a, const void *b)
+{
+    double da = ((const order_key *)a)->depth, db = ((const order_key *)b)->depth;
+    if (da != db) return da < db ? -1 : 1;
+    size_t ia = ((const order_key *)a)->i, ib = ((const order_key *)b)->i;
+    return ia < ib ? -1 : ia > ib;
+}
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void colour_bar(cairo_t *cr, cl_color_by by, double lo, double hi, double x0, double y0, double w, double h)
+{
+    for (int k = 0; k < (int)h; k++) {
+        double rgb[3];
+        colormap(by, 1.0 - k / h, rgb);
+        cairo_set_source_rgb(cr, rgb[0], rgb[1], rgb[2]);
+        cairo_rectangle(cr, x0, y0 + k, w, 1.5);
+        cairo_fill(cr);
+    }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1);
+    cairo_rectangle(cr, x0, y0, w, h);
+    cairo_stroke(cr);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 13);
+    for (int t = 0; t <= 4; t++) {
+        double v = lo + (hi - lo) * t / 4.0, y = y0 + h - h * t / 4.0;
+        char s[32];
+        snprintf(s, sizeof s, "%.3g", v);
+        cairo_move_to(cr, x0 + w, y);
+        cairo_line_to(cr, x0 + w + 5, y);
+        cairo_stroke(cr);
+        cairo_move_to(cr, x0 + w + 8, y + 4);
+        cairo_show_text(cr, s);
+    }
+    cairo_move_to(cr, x0 - 10, y0 - 12);
+    cairo_show_text(cr, cl_color_label(by));
+}
+
+int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o, const char *out, cl_error *err)
+{
+    int H = o->size > 0 ? o->size : 800, bar = H / 6 > 110 ? H / 6 : 110, W = H + bar;
+    double d0 = o->diameter > 0 ? o->diameter : f->diameter;
+    double *val = malloc((c->n ? c->n : 1) * sizeof *val);
+    order_key *key = malloc((c->n ? c->n : 1) * sizeof *key);
+    if (!val || !key) { free(val); free(key); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    int rc = cl_cell_values(f, c, o->color, val, err);
+    if (rc) { free(val); free(key); return rc; }
+    double lo = o->lo, hi = o->hi;
+    if (!(hi > lo)) cl_color_range(f, o->color, val, c->n, &lo, &hi);
+
+    /* screen basis: right = up x view, up = z (y when looking along z) */
+    const double *dv = o->view;
+    double up[3] = {0, 0, 1};
+    if (fabs(dv[2]) > 0.5) { up[0] = 0; up[1] = dv[2] > 0 ? 1 : -1; up[2] = 0; }
+    double right[3] = {up[1] * dv[2] - up[2] * dv[1], up[2] * dv[0] - up[0] * dv[2], up[0] * dv[1] - up[1] * dv[0]};
+    /* extent: the sphere, or the cells' projected tips about their centre */
+    double cx = 0, cy = 0, half = 0;
+    int sphere = f->geometry == CL_GEOM_SPHERE && f->radius > 0;
+    if (sphere) half = f->radius + d0;
+    else {
+        double mnx = INFINITY, mxx = -INFINITY, mny = INFINITY, mxy = -INFINITY;
+        for (size_t i = 0; i < c->n; i++) {
+            double px = dot3(c->x + 3 * i, right), py = dot3(c->x + 3 * i, up), r = 0.5 * (c->l[i] + d0);
+            mnx = fmin(mnx, px - r); mxx = fmax(mxx, px + r); mny = fmin(mny, py - r); mxy = fmax(mxy, py + r);
+        }
+        if (c->n) { cx = 0.5 * (mnx + mxx); cy = 0.5 * (mny + mxy); half = 0.5 * fmax(mxx - mnx, mxy - mny) + d0; }
+        if (half <= 0) half = 10;
+    }
+    double margin = 0.06 * H, scale = (H - 2 * margin) / (2 * half), ox = H / 2.0, oy = H / 2.0 + 0.02 * H;
+
+    cairo_surface_t *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+    cairo_t *cr = cairo_create(surf);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    if (sphere) {
+        cairo_pattern_t *pat = cairo_pattern_create_radial(ox - 0.3 * f->radius * scale, oy - 0.3 * f->radius * scale, 0, ox, oy, f->radius * scale);
+        cairo_pattern_add_color_stop_rgb(pat, 0, 0.93, 0.93, 0.93);
+        cairo_pattern_add_color_stop_rgb(pat, 1, 0.62, 0.62, 0.62);
+        cairo_arc(cr, ox, oy, f->radius * scale, 0, 2 * M_PI);
+        cairo_set_source(cr, pat);
+        cairo_fill(cr);
+        cairo_pattern_destroy(pat);
+    }
+    size_t nk = 0;
+    for (size_t i = 0; i < c->n; i++) {
+        double depth = dot3(c->x + 3 * i, dv);
+        if (sphere && depth < -0.5 * d0) continue; /* behind the sphere */
+        key[nk].depth = depth;
+        key[nk++].i = i;
+    }
+    qsort(key, nk, sizeof *key, by_depth);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (size_t s = 0; s < nk; s++) {
+        size_t i = key[s].i;
+        const double *x = c->x + 3 * i, *u = c->u + 3 * i;
+        double hl = 0.5 * c->l[i];
+        double ax = ox + scale * (dot3(x, right) - hl * dot3(u, right) - cx), ay = oy - scale * (dot3(x, up) - hl * dot3(u, up) - cy);
+        double bx = ox + scale * (dot3(x, right) + hl * dot3(u, right) - cx), by = oy - scale * (dot3(x, up) + hl * dot3(u, up) - cy);
+        double rgb[3], shade = sphere ? 0.55 + 0.45 * fmax(0.0, key[s].depth / f->radius) : 1.0;
+        colormap(o->color, (val[i] - lo) / (hi - lo), rgb);
+        cairo_move_to(cr, ax, ay);
+        cairo_line_to(cr, bx, by);
+        cairo_set_source_rgb(cr, 0.1 * shade, 0.1 * shade, 0.1 * shade);
+        cairo_set_line_width(cr, d0 * scale);
+        cairo_stroke_preserve(cr);
+        cairo_set_source_rgb(cr, rgb[0] * shade, rgb[1] * shade, rgb[2] * shade);
+        cairo_set_line_width(cr, fmax(d0 * scale - 2.0, 0.6 * d0 * scale));
+        cairo_stroke(cr);
+    }
+    colour_bar(cr, o->color, lo, hi, H + 0.2 * bar, 0.15 * H, 0.22 * bar, 0.7 * H);
+    char title[160];
+    snprintf(title, sizeof title, "frame %zu   t = %.3f h   %zu cells", k, c->time, c->n);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 15);
+    cairo_move_to(cr, 10, 22);
+    cairo_show_text(cr, title);
+    cairo_destroy(cr);
+    cairo_surface_flush(surf);
+
+    char tmp[1200];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld.png", out, (long)getpid());
+    cairo_status_t st = cairo_surface_write_to_png(surf, tmp);
+    cairo_surface_destroy(surf);
+    free(val);
+    free(key);
+    if (st != CAIRO_STATUS_SUCCESS) {
+        unlink(tmp);
+        return cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write the PNG: %s", cairo_status_to_string(st));
+    }
+    return cl_publish_file(tmp, out, err);
+}

@@ -1,0 +1,290 @@
+#include "result_frames.h"
+#include "h5util.h"
+#include <hdf5.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A number in the scene's canonical JSON: the value of key inside the object
+ * that follows anchor ("9 um" or 0.5; internal units). NAN-free: def when absent. */
+static double scene_number(const char *json, const char *anchor, const char *key, double def)
+{
+    const char *a = strstr(json, anchor);
+    if (!a) return def;
+    a += strlen(anchor);
+    if (*a != '{') return def;
+    int depth = 0;
+    size_t klen = strlen(key);
+    for (const char *p = a; *p; p++) {
+        if (*p == '{' || *p == '[') depth++;
+        else if (*p == '}' || *p == ']') { if (--depth == 0) break; }
+        else if (depth == 1 && !strncmp(p, key, klen)) {
+            const char *v = p + klen;
+            if (*v == '"') v++;
+            char *end;
+            double d = strtod(v, &end);
+            return end == v ? def : d;
+        }
+    }
+    return def;
+}
+
+static int read_scene(hid_t f, cl_frames *fr)
+{
+    fr->geometry = CL_GEOM_PLANE;
+    fr->diameter = 1.0;
+    fr->growth_rate = 3.0;
+    fr->growth_spread = 0.5;
+    if (H5Lexists(f, "/colony", H5P_DEFAULT) <= 0) return 0;
+    hid_t g = H5Gopen2(f, "/colony", H5P_DEFAULT);
+    if (g < 0 || H5Aexists(g, "scene") <= 0) { if (g >= 0) H5Gclose(g); return 0; }
+    hid_t a = H5Aopen(g, "scene", H5P_DEFAULT), t = H5Aget_type(a);
+    size_t n = H5Tget_size(t);
+    char *json = calloc(n + 1, 1);
+    if (json && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t) && H5Aread(a, t, json) >= 0) {
+        if (strstr(json, "\"kind\":\"sphere\"")) { fr->geometry = CL_GEOM_SPHERE; fr->radius = scene_number(json, "\"surface\":", "\"radius\":", 0); }
+        else if (strstr(json, "\"wall\":{")) { fr->geometry = CL_GEOM_WALL; fr->radius = scene_number(json, "\"wall\":", "\"radius\":", 0); }
+        else if (strstr(json, "\"channel\":{")) {
+            fr->geometry = CL_GEOM_CHANNEL;
+            fr->channel_width = scene_number(json, "\"channel\":", "\"width\":", 0);
+            fr->channel_outlet = scene_number(json, "\"channel\":", "\"outlet\":", 0);
+        }
+        fr->diameter = scene_number(json, "\"cells\":", "\"diameter\":", 1.0);
+        fr->growth_rate = scene_number(json, "\"growth\":", "\"rate\":", 3.0);
+        fr->growth_spread = scene_number(json, "\"growth\":", "\"spread\":", 0.5);
+    }
+    free(json);
+    H5Tclose(t);
+    H5Aclose(a);
+    H5Gclose(g);
+    return 0;
+}
+
+static int dims_of(hid_t f, const char *path, int rank, hsize_t *d)
+{
+    if (H5Lexists(f, path, H5P_DEFAULT) <= 0) return -1;
+    hid_t ds = H5Dopen2(f, path, H5P_DEFAULT);
+    if (ds < 0) return -1;
+    hid_t sp = H5Dget_space(ds);
+    int r = H5Sget_simple_extent_ndims(sp);
+    if (r == rank) H5Sget_simple_extent_dims(sp, d, NULL);
+    H5Sclose(sp);
+    H5Dclose(ds);
+    return r == rank ? 0 : -1;
+}
+
+static int link_exists(hid_t f, const char *path)
+{
+    /* H5Lexists needs every parent to exist: walk them */
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *p = buf + 1; *p; p++) {
+        if (*p != '/') continue;
+        *p = 0;
+        if (H5Lexists(f, buf, H5P_DEFAULT) <= 0) return 0;
+        *p = '/';
+    }
+    return H5Lexists(f, buf, H5P_DEFAULT) > 0;
+}
+
+int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
+{
+    memset(fr, 0, sizeof *fr);
+    snprintf(fr->path, sizeof fr->path, "%s", file);
+    cl_h5_quiet();
+    if (H5Fis_hdf5(file) <= 0) {
+        FILE *probe = fopen(file, "rb");
+        if (!probe) return cl_fail_at(err, CL_EINPUT, file, 0, 0, "cannot open the result file");
+        fclose(probe);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not an HDF5 file (expected a colony result.h5)");
+    }
+    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return cl_h5_fail(err, file, "open the result file");
+    hsize_t pd[3], id[2], td[1];
+    if (!link_exists(f, "/h5md") || !link_exists(f, "/particles/cells/position/value") ||
+        dims_of(f, "/particles/cells/position/value", 3, pd) || dims_of(f, "/particles/cells/id/value", 2, id) ||
+        dims_of(f, "/particles/cells/position/time", 1, td) || pd[2] != 3 || id[0] != pd[0] || id[1] != pd[1] || td[0] != pd[0]) {
+        H5Fclose(f);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result (expected H5MD particle frames under /particles/cells: position, id, time)");
+    }
+    fr->nframes = pd[0];
+    fr->nmax = pd[1];
+    fr->has_virial = link_exists(f, "/particles/cells/virial/value");
+    fr->has_velocity = link_exists(f, "/particles/cells/velocity/value");
+    size_t T = fr->nframes ? fr->nframes : 1, N = fr->nmax ? fr->nmax : 1;
+    fr->time = malloc(T * sizeof *fr->time);
+    fr->step = malloc(T * sizeof *fr->step);
+    fr->count = calloc(T, sizeof *fr->count);
+    long long *ids = malloc(T * N * sizeof *ids);
+    int bad = !fr->time || !fr->step || !fr->count || !ids;
+    if (!bad && fr->nframes) {
+        hid_t d = H5Dopen2(f, "/particles/cells/position/time", H5P_DEFAULT);
+        bad |= d < 0 || H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, fr->time) < 0;
+        if (d >= 0) H5Dclose(d);
+        d = H5Dopen2(f, "/particles/cells/position/step", H5P_DEFAULT);
+        bad |= d < 0 || H5Dread(d, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, fr->step) < 0;
+        if (d >= 0) H5Dclose(d);
+        if (fr->nmax) {
+            d = H5Dopen2(f, "/particles/cells/id/value", H5P_DEFAULT);
+            bad |= d < 0 || H5Dread(d, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, ids) < 0;
+            if (d >= 0) H5Dclose(d);
+        }
+    }
+    if (!bad)
+        for (size_t k = 0; k < fr->nframes; k++) {
+            size_t n = 0;
+            while (n < fr->nmax && ids[k * fr->nmax + n] >= 0) n++;
+            fr->count[k] = n;
+        }
+    free(ids);
+    if (!bad) read_scene(f, fr);
+    H5Fclose(f);
+    if (bad) { cl_frames_free(fr); return cl_h5_fail(err, file, "read the frame index"); }
+    if (fr->nframes == 0) { cl_frames_free(fr); return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the result has no particle frames"); }
+    return 0;
+}
+
+void cl_frames_free(cl_frames *f)
+{
+    free(f->time);
+    free(f->step);
+    free(f->count);
+    f->time = NULL;
+    f->step = NULL;
+    f->count = NULL;
+}
+
+/* Rows [0, n) of frame k of a (T, N[, dim]) dataset. */
+static int read_rows(hid_t f, const char *path, hid_t type, size_t k, size_t n, int dim, void *out)
+{
+    hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
+    if (d < 0) return -1;
+    hid_t fs = H5Dget_space(d);
+    int rank = H5Sget_simple_extent_ndims(fs);
+    hsize_t start[3] = {k, 0, 0}, count[3] = {1, n, (hsize_t)dim};
+    herr_t rc = H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+    hsize_t m = n * (hsize_t)dim;
+    hid_t ms = H5Screate_simple(1, &m, NULL);
+    if (rc >= 0 && rank == (dim > 1 ? 3 : 2)) rc = H5Dread(d, type, ms, fs, H5P_DEFAULT, out);
+    else rc = -1;
+    H5Sclose(ms);
+    H5Sclose(fs);
+    H5Dclose(d);
+    return rc < 0 ? -1 : 0;
+}
+
+int cl_frames_read(const cl_frames *fr, size_t k, cl_frame_cells *c, cl_error *err)
+{
+    memset(c, 0, sizeof *c);
+    if (k >= fr->nframes) return cl_fail_at(err, CL_EINPUT, fr->path, 0, 0, "no frame %zu (the result has %zu)", k, fr->nframes);
+    size_t n = fr->count[k], m = n ? n : 1;
+    c->n = n;
+    c->time = fr->time[k];
+    c->step = fr->step[k];
+    c->x = malloc(3 * m * sizeof *c->x);
+    c->u = malloc(3 * m * sizeof *c->u);
+    c->l = malloc(m * sizeof *c->l);
+    c->g = malloc(m * sizeof *c->g);
+    c->birth = malloc(m * sizeof *c->birth);
+    c->id = malloc(m * sizeof *c->id);
+    c->parent = malloc(m * sizeof *c->parent);
+    if (fr->has_velocity) c->v = malloc(3 * m * sizeof *c->v);
+    if (fr->has_virial) c->virial = malloc(9 * m * sizeof *c->virial);
+    if (!c->x || !c->u || !c->l || !c->g || !c->birth || !c->id || !c->parent || (fr->has_velocity && !c->v) || (fr->has_virial && !c->virial)) {
+        cl_frame_cells_free(c);
+        return cl_fail(err, CL_ENOMEM, "out of memory reading frame %zu", k);
+    }
+    if (n == 0) return 0;
+    hid_t f = H5Fopen(fr->path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) { cl_frame_cells_free(c); return cl_h5_fail(err, fr->path, "open the result file"); }
+    int bad = read_rows(f, "/particles/cells/position/value", H5T_NATIVE_DOUBLE, k, n, 3, c->x);
+    bad |= read_rows(f, "/particles/cells/axis/value", H5T_NATIVE_DOUBLE, k, n, 3, c->u);
+    bad |= read_rows(f, "/particles/cells/length/value", H5T_NATIVE_DOUBLE, k, n, 1, c->l);
+    bad |= read_rows(f, "/particles/cells/growth_rate/value", H5T_NATIVE_DOUBLE, k, n, 1, c->g);
+    bad |= read_rows(f, "/particles/cells/birth_time/value", H5T_NATIVE_DOUBLE, k, n, 1, c->birth);
+    bad |= read_rows(f, "/particles/cells/id/value", H5T_NATIVE_INT64, k, n, 1, c->id);
+    bad |= read_rows(f, "/particles/cells/parent/value", H5T_NATIVE_INT64, k, n, 1, c->parent);
+    if (c->v) bad |= read_rows(f, "/particles/cells/velocity/value", H5T_NATIVE_DOUBLE, k, n, 3, c->v);
+    if (c->virial) bad |= read_rows(f, "/particles/cells/virial/value", H5T_NATIVE_DOUBLE, k, n, 9, c->virial);
+    H5Fclose(f);
+    if (bad) { cl_frame_cells_free(c); return cl_h5_fail(err, fr->path, "read a particle frame"); }
+    return 0;
+}
+
+void cl_frame_cells_free(cl_frame_cells *c)
+{
+    free(c->x); free(c->u); free(c->l); free(c->g); free(c->birth); free(c->v); free(c->virial); free(c->id); free(c->parent);
+    memset(c, 0, sizeof *c);
+}
+
+/* An index in a selection: K or -K; *ok = 0 when it is not a number. */
+static long parse_index(const char *s, const char *end, int *ok)
+{
+    char buf[32];
+    size_t len = (size_t)(end - s);
+    *ok = len > 0 && len < sizeof buf;
+    if (!*ok) return 0;
+    memcpy(buf, s, len);
+    buf[len] = 0;
+    char *e;
+    long v = strtol(buf, &e, 10);
+    *ok = *e == 0;
+    return v;
+}
+
+int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *nidx, cl_error *err)
+{
+    *idx = NULL;
+    *nidx = 0;
+    long T = (long)f->nframes;
+    size_t cap = 16, n = 0;
+    size_t *out = malloc(cap * sizeof *out);
+    if (!out) return cl_fail(err, CL_ENOMEM, "out of memory");
+    const char *p = sel && *sel ? sel : "all";
+    while (*p) {
+        const char *e = strchr(p, ',');
+        if (!e) e = p + strlen(p);
+        size_t len = (size_t)(e - p);
+        long a, b, s = 1;
+        int ok = 1;
+        if (len == 3 && !strncmp(p, "all", 3)) { a = 0; b = T; }
+        else if (len == 5 && !strncmp(p, "first", 5)) { a = 0; b = 1; }
+        else if (len == 4 && !strncmp(p, "last", 4)) { a = T - 1; b = T; }
+        else {
+            const char *c1 = memchr(p, ':', len);
+            if (!c1) {
+                a = parse_index(p, e, &ok);
+                if (ok && (a >= T || a < -T)) { free(out); return cl_fail(err, CL_EINPUT, "no frame %ld in %s (it has %ld frames: 0 to %ld, or -1 for the last)", a, f->path, T, T - 1); }
+                if (a < 0) a += T;
+                b = a + 1;
+            } else {
+                const char *c2 = memchr(c1 + 1, ':', (size_t)(e - c1 - 1));
+                const char *bend = c2 ? c2 : e;
+                int oka = 1, okb = 1, oks = 1;
+                a = c1 > p ? parse_index(p, c1, &oka) : 0;
+                b = bend > c1 + 1 ? parse_index(c1 + 1, bend, &okb) : T;
+                if (c2 && e > c2 + 1) s = parse_index(c2 + 1, e, &oks);
+                ok = oka && okb && oks && s > 0;
+                if (a < 0) a += T;
+                if (b < 0) b += T;
+                if (b > T) b = T;
+                if (ok && (a < 0 || a >= T)) { free(out); return cl_fail(err, CL_EINPUT, "range '%.*s' starts at a frame that %s does not have (it has %ld frames)", (int)len, p, f->path, T); }
+            }
+        }
+        if (!ok) { free(out); return cl_fail(err, CL_EINPUT, "cannot read frame selection '%.*s' (expected all, first, last, an index such as 3 or -1, or a range such as 0:10:2)", (int)len, p); }
+        for (long k = a; k < b; k += s) {
+            if (n == cap) {
+                size_t *grown = realloc(out, 2 * cap * sizeof *out);
+                if (!grown) { free(out); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+                out = grown;
+                cap *= 2;
+            }
+            out[n++] = (size_t)k;
+        }
+        p = *e ? e + 1 : e;
+    }
+    if (n == 0) { free(out); return cl_fail(err, CL_EINPUT, "frame selection '%s' selects no frame", sel); }
+    *idx = out;
+    *nidx = n;
+    return 0;
+}
