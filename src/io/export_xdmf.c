@@ -31,7 +31,7 @@ static void attribute(FILE *o, const cl_frames *f, const char *h5ref, const char
 int cl_write_xdmf(FILE *o, const cl_frames *f, const char *h5ref, const size_t *sel, size_t nsel)
 {
     fprintf(o, "<?xml version=\"1.0\" ?>\n<!-- colony export: the particle frames of %s (lengths um, times h); data stay in the result file -->\n", h5ref);
-    fprintf(o, "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n  <Domain>\n");
+    fprintf(o, "<Xdmf Version=\"2.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n  <Domain>\n");
     fprintf(o, "    <Information Name=\"cell_diameter_um\" Value=\"%.10g\"/>\n", f->diameter);
     if (f->geometry == CL_GEOM_SPHERE) fprintf(o, "    <Information Name=\"sphere_radius_um\" Value=\"%.10g\"/>\n", f->radius);
     fprintf(o, "    <Grid Name=\"cells\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
