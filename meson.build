@@ -56,7 +56,7 @@ runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, 
 # export and render: the particle frames for other tools, and pictures (cairo)
 cairo_dep = dependency('cairo')
 viewers_lib = static_library('colony_viewers', 'src/io/result_frames.c', 'src/io/export.c', 'src/io/export_xdmf.c',
-  'src/io/export_xyz.c', 'src/io/export_lammps.c', 'src/io/render.c', dependencies : [io_dep, cairo_dep])
+  'src/io/export_xyz.c', 'src/io/export_lammps.c', 'src/io/render.c', 'src/io/sweep_progress.c', dependencies : [io_dep, cairo_dep])
 viewers_dep = declare_dependency(link_with : viewers_lib, dependencies : [io_dep, cairo_dep])
 
 colony = executable('colony',

@@ -1,5 +1,6 @@
 #include "commands.h"
 #include "../io/db.h"
+#include "../io/sweep_progress.h"
 #include "../runner/worker.h"
 #include <errno.h>
 #include <signal.h>
@@ -7,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 /* Set by SIGINT/SIGTERM: the running job finishes its step, checkpoints,
@@ -35,6 +37,21 @@ static int worker(const cl_worker_opts *o)
     return n.interrupted > 0 ? 3 : 0;
 }
 
+/* On a terminal: one line for the whole sweep, redrawn every second from the
+ * database while the workers run (they are quiet then). */
+static void show_progress(cl_sweep_progress *p, const cl_worker_opts *o, int workers, int final)
+{
+    cl_db db;
+    cl_error err;
+    if (cl_db_open(&db, o->db_path, 1, 0, &err)) return;
+    if (!cl_sweep_progress_sample(p, &db, o->sweep, cl_db_unix_now(), &err)) {
+        char line[256];
+        cl_sweep_progress_format(p, workers, line, sizeof line);
+        fprintf(stderr, "\r\033[Kcolony run: %s%s", line, final ? "\n" : "");
+    }
+    cl_db_close(&db);
+}
+
 int cmd_run(int argc, char **argv)
 {
     cl_worker_opts o = {.lease_s = 60};
@@ -48,7 +65,9 @@ int cmd_run(int argc, char **argv)
                    "run them with periodic checkpoints (the sweep's checkpoint cadence), and record results and\n"
                    "summaries; exits when no work is left. SIGINT/SIGTERM: the running jobs checkpoint and are marked\n"
                    "interrupted; a later `colony run` resumes them. A killed worker's jobs are taken over when their\n"
-                   "lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n\n"
+                   "lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n"
+                   "On a terminal it shows one line for the sweep (jobs done / running / left, cell-steps/s, ETA)\n"
+                   "and the workers are quiet; otherwise each worker logs its jobs (--quiet: nothing).\n\n"
                    "example:\n  colony run -j 2 --sweep demo\n");
             return 0;
         } else if (!strcmp(argv[i], "-j") && i + 1 < argc) nproc = atoi(argv[++i]);
@@ -68,7 +87,11 @@ int cmd_run(int argc, char **argv)
     if (cl_db_open(&db, o.db_path, 0, 0, &err)) { cli_report(&err); return 1; }
     cl_db_close(&db);
     install(on_signal);
-    if (nproc == 1) return worker(&o);
+    int progress = !o.quiet && isatty(STDERR_FILENO);
+    if (nproc == 1 && !progress) return worker(&o);
+    cl_sweep_progress prog;
+    cl_sweep_progress_init(&prog);
+    if (progress) { o.quiet = 1; show_progress(&prog, &o, nproc, 0); }
     pid_t kids[256];
     for (int k = 0; k < nproc; k++) {
         pid_t p = fork();
@@ -79,7 +102,14 @@ int cmd_run(int argc, char **argv)
     int worst = 0, forwarded = 0;
     for (int done = 0; done < nproc;) {
         int status;
-        pid_t p = waitpid(-1, &status, 0);
+        pid_t p = waitpid(-1, &status, progress ? WNOHANG : 0);
+        if (p == 0) { /* progress: nothing exited yet */
+            struct timespec second = {1, 0};
+            nanosleep(&second, NULL);
+            if (stop_requested && !forwarded) { for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM); forwarded = 1; }
+            show_progress(&prog, &o, nproc, 0);
+            continue;
+        }
         if (p < 0) {
             if (errno == EINTR) {
                 if (stop_requested && !forwarded) { for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM); forwarded = 1; }
@@ -91,5 +121,6 @@ int cmd_run(int argc, char **argv)
         int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
         if (code > worst) worst = code;
     }
+    if (progress) { show_progress(&prog, &o, nproc, 1); cl_sweep_progress_free(&prog); }
     return worst;
 }

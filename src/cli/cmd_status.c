@@ -1,16 +1,21 @@
 #include "commands.h"
 #include "../io/db.h"
+#include "../io/sweep_progress.h"
+#include <stdlib.h>
+#include <time.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <string.h>
 
-int cmd_status(int argc, char **argv)
+static int status_once(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony status [--sweep NAME] [--db FILE]\n\n"
+            printf("usage: colony status [--sweep NAME] [--db FILE] [--watch [SECONDS]]\n\n"
                    "Counts jobs by status per sweep, shows the progress of running jobs, the last error of failed or\n"
-                   "interrupted ones, and an estimate of the time left.\n\nexample:\n  colony status --sweep demo\n");
+                   "interrupted ones, and an estimate of the time left. --watch redraws it every SECONDS (default 2)\n"
+                   "with a line for the whole sweep (done / running / left, cell-steps/s, ETA) until no job is left.\n\nexample:\n  colony status --sweep demo\n");
             return 0;
         } else if (!strcmp(argv[i], "--sweep") && i + 1 < argc) sweep = argv[++i];
         else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
@@ -67,4 +72,48 @@ int cmd_status(int argc, char **argv)
     }
     cl_db_close(&db);
     return 0;
+}
+
+/* --watch [SECONDS]: the status again and again, with the sweep's progress
+ * line, until no job is pending, running or interrupted. */
+int cmd_status(int argc, char **argv)
+{
+    double every = 0;
+    const char *sweep = NULL, *dbflag = NULL;
+    char *args[64];
+    int n = 0;
+    for (int i = 0; i < argc && n < 63; i++) {
+        if (!strcmp(argv[i], "--watch")) {
+            every = 2;
+            if (i + 1 < argc && atof(argv[i + 1]) > 0) every = atof(argv[++i]);
+            continue;
+        }
+        if (!strcmp(argv[i], "--sweep") && i + 1 < argc) sweep = argv[i + 1];
+        if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[i + 1];
+        args[n++] = argv[i];
+    }
+    args[n] = NULL;
+    if (every <= 0) return status_once(argc, argv);
+    cl_sweep_progress p;
+    cl_sweep_progress_init(&p);
+    int tty = isatty(STDOUT_FILENO), rc = 0;
+    for (;;) {
+        if (tty) printf("\033[H\033[2J");
+        if ((rc = status_once(n, args))) break;
+        cl_db db;
+        cl_error err;
+        if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); rc = 1; break; }
+        rc = cl_sweep_progress_sample(&p, &db, sweep, cl_db_unix_now(), &err);
+        cl_db_close(&db);
+        if (rc) { cli_report(&err); rc = 1; break; }
+        char line[256];
+        cl_sweep_progress_format(&p, 0, line, sizeof line);
+        printf("\n%s\n", line);
+        fflush(stdout);
+        if (p.left + p.running == 0) break;
+        struct timespec ts = {(time_t)every, (long)((every - (double)(time_t)every) * 1e9)};
+        nanosleep(&ts, NULL);
+    }
+    cl_sweep_progress_free(&p);
+    return rc;
 }

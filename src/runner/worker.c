@@ -325,7 +325,7 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
         }
         cl_run_opts ro = {
             .out_dir = job.dir, .checkpoint = ckpt_path, .ckpt_every_steps = job.ckpt_steps, .ckpt_every_seconds = job.ckpt_seconds,
-            .resume = resume_from[0] != 0, .key = job.key, .stop = stop, .heartbeat_s = o->lease_s / 4,
+            .resume = resume_from[0] != 0, .key = job.key, .stop = stop, .heartbeat_s = o->lease_s / 4 < 5 ? o->lease_s / 4 : 5, /* progress for colony run and status every 5 s at most */
             .on_checkpoint = on_checkpoint, .on_heartbeat = on_heartbeat, .ctx = &c,
             .fault_kill_at = fault_at("ckpt-kill"), .fault_enospc_at = fault_at("ckpt-enospc"),
         };
