@@ -32,3 +32,4 @@ test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_sourc
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('viewers', bash, args : [files('cli/viewers.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
+test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
