@@ -33,3 +33,5 @@ test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_sourc
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('viewers', bash, args : [files('cli/viewers.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
+test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependencies : viewers_dep, include_directories : inc),
+     suite : 'unit')
