@@ -28,10 +28,11 @@ test('inspect', bash, args : [files('cli/inspect.sh'), colony, meson.project_sou
 test('sweeps', bash, args : [files('cli/sweeps.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('concurrency', bash, args : [files('cli/concurrency.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('resume', bash, args : [files('cli/resume.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600, is_parallel : false)
-test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_source_root()], suite : 'cli')
+test('scene_keys', bash, args : [files('cli/scene_keys.sh'), colony, meson.project_source_root()], suite : 'cli')
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('viewers', bash, args : [files('cli/viewers.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependencies : viewers_dep, include_directories : inc),
      suite : 'unit')
+test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every ```python snippet of docs/python.md runs, with /usr/bin/python3, from
+# Every ```python snippet of docs/python.md and the README runs, with /usr/bin/python3, from
 # the folder of a real small sweep (the demo scene, two seeds, aggregated),
 # and prints what it says it prints.
 # usage: python_docs.sh COLONY ROOT
@@ -19,16 +19,18 @@ cd "$tmp" || exit 1
 "$colony" run -j 2 --db colony.db --quiet || { echo "run failed"; exit 1; }
 "$colony" aggregate demo --db colony.db >/dev/null || { echo "aggregate failed"; exit 1; }
 
-# the snippets, one file each
-$py - "$root/docs/python.md" "$tmp" <<'PY'
+# the snippets, one file each; the README's figure snippet last
+$py - "$root/docs/python.md" "$tmp" "$root/README.md" <<'PY'
 import re, sys
 blocks = re.findall(r"```python\n(.*?)```", open(sys.argv[1]).read(), re.S)
-for k, b in enumerate(blocks):
+readme = re.findall(r"```python\n(.*?)```", open(sys.argv[3]).read(), re.S)
+assert len(readme) == 1, "the README has one Python snippet"
+for k, b in enumerate(blocks + readme):
     open("%s/snippet-%d.py" % (sys.argv[2], k), "w").write(b)
 print(len(blocks))
 PY
 n=$(ls "$tmp"/snippet-*.py | wc -l)
-check '[ "$n" -ge 5 ]' "docs/python.md has its snippets ($n)"
+check '[ "$n" -ge 6 ]' "docs/python.md and the README have their snippets ($n)"
 for k in $(seq 0 $((n - 1))); do
   $py -W ignore "snippet-$k.py" >"out-$k" 2>&1 || { echo "FAILED: snippet $k of docs/python.md:"; cat "snippet-$k.py"; cat "out-$k"; fail=1; }
 done
@@ -37,4 +39,7 @@ check 'grep -q "^004 coverage 1.00" out-1 && [ $(grep -c "^theta " out-1) -eq 20
 check 'grep -q "k_g" out-2 && grep -q "done *2" out-2' "pandas snippet: $(cat out-2)"
 check '[ -s S-profile.png ] && grep -q "6 um *20" out-3' "ensemble profile: $(cat out-3)"
 check 'grep -q "theta" out-4 && grep -q "seeds" out-4 && [ $(grep -cE "^6 um +[0-9]+ " out-4) -ge 1 ]' "slice_stats profile: $(cat out-4)"
+rm -f S-profile.png
+$py -W ignore "snippet-$((n - 1)).py" >/dev/null 2>&1 || fail=1
+check '[ -s S-profile.png ]' "the README's figure snippet draws S-profile.png"
 exit $fail

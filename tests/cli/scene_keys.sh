@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README documents every scene key the decoder accepts.
+# docs/scenes.md documents every scene key the decoder accepts.
 set -u
 colony=$1 root=$2
 fail=0
@@ -14,6 +14,6 @@ def walk(n, p):
         it = v.get("items")
         if isinstance(it, dict) and it.get("type") == "object": walk(it, p + k + "[].")
 walk(s["allOf"][0], "")'); do
-  grep -qF "| \`$k\` |" "$root/README.md" || { echo "README.md does not document scene key $k"; fail=1; }
+  grep -qF "| \`$k\` |" "$root/docs/scenes.md" || { echo "docs/scenes.md does not document scene key $k"; fail=1; }
 done
 exit $fail
