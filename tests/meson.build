@@ -36,3 +36,4 @@ test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.pro
 test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependencies : viewers_dep, include_directories : inc),
      suite : 'unit')
 test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')
+test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
