@@ -1,6 +1,7 @@
 #include "result_frames.h"
 #include "h5util.h"
 #include <hdf5.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -100,12 +101,41 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
     }
     hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) return cl_h5_fail(err, file, "open the result file");
-    hsize_t pd[3], id[2], td[1];
+    hsize_t pd[3], id[2], td[1], sd[1];
     if (!link_exists(f, "/h5md") || !link_exists(f, "/particles/cells/position/value") ||
         dims_of(f, "/particles/cells/position/value", 3, pd) || dims_of(f, "/particles/cells/id/value", 2, id) ||
         dims_of(f, "/particles/cells/position/time", 1, td) || pd[2] != 3 || id[0] != pd[0] || id[1] != pd[1] || td[0] != pd[0]) {
         H5Fclose(f);
         return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result (expected H5MD particle frames under /particles/cells: position, id, time)");
+    }
+    /* every per-cell element has the position's (T, N) leading shape, and the
+     * step index one entry per frame: what the readers and the XDMF
+     * hyperslabs rely on */
+    static const struct { const char *path; int dim; } ELEM[] = {
+        {"/particles/cells/axis/value", 3}, {"/particles/cells/length/value", 1}, {"/particles/cells/growth_rate/value", 1},
+        {"/particles/cells/birth_time/value", 1}, {"/particles/cells/parent/value", 1},
+        {"/particles/cells/velocity/value", 3}, {"/particles/cells/virial/value", 9},
+    };
+    for (size_t e = 0; e < sizeof ELEM / sizeof *ELEM; e++) {
+        hsize_t d[3] = {0, 0, 0};
+        int optional = e >= 5, rank = ELEM[e].dim > 1 ? 3 : 2;
+        if (optional && !link_exists(f, ELEM[e].path)) continue;
+        if (dims_of(f, ELEM[e].path, rank, d) || d[0] != pd[0] || d[1] != pd[1] || (rank == 3 && d[2] != (hsize_t)ELEM[e].dim)) {
+            H5Fclose(f);
+            return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result: %s is missing or not of shape (%llu, %llu%s)", ELEM[e].path,
+                              (unsigned long long)pd[0], (unsigned long long)pd[1], ELEM[e].dim == 3 ? ", 3" : ELEM[e].dim == 9 ? ", 9" : "");
+        }
+    }
+    if (dims_of(f, "/particles/cells/position/step", 1, sd) || sd[0] != pd[0]) {
+        H5Fclose(f);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result: /particles/cells/position/step is missing or not of shape (%llu)",
+                          (unsigned long long)pd[0]);
+    }
+    /* T x N ids are read at once and up to 9 N doubles per frame: refuse sizes that overflow */
+    if (pd[1] > SIZE_MAX / (9 * sizeof(double)) || (pd[0] && pd[1] > SIZE_MAX / sizeof(long long) / pd[0])) {
+        H5Fclose(f);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "implausible particle frames: %llu frames of %llu cells", (unsigned long long)pd[0],
+                          (unsigned long long)pd[1]);
     }
     fr->nframes = pd[0];
     fr->nmax = pd[1];
@@ -116,8 +146,14 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
     fr->step = malloc(T * sizeof *fr->step);
     fr->count = calloc(T, sizeof *fr->count);
     long long *ids = malloc(T * N * sizeof *ids);
-    int bad = !fr->time || !fr->step || !fr->count || !ids;
-    if (!bad && fr->nframes) {
+    if (!fr->time || !fr->step || !fr->count || !ids) {
+        free(ids);
+        cl_frames_free(fr);
+        H5Fclose(f);
+        return cl_fail_at(err, CL_ENOMEM, file, 0, 0, "out of memory for the frame index (%zu frames of %zu cells)", T, N);
+    }
+    int bad = 0;
+    if (fr->nframes) {
         hid_t d = H5Dopen2(f, "/particles/cells/position/time", H5P_DEFAULT);
         bad |= d < 0 || H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, fr->time) < 0;
         if (d >= 0) H5Dclose(d);

@@ -128,6 +128,33 @@ check 'grep -q "cannot read frame selection" "$tmp/err"' "a bad selection"
 check 'grep -q "unknown format .vtk." "$tmp/err"' "an unknown format"
 "$colony" render "$tmp/flat/result.h5" --color pressure 2>"$tmp/err" && fail=1
 check 'grep -q "no per-cell virial" "$tmp/err"' "pressure without the virial: $(cat "$tmp/err")"
+# malformed results: a step index longer than the frames, a missing element,
+# sizes whose product overflows: an error naming the file, never a crash
+$py - "$f" "$tmp/bad" <<'PY' || { echo "FAILED: making the malformed results"; fail=1; }
+import os, sys, shutil, h5py, numpy as np
+src, d = sys.argv[1], sys.argv[2]
+os.makedirs(d)
+shutil.copy(src, d + "/step.h5")
+with h5py.File(d + "/step.h5", "a") as h:
+    del h["/particles/cells/position/step"]; h["/particles/cells/position/step"] = np.arange(100000)
+shutil.copy(src, d + "/axis.h5")
+with h5py.File(d + "/axis.h5", "a") as h:
+    del h["/particles/cells/axis"]
+with h5py.File(d + "/huge.h5", "w") as h:
+    h.create_group("h5md"); g = h.create_group("particles/cells")
+    T, N = 2**40, 2**40
+    g.create_dataset("position/value", shape=(T, N, 3), dtype="f8", chunks=(1, 1, 3))
+    g.create_dataset("axis/value", shape=(T, N, 3), dtype="f8", chunks=(1, 1, 3))
+    g.create_dataset("position/time", shape=(T,), dtype="f8", chunks=(1,))
+    g.create_dataset("position/step", shape=(T,), dtype="i8", chunks=(1,))
+    for e in ("id", "length", "growth_rate", "birth_time", "parent"): g.create_dataset(e + "/value", shape=(T, N), dtype="i8", chunks=(1, 1))
+PY
+for b in step axis huge; do
+  "$colony" export "$tmp/bad/$b.h5" --format xyz --out "$tmp/bad/$b.xyz" 2>"$tmp/err"; rc=$?
+  check '[ $rc -eq 1 ] && grep -q "$b.h5: .*\(not a colony result\|implausible\)" "$tmp/err" && [ ! -e "$tmp/bad/$b.xyz" ]' "malformed $b.h5: rc $rc, $(cat "$tmp/err")"
+  "$colony" render "$tmp/bad/$b.h5" --out "$tmp/bad/$b.png" 2>"$tmp/err"; rc=$?
+  check '[ $rc -eq 1 ] && [ ! -e "$tmp/bad/$b.png" ]' "render of malformed $b.h5: rc $rc, $(cat "$tmp/err")"
+done
 rm -f "$tmp/s/text.h5" "$tmp/s/other.h5"
 check '[ "$(ls -A "$tmp/s")" = "$(cat "$tmp/before")" ]' "nothing written by the failed commands: $(ls -A "$tmp/s")"
 exit $fail
