@@ -38,11 +38,9 @@ static int read_scene(hid_t f, cl_frames *fr)
     fr->growth_spread = 0.5;
     if (H5Lexists(f, "/colony", H5P_DEFAULT) <= 0) return 0;
     hid_t g = H5Gopen2(f, "/colony", H5P_DEFAULT);
-    if (g < 0 || H5Aexists(g, "scene") <= 0) { if (g >= 0) H5Gclose(g); return 0; }
-    hid_t a = H5Aopen(g, "scene", H5P_DEFAULT), t = H5Aget_type(a);
-    size_t n = H5Tget_size(t);
-    char *json = calloc(n + 1, 1);
-    if (json && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t) && H5Aread(a, t, json) >= 0) {
+    if (g < 0) return 0;
+    char *json = cl_h5_str_attr(g, "scene");
+    if (json) {
         if (strstr(json, "\"kind\":\"sphere\"")) { fr->geometry = CL_GEOM_SPHERE; fr->radius = scene_number(json, "\"surface\":", "\"radius\":", 0); }
         else if (strstr(json, "\"wall\":{")) { fr->geometry = CL_GEOM_WALL; fr->radius = scene_number(json, "\"wall\":", "\"radius\":", 0); }
         else if (strstr(json, "\"channel\":{")) {
@@ -55,8 +53,6 @@ static int read_scene(hid_t f, cl_frames *fr)
         fr->growth_spread = scene_number(json, "\"growth\":", "\"spread\":", 0.5);
     }
     free(json);
-    H5Tclose(t);
-    H5Aclose(a);
     H5Gclose(g);
     return 0;
 }

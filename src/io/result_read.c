@@ -9,20 +9,10 @@
 
 static int read_str_attr(hid_t obj, const char *name, char *out, size_t size)
 {
-    out[0] = 0;
-    if (H5Aexists(obj, name) <= 0) return -1;
-    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-    hid_t t = H5Aget_type(a);
-    int rc = -1;
-    if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
-        size_t n = H5Tget_size(t);
-        char *buf = calloc(n + 1, 1);
-        if (buf && H5Aread(a, t, buf) >= 0) { snprintf(out, size, "%s", buf); rc = 0; }
-        free(buf);
-    }
-    H5Tclose(t);
-    H5Aclose(a);
-    return rc;
+    char *s = cl_h5_str_attr(obj, name);
+    snprintf(out, size, "%s", s ? s : "");
+    free(s);
+    return s ? 0 : -1;
 }
 
 typedef struct { cl_rtable *t; } attr_ctx;
