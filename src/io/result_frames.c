@@ -1,6 +1,7 @@
 #include "result_frames.h"
 #include "h5util.h"
 #include <hdf5.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,7 +55,9 @@ static int read_scene(hid_t f, cl_frames *fr)
     }
     free(json);
     H5Gclose(g);
-    return 0;
+    int ok = isfinite(fr->diameter) && fr->diameter > 0 && isfinite(fr->radius) && fr->radius >= 0 && isfinite(fr->growth_rate) &&
+             isfinite(fr->growth_spread) && isfinite(fr->channel_width) && isfinite(fr->channel_outlet);
+    return ok ? 0 : -1;
 }
 
 static int dims_of(hid_t f, const char *path, int rank, hsize_t *d)
@@ -169,8 +172,12 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
             fr->count[k] = n;
         }
     free(ids);
-    if (!bad) read_scene(f, fr);
+    int bad_scene = !bad && read_scene(f, fr) != 0;
     H5Fclose(f);
+    if (bad_scene) {
+        cl_frames_free(fr);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the scene stored in /colony (attribute scene) has a cell diameter, radius or growth rate that is not a finite positive number");
+    }
     if (bad) { cl_frames_free(fr); return cl_h5_fail(err, file, "read the frame index"); }
     if (fr->nframes == 0) { cl_frames_free(fr); return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the result has no particle frames"); }
     return 0;

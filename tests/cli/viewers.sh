@@ -129,7 +129,7 @@ check 'grep -q "unknown format .vtk." "$tmp/err"' "an unknown format"
 "$colony" render "$tmp/flat/result.h5" --color pressure 2>"$tmp/err" && fail=1
 check 'grep -q "no per-cell virial" "$tmp/err"' "pressure without the virial: $(cat "$tmp/err")"
 # malformed results: a step index longer than the frames, a missing element,
-# sizes whose product overflows: an error naming the file, never a crash
+# sizes whose product overflows, a negative cell diameter: an error naming the file, never a crash
 $py - "$f" "$tmp/bad" <<'PY' || { echo "FAILED: making the malformed results"; fail=1; }
 import os, sys, shutil, h5py, numpy as np
 src, d = sys.argv[1], sys.argv[2]
@@ -140,6 +140,11 @@ with h5py.File(d + "/step.h5", "a") as h:
 shutil.copy(src, d + "/axis.h5")
 with h5py.File(d + "/axis.h5", "a") as h:
     del h["/particles/cells/axis"]
+shutil.copy(src, d + "/scene.h5")
+with h5py.File(d + "/scene.h5", "a") as h:
+    g = h["/colony"]; js = g.attrs["scene"]; js = js.decode() if isinstance(js, bytes) else js
+    js = js.replace('"diameter":"1', '"diameter":"-1', 1); del g.attrs["scene"]
+    g.attrs.create("scene", js.encode(), dtype="S%d" % len(js))
 with h5py.File(d + "/huge.h5", "w") as h:
     h.create_group("h5md"); g = h.create_group("particles/cells")
     T, N = 2**40, 2**40
@@ -149,9 +154,9 @@ with h5py.File(d + "/huge.h5", "w") as h:
     g.create_dataset("position/step", shape=(T,), dtype="i8", chunks=(1,))
     for e in ("id", "length", "growth_rate", "birth_time", "parent"): g.create_dataset(e + "/value", shape=(T, N), dtype="i8", chunks=(1, 1))
 PY
-for b in step axis huge; do
+for b in step axis huge scene; do
   "$colony" export "$tmp/bad/$b.h5" --format xyz --out "$tmp/bad/$b.xyz" 2>"$tmp/err"; rc=$?
-  check '[ $rc -eq 1 ] && grep -q "$b.h5: .*\(not a colony result\|implausible\)" "$tmp/err" && [ ! -e "$tmp/bad/$b.xyz" ]' "malformed $b.h5: rc $rc, $(cat "$tmp/err")"
+  check '[ $rc -eq 1 ] && grep -q "$b.h5: .*\(not a colony result\|implausible\|scene stored\)" "$tmp/err" && [ ! -e "$tmp/bad/$b.xyz" ]' "malformed $b.h5: rc $rc, $(cat "$tmp/err")"
   "$colony" render "$tmp/bad/$b.h5" --out "$tmp/bad/$b.png" 2>"$tmp/err"; rc=$?
   check '[ $rc -eq 1 ] && [ ! -e "$tmp/bad/$b.png" ]' "render of malformed $b.h5: rc $rc, $(cat "$tmp/err")"
 done
