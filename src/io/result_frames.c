@@ -1,5 +1,6 @@
 #include "result_frames.h"
 #include "h5util.h"
+#include <errno.h>
 #include <hdf5.h>
 #include <math.h>
 #include <stdint.h>
@@ -266,8 +267,9 @@ static long parse_index(const char *s, const char *end, int *ok)
     memcpy(buf, s, len);
     buf[len] = 0;
     char *e;
+    errno = 0;
     long v = strtol(buf, &e, 10);
-    *ok = *e == 0;
+    *ok = *e == 0 && errno != ERANGE;
     return v;
 }
 
@@ -311,7 +313,7 @@ int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *
             }
         }
         if (!ok) { free(out); return cl_fail(err, CL_EINPUT, "cannot read frame selection '%.*s' (expected all, first, last, an index such as 3 or -1, or a range such as 0:10:2)", (int)len, p); }
-        for (long k = a; k < b; k += s) {
+        for (long k = a; k < b; k = b - k > s ? k + s : b) { /* no k + s past LONG_MAX for a huge step */
             if (n == cap) {
                 size_t *grown = realloc(out, 2 * cap * sizeof *out);
                 if (!grown) { free(out); return cl_fail(err, CL_ENOMEM, "out of memory"); }

@@ -76,5 +76,8 @@ int main(void)
     CHECK(cl_frames_select(&f, "-11", &idx, &n, &err) < 0, "-11 of 10 does not exist");
     CHECK(cl_frames_select(&f, "3:1", &idx, &n, &err) < 0, "an empty range selects nothing");
     CHECK(cl_frames_select(&f, "1:2:0", &idx, &n, &err) < 0 && cl_frames_select(&f, "a", &idx, &n, &err) < 0, "bad syntax");
+    CHECK(cl_frames_select(&f, "3::9223372036854775807", &idx, &n, &err) == 0 && n == 1 && idx[0] == 3, "a step past LONG_MAX - 3: one frame"); free(idx);
+    CHECK(cl_frames_select(&f, "3:99999999999999999999", &idx, &n, &err) < 0 && cl_frames_select(&f, "-99999999999999999999", &idx, &n, &err) < 0,
+          "a number beyond long is bad syntax, not LONG_MAX");
     return T_DONE();
 }
