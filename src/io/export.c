@@ -93,13 +93,19 @@ int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_
             snprintf(names[i], sizeof names[i], out, (int)sel[i]);
 #pragma GCC diagnostic pop
         } else snprintf(names[i], sizeof names[i], "%s", out);
+        made = i + 1;
+        /* a frame selected twice ("0,0", "first,0") is one file, written once */
+        int again = 0;
+        for (size_t j = 0; j < i && !again; j++) again = tmps[j][0] && !strcmp(names[j], names[i]);
+        if (again) continue;
         snprintf(tmps[i], sizeof tmps[i], "%s.tmp.%ld", names[i], (long)getpid());
         rc = write_one(f, fmt, pat ? sel + i : sel, pat ? 1 : nsel, names[i], tmps[i], err);
-        made = i + 1;
     }
-    for (size_t i = 0; i < nfiles && !rc; i++) rc = cl_publish_file(tmps[i], names[i], err);
+    for (size_t i = 0; i < nfiles && !rc; i++)
+        if (tmps[i][0]) rc = cl_publish_file(tmps[i], names[i], err);
     if (rc)
-        for (size_t i = 0; i < made; i++) unlink(tmps[i]);
+        for (size_t i = 0; i < made; i++)
+            if (tmps[i][0]) unlink(tmps[i]);
     free(names);
     free(tmps);
     return rc;

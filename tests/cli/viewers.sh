@@ -64,6 +64,10 @@ mkdir -p "$tmp/x"
 "$colony" export "$f" --format xyz --out "$tmp/x/cells-%03d.xyz" >/dev/null || fail=1
 "$colony" export "$f" --format lammps --out "$tmp/x/cells-%03d.lammpstrj" >/dev/null || fail=1
 "$colony" export "$f" --format xyz >/dev/null || fail=1
+# a frame selected twice is one file, written once (it was an fsync error with the file left behind)
+mkdir -p "$tmp/dup"
+"$colony" export "$f" --format lammps --frames 0,0,first,1 --out "$tmp/dup/c-%d.lammpstrj" >/dev/null 2>"$tmp/err"; rc=$?
+check '[ $rc -eq 0 ] && [ "$(ls "$tmp/dup" | tr "\n" " ")" = "c-0.lammpstrj c-1.lammpstrj " ]' "--frames 0,0,first,1 per frame: rc $rc, $(ls "$tmp/dup"), $(cat "$tmp/err")"
 $py -W ignore - "$tmp/x" "$T" >"$tmp/mda" 2>&1 <<'PY'
 import sys, MDAnalysis as mda
 d, T = sys.argv[1], int(sys.argv[2])
