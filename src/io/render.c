@@ -238,8 +238,17 @@ int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const c
     cairo_set_font_size(cr, 15);
     cairo_move_to(cr, 10, 22);
     cairo_show_text(cr, title);
+    cairo_status_t drawn = cairo_status(cr);
     cairo_destroy(cr);
     cairo_surface_flush(surf);
+    if (drawn == CAIRO_STATUS_SUCCESS) drawn = cairo_surface_status(surf);
+    if (drawn != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(surf);
+        free(val);
+        free(key);
+        return cl_fail_at(err, drawn == CAIRO_STATUS_NO_MEMORY ? CL_ENOMEM : CL_EINTERNAL, out, 0, 0, "cannot draw frame %zu (%d x %d pixels): cairo: %s", k, W, H,
+                          cairo_status_to_string(drawn));
+    }
 
     char tmp[1200];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld.png", out, (long)getpid());
