@@ -1,12 +1,16 @@
 #include "commands.h"
 #include "../io/fsutil.h"
 #include "../io/render.h"
+#include <errno.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+extern char **environ;
 
 static void help(void)
 {
@@ -23,16 +27,26 @@ static void help(void)
            "  colony render out/sphere/result.h5 --movie out/sphere/movie\n");
 }
 
+/* DIR/movie.mp4 from DIR/frame-NNNN.png with ffmpeg, run without a shell (a
+ * folder name may hold quotes or spaces), written under a temporary name. */
 static int make_movie(const char *dir)
 {
-    if (system("command -v ffmpeg >/dev/null 2>&1") != 0) { fprintf(stderr, "colony render: ffmpeg not found: PNG frames only\n"); return 0; }
-    char cmd[3000];
-    snprintf(cmd, sizeof cmd,
-             "ffmpeg -nostdin -y -loglevel error -framerate 8 -i '%s/frame-%%04d.png' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -pix_fmt yuv420p "
-             "-f mp4 '%s/movie.mp4.tmp' && mv '%s/movie.mp4.tmp' '%s/movie.mp4'",
-             dir, dir, dir, dir);
-    int rc = system(cmd);
-    if (rc != 0) { fprintf(stderr, "colony render: ffmpeg failed: PNG frames only\n"); snprintf(cmd, sizeof cmd, "rm -f '%s/movie.mp4.tmp'", dir); if (system(cmd)) {} return 1; }
+    char in[1200], tmp[1200], mp4[1200];
+    snprintf(in, sizeof in, "%s/frame-%%04d.png", dir);
+    snprintf(tmp, sizeof tmp, "%s/movie.mp4.tmp", dir);
+    snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
+    char *args[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", "8", "-i", in, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                    "-pix_fmt", "yuv420p", "-f", "mp4", tmp, NULL};
+    pid_t pid;
+    int rc = posix_spawnp(&pid, "ffmpeg", NULL, NULL, args, environ);
+    if (rc == ENOENT) { fprintf(stderr, "colony render: ffmpeg not found: PNG frames only\n"); return 0; }
+    int status = 0;
+    if (rc == 0) while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || rename(tmp, mp4) != 0) {
+        fprintf(stderr, "colony render: ffmpeg failed on %s: PNG frames only\n", in);
+        unlink(tmp);
+        return 1;
+    }
     return 0;
 }
 
