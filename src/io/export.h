@@ -1,5 +1,5 @@
 /* export.h: a result's particle frames in the formats other tools read.
- *   xdmf:   an XDMF 3 sidecar (ParaView, VisIt) over the result's own
+ *   xdmf:   an XDMF 2 sidecar (ParaView, VisIt) over the result's own
  *           datasets: HDF5 hyperslabs of each frame's leading rows, no copy;
  *           one temporal collection, a Polyvertex grid per frame.
  *   xyz:    extended XYZ (OVITO, ASE, VMD; MDAnalysis reads name and x y z).

@@ -1,4 +1,4 @@
-/* XDMF 3 sidecar over a result's particle frames: every DataItem is a
+/* XDMF 2 sidecar (Version="2.0": ParaView's XDMF Reader reads its hyperslabs, Xdmf3 reads none) over a result's particle frames: every DataItem is a
  * hyperslab of a /particles/cells/<element>/value dataset (frame k, rows
  * 0..n_k), so the sidecar holds no data of its own. */
 #include "export.h"
