@@ -34,6 +34,9 @@ int cl_write_lammps_frame(FILE *o, const cl_frames *f, const cl_frame_cells *c, 
             }
         lo[2] = fmin(lo[2], -f->diameter);
         hi[2] = fmax(hi[2], f->diameter);
+        /* the channel is periodic in y with period L_y, centres wrapped into [-L_y/2, L_y/2): the
+         * periodic (pp) bounds are that period, not the cells' extent */
+        if (f->geometry == CL_GEOM_CHANNEL && f->channel_width > 0) { lo[1] = -0.5 * f->channel_width; hi[1] = 0.5 * f->channel_width; }
     }
     fprintf(o, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\n", c->step, c->n);
     fprintf(o, "ITEM: BOX BOUNDS %s %s ff\n", "ff", f->geometry == CL_GEOM_CHANNEL ? "pp" : "ff");

@@ -5,7 +5,9 @@
 #include "io/render.h"
 #include "t.h"
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* v' = q v q* for q = (w, x, y, z) */
 static void rotate(const double q[4], const double v[3], double out[3])
@@ -79,5 +81,18 @@ int main(void)
     CHECK(cl_frames_select(&f, "3::9223372036854775807", &idx, &n, &err) == 0 && n == 1 && idx[0] == 3, "a step past LONG_MAX - 3: one frame"); free(idx);
     CHECK(cl_frames_select(&f, "3:99999999999999999999", &idx, &n, &err) < 0 && cl_frames_select(&f, "-99999999999999999999", &idx, &n, &err) < 0,
           "a number beyond long is bad syntax, not LONG_MAX");
+
+    /* LAMMPS dump of a channel: y is periodic (pp) and its bounds are the period [-L_y/2, L_y/2), not the cells' extent */
+    {
+        cl_frames ch = {.path = "ch.h5", .nframes = 1, .geometry = CL_GEOM_CHANNEL, .diameter = 1, .channel_width = 30, .channel_outlet = 40};
+        double cx[3] = {2, 14.9, 0}, cu[3] = {0, 1, 0}, cl_[1] = {3}, cg[1] = {3}, cb[1] = {0};
+        int64_t cid[1] = {1}, cpar[1] = {0};
+        cl_frame_cells cc = {.n = 1, .x = cx, .u = cu, .l = cl_, .g = cg, .birth = cb, .id = cid, .parent = cpar};
+        FILE *t = tmpfile();
+        CHECK(t && cl_write_lammps_frame(t, &ch, &cc, 0) == 0, "lammps frame written");
+        char buf[4096] = "";
+        if (t) { rewind(t); buf[fread(buf, 1, sizeof buf - 1, t)] = 0; fclose(t); }
+        CHECK(strstr(buf, "ITEM: BOX BOUNDS ff pp ff\n") && strstr(buf, "\n-15 15\n"), "channel: periodic y bounds are the period: %s", buf);
+    }
     return T_DONE();
 }
