@@ -46,10 +46,12 @@ analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_
 io_lib = static_library('colony_io',
   'src/io/strbuf.c', 'src/io/ytree.c', 'src/io/units.c', 'src/io/scene_schema.c', 'src/io/scene_yaml.c',
   'src/io/fsutil.c', 'src/io/h5util.c', 'src/io/result_h5.c', 'src/io/result_read.c', 'src/io/db.c', 'src/io/sweep.c', db_schema_c,
+  'src/io/outcome.c', 'src/io/jobs.c', 'src/io/sweep_slurm.c',
   dependencies : [core_dep, yaml_dep, hdf5_dep, sqlite_dep])
 io_dep = declare_dependency(link_with : io_lib, dependencies : [core_dep, yaml_dep, hdf5_dep, sqlite_dep])
 
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
+  'src/runner/slurm.c', 'src/runner/slurm_task.c',
   dependencies : [io_dep, effects_dep, analysis_dep])
 runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, effects_dep, analysis_dep])
 
@@ -57,6 +59,7 @@ colony = executable('colony',
   'src/cli/main.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
   'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_scene.c',
+  'src/cli/cmd_slurm.c', 'src/cli/cmd_collect.c',
   dependencies : runner_dep, install : true)
 
 subdir('tests')

@@ -1,7 +1,7 @@
--- colony's job database (SQLite). Version 2 (version 1 lacked the summaries'
--- guard columns; src/io/db.c migrates it).
+-- colony's job database (SQLite). Version 3 (version 1 lacked the summaries'
+-- guard columns, version 2 the jobs' Slurm columns; src/io/db.c migrates them).
 -- This file is compiled into the program (src/io/db.c applies it to a new
--- database and records PRAGMA user_version = 2); a database of a newer
+-- database and records PRAGMA user_version = 3); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
 
@@ -42,7 +42,9 @@ CREATE TABLE jobs (
     created     TEXT NOT NULL,
     started     TEXT,
     finished    TEXT,
-    updated     TEXT
+    updated     TEXT,
+    slurm_job   TEXT,                   -- colony slurm: the array task (ARRAY_INDEX) last given this job
+    outcome_sha256 TEXT                 -- colony collect: checksum of the outcome file last imported
 );
 CREATE INDEX jobs_claim ON jobs(status, id);
 CREATE INDEX jobs_sweep ON jobs(sweep, grp);

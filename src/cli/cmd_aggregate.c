@@ -24,6 +24,7 @@ int cmd_aggregate(int argc, char **argv)
     if (!sweep) { fprintf(stderr, "colony aggregate: missing SWEEP (see colony aggregate --help)\n"); return 2; }
     cl_db db;
     cl_error err;
+    cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
     if (cl_db_open(&db, cl_db_default_path(dbflag), 0, 0, &err)) { cli_report(&err); return 1; }
     char tmp[1100];
     FILE *out = NULL;

@@ -42,6 +42,7 @@ int cmd_query(int argc, char **argv)
     if (!sql) { fprintf(stderr, "colony query: missing SQL (see colony query --help)\n"); return 2; }
     cl_db db;
     cl_error err;
+    cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
     if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
     sqlite3_stmt *st;
     const char *tail;

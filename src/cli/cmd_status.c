@@ -1,5 +1,6 @@
 #include "commands.h"
 #include "../io/db.h"
+#include "../io/jobs.h"
 #include <stdio.h>
 #include <string.h>
 
@@ -18,6 +19,7 @@ int cmd_status(int argc, char **argv)
     }
     cl_db db;
     cl_error err;
+    cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
     if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
     sqlite3_stmt *st;
     const char *q = "SELECT sweep, count(*), sum(status = 'pending'), sum(status = 'running'), sum(status = 'interrupted'), "
@@ -40,6 +42,9 @@ int cmd_status(int argc, char **argv)
     }
     sqlite3_finalize(st);
     if (rows == 0) printf("(no jobs%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
+    long on_slurm = 0;
+    if (cl_jobs_count_on_slurm(&db, sweep, &on_slurm, &err) == 0 && on_slurm > 0)
+        printf("\n%ld unfinished job%s handed to Slurm: colony slurm status shows their Slurm state and reason\n", on_slurm, on_slurm == 1 ? "" : "s");
     q = "SELECT key, sweep, step, sim_time, coverage, cells, lease_owner, lease_expires < (julianday('now') - 2440587.5) * 86400.0 FROM jobs "
         "WHERE status = 'running' AND (?1 IS NULL OR sweep = ?1) ORDER BY id";
     if (sqlite3_prepare_v2(db.h, q, -1, &st, NULL) == SQLITE_OK) {

@@ -12,6 +12,10 @@ int cmd_run(int argc, char **argv);
 int cmd_status(int argc, char **argv);
 int cmd_query(int argc, char **argv);
 int cmd_aggregate(int argc, char **argv);
+int cmd_slurm(int argc, char **argv);
+int cmd_collect(int argc, char **argv);
+/* colony collect on db_path (nothing when it does not exist): 0, 1 when a file was refused, -1 on error (reported). */
+int cli_collect(const char *db_path, int verbose);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */
 struct cl_error;
 void cli_report(const struct cl_error *err);

@@ -13,6 +13,8 @@ static const struct { const char *name; int (*fn)(int, char **); const char *sum
     {"simulate", cmd_simulate, "run one scene file and write its HDF5 result"},
     {"submit", cmd_submit, "validate a sweep file and record its jobs in the database"},
     {"run", cmd_run, "run the database's jobs with N workers, checkpointing, until none is left"},
+    {"slurm", cmd_slurm, "run sweeps as Slurm job arrays: submit, status, cancel"},
+    {"collect", cmd_collect, "import the outcomes of jobs run on Slurm into the database"},
     {"status", cmd_status, "jobs by status per sweep, running jobs' progress, last errors, ETA"},
     {"query", cmd_query, "run SQL on a read-only connection to the database"},
     {"aggregate", cmd_aggregate, "ensemble statistics over the seeds of each parameter group"},

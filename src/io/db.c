@@ -74,6 +74,9 @@ static const char *const MIGRATIONS[] = {
     "ALTER TABLE summaries ADD COLUMN stability REAL; ALTER TABLE summaries ADD COLUMN max_overlap REAL; "
     "ALTER TABLE summaries ADD COLUMN dt_min REAL; ALTER TABLE summaries ADD COLUMN dt_max REAL; "
     "ALTER TABLE summaries ADD COLUMN rejected INTEGER",
+    /* 2 -> 3: running on Slurm (src/io/jobs.c): the array task a job was given, and the checksum of the
+       outcome file last imported from its run directory (so an outcome is imported once) */
+    "ALTER TABLE jobs ADD COLUMN slurm_job TEXT; ALTER TABLE jobs ADD COLUMN outcome_sha256 TEXT",
 };
 
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)

@@ -237,7 +237,7 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
 
 static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
 {
-    static const char *const top_keys[] = {"sweep", "scene", "checkpoint", "axes", "zip", "cases", "set", NULL};
+    static const char *const top_keys[] = {"sweep", "scene", "checkpoint", "axes", "zip", "cases", "set", "slurm", NULL};
     static const char *const case_keys[] = {"set", "axes", "zip", NULL};
     const char *const *keys = top ? top_keys : case_keys;
     if (n->kind != CL_Y_MAP) return fail(L, n->file, n->line, n->column, "%s must be a map", top ? "a sweep" : "a case");
@@ -306,6 +306,7 @@ int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
             } else { rc = fail(&L, path, v->line, v->column, "checkpoint.%s must be a positive %s", ck->keys[i], strcmp(ck->keys[i], "every_steps") ? "number of seconds" : "whole number"); goto out; }
         }
     }
+    if ((rc = cl_sweep_slurm_read(cl_ymap_get(root, "slurm"), &sw->slurm, err)) != 0) goto out;
     const cl_ynode *cases = cl_ymap_get(root, "cases");
     if (cases) {
         if (cases->kind != CL_Y_SEQ || cases->n == 0) { rc = fail(&L, path, cases->line, cases->column, "cases must be a non-empty list of {set, axes, zip}"); goto out; }

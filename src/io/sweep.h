@@ -20,6 +20,7 @@
 #ifndef CL_SWEEP_H
 #define CL_SWEEP_H
 #include "../core/error.h"
+#include "sweep_slurm.h"
 #include "ytree.h"
 #include <stddef.h>
 #include <stdint.h>
@@ -37,6 +38,7 @@ typedef struct {
     char file[1024];
     long ckpt_steps;
     double ckpt_seconds;
+    cl_sweep_slurm slurm;   /* the `slurm:` section: defaults for colony slurm submit */
     cl_job_spec *jobs;
     size_t njobs;
 } cl_sweep;

@@ -1,0 +1,290 @@
+#include "jobs.h"
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+void cl_job_list_free(cl_job_list *l)
+{
+    for (size_t k = 0; k < l->n; k++) { free(l->v[k].dir); free(l->v[k].scene); free(l->v[k].error); }
+    free(l->v);
+    memset(l, 0, sizeof *l);
+}
+
+static void text_col(sqlite3_stmt *st, int col, char *out, size_t size)
+{
+    const unsigned char *t = sqlite3_column_text(st, col);
+    snprintf(out, size, "%s", t ? (const char *)t : "");
+}
+
+static char *dup_col(sqlite3_stmt *st, int col)
+{
+    const unsigned char *t = sqlite3_column_text(st, col);
+    return strdup(t ? (const char *)t : "");
+}
+
+static int push(cl_job_list *l, cl_error *err)
+{
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 256;
+        cl_job_row *v = realloc(l->v, cap * sizeof *v);
+        if (!v) return cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+        l->v = v;
+        l->cap = cap;
+    }
+    memset(&l->v[l->n], 0, sizeof l->v[l->n]);
+    l->n++;
+    return 0;
+}
+
+int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int with_scene, cl_job_list *out, cl_error *err)
+{
+    memset(out, 0, sizeof *out);
+    const char *q = "SELECT j.id, j.key, j.sweep, j.status, j.slurm_job, j.dir, CASE WHEN ?1 THEN j.scene END, s.ckpt_every_steps, s.ckpt_every_seconds "
+                    "FROM jobs j JOIN sweeps s ON s.name = j.sweep WHERE j.status != 'done' AND (?2 IS NULL OR j.sweep = ?2) ORDER BY j.id";
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db->h, q, -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list the unfinished jobs", err);
+    for (int s = 0; s < (nsweeps > 0 ? nsweeps : 1) && !rc; s++) {
+        sqlite3_reset(st);
+        sqlite3_bind_int(st, 1, with_scene);
+        if (nsweeps > 0) sqlite3_bind_text(st, 2, sweeps[s], -1, SQLITE_STATIC); else sqlite3_bind_null(st, 2);
+        int r;
+        while ((r = sqlite3_step(st)) == SQLITE_ROW) {
+            if ((rc = push(out, err)) != 0) break;
+            cl_job_row *j = &out->v[out->n - 1];
+            j->id = sqlite3_column_int64(st, 0);
+            text_col(st, 1, j->key, sizeof j->key);
+            text_col(st, 2, j->sweep, sizeof j->sweep);
+            text_col(st, 3, j->status, sizeof j->status);
+            text_col(st, 4, j->slurm_job, sizeof j->slurm_job);
+            j->dir = dup_col(st, 5);
+            j->scene = with_scene ? dup_col(st, 6) : NULL;
+            j->ckpt_steps = (long)sqlite3_column_int64(st, 7);
+            j->ckpt_seconds = sqlite3_column_double(st, 8);
+            if (!j->dir || (with_scene && !j->scene)) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+        }
+        if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list the unfinished jobs", err);
+    }
+    sqlite3_finalize(st);
+    if (rc) cl_job_list_free(out);
+    return rc;
+}
+
+int cl_jobs_on_slurm(cl_db *db, const char *sweep, cl_job_list *out, cl_error *err)
+{
+    memset(out, 0, sizeof *out);
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db->h, "SELECT id, key, sweep, status, slurm_job, dir, COALESCE(error, '') FROM jobs "
+                                       "WHERE slurm_job IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY id", -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list the jobs given to Slurm", err);
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+    int r;
+    while ((r = sqlite3_step(st)) == SQLITE_ROW) {
+        if ((rc = push(out, err)) != 0) break;
+        cl_job_row *j = &out->v[out->n - 1];
+        j->id = sqlite3_column_int64(st, 0);
+        text_col(st, 1, j->key, sizeof j->key);
+        text_col(st, 2, j->sweep, sizeof j->sweep);
+        text_col(st, 3, j->status, sizeof j->status);
+        text_col(st, 4, j->slurm_job, sizeof j->slurm_job);
+        j->dir = dup_col(st, 5);
+        j->error = dup_col(st, 6);
+        if (!j->dir || !j->error) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+    }
+    if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list the jobs given to Slurm", err);
+    sqlite3_finalize(st);
+    if (rc) cl_job_list_free(out);
+    return rc;
+}
+
+int cl_jobs_count_on_slurm(cl_db *db, const char *sweep, long *n, cl_error *err)
+{
+    *n = 0;
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM jobs WHERE slurm_job IS NOT NULL AND status != 'done' AND (?1 IS NULL OR sweep = ?1)", -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "count the jobs on Slurm", err);
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) *n = (long)sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    return rc == SQLITE_ROW ? 0 : cl_db_fail(db, rc, "count the jobs on Slurm", err);
+}
+
+int cl_jobs_set_slurm(cl_db *db, const int64_t *ids, const char *const *slurm_jobs, size_t n, cl_error *err)
+{
+    int rc = cl_db_begin(db, err);
+    if (rc) return rc;
+    sqlite3_stmt *st;
+    char now[32];
+    cl_db_now(now);
+    if ((rc = sqlite3_prepare_v2(db->h, "UPDATE jobs SET slurm_job = ?1, updated = ?2 WHERE id = ?3", -1, &st, NULL)) != SQLITE_OK) {
+        cl_db_rollback(db);
+        return cl_db_fail(db, rc, "record the Slurm jobs", err);
+    }
+    for (size_t k = 0; k < n && !rc; k++) {
+        sqlite3_reset(st);
+        sqlite3_bind_text(st, 1, slurm_jobs[k], -1, SQLITE_STATIC);
+        sqlite3_bind_text(st, 2, now, -1, SQLITE_STATIC);
+        sqlite3_bind_int64(st, 3, ids[k]);
+        int r = sqlite3_step(st);
+        if (r != SQLITE_DONE) rc = cl_db_fail(db, r, "record the Slurm jobs", err);
+        else if (sqlite3_changes(db->h) != 1) rc = cl_fail_at(err, CL_EINTERNAL, db->path, 0, 0, "job %lld vanished while recording its Slurm job", (long long)ids[k]);
+    }
+    sqlite3_finalize(st);
+    if (!rc) {
+        char msg[200];
+        snprintf(msg, sizeof msg, "%zu jobs given to Slurm (first %s)", n, n ? slurm_jobs[0] : "-");
+        rc = cl_db_event(db, 0, "slurm-submitted", msg, err);
+    }
+    if (!rc) rc = cl_db_commit(db, err);
+    if (rc) cl_db_rollback(db);
+    return rc;
+}
+
+/* one prepared statement, bound and stepped to completion */
+static int run1(cl_db *db, sqlite3_stmt *st, const char *what, cl_error *err)
+{
+    int r = sqlite3_step(st);
+    return r == SQLITE_DONE ? 0 : cl_db_fail(db, r, what, err);
+}
+
+static void bind_num(sqlite3_stmt *st, int k, double v, int valid)
+{
+    if (valid) sqlite3_bind_double(st, k, v); else sqlite3_bind_null(st, k);
+}
+
+int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err)
+{
+    int rc = cl_db_begin(db, err);
+    if (rc) return rc;
+    sqlite3_stmt *st = NULL;
+    char now[32];
+    cl_db_now(now);
+    /* the job is ours and not done (an outcome is never imported into a done job) */
+    const char *up = "UPDATE jobs SET status = ?1, digest = CASE WHEN ?1 = 'done' THEN ?2 ELSE digest END, "
+                     "result = CASE WHEN ?1 = 'done' THEN dir || '/result.h5' ELSE result END, error = ?3, "
+                     "step = ?4, sim_time = ?5, coverage = ?6, cells = ?7, wall_s = ?8, outcome_sha256 = ?9, updated = ?10, "
+                     "finished = CASE WHEN ?1 = 'done' THEN ?10 ELSE finished END, started = COALESCE(started, ?10), "
+                     "attempts = attempts + 1, lease_owner = NULL, lease_expires = NULL "
+                     "WHERE id = ?11 AND key = ?12 AND status != 'done'";
+    if ((rc = sqlite3_prepare_v2(db->h, up, -1, &st, NULL)) != SQLITE_OK) { rc = cl_db_fail(db, rc, "import an outcome", err); goto out; }
+    sqlite3_bind_text(st, 1, o->status, -1, SQLITE_STATIC);
+    if (o->digest[0]) sqlite3_bind_text(st, 2, o->digest, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 2);
+    if (o->error[0]) sqlite3_bind_text(st, 3, o->error, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 3);
+    sqlite3_bind_int64(st, 4, (sqlite3_int64)o->steps);
+    sqlite3_bind_double(st, 5, o->sim_time);
+    sqlite3_bind_double(st, 6, o->coverage);
+    sqlite3_bind_int64(st, 7, (sqlite3_int64)o->cells);
+    sqlite3_bind_double(st, 8, o->wall_s);
+    sqlite3_bind_text(st, 9, o->sha256, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 10, now, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 11, id);
+    sqlite3_bind_text(st, 12, o->key, -1, SQLITE_STATIC);
+    if ((rc = run1(db, st, "import an outcome", err)) != 0) goto out;
+    if (sqlite3_changes(db->h) != 1) { rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "job %.16s is done already or is not the outcome's job", o->key); goto out; }
+    sqlite3_finalize(st);
+    st = NULL;
+    if (!strcmp(o->status, "done")) {
+        const char *ins = "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka, cells, sim_time, steps, wall_s, "
+                          "stability, max_overlap, dt_min, dt_max, rejected) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+        if ((rc = sqlite3_prepare_v2(db->h, ins, -1, &st, NULL)) != SQLITE_OK) { rc = cl_db_fail(db, rc, "record a summary", err); goto out; }
+        sqlite3_bind_int64(st, 1, id);
+        double v[6] = {o->k_g, o->rho_rate, o->gamma, o->density_strain, o->k_g_paper, o->k_g_euler_lotka};
+        for (int k = 0; k < 6; k++) bind_num(st, 2 + k, v[k], o->frames > 0);
+        sqlite3_bind_int64(st, 8, (sqlite3_int64)o->cells);
+        sqlite3_bind_double(st, 9, o->sim_time);
+        sqlite3_bind_int64(st, 10, (sqlite3_int64)o->steps);
+        sqlite3_bind_double(st, 11, o->wall_s);
+        sqlite3_bind_double(st, 12, o->stability);
+        sqlite3_bind_double(st, 13, o->max_overlap);
+        sqlite3_bind_double(st, 14, o->dt_min);
+        sqlite3_bind_double(st, 15, o->dt_max);
+        sqlite3_bind_int64(st, 16, (sqlite3_int64)o->rejected);
+        if ((rc = run1(db, st, "record a summary", err)) != 0) goto out;
+        sqlite3_finalize(st);
+        if ((rc = sqlite3_prepare_v2(db->h, "DELETE FROM slice_stats WHERE job = ?", -1, &st, NULL)) != SQLITE_OK) { st = NULL; rc = cl_db_fail(db, rc, "record slice statistics", err); goto out; }
+        sqlite3_bind_int64(st, 1, id);
+        if ((rc = run1(db, st, "record slice statistics", err)) != 0) goto out;
+        sqlite3_finalize(st);
+        if ((rc = sqlite3_prepare_v2(db->h, "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, ?, ?, ?, ?, ?, ?, ?)", -1, &st, NULL)) != SQLITE_OK) {
+            st = NULL;
+            rc = cl_db_fail(db, rc, "record slice statistics", err);
+            goto out;
+        }
+        for (size_t k = 0; k < o->nslices && !rc; k++) {
+            const cl_outcome_slice *s = &o->slices[k];
+            sqlite3_reset(st);
+            sqlite3_bind_int64(st, 1, id);
+            sqlite3_bind_int(st, 2, s->frame);
+            sqlite3_bind_double(st, 3, s->target);
+            sqlite3_bind_int64(st, 4, s->slice);
+            sqlite3_bind_double(st, 5, s->coord);
+            sqlite3_bind_text(st, 6, s->observable, -1, SQLITE_STATIC);
+            sqlite3_bind_double(st, 7, s->n);
+            sqlite3_bind_double(st, 8, s->value);
+            rc = run1(db, st, "record slice statistics", err);
+        }
+        if (rc) goto out;
+    }
+    {
+        char msg[1400];
+        snprintf(msg, sizeof msg, "outcome of Slurm task %s on %s imported: %s%s%s (%llu steps, digest %.16s, sha256 %.16s)", o->slurm_job, o->host, o->status,
+                 o->error[0] ? ": " : "", o->error, (unsigned long long)o->steps, o->digest[0] ? o->digest : "-", o->sha256);
+        rc = cl_db_event(db, id, "collected", msg, err);
+    }
+out:
+    if (st) sqlite3_finalize(st);
+    if (!rc) rc = cl_db_commit(db, err);
+    if (rc) cl_db_rollback(db);
+    return rc;
+}
+
+int cl_jobs_collect(cl_db *db, FILE *report, cl_collect_counts *counts, cl_error *err)
+{
+    memset(counts, 0, sizeof *counts);
+    /* the candidates first (no statement stays open across the imports' transactions) */
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db->h, "SELECT id, key, dir, COALESCE(outcome_sha256, '') FROM jobs WHERE slurm_job IS NOT NULL AND status != 'done' ORDER BY id", -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list jobs to collect", err);
+    cl_job_list l = {0};
+    int r;
+    while ((r = sqlite3_step(st)) == SQLITE_ROW) {
+        if ((rc = push(&l, err)) != 0) break;
+        cl_job_row *j = &l.v[l.n - 1];
+        j->id = sqlite3_column_int64(st, 0);
+        text_col(st, 1, j->key, sizeof j->key);
+        j->dir = dup_col(st, 2);
+        text_col(st, 3, j->slurm_job, sizeof j->slurm_job); /* here: the outcome checksum already imported */
+        if (!j->dir) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+    }
+    if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list jobs to collect", err);
+    sqlite3_finalize(st);
+    for (size_t k = 0; k < l.n && !rc; k++) {
+        cl_job_row *j = &l.v[k];
+        char path[2200];
+        snprintf(path, sizeof path, "%s/%s", j->dir, CL_OUTCOME_FILE);
+        struct stat sb;
+        if (stat(path, &sb) != 0) { counts->pending++; continue; }
+        cl_outcome o;
+        cl_error e;
+        cl_error_clear(&e);
+        if (cl_outcome_read(path, &o, &e) != 0) {
+            char buf[1400];
+            cl_error_format(&e, buf, sizeof buf);
+            if (report) fprintf(report, "colony collect: refused %s\n", buf);
+            counts->refused++;
+            continue;
+        }
+        if (strcmp(o.key, j->key) != 0) {
+            if (report) fprintf(report, "colony collect: refused %s: the outcome of job %.16s, not of this directory's job %.16s\n", path, o.key, j->key);
+            counts->refused++;
+        } else if (!strcmp(o.sha256, j->slurm_job)) {
+            counts->unchanged++;
+        } else if ((rc = cl_jobs_import_outcome(db, j->id, &o, err)) == 0) {
+            counts->imported++;
+        }
+        cl_outcome_free(&o);
+    }
+    cl_job_list_free(&l);
+    return rc;
+}

@@ -1,0 +1,322 @@
+/* The array task's side of running on Slurm: no database, only the job's
+ * run directory (see slurm.h). */
+#include "slurm.h"
+#include "../io/fsutil.h"
+#include "../io/outcome.h"
+#include "../io/result_h5.h"
+#include "../io/result_read.h"
+#include "../io/scene_yaml.h"
+#include "run_scene.h"
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+typedef struct {
+    char dir[2048], key[65], sweep[128];
+    long ckpt_steps;
+    double ckpt_seconds;
+    char cur_sha[65], prev_sha[65]; /* checksums of checkpoint.h5 and checkpoint.h5.prev */
+    double wall_before;
+    int lock_fd;
+    char me[256];                   /* host pid slurm-task */
+} task_job;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static char *slurp(const char *path, cl_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) { cl_fail_at(err, CL_EIO, path, 0, 0, "cannot open: %s", strerror(errno)); return NULL; }
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (!s || fread(s, 1, (size_t)n, f) != (size_t)n) { free(s); fclose(f); cl_fail_at(err, CL_EIO, path, 0, 0, "cannot read"); return NULL; }
+    s[n] = 0;
+    fclose(f);
+    return s;
+}
+
+static const char *slurm_task_id(char *buf, size_t size)
+{
+    const char *a = getenv("SLURM_ARRAY_JOB_ID"), *i = getenv("SLURM_ARRAY_TASK_ID"), *j = getenv("SLURM_JOB_ID");
+    if (a && i) snprintf(buf, size, "%s_%s", a, i);
+    else snprintf(buf, size, "%s", j && j[0] ? j : "-");
+    return buf;
+}
+
+static int read_task(task_job *t, cl_error *err)
+{
+    char path[2200];
+    snprintf(path, sizeof path, "%s/task.txt", t->dir);
+    char *s = slurp(path, err);
+    if (!s) return err->code;
+    int ok = sscanf(s, "colony-task 1\nkey %64s\nsweep %127s\nckpt_steps %ld\nckpt_seconds %lf", t->key, t->sweep, &t->ckpt_steps, &t->ckpt_seconds) == 4 && strlen(t->key) == 64;
+    free(s);
+    if (!ok) return cl_fail_at(err, CL_EINPUT, path, 1, 1, "not a colony task file (expected colony-task 1, key, sweep, ckpt_steps, ckpt_seconds)");
+    /* the checkpoint checksums this task's earlier incarnations recorded */
+    snprintf(path, sizeof path, "%s/checkpoint.sums", t->dir);
+    FILE *f = fopen(path, "r");
+    if (f) {
+        if (fscanf(f, "current %64s\nprevious %64s\nwall %lf", t->cur_sha, t->prev_sha, &t->wall_before) != 3) t->cur_sha[0] = t->prev_sha[0] = 0, t->wall_before = 0;
+        if (!strcmp(t->prev_sha, "-")) t->prev_sha[0] = 0;
+        fclose(f);
+    }
+    return 0;
+}
+
+/* ---- the lock: <dir>/lock holds "host pid slurm-task"; its mtime is the heartbeat ---- */
+
+static double lease_s(void)
+{
+    const char *e = getenv("COLONY_LEASE_S");
+    return e && atof(e) > 0 ? atof(e) : 60.0;
+}
+
+/* 0: taken; 1: a live task holds it */
+static int take_lock(task_job *t, char *holder, size_t hsize, cl_error *err)
+{
+    char path[2200];
+    snprintf(path, sizeof path, "%s/lock", t->dir);
+    for (int attempt = 0; attempt < 3; attempt++) {
+        int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
+        if (fd >= 0) {
+            char line[300];
+            int n = snprintf(line, sizeof line, "%s\n", t->me);
+            if (write(fd, line, (size_t)n) != n) { close(fd); unlink(path); return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot write the lock"); }
+            fsync(fd);
+            t->lock_fd = fd;
+            return 0;
+        }
+        if (errno != EEXIST) return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot create the lock: %s", strerror(errno));
+        char host[128] = "", task[64] = "", myhost[128] = "", mytask[64] = "";
+        long pid = 0, mypid = 0;
+        struct stat st;
+        FILE *f = fopen(path, "r");
+        if (f) { if (fscanf(f, "%127s %ld %63s", host, &pid, task) != 3) host[0] = 0; fclose(f); }
+        if (stat(path, &st) != 0) continue; /* gone meanwhile: try again */
+        sscanf(t->me, "%127s %ld %63s", myhost, &mypid, mytask);
+        double age = now_s() - ((double)st.st_mtim.tv_sec + 1e-9 * (double)st.st_mtim.tv_nsec);
+        int stale = !host[0] && age > 5;                                   /* unreadable and not being written */
+        stale |= strcmp(task, "-") && !strcmp(task, mytask);                /* this very Slurm task, before a requeue */
+        stale |= !strcmp(host, myhost) && pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH; /* its process is gone */
+        stale |= age > lease_s();                                           /* no heartbeat for a lease */
+        if (!stale) {
+            snprintf(holder, hsize, "%s pid %ld (Slurm task %s), heartbeat %.0f s ago", host, pid, task, age);
+            return 1;
+        }
+        unlink(path);
+    }
+    return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot take the lock (it keeps reappearing)");
+}
+
+static void drop_lock(task_job *t)
+{
+    if (t->lock_fd <= 0) return;
+    char path[2200];
+    snprintf(path, sizeof path, "%s/lock", t->dir);
+    unlink(path);
+    close(t->lock_fd);
+    t->lock_fd = -1;
+}
+
+static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
+{
+    (void)p;
+    task_job *t = ctx;
+    if (futimens(t->lock_fd, NULL) != 0) return cl_fail(err, CL_EIO, "cannot renew the lock's heartbeat in %s: %s", t->dir, strerror(errno));
+    return 0;
+}
+
+static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_run_progress *p, cl_error *err)
+{
+    (void)path;
+    task_job *t = ctx;
+    snprintf(t->prev_sha, sizeof t->prev_sha, "%s", t->cur_sha);
+    snprintf(t->cur_sha, sizeof t->cur_sha, "%s", sha);
+    char tmp[2300], fin[2300];
+    snprintf(fin, sizeof fin, "%s/checkpoint.sums", t->dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", fin);
+    FILE *f = fopen(tmp, "w");
+    if (!f) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
+    fprintf(f, "current %s\nprevious %s\nwall %.17g\n", t->cur_sha, t->prev_sha[0] ? t->prev_sha : "-", t->wall_before + p->wall_s);
+    if (fclose(f) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
+    return on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
+}
+
+/* the newest checkpoint whose checksum was recorded; "" to start afresh */
+static void choose_checkpoint(task_job *t, char *out, size_t size, char *why, size_t wsize)
+{
+    out[0] = why[0] = 0;
+    char cur[2200], prev[2300];
+    snprintf(cur, sizeof cur, "%s/checkpoint.h5", t->dir);
+    snprintf(prev, sizeof prev, "%s.prev", cur);
+    const char *files[2] = {cur, prev};
+    for (int k = 0; k < 2; k++) {
+        char sha[65];
+        cl_error e;
+        if (access(files[k], F_OK) != 0) continue;
+        if (cl_file_sha256(files[k], sha, &e) != 0) continue;
+        if ((t->cur_sha[0] && !strcmp(sha, t->cur_sha)) || (t->prev_sha[0] && !strcmp(sha, t->prev_sha))) {
+            if (k == 1 && rename(prev, cur) != 0) continue;
+            snprintf(out, size, "%s", cur);
+            if (k == 1) snprintf(why, wsize, "checkpoint.h5 fails its checksum: resumed from checkpoint.h5.prev");
+            return;
+        }
+        snprintf(why + strlen(why), wsize - strlen(why), "%s fails its checksum; ", files[k] + strlen(t->dir) + 1);
+    }
+}
+
+static int add_slices(cl_outcome *o, const char *result, cl_error *err)
+{
+    int count = 0;
+    int rc = cl_result_frame_count(result, &count, err);
+    for (int f = 0; f < count && !rc; f++) {
+        char path[64];
+        cl_rtable t;
+        snprintf(path, sizeof path, "/analysis/frames/%03d/slices", f);
+        if ((rc = cl_rtable_read(result, path, &t, err)) != 0) break;
+        double target = cl_rtable_attr(&t, "target_coverage");
+        if (isnan(target)) target = cl_rtable_attr(&t, "target_time");
+        const double *coord = t.ncols > 0 ? t.col[0] : NULL, *n = cl_rtable_col(&t, "n");
+        for (int c = 3; c < t.ncols && !rc; c++)
+            for (size_t k = 0; k < t.nrows && !rc; k++) {
+                if (!isfinite(t.col[c][k])) { rc = cl_fail(err, CL_ENUMERIC, "analysis frame %d, slice %zu: %s is not finite in %s", f, k, t.col_name[c], result); break; }
+                cl_outcome_slice s = {.frame = f, .target = target, .slice = (long)k, .coord = coord ? coord[k] : 0, .n = n ? n[k] : 0, .value = t.col[c][k]};
+                snprintf(s.observable, sizeof s.observable, "%s", t.col_name[c]);
+                rc = cl_outcome_add_slice(o, &s, err);
+            }
+        cl_rtable_free(&t);
+    }
+    return rc;
+}
+
+/* Runs one job; returns 0 with *status set to what the outcome says (or "busy"/"skipped"). */
+static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, size_t ssize, cl_error *err)
+{
+    task_job t = {.lock_fd = -1};
+    snprintf(t.dir, sizeof t.dir, "%s", dir);
+    char host[128] = "localhost", tid[64];
+    gethostname(host, sizeof host - 1);
+    snprintf(t.me, sizeof t.me, "%s %ld %s", host, (long)getpid(), slurm_task_id(tid, sizeof tid));
+    int rc = read_task(&t, err);
+    if (rc) return rc;
+    char opath[2200];
+    snprintf(opath, sizeof opath, "%s/%s", dir, CL_OUTCOME_FILE);
+    cl_outcome o;
+    cl_error e;
+    cl_error_clear(&e);
+    if (access(opath, F_OK) == 0 && cl_outcome_read(opath, &o, &e) == 0) {
+        int done = !strcmp(o.status, "done") && !strcmp(o.key, t.key);
+        cl_outcome_free(&o);
+        if (done) { snprintf(status, ssize, "skipped"); fprintf(stderr, "colony slurm task: job %.16s is done already\n", t.key); return 0; }
+    }
+    char holder[400];
+    int busy = take_lock(&t, holder, sizeof holder, err);
+    if (busy < 0) return busy;
+    if (busy) {
+        snprintf(status, ssize, "busy");
+        fprintf(stderr, "colony slurm task: job %.16s is running elsewhere (%s): leaving it alone\n", t.key, holder);
+        return 0;
+    }
+    double started = now_s();
+    cl_outcome_init(&o);
+    snprintf(o.key, sizeof o.key, "%s", t.key);
+    snprintf(o.host, sizeof o.host, "%s", host);
+    snprintf(o.slurm_job, sizeof o.slurm_job, "%s", tid);
+    o.started = started;
+    char spath[2200];
+    snprintf(spath, sizeof spath, "%s/scene.json", dir);
+    char *text = slurp(spath, &e);
+    cl_scene sc;
+    int have_scene = 0, jrc = text ? 0 : e.code;
+    if (!jrc) {
+        cl_ydoc doc;
+        jrc = cl_ydoc_load_string(&doc, text, spath, &e);
+        if (!jrc) { jrc = cl_scene_decode(&sc, &doc, &e); cl_ydoc_free(&doc); have_scene = !jrc; }
+    }
+    free(text);
+    cl_run_summary sum;
+    memset(&sum, 0, sizeof sum);
+    char ckpt[2200], from[2200], why[600];
+    snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", dir);
+    if (!jrc) {
+        choose_checkpoint(&t, from, sizeof from, why, sizeof why);
+        if (why[0]) fprintf(stderr, "colony slurm task: job %.16s: %s%s\n", t.key, why, from[0] ? "" : "starting from the beginning");
+        fprintf(stderr, "colony slurm task: job %.16s of %s%s\n", t.key, t.sweep, from[0] ? " (resuming)" : "");
+        cl_run_opts ro = {
+            .out_dir = dir, .checkpoint = ckpt, .ckpt_every_steps = t.ckpt_steps, .ckpt_every_seconds = t.ckpt_seconds,
+            .resume = from[0] != 0, .key = t.key, .stop = stop, .heartbeat_s = lease_s() / 4,
+            .on_checkpoint = on_checkpoint, .on_heartbeat = on_heartbeat, .ctx = &t,
+        };
+        jrc = cl_run_scene(&sc, &ro, &sum, &e);
+    }
+    if (have_scene) cl_scene_free(&sc);
+    o.steps = sum.steps; o.sim_time = sum.t; o.coverage = sum.coverage; o.cells = sum.cells;
+    o.wall_s = t.wall_before + sum.wall_s;
+    if (!jrc) {
+        snprintf(o.status, sizeof o.status, "done");
+        snprintf(o.digest, sizeof o.digest, "%s", sum.digest);
+        o.frames = sum.frames;
+        o.k_g = sum.k_g; o.rho_rate = sum.rho_rate; o.gamma = sum.gamma; o.density_strain = sum.density_strain;
+        o.k_g_paper = sum.k_g_paper; o.k_g_euler_lotka = sum.k_g_euler_lotka;
+        o.stability = sum.guard.stability; o.max_overlap = sum.guard.overlap; o.dt_min = sum.guard.dt_lo; o.dt_max = sum.guard.dt_hi;
+        o.rejected = sum.guard.rejected;
+        jrc = add_slices(&o, sum.result, &e);
+        if (jrc) { cl_outcome_free(&o); memset(o.digest, 0, sizeof o.digest); }
+    }
+    if (jrc) {
+        int resumable = jrc == CL_EINTR || jrc == CL_EIO;
+        snprintf(o.status, sizeof o.status, "%s", resumable ? "interrupted" : "failed");
+        cl_error_format(&e, o.error, sizeof o.error);
+        o.digest[0] = 0;
+        o.frames = 0;
+    }
+    o.finished = now_s();
+    if (!isfinite(o.k_g)) o.k_g = 0;
+    rc = cl_outcome_write(dir, &o, err);
+    fprintf(stderr, "colony slurm task: job %.16s %s%s%s\n", t.key, o.status, o.error[0] ? ": " : "", o.error[0] ? o.error : (o.digest[0] ? o.digest : ""));
+    snprintf(status, ssize, "%s", o.status);
+    cl_outcome_free(&o);
+    drop_lock(&t);
+    return rc;
+}
+
+int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_task_counts *counts, cl_error *err)
+{
+    memset(counts, 0, sizeof *counts);
+    FILE *f = fopen(list, "r");
+    if (!f) return cl_fail_at(err, CL_EIO, list, 0, 0, "cannot open the task list: %s", strerror(errno));
+    char *line = NULL;
+    size_t cap = 0;
+    long k = 0;
+    ssize_t n;
+    while ((n = getline(&line, &cap, f)) >= 0 && k < index) k++;
+    fclose(f);
+    if (n < 0 || k != index) { free(line); return cl_fail_at(err, CL_EINPUT, list, 0, 0, "the task list has no line for array index %ld", index); }
+    int rc = 0;
+    for (char *save = NULL, *dir = strtok_r(line, "\t\n", &save); dir && !rc; dir = strtok_r(NULL, "\t\n", &save)) {
+        if (stop && *stop) { counts->interrupted++; continue; } /* left for a resubmission */
+        char status[32] = "";
+        rc = run_job(dir, stop, status, sizeof status, err);
+        if (rc) break;
+        if (!strcmp(status, "done")) counts->done++;
+        else if (!strcmp(status, "failed")) counts->failed++;
+        else if (!strcmp(status, "interrupted")) counts->interrupted++;
+        else counts->skipped++;
+    }
+    free(line);
+    return rc;
+}
