@@ -9,6 +9,7 @@
 #include "../runner/slurm.h"
 #include "../runner/submit.h"
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
 #include <stdio.h>
@@ -169,7 +170,10 @@ static int slurm_submit(int argc, char **argv)
     cl_error_clear(&err);
     int any_file = 0;
     for (int t = 0; t < ntargets; t++) any_file |= is_file(targets[t]);
-    if (open_db(&db, dbpath, any_file && !dry)) return 1;
+    /* a dry run writes nothing: a new sweep is expanded into a database in memory */
+    struct stat dbst;
+    int scratch = dry && stat(dbpath, &dbst) != 0;
+    if (open_db(&db, scratch ? ":memory:" : dbpath, any_file || scratch)) return 1;
     /* sweep files: submit their jobs to the database, take their slurm: defaults */
     const char *names[256];
     char namebuf[256][128];
@@ -180,7 +184,7 @@ static int slurm_submit(int argc, char **argv)
         char runs[PATH_MAX];
         cl_runs_dir(dbpath, runs, sizeof runs);
         cl_submit_counts c;
-        if (!dry && cl_submit(&db, &sw, runs, 0, 0, &c, &err)) { cli_report(&err); cl_sweep_free(&sw); cl_db_close(&db); return 1; }
+        if ((!dry || scratch) && cl_submit(&db, &sw, runs, 0, 0, &c, &err)) { cli_report(&err); cl_sweep_free(&sw); cl_db_close(&db); return 1; }
         if (!dry) printf("%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
         if (t == 0 || !o.s.time[0]) o.s = sw.slurm;
         snprintf(namebuf[t], sizeof namebuf[t], "%s", sw.name);
@@ -208,7 +212,11 @@ static int slurm_submit(int argc, char **argv)
     if (cl_jobs_unfinished(&db, names, ntargets, 1, &l, &err)) { cli_report(&err); cl_db_close(&db); return 1; }
     long maxarr = 1001;
     int acct = 0;
+    int saved = -1;
+    if (dry) { fflush(stderr); saved = dup(2); int nul = open("/dev/null", O_WRONLY); if (nul >= 0) { dup2(nul, 2); close(nul); } } /* a dry run needs no cluster */
     int have_slurm = cl_slurm_config(&maxarr, &acct, &err) == 0;
+    if (saved >= 0) { dup2(saved, 2); close(saved); }
+    if (dry && !have_slurm) printf("# (no Slurm cluster reachable: assuming MaxArraySize = %ld)\n", maxarr);
     if (!have_slurm && !dry) { cli_report(&err); cl_job_list_free(&l); cl_db_close(&db); return 1; }
     cl_slurm_states st = {0};
     if (failed && have_slurm && query_slurm(&l, &st, &err)) { cli_report(&err); cl_job_list_free(&l); cl_db_close(&db); return 1; }

@@ -150,7 +150,8 @@ static int add_range(cl_slurm_states *s, const char *array, const char *spec, co
     snprintf(buf, sizeof buf, "%s", spec);
     char *pct = strchr(buf, '%');
     if (pct) *pct = 0;
-    for (char *part = strtok(buf, ","); part; part = strtok(NULL, ",")) {
+    char *save = NULL;
+    for (char *part = strtok_r(buf, ",", &save); part; part = strtok_r(NULL, ",", &save)) {
         long a, b;
         char *dash = strchr(part, '-');
         a = atol(part);
@@ -195,7 +196,8 @@ int cl_slurm_query(const char *const *array_ids, size_t n, int accounting, cl_sl
         }
         if (rc) { cl_slurm_states_free(out); return rc; }
         if (status != 0) { free(o); continue; } /* unknown to Slurm now (finished long ago) */
-        for (char *line = strtok(o, "\n"); line; line = strtok(NULL, "\n")) {
+        char *save = NULL;
+        for (char *line = strtok_r(o, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
             int bad = 0;
             if (accounting) {
                 char id[128] = "", st[64] = "", why[96] = "";

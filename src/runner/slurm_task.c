@@ -153,7 +153,15 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
     if (!f) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
     fprintf(f, "current %s\nprevious %s\nwall %.17g\n", t->cur_sha, t->prev_sha[0] ? t->prev_sha : "-", t->wall_before + p->wall_s);
     if (fclose(f) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
-    return on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
+    int rc;
+    rc = on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
+    /* tests: COLONY_FAULT=ckpt-sleep=MS makes a job last long enough for Slurm's time-limit signal */
+    const char *fe = getenv("COLONY_FAULT"), *q = fe ? strstr(fe, "ckpt-sleep=") : NULL;
+    if (!rc && q) {
+        struct timespec ts = {atoi(q + 11) / 1000, (long)(atoi(q + 11) % 1000) * 1000000L};
+        nanosleep(&ts, NULL); /* a signal ends it early */
+    }
+    return rc;
 }
 
 /* the newest checkpoint whose checksum was recorded; "" to start afresh */
@@ -287,7 +295,7 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     o.finished = now_s();
     if (!isfinite(o.k_g)) o.k_g = 0;
     rc = cl_outcome_write(dir, &o, err);
-    fprintf(stderr, "colony slurm task: job %.16s %s%s%s\n", t.key, o.status, o.error[0] ? ": " : "", o.error[0] ? o.error : (o.digest[0] ? o.digest : ""));
+    fprintf(stderr, "colony slurm task: job %.16s %s: %s\n", t.key, o.status, o.error[0] ? o.error : o.digest);
     snprintf(status, ssize, "%s", o.status);
     cl_outcome_free(&o);
     drop_lock(&t);
