@@ -31,3 +31,5 @@ test('resume', bash, args : [files('cli/resume.sh'), colony, meson.project_sourc
 test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_source_root()], suite : 'cli')
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
+# Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start
+test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)

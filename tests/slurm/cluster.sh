@@ -6,6 +6,7 @@
 # Facts this relies on: the munge socket directory must be mode 0711; AuthInfo=socket=PATH reaches
 # daemons and clients; clients need SLURM_CONF; no cgroups here (proctrack/linuxproc, task/none);
 # cred_expire also sets the delay before a requeued task may start again (10 gives ~12 s).
+# OverSubscribe=FORCE:4: up to four tasks per core, so the tests' tasks run side by side.
 
 _cl_alive() { # PIDFILE NAME: that process is alive and is that daemon
   local pid
@@ -50,7 +51,7 @@ MinJobAge=600
 MaxArraySize=10001
 MailProg=/bin/true
 $5
-PartitionName=debug Nodes=$2 Default=YES MaxTime=INFINITE State=UP
+PartitionName=debug Nodes=$2 Default=YES MaxTime=INFINITE State=UP OverSubscribe=FORCE:4
 CONF
 }
 
