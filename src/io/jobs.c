@@ -242,6 +242,9 @@ out:
 int cl_jobs_collect(cl_db *db, FILE *report, cl_collect_counts *counts, cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
+    /* a larger page cache for the slice rows' index, and fewer WAL checkpoints (each one fsyncs) */
+    int rc0 = cl_db_exec(db, "PRAGMA cache_size = -65536; PRAGMA wal_autocheckpoint = 16384", err);
+    if (rc0) return rc0;
     /* the candidates first (no statement stays open across the imports' transactions) */
     sqlite3_stmt *st;
     int rc = sqlite3_prepare_v2(db->h, "SELECT id, key, dir, COALESCE(outcome_sha256, '') FROM jobs WHERE slurm_job IS NOT NULL AND status != 'done' ORDER BY id", -1, &st, NULL);

@@ -189,6 +189,28 @@ static int numbers(reader *r, const char *s, double *v, int n, const char *tag)
     return 0;
 }
 
+/* one number and the single space after it (none at the end); -1 if it does not read */
+static int num(const char **s, double *v, int last)
+{
+    char *end;
+    *v = strtod(*s, &end);
+    if (end == *s || (last ? *end != 0 : *end != ' ')) return -1;
+    *s = last ? end : end + 1;
+    return 0;
+}
+
+/* "FRAME TARGET SLICE COORD OBSERVABLE N VALUE", single spaces (what cl_outcome_format writes) */
+static int slice_fields(const char *s, double *f, double *tg, double *si, double *co, char *obs, size_t osize, double *n, double *val)
+{
+    if (num(&s, f, 0) || num(&s, tg, 0) || num(&s, si, 0) || num(&s, co, 0)) return -1;
+    size_t k = strcspn(s, " ");
+    if (k == 0 || k >= osize || s[k] != ' ') return -1;
+    memcpy(obs, s, k);
+    obs[k] = 0;
+    s += k + 1;
+    return num(&s, n, 0) || num(&s, val, 1) ? -1 : 0;
+}
+
 static int whole(double x) { return isfinite(x) && x >= 0 && x < 9.007199254740992e15 && x == floor(x); }
 
 int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *o, cl_error *err)
@@ -247,9 +269,9 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
         }
         if (strncmp(r.text, "slice ", 6) != 0) { bad(&r, "expected a 'slice' or an '%s' line", "end"); goto fail; }
         cl_outcome_slice sl = {0};
-        char obs[64], tail;
+        char obs[64];
         double f, tg, si, co, n, val;
-        if (sscanf(r.text + 6, "%lf %lf %lf %lf %63s %lf %lf %c", &f, &tg, &si, &co, obs, &n, &val, &tail) != 7) { bad(&r, "expected 'slice FRAME TARGET SLICE COORD OBSERVABLE N VALUE'%s", ""); goto fail; }
+        if (slice_fields(r.text + 6, &f, &tg, &si, &co, obs, sizeof obs, &n, &val) != 0) { bad(&r, "expected 'slice FRAME TARGET SLICE COORD OBSERVABLE N VALUE'%s", ""); goto fail; }
         if (!whole(f) || f > 1e6 || !whole(si) || si > 1e9 || !isfinite(tg) || !isfinite(co) || !isfinite(n) || !isfinite(val) || strlen(obs) >= sizeof sl.observable) {
             bad(&r, "a %s row with a value out of range or not finite", "slice");
             goto fail;
