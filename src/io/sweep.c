@@ -36,7 +36,16 @@ typedef struct {
     size_t nowned, capowned;
     const cl_ynode **valbuf;      /* value arrays of axes */
     cl_error *err;
+    size_t *seen, capseen, capjobs; /* job indices by key (open addressing), and sw->jobs' capacity */
 } loader;
+
+/* a slot in a power-of-two table from a job key's first 16 hex digits */
+static size_t key_slot(const char *key, size_t cap)
+{
+    size_t h = 0;
+    for (int k = 0; k < 16 && key[k]; k++) h = h * 16 + (size_t)(key[k] <= '9' ? key[k] - '0' : key[k] - 'a' + 10);
+    return h & (cap - 1);
+}
 
 static int fail(loader *L, const char *file, int line, int col, const char *fmt, ...) __attribute__((format(printf, 5, 6)));
 static int fail(loader *L, const char *file, int line, int col, const char *fmt, ...)
@@ -184,12 +193,31 @@ static int add_job(loader *L, assignment *as, int nas)
     cl_sha256_update(&h, js.scene, strlen(js.scene));
     cl_sha256_final(&h, dg);
     cl_sha256_hex(dg, js.key);
-    /* the same job twice in one sweep (overlapping cases) counts once */
-    for (size_t k = 0; k < sw->njobs; k++)
-        if (!strcmp(sw->jobs[k].key, js.key)) { free(js.params); free(js.grp); free(js.scene); return 0; }
-    cl_job_spec *jobs = realloc(sw->jobs, (sw->njobs + 1) * sizeof *jobs);
-    if (!jobs) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
-    sw->jobs = jobs;
+    /* the same job twice in one sweep (overlapping cases) counts once: a hash set of the keys
+       (slots hold index + 1), and geometric growth, so a sweep of 1e5 jobs expands in linear time */
+    if (2 * (sw->njobs + 1) > L->capseen) {
+        size_t cap = L->capseen ? 2 * L->capseen : 1024, *t = calloc(cap, sizeof *t);
+        if (!t) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+        free(L->seen);
+        L->seen = t;
+        L->capseen = cap;
+        for (size_t k = 0; k < sw->njobs; k++) {
+            size_t i = key_slot(sw->jobs[k].key, cap);
+            while (t[i]) i = (i + 1) & (cap - 1);
+            t[i] = k + 1;
+        }
+    }
+    size_t slot = key_slot(js.key, L->capseen);
+    for (; L->seen[slot]; slot = (slot + 1) & (L->capseen - 1))
+        if (!strcmp(sw->jobs[L->seen[slot] - 1].key, js.key)) { free(js.params); free(js.grp); free(js.scene); return 0; }
+    if (sw->njobs == L->capjobs) {
+        size_t cap = L->capjobs ? 2 * L->capjobs : 64;
+        cl_job_spec *jobs = realloc(sw->jobs, cap * sizeof *jobs);
+        if (!jobs) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+        sw->jobs = jobs;
+        L->capjobs = cap;
+    }
+    L->seen[slot] = sw->njobs + 1;
     sw->jobs[sw->njobs++] = js;
     return 0;
 }
@@ -323,6 +351,7 @@ out:
     free_case(&top);
     for (size_t i = 0; i < L.nowned; i++) cl_ynode_free(L.owned[i]);
     free(L.owned);
+    free(L.seen);
     cl_ydoc_free(&L.base);
     cl_ydoc_free(&L.doc);
     if (rc) cl_sweep_free(sw);
