@@ -1,12 +1,18 @@
 #include "commands.h"
 #include "../io/db.h"
 #include "../io/jobs.h"
+#include "../runner/submit.h"
+#include <limits.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 
 int cli_collect(const char *db_path, int verbose)
 {
+    /* colony collect (verbose) looks at every job on Slurm; the implicit collections, only at the inbox */
+    char runs[PATH_MAX], inbox[PATH_MAX + 32];
+    cl_runs_dir(db_path, runs, sizeof runs);
+    snprintf(inbox, sizeof inbox, "%s/slurm/inbox", runs);
     struct stat st;
     if (stat(db_path, &st) != 0) return 0; /* no database: the command itself says so */
     cl_db db;
@@ -14,12 +20,14 @@ int cli_collect(const char *db_path, int verbose)
     cl_error_clear(&err);
     if (cl_db_open(&db, db_path, 0, 0, &err)) { cli_report(&err); return -1; }
     cl_collect_counts n;
-    int rc = cl_jobs_collect(&db, stderr, &n, &err);
+    int rc = cl_jobs_collect(&db, verbose ? NULL : inbox, stderr, &n, &err);
     cl_db_close(&db);
     if (rc) { cli_report(&err); return -1; }
-    if (verbose || n.imported || n.refused)
-        fprintf(verbose ? stdout : stderr, "collected %zu outcome%s (%zu already imported, %zu refused, %zu jobs on Slurm without one yet)\n", n.imported,
-                n.imported == 1 ? "" : "s", n.unchanged, n.refused, n.pending);
+    if (verbose)
+        printf("collected %zu outcome%s (%zu already imported, %zu refused, %zu jobs on Slurm without one yet)\n", n.imported, n.imported == 1 ? "" : "s", n.unchanged,
+               n.refused, n.pending);
+    else if (n.imported || n.refused)
+        fprintf(stderr, "collected %zu outcome%s%s\n", n.imported, n.imported == 1 ? "" : "s", n.refused ? " (some refused: see above; colony collect retries)" : "");
     return n.refused > 0 ? 1 : 0;
 }
 

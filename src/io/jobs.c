@@ -1,7 +1,9 @@
 #include "jobs.h"
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 void cl_job_list_free(cl_job_list *l)
 {
@@ -239,33 +241,79 @@ out:
     return rc;
 }
 
-int cl_jobs_collect(cl_db *db, FILE *report, cl_collect_counts *counts, cl_error *err)
+/* the job whose key starts with prefix (a run directory's name), appended to l */
+static int job_by_prefix(cl_db *db, sqlite3_stmt *st, const char *prefix, cl_job_list *l, int *found, cl_error *err)
+{
+    *found = 0;
+    char hi[40];
+    snprintf(hi, sizeof hi, "%sg", prefix);
+    sqlite3_reset(st);
+    sqlite3_bind_text(st, 1, prefix, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, hi, -1, SQLITE_TRANSIENT);
+    int r = sqlite3_step(st);
+    if (r == SQLITE_DONE) return 0;
+    if (r != SQLITE_ROW) return cl_db_fail(db, r, "look up a job", err);
+    int rc = push(l, err);
+    if (rc) return rc;
+    cl_job_row *j = &l->v[l->n - 1];
+    j->id = sqlite3_column_int64(st, 0);
+    text_col(st, 1, j->key, sizeof j->key);
+    j->dir = dup_col(st, 2);
+    text_col(st, 3, j->slurm_job, sizeof j->slurm_job);
+    text_col(st, 4, j->status, sizeof j->status);
+    *found = 1;
+    return j->dir ? 0 : cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+}
+
+int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts, cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     /* a larger page cache for the slice rows' index, and fewer WAL checkpoints (each one fsyncs) */
-    int rc0 = cl_db_exec(db, "PRAGMA cache_size = -65536; PRAGMA wal_autocheckpoint = 16384", err);
-    if (rc0) return rc0;
-    /* the candidates first (no statement stays open across the imports' transactions) */
-    sqlite3_stmt *st;
-    int rc = sqlite3_prepare_v2(db->h, "SELECT id, key, dir, COALESCE(outcome_sha256, '') FROM jobs WHERE slurm_job IS NOT NULL AND status != 'done' ORDER BY id", -1, &st, NULL);
-    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list jobs to collect", err);
+    int rc = cl_db_exec(db, "PRAGMA cache_size = -65536; PRAGMA wal_autocheckpoint = 16384", err);
+    if (rc) return rc;
+    /* the candidates first (no statement stays open across the imports' transactions);
+       slurm_job holds the outcome checksum already imported, here */
     cl_job_list l = {0};
+    sqlite3_stmt *st;
     int r;
-    while ((r = sqlite3_step(st)) == SQLITE_ROW) {
-        if ((rc = push(&l, err)) != 0) break;
-        cl_job_row *j = &l.v[l.n - 1];
-        j->id = sqlite3_column_int64(st, 0);
-        text_col(st, 1, j->key, sizeof j->key);
-        j->dir = dup_col(st, 2);
-        text_col(st, 3, j->slurm_job, sizeof j->slurm_job); /* here: the outcome checksum already imported */
-        if (!j->dir) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+    if (!inbox) {
+        rc = sqlite3_prepare_v2(db->h, "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs WHERE slurm_job IS NOT NULL AND status != 'done' ORDER BY id", -1, &st, NULL);
+        if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list jobs to collect", err);
+        while ((r = sqlite3_step(st)) == SQLITE_ROW) {
+            if ((rc = push(&l, err)) != 0) break;
+            cl_job_row *j = &l.v[l.n - 1];
+            j->id = sqlite3_column_int64(st, 0);
+            text_col(st, 1, j->key, sizeof j->key);
+            j->dir = dup_col(st, 2);
+            text_col(st, 3, j->slurm_job, sizeof j->slurm_job);
+            text_col(st, 4, j->status, sizeof j->status);
+            if (!j->dir) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+        }
+        if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list jobs to collect", err);
+        sqlite3_finalize(st);
+    } else {
+        DIR *d = opendir(inbox);
+        if (!d) return 0; /* nothing was ever submitted to Slurm here */
+        rc = sqlite3_prepare_v2(db->h, "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs WHERE key >= ?1 AND key < ?2 ORDER BY key LIMIT 1", -1, &st, NULL);
+        if (rc != SQLITE_OK) { closedir(d); return cl_db_fail(db, rc, "list jobs to collect", err); }
+        struct dirent *e;
+        while (!rc && (e = readdir(d)) != NULL) {
+            if (strlen(e->d_name) != 16 || strspn(e->d_name, "0123456789abcdef") != 16) continue;
+            int found;
+            rc = job_by_prefix(db, st, e->d_name, &l, &found, err);
+        }
+        sqlite3_finalize(st);
+        closedir(d);
     }
-    if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list jobs to collect", err);
-    sqlite3_finalize(st);
     for (size_t k = 0; k < l.n && !rc; k++) {
         cl_job_row *j = &l.v[k];
-        char path[2200];
+        char path[2200], marker[2200] = "";
         snprintf(path, sizeof path, "%s/%s", j->dir, CL_OUTCOME_FILE);
+        if (inbox) {
+            const char *base = strrchr(j->dir, '/');
+            snprintf(marker, sizeof marker, "%s/%s", inbox, base ? base + 1 : j->dir);
+        }
+        if (!strcmp(j->status, "done")) { if (marker[0]) unlink(marker); counts->unchanged++; continue; }
         struct stat sb;
         if (stat(path, &sb) != 0) { counts->pending++; continue; }
         cl_outcome o;
@@ -283,8 +331,10 @@ int cl_jobs_collect(cl_db *db, FILE *report, cl_collect_counts *counts, cl_error
             counts->refused++;
         } else if (!strcmp(o.sha256, j->slurm_job)) {
             counts->unchanged++;
+            if (marker[0]) unlink(marker);
         } else if ((rc = cl_jobs_import_outcome(db, j->id, &o, err)) == 0) {
             counts->imported++;
+            if (marker[0]) unlink(marker);
         }
         cl_outcome_free(&o);
     }

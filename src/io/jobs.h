@@ -37,7 +37,12 @@ typedef struct { size_t imported, unchanged, refused, pending; } cl_collect_coun
  * transaction per outcome; a file already imported (same checksum) or one
  * of a job already done is left alone. A malformed or foreign file is
  * refused with a message on `report` naming it, and changes nothing. */
-int cl_jobs_collect(cl_db *db, FILE *report, cl_collect_counts *counts, cl_error *err);
+/* inbox: a directory where tasks drop an empty file named after the run
+ * directory once its outcome is written; with it, only those jobs are looked
+ * at (what status, query and aggregate do: no stat per job), and each marker
+ * is removed once its outcome is imported or known. inbox NULL: every
+ * unfinished job on Slurm is looked at (colony collect). */
+int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts, cl_error *err);
 /* Imports one outcome into job `id` (whose key must match), in one transaction. */
 int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err);
 #endif

@@ -295,6 +295,22 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     o.finished = now_s();
     if (!isfinite(o.k_g)) o.k_g = 0;
     rc = cl_outcome_write(dir, &o, err);
+    if (!rc) {
+        /* tell the submit host's collection which directory has news: <runs>/slurm/inbox/<run dir's name> */
+        char inbox[2300], copy[2048];
+        snprintf(copy, sizeof copy, "%s", dir);
+        char *base = strrchr(copy, '/');
+        if (base) {
+            *base++ = 0;
+            snprintf(inbox, sizeof inbox, "%s/slurm/inbox", copy);
+            cl_error e2;
+            if (cl_mkdir_p(inbox, &e2) == 0) {
+                snprintf(inbox + strlen(inbox), sizeof inbox - strlen(inbox), "/%s", base);
+                int fd = open(inbox, O_WRONLY | O_CREAT, 0644);
+                if (fd >= 0) close(fd);
+            }
+        }
+    }
     fprintf(stderr, "colony slurm task: job %.16s %s: %s\n", t.key, o.status, o.error[0] ? o.error : o.digest);
     snprintf(status, ssize, "%s", o.status);
     cl_outcome_free(&o);
