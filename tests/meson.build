@@ -1,6 +1,7 @@
 # Unit tests: each program checks many things and exits non-zero on any failure.
 core_only = ['test_core_primitives', 'test_contact_geometry']
 with_io = ['test_forces', 'test_dynamics', 'test_growth_rate', 'test_analysis', 'test_stability']
+with_io += ['test_outcome']
 foreach t : core_only
   test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
        suite : 'unit', timeout : 600)
@@ -37,3 +38,5 @@ test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependenc
      suite : 'unit')
 test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')
 test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+# Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start
+test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)
