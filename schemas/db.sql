@@ -1,7 +1,7 @@
--- colony's job database (SQLite). Version 2 (version 1 lacked the summaries'
--- guard columns; src/io/db.c migrates it).
+-- colony's job database (SQLite). Version 3 (version 1 lacked the summaries'
+-- guard columns, version 2 the three rho_dot/rho columns; src/io/db.c migrates them).
 -- This file is compiled into the program (src/io/db.c applies it to a new
--- database and records PRAGMA user_version = 2); a database of a newer
+-- database and records PRAGMA user_version = 3); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
 
@@ -72,7 +72,10 @@ CREATE TABLE summaries (                -- per-job derived quantities
     max_overlap REAL,                   -- um, the largest overlap seen
     dt_min      REAL,                   -- h, the smallest and largest step taken
     dt_max      REAL,
-    rejected    INTEGER                 -- adaptive: steps repeated at a smaller dt
+    rejected    INTEGER,                -- adaptive: steps repeated at a smaller dt
+    rho_rate_bulk REAL,                 -- 1/h, rho_dot/rho three ways (docs/model.md): bulk compression (= rho_rate),
+    rho_rate_paper REAL,                -- the paper's top-half fit over coverages 0.2-1.0,
+    rho_rate_flux REAL                  -- the top half's area budget from the velocities (sphere; else NULL)
 );
 
 CREATE TABLE slice_stats (              -- per job, frame, slice and observable: the slice mean

@@ -1,4 +1,6 @@
 #include "frame.h"
+#include "density_rate.h"
+#include "growth_rate.h"
 #include "../core/surface.h"
 #include "../core/vec3.h"
 #include <math.h>
@@ -31,6 +33,20 @@ const char *cl_frame_q_name(int g, int q)
     static const char *const sphere[CL_NQ] = {"alpha", "S", "theta_dot", "phi_velocity", "G_tt", "G_pp", "A_tt", "A_pp", "sigma_tt", "sigma_pp", "pressure"};
     static const char *const radial[CL_NQ] = {"alpha", "S", "v_r", "v_t", "G_rr", "G_tt", "A_rr", "A_tt", "sigma_rr", "sigma_tt", "pressure"};
     static const char *const channel[CL_NQ] = {"alpha", "S", "v_x", "v_y", "G_xx", "G_yy", "A_xx", "A_yy", "sigma_xx", "sigma_yy", "pressure"};
+    if (q < 0 || q >= CL_NQ) return "?";
+    return g == CL_GEOM_SPHERE ? sphere[q] : (g == CL_GEOM_CHANNEL ? channel[q] : radial[q]);
+}
+
+int cl_q_area_weighted(int q)
+{
+    return q == CL_Q_S || q == CL_Q_VEL1 || q == CL_Q_G11 || q == CL_Q_G22 || q == CL_Q_A11 || q == CL_Q_A22;
+}
+
+const char *cl_frame_q_name_aw(int g, int q)
+{
+    static const char *const sphere[CL_NQ] = {"", "S_aw", "theta_dot_aw", "", "G_tt_aw", "G_pp_aw", "A_tt_aw", "A_pp_aw", "", "", ""};
+    static const char *const radial[CL_NQ] = {"", "S_aw", "v_r_aw", "", "G_rr_aw", "G_tt_aw", "A_rr_aw", "A_tt_aw", "", "", ""};
+    static const char *const channel[CL_NQ] = {"", "S_aw", "v_x_aw", "", "G_xx_aw", "G_yy_aw", "A_xx_aw", "A_yy_aw", "", "", ""};
     if (q < 0 || q >= CL_NQ) return "?";
     return g == CL_GEOM_SPHERE ? sphere[q] : (g == CL_GEOM_CHANNEL ? channel[q] : radial[q]);
 }
@@ -76,10 +92,13 @@ static double quad(const double *W, const double e[3])
 
 void cl_frame_release_arrays(cl_frame *f)
 {
-    free(f->id); free(f->slice); free(f->coord); free(f->area); free(f->count); free(f->rho_local);
+    free(f->id); free(f->slice); free(f->coord); free(f->area); free(f->count); free(f->rho_local); free(f->rho_rate_cap);
     f->id = f->slice = NULL;
-    f->coord = f->area = f->count = f->rho_local = NULL;
-    for (int q = 0; q < CL_NQ; q++) { free(f->q[q]); free(f->mean[q]); f->q[q] = f->mean[q] = NULL; }
+    f->coord = f->area = f->count = f->rho_local = f->rho_rate_cap = NULL;
+    for (int q = 0; q < CL_NQ; q++) {
+        free(f->q[q]); free(f->mean[q]); free(f->mean_aw[q]);
+        f->q[q] = f->mean[q] = f->mean_aw[q] = NULL;
+    }
 }
 
 void cl_frame_free(cl_frame *f)
@@ -95,6 +114,7 @@ static void frame_attrs(const cl_frame *f, cl_table *t)
     cl_table_attr(t, "time", "h", f->time);
     cl_table_attr(t, "coverage", "", f->coverage);
     cl_table_attr(t, "rho_bulk", "", f->rho_bulk);
+    if (f->geometry == CL_GEOM_SPHERE) cl_table_attr(t, "rho_rate_flux", "1/h", f->rho_rate_flux);
     cl_table_attr(t, "cells", "", (double)f->n);
     cl_table_attr(t, "slices", "", (double)f->nslices);
     cl_table_attr(t, "centre_x", "um", f->centre[0]);
@@ -121,8 +141,49 @@ void cl_frame_tables(const cl_frame *f, cl_table *cells, cl_table *slices)
         cl_table_col(cells, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->q[q]);
         if (q != CL_Q_ALPHA) cl_table_col(slices, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean[q]);
     }
+    for (int q = 0; q < CL_NQ; q++)
+        if (f->mean_aw[q]) cl_table_col(slices, cl_frame_q_name_aw(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean_aw[q]);
+    if (f->rho_rate_cap) cl_table_col(slices, "rho_rate_cap", "1/h", f->rho_rate_cap);
     frame_attrs(f, cells);
     frame_attrs(f, slices);
+}
+
+/* The velocity-field estimate of rho_dot/rho on a sphere (density_rate.h):
+ * the area budget of the cap above every slice's lower edge, and of the top
+ * half. A division loses (1 - pi/4) d0^2 of area (tip-to-tip length is
+ * conserved, a cap is added); divisions happen at the population's rate, the
+ * Euler-Lotka k of growth_rate.h, per cell. Returns 0 when out of memory. */
+static int cap_budgets(cl_frame *f, const cl_sim *s, const double *cell_a)
+{
+    const cl_scene *sc = s->scene;
+    const cl_cells *c = &s->c;
+    const double R = sc->surface.radius, d0 = s->d0, band = 2.0 * R / f->nslices;
+    const int averaged = sc->analysis.velocity_window > 0;
+    double k_div = 0.0;
+    if (sc->division.on && sc->growth.on)
+        k_div = cl_growth_rate_euler_lotka(sc->division.length, d0, sc->growth.rate, sc->growth.spread);
+    size_t n = c->n, nn = n ? n : 1;
+    double *z = malloc(nn * sizeof *z), *growth = malloc(nn * sizeof *growth), *down = malloc(nn * sizeof *down);
+    if (!z || !growth || !down) { free(z); free(growth); free(down); return 0; }
+    for (size_t i = 0; i < n; i++) {
+        const double *x = c->x + 3 * i, *v = (averaged ? c->va : c->v) + 3 * i;
+        double th[3], ph[3];
+        cl_sphere_basis(x, th, ph);
+        double sin_t = hypot(x[0], x[1]) / cl_norm(x);
+        z[i] = x[2];
+        growth[i] = (sc->growth.on ? d0 * c->g[i] : 0.0) - (1.0 - M_PI / 4.0) * d0 * d0 * k_div;
+        down[i] = cl_dot(v, th) * sin_t; /* -dz/dt of a tangential velocity */
+    }
+    for (int k = 0; k < f->nslices; k++) {
+        double z_edge = R - (k + 1) * band;
+        /* the last edge is the south pole: the whole sphere, nothing crosses */
+        f->rho_rate_cap[k] = cl_rho_rate_cap_budget(z, cell_a, growth, down, n, z_edge, k == f->nslices - 1 ? 0.0 : band);
+    }
+    f->rho_rate_flux = cl_rho_rate_cap_budget(z, cell_a, growth, down, n, 0.0, band);
+    free(z);
+    free(growth);
+    free(down);
+    return 1;
 }
 
 int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
@@ -177,8 +238,12 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
         f->q[q] = calloc(nn, sizeof(double));
         f->mean[q] = calloc((size_t)K, sizeof(double));
         oom |= !f->q[q] || !f->mean[q];
+        if (cl_q_area_weighted(q)) oom |= !(f->mean_aw[q] = calloc((size_t)K, sizeof(double)));
     }
-    if (oom) { cl_frame_free(f); return CL_ENOMEM; }
+    double *cell_a = malloc(nn * sizeof *cell_a), *slice_a = calloc((size_t)K, sizeof *slice_a);
+    oom |= !cell_a || !slice_a;
+    if (!oom && geom == CL_GEOM_SPHERE) oom |= !(f->rho_rate_cap = calloc((size_t)K, sizeof *f->rho_rate_cap));
+    if (oom) { free(cell_a); free(slice_a); cl_frame_free(f); return CL_ENOMEM; }
     for (int k = 0; k < K; k++) {
         if (geom == CL_GEOM_SPHERE) {
             f->coord[k] = acos(1.0 - (2.0 * k + 1.0) / K);
@@ -219,6 +284,8 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
         f->slice[i] = k;
         f->count[k] += 1.0;
         f->rho_local[k] += a;
+        slice_a[k] += a;
+        cell_a[i] = a;
         bulk_area_sum += bulk * a;
         double val[CL_NQ];
         val[CL_Q_ALPHA] = atan2(sa, ca);
@@ -241,13 +308,22 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
             if (!f->q[q]) continue;
             f->q[q][i] = val[q];
             f->mean[q][k] += val[q];
+            if (f->mean_aw[q]) f->mean_aw[q][k] += a * val[q];
         }
     }
     for (int k = 0; k < K; k++) {
         f->rho_local[k] /= f->area[k];
-        for (int q = 0; q < CL_NQ; q++)
+        for (int q = 0; q < CL_NQ; q++) {
             if (f->mean[q]) f->mean[q][k] = f->count[k] > 0 ? f->mean[q][k] / f->count[k] : 0.0;
+            if (f->mean_aw[q]) f->mean_aw[q][k] = slice_a[k] > 0 ? f->mean_aw[q][k] / slice_a[k] : 0.0;
+        }
     }
+    f->rho_rate_flux = NAN;
+    if (geom == CL_GEOM_SPHERE && !cap_budgets(f, s, cell_a)) {
+        free(cell_a); free(slice_a); cl_frame_free(f); return CL_ENOMEM;
+    }
+    free(cell_a);
+    free(slice_a);
     if (geom == CL_GEOM_SPHERE) bulk_region = 2.0 * M_PI * R * R;
     else if (geom == CL_GEOM_CHANNEL) bulk_region = sc->channel.outlet * sc->channel.period;
     else if (geom == CL_GEOM_INWARD) bulk_region = M_PI * sc->wall.radius * sc->wall.radius * (1.0 - 0.5625);

@@ -1,4 +1,4 @@
-/* frame.h: one analysed frame of a colony (MODEL.md, "Observables").
+/* frame.h: one analysed frame of a colony (docs/model.md, "Observables").
  *
  * Per cell, in the local basis (e1, e2) of its geometry -- (theta-hat,
  * phi-hat) on the sphere, (r-hat, theta-hat) about the colony centre for free
@@ -16,7 +16,9 @@
  * the south pole), e2 = y-hat.
  *
  * Per slice: the cell count, the mean of every per-cell observable (0 where a
- * slice is empty: read n), the local packing fraction (sum of cell areas over
+ * slice is empty: read n), for S, the e1 velocity and the strain elements
+ * also the area-weighted mean (column NAME_aw: each cell weighted by its area
+ * a_i, the average a continuum field would have), the local packing fraction (sum of cell areas over
  * the slice's area) and the slice's centre coordinate. Slices: equal-area
  * (equal-height) slices on the sphere, slice k holding z in
  * [R - (k+1) 2R/K, R - k 2R/K), its centre at theta = acos(1 - (2k+1)/K);
@@ -43,6 +45,7 @@ typedef struct cl_frame {
     double target;          /* the coverage (or time) that triggered it */
     int by_time;            /* 1 when taken on the `every` cadence */
     double time, coverage, rho_bulk;
+    double rho_rate_flux;   /* sphere: the top half's area budget (density_rate.h), 1/h; else NaN */
     uint64_t step;
     size_t n;
     int geometry;           /* cl_geometry */
@@ -54,8 +57,14 @@ typedef struct cl_frame {
     /* per slice */
     int nslices;
     double *coord, *area, *count, *rho_local;
-    double *mean[CL_NQ];
+    double *mean[CL_NQ];    /* per-cell means: sum q_i / n */
+    double *mean_aw[CL_NQ]; /* area-weighted means, sum a_i q_i / sum a_i (the quantities cl_q_area_weighted names) */
+    double *rho_rate_cap;   /* sphere: the area budget of the cap above the slice's lower edge, 1/h */
 } cl_frame;
+
+/* Whether a quantity also gets an area-weighted slice mean (S, the velocity
+ * along e1 and the strain elements). */
+int cl_q_area_weighted(int q);
 
 /* Geometry of a scene: sphere, inward (wall), channel or unconfined. */
 cl_geometry cl_scene_geometry(const cl_scene *sc);
@@ -75,4 +84,6 @@ void cl_frame_tables(const cl_frame *f, cl_table *cells, cl_table *slices);
 const char *cl_frame_coord_name(int geometry);
 const char *cl_frame_q_name(int geometry, int q);
 const char *cl_frame_q_unit(int geometry, int q);
+/* The area-weighted column's name ("theta_dot_aw", ...). */
+const char *cl_frame_q_name_aw(int geometry, int q);
 #endif

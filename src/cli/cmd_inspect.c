@@ -10,20 +10,35 @@ typedef enum { FMT_TABLE, FMT_CSV, FMT_JSON } fmt;
 static void help(void)
 {
     printf("usage: colony inspect RESULT.h5 [--frame COVERAGE | --index K] [--format table|csv|json]\n\n"
-           "Without --frame: lists the analysed frames in the file and the run's derived quantities\n"
-           "(k_g, rho_dot/rho, gamma, density strain). With --frame: the per-slice table of the frame\n"
-           "taken at that coverage (the nearest), one row per slice, columns\n"
+           "Without --frame: lists the analysed frames in the file (with each frame's top-half packing\n"
+           "fraction rho_bulk and, on a sphere, the top half's rho_dot/rho from the velocities, rho_rate_flux)\n"
+           "and the run's derived quantities: k_g, and rho_dot/rho three ways (docs/model.md):\n"
+           "  rho_rate_bulk   slope of ln rho_bulk over the frames at coverage >= analysis.bulk_min_coverage\n"
+           "                  (the bulk's compression; also printed as rho_rate)\n"
+           "  rho_rate_paper  slope of ln rho_bulk over the frames at target coverages 0.2 to 1.0 (the paper's method)\n"
+           "  rho_rate_flux   the top half's area budget from the velocity field, averaged over the bulk frames\n"
+           "each with its gamma = (rho_dot/2rho)/k_g (gamma: the bulk one), and the density strain.\n"
+           "With --frame: the per-slice table of the frame taken at that coverage (the nearest), one row\n"
+           "per slice, columns\n"
            "  slice, theta, n, S, theta_dot, rho_local, pressure, G_tt, G_pp, A_tt, A_pp   (sphere)\n"
-           "with r or x in place of theta and that scene's basis on flat scenes, then the derived quantities.\n\n"
+           "(per-cell means), then S_aw, theta_dot_aw, G_tt_aw, ... (area-weighted means) and, on a sphere,\n"
+           "rho_rate_cap (the area budget of the cap above the slice's lower edge), with r or x in place\n"
+           "of theta and that scene's basis on flat scenes, then the derived quantities.\n\n"
            "example:\n  colony inspect out/sphere/result.h5 --frame 1.0 --format csv\n");
 }
 
 static void print_derived(const cl_rtable *a, fmt f)
 {
-    static const char *const keys[] = {"k_g", "rho_rate", "gamma", "density_strain", "k_g_paper", "k_g_euler_lotka", "rho_frames"};
+    static const char *const keys[] = {"k_g", "rho_rate", "gamma", "density_strain", "k_g_paper", "k_g_euler_lotka", "rho_frames",
+                                       "rho_rate_bulk", "rho_rate_paper", "rho_frames_paper", "gamma_paper",
+                                       "rho_rate_flux", "rho_frames_flux", "gamma_flux"};
     if (f == FMT_JSON) {
         printf("\"derived\": {\"geometry\": \"%s\"", cl_rtable_sattr(a, "geometry") ? cl_rtable_sattr(a, "geometry") : "");
-        for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) printf(", \"%s\": %.10g", keys[k], cl_rtable_attr(a, keys[k]));
+        for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) {
+            double v = cl_rtable_attr(a, keys[k]);
+            if (isfinite(v)) printf(", \"%s\": %.10g", keys[k], v);
+            else printf(", \"%s\": null", keys[k]); /* not measured here (flux: off a sphere), or an older file */
+        }
         printf("}");
         return;
     }
@@ -38,14 +53,18 @@ static void print_derived(const cl_rtable *a, fmt f)
            cl_rtable_sattr(a, "geometry") ? cl_rtable_sattr(a, "geometry") : "?", cl_rtable_attr(a, "k_g"), cl_rtable_attr(a, "k_g_paper"),
            cl_rtable_attr(a, "k_g_euler_lotka"), cl_rtable_attr(a, "rho_rate"), cl_rtable_attr(a, "rho_frames"), cl_rtable_attr(a, "gamma"),
            cl_rtable_attr(a, "density_strain"));
+    printf("rho_dot/rho three ways (docs/model.md): bulk = %.4f /h (%g frames), paper = %.4f /h (%g frames, gamma %.4f), "
+           "flux = %.4f /h (%g frames, gamma %.4f)\n",
+           cl_rtable_attr(a, "rho_rate_bulk"), cl_rtable_attr(a, "rho_frames"), cl_rtable_attr(a, "rho_rate_paper"), cl_rtable_attr(a, "rho_frames_paper"),
+           cl_rtable_attr(a, "gamma_paper"), cl_rtable_attr(a, "rho_rate_flux"), cl_rtable_attr(a, "rho_frames_flux"), cl_rtable_attr(a, "gamma_flux"));
 }
 
 static int list_frames(const char *file, int count, const cl_rtable *a, fmt f)
 {
     cl_error err;
-    if (f == FMT_CSV) printf("index,target,step,time,coverage,cells,rho_bulk\n");
+    if (f == FMT_CSV) printf("index,target,step,time,coverage,cells,rho_bulk,rho_rate_flux\n");
     else if (f == FMT_JSON) printf("{\"frames\": [");
-    else printf("%5s %10s %10s %10s %9s %7s %9s\n", "index", "target", "step", "time_h", "coverage", "cells", "rho_bulk");
+    else printf("%5s %10s %10s %10s %9s %7s %9s %13s\n", "index", "target", "step", "time_h", "coverage", "cells", "rho_bulk", "rho_rate_flux");
     for (int k = 0; k < count; k++) {
         char path[64];
         cl_rtable t;
@@ -57,12 +76,16 @@ static int list_frames(const char *file, int count, const cl_rtable *a, fmt f)
         char tg[32];
         snprintf(tg, sizeof tg, by_time ? "t=%.4g" : "%.4g", target);
         double step = cl_rtable_attr(&t, "step"), time = cl_rtable_attr(&t, "time"), cov = cl_rtable_attr(&t, "coverage");
-        double cells = cl_rtable_attr(&t, "cells"), rb = cl_rtable_attr(&t, "rho_bulk");
-        if (f == FMT_CSV) printf("%d,%s,%.0f,%.10g,%.10g,%.0f,%.10g\n", k, tg, step, time, cov, cells, rb);
+        double cells = cl_rtable_attr(&t, "cells"), rb = cl_rtable_attr(&t, "rho_bulk"), rf = cl_rtable_attr(&t, "rho_rate_flux");
+        char rfs[32];
+        if (isfinite(rf)) snprintf(rfs, sizeof rfs, "%.10g", rf); else snprintf(rfs, sizeof rfs, f == FMT_JSON ? "null" : (f == FMT_CSV ? "" : "-"));
+        if (f == FMT_CSV) printf("%d,%s,%.0f,%.10g,%.10g,%.0f,%.10g,%s\n", k, tg, step, time, cov, cells, rb, rfs);
         else if (f == FMT_JSON)
-            printf("%s{\"index\": %d, \"target\": \"%s\", \"step\": %.0f, \"time\": %.10g, \"coverage\": %.10g, \"cells\": %.0f, \"rho_bulk\": %.10g}",
-                   k ? ", " : "", k, tg, step, time, cov, cells, rb);
-        else printf("%5d %10s %10.0f %10.4f %9.4f %7.0f %9.4f\n", k, tg, step, time, cov, cells, rb);
+            printf("%s{\"index\": %d, \"target\": \"%s\", \"step\": %.0f, \"time\": %.10g, \"coverage\": %.10g, \"cells\": %.0f, \"rho_bulk\": %.10g, "
+                   "\"rho_rate_flux\": %s}",
+                   k ? ", " : "", k, tg, step, time, cov, cells, rb, rfs);
+        else if (isfinite(rf)) printf("%5d %10s %10.0f %10.4f %9.4f %7.0f %9.4f %13.4f\n", k, tg, step, time, cov, cells, rb, rf);
+        else printf("%5d %10s %10.0f %10.4f %9.4f %7.0f %9.4f %13s\n", k, tg, step, time, cov, cells, rb, "-");
         cl_rtable_free(&t);
     }
     if (f == FMT_JSON) { printf("], "); print_derived(a, f); printf("}\n"); }
@@ -79,12 +102,15 @@ static int show_frame(const char *file, int index, const cl_rtable *a, fmt f)
     if (cl_rtable_read(file, path, &t, &err)) { cli_report(&err); return 1; }
     const char *geom = cl_rtable_sattr(a, "geometry");
     const char *const *want;
-    static const char *const sphere[] = {"theta", "n", "S", "theta_dot", "rho_local", "pressure", "G_tt", "G_pp", "A_tt", "A_pp", NULL};
-    static const char *const radial[] = {"r", "n", "S", "v_r", "rho_local", "pressure", "G_rr", "G_tt", "A_rr", "A_tt", NULL};
-    static const char *const channel[] = {"x", "n", "S", "v_x", "rho_local", "pressure", "G_xx", "G_yy", "A_xx", "A_yy", NULL};
+    static const char *const sphere[] = {"theta", "n", "S", "theta_dot", "rho_local", "pressure", "G_tt", "G_pp", "A_tt", "A_pp",
+                                         "S_aw", "theta_dot_aw", "G_tt_aw", "G_pp_aw", "A_tt_aw", "A_pp_aw", "rho_rate_cap", NULL};
+    static const char *const radial[] = {"r", "n", "S", "v_r", "rho_local", "pressure", "G_rr", "G_tt", "A_rr", "A_tt",
+                                         "S_aw", "v_r_aw", "G_rr_aw", "G_tt_aw", "A_rr_aw", "A_tt_aw", NULL};
+    static const char *const channel[] = {"x", "n", "S", "v_x", "rho_local", "pressure", "G_xx", "G_yy", "A_xx", "A_yy",
+                                          "S_aw", "v_x_aw", "G_xx_aw", "G_yy_aw", "A_xx_aw", "A_yy_aw", NULL};
     want = geom && !strcmp(geom, "sphere") ? sphere : (geom && !strcmp(geom, "channel") ? channel : radial);
-    const double *col[16];
-    const char *name[16];
+    const double *col[24];
+    const char *name[24];
     int nc = 0;
     for (int k = 0; want[k]; k++) {
         const double *c = cl_rtable_col(&t, want[k]);

@@ -1,5 +1,6 @@
 #include "commands.h"
 #include "../analysis/theory.h"
+#include "../io/result_read.h"
 #include "../io/units.h"
 #include <math.h>
 #include <stdio.h>
@@ -8,30 +9,46 @@
 
 static void help(void)
 {
-    printf("usage: colony theory GEOMETRY [--k-g K] [--rho-rate R] [--radius L] [--points N | --slices N] [--format table|csv|json]\n\n"
-           "Prints the strain-element theory's predictions (MODEL.md) for GEOMETRY = unconfined, channel,\n"
+    printf("usage: colony theory GEOMETRY [--k-g K] [--rho-rate R | bulk | paper | flux] [--from RESULT.h5] [--radius L]\n"
+           "                      [--points N | --slices N] [--format table|csv|json]\n\n"
+           "Prints the strain-element theory's predictions (docs/model.md) for GEOMETRY = unconfined, channel,\n"
            "inward or sphere: the incompressible (or, with --rho-rate, density-adjusted, k_eff = k_g - rho_dot/rho)\n"
            "velocity profile, the net strain rate E in the geometry's basis, and the predicted order parameter\n"
            "<S> = 2 (E_11 / k_g + gamma) - 1, gamma = (rho_dot/2rho)/k_g; `valid` is 0 where a component of E\n"
            "is negative and the prediction does not hold.\n\n"
-           "  --k-g K        growth constant, 1/h (default 0.594, the paper's formula for l_d = 6 um)\n"
-           "  --rho-rate R   rho_dot/rho, 1/h (default 0: incompressible)\n"
+           "  --k-g K        growth constant, 1/h (default: the --from run's measured k_g, else 0.594, the\n"
+           "                 paper's formula for l_d = 6 um)\n"
+           "  --rho-rate R   rho_dot/rho: a value in 1/h (default 0: incompressible), or the name of one of\n"
+           "                 the run's three estimates (needs --from): bulk (the bulk's compression), paper\n"
+           "                 (the paper's top-half fit over coverages 0.2-1.0) or flux (the top half's area\n"
+           "                 budget from the velocities)\n"
+           "  --from FILE    a run's result.h5, whose derived quantities the names read\n"
            "  --radius L     sphere radius, wall radius (inward), outlet x_o (channel) or colony radius (default 14 um)\n"
            "  --points N     evenly spaced points (default 21)\n"
            "  --slices N     the centres of N equal-area slices instead (sphere)\n\n"
-           "example:\n  colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n");
+           "examples:\n  colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
+           "  colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20\n");
 }
 
 int cmd_theory(int argc, char **argv)
 {
-    double kg = 0.594, rr = 0.0, R = 14.0;
+    double kg = NAN, rr = 0.0, R = 14.0;
     int points = 21, slices = 0, fmt = 0;
+    const char *rate_name = NULL, *from = NULL;
     cl_geometry g = (cl_geometry)-1;
     for (int i = 1; i < argc; i++) {
         char why[256];
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { help(); return 0; }
         else if (!strcmp(argv[i], "--k-g") && i + 1 < argc) kg = atof(argv[++i]);
-        else if (!strcmp(argv[i], "--rho-rate") && i + 1 < argc) rr = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--rho-rate") && i + 1 < argc) {
+            const char *v = argv[++i];
+            char *end;
+            if (!strcmp(v, "bulk") || !strcmp(v, "paper") || !strcmp(v, "flux")) rate_name = v;
+            else if ((rr = strtod(v, &end)), *end || end == v) {
+                fprintf(stderr, "colony theory: --rho-rate takes a value in 1/h or bulk, paper or flux, not '%s'\n", v);
+                return 2;
+            }
+        } else if (!strcmp(argv[i], "--from") && i + 1 < argc) from = argv[++i];
         else if (!strcmp(argv[i], "--radius") && i + 1 < argc) {
             if (cl_parse_quantity(argv[++i], CL_DIM_LENGTH, &R, why, sizeof why)) { fprintf(stderr, "colony theory: --radius: %s\n", why); return 2; }
         } else if (!strcmp(argv[i], "--points") && i + 1 < argc) points = atoi(argv[++i]);
@@ -47,6 +64,26 @@ int cmd_theory(int argc, char **argv)
         } else { fprintf(stderr, "colony theory: unexpected argument '%s'\n", argv[i]); return 2; }
     }
     if ((int)g < 0) { help(); return 2; }
+    if (rate_name && !from) { fprintf(stderr, "colony theory: --rho-rate %s reads a run's estimate: give its result with --from RESULT.h5\n", rate_name); return 2; }
+    if (from) {
+        cl_error err;
+        cl_rtable a;
+        if (cl_rtable_read(from, "/analysis", &a, &err)) { cli_report(&err); return 1; }
+        if (isnan(kg)) kg = cl_rtable_attr(&a, "k_g");
+        if (rate_name) {
+            char key[32];
+            snprintf(key, sizeof key, "rho_rate_%s", rate_name);
+            rr = cl_rtable_attr(&a, key);
+            if (!isfinite(rr)) {
+                fprintf(stderr, "colony theory: %s has no %s (%s)\n", from, key,
+                        !strcmp(rate_name, "flux") ? "measured on a sphere only" : "written by an older colony");
+                cl_rtable_free(&a);
+                return 1;
+            }
+        }
+        cl_rtable_free(&a);
+    }
+    if (isnan(kg)) kg = 0.594;
     if (!(kg > 0) || !(R > 0) || points < 2 || slices < 0) { fprintf(stderr, "colony theory: need k_g > 0, radius > 0, points >= 2\n"); return 2; }
     int n = slices > 0 ? slices : points;
     const char *cn = g == CL_GEOM_SPHERE ? "theta" : (g == CL_GEOM_CHANNEL ? "x" : "r");

@@ -74,6 +74,9 @@ static const char *const MIGRATIONS[] = {
     "ALTER TABLE summaries ADD COLUMN stability REAL; ALTER TABLE summaries ADD COLUMN max_overlap REAL; "
     "ALTER TABLE summaries ADD COLUMN dt_min REAL; ALTER TABLE summaries ADD COLUMN dt_max REAL; "
     "ALTER TABLE summaries ADD COLUMN rejected INTEGER",
+    /* 2 -> 3: the three estimates of rho_dot/rho (rho_rate stays, the bulk one) */
+    "ALTER TABLE summaries ADD COLUMN rho_rate_bulk REAL; ALTER TABLE summaries ADD COLUMN rho_rate_paper REAL; "
+    "ALTER TABLE summaries ADD COLUMN rho_rate_flux REAL",
 };
 
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)

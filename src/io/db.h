@@ -10,7 +10,7 @@
 #include <sqlite3.h>
 #include <stdint.h>
 
-#define CL_DB_VERSION 2
+#define CL_DB_VERSION 3
 
 typedef struct cl_db {
     sqlite3 *h;

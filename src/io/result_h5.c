@@ -507,6 +507,8 @@ static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
     bad |= put_array(g, "f_coverage", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_coverage);
     bad |= put_array(g, "f_rho_bulk", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_rho_bulk);
     bad |= put_array(g, "f_n", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_n);
+    if (st->f_target) bad |= put_array(g, "f_target", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_target);
+    if (st->f_rho_rate_flux) bad |= put_array(g, "f_rho_rate_flux", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_rho_rate_flux);
     unsigned long long tl = r->ts_len;
     bad |= attr_num(g, "series_len", H5T_NATIVE_ULLONG, &tl, 1);
     bad |= put_array(g, "ts_step", H5T_NATIVE_LLONG, r->ts_len, 1, r->ts_step);
@@ -609,6 +611,8 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
         st->f_coverage = get_array(g, "f_coverage", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
         st->f_rho_bulk = get_array(g, "f_rho_bulk", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
         st->f_n = get_array(g, "f_n", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+        if (H5Lexists(g, "f_target", H5P_DEFAULT) > 0) st->f_target = get_array(g, "f_target", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+        if (H5Lexists(g, "f_rho_rate_flux", H5P_DEFAULT) > 0) st->f_rho_rate_flux = get_array(g, "f_rho_rate_flux", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
         r->ts_len = r->ts_cap = tsl;
         r->ts_step = get_array(g, "ts_step", H5T_NATIVE_LLONG, 8, tsl, &bad);
         double **ts[] = {&r->ts_t, &r->ts_n, &r->ts_cov, &r->ts_area, &r->ts_removed};
@@ -635,6 +639,6 @@ void cl_ckpt_state_free(cl_ckpt_state *st)
 {
     free(st->id); free(st->parent); free(st->x); free(st->u); free(st->l); free(st->g); free(st->birth);
     free(st->v); free(st->w); free(st->va); free(st->wa);
-    free(st->f_time); free(st->f_coverage); free(st->f_rho_bulk); free(st->f_n);
+    free(st->f_time); free(st->f_coverage); free(st->f_rho_bulk); free(st->f_n); free(st->f_target); free(st->f_rho_rate_flux);
     memset(st, 0, sizeof *st);
 }

@@ -47,6 +47,7 @@ typedef struct {
     double next_every, next_frame, next_series;
     size_t nframes;              /* analysed frames, and their scalars: */
     double *f_time, *f_coverage, *f_rho_bulk, *f_n;
+    double *f_target, *f_rho_rate_flux;  /* target (by time: -1 - t); the top half's flux rate. NULL from an older checkpoint */
     char key[65];                /* the job's key: a checkpoint resumes only its own job */
 } cl_ckpt_state;
 

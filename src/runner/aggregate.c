@@ -91,20 +91,28 @@ int cl_aggregate(cl_db *db, const char *sweep, FILE *csv, FILE *report, cl_aggre
     sqlite3_finalize(st);
     if (rc) goto out;
     /* the groups, with their seeds and derived quantities */
-    q = "SELECT j.grp, count(*), sum(j.status = 'done'), avg(s.k_g), avg(s.rho_rate), avg(s.gamma) "
+    q = "SELECT j.grp, count(*), sum(j.status = 'done'), avg(s.k_g), avg(s.rho_rate_bulk), avg(s.gamma), avg(s.rho_rate_paper), avg(s.rho_rate_flux) "
         "FROM jobs j LEFT JOIN summaries s ON s.job = j.id AND j.status = 'done' WHERE j.sweep = ? GROUP BY j.grp ORDER BY j.grp";
     if (sqlite3_prepare_v2(db->h, q, -1, &st, NULL) != SQLITE_OK) { rc = cl_db_fail(db, sqlite3_errcode(db->h), "aggregate", err); goto out; }
     sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
-    if (report) fprintf(report, "%-48s %6s %6s %9s %9s %9s\n", "group (parameters less the seed)", "seeds", "jobs", "k_g", "rho_rate", "gamma");
+    if (report)
+        fprintf(report, "%-48s %6s %6s %9s %9s %9s %9s %9s\n", "group (parameters less the seed)", "seeds", "jobs", "k_g", "rho_bulk", "gamma",
+                "rho_paper", "rho_flux");
     while (sqlite3_step(st) == SQLITE_ROW) {
         counts->groups++;
         if (!report) continue;
         const char *g = (const char *)sqlite3_column_text(st, 0);
         int jobs = sqlite3_column_int(st, 1), done = sqlite3_column_int(st, 2);
         if (sqlite3_column_type(st, 3) == SQLITE_NULL)
-            fprintf(report, "%-48s %6d %6d %9s %9s %9s\n", g, done, jobs, "-", "-", "-");
-        else
-            fprintf(report, "%-48s %6d %6d %9.4f %9.4f %9.4f\n", g, done, jobs, sqlite3_column_double(st, 3), sqlite3_column_double(st, 4), sqlite3_column_double(st, 5));
+            fprintf(report, "%-48s %6d %6d %9s %9s %9s %9s %9s\n", g, done, jobs, "-", "-", "-", "-", "-");
+        else {
+            fprintf(report, "%-48s %6d %6d %9.4f %9.4f %9.4f", g, done, jobs, sqlite3_column_double(st, 3), sqlite3_column_double(st, 4), sqlite3_column_double(st, 5));
+            for (int c = 6; c <= 7; c++) {
+                if (sqlite3_column_type(st, c) == SQLITE_NULL) fprintf(report, " %9s", "-");
+                else fprintf(report, " %9.4f", sqlite3_column_double(st, c));
+            }
+            fprintf(report, "\n");
+        }
     }
     sqlite3_finalize(st);
 out:

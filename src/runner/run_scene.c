@@ -122,6 +122,15 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     cl_table_attr(&t, "gamma", "", d.gamma);
     cl_table_attr(&t, "density_strain", "1/h", d.density_strain);
     cl_table_attr(&t, "rho_frames", "", d.rho_frames);
+    cl_table_attr(&t, "rho_rate_bulk", "1/h", d.rho_rate_bulk);
+    cl_table_attr(&t, "rho_rate_paper", "1/h", d.rho_rate_paper);
+    cl_table_attr(&t, "rho_frames_paper", "", d.rho_frames_paper);
+    cl_table_attr(&t, "gamma_paper", "", d.gamma_paper);
+    if (cl_scene_geometry(sc) == CL_GEOM_SPHERE) {
+        cl_table_attr(&t, "rho_rate_flux", "1/h", d.rho_rate_flux);
+        cl_table_attr(&t, "rho_frames_flux", "", d.rho_frames_flux);
+        cl_table_attr(&t, "gamma_flux", "", d.gamma_flux);
+    }
     cl_table_attr(&t, "k_g_paper", "1/h", d.k_g_paper);
     cl_table_attr(&t, "k_g_euler_lotka", "1/h", d.k_g_euler_lotka);
     cl_table_attr(&t, "frames", "", (double)a->n);
@@ -136,6 +145,9 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     sum->k_g_paper = d.k_g_paper;
     sum->k_g_euler_lotka = d.k_g_euler_lotka;
     sum->density_strain = d.density_strain;
+    sum->rho_rate_bulk = d.rho_rate_bulk;
+    sum->rho_rate_paper = d.rho_rate_paper;
+    sum->rho_rate_flux = cl_scene_geometry(sc) == CL_GEOM_SPHERE ? d.rho_rate_flux : NAN;
     return rc;
 }
 
@@ -182,11 +194,14 @@ static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opt
     st->next_cov = an->next_cov; st->next_every = an->next_every; st->next_frame = next_frame; st->next_series = next_series;
     st->nframes = an->n;
     st->f_time = fbuf; st->f_coverage = fbuf + an->n; st->f_rho_bulk = fbuf + 2 * an->n; st->f_n = fbuf + 3 * an->n;
+    st->f_target = fbuf + 4 * an->n; st->f_rho_rate_flux = fbuf + 5 * an->n;
     for (size_t k = 0; k < an->n; k++) {
         fbuf[k] = an->frames[k].time;
         fbuf[an->n + k] = an->frames[k].coverage;
         fbuf[2 * an->n + k] = an->frames[k].rho_bulk;
         fbuf[3 * an->n + k] = (double)an->frames[k].n;
+        fbuf[4 * an->n + k] = an->frames[k].by_time ? -1.0 - an->frames[k].target : an->frames[k].target; /* by time: < 0 */
+        fbuf[5 * an->n + k] = an->frames[k].rho_rate_flux;
     }
     snprintf(st->key, sizeof st->key, "%s", o->key ? o->key : "");
 }
@@ -218,6 +233,10 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
         an->frames[k].coverage = st->f_coverage[k];
         an->frames[k].rho_bulk = st->f_rho_bulk[k];
         an->frames[k].n = (size_t)st->f_n[k];
+        double tg = st->f_target ? st->f_target[k] : NAN; /* NaN: a checkpoint written before it was kept */
+        an->frames[k].by_time = tg < 0;
+        an->frames[k].target = tg < 0 ? -1.0 - tg : tg;
+        an->frames[k].rho_rate_flux = st->f_rho_rate_flux ? st->f_rho_rate_flux[k] : NAN;
     }
     an->n = st->nframes;
     return cl_sim_ready(s, err);
@@ -227,7 +246,7 @@ static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state 
                           uint64_t cell_steps, double wall, double cov, int count, cl_error *err)
 {
     cl_ckpt_state st;
-    double *fbuf = malloc((4 * an->n + 1) * sizeof *fbuf);
+    double *fbuf = malloc((6 * an->n + 1) * sizeof *fbuf);
     if (!fbuf) return cl_fail(err, CL_ENOMEM, "out of memory");
     state_of(s, an, o, next_frame, next_series, cell_steps, wall, &st, fbuf);
     int fault = count == o->fault_kill_at ? 1 : (count == o->fault_enospc_at ? 2 : 0);

@@ -45,6 +45,7 @@ typedef struct {
     int resumed_at_step_valid;
     uint64_t resumed_at_step;
     double rho_frames, k_g_paper, k_g_euler_lotka, density_strain;
+    double rho_rate_bulk, rho_rate_paper, rho_rate_flux; /* the three rho_dot/rho (analysis/density_rate.h); flux NaN off a sphere */
     int checkpoints;
     cl_guard_record guard; /* the run-time guards' figures */
 } cl_run_summary;

@@ -218,7 +218,8 @@ static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
     rc = update_owned(c, "status = 'done', lease_owner = NULL, result = ?10, digest = ?11, finished = ?1", &p, sum->result, sum->digest, err);
     sqlite3_stmt *st = NULL;
     if (!rc) rc = sqlite3_prepare_v2(db->h, "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka, cells, sim_time, steps, wall_s, "
-                                            "stability, max_overlap, dt_min, dt_max, rejected) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", -1, &st, NULL) == SQLITE_OK ? 0 : cl_db_fail(db, sqlite3_errcode(db->h), "record a summary", err);
+                                            "stability, max_overlap, dt_min, dt_max, rejected, rho_rate_bulk, rho_rate_paper, rho_rate_flux) "
+                                            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", -1, &st, NULL) == SQLITE_OK ? 0 : cl_db_fail(db, sqlite3_errcode(db->h), "record a summary", err);
     if (!rc) {
         sqlite3_bind_int64(st, 1, c->job->id);
         double v[6] = {sum->k_g, sum->rho_rate, sum->gamma, sum->density_strain, sum->k_g_paper, sum->k_g_euler_lotka};
@@ -235,6 +236,11 @@ static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
         sqlite3_bind_double(st, 14, sum->guard.dt_lo);
         sqlite3_bind_double(st, 15, sum->guard.dt_hi);
         sqlite3_bind_int64(st, 16, (sqlite3_int64)sum->guard.rejected);
+        double r3[3] = {sum->rho_rate_bulk, sum->rho_rate_paper, sum->rho_rate_flux}; /* flux: NULL off a sphere */
+        for (int k = 0; k < 3; k++) {
+            if (sum->frames > 0 && isfinite(r3[k])) sqlite3_bind_double(st, 17 + k, r3[k]);
+            else sqlite3_bind_null(st, 17 + k);
+        }
         if (sqlite3_step(st) != SQLITE_DONE) rc = cl_db_fail(db, sqlite3_errcode(db->h), "record a summary", err);
     }
     if (st) sqlite3_finalize(st);
