@@ -1,4 +1,4 @@
-# Convergence of each integrator on a deterministic scene (issue 5; see
+# Convergence of each integrator on a deterministic scene (the accuracy study; see
 # jobs/scenes/convergence.yaml): the final state at t = 0.3 h for a range
 # of steps and tolerances, against Heun at 0.0009 s (the "reference" case).
 # tools/accuracy-report fits the order of each method.

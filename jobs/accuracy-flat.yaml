@@ -1,4 +1,4 @@
-# The accuracy-cost study on a free flat colony (issue 5, docs/accuracy.md):
+# The accuracy-cost study on a free flat colony (docs/accuracy.md):
 # each integrator setting grown for 11 h (about 400 cells) on 12 seeds,
 # white noise, analysed every 0.5 h; compared at the 11 h frame.
 sweep: accuracy-flat

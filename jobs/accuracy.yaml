@@ -1,4 +1,4 @@
-# The accuracy-cost study on the paper's sphere (issue 5; docs/accuracy.md):
+# The accuracy-cost study on the paper's sphere (docs/accuracy.md):
 # each integrator setting grown to coverage 1.0 on 12 seeds and analysed at
 # coverages 0.2 ... 1.0, noise in its dt-consistent (white) form so that runs
 # at different steps share one physics. The reference is the paper's scheme,

@@ -1,4 +1,4 @@
-# Fig. 1's channel (issue 6): periodic in y (L_y = 30 um), outlets at
+# Fig. 1's channel (part of the reproduction): periodic in y (L_y = 30 um), outlets at
 # x = +-40 um, seeded with 20 cells; by ~8 h the channel is full and cells
 # leave through the outlets at the rate they are made: a steady state,
 # analysed every hour in 20 bins in x. Theory: v_x = k x, S_x -> 1.

@@ -1,4 +1,4 @@
-# Fig. 1's inward growth (issue 6): a ring of 36 cells just inside a rigid
+# Fig. 1's inward growth (part of the reproduction): a ring of 36 cells just inside a rigid
 # circular wall of radius 30 um grows toward the centre until the ring
 # closes (coverage 1); analysed at coverages 0.2 ... 1.0 in 20 rings.
 # Theory: v_r = -k (R^2 - r^2) / 2r, radial order near the centre.

@@ -1,5 +1,5 @@
 # Fig. 1's unconfined colony, which the paper argues about but does not
-# simulate (issue 6): one cell on a plane grown to 2,000 cells, the paper's
+# simulate (part of the reproduction): one cell on a plane grown to 2,000 cells, the paper's
 # parameters; analysed every 2 h in rings of 2 um about the colony centre.
 # Theory: v_r = k r / 2 and no preferred order (S ~ 0).
 sweep: flat-unconfined

@@ -1,4 +1,4 @@
-# What the free parameters do (issue 6; docs/reproduction.md): the paper's
+# What the free parameters do (the reproduction, docs/reproduction.md): the paper's
 # sphere (l_d = 6 um, to coverage 1.3) with the noise amplitude eta0, which
 # the paper does not give, at 100, 1000 (colony's default) and 3000 pN, and
 # with the contact stiffness Y at a quarter of the paper's, 6 seeds each.

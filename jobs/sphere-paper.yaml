@@ -1,4 +1,4 @@
-# The paper's spherical colonies (issue 6; docs/reproduction.md): one cell at
+# The paper's spherical colonies (the reproduction, docs/reproduction.md): one cell at
 # the north pole of a sphere of radius 14 um, grown until coverage 1.3, every
 # parameter from the paper's table (jobs/scenes/sphere.yaml: d0 = 1 um,
 # g0 = 3 um/h, Y = 4 MPa, zeta = 200 Pa h, dt = 0.072 s, the paper's

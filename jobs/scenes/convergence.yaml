@@ -1,5 +1,5 @@
-# The deterministic scene of the accuracy study's convergence test (issue 5,
-# docs/accuracy.md): 30 growing cells packed in a disc, no noise and no
+# The deterministic scene of the accuracy study's convergence test
+# (docs/accuracy.md): 30 growing cells packed in a disc, no noise and no
 # division, so the motion is a smooth ODE whose final state at t = 0.3 h
 # converges as the step shrinks.
 name: convergence

@@ -1,4 +1,4 @@
-/* theory.h: the strain-element theory (MODEL.md, "Theory to compare with").
+/* theory.h: the strain-element theory (docs/model.md, "Theory").
  *
  * For an incompressible colony growing at rate k, each geometry has a
  * velocity profile and a net strain-rate tensor E (diagonal in the

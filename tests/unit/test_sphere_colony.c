@@ -1,6 +1,6 @@
 /* A real colony on a small sphere (R = 10 um, the paper's other parameters),
  * four seeds, analysed at coverage 1: the qualitative facts the paper
- * reports (MODEL.md, last section) hold in the ensemble means. */
+ * reports (docs/model.md, last section) hold in the ensemble means. */
 #include "analysis/derived.h"
 #include "analysis/frame.h"
 #include "analysis/welford.h"
