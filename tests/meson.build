@@ -29,5 +29,6 @@ test('sweeps', bash, args : [files('cli/sweeps.sh'), colony, meson.project_sourc
 test('concurrency', bash, args : [files('cli/concurrency.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('resume', bash, args : [files('cli/resume.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600, is_parallel : false)
 test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_source_root()], suite : 'cli')
+test('docpaths', bash, args : [files('cli/docpaths.sh'), meson.project_source_root()], suite : 'cli')
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
