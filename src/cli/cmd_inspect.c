@@ -44,7 +44,10 @@ static void print_derived(const cl_rtable *a, fmt f)
     }
     if (f == FMT_CSV) {
         printf("\n# derived: geometry=%s", cl_rtable_sattr(a, "geometry") ? cl_rtable_sattr(a, "geometry") : "");
-        for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) printf(" %s=%.6g", keys[k], cl_rtable_attr(a, keys[k]));
+        for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) {
+            double v = cl_rtable_attr(a, keys[k]);
+            if (isfinite(v)) printf(" %s=%.6g", keys[k], v); /* the flux rate only on a sphere */
+        }
         printf("\n");
         return;
     }
@@ -53,10 +56,12 @@ static void print_derived(const cl_rtable *a, fmt f)
            cl_rtable_sattr(a, "geometry") ? cl_rtable_sattr(a, "geometry") : "?", cl_rtable_attr(a, "k_g"), cl_rtable_attr(a, "k_g_paper"),
            cl_rtable_attr(a, "k_g_euler_lotka"), cl_rtable_attr(a, "rho_rate"), cl_rtable_attr(a, "rho_frames"), cl_rtable_attr(a, "gamma"),
            cl_rtable_attr(a, "density_strain"));
-    printf("rho_dot/rho three ways (docs/model.md): bulk = %.4f /h (%g frames), paper = %.4f /h (%g frames, gamma %.4f), "
-           "flux = %.4f /h (%g frames, gamma %.4f)\n",
+    printf("rho_dot/rho three ways (docs/model.md): bulk = %.4f /h (%g frames), paper = %.4f /h (%g frames, gamma %.4f)",
            cl_rtable_attr(a, "rho_rate_bulk"), cl_rtable_attr(a, "rho_frames"), cl_rtable_attr(a, "rho_rate_paper"), cl_rtable_attr(a, "rho_frames_paper"),
-           cl_rtable_attr(a, "gamma_paper"), cl_rtable_attr(a, "rho_rate_flux"), cl_rtable_attr(a, "rho_frames_flux"), cl_rtable_attr(a, "gamma_flux"));
+           cl_rtable_attr(a, "gamma_paper"));
+    if (isfinite(cl_rtable_attr(a, "rho_rate_flux")))
+        printf(", flux = %.4f /h (%g frames, gamma %.4f)", cl_rtable_attr(a, "rho_rate_flux"), cl_rtable_attr(a, "rho_frames_flux"), cl_rtable_attr(a, "gamma_flux"));
+    printf("\n");
 }
 
 static int list_frames(const char *file, int count, const cl_rtable *a, fmt f)
