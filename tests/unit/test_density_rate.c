@@ -141,9 +141,10 @@ static void top_half_at_coverage_02(void)
 
 static const char *dense_scene =
     "surface: {kind: sphere, radius: 14 um}\neffects: {}\ninitial: {kind: random, count: 100, radius: 100 um, length: 1 um}\n"
-    "stop: {steps: 1}\nanalysis: {coverages: [1.0], slices: 20, velocity_window: 0 h}\nseed: 5\n";
+    "stop: {steps: 1}\nanalysis: {coverages: [1.0], slices: 20, velocity_window: 0 h, observables: [order, velocity, density, strain]}\nseed: 5\n";
 
-/* The frame's budgets and area-weighted means on an even covering that moves
+/* (No pressure: the virial buffer is sized for the cells the scene placed.)
+ * The frame's budgets and area-weighted means on an even covering that moves
  * as theta_dot = k tan(theta/2) and does not grow: every cap empties at k. */
 static void frame_budgets_and_area_weights(void)
 {
