@@ -77,6 +77,9 @@ static const char *const MIGRATIONS[] = {
     /* 2 -> 3: running on Slurm (src/io/jobs.c): the array task a job was given, and the checksum of the
        outcome file last imported from its run directory (so an outcome is imported once) */
     "ALTER TABLE jobs ADD COLUMN slurm_job TEXT; ALTER TABLE jobs ADD COLUMN outcome_sha256 TEXT",
+    /* 3 -> 4: the three estimates of rho_dot/rho (rho_rate stays, the bulk one) */
+    "ALTER TABLE summaries ADD COLUMN rho_rate_bulk REAL; ALTER TABLE summaries ADD COLUMN rho_rate_paper REAL; "
+    "ALTER TABLE summaries ADD COLUMN rho_rate_flux REAL",
 };
 
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)
