@@ -35,18 +35,9 @@ void cli_report(const cl_error *err)
     char buf[1400];
     cl_error_format(err, buf, sizeof buf);
     fprintf(stderr, "colony: error: %s\n", buf);
-    if (!err->file[0] || err->line <= 0) return;
-    FILE *f = fopen(err->file, "r");
-    if (!f) return;
-    char line[512];
-    int n = 0;
-    while (fgets(line, sizeof line, f)) {
-        if (++n < err->line) continue;
-        line[strcspn(line, "\r\n")] = 0;
-        fprintf(stderr, "  %5d | %s\n        | %*s^\n", n, line, err->column > 0 ? err->column - 1 : 0, "");
-        break;
-    }
-    fclose(f);
+    /* the line as it was read (never the file again: it may be a pipe) */
+    if (!err->file[0] || err->line <= 0 || !err->context[0]) return;
+    fprintf(stderr, "  %5d | %s\n        | %*s^\n", err->line, err->context, err->column > 0 ? err->column - 1 : 0, "");
 }
 
 int main(int argc, char **argv)

@@ -24,6 +24,7 @@ static int vfail(cl_error *err, int code, const char *file, int line, int column
     err->code = code;
     err->line = line;
     err->column = column;
+    err->context[0] = 0;
     snprintf(err->file, sizeof err->file, "%s", file ? file : "");
     vsnprintf(err->msg, sizeof err->msg, fmt, ap);
     return code;

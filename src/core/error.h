@@ -26,6 +26,7 @@ typedef struct cl_error {
     char file[256];    /* empty when the error has no source location */
     int line, column;  /* 1-based; 0 when unknown */
     char msg[768];
+    char context[256]; /* the text of that line, when the reader kept it; may be empty */
 } cl_error;
 
 const char *cl_strerror(int code);

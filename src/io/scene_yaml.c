@@ -38,11 +38,14 @@ static int integrator_uses(int method, const char *name)
 }
 static const char *const INTEGRATOR_NAMES[] = {"euler", "heun", "adaptive", "euler_stable", "implicit"};
 
+/* The largest stop.coverage a monolayer can reach (see validate). */
+#define CL_MAX_REACHABLE_COVERAGE 2.0
+
 /* Where each key was given, for errors found after decoding. */
 typedef struct { const cl_key *key; const cl_ynode *value; const char *file; int line, column; } seen_key;
 typedef struct {
-    seen_key seen[128];
-    int nseen;
+    seen_key *seen;        /* every key given, however many cells are listed */
+    int nseen, capseen;
     cl_error *err;
 } decoder;
 
@@ -176,6 +179,14 @@ static int decode_cells(decoder *d, const cl_key *k, const cl_ynode *n, cl_scene
     return 0;
 }
 
+int cl_name_is_path_component(const char *s)
+{
+    if (!s[0] || s[0] == '.') return 0;
+    for (; *s; s++)
+        if (!isalnum((unsigned char)*s) && *s != '-' && *s != '_' && *s != '.') return 0;
+    return 1;
+}
+
 static int parse_int_text(const char *t, long double *v)
 {
     errno = 0;
@@ -244,6 +255,8 @@ static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *ba
     case CL_K_STRING: {
         if (need_scalar(d, k, n, "a string")) return CL_EINPUT;
         if (strlen(n->text) >= (size_t)k->size) return fail_node(d, n, "%s is longer than %d characters", k->name, k->size - 1);
+        if (!strcmp(k->name, "name") && !cl_name_is_path_component(n->text))
+            return fail_node(d, n, "name '%s' must be one path component: letters, digits, '-', '_' and '.', not starting with '.'", n->text);
         snprintf((char *)field, (size_t)k->size, "%s", n->text);
         return 0;
     }
@@ -281,7 +294,12 @@ static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *ba
     case CL_K_MAP: {
         if (k->off >= 0) *(int *)field = 1;
         /* `noise:` with nothing after it, or `noise: {}`, switches the effect on with its defaults */
-        if (n->kind == CL_Y_SCALAR && n->plain && (n->text[0] == 0 || !strcmp(n->text, "~") || !strcmp(n->text, "null"))) return 0;
+        if (n->kind == CL_Y_SCALAR && n->plain && (n->text[0] == 0 || !strcmp(n->text, "~") || !strcmp(n->text, "null"))) {
+            /* ... but a section with required keys needs them: `surface:` alone is not a plane */
+            for (const cl_key *s = k->sub; s->name; s++)
+                if (s->required) return fail_node(d, n, "%s is empty: missing key '%s' (%s)", k->name, s->name, s->doc);
+            return 0;
+        }
         return decode_map(d, k->sub, n, base, k->name);
     }
     }
@@ -298,8 +316,14 @@ static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *
             suggest(table, n->keys[i], hint, sizeof hint);
             return cl_fail_at(d->err, CL_EINPUT, n->file, n->key_line[i], n->key_column[i], "unknown key '%s' in %s (%s)", n->keys[i], where, hint);
         }
-        if (d->nseen < (int)(sizeof d->seen / sizeof *d->seen))
-            d->seen[d->nseen++] = (seen_key){k, n->items[i], n->file, n->key_line[i], n->key_column[i]};
+        if (d->nseen == d->capseen) {
+            int cap = d->capseen ? 2 * d->capseen : 64;
+            seen_key *sk = realloc(d->seen, (size_t)cap * sizeof *sk);
+            if (!sk) return cl_fail(d->err, CL_ENOMEM, "out of memory");
+            d->seen = sk;
+            d->capseen = cap;
+        }
+        d->seen[d->nseen++] = (seen_key){k, n->items[i], n->file, n->key_line[i], n->key_column[i]};
         int rc = decode_value(d, k, n->items[i], base);
         if (rc) return rc;
     }
@@ -465,11 +489,36 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
                             "which must stay below d0/2 = %g um (expected a radius above %.3g um)",
                             R, lmax, lift, 0.5 * d0, (0.25 * lmax * lmax - 0.25 * d0 * d0) / d0);
     }
+    /* on a sphere, cells given by position must start on it (the centre has no tangent plane) */
+    if (sphere) {
+        const int list = sc->initial.kind == CL_INIT_LIST;
+        int n = list ? sc->initial.ncells : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
+        for (int i = 0; i < n; i++) {
+            const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
+            double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), R = sc->surface.radius;
+            if (!(fabs(r - R) <= 0.5 * d0))
+                return fail_key(d, key_at(list ? "initial.cells" : "initial.position"), root,
+                                "initial cell %d lies %g um from the centre, off the sphere of radius %g um (expected within d0/2 = %g um of it)",
+                                i, r, R, 0.5 * d0);
+        }
+    }
     /* stop */
     if (sc->stop.coverage == 0 && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
         return fail_key(d, key_at("stop"), root, "stop needs at least one of coverage, cells, time, steps");
     if (sc->stop.coverage > 0 && cl_scene_reference_area(sc) == 0.0)
         return fail_key(d, key_at("stop.coverage"), root, "stop.coverage needs a bounded surface (a sphere, a wall or a channel); a free colony has none (use cells or time)");
+    /* Coverage sums the cells' areas, so above 1 they must overlap. For rods
+     * side by side at axis spacing s the coverage is d0/s; at coverage 2,
+     * s = d0/2 and each backbone lies inside its neighbours' bodies, where
+     * the contact model (forces along the shortest distance between two
+     * backbones) stops describing a monolayer. Runs towards it end by their
+     * guards or not at all, so a stop at coverage >= 2 cannot be met. */
+    if (sc->stop.coverage >= CL_MAX_REACHABLE_COVERAGE)
+        return fail_key(d, key_at("stop.coverage"), root,
+                        "stop.coverage = %g cannot be reached: coverage %g or more means every cell's backbone inside its neighbours' bodies (expected below %g)",
+                        sc->stop.coverage, CL_MAX_REACHABLE_COVERAGE, CL_MAX_REACHABLE_COVERAGE);
+    if (sc->stop.coverage > 0 && !sc->growth.on && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
+        return fail_key(d, key_at("stop.coverage"), root, "stop.coverage cannot be reached without effects.growth (the cells' area never changes): add growth, or a stop on time or steps");
     if (sc->wall.on && sc->contact.on && !seen(d, key_at("effects.wall.stiffness"))) sc->wall.stiffness = sc->contact.stiffness;
     /* analysis */
     if (sc->analysis.on) {
@@ -496,6 +545,7 @@ int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err)
     if (!rc) rc = decode_map(d, cl_scene_keys, doc->root, (char *)sc, "the scene");
     if (!rc) rc = validate(d, sc, doc->root);
     if (!rc) snprintf(sc->source, sizeof sc->source, "%s", doc->file);
+    free(d->seen);
     free(d);
     if (rc) cl_scene_free(sc);
     return rc;
@@ -514,6 +564,7 @@ int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int n
         rc = cl_ydoc_set(&doc, key, eq + 1, err);
     }
     if (!rc) rc = cl_scene_decode(sc, &doc, err);
+    if (rc) cl_ydoc_error_context(&doc, err);
     cl_ydoc_free(&doc);
     return rc;
 }

@@ -3,6 +3,9 @@
 #include "scene_yaml.h"
 #include "strbuf.h"
 #include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
 #include <libgen.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,6 +38,9 @@ typedef struct {
     cl_ynode **owned;             /* synthetic nodes (ranges) */
     size_t nowned, capowned;
     const cl_ynode **valbuf;      /* value arrays of axes */
+    size_t *slots;                /* open-addressing set of job indices + 1, by key */
+    size_t nslots;                /* a power of two, at least twice the jobs */
+    size_t planned;               /* jobs the cases expand to so far, before duplicates */
     cl_error *err;
 } loader;
 
@@ -61,6 +67,18 @@ static cl_ynode *own(loader *L, cl_ynode *n)
     }
     L->owned[L->nowned++] = n;
     return n;
+}
+
+/* A whole number that fits a long long: no clamping (strtoll saturates and
+ * sets ERANGE), no trailing text. */
+static int parse_whole(const char *t, long long *out)
+{
+    char *end;
+    errno = 0;
+    long long v = strtoll(t, &end, 10);
+    if (errno || end == t || *end) return -1;
+    *out = v;
+    return 0;
 }
 
 /* An axis from `path: [values]` or `path: {from: a, to: b}`. */
@@ -97,23 +115,28 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
             if (strcmp(v->keys[k], "from") && strcmp(v->keys[k], "to"))
                 return fail(L, v->file, v->key_line[k], v->key_column[k], "unknown key '%s' in a range (expected from and to)", v->keys[k]);
         if (!from || !to) return fail(L, v->file, v->line, v->column, "a range needs from and to, such as {from: 1, to: 48}");
-        char *e1, *e2;
-        long a0 = from->kind == CL_Y_SCALAR ? strtol(from->text, &e1, 10) : 0, b0 = to->kind == CL_Y_SCALAR ? strtol(to->text, &e2, 10) : 0;
-        if (from->kind != CL_Y_SCALAR || *e1 || e1 == from->text) return fail(L, from->file, from->line, from->column, "from must be a whole number");
-        if (to->kind != CL_Y_SCALAR || *e2 || e2 == to->text) return fail(L, to->file, to->line, to->column, "to must be a whole number");
-        if (b0 < a0) return fail(L, to->file, to->line, to->column, "axis '%s' is empty: to (%ld) is below from (%ld)", path, b0, a0);
-        if (b0 - a0 >= 1000000) return fail(L, to->file, to->line, to->column, "a range of %ld values is too long", b0 - a0 + 1);
-        a->n = (size_t)(b0 - a0 + 1);
+        long long a0, b0;
+        if (from->kind != CL_Y_SCALAR || parse_whole(from->text, &a0) != 0)
+            return fail(L, from->file, from->line, from->column, "from must be a whole number between %lld and %lld", LLONG_MIN, LLONG_MAX);
+        if (to->kind != CL_Y_SCALAR || parse_whole(to->text, &b0) != 0)
+            return fail(L, to->file, to->line, to->column, "to must be a whole number between %lld and %lld", LLONG_MIN, LLONG_MAX);
+        if (b0 < a0) return fail(L, to->file, to->line, to->column, "axis '%s' is empty: to (%lld) is below from (%lld)", path, b0, a0);
+        /* the span in unsigned arithmetic: b0 - a0 overflows a signed long long */
+        unsigned long long span = (unsigned long long)b0 - (unsigned long long)a0;
+        if (span >= CL_SWEEP_MAX_AXIS)
+            return fail(L, to->file, to->line, to->column, "a range of %llu values is too long (at most %d)", span + 1ULL, CL_SWEEP_MAX_AXIS);
+        a->n = (size_t)span + 1;
         a->values = malloc(a->n * sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
-        for (long x = a0; x <= b0; x++) {
+        for (size_t k = 0; k < a->n; k++) {
+            long long x = a0 + (long long)k;
             cl_ynode *n = cl_ynode_copy(from);
             if (!n || !own(L, n)) return cl_fail(L->err, CL_ENOMEM, "out of memory");
             free(n->text);
             n->text = malloc(32);
             if (!n->text) return cl_fail(L->err, CL_ENOMEM, "out of memory");
-            snprintf(n->text, 32, "%ld", x);
-            a->values[x - a0] = n;
+            snprintf(n->text, 32, "%lld", x);
+            a->values[k] = n;
         }
         return 0;
     }
@@ -143,6 +166,29 @@ static void free_case(case_spec *c)
 typedef struct { const char *path; const cl_ynode *value; } assignment;
 
 static int by_path(const void *a, const void *b) { return strcmp(((const assignment *)a)->path, ((const assignment *)b)->path); }
+
+/* The slot of key: the one holding it, or the empty one where it goes. */
+static size_t key_slot(const loader *L, const char *key)
+{
+    uint64_t h = 0;
+    for (int i = 0; i < 16; i++) h = h << 4 | (uint64_t)(isdigit((unsigned char)key[i]) ? key[i] - '0' : key[i] - 'a' + 10);
+    size_t mask = L->nslots - 1, s = (size_t)h & mask;
+    while (L->slots[s] && strcmp(L->sw->jobs[L->slots[s] - 1].key, key) != 0) s = (s + 1) & mask;
+    return s;
+}
+
+static int grow_slots(loader *L)
+{
+    size_t n = L->nslots ? 2 * L->nslots : 1024;
+    size_t *old = L->slots, nold = L->nslots;
+    L->slots = calloc(n, sizeof *L->slots);
+    if (!L->slots) { L->slots = old; return -1; }
+    L->nslots = n;
+    for (size_t i = 0; i < nold; i++)
+        if (old[i]) L->slots[key_slot(L, L->sw->jobs[old[i] - 1].key)] = old[i];
+    free(old);
+    return 0;
+}
 
 static int add_job(loader *L, assignment *as, int nas)
 {
@@ -184,12 +230,17 @@ static int add_job(loader *L, assignment *as, int nas)
     cl_sha256_update(&h, js.scene, strlen(js.scene));
     cl_sha256_final(&h, dg);
     cl_sha256_hex(dg, js.key);
-    /* the same job twice in one sweep (overlapping cases) counts once */
-    for (size_t k = 0; k < sw->njobs; k++)
-        if (!strcmp(sw->jobs[k].key, js.key)) { free(js.params); free(js.grp); free(js.scene); return 0; }
-    cl_job_spec *jobs = realloc(sw->jobs, (sw->njobs + 1) * sizeof *jobs);
-    if (!jobs) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
-    sw->jobs = jobs;
+    /* the same job twice in one sweep (overlapping cases) counts once: a
+     * hash set of the keys keeps the check O(1) per job */
+    if (2 * (sw->njobs + 1) > L->nslots && grow_slots(L) != 0) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+    size_t slot = key_slot(L, js.key);
+    if (L->slots[slot]) { free(js.params); free(js.grp); free(js.scene); return 0; }
+    if ((sw->njobs & (sw->njobs - 1)) == 0) { /* capacity doubles at each power of two */
+        cl_job_spec *jobs = realloc(sw->jobs, (sw->njobs ? 2 * sw->njobs : 1) * sizeof *jobs);
+        if (!jobs) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+        sw->jobs = jobs;
+    }
+    L->slots[slot] = sw->njobs + 1;
     sw->jobs[sw->njobs++] = js;
     return 0;
 }
@@ -208,8 +259,21 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
         if (zp[i]->n != zlen)
             return fail(L, zp[i]->file, zp[i]->key_line, zp[i]->key_column, "zipped axis '%s' has %zu values, but '%s' has %zu (zipped axes need equal lengths)",
                         zp[i]->path, zp[i]->n, zp[0]->path, zlen);
+    /* the case's size, checked before anything is expanded */
+    size_t size = zlen;
+    for (int i = 0; i < nax && size <= CL_SWEEP_MAX_JOBS; i++) size = ax[i]->n > CL_SWEEP_MAX_JOBS ? CL_SWEEP_MAX_JOBS + 1 : size * ax[i]->n;
+    if (size > CL_SWEEP_MAX_JOBS || L->planned + size > CL_SWEEP_MAX_JOBS) {
+        const axis *at = nax ? ax[nax - 1] : zp[0];
+        return fail(L, at->file, at->key_line, at->key_column,
+                    "the sweep expands to more than %d jobs (%s%zu in this case): split it into several sweeps, or use fewer values",
+                    CL_SWEEP_MAX_JOBS, size > CL_SWEEP_MAX_JOBS ? "over " : "", size > CL_SWEEP_MAX_JOBS ? (size_t)CL_SWEEP_MAX_JOBS : size);
+    }
+    L->planned += size;
     size_t idx[2 * MAX_AXES] = {0};
-    assignment as[5 * MAX_AXES];
+    /* every set, zip and axis of the sweep and of the case: up to 6 * MAX_AXES */
+    size_t cap = (size_t)top->nset + (size_t)(cs ? cs->nset : 0) + (size_t)nzip + (size_t)nax;
+    assignment *as = malloc((cap ? cap : 1) * sizeof *as), *uniq = malloc((cap ? cap : 1) * sizeof *uniq);
+    if (!as || !uniq) { free(as); free(uniq); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
     for (;;) {
         for (size_t z = 0; z < zlen; z++) {
             int nas = 0;
@@ -218,7 +282,6 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
             for (int i = 0; i < nzip; i++) as[nas++] = (assignment){zp[i]->path, zp[i]->values[z]};
             for (int i = 0; i < nax; i++) as[nas++] = (assignment){ax[i]->path, ax[i]->values[idx[i]]};
             /* a later assignment of the same path wins: keep the last of each */
-            assignment uniq[5 * MAX_AXES];
             int nu = 0;
             for (int i = nas - 1; i >= 0; i--) {
                 int dup = 0;
@@ -226,12 +289,14 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
                 if (!dup) uniq[nu++] = as[i];
             }
             int rc = add_job(L, uniq, nu);
-            if (rc) return rc;
+            if (rc) { free(as); free(uniq); return rc; }
         }
         int k = nax - 1;
         while (k >= 0 && ++idx[k] == ax[k]->n) idx[k--] = 0;
         if (k < 0) break;
     }
+    free(as);
+    free(uniq);
     return 0;
 }
 
@@ -271,8 +336,8 @@ int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
     if ((rc = read_case(&L, root, &top, 1)) != 0) goto out;
     const cl_ynode *name = cl_ymap_get(root, "sweep"), *scene = cl_ymap_get(root, "scene"), *ck = cl_ymap_get(root, "checkpoint");
     if (!name || name->kind != CL_Y_SCALAR || !name->text[0]) { rc = fail(&L, path, name ? name->line : root->line, name ? name->column : root->column, "the sweep needs a name: sweep: NAME"); goto out; }
-    for (const char *c = name->text; *c; c++)
-        if (!isalnum((unsigned char)*c) && *c != '-' && *c != '_' && *c != '.') { rc = fail(&L, path, name->line, name->column, "sweep name '%s' may hold letters, digits, '-', '_' and '.' only", name->text); goto out; }
+    if (!cl_name_is_path_component(name->text)) { rc = fail(&L, path, name->line, name->column, "sweep name '%s' may hold letters, digits, '-', '_' and '.' only, and may not start with '.'", name->text); goto out; }
+    if (strlen(name->text) >= sizeof sw->name) { rc = fail(&L, path, name->line, name->column, "sweep name is %zu characters long (at most %zu)", strlen(name->text), sizeof sw->name - 1); goto out; }
     snprintf(sw->name, sizeof sw->name, "%s", name->text);
     if (!scene) { rc = fail(&L, path, root->line, root->column, "missing key 'scene' (a scene file's path, or an inline scene)"); goto out; }
     if (scene->kind == CL_Y_SCALAR) {
@@ -297,13 +362,14 @@ int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
             const cl_ynode *v = ck->items[i];
             char *end;
             double x = v->kind == CL_Y_SCALAR ? strtod(v->text, &end) : -1;
-            int bad = v->kind != CL_Y_SCALAR || *end || end == v->text || !(x > 0);
-            if (!strcmp(ck->keys[i], "every_steps") && !bad && x == (double)(long)x) sw->ckpt_steps = (long)x;
+            int bad = v->kind != CL_Y_SCALAR || *end || end == v->text || !(x > 0) || !isfinite(x);
+            /* below 2^53 a whole double converts to a long exactly; beyond it (1e19) the conversion is undefined */
+            if (!strcmp(ck->keys[i], "every_steps") && !bad && x <= 9007199254740992.0 && x == floor(x)) sw->ckpt_steps = (long)x;
             else if (!strcmp(ck->keys[i], "every_seconds") && !bad) sw->ckpt_seconds = x;
             else if (strcmp(ck->keys[i], "every_steps") && strcmp(ck->keys[i], "every_seconds")) {
                 rc = fail(&L, path, ck->key_line[i], ck->key_column[i], "unknown key '%s' in checkpoint (expected every_steps, every_seconds)", ck->keys[i]);
                 goto out;
-            } else { rc = fail(&L, path, v->line, v->column, "checkpoint.%s must be a positive %s", ck->keys[i], strcmp(ck->keys[i], "every_steps") ? "number of seconds" : "whole number"); goto out; }
+            } else { rc = fail(&L, path, v->line, v->column, "checkpoint.%s must be a positive %s", ck->keys[i], strcmp(ck->keys[i], "every_steps") ? "finite number of seconds" : "whole number up to 2^53"); goto out; }
         }
     }
     const cl_ynode *cases = cl_ymap_get(root, "cases");
@@ -319,9 +385,11 @@ int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
         rc = expand_case(&L, &top, NULL);
     }
 out:
+    if (rc) { cl_ydoc_error_context(&L.doc, err); cl_ydoc_error_context(&L.base, err); }
     free_case(&top);
     for (size_t i = 0; i < L.nowned; i++) cl_ynode_free(L.owned[i]);
     free(L.owned);
+    free(L.slots);
     cl_ydoc_free(&L.base);
     cl_ydoc_free(&L.doc);
     if (rc) cl_sweep_free(sw);

@@ -24,6 +24,12 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Limits: a range axis holds at most CL_SWEEP_MAX_AXIS values; a sweep
+ * (all its cases, before duplicates are dropped) at most CL_SWEEP_MAX_JOBS
+ * jobs; both are refused with the line and column of the offending axis. */
+#define CL_SWEEP_MAX_AXIS 1000000
+#define CL_SWEEP_MAX_JOBS 100000
+
 typedef struct {
     char key[65];
     char *params;    /* canonical JSON {"path": value, ...}, paths sorted */

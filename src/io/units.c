@@ -84,6 +84,8 @@ int cl_parse_quantity(const char *text, cl_dim want, double *out, char *why, siz
             snprintf(why, whylen, "'%s' is not %s (expected a unit such as '%s')", text, DIMS[want].name, DIMS[want].example);
             return -1;
         }
+    /* the number was finite; its value in internal units must be too (1e300 GPa is not) */
+    if (!isfinite(v * scale)) { snprintf(why, whylen, "'%s' is too large (beyond the range of a double in %s)", text, DIMS[want].unit[0] ? DIMS[want].unit : "internal units"); return -1; }
     *out = v * scale;
     return 0;
 }

@@ -9,6 +9,7 @@ typedef struct {
     yaml_parser_t p;
     const char *file;
     cl_error *err;
+    int depth;             /* lists and maps open around the node being built */
 } builder;
 
 static cl_ynode *node_new(cl_ykind kind, const char *file, const yaml_mark_t *m)
@@ -93,8 +94,12 @@ static int build(builder *b, yaml_event_t *ev, cl_ynode **out)
         if ((is_map ? ev->data.mapping_start.anchor : ev->data.sequence_start.anchor))
             return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
                               "YAML anchors are not supported (write the value out)");
+        if (b->depth >= CL_YAML_MAX_DEPTH)
+            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
+                              "lists and maps nested deeper than %d levels", CL_YAML_MAX_DEPTH);
         cl_ynode *n = node_new(is_map ? CL_Y_MAP : CL_Y_SEQ, b->file, &ev->start_mark);
         if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
+        b->depth++;
         for (;;) {
             yaml_event_t e;
             if (!yaml_parser_parse(&b->p, &e)) { node_free(n); return parse_error(b); }
@@ -128,6 +133,7 @@ static int build(builder *b, yaml_event_t *ev, cl_ynode **out)
             if (rc == 0 && node_append(n, key, kl, kc, child) != 0) { node_free(child); rc = cl_fail(b->err, CL_ENOMEM, "out of memory"); }
             if (rc) { if (rc != CL_ENOMEM || key) free(key); node_free(n); return rc; }
         }
+        b->depth--;
         *out = n;
         return 0;
     }
@@ -168,13 +174,15 @@ int cl_ydoc_load_string(cl_ydoc *doc, const char *text, const char *name, cl_err
 {
     memset(doc, 0, sizeof *doc);
     doc->file = strdup(name);
-    if (!doc->file) return cl_fail(err, CL_ENOMEM, "out of memory");
+    doc->len = strlen(text);
+    doc->text = strdup(text);
+    if (!doc->file || !doc->text) { cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
     builder b = {.file = doc->file, .err = err};
     if (!yaml_parser_initialize(&b.p)) { cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
-    yaml_parser_set_input_string(&b.p, (const unsigned char *)text, strlen(text));
+    yaml_parser_set_input_string(&b.p, (const unsigned char *)text, doc->len);
     int rc = load(&b, &doc->root);
     yaml_parser_delete(&b.p);
-    if (rc) cl_ydoc_free(doc);
+    if (rc) { cl_ydoc_error_context(doc, err); cl_ydoc_free(doc); }
     return rc;
 }
 
@@ -183,22 +191,60 @@ int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err)
     memset(doc, 0, sizeof *doc);
     FILE *f = fopen(path, "rb");
     if (!f) return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+    /* read once, to the end (a pipe cannot be read twice), within the limit */
+    size_t cap = 4096, len = 0;
+    char *text = malloc(cap);
+    while (text) {
+        if (len + 1 == cap) {
+            if (cap > CL_YAML_MAX_BYTES) break;
+            char *t = realloc(text, 2 * cap);
+            if (!t) { free(text); text = NULL; break; }
+            text = t;
+            cap *= 2;
+        }
+        size_t got = fread(text + len, 1, cap - 1 - len, f);
+        len += got;
+        if (got == 0) break;
+    }
+    int rerr = ferror(f);
+    fclose(f);
+    if (!text) return cl_fail(err, CL_ENOMEM, "out of memory");
+    if (rerr) { free(text); return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot read: %s", strerror(errno)); }
+    if (len > CL_YAML_MAX_BYTES) { free(text); return cl_fail_at(err, CL_EINPUT, path, 0, 0, "larger than %u bytes", CL_YAML_MAX_BYTES); }
+    text[len] = 0;
     doc->file = strdup(path);
-    if (!doc->file) { fclose(f); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!doc->file) { free(text); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    doc->text = text;
+    doc->len = len;
     builder b = {.file = doc->file, .err = err};
-    if (!yaml_parser_initialize(&b.p)) { fclose(f); cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
-    yaml_parser_set_input_file(&b.p, f);
+    if (!yaml_parser_initialize(&b.p)) { cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    yaml_parser_set_input_string(&b.p, (const unsigned char *)text, len);
     int rc = load(&b, &doc->root);
     yaml_parser_delete(&b.p);
-    fclose(f);
-    if (rc) cl_ydoc_free(doc);
+    if (rc) { cl_ydoc_error_context(doc, err); cl_ydoc_free(doc); }
     return rc;
+}
+
+void cl_ydoc_error_context(const cl_ydoc *doc, cl_error *err)
+{
+    if (!err || !doc || !doc->text || !doc->file || err->line <= 0 || err->context[0] || strcmp(err->file, doc->file) != 0) return;
+    const char *p = doc->text, *end = doc->text + doc->len;
+    for (int n = 1; n < err->line && p < end; n++) {
+        const char *nl = memchr(p, '\n', (size_t)(end - p));
+        if (!nl) return;
+        p = nl + 1;
+    }
+    size_t l = strcspn(p, "\r\n");
+    if (l >= sizeof err->context) l = sizeof err->context - 1;
+    memcpy(err->context, p, l);
+    err->context[l] = 0;
 }
 
 void cl_ydoc_free(cl_ydoc *doc)
 {
     node_free(doc->root);
     free(doc->file);
+    free(doc->text);
     for (size_t k = 0; k < doc->nset; k++) free(doc->set_names[k]);
     free(doc->set_names);
     memset(doc, 0, sizeof *doc);

@@ -22,8 +22,15 @@ typedef struct cl_ynode {
     struct cl_ynode **items; /* seq items or map values */
 } cl_ynode;
 
+/* Limits on what the reader accepts: the size of one file and the depth
+ * of nested lists and maps (the tree is built recursively). */
+#define CL_YAML_MAX_BYTES (16u << 20)
+#define CL_YAML_MAX_DEPTH 64
+
 typedef struct cl_ydoc {
     char *file;
+    char *text;            /* the text read, kept for error context */
+    size_t len;
     cl_ynode *root;        /* NULL for an empty document */
     char **set_names;      /* "--set key.path": where overridden values came from */
     size_t nset;
@@ -32,6 +39,10 @@ typedef struct cl_ydoc {
 int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err);
 int cl_ydoc_load_string(cl_ydoc *doc, const char *text, const char *name, cl_error *err);
 void cl_ydoc_free(cl_ydoc *doc);
+/* Copies into err->context the text of the line err points at, when it is
+ * a line of doc (the message printer shows it without reading the file
+ * again: the input may be a pipe). */
+void cl_ydoc_error_context(const cl_ydoc *doc, cl_error *err);
 
 /* The value under key in a map, or NULL. */
 cl_ynode *cl_ymap_get(const cl_ynode *map, const char *key);
