@@ -31,3 +31,4 @@ test('resume', bash, args : [files('cli/resume.sh'), colony, meson.project_sourc
 test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_source_root()], suite : 'cli')
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
+test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)

@@ -124,7 +124,7 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
         /* the span in unsigned arithmetic: b0 - a0 overflows a signed long long */
         unsigned long long span = (unsigned long long)b0 - (unsigned long long)a0;
         if (span >= CL_SWEEP_MAX_AXIS)
-            return fail(L, to->file, to->line, to->column, "a range of %llu values is too long (at most %d)", span + 1ULL, CL_SWEEP_MAX_AXIS);
+            return fail(L, to->file, to->line, to->column, "a range from %lld to %lld is too long (at most %d values)", a0, b0, CL_SWEEP_MAX_AXIS);
         a->n = (size_t)span + 1;
         a->values = malloc(a->n * sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
