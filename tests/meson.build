@@ -32,3 +32,16 @@ test('readme', bash, args : [files('cli/readme.sh'), colony, meson.project_sourc
 test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+
+# Fuzz harnesses (tests/fuzz/fuzz_*.c): each replays its regression inputs
+# (every input that ever crashed it) through replay.c's main(), in any build;
+# with -Dfuzz=true (clang) each is also a libFuzzer program, run by tools/fuzz.
+foreach h : ['scene', 'sweep', 'set', 'units', 'result']
+  src = 'fuzz/fuzz_' + h + '.c'
+  test('fuzz_regress_' + h, executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc),
+       args : [meson.current_source_dir() / 'fuzz/regress' / h], suite : 'fuzz', workdir : meson.project_source_root(), timeout : 300)
+  if get_option('fuzz')
+    executable('fuzz_' + h, src, dependencies : runner_dep, include_directories : inc,
+               c_args : '-fsanitize=fuzzer', link_args : '-fsanitize=fuzzer')
+  endif
+endforeach

@@ -321,14 +321,14 @@ static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
     return rc;
 }
 
-int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
+static int load(cl_sweep *sw, const char *path, const char *text, cl_error *err)
 {
     memset(sw, 0, sizeof *sw);
     snprintf(sw->file, sizeof sw->file, "%s", path);
     sw->ckpt_steps = 0; /* by default by wall time only: the cost stays a fixed fraction of any job */
     sw->ckpt_seconds = 60.0;
     loader L = {.sw = sw, .err = err};
-    int rc = cl_ydoc_load_file(&L.doc, path, err);
+    int rc = text ? cl_ydoc_load_string(&L.doc, text, path, err) : cl_ydoc_load_file(&L.doc, path, err);
     if (rc) return rc;
     const cl_ynode *root = L.doc.root;
     case_spec top = {0};
@@ -395,6 +395,10 @@ out:
     if (rc) cl_sweep_free(sw);
     return rc;
 }
+
+int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err) { return load(sw, path, NULL, err); }
+
+int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err) { return load(sw, name, text, err); }
 
 void cl_sweep_free(cl_sweep *sw)
 {

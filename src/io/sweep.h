@@ -48,5 +48,8 @@ typedef struct {
 } cl_sweep;
 
 int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err);
+/* The same from text in memory named `name` (a relative scene path is
+ * taken from the directory of name). */
+int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err);
 void cl_sweep_free(cl_sweep *sw);
 #endif
