@@ -45,3 +45,4 @@ foreach h : ['scene', 'sweep', 'set', 'units', 'result']
                c_args : '-fsanitize=fuzzer', link_args : '-fsanitize=fuzzer')
   endif
 endforeach
+test('checksum', bash, args : [files('cli/checksum.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)

@@ -62,6 +62,32 @@ static int attr_num(hid_t loc, const char *name, hid_t type, const void *v, hsiz
 
 static hid_t group(hid_t loc, const char *name) { return H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT); }
 
+/* Every dataset carries HDF5's Fletcher32 checksum per chunk, so a reader
+ * gets an error instead of corrupted values. Fixed-size datasets are
+ * chunked for it (one chunk of up to 2^20 elements along the first axis);
+ * an empty one has nothing to check and stays contiguous. */
+static hid_t checked_dcpl(int rank, const hsize_t *dims)
+{
+    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+    hsize_t chunk[3], rest = 1;
+    for (int k = 1; k < rank; k++) rest *= dims[k];
+    if (pl < 0 || rest == 0 || dims[0] == 0) return pl;
+    chunk[0] = dims[0] * rest > ((hsize_t)1 << 20) ? (((hsize_t)1 << 20) / rest > 0 ? ((hsize_t)1 << 20) / rest : 1) : dims[0];
+    for (int k = 1; k < rank; k++) chunk[k] = dims[k];
+    if (H5Pset_chunk(pl, rank, chunk) < 0 || H5Pset_fletcher32(pl) < 0) { H5Pclose(pl); return -1; }
+    return pl;
+}
+
+static hid_t checked_create(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims)
+{
+    hid_t sp = H5Screate_simple(rank, dims, NULL);
+    hid_t pl = checked_dcpl(rank, dims);
+    hid_t d = sp < 0 || pl < 0 ? -1 : H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    if (pl >= 0) H5Pclose(pl);
+    if (sp >= 0) H5Sclose(sp);
+    return d;
+}
+
 /* An extensible dataset of rank 1..3 with chunking and a fill value. */
 static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *chunk, const void *fill)
 {
@@ -70,6 +96,7 @@ static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const
     hid_t sp = H5Screate_simple(rank, dims, maxd);
     hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(pl, rank, chunk);
+    H5Pset_fletcher32(pl);
     if (fill) H5Pset_fill_value(pl, type, fill);
     hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     H5Pclose(pl);
@@ -131,11 +158,9 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
         H5Tclose(t);
         if (sc->channel.on) {
             double edges[3] = {2.0 * sc->channel.outlet, sc->channel.period, 0.0};
-            hid_t es = H5Screate_simple(1, &n3, NULL);
-            hid_t e = H5Dcreate2(box, "edges", H5T_NATIVE_DOUBLE, es, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            hid_t e = checked_create(box, "edges", H5T_NATIVE_DOUBLE, 1, &n3);
             bad |= e < 0 || H5Dwrite(e, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges) < 0;
             if (e >= 0) H5Dclose(e);
-            H5Sclose(es);
         }
     }
     H5Gclose(box);
@@ -264,11 +289,9 @@ void cl_result_series_data(const cl_result *r, const double **t, const double **
 
 static int write_1d(hid_t loc, const char *name, hid_t type, hsize_t n, const void *data)
 {
-    hid_t sp = H5Screate_simple(1, &n, NULL);
-    hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t d = checked_create(loc, name, type, 1, &n);
     int rc = d < 0 || (n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
     if (d >= 0) H5Dclose(d);
-    H5Sclose(sp);
     return rc;
 }
 
@@ -456,11 +479,9 @@ int cl_file_sha256(const char *path, char hex[65], cl_error *err)
 static int put_array(hid_t g, const char *name, hid_t type, size_t n, int width, const void *data)
 {
     hsize_t dims[2] = {(hsize_t)n, (hsize_t)width};
-    hid_t sp = H5Screate_simple(width > 1 ? 2 : 1, dims, NULL);
-    hid_t d = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t d = checked_create(g, name, type, width > 1 ? 2 : 1, dims);
     int rc = d < 0 || (n > 0 && data && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
     if (d >= 0) H5Dclose(d);
-    H5Sclose(sp);
     return rc;
 }
 

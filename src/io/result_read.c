@@ -74,13 +74,17 @@ int cl_rtable_read(const char *file, const char *group, cl_rtable *t, cl_error *
         if (d < 0) { rc = cl_h5_fail(err, file, "open a column"); break; }
         hid_t sp = H5Dget_space(d);
         hsize_t n = 0;
-        H5Sget_simple_extent_dims(sp, &n, NULL);
-        H5Sclose(sp);
+        int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+        if (rank == 1) H5Sget_simple_extent_dims(sp, &n, NULL);
+        if (sp >= 0) H5Sclose(sp);
+        if (rank != 1) { H5Dclose(d); rc = cl_fail_at(err, CL_EINPUT, file, 0, 0, "%s/%s is not a column (rank %d)", group, tok, rank); break; }
         double *v = malloc((n ? n : 1) * sizeof *v);
         if (!v || (n && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)) {
             free(v);
             H5Dclose(d);
-            rc = cl_h5_fail(err, file, "read a column");
+            char what[200];
+            snprintf(what, sizeof what, "read column %s/%s (its checksum is checked: the data may be corrupted)", group, tok);
+            rc = cl_h5_fail(err, file, what);
             break;
         }
         int c = t->ncols++;
