@@ -1,4 +1,5 @@
 #include "db.h"
+#include "fault.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -86,6 +87,7 @@ int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *
     int exists = stat(path, &stt) == 0;
     if (!exists && !create)
         return cl_fail_at(err, CL_EINPUT, path, 0, 0, "no such database (submit a sweep first: colony submit SWEEP.yaml, or give --db)");
+    cl_fault_sqlite_install(); /* tests only: inert unless COLONY_FAULT_IO is set */
     int flags = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     int rc = sqlite3_open_v2(path, &db->h, flags, NULL);
     if (rc != SQLITE_OK) { int r = cl_db_fail(db, rc, "open the database", err); cl_db_close(db); return r; }

@@ -1,4 +1,5 @@
 #include "fsutil.h"
+#include "fault.h"
 #include <errno.h>
 #include <fcntl.h>
 #include <libgen.h>
@@ -8,6 +9,14 @@
 #include <sys/stat.h>
 #include <signal.h>
 #include <unistd.h>
+
+/* tests only: an injected failure reads as EIO */
+static int injected(const char *what)
+{
+    if (!cl_fault_io(what)) return 0;
+    errno = EIO;
+    return 1;
+}
 
 static int fsync_path(const char *path, int dir)
 {
@@ -20,8 +29,8 @@ static int fsync_path(const char *path, int dir)
 
 int cl_publish_file(const char *tmp, const char *final_path, cl_error *err)
 {
-    if (fsync_path(tmp, 0) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot fsync: %s", strerror(errno));
-    if (rename(tmp, final_path) != 0) return cl_fail_at(err, CL_EIO, final_path, 0, 0, "cannot rename into place: %s", strerror(errno));
+    if (injected("fsync") || fsync_path(tmp, 0) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot fsync: %s", strerror(errno));
+    if (injected("rename") || rename(tmp, final_path) != 0) return cl_fail_at(err, CL_EIO, final_path, 0, 0, "cannot rename into place: %s", strerror(errno));
     char *copy = strdup(final_path);
     if (copy) {
         fsync_path(dirname(copy), 1);
@@ -54,6 +63,7 @@ int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err)
     lseek(in, 0, SEEK_SET);
     char buf[1 << 16];
     int rc = 0;
+    if (injected("copy write")) { close(in); close(out); return cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot write: %s", strerror(errno)); }
     for (;;) {
         if (fault && done >= size / 2) {
             if (fault == 1) { fsync(out); raise(SIGKILL); } /* leave the half-written file on disk */

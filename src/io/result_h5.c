@@ -1,4 +1,5 @@
 #include "result_h5.h"
+#include "fault.h"
 #include "fsutil.h"
 #include "../core/sha256.h"
 #include <errno.h>
@@ -242,7 +243,7 @@ int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
     if (!ids || !par) { free(ids); free(par); return cl_fail(err, CL_ENOMEM, "out of memory"); }
     for (size_t i = 0; i < n; i++) { ids[i] = (long long)c->id[i]; par[i] = (long long)c->parent[i]; }
     const void *src[NELEM] = {c->x, c->u, c->l, c->g, ids, par, c->birth, c->v, sim->virial};
-    int bad = 0;
+    int bad = cl_fault_io("h5 frame write");
     for (int e = 0; e < r->nelem && !bad; e++)
         bad |= write_rows(r->value[e], ELEM[e].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, f, r->nmax, n, ELEM[e].dim, src[e]);
     free(ids);
@@ -297,6 +298,7 @@ static int write_1d(hid_t loc, const char *name, hid_t type, hsize_t n, const vo
 
 static int write_series(cl_result *r)
 {
+    if (cl_fault_io("h5 series write")) return -1;
     hid_t obs = group(r->file, "observables");
     if (obs < 0) return -1;
     const char *names[4] = {"cells", "coverage", "area", "removed"};
@@ -343,6 +345,7 @@ static hid_t group_path_open(hid_t file, const char *path)
 
 int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err)
 {
+    if (cl_fault_io("h5 table write")) return cl_h5_fail(err, r->tmp, "write a table");
     hid_t g = group_path_open(r->file, group_path);
     if (g < 0) return cl_h5_fail(err, r->tmp, "create a table group");
     int bad = 0;
@@ -404,7 +407,11 @@ int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, dou
         cl_result_abort(r);
         return rc;
     }
-    H5Fflush(r->file, H5F_SCOPE_GLOBAL);
+    if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) {
+        int rc = cl_h5_fail(err, r->tmp, "flush the result file");
+        cl_result_abort(r);
+        return rc;
+    }
     release(r);
     int rc = cl_publish_file(r->tmp, r->path, err);
     if (rc) unlink(r->tmp);
@@ -540,7 +547,7 @@ static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
 
 int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault, char sha256[65], cl_error *err)
 {
-    H5Fflush(r->file, H5F_SCOPE_GLOBAL);
+    if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) return cl_h5_fail(err, r->tmp, "flush the working result file");
     close_handles(r);
     char tmp[1200], prev[1200];
     snprintf(tmp, sizeof tmp, "%s.tmp", ckpt_path);
@@ -548,7 +555,7 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
     int rc = cl_copy_file(r->tmp, tmp, fault, err);
     if (!rc) {
         hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
-        if (f < 0 || write_state(f, r, st) != 0) rc = cl_h5_fail(err, tmp, "write the checkpoint state");
+        if (f < 0 || cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0) rc = cl_h5_fail(err, tmp, "write the checkpoint state");
         if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the checkpoint");
         if (rc) unlink(tmp);
     }
