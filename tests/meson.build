@@ -47,3 +47,4 @@ foreach h : ['scene', 'sweep', 'set', 'units', 'result']
 endforeach
 test('checksum', bash, args : [files('cli/checksum.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
 test('faults', bash, args : [files('cli/faults.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 900)
+test('kill', bash, args : [files('cli/kill.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# SIGKILL at random points: `colony run -j 2` on a small sweep is killed
+# (the whole process group, workers too) at KILLS random moments (default
+# 25; seeded by SEED, default 1, so a failure can be replayed), resumed each
+# time, then run to the end. Every job is done exactly once, and every
+# digest equals that of an uninterrupted run. tools/soak runs it with more.
+# usage: kill.sh COLONY ROOT [KILLS] [SEED]
+set -u
+colony=$1 root=$2 kills=${3:-25} seed=${4:-1}
+. "$(dirname "$0")/lib.sh"
+export COLONY_LEASE_S=1
+q() { "$colony" query --db "$1" --format csv "$2" | tail -n +2; }
+printf 'sweep: k\nscene: %s/jobs/scenes/demo.yaml\nset: {stop.coverage: 0.15, output.frame_every: 2 h, analysis.coverages: [0.1, 0.15]}\ncheckpoint: {every_steps: 20000, every_seconds: 0.2}\naxes: {seed: {from: 1, to: 6}}\n' "$root" >"$tmp/k.yaml"
+mkdir -p "$tmp/ref" "$tmp/kill"
+"$colony" submit "$tmp/k.yaml" --db "$tmp/ref/c.db" >/dev/null && "$colony" run --db "$tmp/ref/c.db" -j 2 --quiet || { echo "reference run failed"; exit 1; }
+q "$tmp/ref/c.db" "SELECT key, digest FROM jobs ORDER BY key" >"$tmp/ref.txt"
+check '[ "$(grep -c ",[0-9a-f]\{64\}$" "$tmp/ref.txt")" = 6 ]' "reference: 6 digests"
+db=$tmp/kill/c.db
+"$colony" submit "$tmp/k.yaml" --db "$db" >/dev/null || exit 1
+RANDOM=$seed
+hit=0
+for i in $(seq 1 "$kills"); do
+  setsid "$colony" run --db "$db" -j 2 --quiet 2>/dev/null & pid=$!
+  # a moment from 0.05 s to 1.5 s into the run
+  sleep "$(printf '0.%03d' $((50 + RANDOM % 950)))"; [ $((RANDOM % 3)) -eq 0 ] && sleep 0.5
+  if kill -0 $pid 2>/dev/null; then kill -KILL -- -$pid 2>/dev/null; hit=$((hit + 1)); fi
+  wait $pid 2>/dev/null
+  sleep 1.1 # the killed workers' leases expire
+done
+for i in 1 2 3; do "$colony" run --db "$db" -j 2 --quiet 2>/dev/null && break; sleep 1.1; done
+q "$db" "SELECT key, digest FROM jobs ORDER BY key" >"$tmp/got.txt"
+check 'cmp -s "$tmp/ref.txt" "$tmp/got.txt"' "digests after $kills kills equal the uninterrupted run's: $(diff "$tmp/ref.txt" "$tmp/got.txt" | head -5)"
+check '[ "$(q "$db" "SELECT count(*) FROM jobs WHERE status = '"'"'done'"'"'")" = 6 ]' "every job done"
+check '[ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'done'"'"'")" = 6 ]' "every job done once"
+check '[ "$(sqlite3 "$db" "PRAGMA integrity_check")" = ok ]' "integrity_check ok"
+attempts=$(q "$db" "SELECT sum(attempts) FROM jobs")
+check '[ "$hit" -ge $((kills * 2 / 3)) ]' "most kills hit a running colony run ($hit of $kills)"
+echo "kill: $kills kills (seed $seed), $hit while running, $attempts attempts for 6 jobs, all digests equal"
+exit $fail
