@@ -40,3 +40,20 @@ test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_
 test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 # Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start
 test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)
+test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+
+# Fuzz harnesses (tests/fuzz/fuzz_*.c): each replays its regression inputs
+# (every input that ever crashed it) through replay.c's main(), in any build;
+# with -Dfuzz=true (clang) each is also a libFuzzer program, run by tools/fuzz.
+foreach h : ['scene', 'sweep', 'set', 'units', 'result']
+  src = 'fuzz/fuzz_' + h + '.c'
+  test('fuzz_regress_' + h, executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc),
+       args : [meson.current_source_dir() / 'fuzz/regress' / h], suite : 'fuzz', workdir : meson.project_source_root(), timeout : 300)
+  if get_option('fuzz')
+    executable('fuzz_' + h, src, dependencies : runner_dep, include_directories : inc,
+               c_args : '-fsanitize=fuzzer', link_args : '-fsanitize=fuzzer')
+  endif
+endforeach
+test('checksum', bash, args : [files('cli/checksum.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
+test('faults', bash, args : [files('cli/faults.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 900)
+test('kill', bash, args : [files('cli/kill.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)

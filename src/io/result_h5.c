@@ -1,4 +1,5 @@
 #include "result_h5.h"
+#include "fault.h"
 #include "fsutil.h"
 #include "../core/sha256.h"
 #include <errno.h>
@@ -62,6 +63,32 @@ static int attr_num(hid_t loc, const char *name, hid_t type, const void *v, hsiz
 
 static hid_t group(hid_t loc, const char *name) { return H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT); }
 
+/* Every dataset carries HDF5's Fletcher32 checksum per chunk, so a reader
+ * gets an error instead of corrupted values. Fixed-size datasets are
+ * chunked for it (one chunk of up to 2^20 elements along the first axis);
+ * an empty one has nothing to check and stays contiguous. */
+static hid_t checked_dcpl(int rank, const hsize_t *dims)
+{
+    hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+    hsize_t chunk[3], rest = 1;
+    for (int k = 1; k < rank; k++) rest *= dims[k];
+    if (pl < 0 || rest == 0 || dims[0] == 0) return pl;
+    chunk[0] = dims[0] * rest > ((hsize_t)1 << 20) ? (((hsize_t)1 << 20) / rest > 0 ? ((hsize_t)1 << 20) / rest : 1) : dims[0];
+    for (int k = 1; k < rank; k++) chunk[k] = dims[k];
+    if (H5Pset_chunk(pl, rank, chunk) < 0 || H5Pset_fletcher32(pl) < 0) { H5Pclose(pl); return -1; }
+    return pl;
+}
+
+static hid_t checked_create(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *dims)
+{
+    hid_t sp = H5Screate_simple(rank, dims, NULL);
+    hid_t pl = checked_dcpl(rank, dims);
+    hid_t d = sp < 0 || pl < 0 ? -1 : H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+    if (pl >= 0) H5Pclose(pl);
+    if (sp >= 0) H5Sclose(sp);
+    return d;
+}
+
 /* An extensible dataset of rank 1..3 with chunking and a fill value. */
 static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *chunk, const void *fill)
 {
@@ -70,6 +97,7 @@ static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const
     hid_t sp = H5Screate_simple(rank, dims, maxd);
     hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(pl, rank, chunk);
+    H5Pset_fletcher32(pl);
     if (fill) H5Pset_fill_value(pl, type, fill);
     hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
     H5Pclose(pl);
@@ -131,11 +159,9 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
         H5Tclose(t);
         if (sc->channel.on) {
             double edges[3] = {2.0 * sc->channel.outlet, sc->channel.period, 0.0};
-            hid_t es = H5Screate_simple(1, &n3, NULL);
-            hid_t e = H5Dcreate2(box, "edges", H5T_NATIVE_DOUBLE, es, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            hid_t e = checked_create(box, "edges", H5T_NATIVE_DOUBLE, 1, &n3);
             bad |= e < 0 || H5Dwrite(e, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges) < 0;
             if (e >= 0) H5Dclose(e);
-            H5Sclose(es);
         }
     }
     H5Gclose(box);
@@ -217,7 +243,7 @@ int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
     if (!ids || !par) { free(ids); free(par); return cl_fail(err, CL_ENOMEM, "out of memory"); }
     for (size_t i = 0; i < n; i++) { ids[i] = (long long)c->id[i]; par[i] = (long long)c->parent[i]; }
     const void *src[NELEM] = {c->x, c->u, c->l, c->g, ids, par, c->birth, c->v, sim->virial};
-    int bad = 0;
+    int bad = cl_fault_io("h5 frame write");
     for (int e = 0; e < r->nelem && !bad; e++)
         bad |= write_rows(r->value[e], ELEM[e].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, f, r->nmax, n, ELEM[e].dim, src[e]);
     free(ids);
@@ -264,16 +290,15 @@ void cl_result_series_data(const cl_result *r, const double **t, const double **
 
 static int write_1d(hid_t loc, const char *name, hid_t type, hsize_t n, const void *data)
 {
-    hid_t sp = H5Screate_simple(1, &n, NULL);
-    hid_t d = H5Dcreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t d = checked_create(loc, name, type, 1, &n);
     int rc = d < 0 || (n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
     if (d >= 0) H5Dclose(d);
-    H5Sclose(sp);
     return rc;
 }
 
 static int write_series(cl_result *r)
 {
+    if (cl_fault_io("h5 series write")) return -1;
     hid_t obs = group(r->file, "observables");
     if (obs < 0) return -1;
     const char *names[4] = {"cells", "coverage", "area", "removed"};
@@ -320,6 +345,7 @@ static hid_t group_path_open(hid_t file, const char *path)
 
 int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err)
 {
+    if (cl_fault_io("h5 table write")) return cl_h5_fail(err, r->tmp, "write a table");
     hid_t g = group_path_open(r->file, group_path);
     if (g < 0) return cl_h5_fail(err, r->tmp, "create a table group");
     int bad = 0;
@@ -381,7 +407,11 @@ int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, dou
         cl_result_abort(r);
         return rc;
     }
-    H5Fflush(r->file, H5F_SCOPE_GLOBAL);
+    if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) {
+        int rc = cl_h5_fail(err, r->tmp, "flush the result file");
+        cl_result_abort(r);
+        return rc;
+    }
     release(r);
     int rc = cl_publish_file(r->tmp, r->path, err);
     if (rc) unlink(r->tmp);
@@ -456,11 +486,9 @@ int cl_file_sha256(const char *path, char hex[65], cl_error *err)
 static int put_array(hid_t g, const char *name, hid_t type, size_t n, int width, const void *data)
 {
     hsize_t dims[2] = {(hsize_t)n, (hsize_t)width};
-    hid_t sp = H5Screate_simple(width > 1 ? 2 : 1, dims, NULL);
-    hid_t d = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t d = checked_create(g, name, type, width > 1 ? 2 : 1, dims);
     int rc = d < 0 || (n > 0 && data && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
     if (d >= 0) H5Dclose(d);
-    H5Sclose(sp);
     return rc;
 }
 
@@ -521,7 +549,7 @@ static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
 
 int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault, char sha256[65], cl_error *err)
 {
-    H5Fflush(r->file, H5F_SCOPE_GLOBAL);
+    if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) return cl_h5_fail(err, r->tmp, "flush the working result file");
     close_handles(r);
     char tmp[1200], prev[1200];
     snprintf(tmp, sizeof tmp, "%s.tmp", ckpt_path);
@@ -529,7 +557,7 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
     int rc = cl_copy_file(r->tmp, tmp, fault, err);
     if (!rc) {
         hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
-        if (f < 0 || write_state(f, r, st) != 0) rc = cl_h5_fail(err, tmp, "write the checkpoint state");
+        if (f < 0 || cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0) rc = cl_h5_fail(err, tmp, "write the checkpoint state");
         if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the checkpoint");
         if (rc) unlink(tmp);
     }

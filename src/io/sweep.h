@@ -25,6 +25,12 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Limits: a range axis holds at most CL_SWEEP_MAX_AXIS values; a sweep
+ * (all its cases, before duplicates are dropped) at most CL_SWEEP_MAX_JOBS
+ * jobs; both are refused with the line and column of the offending axis. */
+#define CL_SWEEP_MAX_AXIS 1000000
+#define CL_SWEEP_MAX_JOBS 100000
+
 typedef struct {
     char key[65];
     char *params;    /* canonical JSON {"path": value, ...}, paths sorted */
@@ -44,5 +50,8 @@ typedef struct {
 } cl_sweep;
 
 int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err);
+/* The same from text in memory named `name` (a relative scene path is
+ * taken from the directory of name). */
+int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err);
 void cl_sweep_free(cl_sweep *sw);
 #endif
