@@ -14,6 +14,8 @@ m_dep = cc.find_library('m', required : true)
 yaml_dep = dependency('yaml-0.1')
 hdf5_dep = dependency('hdf5', language : 'c')
 sqlite_dep = dependency('sqlite3')
+# threads within one job (core/threads.h); without OpenMP every job runs on one thread
+omp_dep = dependency('openmp', required : false)
 
 # schemas/db.sql compiled in as a string, so the program and the file cannot drift
 embed = executable('embed', 'tools/embed/embed.c', native : true)
@@ -28,8 +30,9 @@ core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
   'src/core/scene.c', 'src/core/sim.c', 'src/core/integrator.c', 'src/core/initial.c',
-  dependencies : m_dep)
-core_dep = declare_dependency(link_with : core_lib, dependencies : m_dep, include_directories : inc)
+  'src/core/threads.c',
+  dependencies : [m_dep, omp_dep])
+core_dep = declare_dependency(link_with : core_lib, dependencies : [m_dep, omp_dep], include_directories : inc)
 
 effects_lib = static_library('colony_effects',
   'src/effects/registry.c', 'src/effects/confine_plane.c', 'src/effects/confine_sphere.c',

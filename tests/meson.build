@@ -10,6 +10,10 @@ foreach t : with_io
        suite : 'unit', timeout : 900)
 endforeach
 
+# threads within one simulation; passive waits: the test runs more threads than this machine may have free cores
+test('test_threads', executable('test_threads', 'unit/test_threads.c', dependencies : runner_dep, include_directories : inc),
+     suite : 'unit', timeout : 600, env : ['OMP_WAIT_POLICY=passive'])
+
 # Physics on real colonies: slower, so they run in the release build only
 foreach t : ['test_sphere_colony', 'test_integrators']
   test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),

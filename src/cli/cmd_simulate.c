@@ -1,6 +1,7 @@
 #include "commands.h"
 #include "../io/scene_yaml.h"
 #include "../runner/run_scene.h"
+#include "../core/threads.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,7 +9,7 @@
 
 static void help(void)
 {
-    printf("usage: colony simulate SCENE.yaml [--set key.path=value ...] [--out DIR] [--quiet]\n\n"
+    printf("usage: colony simulate SCENE.yaml [--set key.path=value ...] [--out DIR] [--threads N] [--quiet]\n\n"
            "Runs one scene to its stop condition without any database and writes DIR/result.h5\n"
            "(H5MD 1.1: particle frames, time series, and the final-state digest). Shows progress\n"
            "on a terminal. Prints one summary line ending in digest=<SHA-256 of the final state>.\n\n"
@@ -17,6 +18,8 @@ static void help(void)
            "                        the value is YAML, e.g. --set 'effects.noise.amplitude=500 pN'\n"
            "  --out DIR             where to write result.h5 (default: out/<scene name>)\n"
            "  --no-output           run without writing a result file\n"
+           "  --threads N           threads for this run (default: $COLONY_THREADS, else 1);\n"
+           "                        results do not depend on it\n"
            "  --quiet               no progress line\n\n"
            "example:\n"
            "  colony simulate jobs/scenes/sphere.yaml --set seed=7 --set stop.coverage=0.5 --out out/sphere7\n");
@@ -26,7 +29,8 @@ int cmd_simulate(int argc, char **argv)
 {
     const char *scene_path = NULL, *out = NULL;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, quiet = 0, no_output = 0;
+    int nsets = 0, quiet = 0, no_output = 0, threads = 1;
+    const char *threads_arg = NULL;
     if (!sets) return 1;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { help(); free(sets); return 0; }
@@ -35,6 +39,7 @@ int cmd_simulate(int argc, char **argv)
         else if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
         else if (!strcmp(argv[i], "--quiet")) quiet = 1;
         else if (!strcmp(argv[i], "--no-output")) no_output = 1;
+        else if (!strcmp(argv[i], "--threads") && i + 1 < argc) threads_arg = argv[++i];
         else if (argv[i][0] == '-' || scene_path) {
             fprintf(stderr, "colony simulate: unexpected argument '%s' (see colony simulate --help)\n", argv[i]);
             free(sets);
@@ -45,6 +50,12 @@ int cmd_simulate(int argc, char **argv)
     cl_scene sc;
     cl_error err;
     cl_error_clear(&err);
+    if (threads_arg ? cl_threads_parse(threads_arg, "colony simulate: --threads", &threads, &err) : cl_threads_default(&threads, &err)) {
+        cli_report(&err);
+        free(sets);
+        return 2;
+    }
+    cl_threads_use(threads);
     int rc = cl_scene_load(&sc, scene_path, sets, nsets, &err);
     free(sets);
     if (rc) { cli_report(&err); return 1; }

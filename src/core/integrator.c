@@ -39,6 +39,7 @@
  * Random draws are keyed by s->draw, the attempt: both Heun stages see the
  * same noise force (the Stratonovich-Heun form for additive noise), and a
  * repeated adaptive step draws afresh. */
+#include "threads.h"
 #include "sim.h"
 #include "vec3.h"
 #include <math.h>
@@ -50,6 +51,8 @@ static void velocities(cl_sim *s)
 {
     cl_cells *c = &s->c;
     const double inv_drag = 1.0 / s->drag;
+    const int nt = cl_threads_for(c->n);
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (size_t i = 0; i < c->n; i++) {
         double l = c->l[i];
         double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
@@ -64,6 +67,8 @@ static void euler_move(cl_sim *s, double dt)
 {
     cl_cells *c = &s->c;
     velocities(s);
+    const int nt = cl_threads_for(c->n);
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (size_t i = 0; i < c->n; i++) {
         double *x = c->x + 3 * i, *u = c->u + 3 * i;
         const double *v = c->v + 3 * i, *w = c->w + 3 * i;

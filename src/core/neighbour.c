@@ -1,3 +1,4 @@
+#include "threads.h"
 #include "neighbour.h"
 #include "segment.h"
 #include "vec3.h"
@@ -201,6 +202,9 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
 int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
 {
     double lim2 = 0.25 * nl->skin * nl->skin;
+    int stale = 0;
+    const int nt = cl_threads_for(c->n);
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1) reduction(| : stale)
     for (size_t i = 0; i < c->n; i++) {
         const double *x = c->x + 3 * i, *u = c->u + 3 * i, *tp = nl->tip0 + 6 * i;
         double h = 0.5 * c->l[i], a[3], b[3];
@@ -208,9 +212,9 @@ int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
             a[d] = x[d] + h * u[d] - tp[d];
             b[d] = x[d] - h * u[d] - tp[3 + d];
         }
-        if (cl_norm2(a) > lim2 || cl_norm2(b) > lim2) return 1;
+        stale |= cl_norm2(a) > lim2 || cl_norm2(b) > lim2;
     }
-    return 0;
+    return stale;
 }
 
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h)

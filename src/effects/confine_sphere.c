@@ -2,6 +2,7 @@
  * Forces are projected onto the tangent plane and torques onto the normal
  * before the move; afterwards centres go back to |x| = R and axes into the
  * tangent plane (which also places newborn daughters on the surface). */
+#include "../core/threads.h"
 #include "effects.h"
 #include "../core/surface.h"
 #include "../core/vec3.h"
@@ -18,6 +19,8 @@ static void sphere_constrain(void *ctx, cl_sim *s)
 {
     (void)ctx;
     cl_cells *c = &s->c;
+    const int nt = cl_threads_for(c->n);
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (size_t i = 0; i < c->n; i++) {
         double *x = c->x + 3 * i, *f = c->f + 3 * i, *t = c->t + 3 * i;
         double n[3] = {x[0], x[1], x[2]};
@@ -32,6 +35,8 @@ static void sphere_project_all(void *ctx, cl_sim *s)
 {
     double R = *(const double *)ctx;
     cl_cells *c = &s->c;
+    const int nt = cl_threads_for(c->n);
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (size_t i = 0; i < c->n; i++) cl_sphere_project(c->x + 3 * i, c->u + 3 * i, R);
 }
 

@@ -20,6 +20,7 @@
  * the inner loop carries no flag for either. */
 #include "effects.h"
 #include "../core/hertz.h"
+#include "../core/threads.h"
 #include "../core/vec3.h"
 #include <stdlib.h>
 #include <string.h>
@@ -30,34 +31,28 @@
 typedef struct {
     double stiffness, period;
     int sphere;
-    int64_t *acc;   /* per cell: F (3), torque (3), then W (9) with the virial */
+    int64_t *acc;   /* per thread, per cell: F (3), torque (3), the rate when watching, then W (9) with the virial */
     size_t cap;
+    cl_contact_watch *watch; /* per thread */
+    size_t nwatch;
 } contact_ctx;
 
 /* to fixed point; the caller has checked the magnitude */
 static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
 
-static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial, const int watching)
+/* The pairs m in [lo, hi) into one thread's accumulators. Returns 1 on a
+ * force too large for the fixed-point sums. */
+static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc, cl_contact_watch *wp,
+                                const int periodic, const int virial, const int watching, const int linearise)
 {
-    cl_cells *c = &s->c;
+    const cl_cells *c = &s->c;
     const cl_nlist *nl = &s->nl;
     const double d0 = s->d0, Y = k->stiffness, drag = s->drag;
-    cl_contact_watch watch = s->watch;
     const double zhat[3] = {0.0, 0.0, 1.0};
-    /* per cell: F, torque, then the rate when watching, then W with the virial */
     const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
-    if (watching && !s->rate) { s->failed_alloc = 1; return; }
-    const int linearise = s->jac_on; /* the implicit step asks for each contact's linearisation */
-    if (c->n * width > k->cap) {
-        size_t cap = c->n * width + c->n * width / 2 + 64;
-        int64_t *acc = realloc(k->acc, cap * sizeof *acc);
-        if (!acc) { s->failed_alloc = 1; return; }
-        k->acc = acc;
-        k->cap = cap;
-    }
-    memset(k->acc, 0, c->n * width * sizeof *k->acc);
+    cl_contact_watch watch = *wp;
     int overflow = 0;
-    for (size_t m = 0; m < nl->npairs; m++) {
+    for (size_t m = lo; m < hi; m++) {
         uint32_t i = nl->pair_i[m], j = nl->pair_j[m];
         if (i & CL_NL_DEAD) continue;
         if (c->id[i] > c->id[j]) { uint32_t t = i; i = j; j = t; }
@@ -80,7 +75,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         if (!(bound < FX_LIMIT)) { overflow = 1; continue; }
         cl_cross(ri, ct.f, ti);
         cl_cross(rj, ct.f, tj);
-        int64_t *ai = k->acc + width * i, *aj = k->acc + width * j;
+        int64_t *ai = acc + width * i, *aj = acc + width * j;
         if (watching) {
             double li = c->l[i], lj = c->l[j], f2 = fm * fm, li3 = li * li * li, lj3 = lj * lj * lj;
             double num = 1.5 * fm * ((li * li * f2 + 12.0 * cl_norm2(ti)) * lj3 + (lj * lj * f2 + 12.0 * cl_norm2(tj)) * li3);
@@ -109,8 +104,77 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
                     aj[vo + 3 * a + b] -= fx(rj[a] * ct.f[b]);
                 }
     }
-    for (size_t i = 0; i < c->n; i++) {
-        const int64_t *a = k->acc + width * i;
+    *wp = watch;
+    return overflow;
+}
+
+/* Threads (core/threads.h) each take a contiguous share of the pairs into
+ * their own accumulators, which are then added per cell: integer sums, so
+ * the forces do not depend on the thread count. Each thread's watch keeps
+ * its share's first maximum, and merging them in thread order keeps the
+ * first maximum over all pairs, as one thread would. The implicit step's
+ * linearisation is recorded on one thread. */
+static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial, const int watching)
+{
+    cl_cells *c = &s->c;
+    const size_t n = c->n, npairs = s->nl.npairs;
+    const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
+    if (watching && !s->rate) { s->failed_alloc = 1; return; }
+    const int linearise = s->jac_on;
+    int nt = linearise ? 1 : cl_threads_for(n);
+    if ((size_t)nt > k->nwatch) {
+        cl_contact_watch *w = realloc(k->watch, (size_t)nt * sizeof *w);
+        if (!w) { s->failed_alloc = 1; return; }
+        k->watch = w;
+        k->nwatch = (size_t)nt;
+    }
+    const size_t slice = n * width;
+    if ((size_t)nt * slice > k->cap) {
+        size_t cap = (size_t)nt * (slice + slice / 2 + 64);
+        free(k->acc);
+        k->acc = malloc(cap * sizeof *k->acc);
+        if (!k->acc) { k->cap = 0; s->failed_alloc = 1; return; }
+        k->cap = cap;
+    }
+    int64_t *acc = k->acc;
+    int overflow = 0;
+    if (nt == 1) {
+        memset(acc, 0, slice * sizeof *acc);
+        k->watch[0] = s->watch;
+        overflow = contact_pairs(k, s, 0, npairs, acc, &k->watch[0], periodic, virial, watching, linearise);
+    } else {
+#pragma omp parallel num_threads(nt) reduction(| : overflow)
+        {
+            int t = cl_thread_id(), nthr = cl_thread_count();
+            int64_t *mine = acc + (size_t)t * slice;
+            memset(mine, 0, slice * sizeof *mine);
+            k->watch[t] = s->watch;
+#pragma omp barrier
+            size_t lo = npairs * (size_t)t / (size_t)nthr, hi = npairs * (size_t)(t + 1) / (size_t)nthr;
+            overflow |= contact_pairs(k, s, lo, hi, mine, &k->watch[t], periodic, virial, watching, 0);
+#pragma omp barrier
+#pragma omp for schedule(static)
+            for (size_t i = 0; i < n; i++) {
+                int64_t *a = acc + width * i;
+                for (int u = 1; u < nthr; u++) {
+                    const int64_t *b = acc + (size_t)u * slice + width * i;
+                    for (size_t q = 0; q < width; q++) a[q] += b[q];
+                }
+            }
+#pragma omp single
+            nt = nthr;
+        }
+    }
+    cl_contact_watch watch = k->watch[0];
+    for (int t = 1; t < nt; t++) {
+        const cl_contact_watch *w = &k->watch[t];
+        if (w->pair_rate > watch.pair_rate) { watch.pair_rate = w->pair_rate; watch.pair_overlap = w->pair_overlap; watch.pair_i = w->pair_i; watch.pair_j = w->pair_j; }
+        if (w->overlap > watch.overlap) { watch.overlap = w->overlap; watch.overlap_i = w->overlap_i; watch.overlap_j = w->overlap_j; }
+    }
+    int nc = cl_threads_for(n);
+#pragma omp parallel for num_threads(nc) schedule(static) if (nc > 1)
+    for (size_t i = 0; i < n; i++) {
+        const int64_t *a = acc + width * i;
         for (int d = 0; d < 3; d++) {
             c->f[3 * i + d] += (double)a[d] / FX_SCALE;
             c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
@@ -135,6 +199,7 @@ static void contact_fini(void *ctx)
 {
     contact_ctx *k = ctx;
     free(k->acc);
+    free(k->watch);
     free(k);
 }
 

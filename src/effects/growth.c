@@ -1,4 +1,5 @@
 /* growth: dl/dt = g, each cell at its own rate (drawn at birth). */
+#include "../core/threads.h"
 #include "effects.h"
 
 static void grow(void *ctx, cl_sim *s)
@@ -6,6 +7,8 @@ static void grow(void *ctx, cl_sim *s)
     (void)ctx;
     cl_cells *c = &s->c;
     double dt = s->dt;
+    const int nt = cl_threads_for(c->n);
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (size_t i = 0; i < c->n; i++) c->l[i] += dt * c->g[i];
 }
 

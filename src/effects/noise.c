@@ -11,6 +11,7 @@
  * (seed, cell id, draw): the attempt, which is the step at a fixed dt (both
  * stages of a Heun step see the same force); the white form's variance
  * follows the step the integrator is taking. */
+#include "../core/threads.h"
 #include "effects.h"
 #include "../core/fastmath.h"
 #include "../core/rng.h"
@@ -26,6 +27,8 @@ static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const
         k->sigma = k->amplitude * sqrt(k->reference_dt / (6.0 * s->dt));
         k->sigma_dt = s->dt;
     }
+    const int nt = cl_threads_for(c->n);
+#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
     for (size_t i = 0; i < c->n; i++) {
         cl_rng4 r = cl_philox(k->seed, c->id[i], s->draw, CL_RNG_NOISE);
         double a, b;

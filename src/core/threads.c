@@ -1,0 +1,53 @@
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
+#include "threads.h"
+#include <errno.h>
+#include <sched.h>
+#include <stdlib.h>
+#include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+static int in_use = 1;
+size_t cl_threads_min_cells = CL_THREADS_MIN_CELLS;
+
+int cl_threads_parse(const char *text, const char *what, int *n, cl_error *err)
+{
+    char *end;
+    errno = 0;
+    long v = text ? strtol(text, &end, 10) : 0;
+    if (!text || end == text || *end || errno || v < 1 || v > CL_THREADS_MAX)
+        return cl_fail(err, CL_EINPUT, "%s: '%s' is not a thread count: expected a whole number from 1 to %d", what, text ? text : "",
+                       CL_THREADS_MAX);
+    *n = (int)v;
+    return 0;
+}
+
+int cl_threads_default(int *n, cl_error *err)
+{
+    const char *e = getenv("COLONY_THREADS");
+    if (!e || !*e) { *n = 1; return 0; }
+    return cl_threads_parse(e, "environment variable COLONY_THREADS", n, err);
+}
+
+void cl_threads_use(int n)
+{
+    if (n < 1) n = 1;
+    in_use = n;
+#ifdef _OPENMP
+    omp_set_dynamic(0);
+    omp_set_num_threads(n);
+#endif
+}
+
+int cl_threads_in_use(void) { return in_use; }
+
+int cl_threads_cores(void)
+{
+#ifdef CPU_COUNT
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+#endif
+    long k = sysconf(_SC_NPROCESSORS_ONLN);
+    return k > 0 ? (int)k : 1;
+}
