@@ -1,4 +1,5 @@
 #include "commands.h"
+#include "../core/threads.h"
 #include "../io/db.h"
 #include "../runner/worker.h"
 #include <errno.h>
@@ -35,20 +36,45 @@ static int worker(const cl_worker_opts *o)
     return n.interrupted > 0 ? 3 : 0;
 }
 
+/* Threads per job so that workers x threads fits the cores this process may use. */
+static int choose_threads(int nproc, const char *arg)
+{
+    cl_error err;
+    int cores = cl_threads_cores(), fit = cores / nproc > 1 ? cores / nproc : 1, t = fit;
+    const char *env = getenv("COLONY_THREADS");
+    if (arg) {
+        if (cl_threads_parse(arg, "colony run: --threads", &t, &err)) { cli_report(&err); return -1; }
+        if (t > 1 && t * nproc > cores) {
+            fprintf(stderr, "colony run: -j %d x --threads %d = %d threads exceeds the %d cores available; use --threads %d or fewer\n", nproc, t,
+                    nproc * t, cores, fit);
+            return -1;
+        }
+    } else if (env && *env) {
+        if (cl_threads_default(&t, &err)) { cli_report(&err); return -1; }
+        if (t > fit) t = fit;
+    }
+    cl_threads_use(t);
+    return 0;
+}
+
 int cmd_run(int argc, char **argv)
 {
     cl_worker_opts o = {.lease_s = 60};
     const char *dbflag = NULL, *ls = getenv("COLONY_LEASE_S");
     if (ls && atof(ls) > 0) o.lease_s = atof(ls);
     int nproc = 1;
+    const char *threads_arg = NULL;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony run [-j N] [--sweep NAME] [--limit K] [--retry-failed] [--db FILE] [--quiet]\n\n"
+            printf("usage: colony run [-j N] [--threads T] [--sweep NAME] [--limit K] [--retry-failed] [--db FILE] [--quiet]\n\n"
                    "Starts N worker processes that claim jobs (pending, interrupted, or running with an expired lease),\n"
                    "run them with periodic checkpoints (the sweep's checkpoint cadence), and record results and\n"
                    "summaries; exits when no work is left. SIGINT/SIGTERM: the running jobs checkpoint and are marked\n"
                    "interrupted; a later `colony run` resumes them. A killed worker's jobs are taken over when their\n"
-                   "lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n\n"
+                   "lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n"
+                   "Each job runs on T threads (results do not depend on T): --threads T, else $COLONY_THREADS, else\n"
+                   "the cores this process may use divided by N; N x T never exceeds those cores ($COLONY_THREADS is\n"
+                   "lowered to fit; an explicit --threads that does not fit is refused).\n\n"
                    "example:\n  colony run -j 2 --sweep demo\n");
             return 0;
         } else if (!strcmp(argv[i], "-j") && i + 1 < argc) nproc = atoi(argv[++i]);
@@ -58,9 +84,11 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(argv[i], "--retry-failed")) o.retry_failed = 1;
         else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
         else if (!strcmp(argv[i], "--quiet")) o.quiet = 1;
+        else if (!strcmp(argv[i], "--threads") && i + 1 < argc) threads_arg = argv[++i];
         else { fprintf(stderr, "colony run: unexpected argument '%s' (see colony run --help)\n", argv[i]); return 2; }
     }
     if (nproc < 1 || nproc > 256) { fprintf(stderr, "colony run: -j takes 1 to 256\n"); return 2; }
+    if (choose_threads(nproc, threads_arg) != 0) return 2;
     o.db_path = cl_db_default_path(dbflag);
     /* fail early and clearly on a bad database */
     cl_db db;

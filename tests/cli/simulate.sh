@@ -45,4 +45,12 @@ check 'grep -qF -- "--set stop.coverage:1:1: coverage must be a plain number" "$
 check '[ ! -e "$tmp/bad" ]' "bad --set writes nothing"
 "$colony" simulate "$scenes/sphere.yaml" --set surface.radus=3um --out "$tmp/bad" --quiet 2>"$tmp/err"
 check 'grep -qF "did you mean '"'"'radius'"'"'" "$tmp/err"' "unknown --set key suggests: $(cat "$tmp/err")"
+
+# threads are an execution choice: same digest; bad counts are refused, naming their source
+line4=$(sim --no-output --threads 3)
+check '[ "$(sed -n "s/.*digest=\([0-9a-f]*\)$/\1/p" <<<"$line4")" = "$d1" ]' "--threads 3 gives the same digest: $line4"
+"$colony" simulate "$scenes/sphere.yaml" --threads 0 --no-output --quiet 2>"$tmp/err"; rc=$?
+check '[ $rc -eq 2 ] && grep -qF -- "--threads: '"'"'0'"'"' is not a thread count" "$tmp/err"' "--threads 0 refused: $(cat "$tmp/err")"
+COLONY_THREADS=many "$colony" simulate "$scenes/sphere.yaml" --no-output --quiet 2>"$tmp/err"; rc=$?
+check '[ $rc -eq 2 ] && grep -qF "COLONY_THREADS" "$tmp/err"' "bad COLONY_THREADS refused: $(cat "$tmp/err")"
 exit $fail
