@@ -41,7 +41,7 @@ static inline int cl_hertz_pair_inline(const double xi[3], const double ui[3], d
                                        double d0, double stiffness, const double n_surf[3], cl_contact *out)
 {
     cl_closest cp;
-    if (!cl_segment_within(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, d0, &cp)) return 0;
+    if (!cl_segment_within_inline(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, d0, &cp)) return 0;
     double h = d0 - cp.r;
     if (!(h > 0.0)) return 0;
     double pi[3], pj[3], N[3];

@@ -52,15 +52,14 @@ static void velocities(cl_sim *s)
     cl_cells *c = &s->c;
     const double inv_drag = 1.0 / s->drag;
     const int nt = cl_threads_for(c->n);
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (size_t i = 0; i < c->n; i++) {
+    CL_FOR_CELLS(i, c->n, {
         double l = c->l[i];
         double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
         for (int d = 0; d < 3; d++) {
             c->v[3 * i + d] = mob * c->f[3 * i + d];
             c->w[3 * i + d] = rmob * c->t[3 * i + d];
         }
-    }
+    });
 }
 
 static void euler_move(cl_sim *s, double dt)
@@ -68,8 +67,7 @@ static void euler_move(cl_sim *s, double dt)
     cl_cells *c = &s->c;
     velocities(s);
     const int nt = cl_threads_for(c->n);
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (size_t i = 0; i < c->n; i++) {
+    CL_FOR_CELLS(i, c->n, {
         double *x = c->x + 3 * i, *u = c->u + 3 * i;
         const double *v = c->v + 3 * i, *w = c->w + 3 * i;
         for (int d = 0; d < 3; d++) x[d] += dt * v[d];
@@ -77,7 +75,7 @@ static void euler_move(cl_sim *s, double dt)
         cl_cross(w, u, du);
         cl_axpy(u, dt, du, u);
         cl_scale(1.0 / cl_norm(u), u);
-    }
+    });
 }
 
 static int reserve_scratch(cl_sim *s)

@@ -199,21 +199,29 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
     return 0;
 }
 
+static inline int tip_moved(const cl_nlist *nl, const cl_cells *c, size_t i, double lim2)
+{
+    const double *x = c->x + 3 * i, *u = c->u + 3 * i, *tp = nl->tip0 + 6 * i;
+    double h = 0.5 * c->l[i], a[3], b[3];
+    for (int d = 0; d < 3; d++) {
+        a[d] = x[d] + h * u[d] - tp[d];
+        b[d] = x[d] - h * u[d] - tp[3 + d];
+    }
+    return cl_norm2(a) > lim2 || cl_norm2(b) > lim2;
+}
+
 int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
 {
     double lim2 = 0.25 * nl->skin * nl->skin;
-    int stale = 0;
     const int nt = cl_threads_for(c->n);
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1) reduction(| : stale)
-    for (size_t i = 0; i < c->n; i++) {
-        const double *x = c->x + 3 * i, *u = c->u + 3 * i, *tp = nl->tip0 + 6 * i;
-        double h = 0.5 * c->l[i], a[3], b[3];
-        for (int d = 0; d < 3; d++) {
-            a[d] = x[d] + h * u[d] - tp[d];
-            b[d] = x[d] - h * u[d] - tp[3 + d];
-        }
-        stale |= cl_norm2(a) > lim2 || cl_norm2(b) > lim2;
+    if (nt == 1) {
+        for (size_t i = 0; i < c->n; i++)
+            if (tip_moved(nl, c, i, lim2)) return 1;
+        return 0;
     }
+    int stale = 0;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(| : stale)
+    for (size_t i = 0; i < c->n; i++) stale |= tip_moved(nl, c, i, lim2);
     return stale;
 }
 

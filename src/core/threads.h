@@ -33,6 +33,18 @@ static inline int cl_thread_count(void) { return omp_get_num_threads(); }
 static inline int cl_thread_id(void) { return 0; }
 static inline int cl_thread_count(void) { return 1; }
 #endif
+/* for (size_t i = 0; i < n; i++) body, split in contiguous shares between
+ * nt threads when nt > 1, else a plain loop (no outlined function, so one
+ * thread keeps the compiler's full view of the loop). */
+#define CL_FOR_CELLS(i, n, ...)                                                     \
+    do {                                                                            \
+        if (nt > 1) {                                                               \
+            _Pragma("omp parallel for num_threads(nt) schedule(static)")            \
+            for (size_t i = 0; i < (n); i++) __VA_ARGS__                            \
+        } else {                                                                    \
+            for (size_t i = 0; i < (n); i++) __VA_ARGS__                            \
+        }                                                                           \
+    } while (0)
 /* The threads for a loop over n cells (1 below cl_threads_min_cells). */
 static inline int cl_threads_for(size_t n) { return n >= cl_threads_min_cells ? cl_threads_in_use() : 1; }
 #endif

@@ -20,15 +20,14 @@ static void sphere_constrain(void *ctx, cl_sim *s)
     (void)ctx;
     cl_cells *c = &s->c;
     const int nt = cl_threads_for(c->n);
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (size_t i = 0; i < c->n; i++) {
+    CL_FOR_CELLS(i, c->n, {
         double *x = c->x + 3 * i, *f = c->f + 3 * i, *t = c->t + 3 * i;
         double n[3] = {x[0], x[1], x[2]};
         cl_scale(1.0 / cl_norm(n), n);
         cl_axpy(f, -cl_dot(f, n), n, f);
         double tn = cl_dot(t, n);
         t[0] = tn * n[0]; t[1] = tn * n[1]; t[2] = tn * n[2];
-    }
+    });
 }
 
 static void sphere_project_all(void *ctx, cl_sim *s)
@@ -36,8 +35,7 @@ static void sphere_project_all(void *ctx, cl_sim *s)
     double R = *(const double *)ctx;
     cl_cells *c = &s->c;
     const int nt = cl_threads_for(c->n);
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (size_t i = 0; i < c->n; i++) cl_sphere_project(c->x + 3 * i, c->u + 3 * i, R);
+    CL_FOR_CELLS(i, c->n, cl_sphere_project(c->x + 3 * i, c->u + 3 * i, R););
 }
 
 const cl_effect_ops cl_effect_sphere = {

@@ -8,8 +8,7 @@ static void grow(void *ctx, cl_sim *s)
     cl_cells *c = &s->c;
     double dt = s->dt;
     const int nt = cl_threads_for(c->n);
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (size_t i = 0; i < c->n; i++) c->l[i] += dt * c->g[i];
+    CL_FOR_CELLS(i, c->n, c->l[i] += dt * c->g[i];);
 }
 
 const cl_effect_ops cl_effect_growth = {

@@ -28,8 +28,7 @@ static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const
         k->sigma_dt = s->dt;
     }
     const int nt = cl_threads_for(c->n);
-#pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
-    for (size_t i = 0; i < c->n; i++) {
+    CL_FOR_CELLS(i, c->n, {
         cl_rng4 r = cl_philox(k->seed, c->id[i], s->draw, CL_RNG_NOISE);
         double a, b;
         if (white) {
@@ -52,7 +51,7 @@ static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const
         cl_cross(n, u, p);
         double *f = c->f + 3 * i;
         for (int d = 0; d < 3; d++) f[d] += a * u[d] + b * p[d];
-    }
+    });
 }
 
 static void noise_plane_step(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 0, 0); }
