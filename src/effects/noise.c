@@ -11,6 +11,7 @@
  * (seed, cell id, draw): the attempt, which is the step at a fixed dt (both
  * stages of a Heun step see the same force); the white form's variance
  * follows the step the integrator is taking. */
+#include "../core/threads.h"
 #include "effects.h"
 #include "../core/fastmath.h"
 #include "../core/rng.h"
@@ -26,7 +27,8 @@ static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const
         k->sigma = k->amplitude * sqrt(k->reference_dt / (6.0 * s->dt));
         k->sigma_dt = s->dt;
     }
-    for (size_t i = 0; i < c->n; i++) {
+    const int nt = cl_threads_for(c->n);
+    CL_FOR_CELLS(i, c->n, {
         cl_rng4 r = cl_philox(k->seed, c->id[i], s->draw, CL_RNG_NOISE);
         double a, b;
         if (white) {
@@ -49,7 +51,7 @@ static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const
         cl_cross(n, u, p);
         double *f = c->f + 3 * i;
         for (int d = 0; d < 3; d++) f[d] += a * u[d] + b * p[d];
-    }
+    });
 }
 
 static void noise_plane_step(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 0, 0); }
