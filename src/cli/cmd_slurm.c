@@ -2,6 +2,7 @@
  * (src/runner/slurm.h says how the work is split between the submit host and
  * the array tasks). */
 #include "commands.h"
+#include "../core/threads.h"
 #include "../io/db.h"
 #include "../io/fsutil.h"
 #include "../io/jobs.h"
@@ -441,6 +442,10 @@ static int slurm_task(int argc, char **argv)
         } else { fprintf(stderr, "colony slurm task: unexpected argument '%s'\n", argv[i]); return 2; }
     }
     if (!list || index < 0) { fprintf(stderr, "colony slurm task: needs --list FILE and --index I (a whole number)\n"); return 2; }
+    int threads = 1; /* the batch script exports COLONY_THREADS from the task's --cpus-per-task */
+    cl_error terr;
+    if (cl_threads_default(&threads, &terr)) { cli_report(&terr); return 2; }
+    cl_threads_use(threads);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
