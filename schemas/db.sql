@@ -1,7 +1,8 @@
--- colony's job database (SQLite). Version 3 (version 1 lacked the summaries'
--- guard columns, version 2 the jobs' Slurm columns; src/io/db.c migrates them).
+-- colony's job database (SQLite). Version 4 (version 1 lacked the summaries'
+-- guard columns, version 2 the jobs' Slurm columns, version 3 had slice_stats
+-- with a rowid; src/io/db.c migrates them).
 -- This file is compiled into the program (src/io/db.c applies it to a new
--- database and records PRAGMA user_version = 3); a database of a newer
+-- database and records PRAGMA user_version = 4); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
 
@@ -87,7 +88,7 @@ CREATE TABLE slice_stats (              -- per job, frame, slice and observable:
     n           REAL NOT NULL,          -- cells in the slice
     value       REAL NOT NULL,
     PRIMARY KEY (job, frame, slice, observable)
-);
+) WITHOUT ROWID;                        -- one B-tree: the rows live in their primary key's
 
 CREATE TABLE ensembles (                -- colony aggregate: over the seeds of a group
     sweep       TEXT NOT NULL,

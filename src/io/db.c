@@ -77,6 +77,14 @@ static const char *const MIGRATIONS[] = {
     /* 2 -> 3: running on Slurm (src/io/jobs.c): the array task a job was given, and the checksum of the
        outcome file last imported from its run directory (so an outcome is imported once) */
     "ALTER TABLE jobs ADD COLUMN slurm_job TEXT; ALTER TABLE jobs ADD COLUMN outcome_sha256 TEXT",
+    /* 3 -> 4: slice_stats becomes a WITHOUT ROWID table: its rows live in the B-tree of their primary key
+       (one B-tree to write instead of a rowid table plus its index; same columns, key and queries) */
+    "ALTER TABLE slice_stats RENAME TO slice_stats_v3; "
+    "CREATE TABLE slice_stats (job INTEGER NOT NULL REFERENCES jobs(id), frame INTEGER NOT NULL, target REAL NOT NULL, "
+    "slice INTEGER NOT NULL, coord REAL NOT NULL, observable TEXT NOT NULL, n REAL NOT NULL, value REAL NOT NULL, "
+    "PRIMARY KEY (job, frame, slice, observable)) WITHOUT ROWID; "
+    "INSERT INTO slice_stats SELECT job, frame, target, slice, coord, observable, n, value FROM slice_stats_v3 ORDER BY job, frame, slice, observable; "
+    "DROP TABLE slice_stats_v3",
 };
 
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)

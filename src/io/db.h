@@ -10,7 +10,7 @@
 #include <sqlite3.h>
 #include <stdint.h>
 
-#define CL_DB_VERSION 3
+#define CL_DB_VERSION 4
 
 typedef struct cl_db {
     sqlite3 *h;

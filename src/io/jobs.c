@@ -143,33 +143,58 @@ int cl_jobs_set_slurm(cl_db *db, const int64_t *ids, const char *const *slurm_jo
     return rc;
 }
 
-/* one prepared statement, bound and stepped to completion */
-static int run1(cl_db *db, sqlite3_stmt *st, const char *what, cl_error *err)
-{
-    int r = sqlite3_step(st);
-    return r == SQLITE_DONE ? 0 : cl_db_fail(db, r, what, err);
-}
-
 static void bind_num(sqlite3_stmt *st, int k, double v, int valid)
 {
     if (valid) sqlite3_bind_double(st, k, v); else sqlite3_bind_null(st, k);
 }
 
-int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err)
+/* the statements of an import, prepared once and reused for every outcome of a collect */
+typedef struct {
+    sqlite3_stmt *up, *sum, *del, *ins, *ev;
+} import_stmts;
+
+static void import_finalize(import_stmts *s)
 {
-    int rc = cl_db_begin(db, err);
-    if (rc) return rc;
-    sqlite3_stmt *st = NULL;
-    char now[32];
-    cl_db_now(now);
-    /* the job is ours and not done (an outcome is never imported into a done job) */
+    sqlite3_stmt **v[] = {&s->up, &s->sum, &s->del, &s->ins, &s->ev};
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) { sqlite3_finalize(*v[k]); *v[k] = NULL; }
+}
+
+static int import_prepare(cl_db *db, import_stmts *s, cl_error *err)
+{
+    /* the job is ours, not done and without this outcome (an outcome is never imported into a done job, nor twice) */
     const char *up = "UPDATE jobs SET status = ?1, digest = CASE WHEN ?1 = 'done' THEN ?2 ELSE digest END, "
                      "result = CASE WHEN ?1 = 'done' THEN dir || '/result.h5' ELSE result END, error = ?3, "
                      "step = ?4, sim_time = ?5, coverage = ?6, cells = ?7, wall_s = ?8, outcome_sha256 = ?9, updated = ?10, "
                      "finished = CASE WHEN ?1 = 'done' THEN ?10 ELSE finished END, started = COALESCE(started, ?10), "
                      "attempts = attempts + 1, lease_owner = NULL, lease_expires = NULL "
-                     "WHERE id = ?11 AND key = ?12 AND status != 'done'";
-    if ((rc = sqlite3_prepare_v2(db->h, up, -1, &st, NULL)) != SQLITE_OK) { rc = cl_db_fail(db, rc, "import an outcome", err); goto out; }
+                     "WHERE id = ?11 AND key = ?12 AND status != 'done' AND outcome_sha256 IS NOT ?9";
+    const char *sum = "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka, cells, sim_time, steps, wall_s, "
+                      "stability, max_overlap, dt_min, dt_max, rejected) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+    const char *sql[] = {up, sum, "DELETE FROM slice_stats WHERE job = ?",
+                         "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                         "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'collected', ?)"};
+    sqlite3_stmt **v[] = {&s->up, &s->sum, &s->del, &s->ins, &s->ev};
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
+        int rc = sqlite3_prepare_v2(db->h, sql[k], -1, v[k], NULL);
+        if (rc != SQLITE_OK) { *v[k] = NULL; import_finalize(s); return cl_db_fail(db, rc, "import an outcome", err); }
+    }
+    return 0;
+}
+
+/* one prepared statement, bound and stepped to completion, then reset for its next use */
+static int step1(cl_db *db, sqlite3_stmt *st, const char *what, cl_error *err)
+{
+    int r = sqlite3_step(st);
+    sqlite3_reset(st);
+    return r == SQLITE_DONE ? 0 : cl_db_fail(db, r, what, err);
+}
+
+/* imports one outcome into job id, inside the caller's transaction */
+static int import_one(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *o, cl_error *err)
+{
+    char now[32];
+    cl_db_now(now);
+    sqlite3_stmt *st = s->up;
     sqlite3_bind_text(st, 1, o->status, -1, SQLITE_STATIC);
     if (o->digest[0]) sqlite3_bind_text(st, 2, o->digest, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 2);
     if (o->error[0]) sqlite3_bind_text(st, 3, o->error, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 3);
@@ -182,14 +207,11 @@ int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error 
     sqlite3_bind_text(st, 10, now, -1, SQLITE_STATIC);
     sqlite3_bind_int64(st, 11, id);
     sqlite3_bind_text(st, 12, o->key, -1, SQLITE_STATIC);
-    if ((rc = run1(db, st, "import an outcome", err)) != 0) goto out;
-    if (sqlite3_changes(db->h) != 1) { rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "job %.16s is done already or is not the outcome's job", o->key); goto out; }
-    sqlite3_finalize(st);
-    st = NULL;
+    int rc = step1(db, st, "import an outcome", err);
+    if (rc) return rc;
+    if (sqlite3_changes(db->h) != 1) return cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "job %.16s is done already, has this outcome already or is not the outcome's job", o->key);
     if (!strcmp(o->status, "done")) {
-        const char *ins = "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka, cells, sim_time, steps, wall_s, "
-                          "stability, max_overlap, dt_min, dt_max, rejected) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
-        if ((rc = sqlite3_prepare_v2(db->h, ins, -1, &st, NULL)) != SQLITE_OK) { rc = cl_db_fail(db, rc, "record a summary", err); goto out; }
+        st = s->sum;
         sqlite3_bind_int64(st, 1, id);
         double v[6] = {o->k_g, o->rho_rate, o->gamma, o->density_strain, o->k_g_paper, o->k_g_euler_lotka};
         for (int k = 0; k < 6; k++) bind_num(st, 2 + k, v[k], o->frames > 0);
@@ -202,40 +224,40 @@ int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error 
         sqlite3_bind_double(st, 14, o->dt_min);
         sqlite3_bind_double(st, 15, o->dt_max);
         sqlite3_bind_int64(st, 16, (sqlite3_int64)o->rejected);
-        if ((rc = run1(db, st, "record a summary", err)) != 0) goto out;
-        sqlite3_finalize(st);
-        if ((rc = sqlite3_prepare_v2(db->h, "DELETE FROM slice_stats WHERE job = ?", -1, &st, NULL)) != SQLITE_OK) { st = NULL; rc = cl_db_fail(db, rc, "record slice statistics", err); goto out; }
-        sqlite3_bind_int64(st, 1, id);
-        if ((rc = run1(db, st, "record slice statistics", err)) != 0) goto out;
-        sqlite3_finalize(st);
-        if ((rc = sqlite3_prepare_v2(db->h, "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, ?, ?, ?, ?, ?, ?, ?)", -1, &st, NULL)) != SQLITE_OK) {
-            st = NULL;
-            rc = cl_db_fail(db, rc, "record slice statistics", err);
-            goto out;
-        }
+        if ((rc = step1(db, st, "record a summary", err)) != 0) return rc;
+        sqlite3_bind_int64(s->del, 1, id);
+        if ((rc = step1(db, s->del, "record slice statistics", err)) != 0) return rc;
+        st = s->ins;
         for (size_t k = 0; k < o->nslices && !rc; k++) {
-            const cl_outcome_slice *s = &o->slices[k];
-            sqlite3_reset(st);
+            const cl_outcome_slice *sl = &o->slices[k];
             sqlite3_bind_int64(st, 1, id);
-            sqlite3_bind_int(st, 2, s->frame);
-            sqlite3_bind_double(st, 3, s->target);
-            sqlite3_bind_int64(st, 4, s->slice);
-            sqlite3_bind_double(st, 5, s->coord);
-            sqlite3_bind_text(st, 6, s->observable, -1, SQLITE_STATIC);
-            sqlite3_bind_double(st, 7, s->n);
-            sqlite3_bind_double(st, 8, s->value);
-            rc = run1(db, st, "record slice statistics", err);
+            sqlite3_bind_int(st, 2, sl->frame);
+            sqlite3_bind_double(st, 3, sl->target);
+            sqlite3_bind_int64(st, 4, sl->slice);
+            sqlite3_bind_double(st, 5, sl->coord);
+            sqlite3_bind_text(st, 6, sl->observable, -1, SQLITE_STATIC);
+            sqlite3_bind_double(st, 7, sl->n);
+            sqlite3_bind_double(st, 8, sl->value);
+            rc = step1(db, st, "record slice statistics", err);
         }
-        if (rc) goto out;
+        if (rc) return rc;
     }
-    {
-        char msg[1400];
-        snprintf(msg, sizeof msg, "outcome of Slurm task %s on %s imported: %s%s%s (%llu steps, digest %.16s, sha256 %.16s)", o->slurm_job, o->host, o->status,
-                 o->error[0] ? ": " : "", o->error, (unsigned long long)o->steps, o->digest[0] ? o->digest : "-", o->sha256);
-        rc = cl_db_event(db, id, "collected", msg, err);
-    }
-out:
-    if (st) sqlite3_finalize(st);
+    char msg[1400];
+    snprintf(msg, sizeof msg, "outcome of Slurm task %s on %s imported: %s%s%s (%llu steps, digest %.16s, sha256 %.16s)", o->slurm_job, o->host, o->status,
+             o->error[0] ? ": " : "", o->error, (unsigned long long)o->steps, o->digest[0] ? o->digest : "-", o->sha256);
+    sqlite3_bind_int64(s->ev, 1, id);
+    sqlite3_bind_text(s->ev, 2, now, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s->ev, 3, msg, -1, SQLITE_STATIC);
+    return step1(db, s->ev, "log an event", err);
+}
+
+int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err)
+{
+    import_stmts s = {0};
+    int rc = cl_db_begin(db, err);
+    if (rc) return rc;
+    if ((rc = import_prepare(db, &s, err)) == 0) rc = import_one(db, &s, id, o, err);
+    import_finalize(&s);
     if (!rc) rc = cl_db_commit(db, err);
     if (rc) cl_db_rollback(db);
     return rc;
@@ -263,6 +285,27 @@ static int job_by_prefix(cl_db *db, sqlite3_stmt *st, const char *prefix, cl_job
     text_col(st, 4, j->status, sizeof j->status);
     *found = 1;
     return j->dir ? 0 : cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+}
+
+/* ends collect's open transaction: committed (the outcomes imported and their markers
+   removed) unless an error other than a failed import stopped it, then rolled back */
+static void commit_batch(cl_db *db, int *in_tx, size_t *batch, char (*markers)[2200], size_t *nmarkers, cl_collect_counts *counts, int *rc, int fail,
+                         cl_error *err)
+{
+    int c = -1;
+    if (!*rc || fail) {
+        cl_error ce;
+        cl_error_clear(&ce);
+        c = cl_db_commit(db, *rc ? &ce : err);
+        if (c && !*rc) *rc = c;
+    }
+    if (c) cl_db_rollback(db);
+    else {
+        counts->imported += *batch;
+        for (size_t m = 0; m < *nmarkers; m++) unlink(markers[m]);
+    }
+    *in_tx = 0;
+    *batch = *nmarkers = 0;
 }
 
 int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts, cl_error *err)
@@ -305,6 +348,17 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
         sqlite3_finalize(st);
         closedir(d);
     }
+    /* Each file is read, checked and parsed in full before anything is written; the
+       imports then share one transaction per COLLECT_BATCH outcomes (and their prepared
+       statements), each inside a savepoint, so a failing import undoes only its own rows
+       and stops the collection with the outcomes before it kept. A marker is removed only
+       once its outcome's transaction is committed. */
+    enum { COLLECT_BATCH = 128 };
+    import_stmts s = {0};
+    int in_tx = 0, fail = 0;
+    size_t batch = 0, nmarkers = 0;
+    char (*markers)[2200] = inbox ? malloc(COLLECT_BATCH * sizeof *markers) : NULL;
+    if (inbox && !markers) rc = cl_fail(err, CL_ENOMEM, "out of memory collecting outcomes");
     for (size_t k = 0; k < l.n && !rc; k++) {
         cl_job_row *j = &l.v[k];
         char path[2200], marker[2200] = "";
@@ -332,12 +386,26 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
         } else if (!strcmp(o.sha256, j->slurm_job)) {
             counts->unchanged++;
             if (marker[0]) unlink(marker);
-        } else if ((rc = cl_jobs_import_outcome(db, j->id, &o, err)) == 0) {
-            counts->imported++;
-            if (marker[0]) unlink(marker);
+        } else {
+            if (!in_tx && (rc = cl_db_begin(db, err)) == 0) in_tx = 1;
+            if (!rc && !s.up) rc = import_prepare(db, &s, err);
+            if (!rc) rc = cl_db_exec(db, "SAVEPOINT outcome", err);
+            if (!rc) {
+                if ((rc = import_one(db, &s, j->id, &o, err)) != 0) {
+                    fail = 1; /* keep this error; the outcomes before it are still committed */
+                    sqlite3_exec(db->h, "ROLLBACK TO outcome; RELEASE outcome", NULL, NULL, NULL);
+                } else if ((rc = cl_db_exec(db, "RELEASE outcome", err)) == 0) {
+                    batch++;
+                    if (marker[0]) snprintf(markers[nmarkers++], sizeof markers[0], "%s", marker);
+                }
+            }
         }
         cl_outcome_free(&o);
+        if (in_tx && (batch == COLLECT_BATCH || rc)) commit_batch(db, &in_tx, &batch, markers, &nmarkers, counts, &rc, fail, err);
     }
+    if (in_tx) commit_batch(db, &in_tx, &batch, markers, &nmarkers, counts, &rc, fail, err);
+    import_finalize(&s);
+    free(markers);
     cl_job_list_free(&l);
     return rc;
 }

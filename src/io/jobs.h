@@ -11,7 +11,7 @@
 
 typedef struct {
     int64_t id;
-    char key[65], sweep[128], status[16], slurm_job[64];
+    char key[65], sweep[128], status[16], slurm_job[65];
     char *dir, *scene, *error;
     long ckpt_steps;
     double ckpt_seconds;
