@@ -2,6 +2,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <dirent.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -354,6 +357,12 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
        and stops the collection with the outcomes before it kept. A marker is removed only
        once its outcome's transaction is committed. */
     enum { COLLECT_BATCH = 128 };
+#ifdef __GLIBC__
+    /* each outcome's buffers are freed before the next is read: keep the heap instead of
+       handing it back to the kernel and faulting it in again (about a tenth of the CPU time) */
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
     import_stmts s = {0};
     int in_tx = 0, fail = 0;
     size_t batch = 0, nmarkers = 0;
