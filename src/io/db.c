@@ -81,6 +81,14 @@ static const char *const MIGRATIONS[] = {
     /* 3 -> 4: the three estimates of rho_dot/rho (rho_rate stays, the bulk one) */
     "ALTER TABLE summaries ADD COLUMN rho_rate_bulk REAL; ALTER TABLE summaries ADD COLUMN rho_rate_paper REAL; "
     "ALTER TABLE summaries ADD COLUMN rho_rate_flux REAL",
+    /* 4 -> 5: slice_stats becomes a WITHOUT ROWID table: its rows live in the B-tree of their primary key
+       (one B-tree to write instead of a rowid table plus its index; same columns, key and queries) */
+    "ALTER TABLE slice_stats RENAME TO slice_stats_v4; "
+    "CREATE TABLE slice_stats (job INTEGER NOT NULL REFERENCES jobs(id), frame INTEGER NOT NULL, target REAL NOT NULL, "
+    "slice INTEGER NOT NULL, coord REAL NOT NULL, observable TEXT NOT NULL, n REAL NOT NULL, value REAL NOT NULL, "
+    "PRIMARY KEY (job, frame, slice, observable)) WITHOUT ROWID; "
+    "INSERT INTO slice_stats SELECT job, frame, target, slice, coord, observable, n, value FROM slice_stats_v4 ORDER BY job, frame, slice, observable; "
+    "DROP TABLE slice_stats_v4",
 };
 
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)

@@ -84,12 +84,13 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
     char host[128], job[64];
     word(host, sizeof host, o->host);
     word(job, sizeof job, o->slurm_job);
-    cl_strbuf_addf(&b, "colony-outcome 1\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status, o->digest[0] ? o->digest : "-");
+    cl_strbuf_addf(&b, "colony-outcome 2\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status, o->digest[0] ? o->digest : "-");
     if (o->error[0]) escape(&b, o->error); else cl_strbuf_add(&b, "-");
     cl_strbuf_addf(&b, "\nprogress %llu %.17g %.17g %llu\n", (unsigned long long)o->steps, o->sim_time, o->coverage, (unsigned long long)o->cells);
     cl_strbuf_addf(&b, "timing %.17g %.17g %.17g\nwhere %s %s\n", o->wall_s, o->started, o->finished, host, job);
     cl_strbuf_addf(&b, "summary %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %llu\n", o->frames, o->k_g, o->rho_rate, o->gamma, o->density_strain,
                    o->k_g_paper, o->k_g_euler_lotka, o->stability, o->max_overlap, o->dt_min, o->dt_max, (unsigned long long)o->rejected);
+    cl_strbuf_addf(&b, "rates %.17g %.17g %.17g\n", o->rho_rate_bulk, o->rho_rate_paper, o->rho_rate_flux);
     for (size_t k = 0; k < o->nslices; k++) {
         const cl_outcome_slice *s = &o->slices[k];
         char obs[32];
@@ -219,9 +220,9 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
     reader r = {.buf = buf, .name = name ? name : "(outcome)", .len = len, .err = err};
     const char *s;
     int rc = 0;
-    if (next_line(&r) != 0 || strcmp(r.text, "colony-outcome 1") != 0) {
+    if (next_line(&r) != 0 || strcmp(r.text, "colony-outcome 2") != 0) {
         if (!r.line) r.line = 1;
-        return cl_fail_at(err, CL_EINPUT, r.name, 1, 1, "not a colony outcome file (expected the first line 'colony-outcome 1')");
+        return cl_fail_at(err, CL_EINPUT, r.name, 1, 1, "not a colony outcome file (expected the first line 'colony-outcome 2')");
     }
     if (!(s = expect(&r, "key"))) goto fail;
     if (!is_hex64(s)) { bad(&r, "the %s is not 64 lowercase hex digits", "key"); goto fail; }
@@ -249,6 +250,9 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
     o->frames = (int)v[0];
     o->k_g = v[1]; o->rho_rate = v[2]; o->gamma = v[3]; o->density_strain = v[4]; o->k_g_paper = v[5]; o->k_g_euler_lotka = v[6];
     o->stability = v[7]; o->max_overlap = v[8]; o->dt_min = v[9]; o->dt_max = v[10]; o->rejected = (uint64_t)v[11];
+    if (!(s = expect(&r, "rates")) || numbers(&r, s, v, 3, "rates")) goto fail;
+    if (isinf(v[0]) || isinf(v[1]) || isinf(v[2])) { bad(&r, "the %s are infinite", "rates"); goto fail; }
+    o->rho_rate_bulk = v[0]; o->rho_rate_paper = v[1]; o->rho_rate_flux = v[2];
     for (;;) {
         size_t at = r.pos;
         int k = next_line(&r);

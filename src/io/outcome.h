@@ -4,7 +4,7 @@
  * <job dir>/outcome.txt, written by temp + fsync + rename, is text, one
  * record per line, fields separated by single spaces:
  *
- *   colony-outcome 1
+ *   colony-outcome 2
  *   key <64 hex>              the job's key (a file is imported only into its own job)
  *   status done|failed|interrupted
  *   digest <64 hex>|-
@@ -13,6 +13,7 @@
  *   timing <wall_s> <started unix> <finished unix>
  *   where <host> <slurm job id>|-
  *   summary <frames> k_g rho_rate gamma density_strain k_g_paper k_g_euler_lotka stability max_overlap dt_min dt_max rejected
+ *   rates <rho_rate_bulk> <rho_rate_paper> <rho_rate_flux>   (1/h; nan where not measured)
  *   slice <frame> <target> <slice> <coord> <observable> <n> <value>    (any number)
  *   end <sha256 of every byte before this line>
  *
@@ -48,6 +49,7 @@ typedef struct {
     char host[128], slurm_job[64];
     int frames;               /* analysed frames; the derived values are meaningful only when > 0 */
     double k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka;
+    double rho_rate_bulk, rho_rate_paper, rho_rate_flux; /* the three estimates of rho_dot/rho; nan: not measured */
     double stability, max_overlap, dt_min, dt_max;
     uint64_t rejected;
     cl_outcome_slice *slices;

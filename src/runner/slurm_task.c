@@ -280,6 +280,7 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
         o.frames = sum.frames;
         o.k_g = sum.k_g; o.rho_rate = sum.rho_rate; o.gamma = sum.gamma; o.density_strain = sum.density_strain;
         o.k_g_paper = sum.k_g_paper; o.k_g_euler_lotka = sum.k_g_euler_lotka;
+        o.rho_rate_bulk = sum.rho_rate_bulk; o.rho_rate_paper = sum.rho_rate_paper; o.rho_rate_flux = sum.rho_rate_flux;
         o.stability = sum.guard.stability; o.max_overlap = sum.guard.overlap; o.dt_min = sum.guard.dt_lo; o.dt_max = sum.guard.dt_hi;
         o.rejected = sum.guard.rejected;
         jrc = add_slices(&o, sum.result, &e);

@@ -5,6 +5,7 @@
 #include "t.h"
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 
 static void sample(cl_outcome *o)
 {
@@ -17,6 +18,7 @@ static void sample(cl_outcome *o)
     o->wall_s = 7.25; o->started = 1.7e9; o->finished = 1.7e9 + 7.25;
     strcpy(o->host, "node 01"); strcpy(o->slurm_job, "12_3");
     o->frames = 3; o->k_g = 0.1 / 3; o->rho_rate = -1e-300; o->gamma = 1.0 / 7; o->dt_min = 2e-5; o->dt_max = 2e-5;
+    o->rho_rate_bulk = 0.106; o->rho_rate_paper = 1.0 / 3; o->rho_rate_flux = NAN; /* flux: not measured (off a sphere) */
     cl_error e;
     for (int k = 0; k < 5; k++) {
         cl_outcome_slice s = {.frame = k, .target = 0.2 * k, .slice = k, .coord = 0.1 * k, .n = k, .value = 1.0 / (k + 3)};
@@ -37,6 +39,7 @@ int main(void)
     CHECK(cl_outcome_parse(text, len, "x/outcome.txt", &r, &e) == 0, "reads back: %s", e.msg);
     CHECK(!strcmp(r.key, o.key) && !strcmp(r.digest, o.digest) && !strcmp(r.status, "done"), "key, digest, status");
     CHECK(r.steps == o.steps && r.cells == o.cells && r.sim_time == o.sim_time && r.k_g == o.k_g && r.rho_rate == o.rho_rate && r.gamma == o.gamma, "numbers read back exactly");
+    CHECK(r.rho_rate_bulk == o.rho_rate_bulk && r.rho_rate_paper == o.rho_rate_paper && isnan(r.rho_rate_flux), "the three rho_dot/rho read back, nan as not measured");
     CHECK(!strcmp(r.host, "node_01") && !strcmp(r.slurm_job, "12_3"), "host (spaces replaced) and Slurm task");
     CHECK(r.nslices == 5 && r.slices[4].value == 1.0 / 7 && !strcmp(r.slices[2].observable, "S"), "slice rows");
     CHECK(!strcmp(r.sha256, o.sha256), "checksum");
