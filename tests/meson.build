@@ -49,7 +49,7 @@ test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_sou
 # Fuzz harnesses (tests/fuzz/fuzz_*.c): each replays its regression inputs
 # (every input that ever crashed it) through replay.c's main(), in any build;
 # with -Dfuzz=true (clang) each is also a libFuzzer program, run by tools/fuzz.
-foreach h : ['scene', 'sweep', 'set', 'units', 'result']
+foreach h : ['scene', 'sweep', 'set', 'units', 'result', 'outcome']
   src = 'fuzz/fuzz_' + h + '.c'
   test('fuzz_regress_' + h, executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc),
        args : [meson.current_source_dir() / 'fuzz/regress' / h], suite : 'fuzz', workdir : meson.project_source_root(), timeout : 300)
