@@ -134,3 +134,30 @@ int cl_result_frame_count(const char *file, int *count, cl_error *err)
     H5Fclose(f);
     return 0;
 }
+
+int cl_result_slice_rows(const char *file, int (*row)(void *ctx, const cl_slice_row *r, cl_error *err), void *ctx, cl_error *err)
+{
+    int count = 0;
+    int rc = cl_result_frame_count(file, &count, err);
+    for (int f = 0; f < count && !rc; f++) {
+        char path[64];
+        cl_rtable t;
+        snprintf(path, sizeof path, "/analysis/frames/%03d/slices", f);
+        if ((rc = cl_rtable_read(file, path, &t, err)) != 0) break;
+        double target = cl_rtable_attr(&t, "target_coverage");
+        if (isnan(target)) target = cl_rtable_attr(&t, "target_time");
+        const double *coord = t.ncols > 0 ? t.col[0] : NULL, *n = cl_rtable_col(&t, "n");
+        for (int c = 3; c < t.ncols && !rc; c++) /* after the coordinate, area and n */
+            for (size_t k = 0; k < t.nrows && !rc; k++) {
+                if (!isfinite(t.col[c][k])) { /* the analysis must not make one; say so rather than break a table */
+                    rc = cl_fail(err, CL_ENUMERIC, "analysis frame %d, slice %zu: %s is not finite (%g) in %s", f, k, t.col_name[c], t.col[c][k], file);
+                    break;
+                }
+                cl_slice_row r = {.frame = f, .target = target, .slice = (long)k, .coord = coord ? coord[k] : 0,
+                                  .observable = t.col_name[c], .n = n ? n[k] : 0, .value = t.col[c][k]};
+                rc = row(ctx, &r, err);
+            }
+        cl_rtable_free(&t);
+    }
+    return rc;
+}

@@ -187,28 +187,16 @@ static void choose_checkpoint(task_job *t, char *out, size_t size, char *why, si
     }
 }
 
+static int add_slice(void *ctx, const cl_slice_row *r, cl_error *err)
+{
+    cl_outcome_slice s = {.frame = r->frame, .target = r->target, .slice = r->slice, .coord = r->coord, .n = r->n, .value = r->value};
+    snprintf(s.observable, sizeof s.observable, "%s", r->observable);
+    return cl_outcome_add_slice(ctx, &s, err);
+}
+
 static int add_slices(cl_outcome *o, const char *result, cl_error *err)
 {
-    int count = 0;
-    int rc = cl_result_frame_count(result, &count, err);
-    for (int f = 0; f < count && !rc; f++) {
-        char path[64];
-        cl_rtable t;
-        snprintf(path, sizeof path, "/analysis/frames/%03d/slices", f);
-        if ((rc = cl_rtable_read(result, path, &t, err)) != 0) break;
-        double target = cl_rtable_attr(&t, "target_coverage");
-        if (isnan(target)) target = cl_rtable_attr(&t, "target_time");
-        const double *coord = t.ncols > 0 ? t.col[0] : NULL, *n = cl_rtable_col(&t, "n");
-        for (int c = 3; c < t.ncols && !rc; c++)
-            for (size_t k = 0; k < t.nrows && !rc; k++) {
-                if (!isfinite(t.col[c][k])) { rc = cl_fail(err, CL_ENUMERIC, "analysis frame %d, slice %zu: %s is not finite in %s", f, k, t.col_name[c], result); break; }
-                cl_outcome_slice s = {.frame = f, .target = target, .slice = (long)k, .coord = coord ? coord[k] : 0, .n = n ? n[k] : 0, .value = t.col[c][k]};
-                snprintf(s.observable, sizeof s.observable, "%s", t.col_name[c]);
-                rc = cl_outcome_add_slice(o, &s, err);
-            }
-        cl_rtable_free(&t);
-    }
-    return rc;
+    return cl_result_slice_rows(result, add_slice, o, err);
 }
 
 /* Runs one job; returns 0 with *status set to what the outcome says (or "busy"/"skipped"). */

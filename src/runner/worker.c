@@ -169,43 +169,31 @@ static int choose_checkpoint(cl_db *db, const claimed *job, char *out, size_t si
 }
 
 /* Per-slice statistics of every frame, from the result file. */
+typedef struct { cl_db *db; sqlite3_stmt *st; int64_t job; } slice_sink;
+
+static int record_slice(void *ctx, const cl_slice_row *r, cl_error *err)
+{
+    slice_sink *k = ctx;
+    sqlite3_stmt *st = k->st;
+    sqlite3_reset(st);
+    sqlite3_bind_int64(st, 1, k->job);
+    sqlite3_bind_int(st, 2, r->frame);
+    sqlite3_bind_double(st, 3, r->target);
+    sqlite3_bind_int64(st, 4, (sqlite3_int64)r->slice);
+    sqlite3_bind_double(st, 5, r->coord);
+    sqlite3_bind_text(st, 6, r->observable, -1, SQLITE_STATIC);
+    sqlite3_bind_double(st, 7, r->n);
+    sqlite3_bind_double(st, 8, r->value);
+    return sqlite3_step(st) == SQLITE_DONE ? 0 : cl_db_fail(k->db, sqlite3_errcode(k->db->h), "record slice statistics", err);
+}
+
 static int record_slices(cl_db *db, int64_t job, const char *result, cl_error *err)
 {
-    int count = 0;
-    int rc = cl_result_frame_count(result, &count, err);
-    if (rc) return rc;
-    sqlite3_stmt *st;
-    rc = sqlite3_prepare_v2(db->h, "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, ?, ?, ?, ?, ?, ?, ?)", -1, &st, NULL);
+    slice_sink k = {.db = db, .job = job};
+    int rc = sqlite3_prepare_v2(db->h, "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, ?, ?, ?, ?, ?, ?, ?)", -1, &k.st, NULL);
     if (rc != SQLITE_OK) return cl_db_fail(db, rc, "record slice statistics", err);
-    for (int f = 0; f < count && !rc; f++) {
-        char path[64];
-        cl_rtable t;
-        snprintf(path, sizeof path, "/analysis/frames/%03d/slices", f);
-        if ((rc = cl_rtable_read(result, path, &t, err)) != 0) break;
-        double target = cl_rtable_attr(&t, "target_coverage");
-        if (isnan(target)) target = cl_rtable_attr(&t, "target_time");
-        const double *coord = t.ncols > 0 ? t.col[0] : NULL, *n = cl_rtable_col(&t, "n");
-        for (int c = 3; c < t.ncols && !rc; c++) { /* after the coordinate, area and n */
-            for (size_t k = 0; k < t.nrows && !rc; k++) {
-                if (!isfinite(t.col[c][k])) { /* the analysis must not make one; say so rather than break the table */
-                    rc = cl_fail(err, CL_ENUMERIC, "analysis frame %d, slice %zu: %s is not finite (%g) in %s", f, k, t.col_name[c], t.col[c][k], result);
-                    break;
-                }
-                sqlite3_reset(st);
-                sqlite3_bind_int64(st, 1, job);
-                sqlite3_bind_int(st, 2, f);
-                sqlite3_bind_double(st, 3, target);
-                sqlite3_bind_int64(st, 4, (sqlite3_int64)k);
-                sqlite3_bind_double(st, 5, coord ? coord[k] : 0);
-                sqlite3_bind_text(st, 6, t.col_name[c], -1, SQLITE_STATIC);
-                sqlite3_bind_double(st, 7, n ? n[k] : 0);
-                sqlite3_bind_double(st, 8, t.col[c][k]);
-                if (sqlite3_step(st) != SQLITE_DONE) { rc = cl_db_fail(db, sqlite3_errcode(db->h), "record slice statistics", err); break; }
-            }
-        }
-        cl_rtable_free(&t);
-    }
-    sqlite3_finalize(st);
+    rc = cl_result_slice_rows(result, record_slice, &k, err);
+    sqlite3_finalize(k.st);
     return rc;
 }
 
