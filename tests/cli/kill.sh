@@ -10,7 +10,7 @@ colony=$1 root=$2 kills=${3:-25} seed=${4:-1}
 . "$(dirname "$0")/lib.sh"
 export COLONY_LEASE_S=1
 q() { "$colony" query --db "$1" --format csv "$2" | tail -n +2; }
-printf 'sweep: k\nscene: %s/jobs/scenes/demo.yaml\nset: {stop.coverage: 0.15, output.frame_every: 2 h, analysis.coverages: [0.1, 0.15]}\ncheckpoint: {every_steps: 20000, every_seconds: 0.2}\naxes: {seed: {from: 1, to: 6}}\n' "$root" >"$tmp/k.yaml"
+printf 'sweep: k\nscene: %s/jobs/scenes/demo.yaml\nset: {stop.coverage: 0.5, output.frame_every: 2 h, analysis.coverages: [0.1, 0.5]}\ncheckpoint: {every_steps: 20000, every_seconds: 0.2}\naxes: {seed: {from: 1, to: 6}}\n' "$root" >"$tmp/k.yaml"
 mkdir -p "$tmp/ref" "$tmp/kill"
 "$colony" submit "$tmp/k.yaml" --db "$tmp/ref/c.db" >/dev/null && "$colony" run --db "$tmp/ref/c.db" -j 2 --quiet || { echo "reference run failed"; exit 1; }
 q "$tmp/ref/c.db" "SELECT key, digest FROM jobs ORDER BY key" >"$tmp/ref.txt"
@@ -18,8 +18,10 @@ check '[ "$(grep -c ",[0-9a-f]\{64\}$" "$tmp/ref.txt")" = 6 ]' "reference: 6 dig
 db=$tmp/kill/c.db
 "$colony" submit "$tmp/k.yaml" --db "$db" >/dev/null || exit 1
 RANDOM=$seed
-hit=0
+hit=0 live=0
 for i in $(seq 1 "$kills"); do
+  # a kill can only hit a run that has work: count the rounds that start with jobs left
+  [ "$(q "$db" "SELECT count(*) FROM jobs WHERE status != 'done'")" != 0 ] && live=$((live + 1))
   setsid "$colony" run --db "$db" -j 2 --quiet 2>/dev/null & pid=$!
   # a moment from 0.05 s to 1.5 s into the run
   sleep "$(printf '0.%03d' $((50 + RANDOM % 950)))"; [ $((RANDOM % 3)) -eq 0 ] && sleep 0.5
@@ -34,6 +36,6 @@ check '[ "$(q "$db" "SELECT count(*) FROM jobs WHERE status = '"'"'done'"'"'")" 
 check '[ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'done'"'"'")" = 6 ]' "every job done once"
 check '[ "$(sqlite3 "$db" "PRAGMA integrity_check")" = ok ]' "integrity_check ok"
 attempts=$(q "$db" "SELECT sum(attempts) FROM jobs")
-check '[ "$hit" -ge $((kills * 2 / 3)) ]' "most kills hit a running colony run ($hit of $kills)"
-echo "kill: $kills kills (seed $seed), $hit while running, $attempts attempts for 6 jobs, all digests equal"
+check '[ "$live" -ge 8 ] && [ "$hit" -ge $((live * 2 / 3)) ]' "most kills hit a running colony run ($hit of the $live rounds that started with jobs left; at least 8 such rounds)"
+echo "kill: $kills kills (seed $seed), $live with jobs left, $hit while running, $attempts attempts for 6 jobs, all digests equal"
 exit $fail
