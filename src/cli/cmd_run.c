@@ -17,16 +17,6 @@
 static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
 
-static void install(void (*handler)(int))
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = handler;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
-
 static int worker(const cl_worker_opts *o)
 {
     cl_error err;
@@ -114,7 +104,7 @@ int cmd_run(int argc, char **argv)
     cl_error err;
     if (cl_db_open(&db, o.db_path, 0, 0, &err)) { cli_report(&err); return 1; }
     cl_db_close(&db);
-    install(on_signal);
+    cli_on_stop_signals(on_signal);
     int progress = !o.quiet && isatty(STDERR_FILENO);
     if (nproc == 1 && !progress) return worker(&o);
     cl_sweep_progress prog;

@@ -446,12 +446,7 @@ static int slurm_task(int argc, char **argv)
     cl_error terr;
     if (cl_threads_default(&threads, &terr)) { cli_report(&terr); return 2; }
     cl_threads_use(threads);
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    cli_on_stop_signals(on_signal);
     cl_task_counts n;
     cl_error err;
     cl_error_clear(&err);

@@ -21,4 +21,6 @@ int cli_collect(const char *db_path, int verbose);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */
 struct cl_error;
 void cli_report(const struct cl_error *err);
+/* SIGINT and SIGTERM call handler (a running job checkpoints and stops). */
+void cli_on_stop_signals(void (*handler)(int));
 #endif

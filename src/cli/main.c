@@ -2,6 +2,7 @@
  * main dispatches to one cmd_*.c per subcommand through a table (git-style). */
 #include "commands.h"
 #include "../core/error.h"
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -56,4 +57,14 @@ int main(int argc, char **argv)
     fprintf(stderr, "colony: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return 2;
+}
+
+void cli_on_stop_signals(void (*handler)(int))
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
 }

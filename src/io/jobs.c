@@ -28,6 +28,17 @@ static char *dup_col(sqlite3_stmt *st, int col)
     return strdup(t ? (const char *)t : "");
 }
 
+/* the columns every job listing starts with: id, key, sweep, status, slurm_job, dir */
+static void read_job_head(sqlite3_stmt *st, cl_job_row *j)
+{
+    j->id = sqlite3_column_int64(st, 0);
+    text_col(st, 1, j->key, sizeof j->key);
+    text_col(st, 2, j->sweep, sizeof j->sweep);
+    text_col(st, 3, j->status, sizeof j->status);
+    text_col(st, 4, j->slurm_job, sizeof j->slurm_job);
+    j->dir = dup_col(st, 5);
+}
+
 static int push(cl_job_list *l, cl_error *err)
 {
     if (l->n == l->cap) {
@@ -58,12 +69,7 @@ int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int wi
         while ((r = sqlite3_step(st)) == SQLITE_ROW) {
             if ((rc = push(out, err)) != 0) break;
             cl_job_row *j = &out->v[out->n - 1];
-            j->id = sqlite3_column_int64(st, 0);
-            text_col(st, 1, j->key, sizeof j->key);
-            text_col(st, 2, j->sweep, sizeof j->sweep);
-            text_col(st, 3, j->status, sizeof j->status);
-            text_col(st, 4, j->slurm_job, sizeof j->slurm_job);
-            j->dir = dup_col(st, 5);
+            read_job_head(st, j);
             j->scene = with_scene ? dup_col(st, 6) : NULL;
             j->ckpt_steps = (long)sqlite3_column_int64(st, 7);
             j->ckpt_seconds = sqlite3_column_double(st, 8);
@@ -88,12 +94,7 @@ int cl_jobs_on_slurm(cl_db *db, const char *sweep, cl_job_list *out, cl_error *e
     while ((r = sqlite3_step(st)) == SQLITE_ROW) {
         if ((rc = push(out, err)) != 0) break;
         cl_job_row *j = &out->v[out->n - 1];
-        j->id = sqlite3_column_int64(st, 0);
-        text_col(st, 1, j->key, sizeof j->key);
-        text_col(st, 2, j->sweep, sizeof j->sweep);
-        text_col(st, 3, j->status, sizeof j->status);
-        text_col(st, 4, j->slurm_job, sizeof j->slurm_job);
-        j->dir = dup_col(st, 5);
+        read_job_head(st, j);
         j->error = dup_col(st, 6);
         if (!j->dir || !j->error) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
     }
