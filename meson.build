@@ -16,6 +16,7 @@ hdf5_dep = dependency('hdf5', language : 'c')
 sqlite_dep = dependency('sqlite3')
 # threads within one job (core/threads.h); without OpenMP every job runs on one thread
 omp_dep = dependency('openmp', required : false)
+threads_dep = dependency('threads')
 
 # schemas/db.sql compiled in as a string, so the program and the file cannot drift
 embed = executable('embed', 'tools/embed/embed.c', native : true)
@@ -26,6 +27,8 @@ inc = include_directories('src')
 
 # Each layer is its own static library; dependencies point one way:
 # cli -> runner -> io -> core; effects and analysis depend on core alone.
+# io reads the effects' parts of the scene file (their keys and checks,
+# effects/effects.def) from the effects library, which needs nothing of io.
 core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
@@ -34,11 +37,8 @@ core_lib = static_library('colony_core',
   dependencies : [m_dep, omp_dep])
 core_dep = declare_dependency(link_with : core_lib, dependencies : [m_dep, omp_dep], include_directories : inc)
 
-effects_lib = static_library('colony_effects',
-  'src/effects/registry.c', 'src/effects/confine_plane.c', 'src/effects/confine_sphere.c',
-  'src/effects/contact.c', 'src/effects/noise.c', 'src/effects/wall.c', 'src/effects/channel.c',
-  'src/effects/growth.c', 'src/effects/division.c', 'src/effects/velocity_average.c',
-  dependencies : core_dep)
+subdir('src/effects') # effects_src, from effects.def
+effects_lib = static_library('colony_effects', effects_src, dependencies : core_dep)
 effects_dep = declare_dependency(link_with : effects_lib, dependencies : core_dep)
 
 analysis_lib = static_library('colony_analysis',
@@ -51,8 +51,8 @@ io_lib = static_library('colony_io',
   'src/io/strbuf.c', 'src/io/ytree.c', 'src/io/units.c', 'src/io/scene_schema.c', 'src/io/scene_yaml.c',
   'src/io/fsutil.c', 'src/io/h5util.c', 'src/io/result_h5.c', 'src/io/result_read.c', 'src/io/db.c', 'src/io/sweep.c', 'src/io/fault.c', db_schema_c,
   'src/io/outcome.c', 'src/io/jobs.c', 'src/io/sweep_slurm.c',
-  dependencies : [core_dep, yaml_dep, hdf5_dep, sqlite_dep])
-io_dep = declare_dependency(link_with : io_lib, dependencies : [core_dep, yaml_dep, hdf5_dep, sqlite_dep])
+  dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])
+io_dep = declare_dependency(link_with : io_lib, dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])
 
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
   'src/runner/slurm.c', 'src/runner/slurm_task.c',

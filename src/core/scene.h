@@ -3,6 +3,7 @@
  * effects read their parameters from it, the core reads the geometry. */
 #ifndef CL_SCENE_H
 #define CL_SCENE_H
+#include "scene_key.h"
 #include <stdint.h>
 
 typedef enum { CL_SURFACE_PLANE = 0, CL_SURFACE_SPHERE = 1 } cl_surface_kind;
@@ -27,6 +28,8 @@ typedef struct cl_scene {
     struct { int kind; double radius; } surface;
     struct { double diameter, drag; } cells;
 
+    /* Each effect's parameters: its keys, defaults and checks are in
+     * effects/<name>.c (effects.def lists the effects). */
     struct { int on; double rate, spread; } growth;
     struct { int on; double length; } division;
     struct { int on; double stiffness; } contact;
@@ -72,4 +75,7 @@ void cl_scene_free(cl_scene *s);
 /* Area of the surface the coverage is measured against; 0 where there is
  * none (a free colony on the plane). */
 double cl_scene_reference_area(const cl_scene *s);
+/* The longest backbone the scene starts with or grows to: the division
+ * length, or the longest initial cell. */
+double cl_scene_longest_cell(const cl_scene *sc);
 #endif

@@ -5,6 +5,7 @@
 #include "effects.h"
 #include "../core/hertz.h"
 #include "../core/vec3.h"
+#include <math.h>
 #include <stdlib.h>
 
 typedef struct { double radius, stiffness; } wall_ctx;
@@ -75,3 +76,47 @@ const cl_effect_ops cl_effect_wall = {
     .stage = {[CL_STAGE_FORCE] = wall_force},
     .fini = wall_fini,
 };
+
+/* The initial cells' distance from the centre: a ring's or a region's
+ * radius, else each cell's own. Returns the first at or beyond the wall, or
+ * -1 when all are inside. */
+static double first_outside(const cl_scene *sc)
+{
+    const int list = sc->initial.kind == CL_INIT_LIST;
+    const int spread = sc->initial.kind == CL_INIT_RING || sc->initial.kind == CL_INIT_RANDOM;
+    int n = list ? sc->initial.ncells : 1;
+    for (int i = 0; i < n; i++) {
+        const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
+        double reach = spread ? sc->initial.radius : hypot(x[0], x[1]);
+        if (reach >= sc->wall.radius) return reach;
+    }
+    return -1.0;
+}
+
+static int wall_check(cl_scene *sc, const cl_scene_check *c)
+{
+    if (sc->surface.kind == CL_SURFACE_SPHERE)
+        return cl_check_fail(c, "effects.wall", "a circular wall needs surface.kind: plane, not sphere");
+    if (sc->channel.on)
+        return cl_check_fail(c, "effects.wall",
+                             "a circular wall cannot be combined with a channel (choose effects.channel or effects.wall)");
+    double reach = first_outside(sc);
+    if (reach >= 0.0) {
+        int kind = sc->initial.kind;
+        const char *at = kind == CL_INIT_LIST ? "initial.cells" : (kind == CL_INIT_SINGLE ? "initial.position" : "initial.radius");
+        return cl_check_fail(c, at, "initial cells at %g um from the centre lie outside the wall of radius %g um",
+                             reach, sc->wall.radius);
+    }
+    /* the wall is as stiff as the cells unless told otherwise */
+    if (sc->contact.on && !cl_check_given(c, "effects.wall.stiffness")) sc->wall.stiffness = sc->contact.stiffness;
+    return 0;
+}
+
+static const cl_key wall_keys[] = {
+    {"radius", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.radius), 0, NULL, 1,
+     "radius R_w of the circular wall"},
+    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.stiffness), 0, "4 MPa", 0,
+     "Hertz modulus of the wall contact"},
+    {NULL}};
+
+CL_EFFECT_SCENE(wall, "rigid circular wall (inward growth)", wall_keys, wall_check);

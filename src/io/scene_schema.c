@@ -1,13 +1,15 @@
 #include "scene_schema.h"
 #include "../core/scene.h"
+#include "../effects/effects.h"
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
-#define OFF(f) ((long)offsetof(cl_scene, f))
+#define OFF(f) CL_SCENE_OFF(f)
 #define SZ(f) ((int)sizeof(((cl_scene *)0)->f))
-#define NOLIM NAN, NAN, 0, 0
-#define POS 0.0, NAN, 1, 0
-#define NONNEG 0.0, NAN, 0, 0
+#define NOLIM CL_NOLIM
+#define POS CL_POS
+#define NONNEG CL_NONNEG
 
 static const cl_key surface_keys[] = {
     {"kind", CL_K_ENUM, 0, NOLIM, "plane|sphere", NULL, OFF(surface.kind), 0, NULL, 1, "the surface the cells live on"},
@@ -19,48 +21,25 @@ static const cl_key cells_keys[] = {
     {"drag", CL_K_QTY, CL_DIM_DRAG, POS, NULL, NULL, OFF(cells.drag), 0, "200 Pa*h", 0, "drag per length zeta"},
     {NULL}};
 
-static const cl_key growth_keys[] = {
-    {"rate", CL_K_QTY, CL_DIM_SPEED, NONNEG, NULL, NULL, OFF(growth.rate), 0, "3 um/h", 0, "mean elongation rate g0"},
-    {"spread", CL_K_NUMBER, 0, 0.0, 1.0, 0, 1, NULL, NULL, OFF(growth.spread), 0, "0.5", 0,
-     "relative half-width w: each newborn's rate is uniform in [g0(1-w), g0(1+w)]"},
-    {NULL}};
+/* effects.<name>: each effect's part of the scene, from its own file
+ * (effects/effects.def lists them), filled in once. */
+enum {
+    NEFFECT_SCENES = 0
+#define CL_EFFECT(name, order, enabled)
+#define CL_SCENE_EFFECT(name, order) + 1
+#include "../effects/effects.def"
+#undef CL_EFFECT
+#undef CL_SCENE_EFFECT
+};
+static cl_key effects_keys[NEFFECT_SCENES + 1];
 
-static const cl_key division_keys[] = {
-    {"length", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(division.length), 0, "6 um", 0,
-     "division length l_d: a backbone longer than this splits in two"},
-    {NULL}};
-
-static const cl_key contact_keys[] = {
-    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, POS, NULL, NULL, OFF(contact.stiffness), 0, "4 MPa", 0, "Hertz modulus Y"},
-    {NULL}};
-
-static const cl_key noise_keys[] = {
-    {"form", CL_K_ENUM, 0, NOLIM, "per_step|white", NULL, OFF(noise.form), 0, "per_step", 0,
-     "per_step: the paper's (depends on dt); white: dt-consistent"},
-    {"amplitude", CL_K_QTY, CL_DIM_FORCE, NONNEG, NULL, NULL, OFF(noise.amplitude), 0, "1000 pN", 0,
-     "eta0: the largest per-step noise force (not given in the paper)"},
-    {"reference_dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(noise.reference_dt), 0, "0.072 s", 0,
-     "white form: the step at which it matches the per-step form's mean square"},
-    {NULL}};
-
-static const cl_key channel_keys[] = {
-    {"width", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(channel.period), 0, NULL, 1, "period L_y of the channel in y"},
-    {"outlet", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(channel.outlet), 0, NULL, 1, "outlets at x = +-x_o remove cells"},
-    {NULL}};
-
-static const cl_key wall_keys[] = {
-    {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(wall.radius), 0, NULL, 1, "radius R_w of the circular wall"},
-    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, POS, NULL, NULL, OFF(wall.stiffness), 0, "4 MPa", 0, "Hertz modulus of the wall contact"},
-    {NULL}};
-
-static const cl_key effects_keys[] = {
-    {"growth", CL_K_MAP, 0, NOLIM, NULL, growth_keys, OFF(growth.on), 0, NULL, 0, "cells elongate: dl/dt = g"},
-    {"division", CL_K_MAP, 0, NOLIM, NULL, division_keys, OFF(division.on), 0, NULL, 0, "cells divide at l_d, conserving tip-to-tip length"},
-    {"contact", CL_K_MAP, 0, NOLIM, NULL, contact_keys, OFF(contact.on), 0, NULL, 0, "Hertzian repulsion between cells"},
-    {"noise", CL_K_MAP, 0, NOLIM, NULL, noise_keys, OFF(noise.on), 0, NULL, 0, "random force at each cell's centre"},
-    {"channel", CL_K_MAP, 0, NOLIM, NULL, channel_keys, OFF(channel.on), 0, NULL, 0, "flat channel: periodic in y, outlets at +-x_o"},
-    {"wall", CL_K_MAP, 0, NOLIM, NULL, wall_keys, OFF(wall.on), 0, NULL, 0, "rigid circular wall (inward growth)"},
-    {NULL}};
+static void fill_effects_keys(void)
+{
+    int i = 0;
+    for (const cl_effect_scene *const *e = cl_effect_scenes; *e && i < NEFFECT_SCENES; e++, i++)
+        effects_keys[i] = (cl_key){(*e)->name, CL_K_MAP, 0, NOLIM, NULL, (*e)->keys, (*e)->on, 0, NULL, 0, (*e)->doc};
+    effects_keys[i] = (cl_key){NULL};
+}
 
 static const cl_key integrator_keys[] = {
     {"method", CL_K_ENUM, 0, NOLIM, "euler|heun|adaptive|euler_stable|implicit", NULL, OFF(integrator.method), 0, "euler", 0,
@@ -135,7 +114,7 @@ static const cl_key analysis_keys[] = {
      "frames at or above this coverage give rho_dot/rho"},
     {NULL}};
 
-const cl_key cl_scene_keys[] = {
+static const cl_key scene_keys[] = {
     {"name", CL_K_STRING, 0, NOLIM, NULL, NULL, OFF(name), SZ(name), "scene", 0, "a name for the run"},
     {"seed", CL_K_INT, 0, 0.0, 18446744073709551615.0, 0, 0, NULL, NULL, OFF(seed), SZ(seed), "1", 0, "random seed"},
     {"surface", CL_K_MAP, 0, NOLIM, NULL, surface_keys, -1, 0, NULL, 1, "the surface"},
@@ -150,6 +129,13 @@ const cl_key cl_scene_keys[] = {
     {"analysis", CL_K_MAP, 0, NOLIM, NULL, analysis_keys, OFF(analysis.on), 0, NULL, 0,
      "analysed frames: per-cell observables and per-slice tables (see schemas/result-h5.md)"},
     {NULL}};
+
+const cl_key *cl_scene_key_table(void)
+{
+    static pthread_once_t once = PTHREAD_ONCE_INIT;
+    pthread_once(&once, fill_effects_keys);
+    return scene_keys;
+}
 
 const cl_key *cl_key_find(const cl_key *table, const char *name)
 {

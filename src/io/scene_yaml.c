@@ -1,5 +1,6 @@
 #include "scene_yaml.h"
 #include "scene_schema.h"
+#include "../effects/effects.h"
 #include "strbuf.h"
 #include "units.h"
 #include <ctype.h>
@@ -47,6 +48,7 @@ typedef struct {
     seen_key *seen;        /* every key given, however many cells are listed */
     int nseen, capseen;
     cl_error *err;
+    const cl_ynode *root;  /* where errors point when the key was not given */
 } decoder;
 
 static const seen_key *seen(const decoder *d, const cl_key *k)
@@ -376,7 +378,7 @@ static int fail_key(decoder *d, const cl_key *k, const cl_ynode *fallback, const
 
 static const cl_key *key_at(const char *path)
 {
-    const cl_key *table = cl_scene_keys, *k = NULL;
+    const cl_key *table = cl_scene_key_table(), *k = NULL;
     char buf[128];
     snprintf(buf, sizeof buf, "%s", path);
     char *save = NULL;
@@ -389,39 +391,44 @@ static const cl_key *key_at(const char *path)
     return k;
 }
 
-static double longest_cell(const cl_scene *sc)
+/* The decoder's side of an effect's check (core/scene_key.h). */
+static int check_given(void *dec, const char *path)
 {
-    double l = 0.0;
-    if (sc->division.on) l = sc->division.length;
-    if (sc->initial.kind == CL_INIT_LIST) {
-        for (int i = 0; i < sc->initial.ncells; i++)
-            if (sc->initial.cells[i].length > l) l = sc->initial.cells[i].length;
-    } else if (sc->initial.length > l) {
-        l = sc->initial.length;
-    }
-    return l;
+    const cl_key *k = key_at(path);
+    return k && seen(dec, k);
 }
 
-static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
+static int check_fail(void *dec, const char *path, const char *msg)
+{
+    decoder *d = dec;
+    return fail_key(d, key_at(path), d->root, "%s", msg);
+}
+
+/* Each effect the scene lists checks its own keys (effects/<name>.c). */
+static int check_effects(decoder *d, cl_scene *sc)
+{
+    const cl_scene_check chk = {d, check_given, check_fail};
+    for (const cl_effect_scene *const *e = cl_effect_scenes; *e; e++) {
+        if (!(*e)->check || !*(const int *)((const char *)sc + (*e)->on)) continue;
+        int rc = (*e)->check(sc, &chk);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
+static int check_surface(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
     const int sphere = sc->surface.kind == CL_SURFACE_SPHERE;
-    const double d0 = sc->cells.diameter;
-    const cl_key *K;
-    /* surface */
     if (sphere && !seen(d, key_at("surface.radius")))
         return fail_key(d, key_at("surface"), root, "a sphere needs surface.radius (such as 'radius: 14 um')");
     if (!sphere && seen(d, key_at("surface.radius")))
         return fail_key(d, key_at("surface.radius"), root, "surface.radius is only for a sphere (surface.kind is plane; use effects.wall for a circular boundary)");
-    if (sphere && sc->channel.on) return fail_key(d, key_at("effects.channel"), root, "a channel (with outlets) needs surface.kind: plane, not sphere");
-    if (sphere && sc->wall.on) return fail_key(d, key_at("effects.wall"), root, "a circular wall needs surface.kind: plane, not sphere");
-    if (sc->channel.on && sc->wall.on)
-        return fail_key(d, key_at("effects.wall"), root, "a circular wall cannot be combined with a channel (choose effects.channel or effects.wall)");
-    /* division */
-    if (sc->division.on && !(sc->division.length > d0))
-        return fail_key(d, (K = key_at("effects.division.length")) && seen(d, K) ? K : key_at("effects.division"), root,
-                        "division length %g um must exceed the cell diameter %g um (daughters would be born with l' = (l_d - d0)/2 <= 0)",
-                        sc->division.length, d0);
-    /* integrator */
+    return 0;
+}
+
+static int check_integrator(decoder *d, const cl_scene *sc, const cl_ynode *root)
+{
+    const cl_key *K;
     for (const char *const *nm = (const char *const[]){"tolerance", "dt_min", "dt_max", "safety", NULL}; *nm; nm++) {
         char path[64];
         snprintf(path, sizeof path, "integrator.%s", *nm);
@@ -438,71 +445,75 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
                             "integrator %s changes dt, and per_step noise depends on dt: use noise form: white (dt-consistent)",
                             INTEGRATOR_NAMES[sc->integrator.method]);
     }
-    /* initial */
-    if (!seen(d, key_at("initial.length"))) sc->initial.length = sc->division.on ? 0.5 * (sc->division.length - d0) : 2.0 * d0;
-    {
-        const char *const *used = INITIAL_USES;
-        static const char *const kinds[] = {"single", "list", "ring", "random"};
-        for (const char *const *nm = (const char *const[]){"position", "angle", "length", "count", "radius", "orientation", "cells", NULL}; *nm; nm++) {
-            char path[64];
-            snprintf(path, sizeof path, "initial.%s", *nm);
-            K = key_at(path);
-            if (seen(d, K) && !initial_uses(sc->initial.kind, *nm))
-                return fail_key(d, K, root, "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm, kinds[sc->initial.kind], used[sc->initial.kind] + 5);
-        }
-        int kind = sc->initial.kind;
-        if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) && (!seen(d, key_at("initial.count")) || !seen(d, key_at("initial.radius"))))
-            return fail_key(d, key_at("initial.kind"), root, "initial kind '%s' needs count and radius", kinds[kind]);
-        if (kind == CL_INIT_LIST && !seen(d, key_at("initial.cells")))
-            return fail_key(d, key_at("initial.kind"), root, "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
-        if (kind == CL_INIT_RING && sphere) return fail_key(d, key_at("initial.kind"), root, "initial kind 'ring' is for flat scenes (place cells near a wall)");
-        if (kind == CL_INIT_RING && !seen(d, key_at("initial.orientation"))) sc->initial.orientation = CL_ORIENT_TANGENTIAL;
-        if (kind == CL_INIT_LIST)
-            for (int i = 0; i < sc->initial.ncells; i++)
-                if (isnan(sc->initial.cells[i].length)) sc->initial.cells[i].length = sc->initial.length;
-        if (kind == CL_INIT_SINGLE && !sphere && seen(d, K = key_at("initial.position")) && sc->initial.position[2] != 0.0)
-            return fail_key(d, K, root, "initial.position has z = %g um, but the plane is z = 0", sc->initial.position[2]);
+    return 0;
+}
+
+static const char *const INITIAL_KINDS[] = {"single", "list", "ring", "random"};
+
+/* Refuses initial keys the kind does not use, and fills the defaults that
+ * depend on the rest of the scene. */
+static int check_initial_keys(decoder *d, cl_scene *sc, const cl_ynode *root)
+{
+    const cl_key *K;
+    if (!seen(d, key_at("initial.length"))) sc->initial.length = sc->division.on ? 0.5 * (sc->division.length - sc->cells.diameter) : 2.0 * sc->cells.diameter;
+    for (const char *const *nm = (const char *const[]){"position", "angle", "length", "count", "radius", "orientation", "cells", NULL}; *nm; nm++) {
+        char path[64];
+        snprintf(path, sizeof path, "initial.%s", *nm);
+        K = key_at(path);
+        if (seen(d, K) && !initial_uses(sc->initial.kind, *nm))
+            return fail_key(d, K, root, "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm, INITIAL_KINDS[sc->initial.kind], INITIAL_USES[sc->initial.kind] + 5);
     }
-    /* bounded flat geometries: cells must start inside */
-    if (sc->wall.on || sc->channel.on) {
-        int n = sc->initial.kind == CL_INIT_LIST ? sc->initial.ncells : 1;
-        for (int i = 0; i < n; i++) {
-            const double *x = sc->initial.kind == CL_INIT_LIST ? sc->initial.cells[i].x : sc->initial.position;
-            double reach = sc->initial.kind == CL_INIT_RING || sc->initial.kind == CL_INIT_RANDOM ? sc->initial.radius : hypot(x[0], x[1]);
-            if (sc->wall.on && reach >= sc->wall.radius)
-                return fail_key(d, key_at(sc->initial.kind == CL_INIT_LIST ? "initial.cells" : (sc->initial.kind == CL_INIT_SINGLE ? "initial.position" : "initial.radius")), root,
-                                "initial cells at %g um from the centre lie outside the wall of radius %g um", reach, sc->wall.radius);
-            double xr = sc->initial.kind == CL_INIT_LIST || sc->initial.kind == CL_INIT_SINGLE ? fabs(x[0]) : sc->initial.radius;
-            if (sc->channel.on && xr >= sc->channel.outlet)
-                return fail_key(d, key_at("effects.channel.outlet"), root, "initial cells reach x = %g um, beyond the outlets at +-%g um", xr, sc->channel.outlet);
-        }
+    return 0;
+}
+
+static int check_initial(decoder *d, cl_scene *sc, const cl_ynode *root)
+{
+    const int sphere = sc->surface.kind == CL_SURFACE_SPHERE;
+    const cl_key *K;
+    int rc = check_initial_keys(d, sc, root);
+    if (rc) return rc;
+    int kind = sc->initial.kind;
+    if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) && (!seen(d, key_at("initial.count")) || !seen(d, key_at("initial.radius"))))
+        return fail_key(d, key_at("initial.kind"), root, "initial kind '%s' needs count and radius", INITIAL_KINDS[kind]);
+    if (kind == CL_INIT_LIST && !seen(d, key_at("initial.cells")))
+        return fail_key(d, key_at("initial.kind"), root, "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
+    if (kind == CL_INIT_RING && sphere) return fail_key(d, key_at("initial.kind"), root, "initial kind 'ring' is for flat scenes (place cells near a wall)");
+    if (kind == CL_INIT_RING && !seen(d, key_at("initial.orientation"))) sc->initial.orientation = CL_ORIENT_TANGENTIAL;
+    if (kind == CL_INIT_LIST)
+        for (int i = 0; i < sc->initial.ncells; i++)
+            if (isnan(sc->initial.cells[i].length)) sc->initial.cells[i].length = sc->initial.length;
+    if (kind == CL_INIT_SINGLE && !sphere && seen(d, K = key_at("initial.position")) && sc->initial.position[2] != 0.0)
+        return fail_key(d, K, root, "initial.position has z = %g um, but the plane is z = 0", sc->initial.position[2]);
+    return 0;
+}
+
+/* The paper's condition for attaching rods by their centres to a sphere,
+ * and cells given by position must start on it (the centre has no tangent
+ * plane). */
+static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
+{
+    const double d0 = sc->cells.diameter, R = sc->surface.radius;
+    double lmax = cl_scene_longest_cell(sc), lift = sqrt(R * R + 0.25 * lmax * lmax) - R;
+    if (!(lift < 0.5 * d0))
+        return fail_key(d, key_at("surface.radius"), root,
+                        "sphere radius %g um is too small for cells of length %g um: their tips lift %.3g um off the surface, "
+                        "which must stay below d0/2 = %g um (expected a radius above %.3g um)",
+                        R, lmax, lift, 0.5 * d0, (0.25 * lmax * lmax - 0.25 * d0 * d0) / d0);
+    const int list = sc->initial.kind == CL_INIT_LIST;
+    int n = list ? sc->initial.ncells : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
+    for (int i = 0; i < n; i++) {
+        const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
+        double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        if (!(fabs(r - R) <= 0.5 * d0))
+            return fail_key(d, key_at(list ? "initial.cells" : "initial.position"), root,
+                            "initial cell %d lies %g um from the centre, off the sphere of radius %g um (expected within d0/2 = %g um of it)",
+                            i, r, R, 0.5 * d0);
     }
-    double lmax = longest_cell(sc);
-    if (sc->channel.on && sc->channel.period <= 2.0 * (lmax + d0))
-        return fail_key(d, key_at("effects.channel.width"), root, "channel width %g um must exceed twice the longest cell's tip-to-tip length (%g um)", sc->channel.period, 2.0 * (lmax + d0));
-    /* the paper's condition for attaching rods by their centres to a sphere */
-    if (sphere) {
-        double R = sc->surface.radius, lift = sqrt(R * R + 0.25 * lmax * lmax) - R;
-        if (!(lift < 0.5 * d0))
-            return fail_key(d, key_at("surface.radius"), root,
-                            "sphere radius %g um is too small for cells of length %g um: their tips lift %.3g um off the surface, "
-                            "which must stay below d0/2 = %g um (expected a radius above %.3g um)",
-                            R, lmax, lift, 0.5 * d0, (0.25 * lmax * lmax - 0.25 * d0 * d0) / d0);
-    }
-    /* on a sphere, cells given by position must start on it (the centre has no tangent plane) */
-    if (sphere) {
-        const int list = sc->initial.kind == CL_INIT_LIST;
-        int n = list ? sc->initial.ncells : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
-        for (int i = 0; i < n; i++) {
-            const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
-            double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), R = sc->surface.radius;
-            if (!(fabs(r - R) <= 0.5 * d0))
-                return fail_key(d, key_at(list ? "initial.cells" : "initial.position"), root,
-                                "initial cell %d lies %g um from the centre, off the sphere of radius %g um (expected within d0/2 = %g um of it)",
-                                i, r, R, 0.5 * d0);
-        }
-    }
-    /* stop */
+    return 0;
+}
+
+static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
+{
     if (sc->stop.coverage == 0 && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
         return fail_key(d, key_at("stop"), root, "stop needs at least one of coverage, cells, time, steps");
     if (sc->stop.coverage > 0 && cl_scene_reference_area(sc) == 0.0)
@@ -519,19 +530,37 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
                         sc->stop.coverage, CL_MAX_REACHABLE_COVERAGE, CL_MAX_REACHABLE_COVERAGE);
     if (sc->stop.coverage > 0 && !sc->growth.on && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
         return fail_key(d, key_at("stop.coverage"), root, "stop.coverage cannot be reached without effects.growth (the cells' area never changes): add growth, or a stop on time or steps");
-    if (sc->wall.on && sc->contact.on && !seen(d, key_at("effects.wall.stiffness"))) sc->wall.stiffness = sc->contact.stiffness;
-    /* analysis */
-    if (sc->analysis.on) {
-        if (sc->analysis.ncoverages > 0 && cl_scene_reference_area(sc) == 0.0) {
-            if (seen(d, K = key_at("analysis.coverages")))
-                return fail_key(d, K, root, "analysis.coverages needs a bounded surface; a free colony has no coverage (use analysis.every, and coverages: [])");
-            sc->analysis.ncoverages = 0; /* the default list does not apply to a free colony */
-        }
-        if (sc->analysis.ncoverages == 0 && sc->analysis.every == 0)
-            return fail_key(d, key_at("analysis"), root, "analysis needs coverages or every (when to analyse)");
-        if (sc->analysis.observables & CL_OBS_PRESSURE) sc->output.stress = 1;
-    }
     return 0;
+}
+
+static int check_analysis(decoder *d, cl_scene *sc, const cl_ynode *root)
+{
+    const cl_key *K;
+    if (!sc->analysis.on) return 0;
+    if (sc->analysis.ncoverages > 0 && cl_scene_reference_area(sc) == 0.0) {
+        if (seen(d, K = key_at("analysis.coverages")))
+            return fail_key(d, K, root, "analysis.coverages needs a bounded surface; a free colony has no coverage (use analysis.every, and coverages: [])");
+        sc->analysis.ncoverages = 0; /* the default list does not apply to a free colony */
+    }
+    if (sc->analysis.ncoverages == 0 && sc->analysis.every == 0)
+        return fail_key(d, key_at("analysis"), root, "analysis needs coverages or every (when to analyse)");
+    if (sc->analysis.observables & CL_OBS_PRESSURE) sc->output.stress = 1;
+    return 0;
+}
+
+/* The checks that need the whole scene, in the order their errors are
+ * reported: the surface, the integrator, the initial cells, each effect,
+ * the sphere's fit, the stop and the analysis. */
+static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
+{
+    int rc = check_surface(d, sc, root);
+    if (!rc) rc = check_integrator(d, sc, root);
+    if (!rc) rc = check_initial(d, sc, root);
+    if (!rc) rc = check_effects(d, sc);
+    if (!rc && sc->surface.kind == CL_SURFACE_SPHERE) rc = check_on_sphere(d, sc, root);
+    if (!rc) rc = check_stop(d, sc, root);
+    if (!rc) rc = check_analysis(d, sc, root);
+    return rc;
 }
 
 int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err)
@@ -539,10 +568,11 @@ int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err)
     decoder *d = calloc(1, sizeof *d);
     if (!d) return cl_fail(err, CL_ENOMEM, "out of memory");
     d->err = err;
+    d->root = doc->root;
     memset(sc, 0, sizeof *sc);
-    int rc = apply_defaults(d, cl_scene_keys, (char *)sc);
+    int rc = apply_defaults(d, cl_scene_key_table(), (char *)sc);
     if (!rc && !doc->root) rc = cl_fail_at(err, CL_EINPUT, doc->file, 1, 1, "empty scene (expected keys surface, effects, initial, stop)");
-    if (!rc) rc = decode_map(d, cl_scene_keys, doc->root, (char *)sc, "the scene");
+    if (!rc) rc = decode_map(d, cl_scene_key_table(), doc->root, (char *)sc, "the scene");
     if (!rc) rc = validate(d, sc, doc->root);
     if (!rc) snprintf(sc->source, sizeof sc->source, "%s", doc->file);
     free(d->seen);
@@ -708,7 +738,7 @@ static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl
 
 int cl_scene_check_path(const char *path, char *hint, unsigned long size)
 {
-    const cl_key *table = cl_scene_keys;
+    const cl_key *table = cl_scene_key_table();
     char buf[256], where[256] = "the scene";
     snprintf(buf, sizeof buf, "%s", path);
     char *save = NULL;
@@ -740,7 +770,7 @@ char *cl_scene_path_json(const cl_scene *sc, const char *path)
 char *cl_scene_to_json(const cl_scene *sc)
 {
     cl_strbuf b = {0};
-    json_map(&b, cl_scene_keys, (const char *)sc, sc);
+    json_map(&b, cl_scene_key_table(), (const char *)sc, sc);
     return cl_strbuf_take(&b);
 }
 
@@ -856,7 +886,7 @@ char *cl_scene_json_schema(void)
     cl_strbuf b = {0};
     cl_strbuf_add(&b, "{\n  \"$schema\": \"https://json-schema.org/draft/2020-12/schema\",\n  \"title\": \"colony scene\",\n"
                       "  \"description\": \"A scene for `colony simulate`. Generated by `colony schema scene` from src/io/scene_schema.c.\",\n  \"allOf\": [");
-    schema_props(&b, cl_scene_keys, 2);
+    schema_props(&b, cl_scene_key_table(), 2);
     cl_strbuf_add(&b, "]\n}\n");
     return cl_strbuf_take(&b);
 }

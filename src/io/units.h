@@ -7,7 +7,7 @@
 #define CL_UNITS_H
 #include <stddef.h>
 
-typedef enum { CL_DIM_NONE, CL_DIM_LENGTH, CL_DIM_TIME, CL_DIM_SPEED, CL_DIM_PRESSURE, CL_DIM_DRAG, CL_DIM_FORCE, CL_DIM_ANGLE, CL_DIM_COUNT } cl_dim;
+#include "../core/scene_key.h" /* cl_dim */
 
 /* Returns 0 and the value in internal units, or -1 with a reason in why. */
 int cl_parse_quantity(const char *text, cl_dim want, double *out, char *why, size_t whylen);
