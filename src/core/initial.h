@@ -6,6 +6,7 @@
 #include "sim.h"
 
 int cl_initial_place(cl_sim *s, cl_error *err);
-/* The backbone length of a newborn cell: (l_d - d0)/2 with division on. */
+/* The backbone length of a newborn cell: (l_d - d0)/2 with division on,
+ * else 2 d0 (the scene's default initial.length). */
 double cl_newborn_length(const cl_scene *sc);
 #endif

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# docs/scenes.md documents every scene key the decoder accepts.
+# docs/scenes.md documents every scene key the decoder accepts, in exactly
+# the table tools/scene-keys generates from the schema (so from the keys'
+# own tables: io/scene_schema.c and each effect's file).
 set -u
 colony=$1 root=$2
 fail=0
@@ -16,4 +18,9 @@ def walk(n, p):
 walk(s["allOf"][0], "")'); do
   grep -qF "| \`$k\` |" "$root/docs/scenes.md" || { echo "docs/scenes.md does not document scene key $k"; fail=1; }
 done
+if ! "$root/tools/scene-keys" --colony "$colony" | /usr/bin/python3 -c '
+import sys
+sys.exit(0 if sys.stdin.read() in open(sys.argv[1]).read() else 1)' "$root/docs/scenes.md"; then
+  echo "docs/scenes.md: the table of scene keys is stale: regenerate with 'tools/scene-keys --colony $colony --write'"; fail=1
+fi
 exit $fail
