@@ -17,45 +17,130 @@ cl_geometry cl_scene_geometry(const cl_scene *sc)
 
 int cl_obs_has(unsigned obs, int q)
 {
-    switch (q) {
-    case CL_Q_ALPHA: case CL_Q_S: return (obs & CL_OBS_ORDER) != 0;
-    case CL_Q_VEL1: case CL_Q_VEL2: return (obs & CL_OBS_VELOCITY) != 0;
-    case CL_Q_G11: case CL_Q_G22: case CL_Q_A11: case CL_Q_A22: return (obs & CL_OBS_STRAIN) != 0;
-    case CL_Q_SIG11: case CL_Q_SIG22: case CL_Q_PRESSURE: return (obs & CL_OBS_PRESSURE) != 0;
-    }
-    return 0;
+    static const unsigned by[CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) obs,
+#include "quantities.def"
+#undef CL_QUANTITY
+    };
+    return q >= 0 && q < CL_NQ && (obs & by[q]) != 0;
 }
 
 const char *cl_frame_coord_name(int g) { return g == CL_GEOM_SPHERE ? "theta" : (g == CL_GEOM_CHANNEL ? "x" : "r"); }
 
-const char *cl_frame_q_name(int g, int q)
-{
-    static const char *const sphere[CL_NQ] = {"alpha", "S", "theta_dot", "phi_velocity", "G_tt", "G_pp", "A_tt", "A_pp", "sigma_tt", "sigma_pp", "pressure"};
-    static const char *const radial[CL_NQ] = {"alpha", "S", "v_r", "v_t", "G_rr", "G_tt", "A_rr", "A_tt", "sigma_rr", "sigma_tt", "pressure"};
-    static const char *const channel[CL_NQ] = {"alpha", "S", "v_x", "v_y", "G_xx", "G_yy", "A_xx", "A_yy", "sigma_xx", "sigma_yy", "pressure"};
-    if (q < 0 || q >= CL_NQ) return "?";
-    return g == CL_GEOM_SPHERE ? sphere[q] : (g == CL_GEOM_CHANNEL ? channel[q] : radial[q]);
-}
+/* Each quantity's names: sphere, radial (free colony, inside a wall), channel. */
+static const char *const Q_NAMES[3][CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) sph,
+    {
+#include "quantities.def"
+    },
+#undef CL_QUANTITY
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) rad,
+    {
+#include "quantities.def"
+    },
+#undef CL_QUANTITY
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) chn,
+    {
+#include "quantities.def"
+    },
+#undef CL_QUANTITY
+};
+static const char *const Q_NAMES_AW[3][CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) aw ? sph "_aw" : "",
+    {
+#include "quantities.def"
+    },
+#undef CL_QUANTITY
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) aw ? rad "_aw" : "",
+    {
+#include "quantities.def"
+    },
+#undef CL_QUANTITY
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) aw ? chn "_aw" : "",
+    {
+#include "quantities.def"
+    },
+#undef CL_QUANTITY
+};
+
+static int names_row(int g) { return g == CL_GEOM_SPHERE ? 0 : (g == CL_GEOM_CHANNEL ? 2 : 1); }
+
+const char *cl_frame_q_name(int g, int q) { return q >= 0 && q < CL_NQ ? Q_NAMES[names_row(g)][q] : "?"; }
+
+const char *cl_frame_q_name_aw(int g, int q) { return q >= 0 && q < CL_NQ ? Q_NAMES_AW[names_row(g)][q] : "?"; }
 
 int cl_q_area_weighted(int q)
 {
-    return q == CL_Q_S || q == CL_Q_VEL1 || q == CL_Q_G11 || q == CL_Q_G22 || q == CL_Q_A11 || q == CL_Q_A22;
+    static const unsigned char aw[CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) aw,
+#include "quantities.def"
+#undef CL_QUANTITY
+    };
+    return q >= 0 && q < CL_NQ && aw[q];
 }
 
-const char *cl_frame_q_name_aw(int g, int q)
+/* Whether the slices table has the quantity's per-cell mean. */
+static int q_slice_mean(int q)
 {
-    static const char *const sphere[CL_NQ] = {"", "S_aw", "theta_dot_aw", "", "G_tt_aw", "G_pp_aw", "A_tt_aw", "A_pp_aw", "", "", ""};
-    static const char *const radial[CL_NQ] = {"", "S_aw", "v_r_aw", "", "G_rr_aw", "G_tt_aw", "A_rr_aw", "A_tt_aw", "", "", ""};
-    static const char *const channel[CL_NQ] = {"", "S_aw", "v_x_aw", "", "G_xx_aw", "G_yy_aw", "A_xx_aw", "A_yy_aw", "", "", ""};
-    if (q < 0 || q >= CL_NQ) return "?";
-    return g == CL_GEOM_SPHERE ? sphere[q] : (g == CL_GEOM_CHANNEL ? channel[q] : radial[q]);
+    static const unsigned char mean[CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) mean,
+#include "quantities.def"
+#undef CL_QUANTITY
+    };
+    return mean[q];
 }
 
 const char *cl_frame_q_unit(int g, int q)
 {
-    static const char *const units[CL_NQ] = {"rad", "", "um/h", "um/h", "1/h", "1/h", "1/h", "1/h", "Pa", "Pa", "Pa"};
-    if (q == CL_Q_VEL1 && g == CL_GEOM_SPHERE) return "1/h";
-    return q >= 0 && q < CL_NQ ? units[q] : "";
+    static const char *const units[2][CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) unit,
+        {
+#include "quantities.def"
+        },
+#undef CL_QUANTITY
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) sunit,
+        {
+#include "quantities.def"
+        },
+#undef CL_QUANTITY
+    };
+    return q >= 0 && q < CL_NQ ? units[g == CL_GEOM_SPHERE][q] : "";
+}
+
+const char *cl_frame_q_doc(int q)
+{
+    static const char *const docs[CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) doc,
+#include "quantities.def"
+#undef CL_QUANTITY
+    };
+    return q >= 0 && q < CL_NQ ? docs[q] : "";
+}
+
+/* Place of rho_local among `colony inspect`'s per-cell-mean columns. */
+#define INSPECT_RHO_LOCAL 3
+
+int cl_frame_inspect_columns(int g, const char **names, int max)
+{
+    static const int place[CL_NQ] = {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) inspect,
+#include "quantities.def"
+#undef CL_QUANTITY
+    };
+    int n = 0;
+#define ADD(s) do { if (n < max) names[n] = (s); n++; } while (0)
+    ADD(cl_frame_coord_name(g));
+    ADD("n");
+    for (int p = 1; p <= CL_NQ + 1; p++) {
+        if (p == INSPECT_RHO_LOCAL) ADD("rho_local");
+        for (int q = 0; q < CL_NQ; q++)
+            if (place[q] == p) ADD(cl_frame_q_name(g, q));
+    }
+    for (int q = 0; q < CL_NQ; q++)
+        if (place[q] && cl_q_area_weighted(q)) ADD(cl_frame_q_name_aw(g, q));
+    if (g == CL_GEOM_SPHERE) ADD("rho_rate_cap");
+#undef ADD
+    return n;
 }
 
 /* The local basis of a cell; n is the surface normal. */
@@ -139,7 +224,7 @@ void cl_frame_tables(const cl_frame *f, cl_table *cells, cl_table *slices)
     for (int q = 0; q < CL_NQ; q++) {
         if (!f->q[q]) continue;
         cl_table_col(cells, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->q[q]);
-        if (q != CL_Q_ALPHA) cl_table_col(slices, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean[q]);
+        if (q_slice_mean(q)) cl_table_col(slices, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean[q]);
     }
     for (int q = 0; q < CL_NQ; q++)
         if (f->mean_aw[q]) cl_table_col(slices, cl_frame_q_name_aw(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean_aw[q]);
@@ -186,9 +271,12 @@ static int cap_budgets(cl_frame *f, const cl_sim *s, const double *cell_a)
     return 1;
 }
 
-int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
+/* How a frame's cells fall into slices (frame.h): the slices' width, the
+ * channel's lower edge, and for a free colony its farthest cell. */
+typedef struct { double R, width, lo, rmax; } slicing;
+
+static void frame_header(cl_frame *f, const cl_sim *s, double target, int by_time)
 {
-    const cl_scene *sc = s->scene;
     const cl_cells *c = &s->c;
     memset(f, 0, sizeof *f);
     f->target = target;
@@ -197,89 +285,141 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
     f->step = s->step;
     f->coverage = cl_sim_coverage(s);
     f->n = c->n;
-    f->geometry = cl_scene_geometry(sc);
-    f->obs = sc->analysis.observables;
-    const int geom = f->geometry;
-    const double d0 = s->d0;
-    size_t n = c->n, nn = n ? n : 1;
-
+    f->geometry = cl_scene_geometry(s->scene);
+    f->obs = s->scene->analysis.observables;
     /* the radial basis is centred on the colony's centroid when free, else the origin */
-    if (geom == CL_GEOM_UNCONFINED && n > 0) {
-        for (size_t i = 0; i < n; i++) { f->centre[0] += c->x[3 * i]; f->centre[1] += c->x[3 * i + 1]; }
-        f->centre[0] /= (double)n;
-        f->centre[1] /= (double)n;
+    if (f->geometry == CL_GEOM_UNCONFINED && c->n > 0) {
+        for (size_t i = 0; i < c->n; i++) { f->centre[0] += c->x[3 * i]; f->centre[1] += c->x[3 * i + 1]; }
+        f->centre[0] /= (double)c->n;
+        f->centre[1] /= (double)c->n;
     }
-    /* slices */
-    double R = sc->surface.radius, width = 0, lo = 0, rmax = 0;
-    if (geom == CL_GEOM_SPHERE) {
-        f->nslices = sc->analysis.slices;
-    } else if (geom == CL_GEOM_INWARD) {
-        f->nslices = sc->analysis.slices;
-        width = sc->wall.radius / f->nslices;
-    } else if (geom == CL_GEOM_CHANNEL) {
-        f->nslices = sc->analysis.slices;
-        width = 2.0 * sc->channel.outlet / f->nslices;
-        lo = -sc->channel.outlet;
-    } else {
-        for (size_t i = 0; i < n; i++) rmax = fmax(rmax, hypot(c->x[3 * i] - f->centre[0], c->x[3 * i + 1] - f->centre[1]));
-        width = sc->analysis.bin_width;
-        f->nslices = (int)fmin(100000.0, floor(rmax / width) + 1.0);
+}
+
+static slicing choose_slices(cl_frame *f, const cl_sim *s)
+{
+    const cl_scene *sc = s->scene;
+    const cl_cells *c = &s->c;
+    slicing sl = {sc->surface.radius, 0, 0, 0};
+    f->nslices = sc->analysis.slices;
+    if (f->geometry == CL_GEOM_INWARD) {
+        sl.width = sc->wall.radius / f->nslices;
+    } else if (f->geometry == CL_GEOM_CHANNEL) {
+        sl.width = 2.0 * sc->channel.outlet / f->nslices;
+        sl.lo = -sc->channel.outlet;
+    } else if (f->geometry == CL_GEOM_UNCONFINED) {
+        for (size_t i = 0; i < c->n; i++) sl.rmax = fmax(sl.rmax, hypot(c->x[3 * i] - f->centre[0], c->x[3 * i + 1] - f->centre[1]));
+        sl.width = sc->analysis.bin_width;
+        f->nslices = (int)fmin(100000.0, floor(sl.rmax / sl.width) + 1.0);
     }
-    int K = f->nslices;
+    return sl;
+}
+
+/* The frame's arrays for nn cells and its slices; 0 when out of memory. */
+static int frame_alloc(cl_frame *f, size_t nn)
+{
+    size_t K = (size_t)f->nslices;
     f->id = malloc(nn * sizeof *f->id);
     f->slice = malloc(nn * sizeof *f->slice);
-    f->coord = calloc((size_t)K, sizeof *f->coord);
-    f->area = calloc((size_t)K, sizeof *f->area);
-    f->count = calloc((size_t)K, sizeof *f->count);
-    f->rho_local = calloc((size_t)K, sizeof *f->rho_local);
+    f->coord = calloc(K, sizeof *f->coord);
+    f->area = calloc(K, sizeof *f->area);
+    f->count = calloc(K, sizeof *f->count);
+    f->rho_local = calloc(K, sizeof *f->rho_local);
     int oom = !f->id || !f->slice || !f->coord || !f->area || !f->count || !f->rho_local;
     for (int q = 0; q < CL_NQ && !oom; q++) {
         if (!cl_obs_has(f->obs, q)) continue;
         f->q[q] = calloc(nn, sizeof(double));
-        f->mean[q] = calloc((size_t)K, sizeof(double));
+        f->mean[q] = calloc(K, sizeof(double));
         oom |= !f->q[q] || !f->mean[q];
-        if (cl_q_area_weighted(q)) oom |= !(f->mean_aw[q] = calloc((size_t)K, sizeof(double)));
+        if (cl_q_area_weighted(q)) oom |= !(f->mean_aw[q] = calloc(K, sizeof(double)));
     }
-    double *cell_a = malloc(nn * sizeof *cell_a), *slice_a = calloc((size_t)K, sizeof *slice_a);
-    oom |= !cell_a || !slice_a;
-    if (!oom && geom == CL_GEOM_SPHERE) oom |= !(f->rho_rate_cap = calloc((size_t)K, sizeof *f->rho_rate_cap));
-    if (oom) { free(cell_a); free(slice_a); cl_frame_free(f); return CL_ENOMEM; }
+    if (!oom && f->geometry == CL_GEOM_SPHERE) oom |= !(f->rho_rate_cap = calloc(K, sizeof *f->rho_rate_cap));
+    return !oom;
+}
+
+static void slice_shapes(cl_frame *f, const cl_scene *sc, const slicing *sl)
+{
+    const int K = f->nslices;
     for (int k = 0; k < K; k++) {
-        if (geom == CL_GEOM_SPHERE) {
+        if (f->geometry == CL_GEOM_SPHERE) {
             f->coord[k] = acos(1.0 - (2.0 * k + 1.0) / K);
-            f->area[k] = 4.0 * M_PI * R * R / K;
-        } else if (geom == CL_GEOM_CHANNEL) {
-            f->coord[k] = lo + (k + 0.5) * width;
-            f->area[k] = width * sc->channel.period;
+            f->area[k] = 4.0 * M_PI * sl->R * sl->R / K;
+        } else if (f->geometry == CL_GEOM_CHANNEL) {
+            f->coord[k] = sl->lo + (k + 0.5) * sl->width;
+            f->area[k] = sl->width * sc->channel.period;
         } else {
-            f->coord[k] = (k + 0.5) * width;
-            f->area[k] = M_PI * width * width * (2.0 * k + 1.0);
+            f->coord[k] = (k + 0.5) * sl->width;
+            f->area[k] = M_PI * sl->width * sl->width * (2.0 * k + 1.0);
         }
     }
-    double bulk_area_sum = 0.0, bulk_region = 0.0;
+}
+
+/* The slice of a cell at x, and whether it lies in the bulk region (frame.h). */
+static int cell_slice(const cl_frame *f, const cl_scene *sc, const slicing *sl, const double x[3], double *bulk)
+{
+    const int K = f->nslices;
+    int k;
+    if (f->geometry == CL_GEOM_SPHERE) {
+        k = (int)floor((sl->R - x[2]) / (2.0 * sl->R / K));
+        *bulk = x[2] > 0.0;
+    } else if (f->geometry == CL_GEOM_CHANNEL) {
+        k = (int)floor((x[0] - sl->lo) / sl->width);
+        *bulk = fabs(x[0]) < 0.5 * sc->channel.outlet;
+    } else {
+        double r = hypot(x[0] - f->centre[0], x[1] - f->centre[1]);
+        k = (int)floor(r / sl->width);
+        *bulk = f->geometry == CL_GEOM_INWARD ? r > 0.75 * sc->wall.radius : r < 0.5 * sl->rmax;
+    }
+    if (k < 0) k = 0;
+    if (k >= K) k = K - 1;
+    return k;
+}
+
+/* One cell as the quantities (quantities.def) see it, in its local basis:
+ * the axis' components ca, sa, its area a, its growth strain rate
+ * gr = g/(l + d0), its rotation rate adot = omega.n, its velocity along e1
+ * and e2 and its virial stress along them. */
+typedef struct { double ca, sa, a, gr, adot, vel1, vel2, sig11, sig22; } cl_cell_view;
+
+static cl_cell_view cell_view(const cl_frame *f, const cl_sim *s, const slicing *sl, size_t i)
+{
+    const cl_cells *c = &s->c;
+    const int averaged = s->scene->analysis.velocity_window > 0;
+    const double *x = c->x + 3 * i, *u = c->u + 3 * i;
+    const double *v = (averaged ? c->va : c->v) + 3 * i, *w = (averaged ? c->wa : c->w) + 3 * i;
+    double e1[3], e2[3], nrm[3];
+    local_basis(f->geometry, x, f->centre, e1, e2, nrm);
+    cl_cell_view cv;
+    cv.ca = cl_dot(u, e1);
+    cv.sa = cl_dot(u, e2);
+    cv.a = cl_cell_area(c->l[i], s->d0);
+    cv.vel1 = f->geometry == CL_GEOM_SPHERE ? cl_dot(v, e1) / sl->R : cl_dot(v, e1);
+    cv.vel2 = cl_dot(v, e2);
+    cv.gr = c->g[i] / (c->l[i] + s->d0);
+    cv.adot = cl_dot(w, nrm);
     const double *W = s->want_virial ? s->virial : NULL;
-    const int averaged = sc->analysis.velocity_window > 0;
-    for (size_t i = 0; i < n; i++) {
-        const double *x = c->x + 3 * i, *u = c->u + 3 * i;
-        const double *v = (averaged ? c->va : c->v) + 3 * i, *w = (averaged ? c->wa : c->w) + 3 * i;
-        double e1[3], e2[3], nrm[3];
-        local_basis(geom, x, f->centre, e1, e2, nrm);
-        double ca = cl_dot(u, e1), sa = cl_dot(u, e2), a = cl_cell_area(c->l[i], d0);
-        int k;
+    cv.sig11 = W ? -quad(W + 9 * i, e1) / cv.a : 0.0;
+    cv.sig22 = W ? -quad(W + 9 * i, e2) / cv.a : 0.0;
+    return cv;
+}
+
+static void cell_values(const cl_cell_view cv, double val[CL_NQ])
+{
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) val[CL_Q_##id] = (value);
+#include "quantities.def"
+#undef CL_QUANTITY
+}
+
+/* Adds every cell to its slice: counts, areas and the sums of the means.
+ * Returns the area of the cells in the bulk region. */
+static double add_cells(cl_frame *f, const cl_sim *s, const slicing *sl, double *cell_a, double *slice_a)
+{
+    const cl_cells *c = &s->c;
+    double bulk_area_sum = 0.0;
+    for (size_t i = 0; i < c->n; i++) {
         double bulk = 0;
-        if (geom == CL_GEOM_SPHERE) {
-            k = (int)floor((R - x[2]) / (2.0 * R / K));
-            bulk = x[2] > 0.0;
-        } else if (geom == CL_GEOM_CHANNEL) {
-            k = (int)floor((x[0] - lo) / width);
-            bulk = fabs(x[0]) < 0.5 * sc->channel.outlet;
-        } else {
-            double r = hypot(x[0] - f->centre[0], x[1] - f->centre[1]);
-            k = (int)floor(r / width);
-            bulk = geom == CL_GEOM_INWARD ? r > 0.75 * sc->wall.radius : r < 0.5 * rmax;
-        }
-        if (k < 0) k = 0;
-        if (k >= K) k = K - 1;
+        int k = cell_slice(f, s->scene, sl, c->x + 3 * i, &bulk);
+        cl_cell_view cv = cell_view(f, s, sl, i);
+        double a = cv.a;
         f->id[i] = (int64_t)c->id[i];
         f->slice[i] = k;
         f->count[k] += 1.0;
@@ -288,22 +428,7 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
         cell_a[i] = a;
         bulk_area_sum += bulk * a;
         double val[CL_NQ];
-        val[CL_Q_ALPHA] = atan2(sa, ca);
-        val[CL_Q_S] = 2.0 * ca * ca - 1.0;
-        val[CL_Q_VEL1] = geom == CL_GEOM_SPHERE ? cl_dot(v, e1) / R : cl_dot(v, e1);
-        val[CL_Q_VEL2] = cl_dot(v, e2);
-        double gr = c->g[i] / (c->l[i] + d0), adot = cl_dot(w, nrm);
-        val[CL_Q_G11] = gr * ca * ca;
-        val[CL_Q_G22] = gr * sa * sa;
-        val[CL_Q_A11] = adot * sa * ca;
-        val[CL_Q_A22] = -val[CL_Q_A11];
-        if (W) {
-            val[CL_Q_SIG11] = -quad(W + 9 * i, e1) / a;
-            val[CL_Q_SIG22] = -quad(W + 9 * i, e2) / a;
-        } else {
-            val[CL_Q_SIG11] = val[CL_Q_SIG22] = 0.0;
-        }
-        val[CL_Q_PRESSURE] = 0.5 * (val[CL_Q_SIG11] + val[CL_Q_SIG22]);
+        cell_values(cv, val);
         for (int q = 0; q < CL_NQ; q++) {
             if (!f->q[q]) continue;
             f->q[q][i] = val[q];
@@ -311,23 +436,48 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
             if (f->mean_aw[q]) f->mean_aw[q][k] += a * val[q];
         }
     }
-    for (int k = 0; k < K; k++) {
+    return bulk_area_sum;
+}
+
+static void slice_means(cl_frame *f, const double *slice_a)
+{
+    for (int k = 0; k < f->nslices; k++) {
         f->rho_local[k] /= f->area[k];
         for (int q = 0; q < CL_NQ; q++) {
             if (f->mean[q]) f->mean[q][k] = f->count[k] > 0 ? f->mean[q][k] / f->count[k] : 0.0;
             if (f->mean_aw[q]) f->mean_aw[q][k] = slice_a[k] > 0 ? f->mean_aw[q][k] / slice_a[k] : 0.0;
         }
     }
-    f->rho_rate_flux = NAN;
-    if (geom == CL_GEOM_SPHERE && !cap_budgets(f, s, cell_a)) {
-        free(cell_a); free(slice_a); cl_frame_free(f); return CL_ENOMEM;
+}
+
+/* The bulk packing fraction: the bulk cells' area over the bulk region's (frame.h). */
+static double bulk_packing(const cl_frame *f, const cl_scene *sc, const slicing *sl, double bulk_area_sum)
+{
+    double bulk_region;
+    if (f->geometry == CL_GEOM_SPHERE) bulk_region = 2.0 * M_PI * sl->R * sl->R;
+    else if (f->geometry == CL_GEOM_CHANNEL) bulk_region = sc->channel.outlet * sc->channel.period;
+    else if (f->geometry == CL_GEOM_INWARD) bulk_region = M_PI * sc->wall.radius * sc->wall.radius * (1.0 - 0.5625);
+    else bulk_region = M_PI * 0.25 * sl->rmax * sl->rmax;
+    return bulk_region > 0 ? bulk_area_sum / bulk_region : 0.0;
+}
+
+int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
+{
+    frame_header(f, s, target, by_time);
+    slicing sl = choose_slices(f, s);
+    size_t nn = s->c.n ? s->c.n : 1;
+    double *cell_a = malloc(nn * sizeof *cell_a), *slice_a = calloc((size_t)f->nslices, sizeof *slice_a);
+    int ok = frame_alloc(f, nn) && cell_a && slice_a;
+    if (ok) {
+        slice_shapes(f, s->scene, &sl);
+        double bulk_area_sum = add_cells(f, s, &sl, cell_a, slice_a);
+        slice_means(f, slice_a);
+        f->rho_rate_flux = NAN;
+        ok = f->geometry != CL_GEOM_SPHERE || cap_budgets(f, s, cell_a);
+        f->rho_bulk = bulk_packing(f, s->scene, &sl, bulk_area_sum);
     }
     free(cell_a);
     free(slice_a);
-    if (geom == CL_GEOM_SPHERE) bulk_region = 2.0 * M_PI * R * R;
-    else if (geom == CL_GEOM_CHANNEL) bulk_region = sc->channel.outlet * sc->channel.period;
-    else if (geom == CL_GEOM_INWARD) bulk_region = M_PI * sc->wall.radius * sc->wall.radius * (1.0 - 0.5625);
-    else bulk_region = M_PI * 0.25 * rmax * rmax;
-    f->rho_bulk = bulk_region > 0 ? bulk_area_sum / bulk_region : 0.0;
+    if (!ok) { cl_frame_free(f); return CL_ENOMEM; }
     return 0;
 }

@@ -38,8 +38,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Per-cell and per-slice quantities; a frame fills those its observables need. */
-enum { CL_Q_ALPHA, CL_Q_S, CL_Q_VEL1, CL_Q_VEL2, CL_Q_G11, CL_Q_G22, CL_Q_A11, CL_Q_A22, CL_Q_SIG11, CL_Q_SIG22, CL_Q_PRESSURE, CL_NQ };
+/* Per-cell and per-slice quantities, one line each in quantities.def (their
+ * names, units, observable, reductions, value); a frame fills those its
+ * observables need. */
+enum {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) CL_Q_##id,
+#include "quantities.def"
+#undef CL_QUANTITY
+    CL_NQ
+};
 
 typedef struct cl_frame {
     double target;          /* the coverage (or time) that triggered it */
@@ -86,4 +93,11 @@ const char *cl_frame_q_name(int geometry, int q);
 const char *cl_frame_q_unit(int geometry, int q);
 /* The area-weighted column's name ("theta_dot_aw", ...). */
 const char *cl_frame_q_name_aw(int geometry, int q);
+/* What a quantity is, in words. */
+const char *cl_frame_q_doc(int q);
+/* The slices table's columns `colony inspect` shows for a geometry, in its
+ * order (quantities.def): the coordinate, n, the per-cell means, the
+ * area-weighted means, and on a sphere rho_rate_cap. Fills up to max names
+ * and returns how many there are. */
+int cl_frame_inspect_columns(int geometry, const char **names, int max);
 #endif

@@ -1,4 +1,5 @@
 #include "commands.h"
+#include "../analysis/frame.h"
 #include "../io/result_read.h"
 #include <math.h>
 #include <stdio.h>
@@ -98,6 +99,15 @@ static int list_frames(const char *file, int count, const cl_rtable *a, fmt f)
     return 0;
 }
 
+/* The geometry the result file names (radial names for any other). */
+static cl_geometry result_geometry(const cl_rtable *a)
+{
+    const char *geom = cl_rtable_sattr(a, "geometry");
+    if (geom && !strcmp(geom, cl_geometry_name(CL_GEOM_SPHERE))) return CL_GEOM_SPHERE;
+    if (geom && !strcmp(geom, cl_geometry_name(CL_GEOM_CHANNEL))) return CL_GEOM_CHANNEL;
+    return CL_GEOM_UNCONFINED;
+}
+
 static int show_frame(const char *file, int index, const cl_rtable *a, fmt f)
 {
     cl_error err;
@@ -105,19 +115,12 @@ static int show_frame(const char *file, int index, const cl_rtable *a, fmt f)
     cl_rtable t;
     snprintf(path, sizeof path, "/analysis/frames/%03d/slices", index);
     if (cl_rtable_read(file, path, &t, &err)) { cli_report(&err); return 1; }
-    const char *geom = cl_rtable_sattr(a, "geometry");
-    const char *const *want;
-    static const char *const sphere[] = {"theta", "n", "S", "theta_dot", "rho_local", "pressure", "G_tt", "G_pp", "A_tt", "A_pp",
-                                         "S_aw", "theta_dot_aw", "G_tt_aw", "G_pp_aw", "A_tt_aw", "A_pp_aw", "rho_rate_cap", NULL};
-    static const char *const radial[] = {"r", "n", "S", "v_r", "rho_local", "pressure", "G_rr", "G_tt", "A_rr", "A_tt",
-                                         "S_aw", "v_r_aw", "G_rr_aw", "G_tt_aw", "A_rr_aw", "A_tt_aw", NULL};
-    static const char *const channel[] = {"x", "n", "S", "v_x", "rho_local", "pressure", "G_xx", "G_yy", "A_xx", "A_yy",
-                                          "S_aw", "v_x_aw", "G_xx_aw", "G_yy_aw", "A_xx_aw", "A_yy_aw", NULL};
-    want = geom && !strcmp(geom, "sphere") ? sphere : (geom && !strcmp(geom, "channel") ? channel : radial);
+    const char *want[24];
+    int nwant = cl_frame_inspect_columns(result_geometry(a), want, 24);
     const double *col[24];
     const char *name[24];
     int nc = 0;
-    for (int k = 0; want[k]; k++) {
+    for (int k = 0; k < nwant && k < 24; k++) {
         const double *c = cl_rtable_col(&t, want[k]);
         if (c) { col[nc] = c; name[nc++] = want[k]; }
     }
