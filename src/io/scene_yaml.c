@@ -207,6 +207,58 @@ static int parse_int_text(const char *t, long double *v)
     return 0;
 }
 
+/* A list of up to 16 increasing plain numbers, each in range. */
+static int decode_numlist(decoder *d, const cl_key *k, const cl_ynode *n, char *base)
+{
+    void *field = base + k->off;
+    if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of numbers, such as [0.2, 0.6, 1.0]", k->name);
+    if (n->n > 16) return fail_node(d, n, "%s holds %zu values; at most 16 are allowed", k->name, n->n);
+    double *out = field;
+    for (size_t i = 0; i < n->n; i++) {
+        const cl_ynode *it = n->items[i];
+        char *end;
+        double v = it->kind == CL_Y_SCALAR ? strtod(it->text, &end) : 0.0;
+        if (it->kind != CL_Y_SCALAR || !it->plain || end == it->text || *end || !isfinite(v))
+            return fail_node(d, it, "%s[%zu] must be a plain number", k->name, i);
+        if (check_range(d, k, it, v, it->text)) return CL_EINPUT;
+        if (i > 0 && !(v > out[i - 1])) return fail_node(d, it, "%s must be increasing (%g after %g)", k->name, v, out[i - 1]);
+        out[i] = v;
+    }
+    *(int *)(base + k->size) = (int)n->n;
+    return 0;
+}
+
+/* A list of names from k->choices, as a bit mask. */
+static int decode_enumset(decoder *d, const cl_key *k, const cl_ynode *n, char *base)
+{
+    void *field = base + k->off;
+    if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of names from: %s", k->name, k->choices);
+    unsigned mask = 0;
+    for (size_t i = 0; i < n->n; i++) {
+        const cl_ynode *it = n->items[i];
+        int idx = it->kind == CL_Y_SCALAR ? choice_index(k->choices, it->text) : -1;
+        if (idx < 0) return fail_node(d, it, "%s: unknown value '%s' (expected names from: %s)", k->name, it->kind == CL_Y_SCALAR ? it->text : "?", k->choices);
+        mask |= 1u << idx;
+    }
+    *(unsigned *)field = mask;
+    return 0;
+}
+
+/* A map of keys; a listed effect's map switches it on. */
+static int decode_section(decoder *d, const cl_key *k, const cl_ynode *n, char *base)
+{
+    void *field = base + k->off;
+    if (k->off >= 0) *(int *)field = 1;
+    /* `noise:` with nothing after it, or `noise: {}`, switches the effect on with its defaults */
+    if (n->kind == CL_Y_SCALAR && n->plain && (n->text[0] == 0 || !strcmp(n->text, "~") || !strcmp(n->text, "null"))) {
+        /* ... but a section with required keys needs them: `surface:` alone is not a plane */
+        for (const cl_key *s = k->sub; s->name; s++)
+            if (s->required) return fail_node(d, n, "%s is empty: missing key '%s' (%s)", k->name, s->name, s->doc);
+        return 0;
+    }
+    return decode_map(d, k->sub, n, base, k->name);
+}
+
 static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *base)
 {
     void *field = base + k->off;
@@ -264,47 +316,10 @@ static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *ba
         return 0;
     }
     case CL_K_VEC: return decode_vec(d, k, n, (double *)field);
-    case CL_K_NUMLIST: {
-        if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of numbers, such as [0.2, 0.6, 1.0]", k->name);
-        if (n->n > 16) return fail_node(d, n, "%s holds %zu values; at most 16 are allowed", k->name, n->n);
-        double *out = field;
-        for (size_t i = 0; i < n->n; i++) {
-            const cl_ynode *it = n->items[i];
-            char *end;
-            double v = it->kind == CL_Y_SCALAR ? strtod(it->text, &end) : 0.0;
-            if (it->kind != CL_Y_SCALAR || !it->plain || end == it->text || *end || !isfinite(v))
-                return fail_node(d, it, "%s[%zu] must be a plain number", k->name, i);
-            if (check_range(d, k, it, v, it->text)) return CL_EINPUT;
-            if (i > 0 && !(v > out[i - 1])) return fail_node(d, it, "%s must be increasing (%g after %g)", k->name, v, out[i - 1]);
-            out[i] = v;
-        }
-        *(int *)(base + k->size) = (int)n->n;
-        return 0;
-    }
-    case CL_K_ENUMSET: {
-        if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of names from: %s", k->name, k->choices);
-        unsigned mask = 0;
-        for (size_t i = 0; i < n->n; i++) {
-            const cl_ynode *it = n->items[i];
-            int idx = it->kind == CL_Y_SCALAR ? choice_index(k->choices, it->text) : -1;
-            if (idx < 0) return fail_node(d, it, "%s: unknown value '%s' (expected names from: %s)", k->name, it->kind == CL_Y_SCALAR ? it->text : "?", k->choices);
-            mask |= 1u << idx;
-        }
-        *(unsigned *)field = mask;
-        return 0;
-    }
+    case CL_K_NUMLIST: return decode_numlist(d, k, n, base);
+    case CL_K_ENUMSET: return decode_enumset(d, k, n, base);
     case CL_K_CELLS: return decode_cells(d, k, n, (cl_scene *)base);
-    case CL_K_MAP: {
-        if (k->off >= 0) *(int *)field = 1;
-        /* `noise:` with nothing after it, or `noise: {}`, switches the effect on with its defaults */
-        if (n->kind == CL_Y_SCALAR && n->plain && (n->text[0] == 0 || !strcmp(n->text, "~") || !strcmp(n->text, "null"))) {
-            /* ... but a section with required keys needs them: `surface:` alone is not a plane */
-            for (const cl_key *s = k->sub; s->name; s++)
-                if (s->required) return fail_node(d, n, "%s is empty: missing key '%s' (%s)", k->name, s->name, s->doc);
-            return 0;
-        }
-        return decode_map(d, k->sub, n, base, k->name);
-    }
+    case CL_K_MAP: return decode_section(d, k, n, base);
     }
     return cl_fail(d->err, CL_EINTERNAL, "bad key type");
 }
@@ -777,6 +792,20 @@ char *cl_scene_to_json(const cl_scene *sc)
 
 static void schema_props(cl_strbuf *b, const cl_key *table, int indent);
 
+/* ["a", "b"] from "a|b" */
+static void schema_names(cl_strbuf *b, const char *choices)
+{
+    char name[64];
+    cl_strbuf_add(b, "[");
+    for (int i = 0;; i++) {
+        enum_name(choices, i, name, sizeof name);
+        if (!strcmp(name, "?")) break;
+        if (i) cl_strbuf_add(b, ", ");
+        json_str(b, name);
+    }
+    cl_strbuf_add(b, "]");
+}
+
 static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
 {
     cl_strbuf_addf(b, "{\n%*s\"description\": ", ind + 2, "");
@@ -796,19 +825,10 @@ static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
     case CL_K_QTY:
         cl_strbuf_addf(b, ",\n%*s\"type\": \"string\",\n%*s\"pattern\": \"^\\\\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\\\\s*\\\\S+\"", ind + 2, "", ind + 2, "");
         break;
-    case CL_K_ENUM: {
-        cl_strbuf_addf(b, ",\n%*s\"enum\": [", ind + 2, "");
-        char name[64];
-        int i = 0;
-        for (;; i++) {
-            enum_name(k->choices, i, name, sizeof name);
-            if (!strcmp(name, "?")) break;
-            if (i) cl_strbuf_add(b, ", ");
-            json_str(b, name);
-        }
-        cl_strbuf_add(b, "]");
+    case CL_K_ENUM:
+        cl_strbuf_addf(b, ",\n%*s\"enum\": ", ind + 2, "");
+        schema_names(b, k->choices);
         break;
-    }
     case CL_K_BOOL: cl_strbuf_addf(b, ",\n%*s\"type\": \"boolean\"", ind + 2, ""); break;
     case CL_K_STRING: cl_strbuf_addf(b, ",\n%*s\"type\": \"string\"", ind + 2, ""); break;
     case CL_K_VEC: cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 2,\n%*s\"maxItems\": 3,\n%*s\"items\": {\"type\": \"string\"}", ind + 2, "", ind + 2, "", ind + 2, "", ind + 2, ""); break;
@@ -819,18 +839,11 @@ static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
     case CL_K_NUMLIST:
         cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"maxItems\": 16,\n%*s\"items\": {\"type\": \"number\", \"exclusiveMinimum\": 0}", ind + 2, "", ind + 2, "", ind + 2, "");
         break;
-    case CL_K_ENUMSET: {
-        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": [", ind + 2, "", ind + 2, "");
-        char name[64];
-        for (int i = 0;; i++) {
-            enum_name(k->choices, i, name, sizeof name);
-            if (!strcmp(name, "?")) break;
-            if (i) cl_strbuf_add(b, ", ");
-            json_str(b, name);
-        }
-        cl_strbuf_add(b, "]}");
+    case CL_K_ENUMSET:
+        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": ", ind + 2, "", ind + 2, "");
+        schema_names(b, k->choices);
+        cl_strbuf_add(b, "}");
         break;
-    }
     case CL_K_MAP:
         cl_strbuf_add(b, ",\n");
         cl_strbuf_addf(b, "%*s\"anyOf\": [{\"type\": \"null\"}, ", ind + 2, "");
