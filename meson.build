@@ -52,7 +52,8 @@ io_lib = static_library('colony_io',
   'src/io/fsutil.c', 'src/io/h5util.c', 'src/io/result_h5.c', 'src/io/result_read.c', 'src/io/db.c', 'src/io/sweep.c', 'src/io/fault.c', db_schema_c,
   'src/io/outcome.c', 'src/io/jobs.c', 'src/io/sweep_slurm.c',
   dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])
-io_dep = declare_dependency(link_with : io_lib, dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])
+io_dep = declare_dependency(link_with : io_lib,
+  dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])
 
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
   'src/runner/slurm.c', 'src/runner/slurm_task.c',

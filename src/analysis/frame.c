@@ -30,44 +30,53 @@ const char *cl_frame_coord_name(int g) { return g == CL_GEOM_SPHERE ? "theta" : 
 /* Each quantity's names: sphere, radial (free colony, inside a wall), channel. */
 static const char *const Q_NAMES[3][CL_NQ] = {
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) sph,
-    {
+        {
 #include "quantities.def"
-    },
+        },
 #undef CL_QUANTITY
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) rad,
-    {
+        {
 #include "quantities.def"
-    },
+        },
 #undef CL_QUANTITY
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) chn,
-    {
+        {
 #include "quantities.def"
-    },
+        },
 #undef CL_QUANTITY
 };
 static const char *const Q_NAMES_AW[3][CL_NQ] = {
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) aw ? sph "_aw" : "",
-    {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+    aw ? sph "_aw" : "",
+        {
 #include "quantities.def"
-    },
+        },
 #undef CL_QUANTITY
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) aw ? rad "_aw" : "",
-    {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+    aw ? rad "_aw" : "",
+        {
 #include "quantities.def"
-    },
+        },
 #undef CL_QUANTITY
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) aw ? chn "_aw" : "",
-    {
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+    aw ? chn "_aw" : "",
+        {
 #include "quantities.def"
-    },
+        },
 #undef CL_QUANTITY
 };
 
 static int names_row(int g) { return g == CL_GEOM_SPHERE ? 0 : (g == CL_GEOM_CHANNEL ? 2 : 1); }
 
-const char *cl_frame_q_name(int g, int q) { return q >= 0 && q < CL_NQ ? Q_NAMES[names_row(g)][q] : "?"; }
+const char *cl_frame_q_name(int g, int q)
+{
+    return q >= 0 && q < CL_NQ ? Q_NAMES[names_row(g)][q] : "?";
+}
 
-const char *cl_frame_q_name_aw(int g, int q) { return q >= 0 && q < CL_NQ ? Q_NAMES_AW[names_row(g)][q] : "?"; }
+const char *cl_frame_q_name_aw(int g, int q)
+{
+    return q >= 0 && q < CL_NQ ? Q_NAMES_AW[names_row(g)][q] : "?";
+}
 
 int cl_q_area_weighted(int q)
 {
@@ -94,14 +103,14 @@ const char *cl_frame_q_unit(int g, int q)
 {
     static const char *const units[2][CL_NQ] = {
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) unit,
-        {
+            {
 #include "quantities.def"
-        },
+            },
 #undef CL_QUANTITY
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) sunit,
-        {
+            {
 #include "quantities.def"
-        },
+            },
 #undef CL_QUANTITY
     };
     return q >= 0 && q < CL_NQ ? units[g == CL_GEOM_SPHERE][q] : "";
@@ -128,7 +137,11 @@ int cl_frame_inspect_columns(int g, const char **names, int max)
 #undef CL_QUANTITY
     };
     int n = 0;
-#define ADD(s) do { if (n < max) names[n] = (s); n++; } while (0)
+#define ADD(s)                                                                                     \
+    do {                                                                                           \
+        if (n < max) names[n] = (s);                                                               \
+        n++;                                                                                       \
+    } while (0)
     ADD(cl_frame_coord_name(g));
     ADD("n");
     for (int p = 1; p <= CL_NQ + 1; p++) {
@@ -224,7 +237,9 @@ void cl_frame_tables(const cl_frame *f, cl_table *cells, cl_table *slices)
     for (int q = 0; q < CL_NQ; q++) {
         if (!f->q[q]) continue;
         cl_table_col(cells, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->q[q]);
-        if (q_slice_mean(q)) cl_table_col(slices, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean[q]);
+        if (q_slice_mean(q))
+            cl_table_col(slices, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q),
+                         f->mean[q]);
     }
     for (int q = 0; q < CL_NQ; q++)
         if (f->mean_aw[q]) cl_table_col(slices, cl_frame_q_name_aw(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean_aw[q]);
@@ -273,7 +288,9 @@ static int cap_budgets(cl_frame *f, const cl_sim *s, const double *cell_a)
 
 /* How a frame's cells fall into slices (frame.h): the slices' width, the
  * channel's lower edge, and for a free colony its farthest cell. */
-typedef struct { double R, width, lo, rmax; } slicing;
+typedef struct {
+    double R, width, lo, rmax;
+} slicing;
 
 static void frame_header(cl_frame *f, const cl_sim *s, double target, int by_time)
 {
@@ -289,7 +306,10 @@ static void frame_header(cl_frame *f, const cl_sim *s, double target, int by_tim
     f->obs = s->scene->analysis.observables;
     /* the radial basis is centred on the colony's centroid when free, else the origin */
     if (f->geometry == CL_GEOM_UNCONFINED && c->n > 0) {
-        for (size_t i = 0; i < c->n; i++) { f->centre[0] += c->x[3 * i]; f->centre[1] += c->x[3 * i + 1]; }
+        for (size_t i = 0; i < c->n; i++) {
+            f->centre[0] += c->x[3 * i];
+            f->centre[1] += c->x[3 * i + 1];
+        }
         f->centre[0] /= (double)c->n;
         f->centre[1] /= (double)c->n;
     }
@@ -307,7 +327,9 @@ static slicing choose_slices(cl_frame *f, const cl_sim *s)
         sl.width = 2.0 * sc->channel.outlet / f->nslices;
         sl.lo = -sc->channel.outlet;
     } else if (f->geometry == CL_GEOM_UNCONFINED) {
-        for (size_t i = 0; i < c->n; i++) sl.rmax = fmax(sl.rmax, hypot(c->x[3 * i] - f->centre[0], c->x[3 * i + 1] - f->centre[1]));
+        for (size_t i = 0; i < c->n; i++)
+            sl.rmax = fmax(sl.rmax,
+                           hypot(c->x[3 * i] - f->centre[0], c->x[3 * i + 1] - f->centre[1]));
         sl.width = sc->analysis.bin_width;
         f->nslices = (int)fmin(100000.0, floor(sl.rmax / sl.width) + 1.0);
     }
@@ -332,7 +354,8 @@ static int frame_alloc(cl_frame *f, size_t nn)
         oom |= !f->q[q] || !f->mean[q];
         if (cl_q_area_weighted(q)) oom |= !(f->mean_aw[q] = calloc(K, sizeof(double)));
     }
-    if (!oom && f->geometry == CL_GEOM_SPHERE) oom |= !(f->rho_rate_cap = calloc(K, sizeof *f->rho_rate_cap));
+    if (!oom && f->geometry == CL_GEOM_SPHERE)
+        oom |= !(f->rho_rate_cap = calloc(K, sizeof *f->rho_rate_cap));
     return !oom;
 }
 
@@ -354,7 +377,8 @@ static void slice_shapes(cl_frame *f, const cl_scene *sc, const slicing *sl)
 }
 
 /* The slice of a cell at x, and whether it lies in the bulk region (frame.h). */
-static int cell_slice(const cl_frame *f, const cl_scene *sc, const slicing *sl, const double x[3], double *bulk)
+static int cell_slice(const cl_frame *f, const cl_scene *sc, const slicing *sl, const double x[3],
+                      double *bulk)
 {
     const int K = f->nslices;
     int k;
@@ -378,7 +402,9 @@ static int cell_slice(const cl_frame *f, const cl_scene *sc, const slicing *sl, 
  * the axis' components ca, sa, its area a, its growth strain rate
  * gr = g/(l + d0), its rotation rate adot = omega.n, its velocity along e1
  * and e2 and its virial stress along them. */
-typedef struct { double ca, sa, a, gr, adot, vel1, vel2, sig11, sig22; } cl_cell_view;
+typedef struct {
+    double ca, sa, a, gr, adot, vel1, vel2, sig11, sig22;
+} cl_cell_view;
 
 static cl_cell_view cell_view(const cl_frame *f, const cl_sim *s, const slicing *sl, size_t i)
 {
@@ -404,14 +430,16 @@ static cl_cell_view cell_view(const cl_frame *f, const cl_sim *s, const slicing 
 
 static void cell_values(const cl_cell_view cv, double val[CL_NQ])
 {
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) val[CL_Q_##id] = (value);
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+    val[CL_Q_##id] = (value);
 #include "quantities.def"
 #undef CL_QUANTITY
 }
 
 /* Adds every cell to its slice: counts, areas and the sums of the means.
  * Returns the area of the cells in the bulk region. */
-static double add_cells(cl_frame *f, const cl_sim *s, const slicing *sl, double *cell_a, double *slice_a)
+static double add_cells(cl_frame *f, const cl_sim *s, const slicing *sl, double *cell_a,
+                        double *slice_a)
 {
     const cl_cells *c = &s->c;
     double bulk_area_sum = 0.0;
@@ -451,13 +479,18 @@ static void slice_means(cl_frame *f, const double *slice_a)
 }
 
 /* The bulk packing fraction: the bulk cells' area over the bulk region's (frame.h). */
-static double bulk_packing(const cl_frame *f, const cl_scene *sc, const slicing *sl, double bulk_area_sum)
+static double bulk_packing(const cl_frame *f, const cl_scene *sc, const slicing *sl,
+                           double bulk_area_sum)
 {
     double bulk_region;
-    if (f->geometry == CL_GEOM_SPHERE) bulk_region = 2.0 * M_PI * sl->R * sl->R;
-    else if (f->geometry == CL_GEOM_CHANNEL) bulk_region = sc->channel.outlet * sc->channel.period;
-    else if (f->geometry == CL_GEOM_INWARD) bulk_region = M_PI * sc->wall.radius * sc->wall.radius * (1.0 - 0.5625);
-    else bulk_region = M_PI * 0.25 * sl->rmax * sl->rmax;
+    if (f->geometry == CL_GEOM_SPHERE)
+        bulk_region = 2.0 * M_PI * sl->R * sl->R;
+    else if (f->geometry == CL_GEOM_CHANNEL)
+        bulk_region = sc->channel.outlet * sc->channel.period;
+    else if (f->geometry == CL_GEOM_INWARD)
+        bulk_region = M_PI * sc->wall.radius * sc->wall.radius * (1.0 - 0.5625);
+    else
+        bulk_region = M_PI * 0.25 * sl->rmax * sl->rmax;
     return bulk_region > 0 ? bulk_area_sum / bulk_region : 0.0;
 }
 
@@ -466,7 +499,8 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
     frame_header(f, s, target, by_time);
     slicing sl = choose_slices(f, s);
     size_t nn = s->c.n ? s->c.n : 1;
-    double *cell_a = malloc(nn * sizeof *cell_a), *slice_a = calloc((size_t)f->nslices, sizeof *slice_a);
+    double *cell_a = malloc(nn * sizeof *cell_a),
+           *slice_a = calloc((size_t)f->nslices, sizeof *slice_a);
     int ok = frame_alloc(f, nn) && cell_a && slice_a;
     if (ok) {
         slice_shapes(f, s->scene, &sl);
@@ -478,6 +512,9 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
     }
     free(cell_a);
     free(slice_a);
-    if (!ok) { cl_frame_free(f); return CL_ENOMEM; }
+    if (!ok) {
+        cl_frame_free(f);
+        return CL_ENOMEM;
+    }
     return 0;
 }

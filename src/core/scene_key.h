@@ -12,12 +12,34 @@
 struct cl_scene;
 
 /* The dimension of a quantity ("14 um" is a length); io/units.c parses them. */
-typedef enum { CL_DIM_NONE, CL_DIM_LENGTH, CL_DIM_TIME, CL_DIM_SPEED, CL_DIM_PRESSURE, CL_DIM_DRAG, CL_DIM_FORCE, CL_DIM_ANGLE, CL_DIM_COUNT } cl_dim;
+typedef enum {
+    CL_DIM_NONE,
+    CL_DIM_LENGTH,
+    CL_DIM_TIME,
+    CL_DIM_SPEED,
+    CL_DIM_PRESSURE,
+    CL_DIM_DRAG,
+    CL_DIM_FORCE,
+    CL_DIM_ANGLE,
+    CL_DIM_COUNT
+} cl_dim;
 
 /* CL_K_NUMLIST: a list of up to 16 plain numbers in range, stored as double[16]
  * at off and its count as an int at `size` (an offset, for this type);
  * CL_K_ENUMSET: a list of names from choices, stored as a bit mask. */
-typedef enum { CL_K_NUMBER, CL_K_INT, CL_K_QTY, CL_K_ENUM, CL_K_BOOL, CL_K_STRING, CL_K_MAP, CL_K_VEC, CL_K_CELLS, CL_K_NUMLIST, CL_K_ENUMSET } cl_ktype;
+typedef enum {
+    CL_K_NUMBER,
+    CL_K_INT,
+    CL_K_QTY,
+    CL_K_ENUM,
+    CL_K_BOOL,
+    CL_K_STRING,
+    CL_K_MAP,
+    CL_K_VEC,
+    CL_K_CELLS,
+    CL_K_NUMLIST,
+    CL_K_ENUMSET
+} cl_ktype;
 
 typedef struct cl_key {
     const char *name;
@@ -53,7 +75,8 @@ typedef struct cl_scene_check {
 } cl_scene_check;
 
 int cl_check_given(const cl_scene_check *c, const char *path);
-int cl_check_fail(const cl_scene_check *c, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int cl_check_fail(const cl_scene_check *c, const char *path, const char *fmt, ...)
+        __attribute__((format(printf, 3, 4)));
 
 /* An effect's part of the scene file: the map effects.<name>, on when listed.
  * check (may be NULL) refuses or completes a decoded scene in which the

@@ -50,25 +50,29 @@ static double first_past_outlet(const cl_scene *sc)
 static int channel_check(cl_scene *sc, const cl_scene_check *c)
 {
     if (sc->surface.kind == CL_SURFACE_SPHERE)
-        return cl_check_fail(c, "effects.channel", "a channel (with outlets) needs surface.kind: plane, not sphere");
+        return cl_check_fail(c, "effects.channel",
+                             "a channel (with outlets) needs surface.kind: plane, not sphere");
     double xr = first_past_outlet(sc);
     if (xr >= 0.0)
-        return cl_check_fail(c, "effects.channel.outlet", "initial cells reach x = %g um, beyond the outlets at +-%g um",
-                             xr, sc->channel.outlet);
+        return cl_check_fail(c, "effects.channel.outlet",
+                             "initial cells reach x = %g um, beyond the outlets at +-%g um", xr,
+                             sc->channel.outlet);
     /* a cell must not meet its own periodic image */
     double tip_to_tip = cl_scene_longest_cell(sc) + sc->cells.diameter;
     if (sc->channel.period <= 2.0 * tip_to_tip)
         return cl_check_fail(c, "effects.channel.width",
-                             "channel width %g um must exceed twice the longest cell's tip-to-tip length (%g um)",
+                             "channel width %g um must exceed twice the longest cell's tip-to-tip "
+                             "length (%g um)",
                              sc->channel.period, 2.0 * tip_to_tip);
     return 0;
 }
 
 static const cl_key channel_keys[] = {
-    {"width", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.period), 0, NULL, 1,
-     "period L_y of the channel in y"},
-    {"outlet", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.outlet), 0, NULL, 1,
-     "outlets at x = +-x_o remove cells"},
-    {NULL}};
+        {"width", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.period), 0,
+         NULL, 1, "period L_y of the channel in y"},
+        {"outlet", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.outlet), 0,
+         NULL, 1, "outlets at x = +-x_o remove cells"},
+        {NULL}};
 
-CL_EFFECT_SCENE(channel, "flat channel: periodic in y, outlets at +-x_o", channel_keys, channel_check);
+CL_EFFECT_SCENE(channel, "flat channel: periodic in y, outlets at +-x_o", channel_keys,
+                channel_check);

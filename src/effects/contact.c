@@ -225,9 +225,9 @@ const cl_effect_ops cl_effect_contact = {
     .fini = contact_fini,
 };
 
-static const cl_key contact_keys[] = {
-    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, CL_POS, NULL, NULL, CL_SCENE_OFF(contact.stiffness), 0, "4 MPa", 0,
-     "Hertz modulus Y"},
-    {NULL}};
+static const cl_key contact_keys[] = {{"stiffness", CL_K_QTY, CL_DIM_PRESSURE, CL_POS, NULL, NULL,
+                                       CL_SCENE_OFF(contact.stiffness), 0, "4 MPa", 0,
+                                       "Hertz modulus Y"},
+                                      {NULL}};
 
 CL_EFFECT_SCENE(contact, "Hertzian repulsion between cells", contact_keys, NULL);

@@ -79,15 +79,18 @@ const cl_effect_ops cl_effect_division = {
 static int division_check(cl_scene *sc, const cl_scene_check *c)
 {
     if (sc->division.length > sc->cells.diameter) return 0;
-    const char *at = cl_check_given(c, "effects.division.length") ? "effects.division.length" : "effects.division";
-    return cl_check_fail(c, at, "division length %g um must exceed the cell diameter %g um "
+    const char *at = cl_check_given(c, "effects.division.length") ? "effects.division.length"
+                                                                  : "effects.division";
+    return cl_check_fail(c, at,
+                         "division length %g um must exceed the cell diameter %g um "
                          "(daughters would be born with l' = (l_d - d0)/2 <= 0)",
                          sc->division.length, sc->cells.diameter);
 }
 
 static const cl_key division_keys[] = {
-    {"length", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(division.length), 0, "6 um", 0,
-     "division length l_d: a backbone longer than this splits in two"},
-    {NULL}};
+        {"length", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(division.length), 0,
+         "6 um", 0, "division length l_d: a backbone longer than this splits in two"},
+        {NULL}};
 
-CL_EFFECT_SCENE(division, "cells divide at l_d, conserving tip-to-tip length", division_keys, division_check);
+CL_EFFECT_SCENE(division, "cells divide at l_d, conserving tip-to-tip length", division_keys,
+                division_check);

@@ -86,12 +86,13 @@ const cl_effect_ops cl_effect_noise = {
 };
 
 static const cl_key noise_keys[] = {
-    {"form", CL_K_ENUM, 0, CL_NOLIM, "per_step|white", NULL, CL_SCENE_OFF(noise.form), 0, "per_step", 0,
-     "per_step: the paper's (depends on dt); white: dt-consistent"},
-    {"amplitude", CL_K_QTY, CL_DIM_FORCE, CL_NONNEG, NULL, NULL, CL_SCENE_OFF(noise.amplitude), 0, "1000 pN", 0,
-     "eta0: the largest per-step noise force (not given in the paper)"},
-    {"reference_dt", CL_K_QTY, CL_DIM_TIME, CL_POS, NULL, NULL, CL_SCENE_OFF(noise.reference_dt), 0, "0.072 s", 0,
-     "white form: the step at which it matches the per-step form's mean square"},
-    {NULL}};
+        {"form", CL_K_ENUM, 0, CL_NOLIM, "per_step|white", NULL, CL_SCENE_OFF(noise.form), 0,
+         "per_step", 0, "per_step: the paper's (depends on dt); white: dt-consistent"},
+        {"amplitude", CL_K_QTY, CL_DIM_FORCE, CL_NONNEG, NULL, NULL, CL_SCENE_OFF(noise.amplitude),
+         0, "1000 pN", 0, "eta0: the largest per-step noise force (not given in the paper)"},
+        {"reference_dt", CL_K_QTY, CL_DIM_TIME, CL_POS, NULL, NULL,
+         CL_SCENE_OFF(noise.reference_dt), 0, "0.072 s", 0,
+         "white form: the step at which it matches the per-step form's mean square"},
+        {NULL}};
 
 CL_EFFECT_SCENE(noise, "random force at each cell's centre", noise_keys, NULL);

@@ -96,27 +96,34 @@ static double first_outside(const cl_scene *sc)
 static int wall_check(cl_scene *sc, const cl_scene_check *c)
 {
     if (sc->surface.kind == CL_SURFACE_SPHERE)
-        return cl_check_fail(c, "effects.wall", "a circular wall needs surface.kind: plane, not sphere");
+        return cl_check_fail(c, "effects.wall",
+                             "a circular wall needs surface.kind: plane, not sphere");
     if (sc->channel.on)
         return cl_check_fail(c, "effects.wall",
-                             "a circular wall cannot be combined with a channel (choose effects.channel or effects.wall)");
+                             "a circular wall cannot be combined with a channel (choose "
+                             "effects.channel or effects.wall)");
     double reach = first_outside(sc);
     if (reach >= 0.0) {
         int kind = sc->initial.kind;
-        const char *at = kind == CL_INIT_LIST ? "initial.cells" : (kind == CL_INIT_SINGLE ? "initial.position" : "initial.radius");
-        return cl_check_fail(c, at, "initial cells at %g um from the centre lie outside the wall of radius %g um",
-                             reach, sc->wall.radius);
+        const char *at = kind == CL_INIT_LIST
+                ? "initial.cells"
+                : (kind == CL_INIT_SINGLE ? "initial.position" : "initial.radius");
+        return cl_check_fail(
+                c, at,
+                "initial cells at %g um from the centre lie outside the wall of radius %g um",
+                reach, sc->wall.radius);
     }
     /* the wall is as stiff as the cells unless told otherwise */
-    if (sc->contact.on && !cl_check_given(c, "effects.wall.stiffness")) sc->wall.stiffness = sc->contact.stiffness;
+    if (sc->contact.on && !cl_check_given(c, "effects.wall.stiffness"))
+        sc->wall.stiffness = sc->contact.stiffness;
     return 0;
 }
 
 static const cl_key wall_keys[] = {
-    {"radius", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.radius), 0, NULL, 1,
-     "radius R_w of the circular wall"},
-    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.stiffness), 0, "4 MPa", 0,
-     "Hertz modulus of the wall contact"},
-    {NULL}};
+        {"radius", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.radius), 0, NULL,
+         1, "radius R_w of the circular wall"},
+        {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.stiffness),
+         0, "4 MPa", 0, "Hertz modulus of the wall contact"},
+        {NULL}};
 
 CL_EFFECT_SCENE(wall, "rigid circular wall (inward growth)", wall_keys, wall_check);

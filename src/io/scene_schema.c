@@ -26,7 +26,7 @@ static const cl_key cells_keys[] = {
 enum {
     NEFFECT_SCENES = 0
 #define CL_EFFECT(name, order, enabled)
-#define CL_SCENE_EFFECT(name, order) + 1
+#define CL_SCENE_EFFECT(name, order) +1
 #include "../effects/effects.def"
 #undef CL_EFFECT
 #undef CL_SCENE_EFFECT
@@ -37,7 +37,8 @@ static void fill_effects_keys(void)
 {
     int i = 0;
     for (const cl_effect_scene *const *e = cl_effect_scenes; *e && i < NEFFECT_SCENES; e++, i++)
-        effects_keys[i] = (cl_key){(*e)->name, CL_K_MAP, 0, NOLIM, NULL, (*e)->keys, (*e)->on, 0, NULL, 0, (*e)->doc};
+        effects_keys[i] = (cl_key){(*e)->name, CL_K_MAP, 0,    NOLIM, NULL,     (*e)->keys,
+                                   (*e)->on,   0,        NULL, 0,     (*e)->doc};
     effects_keys[i] = (cl_key){NULL};
 }
 
@@ -115,20 +116,26 @@ static const cl_key analysis_keys[] = {
     {NULL}};
 
 static const cl_key scene_keys[] = {
-    {"name", CL_K_STRING, 0, NOLIM, NULL, NULL, OFF(name), SZ(name), "scene", 0, "a name for the run"},
-    {"seed", CL_K_INT, 0, 0.0, 18446744073709551615.0, 0, 0, NULL, NULL, OFF(seed), SZ(seed), "1", 0, "random seed"},
-    {"surface", CL_K_MAP, 0, NOLIM, NULL, surface_keys, -1, 0, NULL, 1, "the surface"},
-    {"cells", CL_K_MAP, 0, NOLIM, NULL, cells_keys, -1, 0, NULL, 0, "cell shape and drag"},
-    {"effects", CL_K_MAP, 0, NOLIM, NULL, effects_keys, -1, 0, NULL, 1, "the effects to run; only those listed run"},
-    {"integrator", CL_K_MAP, 0, NOLIM, NULL, integrator_keys, -1, 0, NULL, 0, "time stepping"},
-    {"guards", CL_K_MAP, 0, NOLIM, NULL, guards_keys, -1, 0, NULL, 0, "run-time checks that stop an unstable run"},
-    {"neighbours", CL_K_MAP, 0, NOLIM, NULL, neighbours_keys, -1, 0, NULL, 0, "neighbour search"},
-    {"initial", CL_K_MAP, 0, NOLIM, NULL, initial_keys, -1, 0, NULL, 1, "initial condition"},
-    {"stop", CL_K_MAP, 0, NOLIM, NULL, stop_keys, -1, 0, NULL, 1, "stop conditions (the first one met ends the run)"},
-    {"output", CL_K_MAP, 0, NOLIM, NULL, output_keys, -1, 0, NULL, 0, "output cadence"},
-    {"analysis", CL_K_MAP, 0, NOLIM, NULL, analysis_keys, OFF(analysis.on), 0, NULL, 0,
-     "analysed frames: per-cell observables and per-slice tables (see schemas/result-h5.md)"},
-    {NULL}};
+        {"name", CL_K_STRING, 0, NOLIM, NULL, NULL, OFF(name), SZ(name), "scene", 0,
+         "a name for the run"},
+        {"seed", CL_K_INT, 0, 0.0, 18446744073709551615.0, 0, 0, NULL, NULL, OFF(seed), SZ(seed),
+         "1", 0, "random seed"},
+        {"surface", CL_K_MAP, 0, NOLIM, NULL, surface_keys, -1, 0, NULL, 1, "the surface"},
+        {"cells", CL_K_MAP, 0, NOLIM, NULL, cells_keys, -1, 0, NULL, 0, "cell shape and drag"},
+        {"effects", CL_K_MAP, 0, NOLIM, NULL, effects_keys, -1, 0, NULL, 1,
+         "the effects to run; only those listed run"},
+        {"integrator", CL_K_MAP, 0, NOLIM, NULL, integrator_keys, -1, 0, NULL, 0, "time stepping"},
+        {"guards", CL_K_MAP, 0, NOLIM, NULL, guards_keys, -1, 0, NULL, 0,
+         "run-time checks that stop an unstable run"},
+        {"neighbours", CL_K_MAP, 0, NOLIM, NULL, neighbours_keys, -1, 0, NULL, 0,
+         "neighbour search"},
+        {"initial", CL_K_MAP, 0, NOLIM, NULL, initial_keys, -1, 0, NULL, 1, "initial condition"},
+        {"stop", CL_K_MAP, 0, NOLIM, NULL, stop_keys, -1, 0, NULL, 1,
+         "stop conditions (the first one met ends the run)"},
+        {"output", CL_K_MAP, 0, NOLIM, NULL, output_keys, -1, 0, NULL, 0, "output cadence"},
+        {"analysis", CL_K_MAP, 0, NOLIM, NULL, analysis_keys, OFF(analysis.on), 0, NULL, 0,
+         "analysed frames: per-cell observables and per-slice tables (see schemas/result-h5.md)"},
+        {NULL}};
 
 const cl_key *cl_scene_key_table(void)
 {

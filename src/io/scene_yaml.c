@@ -211,8 +211,10 @@ static int parse_int_text(const char *t, long double *v)
 static int decode_numlist(decoder *d, const cl_key *k, const cl_ynode *n, char *base)
 {
     void *field = base + k->off;
-    if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of numbers, such as [0.2, 0.6, 1.0]", k->name);
-    if (n->n > 16) return fail_node(d, n, "%s holds %zu values; at most 16 are allowed", k->name, n->n);
+    if (n->kind != CL_Y_SEQ)
+        return fail_node(d, n, "%s must be a list of numbers, such as [0.2, 0.6, 1.0]", k->name);
+    if (n->n > 16)
+        return fail_node(d, n, "%s holds %zu values; at most 16 are allowed", k->name, n->n);
     double *out = field;
     for (size_t i = 0; i < n->n; i++) {
         const cl_ynode *it = n->items[i];
@@ -221,7 +223,8 @@ static int decode_numlist(decoder *d, const cl_key *k, const cl_ynode *n, char *
         if (it->kind != CL_Y_SCALAR || !it->plain || end == it->text || *end || !isfinite(v))
             return fail_node(d, it, "%s[%zu] must be a plain number", k->name, i);
         if (check_range(d, k, it, v, it->text)) return CL_EINPUT;
-        if (i > 0 && !(v > out[i - 1])) return fail_node(d, it, "%s must be increasing (%g after %g)", k->name, v, out[i - 1]);
+        if (i > 0 && !(v > out[i - 1]))
+            return fail_node(d, it, "%s must be increasing (%g after %g)", k->name, v, out[i - 1]);
         out[i] = v;
     }
     *(int *)(base + k->size) = (int)n->n;
@@ -232,12 +235,15 @@ static int decode_numlist(decoder *d, const cl_key *k, const cl_ynode *n, char *
 static int decode_enumset(decoder *d, const cl_key *k, const cl_ynode *n, char *base)
 {
     void *field = base + k->off;
-    if (n->kind != CL_Y_SEQ) return fail_node(d, n, "%s must be a list of names from: %s", k->name, k->choices);
+    if (n->kind != CL_Y_SEQ)
+        return fail_node(d, n, "%s must be a list of names from: %s", k->name, k->choices);
     unsigned mask = 0;
     for (size_t i = 0; i < n->n; i++) {
         const cl_ynode *it = n->items[i];
         int idx = it->kind == CL_Y_SCALAR ? choice_index(k->choices, it->text) : -1;
-        if (idx < 0) return fail_node(d, it, "%s: unknown value '%s' (expected names from: %s)", k->name, it->kind == CL_Y_SCALAR ? it->text : "?", k->choices);
+        if (idx < 0)
+            return fail_node(d, it, "%s: unknown value '%s' (expected names from: %s)", k->name,
+                             it->kind == CL_Y_SCALAR ? it->text : "?", k->choices);
         mask |= 1u << idx;
     }
     *(unsigned *)field = mask;
@@ -250,10 +256,13 @@ static int decode_section(decoder *d, const cl_key *k, const cl_ynode *n, char *
     void *field = base + k->off;
     if (k->off >= 0) *(int *)field = 1;
     /* `noise:` with nothing after it, or `noise: {}`, switches the effect on with its defaults */
-    if (n->kind == CL_Y_SCALAR && n->plain && (n->text[0] == 0 || !strcmp(n->text, "~") || !strcmp(n->text, "null"))) {
+    if (n->kind == CL_Y_SCALAR && n->plain &&
+        (n->text[0] == 0 || !strcmp(n->text, "~") || !strcmp(n->text, "null"))) {
         /* ... but a section with required keys needs them: `surface:` alone is not a plane */
         for (const cl_key *s = k->sub; s->name; s++)
-            if (s->required) return fail_node(d, n, "%s is empty: missing key '%s' (%s)", k->name, s->name, s->doc);
+            if (s->required)
+                return fail_node(d, n, "%s is empty: missing key '%s' (%s)", k->name, s->name,
+                                 s->doc);
         return 0;
     }
     return decode_map(d, k->sub, n, base, k->name);
@@ -472,12 +481,16 @@ static int check_initial_keys(decoder *d, cl_scene *sc, const cl_ynode *root)
 {
     const cl_key *K;
     if (!seen(d, key_at("initial.length"))) sc->initial.length = cl_newborn_length(sc);
-    for (const char *const *nm = (const char *const[]){"position", "angle", "length", "count", "radius", "orientation", "cells", NULL}; *nm; nm++) {
+    for (const char *const *nm = (const char *const[]){"position", "angle", "length", "count",
+                                                       "radius", "orientation", "cells", NULL};
+         *nm; nm++) {
         char path[64];
         snprintf(path, sizeof path, "initial.%s", *nm);
         K = key_at(path);
         if (seen(d, K) && !initial_uses(sc->initial.kind, *nm))
-            return fail_key(d, K, root, "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm, INITIAL_KINDS[sc->initial.kind], INITIAL_USES[sc->initial.kind] + 5);
+            return fail_key(d, K, root,
+                            "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm,
+                            INITIAL_KINDS[sc->initial.kind], INITIAL_USES[sc->initial.kind] + 5);
     }
     return 0;
 }
@@ -489,17 +502,26 @@ static int check_initial(decoder *d, cl_scene *sc, const cl_ynode *root)
     int rc = check_initial_keys(d, sc, root);
     if (rc) return rc;
     int kind = sc->initial.kind;
-    if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) && (!seen(d, key_at("initial.count")) || !seen(d, key_at("initial.radius"))))
-        return fail_key(d, key_at("initial.kind"), root, "initial kind '%s' needs count and radius", INITIAL_KINDS[kind]);
+    if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) &&
+        (!seen(d, key_at("initial.count")) || !seen(d, key_at("initial.radius"))))
+        return fail_key(d, key_at("initial.kind"), root, "initial kind '%s' needs count and radius",
+                        INITIAL_KINDS[kind]);
     if (kind == CL_INIT_LIST && !seen(d, key_at("initial.cells")))
-        return fail_key(d, key_at("initial.kind"), root, "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
-    if (kind == CL_INIT_RING && sphere) return fail_key(d, key_at("initial.kind"), root, "initial kind 'ring' is for flat scenes (place cells near a wall)");
-    if (kind == CL_INIT_RING && !seen(d, key_at("initial.orientation"))) sc->initial.orientation = CL_ORIENT_TANGENTIAL;
+        return fail_key(d, key_at("initial.kind"), root,
+                        "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
+    if (kind == CL_INIT_RING && sphere)
+        return fail_key(d, key_at("initial.kind"), root,
+                        "initial kind 'ring' is for flat scenes (place cells near a wall)");
+    if (kind == CL_INIT_RING && !seen(d, key_at("initial.orientation")))
+        sc->initial.orientation = CL_ORIENT_TANGENTIAL;
     if (kind == CL_INIT_LIST)
         for (int i = 0; i < sc->initial.ncells; i++)
-            if (isnan(sc->initial.cells[i].length)) sc->initial.cells[i].length = sc->initial.length;
-    if (kind == CL_INIT_SINGLE && !sphere && seen(d, K = key_at("initial.position")) && sc->initial.position[2] != 0.0)
-        return fail_key(d, K, root, "initial.position has z = %g um, but the plane is z = 0", sc->initial.position[2]);
+            if (isnan(sc->initial.cells[i].length))
+                sc->initial.cells[i].length = sc->initial.length;
+    if (kind == CL_INIT_SINGLE && !sphere && seen(d, K = key_at("initial.position")) &&
+        sc->initial.position[2] != 0.0)
+        return fail_key(d, K, root, "initial.position has z = %g um, but the plane is z = 0",
+                        sc->initial.position[2]);
     return 0;
 }
 
@@ -512,17 +534,21 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
     double lmax = cl_scene_longest_cell(sc), lift = sqrt(R * R + 0.25 * lmax * lmax) - R;
     if (!(lift < 0.5 * d0))
         return fail_key(d, key_at("surface.radius"), root,
-                        "sphere radius %g um is too small for cells of length %g um: their tips lift %.3g um off the surface, "
+                        "sphere radius %g um is too small for cells of length %g um: their tips "
+                        "lift %.3g um off the surface, "
                         "which must stay below d0/2 = %g um (expected a radius above %.3g um)",
                         R, lmax, lift, 0.5 * d0, (0.25 * lmax * lmax - 0.25 * d0 * d0) / d0);
     const int list = sc->initial.kind == CL_INIT_LIST;
-    int n = list ? sc->initial.ncells : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
+    int n = list
+            ? sc->initial.ncells
+            : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
     for (int i = 0; i < n; i++) {
         const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         if (!(fabs(r - R) <= 0.5 * d0))
             return fail_key(d, key_at(list ? "initial.cells" : "initial.position"), root,
-                            "initial cell %d lies %g um from the centre, off the sphere of radius %g um (expected within d0/2 = %g um of it)",
+                            "initial cell %d lies %g um from the centre, off the sphere of radius "
+                            "%g um (expected within d0/2 = %g um of it)",
                             i, r, R, 0.5 * d0);
     }
     return 0;
@@ -555,11 +581,14 @@ static int check_analysis(decoder *d, cl_scene *sc, const cl_ynode *root)
     if (!sc->analysis.on) return 0;
     if (sc->analysis.ncoverages > 0 && cl_scene_reference_area(sc) == 0.0) {
         if (seen(d, K = key_at("analysis.coverages")))
-            return fail_key(d, K, root, "analysis.coverages needs a bounded surface; a free colony has no coverage (use analysis.every, and coverages: [])");
+            return fail_key(d, K, root,
+                            "analysis.coverages needs a bounded surface; a free colony has no "
+                            "coverage (use analysis.every, and coverages: [])");
         sc->analysis.ncoverages = 0; /* the default list does not apply to a free colony */
     }
     if (sc->analysis.ncoverages == 0 && sc->analysis.every == 0)
-        return fail_key(d, key_at("analysis"), root, "analysis needs coverages or every (when to analyse)");
+        return fail_key(d, key_at("analysis"), root,
+                        "analysis needs coverages or every (when to analyse)");
     if (sc->analysis.observables & CL_OBS_PRESSURE) sc->output.stress = 1;
     return 0;
 }
@@ -840,7 +869,8 @@ static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
         cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"maxItems\": 16,\n%*s\"items\": {\"type\": \"number\", \"exclusiveMinimum\": 0}", ind + 2, "", ind + 2, "", ind + 2, "");
         break;
     case CL_K_ENUMSET:
-        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": ", ind + 2, "", ind + 2, "");
+        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": ", ind + 2, "",
+                       ind + 2, "");
         schema_names(b, k->choices);
         cl_strbuf_add(b, "}");
         break;
@@ -898,8 +928,12 @@ static void schema_props(cl_strbuf *b, const cl_key *table, int ind)
 char *cl_scene_json_schema(void)
 {
     cl_strbuf b = {0};
-    cl_strbuf_add(&b, "{\n  \"$schema\": \"https://json-schema.org/draft/2020-12/schema\",\n  \"title\": \"colony scene\",\n"
-                      "  \"description\": \"A scene for `colony simulate`. Generated by `colony schema scene` from src/io/scene_schema.c and the effects' files (src/effects/effects.def).\",\n  \"allOf\": [");
+    cl_strbuf_add(&b,
+                  "{\n  \"$schema\": \"https://json-schema.org/draft/2020-12/schema\",\n  "
+                  "\"title\": \"colony scene\",\n"
+                  "  \"description\": \"A scene for `colony simulate`. Generated by `colony schema "
+                  "scene` from src/io/scene_schema.c and the effects' files "
+                  "(src/effects/effects.def).\",\n  \"allOf\": [");
     schema_props(&b, cl_scene_key_table(), 2);
     cl_strbuf_add(&b, "]\n}\n");
     return cl_strbuf_take(&b);

@@ -21,6 +21,8 @@ done
 if ! "$root/tools/scene-keys" --colony "$colony" | /usr/bin/python3 -c '
 import sys
 sys.exit(0 if sys.stdin.read() in open(sys.argv[1]).read() else 1)' "$root/docs/scenes.md"; then
-  echo "docs/scenes.md: the table of scene keys is stale: regenerate with 'tools/scene-keys --colony $colony --write'"; fail=1
+  echo "docs/scenes.md: the table of scene keys is stale:" \
+       "regenerate with 'tools/scene-keys --colony $colony --write'"
+  fail=1
 fi
 exit $fail

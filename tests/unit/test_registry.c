@@ -20,20 +20,25 @@ static void keys_are_the_decoders(void)
     int n = 0;
     for (const cl_effect_scene *const *e = cl_effect_scenes; *e; e++, n++) {
         const cl_key *k = &map[n];
-        CHECK(k->name && !strcmp(k->name, (*e)->name), "effects map entry %d is %s (registry: %s)", n, k->name ? k->name : "(end)", (*e)->name);
+        CHECK(k->name && !strcmp(k->name, (*e)->name), "effects map entry %d is %s (registry: %s)",
+              n, k->name ? k->name : "(end)", (*e)->name);
         if (!k->name) return;
-        CHECK(k->type == CL_K_MAP && k->sub == (*e)->keys && k->off == (*e)->on && !strcmp(k->doc, (*e)->doc),
+        CHECK(k->type == CL_K_MAP && k->sub == (*e)->keys && k->off == (*e)->on &&
+                      !strcmp(k->doc, (*e)->doc),
               "effects.%s is the effect's own table, flag and help", (*e)->name);
         for (const cl_key *p = (*e)->keys; p->name; p++) {
             char path[128], hint[400];
             snprintf(path, sizeof path, "effects.%s.%s", (*e)->name, p->name);
-            CHECK(cl_scene_check_path(path, hint, sizeof hint) == 0, "the decoder accepts %s (%s)", path, hint);
+            CHECK(cl_scene_check_path(path, hint, sizeof hint) == 0, "the decoder accepts %s (%s)",
+                  path, hint);
             CHECK(p->doc && p->doc[0], "%s has help text", path);
         }
     }
-    CHECK(map[n].name == NULL, "the effects map holds only the registry's effects (extra: %s)", map[n].name ? map[n].name : "");
+    CHECK(map[n].name == NULL, "the effects map holds only the registry's effects (extra: %s)",
+          map[n].name ? map[n].name : "");
     char hint[400];
-    CHECK(cl_scene_check_path("effects.plane", hint, sizeof hint) != 0, "effects the scene implies take no keys");
+    CHECK(cl_scene_check_path("effects.plane", hint, sizeof hint) != 0,
+          "effects the scene implies take no keys");
 }
 
 /* "name": { ... "properties": { KEYS } } in the schema, found by text. */
@@ -67,12 +72,14 @@ static void stages_run_in_registry_order(void)
 {
     cl_scene sc;
     cl_sim s;
-    const char *y = BASE "effects: {division: {}, growth: {}, wall: {radius: 20 um}, noise: {form: white}, contact: {}}\n";
+    const char *y = BASE "effects: {division: {}, growth: {}, wall: {radius: 20 um}, noise: {form: "
+                         "white}, contact: {}}\n";
     CHECK(make_sim(&s, &sc, y) == 0, "scene with five effects compiles");
     const char *want[] = {"plane", "contact", "wall", "noise", "growth", "division"};
     CHECK(s.neffects == 6, "six effects (%d)", s.neffects);
     for (int i = 0; i < s.neffects && i < 6; i++)
-        CHECK(!strcmp(s.effect[i]->name, want[i]), "effect %d is %s (want %s)", i, s.effect[i]->name, want[i]);
+        CHECK(!strcmp(s.effect[i]->name, want[i]), "effect %d is %s (want %s)", i,
+              s.effect[i]->name, want[i]);
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
@@ -86,7 +93,10 @@ static int refused_with(const char *yaml, const char *msg)
     if (cl_ydoc_load_string(&doc, yaml, "t.yaml", &err)) return 0;
     int rc = cl_scene_decode(&sc, &doc, &err);
     cl_ydoc_free(&doc);
-    if (!rc) { cl_scene_free(&sc); return 0; }
+    if (!rc) {
+        cl_scene_free(&sc);
+        return 0;
+    }
     char buf[1200];
     cl_error_format(&err, buf, sizeof buf);
     return strstr(buf, msg) != NULL;
@@ -97,15 +107,22 @@ static void effects_check_their_own(void)
     CHECK(refused_with(BASE "cells: {diameter: 2 um}\neffects: {division: {length: 2 um}}\n",
                        "t.yaml:5:22: division length 2 um must exceed the cell diameter 2 um"),
           "division refuses l_d <= d0 at its key");
-    CHECK(refused_with(BASE "cells: {diameter: 7 um}\neffects: {division: {}}\n", "t.yaml:5:11: division length 6 um must exceed"),
+    CHECK(refused_with(BASE "cells: {diameter: 7 um}\neffects: {division: {}}\n",
+                       "t.yaml:5:11: division length 6 um must exceed"),
           "division refuses its default l_d <= d0 at effects.division");
-    CHECK(refused_with(BASE "effects: {wall: {radius: 20 um}, channel: {width: 30 um, outlet: 20 um}}\n",
-                       "a circular wall cannot be combined with a channel"), "wall refuses a channel");
-    CHECK(refused_with(BASE "effects: {channel: {width: 5 um, outlet: 20 um}}\n", "channel width 5 um must exceed twice"),
+    CHECK(refused_with(BASE
+                       "effects: {wall: {radius: 20 um}, channel: {width: 30 um, outlet: 20 um}}\n",
+                       "a circular wall cannot be combined with a channel"),
+          "wall refuses a channel");
+    CHECK(refused_with(BASE "effects: {channel: {width: 5 um, outlet: 20 um}}\n",
+                       "channel width 5 um must exceed twice"),
           "channel refuses a width its cells span");
     cl_scene sc;
-    CHECK(load_scene(&sc, BASE "effects: {contact: {stiffness: 2 MPa}, wall: {radius: 20 um}}\n") == 0, "wall scene decodes");
-    CHECK(sc.wall.stiffness == sc.contact.stiffness, "the wall takes the contact's stiffness unless given");
+    CHECK(load_scene(&sc, BASE "effects: {contact: {stiffness: 2 MPa}, wall: {radius: 20 um}}\n") ==
+                  0,
+          "wall scene decodes");
+    CHECK(sc.wall.stiffness == sc.contact.stiffness,
+          "the wall takes the contact's stiffness unless given");
     cl_scene_free(&sc);
 }
 
