@@ -11,8 +11,17 @@ typedef enum { CL_NOISE_PER_STEP = 0, CL_NOISE_WHITE = 1 } cl_noise_form;
 typedef enum { CL_INTEGRATOR_EULER = 0, CL_INTEGRATOR_HEUN = 1, CL_INTEGRATOR_ADAPTIVE = 2, CL_INTEGRATOR_EULER_STABLE = 3, CL_INTEGRATOR_IMPLICIT = 4 } cl_integrator;
 typedef enum { CL_INIT_SINGLE = 0, CL_INIT_LIST = 1, CL_INIT_RING = 2, CL_INIT_RANDOM = 3 } cl_init_kind;
 typedef enum { CL_ORIENT_RANDOM = 0, CL_ORIENT_TANGENTIAL = 1, CL_ORIENT_RADIAL = 2 } cl_orientation;
-/* Observables an analysis can compute (bits, in the order of the scene's names). */
-enum { CL_OBS_ORDER = 1u << 0, CL_OBS_VELOCITY = 1u << 1, CL_OBS_DENSITY = 1u << 2, CL_OBS_PRESSURE = 1u << 3, CL_OBS_STRAIN = 1u << 4 };
+/* Observables an analysis can compute: X(ID, name) gives the bit CL_OBS_<ID>
+ * and the name in analysis.observables (io/scene_schema.c), in this order;
+ * analysis/quantities.def says which quantities each computes. */
+#define CL_OBSERVABLES(X) X(ORDER, order) X(VELOCITY, velocity) X(DENSITY, density) \
+    X(PRESSURE, pressure) X(STRAIN, strain)
+#define CL_OBS_INDEX_(id, name) CL_OBS_INDEX_##id,
+enum { CL_OBSERVABLES(CL_OBS_INDEX_) CL_NOBS };
+#undef CL_OBS_INDEX_
+#define CL_OBS_BIT_(id, name) CL_OBS_##id = 1u << CL_OBS_INDEX_##id,
+enum { CL_OBSERVABLES(CL_OBS_BIT_) };
+#undef CL_OBS_BIT_
 
 typedef struct {
     double x[3];

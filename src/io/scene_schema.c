@@ -100,12 +100,19 @@ static const cl_key output_keys[] = {
      "also write a particle frame at every analysed frame (pictures at the coverage targets)"},
     {NULL}};
 
+/* "order|velocity|..." and the default, every one: "[order, velocity, ..., ]"
+ * (a trailing comma is valid in a YAML flow list), from core/scene.h's list. */
+#define OBS_NAME(id, name) "|" #name
+#define OBS_ITEM(id, name) #name ", "
+#define OBSERVABLE_NAMES ("" CL_OBSERVABLES(OBS_NAME) + 1)
+#define ALL_OBSERVABLES "[" CL_OBSERVABLES(OBS_ITEM) "]"
+
 static const cl_key analysis_keys[] = {
     {"coverages", CL_K_NUMLIST, 0, POS, NULL, NULL, OFF(analysis.coverages), (int)OFF(analysis.ncoverages), "[0.2, 0.4, 0.6, 0.8, 1.0]", 0,
      "analyse at the first step where coverage reaches each of these (at most 16; [] for none)"},
     {"every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(analysis.every), 0, NULL, 0, "also analyse every this much simulated time"},
-    {"observables", CL_K_ENUMSET, 0, NOLIM, "order|velocity|density|pressure|strain", NULL, OFF(analysis.observables), 0,
-     "[order, velocity, density, pressure, strain]", 0, "what to compute (pressure switches on the per-cell virial)"},
+    {"observables", CL_K_ENUMSET, 0, NOLIM, OBSERVABLE_NAMES, NULL, OFF(analysis.observables), 0,
+     ALL_OBSERVABLES, 0, "what to compute (pressure switches on the per-cell virial)"},
     {"slices", CL_K_INT, 0, 1.0, 10000.0, 0, 0, NULL, NULL, OFF(analysis.slices), SZ(analysis.slices), "20", 0,
      "number of slices: equal-area on a sphere, rings inside a wall, bins in x in a channel"},
     {"bin_width", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.bin_width), 0, "2 um", 0, "free colony: width of the rings in r"},
