@@ -3,6 +3,7 @@
  * effects read their parameters from it, the core reads the geometry. */
 #ifndef CL_SCENE_H
 #define CL_SCENE_H
+#include "scene_key.h"
 #include <stdint.h>
 
 typedef enum { CL_SURFACE_PLANE = 0, CL_SURFACE_SPHERE = 1 } cl_surface_kind;
@@ -10,8 +11,17 @@ typedef enum { CL_NOISE_PER_STEP = 0, CL_NOISE_WHITE = 1 } cl_noise_form;
 typedef enum { CL_INTEGRATOR_EULER = 0, CL_INTEGRATOR_HEUN = 1, CL_INTEGRATOR_ADAPTIVE = 2, CL_INTEGRATOR_EULER_STABLE = 3, CL_INTEGRATOR_IMPLICIT = 4 } cl_integrator;
 typedef enum { CL_INIT_SINGLE = 0, CL_INIT_LIST = 1, CL_INIT_RING = 2, CL_INIT_RANDOM = 3 } cl_init_kind;
 typedef enum { CL_ORIENT_RANDOM = 0, CL_ORIENT_TANGENTIAL = 1, CL_ORIENT_RADIAL = 2 } cl_orientation;
-/* Observables an analysis can compute (bits, in the order of the scene's names). */
-enum { CL_OBS_ORDER = 1u << 0, CL_OBS_VELOCITY = 1u << 1, CL_OBS_DENSITY = 1u << 2, CL_OBS_PRESSURE = 1u << 3, CL_OBS_STRAIN = 1u << 4 };
+/* Observables an analysis can compute: X(ID, name) gives the bit CL_OBS_<ID>
+ * and the name in analysis.observables (io/scene_schema.c), in this order;
+ * analysis/quantities.def says which quantities each computes. */
+#define CL_OBSERVABLES(X) X(ORDER, order) X(VELOCITY, velocity) X(DENSITY, density) \
+    X(PRESSURE, pressure) X(STRAIN, strain)
+#define CL_OBS_INDEX_(id, name) CL_OBS_INDEX_##id,
+enum { CL_OBSERVABLES(CL_OBS_INDEX_) CL_NOBS };
+#undef CL_OBS_INDEX_
+#define CL_OBS_BIT_(id, name) CL_OBS_##id = 1u << CL_OBS_INDEX_##id,
+enum { CL_OBSERVABLES(CL_OBS_BIT_) };
+#undef CL_OBS_BIT_
 
 typedef struct {
     double x[3];
@@ -27,6 +37,8 @@ typedef struct cl_scene {
     struct { int kind; double radius; } surface;
     struct { double diameter, drag; } cells;
 
+    /* Each effect's parameters: its keys, defaults and checks are in
+     * effects/<name>.c (effects.def lists the effects). */
     struct { int on; double rate, spread; } growth;
     struct { int on; double length; } division;
     struct { int on; double stiffness; } contact;
@@ -72,4 +84,7 @@ void cl_scene_free(cl_scene *s);
 /* Area of the surface the coverage is measured against; 0 where there is
  * none (a free colony on the plane). */
 double cl_scene_reference_area(const cl_scene *s);
+/* The longest backbone the scene starts with or grows to: the division
+ * length, or the longest initial cell. */
+double cl_scene_longest_cell(const cl_scene *sc);
 #endif
