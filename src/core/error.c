@@ -2,16 +2,6 @@
 #include <stdio.h>
 #include <string.h>
 
-const char *cl_strerror(int code)
-{
-    switch (code) {
-#define CL_ERR_CASE(name, value, text) case value: return text;
-        CL_ERRORS(CL_ERR_CASE)
-#undef CL_ERR_CASE
-    }
-    return "unknown error";
-}
-
 void cl_error_clear(cl_error *err)
 {
     if (!err) return;

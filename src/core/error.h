@@ -29,7 +29,6 @@ typedef struct cl_error {
     char context[256]; /* the text of that line, when the reader kept it; may be empty */
 } cl_error;
 
-const char *cl_strerror(int code);
 void cl_error_clear(cl_error *err);
 /* Records the error and returns code, so callers can write `return cl_fail(...)`. */
 int cl_fail(cl_error *err, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));

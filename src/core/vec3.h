@@ -19,5 +19,4 @@ static inline void cl_scale(double s, double a[3]) { a[0] *= s; a[1] *= s; a[2] 
 static inline double cl_norm2(const double a[3]) { return cl_dot(a, a); }
 static inline double cl_norm(const double a[3]) { return sqrt(cl_dot(a, a)); }
 static inline void cl_copy(const double a[3], double out[3]) { out[0] = a[0]; out[1] = a[1]; out[2] = a[2]; }
-static inline double cl_clamp01(double s) { return s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s); }
 #endif
