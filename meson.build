@@ -66,7 +66,7 @@ viewers_lib = static_library('colony_viewers', 'src/io/result_frames.c', 'src/io
 viewers_dep = declare_dependency(link_with : viewers_lib, dependencies : [io_dep, cairo_dep])
 
 colony = executable('colony',
-  'src/cli/main.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
+  'src/cli/main.c', 'src/cli/options.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
   'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_scene.c',
   'src/cli/cmd_export.c', 'src/cli/cmd_render.c', 'src/cli/cmd_slurm.c', 'src/cli/cmd_collect.c',

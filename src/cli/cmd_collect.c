@@ -31,21 +31,21 @@ int cli_collect(const char *db_path, int verbose)
     return n.refused > 0 ? 1 : 0;
 }
 
+static const char COLLECT_ABOUT[] =
+    "Imports the outcome files that Slurm array tasks (colony slurm submit) left in their jobs' run\n"
+    "directories: status, digest, summary and slice rows, one transaction per outcome. An outcome\n"
+    "is imported once (its checksum is recorded); a done job is never changed; a malformed or\n"
+    "foreign file is refused with a message naming it, and the rest are imported. status, query\n"
+    "and aggregate run this first. Exits 1 when a file was refused.";
+
 int cmd_collect(int argc, char **argv)
 {
     const char *dbflag = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony collect [--db FILE]\n\n"
-                   "Imports the outcome files that Slurm array tasks (colony slurm submit) left in their jobs' run\n"
-                   "directories: status, digest, summary and slice rows, one transaction per outcome. An outcome is\n"
-                   "imported once (its checksum is recorded); a done job is never changed; a malformed or foreign file\n"
-                   "is refused with a message naming it, and the rest are imported. status, query and aggregate run\n"
-                   "this first. Exits 1 when a file was refused.\n\nexample:\n  colony collect --db colony.db\n");
-            return 0;
-        } else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
-        else { fprintf(stderr, "colony collect: unexpected argument '%s'\n", argv[i]); return 2; }
-    }
+    const cli_option opts[] = {CLI_DB_OPTION(&dbflag), {0}};
+    const cli_spec spec = {"colony collect", NULL, 0, 0, COLLECT_ABOUT, "colony collect --db colony.db",
+                           .opts = opts};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
     const char *path = cl_db_default_path(dbflag);
     struct stat st;
     if (stat(path, &st) != 0) { fprintf(stderr, "colony: error: %s: no such database\n", path); return 1; }

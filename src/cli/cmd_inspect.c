@@ -7,9 +7,7 @@
 
 typedef enum { FMT_TABLE, FMT_CSV, FMT_JSON } fmt;
 
-static void help(void)
-{
-    printf("usage: colony inspect RESULT.h5 [--frame COVERAGE | --index K] [--format table|csv|json]\n\n"
+static const char INSPECT_ABOUT[] =
            "Without --frame: lists the analysed frames in the file (with each frame's top-half packing\n"
            "fraction rho_bulk and, on a sphere, the top half's rho_dot/rho from the velocities, rho_rate_flux)\n"
            "and the run's derived quantities: k_g, and rho_dot/rho three ways (docs/model.md):\n"
@@ -23,9 +21,7 @@ static void help(void)
            "  slice, theta, n, S, theta_dot, rho_local, pressure, G_tt, G_pp, A_tt, A_pp   (sphere)\n"
            "(per-cell means), then S_aw, theta_dot_aw, G_tt_aw, ... (area-weighted means) and, on a sphere,\n"
            "rho_rate_cap (the area budget of the cap above the slice's lower edge), with r or x in place\n"
-           "of theta and that scene's basis on flat scenes, then the derived quantities.\n\n"
-           "example:\n  colony inspect out/sphere/result.h5 --frame 1.0 --format csv\n");
-}
+           "of theta and that scene's basis on flat scenes, then the derived quantities.\n";
 
 static void print_derived(const cl_rtable *a, fmt f)
 {
@@ -163,23 +159,23 @@ int cmd_inspect(int argc, char **argv)
     double want = NAN;
     int index = -1;
     fmt f = FMT_TABLE;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { help(); return 0; }
-        else if (!strcmp(argv[i], "--frame") && i + 1 < argc) {
-            char *end;
-            want = strtod(argv[++i], &end);
-            if (*end || end == argv[i]) { fprintf(stderr, "colony inspect: --frame takes a coverage, such as 1.0\n"); return 2; }
-        } else if (!strcmp(argv[i], "--index") && i + 1 < argc) index = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--format") && i + 1 < argc) {
-            const char *v = argv[++i];
-            if (!strcmp(v, "table")) f = FMT_TABLE;
-            else if (!strcmp(v, "csv")) f = FMT_CSV;
-            else if (!strcmp(v, "json")) f = FMT_JSON;
-            else { fprintf(stderr, "colony inspect: unknown format '%s' (expected table, csv or json)\n", v); return 2; }
-        } else if (argv[i][0] == '-' || file) { fprintf(stderr, "colony inspect: unexpected argument '%s'\n", argv[i]); return 2; }
-        else file = argv[i];
-    }
-    if (!file) { fprintf(stderr, "colony inspect: missing RESULT.h5 (see colony inspect --help)\n"); return 2; }
+    long index_arg = -1;
+    int fi = FMT_TABLE;
+    const cli_option opts[] = {
+        {"frame", 0, CLI_DOUBLE, "COVERAGE", "the per-slice table of the frame nearest this coverage",
+         .real = &want},
+        {"index", 0, CLI_INT, "K", "the per-slice table of frame K", .num = &index_arg},
+        {"format", 0, CLI_CHOICE, NULL, "how rows are printed (default table)", .flag = &fi,
+         .choices = "table|csv|json"},
+        {0},
+    };
+    const cli_spec spec = {"colony inspect", "RESULT.h5", 1, 1, INSPECT_ABOUT,
+                           "colony inspect out/sphere/result.h5 --frame 1.0 --format csv", .opts = opts,
+                           .one = &file};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
+    index = (int)index_arg;
+    f = (fmt)fi;
     cl_error err;
     int count;
     if (cl_result_frame_count(file, &count, &err)) { cli_report(&err); return 1; }

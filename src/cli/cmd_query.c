@@ -22,24 +22,25 @@ static void json_string(const char *s)
     putchar('"');
 }
 
+static const char QUERY_ABOUT[] =
+    "Runs SQL on a read-only connection to the database (tables: sweeps, jobs, events, summaries,\n"
+    "slice_stats, ensembles; schemas/db.sql). csv has a header row.";
+
 int cmd_query(int argc, char **argv)
 {
-    const char *dbflag = NULL, *sql = NULL, *fmt = "table";
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony query [--format table|csv|json] [--db FILE] SQL\n\n"
-                   "Runs SQL on a read-only connection to the database (tables: sweeps, jobs, events, summaries,\n"
-                   "slice_stats, ensembles; schemas/db.sql). csv has a header row.\n\n"
-                   "example:\n  colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"\n");
-            return 0;
-        } else if (!strcmp(argv[i], "--format") && i + 1 < argc) fmt = argv[++i];
-        else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
-        else if (argv[i][0] == '-' || sql) { fprintf(stderr, "colony query: unexpected argument '%s'\n", argv[i]); return 2; }
-        else sql = argv[i];
-    }
-    int f = !strcmp(fmt, "table") ? 0 : !strcmp(fmt, "csv") ? 1 : !strcmp(fmt, "json") ? 2 : -1;
-    if (f < 0) { fprintf(stderr, "colony query: unknown format '%s' (expected table, csv or json)\n", fmt); return 2; }
-    if (!sql) { fprintf(stderr, "colony query: missing SQL (see colony query --help)\n"); return 2; }
+    const char *dbflag = NULL, *sql = NULL;
+    int f = 0;
+    const cli_option opts[] = {
+        {"format", 0, CLI_CHOICE, NULL, "how rows are printed (default table)", .flag = &f,
+         .choices = "table|csv|json"},
+        CLI_DB_OPTION(&dbflag),
+        {0},
+    };
+    const cli_spec spec = {"colony query", "SQL", 1, 1, QUERY_ABOUT,
+                           "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"",
+                           .opts = opts, .one = &sql};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
     cl_db db;
     cl_error err;
     cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */

@@ -64,39 +64,39 @@ static int choose_threads(int nproc, const char *arg)
     return 0;
 }
 
+static const char RUN_ABOUT[] =
+    "Starts N worker processes that claim jobs (pending, interrupted, or running with an expired\n"
+    "lease), run them with periodic checkpoints (the sweep's checkpoint cadence), and record results\n"
+    "and summaries; exits when no work is left. SIGINT/SIGTERM: the running jobs checkpoint and are\n"
+    "marked interrupted; a later `colony run` resumes them. A killed worker's jobs are taken over\n"
+    "when their lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n"
+    "On a terminal it shows one line for the sweep (jobs done / running / left, cell-steps/s, ETA)\n"
+    "and the workers are quiet; otherwise each worker logs its jobs (--quiet: nothing).\n\n"
+    "Each job runs on T threads (results do not depend on T): --threads T, else $COLONY_THREADS,\n"
+    "else the cores this process may use divided by N; N x T never exceeds those cores\n"
+    "($COLONY_THREADS is lowered to fit; an explicit --threads that does not fit is refused).";
+
 int cmd_run(int argc, char **argv)
 {
     cl_worker_opts o = {.lease_s = 60};
-    const char *dbflag = NULL, *ls = getenv("COLONY_LEASE_S");
+    const char *dbflag = NULL, *ls = getenv("COLONY_LEASE_S"), *threads_arg = NULL;
     if (ls && atof(ls) > 0) o.lease_s = atof(ls);
-    int nproc = 1;
-    const char *threads_arg = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony run [-j N] [--threads T] [--sweep NAME] [--limit K] [--retry-failed] [--db FILE] [--quiet]\n\n"
-                   "Starts N worker processes that claim jobs (pending, interrupted, or running with an expired lease),\n"
-                   "run them with periodic checkpoints (the sweep's checkpoint cadence), and record results and\n"
-                   "summaries; exits when no work is left. SIGINT/SIGTERM: the running jobs checkpoint and are marked\n"
-                   "interrupted; a later `colony run` resumes them. A killed worker's jobs are taken over when their\n"
-                   "lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n"
-                   "On a terminal it shows one line for the sweep (jobs done / running / left, cell-steps/s, ETA)\n"
-                   "and the workers are quiet; otherwise each worker logs its jobs (--quiet: nothing).\n\n"
-                   "Each job runs on T threads (results do not depend on T): --threads T, else $COLONY_THREADS, else\n"
-                   "the cores this process may use divided by N; N x T never exceeds those cores ($COLONY_THREADS is\n"
-                   "lowered to fit; an explicit --threads that does not fit is refused).\n\n"
-                   "example:\n  colony run -j 2 --sweep demo\n");
-            return 0;
-        } else if (!strcmp(argv[i], "-j") && i + 1 < argc) nproc = atoi(argv[++i]);
-        else if (!strncmp(argv[i], "-j", 2) && argv[i][2]) nproc = atoi(argv[i] + 2);
-        else if (!strcmp(argv[i], "--sweep") && i + 1 < argc) o.sweep = argv[++i];
-        else if (!strcmp(argv[i], "--limit") && i + 1 < argc) o.limit = atol(argv[++i]);
-        else if (!strcmp(argv[i], "--retry-failed")) o.retry_failed = 1;
-        else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
-        else if (!strcmp(argv[i], "--quiet")) o.quiet = 1;
-        else if (!strcmp(argv[i], "--threads") && i + 1 < argc) threads_arg = argv[++i];
-        else { fprintf(stderr, "colony run: unexpected argument '%s' (see colony run --help)\n", argv[i]); return 2; }
-    }
-    if (nproc < 1 || nproc > 256) { fprintf(stderr, "colony run: -j takes 1 to 256\n"); return 2; }
+    long jobs = 1;
+    const cli_option opts[] = {
+        {"jobs", 'j', CLI_INT, "N", "worker processes (default 1)", .num = &jobs, .min = 1,
+         .max = 256},
+        {"threads", 0, CLI_STRING, "T", "threads per job (see above)", .str = &threads_arg},
+        {"sweep", 0, CLI_STRING, "NAME", "only this sweep's jobs", .str = &o.sweep},
+        {"limit", 0, CLI_INT, "K", "at most K jobs per worker (default 0: no limit)", .num = &o.limit},
+        {"retry-failed", 0, CLI_FLAG, NULL, "run failed jobs again too", .flag = &o.retry_failed},
+        CLI_DB_OPTION(&dbflag),
+        {"quiet", 0, CLI_FLAG, NULL, "the workers log nothing", .flag = &o.quiet},
+        {0},
+    };
+    const cli_spec spec = {"colony run", NULL, 0, 0, RUN_ABOUT, "colony run -j 2 --sweep demo", .opts = opts};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
+    int nproc = (int)jobs;
     if (choose_threads(nproc, threads_arg) != 0) return 2;
     o.db_path = cl_db_default_path(dbflag);
     /* fail early and clearly on a bad database */

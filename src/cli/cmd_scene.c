@@ -4,30 +4,29 @@
 #include <stdlib.h>
 #include <string.h>
 
+static const char SCENE_ABOUT[] =
+    "Checks a scene and prints it decoded, as canonical JSON: every key with its default filled in,\n"
+    "values in internal units (um, h, Pa, pN). This is what a sweep job's key is the SHA-256 of,\n"
+    "and it is itself a valid scene file.";
+
 int cmd_scene(int argc, char **argv)
 {
     const char *path = NULL;
-    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0;
-    if (!sets) return 1;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony scene SCENE.yaml [--set key.path=value ...]\n\n"
-                   "Checks a scene and prints it decoded, as canonical JSON: every key with its default filled in,\n"
-                   "values in internal units (um, h, Pa, pN). This is what a sweep job's key is the SHA-256 of,\n"
-                   "and it is itself a valid scene file.\n\nexample:\n  colony scene jobs/scenes/sphere.yaml --set seed=2\n");
-            free(sets);
-            return 0;
-        } else if (!strcmp(argv[i], "--set") && i + 1 < argc) sets[nsets++] = argv[++i];
-        else if (argv[i][0] == '-' || path) { fprintf(stderr, "colony scene: unexpected argument '%s'\n", argv[i]); free(sets); return 2; }
-        else path = argv[i];
-    }
-    if (!path) { fprintf(stderr, "colony scene: missing SCENE.yaml\n"); free(sets); return 2; }
+    cli_list sets = {0};
+    const cli_option opts[] = {
+        {"set", 0, CLI_STRING, "key.path=value", "override a scene key by its dotted path (repeatable)",
+         .list = &sets},
+        {0},
+    };
+    const cli_spec spec = {"colony scene", "SCENE.yaml", 1, 1, SCENE_ABOUT,
+                           "colony scene jobs/scenes/sphere.yaml --set seed=2", .opts = opts, .one = &path};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
     cl_scene sc;
     cl_error err;
     cl_error_clear(&err);
-    int rc = cl_scene_load(&sc, path, sets, nsets, &err);
-    free(sets);
+    int rc = cl_scene_load(&sc, path, sets.v, (int)sets.n, &err);
+    cli_list_free(&sets);
     if (rc) { cli_report(&err); return 1; }
     char *json = cl_scene_to_json(&sc);
     cl_scene_free(&sc);

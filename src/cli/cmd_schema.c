@@ -6,10 +6,18 @@
 
 int cmd_schema(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || strcmp(argv[1], "scene") != 0) {
-        printf("usage: colony schema scene\n\nPrints the JSON Schema of scene files, generated from the table the\n"
-               "decoder itself uses (schemas/scene.schema.json is this output).\n\nexample:\n  colony schema scene > schemas/scene.schema.json\n");
-        return argc < 2 || strcmp(argv[1], "--help") ? 2 : 0;
+    const char *which = NULL;
+    const cli_option opts[] = {{0}};
+    const cli_spec spec = {"colony schema", "scene", 1, 1,
+                           "Prints the JSON Schema of scene files, generated from the table the\n"
+                           "decoder itself uses (schemas/scene.schema.json is this output).",
+                           "colony schema scene > schemas/scene.schema.json", .opts = opts, .one = &which};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
+    if (strcmp(which, "scene")) {
+        const char *const names[] = {"scene", NULL};
+        cli_unknown(stderr, "colony schema", "schema", which, names);
+        return 2;
     }
     char *s = cl_scene_json_schema();
     if (!s) return 1;

@@ -6,6 +6,7 @@
 #include "../io/db.h"
 #include "../io/fsutil.h"
 #include "../io/jobs.h"
+#include "../io/strbuf.h"
 #include "../io/sweep.h"
 #include "../runner/slurm.h"
 #include "../runner/submit.h"
@@ -19,22 +20,6 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-
-static void usage_submit(FILE *f)
-{
-    fprintf(f, "usage: colony slurm submit [SWEEP ...] [--db DB] [--max-running N] [--chunk K] [--time T] [--partition P]\n"
-               "                           [--account A] [--qos Q] [--mem M] [--cpus-per-task C] [--signal-seconds S]\n"
-               "                           [--sbatch-arg ARG ...] [--failed] [--dry-run]\n\n"
-               "Hands a sweep's unfinished jobs to Slurm as job arrays. SWEEP is a sweep file (submitted to the database\n"
-               "first, as colony submit does; its slurm: section gives defaults) or the name of a sweep in the database;\n"
-               "none: every sweep. Only jobs never given to Slurm are submitted; --failed instead resubmits the jobs\n"
-               "Slurm no longer runs that did not finish (failed, timed out, cancelled, interrupted, lost). Each array\n"
-               "has at most MaxArraySize tasks (scontrol show config), K jobs per task (--chunk), at most N running\n"
-               "at once (--max-running: %%N); tasks get SIGTERM S seconds (default 120) before their time limit and\n"
-               "checkpoint; --requeue lets Slurm requeue them after a node failure. --dry-run prints the batch script.\n"
-               "The database stays here: tasks write outcome files that colony collect (and status, query,\n"
-               "aggregate) imports.\n\nexample:\n  colony slurm submit jobs/demo.yaml --time 1:00:00 --max-running 20 --chunk 2\n");
-}
 
 static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
@@ -137,185 +122,339 @@ static int open_db(cl_db *db, const char *path, int create)
     return 0;
 }
 
-static int slurm_submit(int argc, char **argv)
+/* the options given on the command line; they override the sweep files' slurm: sections */
+typedef struct {
+    const char *time, *partition, *account, *qos, *mem;
+    long max_running, chunk, cpus_per_task, signal_seconds;
+    cli_list sbatch_args;
+} submit_flags;
+
+static int copy_word(char *dst, size_t size, const char *v, const char *flag)
 {
-    cl_slurm_submit_opts o;
-    memset(&o, 0, sizeof o);
-    cl_sweep_slurm cli;
-    memset(&cli, 0, sizeof cli);
-    const char *dbflag = NULL, *targets[256];
-    int ntargets = 0, dry = 0, failed = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-#define STR(flag, field) else if (!strcmp(a, flag) && v) { if (!safe(v, flag) || strlen(v) >= sizeof cli.field) return 2; snprintf(cli.field, sizeof cli.field, "%s", v); i++; }
-#define NUM(flag, field) else if (!strcmp(a, flag) && v) { cli.field = atoi(v); if (cli.field < 1) { fprintf(stderr, "colony slurm submit: %s takes a whole number >= 1\n", flag); return 2; } i++; }
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage_submit(stdout); return 0; }
-        else if (!strcmp(a, "--db") && v) dbflag = argv[++i];
-        STR("--time", time) STR("--partition", partition) STR("--account", account) STR("--qos", qos) STR("--mem", mem)
-        NUM("--max-running", max_running) NUM("--chunk", chunk) NUM("--cpus-per-task", cpus_per_task) NUM("--signal-seconds", signal_seconds)
-        else if (!strcmp(a, "--sbatch-arg") && v) {
-            if (!safe(v, "--sbatch-arg") || strncmp(v, "--", 2) || cli.nargs == CL_SLURM_MAX_ARGS || strlen(v) >= sizeof cli.args[0]) { fprintf(stderr, "colony slurm submit: --sbatch-arg takes one option such as --constraint=avx2\n"); return 2; }
-            snprintf(cli.args[cli.nargs++], sizeof cli.args[0], "%s", v);
-            i++;
+    if (!v) return 0;
+    if (!safe(v, flag)) return -1;
+    if (strlen(v) >= size) {
+        fprintf(stderr, "colony slurm submit: %s '%s' is longer than %zu characters\n", flag, v, size - 1);
+        return -1;
+    }
+    snprintf(dst, size, "%s", v);
+    return 0;
+}
+
+/* the flags, checked, as a slurm: section (0: not given) */
+static int flags_section(const submit_flags *c, cl_sweep_slurm *s)
+{
+    memset(s, 0, sizeof *s);
+    if (copy_word(s->time, sizeof s->time, c->time, "--time") ||
+        copy_word(s->partition, sizeof s->partition, c->partition, "--partition") ||
+        copy_word(s->account, sizeof s->account, c->account, "--account") ||
+        copy_word(s->qos, sizeof s->qos, c->qos, "--qos") || copy_word(s->mem, sizeof s->mem, c->mem, "--mem"))
+        return -1;
+    s->max_running = (int)c->max_running;
+    s->chunk = (int)c->chunk;
+    s->cpus_per_task = (int)c->cpus_per_task;
+    s->signal_seconds = (int)c->signal_seconds;
+    for (size_t k = 0; k < c->sbatch_args.n; k++) {
+        const char *v = c->sbatch_args.v[k];
+        if (!safe(v, "--sbatch-arg") || strncmp(v, "--", 2) || s->nargs == CL_SLURM_MAX_ARGS ||
+            strlen(v) >= sizeof s->args[0]) {
+            fprintf(stderr, "colony slurm submit: --sbatch-arg takes one option such as --constraint=avx2\n");
+            return -1;
         }
-        else if (!strcmp(a, "--dry-run")) dry = 1;
-        else if (!strcmp(a, "--failed")) failed = 1;
-        else if (a[0] != '-' && ntargets < 256) targets[ntargets++] = a;
-        else { fprintf(stderr, "colony slurm submit: unexpected argument '%s' (see colony slurm submit --help)\n", a); return 2; }
-#undef STR
-#undef NUM
+        snprintf(s->args[s->nargs++], sizeof s->args[0], "%s", v);
     }
-    const char *dbpath = cl_db_default_path(dbflag);
-    cl_db db;
-    cl_error err;
-    cl_error_clear(&err);
-    int any_file = 0;
-    for (int t = 0; t < ntargets; t++) any_file |= is_file(targets[t]);
-    /* a dry run writes nothing: a new sweep is expanded into a database in memory */
-    struct stat dbst;
-    int scratch = dry && stat(dbpath, &dbst) != 0;
-    if (open_db(&db, scratch ? ":memory:" : dbpath, any_file || scratch)) return 1;
-    /* sweep files: submit their jobs to the database, take their slurm: defaults */
-    const char *names[256];
-    char namebuf[256][128];
-    for (int t = 0; t < ntargets; t++) {
-        if (!is_file(targets[t])) { names[t] = targets[t]; continue; }
-        cl_sweep sw;
-        if (cl_sweep_load(&sw, targets[t], &err)) { cli_report(&err); cl_db_close(&db); return 1; }
-        char runs[PATH_MAX];
-        cl_runs_dir(dbpath, runs, sizeof runs);
-        cl_submit_counts c;
-        if ((!dry || scratch) && cl_submit(&db, &sw, runs, 0, 0, &c, &err)) { cli_report(&err); cl_sweep_free(&sw); cl_db_close(&db); return 1; }
-        if (!dry) printf("%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
-        if (t == 0 || !o.s.time[0]) o.s = sw.slurm;
-        snprintf(namebuf[t], sizeof namebuf[t], "%s", sw.name);
-        names[t] = namebuf[t];
-        cl_sweep_free(&sw);
-    }
-    /* the command line overrides the sweep file */
-#define OVR(f) if (cli.f[0]) snprintf(o.s.f, sizeof o.s.f, "%s", cli.f);
+    return 0;
+}
+
+/* the command line over the sweep file */
+static void override(cl_sweep_slurm *s, const cl_sweep_slurm *cli)
+{
+#define OVR(f) if (cli->f[0]) snprintf(s->f, sizeof s->f, "%s", cli->f);
     OVR(time) OVR(partition) OVR(account) OVR(qos) OVR(mem)
 #undef OVR
-    if (cli.max_running) o.s.max_running = cli.max_running;
-    if (cli.chunk) o.s.chunk = cli.chunk;
-    if (cli.cpus_per_task) o.s.cpus_per_task = cli.cpus_per_task;
-    if (cli.signal_seconds) o.s.signal_seconds = cli.signal_seconds;
-    for (int k = 0; k < cli.nargs && o.s.nargs < CL_SLURM_MAX_ARGS; k++) snprintf(o.s.args[o.s.nargs++], sizeof o.s.args[0], "%s", cli.args[k]);
-    int K = o.s.chunk > 0 ? o.s.chunk : 1;
-    char self[PATH_MAX];
-    ssize_t sl = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (sl <= 0) { fprintf(stderr, "colony slurm submit: cannot find this program's path\n"); cl_db_close(&db); return 1; }
-    self[sl] = 0;
-    o.colony = self;
-    o.db_path = dbpath;
-    if (!dry && cli_collect(dbpath, 0) < 0) { cl_db_close(&db); return 1; }
+    if (cli->max_running) s->max_running = cli->max_running;
+    if (cli->chunk) s->chunk = cli->chunk;
+    if (cli->cpus_per_task) s->cpus_per_task = cli->cpus_per_task;
+    if (cli->signal_seconds) s->signal_seconds = cli->signal_seconds;
+    for (int k = 0; k < cli->nargs && s->nargs < CL_SLURM_MAX_ARGS; k++)
+        snprintf(s->args[s->nargs++], sizeof s->args[0], "%s", cli->args[k]);
+}
+
+typedef struct {
+    cl_slurm_submit_opts o;
+    const char *dbpath;
+    int dry, failed, scratch;
+    cl_db db;
+    char **names; /* the sweeps' names, one per target */
+    size_t ntargets;
     cl_job_list l;
-    if (cl_jobs_unfinished(&db, names, ntargets, 1, &l, &err)) { cli_report(&err); cl_db_close(&db); return 1; }
-    long maxarr = 1001;
-    int acct = 0;
+    size_t *pick, npick; /* the jobs to hand over: indices into l, in sweep order */
+    long maxarr;
+    char *self, *runs, *sdir, *logdir;
+    cl_error err;
+} submission;
+
+static void submission_free(submission *u)
+{
+    for (size_t t = 0; u->names && t < u->ntargets; t++) free(u->names[t]);
+    free(u->names);
+    free(u->pick);
+    free(u->self);
+    free(u->runs);
+    free(u->sdir);
+    free(u->logdir);
+    cl_job_list_free(&u->l);
+    cl_db_close(&u->db);
+}
+
+/* sweep files: their jobs go into the database, their slurm: sections are the defaults */
+static int take_targets(submission *u, const cli_list *targets)
+{
+    u->ntargets = targets->n;
+    if (!(u->names = calloc(targets->n ? targets->n : 1, sizeof *u->names))) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    char runs[PATH_MAX];
+    cl_runs_dir(u->dbpath, runs, sizeof runs);
+    for (size_t t = 0; t < targets->n; t++) {
+        const char *target = targets->v[t];
+        cl_sweep sw;
+        cl_submit_counts c = {0};
+        int rc = 0;
+        if (!is_file(target)) { if (!(u->names[t] = strdup(target))) return cl_fail(&u->err, CL_ENOMEM, "out of memory"); continue; }
+        if ((rc = cl_sweep_load(&sw, target, &u->err))) return rc;
+        if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, runs, 0, 0, &c, &u->err))) { cl_sweep_free(&sw); return rc; }
+        if (!u->dry) printf("%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
+        if (t == 0 || !u->o.s.time[0]) u->o.s = sw.slurm;
+        u->names[t] = strdup(sw.name);
+        cl_sweep_free(&sw);
+        if (!u->names[t]) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    }
+    return 0;
+}
+
+/* MaxArraySize; a dry run needs no cluster (and says so) */
+static int cluster_config(submission *u, int *have_slurm, int *acct)
+{
     int saved = -1;
-    if (dry) { fflush(stderr); saved = dup(2); int nul = open("/dev/null", O_WRONLY); if (nul >= 0) { dup2(nul, 2); close(nul); } } /* a dry run needs no cluster */
-    int have_slurm = cl_slurm_config(&maxarr, &acct, &err) == 0;
+    u->maxarr = 1001;
+    if (u->dry) { /* quiet: a dry run needs no cluster */
+        fflush(stderr);
+        saved = dup(2);
+        int nul = open("/dev/null", O_WRONLY);
+        if (nul >= 0) { dup2(nul, 2); close(nul); }
+    }
+    *have_slurm = cl_slurm_config(&u->maxarr, acct, &u->err) == 0;
     if (saved >= 0) { dup2(saved, 2); close(saved); }
-    if (dry && !have_slurm) printf("# (no Slurm cluster reachable: assuming MaxArraySize = %ld)\n", maxarr);
-    if (!have_slurm && !dry) { cli_report(&err); cl_job_list_free(&l); cl_db_close(&db); return 1; }
+    if (u->dry && !*have_slurm) printf("# (no Slurm cluster reachable: assuming MaxArraySize = %ld)\n", u->maxarr);
+    return !*have_slurm && !u->dry ? -1 : 0;
+}
+
+/* the jobs never given to Slurm, or with --failed those Slurm no longer runs */
+static int pick_jobs(submission *u, int have_slurm)
+{
     cl_slurm_states st = {0};
-    if (failed && have_slurm && query_slurm(&l, &st, &err)) { cli_report(&err); cl_job_list_free(&l); cl_db_close(&db); return 1; }
-    /* the jobs to hand over, kept in sweep order */
-    size_t *pick = malloc((l.n ? l.n : 1) * sizeof *pick), npick = 0, given = 0, live = 0;
-    for (size_t k = 0; pick && k < l.n; k++) {
-        const cl_job_row *j = &l.v[k];
-        if (!failed) {
+    if (u->failed && have_slurm && query_slurm(&u->l, &st, &u->err)) return -1;
+    size_t given = 0, live = 0;
+    if (!(u->pick = malloc((u->l.n ? u->l.n : 1) * sizeof *u->pick))) { cl_slurm_states_free(&st); return cl_fail(&u->err, CL_ENOMEM, "out of memory"); }
+    for (size_t k = 0; k < u->l.n; k++) {
+        const cl_job_row *j = &u->l.v[k];
+        if (!u->failed) {
             if (j->slurm_job[0]) { given++; continue; }
         } else {
             if (!j->slurm_job[0]) continue;
             const cl_slurm_task_state *t = cl_slurm_find(&st, j->slurm_job);
             if (t && cl_slurm_state_live(t->state)) { live++; continue; }
         }
-        pick[npick++] = k;
+        u->pick[u->npick++] = k;
     }
     cl_slurm_states_free(&st);
     if (given) printf("%zu unfinished jobs were given to Slurm already (colony slurm status; --failed resubmits those that ended)\n", given);
     if (live) printf("%zu jobs are still pending or running on Slurm: left alone\n", live);
-    if (npick == 0) { printf("nothing to submit\n"); free(pick); cl_job_list_free(&l); cl_db_close(&db); return 0; }
-    char runs[PATH_MAX], sdir[PATH_MAX + 16], logdir[PATH_MAX + 32];
-    cl_runs_dir(dbpath, runs, sizeof runs);
-    snprintf(sdir, sizeof sdir, "%s/slurm", runs);
-    snprintf(logdir, sizeof logdir, "%s/logs", sdir);
-    if (!safe(runs, "the runs directory") || !safe(self, "the colony path")) { free(pick); cl_job_list_free(&l); cl_db_close(&db); return 1; }
-    if (!dry && (cl_mkdir_p(logdir, &err))) { cli_report(&err); free(pick); cl_job_list_free(&l); cl_db_close(&db); return 1; }
-    if (!dry)
-        for (size_t k = 0; k < npick; k++)
-            if (cl_slurm_prepare_job(&l.v[pick[k]], &err)) { cli_report(&err); free(pick); cl_job_list_free(&l); cl_db_close(&db); return 1; }
-    if (!dry) sync(); /* the run directories are on disk before any task reads them */
-    int rc = 0;
-    size_t per_array = (size_t)maxarr * (size_t)K, first = 0;
-    char stamp[32];
-    time_t now = time(NULL);
-    strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%S", gmtime(&now));
-    int narray = 0;
-    int64_t *ids = malloc(npick * sizeof *ids);
-    char (*tasks)[64] = malloc(npick * sizeof *tasks);
-    const char **tp = malloc(npick * sizeof *tp);
-    size_t nrec = 0;
-    while (first < npick && !rc && ids && tasks && tp) {
-        /* one array per sweep and per MaxArraySize tasks */
-        const char *sweep = l.v[pick[first]].sweep;
-        size_t end = first;
-        while (end < npick && end - first < per_array && !strcmp(l.v[pick[end]].sweep, sweep)) end++;
-        size_t njobs = end - first, ntasks = (njobs + (size_t)K - 1) / (size_t)K;
-        char list[PATH_MAX + 200], script[PATH_MAX + 200];
-        snprintf(list, sizeof list, "%s/%s-%s-%d-%ld.list", sdir, sweep, stamp, narray, (long)getpid());
-        snprintf(script, sizeof script, "%s/%s-%s-%d-%ld.sh", sdir, sweep, stamp, narray, (long)getpid());
-        char *text = cl_slurm_script(&o, sweep, list, logdir, ntasks);
-        if (!text) { rc = cl_fail(&err, CL_ENOMEM, "out of memory"); break; }
-        if (dry) {
-            printf("# %s: %zu jobs in %zu array tasks (%d per task); the script would be %s\n%s", sweep, njobs, ntasks, K, script, text);
-            free(text);
-            first = end;
-            narray++;
-            continue;
-        }
-        FILE *lf = fopen(list, "w"), *sf = fopen(script, "w");
-        if (!lf || !sf) { if (lf) fclose(lf); if (sf) fclose(sf); free(text); rc = cl_fail_at(&err, CL_EIO, list, 0, 0, "cannot write the task list or script: %s", strerror(errno)); break; }
-        for (size_t t = 0; t < ntasks; t++) {
-            for (size_t k = first + t * (size_t)K; k < end && k < first + (t + 1) * (size_t)K; k++) fprintf(lf, "%s%s", k == first + t * (size_t)K ? "" : "\t", l.v[pick[k]].dir);
-            fputc('\n', lf);
-        }
-        fputs(text, sf);
-        free(text);
-        int bad = fclose(lf) != 0;
-        bad |= fclose(sf) != 0;
-        if (bad) { rc = cl_fail_at(&err, CL_EIO, list, 0, 0, "cannot write the task list or script"); break; }
-        sync();
-        char id[64];
-        if ((rc = sbatch(script, id, sizeof id, &err)) != 0) break;
-        size_t rec0 = nrec;
-        for (size_t k = first; k < end; k++) {
-            ids[nrec] = l.v[pick[k]].id;
-            snprintf(tasks[nrec], sizeof tasks[nrec], "%s_%zu", id, (k - first) / (size_t)K);
-            tp[nrec] = tasks[nrec];
-            nrec++;
-        }
-        if ((rc = cl_jobs_set_slurm(&db, ids + rec0, tp + rec0, nrec - rec0, &err)) != 0) {
-            char *cancel[] = {"scancel", id, NULL};
-            int s;
-            cl_error e2;
-            cl_slurm_capture(cancel, NULL, &s, &e2);
-            fprintf(stderr, "colony slurm submit: could not record array %s in the database, so it was cancelled\n", id);
-            break;
-        }
-        printf("%s: submitted %zu jobs as array %s (%zu tasks%s%s)\n", sweep, njobs, id, ntasks, K > 1 ? ", chunked" : "", o.s.max_running ? ", throttled" : "");
-        first = end;
-        narray++;
+    return 0;
+}
+
+/* the runs, slurm and log folders; the picked jobs' run directories, on disk */
+static int prepare_dirs(submission *u)
+{
+    char runs[PATH_MAX];
+    cl_runs_dir(u->dbpath, runs, sizeof runs);
+    u->runs = strdup(runs);
+    u->sdir = cl_strdupf("%s/slurm", runs);
+    u->logdir = cl_strdupf("%s/slurm/logs", runs);
+    if (!u->runs || !u->sdir || !u->logdir) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    if (!safe(u->runs, "the runs directory") || !safe(u->self, "the colony path")) return 1;
+    if (u->dry) return 0;
+    int rc = cl_mkdir_p(u->logdir, &u->err);
+    for (size_t k = 0; k < u->npick && !rc; k++) rc = cl_slurm_prepare_job(&u->l.v[u->pick[k]], &u->err);
+    if (!rc) sync(); /* the run directories are on disk before any task reads them */
+    return rc;
+}
+
+/* the task list: line t holds task t's job directories, tab-separated */
+static void write_list(const submission *u, size_t first, size_t end, size_t K, size_t ntasks, FILE *lf)
+{
+    for (size_t t = 0; t < ntasks; t++) {
+        for (size_t k = first + t * K; k < end && k < first + (t + 1) * K; k++) fprintf(lf, "%s%s", k == first + t * K ? "" : "\t", u->l.v[u->pick[k]].dir);
+        fputc('\n', lf);
     }
-    if (rc) cli_report(&err);
+}
+
+static int write_files(const submission *u, const char *list, const char *script, const char *text, size_t first, size_t end, size_t K, size_t ntasks, cl_error *err)
+{
+    FILE *lf = fopen(list, "w"), *sf = fopen(script, "w");
+    if (!lf || !sf) {
+        if (lf) fclose(lf);
+        if (sf) fclose(sf);
+        return cl_fail_at(err, CL_EIO, list, 0, 0, "cannot write the task list or script: %s", strerror(errno));
+    }
+    write_list(u, first, end, K, ntasks, lf);
+    fputs(text, sf);
+    int bad = fclose(lf) != 0;
+    bad |= fclose(sf) != 0;
+    if (bad) return cl_fail_at(err, CL_EIO, list, 0, 0, "cannot write the task list or script");
+    sync();
+    return 0;
+}
+
+/* records array id's tasks for jobs pick[first..end); cancels the array if the database refuses */
+static int record_array(submission *u, const char *id, size_t first, size_t end, size_t K)
+{
+    size_t n = end - first;
+    int64_t *ids = malloc((n ? n : 1) * sizeof *ids);
+    char (*tasks)[64] = malloc((n ? n : 1) * sizeof *tasks);
+    const char **tp = malloc((n ? n : 1) * sizeof *tp);
+    int rc = ids && tasks && tp ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    for (size_t k = 0; !rc && k < n; k++) {
+        ids[k] = u->l.v[u->pick[first + k]].id;
+        snprintf(tasks[k], sizeof tasks[k], "%s_%zu", id, k / K);
+        tp[k] = tasks[k];
+    }
+    if (!rc && (rc = cl_jobs_set_slurm(&u->db, ids, tp, n, &u->err)) != 0) {
+        char *cancel[] = {"scancel", (char *)id, NULL};
+        int s;
+        cl_error e2;
+        cl_slurm_capture(cancel, NULL, &s, &e2);
+        fprintf(stderr, "colony slurm submit: could not record array %s in the database, so it was cancelled\n", id);
+    }
     free(ids);
     free(tasks);
     free(tp);
-    free(pick);
-    cl_job_list_free(&l);
-    cl_db_close(&db);
+    return rc;
+}
+
+/* one array for jobs pick[first..end) of one sweep */
+static int submit_array(submission *u, const char *sweep, size_t first, size_t end, const char *stamp, int narray)
+{
+    size_t K = u->o.s.chunk > 0 ? (size_t)u->o.s.chunk : 1, njobs = end - first, ntasks = (njobs + K - 1) / K;
+    char *list = cl_strdupf("%s/%s-%s-%d-%ld.list", u->sdir, sweep, stamp, narray, (long)getpid());
+    char *script = cl_strdupf("%s/%s-%s-%d-%ld.sh", u->sdir, sweep, stamp, narray, (long)getpid());
+    char *text = list && script ? cl_slurm_script(&u->o, sweep, list, u->logdir, ntasks) : NULL;
+    int rc = text ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    char id[64];
+    if (!rc && u->dry)
+        printf("# %s: %zu jobs in %zu array tasks (%zu per task); the script would be %s\n%s", sweep, njobs, ntasks, K, script, text);
+    else if (!rc && !(rc = write_files(u, list, script, text, first, end, K, ntasks, &u->err)) &&
+             !(rc = sbatch(script, id, sizeof id, &u->err)) && !(rc = record_array(u, id, first, end, K)))
+        printf("%s: submitted %zu jobs as array %s (%zu tasks%s%s)\n", sweep, njobs, id, ntasks, K > 1 ? ", chunked" : "",
+               u->o.s.max_running ? ", throttled" : "");
+    free(list);
+    free(script);
+    free(text);
+    return rc;
+}
+
+/* one array per sweep and per MaxArraySize tasks */
+static int submit_arrays(submission *u)
+{
+    size_t K = u->o.s.chunk > 0 ? (size_t)u->o.s.chunk : 1, per_array = (size_t)u->maxarr * K, first = 0;
+    char stamp[32];
+    time_t now = time(NULL);
+    strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%S", gmtime(&now));
+    int rc = 0;
+    for (int narray = 0; first < u->npick && !rc; narray++) {
+        const char *sweep = u->l.v[u->pick[first]].sweep;
+        size_t end = first;
+        while (end < u->npick && end - first < per_array && !strcmp(u->l.v[u->pick[end]].sweep, sweep)) end++;
+        rc = submit_array(u, sweep, first, end, stamp, narray);
+        first = end;
+    }
+    return rc;
+}
+
+/* everything after the options: the database, the sweeps, the jobs, the arrays */
+static int submit(submission *u, const cli_list *targets, const cl_sweep_slurm *cli)
+{
+    int any_file = 0, have_slurm = 0, acct = 0;
+    for (size_t t = 0; t < targets->n; t++) any_file |= is_file(targets->v[t]);
+    /* a dry run writes nothing: a new sweep is expanded into a database in memory */
+    struct stat dbst;
+    u->scratch = u->dry && stat(u->dbpath, &dbst) != 0;
+    if (cl_db_open(&u->db, u->scratch ? ":memory:" : u->dbpath, 0, any_file || u->scratch, &u->err)) return -1;
+    if (take_targets(u, targets)) return -1;
+    override(&u->o.s, cli);
+    if (!(u->self = realpath("/proc/self/exe", NULL))) {
+        fprintf(stderr, "colony slurm submit: cannot find this program's path\n");
+        return 1;
+    }
+    u->o.colony = u->self;
+    u->o.db_path = u->dbpath;
+    if (!u->dry && cli_collect(u->dbpath, 0) < 0) return 1;
+    if (cl_jobs_unfinished(&u->db, (const char *const *)u->names, (int)u->ntargets, 1, &u->l, &u->err)) return -1;
+    if (cluster_config(u, &have_slurm, &acct) || pick_jobs(u, have_slurm)) return -1;
+    if (u->npick == 0) { printf("nothing to submit\n"); return 0; }
+    int rc = prepare_dirs(u);
+    return rc ? rc : submit_arrays(u);
+}
+
+static const char SUBMIT_ABOUT[] =
+    "Hands a sweep's unfinished jobs to Slurm as job arrays. SWEEP is a sweep file (submitted to the\n"
+    "database first, as colony submit does; its slurm: section gives defaults) or the name of a\n"
+    "sweep in the database; none: every sweep. Only jobs never given to Slurm are submitted;\n"
+    "--failed instead resubmits the jobs Slurm no longer runs that did not finish (failed, timed\n"
+    "out, cancelled, interrupted, lost). Each array has at most MaxArraySize tasks (scontrol show\n"
+    "config), K jobs per task (--chunk), at most N running at once (--max-running: %N); tasks get\n"
+    "SIGTERM S seconds (default 120) before their time limit and checkpoint; --requeue lets Slurm\n"
+    "requeue them after a node failure. --dry-run prints the batch script. The database stays\n"
+    "here: tasks write outcome files that colony collect (and status, query, aggregate) imports.";
+
+static int slurm_submit(int argc, char **argv)
+{
+    submission u = {.dbpath = NULL};
+    submit_flags c = {0};
+    const char *dbflag = NULL;
+    cli_list targets;
+    const cli_option opts[] = {
+        CLI_DB_OPTION(&dbflag),
+        {"max-running", 0, CLI_INT, "N", "at most N tasks of an array at once", .num = &c.max_running, .min = 1},
+        {"chunk", 0, CLI_INT, "K", "K jobs per array task", .num = &c.chunk, .min = 1},
+        {"time", 0, CLI_STRING, "T", "each task's time limit (sbatch --time)", .str = &c.time},
+        {"partition", 0, CLI_STRING, "P", "sbatch --partition", .str = &c.partition},
+        {"account", 0, CLI_STRING, "A", "sbatch --account", .str = &c.account},
+        {"qos", 0, CLI_STRING, "Q", "sbatch --qos", .str = &c.qos},
+        {"mem", 0, CLI_STRING, "M", "sbatch --mem", .str = &c.mem},
+        {"cpus-per-task", 0, CLI_INT, "C", "threads per task (sbatch --cpus-per-task)", .num = &c.cpus_per_task, .min = 1},
+        {"signal-seconds", 0, CLI_INT, "S", "SIGTERM S seconds before the time limit (default 120)",
+         .num = &c.signal_seconds, .min = 1},
+        {"sbatch-arg", 0, CLI_STRING, "ARG", "one more sbatch option such as --constraint=avx2 (repeatable)",
+         .list = &c.sbatch_args},
+        {"failed", 0, CLI_FLAG, NULL, "resubmit the jobs that ended on Slurm without finishing", .flag = &u.failed},
+        {"dry-run", 0, CLI_FLAG, NULL, "print the batch script; submit and write nothing", .flag = &u.dry},
+        {0},
+    };
+    const cli_spec spec = {"colony slurm submit", "[SWEEP ...]", 0, -1, SUBMIT_ABOUT,
+                           "colony slurm submit jobs/demo.yaml --time 1:00:00 --max-running 20 --chunk 2",
+                           .opts = opts};
+    int done = cli_parse(&spec, argc, argv, &targets, NULL);
+    if (done != CLI_GO) return done;
+    cl_sweep_slurm cli;
+    int bad = flags_section(&c, &cli);
+    cli_list_free(&c.sbatch_args);
+    if (bad) { cli_list_free(&targets); return 2; }
+    u.dbpath = cl_db_default_path(dbflag);
+    cl_error_clear(&u.err);
+    int rc = submit(&u, &targets, &cli);
+    if (rc < 0) cli_report(&u.err);
+    submission_free(&u);
+    cli_list_free(&targets);
     return rc ? 1 : 0;
 }
 
@@ -323,18 +462,20 @@ static int slurm_status(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
     int all = 0;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony slurm status [SWEEP] [--db DB] [--all]\n\n"
-                   "Collects outcomes, then shows each job given to Slurm as pending, running, completed, failed, timed\n"
-                   "out, cancelled, interrupted or lost, with the reason Slurm gives, counted per sweep (--all lists every\n"
-                   "job). Slurm's state comes from sacct where accounting is configured, else from scontrol.\n");
-            return 0;
-        } else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
-        else if (!strcmp(argv[i], "--all")) all = 1;
-        else if (argv[i][0] != '-' && !sweep) sweep = argv[i];
-        else { fprintf(stderr, "colony slurm status: unexpected argument '%s'\n", argv[i]); return 2; }
-    }
+    const cli_option opts[] = {
+        CLI_DB_OPTION(&dbflag),
+        {"all", 0, CLI_FLAG, NULL, "list every job, not only the first 20 unfinished ones", .flag = &all},
+        {0},
+    };
+    const cli_spec spec = {
+        "colony slurm status", "[SWEEP]", 0, 1,
+        "Collects outcomes, then shows each job given to Slurm as pending, running, completed, failed,\n"
+        "timed out, cancelled, interrupted or lost, with the reason Slurm gives, counted per sweep\n"
+        "(--all lists every job). Slurm's state comes from sacct where accounting is configured, else\n"
+        "from scontrol.",
+        "colony slurm status demo --all", .opts = opts, .one = &sweep};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
     const char *dbpath = cl_db_default_path(dbflag);
     cl_db db;
     cl_error err;
@@ -381,15 +522,14 @@ static int slurm_status(int argc, char **argv)
 static int slurm_cancel(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony slurm cancel [SWEEP] [--db DB]\n\nCancels (scancel) the Slurm arrays that hold unfinished jobs of the sweep (or of every sweep).\n"
-                   "Running tasks get SIGTERM and checkpoint; colony slurm submit --failed resumes them later.\n");
-            return 0;
-        } else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
-        else if (argv[i][0] != '-' && !sweep) sweep = argv[i];
-        else { fprintf(stderr, "colony slurm cancel: unexpected argument '%s'\n", argv[i]); return 2; }
-    }
+    const cli_option opts[] = {CLI_DB_OPTION(&dbflag), {0}};
+    const cli_spec spec = {
+        "colony slurm cancel", "[SWEEP]", 0, 1,
+        "Cancels (scancel) the Slurm arrays that hold unfinished jobs of the sweep (or of every sweep).\n"
+        "Running tasks get SIGTERM and checkpoint; colony slurm submit --failed resumes them later.",
+        "colony slurm cancel demo", .opts = opts, .one = &sweep};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
     const char *dbpath = cl_db_default_path(dbflag);
     cl_db db;
     cl_error err;
@@ -429,19 +569,19 @@ static int slurm_task(int argc, char **argv)
 {
     const char *list = NULL;
     long index = -1;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony slurm task --list FILE --index I\n\nWhat an array task's batch script runs (internal): the jobs on line I + 1 of the task list, each\n"
-                   "in its run directory, without the database. SIGTERM: checkpoint and stop.\n");
-            return 0;
-        } else if (!strcmp(argv[i], "--list") && i + 1 < argc) list = argv[++i];
-        else if (!strcmp(argv[i], "--index") && i + 1 < argc) {
-            char *end;
-            index = strtol(argv[++i], &end, 10);
-            if (*end || index < 0) index = -2;
-        } else { fprintf(stderr, "colony slurm task: unexpected argument '%s'\n", argv[i]); return 2; }
-    }
-    if (!list || index < 0) { fprintf(stderr, "colony slurm task: needs --list FILE and --index I (a whole number)\n"); return 2; }
+    const cli_option opts[] = {
+        {"list", 0, CLI_PATH, "FILE", "the array's task list (required)", .str = &list},
+        {"index", 0, CLI_INT, "I", "this task's index: it runs line I + 1 (required)", .num = &index},
+        {0},
+    };
+    const cli_spec spec = {
+        "colony slurm task", NULL, 0, 0,
+        "What an array task's batch script runs (internal): the jobs on line I + 1 of the task list,\n"
+        "each in its run directory, without the database. SIGTERM: checkpoint and stop.",
+        NULL, .opts = opts};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
+    if (!list || index < 0) { fprintf(stderr, "colony slurm task: needs --list FILE and --index I\n"); return 2; }
     int threads = 1; /* the batch script exports COLONY_THREADS from the task's --cpus-per-task */
     cl_error terr;
     if (cl_threads_default(&threads, &terr)) { cli_report(&terr); return 2; }
@@ -455,21 +595,37 @@ static int slurm_task(int argc, char **argv)
     return n.failed ? 1 : n.interrupted ? 3 : 0;
 }
 
+static void subcommands(FILE *f)
+{
+    fprintf(f, "\ncommands:\n"
+               "  submit   hand a sweep's unfinished jobs to Slurm as job arrays\n"
+               "  status   each job's Slurm state beside the database's, with Slurm's reason\n"
+               "  cancel   scancel a sweep's arrays (running tasks checkpoint)\n"
+               "  task     (internal) what an array task runs\n"
+               "\n`colony slurm COMMAND --help` describes a command.\n");
+}
+
 int cmd_slurm(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        FILE *f = argc < 2 ? stderr : stdout;
-        fprintf(f, "usage: colony slurm submit|status|cancel [options]   (colony slurm COMMAND --help)\n\n"
-                   "  submit   hand a sweep's unfinished jobs to Slurm as job arrays\n"
-                   "  status   each job's Slurm state beside the database's, with Slurm's reason\n"
-                   "  cancel   scancel a sweep's arrays (running tasks checkpoint)\n"
-                   "  task     (internal) what an array task runs\n");
-        return argc < 2 ? 2 : 0;
+    static const struct { const char *name; int (*fn)(int, char **); } SUB[] = {
+        {"submit", slurm_submit}, {"status", slurm_status}, {"cancel", slurm_cancel}, {"task", slurm_task},
+    };
+    const cli_option opts[] = {{0}};
+    const cli_spec spec = {"colony slurm", "COMMAND", 1, -1, "Runs sweeps as Slurm job arrays.", NULL,
+                           .opts = opts, .stop_at_operand = 1, .more_help = subcommands};
+    cli_list rest; /* the subcommand and its arguments */
+    int done = cli_parse(&spec, argc, argv, &rest, NULL);
+    if (done != CLI_GO) return done;
+    const char *which = rest.v[0], *names[sizeof SUB / sizeof *SUB + 1] = {NULL};
+    for (size_t k = 0; k < sizeof SUB / sizeof *SUB; k++) {
+        if (!strcmp(which, SUB[k].name)) {
+            int rc = SUB[k].fn((int)rest.n, (char **)rest.v);
+            cli_list_free(&rest);
+            return rc;
+        }
+        names[k] = SUB[k].name;
     }
-    if (!strcmp(argv[1], "submit")) return slurm_submit(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "status")) return slurm_status(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "cancel")) return slurm_cancel(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "task")) return slurm_task(argc - 1, argv + 1);
-    fprintf(stderr, "colony slurm: unknown command '%s' (submit, status, cancel)\n", argv[1]);
+    cli_unknown(stderr, "colony slurm", "command", which, names);
+    cli_list_free(&rest);
     return 2;
 }

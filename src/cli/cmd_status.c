@@ -2,26 +2,13 @@
 #include "../io/db.h"
 #include "../io/jobs.h"
 #include "../io/sweep_progress.h"
-#include <stdlib.h>
 #include <time.h>
 #include <unistd.h>
 #include <stdio.h>
 #include <string.h>
 
-static int status_once(int argc, char **argv)
+static int status_once(const char *dbflag, const char *sweep)
 {
-    const char *dbflag = NULL, *sweep = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony status [--sweep NAME] [--db FILE] [--watch [SECONDS]]\n\n"
-                   "Counts jobs by status per sweep, shows the progress of running jobs, the last error of failed or\n"
-                   "interrupted ones, and an estimate of the time left. --watch redraws it every SECONDS (default 2)\n"
-                   "with a line for the whole sweep (done / running / left, cell-steps/s, ETA) until no job is left.\n\nexample:\n  colony status --sweep demo\n");
-            return 0;
-        } else if (!strcmp(argv[i], "--sweep") && i + 1 < argc) sweep = argv[++i];
-        else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
-        else { fprintf(stderr, "colony status: unexpected argument '%s'\n", argv[i]); return 2; }
-    }
     cl_db db;
     cl_error err;
     cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
@@ -79,32 +66,38 @@ static int status_once(int argc, char **argv)
     return 0;
 }
 
+static const char STATUS_ABOUT[] =
+    "Counts jobs by status per sweep, shows the progress of running jobs, the last error of failed\n"
+    "or interrupted ones, and an estimate of the time left. --watch redraws it every SECONDS\n"
+    "(default 2) with a line for the whole sweep (done / running / left, cell-steps/s, ETA) until no\n"
+    "job is left.";
+
 /* --watch [SECONDS]: the status again and again, with the sweep's progress
  * line, until no job is pending, running or interrupted. */
 int cmd_status(int argc, char **argv)
 {
-    double every = 0;
+    double every = 2;
+    int watch = 0;
     const char *sweep = NULL, *dbflag = NULL;
-    char *args[64];
-    int n = 0;
-    for (int i = 0; i < argc && n < 63; i++) {
-        if (!strcmp(argv[i], "--watch")) {
-            every = 2;
-            if (i + 1 < argc && atof(argv[i + 1]) > 0) every = atof(argv[++i]);
-            continue;
-        }
-        if (!strcmp(argv[i], "--sweep") && i + 1 < argc) sweep = argv[i + 1];
-        if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[i + 1];
-        args[n++] = argv[i];
-    }
-    args[n] = NULL;
-    if (every <= 0) return status_once(argc, argv);
+    const cli_option opts[] = {
+        {"sweep", 0, CLI_STRING, "NAME", "only this sweep", .str = &sweep},
+        CLI_DB_OPTION(&dbflag),
+        {"watch", 0, CLI_DOUBLE, "SECONDS", "redraw every SECONDS (default 2) until no job is left",
+         .real = &every, .flag = &watch, .optional = 1},
+        {0},
+    };
+    const cli_spec spec = {"colony status", NULL, 0, 0, STATUS_ABOUT, "colony status --sweep demo",
+                           .opts = opts};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
+    if (!watch) return status_once(dbflag, sweep);
+    if (!(every > 0)) { fprintf(stderr, "colony status: --watch expects a positive number of seconds\n"); return 2; }
     cl_sweep_progress p;
     cl_sweep_progress_init(&p);
     int tty = isatty(STDOUT_FILENO), rc = 0;
     for (;;) {
         if (tty) printf("\033[H\033[2J");
-        if ((rc = status_once(n, args))) break;
+        if ((rc = status_once(dbflag, sweep))) break;
         cl_db db;
         cl_error err;
         if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); rc = 1; break; }

@@ -5,26 +5,27 @@
 #include <stdio.h>
 #include <string.h>
 
+static const char SUBMIT_ABOUT[] =
+    "Validates a sweep file, expands it into jobs and records them in the database (default\n"
+    "./colony.db, or $COLONY_DB) in one transaction. A job's key is the SHA-256 of its canonical\n"
+    "scene: submitting the same sweep twice adds nothing, and a changed parameter adds exactly the\n"
+    "new jobs. Prints what was added and what already existed; --list shows every job; --dry-run\n"
+    "writes nothing.";
+
 int cmd_submit(int argc, char **argv)
 {
     const char *file = NULL, *dbflag = NULL;
     int dry = 0, verbose = 0;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: colony submit SWEEP.yaml [--dry-run] [--list] [--db FILE]\n\n"
-                   "Validates a sweep file, expands it into jobs and records them in the database (default ./colony.db,\n"
-                   "or $COLONY_DB) in one transaction. A job's key is the SHA-256 of its canonical scene: submitting\n"
-                   "the same sweep twice adds nothing, and a changed parameter adds exactly the new jobs. Prints what\n"
-                   "was added and what already existed; --list shows every job; --dry-run writes nothing.\n\n"
-                   "example:\n  colony submit jobs/demo.yaml && colony run -j 2\n");
-            return 0;
-        } else if (!strcmp(argv[i], "--dry-run")) dry = 1;
-        else if (!strcmp(argv[i], "--list")) verbose = 1;
-        else if (!strcmp(argv[i], "--db") && i + 1 < argc) dbflag = argv[++i];
-        else if (argv[i][0] == '-' || file) { fprintf(stderr, "colony submit: unexpected argument '%s'\n", argv[i]); return 2; }
-        else file = argv[i];
-    }
-    if (!file) { fprintf(stderr, "colony submit: missing SWEEP.yaml (see colony submit --help)\n"); return 2; }
+    const cli_option opts[] = {
+        {"dry-run", 0, CLI_FLAG, NULL, "say what would be added; write nothing", .flag = &dry},
+        {"list", 0, CLI_FLAG, NULL, "show every job", .flag = &verbose},
+        CLI_DB_OPTION(&dbflag),
+        {0},
+    };
+    const cli_spec spec = {"colony submit", "SWEEP.yaml", 1, 1, SUBMIT_ABOUT,
+                           "colony submit jobs/demo.yaml && colony run -j 2", .opts = opts, .one = &file};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
     cl_error err;
     cl_error_clear(&err);
     cl_sweep sw;

@@ -7,85 +7,82 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void help(void)
+static const char THEORY_ABOUT[] =
+    "Prints the strain-element theory's predictions (docs/model.md) for GEOMETRY = unconfined,\n"
+    "channel, inward or sphere: the incompressible (or, with --rho-rate, density-adjusted,\n"
+    "k_eff = k_g - rho_dot/rho) velocity profile, the net strain rate E in the geometry's basis, and\n"
+    "the predicted order parameter <S> = 2 (E_11 / k_g + gamma) - 1, gamma = (rho_dot/2rho)/k_g;\n"
+    "`valid` is 0 where a component of E is negative and the prediction does not hold.";
+
+typedef struct {
+    cl_geometry g;
+    double kg, rr, R;
+    long points, slices;
+    int fmt;
+    const char *rate_name, *from;
+} theory_args;
+
+/* --rho-rate: a value in 1/h, or the name of one of a run's estimates */
+static int parse_rate(const char *v, void *dest, char *why, size_t size)
 {
-    printf("usage: colony theory GEOMETRY [--k-g K] [--rho-rate R | bulk | paper | flux] [--from RESULT.h5] [--radius L]\n"
-           "                      [--points N | --slices N] [--format table|csv|json]\n\n"
-           "Prints the strain-element theory's predictions (docs/model.md) for GEOMETRY = unconfined, channel,\n"
-           "inward or sphere: the incompressible (or, with --rho-rate, density-adjusted, k_eff = k_g - rho_dot/rho)\n"
-           "velocity profile, the net strain rate E in the geometry's basis, and the predicted order parameter\n"
-           "<S> = 2 (E_11 / k_g + gamma) - 1, gamma = (rho_dot/2rho)/k_g; `valid` is 0 where a component of E\n"
-           "is negative and the prediction does not hold.\n\n"
-           "  --k-g K        growth constant, 1/h (default: the --from run's measured k_g, else 0.594, the\n"
-           "                 paper's formula for l_d = 6 um)\n"
-           "  --rho-rate R   rho_dot/rho: a value in 1/h (default 0: incompressible), or the name of one of\n"
-           "                 the run's three estimates (needs --from): bulk (the bulk's compression), paper\n"
-           "                 (the paper's top-half fit over coverages 0.2-1.0) or flux (the top half's area\n"
-           "                 budget from the velocities)\n"
-           "  --from FILE    a run's result.h5, whose derived quantities the names read\n"
-           "  --radius L     sphere radius, wall radius (inward), outlet x_o (channel) or colony radius (default 14 um)\n"
-           "  --points N     evenly spaced points (default 21)\n"
-           "  --slices N     the centres of N equal-area slices instead (sphere)\n\n"
-           "examples:\n  colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
-           "  colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20\n");
+    theory_args *t = dest;
+    char *end;
+    (void)why, (void)size;
+    if (!strcmp(v, "bulk") || !strcmp(v, "paper") || !strcmp(v, "flux")) { t->rate_name = v; return 0; }
+    double x = strtod(v, &end);
+    if (*end || end == v || !isfinite(x)) return -1;
+    t->rr = x;
+    t->rate_name = NULL;
+    return 0;
 }
 
-int cmd_theory(int argc, char **argv)
+static int parse_geometry(const char *v, cl_geometry *g)
 {
-    double kg = NAN, rr = 0.0, R = 14.0;
-    int points = 21, slices = 0, fmt = 0;
-    const char *rate_name = NULL, *from = NULL;
-    cl_geometry g = (cl_geometry)-1;
-    for (int i = 1; i < argc; i++) {
-        char why[256];
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { help(); return 0; }
-        else if (!strcmp(argv[i], "--k-g") && i + 1 < argc) kg = atof(argv[++i]);
-        else if (!strcmp(argv[i], "--rho-rate") && i + 1 < argc) {
-            const char *v = argv[++i];
-            char *end;
-            if (!strcmp(v, "bulk") || !strcmp(v, "paper") || !strcmp(v, "flux")) rate_name = v;
-            else if ((rr = strtod(v, &end)), *end || end == v) {
-                fprintf(stderr, "colony theory: --rho-rate takes a value in 1/h or bulk, paper or flux, not '%s'\n", v);
-                return 2;
-            }
-        } else if (!strcmp(argv[i], "--from") && i + 1 < argc) from = argv[++i];
-        else if (!strcmp(argv[i], "--radius") && i + 1 < argc) {
-            if (cl_parse_quantity(argv[++i], CL_DIM_LENGTH, &R, why, sizeof why)) { fprintf(stderr, "colony theory: --radius: %s\n", why); return 2; }
-        } else if (!strcmp(argv[i], "--points") && i + 1 < argc) points = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--slices") && i + 1 < argc) slices = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--format") && i + 1 < argc) {
-            const char *v = argv[++i];
-            fmt = !strcmp(v, "csv") ? 1 : !strcmp(v, "json") ? 2 : !strcmp(v, "table") ? 0 : -1;
-            if (fmt < 0) { fprintf(stderr, "colony theory: unknown format '%s'\n", v); return 2; }
-        } else if (argv[i][0] != '-' && (int)g < 0) {
-            for (int k = 0; k <= CL_GEOM_SPHERE; k++)
-                if (!strcmp(argv[i], cl_geometry_name((cl_geometry)k))) g = (cl_geometry)k;
-            if ((int)g < 0) { fprintf(stderr, "colony theory: unknown geometry '%s' (expected unconfined, channel, inward or sphere)\n", argv[i]); return 2; }
-        } else { fprintf(stderr, "colony theory: unexpected argument '%s'\n", argv[i]); return 2; }
+    const char *names[CL_GEOM_SPHERE + 2] = {NULL};
+    for (int k = 0; k <= CL_GEOM_SPHERE; k++) {
+        names[k] = cl_geometry_name((cl_geometry)k);
+        if (!strcmp(v, names[k])) { *g = (cl_geometry)k; return 0; }
     }
-    if ((int)g < 0) { help(); return 2; }
-    if (rate_name && !from) { fprintf(stderr, "colony theory: --rho-rate %s reads a run's estimate: give its result with --from RESULT.h5\n", rate_name); return 2; }
-    if (from) {
-        cl_error err;
-        cl_rtable a;
-        if (cl_rtable_read(from, "/analysis", &a, &err)) { cli_report(&err); return 1; }
-        if (isnan(kg)) kg = cl_rtable_attr(&a, "k_g");
-        if (rate_name) {
-            char key[32];
-            snprintf(key, sizeof key, "rho_rate_%s", rate_name);
-            rr = cl_rtable_attr(&a, key);
-            if (!isfinite(rr)) {
-                fprintf(stderr, "colony theory: %s has no %s (%s)\n", from, key,
-                        !strcmp(rate_name, "flux") ? "measured on a sphere only" : "written by an older colony");
-                cl_rtable_free(&a);
-                return 1;
-            }
+    cli_unknown(stderr, "colony theory", "geometry", v, names);
+    return -1;
+}
+
+/* k_g and the named rate from the --from run's derived quantities */
+static int read_run(theory_args *t)
+{
+    cl_error err;
+    cl_rtable a;
+    if (cl_rtable_read(t->from, "/analysis", &a, &err)) { cli_report(&err); return 1; }
+    if (isnan(t->kg)) t->kg = cl_rtable_attr(&a, "k_g");
+    if (t->rate_name) {
+        char key[32];
+        snprintf(key, sizeof key, "rho_rate_%s", t->rate_name);
+        t->rr = cl_rtable_attr(&a, key);
+        if (!isfinite(t->rr)) {
+            fprintf(stderr, "colony theory: %s has no %s (%s)\n", t->from, key,
+                    !strcmp(t->rate_name, "flux") ? "measured on a sphere only" : "written by an older colony");
+            cl_rtable_free(&a);
+            return 1;
         }
-        cl_rtable_free(&a);
     }
-    if (isnan(kg)) kg = 0.594;
-    if (!(kg > 0) || !(R > 0) || points < 2 || slices < 0) { fprintf(stderr, "colony theory: need k_g > 0, radius > 0, points >= 2\n"); return 2; }
-    int n = slices > 0 ? slices : points;
+    cl_rtable_free(&a);
+    return 0;
+}
+
+/* the coordinate of point k of n: slice centres or evenly spaced */
+static double coordinate(const theory_args *t, int k, int n)
+{
+    if (t->g == CL_GEOM_SPHERE) return t->slices > 0 ? acos(1.0 - (2.0 * k + 1.0) / (double)t->slices) : M_PI * k / (n - 1);
+    if (t->g == CL_GEOM_CHANNEL) return -t->R + 2.0 * t->R * k / (n - 1);
+    if (t->g == CL_GEOM_INWARD) return t->R * (k + 1) / n; /* r = 0 is singular */
+    return t->R * k / (n - 1);
+}
+
+static void print_theory(const theory_args *t)
+{
+    cl_geometry g = t->g;
+    double kg = t->kg, rr = t->rr, R = t->R;
+    int fmt = t->fmt, n = (int)(t->slices > 0 ? t->slices : t->points);
     const char *cn = g == CL_GEOM_SPHERE ? "theta" : (g == CL_GEOM_CHANNEL ? "x" : "r");
     const char *vn = g == CL_GEOM_SPHERE ? "theta_dot" : (g == CL_GEOM_CHANNEL ? "v_x" : "v_r");
     const char *e1 = g == CL_GEOM_SPHERE ? "E_tt" : (g == CL_GEOM_CHANNEL ? "E_xx" : "E_rr");
@@ -95,11 +92,7 @@ int cmd_theory(int argc, char **argv)
     if (fmt == 2) printf("{\"geometry\": \"%s\", \"k_g\": %g, \"rho_rate\": %g, \"rows\": [", cl_geometry_name(g), kg, rr);
     else printf(fmt == 1 ? "%s,%s,%s,%s,%s,S_pred,valid\n" : "%10s %12s %12s %12s %12s %10s %6s\n", cn, vn, e1, e2, "E_sum", "S_pred", "valid");
     for (int k = 0; k < n; k++) {
-        double c;
-        if (g == CL_GEOM_SPHERE) c = slices > 0 ? acos(1.0 - (2.0 * k + 1.0) / slices) : M_PI * k / (n - 1);
-        else if (g == CL_GEOM_CHANNEL) c = -R + 2.0 * R * k / (n - 1);
-        else if (g == CL_GEOM_INWARD) c = R * (k + 1) / n; /* r = 0 is singular */
-        else c = R * k / (n - 1);
+        double c = coordinate(t, k, n);
         cl_theory_point p = cl_theory_at(g, c, kg, rr, R);
         if (fmt == 2)
             printf("%s{\"%s\": %.10g, \"%s\": %.10g, \"%s\": %.10g, \"%s\": %.10g, \"S_pred\": %.10g, \"valid\": %s}", k ? ", " : "", cn, c, vn, p.velocity, e1,
@@ -109,5 +102,48 @@ int cmd_theory(int argc, char **argv)
                    p.e11 + p.e22, p.s_pred, p.valid);
     }
     if (fmt == 2) printf("]}\n");
+}
+
+int cmd_theory(int argc, char **argv)
+{
+    theory_args t = {.g = CL_GEOM_SPHERE, .kg = NAN, .rr = 0.0, .R = 14.0, .points = 21};
+    const char *geometry = NULL;
+    const cli_option opts[] = {
+        {"k-g", 0, CLI_DOUBLE, "K",
+         "growth constant, 1/h (default: the --from run's measured k_g, else 0.594,\n"
+         "the paper's formula for l_d = 6 um)", .real = &t.kg},
+        {"rho-rate", 0, CLI_CUSTOM, "R",
+         "rho_dot/rho: a value in 1/h (default 0: incompressible), or the name of one of\n"
+         "the run's three estimates (needs --from): bulk (the bulk's compression), paper\n"
+         "(the paper's top-half fit over coverages 0.2-1.0) or flux (the top half's area\n"
+         "budget from the velocities)", .parse = parse_rate, .dest = &t,
+         .expects = "a value in 1/h or bulk, paper or flux"},
+        {"from", 0, CLI_PATH, "FILE", "a run's result.h5, whose derived quantities the names read",
+         .str = &t.from},
+        {"radius", 0, CLI_QUANTITY, "L",
+         "sphere radius, wall radius (inward), outlet x_o (channel) or colony radius\n(default 14 um)",
+         .real = &t.R, .dim = CL_DIM_LENGTH},
+        {"points", 0, CLI_INT, "N", "evenly spaced points (default 21)", .num = &t.points, .min = 2},
+        {"slices", 0, CLI_INT, "N", "the centres of N equal-area slices instead (sphere)", .num = &t.slices},
+        {"format", 0, CLI_CHOICE, NULL, "how rows are printed (default table)", .flag = &t.fmt,
+         .choices = "table|csv|json"},
+        {0},
+    };
+    const cli_spec spec = {"colony theory", "GEOMETRY", 1, 1, THEORY_ABOUT,
+                           "colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
+                           "colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20",
+                           .opts = opts, .one = &geometry};
+    int done = cli_parse(&spec, argc, argv, NULL, NULL);
+    if (done != CLI_GO) return done;
+    if (parse_geometry(geometry, &t.g)) return 2;
+    if (t.rate_name && !t.from) {
+        fprintf(stderr, "colony theory: --rho-rate %s reads a run's estimate: give its result with --from RESULT.h5\n",
+                t.rate_name);
+        return 2;
+    }
+    if (t.from && read_run(&t)) return 1;
+    if (isnan(t.kg)) t.kg = 0.594;
+    if (!(t.kg > 0) || !(t.R > 0)) { fprintf(stderr, "colony theory: need k_g > 0 and radius > 0\n"); return 2; }
+    print_theory(&t);
     return 0;
 }

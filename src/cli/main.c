@@ -28,11 +28,13 @@ static const struct { const char *name; int (*fn)(int, char **); const char *sum
     {"growth", cmd_growth, "print the predicted colony growth rate for division length and growth rates"},
 };
 
-static void usage(FILE *f)
+#define NCOMMANDS (sizeof COMMANDS / sizeof *COMMANDS)
+
+static void commands(FILE *f)
 {
-    fprintf(f, "usage: colony <command> [options]\n\ncommands:\n");
-    for (size_t i = 0; i < sizeof COMMANDS / sizeof *COMMANDS; i++) fprintf(f, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
-    fprintf(f, "\n`colony <command> --help` describes a command. `colony --version` prints the version.\n");
+    fprintf(f, "\ncommands:\n");
+    for (size_t i = 0; i < NCOMMANDS; i++) fprintf(f, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
+    fprintf(f, "\n`colony <command> --help` describes a command.\n");
 }
 
 void cli_report(const cl_error *err)
@@ -47,15 +49,26 @@ void cli_report(const cl_error *err)
 
 int main(int argc, char **argv)
 {
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-        usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
+    int version = 0;
+    const cli_option opts[] = {{"version", 0, CLI_FLAG, NULL, "print the version", .flag = &version}, {0}};
+    const cli_spec spec = {"colony", "<command> [options]", 0, -1, NULL, NULL, .opts = opts,
+                           .stop_at_operand = 1, .more_help = commands};
+    if (argc == 2 && !strcmp(argv[1], "help")) argv[1] = "--help";
+    cli_list rest; /* the command and its arguments */
+    int done = cli_parse(&spec, argc, argv, &rest, NULL);
+    if (done != CLI_GO) return done;
+    if (version) { printf("colony %s\n", CL_VERSION); cli_list_free(&rest); return 0; }
+    if (rest.n == 0) { cli_help(&spec, stderr); return 2; }
+    const char *names[NCOMMANDS + 1] = {NULL};
+    for (size_t i = 0; i < NCOMMANDS; i++) {
+        names[i] = COMMANDS[i].name;
+        if (strcmp(rest.v[0], COMMANDS[i].name)) continue;
+        int rc = COMMANDS[i].fn((int)rest.n, (char **)rest.v);
+        cli_list_free(&rest);
+        return rc;
     }
-    if (!strcmp(argv[1], "--version")) { printf("colony %s\n", CL_VERSION); return 0; }
-    for (size_t i = 0; i < sizeof COMMANDS / sizeof *COMMANDS; i++)
-        if (!strcmp(argv[1], COMMANDS[i].name)) return COMMANDS[i].fn(argc - 1, argv + 1);
-    fprintf(stderr, "colony: unknown command '%s'\n\n", argv[1]);
-    usage(stderr);
+    cli_unknown(stderr, "colony", "command", rest.v[0], names);
+    cli_list_free(&rest);
     return 2;
 }
 

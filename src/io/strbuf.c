@@ -1,5 +1,4 @@
 #include "strbuf.h"
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,26 +24,63 @@ void cl_strbuf_add(cl_strbuf *b, const char *s)
     b->n += l;
 }
 
+void cl_strbuf_vaddf(cl_strbuf *b, const char *fmt, va_list ap)
+{
+    va_list again;
+    va_copy(again, ap);
+    int l = vsnprintf(NULL, 0, fmt, ap);
+    if (l < 0) b->oom = 1; /* a format that cannot be written: the string is lost, as out of memory */
+    if (l >= 0 && !reserve(b, (size_t)l)) {
+        vsnprintf(b->s + b->n, (size_t)l + 1, fmt, again);
+        b->n += (size_t)l;
+    }
+    va_end(again);
+}
+
 void cl_strbuf_addf(cl_strbuf *b, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    int l = vsnprintf(NULL, 0, fmt, ap);
+    cl_strbuf_vaddf(b, fmt, ap);
     va_end(ap);
-    if (l < 0 || reserve(b, (size_t)l)) return;
-    va_start(ap, fmt);
-    vsnprintf(b->s + b->n, (size_t)l + 1, fmt, ap);
-    va_end(ap);
-    b->n += (size_t)l;
+}
+
+void cl_strbuf_reset(cl_strbuf *b)
+{
+    b->n = 0;
+    if (b->s) b->s[0] = 0;
+}
+
+const char *cl_strbuf_str(cl_strbuf *b)
+{
+    if (b->oom || (!b->s && reserve(b, 0))) return NULL;
+    if (b->n == 0) b->s[0] = 0;
+    return b->s;
+}
+
+void cl_strbuf_free(cl_strbuf *b)
+{
+    free(b->s);
+    b->s = NULL;
+    b->n = b->cap = 0;
+    b->oom = 0;
 }
 
 char *cl_strbuf_take(cl_strbuf *b)
 {
-    if (b->oom) { free(b->s); b->s = NULL; return NULL; }
-    if (!b->s && reserve(b, 0)) return NULL;
-    if (b->n == 0) b->s[0] = 0;
+    if (!cl_strbuf_str(b)) { cl_strbuf_free(b); return NULL; }
     char *s = b->s;
     b->s = NULL;
     b->n = b->cap = 0;
     return s;
+}
+
+char *cl_strdupf(const char *fmt, ...)
+{
+    cl_strbuf b = {0};
+    va_list ap;
+    va_start(ap, fmt);
+    cl_strbuf_vaddf(&b, fmt, ap);
+    va_end(ap);
+    return cl_strbuf_take(&b);
 }
