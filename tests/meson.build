@@ -40,6 +40,8 @@ test('viewers', bash, args : [files('cli/viewers.sh'), colony, meson.project_sou
 test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependencies : viewers_dep, include_directories : inc),
      suite : 'unit')
+test('test_options', executable('test_options', 'unit/test_options.c', '../src/cli/options.c',
+                                dependencies : io_dep, include_directories : inc), suite : 'unit')
 test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')
 test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 # Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start

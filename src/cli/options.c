@@ -66,7 +66,7 @@ static int near(const char *got, const char *name)
     size_t l = strlen(got);
     if (l >= 3 && !strncmp(got, name, l)) return 1;
     int d = distance(got, name);
-    return d <= 2 && (size_t)d * 3 <= strlen(name);
+    return d <= 2 && (size_t)d * 2 <= strlen(name);
 }
 
 const char *cli_nearest(const char *got, const char *const *names)
