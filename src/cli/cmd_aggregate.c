@@ -8,10 +8,10 @@
 #include <string.h>
 
 static const char ABOUT[] =
-    "Groups the sweep's jobs by their parameters less the seed and writes, per group, frame, slice\n"
-    "and observable, the number of seeds, mean, standard deviation and standard error over the done\n"
-    "jobs to the ensembles table (and to FILE as CSV). Works on a partly finished sweep, and says how\n"
-    "many seeds each group holds.";
+    "Groups the sweep's jobs by their parameters less the seed and writes, per group, frame,\n"
+    "slice and observable, the number of seeds, mean, standard deviation and standard error over\n"
+    "the done jobs to the ensembles table (and to FILE as CSV). Works on a partly finished sweep,\n"
+    "and says how many seeds each group holds.";
 
 /* the CSV goes to tmp (FILE.tmp), renamed into place once complete */
 static int aggregate(const char *dbflag, const char *sweep, const char *csv, const char *tmp)

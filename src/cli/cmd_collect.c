@@ -32,11 +32,11 @@ int cli_collect(const char *db_path, int verbose)
 }
 
 static const char COLLECT_ABOUT[] =
-    "Imports the outcome files that Slurm array tasks (colony slurm submit) left in their jobs' run\n"
-    "directories: status, digest, summary and slice rows, one transaction per outcome. An outcome\n"
-    "is imported once (its checksum is recorded); a done job is never changed; a malformed or\n"
-    "foreign file is refused with a message naming it, and the rest are imported. status, query\n"
-    "and aggregate run this first. Exits 1 when a file was refused.";
+    "Imports the outcome files that Slurm array tasks (colony slurm submit) left in their jobs'\n"
+    "run directories: status, digest, summary and slice rows, one transaction per outcome. An\n"
+    "outcome is imported once (its checksum is recorded); a done job is never changed; a\n"
+    "malformed or foreign file is refused with a message naming it, and the rest are imported.\n"
+    "status, query and aggregate run this first. Exits 1 when a file was refused.";
 
 int cmd_collect(int argc, char **argv)
 {

@@ -11,10 +11,10 @@ static const char EXPORT_ABOUT[] =
     "  xyz     extended XYZ: OVITO, ASE, VMD, MDAnalysis\n"
     "  lammps  a LAMMPS dump with orientation quaternion and shape: OVITO, VMD, MDAnalysis\n"
     "SEL: all (default), first, last, an index (-1 is the last), a range A:B[:STEP] (B excluded),\n"
-    "or a comma-separated list of these. --out defaults to RESULT's folder, cells.xmf / cells.xyz /\n"
-    "cells.lammpstrj; for xyz and lammps a name with one %d (cells-%04d.xyz) writes one file per\n"
-    "frame (what MDAnalysis needs: it reads a fixed number of atoms per file). Nothing is written\n"
-    "on error.";
+    "or a comma-separated list of these. --out defaults to RESULT's folder, cells.xmf / cells.xyz\n"
+    "/ cells.lammpstrj; for xyz and lammps a name with one %d (cells-%04d.xyz) writes one file\n"
+    "per frame (what MDAnalysis needs: it reads a fixed number of atoms per file). Nothing is\n"
+    "written on error.";
 
 /* RESULT's folder/cells.EXT (caller frees) */
 static char *default_out(const char *file, cl_export_format fmt)

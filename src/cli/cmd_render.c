@@ -15,14 +15,14 @@
 extern char **environ;
 
 static const char RENDER_ABOUT[] =
-    "Draws one particle frame as a PNG: every cell a capsule (its spherocylinder seen from the view\n"
-    "direction, orthographic), back to front, on the sphere's visible half, coloured by S (cos 2 alpha\n"
-    "against the scene's basis: theta-hat on a sphere, r-hat on a free colony or in a wall, x-hat in a\n"
-    "channel), the growth rate, or the in-plane virial pressure (results written with output.stress),\n"
-    "with a colour bar. K: an index (default -1, the last frame; first, last). D: the drawn diameter\n"
-    "in um (default the cells' own). --out defaults to RESULT's folder, frame-K.png. --movie DIR\n"
-    "writes every frame as DIR/frame-NNNN.png on one colour scale, and DIR/movie.mp4 when ffmpeg is\n"
-    "installed.";
+    "Draws one particle frame as a PNG: every cell a capsule (its spherocylinder seen from the\n"
+    "view direction, orthographic), back to front, on the sphere's visible half, coloured by S\n"
+    "(cos 2 alpha against the scene's basis: theta-hat on a sphere, r-hat on a free colony or in\n"
+    "a wall, x-hat in a channel), the growth rate, or the in-plane virial pressure (results\n"
+    "written with output.stress), with a colour bar. K: an index (default -1, the last frame;\n"
+    "first, last). D: the drawn diameter in um (default the cells' own). --out defaults to\n"
+    "RESULT's folder, frame-K.png. --movie DIR writes every frame as DIR/frame-NNNN.png on one\n"
+    "colour scale, and DIR/movie.mp4 when ffmpeg is installed.";
 
 static int spawn_ffmpeg(const char *in, const char *tmp, const char *mp4)
 {

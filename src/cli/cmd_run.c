@@ -66,12 +66,13 @@ static int choose_threads(int nproc, const char *arg)
 
 static const char RUN_ABOUT[] =
     "Starts N worker processes that claim jobs (pending, interrupted, or running with an expired\n"
-    "lease), run them with periodic checkpoints (the sweep's checkpoint cadence), and record results\n"
-    "and summaries; exits when no work is left. SIGINT/SIGTERM: the running jobs checkpoint and are\n"
-    "marked interrupted; a later `colony run` resumes them. A killed worker's jobs are taken over\n"
-    "when their lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps running afterwards.\n"
-    "On a terminal it shows one line for the sweep (jobs done / running / left, cell-steps/s, ETA)\n"
-    "and the workers are quiet; otherwise each worker logs its jobs (--quiet: nothing).\n\n"
+    "lease), run them with periodic checkpoints (the sweep's checkpoint cadence), and record\n"
+    "results and summaries; exits when no work is left. SIGINT/SIGTERM: the running jobs\n"
+    "checkpoint and are marked interrupted; a later `colony run` resumes them. A killed worker's\n"
+    "jobs are taken over when their lease (60 s, or $COLONY_LEASE_S) expires. Nothing keeps\n"
+    "running afterwards. On a terminal it shows one line for the sweep (jobs done / running /\n"
+    "left, cell-steps/s, ETA) and the workers are quiet; otherwise each worker logs its jobs\n"
+    "(--quiet: nothing).\n\n"
     "Each job runs on T threads (results do not depend on T): --threads T, else $COLONY_THREADS,\n"
     "else the cores this process may use divided by N; N x T never exceeds those cores\n"
     "($COLONY_THREADS is lowered to fit; an explicit --threads that does not fit is refused).";

@@ -5,9 +5,9 @@
 #include <string.h>
 
 static const char SCENE_ABOUT[] =
-    "Checks a scene and prints it decoded, as canonical JSON: every key with its default filled in,\n"
-    "values in internal units (um, h, Pa, pN). This is what a sweep job's key is the SHA-256 of,\n"
-    "and it is itself a valid scene file.";
+    "Checks a scene and prints it decoded, as canonical JSON: every key with its default filled\n"
+    "in, values in internal units (um, h, Pa, pN). This is what a sweep job's key is the SHA-256\n"
+    "of, and it is itself a valid scene file.";
 
 int cmd_scene(int argc, char **argv)
 {

@@ -41,9 +41,9 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
 }
 
 static const char SIMULATE_ABOUT[] =
-    "Runs one scene to its stop condition without any database and writes DIR/result.h5\n"
-    "(H5MD 1.1: particle frames, time series, and the final-state digest). Shows progress\n"
-    "on a terminal. Prints one summary line ending in digest=<SHA-256 of the final state>.";
+    "Runs one scene to its stop condition without any database and writes DIR/result.h5 (H5MD\n"
+    "1.1: particle frames, time series, and the final-state digest). Shows progress on a\n"
+    "terminal. Prints one summary line ending in digest=<SHA-256 of the final state>.";
 
 int cmd_simulate(int argc, char **argv)
 {

@@ -406,9 +406,9 @@ static int submit(submission *u, const cli_list *targets, const cl_sweep_slurm *
 }
 
 static const char SUBMIT_ABOUT[] =
-    "Hands a sweep's unfinished jobs to Slurm as job arrays. SWEEP is a sweep file (submitted to the\n"
-    "database first, as colony submit does; its slurm: section gives defaults) or the name of a\n"
-    "sweep in the database; none: every sweep. Only jobs never given to Slurm are submitted;\n"
+    "Hands a sweep's unfinished jobs to Slurm as job arrays. SWEEP is a sweep file (submitted to\n"
+    "the database first, as colony submit does; its slurm: section gives defaults) or the name of\n"
+    "a sweep in the database; none: every sweep. Only jobs never given to Slurm are submitted;\n"
     "--failed instead resubmits the jobs Slurm no longer runs that did not finish (failed, timed\n"
     "out, cancelled, interrupted, lost). Each array has at most MaxArraySize tasks (scontrol show\n"
     "config), K jobs per task (--chunk), at most N running at once (--max-running: %N); tasks get\n"

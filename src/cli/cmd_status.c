@@ -67,10 +67,10 @@ static int status_once(const char *dbflag, const char *sweep)
 }
 
 static const char STATUS_ABOUT[] =
-    "Counts jobs by status per sweep, shows the progress of running jobs, the last error of failed\n"
-    "or interrupted ones, and an estimate of the time left. --watch redraws it every SECONDS\n"
-    "(default 2) with a line for the whole sweep (done / running / left, cell-steps/s, ETA) until no\n"
-    "job is left.";
+    "Counts jobs by status per sweep, shows the progress of running jobs, the last error of\n"
+    "failed or interrupted ones, and an estimate of the time left. --watch redraws it every\n"
+    "SECONDS (default 2) with a line for the whole sweep (done / running / left, cell-steps/s,\n"
+    "ETA) until no job is left.";
 
 /* --watch [SECONDS]: the status again and again, with the sweep's progress
  * line, until no job is pending, running or interrupted. */

@@ -8,9 +8,9 @@
 static const char SUBMIT_ABOUT[] =
     "Validates a sweep file, expands it into jobs and records them in the database (default\n"
     "./colony.db, or $COLONY_DB) in one transaction. A job's key is the SHA-256 of its canonical\n"
-    "scene: submitting the same sweep twice adds nothing, and a changed parameter adds exactly the\n"
-    "new jobs. Prints what was added and what already existed; --list shows every job; --dry-run\n"
-    "writes nothing.";
+    "scene: submitting the same sweep twice adds nothing, and a changed parameter adds exactly\n"
+    "the new jobs. Prints what was added and what already existed; --list shows every job;\n"
+    "--dry-run writes nothing.";
 
 int cmd_submit(int argc, char **argv)
 {

@@ -9,8 +9,8 @@
 
 static const char THEORY_ABOUT[] =
     "Prints the strain-element theory's predictions (docs/model.md) for GEOMETRY = unconfined,\n"
-    "channel, inward or sphere: the incompressible (or, with --rho-rate, density-adjusted,\n"
-    "k_eff = k_g - rho_dot/rho) velocity profile, the net strain rate E in the geometry's basis, and\n"
+    "channel, inward or sphere: the incompressible (or, with --rho-rate, density-adjusted, k_eff\n"
+    "= k_g - rho_dot/rho) velocity profile, the net strain rate E in the geometry's basis, and\n"
     "the predicted order parameter <S> = 2 (E_11 / k_g + gamma) - 1, gamma = (rho_dot/2rho)/k_g;\n"
     "`valid` is 0 where a component of E is negative and the prediction does not hold.";
 

@@ -3,9 +3,9 @@
  * complete, so an error leaves no file behind. */
 #include "export.h"
 #include "fsutil.h"
+#include "strbuf.h"
 #include <errno.h>
 #include <libgen.h>
-#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,18 +40,23 @@ static int is_pattern(const char *s)
 }
 
 /* The result file as the XDMF file at out should name it: its name alone
- * when both are in one folder, else its absolute path. */
-static void h5_reference(const char *result, const char *out, char *ref, size_t size)
+ * when both are in one folder, else its absolute path (caller frees). */
+static char *h5_reference(const char *result, const char *out)
 {
-    char a[PATH_MAX], b[PATH_MAX], rd[PATH_MAX], od[PATH_MAX];
-    snprintf(a, sizeof a, "%s", result);
-    snprintf(b, sizeof b, "%s", out);
-    char *ra = realpath(dirname(a), rd), *ob = realpath(dirname(b), od);
-    snprintf(a, sizeof a, "%s", result);
-    const char *base = basename(a);
-    if (ra && ob && !strcmp(rd, od)) snprintf(ref, size, "%s", base);
-    else if (ra) snprintf(ref, size, "%s/%s", rd, base);
-    else snprintf(ref, size, "%s", result);
+    char *a = strdup(result), *b = strdup(out), *base = strdup(result), *ref = NULL;
+    char *rd = a ? realpath(dirname(a), NULL) : NULL, *od = b ? realpath(dirname(b), NULL) : NULL;
+    if (a && b && base) {
+        const char *name = basename(base);
+        if (rd && od && !strcmp(rd, od)) ref = strdup(name);
+        else if (rd) ref = cl_strdupf("%s/%s", rd, name);
+        else ref = strdup(result);
+    }
+    free(a);
+    free(b);
+    free(base);
+    free(rd);
+    free(od);
+    return ref;
 }
 
 static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel, const char *out, const char *tmp, cl_error *err)
@@ -60,9 +65,10 @@ static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel
     if (!o) return cl_fail_at(err, CL_EIO, out, 0, 0, "cannot create: %s", strerror(errno));
     int rc = 0;
     if (fmt == CL_EXPORT_XDMF) {
-        char ref[PATH_MAX + 64];
-        h5_reference(f->path, out, ref, sizeof ref);
-        if (cl_write_xdmf(o, f, ref, sel, nsel)) rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
+        char *ref = h5_reference(f->path, out);
+        if (!ref) rc = cl_fail(err, CL_ENOMEM, "out of memory");
+        else if (cl_write_xdmf(o, f, ref, sel, nsel)) rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
+        free(ref);
     } else {
         for (size_t s = 0; s < nsel && !rc; s++) {
             cl_frame_cells c;
@@ -76,36 +82,51 @@ static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel
     return rc;
 }
 
+/* the file of frame k for a per-frame pattern (cells-%04d.xyz); caller frees */
+static char *frame_name(const char *pattern, int k)
+{
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+    int n = snprintf(NULL, 0, pattern, k);
+    char *s = n < 0 ? NULL : malloc((size_t)n + 1);
+    if (s) snprintf(s, (size_t)n + 1, pattern, k);
+#pragma GCC diagnostic pop
+    return s;
+}
+
+/* writes each file under a temporary name (tmps[i], NULL for a name written already) */
+static int write_all(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel, const char *out,
+                     int pat, char **names, char **tmps, size_t nfiles, cl_error *err)
+{
+    int rc = 0;
+    for (size_t i = 0; i < nfiles && !rc; i++) {
+        names[i] = pat ? frame_name(out, (int)sel[i]) : strdup(out);
+        if (!names[i]) return cl_fail(err, CL_ENOMEM, "out of memory");
+        /* a frame selected twice ("0,0", "first,0") is one file, written once */
+        int again = 0;
+        for (size_t j = 0; j < i && !again; j++) again = tmps[j] && !strcmp(names[j], names[i]);
+        if (again) continue;
+        if (!(tmps[i] = cl_strdupf("%s.tmp.%ld", names[i], (long)getpid()))) return cl_fail(err, CL_ENOMEM, "out of memory");
+        rc = write_one(f, fmt, pat ? sel + i : sel, pat ? 1 : nsel, names[i], tmps[i], err);
+    }
+    return rc;
+}
+
 int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel, const char *out, cl_error *err)
 {
     int pat = is_pattern(out);
     if (pat < 0) return cl_fail(err, CL_EINPUT, "output name '%s': a per-frame pattern takes one %%d conversion (such as cells-%%04d.xyz) and no other %%", out);
     if (pat && fmt == CL_EXPORT_XDMF) return cl_fail(err, CL_EINPUT, "xdmf writes one file for all frames: '%s' has a %%d pattern", out);
     size_t nfiles = pat ? nsel : 1;
-    char (*names)[PATH_MAX] = calloc(nfiles, sizeof *names), (*tmps)[PATH_MAX + 32] = calloc(nfiles, sizeof *tmps);
-    if (!names || !tmps) { free(names); free(tmps); return cl_fail(err, CL_ENOMEM, "out of memory"); }
-    int rc = 0;
-    size_t made = 0;
-    for (size_t i = 0; i < nfiles && !rc; i++) {
-        if (pat) {
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wformat-nonliteral"
-            snprintf(names[i], sizeof names[i], out, (int)sel[i]);
-#pragma GCC diagnostic pop
-        } else snprintf(names[i], sizeof names[i], "%s", out);
-        made = i + 1;
-        /* a frame selected twice ("0,0", "first,0") is one file, written once */
-        int again = 0;
-        for (size_t j = 0; j < i && !again; j++) again = tmps[j][0] && !strcmp(names[j], names[i]);
-        if (again) continue;
-        snprintf(tmps[i], sizeof tmps[i], "%s.tmp.%ld", names[i], (long)getpid());
-        rc = write_one(f, fmt, pat ? sel + i : sel, pat ? 1 : nsel, names[i], tmps[i], err);
-    }
+    char **names = calloc(nfiles, sizeof *names), **tmps = calloc(nfiles, sizeof *tmps);
+    int rc = names && tmps ? write_all(f, fmt, sel, nsel, out, pat, names, tmps, nfiles, err) : cl_fail(err, CL_ENOMEM, "out of memory");
     for (size_t i = 0; i < nfiles && !rc; i++)
-        if (tmps[i][0]) rc = cl_publish_file(tmps[i], names[i], err);
-    if (rc)
-        for (size_t i = 0; i < made; i++)
-            if (tmps[i][0]) unlink(tmps[i]);
+        if (tmps[i]) rc = cl_publish_file(tmps[i], names[i], err);
+    for (size_t i = 0; names && tmps && i < nfiles; i++) {
+        if (rc && tmps[i]) unlink(tmps[i]);
+        free(names[i]);
+        free(tmps[i]);
+    }
     free(names);
     free(tmps);
     return rc;

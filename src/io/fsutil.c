@@ -39,18 +39,26 @@ int cl_publish_file(const char *tmp, const char *final_path, cl_error *err)
     return 0;
 }
 
+static int make_dir(const char *path, cl_error *err)
+{
+    if (mkdir(path, 0777) == 0 || errno == EEXIST) return 0;
+    return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot create directory: %s", strerror(errno));
+}
+
 int cl_mkdir_p(const char *dir, cl_error *err)
 {
-    char buf[1024];
-    if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf) return cl_fail(err, CL_EINPUT, "path too long: %s", dir);
-    for (char *p = buf + 1; *p; p++) {
+    char *buf = strdup(dir);
+    if (!buf) return cl_fail(err, CL_ENOMEM, "out of memory");
+    int rc = 0;
+    for (char *p = buf + 1; *p && !rc; p++) {
         if (*p != '/') continue;
         *p = 0;
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST) return cl_fail_at(err, CL_EIO, buf, 0, 0, "cannot create directory: %s", strerror(errno));
+        rc = make_dir(buf, err);
         *p = '/';
     }
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return cl_fail_at(err, CL_EIO, buf, 0, 0, "cannot create directory: %s", strerror(errno));
-    return 0;
+    if (!rc) rc = make_dir(buf, err);
+    free(buf);
+    return rc;
 }
 
 int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err)

@@ -109,26 +109,32 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
     return cl_strbuf_take(&b);
 }
 
-int cl_outcome_write(const char *dir, cl_outcome *o, cl_error *err)
+/* text[0..len) as the whole of the file tmp */
+static int write_text(const char *tmp, const char *text, size_t len, cl_error *err)
 {
-    char tmp[2200], path[2200];
-    snprintf(path, sizeof path, "%s/%s", dir, CL_OUTCOME_FILE);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    size_t len = 0;
-    char *text = cl_outcome_format(o, &len);
-    if (!text) return cl_fail(err, CL_ENOMEM, "out of memory formatting %s", path);
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) { free(text); return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno)); }
+    if (fd < 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
     int rc = 0;
     for (size_t off = 0; off < len;) {
         ssize_t w = write(fd, text + off, len - off);
         if (w < 0) { rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno)); break; }
         off += (size_t)w;
     }
-    free(text);
     if (close(fd) != 0 && !rc) rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot close: %s", strerror(errno));
+    return rc;
+}
+
+int cl_outcome_write(const char *dir, cl_outcome *o, cl_error *err)
+{
+    char *path = cl_strdupf("%s/%s", dir, CL_OUTCOME_FILE), *tmp = path ? cl_strdupf("%s.tmp", path) : NULL;
+    size_t len = 0;
+    char *text = tmp ? cl_outcome_format(o, &len) : NULL;
+    int rc = text ? write_text(tmp, text, len, err) : cl_fail(err, CL_ENOMEM, "out of memory formatting %s", path ? path : dir);
+    free(text);
     if (!rc) rc = cl_publish_file(tmp, path, err);
-    if (rc) unlink(tmp);
+    if (rc && tmp) unlink(tmp);
+    free(path);
+    free(tmp);
     return rc;
 }
 

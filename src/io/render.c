@@ -1,5 +1,6 @@
 #include "render.h"
 #include "fsutil.h"
+#include "strbuf.h"
 #include <cairo.h>
 #include <math.h>
 #include <stdio.h>
@@ -159,55 +160,63 @@ static void colour_bar(cairo_t *cr, cl_color_by by, double lo, double hi, double
     cairo_show_text(cr, cl_color_label(by));
 }
 
-int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o, const char *out, cl_error *err)
-{
-    int H = o->size > 0 ? o->size : 800, bar = H / 6 > 110 ? H / 6 : 110, W = H + bar;
-    double d0 = o->diameter > 0 ? o->diameter : f->diameter;
-    double *val = malloc((c->n ? c->n : 1) * sizeof *val);
-    order_key *key = malloc((c->n ? c->n : 1) * sizeof *key);
-    if (!val || !key) { free(val); free(key); return cl_fail(err, CL_ENOMEM, "out of memory"); }
-    int rc = cl_cell_values(f, c, o->color, val, err);
-    if (rc) { free(val); free(key); return rc; }
-    double lo = o->lo, hi = o->hi;
-    if (!(hi > lo)) cl_color_range(f, o->color, val, c->n, &lo, &hi);
+/* how the scene maps onto the picture */
+typedef struct {
+    double right[3], up[3]; /* screen basis: right = up x view, up = z (y when looking along z) */
+    double cx, cy, half;    /* the centre and half the width drawn, um */
+    double scale, ox, oy;   /* pixels per um; the picture's centre */
+    int sphere;
+} view_frame;
 
-    /* screen basis: right = up x view, up = z (y when looking along z) */
-    const double *dv = o->view;
+static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double *dv, double d0, int H,
+                       view_frame *v)
+{
     double up[3] = {0, 0, 1};
     if (fabs(dv[2]) > 0.5) { up[0] = 0; up[1] = dv[2] > 0 ? 1 : -1; up[2] = 0; }
     double right[3] = {up[1] * dv[2] - up[2] * dv[1], up[2] * dv[0] - up[0] * dv[2], up[0] * dv[1] - up[1] * dv[0]};
+    memcpy(v->up, up, sizeof up);
+    memcpy(v->right, right, sizeof right);
     /* extent: the sphere, or the cells' projected tips about their centre */
-    double cx = 0, cy = 0, half = 0;
-    int sphere = f->geometry == CL_GEOM_SPHERE && f->radius > 0;
-    if (sphere) half = f->radius + d0;
+    v->cx = v->cy = v->half = 0;
+    v->sphere = f->geometry == CL_GEOM_SPHERE && f->radius > 0;
+    if (v->sphere) v->half = f->radius + d0;
     else {
         double mnx = INFINITY, mxx = -INFINITY, mny = INFINITY, mxy = -INFINITY;
         for (size_t i = 0; i < c->n; i++) {
             double px = dot3(c->x + 3 * i, right), py = dot3(c->x + 3 * i, up), r = 0.5 * (c->l[i] + d0);
             mnx = fmin(mnx, px - r); mxx = fmax(mxx, px + r); mny = fmin(mny, py - r); mxy = fmax(mxy, py + r);
         }
-        if (c->n) { cx = 0.5 * (mnx + mxx); cy = 0.5 * (mny + mxy); half = 0.5 * fmax(mxx - mnx, mxy - mny) + d0; }
-        if (half <= 0) half = 10;
+        if (c->n) { v->cx = 0.5 * (mnx + mxx); v->cy = 0.5 * (mny + mxy); v->half = 0.5 * fmax(mxx - mnx, mxy - mny) + d0; }
+        if (v->half <= 0) v->half = 10;
     }
-    double margin = 0.06 * H, scale = (H - 2 * margin) / (2 * half), ox = H / 2.0, oy = H / 2.0 + 0.02 * H;
+    double margin = 0.06 * H;
+    v->scale = (H - 2 * margin) / (2 * v->half);
+    v->ox = H / 2.0;
+    v->oy = H / 2.0 + 0.02 * H;
+}
 
-    cairo_surface_t *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-    cairo_t *cr = cairo_create(surf);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    if (sphere) {
-        cairo_pattern_t *pat = cairo_pattern_create_radial(ox - 0.3 * f->radius * scale, oy - 0.3 * f->radius * scale, 0, ox, oy, f->radius * scale);
-        cairo_pattern_add_color_stop_rgb(pat, 0, 0.93, 0.93, 0.93);
-        cairo_pattern_add_color_stop_rgb(pat, 1, 0.62, 0.62, 0.62);
-        cairo_arc(cr, ox, oy, f->radius * scale, 0, 2 * M_PI);
-        cairo_set_source(cr, pat);
-        cairo_fill(cr);
-        cairo_pattern_destroy(pat);
-    }
+static void draw_sphere(cairo_t *cr, const cl_frames *f, const view_frame *v)
+{
+    double ox = v->ox, oy = v->oy, scale = v->scale;
+    cairo_pattern_t *pat = cairo_pattern_create_radial(ox - 0.3 * f->radius * scale, oy - 0.3 * f->radius * scale, 0, ox, oy, f->radius * scale);
+    cairo_pattern_add_color_stop_rgb(pat, 0, 0.93, 0.93, 0.93);
+    cairo_pattern_add_color_stop_rgb(pat, 1, 0.62, 0.62, 0.62);
+    cairo_arc(cr, ox, oy, f->radius * scale, 0, 2 * M_PI);
+    cairo_set_source(cr, pat);
+    cairo_fill(cr);
+    cairo_pattern_destroy(pat);
+}
+
+/* every visible cell, back to front, coloured by val on [lo, hi] */
+static void draw_cells(cairo_t *cr, const cl_frames *f, const cl_frame_cells *c, const cl_render_opts *o,
+                       const view_frame *v, const double *val, double lo, double hi, order_key *key, double d0)
+{
+    const double *dv = o->view, *right = v->right, *up = v->up;
+    double ox = v->ox, oy = v->oy, scale = v->scale, cx = v->cx, cy = v->cy;
     size_t nk = 0;
     for (size_t i = 0; i < c->n; i++) {
         double depth = dot3(c->x + 3 * i, dv);
-        if (sphere && depth < -0.5 * d0) continue; /* behind the sphere */
+        if (v->sphere && depth < -0.5 * d0) continue; /* behind the sphere */
         key[nk].depth = depth;
         key[nk++].i = i;
     }
@@ -219,7 +228,7 @@ int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const c
         double hl = 0.5 * c->l[i];
         double ax = ox + scale * (dot3(x, right) - hl * dot3(u, right) - cx), ay = oy - scale * (dot3(x, up) - hl * dot3(u, up) - cy);
         double bx = ox + scale * (dot3(x, right) + hl * dot3(u, right) - cx), by = oy - scale * (dot3(x, up) + hl * dot3(u, up) - cy);
-        double rgb[3], shade = sphere ? 0.55 + 0.45 * fmax(0.0, key[s].depth / f->radius) : 1.0;
+        double rgb[3], shade = v->sphere ? 0.55 + 0.45 * fmax(0.0, key[s].depth / f->radius) : 1.0;
         colormap(o->color, (val[i] - lo) / (hi - lo), rgb);
         cairo_move_to(cr, ax, ay);
         cairo_line_to(cr, bx, by);
@@ -230,7 +239,10 @@ int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const c
         cairo_set_line_width(cr, fmax(d0 * scale - 2.0, 0.6 * d0 * scale));
         cairo_stroke(cr);
     }
-    colour_bar(cr, o->color, lo, hi, H + 0.2 * bar, 0.15 * H, 0.22 * bar, 0.7 * H);
+}
+
+static void draw_title(cairo_t *cr, size_t k, const cl_frame_cells *c)
+{
     char title[160];
     snprintf(title, sizeof title, "frame %zu   t = %.3f h   %zu cells", k, c->time, c->n);
     cairo_set_source_rgb(cr, 0, 0, 0);
@@ -238,27 +250,57 @@ int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const c
     cairo_set_font_size(cr, 15);
     cairo_move_to(cr, 10, 22);
     cairo_show_text(cr, title);
+}
+
+/* the picture at out, through a temporary file */
+static int write_png(cairo_surface_t *surf, const char *out, cl_error *err)
+{
+    char *tmp = cl_strdupf("%s.tmp.%ld.png", out, (long)getpid());
+    if (!tmp) return cl_fail(err, CL_ENOMEM, "out of memory");
+    cairo_status_t st = cairo_surface_write_to_png(surf, tmp);
+    int rc = 0;
+    if (st != CAIRO_STATUS_SUCCESS) {
+        unlink(tmp);
+        rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write the PNG: %s", cairo_status_to_string(st));
+    } else rc = cl_publish_file(tmp, out, err);
+    free(tmp);
+    return rc;
+}
+
+int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o, const char *out, cl_error *err)
+{
+    int H = o->size > 0 ? o->size : 800, bar = H / 6 > 110 ? H / 6 : 110, W = H + bar;
+    double d0 = o->diameter > 0 ? o->diameter : f->diameter;
+    double *val = malloc((c->n ? c->n : 1) * sizeof *val);
+    order_key *key = malloc((c->n ? c->n : 1) * sizeof *key);
+    if (!val || !key) { free(val); free(key); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    int rc = cl_cell_values(f, c, o->color, val, err);
+    if (rc) { free(val); free(key); return rc; }
+    double lo = o->lo, hi = o->hi;
+    if (!(hi > lo)) cl_color_range(f, o->color, val, c->n, &lo, &hi);
+    view_frame v;
+    frame_view(f, c, o->view, d0, H, &v);
+
+    cairo_surface_t *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+    cairo_t *cr = cairo_create(surf);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    if (v.sphere) draw_sphere(cr, f, &v);
+    draw_cells(cr, f, c, o, &v, val, lo, hi, key, d0);
+    colour_bar(cr, o->color, lo, hi, H + 0.2 * bar, 0.15 * H, 0.22 * bar, 0.7 * H);
+    draw_title(cr, k, c);
     cairo_status_t drawn = cairo_status(cr);
     cairo_destroy(cr);
     cairo_surface_flush(surf);
+    free(val);
+    free(key);
     if (drawn == CAIRO_STATUS_SUCCESS) drawn = cairo_surface_status(surf);
     if (drawn != CAIRO_STATUS_SUCCESS) {
         cairo_surface_destroy(surf);
-        free(val);
-        free(key);
         return cl_fail_at(err, drawn == CAIRO_STATUS_NO_MEMORY ? CL_ENOMEM : CL_EINTERNAL, out, 0, 0, "cannot draw frame %zu (%d x %d pixels): cairo: %s", k, W, H,
                           cairo_status_to_string(drawn));
     }
-
-    char tmp[1200];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld.png", out, (long)getpid());
-    cairo_status_t st = cairo_surface_write_to_png(surf, tmp);
+    rc = write_png(surf, out, err);
     cairo_surface_destroy(surf);
-    free(val);
-    free(key);
-    if (st != CAIRO_STATUS_SUCCESS) {
-        unlink(tmp);
-        return cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write the PNG: %s", cairo_status_to_string(st));
-    }
-    return cl_publish_file(tmp, out, err);
+    return rc;
 }

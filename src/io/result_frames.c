@@ -77,21 +77,22 @@ static int dims_of(hid_t f, const char *path, int rank, hsize_t *d)
 static int link_exists(hid_t f, const char *path)
 {
     /* H5Lexists needs every parent to exist: walk them */
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *p = buf + 1; *p; p++) {
+    char *buf = strdup(path);
+    int yes = buf != NULL;
+    for (char *p = buf ? buf + 1 : NULL; yes && *p; p++) {
         if (*p != '/') continue;
         *p = 0;
-        if (H5Lexists(f, buf, H5P_DEFAULT) <= 0) return 0;
+        yes = H5Lexists(f, buf, H5P_DEFAULT) > 0;
         *p = '/';
     }
-    return H5Lexists(f, buf, H5P_DEFAULT) > 0;
+    yes = yes && H5Lexists(f, buf, H5P_DEFAULT) > 0;
+    free(buf);
+    return yes;
 }
 
 int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
 {
     memset(fr, 0, sizeof *fr);
-    snprintf(fr->path, sizeof fr->path, "%s", file);
     cl_h5_quiet();
     if (H5Fis_hdf5(file) <= 0) {
         FILE *probe = fopen(file, "rb");
@@ -181,6 +182,7 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
     }
     if (bad) { cl_frames_free(fr); return cl_h5_fail(err, file, "read the frame index"); }
     if (fr->nframes == 0) { cl_frames_free(fr); return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the result has no particle frames"); }
+    if (!(fr->path = strdup(file))) { cl_frames_free(fr); return cl_fail(err, CL_ENOMEM, "out of memory"); }
     return 0;
 }
 
@@ -189,6 +191,8 @@ void cl_frames_free(cl_frames *f)
     free(f->time);
     free(f->step);
     free(f->count);
+    free(f->path);
+    f->path = NULL;
     f->time = NULL;
     f->step = NULL;
     f->count = NULL;

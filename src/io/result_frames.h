@@ -12,7 +12,7 @@
 typedef enum { CL_GEOM_SPHERE, CL_GEOM_PLANE, CL_GEOM_WALL, CL_GEOM_CHANNEL } cl_geometry;
 
 typedef struct {
-    char path[1024];
+    char *path;                  /* the file (malloc'd) */
     size_t nframes, nmax;        /* T and N of the (T, N, ...) datasets */
     double *time;                /* (T) h */
     long long *step;             /* (T) */

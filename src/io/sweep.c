@@ -321,6 +321,23 @@ static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
     return rc;
 }
 
+/* the scene file a sweep names, relative to the sweep file's folder */
+static int load_scene_file(loader *L, const char *path, const cl_ynode *scene)
+{
+    char *dir = strdup(path), *full = NULL;
+    if (dir) full = scene->text[0] == '/' ? strdup(scene->text) : cl_strdupf("%s/%s", dirname(dir), scene->text);
+    free(dir);
+    if (!full) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    cl_error e2;
+    int rc = 0;
+    if (cl_ydoc_load_file(&L->base, full, &e2) != 0) {
+        if (e2.line > 0) *L->err = e2, rc = e2.code;
+        else rc = fail(L, path, scene->line, scene->column, "cannot read the scene '%s' (%s)", full, e2.msg);
+    }
+    free(full);
+    return rc;
+}
+
 static int load(cl_sweep *sw, const char *path, const char *text, cl_error *err)
 {
     memset(sw, 0, sizeof *sw);
@@ -341,16 +358,7 @@ static int load(cl_sweep *sw, const char *path, const char *text, cl_error *err)
     snprintf(sw->name, sizeof sw->name, "%s", name->text);
     if (!scene) { rc = fail(&L, path, root->line, root->column, "missing key 'scene' (a scene file's path, or an inline scene)"); goto out; }
     if (scene->kind == CL_Y_SCALAR) {
-        char dirbuf[1024], full[2100];
-        snprintf(dirbuf, sizeof dirbuf, "%s", path);
-        if (scene->text[0] == '/') snprintf(full, sizeof full, "%s", scene->text);
-        else snprintf(full, sizeof full, "%s/%s", dirname(dirbuf), scene->text);
-        cl_error e2;
-        if (cl_ydoc_load_file(&L.base, full, &e2) != 0) {
-            if (e2.line > 0) *err = e2, rc = e2.code;
-            else rc = fail(&L, path, scene->line, scene->column, "cannot read the scene '%s' (%s)", full, e2.msg);
-            goto out;
-        }
+        if ((rc = load_scene_file(&L, path, scene)) != 0) goto out;
     } else if (scene->kind == CL_Y_MAP) {
         L.base.file = strdup(path);
         L.base.root = cl_ynode_copy(scene);

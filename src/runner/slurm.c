@@ -67,11 +67,8 @@ int cl_slurm_config(long *max_array_size, int *accounting, cl_error *err)
 }
 
 /* temp + rename; the caller syncs once for many (syncfs) */
-static int write_small(const char *dir, const char *name, const char *text, cl_error *err)
+static int write_file(const char *tmp, const char *path, const char *text, cl_error *err)
 {
-    char tmp[2300], path[2300];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
     size_t len = strlen(text);
@@ -82,14 +79,26 @@ static int write_small(const char *dir, const char *name, const char *text, cl_e
     return 0;
 }
 
+static int write_small(const char *dir, const char *name, const char *text, cl_error *err)
+{
+    char *path = cl_strdupf("%s/%s", dir, name), *tmp = path ? cl_strdupf("%s.tmp", path) : NULL;
+    int rc = tmp ? write_file(tmp, path, text, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    free(path);
+    free(tmp);
+    return rc;
+}
+
 int cl_slurm_prepare_job(const cl_job_row *j, cl_error *err)
 {
     int rc = cl_mkdir_p(j->dir, err);
     if (rc) return rc;
-    char task[300];
-    snprintf(task, sizeof task, "colony-task 1\nkey %s\nsweep %s\nckpt_steps %ld\nckpt_seconds %.17g\n", j->key, j->sweep, j->ckpt_steps, j->ckpt_seconds);
-    if ((rc = write_small(j->dir, "scene.json", j->scene, err)) != 0) return rc;
-    return write_small(j->dir, "task.txt", task, err);
+    char *task = cl_strdupf("colony-task 1\nkey %s\nsweep %s\nckpt_steps %ld\nckpt_seconds %.17g\n", j->key, j->sweep,
+                            j->ckpt_steps, j->ckpt_seconds);
+    if (!task) return cl_fail(err, CL_ENOMEM, "out of memory");
+    rc = write_small(j->dir, "scene.json", j->scene, err);
+    if (!rc) rc = write_small(j->dir, "task.txt", task, err);
+    free(task);
+    return rc;
 }
 
 char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const char *list, const char *logdir, size_t ntasks)

@@ -6,6 +6,7 @@
 #include "../io/result_h5.h"
 #include "../io/result_read.h"
 #include "../io/scene_yaml.h"
+#include "../io/strbuf.h"
 #include "run_scene.h"
 #include <errno.h>
 #include <fcntl.h>
@@ -19,7 +20,8 @@
 #include <unistd.h>
 
 typedef struct {
-    char dir[2048], key[65], sweep[128];
+    const char *dir; /* the job's run directory */
+    char key[65], sweep[128];
     long ckpt_steps;
     double ckpt_seconds;
     char cur_sha[65], prev_sha[65]; /* checksums of checkpoint.h5 and checkpoint.h5.prev */
@@ -49,6 +51,12 @@ static char *slurp(const char *path, cl_error *err)
     return s;
 }
 
+/* dir/name (caller frees; NULL out of memory) */
+static char *job_file(const task_job *t, const char *name)
+{
+    return cl_strdupf("%s/%s", t->dir, name);
+}
+
 static const char *slurm_task_id(char *buf, size_t size)
 {
     const char *a = getenv("SLURM_ARRAY_JOB_ID"), *i = getenv("SLURM_ARRAY_TASK_ID"), *j = getenv("SLURM_JOB_ID");
@@ -59,16 +67,19 @@ static const char *slurm_task_id(char *buf, size_t size)
 
 static int read_task(task_job *t, cl_error *err)
 {
-    char path[2200];
-    snprintf(path, sizeof path, "%s/task.txt", t->dir);
-    char *s = slurp(path, err);
-    if (!s) return err->code;
+    char *path = job_file(t, "task.txt");
+    char *s = path ? slurp(path, err) : NULL;
+    if (!path) return cl_fail(err, CL_ENOMEM, "out of memory");
+    if (!s) { free(path); return err->code; }
     int ok = sscanf(s, "colony-task 1\nkey %64s\nsweep %127s\nckpt_steps %ld\nckpt_seconds %lf", t->key, t->sweep, &t->ckpt_steps, &t->ckpt_seconds) == 4 && strlen(t->key) == 64;
     free(s);
-    if (!ok) return cl_fail_at(err, CL_EINPUT, path, 1, 1, "not a colony task file (expected colony-task 1, key, sweep, ckpt_steps, ckpt_seconds)");
+    int rc = ok ? 0 : cl_fail_at(err, CL_EINPUT, path, 1, 1, "not a colony task file (expected colony-task 1, key, sweep, ckpt_steps, ckpt_seconds)");
+    free(path);
+    if (rc) return rc;
     /* the checkpoint checksums this task's earlier incarnations recorded */
-    snprintf(path, sizeof path, "%s/checkpoint.sums", t->dir);
+    if (!(path = job_file(t, "checkpoint.sums"))) return cl_fail(err, CL_ENOMEM, "out of memory");
     FILE *f = fopen(path, "r");
+    free(path);
     if (f) {
         if (fscanf(f, "current %64s\nprevious %64s\nwall %lf", t->cur_sha, t->prev_sha, &t->wall_before) != 3) t->cur_sha[0] = t->prev_sha[0] = 0, t->wall_before = 0;
         if (!strcmp(t->prev_sha, "-")) t->prev_sha[0] = 0;
@@ -85,17 +96,18 @@ static double lease_s(void)
     return e && atof(e) > 0 ? atof(e) : 60.0;
 }
 
-/* 0: taken; 1: a live task holds it */
-static int take_lock(task_job *t, char *holder, size_t hsize, cl_error *err)
+/* take_lock at path: 0 taken, 1 held by a live task */
+static int try_lock(task_job *t, const char *path, char *holder, size_t hsize, cl_error *err)
 {
-    char path[2200];
-    snprintf(path, sizeof path, "%s/lock", t->dir);
     for (int attempt = 0; attempt < 3; attempt++) {
         int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0644);
         if (fd >= 0) {
-            char line[300];
-            int n = snprintf(line, sizeof line, "%s\n", t->me);
-            if (write(fd, line, (size_t)n) != n) { close(fd); unlink(path); return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot write the lock"); }
+            size_t n = strlen(t->me);
+            if (write(fd, t->me, n) != (ssize_t)n || write(fd, "\n", 1) != 1) {
+                close(fd);
+                unlink(path);
+                return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot write the lock");
+            }
             fsync(fd);
             t->lock_fd = fd;
             return 0;
@@ -122,12 +134,21 @@ static int take_lock(task_job *t, char *holder, size_t hsize, cl_error *err)
     return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot take the lock (it keeps reappearing)");
 }
 
+/* 0: taken; 1: a live task holds it */
+static int take_lock(task_job *t, char *holder, size_t hsize, cl_error *err)
+{
+    char *path = job_file(t, "lock");
+    int rc = path ? try_lock(t, path, holder, hsize, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    free(path);
+    return rc;
+}
+
 static void drop_lock(task_job *t)
 {
     if (t->lock_fd <= 0) return;
-    char path[2200];
-    snprintf(path, sizeof path, "%s/lock", t->dir);
-    unlink(path);
+    char *path = job_file(t, "lock");
+    if (path) unlink(path);
+    free(path);
     close(t->lock_fd);
     t->lock_fd = -1;
 }
@@ -140,21 +161,26 @@ static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
     return 0;
 }
 
+static int write_sums(const task_job *t, const char *tmp, double wall, cl_error *err)
+{
+    FILE *f = fopen(tmp, "w");
+    if (!f) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
+    fprintf(f, "current %s\nprevious %s\nwall %.17g\n", t->cur_sha, t->prev_sha[0] ? t->prev_sha : "-", wall);
+    if (fclose(f) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
+    return 0;
+}
+
 static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_run_progress *p, cl_error *err)
 {
     (void)path;
     task_job *t = ctx;
     snprintf(t->prev_sha, sizeof t->prev_sha, "%s", t->cur_sha);
     snprintf(t->cur_sha, sizeof t->cur_sha, "%s", sha);
-    char tmp[2300], fin[2300];
-    snprintf(fin, sizeof fin, "%s/checkpoint.sums", t->dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", fin);
-    FILE *f = fopen(tmp, "w");
-    if (!f) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
-    fprintf(f, "current %s\nprevious %s\nwall %.17g\n", t->cur_sha, t->prev_sha[0] ? t->prev_sha : "-", t->wall_before + p->wall_s);
-    if (fclose(f) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
-    int rc;
-    rc = on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
+    char *fin = job_file(t, "checkpoint.sums"), *tmp = fin ? cl_strdupf("%s.tmp", fin) : NULL;
+    int rc = tmp ? write_sums(t, tmp, t->wall_before + p->wall_s, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    if (!rc) rc = on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
+    free(fin);
+    free(tmp);
     /* tests: COLONY_FAULT=ckpt-sleep=MS makes a job last long enough for Slurm's time-limit signal */
     const char *fe = getenv("COLONY_FAULT"), *q = fe ? strstr(fe, "ckpt-sleep=") : NULL;
     if (!rc && q) {
@@ -164,27 +190,31 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
     return rc;
 }
 
-/* the newest checkpoint whose checksum was recorded; "" to start afresh */
-static void choose_checkpoint(task_job *t, char *out, size_t size, char *why, size_t wsize)
+/* the newest checkpoint whose checksum was recorded into *out (caller
+ * frees; NULL: start afresh), and in why what was passed over */
+static int choose_checkpoint(const task_job *t, char **out, cl_strbuf *why)
 {
-    out[0] = why[0] = 0;
-    char cur[2200], prev[2300];
-    snprintf(cur, sizeof cur, "%s/checkpoint.h5", t->dir);
-    snprintf(prev, sizeof prev, "%s.prev", cur);
+    *out = NULL;
+    char *cur = job_file(t, "checkpoint.h5"), *prev = cur ? cl_strdupf("%s.prev", cur) : NULL;
+    if (!prev) { free(cur); return -1; }
     const char *files[2] = {cur, prev};
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < 2 && !*out; k++) {
         char sha[65];
         cl_error e;
         if (access(files[k], F_OK) != 0) continue;
         if (cl_file_sha256(files[k], sha, &e) != 0) continue;
         if ((t->cur_sha[0] && !strcmp(sha, t->cur_sha)) || (t->prev_sha[0] && !strcmp(sha, t->prev_sha))) {
             if (k == 1 && rename(prev, cur) != 0) continue;
-            snprintf(out, size, "%s", cur);
-            if (k == 1) snprintf(why, wsize, "checkpoint.h5 fails its checksum: resumed from checkpoint.h5.prev");
-            return;
+            *out = cur;
+            cur = NULL;
+            if (k == 1) { cl_strbuf_reset(why); cl_strbuf_add(why, "checkpoint.h5 fails its checksum: resumed from checkpoint.h5.prev"); }
+            break;
         }
-        snprintf(why + strlen(why), wsize - strlen(why), "%s fails its checksum; ", files[k] + strlen(t->dir) + 1);
+        cl_strbuf_addf(why, "%s fails its checksum; ", files[k] + strlen(t->dir) + 1);
     }
+    free(cur);
+    free(prev);
+    return cl_strbuf_str(why) ? 0 : -1;
 }
 
 static int add_slice(void *ctx, const cl_slice_row *r, cl_error *err)
@@ -199,81 +229,117 @@ static int add_slices(cl_outcome *o, const char *result, cl_error *err)
     return cl_result_slice_rows(result, add_slice, o, err);
 }
 
-/* Runs one job; returns 0 with *status set to what the outcome says (or "busy"/"skipped"). */
-static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, size_t ssize, cl_error *err)
+/* whether the job's outcome file says it is done already */
+static int done_already(const task_job *t)
 {
-    task_job t = {.lock_fd = -1};
-    snprintf(t.dir, sizeof t.dir, "%s", dir);
-    char host[128] = "localhost", tid[64];
-    gethostname(host, sizeof host - 1);
-    snprintf(t.me, sizeof t.me, "%s %ld %s", host, (long)getpid(), slurm_task_id(tid, sizeof tid));
-    int rc = read_task(&t, err);
-    if (rc) return rc;
-    char opath[2200];
-    snprintf(opath, sizeof opath, "%s/%s", dir, CL_OUTCOME_FILE);
+    char *opath = job_file(t, CL_OUTCOME_FILE);
     cl_outcome o;
     cl_error e;
     cl_error_clear(&e);
-    if (access(opath, F_OK) == 0 && cl_outcome_read(opath, &o, &e) == 0) {
-        int done = !strcmp(o.status, "done") && !strcmp(o.key, t.key);
+    int done = 0;
+    if (opath && access(opath, F_OK) == 0 && cl_outcome_read(opath, &o, &e) == 0) {
+        done = !strcmp(o.status, "done") && !strcmp(o.key, t->key);
         cl_outcome_free(&o);
-        if (done) { snprintf(status, ssize, "skipped"); fprintf(stderr, "colony slurm task: job %.16s is done already\n", t.key); return 0; }
     }
-    char holder[400];
-    int busy = take_lock(&t, holder, sizeof holder, err);
-    if (busy < 0) return busy;
-    if (busy) {
-        snprintf(status, ssize, "busy");
-        fprintf(stderr, "colony slurm task: job %.16s is running elsewhere (%s): leaving it alone\n", t.key, holder);
-        return 0;
-    }
-    double started = now_s();
-    cl_outcome_init(&o);
-    snprintf(o.key, sizeof o.key, "%s", t.key);
-    snprintf(o.host, sizeof o.host, "%s", host);
-    snprintf(o.slurm_job, sizeof o.slurm_job, "%s", tid);
-    o.started = started;
-    char spath[2200];
-    snprintf(spath, sizeof spath, "%s/scene.json", dir);
-    char *text = slurp(spath, &e);
-    cl_scene sc;
-    int have_scene = 0, jrc = text ? 0 : e.code;
-    if (!jrc) {
+    free(opath);
+    return done;
+}
+
+/* the job's scene.json, decoded into sc */
+static int read_scene(const task_job *t, cl_scene *sc, cl_error *e)
+{
+    char *spath = job_file(t, "scene.json");
+    if (!spath) return cl_fail(e, CL_ENOMEM, "out of memory");
+    char *text = slurp(spath, e);
+    int rc = text ? 0 : e->code;
+    if (!rc) {
         cl_ydoc doc;
-        jrc = cl_ydoc_load_string(&doc, text, spath, &e);
-        if (!jrc) { jrc = cl_scene_decode(&sc, &doc, &e); cl_ydoc_free(&doc); have_scene = !jrc; }
+        rc = cl_ydoc_load_string(&doc, text, spath, e);
+        if (!rc) { rc = cl_scene_decode(sc, &doc, e); cl_ydoc_free(&doc); }
     }
     free(text);
+    free(spath);
+    return rc;
+}
+
+/* the scene from its newest good checkpoint (or the start), checkpointing as the sweep asks */
+static int run_from_checkpoint(task_job *t, cl_scene *sc, volatile sig_atomic_t *stop, cl_run_summary *sum,
+                               cl_error *e)
+{
+    char *ckpt = job_file(t, "checkpoint.h5"), *from = NULL;
+    cl_strbuf why = {0};
+    int rc = ckpt && !choose_checkpoint(t, &from, &why) ? 0 : cl_fail(e, CL_ENOMEM, "out of memory");
+    const char *w = cl_strbuf_str(&why);
+    if (!rc && w && w[0]) fprintf(stderr, "colony slurm task: job %.16s: %s%s\n", t->key, w, from ? "" : "starting from the beginning");
+    if (!rc) {
+        fprintf(stderr, "colony slurm task: job %.16s of %s%s\n", t->key, t->sweep, from ? " (resuming)" : "");
+        cl_run_opts ro = {
+            .out_dir = t->dir, .checkpoint = ckpt, .ckpt_every_steps = t->ckpt_steps, .ckpt_every_seconds = t->ckpt_seconds,
+            .resume = from != NULL, .key = t->key, .stop = stop, .heartbeat_s = lease_s() / 4,
+            .on_checkpoint = on_checkpoint, .on_heartbeat = on_heartbeat, .ctx = t,
+        };
+        rc = cl_run_scene(sc, &ro, sum, e);
+    }
+    cl_strbuf_free(&why);
+    free(ckpt);
+    free(from);
+    return rc;
+}
+
+/* the outcome of a finished run: its summary and slice rows */
+static int record_done(cl_outcome *o, const cl_run_summary *sum, cl_error *e)
+{
+    snprintf(o->status, sizeof o->status, "done");
+    snprintf(o->digest, sizeof o->digest, "%s", sum->digest);
+    o->frames = sum->frames;
+    o->k_g = sum->k_g; o->rho_rate = sum->rho_rate; o->gamma = sum->gamma; o->density_strain = sum->density_strain;
+    o->k_g_paper = sum->k_g_paper; o->k_g_euler_lotka = sum->k_g_euler_lotka;
+    o->rho_rate_bulk = sum->rho_rate_bulk; o->rho_rate_paper = sum->rho_rate_paper; o->rho_rate_flux = sum->rho_rate_flux;
+    o->stability = sum->guard.stability; o->max_overlap = sum->guard.overlap; o->dt_min = sum->guard.dt_lo; o->dt_max = sum->guard.dt_hi;
+    o->rejected = sum->guard.rejected;
+    int rc = add_slices(o, sum->result, e);
+    if (rc) { cl_outcome_free(o); memset(o->digest, 0, sizeof o->digest); }
+    return rc;
+}
+
+/* tell the submit host's collection which directory has news: <runs>/slurm/inbox/<run dir's name> */
+static void notify_inbox(const char *dir)
+{
+    char *copy = strdup(dir), *base = copy ? strrchr(copy, '/') : NULL, *inbox = NULL, *mark = NULL;
+    if (base) {
+        *base++ = 0;
+        inbox = cl_strdupf("%s/slurm/inbox", copy);
+        cl_error e2;
+        if (inbox && cl_mkdir_p(inbox, &e2) == 0 && (mark = cl_strdupf("%s/%s", inbox, base))) {
+            int fd = open(mark, O_WRONLY | O_CREAT, 0644);
+            if (fd >= 0) close(fd);
+        }
+    }
+    free(mark);
+    free(inbox);
+    free(copy);
+}
+
+/* runs the locked job and writes its outcome file */
+static int run_locked(task_job *t, const char *host, const char *tid, volatile sig_atomic_t *stop, char *status,
+                      size_t ssize, cl_error *err)
+{
+    cl_outcome o;
+    cl_error e;
+    cl_error_clear(&e);
+    cl_outcome_init(&o);
+    snprintf(o.key, sizeof o.key, "%s", t->key);
+    snprintf(o.host, sizeof o.host, "%s", host);
+    snprintf(o.slurm_job, sizeof o.slurm_job, "%s", tid);
+    o.started = now_s();
+    cl_scene sc;
     cl_run_summary sum;
     memset(&sum, 0, sizeof sum);
-    char ckpt[2200], from[2200], why[600];
-    snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", dir);
-    if (!jrc) {
-        choose_checkpoint(&t, from, sizeof from, why, sizeof why);
-        if (why[0]) fprintf(stderr, "colony slurm task: job %.16s: %s%s\n", t.key, why, from[0] ? "" : "starting from the beginning");
-        fprintf(stderr, "colony slurm task: job %.16s of %s%s\n", t.key, t.sweep, from[0] ? " (resuming)" : "");
-        cl_run_opts ro = {
-            .out_dir = dir, .checkpoint = ckpt, .ckpt_every_steps = t.ckpt_steps, .ckpt_every_seconds = t.ckpt_seconds,
-            .resume = from[0] != 0, .key = t.key, .stop = stop, .heartbeat_s = lease_s() / 4,
-            .on_checkpoint = on_checkpoint, .on_heartbeat = on_heartbeat, .ctx = &t,
-        };
-        jrc = cl_run_scene(&sc, &ro, &sum, &e);
-    }
-    if (have_scene) cl_scene_free(&sc);
+    int jrc = read_scene(t, &sc, &e);
+    if (!jrc) { jrc = run_from_checkpoint(t, &sc, stop, &sum, &e); cl_scene_free(&sc); }
     o.steps = sum.steps; o.sim_time = sum.t; o.coverage = sum.coverage; o.cells = sum.cells;
-    o.wall_s = t.wall_before + sum.wall_s;
-    if (!jrc) {
-        snprintf(o.status, sizeof o.status, "done");
-        snprintf(o.digest, sizeof o.digest, "%s", sum.digest);
-        o.frames = sum.frames;
-        o.k_g = sum.k_g; o.rho_rate = sum.rho_rate; o.gamma = sum.gamma; o.density_strain = sum.density_strain;
-        o.k_g_paper = sum.k_g_paper; o.k_g_euler_lotka = sum.k_g_euler_lotka;
-        o.rho_rate_bulk = sum.rho_rate_bulk; o.rho_rate_paper = sum.rho_rate_paper; o.rho_rate_flux = sum.rho_rate_flux;
-        o.stability = sum.guard.stability; o.max_overlap = sum.guard.overlap; o.dt_min = sum.guard.dt_lo; o.dt_max = sum.guard.dt_hi;
-        o.rejected = sum.guard.rejected;
-        jrc = add_slices(&o, sum.result, &e);
-        if (jrc) { cl_outcome_free(&o); memset(o.digest, 0, sizeof o.digest); }
-    }
+    o.wall_s = t->wall_before + sum.wall_s;
+    if (!jrc) jrc = record_done(&o, &sum, &e);
     if (jrc) {
         int resumable = jrc == CL_EINTR || jrc == CL_EIO;
         snprintf(o.status, sizeof o.status, "%s", resumable ? "interrupted" : "failed");
@@ -283,26 +349,37 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     }
     o.finished = now_s();
     if (!isfinite(o.k_g)) o.k_g = 0;
-    rc = cl_outcome_write(dir, &o, err);
-    if (!rc) {
-        /* tell the submit host's collection which directory has news: <runs>/slurm/inbox/<run dir's name> */
-        char inbox[2300], copy[2048];
-        snprintf(copy, sizeof copy, "%s", dir);
-        char *base = strrchr(copy, '/');
-        if (base) {
-            *base++ = 0;
-            snprintf(inbox, sizeof inbox, "%s/slurm/inbox", copy);
-            cl_error e2;
-            if (cl_mkdir_p(inbox, &e2) == 0) {
-                snprintf(inbox + strlen(inbox), sizeof inbox - strlen(inbox), "/%s", base);
-                int fd = open(inbox, O_WRONLY | O_CREAT, 0644);
-                if (fd >= 0) close(fd);
-            }
-        }
-    }
-    fprintf(stderr, "colony slurm task: job %.16s %s: %s\n", t.key, o.status, o.error[0] ? o.error : o.digest);
+    int rc = cl_outcome_write(t->dir, &o, err);
+    if (!rc) notify_inbox(t->dir);
+    fprintf(stderr, "colony slurm task: job %.16s %s: %s\n", t->key, o.status, o.error[0] ? o.error : o.digest);
     snprintf(status, ssize, "%s", o.status);
     cl_outcome_free(&o);
+    return rc;
+}
+
+/* Runs one job; returns 0 with *status set to what the outcome says (or "busy"/"skipped"). */
+static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, size_t ssize, cl_error *err)
+{
+    task_job t = {.dir = dir, .lock_fd = -1};
+    char host[128] = "localhost", tid[64];
+    gethostname(host, sizeof host - 1);
+    snprintf(t.me, sizeof t.me, "%s %ld %s", host, (long)getpid(), slurm_task_id(tid, sizeof tid));
+    int rc = read_task(&t, err);
+    if (rc) return rc;
+    if (done_already(&t)) {
+        snprintf(status, ssize, "skipped");
+        fprintf(stderr, "colony slurm task: job %.16s is done already\n", t.key);
+        return 0;
+    }
+    char holder[400];
+    int busy = take_lock(&t, holder, sizeof holder, err);
+    if (busy < 0) return busy;
+    if (busy) {
+        snprintf(status, ssize, "busy");
+        fprintf(stderr, "colony slurm task: job %.16s is running elsewhere (%s): leaving it alone\n", t.key, holder);
+        return 0;
+    }
+    rc = run_locked(&t, host, tid, stop, status, ssize, err);
     drop_lock(&t);
     return rc;
 }
