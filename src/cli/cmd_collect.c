@@ -42,8 +42,8 @@ int cmd_collect(int argc, char **argv)
 {
     const char *dbflag = NULL;
     const cli_option opts[] = {CLI_DB_OPTION(&dbflag), {0}};
-    const cli_spec spec = {"colony collect", NULL, 0, 0, COLLECT_ABOUT, "colony collect --db colony.db",
-                           .opts = opts};
+    const cli_spec spec = {
+        "colony collect", NULL, 0, 0, COLLECT_ABOUT, "colony collect --db colony.db", .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     const char *path = cl_db_default_path(dbflag);

@@ -33,10 +33,16 @@ int cmd_export(int argc, char **argv)
         {"out", 0, CLI_PATH, "PATH", "where to write (default: RESULT's folder)", .str = &out},
         {0},
     };
-    const cli_spec spec = {"colony export", "RESULT.h5", 1, 1, EXPORT_ABOUT,
-                           "colony export out/sphere/result.h5 --format xdmf\n"
-                           "colony export out/sphere/result.h5 --format xyz --frames -1 --out last.xyz",
-                           .opts = opts, .one = &file};
+    const cli_spec spec = {
+        "colony export",
+        "RESULT.h5",
+        1,
+        1,
+        EXPORT_ABOUT,
+        "colony export out/sphere/result.h5 --format xdmf\n"
+        "colony export out/sphere/result.h5 --format xyz --frames -1 --out last.xyz",
+        .opts = opts,
+        .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_export_format fmt;
@@ -49,7 +55,12 @@ int cmd_export(int argc, char **argv)
     size_t *idx, n;
     if (cl_frames_select(&f, sel, &idx, &n, &err)) { cli_report(&err); cl_frames_free(&f); return 1; }
     char *def = out ? NULL : default_out(file, fmt);
-    if (!out && !def) { fprintf(stderr, "colony export: out of memory\n"); free(idx); cl_frames_free(&f); return 1; }
+    if (!out && !def) {
+        fprintf(stderr, "colony export: out of memory\n");
+        free(idx);
+        cl_frames_free(&f);
+        return 1;
+    }
     if (!out) out = def;
     int rc = cl_export(&f, fmt, idx, n, out, &err);
     if (rc) cli_report(&err);

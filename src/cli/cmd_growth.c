@@ -8,8 +8,8 @@ int cmd_growth(int argc, char **argv)
 {
     double ld = 6.0, d0 = 1.0, g0 = 3.0, w = 0.5;
     const cli_option opts[] = {
-        {"division-length", 0, CLI_QUANTITY, "L", "length at division l_d (default 6 um)", .real = &ld,
-         .dim = CL_DIM_LENGTH},
+        {"division-length", 0, CLI_QUANTITY, "L", "length at division l_d (default 6 um)",
+         .real = &ld, .dim = CL_DIM_LENGTH},
         {"diameter", 0, CLI_QUANTITY, "D", "cell diameter d0 (default 1 um)", .real = &d0,
          .dim = CL_DIM_LENGTH},
         {"rate", 0, CLI_QUANTITY, "G", "mean growth rate g0 (default 3 um/h)", .real = &g0,
@@ -18,11 +18,17 @@ int cmd_growth(int argc, char **argv)
          .dim = CL_DIM_NONE},
         {0},
     };
-    const cli_spec spec = {"colony growth", NULL, 0, 0,
-                           "Prints the colony's exponential growth rate k_g: the paper's 2 ln2 g0/(l_d + d0), and the\n"
-                           "Euler-Lotka rate that accounts for the spread of growth rates (uniform in\n"
-                           "[g0(1-w), g0(1+w)]).",
-                           "colony growth --division-length '3 um'", .opts = opts};
+    const cli_spec spec = {
+        "colony growth",
+        NULL,
+        0,
+        0,
+        "Prints the colony's exponential growth rate k_g: the paper's 2 ln2 g0/(l_d + d0), and "
+        "the\n"
+        "Euler-Lotka rate that accounts for the spread of growth rates (uniform in\n"
+        "[g0(1-w), g0(1+w)]).",
+        "colony growth --division-length '3 um'",
+        .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (!(ld > d0) || g0 <= 0 || w < 0 || w >= 1) { fprintf(stderr, "colony growth: need l_d > d0, g0 > 0, 0 <= w < 1\n"); return 2; }

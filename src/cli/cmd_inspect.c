@@ -162,15 +162,20 @@ int cmd_inspect(int argc, char **argv)
     long index_arg = -1;
     int fi = FMT_TABLE;
     const cli_option opts[] = {
-        {"frame", 0, CLI_DOUBLE, "COVERAGE", "the per-slice table of the frame nearest this coverage",
-         .real = &want},
+        {"frame", 0, CLI_DOUBLE, "COVERAGE",
+         "the per-slice table of the frame nearest this coverage", .real = &want},
         {"index", 0, CLI_INT, "K", "the per-slice table of frame K", .num = &index_arg},
         {"format", 0, CLI_CHOICE, NULL, "how rows are printed (default table)", .flag = &fi,
          .choices = "table|csv|json"},
         {0},
     };
-    const cli_spec spec = {"colony inspect", "RESULT.h5", 1, 1, INSPECT_ABOUT,
-                           "colony inspect out/sphere/result.h5 --frame 1.0 --format csv", .opts = opts,
+    const cli_spec spec = {"colony inspect",
+                           "RESULT.h5",
+                           1,
+                           1,
+                           INSPECT_ABOUT,
+                           "colony inspect out/sphere/result.h5 --frame 1.0 --format csv",
+                           .opts = opts,
                            .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;

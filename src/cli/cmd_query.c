@@ -36,9 +36,15 @@ int cmd_query(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony query", "SQL", 1, 1, QUERY_ABOUT,
-                           "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"",
-                           .opts = opts, .one = &sql};
+    const cli_spec spec = {
+        "colony query",
+        "SQL",
+        1,
+        1,
+        QUERY_ABOUT,
+        "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"",
+        .opts = opts,
+        .one = &sql};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_db db;

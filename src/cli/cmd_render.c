@@ -26,9 +26,9 @@ static const char RENDER_ABOUT[] =
 
 static int spawn_ffmpeg(const char *in, const char *tmp, const char *mp4)
 {
-    char *args[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", "8", "-i", (char *)in,
-                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p", "-f", "mp4", (char *)tmp,
-                    NULL};
+    char *args[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", "8",
+                    "-i", (char *)in, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
+                    "-f", "mp4", (char *)tmp, NULL};
     pid_t pid;
     int rc = posix_spawnp(&pid, "ffmpeg", NULL, NULL, args, environ);
     if (rc == ENOENT) { fprintf(stderr, "colony render: ffmpeg not found: PNG frames only\n"); return 0; }
@@ -95,7 +95,8 @@ static int movie_scale(const cl_frames *f, cl_render_opts *o, cl_error *err)
     if (rc) return rc;
     double *v = malloc((c.n ? c.n : 1) * sizeof *v);
     if (!v) rc = cl_fail(err, CL_ENOMEM, "out of memory");
-    else if (!(rc = cl_cell_values(f, &c, o->color, v, err))) cl_color_range(f, o->color, v, c.n, &o->lo, &o->hi);
+    else if (!(rc = cl_cell_values(f, &c, o->color, v, err)))
+        cl_color_range(f, o->color, v, c.n, &o->lo, &o->hi);
     free(v);
     cl_frame_cells_free(&c);
     return rc;
@@ -107,12 +108,13 @@ static char *frame_path(const render_args *a, size_t k)
     if (a->movie) return cl_strdupf("%s/frame-%04zu.png", a->movie, k);
     if (a->out) return cl_strdupf("%s", a->out);
     const char *slash = strrchr(a->file, '/');
-    return cl_strdupf("%.*s/frame-%zu.png", slash ? (int)(slash - a->file) : 1, slash ? a->file : ".", k);
+    return cl_strdupf("%.*s/frame-%zu.png", slash ? (int)(slash - a->file) : 1,
+                      slash ? a->file : ".", k);
 }
 
 /* draws the frames idx[0..n); *path: the last picture's (caller frees) */
-static int draw(const render_args *a, const cl_frames *f, const size_t *idx, size_t n, size_t *cells,
-                char **path, cl_error *err)
+static int draw(const render_args *a, const cl_frames *f, const size_t *idx, size_t n,
+                size_t *cells, char **path, cl_error *err)
 {
     int rc = 0;
     for (size_t s = 0; s < n && !rc; s++) {
@@ -146,18 +148,21 @@ static int render(render_args *a)
     char *path = NULL;
     int rc = cl_frames_select(&f, a->movie ? "all" : a->frame, &idx, &n, &err);
     if (!rc && !a->movie && n != 1)
-        rc = cl_fail(&err, CL_EINPUT, "--frame takes one frame (an index, first or last); --movie draws them all");
+        rc = cl_fail(&err, CL_EINPUT,
+                     "--frame takes one frame (an index, first or last); --movie draws them all");
     if (!rc && a->movie) rc = cl_mkdir_p(a->movie, &err);
-    if (!rc && a->movie && !(a->o.hi > a->o.lo) && a->o.color == CL_COLOR_PRESSURE) rc = movie_scale(&f, &a->o, &err);
+    if (!rc && a->movie && !(a->o.hi > a->o.lo) && a->o.color == CL_COLOR_PRESSURE)
+        rc = movie_scale(&f, &a->o, &err);
     if (!rc) rc = draw(a, &f, idx, n, &cells, &path, &err);
     double wall = since(&t0);
     if (rc) cli_report(&err);
     else if (a->movie) {
-        printf("rendered %zu frames of %s into %s/frame-NNNN.png in %.3f s\n", n, a->file, a->movie, wall);
+        printf("rendered %zu frames of %s into %s/frame-NNNN.png in %.3f s\n", n, a->file, a->movie,
+               wall);
         rc = make_movie(a->movie);
     } else
-        printf("rendered frame %zu of %s (t = %.4g h, %zu cells) in %.3f s: %s\n", idx[0], a->file, f.time[idx[0]],
-               cells, wall, path);
+        printf("rendered frame %zu of %s (t = %.4g h, %zu cells) in %.3f s: %s\n", idx[0], a->file,
+               f.time[idx[0]], cells, wall, path);
     free(path);
     free(idx);
     cl_frames_free(&f);
@@ -170,35 +175,50 @@ int cmd_render(int argc, char **argv)
     long size = 800;
     const cli_option opts[] = {
         {"frame", 0, CLI_STRING, "K", "the frame to draw (default -1, the last)", .str = &a.frame},
-        {"view", 0, CLI_STRING, "+x|-x|+y|-y|+z|-z|top", "the view direction (default +x)", .str = &a.view},
-        {"color", 0, CLI_STRING, "S|growth|pressure", "what the colours show (default S)", .str = &a.color},
+        {"view", 0, CLI_STRING, "+x|-x|+y|-y|+z|-z|top", "the view direction (default +x)",
+         .str = &a.view},
+        {"color", 0, CLI_STRING, "S|growth|pressure", "what the colours show (default S)",
+         .str = &a.color},
         {"diameter", 0, CLI_CUSTOM, "D", "the drawn diameter in um (default the cells' own)",
          .parse = parse_diameter, .dest = &a.o.diameter,
          .expects = "a positive length in um, such as 0.8 or '0.8 um'"},
         {"range", 0, CLI_CUSTOM, "LO:HI", "the colour scale's range (default the values' own)",
          .parse = parse_range, .dest = &a.o, .expects = "LO:HI with LO < HI"},
-        {"size", 0, CLI_INT, "PX", "the picture's height in pixels (default 800)", .num = &size, .min = 100,
-         .max = 8000},
-        {"out", 0, CLI_PATH, "PNG", "the picture (default RESULT's folder, frame-K.png)", .str = &a.out},
+        {"size", 0, CLI_INT, "PX", "the picture's height in pixels (default 800)", .num = &size,
+         .min = 100, .max = 8000},
+        {"out", 0, CLI_PATH, "PNG", "the picture (default RESULT's folder, frame-K.png)",
+         .str = &a.out},
         {"movie", 0, CLI_PATH, "DIR", "every frame into DIR, and DIR/movie.mp4 (not with --out)",
          .str = &a.movie},
         {0},
     };
-    const cli_spec spec = {"colony render", "RESULT.h5", 1, 1, RENDER_ABOUT,
-                           "colony render out/sphere/result.h5 --view +x --color S --out sphere.png\n"
-                           "colony render out/sphere/result.h5 --movie out/sphere/movie",
-                           .opts = opts, .one = &a.file};
+    const cli_spec spec = {
+        "colony render",
+        "RESULT.h5",
+        1,
+        1,
+        RENDER_ABOUT,
+        "colony render out/sphere/result.h5 --view +x --color S --out sphere.png\n"
+        "colony render out/sphere/result.h5 --movie out/sphere/movie",
+        .opts = opts,
+        .one = &a.file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     a.o.size = (int)size;
     if (cl_view_parse(a.view, a.o.view)) {
-        fprintf(stderr, "colony render: unknown view '%s' (expected +x, -x, +y, -y, +z, -z or top)\n", a.view);
+        fprintf(stderr,
+                "colony render: unknown view '%s' (expected +x, -x, +y, -y, +z, -z or top)\n",
+                a.view);
         return 2;
     }
     if (cl_color_parse(a.color, &a.o.color)) {
-        fprintf(stderr, "colony render: unknown colour '%s' (expected S, growth or pressure)\n", a.color);
+        fprintf(stderr, "colony render: unknown colour '%s' (expected S, growth or pressure)\n",
+                a.color);
         return 2;
     }
-    if (a.movie && a.out) { fprintf(stderr, "colony render: --out and --movie exclude each other\n"); return 2; }
+    if (a.movie && a.out) {
+        fprintf(stderr, "colony render: --out and --movie exclude each other\n");
+        return 2;
+    }
     return render(&a);
 }

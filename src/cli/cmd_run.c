@@ -88,13 +88,15 @@ int cmd_run(int argc, char **argv)
          .max = 256},
         {"threads", 0, CLI_STRING, "T", "threads per job (see above)", .str = &threads_arg},
         {"sweep", 0, CLI_STRING, "NAME", "only this sweep's jobs", .str = &o.sweep},
-        {"limit", 0, CLI_INT, "K", "at most K jobs per worker (default 0: no limit)", .num = &o.limit},
+        {"limit", 0, CLI_INT, "K", "at most K jobs per worker (default 0: no limit)",
+         .num = &o.limit},
         {"retry-failed", 0, CLI_FLAG, NULL, "run failed jobs again too", .flag = &o.retry_failed},
         CLI_DB_OPTION(&dbflag),
         {"quiet", 0, CLI_FLAG, NULL, "the workers log nothing", .flag = &o.quiet},
         {0},
     };
-    const cli_spec spec = {"colony run", NULL, 0, 0, RUN_ABOUT, "colony run -j 2 --sweep demo", .opts = opts};
+    const cli_spec spec = {"colony run", NULL, 0, 0, RUN_ABOUT, "colony run -j 2 --sweep demo",
+                           .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     int nproc = (int)jobs;

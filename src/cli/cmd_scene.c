@@ -14,12 +14,18 @@ int cmd_scene(int argc, char **argv)
     const char *path = NULL;
     cli_list sets = {0};
     const cli_option opts[] = {
-        {"set", 0, CLI_STRING, "key.path=value", "override a scene key by its dotted path (repeatable)",
-         .list = &sets},
+        {"set", 0, CLI_STRING, "key.path=value",
+         "override a scene key by its dotted path (repeatable)", .list = &sets},
         {0},
     };
-    const cli_spec spec = {"colony scene", "SCENE.yaml", 1, 1, SCENE_ABOUT,
-                           "colony scene jobs/scenes/sphere.yaml --set seed=2", .opts = opts, .one = &path};
+    const cli_spec spec = {"colony scene",
+                           "SCENE.yaml",
+                           1,
+                           1,
+                           SCENE_ABOUT,
+                           "colony scene jobs/scenes/sphere.yaml --set seed=2",
+                           .opts = opts,
+                           .one = &path};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_scene sc;

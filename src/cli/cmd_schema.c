@@ -8,10 +8,15 @@ int cmd_schema(int argc, char **argv)
 {
     const char *which = NULL;
     const cli_option opts[] = {{0}};
-    const cli_spec spec = {"colony schema", "scene", 1, 1,
+    const cli_spec spec = {"colony schema",
+                           "scene",
+                           1,
+                           1,
                            "Prints the JSON Schema of scene files, generated from the table the\n"
                            "decoder itself uses (schemas/scene.schema.json is this output).",
-                           "colony schema scene > schemas/scene.schema.json", .opts = opts, .one = &which};
+                           "colony schema scene > schemas/scene.schema.json",
+                           .opts = opts,
+                           .one = &which};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (strcmp(which, "scene")) {

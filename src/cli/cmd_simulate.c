@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 /* runs the scene at scene_path with the --set overrides; the command's exit status */
-static int simulate(const char *scene_path, const cli_list *sets, const char *out, int no_output, int quiet,
-                    const char *threads_arg)
+static int simulate(const char *scene_path, const cli_list *sets, const char *out, int no_output,
+                    int quiet, const char *threads_arg)
 {
     cl_scene sc;
     cl_error err;
@@ -24,8 +24,15 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
     int rc = cl_scene_load(&sc, scene_path, sets->v, (int)sets->n, &err);
     if (rc) { cli_report(&err); return 1; }
     char *outbuf = out ? NULL : cl_strdupf("out/%s", sc.name);
-    if (!out && !outbuf) { fprintf(stderr, "colony simulate: out of memory\n"); cl_scene_free(&sc); return 1; }
-    cl_run_opts o = {.out_dir = no_output ? NULL : out ? out : outbuf, .progress = !quiet && isatty(2)};
+    if (!out && !outbuf) {
+        fprintf(stderr, "colony simulate: out of memory\n");
+        cl_scene_free(&sc);
+        return 1;
+    }
+    cl_run_opts o = {.out_dir = no_output ? NULL
+                                : out     ? out
+                                          : outbuf,
+                     .progress = !quiet && isatty(2)};
     cl_run_summary sum;
     rc = cl_run_scene(&sc, &o, &sum, &err);
     free(outbuf);
@@ -53,8 +60,10 @@ int cmd_simulate(int argc, char **argv)
     const cli_option opts[] = {
         {"set", 0, CLI_STRING, "key.path=value",
          "override any scene key by its dotted path (repeatable);\n"
-         "the value is YAML, e.g. --set 'effects.noise.amplitude=500 pN'", .list = &sets},
-        {"out", 0, CLI_PATH, "DIR", "where to write result.h5 (default: out/<scene name>)", .str = &out},
+         "the value is YAML, e.g. --set 'effects.noise.amplitude=500 pN'",
+         .list = &sets},
+        {"out", 0, CLI_PATH, "DIR", "where to write result.h5 (default: out/<scene name>)",
+         .str = &out},
         {"no-output", 0, CLI_FLAG, NULL, "run without writing a result file", .flag = &no_output},
         {"threads", 0, CLI_STRING, "N",
          "threads for this run (default: $COLONY_THREADS, else 1);\nresults do not depend on it",
@@ -62,9 +71,16 @@ int cmd_simulate(int argc, char **argv)
         {"quiet", 0, CLI_FLAG, NULL, "no progress line", .flag = &quiet},
         {0},
     };
-    const cli_spec spec = {"colony simulate", "SCENE.yaml", 1, 1, SIMULATE_ABOUT,
-                           "colony simulate jobs/scenes/sphere.yaml --set seed=7 --set stop.coverage=0.5 "
-                           "--out out/sphere7", .opts = opts, .one = &scene_path};
+    const cli_spec spec = {
+        "colony simulate",
+        "SCENE.yaml",
+        1,
+        1,
+        SIMULATE_ABOUT,
+        "colony simulate jobs/scenes/sphere.yaml --set seed=7 --set stop.coverage=0.5 "
+        "--out out/sphere7",
+        .opts = opts,
+        .one = &scene_path};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     int rc = simulate(scene_path, &sets, out, no_output, quiet, threads_arg);

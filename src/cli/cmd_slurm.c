@@ -134,7 +134,8 @@ static int copy_word(char *dst, size_t size, const char *v, const char *flag)
     if (!v) return 0;
     if (!safe(v, flag)) return -1;
     if (strlen(v) >= size) {
-        fprintf(stderr, "colony slurm submit: %s '%s' is longer than %zu characters\n", flag, v, size - 1);
+        fprintf(stderr, "colony slurm submit: %s '%s' is longer than %zu characters\n", flag, v,
+                size - 1);
         return -1;
     }
     snprintf(dst, size, "%s", v);
@@ -148,7 +149,8 @@ static int flags_section(const submit_flags *c, cl_sweep_slurm *s)
     if (copy_word(s->time, sizeof s->time, c->time, "--time") ||
         copy_word(s->partition, sizeof s->partition, c->partition, "--partition") ||
         copy_word(s->account, sizeof s->account, c->account, "--account") ||
-        copy_word(s->qos, sizeof s->qos, c->qos, "--qos") || copy_word(s->mem, sizeof s->mem, c->mem, "--mem"))
+        copy_word(s->qos, sizeof s->qos, c->qos, "--qos") ||
+        copy_word(s->mem, sizeof s->mem, c->mem, "--mem"))
         return -1;
     s->max_running = (int)c->max_running;
     s->chunk = (int)c->chunk;
@@ -158,7 +160,9 @@ static int flags_section(const submit_flags *c, cl_sweep_slurm *s)
         const char *v = c->sbatch_args.v[k];
         if (!safe(v, "--sbatch-arg") || strncmp(v, "--", 2) || s->nargs == CL_SLURM_MAX_ARGS ||
             strlen(v) >= sizeof s->args[0]) {
-            fprintf(stderr, "colony slurm submit: --sbatch-arg takes one option such as --constraint=avx2\n");
+            fprintf(
+                stderr,
+                "colony slurm submit: --sbatch-arg takes one option such as --constraint=avx2\n");
             return -1;
         }
         snprintf(s->args[s->nargs++], sizeof s->args[0], "%s", v);
@@ -211,7 +215,8 @@ static void submission_free(submission *u)
 static int take_targets(submission *u, const cli_list *targets)
 {
     u->ntargets = targets->n;
-    if (!(u->names = calloc(targets->n ? targets->n : 1, sizeof *u->names))) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    if (!(u->names = calloc(targets->n ? targets->n : 1, sizeof *u->names)))
+        return cl_fail(&u->err, CL_ENOMEM, "out of memory");
     char runs[PATH_MAX];
     cl_runs_dir(u->dbpath, runs, sizeof runs);
     for (size_t t = 0; t < targets->n; t++) {
@@ -219,10 +224,18 @@ static int take_targets(submission *u, const cli_list *targets)
         cl_sweep sw;
         cl_submit_counts c = {0};
         int rc = 0;
-        if (!is_file(target)) { if (!(u->names[t] = strdup(target))) return cl_fail(&u->err, CL_ENOMEM, "out of memory"); continue; }
+        if (!is_file(target)) {
+            if (!(u->names[t] = strdup(target)))
+                return cl_fail(&u->err, CL_ENOMEM, "out of memory");
+            continue;
+        }
         if ((rc = cl_sweep_load(&sw, target, &u->err))) return rc;
-        if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, runs, 0, 0, &c, &u->err))) { cl_sweep_free(&sw); return rc; }
-        if (!u->dry) printf("%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
+        if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, runs, 0, 0, &c, &u->err))) {
+            cl_sweep_free(&sw);
+            return rc;
+        }
+        if (!u->dry)
+            printf("%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
         if (t == 0 || !u->o.s.time[0]) u->o.s = sw.slurm;
         u->names[t] = strdup(sw.name);
         cl_sweep_free(&sw);
@@ -244,7 +257,8 @@ static int cluster_config(submission *u, int *have_slurm, int *acct)
     }
     *have_slurm = cl_slurm_config(&u->maxarr, acct, &u->err) == 0;
     if (saved >= 0) { dup2(saved, 2); close(saved); }
-    if (u->dry && !*have_slurm) printf("# (no Slurm cluster reachable: assuming MaxArraySize = %ld)\n", u->maxarr);
+    if (u->dry && !*have_slurm)
+        printf("# (no Slurm cluster reachable: assuming MaxArraySize = %ld)\n", u->maxarr);
     return !*have_slurm && !u->dry ? -1 : 0;
 }
 
@@ -254,7 +268,10 @@ static int pick_jobs(submission *u, int have_slurm)
     cl_slurm_states st = {0};
     if (u->failed && have_slurm && query_slurm(&u->l, &st, &u->err)) return -1;
     size_t given = 0, live = 0;
-    if (!(u->pick = malloc((u->l.n ? u->l.n : 1) * sizeof *u->pick))) { cl_slurm_states_free(&st); return cl_fail(&u->err, CL_ENOMEM, "out of memory"); }
+    if (!(u->pick = malloc((u->l.n ? u->l.n : 1) * sizeof *u->pick))) {
+        cl_slurm_states_free(&st);
+        return cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    }
     for (size_t k = 0; k < u->l.n; k++) {
         const cl_job_row *j = &u->l.v[k];
         if (!u->failed) {
@@ -284,27 +301,32 @@ static int prepare_dirs(submission *u)
     if (!safe(u->runs, "the runs directory") || !safe(u->self, "the colony path")) return 1;
     if (u->dry) return 0;
     int rc = cl_mkdir_p(u->logdir, &u->err);
-    for (size_t k = 0; k < u->npick && !rc; k++) rc = cl_slurm_prepare_job(&u->l.v[u->pick[k]], &u->err);
+    for (size_t k = 0; k < u->npick && !rc; k++)
+        rc = cl_slurm_prepare_job(&u->l.v[u->pick[k]], &u->err);
     if (!rc) sync(); /* the run directories are on disk before any task reads them */
     return rc;
 }
 
 /* the task list: line t holds task t's job directories, tab-separated */
-static void write_list(const submission *u, size_t first, size_t end, size_t K, size_t ntasks, FILE *lf)
+static void write_list(const submission *u, size_t first, size_t end, size_t K, size_t ntasks,
+                       FILE *lf)
 {
     for (size_t t = 0; t < ntasks; t++) {
-        for (size_t k = first + t * K; k < end && k < first + (t + 1) * K; k++) fprintf(lf, "%s%s", k == first + t * K ? "" : "\t", u->l.v[u->pick[k]].dir);
+        for (size_t k = first + t * K; k < end && k < first + (t + 1) * K; k++)
+            fprintf(lf, "%s%s", k == first + t * K ? "" : "\t", u->l.v[u->pick[k]].dir);
         fputc('\n', lf);
     }
 }
 
-static int write_files(const submission *u, const char *list, const char *script, const char *text, size_t first, size_t end, size_t K, size_t ntasks, cl_error *err)
+static int write_files(const submission *u, const char *list, const char *script, const char *text,
+                       size_t first, size_t end, size_t K, size_t ntasks, cl_error *err)
 {
     FILE *lf = fopen(list, "w"), *sf = fopen(script, "w");
     if (!lf || !sf) {
         if (lf) fclose(lf);
         if (sf) fclose(sf);
-        return cl_fail_at(err, CL_EIO, list, 0, 0, "cannot write the task list or script: %s", strerror(errno));
+        return cl_fail_at(err, CL_EIO, list, 0, 0, "cannot write the task list or script: %s",
+                          strerror(errno));
     }
     write_list(u, first, end, K, ntasks, lf);
     fputs(text, sf);
@@ -333,7 +355,10 @@ static int record_array(submission *u, const char *id, size_t first, size_t end,
         int s;
         cl_error e2;
         cl_slurm_capture(cancel, NULL, &s, &e2);
-        fprintf(stderr, "colony slurm submit: could not record array %s in the database, so it was cancelled\n", id);
+        fprintf(
+            stderr,
+            "colony slurm submit: could not record array %s in the database, so it was cancelled\n",
+            id);
     }
     free(ids);
     free(tasks);
@@ -342,20 +367,24 @@ static int record_array(submission *u, const char *id, size_t first, size_t end,
 }
 
 /* one array for jobs pick[first..end) of one sweep */
-static int submit_array(submission *u, const char *sweep, size_t first, size_t end, const char *stamp, int narray)
+static int submit_array(submission *u, const char *sweep, size_t first, size_t end,
+                        const char *stamp, int narray)
 {
-    size_t K = u->o.s.chunk > 0 ? (size_t)u->o.s.chunk : 1, njobs = end - first, ntasks = (njobs + K - 1) / K;
+    size_t K = u->o.s.chunk > 0 ? (size_t)u->o.s.chunk : 1, njobs = end - first,
+           ntasks = (njobs + K - 1) / K;
     char *list = cl_strdupf("%s/%s-%s-%d-%ld.list", u->sdir, sweep, stamp, narray, (long)getpid());
     char *script = cl_strdupf("%s/%s-%s-%d-%ld.sh", u->sdir, sweep, stamp, narray, (long)getpid());
     char *text = list && script ? cl_slurm_script(&u->o, sweep, list, u->logdir, ntasks) : NULL;
     int rc = text ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
     char id[64];
     if (!rc && u->dry)
-        printf("# %s: %zu jobs in %zu array tasks (%zu per task); the script would be %s\n%s", sweep, njobs, ntasks, K, script, text);
+        printf("# %s: %zu jobs in %zu array tasks (%zu per task); the script would be %s\n%s",
+               sweep, njobs, ntasks, K, script, text);
     else if (!rc && !(rc = write_files(u, list, script, text, first, end, K, ntasks, &u->err)) &&
-             !(rc = sbatch(script, id, sizeof id, &u->err)) && !(rc = record_array(u, id, first, end, K)))
-        printf("%s: submitted %zu jobs as array %s (%zu tasks%s%s)\n", sweep, njobs, id, ntasks, K > 1 ? ", chunked" : "",
-               u->o.s.max_running ? ", throttled" : "");
+             !(rc = sbatch(script, id, sizeof id, &u->err)) &&
+             !(rc = record_array(u, id, first, end, K)))
+        printf("%s: submitted %zu jobs as array %s (%zu tasks%s%s)\n", sweep, njobs, id, ntasks,
+               K > 1 ? ", chunked" : "", u->o.s.max_running ? ", throttled" : "");
     free(list);
     free(script);
     free(text);
@@ -365,7 +394,8 @@ static int submit_array(submission *u, const char *sweep, size_t first, size_t e
 /* one array per sweep and per MaxArraySize tasks */
 static int submit_arrays(submission *u)
 {
-    size_t K = u->o.s.chunk > 0 ? (size_t)u->o.s.chunk : 1, per_array = (size_t)u->maxarr * K, first = 0;
+    size_t K = u->o.s.chunk > 0 ? (size_t)u->o.s.chunk : 1, per_array = (size_t)u->maxarr * K,
+           first = 0;
     char stamp[32];
     time_t now = time(NULL);
     strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%S", gmtime(&now));
@@ -373,7 +403,9 @@ static int submit_arrays(submission *u)
     for (int narray = 0; first < u->npick && !rc; narray++) {
         const char *sweep = u->l.v[u->pick[first]].sweep;
         size_t end = first;
-        while (end < u->npick && end - first < per_array && !strcmp(u->l.v[u->pick[end]].sweep, sweep)) end++;
+        while (end < u->npick && end - first < per_array &&
+               !strcmp(u->l.v[u->pick[end]].sweep, sweep))
+            end++;
         rc = submit_array(u, sweep, first, end, stamp, narray);
         first = end;
     }
@@ -388,7 +420,8 @@ static int submit(submission *u, const cli_list *targets, const cl_sweep_slurm *
     /* a dry run writes nothing: a new sweep is expanded into a database in memory */
     struct stat dbst;
     u->scratch = u->dry && stat(u->dbpath, &dbst) != 0;
-    if (cl_db_open(&u->db, u->scratch ? ":memory:" : u->dbpath, 0, any_file || u->scratch, &u->err)) return -1;
+    if (cl_db_open(&u->db, u->scratch ? ":memory:" : u->dbpath, 0, any_file || u->scratch, &u->err))
+        return -1;
     if (take_targets(u, targets)) return -1;
     override(&u->o.s, cli);
     if (!(u->self = realpath("/proc/self/exe", NULL))) {
@@ -398,7 +431,9 @@ static int submit(submission *u, const cli_list *targets, const cl_sweep_slurm *
     u->o.colony = u->self;
     u->o.db_path = u->dbpath;
     if (!u->dry && cli_collect(u->dbpath, 0) < 0) return 1;
-    if (cl_jobs_unfinished(&u->db, (const char *const *)u->names, (int)u->ntargets, 1, &u->l, &u->err)) return -1;
+    if (cl_jobs_unfinished(&u->db, (const char *const *)u->names, (int)u->ntargets, 1, &u->l,
+                           &u->err))
+        return -1;
     if (cluster_config(u, &have_slurm, &acct) || pick_jobs(u, have_slurm)) return -1;
     if (u->npick == 0) { printf("nothing to submit\n"); return 0; }
     int rc = prepare_dirs(u);
@@ -424,25 +459,34 @@ static int slurm_submit(int argc, char **argv)
     cli_list targets;
     const cli_option opts[] = {
         CLI_DB_OPTION(&dbflag),
-        {"max-running", 0, CLI_INT, "N", "at most N tasks of an array at once", .num = &c.max_running, .min = 1},
+        {"max-running", 0, CLI_INT, "N", "at most N tasks of an array at once",
+         .num = &c.max_running, .min = 1},
         {"chunk", 0, CLI_INT, "K", "K jobs per array task", .num = &c.chunk, .min = 1},
         {"time", 0, CLI_STRING, "T", "each task's time limit (sbatch --time)", .str = &c.time},
         {"partition", 0, CLI_STRING, "P", "sbatch --partition", .str = &c.partition},
         {"account", 0, CLI_STRING, "A", "sbatch --account", .str = &c.account},
         {"qos", 0, CLI_STRING, "Q", "sbatch --qos", .str = &c.qos},
         {"mem", 0, CLI_STRING, "M", "sbatch --mem", .str = &c.mem},
-        {"cpus-per-task", 0, CLI_INT, "C", "threads per task (sbatch --cpus-per-task)", .num = &c.cpus_per_task, .min = 1},
+        {"cpus-per-task", 0, CLI_INT, "C", "threads per task (sbatch --cpus-per-task)",
+         .num = &c.cpus_per_task, .min = 1},
         {"signal-seconds", 0, CLI_INT, "S", "SIGTERM S seconds before the time limit (default 120)",
          .num = &c.signal_seconds, .min = 1},
-        {"sbatch-arg", 0, CLI_STRING, "ARG", "one more sbatch option such as --constraint=avx2 (repeatable)",
-         .list = &c.sbatch_args},
-        {"failed", 0, CLI_FLAG, NULL, "resubmit the jobs that ended on Slurm without finishing", .flag = &u.failed},
-        {"dry-run", 0, CLI_FLAG, NULL, "print the batch script; submit and write nothing", .flag = &u.dry},
+        {"sbatch-arg", 0, CLI_STRING, "ARG",
+         "one more sbatch option such as --constraint=avx2 (repeatable)", .list = &c.sbatch_args},
+        {"failed", 0, CLI_FLAG, NULL, "resubmit the jobs that ended on Slurm without finishing",
+         .flag = &u.failed},
+        {"dry-run", 0, CLI_FLAG, NULL, "print the batch script; submit and write nothing",
+         .flag = &u.dry},
         {0},
     };
-    const cli_spec spec = {"colony slurm submit", "[SWEEP ...]", 0, -1, SUBMIT_ABOUT,
-                           "colony slurm submit jobs/demo.yaml --time 1:00:00 --max-running 20 --chunk 2",
-                           .opts = opts};
+    const cli_spec spec = {
+        "colony slurm submit",
+        "[SWEEP ...]",
+        0,
+        -1,
+        SUBMIT_ABOUT,
+        "colony slurm submit jobs/demo.yaml --time 1:00:00 --max-running 20 --chunk 2",
+        .opts = opts};
     int done = cli_parse(&spec, argc, argv, &targets, NULL);
     if (done != CLI_GO) return done;
     cl_sweep_slurm cli;
@@ -464,16 +508,24 @@ static int slurm_status(int argc, char **argv)
     int all = 0;
     const cli_option opts[] = {
         CLI_DB_OPTION(&dbflag),
-        {"all", 0, CLI_FLAG, NULL, "list every job, not only the first 20 unfinished ones", .flag = &all},
+        {"all", 0, CLI_FLAG, NULL, "list every job, not only the first 20 unfinished ones",
+         .flag = &all},
         {0},
     };
-    const cli_spec spec = {
-        "colony slurm status", "[SWEEP]", 0, 1,
-        "Collects outcomes, then shows each job given to Slurm as pending, running, completed, failed,\n"
-        "timed out, cancelled, interrupted or lost, with the reason Slurm gives, counted per sweep\n"
-        "(--all lists every job). Slurm's state comes from sacct where accounting is configured, else\n"
-        "from scontrol.",
-        "colony slurm status demo --all", .opts = opts, .one = &sweep};
+    const cli_spec spec = {"colony slurm status",
+                           "[SWEEP]",
+                           0,
+                           1,
+                           "Collects outcomes, then shows each job given to Slurm as pending, "
+                           "running, completed, failed,\n"
+                           "timed out, cancelled, interrupted or lost, with the reason Slurm "
+                           "gives, counted per sweep\n"
+                           "(--all lists every job). Slurm's state comes from sacct where "
+                           "accounting is configured, else\n"
+                           "from scontrol.",
+                           "colony slurm status demo --all",
+                           .opts = opts,
+                           .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     const char *dbpath = cl_db_default_path(dbflag);
@@ -523,11 +575,17 @@ static int slurm_cancel(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
     const cli_option opts[] = {CLI_DB_OPTION(&dbflag), {0}};
-    const cli_spec spec = {
-        "colony slurm cancel", "[SWEEP]", 0, 1,
-        "Cancels (scancel) the Slurm arrays that hold unfinished jobs of the sweep (or of every sweep).\n"
-        "Running tasks get SIGTERM and checkpoint; colony slurm submit --failed resumes them later.",
-        "colony slurm cancel demo", .opts = opts, .one = &sweep};
+    const cli_spec spec = {"colony slurm cancel",
+                           "[SWEEP]",
+                           0,
+                           1,
+                           "Cancels (scancel) the Slurm arrays that hold unfinished jobs of the "
+                           "sweep (or of every sweep).\n"
+                           "Running tasks get SIGTERM and checkpoint; colony slurm submit --failed "
+                           "resumes them later.",
+                           "colony slurm cancel demo",
+                           .opts = opts,
+                           .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     const char *dbpath = cl_db_default_path(dbflag);
@@ -571,17 +629,26 @@ static int slurm_task(int argc, char **argv)
     long index = -1;
     const cli_option opts[] = {
         {"list", 0, CLI_PATH, "FILE", "the array's task list (required)", .str = &list},
-        {"index", 0, CLI_INT, "I", "this task's index: it runs line I + 1 (required)", .num = &index},
+        {"index", 0, CLI_INT, "I", "this task's index: it runs line I + 1 (required)",
+         .num = &index},
         {0},
     };
     const cli_spec spec = {
-        "colony slurm task", NULL, 0, 0,
-        "What an array task's batch script runs (internal): the jobs on line I + 1 of the task list,\n"
+        "colony slurm task",
+        NULL,
+        0,
+        0,
+        "What an array task's batch script runs (internal): the jobs on line I + 1 of the task "
+        "list,\n"
         "each in its run directory, without the database. SIGTERM: checkpoint and stop.",
-        NULL, .opts = opts};
+        NULL,
+        .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
-    if (!list || index < 0) { fprintf(stderr, "colony slurm task: needs --list FILE and --index I\n"); return 2; }
+    if (!list || index < 0) {
+        fprintf(stderr, "colony slurm task: needs --list FILE and --index I\n");
+        return 2;
+    }
     int threads = 1; /* the batch script exports COLONY_THREADS from the task's --cpus-per-task */
     cl_error terr;
     if (cl_threads_default(&threads, &terr)) { cli_report(&terr); return 2; }
@@ -607,12 +674,23 @@ static void subcommands(FILE *f)
 
 int cmd_slurm(int argc, char **argv)
 {
-    static const struct { const char *name; int (*fn)(int, char **); } SUB[] = {
-        {"submit", slurm_submit}, {"status", slurm_status}, {"cancel", slurm_cancel}, {"task", slurm_task},
+    static const struct { const char *name; int (*fn)(int, char **);
+    } SUB[] = {
+        {"submit", slurm_submit},
+        {"status", slurm_status},
+        {"cancel", slurm_cancel},
+        {"task", slurm_task},
     };
     const cli_option opts[] = {{0}};
-    const cli_spec spec = {"colony slurm", "COMMAND", 1, -1, "Runs sweeps as Slurm job arrays.", NULL,
-                           .opts = opts, .stop_at_operand = 1, .more_help = subcommands};
+    const cli_spec spec = {"colony slurm",
+                           "COMMAND",
+                           1,
+                           -1,
+                           "Runs sweeps as Slurm job arrays.",
+                           NULL,
+                           .opts = opts,
+                           .stop_at_operand = 1,
+                           .more_help = subcommands};
     cli_list rest; /* the subcommand and its arguments */
     int done = cli_parse(&spec, argc, argv, &rest, NULL);
     if (done != CLI_GO) return done;

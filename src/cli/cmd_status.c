@@ -91,7 +91,10 @@ int cmd_status(int argc, char **argv)
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (!watch) return status_once(dbflag, sweep);
-    if (!(every > 0)) { fprintf(stderr, "colony status: --watch expects a positive number of seconds\n"); return 2; }
+    if (!(every > 0)) {
+        fprintf(stderr, "colony status: --watch expects a positive number of seconds\n");
+        return 2;
+    }
     cl_sweep_progress p;
     cl_sweep_progress_init(&p);
     int tty = isatty(STDOUT_FILENO), rc = 0;

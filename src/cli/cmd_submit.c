@@ -22,8 +22,14 @@ int cmd_submit(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony submit", "SWEEP.yaml", 1, 1, SUBMIT_ABOUT,
-                           "colony submit jobs/demo.yaml && colony run -j 2", .opts = opts, .one = &file};
+    const cli_spec spec = {"colony submit",
+                           "SWEEP.yaml",
+                           1,
+                           1,
+                           SUBMIT_ABOUT,
+                           "colony submit jobs/demo.yaml && colony run -j 2",
+                           .opts = opts,
+                           .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_error err;

@@ -28,7 +28,10 @@ static int parse_rate(const char *v, void *dest, char *why, size_t size)
     theory_args *t = dest;
     char *end;
     (void)why, (void)size;
-    if (!strcmp(v, "bulk") || !strcmp(v, "paper") || !strcmp(v, "flux")) { t->rate_name = v; return 0; }
+    if (!strcmp(v, "bulk") || !strcmp(v, "paper") || !strcmp(v, "flux")) {
+        t->rate_name = v;
+        return 0;
+    }
     double x = strtod(v, &end);
     if (*end || end == v || !isfinite(x)) return -1;
     t->rr = x;
@@ -60,7 +63,8 @@ static int read_run(theory_args *t)
         t->rr = cl_rtable_attr(&a, key);
         if (!isfinite(t->rr)) {
             fprintf(stderr, "colony theory: %s has no %s (%s)\n", t->from, key,
-                    !strcmp(t->rate_name, "flux") ? "measured on a sphere only" : "written by an older colony");
+                    !strcmp(t->rate_name, "flux") ? "measured on a sphere only"
+                                                  : "written by an older colony");
             cl_rtable_free(&a);
             return 1;
         }
@@ -72,7 +76,8 @@ static int read_run(theory_args *t)
 /* the coordinate of point k of n: slice centres or evenly spaced */
 static double coordinate(const theory_args *t, int k, int n)
 {
-    if (t->g == CL_GEOM_SPHERE) return t->slices > 0 ? acos(1.0 - (2.0 * k + 1.0) / (double)t->slices) : M_PI * k / (n - 1);
+    if (t->g == CL_GEOM_SPHERE)
+        return t->slices > 0 ? acos(1.0 - (2.0 * k + 1.0) / (double)t->slices) : M_PI * k / (n - 1);
     if (t->g == CL_GEOM_CHANNEL) return -t->R + 2.0 * t->R * k / (n - 1);
     if (t->g == CL_GEOM_INWARD) return t->R * (k + 1) / n; /* r = 0 is singular */
     return t->R * k / (n - 1);
@@ -111,39 +116,54 @@ int cmd_theory(int argc, char **argv)
     const cli_option opts[] = {
         {"k-g", 0, CLI_DOUBLE, "K",
          "growth constant, 1/h (default: the --from run's measured k_g, else 0.594,\n"
-         "the paper's formula for l_d = 6 um)", .real = &t.kg},
+         "the paper's formula for l_d = 6 um)",
+         .real = &t.kg},
         {"rho-rate", 0, CLI_CUSTOM, "R",
          "rho_dot/rho: a value in 1/h (default 0: incompressible), or the name of one of\n"
          "the run's three estimates (needs --from): bulk (the bulk's compression), paper\n"
          "(the paper's top-half fit over coverages 0.2-1.0) or flux (the top half's area\n"
-         "budget from the velocities)", .parse = parse_rate, .dest = &t,
-         .expects = "a value in 1/h or bulk, paper or flux"},
+         "budget from the velocities)",
+         .parse = parse_rate, .dest = &t, .expects = "a value in 1/h or bulk, paper or flux"},
         {"from", 0, CLI_PATH, "FILE", "a run's result.h5, whose derived quantities the names read",
          .str = &t.from},
         {"radius", 0, CLI_QUANTITY, "L",
-         "sphere radius, wall radius (inward), outlet x_o (channel) or colony radius\n(default 14 um)",
+         "sphere radius, wall radius (inward), outlet x_o (channel) or colony radius\n(default 14 "
+         "um)",
          .real = &t.R, .dim = CL_DIM_LENGTH},
-        {"points", 0, CLI_INT, "N", "evenly spaced points (default 21)", .num = &t.points, .min = 2},
-        {"slices", 0, CLI_INT, "N", "the centres of N equal-area slices instead (sphere)", .num = &t.slices},
+        {"points", 0, CLI_INT, "N", "evenly spaced points (default 21)", .num = &t.points,
+         .min = 2},
+        {"slices", 0, CLI_INT, "N", "the centres of N equal-area slices instead (sphere)",
+         .num = &t.slices},
         {"format", 0, CLI_CHOICE, NULL, "how rows are printed (default table)", .flag = &t.fmt,
          .choices = "table|csv|json"},
         {0},
     };
-    const cli_spec spec = {"colony theory", "GEOMETRY", 1, 1, THEORY_ABOUT,
-                           "colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
-                           "colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20",
-                           .opts = opts, .one = &geometry};
+    const cli_spec spec = {
+        "colony theory",
+        "GEOMETRY",
+        1,
+        1,
+        THEORY_ABOUT,
+        "colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
+        "colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20",
+        .opts = opts,
+        .one = &geometry};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (parse_geometry(geometry, &t.g)) return 2;
     if (t.rate_name && !t.from) {
-        fprintf(stderr, "colony theory: --rho-rate %s reads a run's estimate: give its result with --from RESULT.h5\n",
+        fprintf(stderr,
+                "colony theory: --rho-rate %s reads a run's estimate: give its result with --from "
+                "RESULT.h5\n",
                 t.rate_name);
         return 2;
     }
     if (t.from && read_run(&t)) return 1;
     if (isnan(t.kg)) t.kg = 0.594;
-    if (!(t.kg > 0) || !(t.R > 0)) { fprintf(stderr, "colony theory: need k_g > 0 and radius > 0\n"); return 2; }
+    if (!(t.kg > 0) || !(t.R > 0)) {
+        fprintf(stderr, "colony theory: need k_g > 0 and radius > 0\n");
+        return 2;
+    }
     print_theory(&t);
     return 0;
 }

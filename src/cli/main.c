@@ -33,7 +33,8 @@ static const struct { const char *name; int (*fn)(int, char **); const char *sum
 static void commands(FILE *f)
 {
     fprintf(f, "\ncommands:\n");
-    for (size_t i = 0; i < NCOMMANDS; i++) fprintf(f, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        fprintf(f, "  %-10s %s\n", COMMANDS[i].name, COMMANDS[i].summary);
     fprintf(f, "\n`colony <command> --help` describes a command.\n");
 }
 
@@ -50,7 +51,8 @@ void cli_report(const cl_error *err)
 int main(int argc, char **argv)
 {
     int version = 0;
-    const cli_option opts[] = {{"version", 0, CLI_FLAG, NULL, "print the version", .flag = &version}, {0}};
+    const cli_option opts[] = {
+        {"version", 0, CLI_FLAG, NULL, "print the version", .flag = &version}, {0}};
     const cli_spec spec = {"colony", "<command> [options]", 0, -1, NULL, NULL, .opts = opts,
                            .stop_at_operand = 1, .more_help = commands};
     if (argc == 2 && !strcmp(argv[1], "help")) argv[1] = "--help";

@@ -25,7 +25,8 @@ static int list_push(cli_list *l, const char *s)
 }
 
 /* "colony run: <message>\n" on f; returns 2, the exit status of a usage error */
-static int say(FILE *f, const cli_spec *s, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int say(FILE *f, const cli_spec *s, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static int say(FILE *f, const cli_spec *s, const char *fmt, ...)
 {
     va_list ap;
@@ -90,7 +91,8 @@ void cli_unknown(FILE *f, const char *command, const char *what, const char *got
     if (hint) fprintf(f, ": did you mean '%s'?", hint);
     if (n > 6) { fprintf(f, " (see %s --help)\n", command); return; }
     fprintf(f, " (expected ");
-    for (size_t k = 0; k < n; k++) fprintf(f, "%s%s", k == 0 ? "" : k + 1 < n ? ", " : " or ", names[k]);
+    for (size_t k = 0; k < n; k++)
+        fprintf(f, "%s%s", k == 0 ? "" : k + 1 < n ? ", " : " or ", names[k]);
     fprintf(f, ")\n");
 }
 
@@ -151,9 +153,13 @@ static void expects_of(const cli_option *o, char *out, size_t size)
     switch (o->kind) {
     case CLI_PATH: snprintf(out, size, "a path"); break;
     case CLI_DOUBLE: snprintf(out, size, "a number"); break;
-    case CLI_CHOICE: choice_words(o->choices, words, sizeof words); snprintf(out, size, "%s", words); break;
+    case CLI_CHOICE:
+        choice_words(o->choices, words, sizeof words);
+        snprintf(out, size, "%s", words);
+        break;
     case CLI_QUANTITY:
-        snprintf(out, size, "%s such as '%s'", cl_dim_name((cl_dim)o->dim), cl_dim_example((cl_dim)o->dim));
+        snprintf(out, size, "%s such as '%s'", cl_dim_name((cl_dim)o->dim),
+                 cl_dim_example((cl_dim)o->dim));
         break;
     case CLI_INT:
         if (o->max > o->min) snprintf(out, size, "an integer from %ld to %ld", o->min, o->max);
@@ -334,7 +340,8 @@ static void usage(const cli_spec *s, FILE *f)
         if (col + 1 + (int)strlen(w) > 100) col = fprintf(f, "\n%*s", indent - 1, "") - 1;
         col += fprintf(f, " %s", w);
     }
-    if (s->operands && s->stop_at_operand) fprintf(f, " %s", s->operands); /* options first, then the command */
+    if (s->operands && s->stop_at_operand)
+        fprintf(f, " %s", s->operands); /* options first, then the command */
     fputc('\n', f);
 }
 

@@ -45,7 +45,8 @@ typedef struct {
 
 typedef struct {
     const char *command;  /* "colony run" */
-    const char *operands; /* how the operands read in usage ("SWEEP.yaml", "[SWEEP ...]"), or NULL */
+    const char
+        *operands; /* how the operands read in usage ("SWEEP.yaml", "[SWEEP ...]"), or NULL */
     int need, most;       /* how many operands: at least need, at most most (-1: no limit) */
     const char *about;    /* what the command does: the paragraphs after usage */
     const char *example;  /* example command lines, '\n' between them */

@@ -67,7 +67,8 @@ static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel
     if (fmt == CL_EXPORT_XDMF) {
         char *ref = h5_reference(f->path, out);
         if (!ref) rc = cl_fail(err, CL_ENOMEM, "out of memory");
-        else if (cl_write_xdmf(o, f, ref, sel, nsel)) rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
+        else if (cl_write_xdmf(o, f, ref, sel, nsel))
+            rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
         free(ref);
     } else {
         for (size_t s = 0; s < nsel && !rc; s++) {
@@ -95,8 +96,9 @@ static char *frame_name(const char *pattern, int k)
 }
 
 /* writes each file under a temporary name (tmps[i], NULL for a name written already) */
-static int write_all(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel, const char *out,
-                     int pat, char **names, char **tmps, size_t nfiles, cl_error *err)
+static int write_all(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
+                     const char *out, int pat, char **names, char **tmps, size_t nfiles,
+                     cl_error *err)
 {
     int rc = 0;
     for (size_t i = 0; i < nfiles && !rc; i++) {
@@ -106,20 +108,29 @@ static int write_all(const cl_frames *f, cl_export_format fmt, const size_t *sel
         int again = 0;
         for (size_t j = 0; j < i && !again; j++) again = tmps[j] && !strcmp(names[j], names[i]);
         if (again) continue;
-        if (!(tmps[i] = cl_strdupf("%s.tmp.%ld", names[i], (long)getpid()))) return cl_fail(err, CL_ENOMEM, "out of memory");
+        if (!(tmps[i] = cl_strdupf("%s.tmp.%ld", names[i], (long)getpid())))
+            return cl_fail(err, CL_ENOMEM, "out of memory");
         rc = write_one(f, fmt, pat ? sel + i : sel, pat ? 1 : nsel, names[i], tmps[i], err);
     }
     return rc;
 }
 
-int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel, const char *out, cl_error *err)
+int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
+              const char *out, cl_error *err)
 {
     int pat = is_pattern(out);
-    if (pat < 0) return cl_fail(err, CL_EINPUT, "output name '%s': a per-frame pattern takes one %%d conversion (such as cells-%%04d.xyz) and no other %%", out);
-    if (pat && fmt == CL_EXPORT_XDMF) return cl_fail(err, CL_EINPUT, "xdmf writes one file for all frames: '%s' has a %%d pattern", out);
+    if (pat < 0)
+        return cl_fail(err, CL_EINPUT,
+                       "output name '%s': a per-frame pattern takes one %%d conversion (such as "
+                       "cells-%%04d.xyz) and no other %%",
+                       out);
+    if (pat && fmt == CL_EXPORT_XDMF)
+        return cl_fail(err, CL_EINPUT,
+                       "xdmf writes one file for all frames: '%s' has a %%d pattern", out);
     size_t nfiles = pat ? nsel : 1;
     char **names = calloc(nfiles, sizeof *names), **tmps = calloc(nfiles, sizeof *tmps);
-    int rc = names && tmps ? write_all(f, fmt, sel, nsel, out, pat, names, tmps, nfiles, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    int rc = names && tmps ? write_all(f, fmt, sel, nsel, out, pat, names, tmps, nfiles, err)
+                           : cl_fail(err, CL_ENOMEM, "out of memory");
     for (size_t i = 0; i < nfiles && !rc; i++)
         if (tmps[i]) rc = cl_publish_file(tmps[i], names[i], err);
     for (size_t i = 0; names && tmps && i < nfiles; i++) {

@@ -126,10 +126,12 @@ static int write_text(const char *tmp, const char *text, size_t len, cl_error *e
 
 int cl_outcome_write(const char *dir, cl_outcome *o, cl_error *err)
 {
-    char *path = cl_strdupf("%s/%s", dir, CL_OUTCOME_FILE), *tmp = path ? cl_strdupf("%s.tmp", path) : NULL;
+    char *path = cl_strdupf("%s/%s", dir, CL_OUTCOME_FILE),
+         *tmp = path ? cl_strdupf("%s.tmp", path) : NULL;
     size_t len = 0;
     char *text = tmp ? cl_outcome_format(o, &len) : NULL;
-    int rc = text ? write_text(tmp, text, len, err) : cl_fail(err, CL_ENOMEM, "out of memory formatting %s", path ? path : dir);
+    int rc = text ? write_text(tmp, text, len, err)
+                  : cl_fail(err, CL_ENOMEM, "out of memory formatting %s", path ? path : dir);
     free(text);
     if (!rc) rc = cl_publish_file(tmp, path, err);
     if (rc && tmp) unlink(tmp);

@@ -168,8 +168,8 @@ typedef struct {
     int sphere;
 } view_frame;
 
-static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double *dv, double d0, int H,
-                       view_frame *v)
+static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double *dv, double d0,
+                       int H, view_frame *v)
 {
     double up[3] = {0, 0, 1};
     if (fabs(dv[2]) > 0.5) { up[0] = 0; up[1] = dv[2] > 0 ? 1 : -1; up[2] = 0; }
@@ -186,7 +186,11 @@ static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double
             double px = dot3(c->x + 3 * i, right), py = dot3(c->x + 3 * i, up), r = 0.5 * (c->l[i] + d0);
             mnx = fmin(mnx, px - r); mxx = fmax(mxx, px + r); mny = fmin(mny, py - r); mxy = fmax(mxy, py + r);
         }
-        if (c->n) { v->cx = 0.5 * (mnx + mxx); v->cy = 0.5 * (mny + mxy); v->half = 0.5 * fmax(mxx - mnx, mxy - mny) + d0; }
+        if (c->n) {
+            v->cx = 0.5 * (mnx + mxx);
+            v->cy = 0.5 * (mny + mxy);
+            v->half = 0.5 * fmax(mxx - mnx, mxy - mny) + d0;
+        }
         if (v->half <= 0) v->half = 10;
     }
     double margin = 0.06 * H;
@@ -198,7 +202,8 @@ static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double
 static void draw_sphere(cairo_t *cr, const cl_frames *f, const view_frame *v)
 {
     double ox = v->ox, oy = v->oy, scale = v->scale;
-    cairo_pattern_t *pat = cairo_pattern_create_radial(ox - 0.3 * f->radius * scale, oy - 0.3 * f->radius * scale, 0, ox, oy, f->radius * scale);
+    cairo_pattern_t *pat = cairo_pattern_create_radial(
+        ox - 0.3 * f->radius * scale, oy - 0.3 * f->radius * scale, 0, ox, oy, f->radius * scale);
     cairo_pattern_add_color_stop_rgb(pat, 0, 0.93, 0.93, 0.93);
     cairo_pattern_add_color_stop_rgb(pat, 1, 0.62, 0.62, 0.62);
     cairo_arc(cr, ox, oy, f->radius * scale, 0, 2 * M_PI);
@@ -208,8 +213,9 @@ static void draw_sphere(cairo_t *cr, const cl_frames *f, const view_frame *v)
 }
 
 /* every visible cell, back to front, coloured by val on [lo, hi] */
-static void draw_cells(cairo_t *cr, const cl_frames *f, const cl_frame_cells *c, const cl_render_opts *o,
-                       const view_frame *v, const double *val, double lo, double hi, order_key *key, double d0)
+static void draw_cells(cairo_t *cr, const cl_frames *f, const cl_frame_cells *c,
+                       const cl_render_opts *o, const view_frame *v, const double *val, double lo,
+                       double hi, order_key *key, double d0)
 {
     const double *dv = o->view, *right = v->right, *up = v->up;
     double ox = v->ox, oy = v->oy, scale = v->scale, cx = v->cx, cy = v->cy;
@@ -261,13 +267,15 @@ static int write_png(cairo_surface_t *surf, const char *out, cl_error *err)
     int rc = 0;
     if (st != CAIRO_STATUS_SUCCESS) {
         unlink(tmp);
-        rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write the PNG: %s", cairo_status_to_string(st));
+        rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write the PNG: %s",
+                        cairo_status_to_string(st));
     } else rc = cl_publish_file(tmp, out, err);
     free(tmp);
     return rc;
 }
 
-int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o, const char *out, cl_error *err)
+int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o,
+                  const char *out, cl_error *err)
 {
     int H = o->size > 0 ? o->size : 800, bar = H / 6 > 110 ? H / 6 : 110, W = H + bar;
     double d0 = o->diameter > 0 ? o->diameter : f->diameter;

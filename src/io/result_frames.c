@@ -90,23 +90,14 @@ static int link_exists(hid_t f, const char *path)
     return yes;
 }
 
-int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
+/* the H5MD particle frames colony writes: every per-cell element of the
+ * position's (T, N) leading shape; pd: (T, N, 3) */
+static int check_layout(hid_t f, const char *file, hsize_t pd[3], cl_error *err)
 {
-    memset(fr, 0, sizeof *fr);
-    cl_h5_quiet();
-    if (H5Fis_hdf5(file) <= 0) {
-        FILE *probe = fopen(file, "rb");
-        if (!probe) return cl_fail_at(err, CL_EINPUT, file, 0, 0, "cannot open the result file");
-        fclose(probe);
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not an HDF5 file (expected a colony result.h5)");
-    }
-    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) return cl_h5_fail(err, file, "open the result file");
-    hsize_t pd[3], id[2], td[1], sd[1];
+    hsize_t id[2], td[1], sd[1];
     if (!link_exists(f, "/h5md") || !link_exists(f, "/particles/cells/position/value") ||
         dims_of(f, "/particles/cells/position/value", 3, pd) || dims_of(f, "/particles/cells/id/value", 2, id) ||
         dims_of(f, "/particles/cells/position/time", 1, td) || pd[2] != 3 || id[0] != pd[0] || id[1] != pd[1] || td[0] != pd[0]) {
-        H5Fclose(f);
         return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result (expected H5MD particle frames under /particles/cells: position, id, time)");
     }
     /* every per-cell element has the position's (T, N) leading shape, and the
@@ -122,37 +113,25 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
         int optional = e >= 5, rank = ELEM[e].dim > 1 ? 3 : 2;
         if (optional && !link_exists(f, ELEM[e].path)) continue;
         if (dims_of(f, ELEM[e].path, rank, d) || d[0] != pd[0] || d[1] != pd[1] || (rank == 3 && d[2] != (hsize_t)ELEM[e].dim)) {
-            H5Fclose(f);
             return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result: %s is missing or not of shape (%llu, %llu%s)", ELEM[e].path,
                               (unsigned long long)pd[0], (unsigned long long)pd[1], ELEM[e].dim == 3 ? ", 3" : ELEM[e].dim == 9 ? ", 9" : "");
         }
     }
     if (dims_of(f, "/particles/cells/position/step", 1, sd) || sd[0] != pd[0]) {
-        H5Fclose(f);
         return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result: /particles/cells/position/step is missing or not of shape (%llu)",
                           (unsigned long long)pd[0]);
     }
     /* T x N ids are read at once and up to 9 N doubles per frame: refuse sizes that overflow */
     if (pd[1] > SIZE_MAX / (9 * sizeof(double)) || (pd[0] && pd[1] > SIZE_MAX / sizeof(long long) / pd[0])) {
-        H5Fclose(f);
         return cl_fail_at(err, CL_EINPUT, file, 0, 0, "implausible particle frames: %llu frames of %llu cells", (unsigned long long)pd[0],
                           (unsigned long long)pd[1]);
     }
-    fr->nframes = pd[0];
-    fr->nmax = pd[1];
-    fr->has_virial = link_exists(f, "/particles/cells/virial/value");
-    fr->has_velocity = link_exists(f, "/particles/cells/velocity/value");
-    size_t T = fr->nframes ? fr->nframes : 1, N = fr->nmax ? fr->nmax : 1;
-    fr->time = malloc(T * sizeof *fr->time);
-    fr->step = malloc(T * sizeof *fr->step);
-    fr->count = calloc(T, sizeof *fr->count);
-    long long *ids = malloc(T * N * sizeof *ids);
-    if (!fr->time || !fr->step || !fr->count || !ids) {
-        free(ids);
-        cl_frames_free(fr);
-        H5Fclose(f);
-        return cl_fail_at(err, CL_ENOMEM, file, 0, 0, "out of memory for the frame index (%zu frames of %zu cells)", T, N);
-    }
+    return 0;
+}
+
+/* the time, step and cell count of every frame */
+static int read_index(hid_t f, cl_frames *fr, long long *ids)
+{
     int bad = 0;
     if (fr->nframes) {
         hid_t d = H5Dopen2(f, "/particles/cells/position/time", H5P_DEFAULT);
@@ -173,6 +152,39 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
             while (n < fr->nmax && ids[k * fr->nmax + n] >= 0) n++;
             fr->count[k] = n;
         }
+    return bad;
+}
+
+int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
+{
+    memset(fr, 0, sizeof *fr);
+    cl_h5_quiet();
+    if (H5Fis_hdf5(file) <= 0) {
+        FILE *probe = fopen(file, "rb");
+        if (!probe) return cl_fail_at(err, CL_EINPUT, file, 0, 0, "cannot open the result file");
+        fclose(probe);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not an HDF5 file (expected a colony result.h5)");
+    }
+    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return cl_h5_fail(err, file, "open the result file");
+    hsize_t pd[3];
+    if (check_layout(f, file, pd, err)) { H5Fclose(f); return err->code; }
+    fr->nframes = pd[0];
+    fr->nmax = pd[1];
+    fr->has_virial = link_exists(f, "/particles/cells/virial/value");
+    fr->has_velocity = link_exists(f, "/particles/cells/velocity/value");
+    size_t T = fr->nframes ? fr->nframes : 1, N = fr->nmax ? fr->nmax : 1;
+    fr->time = malloc(T * sizeof *fr->time);
+    fr->step = malloc(T * sizeof *fr->step);
+    fr->count = calloc(T, sizeof *fr->count);
+    long long *ids = malloc(T * N * sizeof *ids);
+    if (!fr->time || !fr->step || !fr->count || !ids) {
+        free(ids);
+        cl_frames_free(fr);
+        H5Fclose(f);
+        return cl_fail_at(err, CL_ENOMEM, file, 0, 0, "out of memory for the frame index (%zu frames of %zu cells)", T, N);
+    }
+    int bad = read_index(f, fr, ids);
     free(ids);
     int bad_scene = !bad && read_scene(f, fr) != 0;
     H5Fclose(f);
@@ -182,7 +194,10 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
     }
     if (bad) { cl_frames_free(fr); return cl_h5_fail(err, file, "read the frame index"); }
     if (fr->nframes == 0) { cl_frames_free(fr); return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the result has no particle frames"); }
-    if (!(fr->path = strdup(file))) { cl_frames_free(fr); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!(fr->path = strdup(file))) {
+        cl_frames_free(fr);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     return 0;
 }
 

@@ -29,7 +29,8 @@ void cl_strbuf_vaddf(cl_strbuf *b, const char *fmt, va_list ap)
     va_list again;
     va_copy(again, ap);
     int l = vsnprintf(NULL, 0, fmt, ap);
-    if (l < 0) b->oom = 1; /* a format that cannot be written: the string is lost, as out of memory */
+    if (l < 0)
+        b->oom = 1; /* a format that cannot be written: the string is lost, as out of memory */
     if (l >= 0 && !reserve(b, (size_t)l)) {
         vsnprintf(b->s + b->n, (size_t)l + 1, fmt, again);
         b->n += (size_t)l;

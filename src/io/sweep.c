@@ -325,14 +325,18 @@ static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
 static int load_scene_file(loader *L, const char *path, const cl_ynode *scene)
 {
     char *dir = strdup(path), *full = NULL;
-    if (dir) full = scene->text[0] == '/' ? strdup(scene->text) : cl_strdupf("%s/%s", dirname(dir), scene->text);
+    if (dir)
+        full = scene->text[0] == '/' ? strdup(scene->text)
+                                     : cl_strdupf("%s/%s", dirname(dir), scene->text);
     free(dir);
     if (!full) return cl_fail(L->err, CL_ENOMEM, "out of memory");
     cl_error e2;
     int rc = 0;
     if (cl_ydoc_load_file(&L->base, full, &e2) != 0) {
         if (e2.line > 0) *L->err = e2, rc = e2.code;
-        else rc = fail(L, path, scene->line, scene->column, "cannot read the scene '%s' (%s)", full, e2.msg);
+        else
+            rc = fail(L, path, scene->line, scene->column, "cannot read the scene '%s' (%s)", full,
+                      e2.msg);
     }
     free(full);
     return rc;

@@ -92,8 +92,8 @@ int cl_slurm_prepare_job(const cl_job_row *j, cl_error *err)
 {
     int rc = cl_mkdir_p(j->dir, err);
     if (rc) return rc;
-    char *task = cl_strdupf("colony-task 1\nkey %s\nsweep %s\nckpt_steps %ld\nckpt_seconds %.17g\n", j->key, j->sweep,
-                            j->ckpt_steps, j->ckpt_seconds);
+    char *task = cl_strdupf("colony-task 1\nkey %s\nsweep %s\nckpt_steps %ld\nckpt_seconds %.17g\n",
+                            j->key, j->sweep, j->ckpt_steps, j->ckpt_seconds);
     if (!task) return cl_fail(err, CL_ENOMEM, "out of memory");
     rc = write_small(j->dir, "scene.json", j->scene, err);
     if (!rc) rc = write_small(j->dir, "task.txt", task, err);

@@ -73,7 +73,10 @@ static int read_task(task_job *t, cl_error *err)
     if (!s) { free(path); return err->code; }
     int ok = sscanf(s, "colony-task 1\nkey %64s\nsweep %127s\nckpt_steps %ld\nckpt_seconds %lf", t->key, t->sweep, &t->ckpt_steps, &t->ckpt_seconds) == 4 && strlen(t->key) == 64;
     free(s);
-    int rc = ok ? 0 : cl_fail_at(err, CL_EINPUT, path, 1, 1, "not a colony task file (expected colony-task 1, key, sweep, ckpt_steps, ckpt_seconds)");
+    int rc = ok ? 0
+                : cl_fail_at(err, CL_EINPUT, path, 1, 1,
+                             "not a colony task file (expected colony-task 1, key, sweep, "
+                             "ckpt_steps, ckpt_seconds)");
     free(path);
     if (rc) return rc;
     /* the checkpoint checksums this task's earlier incarnations recorded */
@@ -138,7 +141,8 @@ static int try_lock(task_job *t, const char *path, char *holder, size_t hsize, c
 static int take_lock(task_job *t, char *holder, size_t hsize, cl_error *err)
 {
     char *path = job_file(t, "lock");
-    int rc = path ? try_lock(t, path, holder, hsize, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    int rc =
+        path ? try_lock(t, path, holder, hsize, err) : cl_fail(err, CL_ENOMEM, "out of memory");
     free(path);
     return rc;
 }
@@ -165,8 +169,10 @@ static int write_sums(const task_job *t, const char *tmp, double wall, cl_error 
 {
     FILE *f = fopen(tmp, "w");
     if (!f) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
-    fprintf(f, "current %s\nprevious %s\nwall %.17g\n", t->cur_sha, t->prev_sha[0] ? t->prev_sha : "-", wall);
-    if (fclose(f) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
+    fprintf(f, "current %s\nprevious %s\nwall %.17g\n", t->cur_sha,
+            t->prev_sha[0] ? t->prev_sha : "-", wall);
+    if (fclose(f) != 0)
+        return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
     return 0;
 }
 
@@ -177,7 +183,8 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
     snprintf(t->prev_sha, sizeof t->prev_sha, "%s", t->cur_sha);
     snprintf(t->cur_sha, sizeof t->cur_sha, "%s", sha);
     char *fin = job_file(t, "checkpoint.sums"), *tmp = fin ? cl_strdupf("%s.tmp", fin) : NULL;
-    int rc = tmp ? write_sums(t, tmp, t->wall_before + p->wall_s, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    int rc = tmp ? write_sums(t, tmp, t->wall_before + p->wall_s, err)
+                 : cl_fail(err, CL_ENOMEM, "out of memory");
     if (!rc) rc = on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
     free(fin);
     free(tmp);
@@ -207,7 +214,11 @@ static int choose_checkpoint(const task_job *t, char **out, cl_strbuf *why)
             if (k == 1 && rename(prev, cur) != 0) continue;
             *out = cur;
             cur = NULL;
-            if (k == 1) { cl_strbuf_reset(why); cl_strbuf_add(why, "checkpoint.h5 fails its checksum: resumed from checkpoint.h5.prev"); }
+            if (k == 1) {
+                cl_strbuf_reset(why);
+                cl_strbuf_add(why,
+                              "checkpoint.h5 fails its checksum: resumed from checkpoint.h5.prev");
+            }
             break;
         }
         cl_strbuf_addf(why, "%s fails its checksum; ", files[k] + strlen(t->dir) + 1);
@@ -263,20 +274,32 @@ static int read_scene(const task_job *t, cl_scene *sc, cl_error *e)
 }
 
 /* the scene from its newest good checkpoint (or the start), checkpointing as the sweep asks */
-static int run_from_checkpoint(task_job *t, cl_scene *sc, volatile sig_atomic_t *stop, cl_run_summary *sum,
-                               cl_error *e)
+static int run_from_checkpoint(task_job *t, cl_scene *sc, volatile sig_atomic_t *stop,
+                               cl_run_summary *sum, cl_error *e)
 {
     char *ckpt = job_file(t, "checkpoint.h5"), *from = NULL;
     cl_strbuf why = {0};
-    int rc = ckpt && !choose_checkpoint(t, &from, &why) ? 0 : cl_fail(e, CL_ENOMEM, "out of memory");
+    int rc =
+        ckpt && !choose_checkpoint(t, &from, &why) ? 0 : cl_fail(e, CL_ENOMEM, "out of memory");
     const char *w = cl_strbuf_str(&why);
-    if (!rc && w && w[0]) fprintf(stderr, "colony slurm task: job %.16s: %s%s\n", t->key, w, from ? "" : "starting from the beginning");
+    if (!rc && w && w[0])
+        fprintf(stderr, "colony slurm task: job %.16s: %s%s\n", t->key, w,
+                from ? "" : "starting from the beginning");
     if (!rc) {
-        fprintf(stderr, "colony slurm task: job %.16s of %s%s\n", t->key, t->sweep, from ? " (resuming)" : "");
+        fprintf(stderr, "colony slurm task: job %.16s of %s%s\n", t->key, t->sweep,
+                from ? " (resuming)" : "");
         cl_run_opts ro = {
-            .out_dir = t->dir, .checkpoint = ckpt, .ckpt_every_steps = t->ckpt_steps, .ckpt_every_seconds = t->ckpt_seconds,
-            .resume = from != NULL, .key = t->key, .stop = stop, .heartbeat_s = lease_s() / 4,
-            .on_checkpoint = on_checkpoint, .on_heartbeat = on_heartbeat, .ctx = t,
+            .out_dir = t->dir,
+            .checkpoint = ckpt,
+            .ckpt_every_steps = t->ckpt_steps,
+            .ckpt_every_seconds = t->ckpt_seconds,
+            .resume = from != NULL,
+            .key = t->key,
+            .stop = stop,
+            .heartbeat_s = lease_s() / 4,
+            .on_checkpoint = on_checkpoint,
+            .on_heartbeat = on_heartbeat,
+            .ctx = t,
         };
         rc = cl_run_scene(sc, &ro, sum, e);
     }
@@ -292,17 +315,26 @@ static int record_done(cl_outcome *o, const cl_run_summary *sum, cl_error *e)
     snprintf(o->status, sizeof o->status, "done");
     snprintf(o->digest, sizeof o->digest, "%s", sum->digest);
     o->frames = sum->frames;
-    o->k_g = sum->k_g; o->rho_rate = sum->rho_rate; o->gamma = sum->gamma; o->density_strain = sum->density_strain;
+    o->k_g = sum->k_g;
+    o->rho_rate = sum->rho_rate;
+    o->gamma = sum->gamma;
+    o->density_strain = sum->density_strain;
     o->k_g_paper = sum->k_g_paper; o->k_g_euler_lotka = sum->k_g_euler_lotka;
-    o->rho_rate_bulk = sum->rho_rate_bulk; o->rho_rate_paper = sum->rho_rate_paper; o->rho_rate_flux = sum->rho_rate_flux;
-    o->stability = sum->guard.stability; o->max_overlap = sum->guard.overlap; o->dt_min = sum->guard.dt_lo; o->dt_max = sum->guard.dt_hi;
+    o->rho_rate_bulk = sum->rho_rate_bulk;
+    o->rho_rate_paper = sum->rho_rate_paper;
+    o->rho_rate_flux = sum->rho_rate_flux;
+    o->stability = sum->guard.stability;
+    o->max_overlap = sum->guard.overlap;
+    o->dt_min = sum->guard.dt_lo;
+    o->dt_max = sum->guard.dt_hi;
     o->rejected = sum->guard.rejected;
     int rc = add_slices(o, sum->result, e);
     if (rc) { cl_outcome_free(o); memset(o->digest, 0, sizeof o->digest); }
     return rc;
 }
 
-/* tell the submit host's collection which directory has news: <runs>/slurm/inbox/<run dir's name> */
+/* tell the submit host's collection which directory has news:
+ * <runs>/slurm/inbox/<run dir's name> */
 static void notify_inbox(const char *dir)
 {
     char *copy = strdup(dir), *base = copy ? strrchr(copy, '/') : NULL, *inbox = NULL, *mark = NULL;
@@ -321,8 +353,8 @@ static void notify_inbox(const char *dir)
 }
 
 /* runs the locked job and writes its outcome file */
-static int run_locked(task_job *t, const char *host, const char *tid, volatile sig_atomic_t *stop, char *status,
-                      size_t ssize, cl_error *err)
+static int run_locked(task_job *t, const char *host, const char *tid, volatile sig_atomic_t *stop,
+                      char *status, size_t ssize, cl_error *err)
 {
     cl_outcome o;
     cl_error e;
@@ -351,14 +383,16 @@ static int run_locked(task_job *t, const char *host, const char *tid, volatile s
     if (!isfinite(o.k_g)) o.k_g = 0;
     int rc = cl_outcome_write(t->dir, &o, err);
     if (!rc) notify_inbox(t->dir);
-    fprintf(stderr, "colony slurm task: job %.16s %s: %s\n", t->key, o.status, o.error[0] ? o.error : o.digest);
+    fprintf(stderr, "colony slurm task: job %.16s %s: %s\n", t->key, o.status,
+            o.error[0] ? o.error : o.digest);
     snprintf(status, ssize, "%s", o.status);
     cl_outcome_free(&o);
     return rc;
 }
 
 /* Runs one job; returns 0 with *status set to what the outcome says (or "busy"/"skipped"). */
-static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, size_t ssize, cl_error *err)
+static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, size_t ssize,
+                   cl_error *err)
 {
     task_job t = {.dir = dir, .lock_fd = -1};
     char host[128] = "localhost", tid[64];
@@ -376,7 +410,9 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     if (busy < 0) return busy;
     if (busy) {
         snprintf(status, ssize, "busy");
-        fprintf(stderr, "colony slurm task: job %.16s is running elsewhere (%s): leaving it alone\n", t.key, holder);
+        fprintf(stderr,
+                "colony slurm task: job %.16s is running elsewhere (%s): leaving it alone\n", t.key,
+                holder);
         return 0;
     }
     rc = run_locked(&t, host, tid, stop, status, ssize, err);
