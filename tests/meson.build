@@ -42,6 +42,7 @@ test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependenc
      suite : 'unit')
 test('test_options', executable('test_options', 'unit/test_options.c', '../src/cli/options.c',
                                 dependencies : io_dep, include_directories : inc), suite : 'unit')
+test('options', bash, args : [files('cli/options.sh'), colony], suite : 'cli')
 test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')
 test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 # Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start

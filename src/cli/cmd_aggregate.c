@@ -34,6 +34,9 @@ static int aggregate(const char *dbflag, const char *sweep, const char *csv, con
     return 0;
 }
 
+static const char AGGREGATE_EXAMPLE[] =
+    "colony aggregate demo --csv out/demo-ensembles.csv";
+
 int cmd_aggregate(int argc, char **argv)
 {
     const char *dbflag = NULL, *csv = NULL, *sweep = NULL;
@@ -42,14 +45,8 @@ int cmd_aggregate(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony aggregate",
-                           "SWEEP",
-                           1,
-                           1,
-                           ABOUT,
-                           "colony aggregate demo --csv out/demo-ensembles.csv",
-                           .opts = opts,
-                           .one = &sweep};
+    const cli_spec spec = {"colony aggregate", "SWEEP", 1, 1, ABOUT, AGGREGATE_EXAMPLE,
+                           .opts = opts, .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     char *tmp = csv ? cl_strdupf("%s.tmp", csv) : NULL;

@@ -24,6 +24,10 @@ static char *default_out(const char *file, cl_export_format fmt)
     return cl_strdupf("%.*s/cells.%s", dirlen, slash ? file : ".", cl_export_extension(fmt));
 }
 
+static const char EXPORT_EXAMPLE[] =
+    "colony export out/sphere/result.h5 --format xdmf\n"
+    "colony export out/sphere/result.h5 --format xyz --frames -1 --out last.xyz";
+
 int cmd_export(int argc, char **argv)
 {
     const char *file = NULL, *fmtname = NULL, *sel = "all", *out = NULL;
@@ -33,16 +37,8 @@ int cmd_export(int argc, char **argv)
         {"out", 0, CLI_PATH, "PATH", "where to write (default: RESULT's folder)", .str = &out},
         {0},
     };
-    const cli_spec spec = {
-        "colony export",
-        "RESULT.h5",
-        1,
-        1,
-        EXPORT_ABOUT,
-        "colony export out/sphere/result.h5 --format xdmf\n"
-        "colony export out/sphere/result.h5 --format xyz --frames -1 --out last.xyz",
-        .opts = opts,
-        .one = &file};
+    const cli_spec spec = {"colony export", "RESULT.h5", 1, 1, EXPORT_ABOUT, EXPORT_EXAMPLE,
+                           .opts = opts, .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_export_format fmt;

@@ -4,6 +4,11 @@
 #include <stdio.h>
 #include <string.h>
 
+static const char GROWTH_ABOUT[] =
+    "Prints the colony's exponential growth rate k_g: the paper's 2 ln2 g0/(l_d + d0), and the\n"
+    "Euler-Lotka rate that accounts for the spread of growth rates (uniform in [g0(1-w),\n"
+    "g0(1+w)]).";
+
 int cmd_growth(int argc, char **argv)
 {
     double ld = 6.0, d0 = 1.0, g0 = 3.0, w = 0.5;
@@ -18,17 +23,8 @@ int cmd_growth(int argc, char **argv)
          .dim = CL_DIM_NONE},
         {0},
     };
-    const cli_spec spec = {
-        "colony growth",
-        NULL,
-        0,
-        0,
-        "Prints the colony's exponential growth rate k_g: the paper's 2 ln2 g0/(l_d + d0), and "
-        "the\n"
-        "Euler-Lotka rate that accounts for the spread of growth rates (uniform in\n"
-        "[g0(1-w), g0(1+w)]).",
-        "colony growth --division-length '3 um'",
-        .opts = opts};
+    const cli_spec spec = {"colony growth", NULL, 0, 0, GROWTH_ABOUT,
+                           "colony growth --division-length '3 um'", .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (!(ld > d0) || g0 <= 0 || w < 0 || w >= 1) { fprintf(stderr, "colony growth: need l_d > d0, g0 > 0, 0 <= w < 1\n"); return 2; }

@@ -153,6 +153,9 @@ static int show_frame(const char *file, int index, const cl_rtable *a, fmt f)
     return 0;
 }
 
+static const char INSPECT_EXAMPLE[] =
+    "colony inspect out/sphere/result.h5 --frame 1.0 --format csv";
+
 int cmd_inspect(int argc, char **argv)
 {
     const char *file = NULL;
@@ -169,14 +172,8 @@ int cmd_inspect(int argc, char **argv)
          .choices = "table|csv|json"},
         {0},
     };
-    const cli_spec spec = {"colony inspect",
-                           "RESULT.h5",
-                           1,
-                           1,
-                           INSPECT_ABOUT,
-                           "colony inspect out/sphere/result.h5 --frame 1.0 --format csv",
-                           .opts = opts,
-                           .one = &file};
+    const cli_spec spec = {"colony inspect", "RESULT.h5", 1, 1, INSPECT_ABOUT, INSPECT_EXAMPLE,
+                           .opts = opts, .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     index = (int)index_arg;

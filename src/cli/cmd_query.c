@@ -26,6 +26,9 @@ static const char QUERY_ABOUT[] =
     "Runs SQL on a read-only connection to the database (tables: sweeps, jobs, events, summaries,\n"
     "slice_stats, ensembles; schemas/db.sql). csv has a header row.";
 
+static const char QUERY_EXAMPLE[] =
+    "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"";
+
 int cmd_query(int argc, char **argv)
 {
     const char *dbflag = NULL, *sql = NULL;
@@ -36,15 +39,8 @@ int cmd_query(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {
-        "colony query",
-        "SQL",
-        1,
-        1,
-        QUERY_ABOUT,
-        "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"",
-        .opts = opts,
-        .one = &sql};
+    const cli_spec spec = {"colony query", "SQL", 1, 1, QUERY_ABOUT, QUERY_EXAMPLE, .opts = opts,
+                           .one = &sql};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_db db;

@@ -169,6 +169,10 @@ static int render(render_args *a)
     return rc ? 1 : 0;
 }
 
+static const char RENDER_EXAMPLE[] =
+    "colony render out/sphere/result.h5 --view +x --color S --out sphere.png\n"
+    "colony render out/sphere/result.h5 --movie out/sphere/movie";
+
 int cmd_render(int argc, char **argv)
 {
     render_args a = {.frame = "last", .view = "+x", .color = "S", .o = {.size = 800}};
@@ -192,16 +196,8 @@ int cmd_render(int argc, char **argv)
          .str = &a.movie},
         {0},
     };
-    const cli_spec spec = {
-        "colony render",
-        "RESULT.h5",
-        1,
-        1,
-        RENDER_ABOUT,
-        "colony render out/sphere/result.h5 --view +x --color S --out sphere.png\n"
-        "colony render out/sphere/result.h5 --movie out/sphere/movie",
-        .opts = opts,
-        .one = &a.file};
+    const cli_spec spec = {"colony render", "RESULT.h5", 1, 1, RENDER_ABOUT, RENDER_EXAMPLE,
+                           .opts = opts, .one = &a.file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     a.o.size = (int)size;

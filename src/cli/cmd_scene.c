@@ -9,6 +9,9 @@ static const char SCENE_ABOUT[] =
     "in, values in internal units (um, h, Pa, pN). This is what a sweep job's key is the SHA-256\n"
     "of, and it is itself a valid scene file.";
 
+static const char SCENE_EXAMPLE[] =
+    "colony scene jobs/scenes/sphere.yaml --set seed=2";
+
 int cmd_scene(int argc, char **argv)
 {
     const char *path = NULL;
@@ -18,14 +21,8 @@ int cmd_scene(int argc, char **argv)
          "override a scene key by its dotted path (repeatable)", .list = &sets},
         {0},
     };
-    const cli_spec spec = {"colony scene",
-                           "SCENE.yaml",
-                           1,
-                           1,
-                           SCENE_ABOUT,
-                           "colony scene jobs/scenes/sphere.yaml --set seed=2",
-                           .opts = opts,
-                           .one = &path};
+    const cli_spec spec = {"colony scene", "SCENE.yaml", 1, 1, SCENE_ABOUT, SCENE_EXAMPLE,
+                           .opts = opts, .one = &path};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_scene sc;

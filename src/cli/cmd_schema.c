@@ -4,18 +4,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+static const char SCHEMA_ABOUT[] =
+    "Prints the JSON Schema of scene files, generated from the table the decoder itself uses\n"
+    "(schemas/scene.schema.json is this output).";
+
 int cmd_schema(int argc, char **argv)
 {
     const char *which = NULL;
     const cli_option opts[] = {{0}};
-    const cli_spec spec = {"colony schema",
-                           "scene",
-                           1,
-                           1,
-                           "Prints the JSON Schema of scene files, generated from the table the\n"
-                           "decoder itself uses (schemas/scene.schema.json is this output).",
-                           "colony schema scene > schemas/scene.schema.json",
-                           .opts = opts,
+    const cli_spec spec = {"colony schema", "scene", 1, 1, SCHEMA_ABOUT,
+                           "colony schema scene > schemas/scene.schema.json", .opts = opts,
                            .one = &which};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;

@@ -52,6 +52,10 @@ static const char SIMULATE_ABOUT[] =
     "1.1: particle frames, time series, and the final-state digest). Shows progress on a\n"
     "terminal. Prints one summary line ending in digest=<SHA-256 of the final state>.";
 
+static const char SIMULATE_EXAMPLE[] =
+    "colony simulate jobs/scenes/sphere.yaml --set seed=7 --set stop.coverage=0.5 "
+    "--out out/sphere7";
+
 int cmd_simulate(int argc, char **argv)
 {
     const char *scene_path = NULL, *out = NULL, *threads_arg = NULL;
@@ -71,16 +75,8 @@ int cmd_simulate(int argc, char **argv)
         {"quiet", 0, CLI_FLAG, NULL, "no progress line", .flag = &quiet},
         {0},
     };
-    const cli_spec spec = {
-        "colony simulate",
-        "SCENE.yaml",
-        1,
-        1,
-        SIMULATE_ABOUT,
-        "colony simulate jobs/scenes/sphere.yaml --set seed=7 --set stop.coverage=0.5 "
-        "--out out/sphere7",
-        .opts = opts,
-        .one = &scene_path};
+    const cli_spec spec = {"colony simulate", "SCENE.yaml", 1, 1, SIMULATE_ABOUT, SIMULATE_EXAMPLE,
+                           .opts = opts, .one = &scene_path};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     int rc = simulate(scene_path, &sets, out, no_output, quiet, threads_arg);

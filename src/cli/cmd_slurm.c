@@ -115,11 +115,20 @@ static const char *job_state(const cl_job_row *j, const cl_slurm_states *st, con
     return "lost";
 }
 
-static int open_db(cl_db *db, const char *path, int create)
+/* the jobs given to Slurm, of one sweep or all (collecting outcomes first); 1 on an error,
+ * reported */
+static int jobs_on_slurm(const char *dbflag, const char *sweep, int collect, cl_job_list *l)
 {
+    const char *dbpath = cl_db_default_path(dbflag);
+    cl_db db;
     cl_error err;
-    if (cl_db_open(db, path, 0, create, &err)) { cli_report(&err); return 1; }
-    return 0;
+    cl_error_clear(&err);
+    if (cl_db_open(&db, dbpath, 0, 0, &err)) { cli_report(&err); return 1; }
+    if (collect && cli_collect(dbpath, 0) < 0) { cl_db_close(&db); return 1; }
+    int rc = cl_jobs_on_slurm(&db, sweep, l, &err);
+    cl_db_close(&db);
+    if (rc) cli_report(&err);
+    return rc ? 1 : 0;
 }
 
 /* the options given on the command line; they override the sweep files' slurm: sections */
@@ -211,37 +220,39 @@ static void submission_free(submission *u)
     cl_db_close(&u->db);
 }
 
+/* one target: a sweep file (its jobs go into the database, its slurm: section is the default)
+ * or a sweep's name */
+static int take_target(submission *u, const char *target, size_t t, const char *runs)
+{
+    cl_sweep sw;
+    cl_submit_counts c = {0};
+    int rc = 0;
+    if (!is_file(target))
+        return (u->names[t] = strdup(target)) ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    if ((rc = cl_sweep_load(&sw, target, &u->err))) return rc;
+    if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, runs, 0, 0, &c, &u->err))) {
+        cl_sweep_free(&sw);
+        return rc;
+    }
+    if (!u->dry) printf("%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
+    if (t == 0 || !u->o.s.time[0]) u->o.s = sw.slurm;
+    u->names[t] = strdup(sw.name);
+    cl_sweep_free(&sw);
+    return u->names[t] ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+}
+
 /* sweep files: their jobs go into the database, their slurm: sections are the defaults */
 static int take_targets(submission *u, const cli_list *targets)
 {
     u->ntargets = targets->n;
     if (!(u->names = calloc(targets->n ? targets->n : 1, sizeof *u->names)))
         return cl_fail(&u->err, CL_ENOMEM, "out of memory");
-    char runs[PATH_MAX];
-    cl_runs_dir(u->dbpath, runs, sizeof runs);
-    for (size_t t = 0; t < targets->n; t++) {
-        const char *target = targets->v[t];
-        cl_sweep sw;
-        cl_submit_counts c = {0};
-        int rc = 0;
-        if (!is_file(target)) {
-            if (!(u->names[t] = strdup(target)))
-                return cl_fail(&u->err, CL_ENOMEM, "out of memory");
-            continue;
-        }
-        if ((rc = cl_sweep_load(&sw, target, &u->err))) return rc;
-        if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, runs, 0, 0, &c, &u->err))) {
-            cl_sweep_free(&sw);
-            return rc;
-        }
-        if (!u->dry)
-            printf("%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
-        if (t == 0 || !u->o.s.time[0]) u->o.s = sw.slurm;
-        u->names[t] = strdup(sw.name);
-        cl_sweep_free(&sw);
-        if (!u->names[t]) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
-    }
-    return 0;
+    char *runs = cli_runs_dir(u->dbpath);
+    if (!runs) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    int rc = 0;
+    for (size_t t = 0; t < targets->n && !rc; t++) rc = take_target(u, targets->v[t], t, runs);
+    free(runs);
+    return rc;
 }
 
 /* MaxArraySize; a dry run needs no cluster (and says so) */
@@ -292,11 +303,9 @@ static int pick_jobs(submission *u, int have_slurm)
 /* the runs, slurm and log folders; the picked jobs' run directories, on disk */
 static int prepare_dirs(submission *u)
 {
-    char runs[PATH_MAX];
-    cl_runs_dir(u->dbpath, runs, sizeof runs);
-    u->runs = strdup(runs);
-    u->sdir = cl_strdupf("%s/slurm", runs);
-    u->logdir = cl_strdupf("%s/slurm/logs", runs);
+    u->runs = cli_runs_dir(u->dbpath);
+    u->sdir = u->runs ? cl_strdupf("%s/slurm", u->runs) : NULL;
+    u->logdir = u->runs ? cl_strdupf("%s/slurm/logs", u->runs) : NULL;
     if (!u->runs || !u->sdir || !u->logdir) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
     if (!safe(u->runs, "the runs directory") || !safe(u->self, "the colony path")) return 1;
     if (u->dry) return 0;
@@ -451,6 +460,9 @@ static const char SUBMIT_ABOUT[] =
     "requeue them after a node failure. --dry-run prints the batch script. The database stays\n"
     "here: tasks write outcome files that colony collect (and status, query, aggregate) imports.";
 
+static const char SLURM_SUBMIT_EXAMPLE[] =
+    "colony slurm submit jobs/demo.yaml --time 1:00:00 --max-running 20 --chunk 2";
+
 static int slurm_submit(int argc, char **argv)
 {
     submission u = {.dbpath = NULL};
@@ -479,14 +491,8 @@ static int slurm_submit(int argc, char **argv)
          .flag = &u.dry},
         {0},
     };
-    const cli_spec spec = {
-        "colony slurm submit",
-        "[SWEEP ...]",
-        0,
-        -1,
-        SUBMIT_ABOUT,
-        "colony slurm submit jobs/demo.yaml --time 1:00:00 --max-running 20 --chunk 2",
-        .opts = opts};
+    const cli_spec spec = {"colony slurm submit", "[SWEEP ...]", 0, -1, SUBMIT_ABOUT,
+                           SLURM_SUBMIT_EXAMPLE, .opts = opts};
     int done = cli_parse(&spec, argc, argv, &targets, NULL);
     if (done != CLI_GO) return done;
     cl_sweep_slurm cli;
@@ -502,6 +508,12 @@ static int slurm_submit(int argc, char **argv)
     return rc ? 1 : 0;
 }
 
+static const char SLURM_STATUS_ABOUT[] =
+    "Collects outcomes, then shows each job given to Slurm as pending, running, completed,\n"
+    "failed, timed out, cancelled, interrupted or lost, with the reason Slurm gives, counted per\n"
+    "sweep (--all lists every job). Slurm's state comes from sacct where accounting is\n"
+    "configured, else from scontrol.";
+
 static int slurm_status(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
@@ -512,31 +524,14 @@ static int slurm_status(int argc, char **argv)
          .flag = &all},
         {0},
     };
-    const cli_spec spec = {"colony slurm status",
-                           "[SWEEP]",
-                           0,
-                           1,
-                           "Collects outcomes, then shows each job given to Slurm as pending, "
-                           "running, completed, failed,\n"
-                           "timed out, cancelled, interrupted or lost, with the reason Slurm "
-                           "gives, counted per sweep\n"
-                           "(--all lists every job). Slurm's state comes from sacct where "
-                           "accounting is configured, else\n"
-                           "from scontrol.",
-                           "colony slurm status demo --all",
-                           .opts = opts,
-                           .one = &sweep};
+    const cli_spec spec = {"colony slurm status", "[SWEEP]", 0, 1, SLURM_STATUS_ABOUT,
+                           "colony slurm status demo --all", .opts = opts, .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
-    const char *dbpath = cl_db_default_path(dbflag);
-    cl_db db;
+    cl_job_list l;
+    if (jobs_on_slurm(dbflag, sweep, 1, &l)) return 1;
     cl_error err;
     cl_error_clear(&err);
-    if (open_db(&db, dbpath, 0)) return 1;
-    if (cli_collect(dbpath, 0) < 0) { cl_db_close(&db); return 1; }
-    cl_job_list l;
-    if (cl_jobs_on_slurm(&db, sweep, &l, &err)) { cli_report(&err); cl_db_close(&db); return 1; }
-    cl_db_close(&db);
     cl_slurm_states st = {0};
     if (query_slurm(&l, &st, &err)) { cli_report(&err); cl_job_list_free(&l); return 1; }
     static const char *const STATES[] = {"pending", "running", "completed", "failed", "timed out", "cancelled", "interrupted", "lost"};
@@ -571,32 +566,24 @@ static int slurm_status(int argc, char **argv)
     return 0;
 }
 
+static const char SLURM_CANCEL_ABOUT[] =
+    "Cancels (scancel) the Slurm arrays that hold unfinished jobs of the sweep (or of every\n"
+    "sweep). Running tasks get SIGTERM and checkpoint; colony slurm submit --failed resumes them\n"
+    "later.";
+
 static int slurm_cancel(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
     const cli_option opts[] = {CLI_DB_OPTION(&dbflag), {0}};
-    const cli_spec spec = {"colony slurm cancel",
-                           "[SWEEP]",
-                           0,
-                           1,
-                           "Cancels (scancel) the Slurm arrays that hold unfinished jobs of the "
-                           "sweep (or of every sweep).\n"
-                           "Running tasks get SIGTERM and checkpoint; colony slurm submit --failed "
-                           "resumes them later.",
-                           "colony slurm cancel demo",
-                           .opts = opts,
-                           .one = &sweep};
+    const cli_spec spec = {"colony slurm cancel", "[SWEEP]", 0, 1, SLURM_CANCEL_ABOUT,
+                           "colony slurm cancel demo", .opts = opts, .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
-    const char *dbpath = cl_db_default_path(dbflag);
-    cl_db db;
+    cl_job_list l;
+    if (jobs_on_slurm(dbflag, sweep, 0, &l)) return 1;
     cl_error err;
     cl_error_clear(&err);
-    if (open_db(&db, dbpath, 0)) return 1;
-    cl_job_list l;
-    int rc = cl_jobs_on_slurm(&db, sweep, &l, &err);
-    cl_db_close(&db);
-    if (rc) { cli_report(&err); return 1; }
+    int rc;
     char (*ids)[64];
     size_t n = arrays(&l, 1, &ids);
     cl_job_list_free(&l);
@@ -623,6 +610,10 @@ static int slurm_cancel(int argc, char **argv)
     return rc ? 1 : 0;
 }
 
+static const char SLURM_TASK_ABOUT[] =
+    "What an array task's batch script runs (internal): the jobs on line I + 1 of the task list,\n"
+    "each in its run directory, without the database. SIGTERM: checkpoint and stop.";
+
 static int slurm_task(int argc, char **argv)
 {
     const char *list = NULL;
@@ -633,16 +624,7 @@ static int slurm_task(int argc, char **argv)
          .num = &index},
         {0},
     };
-    const cli_spec spec = {
-        "colony slurm task",
-        NULL,
-        0,
-        0,
-        "What an array task's batch script runs (internal): the jobs on line I + 1 of the task "
-        "list,\n"
-        "each in its run directory, without the database. SIGTERM: checkpoint and stop.",
-        NULL,
-        .opts = opts};
+    const cli_spec spec = {"colony slurm task", NULL, 0, 0, SLURM_TASK_ABOUT, NULL, .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (!list || index < 0) {
@@ -672,6 +654,9 @@ static void subcommands(FILE *f)
                "\n`colony slurm COMMAND --help` describes a command.\n");
 }
 
+static const char SLURM_ABOUT[] =
+    "Runs sweeps as Slurm job arrays.";
+
 int cmd_slurm(int argc, char **argv)
 {
     static const struct { const char *name; int (*fn)(int, char **);
@@ -682,15 +667,8 @@ int cmd_slurm(int argc, char **argv)
         {"task", slurm_task},
     };
     const cli_option opts[] = {{0}};
-    const cli_spec spec = {"colony slurm",
-                           "COMMAND",
-                           1,
-                           -1,
-                           "Runs sweeps as Slurm job arrays.",
-                           NULL,
-                           .opts = opts,
-                           .stop_at_operand = 1,
-                           .more_help = subcommands};
+    const cli_spec spec = {"colony slurm", "COMMAND", 1, -1, SLURM_ABOUT, NULL, .opts = opts,
+                           .stop_at_operand = 1, .more_help = subcommands};
     cli_list rest; /* the subcommand and its arguments */
     int done = cli_parse(&spec, argc, argv, &rest, NULL);
     if (done != CLI_GO) return done;

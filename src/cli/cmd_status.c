@@ -92,7 +92,7 @@ int cmd_status(int argc, char **argv)
     if (done != CLI_GO) return done;
     if (!watch) return status_once(dbflag, sweep);
     if (!(every > 0)) {
-        fprintf(stderr, "colony status: --watch expects a positive number of seconds\n");
+        fprintf(stderr, "colony status: --watch expects a positive number, got '%g'\n", every);
         return 2;
     }
     cl_sweep_progress p;

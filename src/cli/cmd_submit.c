@@ -3,6 +3,7 @@
 #include "../io/sweep.h"
 #include "../runner/submit.h"
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char SUBMIT_ABOUT[] =
@@ -22,13 +23,8 @@ int cmd_submit(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony submit",
-                           "SWEEP.yaml",
-                           1,
-                           1,
-                           SUBMIT_ABOUT,
-                           "colony submit jobs/demo.yaml && colony run -j 2",
-                           .opts = opts,
+    const cli_spec spec = {"colony submit", "SWEEP.yaml", 1, 1, SUBMIT_ABOUT,
+                           "colony submit jobs/demo.yaml && colony run -j 2", .opts = opts,
                            .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
@@ -45,10 +41,11 @@ int cmd_submit(int argc, char **argv)
         cl_sweep_free(&sw);
         return 0;
     }
-    char runs[1200];
-    cl_runs_dir(path, runs, sizeof runs);
+    char *runs = cli_runs_dir(path);
     cl_submit_counts n;
-    int rc = cl_submit(&db, &sw, runs, dry, verbose, &n, &err);
+    int rc = runs ? cl_submit(&db, &sw, runs, dry, verbose, &n, &err)
+                  : cl_fail(&err, CL_ENOMEM, "out of memory");
+    free(runs);
     cl_db_close(&db);
     if (rc) { cli_report(&err); cl_sweep_free(&sw); return 1; }
     printf("sweep %s: %zu jobs; %s %zu, %zu already existed (%s)\n", sw.name, sw.njobs, dry ? "would add" : "added", n.added, n.existing, path);

@@ -109,6 +109,10 @@ static void print_theory(const theory_args *t)
     if (fmt == 2) printf("]}\n");
 }
 
+static const char THEORY_EXAMPLE[] =
+    "colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
+    "colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20";
+
 int cmd_theory(int argc, char **argv)
 {
     theory_args t = {.g = CL_GEOM_SPHERE, .kg = NAN, .rr = 0.0, .R = 14.0, .points = 21};
@@ -138,16 +142,8 @@ int cmd_theory(int argc, char **argv)
          .choices = "table|csv|json"},
         {0},
     };
-    const cli_spec spec = {
-        "colony theory",
-        "GEOMETRY",
-        1,
-        1,
-        THEORY_ABOUT,
-        "colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
-        "colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20",
-        .opts = opts,
-        .one = &geometry};
+    const cli_spec spec = {"colony theory", "GEOMETRY", 1, 1, THEORY_ABOUT, THEORY_EXAMPLE,
+                           .opts = opts, .one = &geometry};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (parse_geometry(geometry, &t.g)) return 2;

@@ -22,6 +22,8 @@ int cmd_collect(int argc, char **argv);
     {"db", 0, CLI_PATH, "FILE", "the database (default ./colony.db, or $COLONY_DB)", .str = (dest)}
 /* colony collect on db_path (nothing when it does not exist): 0, 1 when a file was refused, -1 on error (reported). */
 int cli_collect(const char *db_path, int verbose);
+/* The runs folder beside the database at db_path (caller frees; NULL out of memory). */
+char *cli_runs_dir(const char *db_path);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */
 struct cl_error;
 void cli_report(const struct cl_error *err);

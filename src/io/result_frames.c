@@ -163,7 +163,8 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
         FILE *probe = fopen(file, "rb");
         if (!probe) return cl_fail_at(err, CL_EINPUT, file, 0, 0, "cannot open the result file");
         fclose(probe);
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not an HDF5 file (expected a colony result.h5)");
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                          "not an HDF5 file (expected a colony result.h5)");
     }
     hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) return cl_h5_fail(err, file, "open the result file");
@@ -182,7 +183,8 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
         free(ids);
         cl_frames_free(fr);
         H5Fclose(f);
-        return cl_fail_at(err, CL_ENOMEM, file, 0, 0, "out of memory for the frame index (%zu frames of %zu cells)", T, N);
+        return cl_fail_at(err, CL_ENOMEM, file, 0, 0,
+                          "out of memory for the frame index (%zu frames of %zu cells)", T, N);
     }
     int bad = read_index(f, fr, ids);
     free(ids);
