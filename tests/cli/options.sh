@@ -5,7 +5,7 @@
 # here runs a command's work: each line ends in an unknown option, refused
 # before anything is done.
 set -u
-colony=$1
+colony=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 . "$(dirname "$0")/lib.sh"
 cd "$tmp"
 cmds=(simulate submit run collect status query aggregate inspect theory scene schema export render growth
