@@ -26,11 +26,20 @@ inc = include_directories('src')
 
 # Each layer is its own static library; dependencies point one way:
 # cli -> runner -> io -> core; effects and analysis depend on core alone.
+# one source per integrator: src/core/integrate_<name>.c for each line
+# CL_INTEGRATOR(ID, "name", ...) of src/core/integrators.def
+fs = import('fs')
+integrate_sources = []
+foreach line : fs.read('src/core/integrators.def').split('\n')
+  if line.startswith('CL_INTEGRATOR(')
+    integrate_sources += 'src/core/integrate_' + line.split('"')[1] + '.c'
+  endif
+endforeach
 core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
-  'src/core/scene.c', 'src/core/sim.c', 'src/core/integrator.c', 'src/core/initial.c',
-  'src/core/threads.c',
+  'src/core/scene.c', 'src/core/sim.c', 'src/core/initial.c', 'src/core/threads.c',
+  'src/core/stages.c', 'src/core/guards.c', 'src/core/integrator.c', integrate_sources,
   dependencies : [m_dep, omp_dep])
 core_dep = declare_dependency(link_with : core_lib, dependencies : [m_dep, omp_dep], include_directories : inc)
 

@@ -7,7 +7,13 @@
 
 typedef enum { CL_SURFACE_PLANE = 0, CL_SURFACE_SPHERE = 1 } cl_surface_kind;
 typedef enum { CL_NOISE_PER_STEP = 0, CL_NOISE_WHITE = 1 } cl_noise_form;
-typedef enum { CL_INTEGRATOR_EULER = 0, CL_INTEGRATOR_HEUN = 1, CL_INTEGRATOR_ADAPTIVE = 2, CL_INTEGRATOR_EULER_STABLE = 3, CL_INTEGRATOR_IMPLICIT = 4 } cl_integrator;
+/* integrator.method: one per line of integrators.def, in its order */
+typedef enum {
+#define CL_INTEGRATOR(ID, name, step, flags, keys, help) CL_INTEGRATOR_##ID,
+#include "integrators.def"
+#undef CL_INTEGRATOR
+    CL_NINTEGRATORS
+} cl_integrator;
 typedef enum { CL_INIT_SINGLE = 0, CL_INIT_LIST = 1, CL_INIT_RING = 2, CL_INIT_RANDOM = 3 } cl_init_kind;
 typedef enum { CL_ORIENT_RANDOM = 0, CL_ORIENT_TANGENTIAL = 1, CL_ORIENT_RADIAL = 2 } cl_orientation;
 /* Observables an analysis can compute (bits, in the order of the scene's names). */
@@ -64,9 +70,6 @@ typedef struct cl_scene {
         double velocity_window;   /* running average of v and omega (0: the last step's) */
     } analysis;
 } cl_scene;
-
-/* Whether the scene's integrator chooses dt as it goes. */
-static inline int cl_integrator_variable(int method) { return method == CL_INTEGRATOR_ADAPTIVE || method == CL_INTEGRATOR_EULER_STABLE; }
 
 void cl_scene_free(cl_scene *s);
 /* Area of the surface the coverage is measured against; 0 where there is

@@ -70,126 +70,15 @@ int cl_sim_ready(cl_sim *s, cl_error *err)
     return 0;
 }
 
-static void run_stage(cl_sim *s, int st)
-{
-    for (int k = 0; k < s->nstage[st]; k++) s->stage[st][k].fn(s->stage[st][k].ctx, s);
-}
-
-void cl_sim_evaluate_forces(cl_sim *s)
-{
-    cl_cells *c = &s->c;
-    memset(c->f, 0, 3 * c->n * sizeof *c->f);
-    memset(c->t, 0, 3 * c->n * sizeof *c->t);
-    if (s->want_virial) memset(s->virial, 0, 9 * c->n * sizeof *s->virial);
-    memset(&s->watch, 0, sizeof s->watch);
-    if (s->watch_due && (c->n > s->rate_cap || !s->rate)) {
-        size_t cap = c->cap > c->n ? c->cap : c->n;
-        double *r = realloc(s->rate, (cap ? cap : 1) * sizeof *r);
-        if (r) { s->rate = r; s->rate_cap = cap; }
-        else { free(s->rate); s->rate = NULL; s->rate_cap = 0; s->failed_alloc = 1; }
-    }
-    if (s->watch_due && s->rate) memset(s->rate, 0, c->n * sizeof *s->rate);
-    run_stage(s, CL_STAGE_FORCE);
-    run_stage(s, CL_STAGE_CONSTRAIN);
-    if (s->watch_due && s->rate)
-        for (size_t i = 0; i < c->n; i++)
-            if (s->rate[i] > s->watch.rate) { s->watch.rate = s->rate[i]; s->watch.rate_i = c->id[i]; }
-}
-
-void cl_sim_refresh_neighbours(cl_sim *s)
-{
-    if (s->use_nlist && cl_nlist_stale(&s->nl, &s->c) && cl_nlist_build(&s->nl, &s->c) != 0) s->failed_alloc = 1;
-}
-
 double cl_sim_time_after_step(const cl_sim *s)
 {
     return cl_integrator_variable(s->scene->integrator.method) ? s->t + s->dt : (double)(s->step + 1) * s->dt;
 }
 
-static const char *const method_names[] = {"euler", "heun", "adaptive", "euler_stable", "implicit"};
-
-/* The per-step guards, on what the integrator's force evaluations saw. */
-static int check_step(cl_sim *s, double dt, cl_error *err)
+/* Time after a step of dt: summed at a variable dt (landing exactly on
+ * t_end when within rounding of it), step * dt at a fixed one. */
+static void advance_time(cl_sim *s, double dt)
 {
-    const cl_scene *sc = s->scene;
-    cl_guard_record *g = &s->guard;
-    const cl_contact_watch *w = &s->watch;
-    if (g->dt_lo == 0 || dt < g->dt_lo) g->dt_lo = dt;
-    if (dt > g->dt_hi) g->dt_hi = dt;
-    if (!s->watch_due) return 0;
-    double stab = dt * w->pair_rate;
-    if (stab > g->stability) { g->stability = stab; g->stability_step = s->step; }
-    if (dt * w->rate > g->stability_bound) g->stability_bound = dt * w->rate;
-    double deepest = w->overlap > w->wall_overlap ? w->overlap : w->wall_overlap;
-    if (deepest > g->overlap) { g->overlap = deepest; g->overlap_step = s->step; }
-    char deep[96];
-    if (w->wall_overlap > w->overlap) snprintf(deep, sizeof deep, "overlap %.3g d0 between cell %llu and the wall", w->wall_overlap / s->d0, (unsigned long long)w->wall_i);
-    else snprintf(deep, sizeof deep, "overlap %.3g d0 between cells %llu and %llu", w->overlap / s->d0, (unsigned long long)w->overlap_i, (unsigned long long)w->overlap_j);
-    if (stab > sc->guards.stability && sc->integrator.method != CL_INTEGRATOR_IMPLICIT) {
-        double tau_s = 3600.0 / w->pair_rate;
-        char pair[96];
-        if (w->pair_j == 0) snprintf(pair, sizeof pair, "the contact of cell %llu with the wall", (unsigned long long)w->pair_i);
-        else snprintf(pair, sizeof pair, "the contact between cells %llu and %llu", (unsigned long long)w->pair_i, (unsigned long long)w->pair_j);
-        if (cl_integrator_variable(sc->integrator.method))
-            return cl_fail(err, CL_ENUMERIC,
-                           "unstable at step %llu (t = %g h): %s (overlap %.3g d0) relaxes in %.3g s (deepest now: %s), and the %s step "
-                           "is at its floor dt_min = %.3g s, %.3g times that (limit guards.stability = %g); lower integrator.dt_min",
-                           (unsigned long long)s->step, s->t, pair, w->pair_overlap / s->d0, tau_s, deep, method_names[sc->integrator.method],
-                           dt * 3600.0, stab, sc->guards.stability);
-        return cl_fail(err, CL_ENUMERIC,
-                       "unstable at step %llu (t = %g h): %s (overlap %.3g d0) relaxes in %.3g s (deepest now: %s); the fixed step %.3g s "
-                       "(%s) is %.3g times that, over the limit guards.stability = %g: lower integrator.dt or use the adaptive integrator",
-                       (unsigned long long)s->step, s->t, pair, w->pair_overlap / s->d0, tau_s, deep, dt * 3600.0, method_names[sc->integrator.method],
-                       stab, sc->guards.stability);
-    }
-    if (sc->guards.max_overlap > 0 && deepest > sc->guards.max_overlap)
-        return cl_fail(err, CL_ENUMERIC,
-                       "unstable at step %llu (t = %g h): %s exceeds guards.max_overlap = %.3g d0; "
-                       "the step %.3g s (%s) may exceed the contact time scale here: lower integrator.dt or use the adaptive integrator",
-                       (unsigned long long)s->step, s->t, deep, sc->guards.max_overlap / s->d0, dt * 3600.0, method_names[sc->integrator.method]);
-    return 0;
-}
-
-int cl_sim_check_invariants(cl_sim *s, cl_error *err)
-{
-    const cl_cells *c = &s->c;
-    const int sphere = s->scene->surface.kind == CL_SURFACE_SPHERE;
-    const double R = s->scene->surface.radius;
-    double worst_x = 0.0, worst_u = 0.0;
-    size_t at_x = 0, at_u = 0;
-    for (size_t i = 0; i < c->n; i++) {
-        const double *x = c->x + 3 * i, *u = c->u + 3 * i;
-        double acc = c->l[i] + c->g[i] + x[0] + x[1] + x[2] + u[0] + u[1] + u[2];
-        if (!isfinite(acc))
-            return cl_fail(err, CL_ENUMERIC, "numerical failure at step %llu (t = %g h): cell %llu has a non-finite position, axis or length",
-                           (unsigned long long)s->step, s->t, (unsigned long long)c->id[i]);
-        double ex = sphere ? fabs(cl_norm(x) - R) : fabs(x[2]);
-        double eu = fabs(cl_norm(u) - 1.0);
-        if (ex > worst_x) { worst_x = ex; at_x = i; }
-        if (eu > worst_u) { worst_u = eu; at_u = i; }
-    }
-    if (worst_x > s->guard.radius_error) s->guard.radius_error = worst_x;
-    if (worst_u > s->guard.axis_error) s->guard.axis_error = worst_u;
-    if (worst_x > 1e-9 * (sphere ? R : 1.0))
-        return cl_fail(err, CL_ENUMERIC, "invariant broken at step %llu (t = %g h): cell %llu is %.3g um off the %s", (unsigned long long)s->step, s->t,
-                       (unsigned long long)c->id[at_x], worst_x, sphere ? "sphere" : "plane");
-    if (worst_u > 1e-9)
-        return cl_fail(err, CL_ENUMERIC, "invariant broken at step %llu (t = %g h): cell %llu has |u| - 1 = %.3g", (unsigned long long)s->step, s->t,
-                       (unsigned long long)c->id[at_u], worst_u);
-    return 0;
-}
-
-int cl_sim_step(cl_sim *s, cl_error *err)
-{
-    cl_cells *c = &s->c;
-    int rc = cl_integrate(s, err);
-    if (rc) return rc;
-    const double dt = s->dt;
-    run_stage(s, CL_STAGE_GROW);
-    s->topology_changed = 0;
-    run_stage(s, CL_STAGE_TOPOLOGY);
-    run_stage(s, CL_STAGE_POST);
-    s->step++;
     if (cl_integrator_variable(s->scene->integrator.method)) {
         s->t += dt;
         if (s->t_end > 0 && fabs(s->t - s->t_end) <= 1e-12 * s->t_end) s->t = s->t_end;
@@ -197,30 +86,49 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     } else {
         s->t = (double)s->step * s->dt;
     }
+}
+
+/* Keeps the neighbour list valid for the cells' new positions and ids, and
+ * now and then puts cells that are close in space close in memory: after
+ * many rebuilds, or once many newborns were appended. */
+static int neighbour_upkeep(cl_sim *s, cl_error *err)
+{
+    cl_cells *c = &s->c;
+    size_t grown = (size_t)(s->nl.patches - s->sorted_patches);
+    int sort_due = c->n >= CL_SORT_MIN_CELLS &&
+                   (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= (c->n / 8 > 1024 ? c->n / 8 : 1024));
+    if (!(sort_due || s->rebuild_due || cl_nlist_stale(&s->nl, c))) return 0;
+    s->rebuild_due = 0;
+    if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    if (sort_due) {
+        if (cl_cells_permute(c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, c) != 0)
+            return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
+        s->sorted_at = s->nl.builds;
+        s->sorted_patches = s->nl.patches;
+    }
+    return 0;
+}
+
+/* One step, in the order sim.h shows. */
+int cl_sim_step(cl_sim *s, cl_error *err)
+{
+    s->watch_due = cl_integrator_variable(s->scene->integrator.method) || (s->step & 7) == 0;
+    int rc = cl_integrate(s, err);
+    if (rc) return rc;
+    const double dt = s->dt;
+    cl_stages_run(s, CL_STAGE_GROW);
+    s->topology_changed = 0;
+    cl_stages_run(s, CL_STAGE_TOPOLOGY);
+    cl_stages_run(s, CL_STAGE_POST);
+    s->step++;
+    advance_time(s, dt);
     if (s->failed_alloc) return cl_fail(err, CL_ENOMEM, "out of memory at step %llu", (unsigned long long)s->step);
     if (s->topology_changed && ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
     if (s->overflow)
         return cl_fail(err, CL_ENUMERIC, "numerical failure at step %llu: a contact force or torque exceeded 1e9 pN (the step is far too large "
                                          "for the contact stiffness; lower dt)", (unsigned long long)s->step);
-    if ((rc = check_step(s, dt, err)) != 0) return rc;
-    if (s->use_nlist) {
-        /* now and then, put cells that are close in space close in memory:
-         * after many rebuilds, or once many newborns were appended */
-        size_t grown = (size_t)(s->nl.patches - s->sorted_patches);
-        int sort_due = c->n >= CL_SORT_MIN_CELLS &&
-                       (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= (c->n / 8 > 1024 ? c->n / 8 : 1024));
-        if (sort_due || s->rebuild_due || cl_nlist_stale(&s->nl, c)) {
-            s->rebuild_due = 0;
-            if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
-            if (sort_due) {
-                if (cl_cells_permute(c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, c) != 0)
-                    return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
-                s->sorted_at = s->nl.builds;
-                s->sorted_patches = s->nl.patches;
-            }
-        }
-    }
-    return 0;
+    if ((rc = cl_guards_check_step(s, dt, err)) != 0) return rc;
+    return s->use_nlist ? neighbour_upkeep(s, err) : 0;
 }
 
 void cl_sim_free(cl_sim *s)
@@ -230,11 +138,8 @@ void cl_sim_free(cl_sim *s)
     cl_cells_free(&s->c);
     cl_nlist_free(&s->nl);
     free(s->virial);
-    free(s->rate);
-    free(s->jac);
-    free(s->cg);
-    free(s->scratch.x0); free(s->scratch.u0); free(s->scratch.l0); free(s->scratch.v1);
-    free(s->scratch.w1); free(s->scratch.k1); free(s->scratch.k2); free(s->scratch.vir1);
+    free(s->report.rate);
+    cl_integrator_scratch_free(&s->integrator_scratch);
     memset(s, 0, sizeof *s);
 }
 

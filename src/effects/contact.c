@@ -5,8 +5,9 @@
  * depend on the order of the pairs, so results depend neither on when the
  * list was rebuilt or patched nor on where cells sit in memory. A value too
  * large for it (over 1e9, a numerical blow-up) stops the run.
- * Each contact also adds its relaxation rate to both cells' s->rate: the
- * rate at which this pair's overlap would relax alone, linearised,
+ * Each contact also adds its relaxation rate to both cells' entries of
+ * cl_sim_contact_rates (core/contact_report.h): the rate at which this
+ * pair's overlap would relax alone, linearised,
  *   rate_ij = k_h (m_i + m_j),  k_h = dF/dh = 3 F / (2 h),
  *   m = (1 + 12 |r x N|^2 / l^2) / (l zeta)  (translation plus rotation
  *   about the centre, r the lever arm). A cell's sum over its contacts
@@ -119,8 +120,9 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     cl_cells *c = &s->c;
     const size_t n = c->n, npairs = s->nl.npairs;
     const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
-    if (watching && !s->rate) { s->failed_alloc = 1; return; }
-    const int linearise = s->jac_on;
+    double *rate = cl_sim_contact_rates(s);
+    if (watching && !rate) { s->failed_alloc = 1; return; }
+    const int linearise = cl_sim_linearising(s);
     int nt = linearise ? 1 : cl_threads_for(n);
     if ((size_t)nt > k->nwatch) {
         cl_contact_watch *w = realloc(k->watch, (size_t)nt * sizeof *w);
@@ -181,7 +183,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         }
         if (virial)
             for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
-        if (watching) s->rate[i] += (double)a[6] / FX_SCALE;
+        if (watching) rate[i] += (double)a[6] / FX_SCALE;
     }
     if (overflow) s->overflow = 1;
     s->watch = watch;

@@ -14,7 +14,8 @@ static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
     cl_cells *c = &s->c;
     const double d0 = s->d0, Rw = k->radius, inv_drag = 1.0 / s->drag;
     const int watching = s->watch_due;
-    if (watching && !s->rate) { s->failed_alloc = 1; return; }
+    double *rates = cl_sim_contact_rates(s);
+    if (watching && !rates) { s->failed_alloc = 1; return; }
     for (size_t i = 0; i < c->n; i++) {
         const double *x = c->x + 3 * i, *u = c->u + 3 * i;
         double h2 = 0.5 * c->l[i];
@@ -32,14 +33,14 @@ static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
             cl_sub(cpt, x, r);
             cl_cross(r, f, tq);
             for (int d = 0; d < 3; d++) { c->f[3 * i + d] += f[d]; c->t[3 * i + d] += tq[d]; }
-            if (s->jac_on) {
+            if (cl_sim_linearising(s)) {
                 double N[3] = {-nh[0], -nh[1], 0.0};
                 cl_sim_record_contact(s, (uint32_t)i, CL_JAC_WALL, 1.5 * mag / h, N, r, NULL);
             }
             if (watching) { /* the cap's relaxation rate against a rigid wall (contact.c) */
                 double l = c->l[i], m = (1.0 + 12.0 * cl_norm2(tq) / (mag * mag * l * l)) / l;
                 double rate = 1.5 * mag / h * m * inv_drag;
-                s->rate[i] += rate;
+                rates[i] += rate;
                 if (rate > s->watch.pair_rate) { s->watch.pair_rate = rate; s->watch.pair_overlap = h; s->watch.pair_i = c->id[i]; s->watch.pair_j = 0; }
                 if (h > s->watch.wall_overlap) { s->watch.wall_overlap = h; s->watch.wall_i = c->id[i]; }
             }

@@ -62,12 +62,22 @@ static const cl_key effects_keys[] = {
     {"wall", CL_K_MAP, 0, NOLIM, NULL, wall_keys, OFF(wall.on), 0, NULL, 0, "rigid circular wall (inward growth)"},
     {NULL}};
 
+/* integrator.method's names "euler|heun|..." and its description
+ * "euler: ...; heun: ...", from core/integrators.def (each starts with a
+ * separator, skipped where the table points at it) */
+static const char integrator_choices[] =
+#define CL_INTEGRATOR(ID, name, step, flags, keys, help) "|" name
+#include "../core/integrators.def"
+#undef CL_INTEGRATOR
+    ;
+static const char integrator_help[] =
+#define CL_INTEGRATOR(ID, name, step, flags, keys, help) "; " name ": " help
+#include "../core/integrators.def"
+#undef CL_INTEGRATOR
+    ;
+
 static const cl_key integrator_keys[] = {
-    {"method", CL_K_ENUM, 0, NOLIM, "euler|heun|adaptive|euler_stable|implicit", NULL, OFF(integrator.method), 0, "euler", 0,
-     "euler: explicit Euler at a fixed dt (the paper's); heun: explicit trapezoid (2nd order) at a fixed dt; "
-     "adaptive: Heun with an embedded Euler error estimate, dt set by tolerance; "
-     "euler_stable: explicit Euler, each step's dt set by the stability bound (safety x guards.stability / fastest contact rate); "
-     "implicit: linearly implicit Euler on the contacts' normal stiffness at a fixed dt (A-stable: dt set by accuracy)"},
+    {"method", CL_K_ENUM, 0, NOLIM, integrator_choices + 1, NULL, OFF(integrator.method), 0, "euler", 0, integrator_help + 2},
     {"dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt), 0, "0.072 s", 0, "time step (adaptive: the first step)"},
     {"tolerance", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(integrator.tolerance), 0, "0.001 um", 0,
      "adaptive: the largest estimated error of one step in any cell's centre or tip position"},

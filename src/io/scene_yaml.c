@@ -2,6 +2,7 @@
 #include "scene_schema.h"
 #include "strbuf.h"
 #include "units.h"
+#include "../core/integrator.h"
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -28,15 +29,9 @@ static int initial_uses(int kind, const char *name)
     return 0;
 }
 
-/* Whether an integrator key is read by the method: method and dt by all,
- * tolerance by adaptive, the step's bounds and safety by both variable ones. */
-static int integrator_uses(int method, const char *name)
-{
-    if (!strcmp(name, "tolerance")) return method == CL_INTEGRATOR_ADAPTIVE;
-    if (!strcmp(name, "dt_min") || !strcmp(name, "dt_max") || !strcmp(name, "safety")) return cl_integrator_variable(method);
-    return 1;
-}
-static const char *const INTEGRATOR_NAMES[] = {"euler", "heun", "adaptive", "euler_stable", "implicit"};
+/* Whether an integrator key is read by the method (core/integrators.def). */
+static int integrator_uses(int method, const char *name) { return cl_integrator_reads(method, name); }
+#define INTEGRATOR_NAME(method) (cl_integrators[method].name)
 
 /* The largest stop.coverage a monolayer can reach (see validate). */
 #define CL_MAX_REACHABLE_COVERAGE 2.0
@@ -422,12 +417,13 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
                         "division length %g um must exceed the cell diameter %g um (daughters would be born with l' = (l_d - d0)/2 <= 0)",
                         sc->division.length, d0);
     /* integrator */
-    for (const char *const *nm = (const char *const[]){"tolerance", "dt_min", "dt_max", "safety", NULL}; *nm; nm++) {
-        char path[64];
-        snprintf(path, sizeof path, "integrator.%s", *nm);
-        if (seen(d, K = key_at(path)) && !integrator_uses(sc->integrator.method, *nm))
-            return fail_key(d, K, root, "integrator.%s is not used by method %s (%s)", *nm, INTEGRATOR_NAMES[sc->integrator.method],
-                            !strcmp(*nm, "tolerance") ? "only adaptive has a tolerance" : "it steps at a fixed dt");
+    for (const cl_key *ik = key_at("integrator")->sub; ik->name; ik++) {
+        char path[64], readers[128];
+        snprintf(path, sizeof path, "integrator.%s", ik->name);
+        if (!seen(d, K = key_at(path)) || integrator_uses(sc->integrator.method, ik->name)) continue;
+        cl_integrator_readers(ik->name, readers, sizeof readers);
+        return fail_key(d, K, root, "integrator.%s is not used by method %s (only %s %s it)", ik->name, INTEGRATOR_NAME(sc->integrator.method),
+                        readers, strchr(readers, ',') ? "read" : "reads");
     }
     if (cl_integrator_variable(sc->integrator.method)) {
         if (!(sc->integrator.dt_min < sc->integrator.dt_max))
@@ -436,7 +432,7 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
         if (sc->noise.on && sc->noise.form == CL_NOISE_PER_STEP)
             return fail_key(d, (K = key_at("effects.noise.form")) && seen(d, K) ? K : key_at("effects.noise"), root,
                             "integrator %s changes dt, and per_step noise depends on dt: use noise form: white (dt-consistent)",
-                            INTEGRATOR_NAMES[sc->integrator.method]);
+                            INTEGRATOR_NAME(sc->integrator.method));
     }
     /* initial */
     if (!seen(d, key_at("initial.length"))) sc->initial.length = sc->division.on ? 0.5 * (sc->division.length - d0) : 2.0 * d0;
