@@ -19,7 +19,10 @@
  * from each centre to the contact point, and the stiffness k = dF/dh;
  * j = CL_JAC_WALL for the wall. */
 #define CL_JAC_WALL UINT32_MAX
-typedef struct { uint32_t i, j; double k, N[3], ri[3], rj[3]; } cl_jac_entry;
+typedef struct {
+    uint32_t i, j;
+    double k, N[3], ri[3], rj[3];
+} cl_jac_entry;
 
 /* The linearisations recorded by one force evaluation. */
 typedef struct cl_jacobian {
@@ -29,23 +32,32 @@ typedef struct cl_jacobian {
 } cl_jacobian;
 
 typedef struct {
-    double *rate;     /* per cell, on watched evaluations; NULL when out of memory */
+    double *rate; /* per cell, on watched evaluations; NULL when out of memory */
     size_t rate_cap;
     cl_jacobian *jac; /* where to record linearisations; NULL: nobody asked */
 } cl_contact_report;
 
-static inline void cl_jacobian_add(cl_jacobian *J, uint32_t i, uint32_t j, double k, const double N[3],
-                                   const double ri[3], const double rj[3])
+static inline void cl_jacobian_add(cl_jacobian *J, uint32_t i, uint32_t j, double k,
+                                   const double N[3], const double ri[3], const double rj[3])
 {
     if (J->n == J->cap) {
         size_t cap = J->cap ? 2 * J->cap : 1024;
         cl_jac_entry *p = (cl_jac_entry *)realloc(J->e, cap * sizeof *p);
-        if (!p) { J->failed = 1; return; }
+        if (!p) {
+            J->failed = 1;
+            return;
+        }
         J->e = p;
         J->cap = cap;
     }
     cl_jac_entry *e = &J->e[J->n++];
-    e->i = i; e->j = j; e->k = k;
-    for (int d = 0; d < 3; d++) { e->N[d] = N[d]; e->ri[d] = ri[d]; e->rj[d] = rj ? rj[d] : 0.0; }
+    e->i = i;
+    e->j = j;
+    e->k = k;
+    for (int d = 0; d < 3; d++) {
+        e->N[d] = N[d];
+        e->ri[d] = ri[d];
+        e->rj[d] = rj ? rj[d] : 0.0;
+    }
 }
 #endif

@@ -10,10 +10,11 @@ static void describe_deepest(const cl_sim *s, char *out, size_t size)
 {
     const cl_contact_watch *w = &s->watch;
     if (w->wall_overlap > w->overlap)
-        snprintf(out, size, "overlap %.3g d0 between cell %llu and the wall", w->wall_overlap / s->d0, (unsigned long long)w->wall_i);
+        snprintf(out, size, "overlap %.3g d0 between cell %llu and the wall",
+                 w->wall_overlap / s->d0, (unsigned long long)w->wall_i);
     else
-        snprintf(out, size, "overlap %.3g d0 between cells %llu and %llu", w->overlap / s->d0, (unsigned long long)w->overlap_i,
-                 (unsigned long long)w->overlap_j);
+        snprintf(out, size, "overlap %.3g d0 between cells %llu and %llu", w->overlap / s->d0,
+                 (unsigned long long)w->overlap_i, (unsigned long long)w->overlap_j);
 }
 
 /* The fastest contact is past guards.stability at the step dt. */
@@ -24,19 +25,27 @@ static int fail_unstable(const cl_sim *s, double dt, double stab, const char *de
     const char *method = cl_integrators[sc->integrator.method].name;
     double tau_s = 3600.0 / w->pair_rate;
     char pair[96];
-    if (w->pair_j == 0) snprintf(pair, sizeof pair, "the contact of cell %llu with the wall", (unsigned long long)w->pair_i);
-    else snprintf(pair, sizeof pair, "the contact between cells %llu and %llu", (unsigned long long)w->pair_i, (unsigned long long)w->pair_j);
+    if (w->pair_j == 0)
+        snprintf(pair, sizeof pair, "the contact of cell %llu with the wall",
+                 (unsigned long long)w->pair_i);
+    else
+        snprintf(pair, sizeof pair, "the contact between cells %llu and %llu",
+                 (unsigned long long)w->pair_i, (unsigned long long)w->pair_j);
     if (cl_integrator_variable(sc->integrator.method))
         return cl_fail(err, CL_ENUMERIC,
-                       "unstable at step %llu (t = %g h): %s (overlap %.3g d0) relaxes in %.3g s (deepest now: %s), and the %s step "
-                       "is at its floor dt_min = %.3g s, %.3g times that (limit guards.stability = %g); lower integrator.dt_min",
-                       (unsigned long long)s->step, s->t, pair, w->pair_overlap / s->d0, tau_s, deep, method,
-                       dt * 3600.0, stab, sc->guards.stability);
+                       "unstable at step %llu (t = %g h): %s (overlap %.3g d0) relaxes in %.3g s "
+                       "(deepest now: %s), and the %s step "
+                       "is at its floor dt_min = %.3g s, %.3g times that (limit guards.stability = "
+                       "%g); lower integrator.dt_min",
+                       (unsigned long long)s->step, s->t, pair, w->pair_overlap / s->d0, tau_s,
+                       deep, method, dt * 3600.0, stab, sc->guards.stability);
     return cl_fail(err, CL_ENUMERIC,
-                   "unstable at step %llu (t = %g h): %s (overlap %.3g d0) relaxes in %.3g s (deepest now: %s); the fixed step %.3g s "
-                   "(%s) is %.3g times that, over the limit guards.stability = %g: lower integrator.dt or use the adaptive integrator",
-                   (unsigned long long)s->step, s->t, pair, w->pair_overlap / s->d0, tau_s, deep, dt * 3600.0, method,
-                   stab, sc->guards.stability);
+                   "unstable at step %llu (t = %g h): %s (overlap %.3g d0) relaxes in %.3g s "
+                   "(deepest now: %s); the fixed step %.3g s "
+                   "(%s) is %.3g times that, over the limit guards.stability = %g: lower "
+                   "integrator.dt or use the adaptive integrator",
+                   (unsigned long long)s->step, s->t, pair, w->pair_overlap / s->d0, tau_s, deep,
+                   dt * 3600.0, method, stab, sc->guards.stability);
 }
 
 int cl_guards_check_step(cl_sim *s, double dt, cl_error *err)
@@ -48,20 +57,28 @@ int cl_guards_check_step(cl_sim *s, double dt, cl_error *err)
     if (dt > g->dt_hi) g->dt_hi = dt;
     if (!s->watch_due) return 0;
     double stab = dt * w->pair_rate;
-    if (stab > g->stability) { g->stability = stab; g->stability_step = s->step; }
+    if (stab > g->stability) {
+        g->stability = stab;
+        g->stability_step = s->step;
+    }
     if (dt * w->rate > g->stability_bound) g->stability_bound = dt * w->rate;
     double deepest = w->overlap > w->wall_overlap ? w->overlap : w->wall_overlap;
-    if (deepest > g->overlap) { g->overlap = deepest; g->overlap_step = s->step; }
+    if (deepest > g->overlap) {
+        g->overlap = deepest;
+        g->overlap_step = s->step;
+    }
     char deep[96];
     describe_deepest(s, deep, sizeof deep);
     const unsigned flags = cl_integrators[sc->integrator.method].flags;
-    if (stab > sc->guards.stability && !(flags & CL_INTEGRATOR_A_STABLE)) return fail_unstable(s, dt, stab, deep, err);
+    if (stab > sc->guards.stability && !(flags & CL_INTEGRATOR_A_STABLE))
+        return fail_unstable(s, dt, stab, deep, err);
     if (sc->guards.max_overlap > 0 && deepest > sc->guards.max_overlap)
         return cl_fail(err, CL_ENUMERIC,
                        "unstable at step %llu (t = %g h): %s exceeds guards.max_overlap = %.3g d0; "
-                       "the step %.3g s (%s) may exceed the contact time scale here: lower integrator.dt or use the adaptive integrator",
-                       (unsigned long long)s->step, s->t, deep, sc->guards.max_overlap / s->d0, dt * 3600.0,
-                       cl_integrators[sc->integrator.method].name);
+                       "the step %.3g s (%s) may exceed the contact time scale here: lower "
+                       "integrator.dt or use the adaptive integrator",
+                       (unsigned long long)s->step, s->t, deep, sc->guards.max_overlap / s->d0,
+                       dt * 3600.0, cl_integrators[sc->integrator.method].name);
     return 0;
 }
 
@@ -76,20 +93,31 @@ int cl_sim_check_invariants(cl_sim *s, cl_error *err)
         const double *x = c->x + 3 * i, *u = c->u + 3 * i;
         double acc = c->l[i] + c->g[i] + x[0] + x[1] + x[2] + u[0] + u[1] + u[2];
         if (!isfinite(acc))
-            return cl_fail(err, CL_ENUMERIC, "numerical failure at step %llu (t = %g h): cell %llu has a non-finite position, axis or length",
+            return cl_fail(err, CL_ENUMERIC,
+                           "numerical failure at step %llu (t = %g h): cell %llu has a non-finite "
+                           "position, axis or length",
                            (unsigned long long)s->step, s->t, (unsigned long long)c->id[i]);
         double ex = sphere ? fabs(cl_norm(x) - R) : fabs(x[2]);
         double eu = fabs(cl_norm(u) - 1.0);
-        if (ex > worst_x) { worst_x = ex; at_x = i; }
-        if (eu > worst_u) { worst_u = eu; at_u = i; }
+        if (ex > worst_x) {
+            worst_x = ex;
+            at_x = i;
+        }
+        if (eu > worst_u) {
+            worst_u = eu;
+            at_u = i;
+        }
     }
     if (worst_x > s->guard.radius_error) s->guard.radius_error = worst_x;
     if (worst_u > s->guard.axis_error) s->guard.axis_error = worst_u;
     if (worst_x > 1e-9 * (sphere ? R : 1.0))
-        return cl_fail(err, CL_ENUMERIC, "invariant broken at step %llu (t = %g h): cell %llu is %.3g um off the %s", (unsigned long long)s->step, s->t,
-                       (unsigned long long)c->id[at_x], worst_x, sphere ? "sphere" : "plane");
+        return cl_fail(err, CL_ENUMERIC,
+                       "invariant broken at step %llu (t = %g h): cell %llu is %.3g um off the %s",
+                       (unsigned long long)s->step, s->t, (unsigned long long)c->id[at_x], worst_x,
+                       sphere ? "sphere" : "plane");
     if (worst_u > 1e-9)
-        return cl_fail(err, CL_ENUMERIC, "invariant broken at step %llu (t = %g h): cell %llu has |u| - 1 = %.3g", (unsigned long long)s->step, s->t,
-                       (unsigned long long)c->id[at_u], worst_u);
+        return cl_fail(err, CL_ENUMERIC,
+                       "invariant broken at step %llu (t = %g h): cell %llu has |u| - 1 = %.3g",
+                       (unsigned long long)s->step, s->t, (unsigned long long)c->id[at_u], worst_u);
     return 0;
 }

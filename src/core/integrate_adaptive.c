@@ -23,7 +23,8 @@ int cl_integrate_adaptive(cl_sim *s, cl_error *err)
 {
     const cl_scene *sc = s->scene;
     if (cl_heun_reserve(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for the integrator");
-    const double lo = sc->integrator.dt_min, hi = sc->integrator.dt_max, limit = sc->guards.stability;
+    const double lo = sc->integrator.dt_min, hi = sc->integrator.dt_max,
+                 limit = sc->guards.stability;
     const double tol = sc->integrator.tolerance;
     for (;;) {
         double dt = cl_integrator_bounded_dt(s, s->dt, lo, hi);

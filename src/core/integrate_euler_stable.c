@@ -13,7 +13,8 @@ int cl_integrate_euler_stable(cl_sim *s, cl_error *err)
 {
     (void)err;
     const cl_scene *sc = s->scene;
-    const double lo = sc->integrator.dt_min, hi = sc->integrator.dt_max, limit = sc->guards.stability, safety = sc->integrator.safety;
+    const double lo = sc->integrator.dt_min, hi = sc->integrator.dt_max,
+                 limit = sc->guards.stability, safety = sc->integrator.safety;
     for (;;) {
         double dt = cl_integrator_bounded_dt(s, s->dt, lo, hi);
         s->dt = dt;

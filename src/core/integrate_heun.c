@@ -11,13 +11,22 @@
 #include <string.h>
 
 /* The start of the step and the first stage's rates. */
-typedef struct { double *x0, *u0, *l0, *v1, *w1, *k1, *k2, *vir1; size_t cap; } heun_scratch;
+typedef struct {
+    double *x0, *u0, *l0, *v1, *w1, *k1, *k2, *vir1;
+    size_t cap;
+} heun_scratch;
 
 static void heun_release(void *p)
 {
     heun_scratch *h = p;
-    free(h->x0); free(h->u0); free(h->l0); free(h->v1);
-    free(h->w1); free(h->k1); free(h->k2); free(h->vir1);
+    free(h->x0);
+    free(h->u0);
+    free(h->l0);
+    free(h->v1);
+    free(h->w1);
+    free(h->k1);
+    free(h->k2);
+    free(h->vir1);
     free(h);
 }
 
@@ -50,12 +59,25 @@ int cl_heun_reserve(cl_sim *s)
 
 static void watch_merge(cl_contact_watch *into, const cl_contact_watch *w)
 {
-    if (w->rate > into->rate) { into->rate = w->rate; into->rate_i = w->rate_i; }
-    if (w->pair_rate > into->pair_rate) {
-        into->pair_rate = w->pair_rate; into->pair_overlap = w->pair_overlap; into->pair_i = w->pair_i; into->pair_j = w->pair_j;
+    if (w->rate > into->rate) {
+        into->rate = w->rate;
+        into->rate_i = w->rate_i;
     }
-    if (w->overlap > into->overlap) { into->overlap = w->overlap; into->overlap_i = w->overlap_i; into->overlap_j = w->overlap_j; }
-    if (w->wall_overlap > into->wall_overlap) { into->wall_overlap = w->wall_overlap; into->wall_i = w->wall_i; }
+    if (w->pair_rate > into->pair_rate) {
+        into->pair_rate = w->pair_rate;
+        into->pair_overlap = w->pair_overlap;
+        into->pair_i = w->pair_i;
+        into->pair_j = w->pair_j;
+    }
+    if (w->overlap > into->overlap) {
+        into->overlap = w->overlap;
+        into->overlap_i = w->overlap_i;
+        into->overlap_j = w->overlap_j;
+    }
+    if (w->wall_overlap > into->wall_overlap) {
+        into->wall_overlap = w->wall_overlap;
+        into->wall_i = w->wall_i;
+    }
 }
 
 /* Stage 1 at (x0, u0, l0), whose forces are evaluated: keeps the start and
@@ -93,7 +115,8 @@ static double heun_correct(cl_sim *s, heun_scratch *h, double dt)
     double *k2 = h->k2;
     double err = 0.0;
     for (size_t i = 0; i < n; i++) {
-        double *x = c->x + 3 * i, *u = c->u + 3 * i, *v = c->v + 3 * i, *w = c->w + 3 * i, *k = k2 + 3 * i;
+        double *x = c->x + 3 * i, *u = c->u + 3 * i, *v = c->v + 3 * i, *w = c->w + 3 * i,
+               *k = k2 + 3 * i;
         cl_cross(w, u, k);
         double dv[3], dk[3];
         cl_sub(v, v1 + 3 * i, dv);

@@ -54,7 +54,10 @@ static double fx_scale(double maxabs, size_t terms)
 static double dot_n(const double *a, const double *b, size_t m)
 {
     double mx = 0.0;
-    for (size_t k = 0; k < m; k++) { double t = fabs(a[k] * b[k]); if (t > mx) mx = t; }
+    for (size_t k = 0; k < m; k++) {
+        double t = fabs(a[k] * b[k]);
+        if (t > mx) mx = t;
+    }
     double sc = fx_scale(mx, m);
     if (sc == 0.0) return mx == 0.0 ? 0.0 : NAN;
     int64_t acc = 0;
@@ -66,11 +69,15 @@ static double dot_n(const double *a, const double *b, size_t m)
  * (translation mt, rotation mr), P the confinement's projection. The
  * contacts' contributions are computed per entry (g), then summed per cell
  * in fixed point. */
-static void implicit_apply(const cl_jacobian *jac, size_t n, double dt, const double *mt, const double *mr, const double *nrm, const double *p,
-                           double *out, double *w, double *g, int64_t *acc)
+static void implicit_apply(const cl_jacobian *jac, size_t n, double dt, const double *mt,
+                           const double *mr, const double *nrm, const double *p, double *out,
+                           double *w, double *g, int64_t *acc)
 {
     for (size_t i = 0; i < n; i++)
-        for (int d = 0; d < 3; d++) { w[6 * i + d] = mt[i] * p[6 * i + d]; w[6 * i + 3 + d] = mr[i] * p[6 * i + 3 + d]; }
+        for (int d = 0; d < 3; d++) {
+            w[6 * i + d] = mt[i] * p[6 * i + d];
+            w[6 * i + 3 + d] = mr[i] * p[6 * i + 3 + d];
+        }
     double mx = 0.0;
     for (size_t e = 0; e < jac->n; e++) {
         const cl_jac_entry *J = &jac->e[e];
@@ -96,11 +103,17 @@ static void implicit_apply(const cl_jacobian *jac, size_t n, double dt, const do
         double f[3] = {g[e] * J->N[0], g[e] * J->N[1], g[e] * J->N[2]}, t[3];
         int64_t *ai = acc + 6 * (size_t)J->i;
         cl_cross(J->ri, f, t);
-        for (int d = 0; d < 3; d++) { ai[d] += (int64_t)llrint(f[d] * sc); ai[3 + d] += (int64_t)llrint(t[d] * sc); }
+        for (int d = 0; d < 3; d++) {
+            ai[d] += (int64_t)llrint(f[d] * sc);
+            ai[3 + d] += (int64_t)llrint(t[d] * sc);
+        }
         if (J->j != CL_JAC_WALL) {
             int64_t *aj = acc + 6 * (size_t)J->j;
             cl_cross(J->rj, f, t);
-            for (int d = 0; d < 3; d++) { aj[d] -= (int64_t)llrint(f[d] * sc); aj[3 + d] -= (int64_t)llrint(t[d] * sc); }
+            for (int d = 0; d < 3; d++) {
+                aj[d] -= (int64_t)llrint(f[d] * sc);
+                aj[3 + d] -= (int64_t)llrint(t[d] * sc);
+            }
         }
     }
     for (size_t i = 0; i < n; i++) {
@@ -124,15 +137,24 @@ typedef struct {
 static int reserve_vectors(implicit_scratch *k, size_t n, cg_vectors *v)
 {
     const size_t m = 6 * n;
-    size_t need = 6 * m + 5 * n + k->jac.n + m; /* ..., g per contact, acc (int64, same size as double) */
+    /* the vectors above, then g per contact and acc (int64, the size of a double) */
+    size_t need = 6 * m + 5 * n + k->jac.n + m;
     if (need > k->cg_cap) {
         double *p = realloc(k->cg, (need + need / 2) * sizeof *p);
         if (!p) return -1;
         k->cg = p;
         k->cg_cap = need + need / 2;
     }
-    v->b = k->cg; v->y = v->b + m; v->r = v->y + m; v->p = v->r + m; v->Ap = v->p + m; v->W = v->Ap + m;
-    v->mt = v->W + m; v->mr = v->mt + n; v->nrm = v->mr + n; v->g = v->nrm + 3 * n;
+    v->b = k->cg;
+    v->y = v->b + m;
+    v->r = v->y + m;
+    v->p = v->r + m;
+    v->Ap = v->p + m;
+    v->W = v->Ap + m;
+    v->mt = v->W + m;
+    v->mr = v->mt + n;
+    v->nrm = v->mr + n;
+    v->g = v->nrm + 3 * n;
     v->acc = (int64_t *)(v->g + k->jac.n);
     return 0;
 }
@@ -154,9 +176,14 @@ static void implicit_setup(const cl_sim *s, double dt, cg_vectors *v)
             cl_copy(c->x + 3 * i, nv);
             cl_scale(1.0 / cl_norm(nv), nv);
         } else {
-            nv[0] = 0.0; nv[1] = 0.0; nv[2] = 1.0;
+            nv[0] = 0.0;
+            nv[1] = 0.0;
+            nv[2] = 1.0;
         }
-        for (int d = 0; d < 3; d++) { b[6 * i + d] = dt * mt[i] * c->f[3 * i + d]; b[6 * i + 3 + d] = dt * mr[i] * c->t[3 * i + d]; }
+        for (int d = 0; d < 3; d++) {
+            b[6 * i + d] = dt * mt[i] * c->f[3 * i + d];
+            b[6 * i + 3 + d] = dt * mr[i] * c->t[3 * i + d];
+        }
     }
 }
 
@@ -170,14 +197,19 @@ static void implicit_solve(cl_sim *s, const cl_jacobian *jac, double dt, cg_vect
     implicit_apply(jac, n, dt, v->mt, v->mr, v->nrm, y, Ap, v->W, v->g, v->acc);
     for (size_t k = 0; k < m; k++) r[k] = b[k] - Ap[k];
     memcpy(p, r, m * sizeof *p);
-    double rr = dot_n(r, r, m), bb = dot_n(b, b, m), limit = CG_TOLERANCE * CG_TOLERANCE * (bb > 0 ? bb : 1.0);
+    double rr = dot_n(r, r, m), bb = dot_n(b, b, m),
+           limit = CG_TOLERANCE * CG_TOLERANCE * (bb > 0 ? bb : 1.0);
     int it = 0;
     while (rr > limit && it < CG_MAX_ITERATIONS) {
         implicit_apply(jac, n, dt, v->mt, v->mr, v->nrm, p, Ap, v->W, v->g, v->acc);
         double pAp = dot_n(p, Ap, m);
-        if (!(pAp > 0.0)) break; /* converged to rounding (or a broken state: the guards will say) */
+        if (!(pAp > 0.0))
+            break; /* converged to rounding (or a broken state: the guards will say) */
         double alpha = rr / pAp;
-        for (size_t k = 0; k < m; k++) { y[k] += alpha * p[k]; r[k] -= alpha * Ap[k]; }
+        for (size_t k = 0; k < m; k++) {
+            y[k] += alpha * p[k];
+            r[k] -= alpha * Ap[k];
+        }
         double rr1 = dot_n(r, r, m);
         for (size_t k = 0; k < m; k++) p[k] = r[k] + (rr1 / rr) * p[k];
         rr = rr1;
@@ -214,7 +246,8 @@ static int implicit_step(cl_sim *s, double dt, cl_error *err)
     cl_sim_evaluate_linearised(s, &k->jac);
     if (k->jac.failed) return cl_fail(err, CL_ENOMEM, "out of memory for the implicit step");
     cg_vectors v;
-    if (reserve_vectors(k, s->c.n, &v) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for the implicit step");
+    if (reserve_vectors(k, s->c.n, &v) != 0)
+        return cl_fail(err, CL_ENOMEM, "out of memory for the implicit step");
     implicit_setup(s, dt, &v);
     implicit_solve(s, &k->jac, dt, &v);
     implicit_move(s, dt, &v);

@@ -11,12 +11,16 @@
 #include <string.h>
 
 const cl_integrator_info cl_integrators[] = {
-#define CL_INTEGRATOR(ID, name, step, flags, keys, help) [CL_INTEGRATOR_##ID] = {name, step, flags, keys, help},
+#define CL_INTEGRATOR(ID, name, step, flags, keys, help)                                           \
+    [CL_INTEGRATOR_##ID] = {name, step, flags, keys, help},
 #include "integrators.def"
 #undef CL_INTEGRATOR
 };
 
-int cl_integrate(cl_sim *s, cl_error *err) { return cl_integrators[s->scene->integrator.method].step(s, err); }
+int cl_integrate(cl_sim *s, cl_error *err)
+{
+    return cl_integrators[s->scene->integrator.method].step(s, err);
+}
 
 /* Whether the space-separated list holds the word. */
 static int lists(const char *list, const char *word)

@@ -44,7 +44,10 @@ typedef struct {
 /* One row per line of integrators.def, indexed by integrator.method. */
 extern const cl_integrator_info cl_integrators[];
 
-static inline int cl_integrator_variable(int method) { return (cl_integrators[method].flags & CL_INTEGRATOR_VARIABLE_DT) != 0; }
+static inline int cl_integrator_variable(int method)
+{
+    return (cl_integrators[method].flags & CL_INTEGRATOR_VARIABLE_DT) != 0;
+}
 /* Whether the method reads the key integrator.<key> (method and dt: all). */
 int cl_integrator_reads(int method, const char *key);
 /* The names of the methods that read integrator.<key>, ", " between. */
@@ -73,7 +76,10 @@ void cl_integrator_velocities(cl_sim *s);
 void cl_integrator_euler_move(cl_sim *s, double dt);
 /* The variable steps' dt: within [lo, hi], and not past s->t_end. */
 double cl_integrator_bounded_dt(const cl_sim *s, double dt, double lo, double hi);
-static inline double cl_clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+static inline double cl_clamp(double v, double lo, double hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
 /* Heun (integrate_heun.c), for adaptive too: reserves the scratch
  * (-1: out of memory), takes one step of dt from the current state with its
  * forces evaluated and returns the embedded error estimate (um); restore

@@ -95,11 +95,13 @@ static int neighbour_upkeep(cl_sim *s, cl_error *err)
 {
     cl_cells *c = &s->c;
     size_t grown = (size_t)(s->nl.patches - s->sorted_patches);
+    size_t many = c->n / 8 > 1024 ? c->n / 8 : 1024;
     int sort_due = c->n >= CL_SORT_MIN_CELLS &&
-                   (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= (c->n / 8 > 1024 ? c->n / 8 : 1024));
+                   (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= many);
     if (!(sort_due || s->rebuild_due || cl_nlist_stale(&s->nl, c))) return 0;
     s->rebuild_due = 0;
-    if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    if (cl_nlist_build(&s->nl, c) != 0)
+        return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
     if (sort_due) {
         if (cl_cells_permute(c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, c) != 0)
             return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
@@ -112,6 +114,7 @@ static int neighbour_upkeep(cl_sim *s, cl_error *err)
 /* One step, in the order sim.h shows. */
 int cl_sim_step(cl_sim *s, cl_error *err)
 {
+    /* the contacts are watched every step at a variable dt, every 8th at a fixed one */
     s->watch_due = cl_integrator_variable(s->scene->integrator.method) || (s->step & 7) == 0;
     int rc = cl_integrate(s, err);
     if (rc) return rc;
@@ -122,11 +125,15 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     cl_stages_run(s, CL_STAGE_POST);
     s->step++;
     advance_time(s, dt);
-    if (s->failed_alloc) return cl_fail(err, CL_ENOMEM, "out of memory at step %llu", (unsigned long long)s->step);
-    if (s->topology_changed && ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
+    if (s->failed_alloc)
+        return cl_fail(err, CL_ENOMEM, "out of memory at step %llu", (unsigned long long)s->step);
+    if (s->topology_changed && ensure_virial(s) != 0)
+        return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
     if (s->overflow)
-        return cl_fail(err, CL_ENUMERIC, "numerical failure at step %llu: a contact force or torque exceeded 1e9 pN (the step is far too large "
-                                         "for the contact stiffness; lower dt)", (unsigned long long)s->step);
+        return cl_fail(err, CL_ENUMERIC,
+                       "numerical failure at step %llu: a contact force or torque exceeded 1e9 pN "
+                       "(the step is far too large for the contact stiffness; lower dt)",
+                       (unsigned long long)s->step);
     if ((rc = cl_guards_check_step(s, dt, err)) != 0) return rc;
     return s->use_nlist ? neighbour_upkeep(s, err) : 0;
 }

@@ -52,14 +52,14 @@ typedef struct cl_effect_ops {
 struct cl_sim {
     const cl_scene *scene;
     cl_cells c;
-    double t, dt;           /* dt: the step being taken (variable steps: the next one between steps) */
+    double t, dt;           /* dt: the step being taken (variable steps: the next one between) */
     uint64_t step, next_id, removed, divisions;
-    uint64_t draw;          /* key of the random draws of the current attempt (= step at a fixed dt) */
+    uint64_t draw;          /* key of the current attempt's random draws (= step at a fixed dt) */
     double dt_next;         /* the integrator's choice for the next step */
     double t_end;           /* variable steps: do not step past this time (0: no limit) */
     cl_contact_watch watch; /* this step's contacts, when watch_due */
-    int watch_due;          /* compute the watch this step (every step at a variable dt, every 8th at a fixed one) */
-    cl_contact_report report;            /* where contacts report rates and linearisations */
+    int watch_due;          /* compute the watch this step (set by the step loop) */
+    cl_contact_report report; /* where contacts report rates and linearisations */
     cl_guard_record guard;
     cl_integrator_scratch integrator_scratch; /* the integrator's own buffers */
     double d0, drag;
@@ -90,7 +90,8 @@ static inline double *cl_sim_contact_rates(cl_sim *s) { return s->report.rate; }
 /* Whether this evaluation records each contact's linearisation. */
 static inline int cl_sim_linearising(const cl_sim *s) { return s->report.jac != NULL; }
 /* Records a contact's linearisation (when cl_sim_linearising). */
-static inline void cl_sim_record_contact(cl_sim *s, uint32_t i, uint32_t j, double k, const double N[3], const double ri[3], const double rj[3])
+static inline void cl_sim_record_contact(cl_sim *s, uint32_t i, uint32_t j, double k,
+                                         const double N[3], const double ri[3], const double rj[3])
 {
     cl_jacobian_add(s->report.jac, i, j, k, N, ri, rj);
 }

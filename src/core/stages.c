@@ -18,8 +18,15 @@ static void zero_contact_rates(cl_sim *s)
     if (c->n > r->rate_cap || !r->rate) {
         size_t cap = c->cap > c->n ? c->cap : c->n;
         double *p = realloc(r->rate, (cap ? cap : 1) * sizeof *p);
-        if (p) { r->rate = p; r->rate_cap = cap; }
-        else { free(r->rate); r->rate = NULL; r->rate_cap = 0; s->failed_alloc = 1; }
+        if (p) {
+            r->rate = p;
+            r->rate_cap = cap;
+        } else {
+            free(r->rate);
+            r->rate = NULL;
+            r->rate_cap = 0;
+            s->failed_alloc = 1;
+        }
     }
     if (r->rate) memset(r->rate, 0, c->n * sizeof *r->rate);
 }
@@ -30,7 +37,10 @@ static void watch_fastest_cell(cl_sim *s)
     const cl_cells *c = &s->c;
     const double *rate = s->report.rate;
     for (size_t i = 0; i < c->n; i++)
-        if (rate[i] > s->watch.rate) { s->watch.rate = rate[i]; s->watch.rate_i = c->id[i]; }
+        if (rate[i] > s->watch.rate) {
+            s->watch.rate = rate[i];
+            s->watch.rate_i = c->id[i];
+        }
 }
 
 void cl_sim_evaluate_forces(cl_sim *s)
@@ -57,5 +67,6 @@ void cl_sim_evaluate_linearised(cl_sim *s, cl_jacobian *J)
 
 void cl_sim_refresh_neighbours(cl_sim *s)
 {
-    if (s->use_nlist && cl_nlist_stale(&s->nl, &s->c) && cl_nlist_build(&s->nl, &s->c) != 0) s->failed_alloc = 1;
+    if (s->use_nlist && cl_nlist_stale(&s->nl, &s->c) && cl_nlist_build(&s->nl, &s->c) != 0)
+        s->failed_alloc = 1;
 }

@@ -9,7 +9,14 @@
 typedef struct cl_sim cl_sim;
 struct cl_jacobian;
 typedef void (*cl_stage_fn)(void *ctx, cl_sim *sim);
-typedef enum { CL_STAGE_FORCE, CL_STAGE_CONSTRAIN, CL_STAGE_GROW, CL_STAGE_TOPOLOGY, CL_STAGE_POST, CL_NSTAGES } cl_stage;
+typedef enum {
+    CL_STAGE_FORCE,
+    CL_STAGE_CONSTRAIN,
+    CL_STAGE_GROW,
+    CL_STAGE_TOPOLOGY,
+    CL_STAGE_POST,
+    CL_NSTAGES
+} cl_stage;
 
 /* Runs every stage function the scene's effects registered for st. */
 void cl_stages_run(cl_sim *s, cl_stage st);
