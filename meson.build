@@ -24,8 +24,6 @@ db_schema_c = custom_target('db_schema', input : 'schemas/db.sql', output : 'db_
 
 inc = include_directories('src')
 
-# Each layer is its own static library; dependencies point one way:
-# cli -> runner -> io -> core; effects and analysis depend on core alone.
 # one source per integrator: src/core/integrate_<name>.c for each line
 # CL_INTEGRATOR(ID, "name", ...) of src/core/integrators.def
 fs = import('fs')
@@ -35,6 +33,9 @@ foreach line : fs.read('src/core/integrators.def').split('\n')
     integrate_sources += 'src/core/integrate_' + line.split('"')[1] + '.c'
   endif
 endforeach
+
+# Each layer is its own static library; dependencies point one way:
+# cli -> runner -> io -> core; effects and analysis depend on core alone.
 core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',

@@ -422,8 +422,8 @@ static int validate(decoder *d, cl_scene *sc, const cl_ynode *root)
         snprintf(path, sizeof path, "integrator.%s", ik->name);
         if (!seen(d, K = key_at(path)) || integrator_uses(sc->integrator.method, ik->name)) continue;
         cl_integrator_readers(ik->name, readers, sizeof readers);
-        return fail_key(d, K, root, "integrator.%s is not used by method %s (only %s %s it)", ik->name, INTEGRATOR_NAME(sc->integrator.method),
-                        readers, strchr(readers, ',') ? "read" : "reads");
+        return fail_key(d, K, root, "integrator.%s is not used by method %s (only %s %s it)", ik->name,
+                        INTEGRATOR_NAME(sc->integrator.method), readers, strchr(readers, ',') ? "read" : "reads");
     }
     if (cl_integrator_variable(sc->integrator.method)) {
         if (!(sc->integrator.dt_min < sc->integrator.dt_max))
