@@ -1,11 +1,8 @@
-/* integrator.c: the table of integrators (integrators.def), the dispatch of
- * a step to the scene's one, and what several of them share. Each scheme is
- * described in its own file, integrate_<name>.c. */
+/* integrator.c: the table of integrators (integrators.def) and the
+ * dispatch of a step to the scene's one. Each scheme is described in its
+ * own file, integrate_<name>.c; what several share is in integrator_kit.c. */
 #include "integrator.h"
 #include "sim.h"
-#include "threads.h"
-#include "vec3.h"
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -46,59 +43,4 @@ void cl_integrator_readers(const char *key, char *out, size_t size)
         int k = snprintf(out + len, size - len, "%s%s", len ? ", " : "", cl_integrators[m].name);
         if (k > 0) len += (size_t)k;
     }
-}
-
-void *cl_integrator_scratch_get(cl_sim *s, size_t size, void (*release)(void *p))
-{
-    cl_integrator_scratch *k = &s->integrator_scratch;
-    if (!k->p) {
-        k->p = calloc(1, size);
-        k->release = release;
-    }
-    return k->p;
-}
-
-void cl_integrator_scratch_free(cl_integrator_scratch *k)
-{
-    if (k->p && k->release) k->release(k->p);
-    k->p = NULL;
-    k->release = NULL;
-}
-
-void cl_integrator_velocities(cl_sim *s)
-{
-    cl_cells *c = &s->c;
-    const double inv_drag = 1.0 / s->drag;
-    const int nt = cl_threads_for(c->n);
-    CL_FOR_CELLS(i, c->n, {
-        double l = c->l[i];
-        double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
-        for (int d = 0; d < 3; d++) {
-            c->v[3 * i + d] = mob * c->f[3 * i + d];
-            c->w[3 * i + d] = rmob * c->t[3 * i + d];
-        }
-    });
-}
-
-void cl_integrator_euler_move(cl_sim *s, double dt)
-{
-    cl_cells *c = &s->c;
-    cl_integrator_velocities(s);
-    const int nt = cl_threads_for(c->n);
-    CL_FOR_CELLS(i, c->n, {
-        double *x = c->x + 3 * i, *u = c->u + 3 * i;
-        const double *v = c->v + 3 * i, *w = c->w + 3 * i;
-        for (int d = 0; d < 3; d++) x[d] += dt * v[d];
-        double du[3];
-        cl_cross(w, u, du);
-        cl_axpy(u, dt, du, u);
-        cl_scale(1.0 / cl_norm(u), u);
-    });
-}
-
-double cl_integrator_bounded_dt(const cl_sim *s, double dt, double lo, double hi)
-{
-    dt = cl_clamp(dt, lo, hi);
-    if (s->t_end > 0 && s->t + dt > s->t_end) dt = s->t_end - s->t;
-    return dt;
 }

@@ -57,7 +57,7 @@ void cl_integrator_readers(const char *key, char *out, size_t size);
 int cl_integrate(cl_sim *s, cl_error *err);
 
 /* An integrator's buffers, which it allocates as it needs them and frees
- * through release; cl_sim holds one (s->integrator_scratch). */
+ * through release; cl_sim holds one (s->integrator_scratch; integrator_kit.c). */
 typedef struct {
     void *p;
     void (*release)(void *p);
@@ -66,7 +66,7 @@ typedef struct {
 void *cl_integrator_scratch_get(cl_sim *s, size_t size, void (*release)(void *p));
 void cl_integrator_scratch_free(cl_integrator_scratch *k);
 
-/* ---- for the step functions (integrate_*.c) ---- */
+/* ---- for the step functions (integrate_*.c); integrator_kit.c ---- */
 #define CL_INTEGRATOR(ID, name, step, flags, keys, help) int step(cl_sim *s, cl_error *err);
 #include "integrators.def"
 #undef CL_INTEGRATOR

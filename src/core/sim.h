@@ -13,8 +13,9 @@
  *   -> guards on what the step's force evaluations saw     (guards.c)
  *   -> neighbour list upkeep, now and then a spatial sort
  *
- * Calls go one way: sim.c -> integrator.c -> integrate_*.c -> stages.c,
- * and sim.c -> stages.c, guards.c; none calls back into its caller.
+ * Calls go one way: sim.c -> integrator.c -> integrate_*.c ->
+ * integrator_kit.c, stages.c, and sim.c -> stages.c, guards.c; none calls
+ * back into its caller.
  * Every per-cell loop lives inside one stage function, so an effect a scene
  * does not list costs nothing, and the core has no branch on it. */
 #ifndef CL_SIM_H
