@@ -25,6 +25,16 @@ db_schema_c = custom_target('db_schema', input : 'schemas/db.sql', output : 'db_
 
 inc = include_directories('src')
 
+# one source per integrator: src/core/integrate_<name>.c for each line
+# CL_INTEGRATOR(ID, "name", ...) of src/core/integrators.def
+fs = import('fs')
+integrate_sources = []
+foreach line : fs.read('src/core/integrators.def').split('\n')
+  if line.startswith('CL_INTEGRATOR(')
+    integrate_sources += 'src/core/integrate_' + line.split('"')[1] + '.c'
+  endif
+endforeach
+
 # Each layer is its own static library; dependencies point one way:
 # cli -> runner -> io -> core; effects and analysis depend on core alone.
 # io reads the effects' parts of the scene file (their keys and checks,
@@ -32,8 +42,9 @@ inc = include_directories('src')
 core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
-  'src/core/scene.c', 'src/core/sim.c', 'src/core/integrator.c', 'src/core/initial.c',
-  'src/core/threads.c',
+  'src/core/scene.c', 'src/core/sim.c', 'src/core/initial.c', 'src/core/threads.c',
+  'src/core/stages.c', 'src/core/guards.c', 'src/core/integrator.c', 'src/core/integrator_kit.c',
+  integrate_sources,
   dependencies : [m_dep, omp_dep])
 core_dep = declare_dependency(link_with : core_lib, dependencies : [m_dep, omp_dep], include_directories : inc)
 
