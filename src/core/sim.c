@@ -312,16 +312,16 @@ void cl_sim_digest(const cl_sim *s, unsigned char out[32])
     if (order) {
         for (size_t i = 0; i < c->n; i++) { order[i].id = c->id[i]; order[i].i = i; }
         qsort(order, c->n, sizeof *order, by_id);
+        /* each cell: its fields marked CL_CELL_DIGEST, in cell_fields.def's order */
+#define PUT_VALUE(v) _Generic((v), uint64_t: put_u64, double: put_f64)(&h, (v))
+#define CL_CELL_FIELD(name, ctype, comp, flags, ckpt, elem, unit, doc) \
+            if ((flags) & CL_CELL_DIGEST) for (size_t d = 0; d < (comp); d++) PUT_VALUE(c->name[(comp) * i + d]);
         for (size_t k = 0; k < c->n; k++) {
             size_t i = order[k].i;
-            put_u64(&h, c->id[i]);
-            put_u64(&h, c->parent[i]);
-            for (int d = 0; d < 3; d++) put_f64(&h, c->x[3 * i + d]);
-            for (int d = 0; d < 3; d++) put_f64(&h, c->u[3 * i + d]);
-            put_f64(&h, c->l[i]);
-            put_f64(&h, c->g[i]);
-            put_f64(&h, c->birth[i]);
+#include "cell_fields.def"
         }
+#undef CL_CELL_FIELD
+#undef PUT_VALUE
         free(order);
     }
     cl_sha256_final(&h, out);

@@ -1,12 +1,14 @@
 #include "result_h5.h"
 #include "fault.h"
 #include "fsutil.h"
+#include "strbuf.h"
 #include "../core/sha256.h"
 #include <errno.h>
 #include <fcntl.h>
 #include "h5util.h"
 #include <hdf5.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,16 +18,32 @@
 #define CL_VERSION "unknown"
 #endif
 
-enum { E_POSITION, E_AXIS, E_LENGTH, E_GROWTH, E_ID, E_PARENT, E_BIRTH, E_VELOCITY, E_VIRIAL, NELEM };
-static const struct { const char *name; int dim; int is_int; const char *unit; } ELEM[NELEM] = {
-    [E_POSITION] = {"position", 3, 0, "um"}, [E_AXIS] = {"axis", 3, 0, ""}, [E_LENGTH] = {"length", 1, 0, "um"},
-    [E_GROWTH] = {"growth_rate", 1, 0, "um/h"}, [E_ID] = {"id", 1, 1, ""}, [E_PARENT] = {"parent", 1, 1, ""},
-    [E_BIRTH] = {"birth_time", 1, 0, "h"}, [E_VELOCITY] = {"velocity", 3, 0, "um/h"}, [E_VIRIAL] = {"virial", 9, 0, "Pa*um^3"},
-};
+/* A time-dependent element of /particles/cells: a per-cell field marked
+ * CL_CELL_RESULT (cell_fields.def), or the virial. Integers are stored as
+ * signed 64-bit with fill -1, reals with fill NaN. */
+typedef struct {
+    const char *name, *unit;
+    int dim, is_int;
+    int field;        /* index into cl_cell_fields; -1: the virial (cl_sim.virial) */
+} element;
+#define MAX_ELEM (CL_NCELL_FIELDS + 1)
+
+/* The elements of a result, in the order of cell_fields.def, the virial last. */
+static int elements(element out[MAX_ELEM], int with_virial)
+{
+    int n = 0;
+    for (int k = 0; k < CL_NCELL_FIELDS; k++) {
+        const cl_cell_field *f = &cl_cell_fields[k];
+        if (f->flags & CL_CELL_RESULT) out[n++] = (element){f->elem, f->unit, f->comp, f->is_u64, k};
+    }
+    if (with_virial) out[n++] = (element){"virial", "Pa*um^3", 9, 0, -1};
+    return n;
+}
 
 struct cl_result {
     hid_t file;
-    hid_t value[NELEM];
+    element elem[MAX_ELEM];   /* elem[0]'s group holds step and time; the others link to them */
+    hid_t value[MAX_ELEM];
     hid_t step, time;
     int nelem;
     hsize_t frames, nmax;
@@ -119,14 +137,11 @@ static cl_result *result_new(const char *path)
     return r;
 }
 
-int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err)
+/* /h5md: the format's version, author and creator. */
+static int write_h5md(hid_t file)
 {
-    cl_result *r = result_new(path);
-    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
-    r->file = H5Fcreate(r->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (r->file < 0) { int rc = cl_h5_fail(err, r->tmp, "create the result file"); free(r->path); free(r->tmp); free(r); return rc; }
     int bad = 0;
-    hid_t h5md = group(r->file, "h5md");
+    hid_t h5md = group(file, "h5md");
     int version[2] = {1, 1};
     bad |= attr_num(h5md, "version", H5T_NATIVE_INT, version, 2);
     hid_t g = group(h5md, "author");
@@ -137,64 +152,113 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
     bad |= attr_str(g, "version", CL_VERSION);
     H5Gclose(g);
     H5Gclose(h5md);
+    return bad;
+}
 
-    hid_t parts = group(r->file, "particles");
-    hid_t cells = group(parts, "cells");
+/* /particles/cells/box: three dimensions, periodic along y in a channel. */
+static int write_box(hid_t cells, const cl_scene *sc)
+{
+    int bad = 0;
     hid_t box = group(cells, "box");
     int three = 3;
     bad |= attr_num(box, "dimension", H5T_NATIVE_INT, &three, 1);
-    {
-        const cl_scene *sc = sim->scene;
-        const char *bnd[3] = {"none", sc->channel.on ? "periodic" : "none", "none"};
-        hid_t t = H5Tcopy(H5T_C_S1);
-        H5Tset_size(t, 9);
-        char buf[3][9] = {{0}};
-        for (int i = 0; i < 3; i++) snprintf(buf[i], 9, "%s", bnd[i]);
-        hsize_t n3 = 3;
-        hid_t sp = H5Screate_simple(1, &n3, NULL);
-        hid_t a = H5Acreate2(box, "boundary", t, sp, H5P_DEFAULT, H5P_DEFAULT);
-        bad |= a < 0 || H5Awrite(a, t, buf) < 0;
-        if (a >= 0) H5Aclose(a);
-        H5Sclose(sp);
-        H5Tclose(t);
-        if (sc->channel.on) {
-            double edges[3] = {2.0 * sc->channel.outlet, sc->channel.period, 0.0};
-            hid_t e = checked_create(box, "edges", H5T_NATIVE_DOUBLE, 1, &n3);
-            bad |= e < 0 || H5Dwrite(e, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges) < 0;
-            if (e >= 0) H5Dclose(e);
-        }
+    const char *bnd[3] = {"none", sc->channel.on ? "periodic" : "none", "none"};
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, 9);
+    char buf[3][9] = {{0}};
+    for (int i = 0; i < 3; i++) snprintf(buf[i], 9, "%s", bnd[i]);
+    hsize_t n3 = 3;
+    hid_t sp = H5Screate_simple(1, &n3, NULL);
+    hid_t a = H5Acreate2(box, "boundary", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= a < 0 || H5Awrite(a, t, buf) < 0;
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    if (sc->channel.on) {
+        double edges[3] = {2.0 * sc->channel.outlet, sc->channel.period, 0.0};
+        hid_t e = checked_create(box, "edges", H5T_NATIVE_DOUBLE, 1, &n3);
+        bad |= e < 0 || H5Dwrite(e, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges) < 0;
+        if (e >= 0) H5Dclose(e);
     }
     H5Gclose(box);
-    r->nelem = sim->want_virial ? NELEM : E_VIRIAL;
+    return bad;
+}
+
+/* The path of dataset `what` of element e ("/particles/cells/<name>/<what>"), malloc'd. */
+static char *element_path(const cl_result *r, int e, const char *what)
+{
+    cl_strbuf b = {0};
+    cl_strbuf_addf(&b, "/particles/cells/%s/%s", r->elem[e].name, what);
+    return cl_strbuf_take(&b);
+}
+
+/* The clock (step and time) in element 0's group, hard links to it in the others. */
+static int element_clock(cl_result *r, int e, hid_t eg)
+{
+    if (e == 0) {
+        hsize_t ch = 256;
+        r->step = extensible(eg, "step", H5T_NATIVE_LLONG, 1, &ch, NULL);
+        r->time = extensible(eg, "time", H5T_NATIVE_DOUBLE, 1, &ch, NULL);
+        return r->step < 0 || r->time < 0 || attr_str(r->time, "unit", "h");
+    }
+    char *step = element_path(r, 0, "step"), *time = element_path(r, 0, "time");
+    int bad = !step || !time;
+    if (!bad) bad |= H5Lcreate_hard(r->file, step, eg, "step", H5P_DEFAULT, H5P_DEFAULT) < 0;
+    if (!bad) bad |= H5Lcreate_hard(r->file, time, eg, "time", H5P_DEFAULT, H5P_DEFAULT) < 0;
+    free(step);
+    free(time);
+    return bad;
+}
+
+/* /particles/cells/<element>/{step, time, value}, empty, for every element. */
+static int create_elements(cl_result *r, hid_t cells, int with_virial)
+{
+    int bad = 0;
     double nan = NAN;
     long long minus1 = -1;
+    r->nelem = elements(r->elem, with_virial);
     for (int e = 0; e < r->nelem; e++) {
-        hid_t eg = group(cells, ELEM[e].name);
-        if (e == 0) {
-            hsize_t ch = 256;
-            r->step = extensible(eg, "step", H5T_NATIVE_LLONG, 1, &ch, NULL);
-            r->time = extensible(eg, "time", H5T_NATIVE_DOUBLE, 1, &ch, NULL);
-            bad |= attr_str(r->time, "unit", "h");
-        } else {
-            bad |= H5Lcreate_hard(r->file, "/particles/cells/position/step", eg, "step", H5P_DEFAULT, H5P_DEFAULT) < 0;
-            bad |= H5Lcreate_hard(r->file, "/particles/cells/position/time", eg, "time", H5P_DEFAULT, H5P_DEFAULT) < 0;
-        }
-        hsize_t chunk[3] = {1, 1024, (hsize_t)ELEM[e].dim};
-        int rank = ELEM[e].dim > 1 ? 3 : 2;
-        r->value[e] = extensible(eg, "value", ELEM[e].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, rank, chunk,
-                                 ELEM[e].is_int ? (const void *)&minus1 : (const void *)&nan);
+        const element *el = &r->elem[e];
+        hid_t eg = group(cells, el->name);
+        bad |= eg < 0 || element_clock(r, e, eg);
+        hsize_t chunk[3] = {1, 1024, (hsize_t)el->dim};
+        int rank = el->dim > 1 ? 3 : 2;
+        r->value[e] = extensible(eg, "value", el->is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, rank, chunk,
+                                 el->is_int ? (const void *)&minus1 : (const void *)&nan);
         if (r->value[e] < 0) bad = 1;
-        else if (ELEM[e].unit[0]) bad |= attr_str(r->value[e], "unit", ELEM[e].unit);
-        H5Gclose(eg);
+        else if (el->unit[0]) bad |= attr_str(r->value[e], "unit", el->unit);
+        if (eg >= 0) H5Gclose(eg);
     }
-    H5Gclose(cells);
-    H5Gclose(parts);
-    hid_t col = group(r->file, "colony");
+    return bad;
+}
+
+/* /colony: the scene, the code's version, the seed. */
+static int write_colony(hid_t file, const cl_sim *sim, const char *scene_json)
+{
+    int bad = 0;
+    hid_t col = group(file, "colony");
     bad |= attr_str(col, "scene", scene_json ? scene_json : "{}");
     bad |= attr_str(col, "code_version", CL_VERSION);
     unsigned long long seed = sim->scene->seed;
     bad |= attr_num(col, "seed", H5T_NATIVE_ULLONG, &seed, 1);
     H5Gclose(col);
+    return bad;
+}
+
+int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err)
+{
+    cl_result *r = result_new(path);
+    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
+    r->file = H5Fcreate(r->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (r->file < 0) { int rc = cl_h5_fail(err, r->tmp, "create the result file"); free(r->path); free(r->tmp); free(r); return rc; }
+    int bad = write_h5md(r->file);
+    hid_t parts = group(r->file, "particles");
+    hid_t cells = group(parts, "cells");
+    bad |= write_box(cells, sim->scene);
+    bad |= create_elements(r, cells, sim->want_virial);
+    H5Gclose(cells);
+    H5Gclose(parts);
+    bad |= write_colony(r->file, sim, scene_json);
     *out = r;
     if (bad || r->step < 0 || r->time < 0) {
         int rc = cl_h5_fail(err, r->tmp, "lay out the result file");
@@ -234,20 +298,34 @@ static int append1(hid_t d, hid_t type, hsize_t at, const void *v)
     return rc < 0 ? -1 : 0;
 }
 
+/* Element e's rows now: the cells' own array, or for integers their values
+ * as signed 64-bit in ibuf. */
+static const void *element_rows(const cl_result *r, int e, const cl_sim *sim, long long *ibuf)
+{
+    const element *el = &r->elem[e];
+    if (el->field < 0) return sim->virial;
+    const void *a = cl_cells_array(&sim->c, el->field);
+    if (!el->is_int) return a;
+    const uint64_t *u = a;
+    for (size_t i = 0; i < sim->c.n * (size_t)el->dim; i++) ibuf[i] = (long long)u[i];
+    return ibuf;
+}
+
 int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
 {
-    const cl_cells *c = &sim->c;
-    hsize_t n = c->n, f = r->frames;
+    hsize_t n = sim->c.n, f = r->frames;
     if (n > r->nmax) r->nmax = n;
-    long long *ids = malloc((n ? n : 1) * sizeof *ids), *par = malloc((n ? n : 1) * sizeof *par);
-    if (!ids || !par) { free(ids); free(par); return cl_fail(err, CL_ENOMEM, "out of memory"); }
-    for (size_t i = 0; i < n; i++) { ids[i] = (long long)c->id[i]; par[i] = (long long)c->parent[i]; }
-    const void *src[NELEM] = {c->x, c->u, c->l, c->g, ids, par, c->birth, c->v, sim->virial};
+    int idim = 1;
+    for (int e = 0; e < r->nelem; e++) if (r->elem[e].is_int && r->elem[e].dim > idim) idim = r->elem[e].dim;
+    long long *ibuf = malloc((n ? n : 1) * (size_t)idim * sizeof *ibuf);
+    if (!ibuf) return cl_fail(err, CL_ENOMEM, "out of memory");
     int bad = cl_fault_io("h5 frame write");
-    for (int e = 0; e < r->nelem && !bad; e++)
-        bad |= write_rows(r->value[e], ELEM[e].is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, f, r->nmax, n, ELEM[e].dim, src[e]);
-    free(ids);
-    free(par);
+    for (int e = 0; e < r->nelem && !bad; e++) {
+        const element *el = &r->elem[e];
+        bad |= write_rows(r->value[e], el->is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, f, r->nmax, n, el->dim,
+                          element_rows(r, e, sim, ibuf));
+    }
+    free(ibuf);
     long long step = (long long)sim->step;
     double t = sim->t;
     if (!bad) bad |= append1(r->step, H5T_NATIVE_LLONG, f, &step) | append1(r->time, H5T_NATIVE_DOUBLE, f, &t);
@@ -331,8 +409,8 @@ static int write_series(cl_result *r)
 /* Opens group_path, creating it and its parents as needed. */
 static hid_t group_path_open(hid_t file, const char *path)
 {
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", path);
+    char *buf = strdup(path);
+    if (!buf) return -1;
     hid_t cur = H5Gopen2(file, "/", H5P_DEFAULT);
     char *save = NULL;
     for (char *tok = strtok_r(buf, "/", &save); tok && cur >= 0; tok = strtok_r(NULL, "/", &save)) {
@@ -340,6 +418,7 @@ static hid_t group_path_open(hid_t file, const char *path)
         H5Gclose(cur);
         cur = next;
     }
+    free(buf);
     return cur;
 }
 
@@ -349,8 +428,7 @@ int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_
     hid_t g = group_path_open(r->file, group_path);
     if (g < 0) return cl_h5_fail(err, r->tmp, "create a table group");
     int bad = 0;
-    char cols[1024] = "";
-    size_t off = 0;
+    cl_strbuf cols = {0};
     for (int c = 0; c < t->ncols; c++) {
         const cl_column *col = &t->col[c];
         hid_t type = col->idata ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE;
@@ -360,9 +438,11 @@ int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_
             bad |= d < 0 || attr_str(d, "unit", col->unit);
             if (d >= 0) H5Dclose(d);
         }
-        off += (size_t)snprintf(cols + off, off < sizeof cols ? sizeof cols - off : 0, "%s%s", c ? "," : "", col->name);
+        cl_strbuf_addf(&cols, "%s%s", c ? "," : "", col->name);
     }
-    bad |= attr_str(g, "columns", cols);
+    char *names = cl_strbuf_take(&cols);
+    bad |= !names || attr_str(g, "columns", names);
+    free(names);
     for (int a = 0; a < t->nattrs; a++) bad |= attr_num(g, t->attr[a].name, H5T_NATIVE_DOUBLE, &t->attr[a].value, 1);
     H5Gclose(g);
     return bad ? cl_h5_fail(err, r->tmp, "write a table") : 0;
@@ -440,24 +520,27 @@ static void close_handles(cl_result *r)
     if (r->time > 0) H5Dclose(r->time);
     if (r->file > 0) H5Fclose(r->file);
     r->file = r->step = r->time = -1;
-    for (int e = 0; e < NELEM; e++) r->value[e] = -1;
+    for (int e = 0; e < MAX_ELEM; e++) r->value[e] = -1;
 }
 
 static int open_handles(cl_result *r)
 {
     r->file = H5Fopen(r->tmp, H5F_ACC_RDWR, H5P_DEFAULT);
     if (r->file < 0) return -1;
-    r->step = H5Dopen2(r->file, "/particles/cells/position/step", H5P_DEFAULT);
-    r->time = H5Dopen2(r->file, "/particles/cells/position/time", H5P_DEFAULT);
-    r->nelem = H5Lexists(r->file, "/particles/cells/virial", H5P_DEFAULT) > 0 ? NELEM : E_VIRIAL;
+    r->nelem = elements(r->elem, H5Lexists(r->file, "/particles/cells/virial", H5P_DEFAULT) > 0);
+    char *step = element_path(r, 0, "step"), *time = element_path(r, 0, "time");
+    r->step = step ? H5Dopen2(r->file, step, H5P_DEFAULT) : -1;
+    r->time = time ? H5Dopen2(r->file, time, H5P_DEFAULT) : -1;
+    free(step);
+    free(time);
     for (int e = 0; e < r->nelem; e++) {
-        char path[128];
-        snprintf(path, sizeof path, "/particles/cells/%s/value", ELEM[e].name);
-        r->value[e] = H5Dopen2(r->file, path, H5P_DEFAULT);
+        char *value = element_path(r, e, "value");
+        r->value[e] = value ? H5Dopen2(r->file, value, H5P_DEFAULT) : -1;
+        free(value);
         if (r->value[e] < 0) return -1;
     }
     if (r->step < 0 || r->time < 0) return -1;
-    hid_t sp = H5Dget_space(r->value[E_POSITION]);
+    hid_t sp = H5Dget_space(r->value[0]);
     hsize_t dims[3] = {0, 0, 0};
     H5Sget_simple_extent_dims(sp, dims, NULL);
     H5Sclose(sp);
@@ -492,68 +575,145 @@ static int put_array(hid_t g, const char *name, hid_t type, size_t n, int width,
     return rc;
 }
 
+/* Reads dataset name, which must hold count values, into buf. */
+static int get_into(hid_t g, const char *name, hid_t type, size_t count, void *buf)
+{
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    if (d < 0) return 1;
+    hid_t sp = H5Dget_space(d);
+    hssize_t np = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+    if (sp >= 0) H5Sclose(sp);
+    int bad = np < 0 || (size_t)np != count || (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0);
+    H5Dclose(d);
+    return bad;
+}
+
 static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, size_t count, int *bad)
 {
     void *buf = malloc(count ? count * elem_size : 1);
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    if (!buf || d < 0 || (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)) *bad = 1;
-    if (d >= 0) H5Dclose(d);
+    if (!buf || get_into(g, name, type, count, buf)) *bad = 1;
     return buf;
+}
+
+/* The checkpoint's scalars: attributes of /checkpoint, each a member of
+ * cl_ckpt_state stored as a double or (integers) an unsigned 64-bit value.
+ * One list for writing and reading. */
+#define STATE_ATTR(name, member)                                                            \
+    {name, offsetof(cl_ckpt_state, member), sizeof(((cl_ckpt_state *)0)->member),          \
+     _Generic(((cl_ckpt_state *)0)->member, double: 1, default: 0)}
+static const struct { const char *name; size_t off, size; int is_double; } STATE_ATTRS[] = {
+    STATE_ATTR("step", step), STATE_ATTR("next_id", next_id), STATE_ATTR("removed", removed),
+    STATE_ATTR("divisions", divisions), STATE_ATTR("cell_steps", cell_steps), STATE_ATTR("n", cells.n),
+    STATE_ATTR("nframes", nframes), STATE_ATTR("next_cov", next_cov),
+    STATE_ATTR("t", t), STATE_ATTR("wall_s", wall_s), STATE_ATTR("next_every", next_every),
+    STATE_ATTR("next_frame", next_frame), STATE_ATTR("next_series", next_series),
+    STATE_ATTR("dt", dt), STATE_ATTR("draw", draw),
+    STATE_ATTR("guard_stability", guard.stability), STATE_ATTR("guard_stability_step", guard.stability_step),
+    STATE_ATTR("guard_overlap", guard.overlap), STATE_ATTR("guard_overlap_step", guard.overlap_step),
+    STATE_ATTR("guard_radius_error", guard.radius_error), STATE_ATTR("guard_axis_error", guard.axis_error),
+    STATE_ATTR("guard_dt_lo", guard.dt_lo), STATE_ATTR("guard_dt_hi", guard.dt_hi),
+    STATE_ATTR("guard_rejected", guard.rejected), STATE_ATTR("guard_floored", guard.floored),
+    STATE_ATTR("guard_stability_bound", guard.stability_bound), STATE_ATTR("guard_iterations", guard.iterations),
+};
+#undef STATE_ATTR
+#define NSTATE_ATTRS (sizeof STATE_ATTRS / sizeof STATE_ATTRS[0])
+
+/* The analysed frames' scalars: datasets of nframes values; the optional
+ * ones are missing from checkpoints written before they were kept. */
+static const struct { const char *name; size_t off; int optional; } FRAME_ARRAYS[] = {
+    {"f_time", offsetof(cl_ckpt_state, f_time), 0}, {"f_coverage", offsetof(cl_ckpt_state, f_coverage), 0},
+    {"f_rho_bulk", offsetof(cl_ckpt_state, f_rho_bulk), 0}, {"f_n", offsetof(cl_ckpt_state, f_n), 0},
+    {"f_target", offsetof(cl_ckpt_state, f_target), 1},
+    {"f_rho_rate_flux", offsetof(cl_ckpt_state, f_rho_rate_flux), 1},
+};
+#define NFRAME_ARRAYS (sizeof FRAME_ARRAYS / sizeof FRAME_ARRAYS[0])
+
+/* The time series so far (besides ts_step, integers): datasets of series_len values. */
+static const struct { const char *name; size_t off; } SERIES_ARRAYS[] = {
+    {"ts_t", offsetof(cl_result, ts_t)}, {"ts_n", offsetof(cl_result, ts_n)},
+    {"ts_cov", offsetof(cl_result, ts_cov)}, {"ts_area", offsetof(cl_result, ts_area)},
+    {"ts_removed", offsetof(cl_result, ts_removed)},
+};
+#define NSERIES_ARRAYS (sizeof SERIES_ARRAYS / sizeof SERIES_ARRAYS[0])
+
+static double **frame_array(cl_ckpt_state *st, size_t k) { return (double **)((char *)st + FRAME_ARRAYS[k].off); }
+static double **series_array(cl_result *r, size_t k) { return (double **)((char *)r + SERIES_ARRAYS[k].off); }
+
+static unsigned long long load_uint(const void *p, size_t size)
+{
+    if (size == sizeof(int)) { int v; memcpy(&v, p, sizeof v); return (unsigned long long)v; }
+    uint64_t v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static void store_uint(void *p, size_t size, unsigned long long u)
+{
+    if (size == sizeof(int)) { int v = (int)u; memcpy(p, &v, sizeof v); return; }
+    uint64_t v = u;
+    memcpy(p, &v, sizeof v);
+}
+
+static int put_state_attrs(hid_t g, const cl_ckpt_state *st)
+{
+    int bad = 0;
+    for (size_t k = 0; k < NSTATE_ATTRS; k++) {
+        const void *p = (const char *)st + STATE_ATTRS[k].off;
+        unsigned long long u = STATE_ATTRS[k].is_double ? 0 : load_uint(p, STATE_ATTRS[k].size);
+        bad |= STATE_ATTRS[k].is_double ? attr_num(g, STATE_ATTRS[k].name, H5T_NATIVE_DOUBLE, p, 1)
+                                        : attr_num(g, STATE_ATTRS[k].name, H5T_NATIVE_ULLONG, &u, 1);
+    }
+    return bad;
+}
+
+static hid_t cell_type(const cl_cell_field *f) { return f->is_u64 ? H5T_NATIVE_ULLONG : H5T_NATIVE_DOUBLE; }
+
+/* Every field marked CL_CELL_CKPT, as dataset (n) or (n, comp). */
+static int put_cells(hid_t g, const cl_cells *c)
+{
+    int bad = 0;
+    for (int k = 0; k < CL_NCELL_FIELDS; k++) {
+        const cl_cell_field *f = &cl_cell_fields[k];
+        if (f->flags & CL_CELL_CKPT) bad |= put_array(g, f->ckpt, cell_type(f), c->n, f->comp, cl_cells_array(c, k));
+    }
+    return bad;
 }
 
 static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
 {
     hid_t g = group(file, "checkpoint");
     if (g < 0) return -1;
-    int bad = 0;
-    unsigned long long u;
-#define PUTU(name, v) (u = (unsigned long long)(v), bad |= attr_num(g, name, H5T_NATIVE_ULLONG, &u, 1))
-#define PUTD(name, v) do { double d_ = (v); bad |= attr_num(g, name, H5T_NATIVE_DOUBLE, &d_, 1); } while (0)
-    PUTU("step", st->step); PUTU("next_id", st->next_id); PUTU("removed", st->removed); PUTU("divisions", st->divisions);
-    PUTU("cell_steps", st->cell_steps); PUTU("n", st->n); PUTU("nframes", st->nframes); PUTU("next_cov", (unsigned long long)st->next_cov);
-    PUTD("t", st->t); PUTD("wall_s", st->wall_s); PUTD("next_every", st->next_every); PUTD("next_frame", st->next_frame); PUTD("next_series", st->next_series);
-    PUTD("dt", st->dt); PUTU("draw", st->draw);
-    const cl_guard_record *gr = &st->guard;
-    PUTD("guard_stability", gr->stability); PUTU("guard_stability_step", gr->stability_step);
-    PUTD("guard_overlap", gr->overlap); PUTU("guard_overlap_step", gr->overlap_step);
-    PUTD("guard_radius_error", gr->radius_error); PUTD("guard_axis_error", gr->axis_error);
-    PUTD("guard_dt_lo", gr->dt_lo); PUTD("guard_dt_hi", gr->dt_hi); PUTU("guard_rejected", gr->rejected);
-    PUTU("guard_floored", gr->floored); PUTD("guard_stability_bound", gr->stability_bound); PUTU("guard_iterations", gr->iterations);
-#undef PUTU
-#undef PUTD
+    int bad = put_state_attrs(g, st);
     bad |= attr_str(g, "key", st->key);
     bad |= attr_str(g, "code_version", CL_VERSION);
-    bad |= put_array(g, "id", H5T_NATIVE_ULLONG, st->n, 1, st->id);
-    bad |= put_array(g, "parent", H5T_NATIVE_ULLONG, st->n, 1, st->parent);
-    const double *v3[] = {st->x, st->u, st->v, st->w, st->va, st->wa};
-    const char *n3[] = {"x", "u", "v", "w", "va", "wa"};
-    for (int k = 0; k < 6; k++) bad |= put_array(g, n3[k], H5T_NATIVE_DOUBLE, st->n, 3, v3[k]);
-    bad |= put_array(g, "l", H5T_NATIVE_DOUBLE, st->n, 1, st->l);
-    bad |= put_array(g, "g", H5T_NATIVE_DOUBLE, st->n, 1, st->g);
-    bad |= put_array(g, "birth", H5T_NATIVE_DOUBLE, st->n, 1, st->birth);
-    bad |= put_array(g, "f_time", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_time);
-    bad |= put_array(g, "f_coverage", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_coverage);
-    bad |= put_array(g, "f_rho_bulk", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_rho_bulk);
-    bad |= put_array(g, "f_n", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_n);
-    if (st->f_target) bad |= put_array(g, "f_target", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_target);
-    if (st->f_rho_rate_flux) bad |= put_array(g, "f_rho_rate_flux", H5T_NATIVE_DOUBLE, st->nframes, 1, st->f_rho_rate_flux);
+    bad |= put_cells(g, &st->cells);
+    for (size_t k = 0; k < NFRAME_ARRAYS; k++) {
+        const double *a = *frame_array((cl_ckpt_state *)st, k);
+        if (a || !FRAME_ARRAYS[k].optional) bad |= put_array(g, FRAME_ARRAYS[k].name, H5T_NATIVE_DOUBLE, st->nframes, 1, a);
+    }
     unsigned long long tl = r->ts_len;
     bad |= attr_num(g, "series_len", H5T_NATIVE_ULLONG, &tl, 1);
     bad |= put_array(g, "ts_step", H5T_NATIVE_LLONG, r->ts_len, 1, r->ts_step);
-    const double *ts[] = {r->ts_t, r->ts_n, r->ts_cov, r->ts_area, r->ts_removed};
-    const char *tn[] = {"ts_t", "ts_n", "ts_cov", "ts_area", "ts_removed"};
-    for (int k = 0; k < 5; k++) bad |= put_array(g, tn[k], H5T_NATIVE_DOUBLE, r->ts_len, 1, ts[k]);
+    for (size_t k = 0; k < NSERIES_ARRAYS; k++)
+        bad |= put_array(g, SERIES_ARRAYS[k].name, H5T_NATIVE_DOUBLE, r->ts_len, 1, *series_array((cl_result *)r, k));
     H5Gclose(g);
     return bad ? -1 : 0;
+}
+
+static char *with_suffix(const char *path, const char *suffix)
+{
+    cl_strbuf b = {0};
+    cl_strbuf_add(&b, path);
+    cl_strbuf_add(&b, suffix);
+    return cl_strbuf_take(&b);
 }
 
 int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault, char sha256[65], cl_error *err)
 {
     if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) return cl_h5_fail(err, r->tmp, "flush the working result file");
+    char *tmp = with_suffix(ckpt_path, ".tmp"), *prev = with_suffix(ckpt_path, ".prev");
+    if (!tmp || !prev) { free(tmp); free(prev); return cl_fail(err, CL_ENOMEM, "out of memory"); }
     close_handles(r);
-    char tmp[1200], prev[1200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", ckpt_path);
-    snprintf(prev, sizeof prev, "%s.prev", ckpt_path);
     int rc = cl_copy_file(r->tmp, tmp, fault, err);
     if (!rc) {
         hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
@@ -567,6 +727,8 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
         if (!rc) rc = cl_publish_file(tmp, ckpt_path, err);
         if (!rc) rc = cl_file_sha256(ckpt_path, sha256, err);
     }
+    free(tmp);
+    free(prev);
     if (open_handles(r) != 0) {
         int r2 = cl_h5_fail(err, r->tmp, "reopen the working result file");
         return rc ? rc : r2;
@@ -584,6 +746,67 @@ static int get_attr(hid_t g, const char *name, hid_t type, void *out)
     return bad;
 }
 
+static int get_state_attrs(hid_t g, cl_ckpt_state *st)
+{
+    int bad = 0;
+    for (size_t k = 0; k < NSTATE_ATTRS; k++) {
+        void *p = (char *)st + STATE_ATTRS[k].off;
+        unsigned long long u = 0;
+        if (STATE_ATTRS[k].is_double) bad |= get_attr(g, STATE_ATTRS[k].name, H5T_NATIVE_DOUBLE, p);
+        else if (!(bad |= get_attr(g, STATE_ATTRS[k].name, H5T_NATIVE_ULLONG, &u))) store_uint(p, STATE_ATTRS[k].size, u);
+    }
+    return bad;
+}
+
+static void get_key(hid_t g, cl_ckpt_state *st)
+{
+    char key[80] = "";
+    hid_t a = H5Aopen(g, "key", H5P_DEFAULT);
+    if (a >= 0) {
+        hid_t t = H5Aget_type(a);
+        if (H5Tget_size(t) < sizeof key) H5Aread(a, t, key);
+        H5Tclose(t);
+        H5Aclose(a);
+    }
+    snprintf(st->key, sizeof st->key, "%s", key);
+}
+
+/* The n cells' fields marked CL_CELL_CKPT, into c (allocated here). */
+static int get_cells(hid_t g, size_t n, cl_cells *c)
+{
+    if (n > ((size_t)1 << 40) || cl_cells_reserve(c, n) != 0) return 1; /* a damaged count */
+    int bad = 0;
+    for (int k = 0; k < CL_NCELL_FIELDS && !bad; k++) {
+        const cl_cell_field *f = &cl_cell_fields[k];
+        size_t count = n * (size_t)f->comp;
+        if (n > 0) memset(cl_cells_array(c, k), 0, count * f->size); /* the others read as zero */
+        if (f->flags & CL_CELL_CKPT) bad |= get_into(g, f->ckpt, cell_type(f), count, cl_cells_array(c, k));
+    }
+    c->n = n;
+    return bad;
+}
+
+/* Everything /checkpoint holds: the state into st, the series into r. */
+static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r)
+{
+    int bad = get_state_attrs(g, st);
+    unsigned long long tsl = 0;
+    bad |= get_attr(g, "series_len", H5T_NATIVE_ULLONG, &tsl);
+    if (bad) return bad;
+    get_key(g, st);
+    size_t n = st->cells.n;
+    st->cells.n = 0;
+    bad |= get_cells(g, n, &st->cells);
+    for (size_t k = 0; k < NFRAME_ARRAYS; k++)
+        if (!FRAME_ARRAYS[k].optional || H5Lexists(g, FRAME_ARRAYS[k].name, H5P_DEFAULT) > 0)
+            *frame_array(st, k) = get_array(g, FRAME_ARRAYS[k].name, H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+    r->ts_len = r->ts_cap = (size_t)tsl;
+    r->ts_step = get_array(g, "ts_step", H5T_NATIVE_LLONG, 8, r->ts_len, &bad);
+    for (size_t k = 0; k < NSERIES_ARRAYS; k++)
+        *series_array(r, k) = get_array(g, SERIES_ARRAYS[k].name, H5T_NATIVE_DOUBLE, 8, r->ts_len, &bad);
+    return bad;
+}
+
 int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err)
 {
     memset(st, 0, sizeof *st);
@@ -592,62 +815,12 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
     r->file = r->step = r->time = -1;
     int rc = cl_copy_file(ckpt_path, r->tmp, 0, err);
     hid_t f = -1, g = -1;
-    int bad = 0;
     if (!rc) {
         f = H5Fopen(r->tmp, H5F_ACC_RDWR, H5P_DEFAULT);
         g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
         if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     }
-    if (!rc) {
-        unsigned long long u = 0;
-        double d = 0;
-#define GETU(name, dst) (bad |= get_attr(g, name, H5T_NATIVE_ULLONG, &u), (dst) = u)
-#define GETD(name, dst) (bad |= get_attr(g, name, H5T_NATIVE_DOUBLE, &d), (dst) = d)
-        GETU("step", st->step); GETU("next_id", st->next_id); GETU("removed", st->removed); GETU("divisions", st->divisions);
-        GETU("cell_steps", st->cell_steps); GETU("n", st->n); GETU("nframes", st->nframes); GETU("next_cov", st->next_cov);
-        GETD("t", st->t); GETD("wall_s", st->wall_s); GETD("next_every", st->next_every); GETD("next_frame", st->next_frame); GETD("next_series", st->next_series);
-        GETD("dt", st->dt); GETU("draw", st->draw);
-        cl_guard_record *gr = &st->guard;
-        GETD("guard_stability", gr->stability); GETU("guard_stability_step", gr->stability_step);
-        GETD("guard_overlap", gr->overlap); GETU("guard_overlap_step", gr->overlap_step);
-        GETD("guard_radius_error", gr->radius_error); GETD("guard_axis_error", gr->axis_error);
-        GETD("guard_dt_lo", gr->dt_lo); GETD("guard_dt_hi", gr->dt_hi); GETU("guard_rejected", gr->rejected);
-        GETU("guard_floored", gr->floored); GETD("guard_stability_bound", gr->stability_bound); GETU("guard_iterations", gr->iterations);
-        size_t tsl = 0;
-        GETU("series_len", tsl);
-#undef GETU
-#undef GETD
-        char key[80] = "";
-        hid_t a = H5Aopen(g, "key", H5P_DEFAULT);
-        if (a >= 0) {
-            hid_t t = H5Aget_type(a);
-            if (H5Tget_size(t) < sizeof key) H5Aread(a, t, key);
-            H5Tclose(t);
-            H5Aclose(a);
-        }
-        snprintf(st->key, sizeof st->key, "%s", key);
-        size_t n = st->n;
-        st->id = get_array(g, "id", H5T_NATIVE_ULLONG, 8, n, &bad);
-        st->parent = get_array(g, "parent", H5T_NATIVE_ULLONG, 8, n, &bad);
-        double **v3[] = {&st->x, &st->u, &st->v, &st->w, &st->va, &st->wa};
-        const char *n3[] = {"x", "u", "v", "w", "va", "wa"};
-        for (int k = 0; k < 6; k++) *v3[k] = get_array(g, n3[k], H5T_NATIVE_DOUBLE, 8, 3 * n, &bad);
-        st->l = get_array(g, "l", H5T_NATIVE_DOUBLE, 8, n, &bad);
-        st->g = get_array(g, "g", H5T_NATIVE_DOUBLE, 8, n, &bad);
-        st->birth = get_array(g, "birth", H5T_NATIVE_DOUBLE, 8, n, &bad);
-        st->f_time = get_array(g, "f_time", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
-        st->f_coverage = get_array(g, "f_coverage", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
-        st->f_rho_bulk = get_array(g, "f_rho_bulk", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
-        st->f_n = get_array(g, "f_n", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
-        if (H5Lexists(g, "f_target", H5P_DEFAULT) > 0) st->f_target = get_array(g, "f_target", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
-        if (H5Lexists(g, "f_rho_rate_flux", H5P_DEFAULT) > 0) st->f_rho_rate_flux = get_array(g, "f_rho_rate_flux", H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
-        r->ts_len = r->ts_cap = tsl;
-        r->ts_step = get_array(g, "ts_step", H5T_NATIVE_LLONG, 8, tsl, &bad);
-        double **ts[] = {&r->ts_t, &r->ts_n, &r->ts_cov, &r->ts_area, &r->ts_removed};
-        const char *tn[] = {"ts_t", "ts_n", "ts_cov", "ts_area", "ts_removed"};
-        for (int k = 0; k < 5; k++) *ts[k] = get_array(g, tn[k], H5T_NATIVE_DOUBLE, 8, tsl, &bad);
-        if (bad) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
-    }
+    if (!rc && read_state(g, st, r)) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
     if (g >= 0) H5Gclose(g);
     if (f >= 0) {
         if (!rc) H5Ldelete(f, "checkpoint", H5P_DEFAULT); /* the working file is the result so far */
@@ -665,8 +838,7 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
 
 void cl_ckpt_state_free(cl_ckpt_state *st)
 {
-    free(st->id); free(st->parent); free(st->x); free(st->u); free(st->l); free(st->g); free(st->birth);
-    free(st->v); free(st->w); free(st->va); free(st->wa);
-    free(st->f_time); free(st->f_coverage); free(st->f_rho_bulk); free(st->f_n); free(st->f_target); free(st->f_rho_rate_flux);
+    cl_cells_free(&st->cells);
+    for (size_t k = 0; k < NFRAME_ARRAYS; k++) free(*frame_array(st, k));
     memset(st, 0, sizeof *st);
 }

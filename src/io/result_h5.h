@@ -40,9 +40,9 @@ typedef struct {
     double dt;                   /* the next step (adaptive) */
     uint64_t draw;               /* the random draws' key */
     cl_guard_record guard;
-    size_t n;
-    uint64_t *id, *parent;
-    double *x, *u, *l, *g, *birth, *v, *w, *va, *wa;
+    cl_cells cells;              /* n cells; only the fields marked CL_CELL_CKPT (cell_fields.def)
+                                    are stored. Written: the simulation's own arrays, lent;
+                                    read: malloc'd (all fields; the others zero) */
     int next_cov;                /* coverage targets already analysed */
     double next_every, next_frame, next_series;
     size_t nframes;              /* analysed frames, and their scalars: */

@@ -185,12 +185,10 @@ static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opt
                      uint64_t cell_steps, double wall, cl_ckpt_state *st, double *fbuf)
 {
     memset(st, 0, sizeof *st);
-    const cl_cells *c = &s->c;
     st->step = s->step; st->t = s->t; st->next_id = s->next_id; st->removed = s->removed; st->divisions = s->divisions;
-    st->cell_steps = cell_steps; st->wall_s = wall; st->n = c->n;
+    st->cell_steps = cell_steps; st->wall_s = wall;
     st->dt = s->dt; st->draw = s->draw; st->guard = s->guard;
-    st->id = c->id; st->parent = c->parent; st->x = c->x; st->u = c->u; st->l = c->l; st->g = c->g; st->birth = c->birth;
-    st->v = c->v; st->w = c->w; st->va = c->va; st->wa = c->wa;
+    st->cells = s->c; /* lent: the writer reads the fields marked CL_CELL_CKPT */
     st->next_cov = an->next_cov; st->next_every = an->next_every; st->next_frame = next_frame; st->next_series = next_series;
     st->nframes = an->n;
     st->f_time = fbuf; st->f_coverage = fbuf + an->n; st->f_rho_bulk = fbuf + 2 * an->n; st->f_n = fbuf + 3 * an->n;
@@ -209,19 +207,9 @@ static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opt
 static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_error *err)
 {
     cl_cells *c = &s->c;
-    if (cl_cells_reserve(c, st->n + 64) != 0) return cl_fail(err, CL_ENOMEM, "out of memory");
-    c->n = st->n;
-    memcpy(c->id, st->id, st->n * sizeof *c->id);
-    memcpy(c->parent, st->parent, st->n * sizeof *c->parent);
-    memcpy(c->x, st->x, 3 * st->n * sizeof *c->x);
-    memcpy(c->u, st->u, 3 * st->n * sizeof *c->u);
-    memcpy(c->v, st->v, 3 * st->n * sizeof *c->v);
-    memcpy(c->w, st->w, 3 * st->n * sizeof *c->w);
-    memcpy(c->va, st->va, 3 * st->n * sizeof *c->va);
-    memcpy(c->wa, st->wa, 3 * st->n * sizeof *c->wa);
-    memcpy(c->l, st->l, st->n * sizeof *c->l);
-    memcpy(c->g, st->g, st->n * sizeof *c->g);
-    memcpy(c->birth, st->birth, st->n * sizeof *c->birth);
+    if (cl_cells_reserve(c, st->cells.n + 64) != 0) return cl_fail(err, CL_ENOMEM, "out of memory");
+    cl_cells_copy(c, &st->cells, CL_CELL_CKPT);
+    c->n = st->cells.n;
     s->step = st->step; s->t = st->t; s->next_id = st->next_id; s->removed = st->removed; s->divisions = st->divisions;
     s->dt = s->dt_next = st->dt; s->draw = st->draw; s->guard = st->guard;
     an->next_cov = st->next_cov;
@@ -261,120 +249,190 @@ static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state 
     return rc;
 }
 
+/* One run in progress: the simulation, its output, and the clocks that
+ * say when the next series point, frame, checkpoint and progress line are due. */
+typedef struct {
+    const cl_scene *sc;
+    const cl_run_opts *o;
+    cl_run_summary *sum;
+    cl_sim s;
+    analysis_state an;
+    cl_result *res;                     /* NULL: no result file */
+    double next_frame, next_series;     /* simulated time of the next frame and series point */
+    double wall_before;                 /* wall seconds of the runs before a resume */
+    uint64_t cell_steps, ckpt_step;
+    double t0, last_draw, last_ckpt, last_beat;  /* wall clock */
+    double cov0, cov;
+} run;
+
+/* Continues from the checkpoint: the working result file and the state. */
+static int resume_run(run *r, cl_error *err)
+{
+    const cl_run_opts *o = r->o;
+    cl_ckpt_state st;
+    int rc = cl_result_resume(&r->res, r->sum->result, o->checkpoint, &st, err);
+    if (rc) return rc;
+    if (o->key && strcmp(st.key, o->key) != 0)
+        rc = cl_fail_at(err, CL_EINPUT, o->checkpoint, 0, 0, "checkpoint belongs to job %.16s, not %.16s", st.key, o->key);
+    if (!rc) rc = restore(&r->s, &r->an, &st, err);
+    r->next_frame = st.next_frame;
+    r->next_series = st.next_series;
+    r->cell_steps = st.cell_steps;
+    r->wall_before = st.wall_s;
+    r->sum->resumed_at_step_valid = 1;
+    r->sum->resumed_at_step = st.step;
+    cl_ckpt_state_free(&st);
+    return rc;
+}
+
+/* The result file: out_dir/result.h5, new or (resuming) from the checkpoint. */
+static int open_output(run *r, cl_error *err)
+{
+    const cl_run_opts *o = r->o;
+    if (!o->out_dir) return 0;
+    int rc = cl_mkdir_p(o->out_dir, err);
+    if (rc) return rc;
+    int len = snprintf(r->sum->result, sizeof r->sum->result, "%s/result.h5", o->out_dir);
+    if (len < 0 || (size_t)len >= sizeof r->sum->result)
+        return cl_fail_at(err, CL_EINPUT, o->out_dir, 0, 0, "output directory path too long (at most %zu bytes)",
+                          sizeof r->sum->result - sizeof "/result.h5");
+    if (o->resume && o->checkpoint) return resume_run(r, err);
+    char *json = cl_scene_to_json(r->sc);
+    rc = cl_result_open(&r->res, r->sum->result, &r->s, json, err);
+    free(json);
+    return rc;
+}
+
+/* Everything due at this step: the series point, the frame, the analysis. */
+static int write_due(run *r, int stop, cl_error *err)
+{
+    const cl_scene *sc = r->sc;
+    cl_sim *s = &r->s;
+    int rc = 0;
+    if (!r->res) return 0;
+    if (s->t >= r->next_series * (1.0 - 1e-12) || stop) {
+        if ((rc = cl_sim_check_invariants(s, err)) != 0 || (rc = cl_result_series(r->res, s, err)) != 0) return rc;
+        while (r->next_series <= s->t * (1.0 + 1e-12)) r->next_series += sc->output.series_every;
+    }
+    if (s->t >= r->next_frame * (1.0 - 1e-12) || stop) {
+        if ((rc = cl_result_frame(r->res, s, err)) != 0) return rc;
+        while (r->next_frame <= s->t * (1.0 + 1e-12)) r->next_frame += sc->output.frame_every;
+    }
+    if (sc->analysis.on) {
+        double ta = now_s();
+        rc = analyse_due(&r->an, r->res, s, r->cov, err);
+        r->sum->analysis_s += now_s() - ta;
+    }
+    return rc;
+}
+
+/* At a consistent point (everything due for this step written): the
+ * checkpoint when one is due or the run was interrupted, and the heartbeat. */
+static int checkpoint_due(run *r, int interrupted, cl_error *err)
+{
+    const cl_run_opts *o = r->o;
+    cl_sim *s = &r->s;
+    if (!r->res || !o->checkpoint || (!interrupted && (s->step & 255) != 0)) return 0;
+    double t = now_s(), wall = r->wall_before + t - r->t0;
+    int due = interrupted || (o->ckpt_every_steps > 0 && s->step - r->ckpt_step >= (uint64_t)o->ckpt_every_steps) ||
+              (o->ckpt_every_seconds > 0 && t - r->last_ckpt >= o->ckpt_every_seconds);
+    int rc = 0;
+    if (due && s->step != r->ckpt_step) {
+        rc = checkpoint_now(r->res, s, &r->an, o, r->next_frame, r->next_series, r->cell_steps, wall, r->cov,
+                            ++r->sum->checkpoints, err);
+        if (rc) return rc;
+        r->ckpt_step = s->step;
+        r->last_ckpt = now_s();
+    }
+    if (o->on_heartbeat && t - r->last_beat >= o->heartbeat_s) {
+        cl_run_progress p;
+        progress_of(s, r->cov, wall, &p);
+        if ((rc = o->on_heartbeat(o->ctx, &p, err)) != 0) return rc;
+        r->last_beat = t;
+    }
+    return 0;
+}
+
+/* The progress line on stderr, redrawn at most four times a second. */
+static void draw_progress(run *r)
+{
+    const cl_sim *s = &r->s;
+    if (!r->o->progress || (s->step & 255) != 0) return;
+    double t = now_s();
+    if (t - r->last_draw <= 0.25) return;
+    double rate = (double)r->cell_steps / (t - r->t0 + r->wall_before);
+    double eta = eta_s(r->sc, s, r->cov, r->cov0, rate);
+    char etab[32];
+    if (isfinite(eta)) snprintf(etab, sizeof etab, "%.0f s", eta); else snprintf(etab, sizeof etab, "?");
+    fprintf(stderr, "\r  t=%.3f h  cells=%zu  coverage=%.3f  steps/s=%.0f  cell-steps/s=%.3g  ETA %s   ",
+            s->t, s->c.n, r->cov, (double)s->step / (t - r->t0 + r->wall_before), rate, etab);
+    fflush(stderr);
+    r->last_draw = t;
+}
+
+/* Steps until the stop condition, writing what is due on the way. */
+static int step_to_stop(run *r, cl_error *err)
+{
+    const cl_run_opts *o = r->o;
+    cl_sim *s = &r->s;
+    r->t0 = r->last_draw = r->last_ckpt = r->last_beat = now_s();
+    r->cov0 = r->cov = cl_sim_coverage(s);
+    r->ckpt_step = s->step;
+    for (;;) {
+        int stop = reached_stop(r->sc, s, r->cov), rc;
+        if ((rc = write_due(r, stop, err)) != 0) return rc;
+        if (stop) return 0;
+        int interrupted = o->stop && *o->stop;
+        if ((rc = checkpoint_due(r, interrupted, err)) != 0) return rc;
+        if (interrupted) return cl_fail(err, CL_EINTR, "interrupted at step %llu (t = %g h)", (unsigned long long)s->step, s->t);
+        r->cell_steps += s->c.n;
+        if ((rc = cl_sim_step(s, err)) != 0) return rc;
+        r->cov = cl_sim_coverage(s);
+        draw_progress(r);
+    }
+}
+
+/* The summary of the finished run; then the guards, the derived figures
+ * and the digest into the result file, which is closed and published. */
+static int finish_run(run *r, cl_error *err)
+{
+    cl_run_summary *sum = r->sum;
+    const cl_sim *s = &r->s;
+    unsigned char dg[32];
+    cl_sim_digest(s, dg);
+    cl_sha256_hex(dg, sum->digest);
+    sum->wall_s = r->wall_before + now_s() - r->t0;
+    sum->t = s->t;
+    sum->coverage = r->cov;
+    sum->steps = s->step;
+    sum->cell_steps = r->cell_steps;
+    sum->cells = s->c.n;
+    sum->removed = s->removed;
+    sum->rebuilds = s->nl.builds;
+    sum->frames = (int)r->an.n;
+    sum->guard = s->guard;
+    if (!r->res) return 0;
+    int rc = write_guards(r->res, s, err);
+    if (!rc && r->sc->analysis.on) rc = write_derived(&r->an, r->res, r->sc, sum, err);
+    if (rc) return rc;
+    rc = cl_result_close(r->res, s, sum->digest, sum->wall_s, err);
+    r->res = NULL;
+    return rc;
+}
+
 int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, cl_error *err)
 {
-    analysis_state an = {0};
+    run r = {.sc = sc, .o = o, .sum = sum};
     memset(sum, 0, sizeof *sum);
-    cl_sim s;
-    int rc = cl_scene_compile(&s, sc, err);
+    int rc = cl_scene_compile(&r.s, sc, err);
     if (rc) return rc;
-    cl_result *res = NULL;
-    double next_frame = 0.0, next_series = 0.0, wall_before = 0.0;
-    uint64_t cell_steps = 0;
-    if (o->out_dir) {
-        if ((rc = cl_mkdir_p(o->out_dir, err)) != 0) goto done;
-        snprintf(sum->result, sizeof sum->result, "%s/result.h5", o->out_dir);
-    }
-    if (o->resume && o->checkpoint && o->out_dir) {
-        cl_ckpt_state st;
-        if ((rc = cl_result_resume(&res, sum->result, o->checkpoint, &st, err)) != 0) goto done;
-        if (o->key && strcmp(st.key, o->key) != 0)
-            rc = cl_fail_at(err, CL_EINPUT, o->checkpoint, 0, 0, "checkpoint belongs to job %.16s, not %.16s", st.key, o->key);
-        if (!rc) rc = restore(&s, &an, &st, err);
-        next_frame = st.next_frame;
-        next_series = st.next_series;
-        cell_steps = st.cell_steps;
-        wall_before = st.wall_s;
-        sum->resumed_at_step_valid = 1;
-        sum->resumed_at_step = st.step;
-        cl_ckpt_state_free(&st);
-        if (rc) goto done;
-    } else if (o->out_dir) {
-        char *json = cl_scene_to_json(sc);
-        rc = cl_result_open(&res, sum->result, &s, json, err);
-        free(json);
-        if (rc) goto done;
-    }
-    if (sc->stop.time > 0) s.t_end = sc->stop.time;
-    double t0 = now_s(), last_draw = t0, last_ckpt = t0, last_beat = t0, cov0 = cl_sim_coverage(&s);
-    uint64_t ckpt_step = s.step;
-    double cov = cov0;
-    for (;;) {
-        int stop = reached_stop(sc, &s, cov);
-        if (res && (s.t >= next_series * (1.0 - 1e-12) || stop)) {
-            if ((rc = cl_sim_check_invariants(&s, err)) != 0) goto done;
-            if ((rc = cl_result_series(res, &s, err)) != 0) goto done;
-            while (next_series <= s.t * (1.0 + 1e-12)) next_series += sc->output.series_every;
-        }
-        if (res && (s.t >= next_frame * (1.0 - 1e-12) || stop)) {
-            if ((rc = cl_result_frame(res, &s, err)) != 0) goto done;
-            while (next_frame <= s.t * (1.0 + 1e-12)) next_frame += sc->output.frame_every;
-        }
-        if (res && sc->analysis.on) {
-            double ta = now_s();
-            if ((rc = analyse_due(&an, res, &s, cov, err)) != 0) goto done;
-            sum->analysis_s += now_s() - ta;
-        }
-        if (stop) break;
-        /* a consistent point: everything due for this step is written */
-        int interrupted = o->stop && *o->stop;
-        if (res && o->checkpoint && (interrupted || (s.step & 255) == 0)) {
-            double t = now_s();
-            int due = interrupted || (o->ckpt_every_steps > 0 && s.step - ckpt_step >= (uint64_t)o->ckpt_every_steps) ||
-                      (o->ckpt_every_seconds > 0 && t - last_ckpt >= o->ckpt_every_seconds);
-            if (due && s.step != ckpt_step) {
-                if ((rc = checkpoint_now(res, &s, &an, o, next_frame, next_series, cell_steps, wall_before + t - t0, cov, ++sum->checkpoints, err)) != 0) goto done;
-                ckpt_step = s.step;
-                last_ckpt = now_s();
-            }
-            if (o->on_heartbeat && t - last_beat >= o->heartbeat_s) {
-                cl_run_progress p;
-                progress_of(&s, cov, wall_before + t - t0, &p);
-                if ((rc = o->on_heartbeat(o->ctx, &p, err)) != 0) goto done;
-                last_beat = t;
-            }
-        }
-        if (interrupted) { rc = cl_fail(err, CL_EINTR, "interrupted at step %llu (t = %g h)", (unsigned long long)s.step, s.t); goto done; }
-        cell_steps += s.c.n;
-        if ((rc = cl_sim_step(&s, err)) != 0) goto done;
-        cov = cl_sim_coverage(&s);
-        if (o->progress && (s.step & 255) == 0) {
-            double t = now_s();
-            if (t - last_draw > 0.25) {
-                double rate = (double)cell_steps / (t - t0 + wall_before);
-                double eta = eta_s(sc, &s, cov, cov0, rate);
-                char etab[32];
-                if (isfinite(eta)) snprintf(etab, sizeof etab, "%.0f s", eta); else snprintf(etab, sizeof etab, "?");
-                fprintf(stderr, "\r  t=%.3f h  cells=%zu  coverage=%.3f  steps/s=%.0f  cell-steps/s=%.3g  ETA %s   ",
-                        s.t, s.c.n, cov, (double)s.step / (t - t0 + wall_before), rate, etab);
-                fflush(stderr);
-                last_draw = t;
-            }
-        }
-    }
-    if (o->progress) fprintf(stderr, "\r%*s\r", 100, "");
-    unsigned char dg[32];
-    cl_sim_digest(&s, dg);
-    cl_sha256_hex(dg, sum->digest);
-    sum->wall_s = wall_before + now_s() - t0;
-    sum->t = s.t;
-    sum->coverage = cov;
-    sum->steps = s.step;
-    sum->cell_steps = cell_steps;
-    sum->cells = s.c.n;
-    sum->removed = s.removed;
-    sum->rebuilds = s.nl.builds;
-    sum->frames = (int)an.n;
-    sum->guard = s.guard;
-    if (res && (rc = write_guards(res, &s, err)) != 0) goto done;
-    if (res && sc->analysis.on && (rc = write_derived(&an, res, sc, sum, err)) != 0) goto done;
-    if (res) {
-        rc = cl_result_close(res, &s, sum->digest, sum->wall_s, err);
-        res = NULL;
-    }
-done:
-    if (res) cl_result_abort(res);
-    free(an.frames);
-    cl_sim_free(&s);
+    rc = open_output(&r, err);
+    if (!rc && sc->stop.time > 0) r.s.t_end = sc->stop.time;
+    if (!rc) rc = step_to_stop(&r, err);
+    if (!rc && o->progress) fprintf(stderr, "\r%*s\r", 100, "");
+    if (!rc) rc = finish_run(&r, err);
+    if (r.res) cl_result_abort(r.res);
+    free(r.an.frames);
+    cl_sim_free(&r.s);
     return rc;
 }
