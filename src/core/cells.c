@@ -105,7 +105,8 @@ int cl_cells_permute(cl_cells *c, const uint32_t *order)
     void *tmp = malloc((c->n ? c->n : 1) * widest);
     if (!tmp) return -1;
     if (c->n > 0)
-        for (int k = 0; k < CL_NCELL_FIELDS; k++) permute_array(cl_cells_array(c, k), field_width(k), c->n, order, tmp);
+        for (int k = 0; k < CL_NCELL_FIELDS; k++)
+            permute_array(cl_cells_array(c, k), field_width(k), c->n, order, tmp);
     free(tmp);
     return 0;
 }

@@ -315,7 +315,8 @@ void cl_sim_digest(const cl_sim *s, unsigned char out[32])
         /* each cell: its fields marked CL_CELL_DIGEST, in cell_fields.def's order */
 #define PUT_VALUE(v) _Generic((v), uint64_t: put_u64, double: put_f64)(&h, (v))
 #define CL_CELL_FIELD(name, ctype, comp, flags, ckpt, elem, unit, doc) \
-            if ((flags) & CL_CELL_DIGEST) for (size_t d = 0; d < (comp); d++) PUT_VALUE(c->name[(comp) * i + d]);
+            if ((flags) & CL_CELL_DIGEST)                                   \
+                for (size_t d = 0; d < (comp); d++) PUT_VALUE(c->name[(comp) * i + d]);
         for (size_t k = 0; k < c->n; k++) {
             size_t i = order[k].i;
 #include "cell_fields.def"

@@ -34,7 +34,8 @@ static int elements(element out[MAX_ELEM], int with_virial)
     int n = 0;
     for (int k = 0; k < CL_NCELL_FIELDS; k++) {
         const cl_cell_field *f = &cl_cell_fields[k];
-        if (f->flags & CL_CELL_RESULT) out[n++] = (element){f->elem, f->unit, f->comp, f->is_u64, k};
+        if (f->flags & CL_CELL_RESULT)
+            out[n++] = (element){f->elem, f->unit, f->comp, f->is_u64, k};
     }
     if (with_virial) out[n++] = (element){"virial", "Pa*um^3", 9, 0, -1};
     return n;
@@ -223,8 +224,9 @@ static int create_elements(cl_result *r, hid_t cells, int with_virial)
         bad |= eg < 0 || element_clock(r, e, eg);
         hsize_t chunk[3] = {1, 1024, (hsize_t)el->dim};
         int rank = el->dim > 1 ? 3 : 2;
-        r->value[e] = extensible(eg, "value", el->is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, rank, chunk,
-                                 el->is_int ? (const void *)&minus1 : (const void *)&nan);
+        r->value[e] =
+            extensible(eg, "value", el->is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, rank, chunk,
+                       el->is_int ? (const void *)&minus1 : (const void *)&nan);
         if (r->value[e] < 0) bad = 1;
         else if (el->unit[0]) bad |= attr_str(r->value[e], "unit", el->unit);
         if (eg >= 0) H5Gclose(eg);
@@ -245,12 +247,19 @@ static int write_colony(hid_t file, const cl_sim *sim, const char *scene_json)
     return bad;
 }
 
-int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err)
+int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json,
+                   cl_error *err)
 {
     cl_result *r = result_new(path);
     if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
     r->file = H5Fcreate(r->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (r->file < 0) { int rc = cl_h5_fail(err, r->tmp, "create the result file"); free(r->path); free(r->tmp); free(r); return rc; }
+    if (r->file < 0) {
+        int rc = cl_h5_fail(err, r->tmp, "create the result file");
+        free(r->path);
+        free(r->tmp);
+        free(r);
+        return rc;
+    }
     int bad = write_h5md(r->file);
     hid_t parts = group(r->file, "particles");
     hid_t cells = group(parts, "cells");
@@ -316,14 +325,15 @@ int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
     hsize_t n = sim->c.n, f = r->frames;
     if (n > r->nmax) r->nmax = n;
     int idim = 1;
-    for (int e = 0; e < r->nelem; e++) if (r->elem[e].is_int && r->elem[e].dim > idim) idim = r->elem[e].dim;
+    for (int e = 0; e < r->nelem; e++)
+        if (r->elem[e].is_int && r->elem[e].dim > idim) idim = r->elem[e].dim;
     long long *ibuf = malloc((n ? n : 1) * (size_t)idim * sizeof *ibuf);
     if (!ibuf) return cl_fail(err, CL_ENOMEM, "out of memory");
     int bad = cl_fault_io("h5 frame write");
     for (int e = 0; e < r->nelem && !bad; e++) {
         const element *el = &r->elem[e];
-        bad |= write_rows(r->value[e], el->is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, f, r->nmax, n, el->dim,
-                          element_rows(r, e, sim, ibuf));
+        bad |= write_rows(r->value[e], el->is_int ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE, f,
+                          r->nmax, n, el->dim, element_rows(r, e, sim, ibuf));
     }
     free(ibuf);
     long long step = (long long)sim->step;
@@ -583,7 +593,8 @@ static int get_into(hid_t g, const char *name, hid_t type, size_t count, void *b
     hid_t sp = H5Dget_space(d);
     hssize_t np = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
     if (sp >= 0) H5Sclose(sp);
-    int bad = np < 0 || (size_t)np != count || (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0);
+    int bad = np < 0 || (size_t)np != count ||
+              (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0);
     H5Dclose(d);
     return bad;
 }
@@ -601,28 +612,47 @@ static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, 
 #define STATE_ATTR(name, member)                                                            \
     {name, offsetof(cl_ckpt_state, member), sizeof(((cl_ckpt_state *)0)->member),          \
      _Generic(((cl_ckpt_state *)0)->member, double: 1, default: 0)}
-static const struct { const char *name; size_t off, size; int is_double; } STATE_ATTRS[] = {
-    STATE_ATTR("step", step), STATE_ATTR("next_id", next_id), STATE_ATTR("removed", removed),
-    STATE_ATTR("divisions", divisions), STATE_ATTR("cell_steps", cell_steps), STATE_ATTR("n", cells.n),
-    STATE_ATTR("nframes", nframes), STATE_ATTR("next_cov", next_cov),
-    STATE_ATTR("t", t), STATE_ATTR("wall_s", wall_s), STATE_ATTR("next_every", next_every),
-    STATE_ATTR("next_frame", next_frame), STATE_ATTR("next_series", next_series),
-    STATE_ATTR("dt", dt), STATE_ATTR("draw", draw),
-    STATE_ATTR("guard_stability", guard.stability), STATE_ATTR("guard_stability_step", guard.stability_step),
-    STATE_ATTR("guard_overlap", guard.overlap), STATE_ATTR("guard_overlap_step", guard.overlap_step),
-    STATE_ATTR("guard_radius_error", guard.radius_error), STATE_ATTR("guard_axis_error", guard.axis_error),
-    STATE_ATTR("guard_dt_lo", guard.dt_lo), STATE_ATTR("guard_dt_hi", guard.dt_hi),
-    STATE_ATTR("guard_rejected", guard.rejected), STATE_ATTR("guard_floored", guard.floored),
-    STATE_ATTR("guard_stability_bound", guard.stability_bound), STATE_ATTR("guard_iterations", guard.iterations),
+typedef struct { const char *name; size_t off, size; int is_double; } state_attr;
+static const state_attr STATE_ATTRS[] = {
+    STATE_ATTR("step", step),
+    STATE_ATTR("next_id", next_id),
+    STATE_ATTR("removed", removed),
+    STATE_ATTR("divisions", divisions),
+    STATE_ATTR("cell_steps", cell_steps),
+    STATE_ATTR("n", cells.n),
+    STATE_ATTR("nframes", nframes),
+    STATE_ATTR("next_cov", next_cov),
+    STATE_ATTR("t", t),
+    STATE_ATTR("wall_s", wall_s),
+    STATE_ATTR("next_every", next_every),
+    STATE_ATTR("next_frame", next_frame),
+    STATE_ATTR("next_series", next_series),
+    STATE_ATTR("dt", dt),
+    STATE_ATTR("draw", draw),
+    STATE_ATTR("guard_stability", guard.stability),
+    STATE_ATTR("guard_stability_step", guard.stability_step),
+    STATE_ATTR("guard_overlap", guard.overlap),
+    STATE_ATTR("guard_overlap_step", guard.overlap_step),
+    STATE_ATTR("guard_radius_error", guard.radius_error),
+    STATE_ATTR("guard_axis_error", guard.axis_error),
+    STATE_ATTR("guard_dt_lo", guard.dt_lo),
+    STATE_ATTR("guard_dt_hi", guard.dt_hi),
+    STATE_ATTR("guard_rejected", guard.rejected),
+    STATE_ATTR("guard_floored", guard.floored),
+    STATE_ATTR("guard_stability_bound", guard.stability_bound),
+    STATE_ATTR("guard_iterations", guard.iterations),
 };
 #undef STATE_ATTR
 #define NSTATE_ATTRS (sizeof STATE_ATTRS / sizeof STATE_ATTRS[0])
 
 /* The analysed frames' scalars: datasets of nframes values; the optional
  * ones are missing from checkpoints written before they were kept. */
-static const struct { const char *name; size_t off; int optional; } FRAME_ARRAYS[] = {
-    {"f_time", offsetof(cl_ckpt_state, f_time), 0}, {"f_coverage", offsetof(cl_ckpt_state, f_coverage), 0},
-    {"f_rho_bulk", offsetof(cl_ckpt_state, f_rho_bulk), 0}, {"f_n", offsetof(cl_ckpt_state, f_n), 0},
+typedef struct { const char *name; size_t off; int optional; } frame_array_name;
+static const frame_array_name FRAME_ARRAYS[] = {
+    {"f_time", offsetof(cl_ckpt_state, f_time), 0},
+    {"f_coverage", offsetof(cl_ckpt_state, f_coverage), 0},
+    {"f_rho_bulk", offsetof(cl_ckpt_state, f_rho_bulk), 0},
+    {"f_n", offsetof(cl_ckpt_state, f_n), 0},
     {"f_target", offsetof(cl_ckpt_state, f_target), 1},
     {"f_rho_rate_flux", offsetof(cl_ckpt_state, f_rho_rate_flux), 1},
 };
@@ -636,8 +666,14 @@ static const struct { const char *name; size_t off; } SERIES_ARRAYS[] = {
 };
 #define NSERIES_ARRAYS (sizeof SERIES_ARRAYS / sizeof SERIES_ARRAYS[0])
 
-static double **frame_array(cl_ckpt_state *st, size_t k) { return (double **)((char *)st + FRAME_ARRAYS[k].off); }
-static double **series_array(cl_result *r, size_t k) { return (double **)((char *)r + SERIES_ARRAYS[k].off); }
+static double **frame_array(cl_ckpt_state *st, size_t k)
+{
+    return (double **)((char *)st + FRAME_ARRAYS[k].off);
+}
+static double **series_array(cl_result *r, size_t k)
+{
+    return (double **)((char *)r + SERIES_ARRAYS[k].off);
+}
 
 static unsigned long long load_uint(const void *p, size_t size)
 {
@@ -660,13 +696,17 @@ static int put_state_attrs(hid_t g, const cl_ckpt_state *st)
     for (size_t k = 0; k < NSTATE_ATTRS; k++) {
         const void *p = (const char *)st + STATE_ATTRS[k].off;
         unsigned long long u = STATE_ATTRS[k].is_double ? 0 : load_uint(p, STATE_ATTRS[k].size);
-        bad |= STATE_ATTRS[k].is_double ? attr_num(g, STATE_ATTRS[k].name, H5T_NATIVE_DOUBLE, p, 1)
-                                        : attr_num(g, STATE_ATTRS[k].name, H5T_NATIVE_ULLONG, &u, 1);
+        bad |= STATE_ATTRS[k].is_double
+                   ? attr_num(g, STATE_ATTRS[k].name, H5T_NATIVE_DOUBLE, p, 1)
+                   : attr_num(g, STATE_ATTRS[k].name, H5T_NATIVE_ULLONG, &u, 1);
     }
     return bad;
 }
 
-static hid_t cell_type(const cl_cell_field *f) { return f->is_u64 ? H5T_NATIVE_ULLONG : H5T_NATIVE_DOUBLE; }
+static hid_t cell_type(const cl_cell_field *f)
+{
+    return f->is_u64 ? H5T_NATIVE_ULLONG : H5T_NATIVE_DOUBLE;
+}
 
 /* Every field marked CL_CELL_CKPT, as dataset (n) or (n, comp). */
 static int put_cells(hid_t g, const cl_cells *c)
@@ -674,7 +714,8 @@ static int put_cells(hid_t g, const cl_cells *c)
     int bad = 0;
     for (int k = 0; k < CL_NCELL_FIELDS; k++) {
         const cl_cell_field *f = &cl_cell_fields[k];
-        if (f->flags & CL_CELL_CKPT) bad |= put_array(g, f->ckpt, cell_type(f), c->n, f->comp, cl_cells_array(c, k));
+        if (f->flags & CL_CELL_CKPT)
+            bad |= put_array(g, f->ckpt, cell_type(f), c->n, f->comp, cl_cells_array(c, k));
     }
     return bad;
 }
@@ -689,13 +730,15 @@ static int write_state(hid_t file, const cl_result *r, const cl_ckpt_state *st)
     bad |= put_cells(g, &st->cells);
     for (size_t k = 0; k < NFRAME_ARRAYS; k++) {
         const double *a = *frame_array((cl_ckpt_state *)st, k);
-        if (a || !FRAME_ARRAYS[k].optional) bad |= put_array(g, FRAME_ARRAYS[k].name, H5T_NATIVE_DOUBLE, st->nframes, 1, a);
+        if (a || !FRAME_ARRAYS[k].optional)
+            bad |= put_array(g, FRAME_ARRAYS[k].name, H5T_NATIVE_DOUBLE, st->nframes, 1, a);
     }
     unsigned long long tl = r->ts_len;
     bad |= attr_num(g, "series_len", H5T_NATIVE_ULLONG, &tl, 1);
     bad |= put_array(g, "ts_step", H5T_NATIVE_LLONG, r->ts_len, 1, r->ts_step);
     for (size_t k = 0; k < NSERIES_ARRAYS; k++)
-        bad |= put_array(g, SERIES_ARRAYS[k].name, H5T_NATIVE_DOUBLE, r->ts_len, 1, *series_array((cl_result *)r, k));
+        bad |= put_array(g, SERIES_ARRAYS[k].name, H5T_NATIVE_DOUBLE, r->ts_len, 1,
+                         *series_array((cl_result *)r, k));
     H5Gclose(g);
     return bad ? -1 : 0;
 }
@@ -753,7 +796,8 @@ static int get_state_attrs(hid_t g, cl_ckpt_state *st)
         void *p = (char *)st + STATE_ATTRS[k].off;
         unsigned long long u = 0;
         if (STATE_ATTRS[k].is_double) bad |= get_attr(g, STATE_ATTRS[k].name, H5T_NATIVE_DOUBLE, p);
-        else if (!(bad |= get_attr(g, STATE_ATTRS[k].name, H5T_NATIVE_ULLONG, &u))) store_uint(p, STATE_ATTRS[k].size, u);
+        else if (!(bad |= get_attr(g, STATE_ATTRS[k].name, H5T_NATIVE_ULLONG, &u)))
+            store_uint(p, STATE_ATTRS[k].size, u);
     }
     return bad;
 }
@@ -780,7 +824,8 @@ static int get_cells(hid_t g, size_t n, cl_cells *c)
         const cl_cell_field *f = &cl_cell_fields[k];
         size_t count = n * (size_t)f->comp;
         if (n > 0) memset(cl_cells_array(c, k), 0, count * f->size); /* the others read as zero */
-        if (f->flags & CL_CELL_CKPT) bad |= get_into(g, f->ckpt, cell_type(f), count, cl_cells_array(c, k));
+        if (f->flags & CL_CELL_CKPT)
+            bad |= get_into(g, f->ckpt, cell_type(f), count, cl_cells_array(c, k));
     }
     c->n = n;
     return bad;
@@ -799,11 +844,13 @@ static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r)
     bad |= get_cells(g, n, &st->cells);
     for (size_t k = 0; k < NFRAME_ARRAYS; k++)
         if (!FRAME_ARRAYS[k].optional || H5Lexists(g, FRAME_ARRAYS[k].name, H5P_DEFAULT) > 0)
-            *frame_array(st, k) = get_array(g, FRAME_ARRAYS[k].name, H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
+            *frame_array(st, k) =
+                get_array(g, FRAME_ARRAYS[k].name, H5T_NATIVE_DOUBLE, 8, st->nframes, &bad);
     r->ts_len = r->ts_cap = (size_t)tsl;
     r->ts_step = get_array(g, "ts_step", H5T_NATIVE_LLONG, 8, r->ts_len, &bad);
     for (size_t k = 0; k < NSERIES_ARRAYS; k++)
-        *series_array(r, k) = get_array(g, SERIES_ARRAYS[k].name, H5T_NATIVE_DOUBLE, 8, r->ts_len, &bad);
+        *series_array(r, k) =
+            get_array(g, SERIES_ARRAYS[k].name, H5T_NATIVE_DOUBLE, 8, r->ts_len, &bad);
     return bad;
 }
 
@@ -820,7 +867,8 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
         g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
         if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     }
-    if (!rc && read_state(g, st, r)) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
+    if (!rc && read_state(g, st, r))
+        rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
     if (g >= 0) H5Gclose(g);
     if (f >= 0) {
         if (!rc) H5Ldelete(f, "checkpoint", H5P_DEFAULT); /* the working file is the result so far */

@@ -273,7 +273,8 @@ static int resume_run(run *r, cl_error *err)
     int rc = cl_result_resume(&r->res, r->sum->result, o->checkpoint, &st, err);
     if (rc) return rc;
     if (o->key && strcmp(st.key, o->key) != 0)
-        rc = cl_fail_at(err, CL_EINPUT, o->checkpoint, 0, 0, "checkpoint belongs to job %.16s, not %.16s", st.key, o->key);
+        rc = cl_fail_at(err, CL_EINPUT, o->checkpoint, 0, 0,
+                        "checkpoint belongs to job %.16s, not %.16s", st.key, o->key);
     if (!rc) rc = restore(&r->s, &r->an, &st, err);
     r->next_frame = st.next_frame;
     r->next_series = st.next_series;
@@ -294,7 +295,8 @@ static int open_output(run *r, cl_error *err)
     if (rc) return rc;
     int len = snprintf(r->sum->result, sizeof r->sum->result, "%s/result.h5", o->out_dir);
     if (len < 0 || (size_t)len >= sizeof r->sum->result)
-        return cl_fail_at(err, CL_EINPUT, o->out_dir, 0, 0, "output directory path too long (at most %zu bytes)",
+        return cl_fail_at(err, CL_EINPUT, o->out_dir, 0, 0,
+                          "output directory path too long (at most %zu bytes)",
                           sizeof r->sum->result - sizeof "/result.h5");
     if (o->resume && o->checkpoint) return resume_run(r, err);
     char *json = cl_scene_to_json(r->sc);
@@ -311,7 +313,9 @@ static int write_due(run *r, int stop, cl_error *err)
     int rc = 0;
     if (!r->res) return 0;
     if (s->t >= r->next_series * (1.0 - 1e-12) || stop) {
-        if ((rc = cl_sim_check_invariants(s, err)) != 0 || (rc = cl_result_series(r->res, s, err)) != 0) return rc;
+        if ((rc = cl_sim_check_invariants(s, err)) != 0 ||
+            (rc = cl_result_series(r->res, s, err)) != 0)
+            return rc;
         while (r->next_series <= s->t * (1.0 + 1e-12)) r->next_series += sc->output.series_every;
     }
     if (s->t >= r->next_frame * (1.0 - 1e-12) || stop) {
@@ -334,12 +338,14 @@ static int checkpoint_due(run *r, int interrupted, cl_error *err)
     cl_sim *s = &r->s;
     if (!r->res || !o->checkpoint || (!interrupted && (s->step & 255) != 0)) return 0;
     double t = now_s(), wall = r->wall_before + t - r->t0;
-    int due = interrupted || (o->ckpt_every_steps > 0 && s->step - r->ckpt_step >= (uint64_t)o->ckpt_every_steps) ||
-              (o->ckpt_every_seconds > 0 && t - r->last_ckpt >= o->ckpt_every_seconds);
+    int due =
+        interrupted ||
+        (o->ckpt_every_steps > 0 && s->step - r->ckpt_step >= (uint64_t)o->ckpt_every_steps) ||
+        (o->ckpt_every_seconds > 0 && t - r->last_ckpt >= o->ckpt_every_seconds);
     int rc = 0;
     if (due && s->step != r->ckpt_step) {
-        rc = checkpoint_now(r->res, s, &r->an, o, r->next_frame, r->next_series, r->cell_steps, wall, r->cov,
-                            ++r->sum->checkpoints, err);
+        rc = checkpoint_now(r->res, s, &r->an, o, r->next_frame, r->next_series, r->cell_steps,
+                            wall, r->cov, ++r->sum->checkpoints, err);
         if (rc) return rc;
         r->ckpt_step = s->step;
         r->last_ckpt = now_s();
@@ -363,8 +369,10 @@ static void draw_progress(run *r)
     double rate = (double)r->cell_steps / (t - r->t0 + r->wall_before);
     double eta = eta_s(r->sc, s, r->cov, r->cov0, rate);
     char etab[32];
-    if (isfinite(eta)) snprintf(etab, sizeof etab, "%.0f s", eta); else snprintf(etab, sizeof etab, "?");
-    fprintf(stderr, "\r  t=%.3f h  cells=%zu  coverage=%.3f  steps/s=%.0f  cell-steps/s=%.3g  ETA %s   ",
+    if (isfinite(eta)) snprintf(etab, sizeof etab, "%.0f s", eta);
+    else snprintf(etab, sizeof etab, "?");
+    fprintf(stderr,
+            "\r  t=%.3f h  cells=%zu  coverage=%.3f  steps/s=%.0f  cell-steps/s=%.3g  ETA %s   ",
             s->t, s->c.n, r->cov, (double)s->step / (t - r->t0 + r->wall_before), rate, etab);
     fflush(stderr);
     r->last_draw = t;
@@ -384,7 +392,9 @@ static int step_to_stop(run *r, cl_error *err)
         if (stop) return 0;
         int interrupted = o->stop && *o->stop;
         if ((rc = checkpoint_due(r, interrupted, err)) != 0) return rc;
-        if (interrupted) return cl_fail(err, CL_EINTR, "interrupted at step %llu (t = %g h)", (unsigned long long)s->step, s->t);
+        if (interrupted)
+            return cl_fail(err, CL_EINTR, "interrupted at step %llu (t = %g h)",
+                           (unsigned long long)s->step, s->t);
         r->cell_steps += s->c.n;
         if ((rc = cl_sim_step(s, err)) != 0) return rc;
         r->cov = cl_sim_coverage(s);

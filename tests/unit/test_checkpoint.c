@@ -30,14 +30,21 @@ static void fill_cells(cl_cells *c)
         for (size_t i = 0; i < c->n; i++)
             for (int d = 0; d < comp; d++) {
                 size_t j = (size_t)comp * i + (size_t)d;
-                if (cl_cell_fields[k].is_u64) ((uint64_t *)cl_cells_array(c, k))[j] = (uint64_t)mark(k, i, d) * 7u;
+                if (cl_cell_fields[k].is_u64)
+                    ((uint64_t *)cl_cells_array(c, k))[j] = (uint64_t)mark(k, i, d) * 7u;
                 else ((double *)cl_cells_array(c, k))[j] = mark(k, i, d);
             }
     }
 }
 
-static int same_u64(const uint64_t *a, const uint64_t *b, size_t n) { return n == 0 || memcmp(a, b, n * sizeof *a) == 0; }
-static int same_f64(const double *a, const double *b, size_t n) { return n == 0 || memcmp(a, b, n * sizeof *a) == 0; }
+static int same_u64(const uint64_t *a, const uint64_t *b, size_t n)
+{
+    return n == 0 || memcmp(a, b, n * sizeof *a) == 0;
+}
+static int same_f64(const double *a, const double *b, size_t n)
+{
+    return n == 0 || memcmp(a, b, n * sizeof *a) == 0;
+}
 
 /* The arrays a resume needs, named one by one: dropping any of them from
  * the checkpoint fails here. */
@@ -61,19 +68,24 @@ static void check_cells(const cl_cells *got, const cl_cells *want)
     for (int k = 0; k < CL_NCELL_FIELDS; k++) {
         if (!(cl_cell_fields[k].flags & CL_CELL_CKPT)) continue;
         size_t bytes = n * (size_t)cl_cell_fields[k].comp * cl_cell_fields[k].size;
-        CHECK(n == 0 || memcmp(cl_cells_array(got, k), cl_cells_array(want, k), bytes) == 0, "field %s",
-              cl_cell_fields[k].name);
+        CHECK(n == 0 || memcmp(cl_cells_array(got, k), cl_cells_array(want, k), bytes) == 0,
+              "field %s", cl_cell_fields[k].name);
     }
 }
 
 static void sample_state(cl_ckpt_state *st, const cl_sim *s, double *fbuf)
 {
     memset(st, 0, sizeof *st);
-    st->step = 123457; st->next_id = 9001; st->removed = 17; st->divisions = 77; st->cell_steps = (uint64_t)1 << 40;
+    st->step = 123457;
+    st->next_id = 9001;
+    st->removed = 17;
+    st->divisions = 77;
+    st->cell_steps = (uint64_t)1 << 40;
     st->t = 2.0 / 3.0; st->wall_s = 12.5; st->dt = 1.0 / 7.0; st->draw = 0xfedcba9876543210u;
-    st->guard = (cl_guard_record){.stability = 0.25, .stability_step = 11, .stability_bound = 0.5, .overlap = 0.01,
-                                  .overlap_step = 12, .radius_error = 1e-9, .axis_error = 2e-9, .dt_lo = 1e-5,
-                                  .dt_hi = 2e-5, .rejected = 3, .floored = 4, .iterations = 5};
+    st->guard = (cl_guard_record){.stability = 0.25, .stability_step = 11, .stability_bound = 0.5,
+                                  .overlap = 0.01, .overlap_step = 12, .radius_error = 1e-9,
+                                  .axis_error = 2e-9, .dt_lo = 1e-5, .dt_hi = 2e-5, .rejected = 3,
+                                  .floored = 4, .iterations = 5};
     st->cells = s->c;
     st->next_cov = 2; st->next_every = 1.5; st->next_frame = 2.5; st->next_series = 0.75;
     st->nframes = 2;
@@ -83,16 +95,24 @@ static void sample_state(cl_ckpt_state *st, const cl_sim *s, double *fbuf)
         f[k][0] = 0.5 + k;
         f[k][1] = -1.25 - k;
     }
-    st->f_time = f[0]; st->f_coverage = f[1]; st->f_rho_bulk = f[2]; st->f_n = f[3]; st->f_target = f[4];
+    st->f_time = f[0];
+    st->f_coverage = f[1];
+    st->f_rho_bulk = f[2];
+    st->f_n = f[3];
+    st->f_target = f[4];
     st->f_rho_rate_flux = f[5];
-    snprintf(st->key, sizeof st->key, "%s", "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef");
+    snprintf(st->key, sizeof st->key, "%s",
+             "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef");
 }
 
 static void check_state(const cl_ckpt_state *got, const cl_ckpt_state *want)
 {
-    CHECK(got->step == want->step && got->next_id == want->next_id && got->removed == want->removed &&
-          got->divisions == want->divisions && got->cell_steps == want->cell_steps, "counters");
-    CHECK(got->t == want->t && got->wall_s == want->wall_s && got->dt == want->dt && got->draw == want->draw,
+    CHECK(got->step == want->step && got->next_id == want->next_id &&
+              got->removed == want->removed && got->divisions == want->divisions &&
+              got->cell_steps == want->cell_steps,
+          "counters");
+    CHECK(got->t == want->t && got->wall_s == want->wall_s && got->dt == want->dt &&
+              got->draw == want->draw,
           "time, wall time, dt, draw");
     CHECK(memcmp(&got->guard, &want->guard, sizeof got->guard) == 0, "guard record");
     CHECK(got->next_cov == want->next_cov && got->next_every == want->next_every &&
@@ -100,10 +120,14 @@ static void check_state(const cl_ckpt_state *got, const cl_ckpt_state *want)
     CHECK(got->nframes == want->nframes, "frames: %zu", got->nframes);
     if (got->nframes == want->nframes) {
         size_t m = want->nframes;
-        CHECK(same_f64(got->f_time, want->f_time, m) && same_f64(got->f_coverage, want->f_coverage, m) &&
-              same_f64(got->f_rho_bulk, want->f_rho_bulk, m) && same_f64(got->f_n, want->f_n, m), "frame scalars");
+        CHECK(same_f64(got->f_time, want->f_time, m) &&
+                  same_f64(got->f_coverage, want->f_coverage, m) &&
+                  same_f64(got->f_rho_bulk, want->f_rho_bulk, m) &&
+                  same_f64(got->f_n, want->f_n, m),
+              "frame scalars");
         CHECK(got->f_target && got->f_rho_rate_flux && same_f64(got->f_target, want->f_target, m) &&
-              same_f64(got->f_rho_rate_flux, want->f_rho_rate_flux, m), "frame targets, flux rates");
+                  same_f64(got->f_rho_rate_flux, want->f_rho_rate_flux, m),
+              "frame targets, flux rates");
     }
     CHECK(strcmp(got->key, want->key) == 0, "key: %s", got->key);
     check_cells(&got->cells, &want->cells);
@@ -134,16 +158,20 @@ static void round_trip(size_t ncells)
     cl_ckpt_state st, got;
     sample_state(&st, &s, fbuf);
     if (!rc) rc = cl_result_frame(res, &s, &err);
-    if (!rc) rc = cl_result_checkpoint(res, &st, in_dir(ckpt_path, sizeof ckpt_path, "checkpoint.h5"), 0, sha, &err);
+    if (!rc)
+        rc = cl_result_checkpoint(res, &st, in_dir(ckpt_path, sizeof ckpt_path, "checkpoint.h5"), 0,
+                                  sha, &err);
     CHECK(rc == 0 && strlen(sha) == 64, "checkpoint written: %s", err.msg);
-    if (!rc) rc = cl_result_resume(&res2, in_dir(res2_path, sizeof res2_path, "resumed.h5"), ckpt_path, &got, &err);
+    if (!rc)
+        rc = cl_result_resume(&res2, in_dir(res2_path, sizeof res2_path, "resumed.h5"), ckpt_path,
+                              &got, &err);
     CHECK(rc == 0, "checkpoint read: %s", err.msg);
     if (!rc) {
         check_state(&got, &st);
         for (int k = 0; k < CL_NCELL_FIELDS; k++)
             if (!(cl_cell_fields[k].flags & CL_CELL_CKPT) && ncells > 0)
-                CHECK(((const unsigned char *)cl_cells_array(&got.cells, k))[0] == 0, "%s (not kept) reads as zero",
-                      cl_cell_fields[k].name);
+                CHECK(((const unsigned char *)cl_cells_array(&got.cells, k))[0] == 0,
+                      "%s (not kept) reads as zero", cl_cell_fields[k].name);
         cl_ckpt_state_free(&got);
         cl_result_abort(res2);
     }
@@ -157,11 +185,12 @@ static void round_trip(size_t ncells)
 
 static const char *RESUME_SCENE =
     "surface: {kind: sphere, radius: 6 um}\ncells: {diameter: 1 um, drag: 200 Pa*h}\n"
-    "effects: {growth: {rate: 3 um/h, spread: 0.5}, division: {length: 3 um}, contact: {stiffness: 4 MPa},"
-    " noise: {form: per_step, amplitude: 1000 pN}}\n"
+    "effects: {growth: {rate: 3 um/h, spread: 0.5}, division: {length: 3 um},"
+    " contact: {stiffness: 4 MPa}, noise: {form: per_step, amplitude: 1000 pN}}\n"
     "integrator: {method: euler, dt: 0.72 s}\ninitial: {kind: single}\nstop: {steps: 7500}\n"
     "output: {frame_every: 0.1 h, series_every: 0.02 h}\n"
-    "analysis: {coverages: [], every: 0.25 h, velocity_window: 0.02 h, observables: [order, velocity, strain]}\nseed: 3\n";
+    "analysis: {coverages: [], every: 0.25 h,"
+    " velocity_window: 0.02 h, observables: [order, velocity, strain]}\nseed: 3\n";
 
 static volatile sig_atomic_t stop_flag;
 static uint64_t stop_at;
@@ -173,12 +202,18 @@ static int stop_later(void *ctx, const cl_run_progress *p, cl_error *err)
     return 0;
 }
 
-static int run_once(const cl_scene *sc, const char *out, int resume, cl_run_summary *sum, cl_error *err)
+static int run_once(const cl_scene *sc, const char *out, int resume, cl_run_summary *sum,
+                    cl_error *err)
 {
     char ckpt[128];
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", out);
-    cl_run_opts o = {.out_dir = out, .checkpoint = ckpt, .ckpt_every_steps = 1 << 30, .resume = resume,
-                     .stop = &stop_flag, .heartbeat_s = 0, .on_heartbeat = stop_later};
+    cl_run_opts o = { .out_dir = out,
+                      .checkpoint = ckpt,
+                      .ckpt_every_steps = 1 << 30,
+                      .resume = resume,
+                      .stop = &stop_flag,
+                      .heartbeat_s = 0,
+                      .on_heartbeat = stop_later };
     return cl_run_scene(sc, &o, sum, err);
 }
 
@@ -190,8 +225,15 @@ static void check_same_slices(const char *a, const char *b, int frames)
         cl_rtable ta, tb;
         cl_error err;
         cl_error_clear(&err);
-        if (cl_rtable_read(a, group, &ta, &err) != 0) { CHECK(0, "%s %s: %s", a, group, err.msg); continue; }
-        if (cl_rtable_read(b, group, &tb, &err) != 0) { CHECK(0, "%s %s: %s", b, group, err.msg); cl_rtable_free(&ta); continue; }
+        if (cl_rtable_read(a, group, &ta, &err) != 0) {
+            CHECK(0, "%s %s: %s", a, group, err.msg);
+            continue;
+        }
+        if (cl_rtable_read(b, group, &tb, &err) != 0) {
+            CHECK(0, "%s %s: %s", b, group, err.msg);
+            cl_rtable_free(&ta);
+            continue;
+        }
         int same = ta.nrows == tb.nrows && ta.ncols == tb.ncols;
         for (int c = 0; same && c < ta.ncols; c++)
             same = memcmp(ta.col[c], tb.col[c], ta.nrows * sizeof(double)) == 0;
@@ -215,13 +257,13 @@ static void exact_resume(void)
     stop_flag = 0;
     int rc = run_once(&sc, through, 0, &ref, &err);
     CHECK(rc == 0, "uninterrupted run: %s", err.msg);
-    CHECK(ref.cells >= 4 && ref.frames >= 4, "the colony grows (%zu cells) and is analysed (%d frames)", ref.cells,
-          ref.frames);
+    CHECK(ref.cells >= 4 && ref.frames >= 4,
+          "the colony grows (%zu cells) and is analysed (%d frames)", ref.cells, ref.frames);
     stop_at = 3000;
     stop_flag = 0;
     rc = run_once(&sc, resumed, 0, &part, &err);
-    CHECK(rc == CL_EINTR && part.checkpoints == 1, "interrupted with a checkpoint (rc %d, %d checkpoints)", rc,
-          part.checkpoints);
+    CHECK(rc == CL_EINTR && part.checkpoints == 1,
+          "interrupted with a checkpoint (rc %d, %d checkpoints)", rc, part.checkpoints);
     stop_at = UINT64_MAX;
     stop_flag = 0;
     cl_error_clear(&err);
@@ -229,9 +271,10 @@ static void exact_resume(void)
     CHECK(rc == 0, "resumed run: %s", err.msg);
     CHECK(rest.resumed_at_step_valid && rest.resumed_at_step >= 3000 && rest.resumed_at_step < 7500,
           "resumed at step %llu", (unsigned long long)rest.resumed_at_step);
-    CHECK(strcmp(rest.digest, ref.digest) == 0, "digest after the resume %s vs %s", rest.digest, ref.digest);
-    CHECK(rest.frames == ref.frames && rest.k_g == ref.k_g, "frames %d vs %d, k_g %.17g vs %.17g", rest.frames,
-          ref.frames, rest.k_g, ref.k_g);
+    CHECK(strcmp(rest.digest, ref.digest) == 0, "digest after the resume %s vs %s", rest.digest,
+          ref.digest);
+    CHECK(rest.frames == ref.frames && rest.k_g == ref.k_g, "frames %d vs %d, k_g %.17g vs %.17g",
+          rest.frames, ref.frames, rest.k_g, ref.k_g);
     snprintf(fa, sizeof fa, "%s/result.h5", through);
     snprintf(fb, sizeof fb, "%s/result.h5", resumed);
     check_same_slices(fa, fb, ref.frames);
