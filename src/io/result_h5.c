@@ -815,8 +815,9 @@ static void get_key(hid_t g, cl_ckpt_state *st)
     snprintf(st->key, sizeof st->key, "%s", key);
 }
 
-/* The n cells' fields marked CL_CELL_CKPT, into c (allocated here). */
-static int get_cells(hid_t g, size_t n, cl_cells *c)
+/* The n cells' fields marked CL_CELL_CKPT, into c (allocated here); *what:
+ * the dataset that could not be read. */
+static int get_cells(hid_t g, size_t n, cl_cells *c, const char **what)
 {
     if (n > ((size_t)1 << 40) || cl_cells_reserve(c, n) != 0) return 1; /* a damaged count */
     int bad = 0;
@@ -824,15 +825,19 @@ static int get_cells(hid_t g, size_t n, cl_cells *c)
         const cl_cell_field *f = &cl_cell_fields[k];
         size_t count = n * (size_t)f->comp;
         if (n > 0) memset(cl_cells_array(c, k), 0, count * f->size); /* the others read as zero */
-        if (f->flags & CL_CELL_CKPT)
-            bad |= get_into(g, f->ckpt, cell_type(f), count, cl_cells_array(c, k));
+        if (!(f->flags & CL_CELL_CKPT)) continue;
+        if (get_into(g, f->ckpt, cell_type(f), count, cl_cells_array(c, k))) {
+            bad = 1;
+            *what = f->ckpt;
+        }
     }
     c->n = n;
     return bad;
 }
 
-/* Everything /checkpoint holds: the state into st, the series into r. */
-static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r)
+/* Everything /checkpoint holds: the state into st, the series into r;
+ * *what: a per-cell dataset that could not be read. */
+static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r, const char **what)
 {
     int bad = get_state_attrs(g, st);
     unsigned long long tsl = 0;
@@ -841,7 +846,7 @@ static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r)
     get_key(g, st);
     size_t n = st->cells.n;
     st->cells.n = 0;
-    bad |= get_cells(g, n, &st->cells);
+    bad |= get_cells(g, n, &st->cells, what);
     for (size_t k = 0; k < NFRAME_ARRAYS; k++)
         if (!FRAME_ARRAYS[k].optional || H5Lexists(g, FRAME_ARRAYS[k].name, H5P_DEFAULT) > 0)
             *frame_array(st, k) =
@@ -867,8 +872,13 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
         g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
         if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     }
-    if (!rc && read_state(g, st, r))
-        rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
+    const char *what = NULL;
+    if (!rc && read_state(g, st, r, &what))
+        rc = what ? cl_fail_at(err, CL_EIO, ckpt_path, 0, 0,
+                               "checkpoint is incomplete or damaged: no readable dataset '%s'"
+                               " of %zu cells (or written by a version without that field)",
+                               what, st->cells.n)
+                  : cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
     if (g >= 0) H5Gclose(g);
     if (f >= 0) {
         if (!rc) H5Ldelete(f, "checkpoint", H5P_DEFAULT); /* the working file is the result so far */

@@ -8,6 +8,7 @@
 #include "io/result_h5.h"
 #include "io/result_read.h"
 #include "runner/run_scene.h"
+#include <hdf5.h>
 #include <stdint.h>
 #include <string.h>
 #include <unistd.h>
@@ -133,6 +134,27 @@ static void check_state(const cl_ckpt_state *got, const cl_ckpt_state *want)
     check_cells(&got->cells, &want->cells);
 }
 
+/* A checkpoint without one of the per-cell datasets is refused, naming it,
+ * and leaves no working file behind. */
+static void missing_field(const char *ckpt_path, const char *res_path)
+{
+    hid_t f = H5Fopen(ckpt_path, H5F_ACC_RDWR, H5P_DEFAULT);
+    CHECK(f >= 0 && H5Ldelete(f, "/checkpoint/wa", H5P_DEFAULT) >= 0, "drop wa from the checkpoint");
+    if (f >= 0) H5Fclose(f);
+    cl_result *r = NULL;
+    cl_ckpt_state got;
+    cl_error err;
+    cl_error_clear(&err);
+    int rc = cl_result_resume(&r, res_path, ckpt_path, &got, &err);
+    CHECK(rc == CL_EIO && r == NULL && strstr(err.msg, "'wa'") && strstr(err.file, "checkpoint.h5"),
+          "refused: rc %d, %s: %s", rc, err.file, err.msg);
+    CHECK(got.cells.n == 0 && got.cells.id == NULL && got.f_time == NULL, "nothing half-read is kept");
+    char tmp[160];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", res_path, (long)getpid());
+    CHECK(access(tmp, F_OK) != 0 && access(res_path, F_OK) != 0, "no working file left");
+    if (rc == 0) { cl_ckpt_state_free(&got); cl_result_abort(r); }
+}
+
 static const char *ROUND_TRIP_SCENE =
     "surface: {kind: plane}\neffects: {growth: {}, division: {length: 6 um}}\nstop: {steps: 1}\n"
     "initial: {kind: single}\noutput: {stress: true}\nseed: 5\n";
@@ -175,6 +197,7 @@ static void round_trip(size_t ncells)
         cl_ckpt_state_free(&got);
         cl_result_abort(res2);
     }
+    if (!rc && ncells > 0) missing_field(ckpt_path, res2_path);
     if (res) cl_result_abort(res);
     unlink(ckpt_path);
     cl_sim_free(&s);
