@@ -585,24 +585,42 @@ static int put_array(hid_t g, const char *name, hid_t type, size_t n, int width,
     return rc;
 }
 
-/* Reads dataset name, which must hold count values, into buf. */
-static int get_into(hid_t g, const char *name, hid_t type, size_t count, void *buf)
+/* The number of values dataset name holds; -1 when it cannot be opened. */
+static hssize_t dataset_points(hid_t g, const char *name)
 {
+    if (H5Lexists(g, name, H5P_DEFAULT) <= 0) return -1;
     hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    if (d < 0) return 1;
+    if (d < 0) return -1;
     hid_t sp = H5Dget_space(d);
     hssize_t np = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
     if (sp >= 0) H5Sclose(sp);
-    int bad = np < 0 || (size_t)np != count ||
-              (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0);
     H5Dclose(d);
+    return np;
+}
+
+/* Reads dataset name, which must hold count values, into buf. */
+static int get_into(hid_t g, const char *name, hid_t type, size_t count, void *buf)
+{
+    hssize_t np = dataset_points(g, name);
+    if (np < 0 || (size_t)np != count) return 1;
+    if (count == 0) return 0;
+    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+    int bad = d < 0 || H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0;
+    if (d >= 0) H5Dclose(d);
     return bad;
 }
 
+/* A malloc'd copy of dataset name, which must hold count values (NULL, and
+ * *bad set, when it does not). */
 static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, size_t count, int *bad)
 {
-    void *buf = malloc(count ? count * elem_size : 1);
-    if (!buf || get_into(g, name, type, count, buf)) *bad = 1;
+    hssize_t np = dataset_points(g, name);
+    void *buf = np >= 0 && (size_t)np == count ? malloc(count ? count * elem_size : 1) : NULL;
+    if (!buf || get_into(g, name, type, count, buf)) {
+        *bad = 1;
+        free(buf);
+        return NULL;
+    }
     return buf;
 }
 
@@ -819,7 +837,15 @@ static void get_key(hid_t g, cl_ckpt_state *st)
  * the dataset that could not be read. */
 static int get_cells(hid_t g, size_t n, cl_cells *c, const char **what)
 {
-    if (n > ((size_t)1 << 40) || cl_cells_reserve(c, n) != 0) return 1; /* a damaged count */
+    for (int k = 0; k < CL_NCELL_FIELDS; k++) { /* the sizes first: n may be damaged */
+        const cl_cell_field *f = &cl_cell_fields[k];
+        hssize_t np = f->flags & CL_CELL_CKPT ? dataset_points(g, f->ckpt) : 0;
+        if (np < 0 || (f->flags & CL_CELL_CKPT && (size_t)np / (size_t)f->comp != n)) {
+            *what = f->ckpt;
+            return 1;
+        }
+    }
+    if (cl_cells_reserve(c, n) != 0) return 1;
     int bad = 0;
     for (int k = 0; k < CL_NCELL_FIELDS && !bad; k++) {
         const cl_cell_field *f = &cl_cell_fields[k];

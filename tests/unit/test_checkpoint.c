@@ -134,25 +134,52 @@ static void check_state(const cl_ckpt_state *got, const cl_ckpt_state *want)
     check_cells(&got->cells, &want->cells);
 }
 
-/* A checkpoint without one of the per-cell datasets is refused, naming it,
- * and leaves no working file behind. */
-static void missing_field(const char *ckpt_path, const char *res_path)
+/* Sets the checkpoint's cell count to n. */
+static void set_count(const char *ckpt_path, unsigned long long n)
 {
     hid_t f = H5Fopen(ckpt_path, H5F_ACC_RDWR, H5P_DEFAULT);
-    CHECK(f >= 0 && H5Ldelete(f, "/checkpoint/wa", H5P_DEFAULT) >= 0, "drop wa from the checkpoint");
+    hid_t sp = H5Screate(H5S_SCALAR), a = -1;
+    if (f >= 0 && H5Adelete_by_name(f, "/checkpoint", "n", H5P_DEFAULT) >= 0)
+        a = H5Acreate_by_name(f, "/checkpoint", "n", H5T_NATIVE_ULLONG, sp, H5P_DEFAULT, H5P_DEFAULT,
+                              H5P_DEFAULT);
+    CHECK(a >= 0 && H5Awrite(a, H5T_NATIVE_ULLONG, &n) >= 0, "set the cell count to %llu", n);
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(sp);
     if (f >= 0) H5Fclose(f);
+}
+
+/* A checkpoint whose cell count disagrees with its datasets, or without one
+ * of the per-cell datasets, is refused, naming the dataset, and leaves no
+ * working file behind. */
+static void refused(const char *ckpt_path, const char *res_path, const char *name)
+{
     cl_result *r = NULL;
     cl_ckpt_state got;
     cl_error err;
     cl_error_clear(&err);
     int rc = cl_result_resume(&r, res_path, ckpt_path, &got, &err);
-    CHECK(rc == CL_EIO && r == NULL && strstr(err.msg, "'wa'") && strstr(err.file, "checkpoint.h5"),
+    char quoted[32];
+    snprintf(quoted, sizeof quoted, "'%s'", name);
+    CHECK(rc == CL_EIO && r == NULL && strstr(err.msg, quoted) && strstr(err.file, "checkpoint.h5"),
           "refused: rc %d, %s: %s", rc, err.file, err.msg);
     CHECK(got.cells.n == 0 && got.cells.id == NULL && got.f_time == NULL, "nothing half-read is kept");
     char tmp[160];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", res_path, (long)getpid());
     CHECK(access(tmp, F_OK) != 0 && access(res_path, F_OK) != 0, "no working file left");
     if (rc == 0) { cl_ckpt_state_free(&got); cl_result_abort(r); }
+}
+
+static void damaged(const char *ckpt_path, const char *res_path, size_t ncells)
+{
+    set_count(ckpt_path, 1ull << 50); /* no allocation of that size is tried */
+    refused(ckpt_path, res_path, "id");
+    set_count(ckpt_path, ncells + 1);
+    refused(ckpt_path, res_path, "id");
+    set_count(ckpt_path, ncells);
+    hid_t f = H5Fopen(ckpt_path, H5F_ACC_RDWR, H5P_DEFAULT);
+    CHECK(f >= 0 && H5Ldelete(f, "/checkpoint/wa", H5P_DEFAULT) >= 0, "drop wa from the checkpoint");
+    if (f >= 0) H5Fclose(f);
+    refused(ckpt_path, res_path, "wa");
 }
 
 static const char *ROUND_TRIP_SCENE =
@@ -197,7 +224,7 @@ static void round_trip(size_t ncells)
         cl_ckpt_state_free(&got);
         cl_result_abort(res2);
     }
-    if (!rc && ncells > 0) missing_field(ckpt_path, res2_path);
+    if (!rc && ncells > 0) damaged(ckpt_path, res2_path, ncells);
     if (res) cl_result_abort(res);
     unlink(ckpt_path);
     cl_sim_free(&s);
