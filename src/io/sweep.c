@@ -41,6 +41,7 @@ typedef struct {
     size_t *slots;                /* open-addressing set of job indices + 1, by key */
     size_t nslots;                /* a power of two, at least twice the jobs */
     size_t planned;               /* jobs the cases expand to so far, before duplicates */
+    cl_sweep_limits lim;          /* CL_SWEEP_LIMITS but in the fuzz harness */
     cl_error *err;
 } loader;
 
@@ -123,8 +124,8 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
         if (b0 < a0) return fail(L, to->file, to->line, to->column, "axis '%s' is empty: to (%lld) is below from (%lld)", path, b0, a0);
         /* the span in unsigned arithmetic: b0 - a0 overflows a signed long long */
         unsigned long long span = (unsigned long long)b0 - (unsigned long long)a0;
-        if (span >= CL_SWEEP_MAX_AXIS)
-            return fail(L, to->file, to->line, to->column, "a range from %lld to %lld is too long (at most %d values)", a0, b0, CL_SWEEP_MAX_AXIS);
+        if (span >= L->lim.max_axis)
+            return fail(L, to->file, to->line, to->column, "a range from %lld to %lld is too long (at most %zu values)", a0, b0, L->lim.max_axis);
         a->n = (size_t)span + 1;
         a->values = malloc(a->n * sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
@@ -260,13 +261,14 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
             return fail(L, zp[i]->file, zp[i]->key_line, zp[i]->key_column, "zipped axis '%s' has %zu values, but '%s' has %zu (zipped axes need equal lengths)",
                         zp[i]->path, zp[i]->n, zp[0]->path, zlen);
     /* the case's size, checked before anything is expanded */
+    const size_t max = L->lim.max_jobs;
     size_t size = zlen;
-    for (int i = 0; i < nax && size <= CL_SWEEP_MAX_JOBS; i++) size = ax[i]->n > CL_SWEEP_MAX_JOBS ? CL_SWEEP_MAX_JOBS + 1 : size * ax[i]->n;
-    if (size > CL_SWEEP_MAX_JOBS || L->planned + size > CL_SWEEP_MAX_JOBS) {
+    for (int i = 0; i < nax && size <= max; i++) size = ax[i]->n > max ? max + 1 : size * ax[i]->n;
+    if (size > max || L->planned + size > max) {
         const axis *at = nax ? ax[nax - 1] : zp[0];
         return fail(L, at->file, at->key_line, at->key_column,
-                    "the sweep expands to more than %d jobs (%s%zu in this case): split it into several sweeps, or use fewer values",
-                    CL_SWEEP_MAX_JOBS, size > CL_SWEEP_MAX_JOBS ? "over " : "", size > CL_SWEEP_MAX_JOBS ? (size_t)CL_SWEEP_MAX_JOBS : size);
+                    "the sweep expands to more than %zu jobs (%s%zu in this case): split it into several sweeps, or use fewer values",
+                    max, size > max ? "over " : "", size > max ? max : size);
     }
     L->planned += size;
     size_t idx[2 * MAX_AXES] = {0};
@@ -321,13 +323,13 @@ static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
     return rc;
 }
 
-static int load(cl_sweep *sw, const char *path, const char *text, cl_error *err)
+static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limits lim, cl_error *err)
 {
     memset(sw, 0, sizeof *sw);
     snprintf(sw->file, sizeof sw->file, "%s", path);
     sw->ckpt_steps = 0; /* by default by wall time only: the cost stays a fixed fraction of any job */
     sw->ckpt_seconds = 60.0;
-    loader L = {.sw = sw, .err = err};
+    loader L = {.sw = sw, .err = err, .lim = lim};
     int rc = text ? cl_ydoc_load_string(&L.doc, text, path, err) : cl_ydoc_load_file(&L.doc, path, err);
     if (rc) return rc;
     const cl_ynode *root = L.doc.root;
@@ -397,9 +399,17 @@ out:
     return rc;
 }
 
-int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err) { return load(sw, path, NULL, err); }
+int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err) { return load(sw, path, NULL, CL_SWEEP_LIMITS, err); }
 
-int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err) { return load(sw, name, text, err); }
+int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err)
+{
+    return load(sw, name, text, CL_SWEEP_LIMITS, err);
+}
+
+int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name, cl_sweep_limits lim, cl_error *err)
+{
+    return load(sw, name, text, lim, err);
+}
 
 void cl_sweep_free(cl_sweep *sw)
 {

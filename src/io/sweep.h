@@ -31,6 +31,15 @@
 #define CL_SWEEP_MAX_AXIS 1000000
 #define CL_SWEEP_MAX_JOBS 100000
 
+/* The two limits as a loader applies them: colony uses CL_SWEEP_LIMITS;
+ * a caller that wants big sweeps refused sooner (the fuzz harness, whose
+ * every input would otherwise expand up to 100,000 jobs) passes smaller
+ * ones, checked by the same code. */
+typedef struct {
+    size_t max_axis, max_jobs;
+} cl_sweep_limits;
+#define CL_SWEEP_LIMITS ((cl_sweep_limits){CL_SWEEP_MAX_AXIS, CL_SWEEP_MAX_JOBS})
+
 typedef struct {
     char key[65];
     char *params;    /* canonical JSON {"path": value, ...}, paths sorted */
@@ -53,5 +62,7 @@ int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err);
 /* The same from text in memory named `name` (a relative scene path is
  * taken from the directory of name). */
 int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err);
+/* cl_sweep_load_string with limits lim in place of CL_SWEEP_LIMITS. */
+int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name, cl_sweep_limits lim, cl_error *err);
 void cl_sweep_free(cl_sweep *sw);
 #endif
