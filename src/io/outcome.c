@@ -212,6 +212,23 @@ static int slice_fields(const char *s, double *f, double *tg, double *si, double
     return num(&s, n, 0) || num(&s, val, 1) ? -1 : 0;
 }
 
+/* `where HOST SLURM_JOB`: two words with one space between, each shorter
+ * than its field (sscanf's %127s split a longer word in two, and a word
+ * followed by a tab left no space to find). */
+static int where_words(const char *s, cl_outcome *o)
+{
+    static const char blank[] = " \t\n\v\f\r";
+    size_t h = strcspn(s, blank);
+    const char *job = s + h + 1;
+    size_t j = s[h] == ' ' ? strcspn(job, blank) : 0;
+    if (h == 0 || j == 0 || job[j] || h >= sizeof o->host || j >= sizeof o->slurm_job) return -1;
+    memcpy(o->host, s, h);
+    o->host[h] = 0;
+    memcpy(o->slurm_job, job, j);
+    o->slurm_job[j] = 0;
+    return 0;
+}
+
 static int whole(double x) { return isfinite(x) && x >= 0 && x < 9.007199254740992e15 && x == floor(x); }
 
 int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *o, cl_error *err)
@@ -244,7 +261,7 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
     if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || v[0] < 0) { bad(&r, "the %s figures are out of range", "timing"); goto fail; }
     o->wall_s = v[0]; o->started = v[1]; o->finished = v[2];
     if (!(s = expect(&r, "where"))) goto fail;
-    if (sscanf(s, "%127s %63s", o->host, o->slurm_job) != 2 || strchr(strchr(s, ' ') + 1, ' ')) { bad(&r, "expected 'where HOST SLURM_JOB'%s", ""); goto fail; }
+    if (where_words(s, o) != 0) { bad(&r, "expected 'where HOST SLURM_JOB'%s", ""); goto fail; }
     if (!(s = expect(&r, "summary")) || numbers(&r, s, v, 12, "summary")) goto fail;
     if (!whole(v[0]) || v[0] > 1e6 || !whole(v[11])) { bad(&r, "the %s frame count or rejected steps are out of range", "summary"); goto fail; }
     o->frames = (int)v[0];
