@@ -492,11 +492,18 @@ static int put_array(hid_t g, const char *name, hid_t type, size_t n, int width,
     return rc;
 }
 
+/* A checkpoint's array of count elements (as its counters say), NULL and *bad
+ * when the dataset holds another number: read whole, a longer one would
+ * overrun the buffer. */
 static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, size_t count, int *bad)
 {
-    void *buf = malloc(count ? count * elem_size : 1);
     hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    if (!buf || d < 0 || (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)) *bad = 1;
+    hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
+    hssize_t np = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+    if (sp >= 0) H5Sclose(sp);
+    int fits = np >= 0 && (uint64_t)np == (uint64_t)count && count <= SIZE_MAX / elem_size;
+    void *buf = fits ? malloc(count ? count * elem_size : 1) : NULL;
+    if (!buf || (count > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)) *bad = 1;
     if (d >= 0) H5Dclose(d);
     return buf;
 }
