@@ -591,6 +591,15 @@ static int get_attr(hid_t g, const char *name, hid_t type, void *out)
     return bad;
 }
 
+/* Removes the state from the working copy of a checkpoint that has been read. */
+static int drop_checkpoint_group(const char *tmp, cl_error *err)
+{
+    hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+    int rc = f < 0 || H5Ldelete(f, "checkpoint", H5P_DEFAULT) < 0 ? cl_h5_fail(err, tmp, "remove the checkpoint from the working result file") : 0;
+    if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the working result file");
+    return rc;
+}
+
 int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err)
 {
     memset(st, 0, sizeof *st);
@@ -601,7 +610,9 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
     hid_t f = -1, g = -1;
     int bad = 0;
     if (!rc) {
-        f = H5Fopen(r->tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+        /* read-only until the state has been read: closing a damaged file
+         * opened for writing can fail in HDF5 and leave it open */
+        f = H5Fopen(r->tmp, H5F_ACC_RDONLY, H5P_DEFAULT);
         g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
         if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     }
@@ -656,10 +667,8 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
         if (bad) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
     }
     if (g >= 0) H5Gclose(g);
-    if (f >= 0) {
-        if (!rc) H5Ldelete(f, "checkpoint", H5P_DEFAULT); /* the working file is the result so far */
-        H5Fclose(f);
-    }
+    if (f >= 0) H5Fclose(f);
+    if (!rc) rc = drop_checkpoint_group(r->tmp, err); /* the working file is the result so far */
     if (!rc && open_handles(r) != 0) rc = cl_h5_fail(err, r->tmp, "open the working result file");
     if (rc) {
         cl_ckpt_state_free(st);
