@@ -595,8 +595,11 @@ static int get_attr(hid_t g, const char *name, hid_t type, void *out)
 static int drop_checkpoint_group(const char *tmp, cl_error *err)
 {
     hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
-    int rc = f < 0 || H5Ldelete(f, "checkpoint", H5P_DEFAULT) < 0 ? cl_h5_fail(err, tmp, "remove the checkpoint from the working result file") : 0;
-    if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the working result file");
+    int rc = 0;
+    if (f < 0 || H5Ldelete(f, "checkpoint", H5P_DEFAULT) < 0)
+        rc = cl_h5_fail(err, tmp, "remove the checkpoint from the working result file");
+    if (f >= 0 && H5Fclose(f) < 0 && !rc)
+        rc = cl_h5_fail(err, tmp, "close the working result file");
     return rc;
 }
 

@@ -125,7 +125,8 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
         /* the span in unsigned arithmetic: b0 - a0 overflows a signed long long */
         unsigned long long span = (unsigned long long)b0 - (unsigned long long)a0;
         if (span >= L->lim.max_axis)
-            return fail(L, to->file, to->line, to->column, "a range from %lld to %lld is too long (at most %zu values)", a0, b0, L->lim.max_axis);
+            return fail(L, to->file, to->line, to->column,
+                        "a range from %lld to %lld is too long (at most %zu values)", a0, b0, L->lim.max_axis);
         a->n = (size_t)span + 1;
         a->values = malloc(a->n * sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
@@ -267,7 +268,8 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
     if (size > max || L->planned + size > max) {
         const axis *at = nax ? ax[nax - 1] : zp[0];
         return fail(L, at->file, at->key_line, at->key_column,
-                    "the sweep expands to more than %zu jobs (%s%zu in this case): split it into several sweeps, or use fewer values",
+                    "the sweep expands to more than %zu jobs (%s%zu in this case): "
+                    "split it into several sweeps, or use fewer values",
                     max, size > max ? "over " : "", size > max ? max : size);
     }
     L->planned += size;
@@ -323,7 +325,8 @@ static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
     return rc;
 }
 
-static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limits lim, cl_error *err)
+static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limits lim,
+                cl_error *err)
 {
     memset(sw, 0, sizeof *sw);
     snprintf(sw->file, sizeof sw->file, "%s", path);
@@ -399,14 +402,18 @@ out:
     return rc;
 }
 
-int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err) { return load(sw, path, NULL, CL_SWEEP_LIMITS, err); }
+int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err)
+{
+    return load(sw, path, NULL, CL_SWEEP_LIMITS, err);
+}
 
 int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err)
 {
     return load(sw, name, text, CL_SWEEP_LIMITS, err);
 }
 
-int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name, cl_sweep_limits lim, cl_error *err)
+int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name,
+                                cl_sweep_limits lim, cl_error *err)
 {
     return load(sw, name, text, lim, err);
 }

@@ -63,6 +63,7 @@ int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err);
  * taken from the directory of name). */
 int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_error *err);
 /* cl_sweep_load_string with limits lim in place of CL_SWEEP_LIMITS. */
-int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name, cl_sweep_limits lim, cl_error *err);
+int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name,
+                                cl_sweep_limits lim, cl_error *err);
 void cl_sweep_free(cl_sweep *sw);
 #endif

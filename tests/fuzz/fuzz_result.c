@@ -26,7 +26,8 @@ static void remove_dir(void)
 static void set_up_once(void)
 {
     if (in_path[0]) return;
-    const char *base = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+    const char *tmp = getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+    const char *base = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : tmp;
     snprintf(dir, sizeof dir, "%s/colony-fuzz-%ld", base, (long)getpid());
     if (mkdir(dir, 0700) != 0 && access(dir, W_OK) != 0) abort();
     snprintf(in_path, sizeof in_path, "%s/input.h5", dir);
