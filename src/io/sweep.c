@@ -126,7 +126,8 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
         unsigned long long span = (unsigned long long)b0 - (unsigned long long)a0;
         if (span >= L->lim.max_axis)
             return fail(L, to->file, to->line, to->column,
-                        "a range from %lld to %lld is too long (at most %zu values)", a0, b0, L->lim.max_axis);
+                        "a range from %lld to %lld is too long (at most %zu values)",
+                        a0, b0, L->lim.max_axis);
         a->n = (size_t)span + 1;
         a->values = malloc(a->n * sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
