@@ -615,7 +615,7 @@ static int get_into(hid_t g, const char *name, hid_t type, size_t count, void *b
 static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, size_t count, int *bad)
 {
     hssize_t np = dataset_points(g, name);
-    void *buf = np >= 0 && (size_t)np == count ? malloc(count ? count * elem_size : 1) : NULL;
+    void *buf = np >= 0 && (size_t)np == count && count <= SIZE_MAX / elem_size ? malloc(count ? count * elem_size : 1) : NULL;
     if (!buf || get_into(g, name, type, count, buf)) {
         *bad = 1;
         free(buf);
@@ -885,6 +885,18 @@ static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r, const char **wha
     return bad;
 }
 
+/* Removes the state from the working copy of a checkpoint that has been read. */
+static int drop_checkpoint_group(const char *tmp, cl_error *err)
+{
+    hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+    int rc = 0;
+    if (f < 0 || H5Ldelete(f, "checkpoint", H5P_DEFAULT) < 0)
+        rc = cl_h5_fail(err, tmp, "remove the checkpoint from the working result file");
+    if (f >= 0 && H5Fclose(f) < 0 && !rc)
+        rc = cl_h5_fail(err, tmp, "close the working result file");
+    return rc;
+}
+
 int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err)
 {
     memset(st, 0, sizeof *st);
@@ -894,7 +906,9 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
     int rc = cl_copy_file(ckpt_path, r->tmp, 0, err);
     hid_t f = -1, g = -1;
     if (!rc) {
-        f = H5Fopen(r->tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+        /* read-only until the state has been read: closing a damaged file
+         * opened for writing can fail in HDF5 and leave it open */
+        f = H5Fopen(r->tmp, H5F_ACC_RDONLY, H5P_DEFAULT);
         g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
         if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     }
@@ -906,10 +920,8 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
                                what, st->cells.n)
                   : cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
     if (g >= 0) H5Gclose(g);
-    if (f >= 0) {
-        if (!rc) H5Ldelete(f, "checkpoint", H5P_DEFAULT); /* the working file is the result so far */
-        H5Fclose(f);
-    }
+    if (f >= 0) H5Fclose(f);
+    if (!rc) rc = drop_checkpoint_group(r->tmp, err); /* the working file is the result so far */
     if (!rc && open_handles(r) != 0) rc = cl_h5_fail(err, r->tmp, "open the working result file");
     if (rc) {
         cl_ckpt_state_free(st);
