@@ -1,8 +1,10 @@
 #include "commands.h"
 #include "../io/db.h"
 #include "../io/jobs.h"
+#include "../io/strbuf.h"
 #include "../runner/submit.h"
 #include <limits.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -10,18 +12,22 @@
 int cli_collect(const char *db_path, int verbose)
 {
     /* colony collect (verbose) looks at every job on Slurm; the implicit collections, only at the inbox */
-    char runs[PATH_MAX], inbox[PATH_MAX + 32];
-    cl_runs_dir(db_path, runs, sizeof runs);
-    snprintf(inbox, sizeof inbox, "%s/slurm/inbox", runs);
     struct stat st;
     if (stat(db_path, &st) != 0) return 0; /* no database: the command itself says so */
-    cl_db db;
     cl_error err;
     cl_error_clear(&err);
-    if (cl_db_open(&db, db_path, 0, 0, &err)) { cli_report(&err); return -1; }
+    char *runs = cl_runs_dir_dup(db_path);
+    cl_strbuf ib = {0};
+    if (runs) cl_strbuf_addf(&ib, "%s/slurm/inbox", runs);
+    char *inbox = runs ? cl_strbuf_take(&ib) : NULL;
+    free(runs);
+    if (!inbox) { cl_fail(&err, CL_ENOMEM, "out of memory collecting outcomes"); cli_report(&err); return -1; }
+    cl_db db;
+    if (cl_db_open(&db, db_path, 0, 0, &err)) { cli_report(&err); free(inbox); return -1; }
     cl_collect_counts n;
     int rc = cl_jobs_collect(&db, verbose ? NULL : inbox, stderr, &n, &err);
     cl_db_close(&db);
+    free(inbox);
     if (rc) { cli_report(&err); return -1; }
     if (verbose)
         printf("collected %zu outcome%s (%zu already imported, %zu refused, %zu jobs on Slurm without one yet)\n", n.imported, n.imported == 1 ? "" : "s", n.unchanged,

@@ -1,5 +1,6 @@
 #include "commands.h"
 #include "../io/db.h"
+#include "../io/jobs.h"
 #include <stdio.h>
 #include <string.h>
 
@@ -20,6 +21,41 @@ static void json_string(const char *s)
         else putchar(*s);
     }
     putchar('"');
+}
+
+typedef struct { int f, started, rows; } query_out; /* f: 0 table, 1 csv, 2 json */
+
+static int print_columns(void *ctx, int nc, const char *const *names)
+{
+    query_out *q = ctx;
+    q->started = 1;
+    if (q->f == 1) for (int c = 0; c < nc; c++) { if (c) putchar(','); csv_field(names[c]); }
+    else if (q->f == 0) for (int c = 0; c < nc; c++) printf(c ? " | %s" : "%s", names[c]);
+    if (q->f != 2 && nc) putchar('\n');
+    if (q->f == 2) putchar('[');
+    return 0;
+}
+
+static int print_row(void *ctx, int nc, const char *const *names, const cl_value_kind *kinds, const char *const *v)
+{
+    query_out *q = ctx;
+    int f = q->f;
+    if (f == 2) printf("%s{", q->rows ? ", " : "");
+    for (int c = 0; c < nc; c++) {
+        if (f == 0) printf(c ? " | %s" : "%s", kinds[c] == CL_VALUE_NULL ? "NULL" : v[c]);
+        else if (f == 1) { if (c) putchar(','); csv_field(v[c]); }
+        else {
+            printf("%s", c ? ", " : "");
+            json_string(names[c]);
+            printf(": ");
+            if (kinds[c] == CL_VALUE_NULL) printf("null");
+            else if (kinds[c] == CL_VALUE_NUMBER) printf("%s", v[c]);
+            else json_string(v[c]);
+        }
+    }
+    if (f == 2) putchar('}'); else putchar('\n');
+    q->rows++;
+    return 0;
 }
 
 int cmd_query(int argc, char **argv)
@@ -44,39 +80,12 @@ int cmd_query(int argc, char **argv)
     cl_error err;
     cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
     if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
-    sqlite3_stmt *st;
-    const char *tail;
-    int rc = sqlite3_prepare_v2(db.h, sql, -1, &st, &tail);
-    if (rc != SQLITE_OK) { fprintf(stderr, "colony: error: %s: %s\n", db.path, sqlite3_errmsg(db.h)); cl_db_close(&db); return 1; }
-    int nc = sqlite3_column_count(st);
-    if (f == 1) for (int c = 0; c < nc; c++) { if (c) putchar(','); csv_field(sqlite3_column_name(st, c)); }
-    else if (f == 0) for (int c = 0; c < nc; c++) printf(c ? " | %s" : "%s", sqlite3_column_name(st, c));
-    if (f != 2 && nc) putchar('\n');
-    if (f == 2) putchar('[');
-    int rows = 0;
-    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-        if (f == 2) printf("%s{", rows ? ", " : "");
-        for (int c = 0; c < nc; c++) {
-            int t = sqlite3_column_type(st, c);
-            const char *v = t == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(st, c);
-            if (f == 0) printf(c ? " | %s" : "%s", t == SQLITE_NULL ? "NULL" : v);
-            else if (f == 1) { if (c) putchar(','); csv_field(v); }
-            else {
-                printf("%s", c ? ", " : "");
-                json_string(sqlite3_column_name(st, c));
-                printf(": ");
-                if (t == SQLITE_NULL) printf("null");
-                else if (t == SQLITE_INTEGER || t == SQLITE_FLOAT) printf("%s", v);
-                else json_string(v);
-            }
-        }
-        if (f == 2) putchar('}'); else putchar('\n');
-        rows++;
-    }
-    if (f == 2) printf("]\n");
-    int bad = rc != SQLITE_DONE;
-    if (bad) fprintf(stderr, "colony: error: %s: %s\n", db.path, sqlite3_errmsg(db.h));
-    sqlite3_finalize(st);
+    query_out qo = {.f = f};
+    cl_query_sink sink = {.ctx = &qo, .columns = print_columns, .row = print_row};
+    int rc = cl_jobs_query(&db, sql, &sink, &err);
+    if (qo.started && f == 2) printf("]\n");
+    if (rc) cli_report(&err);
+    int bad = rc != 0;
     cl_db_close(&db);
     return bad;
 }

@@ -8,6 +8,54 @@
 #include <stdio.h>
 #include <string.h>
 
+static int print_sweep(void *ctx, const cl_sweep_status *s)
+{
+    ++*(int *)ctx;
+    char eta[32] = "-";
+    int left = s->pending + s->running + s->interrupted;
+    if (left == 0) snprintf(eta, sizeof eta, "finished");
+    else if (s->done > 0 && s->mean_done_wall > 0) snprintf(eta, sizeof eta, "~%.0f s", s->mean_done_wall * left / (s->running > 0 ? s->running : 1));
+    printf("%-20s %6d %8d %8d %11d %6d %7d %12s\n", s->sweep, s->jobs, s->pending, s->running, s->interrupted, s->done, s->failed, eta);
+    return 0;
+}
+
+static int print_running(void *ctx, const cl_running_job *j)
+{
+    int *first = ctx;
+    if (*first) printf("\nrunning:\n");
+    *first = 0;
+    printf("  %.16s %-12s step %-9lld t = %-8.3g h coverage %-6.3f cells %-6d %s%s\n", j->key, j->sweep, j->step, j->sim_time, j->coverage,
+           j->cells, j->owner, j->lease_expired ? " (lease expired: will be resumed)" : "");
+    return 0;
+}
+
+static int print_error(void *ctx, const cl_job_error *e)
+{
+    int *first = ctx;
+    if (*first) printf("\nlast errors:\n");
+    *first = 0;
+    printf("  %.16s %-12s %-11s %s\n", e->key, e->sweep, e->status, e->error);
+    return 0;
+}
+
+/* the counts per sweep, the jobs on Slurm, the running jobs and the last errors */
+static int status_tables(cl_db *db, const char *sweep, cl_error *err)
+{
+    int rows = 0, first = 1;
+    printf("%-20s %6s %8s %8s %11s %6s %7s %12s\n", "sweep", "jobs", "pending", "running", "interrupted", "done", "failed", "ETA");
+    int rc = cl_jobs_each_sweep_status(db, sweep, print_sweep, &rows, err);
+    if (rc) return rc;
+    if (rows == 0) printf("(no jobs%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
+    long on_slurm = 0;
+    if ((rc = cl_jobs_count_on_slurm(db, sweep, &on_slurm, err)) != 0) return rc;
+    if (on_slurm > 0)
+        printf("\n%ld unfinished job%s handed to Slurm: colony slurm status shows their Slurm state and reason\n", on_slurm,
+               on_slurm == 1 ? "" : "s");
+    if ((rc = cl_jobs_each_running(db, sweep, print_running, &first, err)) != 0) return rc;
+    first = 1;
+    return cl_jobs_each_last_error(db, sweep, 10, print_error, &first, err);
+}
+
 static int status_once(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
@@ -26,57 +74,10 @@ static int status_once(int argc, char **argv)
     cl_error err;
     cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
     if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
-    sqlite3_stmt *st;
-    const char *q = "SELECT sweep, count(*), sum(status = 'pending'), sum(status = 'running'), sum(status = 'interrupted'), "
-                    "sum(status = 'done'), sum(status = 'failed'), avg(CASE WHEN status = 'done' THEN wall_s END) "
-                    "FROM jobs WHERE (?1 IS NULL OR sweep = ?1) GROUP BY sweep ORDER BY sweep";
-    if (sqlite3_prepare_v2(db.h, q, -1, &st, NULL) != SQLITE_OK) { cl_db_fail(&db, sqlite3_errcode(db.h), "read the jobs", &err); cli_report(&err); cl_db_close(&db); return 1; }
-    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
-    printf("%-20s %6s %8s %8s %11s %6s %7s %12s\n", "sweep", "jobs", "pending", "running", "interrupted", "done", "failed", "ETA");
-    int rows = 0;
-    while (sqlite3_step(st) == SQLITE_ROW) {
-        rows++;
-        int jobs = sqlite3_column_int(st, 1), pend = sqlite3_column_int(st, 2), run = sqlite3_column_int(st, 3), intr = sqlite3_column_int(st, 4);
-        int done = sqlite3_column_int(st, 5), fail = sqlite3_column_int(st, 6);
-        double mean = sqlite3_column_double(st, 7);
-        char eta[32] = "-";
-        int left = pend + run + intr;
-        if (left == 0) snprintf(eta, sizeof eta, "finished");
-        else if (done > 0 && mean > 0) snprintf(eta, sizeof eta, "~%.0f s", mean * left / (run > 0 ? run : 1));
-        printf("%-20s %6d %8d %8d %11d %6d %7d %12s\n", sqlite3_column_text(st, 0), jobs, pend, run, intr, done, fail, eta);
-    }
-    sqlite3_finalize(st);
-    if (rows == 0) printf("(no jobs%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
-    long on_slurm = 0;
-    if (cl_jobs_count_on_slurm(&db, sweep, &on_slurm, &err) == 0 && on_slurm > 0)
-        printf("\n%ld unfinished job%s handed to Slurm: colony slurm status shows their Slurm state and reason\n", on_slurm, on_slurm == 1 ? "" : "s");
-    q = "SELECT key, sweep, step, sim_time, coverage, cells, lease_owner, lease_expires < (julianday('now') - 2440587.5) * 86400.0 FROM jobs "
-        "WHERE status = 'running' AND (?1 IS NULL OR sweep = ?1) ORDER BY id";
-    if (sqlite3_prepare_v2(db.h, q, -1, &st, NULL) == SQLITE_OK) {
-        if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
-        int first = 1;
-        while (sqlite3_step(st) == SQLITE_ROW) {
-            if (first) printf("\nrunning:\n");
-            first = 0;
-            printf("  %.16s %-12s step %-9lld t = %-8.3g h coverage %-6.3f cells %-6d %s%s\n", sqlite3_column_text(st, 0), sqlite3_column_text(st, 1),
-                   sqlite3_column_int64(st, 2), sqlite3_column_double(st, 3), sqlite3_column_double(st, 4), sqlite3_column_int(st, 5),
-                   sqlite3_column_text(st, 6) ? (const char *)sqlite3_column_text(st, 6) : "", sqlite3_column_int(st, 7) ? " (lease expired: will be resumed)" : "");
-        }
-        sqlite3_finalize(st);
-    }
-    q = "SELECT key, sweep, status, error FROM jobs WHERE status IN ('failed', 'interrupted') AND error IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY updated DESC LIMIT 10";
-    if (sqlite3_prepare_v2(db.h, q, -1, &st, NULL) == SQLITE_OK) {
-        if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
-        int first = 1;
-        while (sqlite3_step(st) == SQLITE_ROW) {
-            if (first) printf("\nlast errors:\n");
-            first = 0;
-            printf("  %.16s %-12s %-11s %s\n", sqlite3_column_text(st, 0), sqlite3_column_text(st, 1), sqlite3_column_text(st, 2), sqlite3_column_text(st, 3));
-        }
-        sqlite3_finalize(st);
-    }
+    int rc = status_tables(&db, sweep, &err);
+    if (rc) cli_report(&err);
     cl_db_close(&db);
-    return 0;
+    return rc ? 1 : 0;
 }
 
 /* --watch [SECONDS]: the status again and again, with the sweep's progress

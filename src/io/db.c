@@ -1,5 +1,6 @@
 #include "db.h"
 #include "fault.h"
+#include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -91,56 +92,26 @@ static const char *const MIGRATIONS[] = {
     "DROP TABLE slice_stats_v4",
 };
 
-int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)
+/* A new file gets the schema; an older version is migrated; one transaction. */
+static int create_or_migrate(cl_db *db, cl_error *err)
 {
-    memset(db, 0, sizeof *db);
-    snprintf(db->path, sizeof db->path, "%s", path);
-    const char *env = getenv("COLONY_BUSY_TIMEOUT_MS");
-    db->busy_ms = env && atoi(env) >= 0 ? atoi(env) : 10000;
-    struct stat stt;
-    int exists = stat(path, &stt) == 0;
-    if (!exists && !create)
-        return cl_fail_at(err, CL_EINPUT, path, 0, 0, "no such database (submit a sweep first: colony submit SWEEP.yaml, or give --db)");
-    cl_fault_sqlite_install(); /* tests only: inert unless COLONY_FAULT_IO is set */
-    int flags = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    int rc = sqlite3_open_v2(path, &db->h, flags, NULL);
-    if (rc != SQLITE_OK) { int r = cl_db_fail(db, rc, "open the database", err); cl_db_close(db); return r; }
-    sqlite3_busy_timeout(db->h, db->busy_ms);
-    sqlite3_extended_result_codes(db->h, 0);
-    int v = 0;
-    if ((rc = user_version(db, &v)) != 0) {
-        int r = rc == SQLITE_NOTADB ? cl_fail_at(err, CL_EINPUT, path, 0, 0, "not a colony database (not an SQLite file)") : cl_db_fail(db, rc, "read the schema version", err);
-        cl_db_close(db);
-        return r;
-    }
-    if (v > CL_DB_VERSION) {
-        cl_db_close(db);
-        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
-                          "database schema version %d is newer than this colony understands (%d): use a newer colony, or another --db", v, CL_DB_VERSION);
-    }
-    if (readonly) {
-        if (v == 0) { cl_db_close(db); return cl_fail_at(err, CL_EINPUT, path, 0, 0, "not a colony database (no schema)"); }
-        return 0;
-    }
-    if ((rc = cl_db_exec(db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL", err)) != 0) { cl_db_close(db); return rc; }
-    if (v == CL_DB_VERSION) return 0;
-    /* create or migrate, in one transaction */
-    if ((rc = cl_db_begin(db, err)) != 0) { cl_db_close(db); return rc; }
-    if ((rc = user_version(db, &v)) == 0 && v == 0) {
+    int rc = cl_db_begin(db, err), v = 0;
+    if (rc) return rc;
+    if ((rc = user_version(db, &v)) != 0) rc = cl_db_fail(db, rc, "read the schema version", err);
+    else if (v == 0) {
         /* a file that already holds tables but no version is not ours */
         sqlite3_stmt *st;
         int tables = 0;
-        if (sqlite3_prepare_v2(db->h, "SELECT count(*) FROM sqlite_master", -1, &st, NULL) == SQLITE_OK) {
-            if (sqlite3_step(st) == SQLITE_ROW) tables = sqlite3_column_int(st, 0);
+        if ((rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM sqlite_master", -1, &st, NULL)) == SQLITE_OK) {
+            int r = sqlite3_step(st);
+            if (r == SQLITE_ROW) tables = sqlite3_column_int(st, 0);
+            rc = r == SQLITE_ROW ? 0 : r;
             sqlite3_finalize(st);
         }
-        if (tables > 0) {
-            cl_db_rollback(db);
-            cl_db_close(db);
-            return cl_fail_at(err, CL_EINPUT, path, 0, 0, "not a colony database (it has tables but no colony schema version)");
-        }
-        rc = cl_db_exec(db, cl_db_schema_sql, err);
-        v = CL_DB_VERSION;
+        if (rc) rc = cl_db_fail(db, rc, "read the schema", err);
+        else if (tables > 0)
+            rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (it has tables but no colony schema version)");
+        else rc = cl_db_exec(db, cl_db_schema_sql, err);
     } else {
         for (; rc == 0 && v < CL_DB_VERSION; v++)
             if (MIGRATIONS[v - 1]) rc = cl_db_exec(db, MIGRATIONS[v - 1], err);
@@ -149,7 +120,42 @@ int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *
     snprintf(sql, sizeof sql, "PRAGMA user_version = %d", CL_DB_VERSION);
     if (!rc) rc = cl_db_exec(db, sql, err);
     if (!rc) rc = cl_db_commit(db, err);
-    if (rc) { cl_db_rollback(db); cl_db_close(db); }
+    if (rc) cl_db_rollback(db);
+    return rc;
+}
+
+/* The connection's settings and schema version, once it is open. */
+static int prepare_connection(cl_db *db, int readonly, cl_error *err)
+{
+    sqlite3_busy_timeout(db->h, db->busy_ms);
+    sqlite3_extended_result_codes(db->h, 0);
+    int v = 0, rc = user_version(db, &v);
+    if (rc == SQLITE_NOTADB) return cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (not an SQLite file)");
+    if (rc) return cl_db_fail(db, rc, "read the schema version", err);
+    if (v > CL_DB_VERSION)
+        return cl_fail_at(err, CL_EINPUT, db->path, 0, 0,
+                          "database schema version %d is newer than this colony understands (%d): use a newer colony, or another --db", v, CL_DB_VERSION);
+    if (readonly) return v == 0 ? cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (no schema)") : 0;
+    if ((rc = cl_db_exec(db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL", err)) != 0) return rc;
+    return v == CL_DB_VERSION ? 0 : create_or_migrate(db, err);
+}
+
+int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)
+{
+    memset(db, 0, sizeof *db);
+    const char *env = getenv("COLONY_BUSY_TIMEOUT_MS");
+    db->busy_ms = env && atoi(env) >= 0 ? atoi(env) : 10000;
+    struct stat stt;
+    int exists = stat(path, &stt) == 0;
+    if (!exists && !create)
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0, "no such database (submit a sweep first: colony submit SWEEP.yaml, or give --db)");
+    if (!(db->path = strdup(path))) return cl_fail(err, CL_ENOMEM, "out of memory opening %s", path);
+    cl_fault_sqlite_install(); /* tests only: inert unless COLONY_FAULT_IO is set */
+    int flags = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    int rc = sqlite3_open_v2(path, &db->h, flags, NULL);
+    if (rc != SQLITE_OK) rc = cl_db_fail(db, rc, "open the database", err);
+    else rc = prepare_connection(db, readonly, err);
+    if (rc) cl_db_close(db);
     return rc;
 }
 
@@ -157,20 +163,6 @@ void cl_db_close(cl_db *db)
 {
     if (db->h) sqlite3_close(db->h);
     db->h = NULL;
-}
-
-int cl_db_event(cl_db *db, int64_t job, const char *kind, const char *message, cl_error *err)
-{
-    sqlite3_stmt *st;
-    char now[32];
-    cl_db_now(now);
-    int rc = sqlite3_prepare_v2(db->h, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, ?, ?)", -1, &st, NULL);
-    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "log an event", err);
-    if (job > 0) sqlite3_bind_int64(st, 1, job); else sqlite3_bind_null(st, 1);
-    sqlite3_bind_text(st, 2, now, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 3, kind, -1, SQLITE_STATIC);
-    sqlite3_bind_text(st, 4, message ? message : "", -1, SQLITE_TRANSIENT);
-    rc = sqlite3_step(st);
-    sqlite3_finalize(st);
-    return rc == SQLITE_DONE ? 0 : cl_db_fail(db, rc, "log an event", err);
+    free(db->path);
+    db->path = NULL;
 }

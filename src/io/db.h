@@ -7,14 +7,15 @@
 #ifndef CL_DB_H
 #define CL_DB_H
 #include "../core/error.h"
-#include <sqlite3.h>
 #include <stdint.h>
 
 #define CL_DB_VERSION 5
 
+/* The connection is SQLite's, but only src/io/ speaks SQL to it: the job
+ * database's operations are in jobs.h. */
 typedef struct cl_db {
-    sqlite3 *h;
-    char path[1024];
+    struct sqlite3 *h;
+    char *path; /* heap copy of the path it was opened with */
     int busy_ms;
 } cl_db;
 
@@ -23,14 +24,14 @@ const char *cl_db_default_path(const char *flag);
  * the file and schema when missing (submit does; others need an existing one). */
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err);
 void cl_db_close(cl_db *db);
+/* Runs SQL text of src/io/ (never user input), statement after statement. */
 int cl_db_exec(cl_db *db, const char *sql, cl_error *err);
+/* BEGIN IMMEDIATE: a transaction that may write, so writers queue at its start. */
 int cl_db_begin(cl_db *db, cl_error *err);
 int cl_db_commit(cl_db *db, cl_error *err);
 void cl_db_rollback(cl_db *db);
 /* Fills err from the connection's last error, naming the database. */
 int cl_db_fail(cl_db *db, int rc, const char *what, cl_error *err);
-/* Appends to the event log (outside or inside a transaction). */
-int cl_db_event(cl_db *db, int64_t job, const char *kind, const char *message, cl_error *err);
 /* Current UTC time, ISO 8601, and unix seconds. */
 void cl_db_now(char out[32]);
 double cl_db_unix_now(void);

@@ -1,12 +1,22 @@
-/* jobs.h: the job-database operations of running sweeps away from the
- * database (Slurm array tasks): choosing the jobs to hand to Slurm,
- * recording their array tasks, and importing the outcome files the tasks
- * leave (colony collect). Every statement's result is checked; callers hold
- * no SQL. */
+/* jobs.h: every operation on the job database (schemas/db.sql), so that
+ * callers (runner/, cli/) hold no SQL and no SQLite calls. Every statement's
+ * result is checked and a failure is reported in err, naming the database and
+ * what was being done; an operation that writes more than one row does so in
+ * one transaction (no half-written rows).
+ *
+ *   jobs.c          job listings, the Slurm array tasks of jobs, the event log
+ *   jobs_submit.c   recording a sweep and its jobs (colony submit)
+ *   jobs_lease.c    a worker's claim, heartbeat, checkpoint, finish, give-up
+ *   jobs_results.c  the summary and slice rows a finished job leaves
+ *   jobs_collect.c  importing the outcome files of jobs run on Slurm
+ *   jobs_stats.c    status counts, running jobs, last errors
+ *   jobs_ensembles.c  the reads and writes of colony aggregate
+ *   jobs_query.c    colony query's read-only SQL */
 #ifndef CL_JOBS_H
 #define CL_JOBS_H
 #include "db.h"
 #include "outcome.h"
+#include <stdint.h>
 #include <stdio.h>
 
 typedef struct {
@@ -45,4 +55,148 @@ typedef struct { size_t imported, unchanged, refused, pending; } cl_collect_coun
 int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts, cl_error *err);
 /* Imports one outcome into job `id` (whose key must match), in one transaction. */
 int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err);
+
+/* ---- the event log (jobs.c) ---- */
+
+/* Appends an event (job <= 0: none), outside or inside a transaction. */
+int cl_jobs_event(cl_db *db, int64_t job, const char *kind, const char *message, cl_error *err);
+
+/* ---- submitting a sweep (jobs_submit.c) ---- */
+
+typedef struct cl_jobs_submission cl_jobs_submission;
+typedef struct { const char *name, *file; long ckpt_steps; double ckpt_seconds; } cl_sweep_record;
+typedef struct { const char *key, *params, *grp, *scene, *dir; uint64_t seed; } cl_job_record;
+
+/* Starts a submission. write: in a transaction, with the sweep's row inserted
+ * or updated; without it (a dry run) only cl_jobs_submit_exists may be used. */
+int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sweep, int write, cl_jobs_submission **out, cl_error *err);
+int cl_jobs_submit_exists(cl_jobs_submission *s, const char *key, int *exists, cl_error *err);
+/* Records a new job (left alone if its key exists) and its 'submitted' event. */
+int cl_jobs_submit_add(cl_jobs_submission *s, const cl_job_record *job, cl_error *err);
+/* Ends it: committed when ok, else rolled back (nothing of it stays); frees s. */
+int cl_jobs_submit_end(cl_jobs_submission *s, int ok, cl_error *err);
+
+/* ---- a worker's jobs (jobs_lease.c) ---- */
+
+typedef struct {
+    const char *owner;  /* host:pid */
+    double lease_s;
+    int retry_failed;   /* failed jobs may be claimed too */
+    const char *sweep;  /* NULL: any */
+} cl_claim_opts;
+
+typedef struct {
+    int64_t id;
+    char key[65], sweep[128], ckpt_sha[65], prev_sha[65];
+    char *dir, *ckpt, *scene; /* ckpt: "" when the job has none */
+    long ckpt_steps;
+    double ckpt_seconds, wall_before;
+    int attempts;
+} cl_claimed_job;
+
+/* Claims the first job that is pending, interrupted, running with an expired
+ * lease (or failed, with retry_failed), in one statement, with its 'claimed'
+ * event; job->id = 0 when none is left. */
+int cl_jobs_claim(cl_db *db, const cl_claim_opts *o, cl_claimed_job *job, cl_error *err);
+void cl_claimed_job_free(cl_claimed_job *job);
+
+/* A job held by this worker: every write below changes it only while the
+ * lease is this owner's, and renews the lease; lost is set (and CL_EINTR
+ * returned) once another worker has taken it over. */
+typedef struct { int64_t id; const char *key, *owner; double lease_s; int lost; } cl_lease;
+typedef struct { uint64_t step; double t, coverage; size_t cells; double wall_s; /* s, every attempt's */ } cl_job_progress;
+
+/* The run's figures so far. */
+int cl_jobs_heartbeat(cl_db *db, cl_lease *l, const cl_job_progress *p, cl_error *err);
+/* A checkpoint written (the one it replaces is kept as .prev), with its event. */
+int cl_jobs_checkpoint(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *path, const char *sha, cl_error *err);
+
+typedef struct {
+    int frames; /* analysed frames: the derived values are recorded only when > 0 */
+    double k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka;
+    uint64_t cells, steps, rejected;
+    double sim_time, wall_s, stability, max_overlap, dt_min, dt_max;
+    double rho_rate_bulk, rho_rate_paper, rho_rate_flux; /* flux: not finite off a sphere (NULL) */
+} cl_job_summary;
+
+/* The job done, in one transaction: its row, its summary, the slice rows read
+ * from the result file (those of an earlier attempt replaced), its event. */
+int cl_jobs_finish(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *result, const char *digest,
+                   const cl_job_summary *s, cl_error *err);
+/* Marks the job failed or interrupted with a reason (if still this owner's),
+ * and logs the reason as an event of that kind, in one transaction. */
+int cl_jobs_give_up(cl_db *db, const cl_lease *l, const char *status, const char *reason, cl_error *err);
+
+/* ---- colony status (jobs_stats.c) ---- */
+
+typedef struct {
+    const char *sweep;
+    int jobs, pending, running, interrupted, done, failed;
+    double mean_done_wall; /* s; 0 when none is done */
+} cl_sweep_status;
+typedef struct {
+    const char *key, *sweep, *owner; /* owner: "" when none */
+    long long step;
+    double sim_time, coverage;
+    int cells, lease_expired;
+} cl_running_job;
+typedef struct { const char *key, *sweep, *status, *error; } cl_job_error;
+
+/* Each calls fn for every row (its strings live until fn returns); a
+ * non-zero return from fn stops the walk and is returned. sweep NULL: all. */
+int cl_jobs_each_sweep_status(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_sweep_status *s), void *ctx, cl_error *err);
+/* Running jobs, by id. */
+int cl_jobs_each_running(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_running_job *j), void *ctx, cl_error *err);
+/* The last `limit` errors of failed or interrupted jobs, newest first. */
+int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit, int (*fn)(void *ctx, const cl_job_error *e), void *ctx,
+                            cl_error *err);
+
+/* ---- colony aggregate (jobs_ensembles.c), inside the caller's transaction ---- */
+
+/* The sweep's jobs, and those done (total 0: no such sweep). */
+int cl_jobs_sweep_size(cl_db *db, const char *sweep, size_t *total, size_t *done, cl_error *err);
+
+typedef struct {
+    const char *grp, *observable;
+    double target, coord, n, value;
+    long slice;
+} cl_slice_stat;
+/* The done jobs' slice rows, sorted so that each (group, target, slice,
+ * observable) is contiguous, then by job. */
+int cl_jobs_each_slice_stat(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err), void *ctx,
+                            cl_error *err);
+
+typedef struct cl_ensemble_writer cl_ensemble_writer;
+typedef struct {
+    const char *grp, *observable;
+    double target, coord;
+    long slice;
+    double seeds, mean, std, sem;
+} cl_ensemble_row;
+/* Removes the sweep's ensemble rows, and prepares to write new ones. */
+int cl_jobs_ensembles_replace(cl_db *db, const char *sweep, cl_ensemble_writer **out, cl_error *err);
+int cl_jobs_ensemble_put(cl_ensemble_writer *w, const cl_ensemble_row *r, cl_error *err);
+void cl_jobs_ensembles_close(cl_ensemble_writer *w);
+
+typedef struct {
+    const char *grp;
+    int jobs, done;
+    int has_summary;             /* some done job has a summary: the means below mean something */
+    double k_g, rho_bulk, gamma; /* means over the group's done jobs */
+    double rho_paper, rho_flux;  /* NaN where no job measured them */
+} cl_group_summary;
+/* The sweep's parameter groups, by group. */
+int cl_jobs_each_group(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_group_summary *g), void *ctx, cl_error *err);
+
+/* ---- colony query (jobs_query.c) ---- */
+
+typedef enum { CL_VALUE_NULL, CL_VALUE_NUMBER, CL_VALUE_TEXT } cl_value_kind;
+typedef struct {
+    void *ctx;
+    /* once, before any row; then once per row (values as text, "" for NULL) */
+    int (*columns)(void *ctx, int n, const char *const *names);
+    int (*row)(void *ctx, int n, const char *const *names, const cl_value_kind *kinds, const char *const *values);
+} cl_query_sink;
+/* Runs the first statement of a user's SQL (on a read-only connection). */
+int cl_jobs_query(cl_db *db, const char *sql, const cl_query_sink *sink, cl_error *err);
 #endif

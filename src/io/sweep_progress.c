@@ -1,4 +1,5 @@
 #include "sweep_progress.h"
+#include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
