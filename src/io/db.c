@@ -35,11 +35,13 @@ double cl_db_unix_now(void)
 int cl_db_fail(cl_db *db, int rc, const char *what, cl_error *err)
 {
     if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED)
-        return cl_fail_at(err, CL_EIO, db->path, 0, 0,
-                          "database is locked: waited %d ms to %s (another colony command or an sqlite3 shell holds a write transaction; "
-                          "try again, or raise COLONY_BUSY_TIMEOUT_MS)",
-                          db->busy_ms, what);
-    return cl_fail_at(err, CL_EIO, db->path, 0, 0, "cannot %s: %s", what, db->h ? sqlite3_errmsg(db->h) : sqlite3_errstr(rc));
+        return cl_fail_at(
+            err, CL_EIO, db->path, 0, 0,
+            "database is locked: waited %d ms to %s (another colony command or an sqlite3 shell "
+            "holds a write transaction; try again, or raise COLONY_BUSY_TIMEOUT_MS)",
+            db->busy_ms, what);
+    return cl_fail_at(err, CL_EIO, db->path, 0, 0, "cannot %s: %s", what,
+                      db->h ? sqlite3_errmsg(db->h) : sqlite3_errstr(rc));
 }
 
 int cl_db_exec(cl_db *db, const char *sql, cl_error *err)
@@ -49,7 +51,9 @@ int cl_db_exec(cl_db *db, const char *sql, cl_error *err)
     if (rc != SQLITE_OK) {
         int r;
         if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) r = cl_db_fail(db, rc, "write", err);
-        else r = cl_fail_at(err, CL_EIO, db->path, 0, 0, "SQL error: %s", msg ? msg : sqlite3_errstr(rc));
+        else
+            r = cl_fail_at(err, CL_EIO, db->path, 0, 0, "SQL error: %s",
+                           msg ? msg : sqlite3_errstr(rc));
         sqlite3_free(msg);
         return r;
     }
@@ -102,7 +106,8 @@ static int create_or_migrate(cl_db *db, cl_error *err)
         /* a file that already holds tables but no version is not ours */
         sqlite3_stmt *st;
         int tables = 0;
-        if ((rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM sqlite_master", -1, &st, NULL)) == SQLITE_OK) {
+        if ((rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM sqlite_master", -1, &st, NULL)) ==
+            SQLITE_OK) {
             int r = sqlite3_step(st);
             if (r == SQLITE_ROW) tables = sqlite3_column_int(st, 0);
             rc = r == SQLITE_ROW ? 0 : r;
@@ -110,7 +115,8 @@ static int create_or_migrate(cl_db *db, cl_error *err)
         }
         if (rc) rc = cl_db_fail(db, rc, "read the schema", err);
         else if (tables > 0)
-            rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (it has tables but no colony schema version)");
+            rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0,
+                            "not a colony database (it has tables but no colony schema version)");
         else rc = cl_db_exec(db, cl_db_schema_sql, err);
     } else {
         for (; rc == 0 && v < CL_DB_VERSION; v++)
@@ -130,13 +136,23 @@ static int prepare_connection(cl_db *db, int readonly, cl_error *err)
     sqlite3_busy_timeout(db->h, db->busy_ms);
     sqlite3_extended_result_codes(db->h, 0);
     int v = 0, rc = user_version(db, &v);
-    if (rc == SQLITE_NOTADB) return cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (not an SQLite file)");
+    if (rc == SQLITE_NOTADB)
+        return cl_fail_at(err, CL_EINPUT, db->path, 0, 0,
+                          "not a colony database (not an SQLite file)");
     if (rc) return cl_db_fail(db, rc, "read the schema version", err);
     if (v > CL_DB_VERSION)
         return cl_fail_at(err, CL_EINPUT, db->path, 0, 0,
-                          "database schema version %d is newer than this colony understands (%d): use a newer colony, or another --db", v, CL_DB_VERSION);
-    if (readonly) return v == 0 ? cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (no schema)") : 0;
-    if ((rc = cl_db_exec(db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL", err)) != 0) return rc;
+                          "database schema version %d is newer than this colony understands (%d): "
+                          "use a newer colony, or another --db",
+                          v, CL_DB_VERSION);
+    if (readonly)
+        return v == 0
+                   ? cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (no schema)")
+                   : 0;
+    if ((rc = cl_db_exec(
+             db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL",
+             err)) != 0)
+        return rc;
     return v == CL_DB_VERSION ? 0 : create_or_migrate(db, err);
 }
 
@@ -148,8 +164,11 @@ int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *
     struct stat stt;
     int exists = stat(path, &stt) == 0;
     if (!exists && !create)
-        return cl_fail_at(err, CL_EINPUT, path, 0, 0, "no such database (submit a sweep first: colony submit SWEEP.yaml, or give --db)");
-    if (!(db->path = strdup(path))) return cl_fail(err, CL_ENOMEM, "out of memory opening %s", path);
+        return cl_fail_at(
+            err, CL_EINPUT, path, 0, 0,
+            "no such database (submit a sweep first: colony submit SWEEP.yaml, or give --db)");
+    if (!(db->path = strdup(path)))
+        return cl_fail(err, CL_ENOMEM, "out of memory opening %s", path);
     cl_fault_sqlite_install(); /* tests only: inert unless COLONY_FAULT_IO is set */
     int flags = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     int rc = sqlite3_open_v2(path, &db->h, flags, NULL);

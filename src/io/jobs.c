@@ -4,7 +4,11 @@
 
 void cl_job_list_free(cl_job_list *l)
 {
-    for (size_t k = 0; k < l->n; k++) { free(l->v[k].dir); free(l->v[k].scene); free(l->v[k].error); }
+    for (size_t k = 0; k < l->n; k++) {
+        free(l->v[k].dir);
+        free(l->v[k].scene);
+        free(l->v[k].error);
+    }
     free(l->v);
     memset(l, 0, sizeof *l);
 }
@@ -46,7 +50,8 @@ void cl_sql_bind_text_or_null(sqlite3_stmt *st, int k, const char *s)
 
 void cl_sql_bind_num(sqlite3_stmt *st, int k, double v, int valid)
 {
-    if (valid) sqlite3_bind_double(st, k, v); else sqlite3_bind_null(st, k);
+    if (valid) sqlite3_bind_double(st, k, v);
+    else sqlite3_bind_null(st, k);
 }
 
 /* ---- job listings ---- */
@@ -76,18 +81,22 @@ int cl_job_list_push(cl_job_list *l, cl_error *err)
     return 0;
 }
 
-int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int with_scene, cl_job_list *out, cl_error *err)
+int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int with_scene,
+                       cl_job_list *out, cl_error *err)
 {
     memset(out, 0, sizeof *out);
-    const char *q = "SELECT j.id, j.key, j.sweep, j.status, j.slurm_job, j.dir, CASE WHEN ?1 THEN j.scene END, s.ckpt_every_steps, s.ckpt_every_seconds "
-                    "FROM jobs j JOIN sweeps s ON s.name = j.sweep WHERE j.status != 'done' AND (?2 IS NULL OR j.sweep = ?2) ORDER BY j.id";
+    const char *q =
+        "SELECT j.id, j.key, j.sweep, j.status, j.slurm_job, j.dir, CASE WHEN ?1 THEN j.scene END, "
+        "s.ckpt_every_steps, s.ckpt_every_seconds FROM jobs j JOIN sweeps s ON s.name = j.sweep "
+        "WHERE j.status != 'done' AND (?2 IS NULL OR j.sweep = ?2) ORDER BY j.id";
     sqlite3_stmt *st;
     int rc = sqlite3_prepare_v2(db->h, q, -1, &st, NULL);
     if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list the unfinished jobs", err);
     for (int s = 0; s < (nsweeps > 0 ? nsweeps : 1) && !rc; s++) {
         sqlite3_reset(st);
         sqlite3_bind_int(st, 1, with_scene);
-        if (nsweeps > 0) sqlite3_bind_text(st, 2, sweeps[s], -1, SQLITE_STATIC); else sqlite3_bind_null(st, 2);
+        if (nsweeps > 0) sqlite3_bind_text(st, 2, sweeps[s], -1, SQLITE_STATIC);
+        else sqlite3_bind_null(st, 2);
         int r;
         while ((r = sqlite3_step(st)) == SQLITE_ROW) {
             if ((rc = cl_job_list_push(out, err)) != 0) break;
@@ -96,7 +105,10 @@ int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int wi
             j->scene = with_scene ? cl_sql_dup(st, 6) : NULL;
             j->ckpt_steps = (long)sqlite3_column_int64(st, 7);
             j->ckpt_seconds = sqlite3_column_double(st, 8);
-            if (!j->dir || (with_scene && !j->scene)) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+            if (!j->dir || (with_scene && !j->scene)) {
+                rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+                break;
+            }
         }
         if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list the unfinished jobs", err);
     }
@@ -109,17 +121,24 @@ int cl_jobs_on_slurm(cl_db *db, const char *sweep, cl_job_list *out, cl_error *e
 {
     memset(out, 0, sizeof *out);
     sqlite3_stmt *st;
-    int rc = sqlite3_prepare_v2(db->h, "SELECT id, key, sweep, status, slurm_job, dir, COALESCE(error, '') FROM jobs "
-                                       "WHERE slurm_job IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY id", -1, &st, NULL);
+    int rc = sqlite3_prepare_v2(
+        db->h,
+        "SELECT id, key, sweep, status, slurm_job, dir, COALESCE(error, '') FROM jobs WHERE "
+        "slurm_job IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY id",
+        -1, &st, NULL);
     if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list the jobs given to Slurm", err);
-    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
+    else sqlite3_bind_null(st, 1);
     int r;
     while ((r = sqlite3_step(st)) == SQLITE_ROW) {
         if ((rc = cl_job_list_push(out, err)) != 0) break;
         cl_job_row *j = &out->v[out->n - 1];
         read_job_head(st, j);
         j->error = cl_sql_dup(st, 6);
-        if (!j->dir || !j->error) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+        if (!j->dir || !j->error) {
+            rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+            break;
+        }
     }
     if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list the jobs given to Slurm", err);
     sqlite3_finalize(st);
@@ -131,23 +150,30 @@ int cl_jobs_count_on_slurm(cl_db *db, const char *sweep, long *n, cl_error *err)
 {
     *n = 0;
     sqlite3_stmt *st;
-    int rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM jobs WHERE slurm_job IS NOT NULL AND status != 'done' AND (?1 IS NULL OR sweep = ?1)", -1, &st, NULL);
+    int rc = sqlite3_prepare_v2(db->h,
+                                "SELECT count(*) FROM jobs WHERE slurm_job IS NOT NULL AND status "
+                                "!= 'done' AND (?1 IS NULL OR sweep = ?1)",
+                                -1, &st, NULL);
     if (rc != SQLITE_OK) return cl_db_fail(db, rc, "count the jobs on Slurm", err);
-    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
+    else sqlite3_bind_null(st, 1);
     rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) *n = (long)sqlite3_column_int64(st, 0);
     sqlite3_finalize(st);
     return rc == SQLITE_ROW ? 0 : cl_db_fail(db, rc, "count the jobs on Slurm", err);
 }
 
-int cl_jobs_set_slurm(cl_db *db, const int64_t *ids, const char *const *slurm_jobs, size_t n, cl_error *err)
+int cl_jobs_set_slurm(cl_db *db, const int64_t *ids, const char *const *slurm_jobs, size_t n,
+                      cl_error *err)
 {
     int rc = cl_db_begin(db, err);
     if (rc) return rc;
     sqlite3_stmt *st;
     char now[32];
     cl_db_now(now);
-    if ((rc = sqlite3_prepare_v2(db->h, "UPDATE jobs SET slurm_job = ?1, updated = ?2 WHERE id = ?3", -1, &st, NULL)) != SQLITE_OK) {
+    if ((rc =
+             sqlite3_prepare_v2(db->h, "UPDATE jobs SET slurm_job = ?1, updated = ?2 WHERE id = ?3",
+                                -1, &st, NULL)) != SQLITE_OK) {
         cl_db_rollback(db);
         return cl_db_fail(db, rc, "record the Slurm jobs", err);
     }
@@ -158,7 +184,9 @@ int cl_jobs_set_slurm(cl_db *db, const int64_t *ids, const char *const *slurm_jo
         sqlite3_bind_int64(st, 3, ids[k]);
         int r = sqlite3_step(st);
         if (r != SQLITE_DONE) rc = cl_db_fail(db, r, "record the Slurm jobs", err);
-        else if (sqlite3_changes(db->h) != 1) rc = cl_fail_at(err, CL_EINTERNAL, db->path, 0, 0, "job %lld vanished while recording its Slurm job", (long long)ids[k]);
+        else if (sqlite3_changes(db->h) != 1)
+            rc = cl_fail_at(err, CL_EINTERNAL, db->path, 0, 0,
+                            "job %lld vanished while recording its Slurm job", (long long)ids[k]);
     }
     sqlite3_finalize(st);
     if (!rc) {
@@ -178,9 +206,11 @@ int cl_jobs_event(cl_db *db, int64_t job, const char *kind, const char *message,
     sqlite3_stmt *st;
     char now[32];
     cl_db_now(now);
-    int rc = cl_sql_prepare(db, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, ?, ?)", &st, "log an event", err);
+    int rc = cl_sql_prepare(db, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, ?, ?)",
+                            &st, "log an event", err);
     if (rc) return rc;
-    if (job > 0) sqlite3_bind_int64(st, 1, job); else sqlite3_bind_null(st, 1);
+    if (job > 0) sqlite3_bind_int64(st, 1, job);
+    else sqlite3_bind_null(st, 1);
     sqlite3_bind_text(st, 2, now, -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(st, 3, kind, -1, SQLITE_STATIC);
     sqlite3_bind_text(st, 4, message ? message : "", -1, SQLITE_TRANSIENT);

@@ -27,21 +27,28 @@ typedef struct {
     double ckpt_seconds;
 } cl_job_row;
 
-typedef struct { cl_job_row *v; size_t n, cap; } cl_job_list;
+typedef struct {
+    cl_job_row *v;
+    size_t n, cap;
+} cl_job_list;
 
 void cl_job_list_free(cl_job_list *l);
 
 /* Jobs of the given sweeps (all when nsweeps = 0) that are not done.
  * with_scene: also load each job's scene. */
-int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int with_scene, cl_job_list *out, cl_error *err);
+int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int with_scene,
+                       cl_job_list *out, cl_error *err);
 /* Jobs given to Slurm (slurm_job set), of one sweep or all, any status. */
 int cl_jobs_on_slurm(cl_db *db, const char *sweep, cl_job_list *out, cl_error *err);
 /* Unfinished jobs given to Slurm, of one sweep or all. */
 int cl_jobs_count_on_slurm(cl_db *db, const char *sweep, long *n, cl_error *err);
 /* Records the Slurm array task of each job, in one transaction. */
-int cl_jobs_set_slurm(cl_db *db, const int64_t *ids, const char *const *slurm_jobs, size_t n, cl_error *err);
+int cl_jobs_set_slurm(cl_db *db, const int64_t *ids, const char *const *slurm_jobs, size_t n,
+                      cl_error *err);
 
-typedef struct { size_t imported, unchanged, refused, pending; } cl_collect_counts;
+typedef struct {
+    size_t imported, unchanged, refused, pending;
+} cl_collect_counts;
 
 /* Imports every new outcome file of the jobs handed to Slurm, one
  * transaction per outcome; a file already imported (same checksum) or one
@@ -52,7 +59,8 @@ typedef struct { size_t imported, unchanged, refused, pending; } cl_collect_coun
  * at (what status, query and aggregate do: no stat per job), and each marker
  * is removed once its outcome is imported or known. inbox NULL: every
  * unfinished job on Slurm is looked at (colony collect). */
-int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts, cl_error *err);
+int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts,
+                    cl_error *err);
 /* Imports one outcome into job `id` (whose key must match), in one transaction. */
 int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err);
 
@@ -64,12 +72,20 @@ int cl_jobs_event(cl_db *db, int64_t job, const char *kind, const char *message,
 /* ---- submitting a sweep (jobs_submit.c) ---- */
 
 typedef struct cl_jobs_submission cl_jobs_submission;
-typedef struct { const char *name, *file; long ckpt_steps; double ckpt_seconds; } cl_sweep_record;
-typedef struct { const char *key, *params, *grp, *scene, *dir; uint64_t seed; } cl_job_record;
+typedef struct {
+    const char *name, *file;
+    long ckpt_steps;
+    double ckpt_seconds;
+} cl_sweep_record;
+typedef struct {
+    const char *key, *params, *grp, *scene, *dir;
+    uint64_t seed;
+} cl_job_record;
 
 /* Starts a submission. write: in a transaction, with the sweep's row inserted
  * or updated; without it (a dry run) only cl_jobs_submit_exists may be used. */
-int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sweep, int write, cl_jobs_submission **out, cl_error *err);
+int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sweep, int write,
+                         cl_jobs_submission **out, cl_error *err);
 int cl_jobs_submit_exists(cl_jobs_submission *s, const char *key, int *exists, cl_error *err);
 /* Records a new job (left alone if its key exists) and its 'submitted' event. */
 int cl_jobs_submit_add(cl_jobs_submission *s, const cl_job_record *job, cl_error *err);
@@ -79,10 +95,10 @@ int cl_jobs_submit_end(cl_jobs_submission *s, int ok, cl_error *err);
 /* ---- a worker's jobs (jobs_lease.c) ---- */
 
 typedef struct {
-    const char *owner;  /* host:pid */
+    const char *owner; /* host:pid */
     double lease_s;
-    int retry_failed;   /* failed jobs may be claimed too */
-    const char *sweep;  /* NULL: any */
+    int retry_failed; /* failed jobs may be claimed too */
+    const char *sweep; /* NULL: any */
 } cl_claim_opts;
 
 typedef struct {
@@ -103,13 +119,24 @@ void cl_claimed_job_free(cl_claimed_job *job);
 /* A job held by this worker: every write below changes it only while the
  * lease is this owner's, and renews the lease; lost is set (and CL_EINTR
  * returned) once another worker has taken it over. */
-typedef struct { int64_t id; const char *key, *owner; double lease_s; int lost; } cl_lease;
-typedef struct { uint64_t step; double t, coverage; size_t cells; double wall_s; /* s, every attempt's */ } cl_job_progress;
+typedef struct {
+    int64_t id;
+    const char *key, *owner;
+    double lease_s;
+    int lost;
+} cl_lease;
+typedef struct {
+    uint64_t step;
+    double t, coverage;
+    size_t cells;
+    double wall_s; /* s, every attempt's */
+} cl_job_progress;
 
 /* The run's figures so far. */
 int cl_jobs_heartbeat(cl_db *db, cl_lease *l, const cl_job_progress *p, cl_error *err);
 /* A checkpoint written (the one it replaces is kept as .prev), with its event. */
-int cl_jobs_checkpoint(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *path, const char *sha, cl_error *err);
+int cl_jobs_checkpoint(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *path,
+                       const char *sha, cl_error *err);
 
 typedef struct {
     int frames; /* analysed frames: the derived values are recorded only when > 0 */
@@ -121,11 +148,12 @@ typedef struct {
 
 /* The job done, in one transaction: its row, its summary, the slice rows read
  * from the result file (those of an earlier attempt replaced), its event. */
-int cl_jobs_finish(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *result, const char *digest,
-                   const cl_job_summary *s, cl_error *err);
+int cl_jobs_finish(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *result,
+                   const char *digest, const cl_job_summary *s, cl_error *err);
 /* Marks the job failed or interrupted with a reason (if still this owner's),
  * and logs the reason as an event of that kind, in one transaction. */
-int cl_jobs_give_up(cl_db *db, const cl_lease *l, const char *status, const char *reason, cl_error *err);
+int cl_jobs_give_up(cl_db *db, const cl_lease *l, const char *status, const char *reason,
+                    cl_error *err);
 
 /* ---- colony status (jobs_stats.c) ---- */
 
@@ -140,16 +168,21 @@ typedef struct {
     double sim_time, coverage;
     int cells, lease_expired;
 } cl_running_job;
-typedef struct { const char *key, *sweep, *status, *error; } cl_job_error;
+typedef struct {
+    const char *key, *sweep, *status, *error;
+} cl_job_error;
 
 /* Each calls fn for every row (its strings live until fn returns); a
  * non-zero return from fn stops the walk and is returned. sweep NULL: all. */
-int cl_jobs_each_sweep_status(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_sweep_status *s), void *ctx, cl_error *err);
+int cl_jobs_each_sweep_status(cl_db *db, const char *sweep,
+                              int (*fn)(void *ctx, const cl_sweep_status *s), void *ctx,
+                              cl_error *err);
 /* Running jobs, by id. */
-int cl_jobs_each_running(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_running_job *j), void *ctx, cl_error *err);
+int cl_jobs_each_running(cl_db *db, const char *sweep,
+                         int (*fn)(void *ctx, const cl_running_job *j), void *ctx, cl_error *err);
 /* The last `limit` errors of failed or interrupted jobs, newest first. */
-int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit, int (*fn)(void *ctx, const cl_job_error *e), void *ctx,
-                            cl_error *err);
+int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
+                            int (*fn)(void *ctx, const cl_job_error *e), void *ctx, cl_error *err);
 
 /* ---- colony aggregate (jobs_ensembles.c), inside the caller's transaction ---- */
 
@@ -163,7 +196,8 @@ typedef struct {
 } cl_slice_stat;
 /* The done jobs' slice rows, sorted so that each (group, target, slice,
  * observable) is contiguous, then by job. */
-int cl_jobs_each_slice_stat(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err), void *ctx,
+int cl_jobs_each_slice_stat(cl_db *db, const char *sweep,
+                            int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err), void *ctx,
                             cl_error *err);
 
 typedef struct cl_ensemble_writer cl_ensemble_writer;
@@ -174,19 +208,21 @@ typedef struct {
     double seeds, mean, std, sem;
 } cl_ensemble_row;
 /* Removes the sweep's ensemble rows, and prepares to write new ones. */
-int cl_jobs_ensembles_replace(cl_db *db, const char *sweep, cl_ensemble_writer **out, cl_error *err);
+int cl_jobs_ensembles_replace(cl_db *db, const char *sweep, cl_ensemble_writer **out,
+                              cl_error *err);
 int cl_jobs_ensemble_put(cl_ensemble_writer *w, const cl_ensemble_row *r, cl_error *err);
 void cl_jobs_ensembles_close(cl_ensemble_writer *w);
 
 typedef struct {
     const char *grp;
     int jobs, done;
-    int has_summary;             /* some done job has a summary: the means below mean something */
+    int has_summary; /* some done job has a summary: the means below mean something */
     double k_g, rho_bulk, gamma; /* means over the group's done jobs */
-    double rho_paper, rho_flux;  /* NaN where no job measured them */
+    double rho_paper, rho_flux; /* NaN where no job measured them */
 } cl_group_summary;
 /* The sweep's parameter groups, by group. */
-int cl_jobs_each_group(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_group_summary *g), void *ctx, cl_error *err);
+int cl_jobs_each_group(cl_db *db, const char *sweep,
+                       int (*fn)(void *ctx, const cl_group_summary *g), void *ctx, cl_error *err);
 
 /* ---- colony query (jobs_query.c) ---- */
 
@@ -195,7 +231,8 @@ typedef struct {
     void *ctx;
     /* once, before any row; then once per row (values as text, "" for NULL) */
     int (*columns)(void *ctx, int n, const char *const *names);
-    int (*row)(void *ctx, int n, const char *const *names, const cl_value_kind *kinds, const char *const *values);
+    int (*row)(void *ctx, int n, const char *const *names, const cl_value_kind *kinds,
+               const char *const *values);
 } cl_query_sink;
 /* Runs the first statement of a user's SQL (on a read-only connection). */
 int cl_jobs_query(cl_db *db, const char *sql, const cl_query_sink *sink, cl_error *err);

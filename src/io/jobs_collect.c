@@ -14,11 +14,25 @@
 static cl_job_summary summary_of(const cl_outcome *o)
 {
     return (cl_job_summary){
-        .frames = o->frames, .k_g = o->k_g, .rho_rate = o->rho_rate, .gamma = o->gamma, .density_strain = o->density_strain,
-        .k_g_paper = o->k_g_paper, .k_g_euler_lotka = o->k_g_euler_lotka, .cells = o->cells, .steps = o->steps,
-        .rejected = o->rejected, .sim_time = o->sim_time, .wall_s = o->wall_s, .stability = o->stability,
-        .max_overlap = o->max_overlap, .dt_min = o->dt_min, .dt_max = o->dt_max, .rho_rate_bulk = o->rho_rate_bulk,
-        .rho_rate_paper = o->rho_rate_paper, .rho_rate_flux = o->rho_rate_flux,
+        .frames = o->frames,
+        .k_g = o->k_g,
+        .rho_rate = o->rho_rate,
+        .gamma = o->gamma,
+        .density_strain = o->density_strain,
+        .k_g_paper = o->k_g_paper,
+        .k_g_euler_lotka = o->k_g_euler_lotka,
+        .cells = o->cells,
+        .steps = o->steps,
+        .rejected = o->rejected,
+        .sim_time = o->sim_time,
+        .wall_s = o->wall_s,
+        .stability = o->stability,
+        .max_overlap = o->max_overlap,
+        .dt_min = o->dt_min,
+        .dt_max = o->dt_max,
+        .rho_rate_bulk = o->rho_rate_bulk,
+        .rho_rate_paper = o->rho_rate_paper,
+        .rho_rate_flux = o->rho_rate_flux,
     };
 }
 
@@ -29,31 +43,41 @@ typedef struct {
 
 static void import_finalize(import_stmts *s)
 {
-    sqlite3_stmt **v[] = {&s->up, &s->sum, &s->del, &s->ins, &s->ev};
-    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) { sqlite3_finalize(*v[k]); *v[k] = NULL; }
+    sqlite3_stmt **v[] = { &s->up, &s->sum, &s->del, &s->ins, &s->ev };
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
+        sqlite3_finalize(*v[k]);
+        *v[k] = NULL;
+    }
 }
 
 static int import_prepare(cl_db *db, import_stmts *s, cl_error *err)
 {
     /* the job is ours, not done and without this outcome (an outcome is never imported into a done job, nor twice) */
-    const char *up = "UPDATE jobs SET status = ?1, digest = CASE WHEN ?1 = 'done' THEN ?2 ELSE digest END, "
-                     "result = CASE WHEN ?1 = 'done' THEN dir || '/result.h5' ELSE result END, error = ?3, "
-                     "step = ?4, sim_time = ?5, coverage = ?6, cells = ?7, wall_s = ?8, outcome_sha256 = ?9, updated = ?10, "
-                     "finished = CASE WHEN ?1 = 'done' THEN ?10 ELSE finished END, started = COALESCE(started, ?10), "
-                     "attempts = attempts + 1, lease_owner = NULL, lease_expires = NULL "
-                     "WHERE id = ?11 AND key = ?12 AND status != 'done' AND outcome_sha256 IS NOT ?9";
-    const char *sql[] = {up, CL_SQL_SUMMARY_INSERT, CL_SQL_SLICE_DELETE, CL_SQL_SLICE_INSERT,
-                         "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'collected', ?)"};
-    sqlite3_stmt **v[] = {&s->up, &s->sum, &s->del, &s->ins, &s->ev};
+    const char *up =
+        "UPDATE jobs SET status = ?1, digest = CASE WHEN ?1 = 'done' THEN ?2 ELSE digest END, "
+        "result = CASE WHEN ?1 = 'done' THEN dir || '/result.h5' ELSE result END, error = ?3, step "
+        "= ?4, sim_time = ?5, coverage = ?6, cells = ?7, wall_s = ?8, outcome_sha256 = ?9, updated "
+        "= ?10, finished = CASE WHEN ?1 = 'done' THEN ?10 ELSE finished END, started = "
+        "COALESCE(started, ?10), attempts = attempts + 1, lease_owner = NULL, lease_expires = NULL "
+        "WHERE id = ?11 AND key = ?12 AND status != 'done' AND outcome_sha256 IS NOT ?9";
+    const char *sql[] = {
+        up, CL_SQL_SUMMARY_INSERT, CL_SQL_SLICE_DELETE, CL_SQL_SLICE_INSERT,
+        "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'collected', ?)"
+    };
+    sqlite3_stmt **v[] = { &s->up, &s->sum, &s->del, &s->ins, &s->ev };
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
         int rc = cl_sql_prepare(db, sql[k], v[k], "import an outcome", err);
-        if (rc) { import_finalize(s); return rc; }
+        if (rc) {
+            import_finalize(s);
+            return rc;
+        }
     }
     return 0;
 }
 
 /* the summary and slice rows of a done job's outcome (those of an earlier attempt replaced) */
-static int import_done_rows(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *o, cl_error *err)
+static int import_done_rows(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *o,
+                            cl_error *err)
 {
     cl_job_summary sum = summary_of(o);
     cl_sql_bind_summary(s->sum, id, &sum);
@@ -63,7 +87,8 @@ static int import_done_rows(cl_db *db, import_stmts *s, int64_t id, const cl_out
     if ((rc = cl_sql_step_done(db, s->del, "record slice statistics", err)) != 0) return rc;
     for (size_t k = 0; k < o->nslices && !rc; k++) {
         const cl_outcome_slice *sl = &o->slices[k];
-        rc = cl_sql_insert_slice(db, s->ins, id, sl->frame, sl->target, sl->slice, sl->coord, sl->observable, sl->n, sl->value, err);
+        rc = cl_sql_insert_slice(db, s->ins, id, sl->frame, sl->target, sl->slice, sl->coord,
+                                 sl->observable, sl->n, sl->value, err);
     }
     return rc;
 }
@@ -88,11 +113,18 @@ static int import_one(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *
     sqlite3_bind_text(st, 12, o->key, -1, SQLITE_STATIC);
     int rc = cl_sql_step_done(db, st, "import an outcome", err);
     if (rc) return rc;
-    if (sqlite3_changes(db->h) != 1) return cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "job %.16s is done already, has this outcome already or is not the outcome's job", o->key);
+    if (sqlite3_changes(db->h) != 1)
+        return cl_fail_at(
+            err, CL_EINPUT, db->path, 0, 0,
+            "job %.16s is done already, has this outcome already or is not the outcome's job",
+            o->key);
     if (!strcmp(o->status, "done") && (rc = import_done_rows(db, s, id, o, err)) != 0) return rc;
     char msg[1400];
-    snprintf(msg, sizeof msg, "outcome of Slurm task %s on %s imported: %s%s%s (%llu steps, digest %.16s, sha256 %.16s)", o->slurm_job, o->host, o->status,
-             o->error[0] ? ": " : "", o->error, (unsigned long long)o->steps, o->digest[0] ? o->digest : "-", o->sha256);
+    snprintf(
+        msg, sizeof msg,
+        "outcome of Slurm task %s on %s imported: %s%s%s (%llu steps, digest %.16s, sha256 %.16s)",
+        o->slurm_job, o->host, o->status, o->error[0] ? ": " : "", o->error,
+        (unsigned long long)o->steps, o->digest[0] ? o->digest : "-", o->sha256);
     sqlite3_bind_int64(s->ev, 1, id);
     sqlite3_bind_text(s->ev, 2, now, -1, SQLITE_STATIC);
     sqlite3_bind_text(s->ev, 3, msg, -1, SQLITE_STATIC);
@@ -101,7 +133,7 @@ static int import_one(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *
 
 int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err)
 {
-    import_stmts s = {0};
+    import_stmts s = { 0 };
     int rc = cl_db_begin(db, err);
     if (rc) return rc;
     if ((rc = import_prepare(db, &s, err)) == 0) rc = import_one(db, &s, id, o, err);
@@ -112,7 +144,8 @@ int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error 
 }
 
 /* the job whose key starts with prefix (a run directory's name), appended to l */
-static int job_by_prefix(cl_db *db, sqlite3_stmt *st, const char *prefix, cl_job_list *l, int *found, cl_error *err)
+static int job_by_prefix(cl_db *db, sqlite3_stmt *st, const char *prefix, cl_job_list *l,
+                         int *found, cl_error *err)
 {
     *found = 0;
     char hi[40];
@@ -135,14 +168,15 @@ static int job_by_prefix(cl_db *db, sqlite3_stmt *st, const char *prefix, cl_job
     return j->dir ? 0 : cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
 }
 
-
 /* the candidates of colony collect: every unfinished job on Slurm; slurm_job holds the
    outcome checksum already imported, here */
 static int list_all(cl_db *db, cl_job_list *l, cl_error *err)
 {
     sqlite3_stmt *st;
-    int rc = cl_sql_prepare(db, "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs "
-                                "WHERE slurm_job IS NOT NULL AND status != 'done' ORDER BY id", &st, "list jobs to collect", err);
+    int rc = cl_sql_prepare(db,
+                            "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs "
+                            "WHERE slurm_job IS NOT NULL AND status != 'done' ORDER BY id",
+                            &st, "list jobs to collect", err);
     if (rc) return rc;
     int r;
     while ((r = sqlite3_step(st)) == SQLITE_ROW) {
@@ -153,7 +187,10 @@ static int list_all(cl_db *db, cl_job_list *l, cl_error *err)
         j->dir = cl_sql_dup(st, 2);
         cl_sql_text(st, 3, j->slurm_job, sizeof j->slurm_job);
         cl_sql_text(st, 4, j->status, sizeof j->status);
-        if (!j->dir) { rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs"); break; }
+        if (!j->dir) {
+            rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+            break;
+        }
     }
     if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list jobs to collect", err);
     sqlite3_finalize(st);
@@ -166,8 +203,10 @@ static int list_inbox(cl_db *db, const char *inbox, cl_job_list *l, cl_error *er
     DIR *d = opendir(inbox);
     if (!d) return 0; /* nothing was ever submitted to Slurm here */
     sqlite3_stmt *st;
-    int rc = cl_sql_prepare(db, "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs "
-                                "WHERE key >= ?1 AND key < ?2 ORDER BY key LIMIT 1", &st, "list jobs to collect", err);
+    int rc = cl_sql_prepare(db,
+                            "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs "
+                            "WHERE key >= ?1 AND key < ?2 ORDER BY key LIMIT 1",
+                            &st, "list jobs to collect", err);
     struct dirent *e;
     while (!rc && (e = readdir(d)) != NULL) {
         if (strlen(e->d_name) != 16 || strspn(e->d_name, "0123456789abcdef") != 16) continue;
@@ -225,7 +264,8 @@ static void commit_batch(collection *c, int *rc, cl_error *err)
 }
 
 /* imports o into job j inside the batch's transaction, in a savepoint of its own */
-static int import_in_batch(collection *c, const cl_job_row *j, const cl_outcome *o, char **marker, cl_error *err)
+static int import_in_batch(collection *c, const cl_job_row *j, const cl_outcome *o, char **marker,
+                           cl_error *err)
 {
     int rc = 0;
     if (!c->in_tx && (rc = cl_db_begin(c->db, err)) == 0) c->in_tx = 1;
@@ -241,14 +281,17 @@ static int import_in_batch(collection *c, const cl_job_row *j, const cl_outcome 
     }
     if ((rc = cl_db_exec(c->db, "RELEASE outcome", err)) != 0) return rc;
     c->batch++;
-    if (*marker) { c->markers[c->nmarkers++] = *marker; *marker = NULL; }
+    if (*marker) {
+        c->markers[c->nmarkers++] = *marker;
+        *marker = NULL;
+    }
     return 0;
 }
 
 /* one candidate: skipped, refused, already imported, or imported */
 static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
 {
-    cl_strbuf pb = {0}, mb = {0};
+    cl_strbuf pb = { 0 }, mb = { 0 };
     cl_strbuf_addf(&pb, "%s/%s", j->dir, CL_OUTCOME_FILE);
     if (c->inbox) {
         const char *base = strrchr(j->dir, '/');
@@ -278,8 +321,10 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
     } else {
         if (strcmp(o.key, j->key) != 0) {
             if (c->report)
-                fprintf(c->report, "colony collect: refused %s: the outcome of job %.16s, not of this directory's job %.16s\n", path,
-                        o.key, j->key);
+                fprintf(c->report,
+                        "colony collect: refused %s: the outcome of job %.16s, not of this "
+                        "directory's job %.16s\n",
+                        path, o.key, j->key);
             c->counts->refused++;
         } else if (!strcmp(o.sha256, j->slurm_job)) {
             c->counts->unchanged++;
@@ -292,14 +337,15 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
     return rc;
 }
 
-int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts, cl_error *err)
+int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts,
+                    cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     /* a larger page cache for the slice rows' index, and fewer WAL checkpoints (each one fsyncs) */
     int rc = cl_db_exec(db, "PRAGMA cache_size = -65536; PRAGMA wal_autocheckpoint = 16384", err);
     if (rc) return rc;
     /* the candidates first (no statement stays open across the imports' transactions) */
-    cl_job_list l = {0};
+    cl_job_list l = { 0 };
     rc = inbox ? list_inbox(db, inbox, &l, err) : list_all(db, &l, err);
 #ifdef __GLIBC__
     /* each outcome's buffers are freed before the next is read: keep the heap instead of
@@ -307,7 +353,7 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
 #endif
-    collection c = {.db = db, .inbox = inbox, .report = report, .counts = counts};
+    collection c = { .db = db, .inbox = inbox, .report = report, .counts = counts };
     for (size_t k = 0; k < l.n && !rc; k++) {
         rc = collect_job(&c, &l.v[k], err);
         if (c.in_tx && (c.batch == COLLECT_BATCH || rc)) commit_batch(&c, &rc, err);

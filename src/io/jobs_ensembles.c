@@ -8,7 +8,8 @@ int cl_jobs_sweep_size(cl_db *db, const char *sweep, size_t *total, size_t *done
 {
     *total = *done = 0;
     sqlite3_stmt *st;
-    int rc = cl_sql_prepare(db, "SELECT count(*), sum(status = 'done') FROM jobs WHERE sweep = ?", &st, "aggregate", err);
+    int rc = cl_sql_prepare(db, "SELECT count(*), sum(status = 'done') FROM jobs WHERE sweep = ?",
+                            &st, "aggregate", err);
     if (rc) return rc;
     sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
     int r = sqlite3_step(st);
@@ -20,11 +21,13 @@ int cl_jobs_sweep_size(cl_db *db, const char *sweep, size_t *total, size_t *done
     return r == SQLITE_ROW ? 0 : cl_db_fail(db, r, "aggregate", err);
 }
 
-int cl_jobs_each_slice_stat(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err), void *ctx,
+int cl_jobs_each_slice_stat(cl_db *db, const char *sweep,
+                            int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err), void *ctx,
                             cl_error *err)
 {
-    const char *q = "SELECT j.grp, s.target, s.slice, s.observable, s.coord, s.n, s.value FROM slice_stats s JOIN jobs j ON j.id = s.job "
-                    "WHERE j.sweep = ? AND j.status = 'done' ORDER BY j.grp, s.target, s.slice, s.observable, j.id";
+    const char *q = "SELECT j.grp, s.target, s.slice, s.observable, s.coord, s.n, s.value FROM "
+                    "slice_stats s JOIN jobs j ON j.id = s.job WHERE j.sweep = ? AND j.status = "
+                    "'done' ORDER BY j.grp, s.target, s.slice, s.observable, j.id";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "aggregate", err);
     if (rc) return rc;
@@ -33,8 +36,12 @@ int cl_jobs_each_slice_stat(cl_db *db, const char *sweep, int (*fn)(void *ctx, c
     while ((r = sqlite3_step(st)) == SQLITE_ROW) {
         const unsigned char *g = sqlite3_column_text(st, 0), *ob = sqlite3_column_text(st, 3);
         cl_slice_stat row = {
-            .grp = g ? (const char *)g : "", .observable = ob ? (const char *)ob : "", .target = sqlite3_column_double(st, 1),
-            .slice = (long)sqlite3_column_int64(st, 2), .coord = sqlite3_column_double(st, 4), .n = sqlite3_column_double(st, 5),
+            .grp = g ? (const char *)g : "",
+            .observable = ob ? (const char *)ob : "",
+            .target = sqlite3_column_double(st, 1),
+            .slice = (long)sqlite3_column_int64(st, 2),
+            .coord = sqlite3_column_double(st, 4),
+            .n = sqlite3_column_double(st, 5),
             .value = sqlite3_column_double(st, 6),
         };
         if ((rc = fn(ctx, &row, err)) != 0) break;
@@ -64,9 +71,14 @@ int cl_jobs_ensembles_replace(cl_db *db, const char *sweep, cl_ensemble_writer *
     if (!w) return cl_fail(err, CL_ENOMEM, "out of memory aggregating");
     w->db = db;
     w->sweep = sweep;
-    rc = cl_sql_prepare(db, "INSERT INTO ensembles(sweep, grp, target, slice, coord, observable, seeds, mean, std, sem) "
-                            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", &w->ins, "aggregate", err);
-    if (rc) { free(w); return rc; }
+    rc = cl_sql_prepare(db,
+                        "INSERT INTO ensembles(sweep, grp, target, slice, coord, observable, "
+                        "seeds, mean, std, sem) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                        &w->ins, "aggregate", err);
+    if (rc) {
+        free(w);
+        return rc;
+    }
     *out = w;
     return 0;
 }
@@ -99,11 +111,13 @@ static double or_nan(sqlite3_stmt *st, int col)
     return sqlite3_column_type(st, col) == SQLITE_NULL ? NAN : sqlite3_column_double(st, col);
 }
 
-int cl_jobs_each_group(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_group_summary *g), void *ctx, cl_error *err)
+int cl_jobs_each_group(cl_db *db, const char *sweep,
+                       int (*fn)(void *ctx, const cl_group_summary *g), void *ctx, cl_error *err)
 {
-    const char *q = "SELECT j.grp, count(*), sum(j.status = 'done'), avg(s.k_g), avg(s.rho_rate_bulk), avg(s.gamma), avg(s.rho_rate_paper), "
-                    "avg(s.rho_rate_flux) FROM jobs j LEFT JOIN summaries s ON s.job = j.id AND j.status = 'done' WHERE j.sweep = ? "
-                    "GROUP BY j.grp ORDER BY j.grp";
+    const char *q =
+        "SELECT j.grp, count(*), sum(j.status = 'done'), avg(s.k_g), avg(s.rho_rate_bulk), "
+        "avg(s.gamma), avg(s.rho_rate_paper), avg(s.rho_rate_flux) FROM jobs j LEFT JOIN summaries "
+        "s ON s.job = j.id AND j.status = 'done' WHERE j.sweep = ? GROUP BY j.grp ORDER BY j.grp";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "aggregate", err);
     if (rc) return rc;
@@ -112,9 +126,14 @@ int cl_jobs_each_group(cl_db *db, const char *sweep, int (*fn)(void *ctx, const 
     while ((r = sqlite3_step(st)) == SQLITE_ROW) {
         const unsigned char *g = sqlite3_column_text(st, 0);
         cl_group_summary s = {
-            .grp = g ? (const char *)g : "", .jobs = sqlite3_column_int(st, 1), .done = sqlite3_column_int(st, 2),
-            .has_summary = sqlite3_column_type(st, 3) != SQLITE_NULL, .k_g = sqlite3_column_double(st, 3),
-            .rho_bulk = sqlite3_column_double(st, 4), .gamma = sqlite3_column_double(st, 5), .rho_paper = or_nan(st, 6),
+            .grp = g ? (const char *)g : "",
+            .jobs = sqlite3_column_int(st, 1),
+            .done = sqlite3_column_int(st, 2),
+            .has_summary = sqlite3_column_type(st, 3) != SQLITE_NULL,
+            .k_g = sqlite3_column_double(st, 3),
+            .rho_bulk = sqlite3_column_double(st, 4),
+            .gamma = sqlite3_column_double(st, 5),
+            .rho_paper = or_nan(st, 6),
             .rho_flux = or_nan(st, 7),
         };
         if ((rc = fn(ctx, &s)) != 0) break;

@@ -8,7 +8,9 @@ static void read_row(sqlite3_stmt *st, int nc, cl_value_kind *kinds, const char 
 {
     for (int c = 0; c < nc; c++) {
         int t = sqlite3_column_type(st, c);
-        kinds[c] = t == SQLITE_NULL ? CL_VALUE_NULL : t == SQLITE_INTEGER || t == SQLITE_FLOAT ? CL_VALUE_NUMBER : CL_VALUE_TEXT;
+        kinds[c] = t == SQLITE_NULL                           ? CL_VALUE_NULL
+                   : t == SQLITE_INTEGER || t == SQLITE_FLOAT ? CL_VALUE_NUMBER
+                                                              : CL_VALUE_TEXT;
         const unsigned char *v = t == SQLITE_NULL ? NULL : sqlite3_column_text(st, c);
         values[c] = v ? (const char *)v : "";
     }
@@ -25,9 +27,12 @@ int cl_jobs_query(cl_db *db, const char *sql, const cl_query_sink *sink, cl_erro
     const char *tail;
     if (sqlite3_prepare_v2(db->h, sql, -1, &st, &tail) != SQLITE_OK) return query_fail(db, err);
     int nc = sqlite3_column_count(st);
-    const char **names = calloc((size_t)nc + 1, sizeof *names), **values = calloc((size_t)nc + 1, sizeof *values);
+    const char **names = calloc((size_t)nc + 1, sizeof *names),
+               **values = calloc((size_t)nc + 1, sizeof *values);
     cl_value_kind *kinds = calloc((size_t)nc + 1, sizeof *kinds);
-    int rc = names && values && kinds ? 0 : cl_fail(err, CL_ENOMEM, "out of memory reading a query's rows");
+    int rc = names && values && kinds
+                 ? 0
+                 : cl_fail(err, CL_ENOMEM, "out of memory reading a query's rows");
     for (int c = 0; c < nc && !rc; c++) names[c] = sqlite3_column_name(st, c);
     if (!rc) rc = sink->columns(sink->ctx, nc, names);
     int r = SQLITE_DONE;

@@ -25,14 +25,17 @@ void cl_sql_bind_num(sqlite3_stmt *st, int k, double v, int valid);
  * the caller's transaction. */
 /* Binds job and s to the prepared CL_SQL_SUMMARY_INSERT. */
 void cl_sql_bind_summary(sqlite3_stmt *st, int64_t job, const cl_job_summary *s);
-#define CL_SQL_SUMMARY_INSERT                                                                                                \
-    "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka, cells, sim_time, " \
-    "steps, wall_s, stability, max_overlap, dt_min, dt_max, rejected, rho_rate_bulk, rho_rate_paper, rho_rate_flux) "          \
-    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+#define CL_SQL_SUMMARY_INSERT                                                                     \
+    "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, "     \
+    "k_g_euler_lotka, cells, sim_time, steps, wall_s, stability, max_overlap, dt_min, dt_max, "   \
+    "rejected, rho_rate_bulk, rho_rate_paper, rho_rate_flux) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, " \
+    "?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
 #define CL_SQL_SLICE_DELETE "DELETE FROM slice_stats WHERE job = ?"
-#define CL_SQL_SLICE_INSERT \
-    "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"
+#define CL_SQL_SLICE_INSERT                                                                       \
+    "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, " \
+    "?, ?, ?, ?, ?, ?, ?)"
 /* Binds one slice row of job to the prepared CL_SQL_SLICE_INSERT and steps it. */
-int cl_sql_insert_slice(cl_db *db, sqlite3_stmt *st, int64_t job, int frame, double target, long slice, double coord,
-                        const char *observable, double n, double value, cl_error *err);
+int cl_sql_insert_slice(cl_db *db, sqlite3_stmt *st, int64_t job, int frame, double target,
+                        long slice, double coord, const char *observable, double n, double value,
+                        cl_error *err);
 #endif

@@ -9,10 +9,12 @@ static const char *col_text(sqlite3_stmt *st, int col)
 }
 
 /* steps st (its ?1 bound to sweep) through its rows, calling read for each */
-static int each_row(cl_db *db, sqlite3_stmt *st, const char *sweep, int (*read)(sqlite3_stmt *st, void *walk), void *walk,
-                    const char *what, cl_error *err)
+static int each_row(cl_db *db, sqlite3_stmt *st, const char *sweep,
+                    int (*read)(sqlite3_stmt *st, void *walk), void *walk, const char *what,
+                    cl_error *err)
 {
-    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
+    else sqlite3_bind_null(st, 1);
     int r, rc = 0;
     while ((r = sqlite3_step(st)) == SQLITE_ROW)
         if ((rc = read(st, walk)) != 0) break;
@@ -21,66 +23,98 @@ static int each_row(cl_db *db, sqlite3_stmt *st, const char *sweep, int (*read)(
     return rc;
 }
 
-typedef struct { int (*fn)(void *ctx, const cl_sweep_status *); void *ctx; } status_walk;
+typedef struct {
+    int (*fn)(void *ctx, const cl_sweep_status *);
+    void *ctx;
+} status_walk;
 static int read_status(sqlite3_stmt *st, void *walk)
 {
     status_walk *w = walk;
     cl_sweep_status s = {
-        .sweep = col_text(st, 0), .jobs = sqlite3_column_int(st, 1), .pending = sqlite3_column_int(st, 2),
-        .running = sqlite3_column_int(st, 3), .interrupted = sqlite3_column_int(st, 4), .done = sqlite3_column_int(st, 5),
-        .failed = sqlite3_column_int(st, 6), .mean_done_wall = sqlite3_column_double(st, 7),
+        .sweep = col_text(st, 0),
+        .jobs = sqlite3_column_int(st, 1),
+        .pending = sqlite3_column_int(st, 2),
+        .running = sqlite3_column_int(st, 3),
+        .interrupted = sqlite3_column_int(st, 4),
+        .done = sqlite3_column_int(st, 5),
+        .failed = sqlite3_column_int(st, 6),
+        .mean_done_wall = sqlite3_column_double(st, 7),
     };
     return w->fn(w->ctx, &s);
 }
 
-int cl_jobs_each_sweep_status(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_sweep_status *s), void *ctx, cl_error *err)
+int cl_jobs_each_sweep_status(cl_db *db, const char *sweep,
+                              int (*fn)(void *ctx, const cl_sweep_status *s), void *ctx,
+                              cl_error *err)
 {
-    const char *q = "SELECT sweep, count(*), sum(status = 'pending'), sum(status = 'running'), sum(status = 'interrupted'), "
-                    "sum(status = 'done'), sum(status = 'failed'), avg(CASE WHEN status = 'done' THEN wall_s END) "
-                    "FROM jobs WHERE (?1 IS NULL OR sweep = ?1) GROUP BY sweep ORDER BY sweep";
+    const char *q = "SELECT sweep, count(*), sum(status = 'pending'), sum(status = 'running'), "
+                    "sum(status = 'interrupted'), sum(status = 'done'), sum(status = 'failed'), "
+                    "avg(CASE WHEN status = 'done' THEN wall_s END) FROM jobs WHERE (?1 IS NULL OR "
+                    "sweep = ?1) GROUP BY sweep ORDER BY sweep";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the jobs", err);
-    return rc ? rc : each_row(db, st, sweep, read_status, &(status_walk){fn, ctx}, "read the jobs", err);
+    return rc ? rc
+              : each_row(db, st, sweep, read_status, &(status_walk){ fn, ctx }, "read the jobs",
+                         err);
 }
 
-typedef struct { int (*fn)(void *ctx, const cl_running_job *); void *ctx; } running_walk;
+typedef struct {
+    int (*fn)(void *ctx, const cl_running_job *);
+    void *ctx;
+} running_walk;
 static int read_running(sqlite3_stmt *st, void *walk)
 {
     running_walk *w = walk;
     cl_running_job j = {
-        .key = col_text(st, 0), .sweep = col_text(st, 1), .step = sqlite3_column_int64(st, 2), .sim_time = sqlite3_column_double(st, 3),
-        .coverage = sqlite3_column_double(st, 4), .cells = sqlite3_column_int(st, 5), .owner = col_text(st, 6),
+        .key = col_text(st, 0),
+        .sweep = col_text(st, 1),
+        .step = sqlite3_column_int64(st, 2),
+        .sim_time = sqlite3_column_double(st, 3),
+        .coverage = sqlite3_column_double(st, 4),
+        .cells = sqlite3_column_int(st, 5),
+        .owner = col_text(st, 6),
         .lease_expired = sqlite3_column_int(st, 7),
     };
     return w->fn(w->ctx, &j);
 }
 
-int cl_jobs_each_running(cl_db *db, const char *sweep, int (*fn)(void *ctx, const cl_running_job *j), void *ctx, cl_error *err)
+int cl_jobs_each_running(cl_db *db, const char *sweep,
+                         int (*fn)(void *ctx, const cl_running_job *j), void *ctx, cl_error *err)
 {
     const char *q = "SELECT key, sweep, step, sim_time, coverage, cells, lease_owner, "
-                    "lease_expires < (julianday('now') - 2440587.5) * 86400.0 FROM jobs "
-                    "WHERE status = 'running' AND (?1 IS NULL OR sweep = ?1) ORDER BY id";
+                    "lease_expires < (julianday('now') - 2440587.5) * 86400.0 FROM jobs WHERE "
+                    "status = 'running' AND (?1 IS NULL OR sweep = ?1) ORDER BY id";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the running jobs", err);
-    return rc ? rc : each_row(db, st, sweep, read_running, &(running_walk){fn, ctx}, "read the running jobs", err);
+    return rc ? rc
+              : each_row(db, st, sweep, read_running, &(running_walk){ fn, ctx },
+                         "read the running jobs", err);
 }
 
-typedef struct { int (*fn)(void *ctx, const cl_job_error *); void *ctx; } error_walk;
+typedef struct {
+    int (*fn)(void *ctx, const cl_job_error *);
+    void *ctx;
+} error_walk;
 static int read_error(sqlite3_stmt *st, void *walk)
 {
     error_walk *w = walk;
-    cl_job_error e = {.key = col_text(st, 0), .sweep = col_text(st, 1), .status = col_text(st, 2), .error = col_text(st, 3)};
+    cl_job_error e = { .key = col_text(st, 0),
+                       .sweep = col_text(st, 1),
+                       .status = col_text(st, 2),
+                       .error = col_text(st, 3) };
     return w->fn(w->ctx, &e);
 }
 
-int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit, int (*fn)(void *ctx, const cl_job_error *e), void *ctx,
-                            cl_error *err)
+int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
+                            int (*fn)(void *ctx, const cl_job_error *e), void *ctx, cl_error *err)
 {
-    const char *q = "SELECT key, sweep, status, error FROM jobs WHERE status IN ('failed', 'interrupted') AND error IS NOT NULL "
-                    "AND (?1 IS NULL OR sweep = ?1) ORDER BY updated DESC LIMIT ?2";
+    const char *q =
+        "SELECT key, sweep, status, error FROM jobs WHERE status IN ('failed', 'interrupted') AND "
+        "error IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY updated DESC LIMIT ?2";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the last errors", err);
     if (rc) return rc;
     sqlite3_bind_int(st, 2, limit);
-    return each_row(db, st, sweep, read_error, &(error_walk){fn, ctx}, "read the last errors", err);
+    return each_row(db, st, sweep, read_error, &(error_walk){ fn, ctx }, "read the last errors",
+                    err);
 }

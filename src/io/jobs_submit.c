@@ -25,11 +25,12 @@ static void submission_free(cl_jobs_submission *s)
 static int record_sweep(cl_jobs_submission *s, const cl_sweep_record *sw, cl_error *err)
 {
     sqlite3_stmt *st;
-    int rc = cl_sql_prepare(s->db,
-                            "INSERT INTO sweeps(name, file, ckpt_every_steps, ckpt_every_seconds, created) VALUES (?, ?, ?, ?, ?) "
-                            "ON CONFLICT(name) DO UPDATE SET file = excluded.file, ckpt_every_steps = excluded.ckpt_every_steps, "
-                            "ckpt_every_seconds = excluded.ckpt_every_seconds",
-                            &st, "record the sweep", err);
+    int rc = cl_sql_prepare(
+        s->db,
+        "INSERT INTO sweeps(name, file, ckpt_every_steps, ckpt_every_seconds, created) VALUES (?, "
+        "?, ?, ?, ?) ON CONFLICT(name) DO UPDATE SET file = excluded.file, ckpt_every_steps = "
+        "excluded.ckpt_every_steps, ckpt_every_seconds = excluded.ckpt_every_seconds",
+        &st, "record the sweep", err);
     if (rc) return rc;
     sqlite3_bind_text(st, 1, sw->name, -1, SQLITE_STATIC);
     sqlite3_bind_text(st, 2, sw->file, -1, SQLITE_STATIC);
@@ -41,7 +42,8 @@ static int record_sweep(cl_jobs_submission *s, const cl_sweep_record *sw, cl_err
     return rc;
 }
 
-int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sw, int write, cl_jobs_submission **out, cl_error *err)
+int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sw, int write, cl_jobs_submission **out,
+                         cl_error *err)
 {
     *out = NULL;
     cl_jobs_submission *s = calloc(1, sizeof *s);
@@ -50,20 +52,26 @@ int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sw, int write, cl_job
     s->sweep = sw->name;
     s->write = write;
     cl_db_now(s->now);
-    int rc = cl_sql_prepare(db, "SELECT 1 FROM jobs WHERE key = ?", &s->exists, "look up a job", err);
+    int rc =
+        cl_sql_prepare(db, "SELECT 1 FROM jobs WHERE key = ?", &s->exists, "look up a job", err);
     if (!rc && write && (rc = cl_db_begin(db, err)) == 0) {
         rc = record_sweep(s, sw, err);
         if (!rc)
             rc = cl_sql_prepare(db,
-                                "INSERT INTO jobs(key, sweep, params, grp, seed, scene, dir, code_version, created, updated) "
-                                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT(key) DO NOTHING",
+                                "INSERT INTO jobs(key, sweep, params, grp, seed, scene, dir, "
+                                "code_version, created, updated) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
+                                "?, ?) ON CONFLICT(key) DO NOTHING",
                                 &s->ins, "record the sweep", err);
         if (!rc)
-            rc = cl_sql_prepare(db, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'submitted', ?)", &s->ev,
-                                "log an event", err);
+            rc = cl_sql_prepare(
+                db, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'submitted', ?)",
+                &s->ev, "log an event", err);
         if (rc) cl_db_rollback(db);
     }
-    if (rc) { submission_free(s); return rc; }
+    if (rc) {
+        submission_free(s);
+        return rc;
+    }
     *out = s;
     return 0;
 }

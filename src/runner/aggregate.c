@@ -6,7 +6,10 @@
 #include <string.h>
 
 /* A growable copy of a string (the current group's or observable's name). */
-typedef struct { char *s; size_t cap; } name_buf;
+typedef struct {
+    char *s;
+    size_t cap;
+} name_buf;
 
 static int name_set(name_buf *b, const char *s, cl_error *err)
 {
@@ -37,9 +40,9 @@ typedef struct {
 static void csv_row(FILE *csv, const char *sweep, const cl_ensemble_row *r)
 {
     fprintf(csv, "%s,\"", sweep);
-    for (const char *c = r->grp; *c; c++) fputs(*c == '"' ? "\"\"" : (char[]){*c, 0}, csv);
-    fprintf(csv, "\",%.10g,%ld,%.10g,%s,%.0f,%.10g,%.10g,%.10g\n", r->target, r->slice, r->coord, r->observable, r->seeds, r->mean,
-            r->std, r->sem);
+    for (const char *c = r->grp; *c; c++) fputs(*c == '"' ? "\"\"" : (char[]){ *c, 0 }, csv);
+    fprintf(csv, "\",%.10g,%ld,%.10g,%s,%.0f,%.10g,%.10g,%.10g\n", r->target, r->slice, r->coord,
+            r->observable, r->seeds, r->mean, r->std, r->sem);
 }
 
 /* Writes the ensemble accumulated so far (none when no job had cells there). */
@@ -49,8 +52,15 @@ static int ensemble_close(ensemble *e, cl_error *err)
     e->have = 0;
     if (e->acc.n == 0) return 0;
     cl_ensemble_row r = {
-        .grp = e->grp.s, .observable = e->obs.s, .target = e->target, .coord = e->coord, .slice = e->slice,
-        .seeds = e->acc.n, .mean = e->acc.mean, .std = cl_welford_std(&e->acc), .sem = cl_welford_sem(&e->acc),
+        .grp = e->grp.s,
+        .observable = e->obs.s,
+        .target = e->target,
+        .coord = e->coord,
+        .slice = e->slice,
+        .seeds = e->acc.n,
+        .mean = e->acc.mean,
+        .std = cl_welford_std(&e->acc),
+        .sem = cl_welford_sem(&e->acc),
     };
     int rc = cl_jobs_ensemble_put(e->w, &r, err);
     if (rc) return rc;
@@ -65,7 +75,8 @@ static int ensemble_close(ensemble *e, cl_error *err)
 static int ensemble_add(void *ctx, const cl_slice_stat *r, cl_error *err)
 {
     ensemble *e = ctx;
-    int same = e->have && !strcmp(r->grp, e->grp.s) && r->target == e->target && r->slice == e->slice && !strcmp(r->observable, e->obs.s);
+    int same = e->have && !strcmp(r->grp, e->grp.s) && r->target == e->target &&
+               r->slice == e->slice && !strcmp(r->observable, e->obs.s);
     if (!same) {
         int rc = ensemble_close(e, err);
         if (!rc) rc = name_set(&e->grp, r->grp, err);
@@ -81,9 +92,10 @@ static int ensemble_add(void *ctx, const cl_slice_stat *r, cl_error *err)
     return 0;
 }
 
-static int write_ensembles(cl_db *db, const char *sweep, FILE *csv, cl_aggregate_counts *counts, cl_error *err)
+static int write_ensembles(cl_db *db, const char *sweep, FILE *csv, cl_aggregate_counts *counts,
+                           cl_error *err)
 {
-    ensemble e = {.sweep = sweep, .csv = csv, .counts = counts};
+    ensemble e = { .sweep = sweep, .csv = csv, .counts = counts };
     int rc = cl_jobs_ensembles_replace(db, sweep, &e.w, err);
     if (rc) return rc;
     if (csv) fprintf(csv, "sweep,group,target,slice,coord,observable,seeds,mean,std,sem\n");
@@ -95,7 +107,10 @@ static int write_ensembles(cl_db *db, const char *sweep, FILE *csv, cl_aggregate
     return rc;
 }
 
-typedef struct { FILE *report; cl_aggregate_counts *counts; } group_report;
+typedef struct {
+    FILE *report;
+    cl_aggregate_counts *counts;
+} group_report;
 
 static int report_group(void *ctx, const cl_group_summary *g)
 {
@@ -104,11 +119,13 @@ static int report_group(void *ctx, const cl_group_summary *g)
     if (!r->report) return 0;
     FILE *f = r->report;
     if (!g->has_summary) {
-        fprintf(f, "%-48s %6d %6d %9s %9s %9s %9s %9s\n", g->grp, g->done, g->jobs, "-", "-", "-", "-", "-");
+        fprintf(f, "%-48s %6d %6d %9s %9s %9s %9s %9s\n", g->grp, g->done, g->jobs, "-", "-", "-",
+                "-", "-");
         return 0;
     }
-    fprintf(f, "%-48s %6d %6d %9.4f %9.4f %9.4f", g->grp, g->done, g->jobs, g->k_g, g->rho_bulk, g->gamma);
-    double more[2] = {g->rho_paper, g->rho_flux};
+    fprintf(f, "%-48s %6d %6d %9.4f %9.4f %9.4f", g->grp, g->done, g->jobs, g->k_g, g->rho_bulk,
+            g->gamma);
+    double more[2] = { g->rho_paper, g->rho_flux };
     for (int c = 0; c < 2; c++) {
         if (isnan(more[c])) fprintf(f, " %9s", "-");
         else fprintf(f, " %9.4f", more[c]);
@@ -118,22 +135,26 @@ static int report_group(void *ctx, const cl_group_summary *g)
 }
 
 /* the groups, with their seeds and derived quantities */
-static int report_groups(cl_db *db, const char *sweep, FILE *report, cl_aggregate_counts *counts, cl_error *err)
+static int report_groups(cl_db *db, const char *sweep, FILE *report, cl_aggregate_counts *counts,
+                         cl_error *err)
 {
     if (report)
-        fprintf(report, "%-48s %6s %6s %9s %9s %9s %9s %9s\n", "group (parameters less the seed)", "seeds", "jobs", "k_g", "rho_bulk", "gamma",
-                "rho_paper", "rho_flux");
-    group_report r = {report, counts};
+        fprintf(report, "%-48s %6s %6s %9s %9s %9s %9s %9s\n", "group (parameters less the seed)",
+                "seeds", "jobs", "k_g", "rho_bulk", "gamma", "rho_paper", "rho_flux");
+    group_report r = { report, counts };
     return cl_jobs_each_group(db, sweep, report_group, &r, err);
 }
 
-int cl_aggregate(cl_db *db, const char *sweep, FILE *csv, FILE *report, cl_aggregate_counts *counts, cl_error *err)
+int cl_aggregate(cl_db *db, const char *sweep, FILE *csv, FILE *report, cl_aggregate_counts *counts,
+                 cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     int rc = cl_db_begin(db, err);
     if (rc) return rc;
     rc = cl_jobs_sweep_size(db, sweep, &counts->jobs_total, &counts->jobs_done, err);
-    if (!rc && counts->jobs_total == 0) rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "no sweep named '%s' (see colony status)", sweep);
+    if (!rc && counts->jobs_total == 0)
+        rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "no sweep named '%s' (see colony status)",
+                        sweep);
     if (!rc) rc = write_ensembles(db, sweep, csv, counts, err);
     if (!rc) rc = report_groups(db, sweep, report, counts, err);
     if (!rc) rc = cl_db_commit(db, err);

@@ -4,11 +4,14 @@
 #include "../io/db.h"
 #include "../io/sweep.h"
 
-typedef struct { size_t added, existing; } cl_submit_counts;
+typedef struct {
+    size_t added, existing;
+} cl_submit_counts;
 
 /* Jobs whose key is already in the database are left as they are. With
  * dry_run nothing is written. runs_dir: where job directories go. */
-int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, int verbose, cl_submit_counts *counts, cl_error *err);
+int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, int verbose,
+              cl_submit_counts *counts, cl_error *err);
 /* The directory for job directories next to a database: <db dir>/runs
  * (a heap string, NULL when out of memory; or into out, cut at size). */
 char *cl_runs_dir_dup(const char *db_path);

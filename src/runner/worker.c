@@ -19,8 +19,11 @@ typedef struct {
 /* the job's figures, its wall time counting every attempt's */
 static cl_job_progress progress_of(const run_ctx *c, const cl_run_progress *p)
 {
-    return (cl_job_progress){.step = p->step, .t = p->t, .coverage = p->coverage, .cells = p->cells,
-                             .wall_s = c->job->wall_before + p->wall_s};
+    return (cl_job_progress){ .step = p->step,
+                              .t = p->t,
+                              .coverage = p->coverage,
+                              .cells = p->cells,
+                              .wall_s = c->job->wall_before + p->wall_s };
 }
 
 static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
@@ -30,7 +33,8 @@ static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
     return cl_jobs_heartbeat(c->db, &c->lease, &jp, err);
 }
 
-static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_run_progress *p, cl_error *err)
+static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_run_progress *p,
+                         cl_error *err)
 {
     run_ctx *c = ctx;
     cl_job_progress jp = progress_of(c, p);
@@ -43,9 +47,17 @@ static int checkpoint_good(const cl_claimed_job *job, const char *file, cl_strbu
 {
     char sha[65];
     cl_error e;
-    if (access(file, F_OK) != 0) { cl_strbuf_addf(why, "%s is missing; ", file); return 0; }
-    if (cl_file_sha256(file, sha, &e) != 0) { cl_strbuf_addf(why, "%s unreadable; ", file); return 0; }
-    if ((job->ckpt_sha[0] && !strcmp(sha, job->ckpt_sha)) || (job->prev_sha[0] && !strcmp(sha, job->prev_sha))) return 1;
+    if (access(file, F_OK) != 0) {
+        cl_strbuf_addf(why, "%s is missing; ", file);
+        return 0;
+    }
+    if (cl_file_sha256(file, sha, &e) != 0) {
+        cl_strbuf_addf(why, "%s unreadable; ", file);
+        return 0;
+    }
+    if ((job->ckpt_sha[0] && !strcmp(sha, job->ckpt_sha)) ||
+        (job->prev_sha[0] && !strcmp(sha, job->prev_sha)))
+        return 1;
     cl_strbuf_addf(why, "%s fails its checksum (truncated or corrupted); ", file);
     return 0;
 }
@@ -56,19 +68,21 @@ static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, char **out, c
 {
     *out = NULL;
     if (!job->ckpt[0]) return 0;
-    cl_strbuf pb = {0}, why = {0};
+    cl_strbuf pb = { 0 }, why = { 0 };
     cl_strbuf_addf(&pb, "%s.prev", job->ckpt);
     char *prev = cl_strbuf_take(&pb);
     if (!prev) return cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
-    const char *files[2] = {job->ckpt, prev};
+    const char *files[2] = { job->ckpt, prev };
     int k = 0, rc = 0;
     while (k < 2 && !checkpoint_good(job, files[k], &why)) k++;
-    if (k < 2 && !(*out = strdup(files[k]))) rc = cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
+    if (k < 2 && !(*out = strdup(files[k])))
+        rc = cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
     if (!rc && (k > 0 || why.n > 0)) {
         if (k < 2) cl_strbuf_addf(&why, "resuming from %s", files[k]);
         else cl_strbuf_add(&why, "starting again from the beginning");
         char *msg = cl_strbuf_take(&why);
-        rc = msg ? cl_jobs_event(db, job->id, k < 2 ? "checkpoint-fallback" : "checkpoint-lost", msg, err)
+        rc = msg ? cl_jobs_event(db, job->id, k < 2 ? "checkpoint-fallback" : "checkpoint-lost",
+                                 msg, err)
                  : cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
         free(msg);
     }
@@ -80,17 +94,31 @@ static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, char **out, c
 static cl_job_summary summary_of(const cl_claimed_job *job, const cl_run_summary *s)
 {
     return (cl_job_summary){
-        .frames = s->frames, .k_g = s->k_g, .rho_rate = s->rho_rate, .gamma = s->gamma, .density_strain = s->density_strain,
-        .k_g_paper = s->k_g_paper, .k_g_euler_lotka = s->k_g_euler_lotka, .cells = s->cells, .steps = s->steps,
-        .rejected = s->guard.rejected, .sim_time = s->t, .wall_s = job->wall_before + s->wall_s, .stability = s->guard.stability,
-        .max_overlap = s->guard.overlap, .dt_min = s->guard.dt_lo, .dt_max = s->guard.dt_hi, .rho_rate_bulk = s->rho_rate_bulk,
-        .rho_rate_paper = s->rho_rate_paper, .rho_rate_flux = s->rho_rate_flux,
+        .frames = s->frames,
+        .k_g = s->k_g,
+        .rho_rate = s->rho_rate,
+        .gamma = s->gamma,
+        .density_strain = s->density_strain,
+        .k_g_paper = s->k_g_paper,
+        .k_g_euler_lotka = s->k_g_euler_lotka,
+        .cells = s->cells,
+        .steps = s->steps,
+        .rejected = s->guard.rejected,
+        .sim_time = s->t,
+        .wall_s = job->wall_before + s->wall_s,
+        .stability = s->guard.stability,
+        .max_overlap = s->guard.overlap,
+        .dt_min = s->guard.dt_lo,
+        .dt_max = s->guard.dt_hi,
+        .rho_rate_bulk = s->rho_rate_bulk,
+        .rho_rate_paper = s->rho_rate_paper,
+        .rho_rate_flux = s->rho_rate_flux,
     };
 }
 
 static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
 {
-    cl_run_progress p = {sum->steps, sum->t, sum->coverage, sum->wall_s, sum->cells};
+    cl_run_progress p = { sum->steps, sum->t, sum->coverage, sum->wall_s, sum->cells };
     cl_job_progress jp = progress_of(c, &p);
     cl_job_summary js = summary_of(c->job, sum);
     return cl_jobs_finish(c->db, &c->lease, &jp, sum->result, sum->digest, &js, err);
@@ -105,7 +133,8 @@ static void give_up(run_ctx *c, const char *status, const char *reason)
     if (cl_jobs_give_up(c->db, &c->lease, status, reason, &e) == 0) return;
     char why[1400];
     cl_error_format(&e, why, sizeof why);
-    fprintf(stderr, "colony run: job %.16s: cannot record it as %s: %s\n", c->job->key, status, why);
+    fprintf(stderr, "colony run: job %.16s: cannot record it as %s: %s\n", c->job->key, status,
+            why);
 }
 
 static int fault_at(const char *name)
@@ -120,47 +149,67 @@ static int decode_scene(const cl_claimed_job *job, cl_scene *sc, cl_error *e)
 {
     cl_ydoc doc;
     int rc = cl_ydoc_load_string(&doc, job->scene, "(job scene)", e);
-    if (!rc) { rc = cl_scene_decode(sc, &doc, e); cl_ydoc_free(&doc); }
+    if (!rc) {
+        rc = cl_scene_decode(sc, &doc, e);
+        cl_ydoc_free(&doc);
+    }
     return rc;
 }
 
 /* Where the job starts: its checkpoint when one is good (the kept previous one made the
    current), else the beginning. */
-static int prepare_resume(cl_db *db, const cl_claimed_job *job, const char *ckpt_path, int *resume, cl_error *e)
+static int prepare_resume(cl_db *db, const cl_claimed_job *job, const char *ckpt_path, int *resume,
+                          cl_error *e)
 {
     char *from = NULL;
     int rc = choose_checkpoint(db, job, &from, e);
     *resume = !rc && from;
     if (!rc && from && strcmp(from, ckpt_path) != 0) {
         /* resuming from the kept previous one: make it the current */
-        rc = rename(from, ckpt_path) == 0 ? 0 : cl_fail_at(e, CL_EIO, from, 0, 0, "cannot restore the previous checkpoint");
+        rc = rename(from, ckpt_path) == 0
+                 ? 0
+                 : cl_fail_at(e, CL_EIO, from, 0, 0, "cannot restore the previous checkpoint");
     }
     free(from);
     return rc;
 }
 
 /* Runs a claimed job whose scene decoded, to its end, a stop or an error (in e). */
-static int run_job(run_ctx *c, const cl_scene *sc, volatile sig_atomic_t *stop, cl_run_summary *sum, cl_error *e)
+static int run_job(run_ctx *c, const cl_scene *sc, volatile sig_atomic_t *stop, cl_run_summary *sum,
+                   cl_error *e)
 {
     const cl_claimed_job *job = c->job;
     const cl_worker_opts *o = c->o;
-    cl_strbuf b = {0};
+    cl_strbuf b = { 0 };
     cl_strbuf_addf(&b, "%s/checkpoint.h5", job->dir);
     char *ckpt_path = cl_strbuf_take(&b);
     if (!ckpt_path) return cl_fail(e, CL_ENOMEM, "out of memory starting job %.16s", job->key);
     int resume = 0, rc = prepare_resume(c->db, job, ckpt_path, &resume, e);
     cl_run_opts ro = {
-        .out_dir = job->dir, .checkpoint = ckpt_path, .ckpt_every_steps = job->ckpt_steps, .ckpt_every_seconds = job->ckpt_seconds,
-        .resume = resume, .key = job->key, .stop = stop,
-        .heartbeat_s = o->lease_s / 4 < 5 ? o->lease_s / 4 : 5, /* progress for colony run and status every 5 s at most */
-        .on_checkpoint = on_checkpoint, .on_heartbeat = on_heartbeat, .ctx = c,
-        .fault_kill_at = fault_at("ckpt-kill"), .fault_enospc_at = fault_at("ckpt-enospc"),
+        .out_dir = job->dir,
+        .checkpoint = ckpt_path,
+        .ckpt_every_steps = job->ckpt_steps,
+        .ckpt_every_seconds = job->ckpt_seconds,
+        .resume = resume,
+        .key = job->key,
+        .stop = stop,
+        .heartbeat_s = o->lease_s / 4 < 5
+                           ? o->lease_s / 4
+                           : 5, /* progress for colony run and status every 5 s at most */
+        .on_checkpoint = on_checkpoint,
+        .on_heartbeat = on_heartbeat,
+        .ctx = c,
+        .fault_kill_at = fault_at("ckpt-kill"),
+        .fault_enospc_at = fault_at("ckpt-enospc"),
     };
-    if (!rc && !o->quiet) fprintf(stderr, "colony run: job %.16s of %s%s\n", job->key, job->sweep, resume ? " (resuming)" : "");
+    if (!rc && !o->quiet)
+        fprintf(stderr, "colony run: job %.16s of %s%s\n", job->key, job->sweep,
+                resume ? " (resuming)" : "");
     if (!rc) rc = cl_run_scene(sc, &ro, sum, e);
     if (!rc && resume) {
         char msg[200];
-        snprintf(msg, sizeof msg, "resumed from step %llu", (unsigned long long)sum->resumed_at_step);
+        snprintf(msg, sizeof msg, "resumed from step %llu",
+                 (unsigned long long)sum->resumed_at_step);
         rc = cl_jobs_event(c->db, job->id, "resumed", msg, e);
     }
     free(ckpt_path);
@@ -169,15 +218,16 @@ static int run_job(run_ctx *c, const cl_scene *sc, volatile sig_atomic_t *stop, 
 
 /* After a job: counted, said, and recorded as failed or interrupted when it did not
    finish; 1 when the worker should stop (an I/O error). */
-static int after_job(run_ctx *c, int jrc, const cl_run_summary *sum, const cl_error *e, cl_worker_counts *counts)
+static int after_job(run_ctx *c, int jrc, const cl_run_summary *sum, const cl_error *e,
+                     cl_worker_counts *counts)
 {
     const cl_claimed_job *job = c->job;
     int quiet = c->o->quiet;
     if (!jrc) {
         counts->done++;
         if (!quiet)
-            fprintf(stderr, "colony run: job %.16s done: %llu steps, %zu cells, digest %.16s\n", job->key,
-                    (unsigned long long)sum->steps, sum->cells, sum->digest);
+            fprintf(stderr, "colony run: job %.16s done: %llu steps, %zu cells, digest %.16s\n",
+                    job->key, (unsigned long long)sum->steps, sum->cells, sum->digest);
         return 0;
     }
     if (c->lease.lost) {
@@ -188,11 +238,17 @@ static int after_job(run_ctx *c, int jrc, const cl_run_summary *sum, const cl_er
     cl_error_format(e, why, sizeof why);
     int resumable = jrc == CL_EINTR || jrc == CL_EIO;
     give_up(c, resumable ? "interrupted" : "failed", why);
-    if (resumable) counts->interrupted++; else counts->failed++;
-    if (!quiet) fprintf(stderr, "colony run: job %.16s %s: %s\n", job->key, resumable ? "interrupted" : "failed", why);
+    if (resumable) counts->interrupted++;
+    else counts->failed++;
+    if (!quiet)
+        fprintf(stderr, "colony run: job %.16s %s: %s\n", job->key,
+                resumable ? "interrupted" : "failed", why);
     if (jrc != CL_EIO) return 0;
     /* a full or failing disk: stop here rather than fail job after job */
-    if (!quiet) fprintf(stderr, "colony run: stopping this worker after an I/O error; run again once it is fixed\n");
+    if (!quiet)
+        fprintf(
+            stderr,
+            "colony run: stopping this worker after an I/O error; run again once it is fixed\n");
     return 1;
 }
 
@@ -216,7 +272,8 @@ static int work_on(run_ctx *c, volatile sig_atomic_t *stop, cl_worker_counts *co
     return after_job(c, jrc, &sum, &e, counts);
 }
 
-int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worker_counts *counts, cl_error *err)
+int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worker_counts *counts,
+                  cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     cl_db db;
@@ -225,14 +282,20 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
     char host[256] = "localhost", owner[300];
     gethostname(host, sizeof host - 1);
     snprintf(owner, sizeof owner, "%s:%ld", host, (long)getpid());
-    cl_claim_opts co = {.owner = owner, .lease_s = o->lease_s, .retry_failed = o->retry_failed, .sweep = o->sweep};
+    cl_claim_opts co = {
+        .owner = owner, .lease_s = o->lease_s, .retry_failed = o->retry_failed, .sweep = o->sweep
+    };
     long taken = 0;
     while (!rc && !(stop && *stop) && (o->limit <= 0 || taken < o->limit)) {
         cl_claimed_job job;
         if ((rc = cl_jobs_claim(&db, &co, &job, err)) != 0) break;
         if (!job.id) break;
         taken++;
-        run_ctx c = {.db = &db, .o = o, .job = &job, .lease = {.id = job.id, .key = job.key, .owner = owner, .lease_s = o->lease_s}};
+        run_ctx c = { .db = &db,
+                      .o = o,
+                      .job = &job,
+                      .lease = {
+                          .id = job.id, .key = job.key, .owner = owner, .lease_s = o->lease_s } };
         int halt = work_on(&c, stop, counts);
         cl_claimed_job_free(&job);
         if (halt) break;
