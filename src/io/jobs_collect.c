@@ -43,7 +43,7 @@ typedef struct {
 
 static void import_finalize(import_stmts *s)
 {
-    sqlite3_stmt **v[] = { &s->up, &s->sum, &s->del, &s->ins, &s->ev };
+    sqlite3_stmt **v[] = {&s->up, &s->sum, &s->del, &s->ins, &s->ev};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
         sqlite3_finalize(*v[k]);
         *v[k] = NULL;
@@ -52,7 +52,8 @@ static void import_finalize(import_stmts *s)
 
 static int import_prepare(cl_db *db, import_stmts *s, cl_error *err)
 {
-    /* the job is ours, not done and without this outcome (an outcome is never imported into a done job, nor twice) */
+    /* the job is ours, not done and without this outcome (an outcome is never imported into a
+       done job, nor twice) */
     const char *up =
         "UPDATE jobs SET status = ?1, digest = CASE WHEN ?1 = 'done' THEN ?2 ELSE digest END, "
         "result = CASE WHEN ?1 = 'done' THEN dir || '/result.h5' ELSE result END, error = ?3, step "
@@ -62,9 +63,8 @@ static int import_prepare(cl_db *db, import_stmts *s, cl_error *err)
         "WHERE id = ?11 AND key = ?12 AND status != 'done' AND outcome_sha256 IS NOT ?9";
     const char *sql[] = {
         up, CL_SQL_SUMMARY_INSERT, CL_SQL_SLICE_DELETE, CL_SQL_SLICE_INSERT,
-        "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'collected', ?)"
-    };
-    sqlite3_stmt **v[] = { &s->up, &s->sum, &s->del, &s->ins, &s->ev };
+        "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'collected', ?)"};
+    sqlite3_stmt **v[] = {&s->up, &s->sum, &s->del, &s->ins, &s->ev};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
         int rc = cl_sql_prepare(db, sql[k], v[k], "import an outcome", err);
         if (rc) {
@@ -133,7 +133,7 @@ static int import_one(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *
 
 int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err)
 {
-    import_stmts s = { 0 };
+    import_stmts s = {0};
     int rc = cl_db_begin(db, err);
     if (rc) return rc;
     if ((rc = import_prepare(db, &s, err)) == 0) rc = import_one(db, &s, id, o, err);
@@ -291,7 +291,7 @@ static int import_in_batch(collection *c, const cl_job_row *j, const cl_outcome 
 /* one candidate: skipped, refused, already imported, or imported */
 static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
 {
-    cl_strbuf pb = { 0 }, mb = { 0 };
+    cl_strbuf pb = {0}, mb = {0};
     cl_strbuf_addf(&pb, "%s/%s", j->dir, CL_OUTCOME_FILE);
     if (c->inbox) {
         const char *base = strrchr(j->dir, '/');
@@ -345,7 +345,7 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
     int rc = cl_db_exec(db, "PRAGMA cache_size = -65536; PRAGMA wal_autocheckpoint = 16384", err);
     if (rc) return rc;
     /* the candidates first (no statement stays open across the imports' transactions) */
-    cl_job_list l = { 0 };
+    cl_job_list l = {0};
     rc = inbox ? list_inbox(db, inbox, &l, err) : list_all(db, &l, err);
 #ifdef __GLIBC__
     /* each outcome's buffers are freed before the next is read: keep the heap instead of
@@ -353,7 +353,7 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
 #endif
-    collection c = { .db = db, .inbox = inbox, .report = report, .counts = counts };
+    collection c = {.db = db, .inbox = inbox, .report = report, .counts = counts};
     for (size_t k = 0; k < l.n && !rc; k++) {
         rc = collect_job(&c, &l.v[k], err);
         if (c.in_tx && (c.batch == COLLECT_BATCH || rc)) commit_batch(&c, &rc, err);

@@ -166,7 +166,7 @@ static int record_slice(void *ctx, const cl_slice_row *r, cl_error *err)
 
 static int record_slices(cl_db *db, int64_t job, const char *result, cl_error *err)
 {
-    slice_sink k = { .db = db, .job = job };
+    slice_sink k = {.db = db, .job = job};
     int rc = cl_sql_prepare(db, CL_SQL_SLICE_DELETE, &k.st, "record slice statistics", err);
     if (rc) return rc;
     sqlite3_bind_int64(k.st, 1, job);

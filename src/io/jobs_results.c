@@ -6,8 +6,8 @@
 void cl_sql_bind_summary(sqlite3_stmt *st, int64_t job, const cl_job_summary *s)
 {
     sqlite3_bind_int64(st, 1, job);
-    double v[6] = { s->k_g,       s->rho_rate,       s->gamma, s->density_strain,
-                    s->k_g_paper, s->k_g_euler_lotka };
+    double v[6] = {s->k_g,       s->rho_rate,       s->gamma, s->density_strain,
+                   s->k_g_paper, s->k_g_euler_lotka};
     for (int k = 0; k < 6; k++) cl_sql_bind_num(st, 2 + k, v[k], s->frames > 0);
     sqlite3_bind_int64(st, 8, (sqlite3_int64)s->cells);
     sqlite3_bind_double(st, 9, s->sim_time);
@@ -18,8 +18,8 @@ void cl_sql_bind_summary(sqlite3_stmt *st, int64_t job, const cl_job_summary *s)
     sqlite3_bind_double(st, 14, s->dt_min);
     sqlite3_bind_double(st, 15, s->dt_max);
     sqlite3_bind_int64(st, 16, (sqlite3_int64)s->rejected);
-    double r3[3] = { s->rho_rate_bulk, s->rho_rate_paper,
-                     s->rho_rate_flux }; /* flux: NULL off a sphere */
+    double r3[3] = {s->rho_rate_bulk, s->rho_rate_paper,
+                    s->rho_rate_flux}; /* flux: NULL off a sphere */
     for (int k = 0; k < 3; k++)
         cl_sql_bind_num(st, 17 + k, r3[k], s->frames > 0 && isfinite(r3[k]));
 }

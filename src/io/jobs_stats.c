@@ -54,8 +54,7 @@ int cl_jobs_each_sweep_status(cl_db *db, const char *sweep,
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the jobs", err);
     return rc ? rc
-              : each_row(db, st, sweep, read_status, &(status_walk){ fn, ctx }, "read the jobs",
-                         err);
+              : each_row(db, st, sweep, read_status, &(status_walk){fn, ctx}, "read the jobs", err);
 }
 
 typedef struct {
@@ -87,7 +86,7 @@ int cl_jobs_each_running(cl_db *db, const char *sweep,
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the running jobs", err);
     return rc ? rc
-              : each_row(db, st, sweep, read_running, &(running_walk){ fn, ctx },
+              : each_row(db, st, sweep, read_running, &(running_walk){fn, ctx},
                          "read the running jobs", err);
 }
 
@@ -98,10 +97,10 @@ typedef struct {
 static int read_error(sqlite3_stmt *st, void *walk)
 {
     error_walk *w = walk;
-    cl_job_error e = { .key = col_text(st, 0),
-                       .sweep = col_text(st, 1),
-                       .status = col_text(st, 2),
-                       .error = col_text(st, 3) };
+    cl_job_error e = {.key = col_text(st, 0),
+                      .sweep = col_text(st, 1),
+                      .status = col_text(st, 2),
+                      .error = col_text(st, 3)};
     return w->fn(w->ctx, &e);
 }
 
@@ -115,6 +114,5 @@ int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
     int rc = cl_sql_prepare(db, q, &st, "read the last errors", err);
     if (rc) return rc;
     sqlite3_bind_int(st, 2, limit);
-    return each_row(db, st, sweep, read_error, &(error_walk){ fn, ctx }, "read the last errors",
-                    err);
+    return each_row(db, st, sweep, read_error, &(error_walk){fn, ctx}, "read the last errors", err);
 }

@@ -40,7 +40,7 @@ typedef struct {
 static void csv_row(FILE *csv, const char *sweep, const cl_ensemble_row *r)
 {
     fprintf(csv, "%s,\"", sweep);
-    for (const char *c = r->grp; *c; c++) fputs(*c == '"' ? "\"\"" : (char[]){ *c, 0 }, csv);
+    for (const char *c = r->grp; *c; c++) fputs(*c == '"' ? "\"\"" : (char[]){*c, 0}, csv);
     fprintf(csv, "\",%.10g,%ld,%.10g,%s,%.0f,%.10g,%.10g,%.10g\n", r->target, r->slice, r->coord,
             r->observable, r->seeds, r->mean, r->std, r->sem);
 }
@@ -95,7 +95,7 @@ static int ensemble_add(void *ctx, const cl_slice_stat *r, cl_error *err)
 static int write_ensembles(cl_db *db, const char *sweep, FILE *csv, cl_aggregate_counts *counts,
                            cl_error *err)
 {
-    ensemble e = { .sweep = sweep, .csv = csv, .counts = counts };
+    ensemble e = {.sweep = sweep, .csv = csv, .counts = counts};
     int rc = cl_jobs_ensembles_replace(db, sweep, &e.w, err);
     if (rc) return rc;
     if (csv) fprintf(csv, "sweep,group,target,slice,coord,observable,seeds,mean,std,sem\n");
@@ -125,7 +125,7 @@ static int report_group(void *ctx, const cl_group_summary *g)
     }
     fprintf(f, "%-48s %6d %6d %9.4f %9.4f %9.4f", g->grp, g->done, g->jobs, g->k_g, g->rho_bulk,
             g->gamma);
-    double more[2] = { g->rho_paper, g->rho_flux };
+    double more[2] = {g->rho_paper, g->rho_flux};
     for (int c = 0; c < 2; c++) {
         if (isnan(more[c])) fprintf(f, " %9s", "-");
         else fprintf(f, " %9.4f", more[c]);
@@ -141,7 +141,7 @@ static int report_groups(cl_db *db, const char *sweep, FILE *report, cl_aggregat
     if (report)
         fprintf(report, "%-48s %6s %6s %9s %9s %9s %9s %9s\n", "group (parameters less the seed)",
                 "seeds", "jobs", "k_g", "rho_bulk", "gamma", "rho_paper", "rho_flux");
-    group_report r = { report, counts };
+    group_report r = {report, counts};
     return cl_jobs_each_group(db, sweep, report_group, &r, err);
 }
 

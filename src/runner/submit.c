@@ -12,7 +12,7 @@ char *cl_runs_dir_dup(const char *db_path)
     if (!copy) return NULL;
     const char *dir = dirname(copy);
     char *real = realpath(dir, NULL);
-    cl_strbuf b = { 0 };
+    cl_strbuf b = {0};
     cl_strbuf_addf(&b, "%s/runs", real ? real : dir);
     free(real);
     free(copy);
@@ -36,16 +36,16 @@ static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, const char *r
     else {
         counts->added++;
         if (!dry_run) {
-            cl_strbuf b = { 0 };
+            cl_strbuf b = {0};
             cl_strbuf_addf(&b, "%s/%.16s", runs_dir, j->key);
             char *dir = cl_strbuf_take(&b);
             if (!dir) return cl_fail(err, CL_ENOMEM, "out of memory recording a job");
-            cl_job_record r = { .key = j->key,
-                                .params = j->params,
-                                .grp = j->grp,
-                                .scene = j->scene,
-                                .dir = dir,
-                                .seed = j->seed };
+            cl_job_record r = {.key = j->key,
+                               .params = j->params,
+                               .grp = j->grp,
+                               .scene = j->scene,
+                               .dir = dir,
+                               .seed = j->seed};
             rc = cl_jobs_submit_add(s, &r, err);
             free(dir);
             if (rc) return rc;
@@ -61,10 +61,10 @@ int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, 
               cl_submit_counts *counts, cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
-    cl_sweep_record rec = { .name = sw->name,
-                            .file = sw->file,
-                            .ckpt_steps = sw->ckpt_steps,
-                            .ckpt_seconds = sw->ckpt_seconds };
+    cl_sweep_record rec = {.name = sw->name,
+                           .file = sw->file,
+                           .ckpt_steps = sw->ckpt_steps,
+                           .ckpt_seconds = sw->ckpt_seconds};
     cl_jobs_submission *s;
     int rc = cl_jobs_submit_begin(db, &rec, !dry_run, &s, err);
     if (rc) return rc;

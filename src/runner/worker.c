@@ -19,11 +19,11 @@ typedef struct {
 /* the job's figures, its wall time counting every attempt's */
 static cl_job_progress progress_of(const run_ctx *c, const cl_run_progress *p)
 {
-    return (cl_job_progress){ .step = p->step,
-                              .t = p->t,
-                              .coverage = p->coverage,
-                              .cells = p->cells,
-                              .wall_s = c->job->wall_before + p->wall_s };
+    return (cl_job_progress){.step = p->step,
+                             .t = p->t,
+                             .coverage = p->coverage,
+                             .cells = p->cells,
+                             .wall_s = c->job->wall_before + p->wall_s};
 }
 
 static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
@@ -68,11 +68,11 @@ static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, char **out, c
 {
     *out = NULL;
     if (!job->ckpt[0]) return 0;
-    cl_strbuf pb = { 0 }, why = { 0 };
+    cl_strbuf pb = {0}, why = {0};
     cl_strbuf_addf(&pb, "%s.prev", job->ckpt);
     char *prev = cl_strbuf_take(&pb);
     if (!prev) return cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
-    const char *files[2] = { job->ckpt, prev };
+    const char *files[2] = {job->ckpt, prev};
     int k = 0, rc = 0;
     while (k < 2 && !checkpoint_good(job, files[k], &why)) k++;
     if (k < 2 && !(*out = strdup(files[k])))
@@ -118,7 +118,7 @@ static cl_job_summary summary_of(const cl_claimed_job *job, const cl_run_summary
 
 static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
 {
-    cl_run_progress p = { sum->steps, sum->t, sum->coverage, sum->wall_s, sum->cells };
+    cl_run_progress p = {sum->steps, sum->t, sum->coverage, sum->wall_s, sum->cells};
     cl_job_progress jp = progress_of(c, &p);
     cl_job_summary js = summary_of(c->job, sum);
     return cl_jobs_finish(c->db, &c->lease, &jp, sum->result, sum->digest, &js, err);
@@ -180,7 +180,7 @@ static int run_job(run_ctx *c, const cl_scene *sc, volatile sig_atomic_t *stop, 
 {
     const cl_claimed_job *job = c->job;
     const cl_worker_opts *o = c->o;
-    cl_strbuf b = { 0 };
+    cl_strbuf b = {0};
     cl_strbuf_addf(&b, "%s/checkpoint.h5", job->dir);
     char *ckpt_path = cl_strbuf_take(&b);
     if (!ckpt_path) return cl_fail(e, CL_ENOMEM, "out of memory starting job %.16s", job->key);
@@ -283,19 +283,18 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
     gethostname(host, sizeof host - 1);
     snprintf(owner, sizeof owner, "%s:%ld", host, (long)getpid());
     cl_claim_opts co = {
-        .owner = owner, .lease_s = o->lease_s, .retry_failed = o->retry_failed, .sweep = o->sweep
-    };
+        .owner = owner, .lease_s = o->lease_s, .retry_failed = o->retry_failed, .sweep = o->sweep};
     long taken = 0;
     while (!rc && !(stop && *stop) && (o->limit <= 0 || taken < o->limit)) {
         cl_claimed_job job;
         if ((rc = cl_jobs_claim(&db, &co, &job, err)) != 0) break;
         if (!job.id) break;
         taken++;
-        run_ctx c = { .db = &db,
-                      .o = o,
-                      .job = &job,
-                      .lease = {
-                          .id = job.id, .key = job.key, .owner = owner, .lease_s = o->lease_s } };
+        run_ctx c = {
+            .db = &db,
+            .o = o,
+            .job = &job,
+            .lease = {.id = job.id, .key = job.key, .owner = owner, .lease_s = o->lease_s}};
         int halt = work_on(&c, stop, counts);
         cl_claimed_job_free(&job);
         if (halt) break;

@@ -9,7 +9,10 @@
 #include <string.h>
 #include <unistd.h>
 
-typedef struct { int rows, cols, nulls, numbers; char first[256]; } sink_seen;
+typedef struct {
+    int rows, cols, nulls, numbers;
+    char first[256];
+} sink_seen;
 
 static int on_columns(void *ctx, int n, const char *const *names)
 {
@@ -19,7 +22,8 @@ static int on_columns(void *ctx, int n, const char *const *names)
     return 0;
 }
 
-static int on_row(void *ctx, int n, const char *const *names, const cl_value_kind *kinds, const char *const *values)
+static int on_row(void *ctx, int n, const char *const *names, const cl_value_kind *kinds,
+                  const char *const *values)
 {
     sink_seen *s = ctx;
     (void)names;
@@ -53,7 +57,12 @@ static int submit(cl_db *db, int write, int n, cl_error *e)
         key[64] = 0;
         int exists = 0;
         rc = cl_jobs_submit_exists(s, key, &exists, e);
-        cl_job_record j = {.key = key, .params = "{seed: 1}", .grp = "{}", .scene = "scene", .dir = "/nowhere", .seed = (uint64_t)k};
+        cl_job_record j = {.key = key,
+                           .params = "{seed: 1}",
+                           .grp = "{}",
+                           .scene = "scene",
+                           .dir = "/nowhere",
+                           .seed = (uint64_t)k};
         if (!rc && !exists && write) rc = cl_jobs_submit_add(s, &j, e);
     }
     int end = cl_jobs_submit_end(s, rc == 0, e);
@@ -78,55 +87,79 @@ int main(void)
     sink_seen s;
 
     CHECK(submit(&db, 0, 2, &e) == 0, "dry run: %s", e.msg);
-    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM jobs", &s), "0"), "a dry run writes nothing (%s)", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM jobs", &s), "0"), "a dry run writes nothing (%s)",
+          s.first);
     CHECK(submit(&db, 1, 2, &e) == 0, "submit: %s", e.msg);
     CHECK(!strcmp(q1(&db, "SELECT count(*) FROM jobs", &s), "2"), "two jobs (%s)", s.first);
-    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM events WHERE kind = 'submitted'", &s), "2"), "two events (%s)", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM events WHERE kind = 'submitted'", &s), "2"),
+          "two events (%s)", s.first);
     CHECK(submit(&db, 1, 3, &e) == 0, "submit again: %s", e.msg);
-    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM jobs", &s), "3"), "existing jobs stay, one more (%s)", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM jobs", &s), "3"),
+          "existing jobs stay, one more (%s)", s.first);
 
     cl_claim_opts co = {.owner = "me:1", .lease_s = 60};
     cl_claimed_job job;
     CHECK(cl_jobs_claim(&db, &co, &job, &e) == 0 && job.id == 1, "claim the first job: %s", e.msg);
-    CHECK(job.attempts == 1 && !strcmp(job.scene, "scene") && !strcmp(job.dir, "/nowhere") && job.ckpt[0] == 0 && job.ckpt_steps == 10,
+    CHECK(job.attempts == 1 && !strcmp(job.scene, "scene") && !strcmp(job.dir, "/nowhere") &&
+              job.ckpt[0] == 0 && job.ckpt_steps == 10,
           "the claimed job's row (attempts %d, scene %s)", job.attempts, job.scene);
-    CHECK(!strcmp(q1(&db, "SELECT message FROM events WHERE kind = 'claimed'", &s), "claimed by me:1 (attempt 1)"), "claim event: %s", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT message FROM events WHERE kind = 'claimed'", &s),
+                  "claimed by me:1 (attempt 1)"),
+          "claim event: %s", s.first);
 
     cl_lease l = {.id = job.id, .key = job.key, .owner = "me:1", .lease_s = 60};
     cl_job_progress p = {.step = 5, .t = 0.5, .coverage = 0.1, .cells = 3, .wall_s = 1.5};
     CHECK(cl_jobs_heartbeat(&db, &l, &p, &e) == 0 && !l.lost, "heartbeat: %s", e.msg);
-    CHECK(!strcmp(q1(&db, "SELECT step FROM jobs WHERE id = 1", &s), "5"), "heartbeat's step (%s)", s.first);
-    CHECK(cl_jobs_checkpoint(&db, &l, &p, "/nowhere/checkpoint.h5", "ab", &e) == 0, "checkpoint: %s", e.msg);
-    CHECK(!strcmp(q1(&db, "SELECT checkpoint_sha256 FROM jobs WHERE id = 1", &s), "ab"), "checkpoint's checksum (%s)", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT step FROM jobs WHERE id = 1", &s), "5"), "heartbeat's step (%s)",
+          s.first);
+    CHECK(cl_jobs_checkpoint(&db, &l, &p, "/nowhere/checkpoint.h5", "ab", &e) == 0,
+          "checkpoint: %s", e.msg);
+    CHECK(!strcmp(q1(&db, "SELECT checkpoint_sha256 FROM jobs WHERE id = 1", &s), "ab"),
+          "checkpoint's checksum (%s)", s.first);
 
-    /* a finish whose result file is missing fails after its row and summary were written: none of it stays */
-    cl_job_summary sum = {.frames = 1, .k_g = 0.5, .cells = 3, .steps = 5, .sim_time = 0.5, .wall_s = 1.5};
-    CHECK(cl_jobs_finish(&db, &l, &p, "/nowhere/result.h5", "00", &sum, &e) != 0, "a finish without a result file fails");
-    CHECK(!strcmp(q1(&db, "SELECT status FROM jobs WHERE id = 1", &s), "running"), "the job is still running (%s)", s.first);
-    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM summaries", &s), "0"), "no summary left behind (%s)", s.first);
-    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM events WHERE kind = 'done'", &s), "0"), "no done event (%s)", s.first);
+    /* a finish whose result file is missing fails after its row and summary were written:
+       none of it stays */
+    cl_job_summary sum = {
+        .frames = 1, .k_g = 0.5, .cells = 3, .steps = 5, .sim_time = 0.5, .wall_s = 1.5};
+    CHECK(cl_jobs_finish(&db, &l, &p, "/nowhere/result.h5", "00", &sum, &e) != 0,
+          "a finish without a result file fails");
+    CHECK(!strcmp(q1(&db, "SELECT status FROM jobs WHERE id = 1", &s), "running"),
+          "the job is still running (%s)", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM summaries", &s), "0"),
+          "no summary left behind (%s)", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM events WHERE kind = 'done'", &s), "0"),
+          "no done event (%s)", s.first);
 
     /* another worker's lease: this one's writes stop */
     cl_lease other = l;
     other.owner = "them:2";
-    CHECK(cl_jobs_heartbeat(&db, &other, &p, &e) == CL_EINTR && other.lost, "a heartbeat without the lease is refused");
-    CHECK(cl_jobs_give_up(&db, &l, "interrupted", "stopped by a test", &e) == 0, "give up: %s", e.msg);
-    CHECK(!strcmp(q1(&db, "SELECT status || ':' || error FROM jobs WHERE id = 1", &s), "interrupted:stopped by a test"), "given up: %s", s.first);
+    CHECK(cl_jobs_heartbeat(&db, &other, &p, &e) == CL_EINTR && other.lost,
+          "a heartbeat without the lease is refused");
+    CHECK(cl_jobs_give_up(&db, &l, "interrupted", "stopped by a test", &e) == 0, "give up: %s",
+          e.msg);
+    CHECK(!strcmp(q1(&db, "SELECT status || ':' || error FROM jobs WHERE id = 1", &s),
+                  "interrupted:stopped by a test"),
+          "given up: %s", s.first);
     CHECK(cl_jobs_heartbeat(&db, &l, &p, &e) == CL_EINTR && l.lost, "no heartbeat once given up");
     cl_claimed_job_free(&job);
 
     int v[4] = {0};
     CHECK(cl_jobs_each_sweep_status(&db, NULL, count_status, v, &e) == 0, "status: %s", e.msg);
-    CHECK(v[0] == 3 && v[1] == 2 && v[2] == 0 && v[3] == 1, "status counts %d %d %d %d", v[0], v[1], v[2], v[3]);
+    CHECK(v[0] == 3 && v[1] == 2 && v[2] == 0 && v[3] == 1, "status counts %d %d %d %d", v[0], v[1],
+          v[2], v[3]);
 
     q1(&db, "SELECT NULL, 1, 2.5, 'x'", &s);
-    CHECK(s.cols == 4 && s.rows == 1 && s.nulls == 1 && s.numbers == 2, "query kinds: %d cols %d nulls %d numbers", s.cols, s.nulls, s.numbers);
-    CHECK(!strncmp(q1(&db, "SELEC 1", &s), "error: ", 7) && strstr(s.first, "syntax"), "a bad query is refused: %s", s.first);
+    CHECK(s.cols == 4 && s.rows == 1 && s.nulls == 1 && s.numbers == 2,
+          "query kinds: %d cols %d nulls %d numbers", s.cols, s.nulls, s.numbers);
+    CHECK(!strncmp(q1(&db, "SELEC 1", &s), "error: ", 7) && strstr(s.first, "syntax"),
+          "a bad query is refused: %s", s.first);
     cl_db_close(&db);
     unlink(path);
     char wal[160];
-    snprintf(wal, sizeof wal, "%s-wal", path); unlink(wal);
-    snprintf(wal, sizeof wal, "%s-shm", path); unlink(wal);
+    snprintf(wal, sizeof wal, "%s-wal", path);
+    unlink(wal);
+    snprintf(wal, sizeof wal, "%s-shm", path);
+    unlink(wal);
     rmdir(dir);
     return T_DONE();
 }
