@@ -4,6 +4,7 @@
 #include "../io/strbuf.h"
 #include "../runner/submit.h"
 #include <limits.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
