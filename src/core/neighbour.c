@@ -5,6 +5,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Refreshing more than this share of the colony's cells at once (1/8) costs
+ * more than building the whole list. */
+#define LOCAL_SHARE 8
+/* The bins allow references this much longer than the longest at a build,
+ * so that growth does not force a build as soon as one cell outgrows it. */
+#define LENGTH_HEADROOM 1.05
+
 void cl_nlist_init(cl_nlist *nl, double d0, double skin, int dim3, int periodic_y, double period_y)
 {
     memset(nl, 0, sizeof *nl);
@@ -13,28 +20,30 @@ void cl_nlist_init(cl_nlist *nl, double d0, double skin, int dim3, int periodic_
     nl->dim3 = dim3;
     nl->periodic_y = periodic_y;
     nl->period_y = period_y;
+    nl->local = 1;
 }
 
 void cl_nlist_free(cl_nlist *nl)
 {
-    free(nl->pair_i); free(nl->pair_j); free(nl->next_i); free(nl->next_j); free(nl->head); free(nl->tip0);
-    free(nl->bin_of); free(nl->bin_order); free(nl->bin_start);
+    free(nl->pair_i); free(nl->pair_j); free(nl->next_i); free(nl->next_j); free(nl->head);
+    free(nl->tip0); free(nl->xr); free(nl->ur); free(nl->hr);
+    free(nl->bin_head); free(nl->bin_next); free(nl->bin_prev); free(nl->bin_of);
+    free(nl->bin_order); free(nl->movers);
     memset(nl, 0, sizeof *nl);
 }
+
+/* p = realloc(p, count elements), or -1 leaving p as it was */
+#define GROW(p, count) ((grown = realloc((p), (count) * sizeof *(p))) ? ((p) = grown, 0) : -1)
 
 static int reserve_cells(cl_nlist *nl, size_t n)
 {
     if (n <= nl->cap_cells) return 0;
     size_t cap = n + n / 2 + 64;
-    void *a = realloc(nl->head, (cap + 1) * sizeof *nl->head);
-    if (!a) return -1;
-    nl->head = a;
-    if (!(a = realloc(nl->tip0, 6 * cap * sizeof *nl->tip0))) return -1;
-    nl->tip0 = a;
-    if (!(a = realloc(nl->bin_of, cap * sizeof *nl->bin_of))) return -1;
-    nl->bin_of = a;
-    if (!(a = realloc(nl->bin_order, cap * sizeof *nl->bin_order))) return -1;
-    nl->bin_order = a;
+    void *grown;
+    if (GROW(nl->head, cap + 1) || GROW(nl->tip0, 6 * cap) || GROW(nl->xr, 3 * cap) || GROW(nl->ur, 3 * cap) ||
+        GROW(nl->hr, cap) || GROW(nl->bin_next, cap) || GROW(nl->bin_prev, cap) || GROW(nl->bin_of, cap) ||
+        GROW(nl->bin_order, cap) || GROW(nl->movers, cap))
+        return -1;
     nl->cap_cells = cap;
     return 0;
 }
@@ -43,15 +52,9 @@ static int push_pair(cl_nlist *nl, uint32_t i, uint32_t j)
 {
     if (nl->npairs == nl->cap_pairs) {
         size_t cap = nl->cap_pairs ? 2 * nl->cap_pairs : 1024;
-        void *a;
-        if (!(a = realloc(nl->pair_i, cap * sizeof *nl->pair_i))) return -1;
-        nl->pair_i = a;
-        if (!(a = realloc(nl->pair_j, cap * sizeof *nl->pair_j))) return -1;
-        nl->pair_j = a;
-        if (!(a = realloc(nl->next_i, cap * sizeof *nl->next_i))) return -1;
-        nl->next_i = a;
-        if (!(a = realloc(nl->next_j, cap * sizeof *nl->next_j))) return -1;
-        nl->next_j = a;
+        void *grown;
+        if (GROW(nl->pair_i, cap) || GROW(nl->pair_j, cap) || GROW(nl->next_i, cap) || GROW(nl->next_j, cap))
+            return -1;
         nl->cap_pairs = cap;
     }
     size_t p = nl->npairs++;
@@ -65,39 +68,114 @@ static int push_pair(cl_nlist *nl, uint32_t i, uint32_t j)
 }
 
 /* The next pair after p in cell c's adjacency list. */
-static inline uint32_t next_of(const cl_nlist *nl, uint32_t p, uint32_t c) { return (nl->pair_i[p] & ~CL_NL_DEAD) == c ? nl->next_i[p] : nl->next_j[p]; }
-
-/* True when the backbones of cells a and b are within d0 + skin now. */
-static int within_reach(const cl_nlist *nl, const cl_cells *c, uint32_t a, uint32_t b)
+static inline uint32_t next_of(const cl_nlist *nl, uint32_t p, uint32_t c)
 {
-    const double cut = nl->d0 + nl->skin, *xa = c->x + 3 * a;
+    return (nl->pair_i[p] & ~CL_NL_DEAD) == c ? nl->next_i[p] : nl->next_j[p];
+}
+
+static inline int is_dead(const cl_nlist *nl, uint32_t p) { return (nl->pair_i[p] & CL_NL_DEAD) != 0; }
+
+static inline void kill_pair(cl_nlist *nl, uint32_t p)
+{
+    nl->pair_i[p] |= CL_NL_DEAD;
+    nl->pair_j[p] |= CL_NL_DEAD;
+    nl->ndead++;
+}
+
+/* Cell i's reference becomes its current backbone. */
+static void set_reference(cl_nlist *nl, const cl_cells *c, size_t i)
+{
+    const double *x = c->x + 3 * i, *u = c->u + 3 * i;
+    double h = 0.5 * c->l[i], *tp = nl->tip0 + 6 * i;
+    cl_axpy(x, h, u, tp);
+    cl_axpy(x, -h, u, tp + 3);
+    cl_copy(x, nl->xr + 3 * i);
+    cl_copy(u, nl->ur + 3 * i);
+    nl->hr[i] = h;
+}
+
+/* Cell i's reference backbone from its reference tips (a daughter's). */
+static void reference_from_tips(cl_nlist *nl, size_t i)
+{
+    const double *tp = nl->tip0 + 6 * i;
+    double d[3], *xr = nl->xr + 3 * i, *ur = nl->ur + 3 * i;
+    cl_sub(tp, tp + 3, d);
+    double len = cl_norm(d);
+    for (int k = 0; k < 3; k++) {
+        xr[k] = 0.5 * (tp[k] + tp[3 + k]);
+        ur[k] = len > 0.0 ? d[k] / len : (k == 0);
+    }
+    nl->hr[i] = 0.5 * len;
+}
+
+/* True when the reference backbones of cells a and b are within d0 + skin. */
+static int refs_within_reach(const cl_nlist *nl, size_t a, size_t b)
+{
+    const double cut = nl->d0 + nl->skin, *xa = nl->xr + 3 * a;
     double r[3], xb[3];
-    cl_sub(xa, c->x + 3 * b, r);
+    cl_sub(xa, nl->xr + 3 * b, r);
     if (nl->periodic_y) r[1] = cl_min_image(r[1], nl->period_y);
-    double lim = 0.5 * (c->l[a] + c->l[b]) + cut;
+    double lim = nl->hr[a] + nl->hr[b] + cut;
     if (cl_norm2(r) > lim * lim) return 0;
     cl_sub(xa, r, xb);
     cl_closest cp;
-    return cl_segment_within(xa, c->u + 3 * a, 0.5 * c->l[a], xb, c->u + 3 * b, 0.5 * c->l[b], cut, &cp);
+    return cl_segment_within(xa, nl->ur + 3 * a, nl->hr[a], xb, nl->ur + 3 * b, nl->hr[b], cut, &cp);
 }
 
-static inline long bin_coord(double v, double lo, double size, long nb)
+/* ---- the grid ---- */
+
+/* The bin coordinate of v along axis d: clamped to the grid (a cell beyond
+ * it joins the edge bins, which stays correct), wrapped where periodic. */
+static long bin_axis(const cl_nlist *nl, int d, double v)
 {
-    long k = (long)floor((v - lo) / size);
-    if (k < 0) k = 0;
-    if (k >= nb) k = nb - 1;
-    return k;
+    long nb = nl->nb[d];
+    if (nb == 1) return 0;
+    double q = floor((v - nl->lo[d]) / nl->bsize[d]);
+    if (d == 1 && nl->periodic_y) q -= (double)nb * floor(q / (double)nb);
+    if (!(q >= 0.0)) return 0; /* also NaN */
+    return q >= (double)nb ? nb - 1 : (long)q;
 }
 
-int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
+static uint32_t bin_index(const cl_nlist *nl, const double x[3])
 {
-    size_t n = c->n;
-    if (reserve_cells(nl, n) != 0) return -1;
-    nl->builds++;
-    for (size_t i = 0; i < n; i++) nl->head[i] = CL_NL_END;
-    nl->npairs = 0;
-    if (n == 0) return 0;
+    long k0 = bin_axis(nl, 0, x[0]), k1 = bin_axis(nl, 1, x[1]), k2 = bin_axis(nl, 2, x[2]);
+    return (uint32_t)((k2 * nl->nb[1] + k1) * nl->nb[0] + k0);
+}
 
+static void bin_insert(cl_nlist *nl, uint32_t i, uint32_t b)
+{
+    uint32_t first = nl->bin_head[b];
+    nl->bin_of[i] = b;
+    nl->bin_prev[i] = CL_NL_END;
+    nl->bin_next[i] = first;
+    if (first != CL_NL_END) nl->bin_prev[first] = i;
+    nl->bin_head[b] = i;
+}
+
+static void bin_unlink(cl_nlist *nl, uint32_t i)
+{
+    uint32_t p = nl->bin_prev[i], q = nl->bin_next[i];
+    if (p != CL_NL_END) nl->bin_next[p] = q;
+    else nl->bin_head[nl->bin_of[i]] = q;
+    if (q != CL_NL_END) nl->bin_prev[q] = p;
+}
+
+/* Moves cell i to the bin of its reference centre. */
+static void bin_follow(cl_nlist *nl, uint32_t i)
+{
+    uint32_t b = bin_index(nl, nl->xr + 3 * i);
+    if (b == nl->bin_of[i]) return;
+    bin_unlink(nl, i);
+    bin_insert(nl, i, b);
+}
+
+/* Lays the grid over the cells: bins no smaller than the reach of the
+ * longest backbone (with headroom), O(n) of them even for a sparse colony,
+ * and a margin around an open colony so that it can grow between builds. */
+static int grid_setup(cl_nlist *nl, const cl_cells *c)
+{
+    const size_t n = c->n;
+    const int ndim = nl->dim3 ? 3 : 2;
     double lmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < n; i++) {
         if (c->l[i] > lmax) lmax = c->l[i];
@@ -106,96 +184,100 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
             if (v < lo[d]) lo[d] = v;
             if (v > hi[d]) hi[d] = v;
         }
-        const double *x = c->x + 3 * i, *u = c->u + 3 * i;
-        double h = 0.5 * c->l[i];
-        double *tp = nl->tip0 + 6 * i;
-        cl_axpy(x, h, u, tp);
-        cl_axpy(x, -h, u, tp + 3);
     }
-    double reach = lmax + nl->d0 + nl->skin; /* centre distance beyond which no pair can be listed */
-    double size = reach;
-    int ndim = nl->dim3 ? 3 : 2;
-    long nb[3] = {1, 1, 1};
+    double size = LENGTH_HEADROOM * lmax + nl->d0 + nl->skin;
+    for (int d = 0; d < ndim && !nl->dim3; d++) {
+        double margin = size + 0.1 * (hi[d] - lo[d]);
+        lo[d] -= margin;
+        hi[d] += margin;
+    }
     if (nl->periodic_y) { lo[1] = -0.5 * nl->period_y; hi[1] = 0.5 * nl->period_y; }
-    /* keep the bin count O(n) even for a sparse colony */
     for (;;) {
         double total = 1.0;
-        for (int d = 0; d < ndim; d++) {
-            nb[d] = (long)floor((hi[d] - lo[d]) / size);
-            if (nb[d] < 1) nb[d] = 1;
-            total *= (double)nb[d];
+        for (int d = 0; d < 3; d++) {
+            nl->nb[d] = d < ndim ? (long)floor((hi[d] - lo[d]) / size) : 1;
+            if (!(nl->nb[d] >= 1)) nl->nb[d] = 1;
+            total *= (double)nl->nb[d];
         }
         if (total <= 4.0 * (double)n + 64.0) break;
         size *= 1.5;
     }
-    double bsize[3];
-    for (int d = 0; d < 3; d++) bsize[d] = nb[d] > 1 ? (hi[d] - lo[d]) / (double)nb[d] : INFINITY;
-    if (nl->periodic_y) bsize[1] = nl->period_y / (double)nb[1];
-    size_t nbins = (size_t)(nb[0] * nb[1] * nb[2]);
-    if (nbins + 1 > nl->cap_bins) {
-        void *a = realloc(nl->bin_start, (nbins + 1) * sizeof *nl->bin_start);
-        if (!a) return -1;
-        nl->bin_start = a;
-        nl->cap_bins = nbins + 1;
+    nl->lbin = INFINITY;
+    for (int d = 0; d < 3; d++) {
+        nl->lo[d] = lo[d];
+        nl->bsize[d] = nl->nb[d] > 1 ? (hi[d] - lo[d]) / (double)nl->nb[d] : INFINITY;
+        if (d == 1 && nl->periodic_y) nl->bsize[1] = nl->period_y / (double)nl->nb[1];
+        if (nl->nb[d] > 1 && nl->bsize[d] - nl->d0 - nl->skin < nl->lbin) nl->lbin = nl->bsize[d] - nl->d0 - nl->skin;
     }
-    memset(nl->bin_start, 0, (nbins + 1) * sizeof *nl->bin_start);
-    for (size_t i = 0; i < n; i++) {
-        long k[3] = {0, 0, 0};
-        for (int d = 0; d < ndim; d++) k[d] = nb[d] > 1 ? bin_coord(c->x[3 * i + d], lo[d], bsize[d], nb[d]) : 0;
-        uint32_t b = (uint32_t)((k[2] * nb[1] + k[1]) * nb[0] + k[0]);
-        nl->bin_of[i] = b;
-        nl->bin_start[b + 1]++;
+    size_t nbins = (size_t)(nl->nb[0] * nl->nb[1] * nl->nb[2]);
+    if (nbins > nl->cap_bins) {
+        void *grown;
+        if (GROW(nl->bin_head, nbins)) return -1;
+        nl->cap_bins = nbins;
     }
-    for (size_t b = 0; b < nbins; b++) nl->bin_start[b + 1] += nl->bin_start[b];
-    /* counting sort, stable in index order */
-    {
-        uint32_t *fill = malloc(nbins * sizeof *fill);
-        if (!fill) return -1;
-        memcpy(fill, nl->bin_start, nbins * sizeof *fill);
-        for (size_t i = 0; i < n; i++) nl->bin_order[fill[nl->bin_of[i]]++] = (uint32_t)i;
-        free(fill);
-    }
-    /* the distinct bin offsets to visit in each direction */
+    for (size_t b = 0; b < nbins; b++) nl->bin_head[b] = CL_NL_END;
+    return 0;
+}
+
+/* The distinct bin offsets to visit along axis d: fewer than three where
+ * the grid has one bin, or two that wrap onto each other. */
+static int bin_offsets(const cl_nlist *nl, int d, long off[3])
+{
+    long nb = nl->nb[d];
+    if (nb == 1) { off[0] = 0; return 1; }
+    if (nb == 2 && d == 1 && nl->periodic_y) { off[0] = 0; off[1] = 1; return 2; }
+    off[0] = -1; off[1] = 0; off[2] = 1;
+    return 3;
+}
+
+/* Lists every cell j (j > i only, when later_only) whose reference is
+ * within reach of cell i's, from the bins around i's. */
+static int find_partners(cl_nlist *nl, uint32_t i, int later_only)
+{
+    const long *nb = nl->nb;
     long off[3][3];
     int noff[3];
-    for (int d = 0; d < 3; d++) {
-        if (nb[d] == 1) { off[d][0] = 0; noff[d] = 1; }
-        else if (nb[d] == 2 && d == 1 && nl->periodic_y) { off[d][0] = 0; off[d][1] = 1; noff[d] = 2; }
-        else { off[d][0] = -1; off[d][1] = 0; off[d][2] = 1; noff[d] = 3; }
-    }
-    double cut = nl->d0 + nl->skin;
-    for (size_t i = 0; i < n; i++) {
-        uint32_t b = nl->bin_of[i];
-        long k0 = b % nb[0], k1 = (b / nb[0]) % nb[1], k2 = b / (nb[0] * nb[1]);
-        const double *xi = c->x + 3 * i, *ui = c->u + 3 * i;
-        for (int a2 = 0; a2 < noff[2]; a2++) {
-            long q2 = k2 + off[2][a2];
-            if (q2 < 0 || q2 >= nb[2]) continue;
-            for (int a1 = 0; a1 < noff[1]; a1++) {
-                long q1 = k1 + off[1][a1];
-                if (nl->periodic_y) q1 = ((q1 % nb[1]) + nb[1]) % nb[1];
-                else if (q1 < 0 || q1 >= nb[1]) continue;
-                for (int a0 = 0; a0 < noff[0]; a0++) {
-                    long q0 = k0 + off[0][a0];
-                    if (q0 < 0 || q0 >= nb[0]) continue;
-                    size_t q = (size_t)((q2 * nb[1] + q1) * nb[0] + q0);
-                    for (uint32_t m = nl->bin_start[q]; m < nl->bin_start[q + 1]; m++) {
-                        uint32_t j = nl->bin_order[m];
-                        if (j <= i) continue;
-                        double r[3], xj[3];
-                        cl_sub(xi, c->x + 3 * j, r);
-                        if (nl->periodic_y) r[1] = cl_min_image(r[1], nl->period_y);
-                        double lim = 0.5 * (c->l[i] + c->l[j]) + cut;
-                        if (cl_norm2(r) > lim * lim) continue;
-                        cl_sub(xi, r, xj);
-                        cl_closest cp;
-                        if (cl_segment_within(xi, ui, 0.5 * c->l[i], xj, c->u + 3 * j, 0.5 * c->l[j], cut, &cp) && push_pair(nl, (uint32_t)i, j) != 0)
-                            return -1;
-                    }
+    for (int d = 0; d < 3; d++) noff[d] = bin_offsets(nl, d, off[d]);
+    uint32_t b = nl->bin_of[i];
+    long k0 = b % nb[0], k1 = (b / nb[0]) % nb[1], k2 = b / (nb[0] * nb[1]);
+    for (int a2 = 0; a2 < noff[2]; a2++) {
+        long q2 = k2 + off[2][a2];
+        if (q2 < 0 || q2 >= nb[2]) continue;
+        for (int a1 = 0; a1 < noff[1]; a1++) {
+            long q1 = k1 + off[1][a1];
+            if (nl->periodic_y) q1 = ((q1 % nb[1]) + nb[1]) % nb[1];
+            else if (q1 < 0 || q1 >= nb[1]) continue;
+            for (int a0 = 0; a0 < noff[0]; a0++) {
+                long q0 = k0 + off[0][a0];
+                if (q0 < 0 || q0 >= nb[0]) continue;
+                uint32_t q = (uint32_t)((q2 * nb[1] + q1) * nb[0] + q0);
+                for (uint32_t j = nl->bin_head[q]; j != CL_NL_END; j = nl->bin_next[j]) {
+                    if (j == i || (later_only && j < i)) continue;
+                    if (refs_within_reach(nl, i, j) && push_pair(nl, i, j) != 0) return -1;
                 }
             }
         }
     }
+    return 0;
+}
+
+int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
+{
+    const size_t n = c->n;
+    if (reserve_cells(nl, n) != 0) return -1;
+    nl->builds++;
+    for (size_t i = 0; i < n; i++) nl->head[i] = CL_NL_END;
+    nl->npairs = nl->ndead = 0;
+    if (n == 0) return 0;
+    if (grid_setup(nl, c) != 0) return -1;
+    for (size_t i = 0; i < n; i++) set_reference(nl, c, i);
+    /* inserted last to first, so that each bin lists its cells in index order */
+    for (size_t i = n; i-- > 0;) bin_insert(nl, (uint32_t)i, bin_index(nl, nl->xr + 3 * i));
+    size_t nbins = (size_t)(nl->nb[0] * nl->nb[1] * nl->nb[2]), k = 0;
+    for (size_t b = 0; b < nbins; b++)
+        for (uint32_t j = nl->bin_head[b]; j != CL_NL_END; j = nl->bin_next[j]) nl->bin_order[k++] = j;
+    for (size_t i = 0; i < n; i++)
+        if (find_partners(nl, (uint32_t)i, 1) != 0) return -1;
     return 0;
 }
 
@@ -225,6 +307,58 @@ int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
     return stale;
 }
 
+/* Fills nl->movers with the cells whose tip moved more than skin/2 from its
+ * reference, in index order; returns their count. */
+static size_t collect_movers(cl_nlist *nl, const cl_cells *c)
+{
+    const size_t n = c->n;
+    const double lim2 = 0.25 * nl->skin * nl->skin;
+    uint32_t *mv = nl->movers;
+    size_t k = 0;
+    const int nt = cl_threads_for(n);
+    if (nt == 1) {
+        for (size_t i = 0; i < n; i++)
+            if (tip_moved(nl, c, i, lim2)) mv[k++] = (uint32_t)i;
+        return k;
+    }
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (size_t i = 0; i < n; i++) mv[i] = (uint32_t)tip_moved(nl, c, i, lim2);
+    for (size_t i = 0; i < n; i++) /* in place: k <= i */
+        if (mv[i]) mv[k++] = (uint32_t)i;
+    return k;
+}
+
+/* Finds cell i's pairs again from its current backbone. Returns 1 when its
+ * reference outgrew the bins (the list must be built), -1 out of memory. */
+static int refresh_cell(cl_nlist *nl, const cl_cells *c, uint32_t i)
+{
+    for (uint32_t p = nl->head[i]; p != CL_NL_END; p = next_of(nl, p, i))
+        if (!is_dead(nl, p)) kill_pair(nl, p);
+    nl->head[i] = CL_NL_END;
+    set_reference(nl, c, i);
+    if (2.0 * nl->hr[i] > nl->lbin) return 1;
+    bin_follow(nl, i);
+    nl->refreshes++;
+    return find_partners(nl, i, 0);
+}
+
+int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
+{
+    const size_t n = c->n;
+    if (!nl->local) return cl_nlist_stale(nl, c) ? cl_nlist_build(nl, c) : 0;
+    if (reserve_cells(nl, n) != 0) return -1;
+    size_t nm = collect_movers(nl, c);
+    if (nm == 0) return 0;
+    if (nm > n / LOCAL_SHARE) return cl_nlist_build(nl, c);
+    for (size_t k = 0; k < nm; k++) {
+        int rc = refresh_cell(nl, c, nl->movers[k]);
+        if (rc < 0) return -1;
+        if (rc > 0) return cl_nlist_build(nl, c);
+    }
+    /* dropped pairs are skipped by every loop; rebuild before they dominate */
+    return 2 * nl->ndead > nl->npairs ? cl_nlist_build(nl, c) : 0;
+}
+
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h)
 {
     if (reserve_cells(nl, c->n) != 0) return -1;
@@ -238,17 +372,20 @@ int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double
         tm[d] = plus[d] + fb * (minus[d] - plus[d]);
         tm[3 + d] = minus[d];
     }
-    nl->head[m] = CL_NL_END;
+    reference_from_tips(nl, i);
+    reference_from_tips(nl, m);
     uint32_t ci = (uint32_t)i, cm = (uint32_t)m;
-    /* each daughter keeps those of her mother's partners that are within
-     * d0 + skin of her now: as at a build, no other can reach her before the
-     * list goes stale. The first keeps the mother's pairs (the others die),
-     * the second gets copies. */
+    bin_follow(nl, ci);
+    bin_insert(nl, cm, bin_index(nl, nl->xr + 3 * m));
+    nl->head[m] = CL_NL_END;
+    /* each daughter keeps those of her mother's partners whose references
+     * are within reach of her own: the first keeps the mother's pairs (the
+     * others die), the second gets copies. */
     for (uint32_t p = nl->head[ci]; p != CL_NL_END; p = next_of(nl, p, ci)) {
-        if (nl->pair_i[p] & CL_NL_DEAD) continue;
+        if (is_dead(nl, p)) continue;
         uint32_t j = nl->pair_i[p] == ci ? nl->pair_j[p] : nl->pair_i[p];
-        if (within_reach(nl, c, cm, j) && push_pair(nl, cm, j) != 0) return -1;
-        if (!within_reach(nl, c, ci, j)) { nl->pair_i[p] |= CL_NL_DEAD; nl->pair_j[p] |= CL_NL_DEAD; }
+        if (refs_within_reach(nl, m, j) && push_pair(nl, cm, j) != 0) return -1;
+        if (!refs_within_reach(nl, i, j)) kill_pair(nl, p);
     }
     if (push_pair(nl, ci, cm) != 0) return -1;
     nl->patches++;

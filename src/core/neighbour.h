@@ -1,22 +1,33 @@
-/* neighbour.h: Verlet neighbour lists with a skin, built in O(N) from a
- * uniform grid of bins (2D on the plane, periodic in y for the channel,
- * 3D for the sphere), and patched in O(degree) when cells divide or leave.
+/* neighbour.h: Verlet neighbour lists with a skin, kept up to date cell by
+ * cell. Built in O(N) from a uniform grid of bins (2D on the plane, periodic
+ * in y for the channel, 3D for the sphere), then refreshed locally: only the
+ * cells that moved or grew too far get their pairs found again.
  *
- * The list holds pairs of cells whose backbones were within d0 + skin at
- * the last build. A pair can only come into contact after one of its tips
- * has moved by more than skin/2, so the list is rebuilt when the largest tip
- * displacement since the build exceeds skin/2. A division does not need a
- * rebuild: both daughters lie inside their mother's backbone, so her pairs
- * become the first daughter's, copies of them the second's, plus the pair of
- * the two; their reference tips are the matching points of the mother's.
- * Pairs of the first daughter that are out of reach now are marked dead.
- * Each cell's pairs are linked (adjacency lists) for these patches. A removal
- * (a channel's outlet) renumbers cells; the list is rebuilt after it.
+ * Every cell has a reference backbone: where it was when its pairs were last
+ * found. The list holds (at least) every pair whose reference backbones are
+ * within d0 + skin of each other. While each tip of each cell stays within
+ * skin/2 of its reference tip, every point of a backbone stays within skin/2
+ * of its reference, so two cells can only touch (come within d0) when their
+ * references are within d0 + skin, that is, when the pair is listed. A cell
+ * whose tip moves further (by motion or growth) is refreshed: its pairs are
+ * dropped, its reference becomes its current backbone, and its partners are
+ * found again against the other cells' references, through the grid. No other
+ * cell's pairs change, so the cost is that of the cells that moved, not of the
+ * colony. The whole list is built again only when many cells moved at once,
+ * when dropped pairs make up half of the arrays, when a reference outgrows the
+ * bins, or after a removal (a channel's outlet renumbers cells).
+ *
+ * A division does not need a refresh: both daughters lie inside their
+ * mother's backbone, so their references are the matching pieces of hers;
+ * the first daughter keeps those of her mother's pairs whose references are
+ * within reach of her own, the second gets copies of those within reach of
+ * hers, plus the pair of the two. Each cell's pairs are linked (adjacency
+ * lists) for these patches; dropped pairs are marked dead in place.
  *
  * What the list holds besides the pairs in contact, and in which order, is
- * not reproducible (it depends on when it was rebuilt): force loops must sum
- * in a way that does not depend on it (effects/contact.c sums exactly, in
- * fixed point). */
+ * not reproducible (it depends on when cells were refreshed): force loops
+ * must sum in a way that does not depend on it (effects/contact.c sums
+ * exactly, in fixed point). */
 #ifndef CL_NEIGHBOUR_H
 #define CL_NEIGHBOUR_H
 #include "cells.h"
@@ -31,23 +42,37 @@ typedef struct cl_nlist {
     int dim3;            /* bin in 3D (sphere) instead of x-y */
     int periodic_y;
     double period_y;
+    int local;           /* refresh moved cells one by one (1, the default) or rebuild all (0) */
     uint32_t *pair_i, *pair_j; /* pair p joins cells pair_i[p] and pair_j[p] (with CL_NL_DEAD set: gone) */
     uint32_t *next_i, *next_j; /* the next pair in the adjacency list of pair_i[p], of pair_j[p] */
     uint32_t *head;            /* per cell: its first pair, or CL_NL_END */
-    size_t npairs, cap_pairs, cap_cells;
-    double *tip0;        /* 6n: both tips of every cell at the last build (+h then -h) */
-    uint32_t *bin_of, *bin_order, *bin_start;
+    size_t npairs, ndead, cap_pairs, cap_cells;
+    /* per cell, its reference backbone: both tips (6n: +h then -h), and the
+     * same as centre (3n), unit axis (3n) and half length (n) */
+    double *tip0, *xr, *ur, *hr;
+    /* the grid of the last build: bins hold cells by their reference centre
+     * (clamped to the grid), each bin a doubly linked list */
+    double lo[3], bsize[3], lbin; /* lbin: the longest reference backbone the bins allow */
+    long nb[3];
+    uint32_t *bin_head, *bin_next, *bin_prev, *bin_of;
     size_t cap_bins;
-    uint64_t builds, patches;
+    uint32_t *bin_order;  /* cells in bin order at the last build (for the spatial sort) */
+    uint32_t *movers;     /* scratch: the cells to refresh */
+    uint64_t builds, patches, refreshes;
 } cl_nlist;
 
 /* Minimum-image displacement in a direction of period L. */
 static inline double cl_min_image(double d, double L) { return d - L * nearbyint(d / L); }
 
 void cl_nlist_init(cl_nlist *nl, double d0, double skin, int dim3, int periodic_y, double period_y);
+/* Builds the whole list from the current backbones. */
 int cl_nlist_build(cl_nlist *nl, const cl_cells *c);
-/* True when some tip moved more than skin/2 since the last build. */
+/* True when some tip moved more than skin/2 from its reference. */
 int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c);
+/* Brings the list up to date: refreshes each cell whose tip moved more than
+ * skin/2 from its reference (or builds the whole list when that is cheaper).
+ * Returns -1 when out of memory. */
+int cl_nlist_update(cl_nlist *nl, const cl_cells *c);
 /* After cell i divided into daughters at i (toward +u) and m (toward -u):
  * h is the mother's half length and d0 the diameter. */
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h);

@@ -98,7 +98,7 @@ void cl_sim_evaluate_forces(cl_sim *s)
 
 void cl_sim_refresh_neighbours(cl_sim *s)
 {
-    if (s->use_nlist && cl_nlist_stale(&s->nl, &s->c) && cl_nlist_build(&s->nl, &s->c) != 0) s->failed_alloc = 1;
+    if (s->use_nlist && cl_nlist_update(&s->nl, &s->c) != 0) s->failed_alloc = 1;
 }
 
 double cl_sim_time_after_step(const cl_sim *s)
@@ -209,7 +209,9 @@ int cl_sim_step(cl_sim *s, cl_error *err)
         size_t grown = (size_t)(s->nl.patches - s->sorted_patches);
         int sort_due = c->n >= CL_SORT_MIN_CELLS &&
                        (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= (c->n / 8 > 1024 ? c->n / 8 : 1024));
-        if (sort_due || s->rebuild_due || cl_nlist_stale(&s->nl, c)) {
+        if (!sort_due && !s->rebuild_due) {
+            if (cl_nlist_update(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+        } else {
             s->rebuild_due = 0;
             if (cl_nlist_build(&s->nl, c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
             if (sort_due) {

@@ -155,7 +155,7 @@ int cl_sim_step(cl_sim *s, cl_error *err);
 /* Zeroes forces, torques and virials and runs the FORCE and CONSTRAIN
  * stages at the current state (s->watch records the contacts). */
 void cl_sim_evaluate_forces(cl_sim *s);
-/* Rebuilds the neighbour list if a cell moved too far since it was built. */
+/* Brings the neighbour list up to date (refreshes the cells that moved too far). */
 void cl_sim_refresh_neighbours(cl_sim *s);
 /* The move of one step (integrator.c); sets s->dt to the step taken and
  * s->dt_next to the next one. */
