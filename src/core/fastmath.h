@@ -7,17 +7,16 @@
 #define CL_FASTMATH_H
 #include <math.h>
 
+/* u in [0, 1): the nearest quarter turn k (4u + 1/2 > 0, so truncation is
+ * floor), then the rest as selections, not branches, so that a loop over
+ * many cells can be vectorised. */
 static inline void cl_sincos_turn(double u, double *s, double *c)
 {
-    int k = (int)floor(4.0 * u + 0.5);
+    int k = (int)(4.0 * u + 0.5), q = k & 3;
     double x = 2.0 * M_PI * (u - 0.25 * k), x2 = x * x;
     double sx = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0))))));
     double cx = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))));
-    switch (k & 3) {
-    case 0: *s = sx; *c = cx; break;
-    case 1: *s = cx; *c = -sx; break;
-    case 2: *s = -sx; *c = -cx; break;
-    default: *s = -cx; *c = sx; break;
-    }
+    *s = q == 0 ? sx : q == 1 ? cx : q == 2 ? -sx : -cx;
+    *c = q == 0 ? cx : q == 1 ? -sx : q == 2 ? -cx : sx;
 }
 #endif

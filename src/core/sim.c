@@ -66,7 +66,15 @@ static int ensure_virial(cl_sim *s)
 int cl_sim_ready(cl_sim *s, cl_error *err)
 {
     if (ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
-    if (s->use_nlist && cl_nlist_build(&s->nl, &s->c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    if (!s->use_nlist) return 0;
+    if (cl_nlist_build(&s->nl, &s->c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    /* cells placed (or restored) in any order: close in space, close in memory from the start */
+    if (s->c.n >= CL_SORT_MIN_CELLS) {
+        if (cl_cells_permute(&s->c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, &s->c) != 0)
+            return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
+        s->sorted_at = s->nl.builds;
+        s->sorted_patches = s->nl.patches;
+    }
     return 0;
 }
 

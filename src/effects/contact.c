@@ -68,18 +68,22 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
         double ri[3], rj[3], ti[3], tj[3];
         cl_sub(ct.c, xi, ri);
         cl_sub(ct.c, xj, rj);
-        /* every sum term is at most |F| (1 + the longer lever arm) */
-        double lri = cl_norm2(ri), lrj = cl_norm2(rj);
-        double fm = cl_norm(ct.f);
-        double bound = fm * (1.0 + sqrt(lri > lrj ? lri : lrj));
-        if (!(bound < FX_LIMIT)) { overflow = 1; continue; }
+        /* every sum term is at most |F| (1 + the longer lever arm) = bound;
+         * bound^2 <= 2 |F|^2 (1 + lever^2) decides without a square root
+         * unless the force is near the limit */
+        double lri = cl_norm2(ri), lrj = cl_norm2(rj), lev2 = lri > lrj ? lri : lrj, f2 = cl_norm2(ct.f);
+        if (!(2.0 * f2 * (1.0 + lev2) < FX_LIMIT * FX_LIMIT) && !(sqrt(f2) * (1.0 + sqrt(lev2)) < FX_LIMIT)) {
+            overflow = 1;
+            continue;
+        }
         cl_cross(ri, ct.f, ti);
         cl_cross(rj, ct.f, tj);
         int64_t *ai = acc + width * i, *aj = acc + width * j;
+        const double fm = watching || linearise ? cl_norm(ct.f) : 0.0;
         if (watching) {
-            double li = c->l[i], lj = c->l[j], f2 = fm * fm, li3 = li * li * li, lj3 = lj * lj * lj;
-            double num = 1.5 * fm * ((li * li * f2 + 12.0 * cl_norm2(ti)) * lj3 + (lj * lj * f2 + 12.0 * cl_norm2(tj)) * li3);
-            double den = f2 * ct.h * li3 * lj3 * drag;
+            double li = c->l[i], lj = c->l[j], fm2 = fm * fm, li3 = li * li * li, lj3 = lj * lj * lj;
+            double num = 1.5 * fm * ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 + (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
+            double den = fm2 * ct.h * li3 * lj3 * drag;
             double rate = den > 0.0 && num < FX_LIMIT * den ? num / den : FX_LIMIT;
             ai[6] += fx(rate);
             aj[6] += fx(rate);

@@ -20,28 +20,32 @@
 
 typedef struct { double amplitude, reference_dt, sigma, sigma_dt; uint64_t seed; } noise_ctx;
 
-static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const int white)
+/* Cells are drawn for in blocks: first every draw of a block (Philox and the
+ * direction's sine and cosine, a loop free of branches that the compiler
+ * vectorises), then each cell's force. */
+#define NOISE_BLOCK 64
+
+/* The draws of cells [lo, lo + m): the uniform u0 that sets the magnitude
+ * and the direction's sine and cosine. */
+static inline void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *restrict id, size_t m, double *restrict u0,
+                               double *restrict sn, double *restrict cs)
+{
+    for (size_t q = 0; q < m; q++) {
+        cl_rng4 r = cl_philox_inline(seed, id[q], draw, CL_RNG_NOISE);
+        u0[q] = cl_u01(r.v[0]);
+        cl_sincos_turn(cl_u01(r.v[1]) - 0x1p-32, sn + q, cs + q);
+    }
+}
+
+static inline void noise_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t m, const int sphere, const int white)
 {
     cl_cells *c = &s->c;
-    if (white && s->dt != k->sigma_dt) {
-        k->sigma = k->amplitude * sqrt(k->reference_dt / (6.0 * s->dt));
-        k->sigma_dt = s->dt;
-    }
-    const int nt = cl_threads_for(c->n);
-    CL_FOR_CELLS(i, c->n, {
-        cl_rng4 r = cl_philox(k->seed, c->id[i], s->draw, CL_RNG_NOISE);
-        double a, b;
-        if (white) {
-            double rad = k->sigma * sqrt(-2.0 * log(cl_u01(r.v[0]))), sn, cs;
-            cl_sincos_turn(cl_u01(r.v[1]) - 0x1p-32, &sn, &cs);
-            a = rad * cs;
-            b = rad * sn;
-        } else {
-            double mag = k->amplitude * cl_u01(r.v[0]), sn, cs;
-            cl_sincos_turn(cl_u01(r.v[1]) - 0x1p-32, &sn, &cs);
-            a = mag * cs;
-            b = mag * sn;
-        }
+    double u0[NOISE_BLOCK], sn[NOISE_BLOCK], cs[NOISE_BLOCK];
+    noise_draws(k->seed, s->draw, c->id + lo, m, u0, sn, cs);
+    for (size_t q = 0; q < m; q++) {
+        size_t i = lo + q;
+        double mag = white ? k->sigma * sqrt(-2.0 * log(u0[q])) : k->amplitude * u0[q];
+        double a = mag * cs[q], b = mag * sn[q];
         const double *u = c->u + 3 * i;
         double n[3] = {0.0, 0.0, 1.0}, p[3];
         if (sphere) {
@@ -51,6 +55,20 @@ static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const
         cl_cross(n, u, p);
         double *f = c->f + 3 * i;
         for (int d = 0; d < 3; d++) f[d] += a * u[d] + b * p[d];
+    }
+}
+
+static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const int white)
+{
+    const size_t n = s->c.n, nblocks = (n + NOISE_BLOCK - 1) / NOISE_BLOCK;
+    if (white && s->dt != k->sigma_dt) {
+        k->sigma = k->amplitude * sqrt(k->reference_dt / (6.0 * s->dt));
+        k->sigma_dt = s->dt;
+    }
+    const int nt = cl_threads_for(n);
+    CL_FOR_CELLS(bk, nblocks, {
+        size_t lo = bk * NOISE_BLOCK;
+        noise_block(k, s, lo, n - lo < NOISE_BLOCK ? n - lo : NOISE_BLOCK, sphere, white);
     });
 }
 
