@@ -66,7 +66,15 @@ static int ensure_virial(cl_sim *s)
 int cl_sim_ready(cl_sim *s, cl_error *err)
 {
     if (ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
-    if (s->use_nlist && cl_nlist_build(&s->nl, &s->c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    if (!s->use_nlist) return 0;
+    if (cl_nlist_build(&s->nl, &s->c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    /* cells placed (or restored) in any order: close in space, close in memory from the start */
+    if (s->c.n >= CL_SORT_MIN_CELLS) {
+        if (cl_cells_permute(&s->c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, &s->c) != 0)
+            return cl_fail(err, CL_ENOMEM, "out of memory sorting cells");
+        s->sorted_at = s->nl.builds;
+        s->sorted_patches = s->nl.patches;
+    }
     return 0;
 }
 
@@ -88,9 +96,10 @@ static void advance_time(cl_sim *s, double dt)
     }
 }
 
-/* Keeps the neighbour list valid for the cells' new positions and ids, and
- * now and then puts cells that are close in space close in memory: after
- * many rebuilds, or once many newborns were appended. */
+/* Keeps the neighbour list valid for the cells' new positions and ids
+ * (refreshing the cells that moved too far), and now and then puts cells
+ * that are close in space close in memory: after many rebuilds, or once
+ * many newborns were appended. */
 static int neighbour_upkeep(cl_sim *s, cl_error *err)
 {
     cl_cells *c = &s->c;
@@ -98,7 +107,11 @@ static int neighbour_upkeep(cl_sim *s, cl_error *err)
     size_t many = c->n / 8 > 1024 ? c->n / 8 : 1024;
     int sort_due = c->n >= CL_SORT_MIN_CELLS &&
                    (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= many);
-    if (!(sort_due || s->rebuild_due || cl_nlist_stale(&s->nl, c))) return 0;
+    if (!sort_due && !s->rebuild_due) {
+        if (cl_nlist_update(&s->nl, c) != 0)
+            return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+        return 0;
+    }
     s->rebuild_due = 0;
     if (cl_nlist_build(&s->nl, c) != 0)
         return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");

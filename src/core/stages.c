@@ -67,6 +67,6 @@ void cl_sim_evaluate_linearised(cl_sim *s, cl_jacobian *J)
 
 void cl_sim_refresh_neighbours(cl_sim *s)
 {
-    if (s->use_nlist && cl_nlist_stale(&s->nl, &s->c) && cl_nlist_build(&s->nl, &s->c) != 0)
+    if (s->use_nlist && cl_nlist_update(&s->nl, &s->c) != 0)
         s->failed_alloc = 1;
 }

@@ -27,6 +27,6 @@ void cl_sim_evaluate_forces(cl_sim *s);
 /* The same, with each contact's linearisation recorded into J (emptied
  * first; J->failed when out of memory). */
 void cl_sim_evaluate_linearised(cl_sim *s, struct cl_jacobian *J);
-/* Rebuilds the neighbour list if a cell moved too far since it was built. */
+/* Brings the neighbour list up to date (refreshes the cells that moved too far). */
 void cl_sim_refresh_neighbours(cl_sim *s);
 #endif
