@@ -10,6 +10,7 @@ typedef enum {
     CL_RNG_GROWTH_RATE = 1, /* a newborn cell's growth rate: keyed by its id, step 0 */
     CL_RNG_NOISE = 2,       /* per-step noise force */
     CL_RNG_INITIAL = 3,     /* initial conditions */
+    CL_RNG_TILT = 4,        /* a daughter's tilt at division: keyed by her id, step 0 */
 } cl_rng_purpose;
 
 typedef struct { uint32_t v[4]; } cl_rng4;

@@ -40,7 +40,7 @@ typedef struct cl_scene {
     /* Each effect's parameters: its keys, defaults and checks are in
      * effects/<name>.c (effects.def lists the effects). */
     struct { int on; double rate, spread; } growth;
-    struct { int on; double length; } division;
+    struct { int on; double length, tilt; } division;
     struct { int on; double stiffness; } contact;
     struct { int on; int form; double amplitude, reference_dt; } noise;
     struct { int on; double period, outlet; } channel;

@@ -1,9 +1,16 @@
 /* division: a cell whose backbone exceeds l_d splits into two daughters on
  * its axis, conserving tip-to-tip length: each daughter has l' = (l - d0)/2,
  * centred at x +- ((l' + d0)/2) u, with a fresh growth rate. The first
- * daughter takes the parent's slot, the second is appended. */
+ * daughter takes the parent's slot, the second is appended.
+ * With a tilt, each daughter's axis is then turned about the surface normal
+ * at her centre by an angle drawn uniformly from [-tilt, tilt], keyed by her
+ * id. Without noise nothing else breaks the mirror symmetry of a line of
+ * cells: from one cell, a colony without tilt stays a line (a ring on a
+ * sphere) for ever. */
 #include "effects.h"
+#include "../core/rng.h"
 #include "../core/vec3.h"
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -15,6 +22,24 @@ static int division_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], c
     (void)err;
     *ctx = (void *)&s->scene->division.length;
     return 0;
+}
+
+/* Turns cell i's axis about the surface normal at its centre by its tilt. */
+static void tilt_axis(cl_sim *s, size_t i)
+{
+    const cl_scene *sc = s->scene;
+    cl_cells *c = &s->c;
+    cl_rng4 r = cl_philox(sc->seed, c->id[i], 0, CL_RNG_TILT);
+    double angle = sc->division.tilt * (2.0 * cl_u01_53(r.v[0], r.v[1]) - 1.0);
+    double n[3] = {0.0, 0.0, 1.0}, p[3], *u = c->u + 3 * i;
+    if (sc->surface.kind == CL_SURFACE_SPHERE) {
+        cl_copy(c->x + 3 * i, n);
+        cl_scale(1.0 / cl_norm(n), n);
+    }
+    cl_cross(n, u, p);
+    double cs = cos(angle), sn = sin(angle);
+    for (int d = 0; d < 3; d++) u[d] = cs * u[d] + sn * p[d];
+    cl_scale(1.0 / cl_norm(u), u);
 }
 
 void cl_cell_divide(cl_sim *s, size_t i)
@@ -41,6 +66,10 @@ void cl_cell_divide(cl_sim *s, size_t i)
     c->birth[i] = birth;
     s->divisions++;
     cl_sim_cell_divided(s, i, j, 0.5 * l);
+    if (s->scene->division.tilt > 0.0) {
+        tilt_axis(s, i);
+        tilt_axis(s, j);
+    }
 }
 
 /* Cells that divide in the same step do so in ascending id, so the new ids
@@ -90,6 +119,10 @@ static int division_check(cl_scene *sc, const cl_scene_check *c)
 static const cl_key division_keys[] = {
         {"length", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(division.length), 0,
          "6 um", 0, "division length l_d: a backbone longer than this splits in two"},
+        {"tilt", CL_K_QTY, CL_DIM_ANGLE, 0.0, M_PI / 4, 0, 0, NULL, NULL, CL_SCENE_OFF(division.tilt), 0,
+         NULL, 0,
+         "largest turn of a daughter's axis at birth, drawn uniformly in [-tilt, tilt] (default 0: "
+         "none; without noise, a small tilt lets a line of cells buckle)"},
         {NULL}};
 
 CL_EFFECT_SCENE(division, "cells divide at l_d, conserving tip-to-tip length", division_keys,
