@@ -18,24 +18,34 @@ static int aggregate(const char *dbflag, const char *sweep, const char *csv, con
 {
     cl_db db;
     cl_error err;
-    cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
-    if (cl_db_open(&db, cl_db_default_path(dbflag), 0, 0, &err)) { cli_report(&err); return 1; }
+    if (cli_open_collected(&db, dbflag, 0)) return 1;
     FILE *out = NULL;
     if (csv) {
-        if (!(out = fopen(tmp, "w"))) { fprintf(stderr, "colony: error: %s: cannot write: %s\n", tmp, strerror(errno)); cl_db_close(&db); return 1; }
+        if (!(out = fopen(tmp, "w"))) {
+            fprintf(stderr, "colony: error: %s: cannot write: %s\n", tmp, strerror(errno));
+            cl_db_close(&db);
+            return 1;
+        }
     }
     cl_aggregate_counts n;
     int rc = cl_aggregate(&db, sweep, out, stdout, &n, &err);
     cl_db_close(&db);
     if (out && fclose(out) != 0 && !rc) rc = cl_fail_at(&err, CL_EIO, tmp, 0, 0, "cannot write");
-    if (rc) { if (csv) remove(tmp); cli_report(&err); return 1; }
-    if (csv && rename(tmp, csv) != 0) { fprintf(stderr, "colony: error: %s: cannot rename into place\n", csv); return 1; }
-    printf("aggregated %s: %zu of %zu jobs done, %zu groups, %zu ensemble rows%s%s\n", sweep, n.jobs_done, n.jobs_total, n.groups, n.rows, csv ? ", CSV in " : "", csv ? csv : "");
+    if (rc) {
+        if (csv) remove(tmp);
+        cli_report(&err);
+        return 1;
+    }
+    if (csv && rename(tmp, csv) != 0) {
+        fprintf(stderr, "colony: error: %s: cannot rename into place\n", csv);
+        return 1;
+    }
+    printf("aggregated %s: %zu of %zu jobs done, %zu groups, %zu ensemble rows%s%s\n", sweep,
+           n.jobs_done, n.jobs_total, n.groups, n.rows, csv ? ", CSV in " : "", csv ? csv : "");
     return 0;
 }
 
-static const char AGGREGATE_EXAMPLE[] =
-    "colony aggregate demo --csv out/demo-ensembles.csv";
+static const char AGGREGATE_EXAMPLE[] = "colony aggregate demo --csv out/demo-ensembles.csv";
 
 int cmd_aggregate(int argc, char **argv)
 {
@@ -45,12 +55,15 @@ int cmd_aggregate(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony aggregate", "SWEEP", 1, 1, ABOUT, AGGREGATE_EXAMPLE,
-                           .opts = opts, .one = &sweep};
+    const cli_spec spec = {"colony aggregate", "SWEEP",      1, 1, ABOUT, AGGREGATE_EXAMPLE,
+                           .opts = opts,       .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     char *tmp = csv ? cl_strdupf("%s.tmp", csv) : NULL;
-    if (csv && !tmp) { fprintf(stderr, "colony aggregate: out of memory\n"); return 1; }
+    if (csv && !tmp) {
+        fprintf(stderr, "colony aggregate: out of memory\n");
+        return 1;
+    }
     int rc = aggregate(dbflag, sweep, csv, tmp);
     free(tmp);
     return rc;

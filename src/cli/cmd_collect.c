@@ -10,35 +10,51 @@
 #include <string.h>
 #include <sys/stat.h>
 
-char *cli_runs_dir(const char *db_path)
+int cli_open_collected(cl_db *db, const char *dbflag, int readonly)
 {
-    char runs[PATH_MAX]; /* cl_runs_dir resolves the folder with realpath, which writes PATH_MAX */
-    cl_runs_dir(db_path, runs, sizeof runs);
-    return strdup(runs);
+    cl_error err;
+    cli_collect(cl_db_default_path(dbflag), 0); /* a failure is reported, and the command goes on */
+    if (cl_db_open(db, cl_db_default_path(dbflag), readonly, 0, &err) == 0) return 0;
+    cli_report(&err);
+    return 1;
 }
 
 int cli_collect(const char *db_path, int verbose)
 {
-    /* colony collect (verbose) looks at every job on Slurm; the implicit collections, only at the inbox */
+    /* colony collect (verbose) looks at every job on Slurm; the implicit collections, only at the
+     * inbox */
     struct stat st;
     if (stat(db_path, &st) != 0) return 0; /* no database: the command itself says so */
-    char *runs = cli_runs_dir(db_path), *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
+    char *runs = cl_runs_dir_dup(db_path),
+         *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
     free(runs);
-    if (!inbox) { fprintf(stderr, "colony: error: out of memory\n"); return -1; }
+    if (!inbox) {
+        fprintf(stderr, "colony: error: out of memory\n");
+        return -1;
+    }
     cl_db db;
     cl_error err;
     cl_error_clear(&err);
-    if (cl_db_open(&db, db_path, 0, 0, &err)) { cli_report(&err); free(inbox); return -1; }
+    if (cl_db_open(&db, db_path, 0, 0, &err)) {
+        cli_report(&err);
+        free(inbox);
+        return -1;
+    }
     cl_collect_counts n;
     int rc = cl_jobs_collect(&db, verbose ? NULL : inbox, stderr, &n, &err);
     cl_db_close(&db);
     free(inbox);
-    if (rc) { cli_report(&err); return -1; }
+    if (rc) {
+        cli_report(&err);
+        return -1;
+    }
     if (verbose)
-        printf("collected %zu outcome%s (%zu already imported, %zu refused, %zu jobs on Slurm without one yet)\n", n.imported, n.imported == 1 ? "" : "s", n.unchanged,
-               n.refused, n.pending);
+        printf("collected %zu outcome%s (%zu already imported, %zu refused, %zu jobs on Slurm "
+               "without one yet)\n",
+               n.imported, n.imported == 1 ? "" : "s", n.unchanged, n.refused, n.pending);
     else if (n.imported || n.refused)
-        fprintf(stderr, "collected %zu outcome%s%s\n", n.imported, n.imported == 1 ? "" : "s", n.refused ? " (some refused: see above; colony collect retries)" : "");
+        fprintf(stderr, "collected %zu outcome%s%s\n", n.imported, n.imported == 1 ? "" : "s",
+                n.refused ? " (some refused: see above; colony collect retries)" : "");
     return n.refused > 0 ? 1 : 0;
 }
 
@@ -53,13 +69,16 @@ int cmd_collect(int argc, char **argv)
 {
     const char *dbflag = NULL;
     const cli_option opts[] = {CLI_DB_OPTION(&dbflag), {0}};
-    const cli_spec spec = {"colony collect", NULL, 0, 0, COLLECT_ABOUT,
-                           "colony collect --db colony.db", .opts = opts};
+    const cli_spec spec = {
+        "colony collect", NULL, 0, 0, COLLECT_ABOUT, "colony collect --db colony.db", .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     const char *path = cl_db_default_path(dbflag);
     struct stat st;
-    if (stat(path, &st) != 0) { fprintf(stderr, "colony: error: %s: no such database\n", path); return 1; }
+    if (stat(path, &st) != 0) {
+        fprintf(stderr, "colony: error: %s: no such database\n", path);
+        return 1;
+    }
     int rc = cli_collect(path, 1);
     return rc < 0 ? 1 : rc;
 }

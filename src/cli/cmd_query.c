@@ -6,9 +6,15 @@
 
 static void csv_field(const char *s)
 {
-    if (!strpbrk(s, ",\"\n")) { fputs(s, stdout); return; }
+    if (!strpbrk(s, ",\"\n")) {
+        fputs(s, stdout);
+        return;
+    }
     putchar('"');
-    for (; *s; s++) { if (*s == '"') putchar('"'); putchar(*s); }
+    for (; *s; s++) {
+        if (*s == '"') putchar('"');
+        putchar(*s);
+    }
     putchar('"');
 }
 
@@ -30,28 +36,38 @@ static const char QUERY_ABOUT[] =
 static const char QUERY_EXAMPLE[] =
     "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"";
 
-typedef struct { int f, started, rows; } query_out; /* f: 0 table, 1 csv, 2 json */
+typedef struct {
+    int f, started, rows;
+} query_out; /* f: 0 table, 1 csv, 2 json */
 
 static int print_columns(void *ctx, int nc, const char *const *names)
 {
     query_out *q = ctx;
     q->started = 1;
-    if (q->f == 1) for (int c = 0; c < nc; c++) { if (c) putchar(','); csv_field(names[c]); }
-    else if (q->f == 0) for (int c = 0; c < nc; c++) printf(c ? " | %s" : "%s", names[c]);
+    if (q->f == 1)
+        for (int c = 0; c < nc; c++) {
+            if (c) putchar(',');
+            csv_field(names[c]);
+        }
+    else if (q->f == 0)
+        for (int c = 0; c < nc; c++) printf(c ? " | %s" : "%s", names[c]);
     if (q->f != 2 && nc) putchar('\n');
     if (q->f == 2) putchar('[');
     return 0;
 }
 
-static int print_row(void *ctx, int nc, const char *const *names, const cl_value_kind *kinds, const char *const *v)
+static int print_row(void *ctx, int nc, const char *const *names, const cl_value_kind *kinds,
+                     const char *const *v)
 {
     query_out *q = ctx;
     int f = q->f;
     if (f == 2) printf("%s{", q->rows ? ", " : "");
     for (int c = 0; c < nc; c++) {
         if (f == 0) printf(c ? " | %s" : "%s", kinds[c] == CL_VALUE_NULL ? "NULL" : v[c]);
-        else if (f == 1) { if (c) putchar(','); csv_field(v[c]); }
-        else {
+        else if (f == 1) {
+            if (c) putchar(',');
+            csv_field(v[c]);
+        } else {
             printf("%s", c ? ", " : "");
             json_string(names[c]);
             printf(": ");
@@ -60,7 +76,8 @@ static int print_row(void *ctx, int nc, const char *const *names, const cl_value
             else json_string(v[c]);
         }
     }
-    if (f == 2) putchar('}'); else putchar('\n');
+    if (f == 2) putchar('}');
+    else putchar('\n');
     q->rows++;
     return 0;
 }
@@ -75,14 +92,13 @@ int cmd_query(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony query", "SQL", 1, 1, QUERY_ABOUT, QUERY_EXAMPLE, .opts = opts,
-                           .one = &sql};
+    const cli_spec spec = {"colony query", "SQL",        1,          1, QUERY_ABOUT,
+                           QUERY_EXAMPLE,  .opts = opts, .one = &sql};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_db db;
     cl_error err;
-    cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
-    if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
+    if (cli_open_collected(&db, dbflag, 1)) return 1;
     query_out qo = {.f = f};
     cl_query_sink sink = {.ctx = &qo, .columns = print_columns, .row = print_row};
     int rc = cl_jobs_query(&db, sql, &sink, &err);

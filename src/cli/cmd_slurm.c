@@ -22,7 +22,11 @@
 #include <unistd.h>
 
 static volatile sig_atomic_t stop_requested;
-static void on_signal(int sig) { (void)sig; stop_requested = 1; }
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
 
 static int is_file(const char *p)
 {
@@ -34,7 +38,11 @@ static int is_file(const char *p)
 static int safe(const char *s, const char *what)
 {
     for (const char *c = s; *c; c++)
-        if (*c <= ' ' || strchr("'\"`$\\;&|<>(){}*?!#~", *c)) { fprintf(stderr, "colony slurm submit: %s '%s' has a space or shell character\n", what, s); return 0; }
+        if (*c <= ' ' || strchr("'\"`$\\;&|<>(){}*?!#~", *c)) {
+            fprintf(stderr, "colony slurm submit: %s '%s' has a space or shell character\n", what,
+                    s);
+            return 0;
+        }
     return 1;
 }
 
@@ -46,7 +54,8 @@ static int sbatch(const char *script_path, char *id, size_t size, cl_error *err)
     if (rc) return rc;
     out[strcspn(out, ";\n")] = 0; /* "ID" or "ID;cluster" */
     if (status != 0 || !out[0] || strspn(out, "0123456789") != strlen(out)) {
-        rc = cl_fail_at(err, CL_EIO, script_path, 0, 0, "sbatch refused the array (exit %d)%s%s", status, out[0] ? ": " : "", out);
+        rc = cl_fail_at(err, CL_EIO, script_path, 0, 0, "sbatch refused the array (exit %d)%s%s",
+                        status, out[0] ? ": " : "", out);
         free(out);
         return rc;
     }
@@ -84,7 +93,7 @@ static int query_slurm(const cl_job_list *l, cl_slurm_states *st, cl_error *err)
     int acct = 0;
     int rc = cl_slurm_config(&maxarr, &acct, err);
     if (rc) return rc;
-    char (*ids)[64];
+    char(*ids)[64];
     size_t n = arrays(l, 1, &ids);
     const char **p = calloc(n ? n : 1, sizeof *p);
     for (size_t k = 0; p && k < n; k++) p[k] = ids[k];
@@ -94,7 +103,8 @@ static int query_slurm(const cl_job_list *l, cl_slurm_states *st, cl_error *err)
     return rc;
 }
 
-/* what a job given to Slurm is now: pending, running, completed, failed, timed out, cancelled, interrupted, lost */
+/* what a job given to Slurm is now: pending, running, completed, failed, timed out, cancelled,
+ * interrupted, lost */
 static const char *job_state(const cl_job_row *j, const cl_slurm_states *st, const char **reason)
 {
     *reason = "";
@@ -107,10 +117,19 @@ static const char *job_state(const cl_job_row *j, const cl_slurm_states *st, con
         if (cl_slurm_state_live(s)) return "running";
         if (!strcmp(s, "TIMEOUT")) return "timed out";
         if (!strcmp(s, "CANCELLED") || !strcmp(s, "PREEMPTED")) return "cancelled";
-        if (strcmp(s, "COMPLETED")) { *reason = s; return "failed"; }
+        if (strcmp(s, "COMPLETED")) {
+            *reason = s;
+            return "failed";
+        }
     }
-    if (!strcmp(j->status, "failed")) { *reason = j->error; return "failed"; }
-    if (!strcmp(j->status, "interrupted")) { *reason = j->error; return "interrupted"; }
+    if (!strcmp(j->status, "failed")) {
+        *reason = j->error;
+        return "failed";
+    }
+    if (!strcmp(j->status, "interrupted")) {
+        *reason = j->error;
+        return "interrupted";
+    }
     *reason = t ? "the task ended without an outcome file" : "unknown to Slurm and no outcome file";
     return "lost";
 }
@@ -123,8 +142,14 @@ static int jobs_on_slurm(const char *dbflag, const char *sweep, int collect, cl_
     cl_db db;
     cl_error err;
     cl_error_clear(&err);
-    if (cl_db_open(&db, dbpath, 0, 0, &err)) { cli_report(&err); return 1; }
-    if (collect && cli_collect(dbpath, 0) < 0) { cl_db_close(&db); return 1; }
+    if (cl_db_open(&db, dbpath, 0, 0, &err)) {
+        cli_report(&err);
+        return 1;
+    }
+    if (collect && cli_collect(dbpath, 0) < 0) {
+        cl_db_close(&db);
+        return 1;
+    }
     int rc = cl_jobs_on_slurm(&db, sweep, l, &err);
     cl_db_close(&db);
     if (rc) cli_report(&err);
@@ -182,10 +207,13 @@ static int flags_section(const submit_flags *c, cl_sweep_slurm *s)
 /* the command line over the sweep file */
 static void override(cl_sweep_slurm *s, const cl_sweep_slurm *cli)
 {
-#define OVR(f) if (cli->f[0]) snprintf(s->f, sizeof s->f, "%s", cli->f);
-    OVR(time) OVR(partition) OVR(account) OVR(qos) OVR(mem)
+#define OVR(f) \
+    if (cli->f[0]) snprintf(s->f, sizeof s->f, "%s", cli->f);
+    OVR(time)
+    OVR(partition)
+    OVR(account) OVR(qos) OVR(mem)
 #undef OVR
-    if (cli->max_running) s->max_running = cli->max_running;
+        if (cli->max_running) s->max_running = cli->max_running;
     if (cli->chunk) s->chunk = cli->chunk;
     if (cli->cpus_per_task) s->cpus_per_task = cli->cpus_per_task;
     if (cli->signal_seconds) s->signal_seconds = cli->signal_seconds;
@@ -247,7 +275,7 @@ static int take_targets(submission *u, const cli_list *targets)
     u->ntargets = targets->n;
     if (!(u->names = calloc(targets->n ? targets->n : 1, sizeof *u->names)))
         return cl_fail(&u->err, CL_ENOMEM, "out of memory");
-    char *runs = cli_runs_dir(u->dbpath);
+    char *runs = cl_runs_dir_dup(u->dbpath);
     if (!runs) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
     int rc = 0;
     for (size_t t = 0; t < targets->n && !rc; t++) rc = take_target(u, targets->v[t], t, runs);
@@ -264,10 +292,16 @@ static int cluster_config(submission *u, int *have_slurm, int *acct)
         fflush(stderr);
         saved = dup(2);
         int nul = open("/dev/null", O_WRONLY);
-        if (nul >= 0) { dup2(nul, 2); close(nul); }
+        if (nul >= 0) {
+            dup2(nul, 2);
+            close(nul);
+        }
     }
     *have_slurm = cl_slurm_config(&u->maxarr, acct, &u->err) == 0;
-    if (saved >= 0) { dup2(saved, 2); close(saved); }
+    if (saved >= 0) {
+        dup2(saved, 2);
+        close(saved);
+    }
     if (u->dry && !*have_slurm)
         printf("# (no Slurm cluster reachable: assuming MaxArraySize = %ld)\n", u->maxarr);
     return !*have_slurm && !u->dry ? -1 : 0;
@@ -286,16 +320,25 @@ static int pick_jobs(submission *u, int have_slurm)
     for (size_t k = 0; k < u->l.n; k++) {
         const cl_job_row *j = &u->l.v[k];
         if (!u->failed) {
-            if (j->slurm_job[0]) { given++; continue; }
+            if (j->slurm_job[0]) {
+                given++;
+                continue;
+            }
         } else {
             if (!j->slurm_job[0]) continue;
             const cl_slurm_task_state *t = cl_slurm_find(&st, j->slurm_job);
-            if (t && cl_slurm_state_live(t->state)) { live++; continue; }
+            if (t && cl_slurm_state_live(t->state)) {
+                live++;
+                continue;
+            }
         }
         u->pick[u->npick++] = k;
     }
     cl_slurm_states_free(&st);
-    if (given) printf("%zu unfinished jobs were given to Slurm already (colony slurm status; --failed resubmits those that ended)\n", given);
+    if (given)
+        printf("%zu unfinished jobs were given to Slurm already (colony slurm status; --failed "
+               "resubmits those that ended)\n",
+               given);
     if (live) printf("%zu jobs are still pending or running on Slurm: left alone\n", live);
     return 0;
 }
@@ -303,7 +346,7 @@ static int pick_jobs(submission *u, int have_slurm)
 /* the runs, slurm and log folders; the picked jobs' run directories, on disk */
 static int prepare_dirs(submission *u)
 {
-    u->runs = cli_runs_dir(u->dbpath);
+    u->runs = cl_runs_dir_dup(u->dbpath);
     u->sdir = u->runs ? cl_strdupf("%s/slurm", u->runs) : NULL;
     u->logdir = u->runs ? cl_strdupf("%s/slurm/logs", u->runs) : NULL;
     if (!u->runs || !u->sdir || !u->logdir) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
@@ -351,7 +394,7 @@ static int record_array(submission *u, const char *id, size_t first, size_t end,
 {
     size_t n = end - first;
     int64_t *ids = malloc((n ? n : 1) * sizeof *ids);
-    char (*tasks)[64] = malloc((n ? n : 1) * sizeof *tasks);
+    char(*tasks)[64] = malloc((n ? n : 1) * sizeof *tasks);
     const char **tp = malloc((n ? n : 1) * sizeof *tp);
     int rc = ids && tasks && tp ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
     for (size_t k = 0; !rc && k < n; k++) {
@@ -444,7 +487,10 @@ static int submit(submission *u, const cli_list *targets, const cl_sweep_slurm *
                            &u->err))
         return -1;
     if (cluster_config(u, &have_slurm, &acct) || pick_jobs(u, have_slurm)) return -1;
-    if (u->npick == 0) { printf("nothing to submit\n"); return 0; }
+    if (u->npick == 0) {
+        printf("nothing to submit\n");
+        return 0;
+    }
     int rc = prepare_dirs(u);
     return rc ? rc : submit_arrays(u);
 }
@@ -491,14 +537,17 @@ static int slurm_submit(int argc, char **argv)
          .flag = &u.dry},
         {0},
     };
-    const cli_spec spec = {"colony slurm submit", "[SWEEP ...]", 0, -1, SUBMIT_ABOUT,
-                           SLURM_SUBMIT_EXAMPLE, .opts = opts};
+    const cli_spec spec = {"colony slurm submit", "[SWEEP ...]",        0,           -1,
+                           SUBMIT_ABOUT,          SLURM_SUBMIT_EXAMPLE, .opts = opts};
     int done = cli_parse(&spec, argc, argv, &targets, NULL);
     if (done != CLI_GO) return done;
     cl_sweep_slurm cli;
     int bad = flags_section(&c, &cli);
     cli_list_free(&c.sbatch_args);
-    if (bad) { cli_list_free(&targets); return 2; }
+    if (bad) {
+        cli_list_free(&targets);
+        return 2;
+    }
     u.dbpath = cl_db_default_path(dbflag);
     cl_error_clear(&u.err);
     int rc = submit(&u, &targets, &cli);
@@ -524,8 +573,14 @@ static int slurm_status(int argc, char **argv)
          .flag = &all},
         {0},
     };
-    const cli_spec spec = {"colony slurm status", "[SWEEP]", 0, 1, SLURM_STATUS_ABOUT,
-                           "colony slurm status demo --all", .opts = opts, .one = &sweep};
+    const cli_spec spec = {"colony slurm status",
+                           "[SWEEP]",
+                           0,
+                           1,
+                           SLURM_STATUS_ABOUT,
+                           "colony slurm status demo --all",
+                           .opts = opts,
+                           .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_job_list l;
@@ -533,8 +588,13 @@ static int slurm_status(int argc, char **argv)
     cl_error err;
     cl_error_clear(&err);
     cl_slurm_states st = {0};
-    if (query_slurm(&l, &st, &err)) { cli_report(&err); cl_job_list_free(&l); return 1; }
-    static const char *const STATES[] = {"pending", "running", "completed", "failed", "timed out", "cancelled", "interrupted", "lost"};
+    if (query_slurm(&l, &st, &err)) {
+        cli_report(&err);
+        cl_job_list_free(&l);
+        return 1;
+    }
+    static const char *const STATES[] = {"pending",   "running",   "completed",   "failed",
+                                         "timed out", "cancelled", "interrupted", "lost"};
     enum { NS = 8 };
     printf("%-20s %6s", "sweep", "jobs");
     for (int s = 0; s < NS; s++) printf(" %11s", STATES[s]);
@@ -552,13 +612,17 @@ static int slurm_status(int argc, char **argv)
         printf("\n");
         first = end;
     }
-    if (l.n == 0) printf("(no jobs given to Slurm%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
+    if (l.n == 0)
+        printf("(no jobs given to Slurm%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
     int shown = 0;
     for (size_t k = 0; k < l.n; k++) {
         const char *why, *s = job_state(&l.v[k], &st, &why);
         if (!all && (!strcmp(s, "completed") || shown >= 20)) continue;
-        if (!shown++) printf("\n%-16s %-12s %-14s %-11s %s\n", "job", "sweep", "slurm task", "state", "reason");
-        printf("%-16.16s %-12s %-14s %-11s %s\n", l.v[k].key, l.v[k].sweep, l.v[k].slurm_job, s, why);
+        if (!shown++)
+            printf("\n%-16s %-12s %-14s %-11s %s\n", "job", "sweep", "slurm task", "state",
+                   "reason");
+        printf("%-16.16s %-12s %-14s %-11s %s\n", l.v[k].key, l.v[k].sweep, l.v[k].slurm_job, s,
+               why);
     }
     printf("\n(Slurm's state from %s)\n", st.source ? st.source : "scontrol");
     cl_slurm_states_free(&st);
@@ -575,8 +639,9 @@ static int slurm_cancel(int argc, char **argv)
 {
     const char *dbflag = NULL, *sweep = NULL;
     const cli_option opts[] = {CLI_DB_OPTION(&dbflag), {0}};
-    const cli_spec spec = {"colony slurm cancel", "[SWEEP]", 0, 1, SLURM_CANCEL_ABOUT,
-                           "colony slurm cancel demo", .opts = opts, .one = &sweep};
+    const cli_spec spec = {
+        "colony slurm cancel", "[SWEEP]",    0, 1, SLURM_CANCEL_ABOUT, "colony slurm cancel demo",
+        .opts = opts,          .one = &sweep};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_job_list l;
@@ -584,10 +649,14 @@ static int slurm_cancel(int argc, char **argv)
     cl_error err;
     cl_error_clear(&err);
     int rc;
-    char (*ids)[64];
+    char(*ids)[64];
     size_t n = arrays(&l, 1, &ids);
     cl_job_list_free(&l);
-    if (n == 0) { printf("nothing to cancel\n"); free(ids); return 0; }
+    if (n == 0) {
+        printf("nothing to cancel\n");
+        free(ids);
+        return 0;
+    }
     char **argv2 = calloc(n + 4, sizeof *argv2);
     argv2[0] = "scancel";
     argv2[1] = "--signal=TERM"; /* the batch shell is the task (exec): it checkpoints */
@@ -603,8 +672,10 @@ static int slurm_cancel(int argc, char **argv)
         printf("cancelled %zu array%s:", n, n == 1 ? "" : "s");
         for (size_t k = 0; k < n; k++) printf(" %s", ids[k]);
         printf("\n");
-    } else if (!rc) { fprintf(stderr, "colony slurm cancel: scancel failed (exit %d)\n", status); rc = 1; }
-    else cli_report(&err);
+    } else if (!rc) {
+        fprintf(stderr, "colony slurm cancel: scancel failed (exit %d)\n", status);
+        rc = 1;
+    } else cli_report(&err);
     free(argv2);
     free(ids);
     return rc ? 1 : 0;
@@ -633,14 +704,21 @@ static int slurm_task(int argc, char **argv)
     }
     int threads = 1; /* the batch script exports COLONY_THREADS from the task's --cpus-per-task */
     cl_error terr;
-    if (cl_threads_default(&threads, &terr)) { cli_report(&terr); return 2; }
+    if (cl_threads_default(&threads, &terr)) {
+        cli_report(&terr);
+        return 2;
+    }
     cl_threads_use(threads);
     cli_on_stop_signals(on_signal);
     cl_task_counts n;
     cl_error err;
     cl_error_clear(&err);
-    if (cl_slurm_task(list, index, &stop_requested, &n, &err)) { cli_report(&err); return 1; }
-    fprintf(stderr, "colony slurm task: %zu done, %zu failed, %zu interrupted, %zu left alone\n", n.done, n.failed, n.interrupted, n.skipped);
+    if (cl_slurm_task(list, index, &stop_requested, &n, &err)) {
+        cli_report(&err);
+        return 1;
+    }
+    fprintf(stderr, "colony slurm task: %zu done, %zu failed, %zu interrupted, %zu left alone\n",
+            n.done, n.failed, n.interrupted, n.skipped);
     return n.failed ? 1 : n.interrupted ? 3 : 0;
 }
 
@@ -654,12 +732,13 @@ static void subcommands(FILE *f)
                "\n`colony slurm COMMAND --help` describes a command.\n");
 }
 
-static const char SLURM_ABOUT[] =
-    "Runs sweeps as Slurm job arrays.";
+static const char SLURM_ABOUT[] = "Runs sweeps as Slurm job arrays.";
 
 int cmd_slurm(int argc, char **argv)
 {
-    static const struct { const char *name; int (*fn)(int, char **);
+    static const struct {
+        const char *name;
+        int (*fn)(int, char **);
     } SUB[] = {
         {"submit", slurm_submit},
         {"status", slurm_status},
@@ -667,8 +746,15 @@ int cmd_slurm(int argc, char **argv)
         {"task", slurm_task},
     };
     const cli_option opts[] = {{0}};
-    const cli_spec spec = {"colony slurm", "COMMAND", 1, -1, SLURM_ABOUT, NULL, .opts = opts,
-                           .stop_at_operand = 1, .more_help = subcommands};
+    const cli_spec spec = {"colony slurm",
+                           "COMMAND",
+                           1,
+                           -1,
+                           SLURM_ABOUT,
+                           NULL,
+                           .opts = opts,
+                           .stop_at_operand = 1,
+                           .more_help = subcommands};
     cli_list rest; /* the subcommand and its arguments */
     int done = cli_parse(&spec, argc, argv, &rest, NULL);
     if (done != CLI_GO) return done;

@@ -13,8 +13,11 @@ static int print_sweep(void *ctx, const cl_sweep_status *s)
     char eta[32] = "-";
     int left = s->pending + s->running + s->interrupted;
     if (left == 0) snprintf(eta, sizeof eta, "finished");
-    else if (s->done > 0 && s->mean_done_wall > 0) snprintf(eta, sizeof eta, "~%.0f s", s->mean_done_wall * left / (s->running > 0 ? s->running : 1));
-    printf("%-20s %6d %8d %8d %11d %6d %7d %12s\n", s->sweep, s->jobs, s->pending, s->running, s->interrupted, s->done, s->failed, eta);
+    else if (s->done > 0 && s->mean_done_wall > 0)
+        snprintf(eta, sizeof eta, "~%.0f s",
+                 s->mean_done_wall * left / (s->running > 0 ? s->running : 1));
+    printf("%-20s %6d %8d %8d %11d %6d %7d %12s\n", s->sweep, s->jobs, s->pending, s->running,
+           s->interrupted, s->done, s->failed, eta);
     return 0;
 }
 
@@ -23,8 +26,9 @@ static int print_running(void *ctx, const cl_running_job *j)
     int *first = ctx;
     if (*first) printf("\nrunning:\n");
     *first = 0;
-    printf("  %.16s %-12s step %-9lld t = %-8.3g h coverage %-6.3f cells %-6d %s%s\n", j->key, j->sweep, j->step, j->sim_time, j->coverage,
-           j->cells, j->owner, j->lease_expired ? " (lease expired: will be resumed)" : "");
+    printf("  %.16s %-12s step %-9lld t = %-8.3g h coverage %-6.3f cells %-6d %s%s\n", j->key,
+           j->sweep, j->step, j->sim_time, j->coverage, j->cells, j->owner,
+           j->lease_expired ? " (lease expired: will be resumed)" : "");
     return 0;
 }
 
@@ -41,15 +45,17 @@ static int print_error(void *ctx, const cl_job_error *e)
 static int status_tables(cl_db *db, const char *sweep, cl_error *err)
 {
     int rows = 0, first = 1;
-    printf("%-20s %6s %8s %8s %11s %6s %7s %12s\n", "sweep", "jobs", "pending", "running", "interrupted", "done", "failed", "ETA");
+    printf("%-20s %6s %8s %8s %11s %6s %7s %12s\n", "sweep", "jobs", "pending", "running",
+           "interrupted", "done", "failed", "ETA");
     int rc = cl_jobs_each_sweep_status(db, sweep, print_sweep, &rows, err);
     if (rc) return rc;
     if (rows == 0) printf("(no jobs%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
     long on_slurm = 0;
     if ((rc = cl_jobs_count_on_slurm(db, sweep, &on_slurm, err)) != 0) return rc;
     if (on_slurm > 0)
-        printf("\n%ld unfinished job%s handed to Slurm: colony slurm status shows their Slurm state and reason\n", on_slurm,
-               on_slurm == 1 ? "" : "s");
+        printf("\n%ld unfinished job%s handed to Slurm: colony slurm status shows their Slurm "
+               "state and reason\n",
+               on_slurm, on_slurm == 1 ? "" : "s");
     if ((rc = cl_jobs_each_running(db, sweep, print_running, &first, err)) != 0) return rc;
     first = 1;
     return cl_jobs_each_last_error(db, sweep, 10, print_error, &first, err);
@@ -59,8 +65,7 @@ static int status_once(const char *dbflag, const char *sweep)
 {
     cl_db db;
     cl_error err;
-    cli_collect(cl_db_default_path(dbflag), 0); /* outcomes of jobs run on Slurm first (a failure is reported, and the command goes on) */
-    if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); return 1; }
+    if (cli_open_collected(&db, dbflag, 1)) return 1;
     int rc = status_tables(&db, sweep, &err);
     if (rc) cli_report(&err);
     cl_db_close(&db);
@@ -104,10 +109,18 @@ int cmd_status(int argc, char **argv)
         if ((rc = status_once(dbflag, sweep))) break;
         cl_db db;
         cl_error err;
-        if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) { cli_report(&err); rc = 1; break; }
+        if (cl_db_open(&db, cl_db_default_path(dbflag), 1, 0, &err)) {
+            cli_report(&err);
+            rc = 1;
+            break;
+        }
         rc = cl_sweep_progress_sample(&p, &db, sweep, cl_db_unix_now(), &err);
         cl_db_close(&db);
-        if (rc) { cli_report(&err); rc = 1; break; }
+        if (rc) {
+            cli_report(&err);
+            rc = 1;
+            break;
+        }
         char line[256];
         cl_sweep_progress_format(&p, 0, line, sizeof line);
         printf("\n%s\n", line);

@@ -23,32 +23,50 @@ int cmd_submit(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony submit", "SWEEP.yaml", 1, 1, SUBMIT_ABOUT,
-                           "colony submit jobs/demo.yaml && colony run -j 2", .opts = opts,
+    const cli_spec spec = {"colony submit",
+                           "SWEEP.yaml",
+                           1,
+                           1,
+                           SUBMIT_ABOUT,
+                           "colony submit jobs/demo.yaml && colony run -j 2",
+                           .opts = opts,
                            .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_error err;
     cl_error_clear(&err);
     cl_sweep sw;
-    if (cl_sweep_load(&sw, file, &err)) { cli_report(&err); return 1; }
+    if (cl_sweep_load(&sw, file, &err)) {
+        cli_report(&err);
+        return 1;
+    }
     const char *path = cl_db_default_path(dbflag);
     cl_db db;
     if (cl_db_open(&db, path, 0, !dry, &err)) {
-        if (!dry || err.code != CL_EINPUT || !strstr(err.msg, "no such database")) { cli_report(&err); cl_sweep_free(&sw); return 1; }
+        if (!dry || err.code != CL_EINPUT || !strstr(err.msg, "no such database")) {
+            cli_report(&err);
+            cl_sweep_free(&sw);
+            return 1;
+        }
         /* a dry run against no database: everything would be new */
-        printf("sweep %s: %zu jobs; would add %zu (no database at %s yet)\n", sw.name, sw.njobs, sw.njobs, path);
+        printf("sweep %s: %zu jobs; would add %zu (no database at %s yet)\n", sw.name, sw.njobs,
+               sw.njobs, path);
         cl_sweep_free(&sw);
         return 0;
     }
-    char *runs = cli_runs_dir(path);
+    char *runs = cl_runs_dir_dup(path);
     cl_submit_counts n;
     int rc = runs ? cl_submit(&db, &sw, runs, dry, verbose, &n, &err)
                   : cl_fail(&err, CL_ENOMEM, "out of memory");
     free(runs);
     cl_db_close(&db);
-    if (rc) { cli_report(&err); cl_sweep_free(&sw); return 1; }
-    printf("sweep %s: %zu jobs; %s %zu, %zu already existed (%s)\n", sw.name, sw.njobs, dry ? "would add" : "added", n.added, n.existing, path);
+    if (rc) {
+        cli_report(&err);
+        cl_sweep_free(&sw);
+        return 1;
+    }
+    printf("sweep %s: %zu jobs; %s %zu, %zu already existed (%s)\n", sw.name, sw.njobs,
+           dry ? "would add" : "added", n.added, n.existing, path);
     cl_sweep_free(&sw);
     return 0;
 }

@@ -2,6 +2,7 @@
 #ifndef CL_COMMANDS_H
 #define CL_COMMANDS_H
 #include "options.h"
+#include "../io/db.h"
 int cmd_simulate(int argc, char **argv);
 int cmd_schema(int argc, char **argv);
 int cmd_growth(int argc, char **argv);
@@ -18,12 +19,17 @@ int cmd_render(int argc, char **argv);
 int cmd_slurm(int argc, char **argv);
 int cmd_collect(int argc, char **argv);
 /* The --db option every database command takes. */
-#define CLI_DB_OPTION(dest)                                                                        \
-    {"db", 0, CLI_PATH, "FILE", "the database (default ./colony.db, or $COLONY_DB)", .str = (dest)}
-/* colony collect on db_path (nothing when it does not exist): 0, 1 when a file was refused, -1 on error (reported). */
+#define CLI_DB_OPTION(dest)                                                             \
+    {                                                                                   \
+        "db", 0, CLI_PATH, "FILE", "the database (default ./colony.db, or $COLONY_DB)", \
+            .str = (dest)                                                               \
+    }
+/* colony collect on db_path (nothing when it does not exist): 0, 1 when a file was refused, -1 on
+ * error (reported). */
 int cli_collect(const char *db_path, int verbose);
-/* The runs folder beside the database at db_path (caller frees; NULL out of memory). */
-char *cli_runs_dir(const char *db_path);
+/* Imports the outcomes of jobs run on Slurm first (cli_collect), then opens the database
+ * (--db's value, or the default); 1 after reporting a failure to open it. */
+int cli_open_collected(cl_db *db, const char *dbflag, int readonly);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */
 struct cl_error;
 void cli_report(const struct cl_error *err);

@@ -19,13 +19,6 @@ char *cl_runs_dir_dup(const char *db_path)
     return cl_strbuf_take(&b);
 }
 
-void cl_runs_dir(const char *db_path, char *out, size_t size)
-{
-    char *dir = cl_runs_dir_dup(db_path);
-    snprintf(out, size, "%s", dir ? dir : "runs");
-    free(dir);
-}
-
 /* One job of the sweep: counted as existing or added (and recorded unless dry). */
 static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, const char *runs_dir,
                       int dry_run, int verbose, cl_submit_counts *counts, cl_error *err)

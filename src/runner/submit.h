@@ -13,7 +13,6 @@ typedef struct {
 int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, int verbose,
               cl_submit_counts *counts, cl_error *err);
 /* The directory for job directories next to a database: <db dir>/runs
- * (a heap string, NULL when out of memory; or into out, cut at size). */
+ * (a heap string, NULL when out of memory). */
 char *cl_runs_dir_dup(const char *db_path);
-void cl_runs_dir(const char *db_path, char *out, size_t size);
 #endif
