@@ -9,7 +9,10 @@ double cl_rho_rate_loglinear(const double *t, const double *rho, size_t n, int *
     for (size_t k = 0; k < n; k++) {
         if (!(rho[k] > 0) || t[k] == last) continue;
         double y = log(rho[k]);
-        st += t[k]; sy += y; stt += t[k] * t[k]; sty += t[k] * y;
+        st += t[k];
+        sy += y;
+        stt += t[k] * t[k];
+        sty += t[k] * y;
         last = t[k];
         m++;
     }
@@ -20,12 +23,18 @@ double cl_rho_rate_loglinear(const double *t, const double *rho, size_t n, int *
 }
 
 /* The log-linear slope over the frames select() keeps. */
-static double fit_frames(const cl_frame *frames, size_t n, int (*select)(const cl_frame *, double, int), double arg, int iarg, int *used)
+static double fit_frames(const cl_frame *frames, size_t n,
+                         int (*select)(const cl_frame *, double, int), double arg, int iarg,
+                         int *used)
 {
     double *t = malloc((n ? n : 1) * sizeof *t), *r = malloc((n ? n : 1) * sizeof *r);
     size_t m = 0;
     for (size_t k = 0; t && r && k < n; k++)
-        if (select(&frames[k], arg, iarg)) { t[m] = frames[k].time; r[m] = frames[k].rho_bulk; m++; }
+        if (select(&frames[k], arg, iarg)) {
+            t[m] = frames[k].time;
+            r[m] = frames[k].rho_bulk;
+            m++;
+        }
     double rate = t && r ? cl_rho_rate_loglinear(t, r, m, used) : 0.0;
     if (!(t && r) && used) *used = 0;
     free(t);
@@ -40,24 +49,33 @@ static int is_bulk(const cl_frame *f, double min_coverage, int free_colony)
 
 static int is_paper(const cl_frame *f, double unused, int unused2)
 {
-    (void)unused; (void)unused2;
+    (void)unused;
+    (void)unused2;
     const double eps = 1e-9;
-    return !f->by_time && f->target >= CL_PAPER_COVERAGE_LO - eps && f->target <= CL_PAPER_COVERAGE_HI + eps;
+    return !f->by_time && f->target >= CL_PAPER_COVERAGE_LO - eps &&
+           f->target <= CL_PAPER_COVERAGE_HI + eps;
 }
 
-double cl_rho_rate_bulk(const cl_frame *frames, size_t n, double min_coverage, int free_colony, int *used)
+double cl_rho_rate_bulk(const cl_frame *frames, size_t n, double min_coverage, int free_colony,
+                        int *used)
 {
     return fit_frames(frames, n, is_bulk, min_coverage, free_colony, used);
 }
 
-double cl_rho_rate_paper(const cl_frame *frames, size_t n, int *used) { return fit_frames(frames, n, is_paper, 0.0, 0, used); }
+double cl_rho_rate_paper(const cl_frame *frames, size_t n, int *used)
+{
+    return fit_frames(frames, n, is_paper, 0.0, 0, used);
+}
 
-double cl_rho_rate_cap_budget(const double *z, const double *area, const double *area_growth, const double *down_speed, size_t n,
-                              double z_edge, double band)
+double cl_rho_rate_cap_budget(const double *z, const double *area, const double *area_growth,
+                              const double *down_speed, size_t n, double z_edge, double band)
 {
     double mass = 0, growth = 0, flux = 0;
     for (size_t i = 0; i < n; i++) {
-        if (z[i] > z_edge) { mass += area[i]; growth += area_growth[i]; }
+        if (z[i] > z_edge) {
+            mass += area[i];
+            growth += area_growth[i];
+        }
         if (band > 0 && fabs(z[i] - z_edge) < 0.5 * band) flux += area[i] * down_speed[i];
     }
     if (band > 0) flux /= band;

@@ -38,15 +38,16 @@
 double cl_rho_rate_loglinear(const double *t, const double *rho, size_t n, int *used);
 /* bulk: frames (their scalars) with coverage >= min_coverage, or >= 50 cells
  * when free_colony. */
-double cl_rho_rate_bulk(const cl_frame *frames, size_t n, double min_coverage, int free_colony, int *used);
+double cl_rho_rate_bulk(const cl_frame *frames, size_t n, double min_coverage, int free_colony,
+                        int *used);
 /* paper: frames taken at a target coverage in [0.2, 1.0]. */
 double cl_rho_rate_paper(const cl_frame *frames, size_t n, int *used);
 /* flux, one cap: cells at heights z with areas a, area growth rates
  * da/dt (already less any division loss) and downward speeds -dz/dt; the cap
  * is z > z_edge, the flux band |z - z_edge| < band/2. Returns 0 for an empty
  * cap. */
-double cl_rho_rate_cap_budget(const double *z, const double *area, const double *area_growth, const double *down_speed, size_t n,
-                              double z_edge, double band);
+double cl_rho_rate_cap_budget(const double *z, const double *area, const double *area_growth,
+                              const double *down_speed, size_t n, double z_edge, double band);
 /* flux, the job's value: the mean of the frames' top-half budgets
  * (cl_frame.rho_rate_flux) over the bulk frames. */
 double cl_rho_rate_flux(const cl_frame *frames, size_t n, double min_coverage, int *used);

@@ -15,13 +15,13 @@
 
 typedef struct {
     double k_g, rho_rate, gamma, density_strain;
-    int rho_frames;               /* frames the bulk fit used (0: none, rho_rate = 0) */
+    int rho_frames; /* frames the bulk fit used (0: none, rho_rate = 0) */
     double k_g_paper, k_g_euler_lotka;
     double rho_rate_bulk, rho_rate_paper, rho_rate_flux;
     int rho_frames_paper, rho_frames_flux;
     double gamma_paper, gamma_flux;
 } cl_derived;
 
-void cl_derived_compute(cl_derived *d, const cl_scene *sc, const double *t, const double *n, size_t m,
-                        const cl_frame *frames, size_t nframes);
+void cl_derived_compute(cl_derived *d, const cl_scene *sc, const double *t, const double *n,
+                        size_t m, const cl_frame *frames, size_t nframes);
 #endif

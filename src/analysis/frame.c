@@ -25,44 +25,47 @@ int cl_obs_has(unsigned obs, int q)
     return q >= 0 && q < CL_NQ && (obs & by[q]) != 0;
 }
 
-const char *cl_frame_coord_name(int g) { return g == CL_GEOM_SPHERE ? "theta" : (g == CL_GEOM_CHANNEL ? "x" : "r"); }
+const char *cl_frame_coord_name(int g)
+{
+    return g == CL_GEOM_SPHERE ? "theta" : (g == CL_GEOM_CHANNEL ? "x" : "r");
+}
 
 /* Each quantity's names: sphere, radial (free colony, inside a wall), channel. */
 static const char *const Q_NAMES[3][CL_NQ] = {
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) sph,
-        {
+    {
 #include "quantities.def"
-        },
+    },
 #undef CL_QUANTITY
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) rad,
-        {
+    {
 #include "quantities.def"
-        },
+    },
 #undef CL_QUANTITY
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) chn,
-        {
+    {
 #include "quantities.def"
-        },
+    },
 #undef CL_QUANTITY
 };
 static const char *const Q_NAMES_AW[3][CL_NQ] = {
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) \
     aw ? sph "_aw" : "",
-        {
+    {
 #include "quantities.def"
-        },
+    },
 #undef CL_QUANTITY
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) \
     aw ? rad "_aw" : "",
-        {
+    {
 #include "quantities.def"
-        },
+    },
 #undef CL_QUANTITY
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) \
     aw ? chn "_aw" : "",
-        {
+    {
 #include "quantities.def"
-        },
+    },
 #undef CL_QUANTITY
 };
 
@@ -103,14 +106,14 @@ const char *cl_frame_q_unit(int g, int q)
 {
     static const char *const units[2][CL_NQ] = {
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) unit,
-            {
+        {
 #include "quantities.def"
-            },
+        },
 #undef CL_QUANTITY
 #define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) sunit,
-            {
+        {
 #include "quantities.def"
-            },
+        },
 #undef CL_QUANTITY
     };
     return q >= 0 && q < CL_NQ ? units[g == CL_GEOM_SPHERE][q] : "";
@@ -137,10 +140,10 @@ int cl_frame_inspect_columns(int g, const char **names, int max)
 #undef CL_QUANTITY
     };
     int n = 0;
-#define ADD(s)                                                                                     \
-    do {                                                                                           \
-        if (n < max) names[n] = (s);                                                               \
-        n++;                                                                                       \
+#define ADD(s)                       \
+    do {                             \
+        if (n < max) names[n] = (s); \
+        n++;                         \
     } while (0)
     ADD(cl_frame_coord_name(g));
     ADD("n");
@@ -157,9 +160,12 @@ int cl_frame_inspect_columns(int g, const char **names, int max)
 }
 
 /* The local basis of a cell; n is the surface normal. */
-static void local_basis(int geom, const double x[3], const double centre[3], double e1[3], double e2[3], double n[3])
+static void local_basis(int geom, const double x[3], const double centre[3], double e1[3],
+                        double e2[3], double n[3])
 {
-    n[0] = 0; n[1] = 0; n[2] = 1;
+    n[0] = 0;
+    n[1] = 0;
+    n[2] = 1;
     if (geom == CL_GEOM_SPHERE) {
         cl_sphere_basis(x, e1, e2);
         cl_copy(x, n);
@@ -167,15 +173,23 @@ static void local_basis(int geom, const double x[3], const double centre[3], dou
         return;
     }
     if (geom == CL_GEOM_CHANNEL) {
-        e1[0] = 1; e1[1] = 0; e1[2] = 0;
-        e2[0] = 0; e2[1] = 1; e2[2] = 0;
+        e1[0] = 1;
+        e1[1] = 0;
+        e1[2] = 0;
+        e2[0] = 0;
+        e2[1] = 1;
+        e2[2] = 0;
         return;
     }
     double d[3] = {x[0] - centre[0], x[1] - centre[1], 0.0}, r = hypot(d[0], d[1]);
     if (r > 1e-12) {
-        e1[0] = d[0] / r; e1[1] = d[1] / r; e1[2] = 0;
+        e1[0] = d[0] / r;
+        e1[1] = d[1] / r;
+        e1[2] = 0;
     } else {
-        e1[0] = 1; e1[1] = 0; e1[2] = 0;
+        e1[0] = 1;
+        e1[1] = 0;
+        e1[2] = 0;
     }
     cl_cross(n, e1, e2);
 }
@@ -190,11 +204,19 @@ static double quad(const double *W, const double e[3])
 
 void cl_frame_release_arrays(cl_frame *f)
 {
-    free(f->id); free(f->slice); free(f->coord); free(f->area); free(f->count); free(f->rho_local); free(f->rho_rate_cap);
+    free(f->id);
+    free(f->slice);
+    free(f->coord);
+    free(f->area);
+    free(f->count);
+    free(f->rho_local);
+    free(f->rho_rate_cap);
     f->id = f->slice = NULL;
     f->coord = f->area = f->count = f->rho_local = f->rho_rate_cap = NULL;
     for (int q = 0; q < CL_NQ; q++) {
-        free(f->q[q]); free(f->mean[q]); free(f->mean_aw[q]);
+        free(f->q[q]);
+        free(f->mean[q]);
+        free(f->mean_aw[q]);
         f->q[q] = f->mean[q] = f->mean_aw[q] = NULL;
     }
 }
@@ -207,7 +229,8 @@ void cl_frame_free(cl_frame *f)
 
 static void frame_attrs(const cl_frame *f, cl_table *t)
 {
-    cl_table_attr(t, f->by_time ? "target_time" : "target_coverage", f->by_time ? "h" : "", f->target);
+    cl_table_attr(t, f->by_time ? "target_time" : "target_coverage", f->by_time ? "h" : "",
+                  f->target);
     cl_table_attr(t, "step", "", (double)f->step);
     cl_table_attr(t, "time", "h", f->time);
     cl_table_attr(t, "coverage", "", f->coverage);
@@ -236,13 +259,16 @@ void cl_frame_tables(const cl_frame *f, cl_table *cells, cl_table *slices)
     if (f->obs & CL_OBS_DENSITY) cl_table_col(slices, "rho_local", "", f->rho_local);
     for (int q = 0; q < CL_NQ; q++) {
         if (!f->q[q]) continue;
-        cl_table_col(cells, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->q[q]);
+        cl_table_col(cells, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q),
+                     f->q[q]);
         if (q_slice_mean(q))
             cl_table_col(slices, cl_frame_q_name(f->geometry, q), cl_frame_q_unit(f->geometry, q),
                          f->mean[q]);
     }
     for (int q = 0; q < CL_NQ; q++)
-        if (f->mean_aw[q]) cl_table_col(slices, cl_frame_q_name_aw(f->geometry, q), cl_frame_q_unit(f->geometry, q), f->mean_aw[q]);
+        if (f->mean_aw[q])
+            cl_table_col(slices, cl_frame_q_name_aw(f->geometry, q),
+                         cl_frame_q_unit(f->geometry, q), f->mean_aw[q]);
     if (f->rho_rate_cap) cl_table_col(slices, "rho_rate_cap", "1/h", f->rho_rate_cap);
     frame_attrs(f, cells);
     frame_attrs(f, slices);
@@ -261,10 +287,17 @@ static int cap_budgets(cl_frame *f, const cl_sim *s, const double *cell_a)
     const int averaged = sc->analysis.velocity_window > 0;
     double k_div = 0.0;
     if (sc->division.on && sc->growth.on)
-        k_div = cl_growth_rate_euler_lotka(sc->division.length, d0, sc->growth.rate, sc->growth.spread);
+        k_div =
+            cl_growth_rate_euler_lotka(sc->division.length, d0, sc->growth.rate, sc->growth.spread);
     size_t n = c->n, nn = n ? n : 1;
-    double *z = malloc(nn * sizeof *z), *growth = malloc(nn * sizeof *growth), *down = malloc(nn * sizeof *down);
-    if (!z || !growth || !down) { free(z); free(growth); free(down); return 0; }
+    double *z = malloc(nn * sizeof *z), *growth = malloc(nn * sizeof *growth),
+           *down = malloc(nn * sizeof *down);
+    if (!z || !growth || !down) {
+        free(z);
+        free(growth);
+        free(down);
+        return 0;
+    }
     for (size_t i = 0; i < n; i++) {
         const double *x = c->x + 3 * i, *v = (averaged ? c->va : c->v) + 3 * i;
         double th[3], ph[3];
@@ -277,7 +310,8 @@ static int cap_budgets(cl_frame *f, const cl_sim *s, const double *cell_a)
     for (int k = 0; k < f->nslices; k++) {
         double z_edge = R - (k + 1) * band;
         /* the last edge is the south pole: the whole sphere, nothing crosses */
-        f->rho_rate_cap[k] = cl_rho_rate_cap_budget(z, cell_a, growth, down, n, z_edge, k == f->nslices - 1 ? 0.0 : band);
+        f->rho_rate_cap[k] = cl_rho_rate_cap_budget(z, cell_a, growth, down, n, z_edge,
+                                                    k == f->nslices - 1 ? 0.0 : band);
     }
     f->rho_rate_flux = cl_rho_rate_cap_budget(z, cell_a, growth, down, n, 0.0, band);
     free(z);
@@ -328,8 +362,8 @@ static slicing choose_slices(cl_frame *f, const cl_sim *s)
         sl.lo = -sc->channel.outlet;
     } else if (f->geometry == CL_GEOM_UNCONFINED) {
         for (size_t i = 0; i < c->n; i++)
-            sl.rmax = fmax(sl.rmax,
-                           hypot(c->x[3 * i] - f->centre[0], c->x[3 * i + 1] - f->centre[1]));
+            sl.rmax =
+                fmax(sl.rmax, hypot(c->x[3 * i] - f->centre[0], c->x[3 * i + 1] - f->centre[1]));
         sl.width = sc->analysis.bin_width;
         f->nslices = (int)fmin(100000.0, floor(sl.rmax / sl.width) + 1.0);
     }
@@ -430,7 +464,7 @@ static cl_cell_view cell_view(const cl_frame *f, const cl_sim *s, const slicing 
 
 static void cell_values(const cl_cell_view cv, double val[CL_NQ])
 {
-#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc)            \
+#define CL_QUANTITY(id, sph, rad, chn, unit, sunit, obs, mean, aw, inspect, value, doc) \
     val[CL_Q_##id] = (value);
 #include "quantities.def"
 #undef CL_QUANTITY
@@ -473,7 +507,8 @@ static void slice_means(cl_frame *f, const double *slice_a)
         f->rho_local[k] /= f->area[k];
         for (int q = 0; q < CL_NQ; q++) {
             if (f->mean[q]) f->mean[q][k] = f->count[k] > 0 ? f->mean[q][k] / f->count[k] : 0.0;
-            if (f->mean_aw[q]) f->mean_aw[q][k] = slice_a[k] > 0 ? f->mean_aw[q][k] / slice_a[k] : 0.0;
+            if (f->mean_aw[q])
+                f->mean_aw[q][k] = slice_a[k] > 0 ? f->mean_aw[q][k] / slice_a[k] : 0.0;
         }
     }
 }
@@ -483,14 +518,11 @@ static double bulk_packing(const cl_frame *f, const cl_scene *sc, const slicing 
                            double bulk_area_sum)
 {
     double bulk_region;
-    if (f->geometry == CL_GEOM_SPHERE)
-        bulk_region = 2.0 * M_PI * sl->R * sl->R;
-    else if (f->geometry == CL_GEOM_CHANNEL)
-        bulk_region = sc->channel.outlet * sc->channel.period;
+    if (f->geometry == CL_GEOM_SPHERE) bulk_region = 2.0 * M_PI * sl->R * sl->R;
+    else if (f->geometry == CL_GEOM_CHANNEL) bulk_region = sc->channel.outlet * sc->channel.period;
     else if (f->geometry == CL_GEOM_INWARD)
         bulk_region = M_PI * sc->wall.radius * sc->wall.radius * (1.0 - 0.5625);
-    else
-        bulk_region = M_PI * 0.25 * sl->rmax * sl->rmax;
+    else bulk_region = M_PI * 0.25 * sl->rmax * sl->rmax;
     return bulk_region > 0 ? bulk_area_sum / bulk_region : 0.0;
 }
 

@@ -18,11 +18,10 @@
  * Per slice: the cell count, the mean of every per-cell observable (0 where a
  * slice is empty: read n), for S, the e1 velocity and the strain elements
  * also the area-weighted mean (column NAME_aw: each cell weighted by its area
- * a_i, the average a continuum field would have), the local packing fraction (sum of cell areas over
- * the slice's area) and the slice's centre coordinate. Slices: equal-area
- * (equal-height) slices on the sphere, slice k holding z in
- * [R - (k+1) 2R/K, R - k 2R/K), its centre at theta = acos(1 - (2k+1)/K);
- * rings of equal width over [0, R_w] inside a wall; rings of width bin_width
+ * a_i, the average a continuum field would have), the local packing fraction (sum of cell areas
+ * over the slice's area) and the slice's centre coordinate. Slices: equal-area (equal-height)
+ * slices on the sphere, slice k holding z in [R - (k+1) 2R/K, R - k 2R/K), its centre at theta =
+ * acos(1 - (2k+1)/K); rings of equal width over [0, R_w] inside a wall; rings of width bin_width
  * about the colony's centroid for a free colony; bins in x over [-x_o, x_o] in
  * a channel.
  *
@@ -49,24 +48,25 @@ enum {
 };
 
 typedef struct cl_frame {
-    double target;          /* the coverage (or time) that triggered it */
-    int by_time;            /* 1 when taken on the `every` cadence */
+    double target; /* the coverage (or time) that triggered it */
+    int by_time; /* 1 when taken on the `every` cadence */
     double time, coverage, rho_bulk;
-    double rho_rate_flux;   /* sphere: the top half's area budget (density_rate.h), 1/h; else NaN */
+    double rho_rate_flux; /* sphere: the top half's area budget (density_rate.h), 1/h; else NaN */
     uint64_t step;
     size_t n;
-    int geometry;           /* cl_geometry */
-    unsigned obs;           /* CL_OBS_* */
-    double centre[3];       /* origin of the radial basis */
+    int geometry; /* cl_geometry */
+    unsigned obs; /* CL_OBS_* */
+    double centre[3]; /* origin of the radial basis */
     /* per cell */
     int64_t *id, *slice;
-    double *q[CL_NQ];       /* NULL when not computed */
+    double *q[CL_NQ]; /* NULL when not computed */
     /* per slice */
     int nslices;
     double *coord, *area, *count, *rho_local;
-    double *mean[CL_NQ];    /* per-cell means: sum q_i / n */
-    double *mean_aw[CL_NQ]; /* area-weighted means, sum a_i q_i / sum a_i (the quantities cl_q_area_weighted names) */
-    double *rho_rate_cap;   /* sphere: the area budget of the cap above the slice's lower edge, 1/h */
+    double *mean[CL_NQ]; /* per-cell means: sum q_i / n */
+    double *mean_aw[CL_NQ]; /* area-weighted means, sum a_i q_i / sum a_i (the quantities
+                               cl_q_area_weighted names) */
+    double *rho_rate_cap; /* sphere: the area budget of the cap above the slice's lower edge, 1/h */
 } cl_frame;
 
 /* Whether a quantity also gets an area-weighted slice mean (S, the velocity

@@ -8,7 +8,10 @@ double cl_fit_log_growth(const double *t, const double *n, size_t count, double 
     for (size_t k = 0; k < count; k++) {
         if (n[k] < nmin || n[k] <= 0) continue;
         double y = log(n[k]);
-        st += t[k]; sy += y; stt += t[k] * t[k]; sty += t[k] * y;
+        st += t[k];
+        sy += y;
+        stt += t[k] * t[k];
+        sty += t[k] * y;
         m++;
     }
     if (m < 2) return 0.0;
@@ -16,7 +19,10 @@ double cl_fit_log_growth(const double *t, const double *n, size_t count, double 
     return den > 0 ? ((double)m * sty - st * sy) / den : 0.0;
 }
 
-double cl_growth_rate_paper(double ld, double d0, double g0) { return 2.0 * log(2.0) * g0 / (ld + d0); }
+double cl_growth_rate_paper(double ld, double d0, double g0)
+{
+    return 2.0 * log(2.0) * g0 / (ld + d0);
+}
 
 /* E[exp(-k c / g)] for g uniform on [a, b], by composite Simpson's rule
  * (the integrand is smooth on the interval). */
@@ -39,7 +45,8 @@ double cl_growth_rate_euler_lotka(double ld, double d0, double g0, double w)
     double lo = 0.0, hi = 10.0 * log(2.0) * b / c; /* 2E[.] - 1 is > 0 at lo, < 0 at hi */
     for (int it = 0; it < 200; it++) {
         double mid = 0.5 * (lo + hi);
-        if (2.0 * mean_survival(mid, c, a, b) > 1.0) lo = mid; else hi = mid;
+        if (2.0 * mean_survival(mid, c, a, b) > 1.0) lo = mid;
+        else hi = mid;
     }
     return 0.5 * (lo + hi);
 }

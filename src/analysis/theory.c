@@ -12,36 +12,36 @@ cl_theory_point cl_theory_at(cl_geometry g, double coord, double k_g, double rho
     cl_theory_point p = {.coord = coord};
     double k = k_g - rho_rate;
     switch (g) {
-    case CL_GEOM_UNCONFINED:
-        p.velocity = 0.5 * k * coord;
-        p.e11 = p.e22 = 0.5 * k;
-        break;
-    case CL_GEOM_CHANNEL:
-        p.velocity = k * coord;
-        p.e11 = k;
-        p.e22 = 0.0;
-        break;
-    case CL_GEOM_INWARD: {
-        double r = coord;
-        if (r <= 0.0) { /* the centre, where the inward flow converges: E diverges */
-            p.velocity = -INFINITY;
-            p.e11 = INFINITY;
-            p.e22 = -INFINITY;
+        case CL_GEOM_UNCONFINED:
+            p.velocity = 0.5 * k * coord;
+            p.e11 = p.e22 = 0.5 * k;
+            break;
+        case CL_GEOM_CHANNEL:
+            p.velocity = k * coord;
+            p.e11 = k;
+            p.e22 = 0.0;
+            break;
+        case CL_GEOM_INWARD: {
+            double r = coord;
+            if (r <= 0.0) { /* the centre, where the inward flow converges: E diverges */
+                p.velocity = -INFINITY;
+                p.e11 = INFINITY;
+                p.e22 = -INFINITY;
+                break;
+            }
+            p.velocity = -k * (R * R - r * r) / (2.0 * r);
+            p.e11 = k * (r * r + R * R) / (2.0 * r * r);
+            p.e22 = k * (r * r - R * R) / (2.0 * r * r);
             break;
         }
-        p.velocity = -k * (R * R - r * r) / (2.0 * r);
-        p.e11 = k * (r * r + R * R) / (2.0 * r * r);
-        p.e22 = k * (r * r - R * R) / (2.0 * r * r);
-        break;
-    }
-    case CL_GEOM_SPHERE: {
-        double th = coord, c = cos(th);
-        /* k tan(theta/2), written as k sin/(1 + cos) to stay finite at the north pole */
-        p.velocity = c > -1.0 ? k * sin(th) / (1.0 + c) : INFINITY;
-        p.e11 = c > -1.0 ? k / (1.0 + c) : INFINITY;
-        p.e22 = c > -1.0 ? k * c / (1.0 + c) : -INFINITY;
-        break;
-    }
+        case CL_GEOM_SPHERE: {
+            double th = coord, c = cos(th);
+            /* k tan(theta/2), written as k sin/(1 + cos) to stay finite at the north pole */
+            p.velocity = c > -1.0 ? k * sin(th) / (1.0 + c) : INFINITY;
+            p.e11 = c > -1.0 ? k / (1.0 + c) : INFINITY;
+            p.e22 = c > -1.0 ? k * c / (1.0 + c) : -INFINITY;
+            break;
+        }
     }
     double gamma = k_g > 0 ? 0.5 * rho_rate / k_g : 0.0;
     p.s_pred = k_g > 0 ? 2.0 * (p.e11 / k_g + gamma) - 1.0 : NAN;

@@ -14,15 +14,16 @@
 typedef enum { CL_GEOM_UNCONFINED, CL_GEOM_CHANNEL, CL_GEOM_INWARD, CL_GEOM_SPHERE } cl_geometry;
 
 typedef struct {
-    double coord;     /* r (um), x (um) or theta (rad) */
-    double velocity;  /* v_r, v_x (um/h) or theta_dot (1/h) */
-    double e11, e22;  /* net strain rate E in the basis (r,theta), (x,y) or (theta,phi), 1/h */
-    double s_pred;    /* predicted <S> along the first basis vector */
-    int valid;        /* no component of E is negative */
+    double coord; /* r (um), x (um) or theta (rad) */
+    double velocity; /* v_r, v_x (um/h) or theta_dot (1/h) */
+    double e11, e22; /* net strain rate E in the basis (r,theta), (x,y) or (theta,phi), 1/h */
+    double s_pred; /* predicted <S> along the first basis vector */
+    int valid; /* no component of E is negative */
 } cl_theory_point;
 
 /* k_g: growth constant; rho_rate: rho_dot/rho (0 for incompressible);
  * wall_radius: the inward geometry's R (unused otherwise). */
-cl_theory_point cl_theory_at(cl_geometry g, double coord, double k_g, double rho_rate, double wall_radius);
+cl_theory_point cl_theory_at(cl_geometry g, double coord, double k_g, double rho_rate,
+                             double wall_radius);
 const char *cl_geometry_name(cl_geometry g);
 #endif

@@ -4,7 +4,9 @@
 #ifndef CL_WELFORD_H
 #define CL_WELFORD_H
 
-typedef struct { double n, mean, m2; } cl_welford;
+typedef struct {
+    double n, mean, m2;
+} cl_welford;
 
 static inline void cl_welford_add(cl_welford *w, double x)
 {
@@ -17,7 +19,10 @@ static inline void cl_welford_add(cl_welford *w, double x)
 static inline void cl_welford_merge(cl_welford *a, const cl_welford *b)
 {
     if (b->n == 0) return;
-    if (a->n == 0) { *a = *b; return; }
+    if (a->n == 0) {
+        *a = *b;
+        return;
+    }
     double n = a->n + b->n, d = b->mean - a->mean;
     a->mean += d * b->n / n;
     a->m2 += b->m2 + d * d * a->n * b->n / n;

@@ -37,19 +37,33 @@ int cmd_export(int argc, char **argv)
         {"out", 0, CLI_PATH, "PATH", "where to write (default: RESULT's folder)", .str = &out},
         {0},
     };
-    const cli_spec spec = {"colony export", "RESULT.h5", 1, 1, EXPORT_ABOUT, EXPORT_EXAMPLE,
-                           .opts = opts, .one = &file};
+    const cli_spec spec = {"colony export", "RESULT.h5",  1,           1, EXPORT_ABOUT,
+                           EXPORT_EXAMPLE,  .opts = opts, .one = &file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_export_format fmt;
-    if (!fmtname) { fprintf(stderr, "colony export: missing --format (xdmf, xyz or lammps)\n"); return 2; }
-    if (cl_export_format_parse(fmtname, &fmt)) { fprintf(stderr, "colony export: unknown format '%s' (expected xdmf, xyz or lammps)\n", fmtname); return 2; }
+    if (!fmtname) {
+        fprintf(stderr, "colony export: missing --format (xdmf, xyz or lammps)\n");
+        return 2;
+    }
+    if (cl_export_format_parse(fmtname, &fmt)) {
+        fprintf(stderr, "colony export: unknown format '%s' (expected xdmf, xyz or lammps)\n",
+                fmtname);
+        return 2;
+    }
     cl_error err;
     cl_error_clear(&err);
     cl_frames f;
-    if (cl_frames_open(file, &f, &err)) { cli_report(&err); return 1; }
+    if (cl_frames_open(file, &f, &err)) {
+        cli_report(&err);
+        return 1;
+    }
     size_t *idx, n;
-    if (cl_frames_select(&f, sel, &idx, &n, &err)) { cli_report(&err); cl_frames_free(&f); return 1; }
+    if (cl_frames_select(&f, sel, &idx, &n, &err)) {
+        cli_report(&err);
+        cl_frames_free(&f);
+        return 1;
+    }
     char *def = out ? NULL : default_out(file, fmt);
     if (!out && !def) {
         fprintf(stderr, "colony export: out of memory\n");
@@ -62,8 +76,9 @@ int cmd_export(int argc, char **argv)
     if (rc) cli_report(&err);
     else {
         size_t first = f.count[idx[0]], last = f.count[idx[n - 1]];
-        printf("exported %zu frame%s of %s (%zu to %zu cells, t = %.4g to %.4g h) as %s: %s\n", n, n == 1 ? "" : "s", file, first, last, f.time[idx[0]],
-               f.time[idx[n - 1]], fmtname, out);
+        printf("exported %zu frame%s of %s (%zu to %zu cells, t = %.4g to %.4g h) as %s: %s\n", n,
+               n == 1 ? "" : "s", file, first, last, f.time[idx[0]], f.time[idx[n - 1]], fmtname,
+               out);
     }
     free(def);
     free(idx);

@@ -23,13 +23,18 @@ int cmd_growth(int argc, char **argv)
          .dim = CL_DIM_NONE},
         {0},
     };
-    const cli_spec spec = {"colony growth", NULL, 0, 0, GROWTH_ABOUT,
-                           "colony growth --division-length '3 um'", .opts = opts};
+    const cli_spec spec = {
+        "colony growth", NULL, 0, 0, GROWTH_ABOUT, "colony growth --division-length '3 um'",
+        .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
-    if (!(ld > d0) || g0 <= 0 || w < 0 || w >= 1) { fprintf(stderr, "colony growth: need l_d > d0, g0 > 0, 0 <= w < 1\n"); return 2; }
+    if (!(ld > d0) || g0 <= 0 || w < 0 || w >= 1) {
+        fprintf(stderr, "colony growth: need l_d > d0, g0 > 0, 0 <= w < 1\n");
+        return 2;
+    }
     printf("l_d=%g um d0=%g um g0=%g um/h spread=%g\n", ld, d0, g0, w);
     printf("k_g paper formula 2 ln2 g0/(l_d+d0) = %.6f /h\n", cl_growth_rate_paper(ld, d0, g0));
-    printf("k_g Euler-Lotka (spread of g)       = %.6f /h\n", cl_growth_rate_euler_lotka(ld, d0, g0, w));
+    printf("k_g Euler-Lotka (spread of g)       = %.6f /h\n",
+           cl_growth_rate_euler_lotka(ld, d0, g0, w));
     return 0;
 }

@@ -26,14 +26,32 @@ static const char RENDER_ABOUT[] =
 
 static int spawn_ffmpeg(const char *in, const char *tmp, const char *mp4)
 {
-    char *args[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", "8",
-                    "-i", (char *)in, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
-                    "-f", "mp4", (char *)tmp, NULL};
+    char *args[] = {"ffmpeg",
+                    "-nostdin",
+                    "-y",
+                    "-loglevel",
+                    "error",
+                    "-framerate",
+                    "8",
+                    "-i",
+                    (char *)in,
+                    "-vf",
+                    "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                    "-pix_fmt",
+                    "yuv420p",
+                    "-f",
+                    "mp4",
+                    (char *)tmp,
+                    NULL};
     pid_t pid;
     int rc = posix_spawnp(&pid, "ffmpeg", NULL, NULL, args, environ);
-    if (rc == ENOENT) { fprintf(stderr, "colony render: ffmpeg not found: PNG frames only\n"); return 0; }
+    if (rc == ENOENT) {
+        fprintf(stderr, "colony render: ffmpeg not found: PNG frames only\n");
+        return 0;
+    }
     int status = 0;
-    if (rc == 0) while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    if (rc == 0)
+        while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || rename(tmp, mp4) != 0) {
         fprintf(stderr, "colony render: ffmpeg failed on %s: PNG frames only\n", in);
         unlink(tmp);
@@ -143,7 +161,10 @@ static int render(render_args *a)
     cl_error err;
     cl_error_clear(&err);
     cl_frames f;
-    if (cl_frames_open(a->file, &f, &err)) { cli_report(&err); return 1; }
+    if (cl_frames_open(a->file, &f, &err)) {
+        cli_report(&err);
+        return 1;
+    }
     size_t *idx = NULL, n = 0, cells = 0;
     char *path = NULL;
     int rc = cl_frames_select(&f, a->movie ? "all" : a->frame, &idx, &n, &err);
@@ -196,8 +217,8 @@ int cmd_render(int argc, char **argv)
          .str = &a.movie},
         {0},
     };
-    const cli_spec spec = {"colony render", "RESULT.h5", 1, 1, RENDER_ABOUT, RENDER_EXAMPLE,
-                           .opts = opts, .one = &a.file};
+    const cli_spec spec = {"colony render", "RESULT.h5",   1, 1, RENDER_ABOUT, RENDER_EXAMPLE,
+                           .opts = opts,    .one = &a.file};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     a.o.size = (int)size;

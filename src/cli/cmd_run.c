@@ -15,7 +15,11 @@
 /* Set by SIGINT/SIGTERM: the running job finishes its step, checkpoints,
  * is marked interrupted, and the worker exits. */
 static volatile sig_atomic_t stop_requested;
-static void on_signal(int sig) { (void)sig; stop_requested = 1; }
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
 
 static int worker(const cl_worker_opts *o)
 {
@@ -23,8 +27,13 @@ static int worker(const cl_worker_opts *o)
     cl_error_clear(&err);
     cl_worker_counts n;
     int rc = cl_worker_run(o, &stop_requested, &n, &err);
-    if (rc) { cli_report(&err); return 1; }
-    if (!o->quiet) fprintf(stderr, "colony run: worker %ld: %zu done, %zu failed, %zu interrupted\n", (long)getpid(), n.done, n.failed, n.interrupted);
+    if (rc) {
+        cli_report(&err);
+        return 1;
+    }
+    if (!o->quiet)
+        fprintf(stderr, "colony run: worker %ld: %zu done, %zu failed, %zu interrupted\n",
+                (long)getpid(), n.done, n.failed, n.interrupted);
     return n.interrupted > 0 ? 3 : 0;
 }
 
@@ -50,14 +59,22 @@ static int choose_threads(int nproc, const char *arg)
     int cores = cl_threads_cores(), fit = cores / nproc > 1 ? cores / nproc : 1, t = fit;
     const char *env = getenv("COLONY_THREADS");
     if (arg) {
-        if (cl_threads_parse(arg, "colony run: --threads", &t, &err)) { cli_report(&err); return -1; }
+        if (cl_threads_parse(arg, "colony run: --threads", &t, &err)) {
+            cli_report(&err);
+            return -1;
+        }
         if (t > 1 && t * nproc > cores) {
-            fprintf(stderr, "colony run: -j %d x --threads %d = %d threads exceeds the %d cores available; use --threads %d or fewer\n", nproc, t,
-                    nproc * t, cores, fit);
+            fprintf(stderr,
+                    "colony run: -j %d x --threads %d = %d threads exceeds the %d cores available; "
+                    "use --threads %d or fewer\n",
+                    nproc, t, nproc * t, cores, fit);
             return -1;
         }
     } else if (env && *env) {
-        if (cl_threads_default(&t, &err)) { cli_report(&err); return -1; }
+        if (cl_threads_default(&t, &err)) {
+            cli_report(&err);
+            return -1;
+        }
         if (t > fit) t = fit;
     }
     cl_threads_use(t);
@@ -105,18 +122,28 @@ int cmd_run(int argc, char **argv)
     /* fail early and clearly on a bad database */
     cl_db db;
     cl_error err;
-    if (cl_db_open(&db, o.db_path, 0, 0, &err)) { cli_report(&err); return 1; }
+    if (cl_db_open(&db, o.db_path, 0, 0, &err)) {
+        cli_report(&err);
+        return 1;
+    }
     cl_db_close(&db);
     cli_on_stop_signals(on_signal);
     int progress = !o.quiet && isatty(STDERR_FILENO);
     if (nproc == 1 && !progress) return worker(&o);
     cl_sweep_progress prog;
     cl_sweep_progress_init(&prog);
-    if (progress) { o.quiet = 1; show_progress(&prog, &o, nproc, 0); }
+    if (progress) {
+        o.quiet = 1;
+        show_progress(&prog, &o, nproc, 0);
+    }
     pid_t kids[256];
     for (int k = 0; k < nproc; k++) {
         pid_t p = fork();
-        if (p < 0) { perror("colony run: fork"); nproc = k; break; }
+        if (p < 0) {
+            perror("colony run: fork");
+            nproc = k;
+            break;
+        }
         if (p == 0) _exit(worker(&o));
         kids[k] = p;
     }
@@ -127,13 +154,19 @@ int cmd_run(int argc, char **argv)
         if (p == 0) { /* progress: nothing exited yet */
             struct timespec second = {1, 0};
             nanosleep(&second, NULL);
-            if (stop_requested && !forwarded) { for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM); forwarded = 1; }
+            if (stop_requested && !forwarded) {
+                for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM);
+                forwarded = 1;
+            }
             show_progress(&prog, &o, nproc, 0);
             continue;
         }
         if (p < 0) {
             if (errno == EINTR) {
-                if (stop_requested && !forwarded) { for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM); forwarded = 1; }
+                if (stop_requested && !forwarded) {
+                    for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM);
+                    forwarded = 1;
+                }
                 continue;
             }
             break;
@@ -142,6 +175,9 @@ int cmd_run(int argc, char **argv)
         int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
         if (code > worst) worst = code;
     }
-    if (progress) { show_progress(&prog, &o, nproc, 1); cl_sweep_progress_free(&prog); }
+    if (progress) {
+        show_progress(&prog, &o, nproc, 1);
+        cl_sweep_progress_free(&prog);
+    }
     return worst;
 }

@@ -9,8 +9,7 @@ static const char SCENE_ABOUT[] =
     "in, values in internal units (um, h, Pa, pN). This is what a sweep job's key is the SHA-256\n"
     "of, and it is itself a valid scene file.";
 
-static const char SCENE_EXAMPLE[] =
-    "colony scene jobs/scenes/sphere.yaml --set seed=2";
+static const char SCENE_EXAMPLE[] = "colony scene jobs/scenes/sphere.yaml --set seed=2";
 
 int cmd_scene(int argc, char **argv)
 {
@@ -21,8 +20,8 @@ int cmd_scene(int argc, char **argv)
          "override a scene key by its dotted path (repeatable)", .list = &sets},
         {0},
     };
-    const cli_spec spec = {"colony scene", "SCENE.yaml", 1, 1, SCENE_ABOUT, SCENE_EXAMPLE,
-                           .opts = opts, .one = &path};
+    const cli_spec spec = {"colony scene", "SCENE.yaml", 1,           1, SCENE_ABOUT,
+                           SCENE_EXAMPLE,  .opts = opts, .one = &path};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_scene sc;
@@ -30,7 +29,10 @@ int cmd_scene(int argc, char **argv)
     cl_error_clear(&err);
     int rc = cl_scene_load(&sc, path, sets.v, (int)sets.n, &err);
     cli_list_free(&sets);
-    if (rc) { cli_report(&err); return 1; }
+    if (rc) {
+        cli_report(&err);
+        return 1;
+    }
     char *json = cl_scene_to_json(&sc);
     cl_scene_free(&sc);
     if (!json) return 1;

@@ -12,8 +12,13 @@ int cmd_schema(int argc, char **argv)
 {
     const char *which = NULL;
     const cli_option opts[] = {{0}};
-    const cli_spec spec = {"colony schema", "scene", 1, 1, SCHEMA_ABOUT,
-                           "colony schema scene > schemas/scene.schema.json", .opts = opts,
+    const cli_spec spec = {"colony schema",
+                           "scene",
+                           1,
+                           1,
+                           SCHEMA_ABOUT,
+                           "colony schema scene > schemas/scene.schema.json",
+                           .opts = opts,
                            .one = &which};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;

@@ -16,13 +16,17 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
     cl_error err;
     cl_error_clear(&err);
     int threads = 1;
-    if (threads_arg ? cl_threads_parse(threads_arg, "colony simulate: --threads", &threads, &err) : cl_threads_default(&threads, &err)) {
+    if (threads_arg ? cl_threads_parse(threads_arg, "colony simulate: --threads", &threads, &err)
+                    : cl_threads_default(&threads, &err)) {
         cli_report(&err);
         return 2;
     }
     cl_threads_use(threads);
     int rc = cl_scene_load(&sc, scene_path, sets->v, (int)sets->n, &err);
-    if (rc) { cli_report(&err); return 1; }
+    if (rc) {
+        cli_report(&err);
+        return 1;
+    }
     char *outbuf = out ? NULL : cl_strdupf("out/%s", sc.name);
     if (!out && !outbuf) {
         fprintf(stderr, "colony simulate: out of memory\n");
@@ -37,13 +41,21 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
     rc = cl_run_scene(&sc, &o, &sum, &err);
     free(outbuf);
     cl_scene_free(&sc);
-    if (rc) { cli_report(&err); return 1; }
+    if (rc) {
+        cli_report(&err);
+        return 1;
+    }
     char frames[160] = "";
     if (sum.frames > 0)
-        snprintf(frames, sizeof frames, " frames=%d analysis=%.4f s k_g=%.4f rho_rate=%.4f gamma=%.4f", sum.frames, sum.analysis_s, sum.k_g, sum.rho_rate, sum.gamma);
-    printf("simulated %s: t=%.6g h steps=%llu cells=%zu removed=%llu coverage=%.4f wall=%.3f s cell-steps/s=%.4g list-builds=%llu%s result=%s digest=%s\n",
-           scene_path, sum.t, (unsigned long long)sum.steps, sum.cells, (unsigned long long)sum.removed, sum.coverage, sum.wall_s,
-           sum.wall_s > 0 ? (double)sum.cell_steps / sum.wall_s : 0.0, (unsigned long long)sum.rebuilds, frames, sum.result[0] ? sum.result : "-", sum.digest);
+        snprintf(frames, sizeof frames,
+                 " frames=%d analysis=%.4f s k_g=%.4f rho_rate=%.4f gamma=%.4f", sum.frames,
+                 sum.analysis_s, sum.k_g, sum.rho_rate, sum.gamma);
+    printf("simulated %s: t=%.6g h steps=%llu cells=%zu removed=%llu coverage=%.4f wall=%.3f s "
+           "cell-steps/s=%.4g list-builds=%llu%s result=%s digest=%s\n",
+           scene_path, sum.t, (unsigned long long)sum.steps, sum.cells,
+           (unsigned long long)sum.removed, sum.coverage, sum.wall_s,
+           sum.wall_s > 0 ? (double)sum.cell_steps / sum.wall_s : 0.0,
+           (unsigned long long)sum.rebuilds, frames, sum.result[0] ? sum.result : "-", sum.digest);
     return 0;
 }
 
@@ -75,8 +87,9 @@ int cmd_simulate(int argc, char **argv)
         {"quiet", 0, CLI_FLAG, NULL, "no progress line", .flag = &quiet},
         {0},
     };
-    const cli_spec spec = {"colony simulate", "SCENE.yaml", 1, 1, SIMULATE_ABOUT, SIMULATE_EXAMPLE,
-                           .opts = opts, .one = &scene_path};
+    const cli_spec spec = {
+        "colony simulate", "SCENE.yaml",      1, 1, SIMULATE_ABOUT, SIMULATE_EXAMPLE,
+        .opts = opts,      .one = &scene_path};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     int rc = simulate(scene_path, &sets, out, no_output, quiet, threads_arg);

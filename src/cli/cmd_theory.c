@@ -44,7 +44,10 @@ static int parse_geometry(const char *v, cl_geometry *g)
     const char *names[CL_GEOM_SPHERE + 2] = {NULL};
     for (int k = 0; k <= CL_GEOM_SPHERE; k++) {
         names[k] = cl_geometry_name((cl_geometry)k);
-        if (!strcmp(v, names[k])) { *g = (cl_geometry)k; return 0; }
+        if (!strcmp(v, names[k])) {
+            *g = (cl_geometry)k;
+            return 0;
+        }
     }
     cli_unknown(stderr, "colony theory", "geometry", v, names);
     return -1;
@@ -55,7 +58,10 @@ static int read_run(theory_args *t)
 {
     cl_error err;
     cl_rtable a;
-    if (cl_rtable_read(t->from, "/analysis", &a, &err)) { cli_report(&err); return 1; }
+    if (cl_rtable_read(t->from, "/analysis", &a, &err)) {
+        cli_report(&err);
+        return 1;
+    }
     if (isnan(t->kg)) t->kg = cl_rtable_attr(&a, "k_g");
     if (t->rate_name) {
         char key[32];
@@ -93,18 +99,26 @@ static void print_theory(const theory_args *t)
     const char *e1 = g == CL_GEOM_SPHERE ? "E_tt" : (g == CL_GEOM_CHANNEL ? "E_xx" : "E_rr");
     const char *e2 = g == CL_GEOM_SPHERE ? "E_pp" : (g == CL_GEOM_CHANNEL ? "E_yy" : "E_tt");
     if (fmt == 0)
-        printf("# %s, k_g = %g /h, rho_dot/rho = %g /h, k_eff = %g /h, gamma = %g, radius %g um\n", cl_geometry_name(g), kg, rr, kg - rr, 0.5 * rr / kg, R);
-    if (fmt == 2) printf("{\"geometry\": \"%s\", \"k_g\": %g, \"rho_rate\": %g, \"rows\": [", cl_geometry_name(g), kg, rr);
-    else printf(fmt == 1 ? "%s,%s,%s,%s,%s,S_pred,valid\n" : "%10s %12s %12s %12s %12s %10s %6s\n", cn, vn, e1, e2, "E_sum", "S_pred", "valid");
+        printf("# %s, k_g = %g /h, rho_dot/rho = %g /h, k_eff = %g /h, gamma = %g, radius %g um\n",
+               cl_geometry_name(g), kg, rr, kg - rr, 0.5 * rr / kg, R);
+    if (fmt == 2)
+        printf("{\"geometry\": \"%s\", \"k_g\": %g, \"rho_rate\": %g, \"rows\": [",
+               cl_geometry_name(g), kg, rr);
+    else
+        printf(fmt == 1 ? "%s,%s,%s,%s,%s,S_pred,valid\n" : "%10s %12s %12s %12s %12s %10s %6s\n",
+               cn, vn, e1, e2, "E_sum", "S_pred", "valid");
     for (int k = 0; k < n; k++) {
         double c = coordinate(t, k, n);
         cl_theory_point p = cl_theory_at(g, c, kg, rr, R);
         if (fmt == 2)
-            printf("%s{\"%s\": %.10g, \"%s\": %.10g, \"%s\": %.10g, \"%s\": %.10g, \"S_pred\": %.10g, \"valid\": %s}", k ? ", " : "", cn, c, vn, p.velocity, e1,
-                   p.e11, e2, p.e22, p.s_pred, p.valid ? "true" : "false");
+            printf("%s{\"%s\": %.10g, \"%s\": %.10g, \"%s\": %.10g, \"%s\": %.10g, \"S_pred\": "
+                   "%.10g, \"valid\": %s}",
+                   k ? ", " : "", cn, c, vn, p.velocity, e1, p.e11, e2, p.e22, p.s_pred,
+                   p.valid ? "true" : "false");
         else
-            printf(fmt == 1 ? "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d\n" : "%10.4f %12.5g %12.5g %12.5g %12.5g %10.4f %6d\n", c, p.velocity, p.e11, p.e22,
-                   p.e11 + p.e22, p.s_pred, p.valid);
+            printf(fmt == 1 ? "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d\n"
+                            : "%10.4f %12.5g %12.5g %12.5g %12.5g %10.4f %6d\n",
+                   c, p.velocity, p.e11, p.e22, p.e11 + p.e22, p.s_pred, p.valid);
     }
     if (fmt == 2) printf("]}\n");
 }
@@ -142,8 +156,8 @@ int cmd_theory(int argc, char **argv)
          .choices = "table|csv|json"},
         {0},
     };
-    const cli_spec spec = {"colony theory", "GEOMETRY", 1, 1, THEORY_ABOUT, THEORY_EXAMPLE,
-                           .opts = opts, .one = &geometry};
+    const cli_spec spec = {"colony theory", "GEOMETRY",      1, 1, THEORY_ABOUT, THEORY_EXAMPLE,
+                           .opts = opts,    .one = &geometry};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (parse_geometry(geometry, &t.g)) return 2;

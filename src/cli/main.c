@@ -10,7 +10,11 @@
 #define CL_VERSION "unknown"
 #endif
 
-static const struct { const char *name; int (*fn)(int, char **); const char *summary; } COMMANDS[] = {
+static const struct {
+    const char *name;
+    int (*fn)(int, char **);
+    const char *summary;
+} COMMANDS[] = {
     {"simulate", cmd_simulate, "run one scene file and write its HDF5 result"},
     {"submit", cmd_submit, "validate a sweep file and record its jobs in the database"},
     {"run", cmd_run, "run the database's jobs with N workers, checkpointing, until none is left"},
@@ -19,13 +23,17 @@ static const struct { const char *name; int (*fn)(int, char **); const char *sum
     {"status", cmd_status, "jobs by status per sweep, running jobs' progress, last errors, ETA"},
     {"query", cmd_query, "run SQL on a read-only connection to the database"},
     {"aggregate", cmd_aggregate, "ensemble statistics over the seeds of each parameter group"},
-    {"inspect", cmd_inspect, "print a result file's analysed frames, per-slice tables and derived quantities"},
+    {"inspect", cmd_inspect,
+     "print a result file's analysed frames, per-slice tables and derived quantities"},
     {"theory", cmd_theory, "print the strain-element theory's predictions for a geometry"},
     {"scene", cmd_scene, "check a scene and print it decoded, as canonical JSON"},
     {"schema", cmd_schema, "print the JSON Schema of scene files"},
-    {"export", cmd_export, "write a result's frames for ParaView (XDMF), OVITO, VMD or MDAnalysis (XYZ, LAMMPS dump)"},
-    {"render", cmd_render, "draw a result's frame (or every frame, a movie) as a PNG picture of capsules"},
-    {"growth", cmd_growth, "print the predicted colony growth rate for division length and growth rates"},
+    {"export", cmd_export,
+     "write a result's frames for ParaView (XDMF), OVITO, VMD or MDAnalysis (XYZ, LAMMPS dump)"},
+    {"render", cmd_render,
+     "draw a result's frame (or every frame, a movie) as a PNG picture of capsules"},
+    {"growth", cmd_growth,
+     "print the predicted colony growth rate for division length and growth rates"},
 };
 
 #define NCOMMANDS (sizeof COMMANDS / sizeof *COMMANDS)
@@ -45,7 +53,8 @@ void cli_report(const cl_error *err)
     fprintf(stderr, "colony: error: %s\n", buf);
     /* the line as it was read (never the file again: it may be a pipe) */
     if (!err->file[0] || err->line <= 0 || !err->context[0]) return;
-    fprintf(stderr, "  %5d | %s\n        | %*s^\n", err->line, err->context, err->column > 0 ? err->column - 1 : 0, "");
+    fprintf(stderr, "  %5d | %s\n        | %*s^\n", err->line, err->context,
+            err->column > 0 ? err->column - 1 : 0, "");
 }
 
 int main(int argc, char **argv)
@@ -53,14 +62,28 @@ int main(int argc, char **argv)
     int version = 0;
     const cli_option opts[] = {
         {"version", 0, CLI_FLAG, NULL, "print the version", .flag = &version}, {0}};
-    const cli_spec spec = {"colony", "<command> [options]", 0, -1, NULL, NULL, .opts = opts,
-                           .stop_at_operand = 1, .more_help = commands};
+    const cli_spec spec = {"colony",
+                           "<command> [options]",
+                           0,
+                           -1,
+                           NULL,
+                           NULL,
+                           .opts = opts,
+                           .stop_at_operand = 1,
+                           .more_help = commands};
     if (argc == 2 && !strcmp(argv[1], "help")) argv[1] = "--help";
     cli_list rest; /* the command and its arguments */
     int done = cli_parse(&spec, argc, argv, &rest, NULL);
     if (done != CLI_GO) return done;
-    if (version) { printf("colony %s\n", CL_VERSION); cli_list_free(&rest); return 0; }
-    if (rest.n == 0) { cli_help(&spec, stderr); return 2; }
+    if (version) {
+        printf("colony %s\n", CL_VERSION);
+        cli_list_free(&rest);
+        return 0;
+    }
+    if (rest.n == 0) {
+        cli_help(&spec, stderr);
+        return 2;
+    }
     const char *names[NCOMMANDS + 1] = {NULL};
     for (size_t i = 0; i < NCOMMANDS; i++) {
         names[i] = COMMANDS[i].name;

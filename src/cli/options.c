@@ -76,7 +76,10 @@ const char *cli_nearest(const char *got, const char *const *names)
     int bd = 5;
     for (size_t k = 0; names[k]; k++) {
         int d = distance(got, names[k]);
-        if (near(got, names[k]) && d < bd) { best = names[k]; bd = d; }
+        if (near(got, names[k]) && d < bd) {
+            best = names[k];
+            bd = d;
+        }
     }
     return best;
 }
@@ -89,7 +92,10 @@ void cli_unknown(FILE *f, const char *command, const char *what, const char *got
     while (names[n]) n++;
     fprintf(f, "%s: unknown %s '%s'", command, what, got);
     if (hint) fprintf(f, ": did you mean '%s'?", hint);
-    if (n > 6) { fprintf(f, " (see %s --help)\n", command); return; }
+    if (n > 6) {
+        fprintf(f, " (see %s --help)\n", command);
+        return;
+    }
     fprintf(f, " (expected ");
     for (size_t k = 0; k < n; k++)
         fprintf(f, "%s%s", k == 0 ? "" : k + 1 < n ? ", " : " or ", names[k]);
@@ -105,7 +111,10 @@ static int unknown_option(const cli_spec *s, const char *arg, FILE *f)
     int bd = 5;
     for (const cli_option *o = s->opts; o && o->name; o++) {
         int d = distance(name, o->name);
-        if (near(name, o->name) && d < bd) { best = o->name; bd = d; }
+        if (near(name, o->name) && d < bd) {
+            best = o->name;
+            bd = d;
+        }
     }
     fprintf(f, "%s: unknown option '%.*s'", s->command, (int)(got - arg + len), arg);
     if (best) fprintf(f, ": did you mean --%s?", best);
@@ -128,7 +137,10 @@ static void choice_words(const char *choices, char *out, size_t size)
     for (const char *c = choices; *c; c++) bars += *c == '|';
     out[0] = 0;
     for (const char *c = choices; *c && n + 8 < size; c++) {
-        if (*c != '|') { out[n++] = *c; continue; }
+        if (*c != '|') {
+            out[n++] = *c;
+            continue;
+        }
         const char *sep = --bars ? ", " : " or ";
         n += (size_t)snprintf(out + n, size - n, "%s", sep);
     }
@@ -151,22 +163,22 @@ static void expects_of(const cli_option *o, char *out, size_t size)
 {
     char words[256];
     switch (o->kind) {
-    case CLI_PATH: snprintf(out, size, "a path"); break;
-    case CLI_DOUBLE: snprintf(out, size, "a number"); break;
-    case CLI_CHOICE:
-        choice_words(o->choices, words, sizeof words);
-        snprintf(out, size, "%s", words);
-        break;
-    case CLI_QUANTITY:
-        snprintf(out, size, "%s such as '%s'", cl_dim_name((cl_dim)o->dim),
-                 cl_dim_example((cl_dim)o->dim));
-        break;
-    case CLI_INT:
-        if (o->max > o->min) snprintf(out, size, "an integer from %ld to %ld", o->min, o->max);
-        else if (o->min == 1) snprintf(out, size, "a positive integer");
-        else snprintf(out, size, "an integer >= %ld", o->min);
-        break;
-    default: snprintf(out, size, "%s", o->expects ? o->expects : meta_of(o)); break;
+        case CLI_PATH: snprintf(out, size, "a path"); break;
+        case CLI_DOUBLE: snprintf(out, size, "a number"); break;
+        case CLI_CHOICE:
+            choice_words(o->choices, words, sizeof words);
+            snprintf(out, size, "%s", words);
+            break;
+        case CLI_QUANTITY:
+            snprintf(out, size, "%s such as '%s'", cl_dim_name((cl_dim)o->dim),
+                     cl_dim_example((cl_dim)o->dim));
+            break;
+        case CLI_INT:
+            if (o->max > o->min) snprintf(out, size, "an integer from %ld to %ld", o->min, o->max);
+            else if (o->min == 1) snprintf(out, size, "a positive integer");
+            else snprintf(out, size, "an integer >= %ld", o->min);
+            break;
+        default: snprintf(out, size, "%s", o->expects ? o->expects : meta_of(o)); break;
     }
 }
 
@@ -205,14 +217,23 @@ static int store(const cli_option *o, const char *v, char *why, size_t size)
     long n;
     int k;
     switch (o->kind) {
-    case CLI_STRING:
-    case CLI_PATH: return text(o, v);
-    case CLI_INT: if (whole(o, v, &n)) return -1; *o->num = n; return 0;
-    case CLI_DOUBLE: if (number(v, &x)) return -1; *o->real = x; return 0;
-    case CLI_CHOICE: if ((k = choice_index(o->choices, v)) < 0) return -1; *o->flag = k; return 0;
-    case CLI_QUANTITY: return cl_parse_quantity(v, (cl_dim)o->dim, o->real, why, size) ? -1 : 0;
-    case CLI_CUSTOM: return o->parse(v, o->dest, why, size) ? -1 : 0;
-    default: return -1;
+        case CLI_STRING:
+        case CLI_PATH: return text(o, v);
+        case CLI_INT:
+            if (whole(o, v, &n)) return -1;
+            *o->num = n;
+            return 0;
+        case CLI_DOUBLE:
+            if (number(v, &x)) return -1;
+            *o->real = x;
+            return 0;
+        case CLI_CHOICE:
+            if ((k = choice_index(o->choices, v)) < 0) return -1;
+            *o->flag = k;
+            return 0;
+        case CLI_QUANTITY: return cl_parse_quantity(v, (cl_dim)o->dim, o->real, why, size) ? -1 : 0;
+        case CLI_CUSTOM: return o->parse(v, o->dest, why, size) ? -1 : 0;
+        default: return -1;
     }
 }
 
@@ -244,7 +265,10 @@ static int optional_value(const cli_option *o, int argc, char **argv, int *i)
 {
     double x;
     if (o->flag) *o->flag = 1;
-    if (*i + 1 < argc && !number(argv[*i + 1], &x) && x > 0) { *o->real = x; ++*i; }
+    if (*i + 1 < argc && !number(argv[*i + 1], &x) && x > 0) {
+        *o->real = x;
+        ++*i;
+    }
     return CLI_GO;
 }
 
@@ -306,8 +330,10 @@ int cli_parse(const cli_spec *s, int argc, char **argv, cli_list *ops, FILE *err
             rc = operand(s, a, ops, f);
             only_operands |= s->stop_at_operand;
         } else if (!strcmp(a, "--")) only_operands = 1;
-        else if (!strcmp(a, "-h") || !strcmp(a, "--help")) { cli_help(s, stdout); rc = 0; }
-        else rc = option(s, argc, argv, &i, f);
+        else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            cli_help(s, stdout);
+            rc = 0;
+        } else rc = option(s, argc, argv, &i, f);
     }
     if (rc == CLI_GO && (int)ops->n < s->need)
         rc = say(f, s, "missing %s (see %s --help)", s->operands, s->command);

@@ -9,23 +9,26 @@
 #include <stdio.h>
 
 typedef enum {
-    CLI_FLAG,     /* no value: *flag = 1 */
-    CLI_STRING,   /* *str (the last one given wins), or appended to *list */
-    CLI_PATH,     /* as STRING, and never empty */
-    CLI_INT,      /* *num, a whole number in [min, max] (max <= min: no upper bound) */
-    CLI_DOUBLE,   /* *real, a finite number */
-    CLI_CHOICE,   /* *flag = the index of the value in choices ("table|csv|json") */
+    CLI_FLAG, /* no value: *flag = 1 */
+    CLI_STRING, /* *str (the last one given wins), or appended to *list */
+    CLI_PATH, /* as STRING, and never empty */
+    CLI_INT, /* *num, a whole number in [min, max] (max <= min: no upper bound) */
+    CLI_DOUBLE, /* *real, a finite number */
+    CLI_CHOICE, /* *flag = the index of the value in choices ("table|csv|json") */
     CLI_QUANTITY, /* *real, a quantity with a unit of dimension dim (io/units.h), internal units */
-    CLI_CUSTOM,   /* parse(value, dest, why, size) decides; expects says what it wants */
+    CLI_CUSTOM, /* parse(value, dest, why, size) decides; expects says what it wants */
 } cli_kind;
 
 /* Strings from argv in the order given (repeatable options, operands). */
-typedef struct { const char **v; size_t n; } cli_list;
+typedef struct {
+    const char **v;
+    size_t n;
+} cli_list;
 void cli_list_free(cli_list *l);
 
 typedef struct {
     const char *name; /* long name, without "--" */
-    char letter;      /* short name (-j), or 0 */
+    char letter; /* short name (-j), or 0 */
     cli_kind kind;
     const char *meta; /* the value in usage and help ("N", "FILE"); NULL for flags and choices */
     const char *help; /* what it does; a '\n' starts another line of help */
@@ -44,16 +47,16 @@ typedef struct {
 } cli_option;
 
 typedef struct {
-    const char *command;  /* "colony run" */
+    const char *command; /* "colony run" */
     const char
         *operands; /* how the operands read in usage ("SWEEP.yaml", "[SWEEP ...]"), or NULL */
-    int need, most;       /* how many operands: at least need, at most most (-1: no limit) */
-    const char *about;    /* what the command does: the paragraphs after usage */
-    const char *example;  /* example command lines, '\n' between them */
+    int need, most; /* how many operands: at least need, at most most (-1: no limit) */
+    const char *about; /* what the command does: the paragraphs after usage */
+    const char *example; /* example command lines, '\n' between them */
     const cli_option *opts; /* ends with a zeroed entry */
-    int stop_at_operand;  /* the first operand and all after it are operands (a dispatcher) */
+    int stop_at_operand; /* the first operand and all after it are operands (a dispatcher) */
     void (*more_help)(FILE *f); /* a section after the options (a list of subcommands) */
-    const char **one;     /* with most = 1: where the operand goes (cli_parse's operands NULL) */
+    const char **one; /* with most = 1: where the operand goes (cli_parse's operands NULL) */
 } cli_spec;
 
 /* What cli_parse returns when the command goes on; otherwise its exit status. */

@@ -36,9 +36,9 @@ enum {
 typedef struct {
     const char *name, *ckpt, *elem, *unit, *doc;
     unsigned flags;
-    int comp;        /* values per cell */
-    size_t size;     /* bytes per value */
-    int is_u64;      /* uint64_t values; otherwise double */
+    int comp; /* values per cell */
+    size_t size; /* bytes per value */
+    int is_u64; /* uint64_t values; otherwise double */
 } cl_cell_field;
 
 extern const cl_cell_field cl_cell_fields[CL_NCELL_FIELDS];
@@ -52,8 +52,8 @@ void cl_cells_copy(cl_cells *dst, const cl_cells *src, unsigned flags);
 int cl_cells_reserve(cl_cells *c, size_t cap);
 /* Appends a cell; returns its index, or (size_t)-1 when out of memory.
  * Its fields not given here start at zero. */
-size_t cl_cells_push(cl_cells *c, uint64_t id, uint64_t parent, const double x[3], const double u[3],
-                     double l, double g, double birth);
+size_t cl_cells_push(cl_cells *c, uint64_t id, uint64_t parent, const double x[3],
+                     const double u[3], double l, double g, double birth);
 void cl_cells_remove(cl_cells *c, size_t i);
 /* Reorders the cells: new index k holds the cell that was at order[k]. */
 int cl_cells_permute(cl_cells *c, const uint32_t *order);

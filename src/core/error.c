@@ -8,7 +8,8 @@ void cl_error_clear(cl_error *err)
     memset(err, 0, sizeof *err);
 }
 
-static int vfail(cl_error *err, int code, const char *file, int line, int column, const char *fmt, va_list ap)
+static int vfail(cl_error *err, int code, const char *file, int line, int column, const char *fmt,
+                 va_list ap)
 {
     if (!err) return code;
     err->code = code;
@@ -29,7 +30,8 @@ int cl_fail(cl_error *err, int code, const char *fmt, ...)
     return r;
 }
 
-int cl_fail_at(cl_error *err, int code, const char *file, int line, int column, const char *fmt, ...)
+int cl_fail_at(cl_error *err, int code, const char *file, int line, int column, const char *fmt,
+               ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -42,8 +44,6 @@ void cl_error_format(const cl_error *err, char *buf, unsigned long size)
 {
     if (err->file[0] && err->line > 0)
         snprintf(buf, size, "%s:%d:%d: %s", err->file, err->line, err->column, err->msg);
-    else if (err->file[0])
-        snprintf(buf, size, "%s: %s", err->file, err->msg);
-    else
-        snprintf(buf, size, "%s", err->msg);
+    else if (err->file[0]) snprintf(buf, size, "%s: %s", err->file, err->msg);
+    else snprintf(buf, size, "%s", err->msg);
 }

@@ -6,13 +6,13 @@
 #define CL_ERROR_H
 #include <stdarg.h>
 
-#define CL_ERRORS(X)                                  \
-    X(CL_OK, 0, "ok")                                 \
-    X(CL_EINPUT, -1, "invalid input")                 \
-    X(CL_EIO, -2, "input/output error")               \
-    X(CL_ENOMEM, -3, "out of memory")                 \
-    X(CL_ENUMERIC, -4, "numerical failure")           \
-    X(CL_EINTERNAL, -5, "internal error")              \
+#define CL_ERRORS(X)                        \
+    X(CL_OK, 0, "ok")                       \
+    X(CL_EINPUT, -1, "invalid input")       \
+    X(CL_EIO, -2, "input/output error")     \
+    X(CL_ENOMEM, -3, "out of memory")       \
+    X(CL_ENUMERIC, -4, "numerical failure") \
+    X(CL_EINTERNAL, -5, "internal error")   \
     X(CL_EINTR, -6, "interrupted")
 
 typedef enum {
@@ -22,9 +22,9 @@ typedef enum {
 } cl_code;
 
 typedef struct cl_error {
-    int code;          /* a cl_code */
-    char file[256];    /* empty when the error has no source location */
-    int line, column;  /* 1-based; 0 when unknown */
+    int code; /* a cl_code */
+    char file[256]; /* empty when the error has no source location */
+    int line, column; /* 1-based; 0 when unknown */
     char msg[768];
     char context[256]; /* the text of that line, when the reader kept it; may be empty */
 } cl_error;
@@ -32,8 +32,8 @@ typedef struct cl_error {
 void cl_error_clear(cl_error *err);
 /* Records the error and returns code, so callers can write `return cl_fail(...)`. */
 int cl_fail(cl_error *err, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-int cl_fail_at(cl_error *err, int code, const char *file, int line, int column, const char *fmt, ...)
-    __attribute__((format(printf, 6, 7)));
+int cl_fail_at(cl_error *err, int code, const char *file, int line, int column, const char *fmt,
+               ...) __attribute__((format(printf, 6, 7)));
 /* Formats "file:line:column: message" (or just the message) into buf. */
 void cl_error_format(const cl_error *err, char *buf, unsigned long size);
 #endif

@@ -35,15 +35,15 @@ typedef struct {
     double stability; /* largest dt * pair_rate (a lower bound on dt * lambda) */
     uint64_t stability_step;
     double stability_bound; /* largest dt * rate (an upper bound) */
-    double overlap;         /* largest overlap, um */
+    double overlap; /* largest overlap, um */
     uint64_t overlap_step;
     double radius_error; /* worst | |x| - R | (sphere) or |z| (plane), um */
-    double axis_error;   /* worst | |u| - 1 | */
+    double axis_error; /* worst | |u| - 1 | */
     double dt_lo, dt_hi; /* smallest and largest step taken, h */
-    uint64_t
-        rejected; /* adaptive: steps repeated at a smaller dt; euler_stable: re-evaluated at a stiffer bound */
-    uint64_t floored;    /* adaptive: steps kept at dt_min with an error above the tolerance;
-                               implicit: steps whose linear solve stopped short of its tolerance */
+    uint64_t rejected; /* adaptive: steps repeated at a smaller dt; euler_stable: re-evaluated at a
+                          stiffer bound */
+    uint64_t floored; /* adaptive: steps kept at dt_min with an error above the tolerance;
+                            implicit: steps whose linear solve stopped short of its tolerance */
     uint64_t iterations; /* implicit: conjugate-gradient iterations, all steps */
 } cl_guard_record;
 

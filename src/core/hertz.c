@@ -6,8 +6,8 @@
  * and antisymmetric under swapping the cells: along x_i - x_j; failing that
  * (centres together), along n x (u_i - u_j); failing that (identical
  * cells), n x u_i. */
-void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
-                              const double n_in[3], double N[3])
+void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3],
+                              const double uj[3], const double n_in[3], double N[3])
 {
     double d[3], p[3], n[3], du[3];
     if (n_in) {
@@ -37,12 +37,14 @@ void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const doub
         cl_copy(p, N);
         return;
     }
-    N[0] = 1.0; N[1] = 0.0; N[2] = 0.0;
+    N[0] = 1.0;
+    N[1] = 0.0;
+    N[2] = 0.0;
 }
 
-int cl_hertz_pair(const double xi[3], const double ui[3], double li,
-                  const double xj[3], const double uj[3], double lj,
-                  double d0, double stiffness, const double n_surf[3], cl_contact *out)
+int cl_hertz_pair(const double xi[3], const double ui[3], double li, const double xj[3],
+                  const double uj[3], double lj, double d0, double stiffness,
+                  const double n_surf[3], cl_contact *out)
 {
     return cl_hertz_pair_inline(xi, ui, li, xj, uj, lj, d0, stiffness, n_surf, out);
 }

@@ -9,17 +9,17 @@
 #define CL_HERTZ_H
 
 typedef struct {
-    double f[3];   /* force on i */
-    double c[3];   /* contact point */
-    double h;      /* overlap, > 0 */
+    double f[3]; /* force on i */
+    double c[3]; /* contact point */
+    double h; /* overlap, > 0 */
 } cl_contact;
 
 /* n_surf: the surface normal near the pair, used only when r = 0; NULL
  * means a sphere centred at the origin (the normal there, along x_i + x_j).
  * Returns 1 when the cells overlap (and fills *out), 0 otherwise. */
-int cl_hertz_pair(const double xi[3], const double ui[3], double li,
-                  const double xj[3], const double uj[3], double lj,
-                  double d0, double stiffness, const double n_surf[3], cl_contact *out);
+int cl_hertz_pair(const double xi[3], const double ui[3], double li, const double xj[3],
+                  const double uj[3], double lj, double d0, double stiffness,
+                  const double n_surf[3], cl_contact *out);
 
 #include <math.h>
 
@@ -30,15 +30,15 @@ static inline double cl_hertz_magnitude(double h, double d0, double stiffness)
 }
 
 /* The normal for touching or crossing backbones (hertz.c). */
-void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3], const double uj[3],
-                              const double n_surf[3], double N[3]);
+void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3],
+                              const double uj[3], const double n_surf[3], double N[3]);
 
 /* cl_hertz_pair's body, inline for the contact kernel's inner loop. */
 #include "segment.h"
 #include "vec3.h"
 static inline int cl_hertz_pair_inline(const double xi[3], const double ui[3], double li,
-                                       const double xj[3], const double uj[3], double lj,
-                                       double d0, double stiffness, const double n_surf[3], cl_contact *out)
+                                       const double xj[3], const double uj[3], double lj, double d0,
+                                       double stiffness, const double n_surf[3], cl_contact *out)
 {
     cl_closest cp;
     if (!cl_segment_within_inline(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, d0, &cp)) return 0;
@@ -54,11 +54,15 @@ static inline int cl_hertz_pair_inline(const double xi[3], const double ui[3], d
         cl_hertz_fallback_normal(xi, ui, xj, uj, n_surf, N);
     }
     double mag = cl_hertz_magnitude(h, d0, stiffness);
-    out->f[0] = mag * N[0]; out->f[1] = mag * N[1]; out->f[2] = mag * N[2];
+    out->f[0] = mag * N[0];
+    out->f[1] = mag * N[1];
+    out->f[2] = mag * N[2];
     double ci[3], cj[3];
     cl_axpy(xi, cp.sc, ui, ci);
     cl_axpy(xj, cp.tc, uj, cj);
-    out->c[0] = 0.5 * (ci[0] + cj[0]); out->c[1] = 0.5 * (ci[1] + cj[1]); out->c[2] = 0.5 * (ci[2] + cj[2]);
+    out->c[0] = 0.5 * (ci[0] + cj[0]);
+    out->c[1] = 0.5 * (ci[1] + cj[1]);
+    out->c[2] = 0.5 * (ci[2] + cj[2]);
     out->h = h;
     return 1;
 }

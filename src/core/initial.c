@@ -8,7 +8,8 @@
 
 double cl_newborn_length(const cl_scene *sc)
 {
-    return sc->division.on ? 0.5 * (sc->division.length - sc->cells.diameter) : 2.0 * sc->cells.diameter;
+    return sc->division.on ? 0.5 * (sc->division.length - sc->cells.diameter)
+                           : 2.0 * sc->cells.diameter;
 }
 
 /* Axis at position x for an angle from the local first basis vector:
@@ -25,7 +26,11 @@ static int add_cell(cl_sim *s, double x[3], double angle, double length, cl_erro
     const cl_scene *sc = s->scene;
     double u[3];
     if (sc->surface.kind == CL_SURFACE_SPHERE) {
-        if (cl_norm(x) == 0.0) { x[0] = 0; x[1] = 0; x[2] = sc->surface.radius; }
+        if (cl_norm(x) == 0.0) {
+            x[0] = 0;
+            x[1] = 0;
+            x[2] = sc->surface.radius;
+        }
         axis_at(sc, x, angle, u);
         cl_sphere_project(x, u, sc->surface.radius);
     } else {
@@ -58,7 +63,8 @@ static long grid_bin(const place_grid *g, const double x[3], long off[3])
     return b;
 }
 
-static int overlaps(const cl_sim *s, const place_grid *g, const double x[3], const double u[3], double l)
+static int overlaps(const cl_sim *s, const place_grid *g, const double x[3], const double u[3],
+                    double l)
 {
     long off[3] = {0, 0, 0};
     int span = g->dims == 3 ? 1 : 0;
@@ -69,7 +75,9 @@ static int overlaps(const cl_sim *s, const place_grid *g, const double x[3], con
                 if (b < 0) continue;
                 for (long j = g->head[b]; j >= 0; j = g->next[j]) {
                     cl_closest cp;
-                    if (cl_segment_within(x, u, 0.5 * l, s->c.x + 3 * j, s->c.u + 3 * j, 0.5 * s->c.l[j], s->d0, &cp)) return 1;
+                    if (cl_segment_within(x, u, 0.5 * l, s->c.x + 3 * j, s->c.u + 3 * j,
+                                          0.5 * s->c.l[j], s->d0, &cp))
+                        return 1;
                 }
             }
     return 0;
@@ -91,23 +99,33 @@ static int place_random(cl_sim *s, cl_error *err)
     }
     g.head = malloc((size_t)nbins * sizeof *g.head);
     g.next = malloc((size_t)(sc->initial.count > 0 ? sc->initial.count : 1) * sizeof *g.next);
-    if (!g.head || !g.next) { free(g.head); free(g.next); return cl_fail(err, CL_ENOMEM, "out of memory placing cells"); }
+    if (!g.head || !g.next) {
+        free(g.head);
+        free(g.next);
+        return cl_fail(err, CL_ENOMEM, "out of memory placing cells");
+    }
     for (long b = 0; b < (long)nbins; b++) g.head[b] = -1;
     int rc = 0;
     for (int k = 0; k < sc->initial.count && !rc; k++) {
         int placed = 0;
         for (uint64_t tries = 0; tries < 10000 && !placed; tries++) {
             cl_rng4 r = cl_philox(sc->seed, (uint64_t)k, tries, CL_RNG_INITIAL);
-            double a = cl_u01_53(r.v[0], r.v[1]), b = cl_u01(r.v[2]), ang = 2.0 * M_PI * cl_u01(r.v[3]);
+            double a = cl_u01_53(r.v[0], r.v[1]), b = cl_u01(r.v[2]),
+                   ang = 2.0 * M_PI * cl_u01(r.v[3]);
             double x[3], u[3];
             if (sphere) {
                 /* uniform on the cap of geodesic radius `radius` about the north pole */
                 double R = sc->surface.radius, tmax = fmin(sc->initial.radius / R, M_PI);
-                double ct = 1.0 - a * (1.0 - cos(tmax)), st = sqrt(fmax(0.0, 1.0 - ct * ct)), ph = 2.0 * M_PI * b;
-                x[0] = R * st * cos(ph); x[1] = R * st * sin(ph); x[2] = R * ct;
+                double ct = 1.0 - a * (1.0 - cos(tmax)), st = sqrt(fmax(0.0, 1.0 - ct * ct)),
+                       ph = 2.0 * M_PI * b;
+                x[0] = R * st * cos(ph);
+                x[1] = R * st * sin(ph);
+                x[2] = R * ct;
             } else {
                 double rr = sc->initial.radius * sqrt(a), ph = 2.0 * M_PI * b;
-                x[0] = rr * cos(ph); x[1] = rr * sin(ph); x[2] = 0.0;
+                x[0] = rr * cos(ph);
+                x[1] = rr * sin(ph);
+                x[2] = 0.0;
             }
             axis_at(sc, x, ang, u);
             if (sphere) cl_sphere_project(x, u, sc->surface.radius);
@@ -119,7 +137,9 @@ static int place_random(cl_sim *s, cl_error *err)
             placed = 1;
         }
         if (!placed && !rc)
-            rc = cl_fail(err, CL_EINPUT, "initial: could not place %d non-overlapping cells in a region of radius %g um (placed %d)",
+            rc = cl_fail(err, CL_EINPUT,
+                         "initial: could not place %d non-overlapping cells in a region of radius "
+                         "%g um (placed %d)",
                          sc->initial.count, sc->initial.radius, k);
     }
     free(g.head);
@@ -148,20 +168,21 @@ int cl_initial_place(cl_sim *s, cl_error *err)
 {
     const cl_scene *sc = s->scene;
     switch (sc->initial.kind) {
-    case CL_INIT_SINGLE: {
-        double x[3] = {sc->initial.position[0], sc->initial.position[1], sc->initial.position[2]};
-        return add_cell(s, x, sc->initial.angle, sc->initial.length, err);
-    }
-    case CL_INIT_LIST:
-        for (int k = 0; k < sc->initial.ncells; k++) {
-            const cl_init_cell *ic = &sc->initial.cells[k];
-            double x[3] = {ic->x[0], ic->x[1], ic->x[2]};
-            int rc = add_cell(s, x, ic->angle, ic->length, err);
-            if (rc) return rc;
+        case CL_INIT_SINGLE: {
+            double x[3] = {sc->initial.position[0], sc->initial.position[1],
+                           sc->initial.position[2]};
+            return add_cell(s, x, sc->initial.angle, sc->initial.length, err);
         }
-        return 0;
-    case CL_INIT_RING: return place_ring(s, err);
-    case CL_INIT_RANDOM: return place_random(s, err);
+        case CL_INIT_LIST:
+            for (int k = 0; k < sc->initial.ncells; k++) {
+                const cl_init_cell *ic = &sc->initial.cells[k];
+                double x[3] = {ic->x[0], ic->x[1], ic->x[2]};
+                int rc = add_cell(s, x, ic->angle, ic->length, err);
+                if (rc) return rc;
+            }
+            return 0;
+        case CL_INIT_RING: return place_ring(s, err);
+        case CL_INIT_RANDOM: return place_random(s, err);
     }
     return cl_fail(err, CL_EINTERNAL, "unknown initial kind %d", sc->initial.kind);
 }

@@ -8,7 +8,7 @@
 #include <string.h>
 
 const cl_integrator_info cl_integrators[] = {
-#define CL_INTEGRATOR(ID, name, step, flags, keys, help)                                           \
+#define CL_INTEGRATOR(ID, name, step, flags, keys, help) \
     [CL_INTEGRATOR_##ID] = {name, step, flags, keys, help},
 #include "integrators.def"
 #undef CL_INTEGRATOR

@@ -30,13 +30,13 @@ typedef struct cl_sim cl_sim;
 
 enum {
     CL_INTEGRATOR_VARIABLE_DT = 1u << 0, /* chooses dt as it goes (t_end; watch every step) */
-    CL_INTEGRATOR_A_STABLE = 1u << 1,    /* the explicit stability guard does not apply */
+    CL_INTEGRATOR_A_STABLE = 1u << 1, /* the explicit stability guard does not apply */
 };
 
 typedef struct {
     const char *name;
     int (*step)(cl_sim *s, cl_error *err);
-    unsigned flags;   /* CL_INTEGRATOR_* */
+    unsigned flags; /* CL_INTEGRATOR_* */
     const char *keys; /* integrator.* keys read besides method and dt, space separated */
     const char *help;
 } cl_integrator_info;

@@ -25,10 +25,21 @@ void cl_nlist_init(cl_nlist *nl, double d0, double skin, int dim3, int periodic_
 
 void cl_nlist_free(cl_nlist *nl)
 {
-    free(nl->pair_i); free(nl->pair_j); free(nl->next_i); free(nl->next_j); free(nl->head);
-    free(nl->tip0); free(nl->xr); free(nl->ur); free(nl->hr);
-    free(nl->bin_head); free(nl->bin_next); free(nl->bin_prev); free(nl->bin_of);
-    free(nl->bin_order); free(nl->movers);
+    free(nl->pair_i);
+    free(nl->pair_j);
+    free(nl->next_i);
+    free(nl->next_j);
+    free(nl->head);
+    free(nl->tip0);
+    free(nl->xr);
+    free(nl->ur);
+    free(nl->hr);
+    free(nl->bin_head);
+    free(nl->bin_next);
+    free(nl->bin_prev);
+    free(nl->bin_of);
+    free(nl->bin_order);
+    free(nl->movers);
     memset(nl, 0, sizeof *nl);
 }
 
@@ -40,9 +51,10 @@ static int reserve_cells(cl_nlist *nl, size_t n)
     if (n <= nl->cap_cells) return 0;
     size_t cap = n + n / 2 + 64;
     void *grown;
-    if (GROW(nl->head, cap + 1) || GROW(nl->tip0, 6 * cap) || GROW(nl->xr, 3 * cap) || GROW(nl->ur, 3 * cap) ||
-        GROW(nl->hr, cap) || GROW(nl->bin_next, cap) || GROW(nl->bin_prev, cap) || GROW(nl->bin_of, cap) ||
-        GROW(nl->bin_order, cap) || GROW(nl->movers, cap))
+    if (GROW(nl->head, cap + 1) || GROW(nl->tip0, 6 * cap) || GROW(nl->xr, 3 * cap) ||
+        GROW(nl->ur, 3 * cap) || GROW(nl->hr, cap) || GROW(nl->bin_next, cap) ||
+        GROW(nl->bin_prev, cap) || GROW(nl->bin_of, cap) || GROW(nl->bin_order, cap) ||
+        GROW(nl->movers, cap))
         return -1;
     nl->cap_cells = cap;
     return 0;
@@ -53,7 +65,8 @@ static int push_pair(cl_nlist *nl, uint32_t i, uint32_t j)
     if (nl->npairs == nl->cap_pairs) {
         size_t cap = nl->cap_pairs ? 2 * nl->cap_pairs : 1024;
         void *grown;
-        if (GROW(nl->pair_i, cap) || GROW(nl->pair_j, cap) || GROW(nl->next_i, cap) || GROW(nl->next_j, cap))
+        if (GROW(nl->pair_i, cap) || GROW(nl->pair_j, cap) || GROW(nl->next_i, cap) ||
+            GROW(nl->next_j, cap))
             return -1;
         nl->cap_pairs = cap;
     }
@@ -73,7 +86,10 @@ static inline uint32_t next_of(const cl_nlist *nl, uint32_t p, uint32_t c)
     return (nl->pair_i[p] & ~CL_NL_DEAD) == c ? nl->next_i[p] : nl->next_j[p];
 }
 
-static inline int is_dead(const cl_nlist *nl, uint32_t p) { return (nl->pair_i[p] & CL_NL_DEAD) != 0; }
+static inline int is_dead(const cl_nlist *nl, uint32_t p)
+{
+    return (nl->pair_i[p] & CL_NL_DEAD) != 0;
+}
 
 static inline void kill_pair(cl_nlist *nl, uint32_t p)
 {
@@ -119,7 +135,8 @@ static int refs_within_reach(const cl_nlist *nl, size_t a, size_t b)
     if (cl_norm2(r) > lim * lim) return 0;
     cl_sub(xa, r, xb);
     cl_closest cp;
-    return cl_segment_within(xa, nl->ur + 3 * a, nl->hr[a], xb, nl->ur + 3 * b, nl->hr[b], cut, &cp);
+    return cl_segment_within(xa, nl->ur + 3 * a, nl->hr[a], xb, nl->ur + 3 * b, nl->hr[b], cut,
+                             &cp);
 }
 
 /* ---- the grid ---- */
@@ -176,7 +193,8 @@ static int grid_setup(cl_nlist *nl, const cl_cells *c)
 {
     const size_t n = c->n;
     const int ndim = nl->dim3 ? 3 : 2;
-    double lmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double lmax = 0.0, lo[3] = {INFINITY, INFINITY, INFINITY},
+           hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < n; i++) {
         if (c->l[i] > lmax) lmax = c->l[i];
         for (int d = 0; d < 3; d++) {
@@ -191,7 +209,10 @@ static int grid_setup(cl_nlist *nl, const cl_cells *c)
         lo[d] -= margin;
         hi[d] += margin;
     }
-    if (nl->periodic_y) { lo[1] = -0.5 * nl->period_y; hi[1] = 0.5 * nl->period_y; }
+    if (nl->periodic_y) {
+        lo[1] = -0.5 * nl->period_y;
+        hi[1] = 0.5 * nl->period_y;
+    }
     for (;;) {
         double total = 1.0;
         for (int d = 0; d < 3; d++) {
@@ -207,7 +228,8 @@ static int grid_setup(cl_nlist *nl, const cl_cells *c)
         nl->lo[d] = lo[d];
         nl->bsize[d] = nl->nb[d] > 1 ? (hi[d] - lo[d]) / (double)nl->nb[d] : INFINITY;
         if (d == 1 && nl->periodic_y) nl->bsize[1] = nl->period_y / (double)nl->nb[1];
-        if (nl->nb[d] > 1 && nl->bsize[d] - nl->d0 - nl->skin < nl->lbin) nl->lbin = nl->bsize[d] - nl->d0 - nl->skin;
+        if (nl->nb[d] > 1 && nl->bsize[d] - nl->d0 - nl->skin < nl->lbin)
+            nl->lbin = nl->bsize[d] - nl->d0 - nl->skin;
     }
     size_t nbins = (size_t)(nl->nb[0] * nl->nb[1] * nl->nb[2]);
     if (nbins > nl->cap_bins) {
@@ -224,9 +246,18 @@ static int grid_setup(cl_nlist *nl, const cl_cells *c)
 static int bin_offsets(const cl_nlist *nl, int d, long off[3])
 {
     long nb = nl->nb[d];
-    if (nb == 1) { off[0] = 0; return 1; }
-    if (nb == 2 && d == 1 && nl->periodic_y) { off[0] = 0; off[1] = 1; return 2; }
-    off[0] = -1; off[1] = 0; off[2] = 1;
+    if (nb == 1) {
+        off[0] = 0;
+        return 1;
+    }
+    if (nb == 2 && d == 1 && nl->periodic_y) {
+        off[0] = 0;
+        off[1] = 1;
+        return 2;
+    }
+    off[0] = -1;
+    off[1] = 0;
+    off[2] = 1;
     return 3;
 }
 
@@ -275,7 +306,8 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
     for (size_t i = n; i-- > 0;) bin_insert(nl, (uint32_t)i, bin_index(nl, nl->xr + 3 * i));
     size_t nbins = (size_t)(nl->nb[0] * nl->nb[1] * nl->nb[2]), k = 0;
     for (size_t b = 0; b < nbins; b++)
-        for (uint32_t j = nl->bin_head[b]; j != CL_NL_END; j = nl->bin_next[j]) nl->bin_order[k++] = j;
+        for (uint32_t j = nl->bin_head[b]; j != CL_NL_END; j = nl->bin_next[j])
+            nl->bin_order[k++] = j;
     for (size_t i = 0; i < n; i++)
         if (find_partners(nl, (uint32_t)i, 1) != 0) return -1;
     return 0;
@@ -364,9 +396,13 @@ int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double
     if (reserve_cells(nl, c->n) != 0) return -1;
     double *ti = nl->tip0 + 6 * i, *tm = nl->tip0 + 6 * m;
     double plus[3], minus[3];
-    for (int d = 0; d < 3; d++) { plus[d] = ti[d]; minus[d] = ti[3 + d]; }
+    for (int d = 0; d < 3; d++) {
+        plus[d] = ti[d];
+        minus[d] = ti[3 + d];
+    }
     /* points of the mother's reference backbone at the daughters' inner ends */
-    double fa = h > 0 ? (h - 0.5 * nl->d0) / (2.0 * h) : 0.5, fb = h > 0 ? (h + 0.5 * nl->d0) / (2.0 * h) : 0.5;
+    double fa = h > 0 ? (h - 0.5 * nl->d0) / (2.0 * h) : 0.5,
+           fb = h > 0 ? (h + 0.5 * nl->d0) / (2.0 * h) : 0.5;
     for (int d = 0; d < 3; d++) {
         ti[3 + d] = plus[d] + fa * (minus[d] - plus[d]);
         tm[d] = plus[d] + fb * (minus[d] - plus[d]);

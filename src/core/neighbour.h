@@ -39,13 +39,14 @@
 
 typedef struct cl_nlist {
     double skin, d0;
-    int dim3;            /* bin in 3D (sphere) instead of x-y */
+    int dim3; /* bin in 3D (sphere) instead of x-y */
     int periodic_y;
     double period_y;
-    int local;           /* refresh moved cells one by one (1, the default) or rebuild all (0) */
-    uint32_t *pair_i, *pair_j; /* pair p joins cells pair_i[p] and pair_j[p] (with CL_NL_DEAD set: gone) */
+    int local; /* refresh moved cells one by one (1, the default) or rebuild all (0) */
+    uint32_t *pair_i,
+        *pair_j; /* pair p joins cells pair_i[p] and pair_j[p] (with CL_NL_DEAD set: gone) */
     uint32_t *next_i, *next_j; /* the next pair in the adjacency list of pair_i[p], of pair_j[p] */
-    uint32_t *head;            /* per cell: its first pair, or CL_NL_END */
+    uint32_t *head; /* per cell: its first pair, or CL_NL_END */
     size_t npairs, ndead, cap_pairs, cap_cells;
     /* per cell, its reference backbone: both tips (6n: +h then -h), and the
      * same as centre (3n), unit axis (3n) and half length (n) */
@@ -56,8 +57,8 @@ typedef struct cl_nlist {
     long nb[3];
     uint32_t *bin_head, *bin_next, *bin_prev, *bin_of;
     size_t cap_bins;
-    uint32_t *bin_order;  /* cells in bin order at the last build (for the spatial sort) */
-    uint32_t *movers;     /* scratch: the cells to refresh */
+    uint32_t *bin_order; /* cells in bin order at the last build (for the spatial sort) */
+    uint32_t *movers; /* scratch: the cells to refresh */
     uint64_t builds, patches, refreshes;
 } cl_nlist;
 

@@ -8,12 +8,14 @@
 
 typedef enum {
     CL_RNG_GROWTH_RATE = 1, /* a newborn cell's growth rate: keyed by its id, step 0 */
-    CL_RNG_NOISE = 2,       /* per-step noise force */
-    CL_RNG_INITIAL = 3,     /* initial conditions */
-    CL_RNG_TILT = 4,        /* a daughter's tilt at division: keyed by her id, step 0 */
+    CL_RNG_NOISE = 2, /* per-step noise force */
+    CL_RNG_INITIAL = 3, /* initial conditions */
+    CL_RNG_TILT = 4, /* a daughter's tilt at division: keyed by her id, step 0 */
 } cl_rng_purpose;
 
-typedef struct { uint32_t v[4]; } cl_rng4;
+typedef struct {
+    uint32_t v[4];
+} cl_rng4;
 
 #define CL_PHILOX_M0 0xD2511F53u
 #define CL_PHILOX_M1 0xCD9E8D57u
@@ -22,7 +24,8 @@ typedef struct { uint32_t v[4]; } cl_rng4;
 
 /* The bare Philox4x32-10 bijection. Inline and free of branches, so that a
  * loop drawing for many cells can be vectorised by the compiler. */
-static inline cl_rng4 cl_philox_bijection(uint32_t c0, uint32_t c1, uint32_t c2, uint32_t c3, uint32_t k0, uint32_t k1)
+static inline cl_rng4 cl_philox_bijection(uint32_t c0, uint32_t c1, uint32_t c2, uint32_t c3,
+                                          uint32_t k0, uint32_t k1)
 {
     for (int r = 0; r < 10; r++) {
         uint64_t p0 = (uint64_t)CL_PHILOX_M0 * c0, p1 = (uint64_t)CL_PHILOX_M1 * c2;
@@ -42,8 +45,8 @@ static inline cl_rng4 cl_philox_bijection(uint32_t c0, uint32_t c1, uint32_t c2,
 static inline cl_rng4 cl_philox_inline(uint64_t seed, uint64_t id, uint64_t step, uint32_t purpose)
 {
     return cl_philox_bijection((uint32_t)step, (uint32_t)(step >> 32), (uint32_t)id,
-                               ((uint32_t)(id >> 32) & 0x00FFFFFFu) | (purpose << 24), (uint32_t)seed,
-                               (uint32_t)(seed >> 32));
+                               ((uint32_t)(id >> 32) & 0x00FFFFFFu) | (purpose << 24),
+                               (uint32_t)seed, (uint32_t)(seed >> 32));
 }
 
 cl_rng4 cl_philox(uint64_t seed, uint64_t id, uint64_t step, uint32_t purpose);
@@ -52,5 +55,8 @@ cl_rng4 cl_philox_raw(const uint32_t ctr[4], const uint32_t key[2]);
 /* Maps 32 random bits to (0, 1], never 0, so log() is safe. */
 static inline double cl_u01(uint32_t r) { return ((double)r + 1.0) * (1.0 / 4294967296.0); }
 /* 53-bit uniform in [0, 1) from two words. */
-static inline double cl_u01_53(uint32_t a, uint32_t b) { return (double)(((uint64_t)a << 21) ^ (uint64_t)(b >> 11)) * (1.0 / 9007199254740992.0); }
+static inline double cl_u01_53(uint32_t a, uint32_t b)
+{
+    return (double)(((uint64_t)a << 21) ^ (uint64_t)(b >> 11)) * (1.0 / 9007199254740992.0);
+}
 #endif

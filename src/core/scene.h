@@ -15,13 +15,23 @@ typedef enum {
 #undef CL_INTEGRATOR
     CL_NINTEGRATORS
 } cl_integrator;
-typedef enum { CL_INIT_SINGLE = 0, CL_INIT_LIST = 1, CL_INIT_RING = 2, CL_INIT_RANDOM = 3 } cl_init_kind;
-typedef enum { CL_ORIENT_RANDOM = 0, CL_ORIENT_TANGENTIAL = 1, CL_ORIENT_RADIAL = 2 } cl_orientation;
+typedef enum {
+    CL_INIT_SINGLE = 0,
+    CL_INIT_LIST = 1,
+    CL_INIT_RING = 2,
+    CL_INIT_RANDOM = 3
+} cl_init_kind;
+typedef enum {
+    CL_ORIENT_RANDOM = 0,
+    CL_ORIENT_TANGENTIAL = 1,
+    CL_ORIENT_RADIAL = 2
+} cl_orientation;
 /* Observables an analysis can compute: X(ID, name) gives the bit CL_OBS_<ID>
  * and the name in analysis.observables (io/scene_schema.c), in this order;
  * analysis/quantities.def says which quantities each computes. */
-#define CL_OBSERVABLES(X) X(ORDER, order) X(VELOCITY, velocity) X(DENSITY, density) \
-    X(PRESSURE, pressure) X(STRAIN, strain)
+#define CL_OBSERVABLES(X) \
+    X(ORDER, order)       \
+    X(VELOCITY, velocity) X(DENSITY, density) X(PRESSURE, pressure) X(STRAIN, strain)
 #define CL_OBS_INDEX_(id, name) CL_OBS_INDEX_##id,
 enum { CL_OBSERVABLES(CL_OBS_INDEX_) CL_NOBS };
 #undef CL_OBS_INDEX_
@@ -31,55 +41,92 @@ enum { CL_OBSERVABLES(CL_OBS_BIT_) };
 
 typedef struct {
     double x[3];
-    double angle;  /* rad, from the local first basis vector toward the second */
+    double angle; /* rad, from the local first basis vector toward the second */
     double length;
 } cl_init_cell;
 
 typedef struct cl_scene {
     char name[128];
-    char source[512];          /* file the scene came from */
+    char source[512]; /* file the scene came from */
     uint64_t seed;
-
-    struct { int kind; double radius; } surface;
-    struct { double diameter, drag; } cells;
-
-    /* Each effect's parameters: its keys, defaults and checks are in
-     * effects/<name>.c (effects.def lists the effects). */
-    struct { int on; double rate, spread; } growth;
-    struct { int on; double length, tilt; } division;
-    struct { int on; double stiffness; } contact;
-    struct { int on; int form; double amplitude, reference_dt; } noise;
-    struct { int on; double period, outlet; } channel;
-    struct { int on; double radius, stiffness; } wall;
-
-    struct { int method; double dt, tolerance, dt_min, dt_max, safety; } integrator;
-    struct { double stability, max_overlap; } guards;
-    struct { double skin; } neighbours;
 
     struct {
         int kind;
-        double position[3];    /* single */
-        double angle;          /* single, rad */
-        double length;         /* single, ring, random: backbone length */
-        int count;             /* ring, random */
-        double radius;         /* ring: radius of the ring; random: radius of the region */
-        int orientation;       /* ring, random */
-        cl_init_cell *cells;   /* list */
+        double radius;
+    } surface;
+    struct {
+        double diameter, drag;
+    } cells;
+
+    /* Each effect's parameters: its keys, defaults and checks are in
+     * effects/<name>.c (effects.def lists the effects). */
+    struct {
+        int on;
+        double rate, spread;
+    } growth;
+    struct {
+        int on;
+        double length, tilt;
+    } division;
+    struct {
+        int on;
+        double stiffness;
+    } contact;
+    struct {
+        int on;
+        int form;
+        double amplitude, reference_dt;
+    } noise;
+    struct {
+        int on;
+        double period, outlet;
+    } channel;
+    struct {
+        int on;
+        double radius, stiffness;
+    } wall;
+
+    struct {
+        int method;
+        double dt, tolerance, dt_min, dt_max, safety;
+    } integrator;
+    struct {
+        double stability, max_overlap;
+    } guards;
+    struct {
+        double skin;
+    } neighbours;
+
+    struct {
+        int kind;
+        double position[3]; /* single */
+        double angle; /* single, rad */
+        double length; /* single, ring, random: backbone length */
+        int count; /* ring, random */
+        double radius; /* ring: radius of the ring; random: radius of the region */
+        int orientation; /* ring, random */
+        cl_init_cell *cells; /* list */
         int ncells;
     } initial;
 
-    struct { double coverage, time; long cells, steps; } stop;
-    struct { double frame_every, series_every; int stress, analysis_frames; } output;
+    struct {
+        double coverage, time;
+        long cells, steps;
+    } stop;
+    struct {
+        double frame_every, series_every;
+        int stress, analysis_frames;
+    } output;
     struct {
         int on;
-        double coverages[16];  /* analyse at the first step where coverage reaches each */
+        double coverages[16]; /* analyse at the first step where coverage reaches each */
         int ncoverages;
-        double every;          /* and every this much simulated time (0: never) */
-        unsigned observables;  /* CL_OBS_* bits */
-        int slices;            /* sphere, inward, channel: number of slices */
-        double bin_width;      /* free colony: width of the rings in r */
+        double every; /* and every this much simulated time (0: never) */
+        unsigned observables; /* CL_OBS_* bits */
+        int slices; /* sphere, inward, channel: number of slices */
+        double bin_width; /* free colony: width of the rings in r */
         double bulk_min_coverage; /* frames used for rho_dot/rho */
-        double velocity_window;   /* running average of v and omega (0: the last step's) */
+        double velocity_window; /* running average of v and omega (0: the last step's) */
     } analysis;
 } cl_scene;
 

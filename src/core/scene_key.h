@@ -44,14 +44,14 @@ typedef enum {
 typedef struct cl_key {
     const char *name;
     cl_ktype type;
-    cl_dim dim;               /* CL_K_QTY, CL_K_VEC */
-    double lo, hi;            /* inclusive range unless *_open; NAN = unbounded */
+    cl_dim dim; /* CL_K_QTY, CL_K_VEC */
+    double lo, hi; /* inclusive range unless *_open; NAN = unbounded */
     int lo_open, hi_open;
-    const char *choices;      /* CL_K_ENUM: "plane|sphere", index = stored value */
+    const char *choices; /* CL_K_ENUM: "plane|sphere", index = stored value */
     const struct cl_key *sub; /* CL_K_MAP: its keys, ending with {NULL} */
-    long off;                 /* offset in cl_scene; for CL_K_MAP the int 'on' flag or -1 */
-    int size;                 /* CL_K_INT, CL_K_STRING: bytes of the field */
-    const char *dflt;         /* default as YAML text; NULL: none (optional, or required) */
+    long off; /* offset in cl_scene; for CL_K_MAP the int 'on' flag or -1 */
+    int size; /* CL_K_INT, CL_K_STRING: bytes of the field */
+    const char *dflt; /* default as YAML text; NULL: none (optional, or required) */
     int required;
     const char *doc;
 } cl_key;
@@ -76,7 +76,7 @@ typedef struct cl_scene_check {
 
 int cl_check_given(const cl_scene_check *c, const char *path);
 int cl_check_fail(const cl_scene_check *c, const char *path, const char *fmt, ...)
-        __attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 
 /* An effect's part of the scene file: the map effects.<name>, on when listed.
  * check (may be NULL) refuses or completes a decoded scene in which the
@@ -85,7 +85,7 @@ typedef struct cl_effect_scene {
     const char *name;
     const char *doc;
     const cl_key *keys;
-    long on;                  /* CL_SCENE_OFF(<name>.on) */
+    long on; /* CL_SCENE_OFF(<name>.on) */
     int (*check)(struct cl_scene *sc, const cl_scene_check *c);
 } cl_effect_scene;
 #endif

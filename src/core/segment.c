@@ -1,14 +1,14 @@
 #include "segment.h"
 #include "vec3.h"
 
-void cl_segment_closest(const double xi[3], const double ui[3], double hi,
-                        const double xj[3], const double uj[3], double hj, cl_closest *out)
+void cl_segment_closest(const double xi[3], const double ui[3], double hi, const double xj[3],
+                        const double uj[3], double hj, cl_closest *out)
 {
     cl_segment_closest_impl(xi, ui, hi, xj, uj, hj, INFINITY, out);
 }
 
-int cl_segment_within(const double xi[3], const double ui[3], double hi,
-                      const double xj[3], const double uj[3], double hj, double rcut, cl_closest *out)
+int cl_segment_within(const double xi[3], const double ui[3], double hi, const double xj[3],
+                      const double uj[3], double hj, double rcut, cl_closest *out)
 {
     return cl_segment_within_inline(xi, ui, hi, xj, uj, hj, rcut, out);
 }

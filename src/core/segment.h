@@ -18,22 +18,25 @@
 #define CL_PARALLEL_BLEND 1e-6
 
 typedef struct {
-    double r;        /* shortest distance between the backbones */
-    double s, t;     /* parameters of the closest points */
-    double sc, tc;   /* parameters of the contact points (parallel-blended) */
+    double r; /* shortest distance between the backbones */
+    double s, t; /* parameters of the closest points */
+    double sc, tc; /* parameters of the contact points (parallel-blended) */
 } cl_closest;
 
-void cl_segment_closest(const double xi[3], const double ui[3], double hi,
-                        const double xj[3], const double uj[3], double hj, cl_closest *out);
+void cl_segment_closest(const double xi[3], const double ui[3], double hi, const double xj[3],
+                        const double uj[3], double hj, cl_closest *out);
 /* As cl_segment_closest, but returns 0 without filling *out when the
  * backbones are certainly farther apart than rcut (the common case in a
  * contact loop, which then skips the square root and the contact point). */
-int cl_segment_within(const double xi[3], const double ui[3], double hi,
-                      const double xj[3], const double uj[3], double hj, double rcut, cl_closest *out);
+int cl_segment_within(const double xi[3], const double ui[3], double hi, const double xj[3],
+                      const double uj[3], double hj, double rcut, cl_closest *out);
 
 /* The bodies, inline for the contact kernel's inner loop. */
 #include "vec3.h"
-static inline double cl_seg_clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+static inline double cl_seg_clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
 
 /* |r + s ui - t uj|^2 written with the precomputed dot products. */
 static inline double cl_seg_dist2(double rr, double d1, double d2, double c, double s, double t)
@@ -43,7 +46,8 @@ static inline double cl_seg_dist2(double rr, double d1, double d2, double c, dou
 }
 
 static inline int cl_segment_closest_impl(const double xi[3], const double ui[3], double hi,
-                               const double xj[3], const double uj[3], double hj, double rcut2, cl_closest *out)
+                                          const double xj[3], const double uj[3], double hj,
+                                          double rcut2, cl_closest *out)
 {
     double r[3];
     cl_sub(xi, xj, r);
@@ -57,7 +61,8 @@ static inline int cl_segment_closest_impl(const double xi[3], const double ui[3]
         double s = (c * d2 - d1) / sin2, t = (d2 - c * d1) / sin2;
         if (s >= -hi && s <= hi && t >= -hj && t <= hj) {
             best = cl_seg_dist2(rr, d1, d2, c, s, t);
-            best_s = s; best_t = t;
+            best_s = s;
+            best_t = t;
         }
     }
     /* edges s = +-hi with the best t, and t = +-hj with the best s */
@@ -71,7 +76,11 @@ static inline int cl_segment_closest_impl(const double xi[3], const double ui[3]
             s = cl_seg_clampd(-d1 + c * t, -hi, hi);
         }
         double v = cl_seg_dist2(rr, d1, d2, c, s, t);
-        if (best < 0.0 || v < best) { best = v; best_s = s; best_t = t; }
+        if (best < 0.0 || v < best) {
+            best = v;
+            best_s = s;
+            best_t = t;
+        }
     }
     /* the quadratic form loses digits for large |r| (relative 1e-16 of |r|^2,
      * far inside the margin below), so it only decides the early exit; the
@@ -111,7 +120,8 @@ static inline int cl_segment_closest_impl(const double xi[3], const double ui[3]
 }
 
 static inline int cl_segment_within_inline(const double xi[3], const double ui[3], double hi,
-                                           const double xj[3], const double uj[3], double hj, double rcut, cl_closest *out)
+                                           const double xj[3], const double uj[3], double hj,
+                                           double rcut, cl_closest *out)
 {
     double margin = 1e-9 * (1.0 + rcut * rcut);
     if (!cl_segment_closest_impl(xi, ui, hi, xj, uj, hj, rcut * rcut + margin, out)) return 0;

@@ -26,7 +26,8 @@ int cl_sim_init(cl_sim *s, const cl_scene *scene, cl_error *err)
 int cl_sim_add_effect(cl_sim *s, const cl_effect_ops *ops, cl_error *err)
 {
     if (ops->version != CL_EFFECT_API_VERSION)
-        return cl_fail(err, CL_EINTERNAL, "effect '%s' was built for effect API %d, not %d", ops->name, ops->version, CL_EFFECT_API_VERSION);
+        return cl_fail(err, CL_EINTERNAL, "effect '%s' was built for effect API %d, not %d",
+                       ops->name, ops->version, CL_EFFECT_API_VERSION);
     if (s->neffects == CL_MAX_EFFECTS) return cl_fail(err, CL_EINTERNAL, "too many effects");
     void *ctx = NULL;
     cl_stage_fn stage[CL_NSTAGES];
@@ -67,7 +68,8 @@ int cl_sim_ready(cl_sim *s, cl_error *err)
 {
     if (ensure_virial(s) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for stresses");
     if (!s->use_nlist) return 0;
-    if (cl_nlist_build(&s->nl, &s->c) != 0) return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
+    if (cl_nlist_build(&s->nl, &s->c) != 0)
+        return cl_fail(err, CL_ENOMEM, "out of memory for neighbour lists");
     /* cells placed (or restored) in any order: close in space, close in memory from the start */
     if (s->c.n >= CL_SORT_MIN_CELLS) {
         if (cl_cells_permute(&s->c, s->nl.bin_order) != 0 || cl_nlist_build(&s->nl, &s->c) != 0)
@@ -80,7 +82,8 @@ int cl_sim_ready(cl_sim *s, cl_error *err)
 
 double cl_sim_time_after_step(const cl_sim *s)
 {
-    return cl_integrator_variable(s->scene->integrator.method) ? s->t + s->dt : (double)(s->step + 1) * s->dt;
+    return cl_integrator_variable(s->scene->integrator.method) ? s->t + s->dt
+                                                               : (double)(s->step + 1) * s->dt;
 }
 
 /* Time after a step of dt: summed at a variable dt (landing exactly on
@@ -173,7 +176,10 @@ double cl_sim_total_area(const cl_sim *s)
     return (double)s->c.n * cl_cell_area(0.0, s->d0) + s->d0 * ((double)sum / 4294967296.0);
 }
 
-double cl_sim_coverage(const cl_sim *s) { return s->ref_area > 0.0 ? cl_sim_total_area(s) / s->ref_area : 0.0; }
+double cl_sim_coverage(const cl_sim *s)
+{
+    return s->ref_area > 0.0 ? cl_sim_total_area(s) / s->ref_area : 0.0;
+}
 
 uint64_t cl_sim_new_id(cl_sim *s) { return s->next_id++; }
 
@@ -215,7 +221,10 @@ static void put_f64(cl_sha256 *h, double v)
     put_u64(h, bits);
 }
 
-typedef struct { uint64_t id; size_t i; } id_index;
+typedef struct {
+    uint64_t id;
+    size_t i;
+} id_index;
 static int by_id(const void *a, const void *b)
 {
     uint64_t x = ((const id_index *)a)->id, y = ((const id_index *)b)->id;
@@ -235,13 +244,16 @@ void cl_sim_digest(const cl_sim *s, unsigned char out[32])
     put_u64(&h, s->next_id);
     put_u64(&h, s->removed);
     if (order) {
-        for (size_t i = 0; i < c->n; i++) { order[i].id = c->id[i]; order[i].i = i; }
+        for (size_t i = 0; i < c->n; i++) {
+            order[i].id = c->id[i];
+            order[i].i = i;
+        }
         qsort(order, c->n, sizeof *order, by_id);
         /* each cell: its fields marked CL_CELL_DIGEST, in cell_fields.def's order */
-#define PUT_VALUE(v) _Generic((v), uint64_t: put_u64, double: put_f64)(&h, (v))
+#define PUT_VALUE(v) _Generic((v), uint64_t : put_u64, double : put_f64)(&h, (v))
 #define CL_CELL_FIELD(name, ctype, comp, flags, ckpt, elem, unit, doc) \
-            if ((flags) & CL_CELL_DIGEST)                                   \
-                for (size_t d = 0; d < (comp); d++) PUT_VALUE(c->name[(comp) * i + d]);
+    if ((flags)&CL_CELL_DIGEST)                                        \
+        for (size_t d = 0; d < (comp); d++) PUT_VALUE(c->name[(comp)*i + d]);
         for (size_t k = 0; k < c->n; k++) {
             size_t i = order[k].i;
 #include "cell_fields.def"

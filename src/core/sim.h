@@ -39,9 +39,9 @@
 enum { CL_NEEDS_NEIGHBOURS = 1u << 0 };
 
 typedef struct cl_effect_ops {
-    int version;            /* CL_EFFECT_API_VERSION */
+    int version; /* CL_EFFECT_API_VERSION */
     const char *name;
-    unsigned needs;         /* CL_NEEDS_* */
+    unsigned needs; /* CL_NEEDS_* */
     /* Checks the scene, allocates *ctx, and may replace entries of stage[]
      * (a copy of the table's own) with variants specialised for the scene;
      * may be NULL. */
@@ -53,27 +53,30 @@ typedef struct cl_effect_ops {
 struct cl_sim {
     const cl_scene *scene;
     cl_cells c;
-    double t, dt;           /* dt: the step being taken (variable steps: the next one between) */
+    double t, dt; /* dt: the step being taken (variable steps: the next one between) */
     uint64_t step, next_id, removed, divisions;
-    uint64_t draw;          /* key of the current attempt's random draws (= step at a fixed dt) */
-    double dt_next;         /* the integrator's choice for the next step */
-    double t_end;           /* variable steps: do not step past this time (0: no limit) */
+    uint64_t draw; /* key of the current attempt's random draws (= step at a fixed dt) */
+    double dt_next; /* the integrator's choice for the next step */
+    double t_end; /* variable steps: do not step past this time (0: no limit) */
     cl_contact_watch watch; /* this step's contacts, when watch_due */
-    int watch_due;          /* compute the watch this step (set by the step loop) */
+    int watch_due; /* compute the watch this step (set by the step loop) */
     cl_contact_report report; /* where contacts report rates and linearisations */
     cl_guard_record guard;
     cl_integrator_scratch integrator_scratch; /* the integrator's own buffers */
     double d0, drag;
-    struct { cl_stage_fn fn; void *ctx; } stage[CL_NSTAGES][CL_MAX_EFFECTS];
+    struct {
+        cl_stage_fn fn;
+        void *ctx;
+    } stage[CL_NSTAGES][CL_MAX_EFFECTS];
     int nstage[CL_NSTAGES];
     const cl_effect_ops *effect[CL_MAX_EFFECTS];
     void *effect_ctx[CL_MAX_EFFECTS];
     int neffects;
     int use_nlist, topology_changed;
-    int failed_alloc;       /* an effect ran out of memory this step */
-    int overflow;           /* a force too large for the fixed-point sums: unstable */
-    int rebuild_due;        /* a removal: rebuild the neighbour list after this step */
-    uint64_t sorted_at;     /* nl.builds at the last spatial sort */
+    int failed_alloc; /* an effect ran out of memory this step */
+    int overflow; /* a force too large for the fixed-point sums: unstable */
+    int rebuild_due; /* a removal: rebuild the neighbour list after this step */
+    uint64_t sorted_at; /* nl.builds at the last spatial sort */
     uint64_t sorted_patches; /* nl.patches then */
     cl_nlist nl;
     /* Per-cell virial sum W_i = sum_j (c_ij - x_i) (x) F_ij (9 per cell,
@@ -81,7 +84,7 @@ struct cl_sim {
     int want_virial;
     double *virial;
     size_t virial_cap;
-    double ref_area;        /* the coverage's denominator; 0 when undefined */
+    double ref_area; /* the coverage's denominator; 0 when undefined */
 };
 
 /* For the contact effects (contact_report.h). The per-cell relaxation

@@ -67,6 +67,5 @@ void cl_sim_evaluate_linearised(cl_sim *s, cl_jacobian *J)
 
 void cl_sim_refresh_neighbours(cl_sim *s)
 {
-    if (s->use_nlist && cl_nlist_update(&s->nl, &s->c) != 0)
-        s->failed_alloc = 1;
+    if (s->use_nlist && cl_nlist_update(&s->nl, &s->c) != 0) s->failed_alloc = 1;
 }

@@ -8,10 +8,21 @@ void cl_sphere_basis(const double x[3], double th[3], double ph[3])
     if (r == 0.0) r = 1.0;
     double ct = x[2] / r, st = rho / r;
     double cp = 1.0, sp = 0.0;
-    if (rho > 1e-300) { cp = x[0] / rho; sp = x[1] / rho; }
-    th[0] = ct * cp; th[1] = ct * sp; th[2] = -st;
-    ph[0] = -sp; ph[1] = cp; ph[2] = 0.0;
-    if (rho <= 1e-300) { th[0] = x[2] >= 0 ? 1.0 : -1.0; th[1] = 0.0; th[2] = 0.0; }
+    if (rho > 1e-300) {
+        cp = x[0] / rho;
+        sp = x[1] / rho;
+    }
+    th[0] = ct * cp;
+    th[1] = ct * sp;
+    th[2] = -st;
+    ph[0] = -sp;
+    ph[1] = cp;
+    ph[2] = 0.0;
+    if (rho <= 1e-300) {
+        th[0] = x[2] >= 0 ? 1.0 : -1.0;
+        th[1] = 0.0;
+        th[2] = 0.0;
+    }
 }
 
 void cl_sphere_project(double x[3], double u[3], double R)

@@ -12,11 +12,14 @@
 
 typedef struct {
     const char *name, *unit;
-    const double *data;     /* one of data and idata */
+    const double *data; /* one of data and idata */
     const int64_t *idata;
 } cl_column;
 
-typedef struct { const char *name, *unit; double value; } cl_attr;
+typedef struct {
+    const char *name, *unit;
+    double value;
+} cl_attr;
 
 typedef struct cl_table {
     const char *name;

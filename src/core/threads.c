@@ -17,8 +17,9 @@ int cl_threads_parse(const char *text, const char *what, int *n, cl_error *err)
     errno = 0;
     long v = text ? strtol(text, &end, 10) : 0;
     if (!text || end == text || *end || errno || v < 1 || v > CL_THREADS_MAX)
-        return cl_fail(err, CL_EINPUT, "%s: '%s' is not a thread count: expected a whole number from 1 to %d", what, text ? text : "",
-                       CL_THREADS_MAX);
+        return cl_fail(err, CL_EINPUT,
+                       "%s: '%s' is not a thread count: expected a whole number from 1 to %d", what,
+                       text ? text : "", CL_THREADS_MAX);
     *n = (int)v;
     return 0;
 }
@@ -26,7 +27,10 @@ int cl_threads_parse(const char *text, const char *what, int *n, cl_error *err)
 int cl_threads_default(int *n, cl_error *err)
 {
     const char *e = getenv("COLONY_THREADS");
-    if (!e || !*e) { *n = 1; return 0; }
+    if (!e || !*e) {
+        *n = 1;
+        return 0;
+    }
     return cl_threads_parse(e, "environment variable COLONY_THREADS", n, err);
 }
 

@@ -12,7 +12,8 @@
 #define CL_THREADS_MAX 256
 /* Below this many cells a loop runs on one thread (the fork-join costs more). */
 #define CL_THREADS_MIN_CELLS 2048
-extern size_t cl_threads_min_cells; /* CL_THREADS_MIN_CELLS; tests lower it to split small colonies */
+extern size_t
+    cl_threads_min_cells; /* CL_THREADS_MIN_CELLS; tests lower it to split small colonies */
 
 /* Parses a thread count (1 to CL_THREADS_MAX); `what` names its source in the error. */
 int cl_threads_parse(const char *text, const char *what, int *n, cl_error *err);
@@ -36,6 +37,7 @@ static inline int cl_thread_count(void) { return 1; }
 /* for (size_t i = 0; i < n; i++) body, split in contiguous shares between
  * nt threads when nt > 1, else a plain loop (no outlined function, so one
  * thread keeps the compiler's full view of the loop). */
+/* clang-format off */
 #define CL_FOR_CELLS(i, n, ...)                                                     \
     do {                                                                            \
         if (nt > 1) {                                                               \
@@ -45,6 +47,10 @@ static inline int cl_thread_count(void) { return 1; }
             for (size_t i = 0; i < (n); i++) __VA_ARGS__                            \
         }                                                                           \
     } while (0)
+/* clang-format on */
 /* The threads for a loop over n cells (1 below cl_threads_min_cells). */
-static inline int cl_threads_for(size_t n) { return n >= cl_threads_min_cells ? cl_threads_in_use() : 1; }
+static inline int cl_threads_for(size_t n)
+{
+    return n >= cl_threads_min_cells ? cl_threads_in_use() : 1;
+}
 #endif

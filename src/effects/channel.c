@@ -68,11 +68,11 @@ static int channel_check(cl_scene *sc, const cl_scene_check *c)
 }
 
 static const cl_key channel_keys[] = {
-        {"width", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.period), 0,
-         NULL, 1, "period L_y of the channel in y"},
-        {"outlet", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.outlet), 0,
-         NULL, 1, "outlets at x = +-x_o remove cells"},
-        {NULL}};
+    {"width", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.period), 0, NULL, 1,
+     "period L_y of the channel in y"},
+    {"outlet", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(channel.outlet), 0, NULL,
+     1, "outlets at x = +-x_o remove cells"},
+    {NULL}};
 
 CL_EFFECT_SCENE(channel, "flat channel: periodic in y, outlets at +-x_o", channel_keys,
                 channel_check);

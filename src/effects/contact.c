@@ -32,7 +32,8 @@
 typedef struct {
     double stiffness, period;
     int sphere;
-    int64_t *acc;   /* per thread, per cell: F (3), torque (3), the rate when watching, then W (9) with the virial */
+    int64_t *acc; /* per thread, per cell: F (3), torque (3), the rate when watching, then W (9)
+                     with the virial */
     size_t cap;
     cl_contact_watch *watch; /* per thread */
     size_t nwatch;
@@ -43,8 +44,9 @@ static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
 
 /* The pairs m in [lo, hi) into one thread's accumulators. Returns 1 on a
  * force too large for the fixed-point sums. */
-static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc, cl_contact_watch *wp,
-                                const int periodic, const int virial, const int watching, const int linearise)
+static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc,
+                                cl_contact_watch *wp, const int periodic, const int virial,
+                                const int watching, const int linearise)
 {
     const cl_cells *c = &s->c;
     const cl_nlist *nl = &s->nl;
@@ -56,7 +58,11 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
     for (size_t m = lo; m < hi; m++) {
         uint32_t i = nl->pair_i[m], j = nl->pair_j[m];
         if (i & CL_NL_DEAD) continue;
-        if (c->id[i] > c->id[j]) { uint32_t t = i; i = j; j = t; }
+        if (c->id[i] > c->id[j]) {
+            uint32_t t = i;
+            i = j;
+            j = t;
+        }
         const double *xi = c->x + 3 * i;
         double r[3], xj[3];
         cl_sub(xi, c->x + 3 * j, r);
@@ -65,15 +71,19 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
         if (cl_norm2(r) >= lim * lim) continue;
         cl_sub(xi, r, xj);
         cl_contact ct;
-        if (!cl_hertz_pair_inline(xi, c->u + 3 * i, c->l[i], xj, c->u + 3 * j, c->l[j], d0, Y, k->sphere ? NULL : zhat, &ct)) continue;
+        if (!cl_hertz_pair_inline(xi, c->u + 3 * i, c->l[i], xj, c->u + 3 * j, c->l[j], d0, Y,
+                                  k->sphere ? NULL : zhat, &ct))
+            continue;
         double ri[3], rj[3], ti[3], tj[3];
         cl_sub(ct.c, xi, ri);
         cl_sub(ct.c, xj, rj);
         /* every sum term is at most |F| (1 + the longer lever arm) = bound;
          * bound^2 <= 2 |F|^2 (1 + lever^2) decides without a square root
          * unless the force is near the limit */
-        double lri = cl_norm2(ri), lrj = cl_norm2(rj), lev2 = lri > lrj ? lri : lrj, f2 = cl_norm2(ct.f);
-        if (!(2.0 * f2 * (1.0 + lev2) < FX_LIMIT * FX_LIMIT) && !(sqrt(f2) * (1.0 + sqrt(lev2)) < FX_LIMIT)) {
+        double lri = cl_norm2(ri), lrj = cl_norm2(rj), lev2 = lri > lrj ? lri : lrj,
+               f2 = cl_norm2(ct.f);
+        if (!(2.0 * f2 * (1.0 + lev2) < FX_LIMIT * FX_LIMIT) &&
+            !(sqrt(f2) * (1.0 + sqrt(lev2)) < FX_LIMIT)) {
             overflow = 1;
             continue;
         }
@@ -82,14 +92,26 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
         int64_t *ai = acc + width * i, *aj = acc + width * j;
         const double fm = watching || linearise ? cl_norm(ct.f) : 0.0;
         if (watching) {
-            double li = c->l[i], lj = c->l[j], fm2 = fm * fm, li3 = li * li * li, lj3 = lj * lj * lj;
-            double num = 1.5 * fm * ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 + (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
+            double li = c->l[i], lj = c->l[j], fm2 = fm * fm, li3 = li * li * li,
+                   lj3 = lj * lj * lj;
+            double num = 1.5 * fm *
+                         ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 +
+                          (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
             double den = fm2 * ct.h * li3 * lj3 * drag;
             double rate = den > 0.0 && num < FX_LIMIT * den ? num / den : FX_LIMIT;
             ai[6] += fx(rate);
             aj[6] += fx(rate);
-            if (rate > watch.pair_rate) { watch.pair_rate = rate; watch.pair_overlap = ct.h; watch.pair_i = c->id[i]; watch.pair_j = c->id[j]; }
-            if (ct.h > watch.overlap) { watch.overlap = ct.h; watch.overlap_i = c->id[i]; watch.overlap_j = c->id[j]; }
+            if (rate > watch.pair_rate) {
+                watch.pair_rate = rate;
+                watch.pair_overlap = ct.h;
+                watch.pair_i = c->id[i];
+                watch.pair_j = c->id[j];
+            }
+            if (ct.h > watch.overlap) {
+                watch.overlap = ct.h;
+                watch.overlap_i = c->id[i];
+                watch.overlap_j = c->id[j];
+            }
         }
         if (linearise && fm > 0.0) {
             double N[3] = {ct.f[0] / fm, ct.f[1] / fm, ct.f[2] / fm};
@@ -119,18 +141,25 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
  * its share's first maximum, and merging them in thread order keeps the
  * first maximum over all pairs, as one thread would. The implicit step's
  * linearisation is recorded on one thread. */
-static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial, const int watching)
+static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial,
+                                  const int watching)
 {
     cl_cells *c = &s->c;
     const size_t n = c->n, npairs = s->nl.npairs;
     const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
     double *rate = cl_sim_contact_rates(s);
-    if (watching && !rate) { s->failed_alloc = 1; return; }
+    if (watching && !rate) {
+        s->failed_alloc = 1;
+        return;
+    }
     const int linearise = cl_sim_linearising(s);
     int nt = linearise ? 1 : cl_threads_for(n);
     if ((size_t)nt > k->nwatch) {
         cl_contact_watch *w = realloc(k->watch, (size_t)nt * sizeof *w);
-        if (!w) { s->failed_alloc = 1; return; }
+        if (!w) {
+            s->failed_alloc = 1;
+            return;
+        }
         k->watch = w;
         k->nwatch = (size_t)nt;
     }
@@ -139,7 +168,11 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         size_t cap = (size_t)nt * (slice + slice / 2 + 64);
         free(k->acc);
         k->acc = malloc(cap * sizeof *k->acc);
-        if (!k->acc) { k->cap = 0; s->failed_alloc = 1; return; }
+        if (!k->acc) {
+            k->cap = 0;
+            s->failed_alloc = 1;
+            return;
+        }
         k->cap = cap;
     }
     int64_t *acc = k->acc;
@@ -147,7 +180,8 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     if (nt == 1) {
         memset(acc, 0, slice * sizeof *acc);
         k->watch[0] = s->watch;
-        overflow = contact_pairs(k, s, 0, npairs, acc, &k->watch[0], periodic, virial, watching, linearise);
+        overflow = contact_pairs(k, s, 0, npairs, acc, &k->watch[0], periodic, virial, watching,
+                                 linearise);
     } else {
 #pragma omp parallel num_threads(nt) reduction(| : overflow)
         {
@@ -156,8 +190,10 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             memset(mine, 0, slice * sizeof *mine);
             k->watch[t] = s->watch;
 #pragma omp barrier
-            size_t lo = npairs * (size_t)t / (size_t)nthr, hi = npairs * (size_t)(t + 1) / (size_t)nthr;
-            overflow |= contact_pairs(k, s, lo, hi, mine, &k->watch[t], periodic, virial, watching, 0);
+            size_t lo = npairs * (size_t)t / (size_t)nthr,
+                   hi = npairs * (size_t)(t + 1) / (size_t)nthr;
+            overflow |=
+                contact_pairs(k, s, lo, hi, mine, &k->watch[t], periodic, virial, watching, 0);
 #pragma omp barrier
 #pragma omp for schedule(static)
             for (size_t i = 0; i < n; i++) {
@@ -174,8 +210,17 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     cl_contact_watch watch = k->watch[0];
     for (int t = 1; t < nt; t++) {
         const cl_contact_watch *w = &k->watch[t];
-        if (w->pair_rate > watch.pair_rate) { watch.pair_rate = w->pair_rate; watch.pair_overlap = w->pair_overlap; watch.pair_i = w->pair_i; watch.pair_j = w->pair_j; }
-        if (w->overlap > watch.overlap) { watch.overlap = w->overlap; watch.overlap_i = w->overlap_i; watch.overlap_j = w->overlap_j; }
+        if (w->pair_rate > watch.pair_rate) {
+            watch.pair_rate = w->pair_rate;
+            watch.pair_overlap = w->pair_overlap;
+            watch.pair_i = w->pair_i;
+            watch.pair_j = w->pair_j;
+        }
+        if (w->overlap > watch.overlap) {
+            watch.overlap = w->overlap;
+            watch.overlap_i = w->overlap_i;
+            watch.overlap_j = w->overlap_j;
+        }
     }
     int nc = cl_threads_for(n);
 #pragma omp parallel for num_threads(nc) schedule(static) if (nc > 1)
@@ -194,8 +239,12 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
 }
 
 /* the watch is computed on the steps that ask for it (sim.h: watch_due) */
-#define WATCHED(name, periodic, virial) \
-    static void name(void *ctx, cl_sim *s) { if (s->watch_due) contact_kernel(ctx, s, periodic, virial, 1); else contact_kernel(ctx, s, periodic, virial, 0); }
+#define WATCHED(name, periodic, virial)                                \
+    static void name(void *ctx, cl_sim *s)                             \
+    {                                                                  \
+        if (s->watch_due) contact_kernel(ctx, s, periodic, virial, 1); \
+        else contact_kernel(ctx, s, periodic, virial, 0);              \
+    }
 WATCHED(contact_open, 0, 0)
 WATCHED(contact_periodic, 1, 0)
 WATCHED(contact_open_virial, 0, 1)
@@ -211,7 +260,8 @@ static void contact_fini(void *ctx)
 
 static int contact_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
 {
-    static const cl_stage_fn kernels[2][2] = {{contact_open, contact_open_virial}, {contact_periodic, contact_periodic_virial}};
+    static const cl_stage_fn kernels[2][2] = {{contact_open, contact_open_virial},
+                                              {contact_periodic, contact_periodic_virial}};
     contact_ctx *k = calloc(1, sizeof *k);
     if (!k) return cl_fail(err, CL_ENOMEM, "out of memory");
     k->stiffness = s->scene->contact.stiffness;

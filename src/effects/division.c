@@ -51,7 +51,8 @@ void cl_cell_divide(cl_sim *s, size_t i)
     cl_copy(c->u + 3 * i, u);
     cl_axpy(x, off, u, xa);
     cl_axpy(x, -off, u, xb);
-    if (c->n == c->cap && cl_cells_reserve(c, 2 * c->cap) != 0) return; /* out of memory: retried next step */
+    if (c->n == c->cap && cl_cells_reserve(c, 2 * c->cap) != 0)
+        return; /* out of memory: retried next step */
     uint64_t parent = c->id[i], ia = cl_sim_new_id(s), ib = cl_sim_new_id(s);
     double birth = cl_sim_time_after_step(s);
     size_t j = cl_cells_push(c, ib, parent, xb, u, lp, cl_sim_growth_rate(s, ib), birth);
@@ -83,14 +84,20 @@ static void divide_long_cells(void *ctx, cl_sim *s)
         if (!(s->c.l[i] > ld)) continue;
         if (m == 64 && due == buf) {
             due = malloc(n0 * sizeof *due);
-            if (!due) { s->failed_alloc = 1; return; }
+            if (!due) {
+                s->failed_alloc = 1;
+                return;
+            }
             memcpy(due, buf, sizeof buf);
         }
         due[m++] = i;
     }
     for (size_t a = 1; a < m; a++) {
         size_t v = due[a], q = a;
-        while (q > 0 && s->c.id[due[q - 1]] > s->c.id[v]) { due[q] = due[q - 1]; q--; }
+        while (q > 0 && s->c.id[due[q - 1]] > s->c.id[v]) {
+            due[q] = due[q - 1];
+            q--;
+        }
         due[q] = v;
     }
     for (size_t a = 0; a < m; a++) cl_cell_divide(s, due[a]);
@@ -117,13 +124,13 @@ static int division_check(cl_scene *sc, const cl_scene_check *c)
 }
 
 static const cl_key division_keys[] = {
-        {"length", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(division.length), 0,
-         "6 um", 0, "division length l_d: a backbone longer than this splits in two"},
-        {"tilt", CL_K_QTY, CL_DIM_ANGLE, 0.0, M_PI / 4, 0, 0, NULL, NULL, CL_SCENE_OFF(division.tilt), 0,
-         NULL, 0,
-         "largest turn of a daughter's axis at birth, drawn uniformly in [-tilt, tilt] (default 0: "
-         "none; without noise, a small tilt lets a line of cells buckle)"},
-        {NULL}};
+    {"length", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(division.length), 0,
+     "6 um", 0, "division length l_d: a backbone longer than this splits in two"},
+    {"tilt", CL_K_QTY, CL_DIM_ANGLE, 0.0, M_PI / 4, 0, 0, NULL, NULL, CL_SCENE_OFF(division.tilt),
+     0, NULL, 0,
+     "largest turn of a daughter's axis at birth, drawn uniformly in [-tilt, tilt] (default 0: "
+     "none; without noise, a small tilt lets a line of cells buckle)"},
+    {NULL}};
 
 CL_EFFECT_SCENE(division, "cells divide at l_d, conserving tip-to-tip length", division_keys,
                 division_check);

@@ -10,8 +10,8 @@
 #include "../core/sim.h"
 
 #define CL_EFFECT(name, order, enabled) extern const cl_effect_ops cl_effect_##name;
-#define CL_SCENE_EFFECT(name, order)                                                               \
-    extern const cl_effect_ops cl_effect_##name;                                                   \
+#define CL_SCENE_EFFECT(name, order)             \
+    extern const cl_effect_ops cl_effect_##name; \
     extern const cl_effect_scene cl_effect_##name##_scene;
 #include "effects.def"
 #undef CL_EFFECT
@@ -19,8 +19,8 @@
 
 /* An effect's part of the scene (in its own file): the map effects.<name>
  * with its help text, its keys (a cl_key table) and its check (or NULL). */
-#define CL_EFFECT_SCENE(name, doc, keys, check)                                                    \
-    const cl_effect_scene cl_effect_##name##_scene = {#name, doc, keys, CL_SCENE_OFF(name.on),     \
+#define CL_EFFECT_SCENE(name, doc, keys, check)                                                \
+    const cl_effect_scene cl_effect_##name##_scene = {#name, doc, keys, CL_SCENE_OFF(name.on), \
                                                       check}
 
 /* The effects the scene file lists, in effects.def order, ending with NULL. */

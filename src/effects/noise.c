@@ -18,7 +18,10 @@
 #include "../core/vec3.h"
 #include <stdlib.h>
 
-typedef struct { double amplitude, reference_dt, sigma, sigma_dt; uint64_t seed; } noise_ctx;
+typedef struct {
+    double amplitude, reference_dt, sigma, sigma_dt;
+    uint64_t seed;
+} noise_ctx;
 
 /* Cells are drawn for in blocks: first every draw of a block (Philox and the
  * direction's sine and cosine, a loop free of branches that the compiler
@@ -27,8 +30,8 @@ typedef struct { double amplitude, reference_dt, sigma, sigma_dt; uint64_t seed;
 
 /* The draws of cells [lo, lo + m): the uniform u0 that sets the magnitude
  * and the direction's sine and cosine. */
-static inline void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *restrict id, size_t m, double *restrict u0,
-                               double *restrict sn, double *restrict cs)
+static inline void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *restrict id, size_t m,
+                               double *restrict u0, double *restrict sn, double *restrict cs)
 {
     for (size_t q = 0; q < m; q++) {
         cl_rng4 r = cl_philox_inline(seed, id[q], draw, CL_RNG_NOISE);
@@ -37,7 +40,8 @@ static inline void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *res
     }
 }
 
-static inline void noise_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t m, const int sphere, const int white)
+static inline void noise_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t m, const int sphere,
+                               const int white)
 {
     cl_cells *c = &s->c;
     double u0[NOISE_BLOCK], sn[NOISE_BLOCK], cs[NOISE_BLOCK];
@@ -79,7 +83,8 @@ static void noise_sphere_white(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 1, 1
 
 static int noise_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
 {
-    static const cl_stage_fn kernels[2][2] = {{noise_plane_step, noise_plane_white}, {noise_sphere_step, noise_sphere_white}};
+    static const cl_stage_fn kernels[2][2] = {{noise_plane_step, noise_plane_white},
+                                              {noise_sphere_step, noise_sphere_white}};
     const cl_scene *sc = s->scene;
     noise_ctx *k = malloc(sizeof *k);
     if (!k) return cl_fail(err, CL_ENOMEM, "out of memory");
@@ -88,7 +93,8 @@ static int noise_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_e
     k->sigma_dt = 0.0;
     k->sigma = 0.0;
     k->seed = sc->seed;
-    stage[CL_STAGE_FORCE] = kernels[sc->surface.kind == CL_SURFACE_SPHERE][sc->noise.form == CL_NOISE_WHITE];
+    stage[CL_STAGE_FORCE] =
+        kernels[sc->surface.kind == CL_SURFACE_SPHERE][sc->noise.form == CL_NOISE_WHITE];
     *ctx = k;
     return 0;
 }
@@ -104,13 +110,12 @@ const cl_effect_ops cl_effect_noise = {
 };
 
 static const cl_key noise_keys[] = {
-        {"form", CL_K_ENUM, 0, CL_NOLIM, "per_step|white", NULL, CL_SCENE_OFF(noise.form), 0,
-         "per_step", 0, "per_step: the paper's (depends on dt); white: dt-consistent"},
-        {"amplitude", CL_K_QTY, CL_DIM_FORCE, CL_NONNEG, NULL, NULL, CL_SCENE_OFF(noise.amplitude),
-         0, "1000 pN", 0, "eta0: the largest per-step noise force (not given in the paper)"},
-        {"reference_dt", CL_K_QTY, CL_DIM_TIME, CL_POS, NULL, NULL,
-         CL_SCENE_OFF(noise.reference_dt), 0, "0.072 s", 0,
-         "white form: the step at which it matches the per-step form's mean square"},
-        {NULL}};
+    {"form", CL_K_ENUM, 0, CL_NOLIM, "per_step|white", NULL, CL_SCENE_OFF(noise.form), 0,
+     "per_step", 0, "per_step: the paper's (depends on dt); white: dt-consistent"},
+    {"amplitude", CL_K_QTY, CL_DIM_FORCE, CL_NONNEG, NULL, NULL, CL_SCENE_OFF(noise.amplitude), 0,
+     "1000 pN", 0, "eta0: the largest per-step noise force (not given in the paper)"},
+    {"reference_dt", CL_K_QTY, CL_DIM_TIME, CL_POS, NULL, NULL, CL_SCENE_OFF(noise.reference_dt), 0,
+     "0.072 s", 0, "white form: the step at which it matches the per-step form's mean square"},
+    {NULL}};
 
 CL_EFFECT_SCENE(noise, "random force at each cell's centre", noise_keys, NULL);

@@ -7,7 +7,7 @@ const cl_effect_scene *const cl_effect_scenes[] = {
 #include "effects.def"
 #undef CL_EFFECT
 #undef CL_SCENE_EFFECT
-        NULL};
+    NULL};
 
 typedef struct {
     int order;
@@ -27,7 +27,7 @@ enum {
 static int effects_on(const cl_scene *sc, staged out[CL_NEFFECTS])
 {
     int n = 0;
-#define CL_EFFECT(name, order, enabled)                                                            \
+#define CL_EFFECT(name, order, enabled) \
     if (enabled) out[n++] = (staged){order, &cl_effect_##name};
 #define CL_SCENE_EFFECT(name, order) CL_EFFECT(name, order, sc->name.on)
 #include "effects.def"

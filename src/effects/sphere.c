@@ -26,7 +26,9 @@ static void sphere_constrain(void *ctx, cl_sim *s)
         cl_scale(1.0 / cl_norm(n), n);
         cl_axpy(f, -cl_dot(f, n), n, f);
         double tn = cl_dot(t, n);
-        t[0] = tn * n[0]; t[1] = tn * n[1]; t[2] = tn * n[2];
+        t[0] = tn * n[0];
+        t[1] = tn * n[1];
+        t[2] = tn * n[2];
     });
 }
 

@@ -8,7 +8,9 @@
 #include <math.h>
 #include <stdlib.h>
 
-typedef struct { double radius, stiffness; } wall_ctx;
+typedef struct {
+    double radius, stiffness;
+} wall_ctx;
 
 static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
 {
@@ -16,7 +18,10 @@ static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
     const double d0 = s->d0, Rw = k->radius, inv_drag = 1.0 / s->drag;
     const int watching = s->watch_due;
     double *rates = cl_sim_contact_rates(s);
-    if (watching && !rates) { s->failed_alloc = 1; return; }
+    if (watching && !rates) {
+        s->failed_alloc = 1;
+        return;
+    }
     for (size_t i = 0; i < c->n; i++) {
         const double *x = c->x + 3 * i, *u = c->u + 3 * i;
         double h2 = 0.5 * c->l[i];
@@ -33,7 +38,10 @@ static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
             cl_axpy(p, 0.5 * d0, nh, cpt);
             cl_sub(cpt, x, r);
             cl_cross(r, f, tq);
-            for (int d = 0; d < 3; d++) { c->f[3 * i + d] += f[d]; c->t[3 * i + d] += tq[d]; }
+            for (int d = 0; d < 3; d++) {
+                c->f[3 * i + d] += f[d];
+                c->t[3 * i + d] += tq[d];
+            }
             if (cl_sim_linearising(s)) {
                 double N[3] = {-nh[0], -nh[1], 0.0};
                 cl_sim_record_contact(s, (uint32_t)i, CL_JAC_WALL, 1.5 * mag / h, N, r, NULL);
@@ -42,8 +50,16 @@ static inline void wall_kernel(const wall_ctx *k, cl_sim *s, const int virial)
                 double l = c->l[i], m = (1.0 + 12.0 * cl_norm2(tq) / (mag * mag * l * l)) / l;
                 double rate = 1.5 * mag / h * m * inv_drag;
                 rates[i] += rate;
-                if (rate > s->watch.pair_rate) { s->watch.pair_rate = rate; s->watch.pair_overlap = h; s->watch.pair_i = c->id[i]; s->watch.pair_j = 0; }
-                if (h > s->watch.wall_overlap) { s->watch.wall_overlap = h; s->watch.wall_i = c->id[i]; }
+                if (rate > s->watch.pair_rate) {
+                    s->watch.pair_rate = rate;
+                    s->watch.pair_overlap = h;
+                    s->watch.pair_i = c->id[i];
+                    s->watch.pair_j = 0;
+                }
+                if (h > s->watch.wall_overlap) {
+                    s->watch.wall_overlap = h;
+                    s->watch.wall_i = c->id[i];
+                }
             }
             if (virial) {
                 double *W = s->virial + 9 * i;
@@ -107,12 +123,11 @@ static int wall_check(cl_scene *sc, const cl_scene_check *c)
     if (reach >= 0.0) {
         int kind = sc->initial.kind;
         const char *at = kind == CL_INIT_LIST
-                ? "initial.cells"
-                : (kind == CL_INIT_SINGLE ? "initial.position" : "initial.radius");
+                             ? "initial.cells"
+                             : (kind == CL_INIT_SINGLE ? "initial.position" : "initial.radius");
         return cl_check_fail(
-                c, at,
-                "initial cells at %g um from the centre lie outside the wall of radius %g um",
-                reach, sc->wall.radius);
+            c, at, "initial cells at %g um from the centre lie outside the wall of radius %g um",
+            reach, sc->wall.radius);
     }
     /* the wall is as stiff as the cells unless told otherwise */
     if (sc->contact.on && !cl_check_given(c, "effects.wall.stiffness"))
@@ -121,10 +136,10 @@ static int wall_check(cl_scene *sc, const cl_scene_check *c)
 }
 
 static const cl_key wall_keys[] = {
-        {"radius", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.radius), 0, NULL,
-         1, "radius R_w of the circular wall"},
-        {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.stiffness),
-         0, "4 MPa", 0, "Hertz modulus of the wall contact"},
-        {NULL}};
+    {"radius", CL_K_QTY, CL_DIM_LENGTH, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.radius), 0, NULL, 1,
+     "radius R_w of the circular wall"},
+    {"stiffness", CL_K_QTY, CL_DIM_PRESSURE, CL_POS, NULL, NULL, CL_SCENE_OFF(wall.stiffness), 0,
+     "4 MPa", 0, "Hertz modulus of the wall contact"},
+    {NULL}};
 
 CL_EFFECT_SCENE(wall, "rigid circular wall (inward growth)", wall_keys, wall_check);

@@ -77,22 +77,28 @@ static int user_version(cl_db *db, int *v)
 /* Migrations from version k to k + 1, for k = 1 .. CL_DB_VERSION - 1. */
 static const char *const MIGRATIONS[] = {
     /* 1 -> 2: the run-time guards' figures */
-    "ALTER TABLE summaries ADD COLUMN stability REAL; ALTER TABLE summaries ADD COLUMN max_overlap REAL; "
+    "ALTER TABLE summaries ADD COLUMN stability REAL; ALTER TABLE summaries ADD COLUMN max_overlap "
+    "REAL; "
     "ALTER TABLE summaries ADD COLUMN dt_min REAL; ALTER TABLE summaries ADD COLUMN dt_max REAL; "
     "ALTER TABLE summaries ADD COLUMN rejected INTEGER",
-    /* 2 -> 3: running on Slurm (src/io/jobs.c): the array task a job was given, and the checksum of the
-       outcome file last imported from its run directory (so an outcome is imported once) */
+    /* 2 -> 3: running on Slurm (src/io/jobs.c): the array task a job was given, and the checksum of
+       the outcome file last imported from its run directory (so an outcome is imported once) */
     "ALTER TABLE jobs ADD COLUMN slurm_job TEXT; ALTER TABLE jobs ADD COLUMN outcome_sha256 TEXT",
     /* 3 -> 4: the three estimates of rho_dot/rho (rho_rate stays, the bulk one) */
-    "ALTER TABLE summaries ADD COLUMN rho_rate_bulk REAL; ALTER TABLE summaries ADD COLUMN rho_rate_paper REAL; "
+    "ALTER TABLE summaries ADD COLUMN rho_rate_bulk REAL; ALTER TABLE summaries ADD COLUMN "
+    "rho_rate_paper REAL; "
     "ALTER TABLE summaries ADD COLUMN rho_rate_flux REAL",
-    /* 4 -> 5: slice_stats becomes a WITHOUT ROWID table: its rows live in the B-tree of their primary key
-       (one B-tree to write instead of a rowid table plus its index; same columns, key and queries) */
+    /* 4 -> 5: slice_stats becomes a WITHOUT ROWID table: its rows live in the B-tree of their
+       primary key (one B-tree to write instead of a rowid table plus its index; same columns, key
+       and queries) */
     "ALTER TABLE slice_stats RENAME TO slice_stats_v4; "
-    "CREATE TABLE slice_stats (job INTEGER NOT NULL REFERENCES jobs(id), frame INTEGER NOT NULL, target REAL NOT NULL, "
-    "slice INTEGER NOT NULL, coord REAL NOT NULL, observable TEXT NOT NULL, n REAL NOT NULL, value REAL NOT NULL, "
+    "CREATE TABLE slice_stats (job INTEGER NOT NULL REFERENCES jobs(id), frame INTEGER NOT NULL, "
+    "target REAL NOT NULL, "
+    "slice INTEGER NOT NULL, coord REAL NOT NULL, observable TEXT NOT NULL, n REAL NOT NULL, value "
+    "REAL NOT NULL, "
     "PRIMARY KEY (job, frame, slice, observable)) WITHOUT ROWID; "
-    "INSERT INTO slice_stats SELECT job, frame, target, slice, coord, observable, n, value FROM slice_stats_v4 ORDER BY job, frame, slice, observable; "
+    "INSERT INTO slice_stats SELECT job, frame, target, slice, coord, observable, n, value FROM "
+    "slice_stats_v4 ORDER BY job, frame, slice, observable; "
     "DROP TABLE slice_stats_v4",
 };
 

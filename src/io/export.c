@@ -59,7 +59,8 @@ static char *h5_reference(const char *result, const char *out)
     return ref;
 }
 
-static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel, const char *out, const char *tmp, cl_error *err)
+static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
+                     const char *out, const char *tmp, cl_error *err)
 {
     FILE *o = fopen(tmp, "w");
     if (!o) return cl_fail_at(err, CL_EIO, out, 0, 0, "cannot create: %s", strerror(errno));
@@ -74,12 +75,14 @@ static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel
         for (size_t s = 0; s < nsel && !rc; s++) {
             cl_frame_cells c;
             if ((rc = cl_frames_read(f, sel[s], &c, err))) break;
-            int w = fmt == CL_EXPORT_XYZ ? cl_write_xyz_frame(o, f, &c, sel[s]) : cl_write_lammps_frame(o, f, &c, sel[s]);
+            int w = fmt == CL_EXPORT_XYZ ? cl_write_xyz_frame(o, f, &c, sel[s])
+                                         : cl_write_lammps_frame(o, f, &c, sel[s]);
             if (w) rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
             cl_frame_cells_free(&c);
         }
     }
-    if (fclose(o) != 0 && !rc) rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
+    if (fclose(o) != 0 && !rc)
+        rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
     return rc;
 }
 

@@ -20,7 +20,8 @@ const char *cl_export_extension(cl_export_format fmt);
 /* Writes frames sel[0..nsel) of f to out; for xyz and lammps an out with one
  * printf-style %d conversion (such as cells-%04d.xyz) writes one file per
  * frame, named by frame index. */
-int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel, const char *out, cl_error *err);
+int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
+              const char *out, cl_error *err);
 
 /* The writers behind it (one file per format). h5ref: the result file as the
  * XDMF file names it (relative to the XDMF file's folder, or absolute). */

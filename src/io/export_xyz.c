@@ -6,7 +6,9 @@
 int cl_write_xyz_frame(FILE *o, const cl_frames *f, const cl_frame_cells *c, size_t k)
 {
     fprintf(o, "%zu\n", c->n);
-    fprintf(o, "Properties=species:S:1:pos:R:3:axis:R:3:orientation:R:4:length:R:1:diameter:R:1:growth_rate:R:1:birth_time:R:1:id:I:1:parent:I:1%s ",
+    fprintf(o,
+            "Properties=species:S:1:pos:R:3:axis:R:3:orientation:R:4:length:R:1:diameter:R:1:"
+            "growth_rate:R:1:birth_time:R:1:id:I:1:parent:I:1%s ",
             c->v ? ":velo:R:3" : "");
     fprintf(o, "Time=%.17g Step=%lld Frame=%zu pbc=\"F F F\" units=\"um h\"", c->time, c->step, k);
     if (f->geometry == CL_GEOM_SPHERE) fprintf(o, " sphere_radius=%.10g", f->radius);
@@ -16,8 +18,11 @@ int cl_write_xyz_frame(FILE *o, const cl_frames *f, const cl_frame_cells *c, siz
         double q[4];
         cl_axis_quaternion(u, q);
         /* orientation in OVITO's order (x, y, z, w) */
-        fprintf(o, "C %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %lld %lld", x[0], x[1], x[2], u[0], u[1], u[2],
-                q[1], q[2], q[3], q[0], c->l[i], f->diameter, c->g[i], c->birth[i], (long long)c->id[i], (long long)c->parent[i]);
+        fprintf(o,
+                "C %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g "
+                "%.10g %lld %lld",
+                x[0], x[1], x[2], u[0], u[1], u[2], q[1], q[2], q[3], q[0], c->l[i], f->diameter,
+                c->g[i], c->birth[i], (long long)c->id[i], (long long)c->parent[i]);
         if (c->v) fprintf(o, " %.10g %.10g %.10g", c->v[3 * i], c->v[3 * i + 1], c->v[3 * i + 2]);
         fprintf(o, "\n");
     }

@@ -29,8 +29,11 @@ static int fsync_path(const char *path, int dir)
 
 int cl_publish_file(const char *tmp, const char *final_path, cl_error *err)
 {
-    if (injected("fsync") || fsync_path(tmp, 0) != 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot fsync: %s", strerror(errno));
-    if (injected("rename") || rename(tmp, final_path) != 0) return cl_fail_at(err, CL_EIO, final_path, 0, 0, "cannot rename into place: %s", strerror(errno));
+    if (injected("fsync") || fsync_path(tmp, 0) != 0)
+        return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot fsync: %s", strerror(errno));
+    if (injected("rename") || rename(tmp, final_path) != 0)
+        return cl_fail_at(err, CL_EIO, final_path, 0, 0, "cannot rename into place: %s",
+                          strerror(errno));
     char *copy = strdup(final_path);
     if (copy) {
         fsync_path(dirname(copy), 1);
@@ -66,30 +69,47 @@ int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err)
     int in = open(src, O_RDONLY);
     if (in < 0) return cl_fail_at(err, CL_EIO, src, 0, 0, "cannot open: %s", strerror(errno));
     int out = open(dst, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out < 0) { close(in); return cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot create: %s", strerror(errno)); }
+    if (out < 0) {
+        close(in);
+        return cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot create: %s", strerror(errno));
+    }
     off_t size = lseek(in, 0, SEEK_END), done = 0;
     lseek(in, 0, SEEK_SET);
     char buf[1 << 16];
     int rc = 0;
-    if (injected("copy write")) { close(in); close(out); return cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot write: %s", strerror(errno)); }
+    if (injected("copy write")) {
+        close(in);
+        close(out);
+        return cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot write: %s", strerror(errno));
+    }
     for (;;) {
         if (fault && done >= size / 2) {
-            if (fault == 1) { fsync(out); raise(SIGKILL); } /* leave the half-written file on disk */
+            if (fault == 1) {
+                fsync(out);
+                raise(SIGKILL);
+            } /* leave the half-written file on disk */
             rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot write: %s", strerror(ENOSPC));
             break;
         }
         ssize_t k = read(in, buf, sizeof buf);
-        if (k < 0) { rc = cl_fail_at(err, CL_EIO, src, 0, 0, "cannot read: %s", strerror(errno)); break; }
+        if (k < 0) {
+            rc = cl_fail_at(err, CL_EIO, src, 0, 0, "cannot read: %s", strerror(errno));
+            break;
+        }
         if (k == 0) break;
         for (ssize_t off = 0; off < k;) {
             ssize_t w = write(out, buf + off, (size_t)(k - off));
-            if (w < 0) { rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot write: %s", strerror(errno)); break; }
+            if (w < 0) {
+                rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot write: %s", strerror(errno));
+                break;
+            }
             off += w;
         }
         if (rc) break;
         done += k;
     }
-    if (close(out) != 0 && !rc) rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot close: %s", strerror(errno));
+    if (close(out) != 0 && !rc)
+        rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot close: %s", strerror(errno));
     close(in);
     if (rc) unlink(dst);
     return rc;

@@ -16,7 +16,8 @@ int cl_h5_fail(cl_error *err, const char *path, const char *what)
 {
     char msg[256] = "";
     H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, msg);
-    return cl_fail_at(err, CL_EIO, path, 0, 0, "HDF5: cannot %s%s%s", what, msg[0] ? ": " : "", msg);
+    return cl_fail_at(err, CL_EIO, path, 0, 0, "HDF5: cannot %s%s%s", what, msg[0] ? ": " : "",
+                      msg);
 }
 
 char *cl_h5_str_attr(hid_t obj, const char *name)
@@ -29,7 +30,10 @@ char *cl_h5_str_attr(hid_t obj, const char *name)
     if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
         size_t n = H5Tget_size(t);
         buf = n < ((size_t)1 << 30) ? calloc(n + 1, 1) : NULL;
-        if (buf && H5Aread(a, t, buf) < 0) { free(buf); buf = NULL; }
+        if (buf && H5Aread(a, t, buf) < 0) {
+            free(buf);
+            buf = NULL;
+        }
     }
     if (t >= 0) H5Tclose(t);
     H5Aclose(a);

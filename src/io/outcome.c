@@ -47,7 +47,10 @@ static void escape(cl_strbuf *b, const char *s)
 {
     for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
         if (*c < 0x20 || *c == '%' || *c == 0x7f) cl_strbuf_addf(b, "%%%02X", *c);
-        else { char ch[2] = {(char)*c, 0}; cl_strbuf_add(b, ch); }
+        else {
+            char ch[2] = {(char)*c, 0};
+            cl_strbuf_add(b, ch);
+        }
     }
 }
 
@@ -84,20 +87,32 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
     char host[128], job[64];
     word(host, sizeof host, o->host);
     word(job, sizeof job, o->slurm_job);
-    cl_strbuf_addf(&b, "colony-outcome 2\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status, o->digest[0] ? o->digest : "-");
-    if (o->error[0]) escape(&b, o->error); else cl_strbuf_add(&b, "-");
-    cl_strbuf_addf(&b, "\nprogress %llu %.17g %.17g %llu\n", (unsigned long long)o->steps, o->sim_time, o->coverage, (unsigned long long)o->cells);
-    cl_strbuf_addf(&b, "timing %.17g %.17g %.17g\nwhere %s %s\n", o->wall_s, o->started, o->finished, host, job);
-    cl_strbuf_addf(&b, "summary %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %llu\n", o->frames, o->k_g, o->rho_rate, o->gamma, o->density_strain,
-                   o->k_g_paper, o->k_g_euler_lotka, o->stability, o->max_overlap, o->dt_min, o->dt_max, (unsigned long long)o->rejected);
-    cl_strbuf_addf(&b, "rates %.17g %.17g %.17g\n", o->rho_rate_bulk, o->rho_rate_paper, o->rho_rate_flux);
+    cl_strbuf_addf(&b, "colony-outcome 2\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status,
+                   o->digest[0] ? o->digest : "-");
+    if (o->error[0]) escape(&b, o->error);
+    else cl_strbuf_add(&b, "-");
+    cl_strbuf_addf(&b, "\nprogress %llu %.17g %.17g %llu\n", (unsigned long long)o->steps,
+                   o->sim_time, o->coverage, (unsigned long long)o->cells);
+    cl_strbuf_addf(&b, "timing %.17g %.17g %.17g\nwhere %s %s\n", o->wall_s, o->started,
+                   o->finished, host, job);
+    cl_strbuf_addf(&b,
+                   "summary %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %llu\n",
+                   o->frames, o->k_g, o->rho_rate, o->gamma, o->density_strain, o->k_g_paper,
+                   o->k_g_euler_lotka, o->stability, o->max_overlap, o->dt_min, o->dt_max,
+                   (unsigned long long)o->rejected);
+    cl_strbuf_addf(&b, "rates %.17g %.17g %.17g\n", o->rho_rate_bulk, o->rho_rate_paper,
+                   o->rho_rate_flux);
     for (size_t k = 0; k < o->nslices; k++) {
         const cl_outcome_slice *s = &o->slices[k];
         char obs[32];
         word(obs, sizeof obs, s->observable);
-        cl_strbuf_addf(&b, "slice %d %.17g %ld %.17g %s %.17g %.17g\n", s->frame, s->target, s->slice, s->coord, obs, s->n, s->value);
+        cl_strbuf_addf(&b, "slice %d %.17g %ld %.17g %s %.17g %.17g\n", s->frame, s->target,
+                       s->slice, s->coord, obs, s->n, s->value);
     }
-    if (b.oom) { free(b.s); return NULL; }
+    if (b.oom) {
+        free(b.s);
+        return NULL;
+    }
     cl_sha256 h;
     unsigned char d[32];
     cl_sha256_init(&h);
@@ -117,10 +132,14 @@ static int write_text(const char *tmp, const char *text, size_t len, cl_error *e
     int rc = 0;
     for (size_t off = 0; off < len;) {
         ssize_t w = write(fd, text + off, len - off);
-        if (w < 0) { rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno)); break; }
+        if (w < 0) {
+            rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
+            break;
+        }
         off += (size_t)w;
     }
-    if (close(fd) != 0 && !rc) rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot close: %s", strerror(errno));
+    if (close(fd) != 0 && !rc)
+        rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot close: %s", strerror(errno));
     return rc;
 }
 
@@ -162,10 +181,22 @@ static int next_line(reader *r)
     const char *start = r->buf + r->pos;
     const char *nl = memchr(start, '\n', r->len - r->pos);
     r->line++;
-    if (!nl) { bad(r, "the %s is cut short (no newline at the end of the line): not a complete colony outcome file", "file"); return -2; }
+    if (!nl) {
+        bad(r,
+            "the %s is cut short (no newline at the end of the line): not a complete colony "
+            "outcome file",
+            "file");
+        return -2;
+    }
     size_t n = (size_t)(nl - start);
-    if (n >= MAX_LINE) { bad(r, "%s longer than 4095 bytes", "line"); return -2; }
-    if (memchr(start, 0, n)) { bad(r, "a %s byte in the line", "NUL"); return -2; }
+    if (n >= MAX_LINE) {
+        bad(r, "%s longer than 4095 bytes", "line");
+        return -2;
+    }
+    if (memchr(start, 0, n)) {
+        bad(r, "a %s byte in the line", "NUL");
+        return -2;
+    }
     memcpy(r->text, start, n);
     r->text[n] = 0;
     r->pos += n + 1;
@@ -176,10 +207,17 @@ static int next_line(reader *r)
 static const char *expect(reader *r, const char *tag)
 {
     int k = next_line(r);
-    if (k == -1) { r->line++; bad(r, "the file ends early: expected a '%s' line", tag); return NULL; }
+    if (k == -1) {
+        r->line++;
+        bad(r, "the file ends early: expected a '%s' line", tag);
+        return NULL;
+    }
     if (k < 0) return NULL;
     size_t n = strlen(tag);
-    if (strncmp(r->text, tag, n) != 0 || r->text[n] != ' ') { bad(r, "expected a '%s' line", tag); return NULL; }
+    if (strncmp(r->text, tag, n) != 0 || r->text[n] != ' ') {
+        bad(r, "expected a '%s' line", tag);
+        return NULL;
+    }
     return r->text + n + 1;
 }
 
@@ -191,7 +229,8 @@ static int numbers(reader *r, const char *s, double *v, int n, const char *tag)
         if (!*s) return bad(r, "too few numbers on the '%s' line", tag);
         errno = 0;
         v[k] = strtod(s, &end);
-        if (end == s || (*end && *end != ' ')) return bad(r, "a number that does not read on the '%s' line", tag);
+        if (end == s || (*end && *end != ' '))
+            return bad(r, "a number that does not read on the '%s' line", tag);
         s = end;
     }
     if (*s) return bad(r, "more fields than expected on the '%s' line", tag);
@@ -209,7 +248,8 @@ static int num(const char **s, double *v, int last)
 }
 
 /* "FRAME TARGET SLICE COORD OBSERVABLE N VALUE", single spaces (what cl_outcome_format writes) */
-static int slice_fields(const char *s, double *f, double *tg, double *si, double *co, char *obs, size_t osize, double *n, double *val)
+static int slice_fields(const char *s, double *f, double *tg, double *si, double *co, char *obs,
+                        size_t osize, double *n, double *val)
 {
     if (num(&s, f, 0) || num(&s, tg, 0) || num(&s, si, 0) || num(&s, co, 0)) return -1;
     size_t k = strcspn(s, " ");
@@ -237,7 +277,10 @@ static int where_words(const char *s, cl_outcome *o)
     return 0;
 }
 
-static int whole(double x) { return isfinite(x) && x >= 0 && x < 9.007199254740992e15 && x == floor(x); }
+static int whole(double x)
+{
+    return isfinite(x) && x >= 0 && x < 9.007199254740992e15 && x == floor(x);
+}
 
 int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *o, cl_error *err)
 {
@@ -247,65 +290,140 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
     int rc = 0;
     if (next_line(&r) != 0 || strcmp(r.text, "colony-outcome 2") != 0) {
         if (!r.line) r.line = 1;
-        return cl_fail_at(err, CL_EINPUT, r.name, 1, 1, "not a colony outcome file (expected the first line 'colony-outcome 2')");
+        return cl_fail_at(err, CL_EINPUT, r.name, 1, 1,
+                          "not a colony outcome file (expected the first line 'colony-outcome 2')");
     }
     if (!(s = expect(&r, "key"))) goto fail;
-    if (!is_hex64(s)) { bad(&r, "the %s is not 64 lowercase hex digits", "key"); goto fail; }
+    if (!is_hex64(s)) {
+        bad(&r, "the %s is not 64 lowercase hex digits", "key");
+        goto fail;
+    }
     snprintf(o->key, sizeof o->key, "%s", s);
     if (!(s = expect(&r, "status"))) goto fail;
-    if (strcmp(s, "done") && strcmp(s, "failed") && strcmp(s, "interrupted")) { bad(&r, "status must be done, failed or interrupted%s", ""); goto fail; }
+    if (strcmp(s, "done") && strcmp(s, "failed") && strcmp(s, "interrupted")) {
+        bad(&r, "status must be done, failed or interrupted%s", "");
+        goto fail;
+    }
     snprintf(o->status, sizeof o->status, "%s", s);
     if (!(s = expect(&r, "digest"))) goto fail;
-    if (strcmp(s, "-") && !is_hex64(s)) { bad(&r, "the %s is neither '-' nor 64 lowercase hex digits", "digest"); goto fail; }
+    if (strcmp(s, "-") && !is_hex64(s)) {
+        bad(&r, "the %s is neither '-' nor 64 lowercase hex digits", "digest");
+        goto fail;
+    }
     snprintf(o->digest, sizeof o->digest, "%s", strcmp(s, "-") ? s : "");
-    if (!strcmp(o->status, "done") && !o->digest[0]) { bad(&r, "a done job must have a %s", "digest"); goto fail; }
+    if (!strcmp(o->status, "done") && !o->digest[0]) {
+        bad(&r, "a done job must have a %s", "digest");
+        goto fail;
+    }
     if (!(s = expect(&r, "error"))) goto fail;
-    if (strcmp(s, "-") && unescape(s, o->error, sizeof o->error) != 0) { bad(&r, "a malformed %%XX escape or an over-long %s", "error"); goto fail; }
+    if (strcmp(s, "-") && unescape(s, o->error, sizeof o->error) != 0) {
+        bad(&r, "a malformed %%XX escape or an over-long %s", "error");
+        goto fail;
+    }
     double v[12];
     if (!(s = expect(&r, "progress")) || numbers(&r, s, v, 4, "progress")) goto fail;
-    if (!whole(v[0]) || !whole(v[3]) || !isfinite(v[1]) || !isfinite(v[2])) { bad(&r, "the %s figures are out of range", "progress"); goto fail; }
-    o->steps = (uint64_t)v[0]; o->sim_time = v[1]; o->coverage = v[2]; o->cells = (uint64_t)v[3];
+    if (!whole(v[0]) || !whole(v[3]) || !isfinite(v[1]) || !isfinite(v[2])) {
+        bad(&r, "the %s figures are out of range", "progress");
+        goto fail;
+    }
+    o->steps = (uint64_t)v[0];
+    o->sim_time = v[1];
+    o->coverage = v[2];
+    o->cells = (uint64_t)v[3];
     if (!(s = expect(&r, "timing")) || numbers(&r, s, v, 3, "timing")) goto fail;
-    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || v[0] < 0) { bad(&r, "the %s figures are out of range", "timing"); goto fail; }
-    o->wall_s = v[0]; o->started = v[1]; o->finished = v[2];
+    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || v[0] < 0) {
+        bad(&r, "the %s figures are out of range", "timing");
+        goto fail;
+    }
+    o->wall_s = v[0];
+    o->started = v[1];
+    o->finished = v[2];
     if (!(s = expect(&r, "where"))) goto fail;
-    if (where_words(s, o) != 0) { bad(&r, "expected 'where HOST SLURM_JOB'%s", ""); goto fail; }
+    if (where_words(s, o) != 0) {
+        bad(&r, "expected 'where HOST SLURM_JOB'%s", "");
+        goto fail;
+    }
     if (!(s = expect(&r, "summary")) || numbers(&r, s, v, 12, "summary")) goto fail;
-    if (!whole(v[0]) || v[0] > 1e6 || !whole(v[11])) { bad(&r, "the %s frame count or rejected steps are out of range", "summary"); goto fail; }
+    if (!whole(v[0]) || v[0] > 1e6 || !whole(v[11])) {
+        bad(&r, "the %s frame count or rejected steps are out of range", "summary");
+        goto fail;
+    }
     o->frames = (int)v[0];
-    o->k_g = v[1]; o->rho_rate = v[2]; o->gamma = v[3]; o->density_strain = v[4]; o->k_g_paper = v[5]; o->k_g_euler_lotka = v[6];
-    o->stability = v[7]; o->max_overlap = v[8]; o->dt_min = v[9]; o->dt_max = v[10]; o->rejected = (uint64_t)v[11];
+    o->k_g = v[1];
+    o->rho_rate = v[2];
+    o->gamma = v[3];
+    o->density_strain = v[4];
+    o->k_g_paper = v[5];
+    o->k_g_euler_lotka = v[6];
+    o->stability = v[7];
+    o->max_overlap = v[8];
+    o->dt_min = v[9];
+    o->dt_max = v[10];
+    o->rejected = (uint64_t)v[11];
     if (!(s = expect(&r, "rates")) || numbers(&r, s, v, 3, "rates")) goto fail;
-    if (isinf(v[0]) || isinf(v[1]) || isinf(v[2])) { bad(&r, "the %s are infinite", "rates"); goto fail; }
-    o->rho_rate_bulk = v[0]; o->rho_rate_paper = v[1]; o->rho_rate_flux = v[2];
+    if (isinf(v[0]) || isinf(v[1]) || isinf(v[2])) {
+        bad(&r, "the %s are infinite", "rates");
+        goto fail;
+    }
+    o->rho_rate_bulk = v[0];
+    o->rho_rate_paper = v[1];
+    o->rho_rate_flux = v[2];
     for (;;) {
         size_t at = r.pos;
         int k = next_line(&r);
-        if (k == -1) { r.line++; bad(&r, "the file ends early: expected an '%s' line (the checksum)", "end"); goto fail; }
+        if (k == -1) {
+            r.line++;
+            bad(&r, "the file ends early: expected an '%s' line (the checksum)", "end");
+            goto fail;
+        }
         if (k < 0) goto fail;
         if (!strncmp(r.text, "end ", 4)) {
             const char *sum = r.text + 4;
-            if (!is_hex64(sum)) { bad(&r, "the %s checksum is not 64 lowercase hex digits", "end"); goto fail; }
-            if (r.pos != len) { r.line++; bad(&r, "data after the '%s' line", "end"); goto fail; }
+            if (!is_hex64(sum)) {
+                bad(&r, "the %s checksum is not 64 lowercase hex digits", "end");
+                goto fail;
+            }
+            if (r.pos != len) {
+                r.line++;
+                bad(&r, "data after the '%s' line", "end");
+                goto fail;
+            }
             cl_sha256 h;
             unsigned char d[32];
             cl_sha256_init(&h);
             cl_sha256_update(&h, buf, at);
             cl_sha256_final(&h, d);
             cl_sha256_hex(d, o->sha256);
-            if (strcmp(o->sha256, sum) != 0) { bad(&r, "the checksum does not match the contents (the %s is corrupted or was edited)", "file"); goto fail; }
+            if (strcmp(o->sha256, sum) != 0) {
+                bad(&r,
+                    "the checksum does not match the contents (the %s is corrupted or was edited)",
+                    "file");
+                goto fail;
+            }
             return 0;
         }
-        if (strncmp(r.text, "slice ", 6) != 0) { bad(&r, "expected a 'slice' or an '%s' line", "end"); goto fail; }
+        if (strncmp(r.text, "slice ", 6) != 0) {
+            bad(&r, "expected a 'slice' or an '%s' line", "end");
+            goto fail;
+        }
         cl_outcome_slice sl = {0};
         char obs[64];
         double f, tg, si, co, n, val;
-        if (slice_fields(r.text + 6, &f, &tg, &si, &co, obs, sizeof obs, &n, &val) != 0) { bad(&r, "expected 'slice FRAME TARGET SLICE COORD OBSERVABLE N VALUE'%s", ""); goto fail; }
-        if (!whole(f) || f > 1e6 || !whole(si) || si > 1e9 || !isfinite(tg) || !isfinite(co) || !isfinite(n) || !isfinite(val) || strlen(obs) >= sizeof sl.observable) {
+        if (slice_fields(r.text + 6, &f, &tg, &si, &co, obs, sizeof obs, &n, &val) != 0) {
+            bad(&r, "expected 'slice FRAME TARGET SLICE COORD OBSERVABLE N VALUE'%s", "");
+            goto fail;
+        }
+        if (!whole(f) || f > 1e6 || !whole(si) || si > 1e9 || !isfinite(tg) || !isfinite(co) ||
+            !isfinite(n) || !isfinite(val) || strlen(obs) >= sizeof sl.observable) {
             bad(&r, "a %s row with a value out of range or not finite", "slice");
             goto fail;
         }
-        sl.frame = (int)f; sl.target = tg; sl.slice = (long)si; sl.coord = co; sl.n = n; sl.value = val;
+        sl.frame = (int)f;
+        sl.target = tg;
+        sl.slice = (long)si;
+        sl.coord = co;
+        sl.n = n;
+        sl.value = val;
         snprintf(sl.observable, sizeof sl.observable, "%s", obs);
         if ((rc = cl_outcome_add_slice(o, &sl, err)) != 0) goto fail;
     }
@@ -320,13 +438,23 @@ int cl_outcome_read(const char *path, cl_outcome *o, cl_error *err)
     FILE *f = fopen(path, "rb");
     if (!f) return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
     struct stat st;
-    if (fstat(fileno(f), &st) != 0 || st.st_size > (off_t)256 << 20) { fclose(f); return cl_fail_at(err, CL_EINPUT, path, 0, 0, "too large for an outcome file (over 256 MiB) or unreadable"); }
+    if (fstat(fileno(f), &st) != 0 || st.st_size > (off_t)256 << 20) {
+        fclose(f);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "too large for an outcome file (over 256 MiB) or unreadable");
+    }
     size_t size = (size_t)st.st_size;
     char *buf = malloc(size ? size : 1);
-    if (!buf) { fclose(f); return cl_fail(err, CL_ENOMEM, "out of memory reading %s", path); }
+    if (!buf) {
+        fclose(f);
+        return cl_fail(err, CL_ENOMEM, "out of memory reading %s", path);
+    }
     size_t got = fread(buf, 1, size, f);
     fclose(f);
-    if (got != size) { free(buf); return cl_fail_at(err, CL_EIO, path, 0, 0, "short read"); }
+    if (got != size) {
+        free(buf);
+        return cl_fail_at(err, CL_EIO, path, 0, 0, "short read");
+    }
     int rc = cl_outcome_parse(buf, size, path, o, err);
     free(buf);
     return rc;

@@ -12,10 +12,10 @@
  *   progress <steps> <sim_time h> <coverage> <cells>
  *   timing <wall_s> <started unix> <finished unix>
  *   where <host> <slurm job id>|-
- *   summary <frames> k_g rho_rate gamma density_strain k_g_paper k_g_euler_lotka stability max_overlap dt_min dt_max rejected
- *   rates <rho_rate_bulk> <rho_rate_paper> <rho_rate_flux>   (1/h; nan where not measured)
- *   slice <frame> <target> <slice> <coord> <observable> <n> <value>    (any number)
- *   end <sha256 of every byte before this line>
+ *   summary <frames> k_g rho_rate gamma density_strain k_g_paper k_g_euler_lotka stability
+ * max_overlap dt_min dt_max rejected rates <rho_rate_bulk> <rho_rate_paper> <rho_rate_flux>   (1/h;
+ * nan where not measured) slice <frame> <target> <slice> <coord> <observable> <n> <value>    (any
+ * number) end <sha256 of every byte before this line>
  *
  * Numbers are printed with 17 significant digits so they read back exactly.
  * The parser is a pure function over a buffer: it refuses anything that is not
@@ -39,22 +39,23 @@ typedef struct {
 
 typedef struct {
     char key[65];
-    char status[16];          /* done, failed, interrupted */
-    char digest[65];          /* empty when none */
-    char error[1024];         /* empty when none */
+    char status[16]; /* done, failed, interrupted */
+    char digest[65]; /* empty when none */
+    char error[1024]; /* empty when none */
     uint64_t steps;
     double sim_time, coverage;
     uint64_t cells;
     double wall_s, started, finished;
     char host[128], slurm_job[64];
-    int frames;               /* analysed frames; the derived values are meaningful only when > 0 */
+    int frames; /* analysed frames; the derived values are meaningful only when > 0 */
     double k_g, rho_rate, gamma, density_strain, k_g_paper, k_g_euler_lotka;
-    double rho_rate_bulk, rho_rate_paper, rho_rate_flux; /* the three estimates of rho_dot/rho; nan: not measured */
+    double rho_rate_bulk, rho_rate_paper,
+        rho_rate_flux; /* the three estimates of rho_dot/rho; nan: not measured */
     double stability, max_overlap, dt_min, dt_max;
     uint64_t rejected;
     cl_outcome_slice *slices;
     size_t nslices, capslices;
-    char sha256[65];          /* the file's checksum (the `end` line), set by parse and write */
+    char sha256[65]; /* the file's checksum (the `end` line), set by parse and write */
 } cl_outcome;
 
 void cl_outcome_init(cl_outcome *o);

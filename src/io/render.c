@@ -10,12 +10,19 @@
 
 int cl_view_parse(const char *s, double v[3])
 {
-    static const struct { const char *name; double v[3]; } V[] = {
-        {"+x", {1, 0, 0}}, {"-x", {-1, 0, 0}}, {"+y", {0, 1, 0}}, {"-y", {0, -1, 0}}, {"+z", {0, 0, 1}}, {"-z", {0, 0, -1}}, {"top", {0, 0, 1}},
-        {"x", {1, 0, 0}}, {"y", {0, 1, 0}}, {"z", {0, 0, 1}},
+    static const struct {
+        const char *name;
+        double v[3];
+    } V[] = {
+        {"+x", {1, 0, 0}}, {"-x", {-1, 0, 0}}, {"+y", {0, 1, 0}},  {"-y", {0, -1, 0}},
+        {"+z", {0, 0, 1}}, {"-z", {0, 0, -1}}, {"top", {0, 0, 1}}, {"x", {1, 0, 0}},
+        {"y", {0, 1, 0}},  {"z", {0, 0, 1}},
     };
     for (size_t i = 0; i < sizeof V / sizeof *V; i++)
-        if (!strcmp(s, V[i].name)) { memcpy(v, V[i].v, sizeof V[i].v); return 0; }
+        if (!strcmp(s, V[i].name)) {
+            memcpy(v, V[i].v, sizeof V[i].v);
+            return 0;
+        }
     return -1;
 }
 
@@ -35,22 +42,32 @@ const char *cl_color_label(cl_color_by by)
 
 double cl_order_S(const double u[3], const double e[3])
 {
-    double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], ue = u[0] * e[0] + u[1] * e[1] + u[2] * e[2];
+    double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2],
+           ue = u[0] * e[0] + u[1] * e[1] + u[2] * e[2];
     return uu > 0 ? 2.0 * ue * ue / uu - 1.0 : 0.0;
 }
 
 void cl_reference_direction(cl_geometry g, const double x[3], const double centre[3], double e[3])
 {
-    if (g == CL_GEOM_CHANNEL) { e[0] = 1; e[1] = 0; e[2] = 0; return; }
+    if (g == CL_GEOM_CHANNEL) {
+        e[0] = 1;
+        e[1] = 0;
+        e[2] = 0;
+        return;
+    }
     if (g == CL_GEOM_SPHERE) {
         double rho = hypot(x[0], x[1]), r = sqrt(rho * rho + x[2] * x[2]);
         double ct = r > 0 ? x[2] / r : 1, st = r > 0 ? rho / r : 0;
         double cp = rho > 0 ? x[0] / rho : 1, sp = rho > 0 ? x[1] / rho : 0;
-        e[0] = ct * cp; e[1] = ct * sp; e[2] = -st;
+        e[0] = ct * cp;
+        e[1] = ct * sp;
+        e[2] = -st;
         return;
     }
     double dx = x[0] - centre[0], dy = x[1] - centre[1], r = hypot(dx, dy);
-    e[0] = r > 0 ? dx / r : 1; e[1] = r > 0 ? dy / r : 0; e[2] = 0;
+    e[0] = r > 0 ? dx / r : 1;
+    e[1] = r > 0 ? dy / r : 0;
+    e[2] = 0;
 }
 
 double cl_cell_pressure(const double W[9], const double x[3], cl_geometry g, double l, double d0)
@@ -58,7 +75,8 @@ double cl_cell_pressure(const double W[9], const double x[3], cl_geometry g, dou
     double n[3] = {0, 0, 1};
     if (g == CL_GEOM_SPHERE) {
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-        if (r > 0) for (int d = 0; d < 3; d++) n[d] = x[d] / r;
+        if (r > 0)
+            for (int d = 0; d < 3; d++) n[d] = x[d] / r;
     }
     double tr = W[0] + W[4] + W[8], nWn = 0;
     for (int a = 0; a < 3; a++)
@@ -67,18 +85,24 @@ double cl_cell_pressure(const double W[9], const double x[3], cl_geometry g, dou
     return -(tr - nWn) / (2.0 * area);
 }
 
-int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, double *val, cl_error *err)
+int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, double *val,
+                   cl_error *err)
 {
     if (by == CL_COLOR_PRESSURE && !c->virial)
-        return cl_fail_at(err, CL_EINPUT, f->path, 0, 0, "this result has no per-cell virial, so no pressure (run the scene with output.stress: true, or an analysis with the pressure observable)");
+        return cl_fail_at(err, CL_EINPUT, f->path, 0, 0,
+                          "this result has no per-cell virial, so no pressure (run the scene with "
+                          "output.stress: true, or an analysis with the pressure observable)");
     double centre[3] = {0, 0, 0};
     if (f->geometry == CL_GEOM_PLANE && c->n) {
-        for (size_t i = 0; i < c->n; i++) for (int d = 0; d < 2; d++) centre[d] += c->x[3 * i + d];
+        for (size_t i = 0; i < c->n; i++)
+            for (int d = 0; d < 2; d++) centre[d] += c->x[3 * i + d];
         for (int d = 0; d < 2; d++) centre[d] /= (double)c->n;
     }
     for (size_t i = 0; i < c->n; i++) {
         if (by == CL_COLOR_GROWTH) val[i] = c->g[i];
-        else if (by == CL_COLOR_PRESSURE) val[i] = cl_cell_pressure(c->virial + 9 * i, c->x + 3 * i, f->geometry, c->l[i], f->diameter);
+        else if (by == CL_COLOR_PRESSURE)
+            val[i] = cl_cell_pressure(c->virial + 9 * i, c->x + 3 * i, f->geometry, c->l[i],
+                                      f->diameter);
         else {
             double e[3];
             cl_reference_direction(f->geometry, c->x + 3 * i, centre, e);
@@ -88,30 +112,44 @@ int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, 
     return 0;
 }
 
-void cl_color_range(const cl_frames *f, cl_color_by by, const double *val, size_t n, double *lo, double *hi)
+void cl_color_range(const cl_frames *f, cl_color_by by, const double *val, size_t n, double *lo,
+                    double *hi)
 {
-    if (by == CL_COLOR_S) { *lo = -1; *hi = 1; return; }
+    if (by == CL_COLOR_S) {
+        *lo = -1;
+        *hi = 1;
+        return;
+    }
     if (by == CL_COLOR_GROWTH) {
         *lo = f->growth_rate * (1 - f->growth_spread);
         *hi = f->growth_rate * (1 + f->growth_spread);
-        if (*hi <= *lo) { *lo = 0; *hi = 2 * f->growth_rate > 0 ? 2 * f->growth_rate : 1; }
+        if (*hi <= *lo) {
+            *lo = 0;
+            *hi = 2 * f->growth_rate > 0 ? 2 * f->growth_rate : 1;
+        }
         return;
     }
     *lo = 0;
     *hi = 0;
-    for (size_t i = 0; i < n; i++) if (isfinite(val[i]) && val[i] > *hi) *hi = val[i];
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(val[i]) && val[i] > *hi) *hi = val[i];
     if (*hi <= 0) *hi = 1;
 }
 
 /* Colour maps as piecewise-linear control points over [0, 1]. */
 static void colormap(cl_color_by by, double s, double rgb[3])
 {
-    static const double diverging[3][3] = {{0.230, 0.299, 0.754}, {0.865, 0.865, 0.865}, {0.706, 0.016, 0.150}};
-    static const double viridis[6][3] = {{0.267, 0.005, 0.329}, {0.254, 0.265, 0.530}, {0.164, 0.471, 0.558},
-                                         {0.135, 0.659, 0.518}, {0.478, 0.821, 0.318}, {0.993, 0.906, 0.144}};
-    const double (*cp)[3] = by == CL_COLOR_S ? diverging : viridis;
+    static const double diverging[3][3] = {
+        {0.230, 0.299, 0.754}, {0.865, 0.865, 0.865}, {0.706, 0.016, 0.150}};
+    static const double viridis[6][3] = {{0.267, 0.005, 0.329}, {0.254, 0.265, 0.530},
+                                         {0.164, 0.471, 0.558}, {0.135, 0.659, 0.518},
+                                         {0.478, 0.821, 0.318}, {0.993, 0.906, 0.144}};
+    const double(*cp)[3] = by == CL_COLOR_S ? diverging : viridis;
     int m = by == CL_COLOR_S ? 3 : 6;
-    if (!isfinite(s)) { rgb[0] = rgb[1] = rgb[2] = 0.5; return; }
+    if (!isfinite(s)) {
+        rgb[0] = rgb[1] = rgb[2] = 0.5;
+        return;
+    }
     s = s < 0 ? 0 : s > 1 ? 1 : s;
     double pos = s * (m - 1);
     int k = (int)pos;
@@ -120,7 +158,10 @@ static void colormap(cl_color_by by, double s, double rgb[3])
     for (int d = 0; d < 3; d++) rgb[d] = cp[k][d] + t * (cp[k + 1][d] - cp[k][d]);
 }
 
-typedef struct { double depth; size_t i; } order_key;
+typedef struct {
+    double depth;
+    size_t i;
+} order_key;
 static int by_depth(const void *a, const void *b)
 {
     double da = ((const order_key *)a)->depth, db = ((const order_key *)b)->depth;
@@ -129,9 +170,13 @@ static int by_depth(const void *a, const void *b)
     return ia < ib ? -1 : ia > ib;
 }
 
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
-static void colour_bar(cairo_t *cr, cl_color_by by, double lo, double hi, double x0, double y0, double w, double h)
+static void colour_bar(cairo_t *cr, cl_color_by by, double lo, double hi, double x0, double y0,
+                       double w, double h)
 {
     for (int k = 0; k < (int)h; k++) {
         double rgb[3];
@@ -163,8 +208,8 @@ static void colour_bar(cairo_t *cr, cl_color_by by, double lo, double hi, double
 /* how the scene maps onto the picture */
 typedef struct {
     double right[3], up[3]; /* screen basis: right = up x view, up = z (y when looking along z) */
-    double cx, cy, half;    /* the centre and half the width drawn, um */
-    double scale, ox, oy;   /* pixels per um; the picture's centre */
+    double cx, cy, half; /* the centre and half the width drawn, um */
+    double scale, ox, oy; /* pixels per um; the picture's centre */
     int sphere;
 } view_frame;
 
@@ -172,8 +217,13 @@ static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double
                        int H, view_frame *v)
 {
     double up[3] = {0, 0, 1};
-    if (fabs(dv[2]) > 0.5) { up[0] = 0; up[1] = dv[2] > 0 ? 1 : -1; up[2] = 0; }
-    double right[3] = {up[1] * dv[2] - up[2] * dv[1], up[2] * dv[0] - up[0] * dv[2], up[0] * dv[1] - up[1] * dv[0]};
+    if (fabs(dv[2]) > 0.5) {
+        up[0] = 0;
+        up[1] = dv[2] > 0 ? 1 : -1;
+        up[2] = 0;
+    }
+    double right[3] = {up[1] * dv[2] - up[2] * dv[1], up[2] * dv[0] - up[0] * dv[2],
+                       up[0] * dv[1] - up[1] * dv[0]};
     memcpy(v->up, up, sizeof up);
     memcpy(v->right, right, sizeof right);
     /* extent: the sphere, or the cells' projected tips about their centre */
@@ -183,8 +233,12 @@ static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double
     else {
         double mnx = INFINITY, mxx = -INFINITY, mny = INFINITY, mxy = -INFINITY;
         for (size_t i = 0; i < c->n; i++) {
-            double px = dot3(c->x + 3 * i, right), py = dot3(c->x + 3 * i, up), r = 0.5 * (c->l[i] + d0);
-            mnx = fmin(mnx, px - r); mxx = fmax(mxx, px + r); mny = fmin(mny, py - r); mxy = fmax(mxy, py + r);
+            double px = dot3(c->x + 3 * i, right), py = dot3(c->x + 3 * i, up),
+                   r = 0.5 * (c->l[i] + d0);
+            mnx = fmin(mnx, px - r);
+            mxx = fmax(mxx, px + r);
+            mny = fmin(mny, py - r);
+            mxy = fmax(mxy, py + r);
         }
         if (c->n) {
             v->cx = 0.5 * (mnx + mxx);
@@ -232,8 +286,10 @@ static void draw_cells(cairo_t *cr, const cl_frames *f, const cl_frame_cells *c,
         size_t i = key[s].i;
         const double *x = c->x + 3 * i, *u = c->u + 3 * i;
         double hl = 0.5 * c->l[i];
-        double ax = ox + scale * (dot3(x, right) - hl * dot3(u, right) - cx), ay = oy - scale * (dot3(x, up) - hl * dot3(u, up) - cy);
-        double bx = ox + scale * (dot3(x, right) + hl * dot3(u, right) - cx), by = oy - scale * (dot3(x, up) + hl * dot3(u, up) - cy);
+        double ax = ox + scale * (dot3(x, right) - hl * dot3(u, right) - cx),
+               ay = oy - scale * (dot3(x, up) - hl * dot3(u, up) - cy);
+        double bx = ox + scale * (dot3(x, right) + hl * dot3(u, right) - cx),
+               by = oy - scale * (dot3(x, up) + hl * dot3(u, up) - cy);
         double rgb[3], shade = v->sphere ? 0.55 + 0.45 * fmax(0.0, key[s].depth / f->radius) : 1.0;
         colormap(o->color, (val[i] - lo) / (hi - lo), rgb);
         cairo_move_to(cr, ax, ay);
@@ -281,9 +337,17 @@ int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const c
     double d0 = o->diameter > 0 ? o->diameter : f->diameter;
     double *val = malloc((c->n ? c->n : 1) * sizeof *val);
     order_key *key = malloc((c->n ? c->n : 1) * sizeof *key);
-    if (!val || !key) { free(val); free(key); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!val || !key) {
+        free(val);
+        free(key);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     int rc = cl_cell_values(f, c, o->color, val, err);
-    if (rc) { free(val); free(key); return rc; }
+    if (rc) {
+        free(val);
+        free(key);
+        return rc;
+    }
     double lo = o->lo, hi = o->hi;
     if (!(hi > lo)) cl_color_range(f, o->color, val, c->n, &lo, &hi);
     view_frame v;
@@ -305,7 +369,8 @@ int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const c
     if (drawn == CAIRO_STATUS_SUCCESS) drawn = cairo_surface_status(surf);
     if (drawn != CAIRO_STATUS_SUCCESS) {
         cairo_surface_destroy(surf);
-        return cl_fail_at(err, drawn == CAIRO_STATUS_NO_MEMORY ? CL_ENOMEM : CL_EINTERNAL, out, 0, 0, "cannot draw frame %zu (%d x %d pixels): cairo: %s", k, W, H,
+        return cl_fail_at(err, drawn == CAIRO_STATUS_NO_MEMORY ? CL_ENOMEM : CL_EINTERNAL, out, 0,
+                          0, "cannot draw frame %zu (%d x %d pixels): cairo: %s", k, W, H,
                           cairo_status_to_string(drawn));
     }
     rc = write_png(surf, out, err);

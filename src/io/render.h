@@ -8,11 +8,11 @@
 typedef enum { CL_COLOR_S, CL_COLOR_GROWTH, CL_COLOR_PRESSURE } cl_color_by;
 
 typedef struct {
-    double view[3];     /* unit vector from the colony toward the viewer */
+    double view[3]; /* unit vector from the colony toward the viewer */
     cl_color_by color;
-    double diameter;    /* drawn diameter (um); 0: the cells' own d0 */
-    int size;           /* the picture's height in pixels (its width adds the colour bar) */
-    double lo, hi;      /* colour range; lo >= hi: the value's natural range */
+    double diameter; /* drawn diameter (um); 0: the cells' own d0 */
+    int size; /* the picture's height in pixels (its width adds the colour bar) */
+    double lo, hi; /* colour range; lo >= hi: the value's natural range */
 } cl_render_opts;
 
 /* "+x", "-x", "+y", "-y", "+z", "-z" or "top" (= +z); -1 otherwise. */
@@ -33,11 +33,14 @@ void cl_reference_direction(cl_geometry g, const double x[3], const double centr
 double cl_cell_pressure(const double W[9], const double x[3], cl_geometry g, double l, double d0);
 /* The value each cell is coloured by (val has c->n entries). Pressure needs
  * a result written with output.stress: true. */
-int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, double *val, cl_error *err);
+int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, double *val,
+                   cl_error *err);
 /* The value's natural colour range in this result: [-1, 1] for S, the
  * scene's growth-rate range, [0, largest pressure of this frame]. */
-void cl_color_range(const cl_frames *f, cl_color_by by, const double *val, size_t n, double *lo, double *hi);
+void cl_color_range(const cl_frames *f, cl_color_by by, const double *val, size_t n, double *lo,
+                    double *hi);
 
 /* Draws frame k (its cells c) and writes a PNG at out (temp + rename). */
-int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o, const char *out, cl_error *err);
+int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o,
+                  const char *out, cl_error *err);
 #endif

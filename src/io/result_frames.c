@@ -20,8 +20,9 @@ static double scene_number(const char *json, const char *anchor, const char *key
     size_t klen = strlen(key);
     for (const char *p = a; *p; p++) {
         if (*p == '{' || *p == '[') depth++;
-        else if (*p == '}' || *p == ']') { if (--depth == 0) break; }
-        else if (depth == 1 && !strncmp(p, key, klen)) {
+        else if (*p == '}' || *p == ']') {
+            if (--depth == 0) break;
+        } else if (depth == 1 && !strncmp(p, key, klen)) {
             const char *v = p + klen;
             if (*v == '"') v++;
             char *end;
@@ -43,9 +44,13 @@ static int read_scene(hid_t f, cl_frames *fr)
     if (g < 0) return 0;
     char *json = cl_h5_str_attr(g, "scene");
     if (json) {
-        if (strstr(json, "\"kind\":\"sphere\"")) { fr->geometry = CL_GEOM_SPHERE; fr->radius = scene_number(json, "\"surface\":", "\"radius\":", 0); }
-        else if (strstr(json, "\"wall\":{")) { fr->geometry = CL_GEOM_WALL; fr->radius = scene_number(json, "\"wall\":", "\"radius\":", 0); }
-        else if (strstr(json, "\"channel\":{")) {
+        if (strstr(json, "\"kind\":\"sphere\"")) {
+            fr->geometry = CL_GEOM_SPHERE;
+            fr->radius = scene_number(json, "\"surface\":", "\"radius\":", 0);
+        } else if (strstr(json, "\"wall\":{")) {
+            fr->geometry = CL_GEOM_WALL;
+            fr->radius = scene_number(json, "\"wall\":", "\"radius\":", 0);
+        } else if (strstr(json, "\"channel\":{")) {
             fr->geometry = CL_GEOM_CHANNEL;
             fr->channel_width = scene_number(json, "\"channel\":", "\"width\":", 0);
             fr->channel_outlet = scene_number(json, "\"channel\":", "\"outlet\":", 0);
@@ -56,8 +61,9 @@ static int read_scene(hid_t f, cl_frames *fr)
     }
     free(json);
     H5Gclose(g);
-    int ok = isfinite(fr->diameter) && fr->diameter > 0 && isfinite(fr->radius) && fr->radius >= 0 && isfinite(fr->growth_rate) &&
-             isfinite(fr->growth_spread) && isfinite(fr->channel_width) && isfinite(fr->channel_outlet);
+    int ok = isfinite(fr->diameter) && fr->diameter > 0 && isfinite(fr->radius) &&
+             fr->radius >= 0 && isfinite(fr->growth_rate) && isfinite(fr->growth_spread) &&
+             isfinite(fr->channel_width) && isfinite(fr->channel_outlet);
     return ok ? 0 : -1;
 }
 
@@ -96,35 +102,52 @@ static int check_layout(hid_t f, const char *file, hsize_t pd[3], cl_error *err)
 {
     hsize_t id[2], td[1], sd[1];
     if (!link_exists(f, "/h5md") || !link_exists(f, "/particles/cells/position/value") ||
-        dims_of(f, "/particles/cells/position/value", 3, pd) || dims_of(f, "/particles/cells/id/value", 2, id) ||
-        dims_of(f, "/particles/cells/position/time", 1, td) || pd[2] != 3 || id[0] != pd[0] || id[1] != pd[1] || td[0] != pd[0]) {
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result (expected H5MD particle frames under /particles/cells: position, id, time)");
+        dims_of(f, "/particles/cells/position/value", 3, pd) ||
+        dims_of(f, "/particles/cells/id/value", 2, id) ||
+        dims_of(f, "/particles/cells/position/time", 1, td) || pd[2] != 3 || id[0] != pd[0] ||
+        id[1] != pd[1] || td[0] != pd[0]) {
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                          "not a colony result (expected H5MD particle frames under "
+                          "/particles/cells: position, id, time)");
     }
     /* every per-cell element has the position's (T, N) leading shape, and the
      * step index one entry per frame: what the readers and the XDMF
      * hyperslabs rely on */
-    static const struct { const char *path; int dim; } ELEM[] = {
-        {"/particles/cells/axis/value", 3}, {"/particles/cells/length/value", 1}, {"/particles/cells/growth_rate/value", 1},
-        {"/particles/cells/birth_time/value", 1}, {"/particles/cells/parent/value", 1},
-        {"/particles/cells/velocity/value", 3}, {"/particles/cells/virial/value", 9},
+    static const struct {
+        const char *path;
+        int dim;
+    } ELEM[] = {
+        {"/particles/cells/axis/value", 3},        {"/particles/cells/length/value", 1},
+        {"/particles/cells/growth_rate/value", 1}, {"/particles/cells/birth_time/value", 1},
+        {"/particles/cells/parent/value", 1},      {"/particles/cells/velocity/value", 3},
+        {"/particles/cells/virial/value", 9},
     };
     for (size_t e = 0; e < sizeof ELEM / sizeof *ELEM; e++) {
         hsize_t d[3] = {0, 0, 0};
         int optional = e >= 5, rank = ELEM[e].dim > 1 ? 3 : 2;
         if (optional && !link_exists(f, ELEM[e].path)) continue;
-        if (dims_of(f, ELEM[e].path, rank, d) || d[0] != pd[0] || d[1] != pd[1] || (rank == 3 && d[2] != (hsize_t)ELEM[e].dim)) {
-            return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result: %s is missing or not of shape (%llu, %llu%s)", ELEM[e].path,
-                              (unsigned long long)pd[0], (unsigned long long)pd[1], ELEM[e].dim == 3 ? ", 3" : ELEM[e].dim == 9 ? ", 9" : "");
+        if (dims_of(f, ELEM[e].path, rank, d) || d[0] != pd[0] || d[1] != pd[1] ||
+            (rank == 3 && d[2] != (hsize_t)ELEM[e].dim)) {
+            return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                              "not a colony result: %s is missing or not of shape (%llu, %llu%s)",
+                              ELEM[e].path, (unsigned long long)pd[0], (unsigned long long)pd[1],
+                              ELEM[e].dim == 3   ? ", 3"
+                              : ELEM[e].dim == 9 ? ", 9"
+                                                 : "");
         }
     }
     if (dims_of(f, "/particles/cells/position/step", 1, sd) || sd[0] != pd[0]) {
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "not a colony result: /particles/cells/position/step is missing or not of shape (%llu)",
-                          (unsigned long long)pd[0]);
+        return cl_fail_at(
+            err, CL_EINPUT, file, 0, 0,
+            "not a colony result: /particles/cells/position/step is missing or not of shape (%llu)",
+            (unsigned long long)pd[0]);
     }
     /* T x N ids are read at once and up to 9 N doubles per frame: refuse sizes that overflow */
-    if (pd[1] > SIZE_MAX / (9 * sizeof(double)) || (pd[0] && pd[1] > SIZE_MAX / sizeof(long long) / pd[0])) {
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "implausible particle frames: %llu frames of %llu cells", (unsigned long long)pd[0],
-                          (unsigned long long)pd[1]);
+    if (pd[1] > SIZE_MAX / (9 * sizeof(double)) ||
+        (pd[0] && pd[1] > SIZE_MAX / sizeof(long long) / pd[0])) {
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                          "implausible particle frames: %llu frames of %llu cells",
+                          (unsigned long long)pd[0], (unsigned long long)pd[1]);
     }
     return 0;
 }
@@ -169,7 +192,10 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
     hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) return cl_h5_fail(err, file, "open the result file");
     hsize_t pd[3];
-    if (check_layout(f, file, pd, err)) { H5Fclose(f); return err->code; }
+    if (check_layout(f, file, pd, err)) {
+        H5Fclose(f);
+        return err->code;
+    }
     fr->nframes = pd[0];
     fr->nmax = pd[1];
     fr->has_virial = link_exists(f, "/particles/cells/virial/value");
@@ -192,10 +218,18 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
     H5Fclose(f);
     if (bad_scene) {
         cl_frames_free(fr);
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the scene stored in /colony (attribute scene) has a cell diameter, radius or growth rate that is not a finite positive number");
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                          "the scene stored in /colony (attribute scene) has a cell diameter, "
+                          "radius or growth rate that is not a finite positive number");
     }
-    if (bad) { cl_frames_free(fr); return cl_h5_fail(err, file, "read the frame index"); }
-    if (fr->nframes == 0) { cl_frames_free(fr); return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the result has no particle frames"); }
+    if (bad) {
+        cl_frames_free(fr);
+        return cl_h5_fail(err, file, "read the frame index");
+    }
+    if (fr->nframes == 0) {
+        cl_frames_free(fr);
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "the result has no particle frames");
+    }
     if (!(fr->path = strdup(file))) {
         cl_frames_free(fr);
         return cl_fail(err, CL_ENOMEM, "out of memory");
@@ -237,7 +271,9 @@ static int read_rows(hid_t f, const char *path, hid_t type, size_t k, size_t n, 
 int cl_frames_read(const cl_frames *fr, size_t k, cl_frame_cells *c, cl_error *err)
 {
     memset(c, 0, sizeof *c);
-    if (k >= fr->nframes) return cl_fail_at(err, CL_EINPUT, fr->path, 0, 0, "no frame %zu (the result has %zu)", k, fr->nframes);
+    if (k >= fr->nframes)
+        return cl_fail_at(err, CL_EINPUT, fr->path, 0, 0, "no frame %zu (the result has %zu)", k,
+                          fr->nframes);
     size_t n = fr->count[k], m = n ? n : 1;
     c->n = n;
     c->time = fr->time[k];
@@ -251,13 +287,17 @@ int cl_frames_read(const cl_frames *fr, size_t k, cl_frame_cells *c, cl_error *e
     c->parent = malloc(m * sizeof *c->parent);
     if (fr->has_velocity) c->v = malloc(3 * m * sizeof *c->v);
     if (fr->has_virial) c->virial = malloc(9 * m * sizeof *c->virial);
-    if (!c->x || !c->u || !c->l || !c->g || !c->birth || !c->id || !c->parent || (fr->has_velocity && !c->v) || (fr->has_virial && !c->virial)) {
+    if (!c->x || !c->u || !c->l || !c->g || !c->birth || !c->id || !c->parent ||
+        (fr->has_velocity && !c->v) || (fr->has_virial && !c->virial)) {
         cl_frame_cells_free(c);
         return cl_fail(err, CL_ENOMEM, "out of memory reading frame %zu", k);
     }
     if (n == 0) return 0;
     hid_t f = H5Fopen(fr->path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) { cl_frame_cells_free(c); return cl_h5_fail(err, fr->path, "open the result file"); }
+    if (f < 0) {
+        cl_frame_cells_free(c);
+        return cl_h5_fail(err, fr->path, "open the result file");
+    }
     int bad = read_rows(f, "/particles/cells/position/value", H5T_NATIVE_DOUBLE, k, n, 3, c->x);
     bad |= read_rows(f, "/particles/cells/axis/value", H5T_NATIVE_DOUBLE, k, n, 3, c->u);
     bad |= read_rows(f, "/particles/cells/length/value", H5T_NATIVE_DOUBLE, k, n, 1, c->l);
@@ -265,16 +305,29 @@ int cl_frames_read(const cl_frames *fr, size_t k, cl_frame_cells *c, cl_error *e
     bad |= read_rows(f, "/particles/cells/birth_time/value", H5T_NATIVE_DOUBLE, k, n, 1, c->birth);
     bad |= read_rows(f, "/particles/cells/id/value", H5T_NATIVE_INT64, k, n, 1, c->id);
     bad |= read_rows(f, "/particles/cells/parent/value", H5T_NATIVE_INT64, k, n, 1, c->parent);
-    if (c->v) bad |= read_rows(f, "/particles/cells/velocity/value", H5T_NATIVE_DOUBLE, k, n, 3, c->v);
-    if (c->virial) bad |= read_rows(f, "/particles/cells/virial/value", H5T_NATIVE_DOUBLE, k, n, 9, c->virial);
+    if (c->v)
+        bad |= read_rows(f, "/particles/cells/velocity/value", H5T_NATIVE_DOUBLE, k, n, 3, c->v);
+    if (c->virial)
+        bad |= read_rows(f, "/particles/cells/virial/value", H5T_NATIVE_DOUBLE, k, n, 9, c->virial);
     H5Fclose(f);
-    if (bad) { cl_frame_cells_free(c); return cl_h5_fail(err, fr->path, "read a particle frame"); }
+    if (bad) {
+        cl_frame_cells_free(c);
+        return cl_h5_fail(err, fr->path, "read a particle frame");
+    }
     return 0;
 }
 
 void cl_frame_cells_free(cl_frame_cells *c)
 {
-    free(c->x); free(c->u); free(c->l); free(c->g); free(c->birth); free(c->v); free(c->virial); free(c->id); free(c->parent);
+    free(c->x);
+    free(c->u);
+    free(c->l);
+    free(c->g);
+    free(c->birth);
+    free(c->v);
+    free(c->virial);
+    free(c->id);
+    free(c->parent);
     memset(c, 0, sizeof *c);
 }
 
@@ -309,14 +362,26 @@ int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *
         size_t len = (size_t)(e - p);
         long a, b, s = 1;
         int ok = 1;
-        if (len == 3 && !strncmp(p, "all", 3)) { a = 0; b = T; }
-        else if (len == 5 && !strncmp(p, "first", 5)) { a = 0; b = 1; }
-        else if (len == 4 && !strncmp(p, "last", 4)) { a = T - 1; b = T; }
-        else {
+        if (len == 3 && !strncmp(p, "all", 3)) {
+            a = 0;
+            b = T;
+        } else if (len == 5 && !strncmp(p, "first", 5)) {
+            a = 0;
+            b = 1;
+        } else if (len == 4 && !strncmp(p, "last", 4)) {
+            a = T - 1;
+            b = T;
+        } else {
             const char *c1 = memchr(p, ':', len);
             if (!c1) {
                 a = parse_index(p, e, &ok);
-                if (ok && (a >= T || a < -T)) { free(out); return cl_fail(err, CL_EINPUT, "no frame %ld in %s (it has %ld frames: 0 to %ld, or -1 for the last)", a, f->path, T, T - 1); }
+                if (ok && (a >= T || a < -T)) {
+                    free(out);
+                    return cl_fail(
+                        err, CL_EINPUT,
+                        "no frame %ld in %s (it has %ld frames: 0 to %ld, or -1 for the last)", a,
+                        f->path, T, T - 1);
+                }
                 if (a < 0) a += T;
                 b = a + 1;
             } else {
@@ -330,14 +395,30 @@ int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *
                 if (a < 0) a += T;
                 if (b < 0) b += T;
                 if (b > T) b = T;
-                if (ok && (a < 0 || a >= T)) { free(out); return cl_fail(err, CL_EINPUT, "range '%.*s' starts at a frame that %s does not have (it has %ld frames)", (int)len, p, f->path, T); }
+                if (ok && (a < 0 || a >= T)) {
+                    free(out);
+                    return cl_fail(
+                        err, CL_EINPUT,
+                        "range '%.*s' starts at a frame that %s does not have (it has %ld frames)",
+                        (int)len, p, f->path, T);
+                }
             }
         }
-        if (!ok) { free(out); return cl_fail(err, CL_EINPUT, "cannot read frame selection '%.*s' (expected all, first, last, an index such as 3 or -1, or a range such as 0:10:2)", (int)len, p); }
-        for (long k = a; k < b; k = b - k > s ? k + s : b) { /* no k + s past LONG_MAX for a huge step */
+        if (!ok) {
+            free(out);
+            return cl_fail(err, CL_EINPUT,
+                           "cannot read frame selection '%.*s' (expected all, first, last, an "
+                           "index such as 3 or -1, or a range such as 0:10:2)",
+                           (int)len, p);
+        }
+        for (long k = a;
+             k<b; k = b - k> s ? k + s : b) { /* no k + s past LONG_MAX for a huge step */
             if (n == cap) {
                 size_t *grown = realloc(out, 2 * cap * sizeof *out);
-                if (!grown) { free(out); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+                if (!grown) {
+                    free(out);
+                    return cl_fail(err, CL_ENOMEM, "out of memory");
+                }
                 out = grown;
                 cap *= 2;
             }
@@ -345,7 +426,10 @@ int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *
         }
         p = *e ? e + 1 : e;
     }
-    if (n == 0) { free(out); return cl_fail(err, CL_EINPUT, "frame selection '%s' selects no frame", sel); }
+    if (n == 0) {
+        free(out);
+        return cl_fail(err, CL_EINPUT, "frame selection '%s' selects no frame", sel);
+    }
     *idx = out;
     *nidx = n;
     return 0;

@@ -12,15 +12,15 @@
 typedef enum { CL_GEOM_SPHERE, CL_GEOM_PLANE, CL_GEOM_WALL, CL_GEOM_CHANNEL } cl_geometry;
 
 typedef struct {
-    char *path;                  /* the file (malloc'd) */
-    size_t nframes, nmax;        /* T and N of the (T, N, ...) datasets */
-    double *time;                /* (T) h */
-    long long *step;             /* (T) */
-    size_t *count;               /* cells in each frame: its leading rows */
+    char *path; /* the file (malloc'd) */
+    size_t nframes, nmax; /* T and N of the (T, N, ...) datasets */
+    double *time; /* (T) h */
+    long long *step; /* (T) */
+    size_t *count; /* cells in each frame: its leading rows */
     int has_virial, has_velocity;
     cl_geometry geometry;
-    double radius;               /* sphere radius, wall radius (um); 0 otherwise */
-    double diameter;             /* cell diameter d0 (um) */
+    double radius; /* sphere radius, wall radius (um); 0 otherwise */
+    double diameter; /* cell diameter d0 (um) */
     double growth_rate, growth_spread; /* g0 (um/h) and w, for colour scales */
     double channel_width, channel_outlet;
 } cl_frames;
@@ -30,7 +30,8 @@ typedef struct {
     size_t n;
     double time;
     long long step;
-    double *x, *u, *l, *g, *birth, *v, *virial; /* (n,3), (n,3), (n), (n), (n), (n,3) or NULL, (n,9) or NULL */
+    double *x, *u, *l, *g, *birth, *v,
+        *virial; /* (n,3), (n,3), (n), (n), (n), (n,3) or NULL, (n,9) or NULL */
     int64_t *id, *parent;
 } cl_frame_cells;
 
@@ -45,5 +46,6 @@ void cl_frame_cells_free(cl_frame_cells *c);
  * counts from the end) or a range A:B[:S] (B exclusive, either end may be
  * omitted, negatives count from the end). A frame that does not exist is an
  * error naming it and the frame count. */
-int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *nidx, cl_error *err);
+int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *nidx,
+                     cl_error *err);
 #endif

@@ -24,7 +24,7 @@
 typedef struct {
     const char *name, *unit;
     int dim, is_int;
-    int field;        /* index into cl_cell_fields; -1: the virial (cl_sim.virial) */
+    int field; /* index into cl_cell_fields; -1: the virial (cl_sim.virial) */
 } element;
 #define MAX_ELEM (CL_NCELL_FIELDS + 1)
 
@@ -43,7 +43,7 @@ static int elements(element out[MAX_ELEM], int with_virial)
 
 struct cl_result {
     hid_t file;
-    element elem[MAX_ELEM];   /* elem[0]'s group holds step and time; the others link to them */
+    element elem[MAX_ELEM]; /* elem[0]'s group holds step and time; the others link to them */
     hid_t value[MAX_ELEM];
     hid_t step, time;
     int nelem;
@@ -54,7 +54,6 @@ struct cl_result {
     size_t ts_len, ts_cap;
     char *tmp, *path;
 };
-
 
 static int attr_str(hid_t loc, const char *name, const char *value)
 {
@@ -80,7 +79,10 @@ static int attr_num(hid_t loc, const char *name, hid_t type, const void *v, hsiz
     return rc;
 }
 
-static hid_t group(hid_t loc, const char *name) { return H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT); }
+static hid_t group(hid_t loc, const char *name)
+{
+    return H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+}
 
 /* Every dataset carries HDF5's Fletcher32 checksum per chunk, so a reader
  * gets an error instead of corrupted values. Fixed-size datasets are
@@ -92,9 +94,14 @@ static hid_t checked_dcpl(int rank, const hsize_t *dims)
     hsize_t chunk[3], rest = 1;
     for (int k = 1; k < rank; k++) rest *= dims[k];
     if (pl < 0 || rest == 0 || dims[0] == 0) return pl;
-    chunk[0] = dims[0] * rest > ((hsize_t)1 << 20) ? (((hsize_t)1 << 20) / rest > 0 ? ((hsize_t)1 << 20) / rest : 1) : dims[0];
+    chunk[0] = dims[0] * rest > ((hsize_t)1 << 20)
+                   ? (((hsize_t)1 << 20) / rest > 0 ? ((hsize_t)1 << 20) / rest : 1)
+                   : dims[0];
     for (int k = 1; k < rank; k++) chunk[k] = dims[k];
-    if (H5Pset_chunk(pl, rank, chunk) < 0 || H5Pset_fletcher32(pl) < 0) { H5Pclose(pl); return -1; }
+    if (H5Pset_chunk(pl, rank, chunk) < 0 || H5Pset_fletcher32(pl) < 0) {
+        H5Pclose(pl);
+        return -1;
+    }
     return pl;
 }
 
@@ -109,7 +116,8 @@ static hid_t checked_create(hid_t loc, const char *name, hid_t type, int rank, c
 }
 
 /* An extensible dataset of rank 1..3 with chunking and a fill value. */
-static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *chunk, const void *fill)
+static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const hsize_t *chunk,
+                        const void *fill)
 {
     hsize_t dims[3] = {0, 0, 0}, maxd[3] = {H5S_UNLIMITED, H5S_UNLIMITED, H5S_UNLIMITED};
     if (rank == 3) maxd[2] = chunk[2];
@@ -133,7 +141,12 @@ static cl_result *result_new(const char *path)
     r->path = strdup(path);
     size_t tl = strlen(path) + 32;
     r->tmp = malloc(tl);
-    if (!r->path || !r->tmp) { free(r->path); free(r->tmp); free(r); return NULL; }
+    if (!r->path || !r->tmp) {
+        free(r->path);
+        free(r->tmp);
+        free(r);
+        return NULL;
+    }
     snprintf(r->tmp, tl, "%s.tmp.%ld", path, (long)getpid());
     return r;
 }
@@ -278,7 +291,8 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
     return 0;
 }
 
-static int write_rows(hid_t d, hid_t type, hsize_t frame, hsize_t nmax, hsize_t n, int dim, const void *data)
+static int write_rows(hid_t d, hid_t type, hsize_t frame, hsize_t nmax, hsize_t n, int dim,
+                      const void *data)
 {
     int rank = dim > 1 ? 3 : 2;
     hsize_t size[3] = {frame + 1, nmax, (hsize_t)dim};
@@ -338,7 +352,9 @@ int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
     free(ibuf);
     long long step = (long long)sim->step;
     double t = sim->t;
-    if (!bad) bad |= append1(r->step, H5T_NATIVE_LLONG, f, &step) | append1(r->time, H5T_NATIVE_DOUBLE, f, &t);
+    if (!bad)
+        bad |= append1(r->step, H5T_NATIVE_LLONG, f, &step) |
+               append1(r->time, H5T_NATIVE_DOUBLE, f, &t);
     if (bad) return cl_h5_fail(err, r->tmp, "write a frame");
     r->frames++;
     return 0;
@@ -379,7 +395,8 @@ void cl_result_series_data(const cl_result *r, const double **t, const double **
 static int write_1d(hid_t loc, const char *name, hid_t type, hsize_t n, const void *data)
 {
     hid_t d = checked_create(loc, name, type, 1, &n);
-    int rc = d < 0 || (n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
+    int rc =
+        d < 0 || (n > 0 && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
     if (d >= 0) H5Dclose(d);
     return rc;
 }
@@ -401,8 +418,10 @@ static int write_series(cl_result *r)
             bad |= write_1d(g, "step", H5T_NATIVE_LLONG, r->ts_len, r->ts_step);
             bad |= write_1d(g, "time", H5T_NATIVE_DOUBLE, r->ts_len, r->ts_t);
         } else {
-            bad |= H5Lcreate_hard(r->file, "/observables/cells/step", g, "step", H5P_DEFAULT, H5P_DEFAULT) < 0;
-            bad |= H5Lcreate_hard(r->file, "/observables/cells/time", g, "time", H5P_DEFAULT, H5P_DEFAULT) < 0;
+            bad |= H5Lcreate_hard(r->file, "/observables/cells/step", g, "step", H5P_DEFAULT,
+                                  H5P_DEFAULT) < 0;
+            bad |= H5Lcreate_hard(r->file, "/observables/cells/time", g, "time", H5P_DEFAULT,
+                                  H5P_DEFAULT) < 0;
         }
         bad |= write_1d(g, "value", H5T_NATIVE_DOUBLE, r->ts_len, vals[k]);
         if (units[k][0]) {
@@ -424,7 +443,8 @@ static hid_t group_path_open(hid_t file, const char *path)
     hid_t cur = H5Gopen2(file, "/", H5P_DEFAULT);
     char *save = NULL;
     for (char *tok = strtok_r(buf, "/", &save); tok && cur >= 0; tok = strtok_r(NULL, "/", &save)) {
-        hid_t next = H5Lexists(cur, tok, H5P_DEFAULT) > 0 ? H5Gopen2(cur, tok, H5P_DEFAULT) : group(cur, tok);
+        hid_t next = H5Lexists(cur, tok, H5P_DEFAULT) > 0 ? H5Gopen2(cur, tok, H5P_DEFAULT)
+                                                          : group(cur, tok);
         H5Gclose(cur);
         cur = next;
     }
@@ -442,7 +462,8 @@ int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_
     for (int c = 0; c < t->ncols; c++) {
         const cl_column *col = &t->col[c];
         hid_t type = col->idata ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE;
-        bad |= write_1d(g, col->name, type, t->nrows, col->idata ? (const void *)col->idata : (const void *)col->data);
+        bad |= write_1d(g, col->name, type, t->nrows,
+                        col->idata ? (const void *)col->idata : (const void *)col->data);
         if (col->unit && col->unit[0]) {
             hid_t d = H5Dopen2(g, col->name, H5P_DEFAULT);
             bad |= d < 0 || attr_str(d, "unit", col->unit);
@@ -453,12 +474,14 @@ int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_
     char *names = cl_strbuf_take(&cols);
     bad |= !names || attr_str(g, "columns", names);
     free(names);
-    for (int a = 0; a < t->nattrs; a++) bad |= attr_num(g, t->attr[a].name, H5T_NATIVE_DOUBLE, &t->attr[a].value, 1);
+    for (int a = 0; a < t->nattrs; a++)
+        bad |= attr_num(g, t->attr[a].name, H5T_NATIVE_DOUBLE, &t->attr[a].value, 1);
     H5Gclose(g);
     return bad ? cl_h5_fail(err, r->tmp, "write a table") : 0;
 }
 
-int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value, cl_error *err)
+int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value,
+                         cl_error *err)
 {
     hid_t g = group_path_open(r->file, group_path);
     if (g < 0) return cl_h5_fail(err, r->tmp, "create a group");
@@ -470,15 +493,22 @@ int cl_result_group_attr(cl_result *r, const char *group_path, const char *name,
 
 static void release(cl_result *r)
 {
-    for (int e = 0; e < r->nelem; e++) if (r->value[e] > 0) H5Dclose(r->value[e]);
+    for (int e = 0; e < r->nelem; e++)
+        if (r->value[e] > 0) H5Dclose(r->value[e]);
     if (r->step > 0) H5Dclose(r->step);
     if (r->time > 0) H5Dclose(r->time);
     if (r->file > 0) H5Fclose(r->file);
     r->file = -1;
-    free(r->ts_t); free(r->ts_n); free(r->ts_cov); free(r->ts_area); free(r->ts_removed); free(r->ts_step);
+    free(r->ts_t);
+    free(r->ts_n);
+    free(r->ts_cov);
+    free(r->ts_area);
+    free(r->ts_removed);
+    free(r->ts_step);
 }
 
-int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, double wall_s, cl_error *err)
+int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, double wall_s,
+                    cl_error *err)
 {
     int bad = write_series(r);
     hid_t col = H5Gopen2(r->file, "colony", H5P_DEFAULT);
@@ -525,7 +555,8 @@ void cl_result_abort(cl_result *r)
 
 static void close_handles(cl_result *r)
 {
-    for (int e = 0; e < r->nelem; e++) if (r->value[e] > 0) H5Dclose(r->value[e]);
+    for (int e = 0; e < r->nelem; e++)
+        if (r->value[e] > 0) H5Dclose(r->value[e]);
     if (r->step > 0) H5Dclose(r->step);
     if (r->time > 0) H5Dclose(r->time);
     if (r->file > 0) H5Fclose(r->file);
@@ -580,7 +611,9 @@ static int put_array(hid_t g, const char *name, hid_t type, size_t n, int width,
 {
     hsize_t dims[2] = {(hsize_t)n, (hsize_t)width};
     hid_t d = checked_create(g, name, type, width > 1 ? 2 : 1, dims);
-    int rc = d < 0 || (n > 0 && data && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) ? -1 : 0;
+    int rc = d < 0 || (n > 0 && data && H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+                 ? -1
+                 : 0;
     if (d >= 0) H5Dclose(d);
     return rc;
 }
@@ -612,10 +645,13 @@ static int get_into(hid_t g, const char *name, hid_t type, size_t count, void *b
 
 /* A malloc'd copy of dataset name, which must hold count values (NULL, and
  * *bad set, when it does not). */
-static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, size_t count, int *bad)
+static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, size_t count,
+                       int *bad)
 {
     hssize_t np = dataset_points(g, name);
-    void *buf = np >= 0 && (size_t)np == count && count <= SIZE_MAX / elem_size ? malloc(count ? count * elem_size : 1) : NULL;
+    void *buf = np >= 0 && (size_t)np == count && count <= SIZE_MAX / elem_size
+                    ? malloc(count ? count * elem_size : 1)
+                    : NULL;
     if (!buf || get_into(g, name, type, count, buf)) {
         *bad = 1;
         free(buf);
@@ -627,10 +663,16 @@ static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, 
 /* The checkpoint's scalars: attributes of /checkpoint, each a member of
  * cl_ckpt_state stored as a double or (integers) an unsigned 64-bit value.
  * One list for writing and reading. */
-#define STATE_ATTR(name, member)                                                            \
-    {name, offsetof(cl_ckpt_state, member), sizeof(((cl_ckpt_state *)0)->member),          \
-     _Generic(((cl_ckpt_state *)0)->member, double: 1, default: 0)}
-typedef struct { const char *name; size_t off, size; int is_double; } state_attr;
+#define STATE_ATTR(name, member)                                                     \
+    {                                                                                \
+        name, offsetof(cl_ckpt_state, member), sizeof(((cl_ckpt_state *)0)->member), \
+            _Generic(((cl_ckpt_state *)0)->member, double : 1, default : 0)          \
+    }
+typedef struct {
+    const char *name;
+    size_t off, size;
+    int is_double;
+} state_attr;
 static const state_attr STATE_ATTRS[] = {
     STATE_ATTR("step", step),
     STATE_ATTR("next_id", next_id),
@@ -665,7 +707,11 @@ static const state_attr STATE_ATTRS[] = {
 
 /* The analysed frames' scalars: datasets of nframes values; the optional
  * ones are missing from checkpoints written before they were kept. */
-typedef struct { const char *name; size_t off; int optional; } frame_array_name;
+typedef struct {
+    const char *name;
+    size_t off;
+    int optional;
+} frame_array_name;
 static const frame_array_name FRAME_ARRAYS[] = {
     {"f_time", offsetof(cl_ckpt_state, f_time), 0},
     {"f_coverage", offsetof(cl_ckpt_state, f_coverage), 0},
@@ -677,9 +723,14 @@ static const frame_array_name FRAME_ARRAYS[] = {
 #define NFRAME_ARRAYS (sizeof FRAME_ARRAYS / sizeof FRAME_ARRAYS[0])
 
 /* The time series so far (besides ts_step, integers): datasets of series_len values. */
-static const struct { const char *name; size_t off; } SERIES_ARRAYS[] = {
-    {"ts_t", offsetof(cl_result, ts_t)}, {"ts_n", offsetof(cl_result, ts_n)},
-    {"ts_cov", offsetof(cl_result, ts_cov)}, {"ts_area", offsetof(cl_result, ts_area)},
+static const struct {
+    const char *name;
+    size_t off;
+} SERIES_ARRAYS[] = {
+    {"ts_t", offsetof(cl_result, ts_t)},
+    {"ts_n", offsetof(cl_result, ts_n)},
+    {"ts_cov", offsetof(cl_result, ts_cov)},
+    {"ts_area", offsetof(cl_result, ts_area)},
     {"ts_removed", offsetof(cl_result, ts_removed)},
 };
 #define NSERIES_ARRAYS (sizeof SERIES_ARRAYS / sizeof SERIES_ARRAYS[0])
@@ -695,7 +746,11 @@ static double **series_array(cl_result *r, size_t k)
 
 static unsigned long long load_uint(const void *p, size_t size)
 {
-    if (size == sizeof(int)) { int v; memcpy(&v, p, sizeof v); return (unsigned long long)v; }
+    if (size == sizeof(int)) {
+        int v;
+        memcpy(&v, p, sizeof v);
+        return (unsigned long long)v;
+    }
     uint64_t v;
     memcpy(&v, p, sizeof v);
     return v;
@@ -703,7 +758,11 @@ static unsigned long long load_uint(const void *p, size_t size)
 
 static void store_uint(void *p, size_t size, unsigned long long u)
 {
-    if (size == sizeof(int)) { int v = (int)u; memcpy(p, &v, sizeof v); return; }
+    if (size == sizeof(int)) {
+        int v = (int)u;
+        memcpy(p, &v, sizeof v);
+        return;
+    }
     uint64_t v = u;
     memcpy(p, &v, sizeof v);
 }
@@ -769,22 +828,31 @@ static char *with_suffix(const char *path, const char *suffix)
     return cl_strbuf_take(&b);
 }
 
-int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault, char sha256[65], cl_error *err)
+int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault,
+                         char sha256[65], cl_error *err)
 {
-    if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) return cl_h5_fail(err, r->tmp, "flush the working result file");
+    if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0)
+        return cl_h5_fail(err, r->tmp, "flush the working result file");
     char *tmp = with_suffix(ckpt_path, ".tmp"), *prev = with_suffix(ckpt_path, ".prev");
-    if (!tmp || !prev) { free(tmp); free(prev); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!tmp || !prev) {
+        free(tmp);
+        free(prev);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     close_handles(r);
     int rc = cl_copy_file(r->tmp, tmp, fault, err);
     if (!rc) {
         hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
-        if (f < 0 || cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0) rc = cl_h5_fail(err, tmp, "write the checkpoint state");
+        if (f < 0 || cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0)
+            rc = cl_h5_fail(err, tmp, "write the checkpoint state");
         if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the checkpoint");
         if (rc) unlink(tmp);
     }
     if (!rc) {
         /* keep the previous checkpoint beside the new one */
-        if (access(ckpt_path, F_OK) == 0 && rename(ckpt_path, prev) != 0) rc = cl_fail_at(err, CL_EIO, prev, 0, 0, "cannot keep the previous checkpoint: %s", strerror(errno));
+        if (access(ckpt_path, F_OK) == 0 && rename(ckpt_path, prev) != 0)
+            rc = cl_fail_at(err, CL_EIO, prev, 0, 0, "cannot keep the previous checkpoint: %s",
+                            strerror(errno));
         if (!rc) rc = cl_publish_file(tmp, ckpt_path, err);
         if (!rc) rc = cl_file_sha256(ckpt_path, sha256, err);
     }
@@ -897,7 +965,8 @@ static int drop_checkpoint_group(const char *tmp, cl_error *err)
     return rc;
 }
 
-int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err)
+int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st,
+                     cl_error *err)
 {
     memset(st, 0, sizeof *st);
     cl_result *r = result_new(path);

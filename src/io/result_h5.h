@@ -23,7 +23,8 @@
 
 typedef struct cl_result cl_result;
 
-int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json, cl_error *err);
+int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json,
+                   cl_error *err);
 int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err);
 int cl_result_series(cl_result *r, const cl_sim *sim, cl_error *err);
 /* Writes a table under group_path (created with its parents): one 1-D
@@ -31,24 +32,26 @@ int cl_result_series(cl_result *r, const cl_sim *sim, cl_error *err);
  * group, and a `columns` attribute listing the columns in order. */
 int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err);
 /* A string attribute on an existing or new group. */
-int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value, cl_error *err);
+int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value,
+                         cl_error *err);
 /* The state a checkpoint holds besides the result so far (which it copies):
  * the cells, the counters, and the runner's analysis bookkeeping. */
 typedef struct {
     uint64_t step, next_id, removed, divisions, cell_steps;
     double t, wall_s;
-    double dt;                   /* the next step (adaptive) */
-    uint64_t draw;               /* the random draws' key */
+    double dt; /* the next step (adaptive) */
+    uint64_t draw; /* the random draws' key */
     cl_guard_record guard;
-    cl_cells cells;              /* n cells; only the fields marked CL_CELL_CKPT (cell_fields.def)
-                                    are stored. Written: the simulation's own arrays, lent;
-                                    read: malloc'd (all fields; the others zero) */
-    int next_cov;                /* coverage targets already analysed */
+    cl_cells cells; /* n cells; only the fields marked CL_CELL_CKPT (cell_fields.def)
+                       are stored. Written: the simulation's own arrays, lent;
+                       read: malloc'd (all fields; the others zero) */
+    int next_cov; /* coverage targets already analysed */
     double next_every, next_frame, next_series;
-    size_t nframes;              /* analysed frames, and their scalars: */
+    size_t nframes; /* analysed frames, and their scalars: */
     double *f_time, *f_coverage, *f_rho_bulk, *f_n;
-    double *f_target, *f_rho_rate_flux;  /* target (by time: -1 - t); the top half's flux rate. NULL from an older checkpoint */
-    char key[65];                /* the job's key: a checkpoint resumes only its own job */
+    double *f_target, *f_rho_rate_flux; /* target (by time: -1 - t); the top half's flux rate. NULL
+                                           from an older checkpoint */
+    char key[65]; /* the job's key: a checkpoint resumes only its own job */
 } cl_ckpt_state;
 
 /* Publishes a checkpoint at ckpt_path: closes the working file, copies it
@@ -57,10 +60,12 @@ typedef struct {
  * reopens the working file. Fills sha256 with the checksum of the published
  * file. fault: for tests, 1 = die by SIGKILL half-way through the copy,
  * 2 = fail as if the disk were full; 0 in normal use. */
-int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault, char sha256[65], cl_error *err);
+int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault,
+                         char sha256[65], cl_error *err);
 /* Starts a working result file from a checkpoint; fills *st (arrays
  * malloc'd, free with cl_ckpt_state_free). */
-int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st, cl_error *err);
+int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st,
+                     cl_error *err);
 void cl_ckpt_state_free(cl_ckpt_state *st);
 /* SHA-256 of a file's bytes; 0 on success. */
 int cl_file_sha256(const char *path, char hex[65], cl_error *err);
@@ -69,7 +74,8 @@ int cl_file_sha256(const char *path, char hex[65], cl_error *err);
 void cl_result_series_data(const cl_result *r, const double **t, const double **n, size_t *len);
 
 /* Writes the digest and summary, closes, fsyncs and renames into place. */
-int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, double wall_s, cl_error *err);
+int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, double wall_s,
+                    cl_error *err);
 /* Removes the temporary file of an unfinished result. */
 void cl_result_abort(cl_result *r);
 #endif

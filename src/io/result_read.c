@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 static int read_str_attr(hid_t obj, const char *name, char *out, size_t size)
 {
     char *s = cl_h5_str_attr(obj, name);
@@ -15,7 +14,9 @@ static int read_str_attr(hid_t obj, const char *name, char *out, size_t size)
     return s ? 0 : -1;
 }
 
-typedef struct { cl_rtable *t; } attr_ctx;
+typedef struct {
+    cl_rtable *t;
+} attr_ctx;
 
 static herr_t each_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data)
 {
@@ -54,26 +55,40 @@ int cl_rtable_read(const char *file, const char *group, cl_rtable *t, cl_error *
         return cl_fail_at(err, CL_EINPUT, file, 0, 0, "no %s in this file", group);
     }
     hid_t g = H5Gopen2(f, group, H5P_DEFAULT);
-    if (g < 0) { H5Fclose(f); return cl_h5_fail(err, file, "open a table"); }
+    if (g < 0) {
+        H5Fclose(f);
+        return cl_h5_fail(err, file, "open a table");
+    }
     char cols[4096];
     read_str_attr(g, "columns", cols, sizeof cols);
     int rc = 0;
     char *save = NULL;
-    for (char *tok = strtok_r(cols, ",", &save); tok && t->ncols < CL_RT_MAX; tok = strtok_r(NULL, ",", &save)) {
+    for (char *tok = strtok_r(cols, ",", &save); tok && t->ncols < CL_RT_MAX;
+         tok = strtok_r(NULL, ",", &save)) {
         hid_t d = H5Dopen2(g, tok, H5P_DEFAULT);
-        if (d < 0) { rc = cl_h5_fail(err, file, "open a column"); break; }
+        if (d < 0) {
+            rc = cl_h5_fail(err, file, "open a column");
+            break;
+        }
         hid_t sp = H5Dget_space(d);
         hsize_t n = 0;
         int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
         if (rank == 1) H5Sget_simple_extent_dims(sp, &n, NULL);
         if (sp >= 0) H5Sclose(sp);
-        if (rank != 1) { H5Dclose(d); rc = cl_fail_at(err, CL_EINPUT, file, 0, 0, "%s/%s is not a column (rank %d)", group, tok, rank); break; }
+        if (rank != 1) {
+            H5Dclose(d);
+            rc = cl_fail_at(err, CL_EINPUT, file, 0, 0, "%s/%s is not a column (rank %d)", group,
+                            tok, rank);
+            break;
+        }
         double *v = malloc((n ? n : 1) * sizeof *v);
         if (!v || (n && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)) {
             free(v);
             H5Dclose(d);
             char what[200];
-            snprintf(what, sizeof what, "read column %s/%s (its checksum is checked: the data may be corrupted)", group, tok);
+            snprintf(what, sizeof what,
+                     "read column %s/%s (its checksum is checked: the data may be corrupted)",
+                     group, tok);
             rc = cl_h5_fail(err, file, what);
             break;
         }
@@ -125,7 +140,8 @@ int cl_result_frame_count(const char *file, int *count, cl_error *err)
     cl_h5_quiet();
     hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) return cl_h5_fail(err, file, "open the result file");
-    if (H5Lexists(f, "/analysis", H5P_DEFAULT) > 0 && H5Lexists(f, "/analysis/frames", H5P_DEFAULT) > 0) {
+    if (H5Lexists(f, "/analysis", H5P_DEFAULT) > 0 &&
+        H5Lexists(f, "/analysis/frames", H5P_DEFAULT) > 0) {
         hid_t g = H5Gopen2(f, "/analysis/frames", H5P_DEFAULT);
         H5G_info_t info;
         if (g >= 0 && H5Gget_info(g, &info) >= 0) *count = (int)info.nlinks;
@@ -135,7 +151,9 @@ int cl_result_frame_count(const char *file, int *count, cl_error *err)
     return 0;
 }
 
-int cl_result_slice_rows(const char *file, int (*row)(void *ctx, const cl_slice_row *r, cl_error *err), void *ctx, cl_error *err)
+int cl_result_slice_rows(const char *file,
+                         int (*row)(void *ctx, const cl_slice_row *r, cl_error *err), void *ctx,
+                         cl_error *err)
 {
     int count = 0;
     int rc = cl_result_frame_count(file, &count, err);
@@ -149,12 +167,20 @@ int cl_result_slice_rows(const char *file, int (*row)(void *ctx, const cl_slice_
         const double *coord = t.ncols > 0 ? t.col[0] : NULL, *n = cl_rtable_col(&t, "n");
         for (int c = 3; c < t.ncols && !rc; c++) /* after the coordinate, area and n */
             for (size_t k = 0; k < t.nrows && !rc; k++) {
-                if (!isfinite(t.col[c][k])) { /* the analysis must not make one; say so rather than break a table */
-                    rc = cl_fail(err, CL_ENUMERIC, "analysis frame %d, slice %zu: %s is not finite (%g) in %s", f, k, t.col_name[c], t.col[c][k], file);
+                if (!isfinite(t.col[c][k])) { /* the analysis must not make one; say so rather than
+                                                 break a table */
+                    rc = cl_fail(err, CL_ENUMERIC,
+                                 "analysis frame %d, slice %zu: %s is not finite (%g) in %s", f, k,
+                                 t.col_name[c], t.col[c][k], file);
                     break;
                 }
-                cl_slice_row r = {.frame = f, .target = target, .slice = (long)k, .coord = coord ? coord[k] : 0,
-                                  .observable = t.col_name[c], .n = n ? n[k] : 0, .value = t.col[c][k]};
+                cl_slice_row r = {.frame = f,
+                                  .target = target,
+                                  .slice = (long)k,
+                                  .coord = coord ? coord[k] : 0,
+                                  .observable = t.col_name[c],
+                                  .n = n ? n[k] : 0,
+                                  .value = t.col[c][k]};
                 rc = row(ctx, &r, err);
             }
         cl_rtable_free(&t);

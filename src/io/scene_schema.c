@@ -12,14 +12,17 @@
 #define NONNEG CL_NONNEG
 
 static const cl_key surface_keys[] = {
-    {"kind", CL_K_ENUM, 0, NOLIM, "plane|sphere", NULL, OFF(surface.kind), 0, NULL, 1, "the surface the cells live on"},
-    {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(surface.radius), 0, NULL, 0, "sphere radius R (sphere only)"},
+    {"kind", CL_K_ENUM, 0, NOLIM, "plane|sphere", NULL, OFF(surface.kind), 0, NULL, 1,
+     "the surface the cells live on"},
+    {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(surface.radius), 0, NULL, 0,
+     "sphere radius R (sphere only)"},
     {NULL}};
 
-static const cl_key cells_keys[] = {
-    {"diameter", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(cells.diameter), 0, "1 um", 0, "cell diameter d0"},
-    {"drag", CL_K_QTY, CL_DIM_DRAG, POS, NULL, NULL, OFF(cells.drag), 0, "200 Pa*h", 0, "drag per length zeta"},
-    {NULL}};
+static const cl_key cells_keys[] = {{"diameter", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL,
+                                     OFF(cells.diameter), 0, "1 um", 0, "cell diameter d0"},
+                                    {"drag", CL_K_QTY, CL_DIM_DRAG, POS, NULL, NULL,
+                                     OFF(cells.drag), 0, "200 Pa*h", 0, "drag per length zeta"},
+                                    {NULL}};
 
 /* effects.<name>: each effect's part of the scene, from its own file
  * (effects/effects.def lists them), filled in once. */
@@ -57,21 +60,27 @@ static const char integrator_help[] =
     ;
 
 static const cl_key integrator_keys[] = {
-    {"method", CL_K_ENUM, 0, NOLIM, integrator_choices + 1, NULL, OFF(integrator.method), 0, "euler", 0, integrator_help + 2},
-    {"dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt), 0, "0.072 s", 0, "time step (adaptive: the first step)"},
-    {"tolerance", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(integrator.tolerance), 0, "0.001 um", 0,
+    {"method", CL_K_ENUM, 0, NOLIM, integrator_choices + 1, NULL, OFF(integrator.method), 0,
+     "euler", 0, integrator_help + 2},
+    {"dt", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt), 0, "0.072 s", 0,
+     "time step (adaptive: the first step)"},
+    {"tolerance", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(integrator.tolerance), 0,
+     "0.001 um", 0,
      "adaptive: the largest estimated error of one step in any cell's centre or tip position"},
-    {"dt_min", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt_min), 0, "0.001 s", 0, "adaptive, euler_stable: the smallest step"},
-    {"dt_max", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt_max), 0, "60 s", 0, "adaptive, euler_stable: the largest step"},
+    {"dt_min", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt_min), 0, "0.001 s", 0,
+     "adaptive, euler_stable: the smallest step"},
+    {"dt_max", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(integrator.dt_max), 0, "60 s", 0,
+     "adaptive, euler_stable: the largest step"},
     {"safety", CL_K_NUMBER, 0, 0.0, 1.0, 1, 0, NULL, NULL, OFF(integrator.safety), 0, "0.5", 0,
      "adaptive, euler_stable: steps stay below this fraction of the stability bound"},
     {NULL}};
 
 static const cl_key guards_keys[] = {
     {"stability", CL_K_NUMBER, 0, POS, NULL, NULL, OFF(guards.stability), 0, "2", 0,
-     "stop when dt times the fastest contact's relaxation rate exceeds this (2 is the explicit schemes' stability limit)"},
-    {"max_overlap", CL_K_QTY, CL_DIM_LENGTH, NONNEG, NULL, NULL, OFF(guards.max_overlap), 0, "0 um", 0,
-     "stop when any overlap exceeds this (0 um: no limit; overlaps are always reported)"},
+     "stop when dt times the fastest contact's relaxation rate exceeds this (2 is the explicit "
+     "schemes' stability limit)"},
+    {"max_overlap", CL_K_QTY, CL_DIM_LENGTH, NONNEG, NULL, NULL, OFF(guards.max_overlap), 0, "0 um",
+     0, "stop when any overlap exceeds this (0 um: no limit; overlaps are always reported)"},
     {NULL}};
 
 static const cl_key neighbours_keys[] = {
@@ -80,32 +89,42 @@ static const cl_key neighbours_keys[] = {
     {NULL}};
 
 static const cl_key initial_keys[] = {
-    {"kind", CL_K_ENUM, 0, NOLIM, "single|list|ring|random", NULL, OFF(initial.kind), 0, NULL, 1, "how the first cells are placed"},
+    {"kind", CL_K_ENUM, 0, NOLIM, "single|list|ring|random", NULL, OFF(initial.kind), 0, NULL, 1,
+     "how the first cells are placed"},
     {"position", CL_K_VEC, CL_DIM_LENGTH, NOLIM, NULL, NULL, OFF(initial.position), 0, NULL, 0,
      "single: centre [x, y] or [x, y, z] (default: origin, or the north pole on a sphere)"},
     {"angle", CL_K_QTY, CL_DIM_ANGLE, NOLIM, NULL, NULL, OFF(initial.angle), 0, NULL, 0,
      "single: axis angle from x-hat (plane) or theta-hat (sphere), default 0 deg"},
     {"length", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(initial.length), 0, NULL, 0,
      "single, ring, random: backbone length (default: a newborn's, (l_d - d0)/2)"},
-    {"count", CL_K_INT, 0, 1.0, 10000000.0, 0, 0, NULL, NULL, OFF(initial.count), SZ(initial.count), NULL, 0, "ring, random: number of cells"},
+    {"count", CL_K_INT, 0, 1.0, 10000000.0, 0, 0, NULL, NULL, OFF(initial.count), SZ(initial.count),
+     NULL, 0, "ring, random: number of cells"},
     {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(initial.radius), 0, NULL, 0,
      "ring: radius of the ring; random: radius of the region (geodesic on a sphere)"},
-    {"orientation", CL_K_ENUM, 0, NOLIM, "random|tangential|radial", NULL, OFF(initial.orientation), 0, NULL, 0,
-     "ring: cell axes (default tangential)"},
-    {"cells", CL_K_CELLS, 0, NOLIM, NULL, NULL, -1, 0, NULL, 0, "list: [{position: [x, y], angle: a, length: l}, ...]"},
+    {"orientation", CL_K_ENUM, 0, NOLIM, "random|tangential|radial", NULL, OFF(initial.orientation),
+     0, NULL, 0, "ring: cell axes (default tangential)"},
+    {"cells", CL_K_CELLS, 0, NOLIM, NULL, NULL, -1, 0, NULL, 0,
+     "list: [{position: [x, y], angle: a, length: l}, ...]"},
     {NULL}};
 
 static const cl_key stop_keys[] = {
-    {"coverage", CL_K_NUMBER, 0, POS, NULL, NULL, OFF(stop.coverage), 0, NULL, 0, "stop when total cell area / surface area reaches this"},
-    {"cells", CL_K_INT, 0, 1.0, 1e9, 0, 0, NULL, NULL, OFF(stop.cells), SZ(stop.cells), NULL, 0, "stop when the colony has this many cells"},
-    {"time", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(stop.time), 0, NULL, 0, "stop at this simulated time"},
-    {"steps", CL_K_INT, 0, 1.0, 1e15, 0, 0, NULL, NULL, OFF(stop.steps), SZ(stop.steps), NULL, 0, "stop after this many steps"},
+    {"coverage", CL_K_NUMBER, 0, POS, NULL, NULL, OFF(stop.coverage), 0, NULL, 0,
+     "stop when total cell area / surface area reaches this"},
+    {"cells", CL_K_INT, 0, 1.0, 1e9, 0, 0, NULL, NULL, OFF(stop.cells), SZ(stop.cells), NULL, 0,
+     "stop when the colony has this many cells"},
+    {"time", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(stop.time), 0, NULL, 0,
+     "stop at this simulated time"},
+    {"steps", CL_K_INT, 0, 1.0, 1e15, 0, 0, NULL, NULL, OFF(stop.steps), SZ(stop.steps), NULL, 0,
+     "stop after this many steps"},
     {NULL}};
 
 static const cl_key output_keys[] = {
-    {"frame_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.frame_every), 0, "1 h", 0, "simulated time between particle frames"},
-    {"series_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.series_every), 0, "0.01 h", 0, "simulated time between time-series rows"},
-    {"stress", CL_K_BOOL, 0, NOLIM, NULL, NULL, OFF(output.stress), 0, "false", 0, "accumulate per-cell virial stress and write it with each frame"},
+    {"frame_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.frame_every), 0, "1 h", 0,
+     "simulated time between particle frames"},
+    {"series_every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(output.series_every), 0, "0.01 h",
+     0, "simulated time between time-series rows"},
+    {"stress", CL_K_BOOL, 0, NOLIM, NULL, NULL, OFF(output.stress), 0, "false", 0,
+     "accumulate per-cell virial stress and write it with each frame"},
     {"analysis_frames", CL_K_BOOL, 0, NOLIM, NULL, NULL, OFF(output.analysis_frames), 0, "false", 0,
      "also write a particle frame at every analysed frame (pictures at the coverage targets)"},
     {NULL}};
@@ -118,41 +137,45 @@ static const cl_key output_keys[] = {
 #define ALL_OBSERVABLES "[" CL_OBSERVABLES(OBS_ITEM) "]"
 
 static const cl_key analysis_keys[] = {
-    {"coverages", CL_K_NUMLIST, 0, POS, NULL, NULL, OFF(analysis.coverages), (int)OFF(analysis.ncoverages), "[0.2, 0.4, 0.6, 0.8, 1.0]", 0,
+    {"coverages", CL_K_NUMLIST, 0, POS, NULL, NULL, OFF(analysis.coverages),
+     (int)OFF(analysis.ncoverages), "[0.2, 0.4, 0.6, 0.8, 1.0]", 0,
      "analyse at the first step where coverage reaches each of these (at most 16; [] for none)"},
-    {"every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(analysis.every), 0, NULL, 0, "also analyse every this much simulated time"},
+    {"every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(analysis.every), 0, NULL, 0,
+     "also analyse every this much simulated time"},
     {"observables", CL_K_ENUMSET, 0, NOLIM, OBSERVABLE_NAMES, NULL, OFF(analysis.observables), 0,
      ALL_OBSERVABLES, 0, "what to compute (pressure switches on the per-cell virial)"},
-    {"slices", CL_K_INT, 0, 1.0, 10000.0, 0, 0, NULL, NULL, OFF(analysis.slices), SZ(analysis.slices), "20", 0,
+    {"slices", CL_K_INT, 0, 1.0, 10000.0, 0, 0, NULL, NULL, OFF(analysis.slices),
+     SZ(analysis.slices), "20", 0,
      "number of slices: equal-area on a sphere, rings inside a wall, bins in x in a channel"},
-    {"bin_width", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.bin_width), 0, "2 um", 0, "free colony: width of the rings in r"},
-    {"velocity_window", CL_K_QTY, CL_DIM_TIME, NONNEG, NULL, NULL, OFF(analysis.velocity_window), 0, "0.05 h", 0,
+    {"bin_width", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.bin_width), 0, "2 um", 0,
+     "free colony: width of the rings in r"},
+    {"velocity_window", CL_K_QTY, CL_DIM_TIME, NONNEG, NULL, NULL, OFF(analysis.velocity_window), 0,
+     "0.05 h", 0,
      "velocities and rotation rates are running averages over this time (0 s: the last step's)"},
-    {"bulk_min_coverage", CL_K_NUMBER, 0, NONNEG, NULL, NULL, OFF(analysis.bulk_min_coverage), 0, "0.6", 0,
-     "frames at or above this coverage give rho_dot/rho"},
+    {"bulk_min_coverage", CL_K_NUMBER, 0, NONNEG, NULL, NULL, OFF(analysis.bulk_min_coverage), 0,
+     "0.6", 0, "frames at or above this coverage give rho_dot/rho"},
     {NULL}};
 
 static const cl_key scene_keys[] = {
-        {"name", CL_K_STRING, 0, NOLIM, NULL, NULL, OFF(name), SZ(name), "scene", 0,
-         "a name for the run"},
-        {"seed", CL_K_INT, 0, 0.0, 18446744073709551615.0, 0, 0, NULL, NULL, OFF(seed), SZ(seed),
-         "1", 0, "random seed"},
-        {"surface", CL_K_MAP, 0, NOLIM, NULL, surface_keys, -1, 0, NULL, 1, "the surface"},
-        {"cells", CL_K_MAP, 0, NOLIM, NULL, cells_keys, -1, 0, NULL, 0, "cell shape and drag"},
-        {"effects", CL_K_MAP, 0, NOLIM, NULL, effects_keys, -1, 0, NULL, 1,
-         "the effects to run; only those listed run"},
-        {"integrator", CL_K_MAP, 0, NOLIM, NULL, integrator_keys, -1, 0, NULL, 0, "time stepping"},
-        {"guards", CL_K_MAP, 0, NOLIM, NULL, guards_keys, -1, 0, NULL, 0,
-         "run-time checks that stop an unstable run"},
-        {"neighbours", CL_K_MAP, 0, NOLIM, NULL, neighbours_keys, -1, 0, NULL, 0,
-         "neighbour search"},
-        {"initial", CL_K_MAP, 0, NOLIM, NULL, initial_keys, -1, 0, NULL, 1, "initial condition"},
-        {"stop", CL_K_MAP, 0, NOLIM, NULL, stop_keys, -1, 0, NULL, 1,
-         "stop conditions (the first one met ends the run)"},
-        {"output", CL_K_MAP, 0, NOLIM, NULL, output_keys, -1, 0, NULL, 0, "output cadence"},
-        {"analysis", CL_K_MAP, 0, NOLIM, NULL, analysis_keys, OFF(analysis.on), 0, NULL, 0,
-         "analysed frames: per-cell observables and per-slice tables (see schemas/result-h5.md)"},
-        {NULL}};
+    {"name", CL_K_STRING, 0, NOLIM, NULL, NULL, OFF(name), SZ(name), "scene", 0,
+     "a name for the run"},
+    {"seed", CL_K_INT, 0, 0.0, 18446744073709551615.0, 0, 0, NULL, NULL, OFF(seed), SZ(seed), "1",
+     0, "random seed"},
+    {"surface", CL_K_MAP, 0, NOLIM, NULL, surface_keys, -1, 0, NULL, 1, "the surface"},
+    {"cells", CL_K_MAP, 0, NOLIM, NULL, cells_keys, -1, 0, NULL, 0, "cell shape and drag"},
+    {"effects", CL_K_MAP, 0, NOLIM, NULL, effects_keys, -1, 0, NULL, 1,
+     "the effects to run; only those listed run"},
+    {"integrator", CL_K_MAP, 0, NOLIM, NULL, integrator_keys, -1, 0, NULL, 0, "time stepping"},
+    {"guards", CL_K_MAP, 0, NOLIM, NULL, guards_keys, -1, 0, NULL, 0,
+     "run-time checks that stop an unstable run"},
+    {"neighbours", CL_K_MAP, 0, NOLIM, NULL, neighbours_keys, -1, 0, NULL, 0, "neighbour search"},
+    {"initial", CL_K_MAP, 0, NOLIM, NULL, initial_keys, -1, 0, NULL, 1, "initial condition"},
+    {"stop", CL_K_MAP, 0, NOLIM, NULL, stop_keys, -1, 0, NULL, 1,
+     "stop conditions (the first one met ends the run)"},
+    {"output", CL_K_MAP, 0, NOLIM, NULL, output_keys, -1, 0, NULL, 0, "output cadence"},
+    {"analysis", CL_K_MAP, 0, NOLIM, NULL, analysis_keys, OFF(analysis.on), 0, NULL, 0,
+     "analysed frames: per-cell observables and per-slice tables (see schemas/result-h5.md)"},
+    {NULL}};
 
 const cl_key *cl_scene_key_table(void)
 {

@@ -32,19 +32,27 @@ static int initial_uses(int kind, const char *name)
 }
 
 /* Whether an integrator key is read by the method (core/integrators.def). */
-static int integrator_uses(int method, const char *name) { return cl_integrator_reads(method, name); }
+static int integrator_uses(int method, const char *name)
+{
+    return cl_integrator_reads(method, name);
+}
 #define INTEGRATOR_NAME(method) (cl_integrators[method].name)
 
 /* The largest stop.coverage a monolayer can reach (see validate). */
 #define CL_MAX_REACHABLE_COVERAGE 2.0
 
 /* Where each key was given, for errors found after decoding. */
-typedef struct { const cl_key *key; const cl_ynode *value; const char *file; int line, column; } seen_key;
 typedef struct {
-    seen_key *seen;        /* every key given, however many cells are listed */
+    const cl_key *key;
+    const cl_ynode *value;
+    const char *file;
+    int line, column;
+} seen_key;
+typedef struct {
+    seen_key *seen; /* every key given, however many cells are listed */
     int nseen, capseen;
     cl_error *err;
-    const cl_ynode *root;  /* where errors point when the key was not given */
+    const cl_ynode *root; /* where errors point when the key was not given */
 } decoder;
 
 static const seen_key *seen(const decoder *d, const cl_key *k)
@@ -54,7 +62,8 @@ static const seen_key *seen(const decoder *d, const cl_key *k)
     return NULL;
 }
 
-static int fail_node(decoder *d, const cl_ynode *n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int fail_node(decoder *d, const cl_ynode *n, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static int fail_node(decoder *d, const cl_ynode *n, const char *fmt, ...)
 {
     char msg[700];
@@ -62,7 +71,8 @@ static int fail_node(decoder *d, const cl_ynode *n, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    return cl_fail_at(d->err, CL_EINPUT, n ? n->file : "", n ? n->line : 0, n ? n->column : 0, "%s", msg);
+    return cl_fail_at(d->err, CL_EINPUT, n ? n->file : "", n ? n->line : 0, n ? n->column : 0, "%s",
+                      msg);
 }
 
 static size_t edit_distance(const char *a, const char *b)
@@ -90,12 +100,19 @@ static void suggest(const cl_key *table, const char *name, char *buf, size_t siz
     size_t bd = 99;
     for (const cl_key *k = table; k->name; k++) {
         size_t dd = edit_distance(name, k->name);
-        if (dd < bd) { bd = dd; best = k->name; }
+        if (dd < bd) {
+            bd = dd;
+            best = k->name;
+        }
     }
     size_t lim = strlen(name) / 2 + 1;
-    if (best && bd <= (lim < 3 ? lim : 3)) { snprintf(buf, size, "did you mean '%s'?", best); return; }
+    if (best && bd <= (lim < 3 ? lim : 3)) {
+        snprintf(buf, size, "did you mean '%s'?", best);
+        return;
+    }
     size_t off = (size_t)snprintf(buf, size, "expected one of:");
-    for (const cl_key *k = table; k->name && off < size; k++) off += (size_t)snprintf(buf + off, size - off, " %s", k->name);
+    for (const cl_key *k = table; k->name && off < size; k++)
+        off += (size_t)snprintf(buf + off, size - off, " %s", k->name);
 }
 
 static int choice_index(const char *choices, const char *v)
@@ -123,45 +140,60 @@ static int check_range(decoder *d, const cl_key *k, const cl_ynode *n, double v,
     char range[128];
     const char *unit = k->type == CL_K_QTY ? cl_dim_unit(k->dim) : "";
     if (!isnan(k->lo) && !isnan(k->hi))
-        snprintf(range, sizeof range, "%s%g%s%s, %g%s%s%s", k->lo_open ? "(" : "[", k->lo, *unit ? " " : "", unit, k->hi, *unit ? " " : "", unit, k->hi_open ? ")" : "]");
+        snprintf(range, sizeof range, "%s%g%s%s, %g%s%s%s", k->lo_open ? "(" : "[", k->lo,
+                 *unit ? " " : "", unit, k->hi, *unit ? " " : "", unit, k->hi_open ? ")" : "]");
     else if (!isnan(k->lo))
-        snprintf(range, sizeof range, "%s %g%s%s", k->lo_open ? ">" : ">=", k->lo, *unit ? " " : "", unit);
+        snprintf(range, sizeof range, "%s %g%s%s", k->lo_open ? ">" : ">=", k->lo, *unit ? " " : "",
+                 unit);
     else
-        snprintf(range, sizeof range, "%s %g%s%s", k->hi_open ? "<" : "<=", k->hi, *unit ? " " : "", unit);
+        snprintf(range, sizeof range, "%s %g%s%s", k->hi_open ? "<" : "<=", k->hi, *unit ? " " : "",
+                 unit);
     return fail_node(d, n, "%s = %s is out of range (expected %s)", k->name, shown, range);
 }
 
 static int need_scalar(decoder *d, const cl_key *k, const cl_ynode *n, const char *what)
 {
     if (n->kind == CL_Y_SCALAR) return 0;
-    return fail_node(d, n, "%s must be %s, not a %s", k->name, what, n->kind == CL_Y_MAP ? "map" : "list");
+    return fail_node(d, n, "%s must be %s, not a %s", k->name, what,
+                     n->kind == CL_Y_MAP ? "map" : "list");
 }
 
-static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *base, const char *where);
+static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *base,
+                      const char *where);
 
 static int decode_vec(decoder *d, const cl_key *k, const cl_ynode *n, double *out)
 {
     if (n->kind != CL_Y_SEQ || n->n < 2 || n->n > 3)
-        return fail_node(d, n, "%s must be a list of 2 or 3 %ss, such as [1 um, 2 um]", k->name, cl_dim_name(k->dim) + 2);
+        return fail_node(d, n, "%s must be a list of 2 or 3 %ss, such as [1 um, 2 um]", k->name,
+                         cl_dim_name(k->dim) + 2);
     out[0] = out[1] = out[2] = 0.0;
     for (size_t i = 0; i < n->n; i++) {
         const cl_ynode *it = n->items[i];
         char why[256];
-        if (it->kind != CL_Y_SCALAR) return fail_node(d, it, "%s[%zu] must be %s, such as '%s'", k->name, i, cl_dim_name(k->dim), cl_dim_example(k->dim));
-        if (cl_parse_quantity(it->text, k->dim, &out[i], why, sizeof why) != 0) return fail_node(d, it, "%s[%zu]: %s", k->name, i, why);
+        if (it->kind != CL_Y_SCALAR)
+            return fail_node(d, it, "%s[%zu] must be %s, such as '%s'", k->name, i,
+                             cl_dim_name(k->dim), cl_dim_example(k->dim));
+        if (cl_parse_quantity(it->text, k->dim, &out[i], why, sizeof why) != 0)
+            return fail_node(d, it, "%s[%zu]: %s", k->name, i, why);
     }
     return 0;
 }
 
 static const cl_key cell_keys[] = {
-    {"position", CL_K_VEC, CL_DIM_LENGTH, NAN, NAN, 0, 0, NULL, NULL, (long)offsetof(cl_init_cell, x), 0, NULL, 1, "centre"},
-    {"angle", CL_K_QTY, CL_DIM_ANGLE, NAN, NAN, 0, 0, NULL, NULL, (long)offsetof(cl_init_cell, angle), 0, "0 deg", 0, "axis angle"},
-    {"length", CL_K_QTY, CL_DIM_LENGTH, 0.0, NAN, 1, 0, NULL, NULL, (long)offsetof(cl_init_cell, length), 0, NULL, 0, "backbone length"},
+    {"position", CL_K_VEC, CL_DIM_LENGTH, NAN, NAN, 0, 0, NULL, NULL,
+     (long)offsetof(cl_init_cell, x), 0, NULL, 1, "centre"},
+    {"angle", CL_K_QTY, CL_DIM_ANGLE, NAN, NAN, 0, 0, NULL, NULL,
+     (long)offsetof(cl_init_cell, angle), 0, "0 deg", 0, "axis angle"},
+    {"length", CL_K_QTY, CL_DIM_LENGTH, 0.0, NAN, 1, 0, NULL, NULL,
+     (long)offsetof(cl_init_cell, length), 0, NULL, 0, "backbone length"},
     {NULL}};
 
 static int decode_cells(decoder *d, const cl_key *k, const cl_ynode *n, cl_scene *sc)
 {
-    if (n->kind != CL_Y_SEQ || n->n == 0) return fail_node(d, n, "%s must be a non-empty list of cells, such as [{position: [0 um, 0 um]}]", k->name);
+    if (n->kind != CL_Y_SEQ || n->n == 0)
+        return fail_node(d, n,
+                         "%s must be a non-empty list of cells, such as [{position: [0 um, 0 um]}]",
+                         k->name);
     free(sc->initial.cells);
     sc->initial.cells = calloc(n->n, sizeof *sc->initial.cells);
     if (!sc->initial.cells) return cl_fail(d->err, CL_ENOMEM, "out of memory");
@@ -268,75 +300,91 @@ static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *ba
     void *field = base + k->off;
     char why[300];
     switch (k->type) {
-    case CL_K_NUMBER: {
-        if (need_scalar(d, k, n, "a number")) return CL_EINPUT;
-        char *end;
-        double v = strtod(n->text, &end);
-        while (isspace((unsigned char)*end)) end++;
-        if (!n->plain || end == n->text || *end || !isfinite(v)) return fail_node(d, n, "%s must be a plain number, such as 1.3 (got '%s')", k->name, n->text);
-        if (check_range(d, k, n, v, n->text)) return CL_EINPUT;
-        *(double *)field = v;
-        return 0;
-    }
-    case CL_K_INT: {
-        if (need_scalar(d, k, n, "a whole number")) return CL_EINPUT;
-        long double v;
-        if (!n->plain || parse_int_text(n->text, &v) != 0) return fail_node(d, n, "%s must be a whole number (got '%s')", k->name, n->text);
-        if (check_range(d, k, n, (double)v, n->text)) return CL_EINPUT;
-        if (k->size == 4) *(int *)field = (int)v;
-        else if (k->size == 8 && k->lo >= 0 && strcmp(k->name, "seed") == 0) *(uint64_t *)field = (uint64_t)strtoull(n->text, NULL, 10);
-        else *(long *)field = (long)v;
-        return 0;
-    }
-    case CL_K_QTY: {
-        if (need_scalar(d, k, n, cl_dim_name(k->dim))) return CL_EINPUT;
-        double v;
-        if (cl_parse_quantity(n->text, k->dim, &v, why, sizeof why) != 0) return fail_node(d, n, "%s: %s", k->name, why);
-        if (check_range(d, k, n, v, n->text)) return CL_EINPUT;
-        *(double *)field = v;
-        return 0;
-    }
-    case CL_K_ENUM: {
-        if (need_scalar(d, k, n, "a name")) return CL_EINPUT;
-        int idx = choice_index(k->choices, n->text);
-        if (idx < 0) return fail_node(d, n, "%s: unknown value '%s' (expected one of: %s)", k->name, n->text, k->choices);
-        *(int *)field = idx;
-        return 0;
-    }
-    case CL_K_BOOL: {
-        if (need_scalar(d, k, n, "true or false")) return CL_EINPUT;
-        const char *t = n->text;
-        if (!strcmp(t, "true") || !strcmp(t, "yes") || !strcmp(t, "on")) *(int *)field = 1;
-        else if (!strcmp(t, "false") || !strcmp(t, "no") || !strcmp(t, "off")) *(int *)field = 0;
-        else return fail_node(d, n, "%s must be true or false (got '%s')", k->name, t);
-        return 0;
-    }
-    case CL_K_STRING: {
-        if (need_scalar(d, k, n, "a string")) return CL_EINPUT;
-        if (strlen(n->text) >= (size_t)k->size) return fail_node(d, n, "%s is longer than %d characters", k->name, k->size - 1);
-        if (!strcmp(k->name, "name") && !cl_name_is_path_component(n->text))
-            return fail_node(d, n, "name '%s' must be one path component: letters, digits, '-', '_' and '.', not starting with '.'", n->text);
-        snprintf((char *)field, (size_t)k->size, "%s", n->text);
-        return 0;
-    }
-    case CL_K_VEC: return decode_vec(d, k, n, (double *)field);
-    case CL_K_NUMLIST: return decode_numlist(d, k, n, base);
-    case CL_K_ENUMSET: return decode_enumset(d, k, n, base);
-    case CL_K_CELLS: return decode_cells(d, k, n, (cl_scene *)base);
-    case CL_K_MAP: return decode_section(d, k, n, base);
+        case CL_K_NUMBER: {
+            if (need_scalar(d, k, n, "a number")) return CL_EINPUT;
+            char *end;
+            double v = strtod(n->text, &end);
+            while (isspace((unsigned char)*end)) end++;
+            if (!n->plain || end == n->text || *end || !isfinite(v))
+                return fail_node(d, n, "%s must be a plain number, such as 1.3 (got '%s')", k->name,
+                                 n->text);
+            if (check_range(d, k, n, v, n->text)) return CL_EINPUT;
+            *(double *)field = v;
+            return 0;
+        }
+        case CL_K_INT: {
+            if (need_scalar(d, k, n, "a whole number")) return CL_EINPUT;
+            long double v;
+            if (!n->plain || parse_int_text(n->text, &v) != 0)
+                return fail_node(d, n, "%s must be a whole number (got '%s')", k->name, n->text);
+            if (check_range(d, k, n, (double)v, n->text)) return CL_EINPUT;
+            if (k->size == 4) *(int *)field = (int)v;
+            else if (k->size == 8 && k->lo >= 0 && strcmp(k->name, "seed") == 0)
+                *(uint64_t *)field = (uint64_t)strtoull(n->text, NULL, 10);
+            else *(long *)field = (long)v;
+            return 0;
+        }
+        case CL_K_QTY: {
+            if (need_scalar(d, k, n, cl_dim_name(k->dim))) return CL_EINPUT;
+            double v;
+            if (cl_parse_quantity(n->text, k->dim, &v, why, sizeof why) != 0)
+                return fail_node(d, n, "%s: %s", k->name, why);
+            if (check_range(d, k, n, v, n->text)) return CL_EINPUT;
+            *(double *)field = v;
+            return 0;
+        }
+        case CL_K_ENUM: {
+            if (need_scalar(d, k, n, "a name")) return CL_EINPUT;
+            int idx = choice_index(k->choices, n->text);
+            if (idx < 0)
+                return fail_node(d, n, "%s: unknown value '%s' (expected one of: %s)", k->name,
+                                 n->text, k->choices);
+            *(int *)field = idx;
+            return 0;
+        }
+        case CL_K_BOOL: {
+            if (need_scalar(d, k, n, "true or false")) return CL_EINPUT;
+            const char *t = n->text;
+            if (!strcmp(t, "true") || !strcmp(t, "yes") || !strcmp(t, "on")) *(int *)field = 1;
+            else if (!strcmp(t, "false") || !strcmp(t, "no") || !strcmp(t, "off"))
+                *(int *)field = 0;
+            else return fail_node(d, n, "%s must be true or false (got '%s')", k->name, t);
+            return 0;
+        }
+        case CL_K_STRING: {
+            if (need_scalar(d, k, n, "a string")) return CL_EINPUT;
+            if (strlen(n->text) >= (size_t)k->size)
+                return fail_node(d, n, "%s is longer than %d characters", k->name, k->size - 1);
+            if (!strcmp(k->name, "name") && !cl_name_is_path_component(n->text))
+                return fail_node(d, n,
+                                 "name '%s' must be one path component: letters, digits, '-', '_' "
+                                 "and '.', not starting with '.'",
+                                 n->text);
+            snprintf((char *)field, (size_t)k->size, "%s", n->text);
+            return 0;
+        }
+        case CL_K_VEC: return decode_vec(d, k, n, (double *)field);
+        case CL_K_NUMLIST: return decode_numlist(d, k, n, base);
+        case CL_K_ENUMSET: return decode_enumset(d, k, n, base);
+        case CL_K_CELLS: return decode_cells(d, k, n, (cl_scene *)base);
+        case CL_K_MAP: return decode_section(d, k, n, base);
     }
     return cl_fail(d->err, CL_EINTERNAL, "bad key type");
 }
 
-static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *base, const char *where)
+static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *base,
+                      const char *where)
 {
-    if (n->kind != CL_Y_MAP) return fail_node(d, n, "%s must be a map of keys (expected keys such as '%s')", where, table[0].name);
+    if (n->kind != CL_Y_MAP)
+        return fail_node(d, n, "%s must be a map of keys (expected keys such as '%s')", where,
+                         table[0].name);
     for (size_t i = 0; i < n->n; i++) {
         const cl_key *k = cl_key_find(table, n->keys[i]);
         if (!k) {
             char hint[400];
             suggest(table, n->keys[i], hint, sizeof hint);
-            return cl_fail_at(d->err, CL_EINPUT, n->file, n->key_line[i], n->key_column[i], "unknown key '%s' in %s (%s)", n->keys[i], where, hint);
+            return cl_fail_at(d->err, CL_EINPUT, n->file, n->key_line[i], n->key_column[i],
+                              "unknown key '%s' in %s (%s)", n->keys[i], where, hint);
         }
         if (d->nseen == d->capseen) {
             int cap = d->capseen ? 2 * d->capseen : 64;
@@ -374,7 +422,12 @@ static int apply_defaults(decoder *d, const cl_key *table, char *base)
             rc = decode_value(d, k, doc.root, base);
             cl_ydoc_free(&doc);
         } else {
-            cl_ynode n = {.kind = CL_Y_SCALAR, .text = (char *)k->dflt, .plain = 1, .file = "(default)", .line = 0, .column = 0};
+            cl_ynode n = {.kind = CL_Y_SCALAR,
+                          .text = (char *)k->dflt,
+                          .plain = 1,
+                          .file = "(default)",
+                          .line = 0,
+                          .column = 0};
             rc = decode_value(d, k, &n, base);
         }
         if (rc) return rc;
@@ -383,7 +436,8 @@ static int apply_defaults(decoder *d, const cl_key *table, char *base)
 }
 
 /* Errors found after decoding point at the key that is wrong. */
-static int fail_key(decoder *d, const cl_key *k, const cl_ynode *fallback, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+static int fail_key(decoder *d, const cl_key *k, const cl_ynode *fallback, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
 static int fail_key(decoder *d, const cl_key *k, const cl_ynode *fallback, const char *fmt, ...)
 {
     char msg[700];
@@ -440,9 +494,12 @@ static int check_surface(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
     const int sphere = sc->surface.kind == CL_SURFACE_SPHERE;
     if (sphere && !seen(d, key_at("surface.radius")))
-        return fail_key(d, key_at("surface"), root, "a sphere needs surface.radius (such as 'radius: 14 um')");
+        return fail_key(d, key_at("surface"), root,
+                        "a sphere needs surface.radius (such as 'radius: 14 um')");
     if (!sphere && seen(d, key_at("surface.radius")))
-        return fail_key(d, key_at("surface.radius"), root, "surface.radius is only for a sphere (surface.kind is plane; use effects.wall for a circular boundary)");
+        return fail_key(d, key_at("surface.radius"), root,
+                        "surface.radius is only for a sphere (surface.kind is plane; use "
+                        "effects.wall for a circular boundary)");
     return 0;
 }
 
@@ -452,19 +509,25 @@ static int check_integrator(decoder *d, const cl_scene *sc, const cl_ynode *root
     for (const cl_key *ik = key_at("integrator")->sub; ik->name; ik++) {
         char path[64], readers[128];
         snprintf(path, sizeof path, "integrator.%s", ik->name);
-        if (!seen(d, K = key_at(path)) || integrator_uses(sc->integrator.method, ik->name)) continue;
+        if (!seen(d, K = key_at(path)) || integrator_uses(sc->integrator.method, ik->name))
+            continue;
         cl_integrator_readers(ik->name, readers, sizeof readers);
-        return fail_key(d, K, root, "integrator.%s is not used by method %s (only %s %s it)", ik->name,
-                        INTEGRATOR_NAME(sc->integrator.method), readers, strchr(readers, ',') ? "read" : "reads");
+        return fail_key(d, K, root, "integrator.%s is not used by method %s (only %s %s it)",
+                        ik->name, INTEGRATOR_NAME(sc->integrator.method), readers,
+                        strchr(readers, ',') ? "read" : "reads");
     }
     if (cl_integrator_variable(sc->integrator.method)) {
         if (!(sc->integrator.dt_min < sc->integrator.dt_max))
-            return fail_key(d, key_at("integrator.dt_min"), root, "integrator.dt_min (%g s) must be below dt_max (%g s)", sc->integrator.dt_min * 3600.0,
-                            sc->integrator.dt_max * 3600.0);
+            return fail_key(d, key_at("integrator.dt_min"), root,
+                            "integrator.dt_min (%g s) must be below dt_max (%g s)",
+                            sc->integrator.dt_min * 3600.0, sc->integrator.dt_max * 3600.0);
         if (sc->noise.on && sc->noise.form == CL_NOISE_PER_STEP)
-            return fail_key(d, (K = key_at("effects.noise.form")) && seen(d, K) ? K : key_at("effects.noise"), root,
-                            "integrator %s changes dt, and per_step noise depends on dt: use noise form: white (dt-consistent)",
-                            INTEGRATOR_NAME(sc->integrator.method));
+            return fail_key(
+                d, (K = key_at("effects.noise.form")) && seen(d, K) ? K : key_at("effects.noise"),
+                root,
+                "integrator %s changes dt, and per_step noise depends on dt: use noise form: white "
+                "(dt-consistent)",
+                INTEGRATOR_NAME(sc->integrator.method));
     }
     return 0;
 }
@@ -535,9 +598,9 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
                         "which must stay below d0/2 = %g um (expected a radius above %.3g um)",
                         R, lmax, lift, 0.5 * d0, (0.25 * lmax * lmax - 0.25 * d0 * d0) / d0);
     const int list = sc->initial.kind == CL_INIT_LIST;
-    int n = list
-            ? sc->initial.ncells
-            : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
+    int n =
+        list ? sc->initial.ncells
+             : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
     for (int i = 0; i < n; i++) {
         const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
@@ -553,9 +616,12 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
 static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
     if (sc->stop.coverage == 0 && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
-        return fail_key(d, key_at("stop"), root, "stop needs at least one of coverage, cells, time, steps");
+        return fail_key(d, key_at("stop"), root,
+                        "stop needs at least one of coverage, cells, time, steps");
     if (sc->stop.coverage > 0 && cl_scene_reference_area(sc) == 0.0)
-        return fail_key(d, key_at("stop.coverage"), root, "stop.coverage needs a bounded surface (a sphere, a wall or a channel); a free colony has none (use cells or time)");
+        return fail_key(d, key_at("stop.coverage"), root,
+                        "stop.coverage needs a bounded surface (a sphere, a wall or a channel); a "
+                        "free colony has none (use cells or time)");
     /* Coverage sums the cells' areas, so above 1 they must overlap. For rods
      * side by side at axis spacing s the coverage is d0/s; at coverage 2,
      * s = d0/2 and each backbone lies inside its neighbours' bodies, where
@@ -564,10 +630,14 @@ static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
      * guards or not at all, so a stop at coverage >= 2 cannot be met. */
     if (sc->stop.coverage >= CL_MAX_REACHABLE_COVERAGE)
         return fail_key(d, key_at("stop.coverage"), root,
-                        "stop.coverage = %g cannot be reached: coverage %g or more means every cell's backbone inside its neighbours' bodies (expected below %g)",
+                        "stop.coverage = %g cannot be reached: coverage %g or more means every "
+                        "cell's backbone inside its neighbours' bodies (expected below %g)",
                         sc->stop.coverage, CL_MAX_REACHABLE_COVERAGE, CL_MAX_REACHABLE_COVERAGE);
-    if (sc->stop.coverage > 0 && !sc->growth.on && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
-        return fail_key(d, key_at("stop.coverage"), root, "stop.coverage cannot be reached without effects.growth (the cells' area never changes): add growth, or a stop on time or steps");
+    if (sc->stop.coverage > 0 && !sc->growth.on && sc->stop.cells == 0 && sc->stop.time == 0 &&
+        sc->stop.steps == 0)
+        return fail_key(d, key_at("stop.coverage"), root,
+                        "stop.coverage cannot be reached without effects.growth (the cells' area "
+                        "never changes): add growth, or a stop on time or steps");
     return 0;
 }
 
@@ -612,7 +682,9 @@ int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err)
     d->root = doc->root;
     memset(sc, 0, sizeof *sc);
     int rc = apply_defaults(d, cl_scene_key_table(), (char *)sc);
-    if (!rc && !doc->root) rc = cl_fail_at(err, CL_EINPUT, doc->file, 1, 1, "empty scene (expected keys surface, effects, initial, stop)");
+    if (!rc && !doc->root)
+        rc = cl_fail_at(err, CL_EINPUT, doc->file, 1, 1,
+                        "empty scene (expected keys surface, effects, initial, stop)");
     if (!rc) rc = decode_map(d, cl_scene_key_table(), doc->root, (char *)sc, "the scene");
     if (!rc) rc = validate(d, sc, doc->root);
     if (!rc) snprintf(sc->source, sizeof sc->source, "%s", doc->file);
@@ -629,7 +701,10 @@ int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int n
     if (rc) return rc;
     for (int i = 0; i < nsets && !rc; i++) {
         const char *eq = strchr(sets[i], '=');
-        if (!eq) { rc = cl_fail_at(err, CL_EINPUT, "--set", 1, 1, "'%s' is not key.path=value", sets[i]); break; }
+        if (!eq) {
+            rc = cl_fail_at(err, CL_EINPUT, "--set", 1, 1, "'%s' is not key.path=value", sets[i]);
+            break;
+        }
         char key[256];
         snprintf(key, sizeof key, "%.*s", (int)(eq - sets[i]), sets[i]);
         rc = cl_ydoc_set(&doc, key, eq + 1, err);
@@ -656,8 +731,14 @@ static void json_str(cl_strbuf *b, const char *s)
 static void enum_name(const char *choices, int idx, char *out, size_t size)
 {
     const char *p = choices;
-    for (int i = 0; i < idx && p; i++) { p = strchr(p, '|'); if (p) p++; }
-    if (!p) { snprintf(out, size, "?"); return; }
+    for (int i = 0; i < idx && p; i++) {
+        p = strchr(p, '|');
+        if (p) p++;
+    }
+    if (!p) {
+        snprintf(out, size, "?");
+        return;
+    }
     const char *e = strchr(p, '|');
     snprintf(out, size, "%.*s", (int)(e ? e - p : (long)strlen(p)), p);
 }
@@ -684,7 +765,10 @@ static int unset_optional(const cl_key *k, const char *base)
     const void *f = base + k->off;
     if (k->type == CL_K_NUMBER || k->type == CL_K_QTY) return *(const double *)f == 0.0;
     if (k->type == CL_K_INT) return k->size == 4 ? *(const int *)f == 0 : *(const long *)f == 0;
-    if (k->type == CL_K_VEC) { const double *v = f; return v[0] == 0 && v[1] == 0 && v[2] == 0; }
+    if (k->type == CL_K_VEC) {
+        const double *v = f;
+        return v[0] == 0 && v[1] == 0 && v[2] == 0;
+    }
     return 0;
 }
 
@@ -695,7 +779,8 @@ static void json_map(cl_strbuf *b, const cl_key *table, const char *base, const 
     for (const cl_key *k = table; k->name; k++) {
         if (k->type == CL_K_MAP && k->off >= 0 && !*(const int *)(base + k->off)) continue;
         if (table == initial_keys_table() && !initial_uses(sc->initial.kind, k->name)) continue;
-        if (table == integrator_keys_table() && !integrator_uses(sc->integrator.method, k->name)) continue;
+        if (table == integrator_keys_table() && !integrator_uses(sc->integrator.method, k->name))
+            continue;
         if (k->type != CL_K_MAP && k->type != CL_K_CELLS && unset_optional(k, base)) continue;
         if (!first) cl_strbuf_add(b, ",");
         first = 0;
@@ -711,69 +796,76 @@ static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl
     const void *f = base + k->off;
     char tmp[64];
     switch (k->type) {
-    case CL_K_NUMBER: shortest(tmp, sizeof tmp, *(const double *)f); cl_strbuf_add(b, tmp); break;
-    case CL_K_INT:
-        if (k->size == 4) cl_strbuf_addf(b, "%d", *(const int *)f);
-        else if (strcmp(k->name, "seed") == 0) cl_strbuf_addf(b, "%llu", (unsigned long long)*(const uint64_t *)f);
-        else cl_strbuf_addf(b, "%ld", *(const long *)f);
-        break;
-    case CL_K_QTY: {
-        char num[40];
-        shortest(num, sizeof num, *(const double *)f);
-        snprintf(tmp, sizeof tmp, "%s %s", num, cl_dim_unit(k->dim));
-        json_str(b, tmp);
-        break;
-    }
-    case CL_K_ENUM: enum_name(k->choices, *(const int *)f, tmp, sizeof tmp); json_str(b, tmp); break;
-    case CL_K_BOOL: cl_strbuf_add(b, *(const int *)f ? "true" : "false"); break;
-    case CL_K_STRING: json_str(b, (const char *)f); break;
-    case CL_K_VEC: {
-        const double *v = f;
-        cl_strbuf_add(b, "[");
-        for (int i = 0; i < 3; i++) {
+        case CL_K_NUMBER:
+            shortest(tmp, sizeof tmp, *(const double *)f);
+            cl_strbuf_add(b, tmp);
+            break;
+        case CL_K_INT:
+            if (k->size == 4) cl_strbuf_addf(b, "%d", *(const int *)f);
+            else if (strcmp(k->name, "seed") == 0)
+                cl_strbuf_addf(b, "%llu", (unsigned long long)*(const uint64_t *)f);
+            else cl_strbuf_addf(b, "%ld", *(const long *)f);
+            break;
+        case CL_K_QTY: {
             char num[40];
-            shortest(num, sizeof num, v[i]);
+            shortest(num, sizeof num, *(const double *)f);
             snprintf(tmp, sizeof tmp, "%s %s", num, cl_dim_unit(k->dim));
-            if (i) cl_strbuf_add(b, ",");
             json_str(b, tmp);
+            break;
         }
-        cl_strbuf_add(b, "]");
-        break;
-    }
-    case CL_K_CELLS:
-        cl_strbuf_add(b, "[");
-        for (int i = 0; i < sc->initial.ncells; i++) {
-            if (i) cl_strbuf_add(b, ",");
-            json_map(b, cell_keys, (const char *)&sc->initial.cells[i], sc);
-        }
-        cl_strbuf_add(b, "]");
-        break;
-    case CL_K_MAP: json_map(b, k->sub, base, sc); break;
-    case CL_K_NUMLIST: {
-        const double *v = f;
-        int cnt = *(const int *)(base + k->size);
-        cl_strbuf_add(b, "[");
-        for (int i = 0; i < cnt; i++) {
-            char num[40];
-            shortest(num, sizeof num, v[i]);
-            cl_strbuf_addf(b, "%s%s", i ? "," : "", num);
-        }
-        cl_strbuf_add(b, "]");
-        break;
-    }
-    case CL_K_ENUMSET: {
-        unsigned mask = *(const unsigned *)f;
-        cl_strbuf_add(b, "[");
-        for (int i = 0, first = 1; i < 32; i++) {
-            if (!(mask & (1u << i))) continue;
-            enum_name(k->choices, i, tmp, sizeof tmp);
-            if (!first) cl_strbuf_add(b, ",");
-            first = 0;
+        case CL_K_ENUM:
+            enum_name(k->choices, *(const int *)f, tmp, sizeof tmp);
             json_str(b, tmp);
+            break;
+        case CL_K_BOOL: cl_strbuf_add(b, *(const int *)f ? "true" : "false"); break;
+        case CL_K_STRING: json_str(b, (const char *)f); break;
+        case CL_K_VEC: {
+            const double *v = f;
+            cl_strbuf_add(b, "[");
+            for (int i = 0; i < 3; i++) {
+                char num[40];
+                shortest(num, sizeof num, v[i]);
+                snprintf(tmp, sizeof tmp, "%s %s", num, cl_dim_unit(k->dim));
+                if (i) cl_strbuf_add(b, ",");
+                json_str(b, tmp);
+            }
+            cl_strbuf_add(b, "]");
+            break;
         }
-        cl_strbuf_add(b, "]");
-        break;
-    }
+        case CL_K_CELLS:
+            cl_strbuf_add(b, "[");
+            for (int i = 0; i < sc->initial.ncells; i++) {
+                if (i) cl_strbuf_add(b, ",");
+                json_map(b, cell_keys, (const char *)&sc->initial.cells[i], sc);
+            }
+            cl_strbuf_add(b, "]");
+            break;
+        case CL_K_MAP: json_map(b, k->sub, base, sc); break;
+        case CL_K_NUMLIST: {
+            const double *v = f;
+            int cnt = *(const int *)(base + k->size);
+            cl_strbuf_add(b, "[");
+            for (int i = 0; i < cnt; i++) {
+                char num[40];
+                shortest(num, sizeof num, v[i]);
+                cl_strbuf_addf(b, "%s%s", i ? "," : "", num);
+            }
+            cl_strbuf_add(b, "]");
+            break;
+        }
+        case CL_K_ENUMSET: {
+            unsigned mask = *(const unsigned *)f;
+            cl_strbuf_add(b, "[");
+            for (int i = 0, first = 1; i < 32; i++) {
+                if (!(mask & (1u << i))) continue;
+                enum_name(k->choices, i, tmp, sizeof tmp);
+                if (!first) cl_strbuf_add(b, ",");
+                first = 0;
+                json_str(b, tmp);
+            }
+            cl_strbuf_add(b, "]");
+            break;
+        }
     }
 }
 
@@ -785,7 +877,10 @@ int cl_scene_check_path(const char *path, char *hint, unsigned long size)
     char *save = NULL;
     hint[0] = 0;
     for (char *tok = strtok_r(buf, ".", &save); tok; tok = strtok_r(NULL, ".", &save)) {
-        if (!table) { snprintf(hint, size, "%s takes no sub-keys", where); return -1; }
+        if (!table) {
+            snprintf(hint, size, "%s takes no sub-keys", where);
+            return -1;
+        }
         const cl_key *k = cl_key_find(table, tok);
         if (!k) {
             char s2[400];
@@ -836,52 +931,69 @@ static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
     cl_strbuf_addf(b, "{\n%*s\"description\": ", ind + 2, "");
     char doc[600];
     if (k->type == CL_K_QTY || k->type == CL_K_VEC)
-        snprintf(doc, sizeof doc, "%s; %s with its unit, such as '%s'", k->doc, cl_dim_name(k->dim), cl_dim_example(k->dim));
-    else
-        snprintf(doc, sizeof doc, "%s", k->doc);
+        snprintf(doc, sizeof doc, "%s; %s with its unit, such as '%s'", k->doc, cl_dim_name(k->dim),
+                 cl_dim_example(k->dim));
+    else snprintf(doc, sizeof doc, "%s", k->doc);
     json_str(b, doc);
     switch (k->type) {
-    case CL_K_NUMBER:
-    case CL_K_INT:
-        cl_strbuf_addf(b, ",\n%*s\"type\": \"%s\"", ind + 2, "", k->type == CL_K_INT ? "integer" : "number");
-        if (!isnan(k->lo)) cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "", k->lo_open ? "exclusiveMinimum" : "minimum", k->lo);
-        if (!isnan(k->hi)) cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "", k->hi_open ? "exclusiveMaximum" : "maximum", k->hi);
-        break;
-    case CL_K_QTY:
-        cl_strbuf_addf(b, ",\n%*s\"type\": \"string\",\n%*s\"pattern\": \"^\\\\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\\\\s*\\\\S+\"", ind + 2, "", ind + 2, "");
-        break;
-    case CL_K_ENUM:
-        cl_strbuf_addf(b, ",\n%*s\"enum\": ", ind + 2, "");
-        schema_names(b, k->choices);
-        break;
-    case CL_K_BOOL: cl_strbuf_addf(b, ",\n%*s\"type\": \"boolean\"", ind + 2, ""); break;
-    case CL_K_STRING: cl_strbuf_addf(b, ",\n%*s\"type\": \"string\"", ind + 2, ""); break;
-    case CL_K_VEC: cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 2,\n%*s\"maxItems\": 3,\n%*s\"items\": {\"type\": \"string\"}", ind + 2, "", ind + 2, "", ind + 2, "", ind + 2, ""); break;
-    case CL_K_CELLS:
-        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 1,\n%*s\"items\": ", ind + 2, "", ind + 2, "", ind + 2, "");
-        schema_props(b, cell_keys, ind + 2);
-        break;
-    case CL_K_NUMLIST:
-        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"maxItems\": 16,\n%*s\"items\": {\"type\": \"number\", \"exclusiveMinimum\": 0}", ind + 2, "", ind + 2, "", ind + 2, "");
-        break;
-    case CL_K_ENUMSET:
-        cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": ", ind + 2, "",
-                       ind + 2, "");
-        schema_names(b, k->choices);
-        cl_strbuf_add(b, "}");
-        break;
-    case CL_K_MAP:
-        cl_strbuf_add(b, ",\n");
-        cl_strbuf_addf(b, "%*s\"anyOf\": [{\"type\": \"null\"}, ", ind + 2, "");
-        schema_props(b, k->sub, ind + 2);
-        cl_strbuf_add(b, "]");
-        break;
+        case CL_K_NUMBER:
+        case CL_K_INT:
+            cl_strbuf_addf(b, ",\n%*s\"type\": \"%s\"", ind + 2, "",
+                           k->type == CL_K_INT ? "integer" : "number");
+            if (!isnan(k->lo))
+                cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "",
+                               k->lo_open ? "exclusiveMinimum" : "minimum", k->lo);
+            if (!isnan(k->hi))
+                cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "",
+                               k->hi_open ? "exclusiveMaximum" : "maximum", k->hi);
+            break;
+        case CL_K_QTY:
+            cl_strbuf_addf(b,
+                           ",\n%*s\"type\": \"string\",\n%*s\"pattern\": "
+                           "\"^\\\\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\\\\s*\\\\S+\"",
+                           ind + 2, "", ind + 2, "");
+            break;
+        case CL_K_ENUM:
+            cl_strbuf_addf(b, ",\n%*s\"enum\": ", ind + 2, "");
+            schema_names(b, k->choices);
+            break;
+        case CL_K_BOOL: cl_strbuf_addf(b, ",\n%*s\"type\": \"boolean\"", ind + 2, ""); break;
+        case CL_K_STRING: cl_strbuf_addf(b, ",\n%*s\"type\": \"string\"", ind + 2, ""); break;
+        case CL_K_VEC:
+            cl_strbuf_addf(b,
+                           ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 2,\n%*s\"maxItems\": "
+                           "3,\n%*s\"items\": {\"type\": \"string\"}",
+                           ind + 2, "", ind + 2, "", ind + 2, "", ind + 2, "");
+            break;
+        case CL_K_CELLS:
+            cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 1,\n%*s\"items\": ",
+                           ind + 2, "", ind + 2, "", ind + 2, "");
+            schema_props(b, cell_keys, ind + 2);
+            break;
+        case CL_K_NUMLIST:
+            cl_strbuf_addf(b,
+                           ",\n%*s\"type\": \"array\",\n%*s\"maxItems\": 16,\n%*s\"items\": "
+                           "{\"type\": \"number\", \"exclusiveMinimum\": 0}",
+                           ind + 2, "", ind + 2, "", ind + 2, "");
+            break;
+        case CL_K_ENUMSET:
+            cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": ", ind + 2, "",
+                           ind + 2, "");
+            schema_names(b, k->choices);
+            cl_strbuf_add(b, "}");
+            break;
+        case CL_K_MAP:
+            cl_strbuf_add(b, ",\n");
+            cl_strbuf_addf(b, "%*s\"anyOf\": [{\"type\": \"null\"}, ", ind + 2, "");
+            schema_props(b, k->sub, ind + 2);
+            cl_strbuf_add(b, "]");
+            break;
     }
     if (k->dflt) {
         cl_strbuf_addf(b, ",\n%*s\"default\": ", ind + 2, "");
-        if (k->type == CL_K_NUMBER || k->type == CL_K_INT || k->type == CL_K_BOOL) cl_strbuf_add(b, k->dflt);
-        else if (k->type == CL_K_ENUMSET) { /* [a, b] -> ["a", "b"] */
-            cl_strbuf_add(b, "[");
+        if (k->type == CL_K_NUMBER || k->type == CL_K_INT || k->type == CL_K_BOOL)
+            cl_strbuf_add(b, k->dflt);
+        else if (k->type == CL_K_ENUMSET) { /* [a, b] -> ["a", "b"] */ cl_strbuf_add(b, "[");
             char buf[256];
             snprintf(buf, sizeof buf, "%s", k->dflt + 1);
             buf[strcspn(buf, "]")] = 0;
@@ -901,7 +1013,9 @@ static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
 
 static void schema_props(cl_strbuf *b, const cl_key *table, int ind)
 {
-    cl_strbuf_addf(b, "{\n%*s\"type\": \"object\",\n%*s\"additionalProperties\": false,\n%*s\"properties\": {", ind + 2, "", ind + 2, "", ind + 2, "");
+    cl_strbuf_addf(
+        b, "{\n%*s\"type\": \"object\",\n%*s\"additionalProperties\": false,\n%*s\"properties\": {",
+        ind + 2, "", ind + 2, "", ind + 2, "");
     int first = 1;
     for (const cl_key *k = table; k->name; k++) {
         cl_strbuf_addf(b, "%s\n%*s", first ? "" : ",", ind + 4, "");

@@ -11,7 +11,8 @@
 #include "ytree.h"
 
 /* sets: "key.path=value" strings, nsets of them. */
-int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int nsets, cl_error *err);
+int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int nsets,
+                  cl_error *err);
 int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err);
 /* Canonical JSON of the decoded scene (every key, defaults filled, numbers
  * in internal units, the shortest decimal that reads back exactly); malloc'd, NULL on OOM. */

@@ -10,7 +10,10 @@ static int reserve(cl_strbuf *b, size_t extra)
     size_t cap = b->cap ? b->cap : 256;
     while (cap < b->n + extra + 1) cap *= 2;
     char *s = realloc(b->s, cap);
-    if (!s) { b->oom = 1; return -1; }
+    if (!s) {
+        b->oom = 1;
+        return -1;
+    }
     b->s = s;
     b->cap = cap;
     return 0;
@@ -69,7 +72,10 @@ void cl_strbuf_free(cl_strbuf *b)
 
 char *cl_strbuf_take(cl_strbuf *b)
 {
-    if (!cl_strbuf_str(b)) { cl_strbuf_free(b); return NULL; }
+    if (!cl_strbuf_str(b)) {
+        cl_strbuf_free(b);
+        return NULL;
+    }
     char *s = b->s;
     b->s = NULL;
     b->n = b->cap = 0;

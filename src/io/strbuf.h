@@ -6,7 +6,11 @@
 #include <stdarg.h>
 #include <stddef.h>
 
-typedef struct { char *s; size_t n, cap; int oom; } cl_strbuf;
+typedef struct {
+    char *s;
+    size_t n, cap;
+    int oom;
+} cl_strbuf;
 
 void cl_strbuf_add(cl_strbuf *b, const char *s);
 void cl_strbuf_addf(cl_strbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

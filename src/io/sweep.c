@@ -15,7 +15,7 @@
 
 typedef struct {
     const char *path;
-    const cl_ynode *key_node;     /* for errors: the axis' own node */
+    const cl_ynode *key_node; /* for errors: the axis' own node */
     int key_line, key_column;
     const char *file;
     const cl_ynode **values;
@@ -27,25 +27,26 @@ typedef struct {
     int nax;
     axis zip[MAX_AXES];
     int nzip;
-    axis set[MAX_AXES];           /* fixed values: n = 1 */
+    axis set[MAX_AXES]; /* fixed values: n = 1 */
     int nset;
 } case_spec;
 
 typedef struct {
     cl_sweep *sw;
-    cl_ydoc doc;                  /* the sweep file */
-    cl_ydoc base;                 /* the base scene */
-    cl_ynode **owned;             /* synthetic nodes (ranges) */
+    cl_ydoc doc; /* the sweep file */
+    cl_ydoc base; /* the base scene */
+    cl_ynode **owned; /* synthetic nodes (ranges) */
     size_t nowned, capowned;
-    const cl_ynode **valbuf;      /* value arrays of axes */
-    size_t *slots;                /* open-addressing set of job indices + 1, by key */
-    size_t nslots;                /* a power of two, at least twice the jobs */
-    size_t planned;               /* jobs the cases expand to so far, before duplicates */
-    cl_sweep_limits lim;          /* CL_SWEEP_LIMITS but in the fuzz harness */
+    const cl_ynode **valbuf; /* value arrays of axes */
+    size_t *slots; /* open-addressing set of job indices + 1, by key */
+    size_t nslots; /* a power of two, at least twice the jobs */
+    size_t planned; /* jobs the cases expand to so far, before duplicates */
+    cl_sweep_limits lim; /* CL_SWEEP_LIMITS but in the fuzz harness */
     cl_error *err;
 } loader;
 
-static int fail(loader *L, const char *file, int line, int col, const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+static int fail(loader *L, const char *file, int line, int col, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
 static int fail(loader *L, const char *file, int line, int col, const char *fmt, ...)
 {
     char msg[700];
@@ -62,7 +63,10 @@ static cl_ynode *own(loader *L, cl_ynode *n)
     if (L->nowned == L->capowned) {
         size_t cap = L->capowned ? 2 * L->capowned : 64;
         cl_ynode **o = realloc(L->owned, cap * sizeof *o);
-        if (!o) { cl_ynode_free(n); return NULL; }
+        if (!o) {
+            cl_ynode_free(n);
+            return NULL;
+        }
         L->owned = o;
         L->capowned = cap;
     }
@@ -94,7 +98,8 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
     a->key_node = v;
     char hint[500];
     if (cl_scene_check_path(path, hint, sizeof hint) != 0)
-        return fail(L, map->file, a->key_line, a->key_column, "unknown parameter path '%s' (%s)", path, hint);
+        return fail(L, map->file, a->key_line, a->key_column, "unknown parameter path '%s' (%s)",
+                    path, hint);
     if (fixed) {
         a->values = malloc(sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
@@ -103,7 +108,9 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
         return 0;
     }
     if (v->kind == CL_Y_SEQ) {
-        if (v->n == 0) return fail(L, map->file, a->key_line, a->key_column, "axis '%s' is empty (expected a list of values)", path);
+        if (v->n == 0)
+            return fail(L, map->file, a->key_line, a->key_column,
+                        "axis '%s' is empty (expected a list of values)", path);
         a->values = malloc(v->n * sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
         for (size_t k = 0; k < v->n; k++) a->values[k] = v->items[k];
@@ -114,20 +121,27 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
         const cl_ynode *from = cl_ymap_get(v, "from"), *to = cl_ymap_get(v, "to");
         for (size_t k = 0; k < v->n; k++)
             if (strcmp(v->keys[k], "from") && strcmp(v->keys[k], "to"))
-                return fail(L, v->file, v->key_line[k], v->key_column[k], "unknown key '%s' in a range (expected from and to)", v->keys[k]);
-        if (!from || !to) return fail(L, v->file, v->line, v->column, "a range needs from and to, such as {from: 1, to: 48}");
+                return fail(L, v->file, v->key_line[k], v->key_column[k],
+                            "unknown key '%s' in a range (expected from and to)", v->keys[k]);
+        if (!from || !to)
+            return fail(L, v->file, v->line, v->column,
+                        "a range needs from and to, such as {from: 1, to: 48}");
         long long a0, b0;
         if (from->kind != CL_Y_SCALAR || parse_whole(from->text, &a0) != 0)
-            return fail(L, from->file, from->line, from->column, "from must be a whole number between %lld and %lld", LLONG_MIN, LLONG_MAX);
+            return fail(L, from->file, from->line, from->column,
+                        "from must be a whole number between %lld and %lld", LLONG_MIN, LLONG_MAX);
         if (to->kind != CL_Y_SCALAR || parse_whole(to->text, &b0) != 0)
-            return fail(L, to->file, to->line, to->column, "to must be a whole number between %lld and %lld", LLONG_MIN, LLONG_MAX);
-        if (b0 < a0) return fail(L, to->file, to->line, to->column, "axis '%s' is empty: to (%lld) is below from (%lld)", path, b0, a0);
+            return fail(L, to->file, to->line, to->column,
+                        "to must be a whole number between %lld and %lld", LLONG_MIN, LLONG_MAX);
+        if (b0 < a0)
+            return fail(L, to->file, to->line, to->column,
+                        "axis '%s' is empty: to (%lld) is below from (%lld)", path, b0, a0);
         /* the span in unsigned arithmetic: b0 - a0 overflows a signed long long */
         unsigned long long span = (unsigned long long)b0 - (unsigned long long)a0;
         if (span >= L->lim.max_axis)
             return fail(L, to->file, to->line, to->column,
-                        "a range from %lld to %lld is too long (at most %zu values)",
-                        a0, b0, L->lim.max_axis);
+                        "a range from %lld to %lld is too long (at most %zu values)", a0, b0,
+                        L->lim.max_axis);
         a->n = (size_t)span + 1;
         a->values = malloc(a->n * sizeof *a->values);
         if (!a->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
@@ -143,15 +157,20 @@ static int read_axis(loader *L, const cl_ynode *map, size_t i, axis *a, int fixe
         }
         return 0;
     }
-    return fail(L, map->file, a->key_line, a->key_column, "axis '%s' must be a list of values or a range {from, to}", path);
+    return fail(L, map->file, a->key_line, a->key_column,
+                "axis '%s' must be a list of values or a range {from, to}", path);
 }
 
-static int read_axes(loader *L, const cl_ynode *n, axis *out, int *count, int fixed, const char *what)
+static int read_axes(loader *L, const cl_ynode *n, axis *out, int *count, int fixed,
+                     const char *what)
 {
     if (!n) return 0;
-    if (n->kind != CL_Y_MAP) return fail(L, n->file, n->line, n->column, "%s must be a map of parameter paths", what);
+    if (n->kind != CL_Y_MAP)
+        return fail(L, n->file, n->line, n->column, "%s must be a map of parameter paths", what);
     for (size_t i = 0; i < n->n; i++) {
-        if (*count == MAX_AXES) return fail(L, n->file, n->key_line[i], n->key_column[i], "too many parameters in %s (at most %d)", what, MAX_AXES);
+        if (*count == MAX_AXES)
+            return fail(L, n->file, n->key_line[i], n->key_column[i],
+                        "too many parameters in %s (at most %d)", what, MAX_AXES);
         int rc = read_axis(L, n, i, &out[*count], fixed);
         (*count)++;
         if (rc) return rc;
@@ -166,15 +185,22 @@ static void free_case(case_spec *c)
     for (int i = 0; i < c->nset; i++) free(c->set[i].values);
 }
 
-typedef struct { const char *path; const cl_ynode *value; } assignment;
+typedef struct {
+    const char *path;
+    const cl_ynode *value;
+} assignment;
 
-static int by_path(const void *a, const void *b) { return strcmp(((const assignment *)a)->path, ((const assignment *)b)->path); }
+static int by_path(const void *a, const void *b)
+{
+    return strcmp(((const assignment *)a)->path, ((const assignment *)b)->path);
+}
 
 /* The slot of key: the one holding it, or the empty one where it goes. */
 static size_t key_slot(const loader *L, const char *key)
 {
     uint64_t h = 0;
-    for (int i = 0; i < 16; i++) h = h << 4 | (uint64_t)(isdigit((unsigned char)key[i]) ? key[i] - '0' : key[i] - 'a' + 10);
+    for (int i = 0; i < 16; i++)
+        h = h << 4 | (uint64_t)(isdigit((unsigned char)key[i]) ? key[i] - '0' : key[i] - 'a' + 10);
     size_t mask = L->nslots - 1, s = (size_t)h & mask;
     while (L->slots[s] && strcmp(L->sw->jobs[L->slots[s] - 1].key, key) != 0) s = (s + 1) & mask;
     return s;
@@ -185,7 +211,10 @@ static int grow_slots(loader *L)
     size_t n = L->nslots ? 2 * L->nslots : 1024;
     size_t *old = L->slots, nold = L->nslots;
     L->slots = calloc(n, sizeof *L->slots);
-    if (!L->slots) { L->slots = old; return -1; }
+    if (!L->slots) {
+        L->slots = old;
+        return -1;
+    }
     L->nslots = n;
     for (size_t i = 0; i < nold; i++)
         if (old[i]) L->slots[key_slot(L, L->sw->jobs[old[i] - 1].key)] = old[i];
@@ -224,9 +253,17 @@ static int add_job(loader *L, assignment *as, int nas)
     }
     cl_strbuf_add(&p, "}");
     cl_strbuf_add(&g, "}");
-    cl_job_spec js = {.params = cl_strbuf_take(&p), .grp = cl_strbuf_take(&g), .scene = cl_scene_to_json(&sc), .seed = sc.seed};
+    cl_job_spec js = {.params = cl_strbuf_take(&p),
+                      .grp = cl_strbuf_take(&g),
+                      .scene = cl_scene_to_json(&sc),
+                      .seed = sc.seed};
     cl_scene_free(&sc);
-    if (!js.params || !js.grp || !js.scene) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+    if (!js.params || !js.grp || !js.scene) {
+        free(js.params);
+        free(js.grp);
+        free(js.scene);
+        return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    }
     unsigned char dg[32];
     cl_sha256 h;
     cl_sha256_init(&h);
@@ -235,12 +272,27 @@ static int add_job(loader *L, assignment *as, int nas)
     cl_sha256_hex(dg, js.key);
     /* the same job twice in one sweep (overlapping cases) counts once: a
      * hash set of the keys keeps the check O(1) per job */
-    if (2 * (sw->njobs + 1) > L->nslots && grow_slots(L) != 0) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+    if (2 * (sw->njobs + 1) > L->nslots && grow_slots(L) != 0) {
+        free(js.params);
+        free(js.grp);
+        free(js.scene);
+        return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    }
     size_t slot = key_slot(L, js.key);
-    if (L->slots[slot]) { free(js.params); free(js.grp); free(js.scene); return 0; }
+    if (L->slots[slot]) {
+        free(js.params);
+        free(js.grp);
+        free(js.scene);
+        return 0;
+    }
     if ((sw->njobs & (sw->njobs - 1)) == 0) { /* capacity doubles at each power of two */
         cl_job_spec *jobs = realloc(sw->jobs, (sw->njobs ? 2 * sw->njobs : 1) * sizeof *jobs);
-        if (!jobs) { free(js.params); free(js.grp); free(js.scene); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+        if (!jobs) {
+            free(js.params);
+            free(js.grp);
+            free(js.scene);
+            return cl_fail(L->err, CL_ENOMEM, "out of memory");
+        }
         sw->jobs = jobs;
     }
     L->slots[slot] = sw->njobs + 1;
@@ -260,7 +312,9 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
     size_t zlen = nzip ? zp[0]->n : 1;
     for (int i = 1; i < nzip; i++)
         if (zp[i]->n != zlen)
-            return fail(L, zp[i]->file, zp[i]->key_line, zp[i]->key_column, "zipped axis '%s' has %zu values, but '%s' has %zu (zipped axes need equal lengths)",
+            return fail(L, zp[i]->file, zp[i]->key_line, zp[i]->key_column,
+                        "zipped axis '%s' has %zu values, but '%s' has %zu (zipped axes need equal "
+                        "lengths)",
                         zp[i]->path, zp[i]->n, zp[0]->path, zlen);
     /* the case's size, checked before anything is expanded */
     const size_t max = L->lim.max_jobs;
@@ -277,15 +331,23 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
     size_t idx[2 * MAX_AXES] = {0};
     /* every set, zip and axis of the sweep and of the case: up to 6 * MAX_AXES */
     size_t cap = (size_t)top->nset + (size_t)(cs ? cs->nset : 0) + (size_t)nzip + (size_t)nax;
-    assignment *as = malloc((cap ? cap : 1) * sizeof *as), *uniq = malloc((cap ? cap : 1) * sizeof *uniq);
-    if (!as || !uniq) { free(as); free(uniq); return cl_fail(L->err, CL_ENOMEM, "out of memory"); }
+    assignment *as = malloc((cap ? cap : 1) * sizeof *as),
+               *uniq = malloc((cap ? cap : 1) * sizeof *uniq);
+    if (!as || !uniq) {
+        free(as);
+        free(uniq);
+        return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    }
     for (;;) {
         for (size_t z = 0; z < zlen; z++) {
             int nas = 0;
-            for (int i = 0; i < top->nset; i++) as[nas++] = (assignment){top->set[i].path, top->set[i].values[0]};
-            for (int i = 0; cs && i < cs->nset; i++) as[nas++] = (assignment){cs->set[i].path, cs->set[i].values[0]};
+            for (int i = 0; i < top->nset; i++)
+                as[nas++] = (assignment){top->set[i].path, top->set[i].values[0]};
+            for (int i = 0; cs && i < cs->nset; i++)
+                as[nas++] = (assignment){cs->set[i].path, cs->set[i].values[0]};
             for (int i = 0; i < nzip; i++) as[nas++] = (assignment){zp[i]->path, zp[i]->values[z]};
-            for (int i = 0; i < nax; i++) as[nas++] = (assignment){ax[i]->path, ax[i]->values[idx[i]]};
+            for (int i = 0; i < nax; i++)
+                as[nas++] = (assignment){ax[i]->path, ax[i]->values[idx[i]]};
             /* a later assignment of the same path wins: keep the last of each */
             int nu = 0;
             for (int i = nas - 1; i >= 0; i--) {
@@ -294,7 +356,11 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
                 if (!dup) uniq[nu++] = as[i];
             }
             int rc = add_job(L, uniq, nu);
-            if (rc) { free(as); free(uniq); return rc; }
+            if (rc) {
+                free(as);
+                free(uniq);
+                return rc;
+            }
         }
         int k = nax - 1;
         while (k >= 0 && ++idx[k] == ax[k]->n) idx[k--] = 0;
@@ -307,17 +373,24 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
 
 static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
 {
-    static const char *const top_keys[] = {"sweep", "scene", "checkpoint", "axes", "zip", "cases", "set", "slurm", NULL};
+    static const char *const top_keys[] = {"sweep", "scene", "checkpoint", "axes", "zip",
+                                           "cases", "set",   "slurm",      NULL};
     static const char *const case_keys[] = {"set", "axes", "zip", NULL};
     const char *const *keys = top ? top_keys : case_keys;
-    if (n->kind != CL_Y_MAP) return fail(L, n->file, n->line, n->column, "%s must be a map", top ? "a sweep" : "a case");
+    if (n->kind != CL_Y_MAP)
+        return fail(L, n->file, n->line, n->column, "%s must be a map", top ? "a sweep" : "a case");
     for (size_t i = 0; i < n->n; i++) {
         int ok = 0;
         for (const char *const *k = keys; *k; k++) ok |= !strcmp(*k, n->keys[i]);
         if (!ok) {
             char list[200] = "";
-            for (const char *const *k = keys; *k; k++) { strcat(list, " "); strcat(list, *k); }
-            return fail(L, n->file, n->key_line[i], n->key_column[i], "unknown key '%s' in %s (expected one of:%s)", n->keys[i], top ? "the sweep" : "a case", list);
+            for (const char *const *k = keys; *k; k++) {
+                strcat(list, " ");
+                strcat(list, *k);
+            }
+            return fail(L, n->file, n->key_line[i], n->key_column[i],
+                        "unknown key '%s' in %s (expected one of:%s)", n->keys[i],
+                        top ? "the sweep" : "a case", list);
         }
     }
     int rc = read_axes(L, cl_ymap_get(n, "set"), c->set, &c->nset, 1, "set");
@@ -352,48 +425,99 @@ static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limit
 {
     memset(sw, 0, sizeof *sw);
     snprintf(sw->file, sizeof sw->file, "%s", path);
-    sw->ckpt_steps = 0; /* by default by wall time only: the cost stays a fixed fraction of any job */
+    sw->ckpt_steps =
+        0; /* by default by wall time only: the cost stays a fixed fraction of any job */
     sw->ckpt_seconds = 60.0;
     loader L = {.sw = sw, .err = err, .lim = lim};
-    int rc = text ? cl_ydoc_load_string(&L.doc, text, path, err) : cl_ydoc_load_file(&L.doc, path, err);
+    int rc =
+        text ? cl_ydoc_load_string(&L.doc, text, path, err) : cl_ydoc_load_file(&L.doc, path, err);
     if (rc) return rc;
     const cl_ynode *root = L.doc.root;
     case_spec top = {0};
-    if (!root) { rc = cl_fail_at(err, CL_EINPUT, path, 1, 1, "empty sweep (expected keys sweep, scene, axes)"); goto out; }
+    if (!root) {
+        rc = cl_fail_at(err, CL_EINPUT, path, 1, 1,
+                        "empty sweep (expected keys sweep, scene, axes)");
+        goto out;
+    }
     if ((rc = read_case(&L, root, &top, 1)) != 0) goto out;
-    const cl_ynode *name = cl_ymap_get(root, "sweep"), *scene = cl_ymap_get(root, "scene"), *ck = cl_ymap_get(root, "checkpoint");
-    if (!name || name->kind != CL_Y_SCALAR || !name->text[0]) { rc = fail(&L, path, name ? name->line : root->line, name ? name->column : root->column, "the sweep needs a name: sweep: NAME"); goto out; }
-    if (!cl_name_is_path_component(name->text)) { rc = fail(&L, path, name->line, name->column, "sweep name '%s' may hold letters, digits, '-', '_' and '.' only, and may not start with '.'", name->text); goto out; }
-    if (strlen(name->text) >= sizeof sw->name) { rc = fail(&L, path, name->line, name->column, "sweep name is %zu characters long (at most %zu)", strlen(name->text), sizeof sw->name - 1); goto out; }
+    const cl_ynode *name = cl_ymap_get(root, "sweep"), *scene = cl_ymap_get(root, "scene"),
+                   *ck = cl_ymap_get(root, "checkpoint");
+    if (!name || name->kind != CL_Y_SCALAR || !name->text[0]) {
+        rc = fail(&L, path, name ? name->line : root->line, name ? name->column : root->column,
+                  "the sweep needs a name: sweep: NAME");
+        goto out;
+    }
+    if (!cl_name_is_path_component(name->text)) {
+        rc = fail(&L, path, name->line, name->column,
+                  "sweep name '%s' may hold letters, digits, '-', '_' and '.' only, and may not "
+                  "start with '.'",
+                  name->text);
+        goto out;
+    }
+    if (strlen(name->text) >= sizeof sw->name) {
+        rc = fail(&L, path, name->line, name->column,
+                  "sweep name is %zu characters long (at most %zu)", strlen(name->text),
+                  sizeof sw->name - 1);
+        goto out;
+    }
     snprintf(sw->name, sizeof sw->name, "%s", name->text);
-    if (!scene) { rc = fail(&L, path, root->line, root->column, "missing key 'scene' (a scene file's path, or an inline scene)"); goto out; }
+    if (!scene) {
+        rc = fail(&L, path, root->line, root->column,
+                  "missing key 'scene' (a scene file's path, or an inline scene)");
+        goto out;
+    }
     if (scene->kind == CL_Y_SCALAR) {
         if ((rc = load_scene_file(&L, path, scene)) != 0) goto out;
     } else if (scene->kind == CL_Y_MAP) {
         L.base.file = strdup(path);
         L.base.root = cl_ynode_copy(scene);
-        if (!L.base.file || !L.base.root) { rc = cl_fail(err, CL_ENOMEM, "out of memory"); goto out; }
-    } else { rc = fail(&L, path, scene->line, scene->column, "scene must be a path or a map"); goto out; }
+        if (!L.base.file || !L.base.root) {
+            rc = cl_fail(err, CL_ENOMEM, "out of memory");
+            goto out;
+        }
+    } else {
+        rc = fail(&L, path, scene->line, scene->column, "scene must be a path or a map");
+        goto out;
+    }
     if (ck) {
-        if (ck->kind != CL_Y_MAP) { rc = fail(&L, path, ck->line, ck->column, "checkpoint must be a map {every_steps: K, every_seconds: W}"); goto out; }
+        if (ck->kind != CL_Y_MAP) {
+            rc = fail(&L, path, ck->line, ck->column,
+                      "checkpoint must be a map {every_steps: K, every_seconds: W}");
+            goto out;
+        }
         for (size_t i = 0; i < ck->n; i++) {
             const cl_ynode *v = ck->items[i];
             char *end;
             double x = v->kind == CL_Y_SCALAR ? strtod(v->text, &end) : -1;
             int bad = v->kind != CL_Y_SCALAR || *end || end == v->text || !(x > 0) || !isfinite(x);
-            /* below 2^53 a whole double converts to a long exactly; beyond it (1e19) the conversion is undefined */
-            if (!strcmp(ck->keys[i], "every_steps") && !bad && x <= 9007199254740992.0 && x == floor(x)) sw->ckpt_steps = (long)x;
+            /* below 2^53 a whole double converts to a long exactly; beyond it (1e19) the conversion
+             * is undefined */
+            if (!strcmp(ck->keys[i], "every_steps") && !bad && x <= 9007199254740992.0 &&
+                x == floor(x))
+                sw->ckpt_steps = (long)x;
             else if (!strcmp(ck->keys[i], "every_seconds") && !bad) sw->ckpt_seconds = x;
             else if (strcmp(ck->keys[i], "every_steps") && strcmp(ck->keys[i], "every_seconds")) {
-                rc = fail(&L, path, ck->key_line[i], ck->key_column[i], "unknown key '%s' in checkpoint (expected every_steps, every_seconds)", ck->keys[i]);
+                rc = fail(&L, path, ck->key_line[i], ck->key_column[i],
+                          "unknown key '%s' in checkpoint (expected every_steps, every_seconds)",
+                          ck->keys[i]);
                 goto out;
-            } else { rc = fail(&L, path, v->line, v->column, "checkpoint.%s must be a positive %s", ck->keys[i], strcmp(ck->keys[i], "every_steps") ? "finite number of seconds" : "whole number up to 2^53"); goto out; }
+            } else {
+                rc = fail(&L, path, v->line, v->column, "checkpoint.%s must be a positive %s",
+                          ck->keys[i],
+                          strcmp(ck->keys[i], "every_steps") ? "finite number of seconds"
+                                                             : "whole number up to 2^53");
+                goto out;
+            }
         }
     }
     if ((rc = cl_sweep_slurm_read(cl_ymap_get(root, "slurm"), &sw->slurm, err)) != 0) goto out;
     const cl_ynode *cases = cl_ymap_get(root, "cases");
     if (cases) {
-        if (cases->kind != CL_Y_SEQ || cases->n == 0) { rc = fail(&L, path, cases->line, cases->column, "cases must be a non-empty list of {set, axes, zip}"); goto out; }
+        if (cases->kind != CL_Y_SEQ || cases->n == 0) {
+            rc = fail(&L, path, cases->line, cases->column,
+                      "cases must be a non-empty list of {set, axes, zip}");
+            goto out;
+        }
         for (size_t i = 0; i < cases->n && !rc; i++) {
             case_spec cs = {0};
             rc = read_case(&L, cases->items[i], &cs, 0);
@@ -404,7 +528,10 @@ static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limit
         rc = expand_case(&L, &top, NULL);
     }
 out:
-    if (rc) { cl_ydoc_error_context(&L.doc, err); cl_ydoc_error_context(&L.base, err); }
+    if (rc) {
+        cl_ydoc_error_context(&L.doc, err);
+        cl_ydoc_error_context(&L.base, err);
+    }
     free_case(&top);
     for (size_t i = 0; i < L.nowned; i++) cl_ynode_free(L.owned[i]);
     free(L.owned);
@@ -433,7 +560,11 @@ int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name
 
 void cl_sweep_free(cl_sweep *sw)
 {
-    for (size_t i = 0; i < sw->njobs; i++) { free(sw->jobs[i].params); free(sw->jobs[i].grp); free(sw->jobs[i].scene); }
+    for (size_t i = 0; i < sw->njobs; i++) {
+        free(sw->jobs[i].params);
+        free(sw->jobs[i].grp);
+        free(sw->jobs[i].scene);
+    }
     free(sw->jobs);
     sw->jobs = NULL;
     sw->njobs = 0;

@@ -42,9 +42,9 @@ typedef struct {
 
 typedef struct {
     char key[65];
-    char *params;    /* canonical JSON {"path": value, ...}, paths sorted */
-    char *grp;       /* the same without "seed" */
-    char *scene;     /* canonical JSON of the decoded scene */
+    char *params; /* canonical JSON {"path": value, ...}, paths sorted */
+    char *grp; /* the same without "seed" */
+    char *scene; /* canonical JSON of the decoded scene */
     uint64_t seed;
 } cl_job_spec;
 
@@ -53,7 +53,7 @@ typedef struct {
     char file[1024];
     long ckpt_steps;
     double ckpt_seconds;
-    cl_sweep_slurm slurm;   /* the `slurm:` section: defaults for colony slurm submit */
+    cl_sweep_slurm slurm; /* the `slurm:` section: defaults for colony slurm submit */
     cl_job_spec *jobs;
     size_t njobs;
 } cl_sweep;

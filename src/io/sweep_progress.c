@@ -21,12 +21,16 @@ static long find_seen(const cl_sweep_progress *p, long long id)
     return -1;
 }
 
-int cl_sweep_progress_sample(cl_sweep_progress *p, cl_db *db, const char *sweep, double now, cl_error *err)
+int cl_sweep_progress_sample(cl_sweep_progress *p, cl_db *db, const char *sweep, double now,
+                             cl_error *err)
 {
     sqlite3_stmt *st;
-    const char *q = "SELECT id, status, coalesce(step, 0), coalesce(cells, 0), coalesce(wall_s, 0) FROM jobs WHERE (?1 IS NULL OR sweep = ?1)";
-    if (sqlite3_prepare_v2(db->h, q, -1, &st, NULL) != SQLITE_OK) return cl_db_fail(db, sqlite3_errcode(db->h), "read the jobs' progress", err);
-    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC); else sqlite3_bind_null(st, 1);
+    const char *q = "SELECT id, status, coalesce(step, 0), coalesce(cells, 0), coalesce(wall_s, 0) "
+                    "FROM jobs WHERE (?1 IS NULL OR sweep = ?1)";
+    if (sqlite3_prepare_v2(db->h, q, -1, &st, NULL) != SQLITE_OK)
+        return cl_db_fail(db, sqlite3_errcode(db->h), "read the jobs' progress", err);
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
+    else sqlite3_bind_null(st, 1);
     int first = p->t0 == 0;
     p->jobs = p->done = p->running = p->left = p->failed = 0;
     double done_wall = 0;
@@ -38,18 +42,26 @@ int cl_sweep_progress_sample(cl_sweep_progress *p, cl_db *db, const char *sweep,
         int cells = sqlite3_column_int(st, 3);
         double wall = sqlite3_column_double(st, 4);
         p->jobs++;
-        if (!strcmp(status, "done")) { p->done++; done_wall += wall; }
-        else if (!strcmp(status, "running")) { p->running++; p->running_wall += wall; }
-        else if (!strcmp(status, "failed")) p->failed++;
+        if (!strcmp(status, "done")) {
+            p->done++;
+            done_wall += wall;
+        } else if (!strcmp(status, "running")) {
+            p->running++;
+            p->running_wall += wall;
+        } else if (!strcmp(status, "failed")) p->failed++;
         else p->left++;
         long k = find_seen(p, id);
         if (k < 0) {
             size_t n = p->nseen + 1;
-            long long *a = realloc(p->seen_id, n * sizeof *a), *b = a ? realloc(p->seen_step, n * sizeof *b) : NULL;
+            long long *a = realloc(p->seen_id, n * sizeof *a),
+                      *b = a ? realloc(p->seen_step, n * sizeof *b) : NULL;
             if (a) p->seen_id = a;
             if (b) p->seen_step = b;
             int *c = b ? realloc(p->seen_cells, n * sizeof *c) : NULL;
-            if (!c) { sqlite3_finalize(st); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+            if (!c) {
+                sqlite3_finalize(st);
+                return cl_fail(err, CL_ENOMEM, "out of memory");
+            }
             p->seen_cells = c;
             k = (long)p->nseen++;
             p->seen_id[k] = id;
@@ -59,7 +71,8 @@ int cl_sweep_progress_sample(cl_sweep_progress *p, cl_db *db, const char *sweep,
         }
         if (step > p->seen_step[k]) {
             /* steps since the last sample at the mean of the cell counts then and now */
-            p->cell_steps += (double)(step - p->seen_step[k]) * 0.5 * (double)(cells + p->seen_cells[k]);
+            p->cell_steps +=
+                (double)(step - p->seen_step[k]) * 0.5 * (double)(cells + p->seen_cells[k]);
         }
         p->seen_step[k] = step;
         p->seen_cells[k] = cells;
@@ -86,17 +99,22 @@ static void duration(double s, char *buf, size_t size)
 {
     if (s < 0) snprintf(buf, size, "?");
     else if (s < 60) snprintf(buf, size, "%.0f s", s);
-    else if (s < 3600) snprintf(buf, size, "%.0f min %02.0f s", (double)((long)s / 60), (double)((long)s % 60));
-    else snprintf(buf, size, "%.0f h %02.0f min", (double)((long)s / 3600), (double)(((long)s % 3600) / 60));
+    else if (s < 3600)
+        snprintf(buf, size, "%.0f min %02.0f s", (double)((long)s / 60), (double)((long)s % 60));
+    else
+        snprintf(buf, size, "%.0f h %02.0f min", (double)((long)s / 3600),
+                 (double)(((long)s % 3600) / 60));
 }
 
 void cl_sweep_progress_format(const cl_sweep_progress *p, int workers, char *buf, size_t size)
 {
     char eta[48], rate[48] = "- cell-steps/s";
     double dt = p->t_last - p->t0;
-    if (dt > 0 && p->cell_steps > 0) snprintf(rate, sizeof rate, "%.2g cell-steps/s", p->cell_steps / dt);
+    if (dt > 0 && p->cell_steps > 0)
+        snprintf(rate, sizeof rate, "%.2g cell-steps/s", p->cell_steps / dt);
     double e = cl_sweep_progress_eta(p, workers);
     duration(e, eta, sizeof eta);
-    snprintf(buf, size, "%d/%d done, %d running, %d left, %d failed | %s | ETA %s", p->done, p->jobs, p->running, p->left, p->failed, rate,
+    snprintf(buf, size, "%d/%d done, %d running, %d left, %d failed | %s | ETA %s", p->done,
+             p->jobs, p->running, p->left, p->failed, rate,
              p->left + p->running == 0 ? "finished" : eta);
 }

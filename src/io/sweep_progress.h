@@ -9,8 +9,8 @@
 
 typedef struct {
     int jobs, done, running, left, failed; /* left: pending or interrupted */
-    double mean_done_wall;                 /* s, over done jobs (0: none yet) */
-    double running_wall;                   /* s, the running jobs' wall time so far */
+    double mean_done_wall; /* s, over done jobs (0: none yet) */
+    double running_wall; /* s, the running jobs' wall time so far */
     /* the rate: cell-steps summed between samples over every job's progress */
     double t0, t_last, cell_steps;
     size_t nseen;
@@ -21,7 +21,8 @@ typedef struct {
 void cl_sweep_progress_init(cl_sweep_progress *p);
 void cl_sweep_progress_free(cl_sweep_progress *p);
 /* Takes a sample of sweep (NULL: every sweep) at unix time now. */
-int cl_sweep_progress_sample(cl_sweep_progress *p, cl_db *db, const char *sweep, double now, cl_error *err);
+int cl_sweep_progress_sample(cl_sweep_progress *p, cl_db *db, const char *sweep, double now,
+                             cl_error *err);
 /* Seconds left with `workers` running in parallel; negative when unknown. */
 double cl_sweep_progress_eta(const cl_sweep_progress *p, int workers);
 /* "12/48 done, 2 running, 34 left, 0 failed | 5.1e+06 cell-steps/s | ETA 3 min 20 s" */

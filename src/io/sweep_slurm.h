@@ -14,7 +14,7 @@
 
 typedef struct {
     char time[32], partition[64], account[64], qos[64], mem[32];
-    int cpus_per_task, max_running, chunk, signal_seconds;  /* 0: not given */
+    int cpus_per_task, max_running, chunk, signal_seconds; /* 0: not given */
     char args[CL_SLURM_MAX_ARGS][128];
     int nargs;
 } cl_sweep_slurm;

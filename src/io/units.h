@@ -11,7 +11,7 @@
 
 /* Returns 0 and the value in internal units, or -1 with a reason in why. */
 int cl_parse_quantity(const char *text, cl_dim want, double *out, char *why, size_t whylen);
-const char *cl_dim_name(cl_dim d);      /* "a length" */
-const char *cl_dim_example(cl_dim d);   /* "14 um" */
-const char *cl_dim_unit(cl_dim d);      /* internal unit, "um" */
+const char *cl_dim_name(cl_dim d); /* "a length" */
+const char *cl_dim_example(cl_dim d); /* "14 um" */
+const char *cl_dim_unit(cl_dim d); /* internal unit, "um" */
 #endif

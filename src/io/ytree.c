@@ -9,7 +9,7 @@ typedef struct {
     yaml_parser_t p;
     const char *file;
     cl_error *err;
-    int depth;             /* lists and maps open around the node being built */
+    int depth; /* lists and maps open around the node being built */
 } builder;
 
 static cl_ynode *node_new(cl_ykind kind, const char *file, const yaml_mark_t *m)
@@ -31,7 +31,10 @@ static void node_free(cl_ynode *n)
         if (n->keys) free(n->keys[k]);
         node_free(n->items[k]);
     }
-    free(n->keys); free(n->key_line); free(n->key_column); free(n->items);
+    free(n->keys);
+    free(n->key_line);
+    free(n->key_column);
+    free(n->items);
     free(n);
 }
 
@@ -63,9 +66,11 @@ static int parse_error(builder *b)
 {
     const yaml_parser_t *p = &b->p;
     yaml_mark_t m = p->problem_mark;
-    if (p->error == YAML_MEMORY_ERROR) return cl_fail(b->err, CL_ENOMEM, "out of memory reading YAML");
-    return cl_fail_at(b->err, CL_EINPUT, b->file, (int)m.line + 1, (int)m.column + 1, "YAML syntax error: %s%s%s",
-                      p->problem ? p->problem : "malformed document", p->context ? " " : "", p->context ? p->context : "");
+    if (p->error == YAML_MEMORY_ERROR)
+        return cl_fail(b->err, CL_ENOMEM, "out of memory reading YAML");
+    return cl_fail_at(b->err, CL_EINPUT, b->file, (int)m.line + 1, (int)m.column + 1,
+                      "YAML syntax error: %s%s%s", p->problem ? p->problem : "malformed document",
+                      p->context ? " " : "", p->context ? p->context : "");
 }
 
 /* Reads one node whose first event is *ev (consumed by the caller). */
@@ -73,72 +78,103 @@ static int build(builder *b, yaml_event_t *ev, cl_ynode **out)
 {
     *out = NULL;
     switch (ev->type) {
-    case YAML_ALIAS_EVENT:
-        return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
-                          "YAML aliases are not supported (write the value out)");
-    case YAML_SCALAR_EVENT: {
-        if (ev->data.scalar.anchor)
-            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
-                              "YAML anchors are not supported (write the value out)");
-        cl_ynode *n = node_new(CL_Y_SCALAR, b->file, &ev->start_mark);
-        if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
-        n->text = strdup((const char *)ev->data.scalar.value);
-        n->plain = ev->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
-        if (!n->text) { node_free(n); return cl_fail(b->err, CL_ENOMEM, "out of memory"); }
-        *out = n;
-        return 0;
-    }
-    case YAML_SEQUENCE_START_EVENT:
-    case YAML_MAPPING_START_EVENT: {
-        int is_map = ev->type == YAML_MAPPING_START_EVENT;
-        if ((is_map ? ev->data.mapping_start.anchor : ev->data.sequence_start.anchor))
-            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
-                              "YAML anchors are not supported (write the value out)");
-        if (b->depth >= CL_YAML_MAX_DEPTH)
-            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1,
-                              "lists and maps nested deeper than %d levels", CL_YAML_MAX_DEPTH);
-        cl_ynode *n = node_new(is_map ? CL_Y_MAP : CL_Y_SEQ, b->file, &ev->start_mark);
-        if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
-        b->depth++;
-        for (;;) {
-            yaml_event_t e;
-            if (!yaml_parser_parse(&b->p, &e)) { node_free(n); return parse_error(b); }
-            if (e.type == YAML_SEQUENCE_END_EVENT || e.type == YAML_MAPPING_END_EVENT) { yaml_event_delete(&e); break; }
-            char *key = NULL;
-            int kl = 0, kc = 0;
-            if (is_map) {
-                if (e.type != YAML_SCALAR_EVENT) {
-                    int rc = cl_fail_at(b->err, CL_EINPUT, b->file, (int)e.start_mark.line + 1, (int)e.start_mark.column + 1,
-                                        "a key must be a plain name, not a list or map");
-                    yaml_event_delete(&e);
-                    node_free(n);
-                    return rc;
-                }
-                kl = (int)e.start_mark.line + 1;
-                kc = (int)e.start_mark.column + 1;
-                if (cl_ymap_get(n, (const char *)e.data.scalar.value)) {
-                    int rc = cl_fail_at(b->err, CL_EINPUT, b->file, kl, kc, "duplicate key '%s'", (const char *)e.data.scalar.value);
-                    yaml_event_delete(&e);
-                    node_free(n);
-                    return rc;
-                }
-                key = strdup((const char *)e.data.scalar.value);
-                yaml_event_delete(&e);
-                if (!key) { node_free(n); return cl_fail(b->err, CL_ENOMEM, "out of memory"); }
-                if (!yaml_parser_parse(&b->p, &e)) { free(key); node_free(n); return parse_error(b); }
+        case YAML_ALIAS_EVENT:
+            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
+                              (int)ev->start_mark.column + 1,
+                              "YAML aliases are not supported (write the value out)");
+        case YAML_SCALAR_EVENT: {
+            if (ev->data.scalar.anchor)
+                return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
+                                  (int)ev->start_mark.column + 1,
+                                  "YAML anchors are not supported (write the value out)");
+            cl_ynode *n = node_new(CL_Y_SCALAR, b->file, &ev->start_mark);
+            if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
+            n->text = strdup((const char *)ev->data.scalar.value);
+            n->plain = ev->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+            if (!n->text) {
+                node_free(n);
+                return cl_fail(b->err, CL_ENOMEM, "out of memory");
             }
-            cl_ynode *child;
-            int rc = build(b, &e, &child);
-            yaml_event_delete(&e);
-            if (rc == 0 && node_append(n, key, kl, kc, child) != 0) { node_free(child); rc = cl_fail(b->err, CL_ENOMEM, "out of memory"); }
-            if (rc) { if (rc != CL_ENOMEM || key) free(key); node_free(n); return rc; }
+            *out = n;
+            return 0;
         }
-        b->depth--;
-        *out = n;
-        return 0;
-    }
-    default:
-        return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1, (int)ev->start_mark.column + 1, "unexpected YAML event");
+        case YAML_SEQUENCE_START_EVENT:
+        case YAML_MAPPING_START_EVENT: {
+            int is_map = ev->type == YAML_MAPPING_START_EVENT;
+            if ((is_map ? ev->data.mapping_start.anchor : ev->data.sequence_start.anchor))
+                return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
+                                  (int)ev->start_mark.column + 1,
+                                  "YAML anchors are not supported (write the value out)");
+            if (b->depth >= CL_YAML_MAX_DEPTH)
+                return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
+                                  (int)ev->start_mark.column + 1,
+                                  "lists and maps nested deeper than %d levels", CL_YAML_MAX_DEPTH);
+            cl_ynode *n = node_new(is_map ? CL_Y_MAP : CL_Y_SEQ, b->file, &ev->start_mark);
+            if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
+            b->depth++;
+            for (;;) {
+                yaml_event_t e;
+                if (!yaml_parser_parse(&b->p, &e)) {
+                    node_free(n);
+                    return parse_error(b);
+                }
+                if (e.type == YAML_SEQUENCE_END_EVENT || e.type == YAML_MAPPING_END_EVENT) {
+                    yaml_event_delete(&e);
+                    break;
+                }
+                char *key = NULL;
+                int kl = 0, kc = 0;
+                if (is_map) {
+                    if (e.type != YAML_SCALAR_EVENT) {
+                        int rc = cl_fail_at(b->err, CL_EINPUT, b->file, (int)e.start_mark.line + 1,
+                                            (int)e.start_mark.column + 1,
+                                            "a key must be a plain name, not a list or map");
+                        yaml_event_delete(&e);
+                        node_free(n);
+                        return rc;
+                    }
+                    kl = (int)e.start_mark.line + 1;
+                    kc = (int)e.start_mark.column + 1;
+                    if (cl_ymap_get(n, (const char *)e.data.scalar.value)) {
+                        int rc =
+                            cl_fail_at(b->err, CL_EINPUT, b->file, kl, kc, "duplicate key '%s'",
+                                       (const char *)e.data.scalar.value);
+                        yaml_event_delete(&e);
+                        node_free(n);
+                        return rc;
+                    }
+                    key = strdup((const char *)e.data.scalar.value);
+                    yaml_event_delete(&e);
+                    if (!key) {
+                        node_free(n);
+                        return cl_fail(b->err, CL_ENOMEM, "out of memory");
+                    }
+                    if (!yaml_parser_parse(&b->p, &e)) {
+                        free(key);
+                        node_free(n);
+                        return parse_error(b);
+                    }
+                }
+                cl_ynode *child;
+                int rc = build(b, &e, &child);
+                yaml_event_delete(&e);
+                if (rc == 0 && node_append(n, key, kl, kc, child) != 0) {
+                    node_free(child);
+                    rc = cl_fail(b->err, CL_ENOMEM, "out of memory");
+                }
+                if (rc) {
+                    if (rc != CL_ENOMEM || key) free(key);
+                    node_free(n);
+                    return rc;
+                }
+            }
+            b->depth--;
+            *out = n;
+            return 0;
+        }
+        default:
+            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
+                              (int)ev->start_mark.column + 1, "unexpected YAML event");
     }
 }
 
@@ -151,14 +187,18 @@ static int load(builder *b, cl_ynode **root)
         yaml_event_t e;
         if (!yaml_parser_parse(&b->p, &e)) return parse_error(b);
         yaml_event_type_t t = e.type;
-        if (t == YAML_STREAM_END_EVENT) { yaml_event_delete(&e); break; }
-        if (t == YAML_DOCUMENT_START_EVENT && ++docs > 1) {
-            rc = cl_fail_at(b->err, CL_EINPUT, b->file, (int)e.start_mark.line + 1, (int)e.start_mark.column + 1,
-                            "only one YAML document is allowed here");
+        if (t == YAML_STREAM_END_EVENT) {
             yaml_event_delete(&e);
             break;
         }
-        if (t == YAML_SCALAR_EVENT || t == YAML_SEQUENCE_START_EVENT || t == YAML_MAPPING_START_EVENT || t == YAML_ALIAS_EVENT) {
+        if (t == YAML_DOCUMENT_START_EVENT && ++docs > 1) {
+            rc = cl_fail_at(b->err, CL_EINPUT, b->file, (int)e.start_mark.line + 1,
+                            (int)e.start_mark.column + 1, "only one YAML document is allowed here");
+            yaml_event_delete(&e);
+            break;
+        }
+        if (t == YAML_SCALAR_EVENT || t == YAML_SEQUENCE_START_EVENT ||
+            t == YAML_MAPPING_START_EVENT || t == YAML_ALIAS_EVENT) {
             rc = build(b, &e, root);
             yaml_event_delete(&e);
             if (rc) break;
@@ -166,7 +206,10 @@ static int load(builder *b, cl_ynode **root)
         }
         yaml_event_delete(&e);
     }
-    if (rc) { node_free(*root); *root = NULL; }
+    if (rc) {
+        node_free(*root);
+        *root = NULL;
+    }
     return rc;
 }
 
@@ -176,13 +219,22 @@ int cl_ydoc_load_string(cl_ydoc *doc, const char *text, const char *name, cl_err
     doc->file = strdup(name);
     doc->len = strlen(text);
     doc->text = strdup(text);
-    if (!doc->file || !doc->text) { cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!doc->file || !doc->text) {
+        cl_ydoc_free(doc);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     builder b = {.file = doc->file, .err = err};
-    if (!yaml_parser_initialize(&b.p)) { cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!yaml_parser_initialize(&b.p)) {
+        cl_ydoc_free(doc);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     yaml_parser_set_input_string(&b.p, (const unsigned char *)text, doc->len);
     int rc = load(&b, &doc->root);
     yaml_parser_delete(&b.p);
-    if (rc) { cl_ydoc_error_context(doc, err); cl_ydoc_free(doc); }
+    if (rc) {
+        cl_ydoc_error_context(doc, err);
+        cl_ydoc_free(doc);
+    }
     return rc;
 }
 
@@ -198,7 +250,11 @@ int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err)
         if (len + 1 == cap) {
             if (cap > CL_YAML_MAX_BYTES) break;
             char *t = realloc(text, 2 * cap);
-            if (!t) { free(text); text = NULL; break; }
+            if (!t) {
+                free(text);
+                text = NULL;
+                break;
+            }
             text = t;
             cap *= 2;
         }
@@ -209,25 +265,42 @@ int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err)
     int rerr = ferror(f);
     fclose(f);
     if (!text) return cl_fail(err, CL_ENOMEM, "out of memory");
-    if (rerr) { free(text); return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot read: %s", strerror(errno)); }
-    if (len > CL_YAML_MAX_BYTES) { free(text); return cl_fail_at(err, CL_EINPUT, path, 0, 0, "larger than %u bytes", CL_YAML_MAX_BYTES); }
+    if (rerr) {
+        free(text);
+        return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot read: %s", strerror(errno));
+    }
+    if (len > CL_YAML_MAX_BYTES) {
+        free(text);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0, "larger than %u bytes", CL_YAML_MAX_BYTES);
+    }
     text[len] = 0;
     doc->file = strdup(path);
-    if (!doc->file) { free(text); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!doc->file) {
+        free(text);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     doc->text = text;
     doc->len = len;
     builder b = {.file = doc->file, .err = err};
-    if (!yaml_parser_initialize(&b.p)) { cl_ydoc_free(doc); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!yaml_parser_initialize(&b.p)) {
+        cl_ydoc_free(doc);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     yaml_parser_set_input_string(&b.p, (const unsigned char *)text, len);
     int rc = load(&b, &doc->root);
     yaml_parser_delete(&b.p);
-    if (rc) { cl_ydoc_error_context(doc, err); cl_ydoc_free(doc); }
+    if (rc) {
+        cl_ydoc_error_context(doc, err);
+        cl_ydoc_free(doc);
+    }
     return rc;
 }
 
 void cl_ydoc_error_context(const cl_ydoc *doc, cl_error *err)
 {
-    if (!err || !doc || !doc->text || !doc->file || err->line <= 0 || err->context[0] || strcmp(err->file, doc->file) != 0) return;
+    if (!err || !doc || !doc->text || !doc->file || err->line <= 0 || err->context[0] ||
+        strcmp(err->file, doc->file) != 0)
+        return;
     const char *p = doc->text, *end = doc->text + doc->len;
     for (int n = 1; n < err->line && p < end; n++) {
         const char *nl = memchr(p, '\n', (size_t)(end - p));
@@ -270,13 +343,25 @@ cl_ynode *cl_ynode_copy(const cl_ynode *n)
     cl_ynode *c = calloc(1, sizeof *c);
     if (!c) return NULL;
     *c = *n;
-    c->text = NULL; c->keys = NULL; c->key_line = NULL; c->key_column = NULL; c->items = NULL; c->n = 0;
-    if (n->text && !(c->text = strdup(n->text))) { node_free(c); return NULL; }
+    c->text = NULL;
+    c->keys = NULL;
+    c->key_line = NULL;
+    c->key_column = NULL;
+    c->items = NULL;
+    c->n = 0;
+    if (n->text && !(c->text = strdup(n->text))) {
+        node_free(c);
+        return NULL;
+    }
     for (size_t k = 0; k < n->n; k++) {
         cl_ynode *child = cl_ynode_copy(n->items[k]);
         char *key = n->kind == CL_Y_MAP ? strdup(n->keys[k]) : NULL;
-        if (!child || (n->kind == CL_Y_MAP && !key) || node_append(c, key, n->kind == CL_Y_MAP ? n->key_line[k] : 0, n->kind == CL_Y_MAP ? n->key_column[k] : 0, child) != 0) {
-            free(key); node_free(child); node_free(c);
+        if (!child || (n->kind == CL_Y_MAP && !key) ||
+            node_append(c, key, n->kind == CL_Y_MAP ? n->key_line[k] : 0,
+                        n->kind == CL_Y_MAP ? n->key_column[k] : 0, child) != 0) {
+            free(key);
+            node_free(child);
+            node_free(c);
             return NULL;
         }
     }
@@ -291,18 +376,25 @@ static int put_at_path(cl_ydoc *doc, const char *path, cl_ynode *val, cl_error *
     if (!doc->root) {
         yaml_mark_t m = {0, 0, 0};
         doc->root = node_new(CL_Y_MAP, doc->file, &m);
-        if (!doc->root) { node_free(val); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+        if (!doc->root) {
+            node_free(val);
+            return cl_fail(err, CL_ENOMEM, "out of memory");
+        }
     }
     cl_ynode *cur = doc->root;
     char *p = strdup(path);
-    if (!p) { node_free(val); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!p) {
+        node_free(val);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     char *save = NULL;
     char *tok = strtok_r(p, ".", &save);
     int rc = 0;
     while (tok) {
         char *next = strtok_r(NULL, ".", &save);
         if (cur->kind != CL_Y_MAP) {
-            rc = cl_fail_at(err, CL_EINPUT, val->file, val->line, val->column, "%s: '%s' is not a map in the scene", path, tok);
+            rc = cl_fail_at(err, CL_EINPUT, val->file, val->line, val->column,
+                            "%s: '%s' is not a map in the scene", path, tok);
             break;
         }
         size_t k;
@@ -313,17 +405,23 @@ static int put_at_path(cl_ydoc *doc, const char *path, cl_ynode *val, cl_error *
                 cur->items[k] = val;
             } else {
                 char *key = strdup(tok);
-                if (!key || node_append(cur, key, val->line, val->column, val) != 0) { free(key); rc = cl_fail(err, CL_ENOMEM, "out of memory"); break; }
+                if (!key || node_append(cur, key, val->line, val->column, val) != 0) {
+                    free(key);
+                    rc = cl_fail(err, CL_ENOMEM, "out of memory");
+                    break;
+                }
             }
             val = NULL;
             break;
         }
         if (k == cur->n) {
-            yaml_mark_t m = {0, (size_t)(val->line > 0 ? val->line - 1 : 0), (size_t)(val->column > 0 ? val->column - 1 : 0)};
+            yaml_mark_t m = {0, (size_t)(val->line > 0 ? val->line - 1 : 0),
+                             (size_t)(val->column > 0 ? val->column - 1 : 0)};
             cl_ynode *child = node_new(CL_Y_MAP, val->file, &m);
             char *key = strdup(tok);
             if (!child || !key || node_append(cur, key, val->line, val->column, child) != 0) {
-                free(key); node_free(child);
+                free(key);
+                node_free(child);
                 rc = cl_fail(err, CL_ENOMEM, "out of memory");
                 break;
             }
@@ -345,7 +443,9 @@ int cl_ydoc_set_node(cl_ydoc *doc, const char *path, const cl_ynode *value, cl_e
 
 int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err)
 {
-    if (!path[0]) return cl_fail_at(err, CL_EINPUT, "--set", 1, 1, "empty key path (expected key.path=value)");
+    if (!path[0])
+        return cl_fail_at(err, CL_EINPUT, "--set", 1, 1,
+                          "empty key path (expected key.path=value)");
     cl_ydoc vd;
     char name[300];
     snprintf(name, sizeof name, "--set %s", path);
@@ -358,10 +458,17 @@ int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err)
         val = node_new(CL_Y_SCALAR, NULL, &m);
         if (val) val->text = strdup("");
     }
-    if (!val) { cl_ydoc_free(&vd); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!val) {
+        cl_ydoc_free(&vd);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     /* errors in the value point at the --set argument: the document owns its name */
     char **names = realloc(doc->set_names, (doc->nset + 1) * sizeof *names);
-    if (!names) { node_free(val); cl_ydoc_free(&vd); return cl_fail(err, CL_ENOMEM, "out of memory"); }
+    if (!names) {
+        node_free(val);
+        cl_ydoc_free(&vd);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
     doc->set_names = names;
     doc->set_names[doc->nset] = vd.file;
     vd.file = NULL;

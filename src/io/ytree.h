@@ -12,12 +12,12 @@ typedef enum { CL_Y_SCALAR, CL_Y_SEQ, CL_Y_MAP } cl_ykind;
 
 typedef struct cl_ynode {
     cl_ykind kind;
-    char *text;            /* scalar text */
-    int plain;             /* scalar was unquoted */
-    const char *file;      /* owned by the tree's root */
+    char *text; /* scalar text */
+    int plain; /* scalar was unquoted */
+    const char *file; /* owned by the tree's root */
     int line, column;
-    size_t n;              /* children: items, or keys and values */
-    char **keys;           /* map keys */
+    size_t n; /* children: items, or keys and values */
+    char **keys; /* map keys */
     int *key_line, *key_column;
     struct cl_ynode **items; /* seq items or map values */
 } cl_ynode;
@@ -29,10 +29,10 @@ typedef struct cl_ynode {
 
 typedef struct cl_ydoc {
     char *file;
-    char *text;            /* the text read, kept for error context */
+    char *text; /* the text read, kept for error context */
     size_t len;
-    cl_ynode *root;        /* NULL for an empty document */
-    char **set_names;      /* "--set key.path": where overridden values came from */
+    cl_ynode *root; /* NULL for an empty document */
+    char **set_names; /* "--set key.path": where overridden values came from */
     size_t nset;
 } cl_ydoc;
 

@@ -11,8 +11,11 @@
 #include "../io/db.h"
 #include <stdio.h>
 
-typedef struct { size_t groups, jobs_done, jobs_total, rows; } cl_aggregate_counts;
+typedef struct {
+    size_t groups, jobs_done, jobs_total, rows;
+} cl_aggregate_counts;
 
 /* csv: when not NULL, the ensemble rows are also written there. */
-int cl_aggregate(cl_db *db, const char *sweep, FILE *csv, FILE *report, cl_aggregate_counts *counts, cl_error *err);
+int cl_aggregate(cl_db *db, const char *sweep, FILE *csv, FILE *report, cl_aggregate_counts *counts,
+                 cl_error *err);
 #endif

@@ -29,24 +29,28 @@ static int reached_stop(const cl_scene *sc, const cl_sim *s, double cov)
 }
 
 /* Seconds left, from the growth rate seen so far and the current speed. */
-static double eta_s(const cl_scene *sc, const cl_sim *s, double cov, double cov0, double cell_steps_per_s)
+static double eta_s(const cl_scene *sc, const cl_sim *s, double cov, double cov0,
+                    double cell_steps_per_s)
 {
     double k = s->t > 0 && s->c.n > 1 ? log((double)s->c.n) / s->t : 0.0;
     double left_t = INFINITY;
     if (sc->stop.time > 0) left_t = fmin(left_t, sc->stop.time - s->t);
-    if (sc->stop.steps > 0) left_t = fmin(left_t, ((double)sc->stop.steps - (double)s->step) * s->dt);
-    if (k > 0 && sc->stop.cells > 0) left_t = fmin(left_t, log((double)sc->stop.cells / (double)s->c.n) / k);
+    if (sc->stop.steps > 0)
+        left_t = fmin(left_t, ((double)sc->stop.steps - (double)s->step) * s->dt);
+    if (k > 0 && sc->stop.cells > 0)
+        left_t = fmin(left_t, log((double)sc->stop.cells / (double)s->c.n) / k);
     if (sc->stop.coverage > 0 && cov > cov0 && s->t > 0) {
         double kc = log(cov / cov0) / s->t;
         if (kc > 0) left_t = fmin(left_t, log(sc->stop.coverage / cov) / kc);
     }
     if (!isfinite(left_t) || cell_steps_per_s <= 0) return NAN;
-    double cs = k > 1e-9 ? (double)s->c.n * expm1(k * left_t) / (k * s->dt) : (double)s->c.n * left_t / s->dt;
+    double cs = k > 1e-9 ? (double)s->c.n * expm1(k * left_t) / (k * s->dt)
+                         : (double)s->c.n * left_t / s->dt;
     return cs / cell_steps_per_s;
 }
 
 typedef struct {
-    cl_frame *frames;   /* only their scalars are kept once written */
+    cl_frame *frames; /* only their scalars are kept once written */
     size_t n, cap;
     int next_cov;
     double next_every;
@@ -64,7 +68,8 @@ static int frames_reserve(analysis_state *a, size_t n, cl_error *err)
     return 0;
 }
 
-static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double target, int by_time, cl_error *err)
+static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double target,
+                      int by_time, cl_error *err)
 {
     if (frames_reserve(a, a->n + 1, err)) return CL_ENOMEM;
     if (s->scene->output.analysis_frames) {
@@ -72,7 +77,8 @@ static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double
         if (rc) return rc;
     }
     cl_frame *f = &a->frames[a->n];
-    if (cl_frame_compute(f, s, target, by_time) != 0) return cl_fail(err, CL_ENOMEM, "out of memory analysing a frame");
+    if (cl_frame_compute(f, s, target, by_time) != 0)
+        return cl_fail(err, CL_ENOMEM, "out of memory analysing a frame");
     a->n++;
     cl_table cells, slices;
     cl_frame_tables(f, &cells, &slices);
@@ -86,11 +92,13 @@ static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double
 }
 
 /* Frames due now: every coverage target reached, and the time cadence. */
-static int analyse_due(analysis_state *a, cl_result *res, const cl_sim *s, double cov, cl_error *err)
+static int analyse_due(analysis_state *a, cl_result *res, const cl_sim *s, double cov,
+                       cl_error *err)
 {
     const cl_scene *sc = s->scene;
     int rc = 0;
-    while (!rc && a->next_cov < sc->analysis.ncoverages && cov >= sc->analysis.coverages[a->next_cov])
+    while (!rc && a->next_cov < sc->analysis.ncoverages &&
+           cov >= sc->analysis.coverages[a->next_cov])
         rc = take_frame(a, res, s, sc->analysis.coverages[a->next_cov++], 0, err);
     if (!rc && sc->analysis.every > 0 && s->t >= a->next_every * (1.0 - 1e-12)) {
         rc = take_frame(a, res, s, a->next_every, 1, err);
@@ -105,11 +113,14 @@ static const char *observable_list(unsigned obs, char *buf, size_t size)
     size_t off = 0;
     buf[0] = 0;
     for (int i = 0; i < 5; i++)
-        if (obs & (1u << i)) off += (size_t)snprintf(buf + off, off < size ? size - off : 0, "%s%s", off ? "," : "", names[i]);
+        if (obs & (1u << i))
+            off += (size_t)snprintf(buf + off, off < size ? size - off : 0, "%s%s", off ? "," : "",
+                                    names[i]);
     return buf;
 }
 
-static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, cl_run_summary *sum, cl_error *err)
+static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, cl_run_summary *sum,
+                         cl_error *err)
 {
     cl_derived d;
     const double *ts_t, *ts_n;
@@ -136,8 +147,12 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     cl_table_attr(&t, "frames", "", (double)a->n);
     int rc = cl_result_table(res, "/analysis", &t, err);
     char obs[128];
-    if (!rc) rc = cl_result_group_attr(res, "/analysis", "geometry", cl_geometry_name(cl_scene_geometry(sc)), err);
-    if (!rc) rc = cl_result_group_attr(res, "/analysis", "observables", observable_list(sc->analysis.observables, obs, sizeof obs), err);
+    if (!rc)
+        rc = cl_result_group_attr(res, "/analysis", "geometry",
+                                  cl_geometry_name(cl_scene_geometry(sc)), err);
+    if (!rc)
+        rc = cl_result_group_attr(res, "/analysis", "observables",
+                                  observable_list(sc->analysis.observables, obs, sizeof obs), err);
     sum->k_g = d.k_g;
     sum->rho_rate = d.rho_rate;
     sum->gamma = d.gamma;
@@ -181,24 +196,40 @@ static void progress_of(const cl_sim *s, double cov, double wall, cl_run_progres
 }
 
 /* The runner's whole state, as a checkpoint stores it. */
-static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opts *o, double next_frame, double next_series,
-                     uint64_t cell_steps, double wall, cl_ckpt_state *st, double *fbuf)
+static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opts *o,
+                     double next_frame, double next_series, uint64_t cell_steps, double wall,
+                     cl_ckpt_state *st, double *fbuf)
 {
     memset(st, 0, sizeof *st);
-    st->step = s->step; st->t = s->t; st->next_id = s->next_id; st->removed = s->removed; st->divisions = s->divisions;
-    st->cell_steps = cell_steps; st->wall_s = wall;
-    st->dt = s->dt; st->draw = s->draw; st->guard = s->guard;
+    st->step = s->step;
+    st->t = s->t;
+    st->next_id = s->next_id;
+    st->removed = s->removed;
+    st->divisions = s->divisions;
+    st->cell_steps = cell_steps;
+    st->wall_s = wall;
+    st->dt = s->dt;
+    st->draw = s->draw;
+    st->guard = s->guard;
     st->cells = s->c; /* lent: the writer reads the fields marked CL_CELL_CKPT */
-    st->next_cov = an->next_cov; st->next_every = an->next_every; st->next_frame = next_frame; st->next_series = next_series;
+    st->next_cov = an->next_cov;
+    st->next_every = an->next_every;
+    st->next_frame = next_frame;
+    st->next_series = next_series;
     st->nframes = an->n;
-    st->f_time = fbuf; st->f_coverage = fbuf + an->n; st->f_rho_bulk = fbuf + 2 * an->n; st->f_n = fbuf + 3 * an->n;
-    st->f_target = fbuf + 4 * an->n; st->f_rho_rate_flux = fbuf + 5 * an->n;
+    st->f_time = fbuf;
+    st->f_coverage = fbuf + an->n;
+    st->f_rho_bulk = fbuf + 2 * an->n;
+    st->f_n = fbuf + 3 * an->n;
+    st->f_target = fbuf + 4 * an->n;
+    st->f_rho_rate_flux = fbuf + 5 * an->n;
     for (size_t k = 0; k < an->n; k++) {
         fbuf[k] = an->frames[k].time;
         fbuf[an->n + k] = an->frames[k].coverage;
         fbuf[2 * an->n + k] = an->frames[k].rho_bulk;
         fbuf[3 * an->n + k] = (double)an->frames[k].n;
-        fbuf[4 * an->n + k] = an->frames[k].by_time ? -1.0 - an->frames[k].target : an->frames[k].target; /* by time: < 0 */
+        fbuf[4 * an->n + k] = an->frames[k].by_time ? -1.0 - an->frames[k].target
+                                                    : an->frames[k].target; /* by time: < 0 */
         fbuf[5 * an->n + k] = an->frames[k].rho_rate_flux;
     }
     snprintf(st->key, sizeof st->key, "%s", o->key ? o->key : "");
@@ -210,8 +241,14 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
     if (cl_cells_reserve(c, st->cells.n + 64) != 0) return cl_fail(err, CL_ENOMEM, "out of memory");
     cl_cells_copy(c, &st->cells, CL_CELL_CKPT);
     c->n = st->cells.n;
-    s->step = st->step; s->t = st->t; s->next_id = st->next_id; s->removed = st->removed; s->divisions = st->divisions;
-    s->dt = s->dt_next = st->dt; s->draw = st->draw; s->guard = st->guard;
+    s->step = st->step;
+    s->t = st->t;
+    s->next_id = st->next_id;
+    s->removed = st->removed;
+    s->divisions = st->divisions;
+    s->dt = s->dt_next = st->dt;
+    s->draw = st->draw;
+    s->guard = st->guard;
     an->next_cov = st->next_cov;
     an->next_every = st->next_every;
     if (frames_reserve(an, st->nframes, err)) return CL_ENOMEM;
@@ -221,7 +258,8 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
         an->frames[k].coverage = st->f_coverage[k];
         an->frames[k].rho_bulk = st->f_rho_bulk[k];
         an->frames[k].n = (size_t)st->f_n[k];
-        double tg = st->f_target ? st->f_target[k] : NAN; /* NaN: a checkpoint written before it was kept */
+        double tg =
+            st->f_target ? st->f_target[k] : NAN; /* NaN: a checkpoint written before it was kept */
         an->frames[k].by_time = tg < 0;
         an->frames[k].target = tg < 0 ? -1.0 - tg : tg;
         an->frames[k].rho_rate_flux = st->f_rho_rate_flux ? st->f_rho_rate_flux[k] : NAN;
@@ -230,7 +268,8 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
     return cl_sim_ready(s, err);
 }
 
-static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state *an, const cl_run_opts *o, double next_frame, double next_series,
+static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state *an,
+                          const cl_run_opts *o, double next_frame, double next_series,
                           uint64_t cell_steps, double wall, double cov, int count, cl_error *err)
 {
     cl_ckpt_state st;
@@ -257,11 +296,11 @@ typedef struct {
     cl_run_summary *sum;
     cl_sim s;
     analysis_state an;
-    cl_result *res;                     /* NULL: no result file */
-    double next_frame, next_series;     /* simulated time of the next frame and series point */
-    double wall_before;                 /* wall seconds of the runs before a resume */
+    cl_result *res; /* NULL: no result file */
+    double next_frame, next_series; /* simulated time of the next frame and series point */
+    double wall_before; /* wall seconds of the runs before a resume */
     uint64_t cell_steps, ckpt_step;
-    double t0, last_draw, last_ckpt, last_beat;  /* wall clock */
+    double t0, last_draw, last_ckpt, last_beat; /* wall clock */
     double cov0, cov;
 } run;
 

@@ -24,27 +24,38 @@ int cl_slurm_capture(char *const argv[], char **out, int *status, cl_error *err)
 int cl_slurm_config(long *max_array_size, int *accounting, cl_error *err);
 
 typedef struct {
-    cl_sweep_slurm s;        /* time, partition, ..., chunk, max_running, sbatch args */
-    const char *colony;      /* absolute path of the colony binary the tasks run */
+    cl_sweep_slurm s; /* time, partition, ..., chunk, max_running, sbatch args */
+    const char *colony; /* absolute path of the colony binary the tasks run */
     const char *db_path;
 } cl_slurm_submit_opts;
 
 /* Writes the files a task needs into each job's run directory (durably). */
 int cl_slurm_prepare_job(const cl_job_row *j, cl_error *err);
 /* The batch script for an array of ntasks tasks over the task list `list`. */
-char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const char *list, const char *logdir, size_t ntasks);
+char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const char *list,
+                      const char *logdir, size_t ntasks);
 
 /* The Slurm state of array tasks ("ARRAY_INDEX"), from sacct when
  * accounting works, else from scontrol. */
-typedef struct { char id[64], state[32], reason[96]; } cl_slurm_task_state;
-typedef struct { cl_slurm_task_state *v; size_t n, cap; const char *source; } cl_slurm_states;
-int cl_slurm_query(const char *const *array_ids, size_t n, int accounting, cl_slurm_states *out, cl_error *err);
+typedef struct {
+    char id[64], state[32], reason[96];
+} cl_slurm_task_state;
+typedef struct {
+    cl_slurm_task_state *v;
+    size_t n, cap;
+    const char *source;
+} cl_slurm_states;
+int cl_slurm_query(const char *const *array_ids, size_t n, int accounting, cl_slurm_states *out,
+                   cl_error *err);
 const cl_slurm_task_state *cl_slurm_find(const cl_slurm_states *s, const char *task_id);
 void cl_slurm_states_free(cl_slurm_states *s);
 /* PENDING, RUNNING, REQUEUED, ...: the task will still run or is running. */
 int cl_slurm_state_live(const char *state);
 
 /* The array task: runs the jobs of line `index` (0-based) of the task list. */
-typedef struct { size_t done, failed, interrupted, skipped; } cl_task_counts;
-int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_task_counts *counts, cl_error *err);
+typedef struct {
+    size_t done, failed, interrupted, skipped;
+} cl_task_counts;
+int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_task_counts *counts,
+                  cl_error *err);
 #endif

@@ -27,7 +27,7 @@ typedef struct {
     char cur_sha[65], prev_sha[65]; /* checksums of checkpoint.h5 and checkpoint.h5.prev */
     double wall_before;
     int lock_fd;
-    char me[256];                   /* host pid slurm-task */
+    char me[256]; /* host pid slurm-task */
 } task_job;
 
 static double now_s(void)
@@ -40,12 +40,20 @@ static double now_s(void)
 static char *slurp(const char *path, cl_error *err)
 {
     FILE *f = fopen(path, "rb");
-    if (!f) { cl_fail_at(err, CL_EIO, path, 0, 0, "cannot open: %s", strerror(errno)); return NULL; }
+    if (!f) {
+        cl_fail_at(err, CL_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+        return NULL;
+    }
     fseek(f, 0, SEEK_END);
     long n = ftell(f);
     fseek(f, 0, SEEK_SET);
     char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (!s || fread(s, 1, (size_t)n, f) != (size_t)n) { free(s); fclose(f); cl_fail_at(err, CL_EIO, path, 0, 0, "cannot read"); return NULL; }
+    if (!s || fread(s, 1, (size_t)n, f) != (size_t)n) {
+        free(s);
+        fclose(f);
+        cl_fail_at(err, CL_EIO, path, 0, 0, "cannot read");
+        return NULL;
+    }
     s[n] = 0;
     fclose(f);
     return s;
@@ -59,7 +67,8 @@ static char *job_file(const task_job *t, const char *name)
 
 static const char *slurm_task_id(char *buf, size_t size)
 {
-    const char *a = getenv("SLURM_ARRAY_JOB_ID"), *i = getenv("SLURM_ARRAY_TASK_ID"), *j = getenv("SLURM_JOB_ID");
+    const char *a = getenv("SLURM_ARRAY_JOB_ID"), *i = getenv("SLURM_ARRAY_TASK_ID"),
+               *j = getenv("SLURM_JOB_ID");
     if (a && i) snprintf(buf, size, "%s_%s", a, i);
     else snprintf(buf, size, "%s", j && j[0] ? j : "-");
     return buf;
@@ -70,8 +79,13 @@ static int read_task(task_job *t, cl_error *err)
     char *path = job_file(t, "task.txt");
     char *s = path ? slurp(path, err) : NULL;
     if (!path) return cl_fail(err, CL_ENOMEM, "out of memory");
-    if (!s) { free(path); return err->code; }
-    int ok = sscanf(s, "colony-task 1\nkey %64s\nsweep %127s\nckpt_steps %ld\nckpt_seconds %lf", t->key, t->sweep, &t->ckpt_steps, &t->ckpt_seconds) == 4 && strlen(t->key) == 64;
+    if (!s) {
+        free(path);
+        return err->code;
+    }
+    int ok = sscanf(s, "colony-task 1\nkey %64s\nsweep %127s\nckpt_steps %ld\nckpt_seconds %lf",
+                    t->key, t->sweep, &t->ckpt_steps, &t->ckpt_seconds) == 4 &&
+             strlen(t->key) == 64;
     free(s);
     int rc = ok ? 0
                 : cl_fail_at(err, CL_EINPUT, path, 1, 1,
@@ -84,7 +98,9 @@ static int read_task(task_job *t, cl_error *err)
     FILE *f = fopen(path, "r");
     free(path);
     if (f) {
-        if (fscanf(f, "current %64s\nprevious %64s\nwall %lf", t->cur_sha, t->prev_sha, &t->wall_before) != 3) t->cur_sha[0] = t->prev_sha[0] = 0, t->wall_before = 0;
+        if (fscanf(f, "current %64s\nprevious %64s\nwall %lf", t->cur_sha, t->prev_sha,
+                   &t->wall_before) != 3)
+            t->cur_sha[0] = t->prev_sha[0] = 0, t->wall_before = 0;
         if (!strcmp(t->prev_sha, "-")) t->prev_sha[0] = 0;
         fclose(f);
     }
@@ -115,21 +131,29 @@ static int try_lock(task_job *t, const char *path, char *holder, size_t hsize, c
             t->lock_fd = fd;
             return 0;
         }
-        if (errno != EEXIST) return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot create the lock: %s", strerror(errno));
+        if (errno != EEXIST)
+            return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot create the lock: %s",
+                              strerror(errno));
         char host[128] = "", task[64] = "", myhost[128] = "", mytask[64] = "";
         long pid = 0, mypid = 0;
         struct stat st;
         FILE *f = fopen(path, "r");
-        if (f) { if (fscanf(f, "%127s %ld %63s", host, &pid, task) != 3) host[0] = 0; fclose(f); }
+        if (f) {
+            if (fscanf(f, "%127s %ld %63s", host, &pid, task) != 3) host[0] = 0;
+            fclose(f);
+        }
         if (stat(path, &st) != 0) continue; /* gone meanwhile: try again */
         sscanf(t->me, "%127s %ld %63s", myhost, &mypid, mytask);
         double age = now_s() - ((double)st.st_mtim.tv_sec + 1e-9 * (double)st.st_mtim.tv_nsec);
-        int stale = !host[0] && age > 5;                                   /* unreadable and not being written */
-        stale |= strcmp(task, "-") && !strcmp(task, mytask);                /* this very Slurm task, before a requeue */
-        stale |= !strcmp(host, myhost) && pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH; /* its process is gone */
-        stale |= age > lease_s();                                           /* no heartbeat for a lease */
+        int stale = !host[0] && age > 5; /* unreadable and not being written */
+        stale |=
+            strcmp(task, "-") && !strcmp(task, mytask); /* this very Slurm task, before a requeue */
+        stale |= !strcmp(host, myhost) && pid > 0 && kill((pid_t)pid, 0) != 0 &&
+                 errno == ESRCH; /* its process is gone */
+        stale |= age > lease_s(); /* no heartbeat for a lease */
         if (!stale) {
-            snprintf(holder, hsize, "%s pid %ld (Slurm task %s), heartbeat %.0f s ago", host, pid, task, age);
+            snprintf(holder, hsize, "%s pid %ld (Slurm task %s), heartbeat %.0f s ago", host, pid,
+                     task, age);
             return 1;
         }
         unlink(path);
@@ -161,7 +185,9 @@ static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
 {
     (void)p;
     task_job *t = ctx;
-    if (futimens(t->lock_fd, NULL) != 0) return cl_fail(err, CL_EIO, "cannot renew the lock's heartbeat in %s: %s", t->dir, strerror(errno));
+    if (futimens(t->lock_fd, NULL) != 0)
+        return cl_fail(err, CL_EIO, "cannot renew the lock's heartbeat in %s: %s", t->dir,
+                       strerror(errno));
     return 0;
 }
 
@@ -176,7 +202,8 @@ static int write_sums(const task_job *t, const char *tmp, double wall, cl_error 
     return 0;
 }
 
-static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_run_progress *p, cl_error *err)
+static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_run_progress *p,
+                         cl_error *err)
 {
     (void)path;
     task_job *t = ctx;
@@ -188,7 +215,8 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
     if (!rc) rc = on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
     free(fin);
     free(tmp);
-    /* tests: COLONY_FAULT=ckpt-sleep=MS makes a job last long enough for Slurm's time-limit signal */
+    /* tests: COLONY_FAULT=ckpt-sleep=MS makes a job last long enough for Slurm's time-limit signal
+     */
     const char *fe = getenv("COLONY_FAULT"), *q = fe ? strstr(fe, "ckpt-sleep=") : NULL;
     if (!rc && q) {
         struct timespec ts = {atoi(q + 11) / 1000, (long)(atoi(q + 11) % 1000) * 1000000L};
@@ -203,14 +231,18 @@ static int choose_checkpoint(const task_job *t, char **out, cl_strbuf *why)
 {
     *out = NULL;
     char *cur = job_file(t, "checkpoint.h5"), *prev = cur ? cl_strdupf("%s.prev", cur) : NULL;
-    if (!prev) { free(cur); return -1; }
+    if (!prev) {
+        free(cur);
+        return -1;
+    }
     const char *files[2] = {cur, prev};
     for (int k = 0; k < 2 && !*out; k++) {
         char sha[65];
         cl_error e;
         if (access(files[k], F_OK) != 0) continue;
         if (cl_file_sha256(files[k], sha, &e) != 0) continue;
-        if ((t->cur_sha[0] && !strcmp(sha, t->cur_sha)) || (t->prev_sha[0] && !strcmp(sha, t->prev_sha))) {
+        if ((t->cur_sha[0] && !strcmp(sha, t->cur_sha)) ||
+            (t->prev_sha[0] && !strcmp(sha, t->prev_sha))) {
             if (k == 1 && rename(prev, cur) != 0) continue;
             *out = cur;
             cur = NULL;
@@ -230,7 +262,12 @@ static int choose_checkpoint(const task_job *t, char **out, cl_strbuf *why)
 
 static int add_slice(void *ctx, const cl_slice_row *r, cl_error *err)
 {
-    cl_outcome_slice s = {.frame = r->frame, .target = r->target, .slice = r->slice, .coord = r->coord, .n = r->n, .value = r->value};
+    cl_outcome_slice s = {.frame = r->frame,
+                          .target = r->target,
+                          .slice = r->slice,
+                          .coord = r->coord,
+                          .n = r->n,
+                          .value = r->value};
     snprintf(s.observable, sizeof s.observable, "%s", r->observable);
     return cl_outcome_add_slice(ctx, &s, err);
 }
@@ -266,7 +303,10 @@ static int read_scene(const task_job *t, cl_scene *sc, cl_error *e)
     if (!rc) {
         cl_ydoc doc;
         rc = cl_ydoc_load_string(&doc, text, spath, e);
-        if (!rc) { rc = cl_scene_decode(sc, &doc, e); cl_ydoc_free(&doc); }
+        if (!rc) {
+            rc = cl_scene_decode(sc, &doc, e);
+            cl_ydoc_free(&doc);
+        }
     }
     free(text);
     free(spath);
@@ -319,7 +359,8 @@ static int record_done(cl_outcome *o, const cl_run_summary *sum, cl_error *e)
     o->rho_rate = sum->rho_rate;
     o->gamma = sum->gamma;
     o->density_strain = sum->density_strain;
-    o->k_g_paper = sum->k_g_paper; o->k_g_euler_lotka = sum->k_g_euler_lotka;
+    o->k_g_paper = sum->k_g_paper;
+    o->k_g_euler_lotka = sum->k_g_euler_lotka;
     o->rho_rate_bulk = sum->rho_rate_bulk;
     o->rho_rate_paper = sum->rho_rate_paper;
     o->rho_rate_flux = sum->rho_rate_flux;
@@ -329,7 +370,10 @@ static int record_done(cl_outcome *o, const cl_run_summary *sum, cl_error *e)
     o->dt_max = sum->guard.dt_hi;
     o->rejected = sum->guard.rejected;
     int rc = add_slices(o, sum->result, e);
-    if (rc) { cl_outcome_free(o); memset(o->digest, 0, sizeof o->digest); }
+    if (rc) {
+        cl_outcome_free(o);
+        memset(o->digest, 0, sizeof o->digest);
+    }
     return rc;
 }
 
@@ -368,8 +412,14 @@ static int run_locked(task_job *t, const char *host, const char *tid, volatile s
     cl_run_summary sum;
     memset(&sum, 0, sizeof sum);
     int jrc = read_scene(t, &sc, &e);
-    if (!jrc) { jrc = run_from_checkpoint(t, &sc, stop, &sum, &e); cl_scene_free(&sc); }
-    o.steps = sum.steps; o.sim_time = sum.t; o.coverage = sum.coverage; o.cells = sum.cells;
+    if (!jrc) {
+        jrc = run_from_checkpoint(t, &sc, stop, &sum, &e);
+        cl_scene_free(&sc);
+    }
+    o.steps = sum.steps;
+    o.sim_time = sum.t;
+    o.coverage = sum.coverage;
+    o.cells = sum.cells;
     o.wall_s = t->wall_before + sum.wall_s;
     if (!jrc) jrc = record_done(&o, &sum, &e);
     if (jrc) {
@@ -420,21 +470,32 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     return rc;
 }
 
-int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_task_counts *counts, cl_error *err)
+int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_task_counts *counts,
+                  cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     FILE *f = fopen(list, "r");
-    if (!f) return cl_fail_at(err, CL_EIO, list, 0, 0, "cannot open the task list: %s", strerror(errno));
+    if (!f)
+        return cl_fail_at(err, CL_EIO, list, 0, 0, "cannot open the task list: %s",
+                          strerror(errno));
     char *line = NULL;
     size_t cap = 0;
     long k = 0;
     ssize_t n;
     while ((n = getline(&line, &cap, f)) >= 0 && k < index) k++;
     fclose(f);
-    if (n < 0 || k != index) { free(line); return cl_fail_at(err, CL_EINPUT, list, 0, 0, "the task list has no line for array index %ld", index); }
+    if (n < 0 || k != index) {
+        free(line);
+        return cl_fail_at(err, CL_EINPUT, list, 0, 0,
+                          "the task list has no line for array index %ld", index);
+    }
     int rc = 0;
-    for (char *save = NULL, *dir = strtok_r(line, "\t\n", &save); dir && !rc; dir = strtok_r(NULL, "\t\n", &save)) {
-        if (stop && *stop) { counts->interrupted++; continue; } /* left for a resubmission */
+    for (char *save = NULL, *dir = strtok_r(line, "\t\n", &save); dir && !rc;
+         dir = strtok_r(NULL, "\t\n", &save)) {
+        if (stop && *stop) {
+            counts->interrupted++;
+            continue;
+        } /* left for a resubmission */
         char status[32] = "";
         rc = run_job(dir, stop, status, sizeof status, err);
         if (rc) break;

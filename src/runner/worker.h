@@ -14,16 +14,19 @@
 
 typedef struct {
     const char *db_path;
-    const char *sweep;     /* only this sweep; NULL: any */
+    const char *sweep; /* only this sweep; NULL: any */
     int retry_failed;
-    long limit;            /* at most this many jobs (0: no limit) */
-    double lease_s;        /* lease length; renewed every lease_s / 4 */
+    long limit; /* at most this many jobs (0: no limit) */
+    double lease_s; /* lease length; renewed every lease_s / 4 */
     int quiet;
 } cl_worker_opts;
 
-typedef struct { size_t done, failed, interrupted; } cl_worker_counts;
+typedef struct {
+    size_t done, failed, interrupted;
+} cl_worker_counts;
 
 /* Runs jobs until none is left, the limit is reached, or *stop is set
  * (then the running job is checkpointed and marked interrupted). */
-int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worker_counts *counts, cl_error *err);
+int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worker_counts *counts,
+                  cl_error *err);
 #endif

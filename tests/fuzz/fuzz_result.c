@@ -46,7 +46,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fclose(f);
     cl_error err = {0};
     cl_rtable t;
-    static const char *const groups[] = {"/series", "/analysis", "/analysis/frames", "/colony", NULL};
+    static const char *const groups[] = {"/series", "/analysis", "/analysis/frames", "/colony",
+                                         NULL};
     for (const char *const *g = groups; *g; g++)
         if (cl_rtable_read(in_path, *g, &t, &err) == 0) cl_rtable_free(&t);
     int count;

@@ -3,7 +3,8 @@
 #include "fuzz.h"
 #include "io/scene_yaml.h"
 
-static const char BASE[] = "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
+static const char BASE[] = "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, "
+                           "division: {}, contact: {}, noise: {}}\n"
                            "initial: {kind: single}\nstop: {coverage: 1.0}\nanalysis: {}\n";
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -14,7 +15,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (cl_ydoc_load_string(&doc, BASE, "base.yaml", &err) != 0) abort();
     int rc = 0;
     char *save = NULL;
-    for (char *line = strtok_r(text, "\n", &save); line && !rc; line = strtok_r(NULL, "\n", &save)) {
+    for (char *line = strtok_r(text, "\n", &save); line && !rc;
+         line = strtok_r(NULL, "\n", &save)) {
         char *eq = strchr(line, '=');
         if (!eq) break;
         *eq = 0;

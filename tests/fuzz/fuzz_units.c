@@ -9,7 +9,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     char *text = fuzz_text(data + 1, size - 1);
     double v;
     char why[256];
-    if (cl_parse_quantity(text, (cl_dim)(data[0] % CL_DIM_COUNT), &v, why, sizeof why) == 0 && !isfinite(v)) abort();
+    if (cl_parse_quantity(text, (cl_dim)(data[0] % CL_DIM_COUNT), &v, why, sizeof why) == 0 &&
+        !isfinite(v))
+        abort();
     free(text);
     return 0;
 }

@@ -9,7 +9,10 @@
 static int run_file(const char *path)
 {
     FILE *f = fopen(path, "rb");
-    if (!f) { perror(path); return -1; }
+    if (!f) {
+        perror(path);
+        return -1;
+    }
     size_t cap = 1 << 16, n = 0;
     uint8_t *buf = malloc(cap);
     for (size_t got; buf && (got = fread(buf + n, 1, cap - n, f)) > 0;) {
@@ -26,10 +29,19 @@ static int run_file(const char *path)
 static int run_path(const char *path, int *count)
 {
     struct stat st;
-    if (stat(path, &st) != 0) { perror(path); return -1; }
-    if (!S_ISDIR(st.st_mode)) { (*count)++; return run_file(path); }
+    if (stat(path, &st) != 0) {
+        perror(path);
+        return -1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        (*count)++;
+        return run_file(path);
+    }
     DIR *d = opendir(path);
-    if (!d) { perror(path); return -1; }
+    if (!d) {
+        perror(path);
+        return -1;
+    }
     int rc = 0;
     for (struct dirent *e; (e = readdir(d));) {
         if (e->d_name[0] == '.') continue;

@@ -15,7 +15,10 @@ static inline int load_scene(cl_scene *sc, const char *yaml)
     cl_error err;
     cl_error_clear(&err);
     int rc = cl_ydoc_load_string(&doc, yaml, "test.yaml", &err);
-    if (!rc) { rc = cl_scene_decode(sc, &doc, &err); cl_ydoc_free(&doc); }
+    if (!rc) {
+        rc = cl_scene_decode(sc, &doc, &err);
+        cl_ydoc_free(&doc);
+    }
     if (rc) {
         char buf[1200];
         cl_error_format(&err, buf, sizeof buf);
@@ -38,7 +41,10 @@ static inline int run_steps(cl_sim *s, long n)
 {
     cl_error err;
     for (long k = 0; k < n; k++)
-        if (cl_sim_step(s, &err)) { fprintf(stderr, "step error: %s\n", err.msg); return -1; }
+        if (cl_sim_step(s, &err)) {
+            fprintf(stderr, "step error: %s\n", err.msg);
+            return -1;
+        }
     return 0;
 }
 
@@ -51,5 +57,11 @@ static inline void sim_digest_hex(const cl_sim *s, char hex[65])
 }
 
 static unsigned t_rand_state = 2463534242u;
-static inline double urand(void) { t_rand_state ^= t_rand_state << 13; t_rand_state ^= t_rand_state >> 17; t_rand_state ^= t_rand_state << 5; return t_rand_state / 4294967296.0; }
+static inline double urand(void)
+{
+    t_rand_state ^= t_rand_state << 13;
+    t_rand_state ^= t_rand_state >> 17;
+    t_rand_state ^= t_rand_state << 5;
+    return t_rand_state / 4294967296.0;
+}
 #endif

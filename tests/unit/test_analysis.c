@@ -9,7 +9,8 @@
 #include <string.h>
 
 static const char *sphere_scene =
-    "surface: {kind: sphere, radius: 10 um}\neffects: {}\ninitial: {kind: random, count: 300, radius: 100 um, length: 1 um}\n"
+    "surface: {kind: sphere, radius: 10 um}\neffects: {}\ninitial: {kind: random, count: 300, "
+    "radius: 100 um, length: 1 um}\n"
     "stop: {steps: 1}\nanalysis: {coverages: [0.5], slices: 20, velocity_window: 0 h}\nseed: 4\n";
 
 static int frame_ok(const cl_frame *f)
@@ -18,7 +19,8 @@ static int frame_ok(const cl_frame *f)
         for (int q = 0; q < CL_NQ; q++)
             if (f->q[q] && !isfinite(f->q[q][i])) return 0;
     for (int k = 0; k < f->nslices; k++) {
-        if (!isfinite(f->coord[k]) || !isfinite(f->rho_local[k]) || !isfinite(f->count[k])) return 0;
+        if (!isfinite(f->coord[k]) || !isfinite(f->rho_local[k]) || !isfinite(f->count[k]))
+            return 0;
         for (int q = 0; q < CL_NQ; q++)
             if (f->mean[q] && !isfinite(f->mean[q][k])) return 0;
     }
@@ -40,7 +42,10 @@ int main(void)
     cl_scene sc;
     cl_sim s;
     cl_frame f;
-    if (make_sim(&s, &sc, sphere_scene) != 0) { CHECK(0, "scene"); return T_DONE(); }
+    if (make_sim(&s, &sc, sphere_scene) != 0) {
+        CHECK(0, "scene");
+        return T_DONE();
+    }
     CHECK(s.c.n == 300, "placed 300 cells");
 
     /* slices: equal areas that sum to the sphere's */
@@ -60,28 +65,34 @@ int main(void)
             double z = s.c.x[3 * i + 2];
             if (z < 10 - k * 1.0 && z >= 10 - (k + 1) * 1.0) a += s.c.l[i] + M_PI / 4;
         }
-        CHECK_NEAR(f.rho_local[k], a / (4 * M_PI * 100 / 20), 1e-12, "local packing fraction by hand");
+        CHECK_NEAR(f.rho_local[k], a / (4 * M_PI * 100 / 20), 1e-12,
+                   "local packing fraction by hand");
     }
     cl_frame_free(&f);
 
     /* order: along theta-hat S = 1, along phi-hat S = -1, random axes S ~ 0 */
     orient(&s, 0, 0);
     cl_frame_compute(&f, &s, 0.5, 0);
-    for (size_t i = 0; i < f.n; i++) CHECK(fabs(f.q[CL_Q_S][i] - 1) < 1e-12, "S = 1 along theta-hat (cell %zu: %g)", i, f.q[CL_Q_S][i]);
+    for (size_t i = 0; i < f.n; i++)
+        CHECK(fabs(f.q[CL_Q_S][i] - 1) < 1e-12, "S = 1 along theta-hat (cell %zu: %g)", i,
+              f.q[CL_Q_S][i]);
     cl_frame_free(&f);
     orient(&s, M_PI / 2, 0);
     cl_frame_compute(&f, &s, 0.5, 0);
-    for (size_t i = 0; i < f.n; i++) CHECK(fabs(f.q[CL_Q_S][i] + 1) < 1e-12, "S = -1 along phi-hat");
+    for (size_t i = 0; i < f.n; i++)
+        CHECK(fabs(f.q[CL_Q_S][i] + 1) < 1e-12, "S = -1 along phi-hat");
     cl_frame_free(&f);
     orient(&s, 0, 1);
     cl_frame_compute(&f, &s, 0.5, 0);
     {
         cl_welford w = {0};
         for (size_t i = 0; i < f.n; i++) cl_welford_add(&w, f.q[CL_Q_S][i]);
-        CHECK(fabs(w.mean) < 3 * cl_welford_sem(&w), "isotropic axes: S = %g within 3 SE (%g) of 0", w.mean, cl_welford_sem(&w));
+        CHECK(fabs(w.mean) < 3 * cl_welford_sem(&w), "isotropic axes: S = %g within 3 SE (%g) of 0",
+              w.mean, cl_welford_sem(&w));
         /* G's trace is g/(l + d0), A's is 0 */
         for (size_t i = 0; i < f.n; i++) {
-            CHECK_NEAR(f.q[CL_Q_G11][i] + f.q[CL_Q_G22][i], s.c.g[i] / (s.c.l[i] + 1.0), 1e-14, "trace G");
+            CHECK_NEAR(f.q[CL_Q_G11][i] + f.q[CL_Q_G22][i], s.c.g[i] / (s.c.l[i] + 1.0), 1e-14,
+                       "trace G");
             CHECK_NEAR(f.q[CL_Q_A11][i] + f.q[CL_Q_A22][i], 0, 0, "trace A");
         }
     }
@@ -97,9 +108,11 @@ int main(void)
     }
     cl_frame_compute(&f, &s, 0.5, 0);
     for (int q = 1; q < 19; q++) {
-        /* the slice mean of tan(theta/2) against its value at the slice centre: equal within the slice's curvature */
+        /* the slice mean of tan(theta/2) against its value at the slice centre: equal within the
+         * slice's curvature */
         double want = k * tan(f.coord[q] / 2);
-        CHECK(fabs(f.mean[CL_Q_VEL1][q] - want) < 0.03 * want + 0.01, "slice %d: theta_dot %g, field %g", q, f.mean[CL_Q_VEL1][q], want);
+        CHECK(fabs(f.mean[CL_Q_VEL1][q] - want) < 0.03 * want + 0.01,
+              "slice %d: theta_dot %g, field %g", q, f.mean[CL_Q_VEL1][q], want);
     }
     cl_frame_free(&f);
     for (size_t i = 0; i < s.c.n; i++) {
@@ -107,7 +120,9 @@ int main(void)
         cl_cross(z, s.c.x + 3 * i, s.c.v + 3 * i);
     }
     cl_frame_compute(&f, &s, 0.5, 0);
-    for (size_t i = 0; i < f.n; i++) CHECK(fabs(f.q[CL_Q_VEL1][i]) < 1e-12, "rigid rotation: theta_dot = 0 (%g)", f.q[CL_Q_VEL1][i]);
+    for (size_t i = 0; i < f.n; i++)
+        CHECK(fabs(f.q[CL_Q_VEL1][i]) < 1e-12, "rigid rotation: theta_dot = 0 (%g)",
+              f.q[CL_Q_VEL1][i]);
     cl_frame_free(&f);
 
     /* cells exactly at both poles: finite everywhere, empty slices read n = 0 */
@@ -115,12 +130,20 @@ int main(void)
     double north[3] = {0, 0, 10}, south[3] = {0, 0, -10};
     memcpy(s.c.x, north, sizeof north);
     memcpy(s.c.x + 3, south, sizeof south);
-    s.c.u[0] = 1; s.c.u[1] = 0; s.c.u[2] = 0;
-    s.c.u[3] = 0; s.c.u[4] = 1; s.c.u[5] = 0;
-    for (int d = 0; d < 6; d++) { s.c.v[d] = 0.3; s.c.w[d] = 0.7; }
+    s.c.u[0] = 1;
+    s.c.u[1] = 0;
+    s.c.u[2] = 0;
+    s.c.u[3] = 0;
+    s.c.u[4] = 1;
+    s.c.u[5] = 0;
+    for (int d = 0; d < 6; d++) {
+        s.c.v[d] = 0.3;
+        s.c.w[d] = 0.7;
+    }
     cl_frame_compute(&f, &s, 0.5, 0);
     CHECK(frame_ok(&f), "two cells at the poles: no NaN");
-    CHECK(f.count[0] == 1 && f.count[19] == 1 && f.count[7] == 0, "pole cells in the end slices, middle slices empty");
+    CHECK(f.count[0] == 1 && f.count[19] == 1 && f.count[7] == 0,
+          "pole cells in the end slices, middle slices empty");
     CHECK(f.mean[CL_Q_S][7] == 0 && f.rho_local[7] == 0, "empty slice reads zeros");
     CHECK_NEAR(f.q[CL_Q_S][0], 1, 1e-15, "north pole: theta-hat is +x");
     CHECK_NEAR(f.q[CL_Q_S][1], -1, 1e-15, "south pole: y is phi-hat");
@@ -130,14 +153,18 @@ int main(void)
 
     /* the pressure of one overlapping pair, by hand: two parallel rods a
      * distance 0.8 apart; each has sigma_nn = F (0.8/2) / a along the normal */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {contact: {}}\noutput: {stress: true}\n"
-                          "initial: {kind: list, cells: [{position: [0 um, 0 um], length: 4 um}, {position: [0 um, 0.8 um], length: 4 um}]}\n"
-                          "stop: {steps: 1}\nanalysis: {coverages: [], every: 1 h, bin_width: 5 um}\n") == 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {contact: {}}\noutput: {stress: true}\n"
+                 "initial: {kind: list, cells: [{position: [0 um, 0 um], length: 4 um}, {position: "
+                 "[0 um, 0.8 um], length: 4 um}]}\n"
+                 "stop: {steps: 1}\nanalysis: {coverages: [], every: 1 h, bin_width: 5 um}\n") ==
+        0) {
         run_steps(&s, 1);
         memcpy(s.c.x, (double[]){0, 0, 0}, 3 * sizeof(double));
         memcpy(s.c.x + 3, (double[]){0, 0.8, 0}, 3 * sizeof(double));
         memset(s.virial, 0, 18 * sizeof *s.virial);
-        for (int k2 = 0; k2 < s.nstage[CL_STAGE_FORCE]; k2++) s.stage[CL_STAGE_FORCE][k2].fn(s.stage[CL_STAGE_FORCE][k2].ctx, &s);
+        for (int k2 = 0; k2 < s.nstage[CL_STAGE_FORCE]; k2++)
+            s.stage[CL_STAGE_FORCE][k2].fn(s.stage[CL_STAGE_FORCE][k2].ctx, &s);
         cl_frame_compute(&f, &s, 0, 1);
         double F = 4e6 * pow(0.2, 1.5), a = 4 + M_PI / 4, want = F * 0.4 / a;
         /* the centroid is (0, 0.4): each cell's radial direction is along y, the normal */
@@ -151,7 +178,8 @@ int main(void)
         /* a colony of one cell */
         s.c.n = 1;
         cl_frame_compute(&f, &s, 0, 1);
-        CHECK(frame_ok(&f) && f.nslices >= 1 && f.count[0] == 1, "one-cell colony analysed, finite");
+        CHECK(frame_ok(&f) && f.nslices >= 1 && f.count[0] == 1,
+              "one-cell colony analysed, finite");
         cl_frame_free(&f);
         cl_sim_free(&s);
         cl_scene_free(&sc);
@@ -162,7 +190,8 @@ int main(void)
         cl_theory_point p = cl_theory_at(CL_GEOM_SPHERE, th, 0.6, 0.2, 0);
         CHECK_NEAR(p.e11 + p.e22, 0.4, 1e-12, "sphere: E_tt + E_pp = k_eff");
         CHECK_NEAR(p.velocity, 0.4 * tan(th / 2), 1e-12, "sphere: theta_dot = k_eff tan(theta/2)");
-        CHECK(p.valid == (th <= M_PI / 2 + 1e-12), "sphere: valid exactly up to pi/2 (theta %g)", th);
+        CHECK(p.valid == (th <= M_PI / 2 + 1e-12), "sphere: valid exactly up to pi/2 (theta %g)",
+              th);
         if (th < M_PI / 2 - 1e-9) CHECK(p.e22 > 0, "E_pp > 0 before the equator");
         if (th > M_PI / 2 + 1e-9) CHECK(p.e22 < 0, "E_pp < 0 past the equator");
     }
@@ -190,7 +219,10 @@ int main(void)
     /* Welford: one pass and merged chunks against the two-pass formulas */
     {
         double x[1000], sum = 0, ss = 0;
-        for (int i = 0; i < 1000; i++) { x[i] = 1e6 + urand() * 3; sum += x[i]; }
+        for (int i = 0; i < 1000; i++) {
+            x[i] = 1e6 + urand() * 3;
+            sum += x[i];
+        }
         double mean = sum / 1000;
         for (int i = 0; i < 1000; i++) ss += (x[i] - mean) * (x[i] - mean);
         cl_welford all = {0}, a = {0}, b = {0}, c = {0};
@@ -210,7 +242,8 @@ int main(void)
         CHECK(m.n == 1000, "merged count");
         cl_welford one = {0};
         cl_welford_add(&one, 5);
-        CHECK(cl_welford_std(&one) == 0 && cl_welford_sem(&one) == 0, "one value: no spread, not NaN");
+        CHECK(cl_welford_std(&one) == 0 && cl_welford_sem(&one) == 0,
+              "one value: no spread, not NaN");
     }
     return T_DONE();
 }

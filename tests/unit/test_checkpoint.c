@@ -82,13 +82,27 @@ static void sample_state(cl_ckpt_state *st, const cl_sim *s, double *fbuf)
     st->removed = 17;
     st->divisions = 77;
     st->cell_steps = (uint64_t)1 << 40;
-    st->t = 2.0 / 3.0; st->wall_s = 12.5; st->dt = 1.0 / 7.0; st->draw = 0xfedcba9876543210u;
-    st->guard = (cl_guard_record){.stability = 0.25, .stability_step = 11, .stability_bound = 0.5,
-                                  .overlap = 0.01, .overlap_step = 12, .radius_error = 1e-9,
-                                  .axis_error = 2e-9, .dt_lo = 1e-5, .dt_hi = 2e-5, .rejected = 3,
-                                  .floored = 4, .iterations = 5};
+    st->t = 2.0 / 3.0;
+    st->wall_s = 12.5;
+    st->dt = 1.0 / 7.0;
+    st->draw = 0xfedcba9876543210u;
+    st->guard = (cl_guard_record){.stability = 0.25,
+                                  .stability_step = 11,
+                                  .stability_bound = 0.5,
+                                  .overlap = 0.01,
+                                  .overlap_step = 12,
+                                  .radius_error = 1e-9,
+                                  .axis_error = 2e-9,
+                                  .dt_lo = 1e-5,
+                                  .dt_hi = 2e-5,
+                                  .rejected = 3,
+                                  .floored = 4,
+                                  .iterations = 5};
     st->cells = s->c;
-    st->next_cov = 2; st->next_every = 1.5; st->next_frame = 2.5; st->next_series = 0.75;
+    st->next_cov = 2;
+    st->next_every = 1.5;
+    st->next_frame = 2.5;
+    st->next_series = 0.75;
     st->nframes = 2;
     double *f[6];
     for (int k = 0; k < 6; k++) {
@@ -117,7 +131,8 @@ static void check_state(const cl_ckpt_state *got, const cl_ckpt_state *want)
           "time, wall time, dt, draw");
     CHECK(memcmp(&got->guard, &want->guard, sizeof got->guard) == 0, "guard record");
     CHECK(got->next_cov == want->next_cov && got->next_every == want->next_every &&
-          got->next_frame == want->next_frame && got->next_series == want->next_series, "next due");
+              got->next_frame == want->next_frame && got->next_series == want->next_series,
+          "next due");
     CHECK(got->nframes == want->nframes, "frames: %zu", got->nframes);
     if (got->nframes == want->nframes) {
         size_t m = want->nframes;
@@ -140,8 +155,8 @@ static void set_count(const char *ckpt_path, unsigned long long n)
     hid_t f = H5Fopen(ckpt_path, H5F_ACC_RDWR, H5P_DEFAULT);
     hid_t sp = H5Screate(H5S_SCALAR), a = -1;
     if (f >= 0 && H5Adelete_by_name(f, "/checkpoint", "n", H5P_DEFAULT) >= 0)
-        a = H5Acreate_by_name(f, "/checkpoint", "n", H5T_NATIVE_ULLONG, sp, H5P_DEFAULT, H5P_DEFAULT,
-                              H5P_DEFAULT);
+        a = H5Acreate_by_name(f, "/checkpoint", "n", H5T_NATIVE_ULLONG, sp, H5P_DEFAULT,
+                              H5P_DEFAULT, H5P_DEFAULT);
     CHECK(a >= 0 && H5Awrite(a, H5T_NATIVE_ULLONG, &n) >= 0, "set the cell count to %llu", n);
     if (a >= 0) H5Aclose(a);
     H5Sclose(sp);
@@ -162,11 +177,15 @@ static void refused(const char *ckpt_path, const char *res_path, const char *nam
     snprintf(quoted, sizeof quoted, "'%s'", name);
     CHECK(rc == CL_EIO && r == NULL && strstr(err.msg, quoted) && strstr(err.file, "checkpoint.h5"),
           "refused: rc %d, %s: %s", rc, err.file, err.msg);
-    CHECK(got.cells.n == 0 && got.cells.id == NULL && got.f_time == NULL, "nothing half-read is kept");
+    CHECK(got.cells.n == 0 && got.cells.id == NULL && got.f_time == NULL,
+          "nothing half-read is kept");
     char tmp[160];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", res_path, (long)getpid());
     CHECK(access(tmp, F_OK) != 0 && access(res_path, F_OK) != 0, "no working file left");
-    if (rc == 0) { cl_ckpt_state_free(&got); cl_result_abort(r); }
+    if (rc == 0) {
+        cl_ckpt_state_free(&got);
+        cl_result_abort(r);
+    }
 }
 
 static void damaged(const char *ckpt_path, const char *res_path, size_t ncells)
@@ -177,7 +196,8 @@ static void damaged(const char *ckpt_path, const char *res_path, size_t ncells)
     refused(ckpt_path, res_path, "id");
     set_count(ckpt_path, ncells);
     hid_t f = H5Fopen(ckpt_path, H5F_ACC_RDWR, H5P_DEFAULT);
-    CHECK(f >= 0 && H5Ldelete(f, "/checkpoint/wa", H5P_DEFAULT) >= 0, "drop wa from the checkpoint");
+    CHECK(f >= 0 && H5Ldelete(f, "/checkpoint/wa", H5P_DEFAULT) >= 0,
+          "drop wa from the checkpoint");
     if (f >= 0) H5Fclose(f);
     refused(ckpt_path, res_path, "wa");
 }
@@ -191,7 +211,10 @@ static void round_trip(size_t ncells)
 {
     cl_sim s;
     cl_scene sc;
-    if (make_sim(&s, &sc, ROUND_TRIP_SCENE) != 0) { CHECK(0, "scene"); return; }
+    if (make_sim(&s, &sc, ROUND_TRIP_SCENE) != 0) {
+        CHECK(0, "scene");
+        return;
+    }
     const double x[3] = {0, 0, 0}, u[3] = {1, 0, 0};
     while (s.c.n < ncells) cl_cells_push(&s.c, 100 + s.c.n, 0, x, u, 2.0, 1.0, 0.0);
     s.c.n = ncells;
@@ -247,7 +270,8 @@ static uint64_t stop_at;
 
 static int stop_later(void *ctx, const cl_run_progress *p, cl_error *err)
 {
-    (void)ctx; (void)err;
+    (void)ctx;
+    (void)err;
     if (p->step >= stop_at) stop_flag = 1;
     return 0;
 }
@@ -257,13 +281,13 @@ static int run_once(const cl_scene *sc, const char *out, int resume, cl_run_summ
 {
     char ckpt[128];
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", out);
-    cl_run_opts o = { .out_dir = out,
-                      .checkpoint = ckpt,
-                      .ckpt_every_steps = 1 << 30,
-                      .resume = resume,
-                      .stop = &stop_flag,
-                      .heartbeat_s = 0,
-                      .on_heartbeat = stop_later };
+    cl_run_opts o = {.out_dir = out,
+                     .checkpoint = ckpt,
+                     .ckpt_every_steps = 1 << 30,
+                     .resume = resume,
+                     .stop = &stop_flag,
+                     .heartbeat_s = 0,
+                     .on_heartbeat = stop_later};
     return cl_run_scene(sc, &o, sum, err);
 }
 
@@ -296,7 +320,10 @@ static void check_same_slices(const char *a, const char *b, int frames)
 static void exact_resume(void)
 {
     cl_scene sc;
-    if (load_scene(&sc, RESUME_SCENE) != 0) { CHECK(0, "scene"); return; }
+    if (load_scene(&sc, RESUME_SCENE) != 0) {
+        CHECK(0, "scene");
+        return;
+    }
     char through[128], resumed[128], fa[160], fb[160];
     in_dir(through, sizeof through, "through");
     in_dir(resumed, sizeof resumed, "resumed");
@@ -342,7 +369,10 @@ static void exact_resume(void)
 int main(void)
 {
     snprintf(dir, sizeof dir, "/tmp/colony-ckpt-XXXXXX");
-    if (!mkdtemp(dir)) { perror("mkdtemp"); return 1; }
+    if (!mkdtemp(dir)) {
+        perror("mkdtemp");
+        return 1;
+    }
     round_trip(37);
     round_trip(1);
     round_trip(0);

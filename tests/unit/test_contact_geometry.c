@@ -7,10 +7,12 @@
 #include "t.h"
 #include <stdlib.h>
 
-static cl_closest closest(double xi0, double xi1, double xi2, double ui0, double ui1, double ui2, double hi,
-                          double xj0, double xj1, double xj2, double uj0, double uj1, double uj2, double hj)
+static cl_closest closest(double xi0, double xi1, double xi2, double ui0, double ui1, double ui2,
+                          double hi, double xj0, double xj1, double xj2, double uj0, double uj1,
+                          double uj2, double hj)
 {
-    double xi[3] = {xi0, xi1, xi2}, ui[3] = {ui0, ui1, ui2}, xj[3] = {xj0, xj1, xj2}, uj[3] = {uj0, uj1, uj2};
+    double xi[3] = {xi0, xi1, xi2}, ui[3] = {ui0, ui1, ui2}, xj[3] = {xj0, xj1, xj2},
+           uj[3] = {uj0, uj1, uj2};
     cl_scale(1.0 / cl_norm(ui), ui);
     cl_scale(1.0 / cl_norm(uj), uj);
     cl_closest c;
@@ -18,11 +20,15 @@ static cl_closest closest(double xi0, double xi1, double xi2, double ui0, double
     return c;
 }
 
-static double frand(unsigned *s) { *s = *s * 1103515245u + 12345u; return ((*s >> 8) & 0xffffff) / (double)0x1000000; }
+static double frand(unsigned *s)
+{
+    *s = *s * 1103515245u + 12345u;
+    return ((*s >> 8) & 0xffffff) / (double)0x1000000;
+}
 
 /* torque on i about its centre and force, for a pair */
-static void pair_ft(const double xi[3], const double ui[3], double li, const double xj[3], const double uj[3], double lj,
-                    double F[3], double T[3])
+static void pair_ft(const double xi[3], const double ui[3], double li, const double xj[3],
+                    const double uj[3], double lj, double F[3], double T[3])
 {
     const double z[3] = {0, 0, 1};
     cl_contact ct;
@@ -86,7 +92,12 @@ int main(void)
     unsigned seed = 12345;
     for (int trial = 0; trial < 300; trial++) {
         double xi[3], ui[3], xj[3], uj[3];
-        for (int d = 0; d < 3; d++) { xi[d] = 2 * frand(&seed) - 1; xj[d] = 2 * frand(&seed) - 1; ui[d] = frand(&seed) - 0.5; uj[d] = frand(&seed) - 0.5; }
+        for (int d = 0; d < 3; d++) {
+            xi[d] = 2 * frand(&seed) - 1;
+            xj[d] = 2 * frand(&seed) - 1;
+            ui[d] = frand(&seed) - 0.5;
+            uj[d] = frand(&seed) - 0.5;
+        }
         if (trial % 3 == 0) { xi[2] = xj[2] = ui[2] = uj[2] = 0; }
         if (trial % 5 == 0) cl_copy(ui, uj); /* parallel */
         cl_scale(1 / cl_norm(ui), ui);
@@ -104,24 +115,31 @@ int main(void)
                 double dd = cl_norm(dv);
                 if (dd < best) best = dd;
             }
-        CHECK(c.r <= best + 1e-12, "trial %d: r %.15g above a sampled distance %.15g", trial, c.r, best);
-        CHECK(c.r >= best - 2 * (hi + hj) / M, "trial %d: r %.15g far below sampled minimum %.15g", trial, c.r, best);
-        CHECK(c.s >= -hi && c.s <= hi && c.t >= -hj && c.t <= hj, "trial %d: parameters outside the segments", trial);
+        CHECK(c.r <= best + 1e-12, "trial %d: r %.15g above a sampled distance %.15g", trial, c.r,
+              best);
+        CHECK(c.r >= best - 2 * (hi + hj) / M, "trial %d: r %.15g far below sampled minimum %.15g",
+              trial, c.r, best);
+        CHECK(c.s >= -hi && c.s <= hi && c.t >= -hj && c.t <= hj,
+              "trial %d: parameters outside the segments", trial);
     }
 
     /* swapping the cells of a pair flips the force and keeps the contact
      * point, parallel, nearly parallel and generic alike */
     for (int trial = 0; trial < 200; trial++) {
-        double xi[3] = {0, 0, 0}, xj[3] = {2 * frand(&seed) - 1, 0.5 + 0.4 * frand(&seed), 0}, z[3] = {0, 0, 1};
-        double th = trial % 4 == 0 ? 0 : pow(10.0, -12 * frand(&seed)), a0 = 2 * M_PI * frand(&seed);
+        double xi[3] = {0, 0, 0}, xj[3] = {2 * frand(&seed) - 1, 0.5 + 0.4 * frand(&seed), 0},
+               z[3] = {0, 0, 1};
+        double th = trial % 4 == 0 ? 0 : pow(10.0, -12 * frand(&seed)),
+               a0 = 2 * M_PI * frand(&seed);
         double ui[3] = {cos(a0), sin(a0), 0}, uj[3] = {cos(a0 + th), sin(a0 + th), 0};
         double li = 1 + 4 * frand(&seed), lj = 1 + 4 * frand(&seed);
         cl_contact p, q;
-        int hp = cl_hertz_pair(xi, ui, li, xj, uj, lj, 1.0, 4e6, z, &p), hq = cl_hertz_pair(xj, uj, lj, xi, ui, li, 1.0, 4e6, z, &q);
+        int hp = cl_hertz_pair(xi, ui, li, xj, uj, lj, 1.0, 4e6, z, &p),
+            hq = cl_hertz_pair(xj, uj, lj, xi, ui, li, 1.0, 4e6, z, &q);
         CHECK(hp == hq, "trial %d: contact seen from both sides", trial);
         if (!hp) continue;
         double fs = cl_norm(p.f);
-        /* angular momentum about the origin: x_i x F + (c - x_i) x F + x_j x (-F) + (c - x_j) x (-F) = 0 */
+        /* angular momentum about the origin: x_i x F + (c - x_i) x F + x_j x (-F) + (c - x_j) x
+         * (-F) = 0 */
         {
             double ri[3], rj[3], a[3], b[3], e[3], g[3], L[3];
             cl_sub(p.c, xi, ri);
@@ -131,11 +149,15 @@ int main(void)
             cl_cross(xj, p.f, e);
             cl_cross(rj, p.f, g);
             for (int d = 0; d < 3; d++) L[d] = a[d] + b[d] - e[d] - g[d];
-            CHECK(cl_norm(L) <= 1e-9 * fs * (1 + cl_norm(xj)), "trial %d: pair conserves angular momentum (%g)", trial, cl_norm(L));
+            CHECK(cl_norm(L) <= 1e-9 * fs * (1 + cl_norm(xj)),
+                  "trial %d: pair conserves angular momentum (%g)", trial, cl_norm(L));
         }
         for (int d = 0; d < 3; d++) {
-            CHECK(fabs(p.f[d] + q.f[d]) <= 1e-12 * fs, "trial %d: force antisymmetric: %g %g (h %g, angle %g)", trial, p.f[d], q.f[d], p.h, th);
-            CHECK(fabs(p.c[d] - q.c[d]) <= 1e-12, "trial %d: contact point symmetric (%g)", trial, p.c[d] - q.c[d]);
+            CHECK(fabs(p.f[d] + q.f[d]) <= 1e-12 * fs,
+                  "trial %d: force antisymmetric: %g %g (h %g, angle %g)", trial, p.f[d], q.f[d],
+                  p.h, th);
+            CHECK(fabs(p.c[d] - q.c[d]) <= 1e-12, "trial %d: contact point symmetric (%g)", trial,
+                  p.c[d] - q.c[d]);
         }
     }
 
@@ -148,7 +170,8 @@ int main(void)
         CHECK_NEAR(ct.f[0], 0, 1e-12, "force normal to the rods");
         CHECK_NEAR(ct.c[0], 0.25, 1e-12, "contact at the overlap's middle");
         CHECK_NEAR(ct.c[1], 0.45, 1e-12, "contact between the backbones");
-        CHECK(cl_hertz_pair(xi, u, 4, (double[]){0, -0.2, 0}, u, 4, 1.0, 4e6, z, &ct) == 0, "no force beyond d0");
+        CHECK(cl_hertz_pair(xi, u, 4, (double[]){0, -0.2, 0}, u, 4, 1.0, 4e6, z, &ct) == 0,
+              "no force beyond d0");
     }
     /* crossing and identical backbones: a finite force in the plane */
     {
@@ -156,11 +179,15 @@ int main(void)
         cl_contact ct;
         double a[3] = {0, 0, 0}, b[3] = {0.2, 0, 0}, ux[3] = {1, 0, 0}, uy[3] = {0, 1, 0};
         CHECK(cl_hertz_pair(b, ux, 3, a, uy, 3, 1.0, 4e6, z, &ct) == 1, "crossing overlaps");
-        CHECK(isfinite(ct.f[0]) && fabs(ct.f[2]) == 0 && fabs(ct.f[0]) > 0, "crossing force finite, in plane, pushing apart: %g %g %g", ct.f[0], ct.f[1], ct.f[2]);
+        CHECK(isfinite(ct.f[0]) && fabs(ct.f[2]) == 0 && fabs(ct.f[0]) > 0,
+              "crossing force finite, in plane, pushing apart: %g %g %g", ct.f[0], ct.f[1],
+              ct.f[2]);
         CHECK(ct.f[0] > 0, "crossing force pushes i toward its side");
         CHECK(cl_hertz_pair(a, ux, 3, a, ux, 3, 1.0, 4e6, z, &ct) == 1, "identical overlaps");
-        CHECK(isfinite(ct.f[0] + ct.f[1] + ct.f[2]) && ct.f[2] == 0 && cl_norm(ct.f) > 0, "identical force finite, in plane");
-        CHECK(cl_hertz_pair(a, ux, 0, a, ux, 0, 1.0, 4e6, z, &ct) == 1 && isfinite(cl_norm(ct.f)), "coincident spheres finite");
+        CHECK(isfinite(ct.f[0] + ct.f[1] + ct.f[2]) && ct.f[2] == 0 && cl_norm(ct.f) > 0,
+              "identical force finite, in plane");
+        CHECK(cl_hertz_pair(a, ux, 0, a, ux, 0, 1.0, 4e6, z, &ct) == 1 && isfinite(cl_norm(ct.f)),
+              "coincident spheres finite");
     }
     /* continuity as the angle goes to zero: nearly parallel rods 0.8 apart,
      * j offset along the axis so the true closest point is an end of the overlap */
@@ -179,10 +206,16 @@ int main(void)
                 cl_sub(T, T0, dT);
                 double rel = cl_norm(dF) / cl_norm(F0), relT = cl_norm(dT) / (cl_norm(F0) * 2.0);
                 CHECK(isfinite(rel) && isfinite(relT), "finite at angle 1e-%d", e);
-                CHECK(rel < 50 * th + 1e-13, "force continuous at angle 1e-%d: rel change %g", e, rel);
-                CHECK(relT < 2e6 * th + 1e-12, "torque continuous at angle 1e-%d: rel change %g", e, relT);
-                if (e > 6) CHECK(relT < 1e-6 * 10, "torque near the parallel value at 1e-%d: %g", e, relT);
-                if (sgn == 1) { CHECK(rel <= prevdF + 1e-15, "force change shrinks with the angle"); prevdF = rel; }
+                CHECK(rel < 50 * th + 1e-13, "force continuous at angle 1e-%d: rel change %g", e,
+                      rel);
+                CHECK(relT < 2e6 * th + 1e-12, "torque continuous at angle 1e-%d: rel change %g", e,
+                      relT);
+                if (e > 6)
+                    CHECK(relT < 1e-6 * 10, "torque near the parallel value at 1e-%d: %g", e, relT);
+                if (sgn == 1) {
+                    CHECK(rel <= prevdF + 1e-15, "force change shrinks with the angle");
+                    prevdF = rel;
+                }
             }
         }
     }

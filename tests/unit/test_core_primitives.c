@@ -10,22 +10,35 @@
 int main(void)
 {
     /* Random123's known-answer vectors for philox4x32-10 */
-    struct { uint32_t c[4], k[2], out[4]; } kat[] = {
+    struct {
+        uint32_t c[4], k[2], out[4];
+    } kat[] = {
         {{0, 0, 0, 0}, {0, 0}, {0x6627e8d5, 0xe169c58d, 0xbc57ac4c, 0x9b00dbd8}},
-        {{0xffffffff, 0xffffffff, 0xffffffff, 0xffffffff}, {0xffffffff, 0xffffffff}, {0x408f276d, 0x41c83b0e, 0xa20bc7c6, 0x6d5451fd}},
-        {{0x243f6a88, 0x85a308d3, 0x13198a2e, 0x03707344}, {0xa4093822, 0x299f31d0}, {0xd16cfe09, 0x94fdcceb, 0x5001e420, 0x24126ea1}},
+        {{0xffffffff, 0xffffffff, 0xffffffff, 0xffffffff},
+         {0xffffffff, 0xffffffff},
+         {0x408f276d, 0x41c83b0e, 0xa20bc7c6, 0x6d5451fd}},
+        {{0x243f6a88, 0x85a308d3, 0x13198a2e, 0x03707344},
+         {0xa4093822, 0x299f31d0},
+         {0xd16cfe09, 0x94fdcceb, 0x5001e420, 0x24126ea1}},
     };
     for (int i = 0; i < 3; i++) {
         cl_rng4 r = cl_philox_raw(kat[i].c, kat[i].k);
-        for (int w = 0; w < 4; w++) CHECK(r.v[w] == kat[i].out[w], "philox vector %d word %d: %08x", i, w, r.v[w]);
+        for (int w = 0; w < 4; w++)
+            CHECK(r.v[w] == kat[i].out[w], "philox vector %d word %d: %08x", i, w, r.v[w]);
     }
     /* distinct purposes and ids give distinct streams */
-    cl_rng4 a = cl_philox(1, 5, 7, CL_RNG_NOISE), b = cl_philox(1, 5, 7, CL_RNG_GROWTH_RATE), c = cl_philox(1, 6, 7, CL_RNG_NOISE);
+    cl_rng4 a = cl_philox(1, 5, 7, CL_RNG_NOISE), b = cl_philox(1, 5, 7, CL_RNG_GROWTH_RATE),
+            c = cl_philox(1, 6, 7, CL_RNG_NOISE);
     CHECK(memcmp(&a, &b, sizeof a) != 0 && memcmp(&a, &c, sizeof a) != 0, "streams collide");
     /* uniform mean and variance over many draws */
     double s = 0, s2 = 0;
     int n = 200000;
-    for (int i = 0; i < n; i++) { double u = cl_u01_53(cl_philox(3, (uint64_t)i, 0, 1).v[0], cl_philox(3, (uint64_t)i, 0, 1).v[1]); s += u; s2 += u * u; }
+    for (int i = 0; i < n; i++) {
+        double u =
+            cl_u01_53(cl_philox(3, (uint64_t)i, 0, 1).v[0], cl_philox(3, (uint64_t)i, 0, 1).v[1]);
+        s += u;
+        s2 += u * u;
+    }
     CHECK_NEAR(s / n, 0.5, 4 * sqrt(1.0 / 12 / n), "uniform mean");
     CHECK_NEAR(s2 / n - (s / n) * (s / n), 1.0 / 12, 0.002, "uniform variance");
 
@@ -60,10 +73,15 @@ int main(void)
         memset(buf, 'a', sizeof buf);
         cl_sha256_init(&h);
         size_t left = 1000000;
-        while (left) { size_t k = left < sizeof buf ? left : sizeof buf; cl_sha256_update(&h, buf, k); left -= k; }
+        while (left) {
+            size_t k = left < sizeof buf ? left : sizeof buf;
+            cl_sha256_update(&h, buf, k);
+            left -= k;
+        }
         cl_sha256_final(&h, d);
         cl_sha256_hex(d, hex);
-        CHECK(strcmp(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0") == 0, "sha256 million a: %s", hex);
+        CHECK(strcmp(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0") == 0,
+              "sha256 million a: %s", hex);
     }
     return T_DONE();
 }

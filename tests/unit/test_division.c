@@ -7,9 +7,10 @@
 #include "helpers.h"
 #include <math.h>
 
-static const char *flat = "seed: 4\nsurface: {kind: plane}\n"
-                          "effects: {growth: {rate: 20 um/h}, division: {length: 4 um%s}, contact: {}}\n"
-                          "integrator: {dt: 0.036 s}\ninitial: {kind: single, angle: 0 deg}\nstop: {steps: 1}\n";
+static const char *flat =
+    "seed: 4\nsurface: {kind: plane}\n"
+    "effects: {growth: {rate: 20 um/h}, division: {length: 4 um%s}, contact: {}}\n"
+    "integrator: {dt: 0.036 s}\ninitial: {kind: single, angle: 0 deg}\nstop: {steps: 1}\n";
 
 /* The colony's extent across the first cell's axis, and the largest |u_y|. */
 static void spread(const cl_sim *s, double *ymax, double *uymax)
@@ -28,7 +29,10 @@ static void grow_flat(const char *tilt, size_t cells, double *ymax, double *uyma
     cl_scene sc;
     cl_sim s;
     *n = 0;
-    if (make_sim(&s, &sc, yaml) != 0) { CHECK(0, "scene with tilt '%s'", tilt); return; }
+    if (make_sim(&s, &sc, yaml) != 0) {
+        CHECK(0, "scene with tilt '%s'", tilt);
+        return;
+    }
     while (s.c.n < cells && run_steps(&s, 100) == 0) {}
     spread(&s, ymax, uymax);
     *n = s.c.n;
@@ -42,7 +46,10 @@ static void tilt_bounds(const char *yaml, double tilt, const char *what)
 {
     cl_scene sc;
     cl_sim s;
-    if (make_sim(&s, &sc, yaml) != 0) { CHECK(0, "%s: scene", what); return; }
+    if (make_sim(&s, &sc, yaml) != 0) {
+        CHECK(0, "%s: scene", what);
+        return;
+    }
     double worst = 0, norm_err = 0;
     long births = 0;
     cl_cell_divide(&s, 0);
@@ -53,7 +60,8 @@ static void tilt_bounds(const char *yaml, double tilt, const char *what)
             cl_cell_divide(&s, i);
             for (size_t j = 0; j < 2; j++) {
                 const double *u = s.c.u + 3 * (j ? s.c.n - 1 : i);
-                double cosang = fmin(1.0, fabs(u[0] * u0[0] + u[1] * u0[1] + u[2] * u0[2]) / cl_norm(u));
+                double cosang =
+                    fmin(1.0, fabs(u[0] * u0[0] + u[1] * u0[1] + u[2] * u0[2]) / cl_norm(u));
                 worst = fmax(worst, acos(cosang));
                 norm_err = fmax(norm_err, fabs(cl_norm(u) - 1.0));
                 births++;
@@ -61,8 +69,10 @@ static void tilt_bounds(const char *yaml, double tilt, const char *what)
         }
     }
     CHECK(births > 100, "%s: %ld daughters", what, births);
-    CHECK(worst <= tilt * (1 + 1e-9) + 1e-12, "%s: largest turn %.4g rad within the tilt %.4g rad", what, worst, tilt);
-    CHECK(worst > 0.5 * tilt, "%s: turns reach near the tilt (%.4g of %.4g rad)", what, worst, tilt);
+    CHECK(worst <= tilt * (1 + 1e-9) + 1e-12, "%s: largest turn %.4g rad within the tilt %.4g rad",
+          what, worst, tilt);
+    CHECK(worst > 0.5 * tilt, "%s: turns reach near the tilt (%.4g of %.4g rad)", what, worst,
+          tilt);
     CHECK(norm_err < 1e-14, "%s: axes stay unit vectors (%.2g)", what, norm_err);
     cl_sim_free(&s);
     cl_scene_free(&sc);
@@ -74,11 +84,15 @@ int main(void)
     size_t n;
     grow_flat("", 40, &ymax, &uymax, &n);
     CHECK(n >= 40, "no tilt: grew to %zu cells", n);
-    CHECK(ymax == 0.0 && uymax == 0.0, "no tilt, no noise: an exact line (|y| <= %g um, |u_y| <= %g)", ymax, uymax);
+    CHECK(ymax == 0.0 && uymax == 0.0,
+          "no tilt, no noise: an exact line (|y| <= %g um, |u_y| <= %g)", ymax, uymax);
     grow_flat(", tilt: 2 deg", 40, &ymax, &uymax, &n);
     CHECK(n >= 40, "tilt: grew to %zu cells", n);
-    CHECK(ymax > 2.0 && uymax > 0.1, "tilt 2 deg: the line buckles (|y| up to %g um, |u_y| up to %g)", ymax, uymax);
-    printf("from one cell to %zu cells without noise, tilt 2 deg: |y| up to %.2f um, |u_y| up to %.2f\n", n, ymax, uymax);
+    CHECK(ymax > 2.0 && uymax > 0.1,
+          "tilt 2 deg: the line buckles (|y| up to %g um, |u_y| up to %g)", ymax, uymax);
+    printf("from one cell to %zu cells without noise, tilt 2 deg: |y| up to %.2f um, |u_y| up to "
+           "%.2f\n",
+           n, ymax, uymax);
 
     char yaml[1024];
     snprintf(yaml, sizeof yaml, flat, ", tilt: 5 deg");

@@ -8,7 +8,10 @@ static void run_digest(const char *yaml, long steps, char hex[65])
     cl_scene sc;
     cl_sim s;
     hex[0] = 0;
-    if (make_sim(&s, &sc, yaml) != 0) { CHECK(0, "scene"); return; }
+    if (make_sim(&s, &sc, yaml) != 0) {
+        CHECK(0, "scene");
+        return;
+    }
     run_steps(&s, steps);
     sim_digest_hex(&s, hex);
     cl_sim_free(&s);
@@ -20,8 +23,10 @@ int main(void)
     cl_scene sc;
     cl_sim s;
     /* division conserves tip-to-tip length and places daughters on the axis */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {growth: {}, division: {length: 6 um}}\n"
-                          "initial: {kind: single, position: [1 um, 2 um], angle: 30 deg, length: 6.2 um}\nstop: {steps: 1}\n") == 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {growth: {}, division: {length: 6 um}}\n"
+                 "initial: {kind: single, position: [1 um, 2 um], angle: 30 deg, length: 6.2 "
+                 "um}\nstop: {steps: 1}\n") == 0) {
         double x[3], u[3], l = s.c.l[0];
         memcpy(x, s.c.x, sizeof x);
         memcpy(u, s.c.u, sizeof u);
@@ -40,35 +45,42 @@ int main(void)
             CHECK(s.c.parent[k] == 1 && s.c.id[k] != 1, "lineage");
         }
         /* outer tips coincide with the parent's */
-        double a = cl_dot(s.c.x, u) - cl_dot(x, u) + (s.c.l[0] + s.d0) / 2, b = cl_dot(s.c.x + 3, u) - cl_dot(x, u) - (s.c.l[1] + s.d0) / 2;
+        double a = cl_dot(s.c.x, u) - cl_dot(x, u) + (s.c.l[0] + s.d0) / 2,
+               b = cl_dot(s.c.x + 3, u) - cl_dot(x, u) - (s.c.l[1] + s.d0) / 2;
         CHECK_NEAR(a, (l + s.d0) / 2, 1e-12, "front tip kept");
         CHECK_NEAR(b, -(l + s.d0) / 2, 1e-12, "back tip kept");
-        CHECK(s.c.g[0] != s.c.g[1] && s.c.g[0] >= 1.5 && s.c.g[0] <= 4.5, "fresh growth rates in [g0/2, 3g0/2]");
+        CHECK(s.c.g[0] != s.c.g[1] && s.c.g[0] >= 1.5 && s.c.g[0] <= 4.5,
+              "fresh growth rates in [g0/2, 3g0/2]");
         cl_sim_free(&s);
         cl_scene_free(&sc);
     } else CHECK(0, "division scene");
 
     /* a single cell grows linearly and divides when l first exceeds l_d */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {growth: {}, division: {length: 6 um}}\n"
-                          "initial: {kind: single}\nstop: {steps: 1}\nintegrator: {dt: 0.072 s}\n") == 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {growth: {}, division: {length: 6 um}}\n"
+                 "initial: {kind: single}\nstop: {steps: 1}\nintegrator: {dt: 0.072 s}\n") == 0) {
         double l0 = s.c.l[0], g = s.c.g[0];
         CHECK_NEAR(l0, 2.5, 1e-15, "newborn length (l_d - d0)/2");
         long k = 0;
         while (s.c.n == 1 && k < 10000000) {
             cl_sim_step(&s, &(cl_error){0});
             k++;
-            if (s.c.n == 1 && k % 1000 == 0) CHECK_NEAR(s.c.l[0], l0 + g * s.t, 1e-9, "linear growth");
+            if (s.c.n == 1 && k % 1000 == 0)
+                CHECK_NEAR(s.c.l[0], l0 + g * s.t, 1e-9, "linear growth");
         }
         double t_div = (6.0 - l0) / g;
         CHECK(s.c.n == 2, "divided");
-        CHECK(s.t >= t_div - 1e-9 && s.t <= t_div + s.dt + 1e-9, "divided at l_d: t = %g, expected %g", s.t, t_div);
+        CHECK(s.t >= t_div - 1e-9 && s.t <= t_div + s.dt + 1e-9,
+              "divided at l_d: t = %g, expected %g", s.t, t_div);
         cl_sim_free(&s);
         cl_scene_free(&sc);
     } else CHECK(0, "growth scene");
 
     /* 100,000 steps on a sphere: |x| = R and u.n = 0 for every cell */
-    if (make_sim(&s, &sc, "surface: {kind: sphere, radius: 8 um}\neffects: {growth: {}, division: {length: 4 um}, contact: {}, noise: {}}\n"
-                          "initial: {kind: random, count: 30, radius: 30 um}\nstop: {steps: 1}\n") == 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: sphere, radius: 8 um}\neffects: {growth: {}, division: {length: "
+                 "4 um}, contact: {}, noise: {}}\n"
+                 "initial: {kind: random, count: 30, radius: 30 um}\nstop: {steps: 1}\n") == 0) {
         run_steps(&s, 100000);
         double worst_r = 0, worst_u = 0, worst_n = 0;
         for (size_t i = 0; i < s.c.n; i++) {
@@ -87,8 +99,10 @@ int main(void)
     } else CHECK(0, "sphere scene");
 
     /* the north pole: a cell placed exactly there moves and stays finite */
-    if (make_sim(&s, &sc, "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
-                          "initial: {kind: single}\nstop: {steps: 1}\n") == 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, division: {}, "
+                 "contact: {}, noise: {}}\n"
+                 "initial: {kind: single}\nstop: {steps: 1}\n") == 0) {
         CHECK(s.c.x[2] == 14.0 && s.c.x[0] == 0 && s.c.x[1] == 0, "starts at the north pole");
         CHECK_NEAR(s.c.u[0], 1, 0, "axis along x-hat (theta-hat's limit at the pole)");
         run_steps(&s, 20000);
@@ -99,8 +113,9 @@ int main(void)
 
     /* determinism: same seed twice, another seed, and another skin (so
      * other neighbour-list rebuild times) */
-    const char *base = "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
-                       "initial: {kind: single}\nstop: {steps: 1}\nintegrator: {dt: 0.18 s}\n";
+    const char *base =
+        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
+        "initial: {kind: single}\nstop: {steps: 1}\nintegrator: {dt: 0.18 s}\n";
     char yaml[1024], d1[65], d2[65], d3[65], d4[65];
     snprintf(yaml, sizeof yaml, "%sseed: 5\nneighbours: {skin: 0.5 um}\n", base);
     run_digest(yaml, 60000, d1);
@@ -117,8 +132,10 @@ int main(void)
      * run with two skins (so other rebuild and sort times), and once with its
      * cells shuffled in memory half-way, ends in the same state */
     {
-        const char *big = "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
-                          "initial: {kind: random, count: 1500, radius: 90 um, length: 5.9 um}\nstop: {steps: 1}\nintegrator: {dt: 0.18 s}\nseed: 9\n";
+        const char *big =
+            "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
+            "initial: {kind: random, count: 1500, radius: 90 um, length: 5.9 um}\nstop: {steps: "
+            "1}\nintegrator: {dt: 0.18 s}\nseed: 9\n";
         char ya[65], yb[65], yc[65];
         snprintf(yaml, sizeof yaml, "%sneighbours: {skin: 0.5 um}\n", big);
         run_digest(yaml, 4000, ya);
@@ -130,7 +147,12 @@ int main(void)
             CHECK(s.sorted_at > 0, "cells were sorted in space during the run");
             uint32_t *order = malloc(s.c.n * sizeof *order);
             for (size_t i = 0; i < s.c.n; i++) order[i] = (uint32_t)i;
-            for (size_t i = s.c.n - 1; i > 0; i--) { size_t j = (size_t)(urand() * (double)(i + 1)); uint32_t t = order[i]; order[i] = order[j]; order[j] = t; }
+            for (size_t i = s.c.n - 1; i > 0; i--) {
+                size_t j = (size_t)(urand() * (double)(i + 1));
+                uint32_t t = order[i];
+                order[i] = order[j];
+                order[j] = t;
+            }
             cl_cells_permute(&s.c, order);
             cl_nlist_build(&s.nl, &s.c);
             free(order);
@@ -144,10 +166,14 @@ int main(void)
     }
 
     /* the channel removes and counts cells past its outlets */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, channel: {width: 16 um, outlet: 10 um}}\n"
-                          "integrator: {dt: 0.18 s}\ninitial: {kind: random, count: 6, radius: 4 um}\nstop: {steps: 1}\n") == 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
+                 "channel: {width: 16 um, outlet: 10 um}}\n"
+                 "integrator: {dt: 0.18 s}\ninitial: {kind: random, count: 6, radius: 4 um}\nstop: "
+                 "{steps: 1}\n") == 0) {
         run_steps(&s, 150000);
-        CHECK(s.removed > 0, "cells left through the outlets (%llu)", (unsigned long long)s.removed);
+        CHECK(s.removed > 0, "cells left through the outlets (%llu)",
+              (unsigned long long)s.removed);
         for (size_t i = 0; i < s.c.n; i++) {
             CHECK(fabs(s.c.x[3 * i]) <= 10.0, "cell inside the outlets");
             CHECK(s.c.x[3 * i + 1] >= -8.0 && s.c.x[3 * i + 1] < 8.0, "y wrapped into the period");
@@ -157,8 +183,11 @@ int main(void)
     } else CHECK(0, "channel scene");
 
     /* the wall keeps cells inside */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, wall: {radius: 10 um}}\n"
-                          "integrator: {dt: 0.18 s}\ninitial: {kind: ring, count: 8, radius: 8.5 um}\nstop: {steps: 1}\n") == 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, wall: "
+                 "{radius: 10 um}}\n"
+                 "integrator: {dt: 0.18 s}\ninitial: {kind: ring, count: 8, radius: 8.5 um}\nstop: "
+                 "{steps: 1}\n") == 0) {
         run_steps(&s, 80000);
         double worst = 0;
         for (size_t i = 0; i < s.c.n; i++)

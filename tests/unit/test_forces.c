@@ -18,17 +18,23 @@ static void reference_forces(const cl_sim *s, double period, int sphere, double 
     memset(T, 0, 3 * c->n * sizeof *T);
     for (size_t a = 0; a < c->n; a++)
         for (size_t b = a + 1; b < c->n; b++) {
-            size_t i = c->id[a] < c->id[b] ? a : b, j = i == a ? b : a; /* the list's convention: lower id first */
+            size_t i = c->id[a] < c->id[b] ? a : b,
+                   j = i == a ? b : a; /* the list's convention: lower id first */
             double r[3], xj[3];
             cl_sub(c->x + 3 * i, c->x + 3 * j, r);
             if (period > 0) r[1] = cl_min_image(r[1], period);
             cl_sub(c->x + 3 * i, r, xj);
             cl_contact ct;
-            if (!cl_hertz_pair(c->x + 3 * i, c->u + 3 * i, c->l[i], xj, c->u + 3 * j, c->l[j], s->d0, s->scene->contact.stiffness, sphere ? NULL : z, &ct)) continue;
+            if (!cl_hertz_pair(c->x + 3 * i, c->u + 3 * i, c->l[i], xj, c->u + 3 * j, c->l[j],
+                               s->d0, s->scene->contact.stiffness, sphere ? NULL : z, &ct))
+                continue;
             double ri[3], rj[3], tq[3];
             cl_sub(ct.c, c->x + 3 * i, ri);
             cl_sub(ct.c, xj, rj);
-            for (int d = 0; d < 3; d++) { F[3 * i + d] += ct.f[d]; F[3 * j + d] -= ct.f[d]; }
+            for (int d = 0; d < 3; d++) {
+                F[3 * i + d] += ct.f[d];
+                F[3 * j + d] -= ct.f[d];
+            }
             cl_cross(ri, ct.f, tq);
             for (int d = 0; d < 3; d++) T[3 * i + d] += tq[d];
             cl_cross(rj, ct.f, tq);
@@ -41,7 +47,8 @@ static void list_forces(cl_sim *s)
 {
     memset(s->c.f, 0, 3 * s->c.n * sizeof *s->c.f);
     memset(s->c.t, 0, 3 * s->c.n * sizeof *s->c.t);
-    for (int k = 0; k < s->nstage[CL_STAGE_FORCE]; k++) s->stage[CL_STAGE_FORCE][k].fn(s->stage[CL_STAGE_FORCE][k].ctx, s);
+    for (int k = 0; k < s->nstage[CL_STAGE_FORCE]; k++)
+        s->stage[CL_STAGE_FORCE][k].fn(s->stage[CL_STAGE_FORCE][k].ctx, s);
 }
 
 static void compare(cl_sim *s, double period, int sphere, const char *what)
@@ -59,7 +66,8 @@ static void compare(cl_sim *s, double period, int sphere, const char *what)
         dtq = dtq > fabs(T[k] - s->c.t[k]) ? dtq : fabs(T[k] - s->c.t[k]);
         contacts += F[k] != 0;
     }
-    CHECK(contacts > (int)n, "%s: dense enough to test (%d nonzero force components, %zu cells)", what, contacts, n);
+    CHECK(contacts > (int)n, "%s: dense enough to test (%d nonzero force components, %zu cells)",
+          what, contacts, n);
     CHECK(df <= 1e-12 * fmax, "%s: forces differ by %g of %g", what, df, fmax);
     CHECK(dtq <= 1e-12 * tmax, "%s: torques differ by %g of %g", what, dtq, tmax);
     /* total force and angular momentum balance (the colony is closed) */
@@ -67,7 +75,10 @@ static void compare(cl_sim *s, double period, int sphere, const char *what)
     for (size_t i = 0; i < n; i++) {
         double xf[3];
         cl_cross(s->c.x + 3 * i, s->c.f + 3 * i, xf);
-        for (int d = 0; d < 3; d++) { sum[d] += s->c.f[3 * i + d]; L[d] += xf[d] + s->c.t[3 * i + d]; }
+        for (int d = 0; d < 3; d++) {
+            sum[d] += s->c.f[3 * i + d];
+            L[d] += xf[d] + s->c.t[3 * i + d];
+        }
     }
     if (period == 0) {
         CHECK(cl_norm(sum) <= 1e-9 * fmax, "%s: net force %g", what, cl_norm(sum));
@@ -84,7 +95,9 @@ static void pack(cl_sim *s, int sphere, double R, double period, double half_x)
         double *x = s->c.x + 3 * i, *u = s->c.u + 3 * i, a = 2 * M_PI * urand();
         if (sphere) {
             double ct = 2 * urand() - 1, st = sqrt(1 - ct * ct), ph = 2 * M_PI * urand();
-            x[0] = R * st * cos(ph); x[1] = R * st * sin(ph); x[2] = R * ct;
+            x[0] = R * st * cos(ph);
+            x[1] = R * st * sin(ph);
+            x[2] = R * ct;
             double th[3], phv[3];
             cl_sphere_basis(x, th, phv);
             for (int d = 0; d < 3; d++) u[d] = cos(a) * th[d] + sin(a) * phv[d];
@@ -92,7 +105,9 @@ static void pack(cl_sim *s, int sphere, double R, double period, double half_x)
             x[0] = (2 * urand() - 1) * half_x;
             x[1] = period > 0 ? (urand() - 0.5) * period : (2 * urand() - 1) * half_x;
             x[2] = 0;
-            u[0] = cos(a); u[1] = sin(a); u[2] = 0;
+            u[0] = cos(a);
+            u[1] = sin(a);
+            u[2] = 0;
         }
         s->c.l[i] = 0.5 + 4 * urand();
         if (i % 17 == 0 && i > 0) { /* exact degenerate neighbours: identical and parallel copies */
@@ -107,9 +122,9 @@ static void pack(cl_sim *s, int sphere, double R, double period, double half_x)
 
 int main(void)
 {
-    const char *flat =
-        "surface: {kind: plane}\neffects: {contact: {}}\n"
-        "initial: {kind: random, count: 400, radius: 200 um, length: 1 um}\nstop: {steps: 1}\nseed: 3\n";
+    const char *flat = "surface: {kind: plane}\neffects: {contact: {}}\n"
+                       "initial: {kind: random, count: 400, radius: 200 um, length: 1 um}\nstop: "
+                       "{steps: 1}\nseed: 3\n";
     const char *channel =
         "surface: {kind: plane}\neffects: {contact: {}, channel: {width: 24 um, outlet: 100 um}}\n"
         "initial: {kind: random, count: 300, radius: 60 um, length: 1 um}\nstop: {steps: 1}\n";
@@ -138,12 +153,14 @@ int main(void)
     } else CHECK(0, "sphere scene");
 
     /* after real dynamics with growth and division the list is still complete */
-    const char *grown =
-        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, channel: {width: 20 um, outlet: 30 um}}\n"
-        "integrator: {dt: 0.18 s}\ninitial: {kind: random, count: 30, radius: 8 um}\nstop: {steps: 1}\nneighbours: {skin: 0.3 um}\n";
+    const char *grown = "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
+                        "channel: {width: 20 um, outlet: 30 um}}\n"
+                        "integrator: {dt: 0.18 s}\ninitial: {kind: random, count: 30, radius: 8 "
+                        "um}\nstop: {steps: 1}\nneighbours: {skin: 0.3 um}\n";
     if (make_sim(&s, &sc, grown) == 0) {
         run_steps(&s, 60000);
-        CHECK(s.nl.builds > 10, "list rebuilt during the run (%llu)", (unsigned long long)s.nl.builds);
+        CHECK(s.nl.builds > 10, "list rebuilt during the run (%llu)",
+              (unsigned long long)s.nl.builds);
         CHECK(s.c.n > 100, "colony grew (%zu)", s.c.n);
         compare(&s, 20, 0, "grown channel");
         cl_sim_free(&s);

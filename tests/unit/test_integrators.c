@@ -5,15 +5,22 @@
 #include <string.h>
 
 /* 30 growing cells packed in a disc, no noise, no division: a smooth ODE. */
-#define CONV_SCENE "surface: {kind: plane}\neffects: {growth: {}, contact: {}}\n" \
-                   "initial: {kind: random, count: 30, radius: 7 um, length: 2.5 um}\nstop: {time: 0.3 h}\nseed: 3\n"
+#define CONV_SCENE                                                                        \
+    "surface: {kind: plane}\neffects: {growth: {}, contact: {}}\n"                        \
+    "initial: {kind: random, count: 30, radius: 7 um, length: 2.5 um}\nstop: {time: 0.3 " \
+    "h}\nseed: 3\n"
 
-typedef struct { uint64_t id; double x[3], u[3], l; } cell_state;
+typedef struct {
+    uint64_t id;
+    double x[3], u[3], l;
+} cell_state;
 
-static int final_state(const char *method, const char *dt, const char *extra, cell_state *out, size_t *n, long *steps)
+static int final_state(const char *method, const char *dt, const char *extra, cell_state *out,
+                       size_t *n, long *steps)
 {
     char yaml[1024];
-    snprintf(yaml, sizeof yaml, "%sintegrator: {method: %s, dt: %s%s}\n", CONV_SCENE, method, dt, extra);
+    snprintf(yaml, sizeof yaml, "%sintegrator: {method: %s, dt: %s%s}\n", CONV_SCENE, method, dt,
+             extra);
     cl_scene sc;
     cl_sim s;
     if (make_sim(&s, &sc, yaml) != 0) return -1;
@@ -55,7 +62,10 @@ static double fitted_order(const double *dt, const double *err, int n)
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (int k = 0; k < n; k++) {
         double x = log(dt[k]), y = log(err[k]);
-        sx += x; sy += y; sxx += x * x; sxy += x * y;
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
     }
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
@@ -65,19 +75,26 @@ static void test_convergence(void)
     static cell_state ref[64], st[64];
     size_t n = 0, m = 0;
     long steps;
-    if (final_state("heun", "0.0009 s", "", ref, &n, &steps) != 0) { CHECK(0, "reference"); return; }
+    if (final_state("heun", "0.0009 s", "", ref, &n, &steps) != 0) {
+        CHECK(0, "reference");
+        return;
+    }
     const char *dts[] = {"0.072 s", "0.036 s", "0.018 s", "0.009 s"};
     double dtv[] = {0.072, 0.036, 0.018, 0.009}, e_euler[4], e_heun[4], e_imp[4];
     for (int k = 0; k < 4; k++) {
-        CHECK(final_state("euler", dts[k], "", st, &m, &steps) == 0 && m == n, "euler dt %s", dts[k]);
+        CHECK(final_state("euler", dts[k], "", st, &m, &steps) == 0 && m == n, "euler dt %s",
+              dts[k]);
         e_euler[k] = state_error(st, ref, n);
         CHECK(final_state("heun", dts[k], "", st, &m, &steps) == 0 && m == n, "heun dt %s", dts[k]);
         e_heun[k] = state_error(st, ref, n);
-        CHECK(final_state("implicit", dts[k], "", st, &m, &steps) == 0 && m == n, "implicit dt %s", dts[k]);
+        CHECK(final_state("implicit", dts[k], "", st, &m, &steps) == 0 && m == n, "implicit dt %s",
+              dts[k]);
         e_imp[k] = state_error(st, ref, n);
-        printf("dt %-8s euler error %.3e um   heun error %.3e um   implicit error %.3e um\n", dts[k], e_euler[k], e_heun[k], e_imp[k]);
+        printf("dt %-8s euler error %.3e um   heun error %.3e um   implicit error %.3e um\n",
+               dts[k], e_euler[k], e_heun[k], e_imp[k]);
     }
-    double p_euler = fitted_order(dtv, e_euler, 4), p_heun = fitted_order(dtv, e_heun, 4), p_imp = fitted_order(dtv, e_imp, 4);
+    double p_euler = fitted_order(dtv, e_euler, 4), p_heun = fitted_order(dtv, e_heun, 4),
+           p_imp = fitted_order(dtv, e_imp, 4);
     printf("fitted order: euler %.3f, heun %.3f, implicit %.3f\n", p_euler, p_heun, p_imp);
     CHECK(p_imp >= 0.9 && p_imp <= 1.1, "linearly implicit Euler is first order: %g", p_imp);
     CHECK(p_euler >= 0.9 && p_euler <= 1.1, "explicit Euler is first order: %g", p_euler);
@@ -89,7 +106,8 @@ static void test_convergence(void)
     for (int k = 0; k < 3; k++) {
         char extra[64];
         snprintf(extra, sizeof extra, ", tolerance: %s", tols[k]);
-        CHECK(final_state("adaptive", "0.072 s", extra, st, &m, &steps) == 0 && m == n, "adaptive tol %s", tols[k]);
+        CHECK(final_state("adaptive", "0.072 s", extra, st, &m, &steps) == 0 && m == n,
+              "adaptive tol %s", tols[k]);
         e_ad[k] = state_error(st, ref, n);
         printf("adaptive tolerance %-10s error %.3e um in %ld steps\n", tols[k], e_ad[k], steps);
         CHECK(e_ad[k] <= tolv[k] * (double)steps, "adaptive error within the summed tolerance");
@@ -117,36 +135,57 @@ static int run_until(const char *yaml, long max_steps, cl_sim *s, cl_scene *sc, 
 static void test_stiff(void)
 {
     static const char *const cases[][2] = {
-        {"Y x 100", "effects: {growth: {}, division: {}, contact: {stiffness: 400 MPa}, noise: {form: white}}\nintegrator: {dt: 0.072 s%s}\n"},
-        {"dt x 100", "effects: {growth: {}, division: {}, contact: {}, noise: {form: white}}\nintegrator: {dt: 7.2 s%s}\n"},
+        {"Y x 100", "effects: {growth: {}, division: {}, contact: {stiffness: 400 MPa}, noise: "
+                    "{form: white}}\nintegrator: {dt: 0.072 s%s}\n"},
+        {"dt x 100", "effects: {growth: {}, division: {}, contact: {}, noise: {form: "
+                     "white}}\nintegrator: {dt: 7.2 s%s}\n"},
     };
     for (int c = 0; c < 2; c++) {
         for (int adaptive = 0; adaptive < 3; adaptive++) {
             char yaml[1024], integ[256];
-            static const char *const method[] = {"", ", method: adaptive, tolerance: 0.001 um", ", method: implicit"};
+            static const char *const method[] = {"", ", method: adaptive, tolerance: 0.001 um",
+                                                 ", method: implicit"};
             snprintf(integ, sizeof integ, cases[c][1], method[adaptive]);
-            snprintf(yaml, sizeof yaml, "surface: {kind: plane}\n%sinitial: {kind: single}\nstop: {cells: 100}\n", integ);
+            snprintf(yaml, sizeof yaml,
+                     "surface: {kind: plane}\n%sinitial: {kind: single}\nstop: {cells: 100}\n",
+                     integ);
             cl_scene sc;
             cl_sim s;
             cl_error err = {0};
             int rc = run_until(yaml, 20000000, &s, &sc, &err);
             if (adaptive == 2) {
                 /* A-stable: runs at the coarse step; overlaps stay bounded */
-                CHECK(rc == 0 && s.c.n >= 100, "%s, implicit: stable to 100 cells (%s)", cases[c][0], err.msg);
-                CHECK(s.guard.overlap < 0.5 * s.d0, "%s, implicit: overlap bounded: %g d0", cases[c][0], s.guard.overlap / s.d0);
-                CHECK(s.guard.floored == 0, "%s, implicit: every linear solve converged", cases[c][0]);
-                printf("%s, implicit: %llu steps, %.1f solver iterations per step, stability number %.3g, largest overlap %.3g d0\n", cases[c][0],
-                       (unsigned long long)s.step, (double)s.guard.iterations / (double)s.step, s.guard.stability, s.guard.overlap / s.d0);
+                CHECK(rc == 0 && s.c.n >= 100, "%s, implicit: stable to 100 cells (%s)",
+                      cases[c][0], err.msg);
+                CHECK(s.guard.overlap < 0.5 * s.d0, "%s, implicit: overlap bounded: %g d0",
+                      cases[c][0], s.guard.overlap / s.d0);
+                CHECK(s.guard.floored == 0, "%s, implicit: every linear solve converged",
+                      cases[c][0]);
+                printf("%s, implicit: %llu steps, %.1f solver iterations per step, stability "
+                       "number %.3g, largest overlap %.3g d0\n",
+                       cases[c][0], (unsigned long long)s.step,
+                       (double)s.guard.iterations / (double)s.step, s.guard.stability,
+                       s.guard.overlap / s.d0);
             } else if (adaptive) {
-                CHECK(rc == 0 && s.c.n >= 100, "%s, adaptive: stable to 100 cells (%s)", cases[c][0], err.msg);
-                CHECK(s.guard.stability <= 2.0, "%s, adaptive: within the stability limit: %g", cases[c][0], s.guard.stability);
-                CHECK(s.guard.floored == 0, "%s, adaptive: every step met the tolerance (%llu did not)", cases[c][0], (unsigned long long)s.guard.floored);
-                printf("%s, adaptive: %llu steps (%llu repeated), dt %.3g..%.3g s, largest overlap %.3g d0\n", cases[c][0], (unsigned long long)s.step,
-                       (unsigned long long)s.guard.rejected, s.guard.dt_lo * 3600, s.guard.dt_hi * 3600, s.guard.overlap / s.d0);
+                CHECK(rc == 0 && s.c.n >= 100, "%s, adaptive: stable to 100 cells (%s)",
+                      cases[c][0], err.msg);
+                CHECK(s.guard.stability <= 2.0, "%s, adaptive: within the stability limit: %g",
+                      cases[c][0], s.guard.stability);
+                CHECK(s.guard.floored == 0,
+                      "%s, adaptive: every step met the tolerance (%llu did not)", cases[c][0],
+                      (unsigned long long)s.guard.floored);
+                printf("%s, adaptive: %llu steps (%llu repeated), dt %.3g..%.3g s, largest overlap "
+                       "%.3g d0\n",
+                       cases[c][0], (unsigned long long)s.step,
+                       (unsigned long long)s.guard.rejected, s.guard.dt_lo * 3600,
+                       s.guard.dt_hi * 3600, s.guard.overlap / s.d0);
             } else {
-                CHECK(rc == 0 || (rc == CL_ENUMERIC && strstr(err.msg, "unstable at step") && strstr(err.msg, "use the adaptive integrator")),
+                CHECK(rc == 0 || (rc == CL_ENUMERIC && strstr(err.msg, "unstable at step") &&
+                                  strstr(err.msg, "use the adaptive integrator")),
                       "%s, fixed: stable or stopped loudly: %s", cases[c][0], err.msg);
-                if (rc == 0) CHECK(s.guard.stability <= 2.0, "%s, fixed: ran, so stayed stable", cases[c][0]);
+                if (rc == 0)
+                    CHECK(s.guard.stability <= 2.0, "%s, fixed: ran, so stayed stable",
+                          cases[c][0]);
                 printf("%s, fixed step: %s\n", cases[c][0], rc ? err.msg : "ran to 100 cells");
             }
             cl_sim_free(&s);
@@ -160,8 +199,10 @@ static void test_aster(void)
     cl_scene sc;
     cl_sim s;
     cl_error err = {0};
-    int rc = run_until("surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
-                       "initial: {kind: single}\nstop: {coverage: 1.5}\n", 100000000, &s, &sc, &err);
+    int rc = run_until("surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, division: "
+                       "{}, contact: {}, noise: {}}\n"
+                       "initial: {kind: single}\nstop: {coverage: 1.5}\n",
+                       100000000, &s, &sc, &err);
     CHECK(rc == 0, "aster: runs to coverage 1.5 (%s)", err.msg);
     CHECK(cl_sim_coverage(&s) >= 1.5, "aster: reached coverage %g", cl_sim_coverage(&s));
     /* the compressed aster overlaps deeply (0.67 d0 at dt / 4; ~0.99 d0 at
@@ -169,9 +210,10 @@ static void test_aster(void)
      * backbones pass through each other */
     CHECK(s.guard.overlap < s.d0, "aster: overlap bounded by d0: %g d0", s.guard.overlap / s.d0);
     CHECK(s.guard.stability < 2.0, "aster: stable at the paper's dt: %g", s.guard.stability);
-    CHECK(s.guard.radius_error < 1e-9 && s.guard.axis_error < 1e-12, "aster: invariants %g %g", s.guard.radius_error, s.guard.axis_error);
-    printf("aster: %zu cells at coverage %.3f, largest overlap %.3g d0, stability %.3g\n", s.c.n, cl_sim_coverage(&s), s.guard.overlap / s.d0,
-           s.guard.stability);
+    CHECK(s.guard.radius_error < 1e-9 && s.guard.axis_error < 1e-12, "aster: invariants %g %g",
+          s.guard.radius_error, s.guard.axis_error);
+    printf("aster: %zu cells at coverage %.3f, largest overlap %.3g d0, stability %.3g\n", s.c.n,
+           cl_sim_coverage(&s), s.guard.overlap / s.d0, s.guard.stability);
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }

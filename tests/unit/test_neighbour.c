@@ -10,11 +10,14 @@
 #include "helpers.h"
 #include <string.h>
 
-static double min_image_y(const cl_nlist *nl, double dy) { return nl->periodic_y ? cl_min_image(dy, nl->period_y) : dy; }
+static double min_image_y(const cl_nlist *nl, double dy)
+{
+    return nl->periodic_y ? cl_min_image(dy, nl->period_y) : dy;
+}
 
 /* Backbone distance of two segments given by centre, axis, half length. */
-static int within(const cl_nlist *nl, const double *xa, const double *ua, double ha, const double *xb, const double *ub,
-                  double hb, double cut)
+static int within(const cl_nlist *nl, const double *xa, const double *ua, double ha,
+                  const double *xb, const double *ub, double hb, double cut)
 {
     double r[3], xb2[3];
     cl_sub(xa, xb, r);
@@ -39,14 +42,17 @@ static unsigned char *listed_matrix(const cl_nlist *nl, size_t n, int *bad_adjac
     for (uint32_t i = 0; i < n; i++) {
         size_t live = 0, walked = 0;
         for (uint32_t j = 0; j < n; j++) live += m[i * n + j];
-        for (uint32_t p = nl->head[i]; p != CL_NL_END; p = (nl->pair_i[p] & ~CL_NL_DEAD) == i ? nl->next_i[p] : nl->next_j[p])
+        for (uint32_t p = nl->head[i]; p != CL_NL_END;
+             p = (nl->pair_i[p] & ~CL_NL_DEAD) == i ? nl->next_i[p] : nl->next_j[p])
             walked += !(nl->pair_i[p] & CL_NL_DEAD);
         if (walked != live) (*bad_adjacency)++;
     }
     return m;
 }
 
-typedef struct { long missing, duplicated, contacts_missing, far_tips, bad_adjacency, checks; } audit;
+typedef struct {
+    long missing, duplicated, contacts_missing, far_tips, bad_adjacency, checks;
+} audit;
 
 static void check_list(const cl_sim *s, audit *a)
 {
@@ -60,14 +66,21 @@ static void check_list(const cl_sim *s, audit *a)
     for (size_t i = 0; i < n; i++) {
         const double *tp = nl->tip0 + 6 * i, *x = c->x + 3 * i, *u = c->u + 3 * i;
         double h = 0.5 * c->l[i], d1[3], d2[3];
-        for (int d = 0; d < 3; d++) { d1[d] = x[d] + h * u[d] - tp[d]; d2[d] = x[d] - h * u[d] - tp[3 + d]; }
-        if (cl_norm(d1) > 0.5 * nl->skin * (1 + 1e-12) || cl_norm(d2) > 0.5 * nl->skin * (1 + 1e-12)) a->far_tips++;
+        for (int d = 0; d < 3; d++) {
+            d1[d] = x[d] + h * u[d] - tp[d];
+            d2[d] = x[d] - h * u[d] - tp[3 + d];
+        }
+        if (cl_norm(d1) > 0.5 * nl->skin * (1 + 1e-12) ||
+            cl_norm(d2) > 0.5 * nl->skin * (1 + 1e-12))
+            a->far_tips++;
         for (size_t j = i + 1; j < n; j++) {
             unsigned k = m[i * n + j];
             if (k > 1) a->duplicated++;
-            if (!k && within(nl, nl->xr + 3 * i, nl->ur + 3 * i, nl->hr[i], nl->xr + 3 * j, nl->ur + 3 * j, nl->hr[j], cut))
+            if (!k && within(nl, nl->xr + 3 * i, nl->ur + 3 * i, nl->hr[i], nl->xr + 3 * j,
+                             nl->ur + 3 * j, nl->hr[j], cut))
                 a->missing++;
-            if (!k && within(nl, x, u, h, c->x + 3 * j, c->u + 3 * j, 0.5 * c->l[j], nl->d0)) a->contacts_missing++;
+            if (!k && within(nl, x, u, h, c->x + 3 * j, c->u + 3 * j, 0.5 * c->l[j], nl->d0))
+                a->contacts_missing++;
         }
     }
     a->checks++;
@@ -79,7 +92,10 @@ static void audit_run(const char *yaml, long steps, long every, const char *what
 {
     cl_scene sc;
     cl_sim s;
-    if (make_sim(&s, &sc, yaml) != 0) { CHECK(0, "%s: scene", what); return; }
+    if (make_sim(&s, &sc, yaml) != 0) {
+        CHECK(0, "%s: scene", what);
+        return;
+    }
     audit a = {0};
     cl_error err;
     int ok = 1;
@@ -88,21 +104,29 @@ static void audit_run(const char *yaml, long steps, long every, const char *what
         if (ok && k % every == 0) check_list(&s, &a);
     }
     CHECK(ok, "%s: ran %ld steps", what, steps);
-    CHECK(a.missing == 0, "%s: %ld pairs within reach of their references missing (%ld audits)", what, a.missing, a.checks);
-    CHECK(a.contacts_missing == 0, "%s: %ld contacts missing from the list", what, a.contacts_missing);
+    CHECK(a.missing == 0, "%s: %ld pairs within reach of their references missing (%ld audits)",
+          what, a.missing, a.checks);
+    CHECK(a.contacts_missing == 0, "%s: %ld contacts missing from the list", what,
+          a.contacts_missing);
     CHECK(a.duplicated == 0, "%s: %ld pairs listed twice", what, a.duplicated);
-    CHECK(a.far_tips == 0, "%s: %ld tips further than skin/2 from their reference", what, a.far_tips);
-    CHECK(a.bad_adjacency == 0, "%s: %ld adjacency lists out of step with the pairs", what, a.bad_adjacency);
-    CHECK(s.nl.refreshes > 100, "%s: cells refreshed one by one (%llu refreshes, %llu builds, %zu cells)", what,
+    CHECK(a.far_tips == 0, "%s: %ld tips further than skin/2 from their reference", what,
+          a.far_tips);
+    CHECK(a.bad_adjacency == 0, "%s: %ld adjacency lists out of step with the pairs", what,
+          a.bad_adjacency);
+    CHECK(s.nl.refreshes > 100,
+          "%s: cells refreshed one by one (%llu refreshes, %llu builds, %zu cells)", what,
           (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds, s.c.n);
-    printf("%s: %zu cells, %ld steps, %llu refreshes, %llu builds, %llu division patches, %ld audits\n", what, s.c.n, steps,
-           (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds, (unsigned long long)s.nl.patches, a.checks);
+    printf("%s: %zu cells, %ld steps, %llu refreshes, %llu builds, %llu division patches, %ld "
+           "audits\n",
+           what, s.c.n, steps, (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds,
+           (unsigned long long)s.nl.patches, a.checks);
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
 
 /* Runs a scene with the list kept locally or rebuilt whole; the digest. */
-static int run_digest(const char *yaml, int local, long steps, char hex[65], unsigned long long *builds)
+static int run_digest(const char *yaml, int local, long steps, char hex[65],
+                      unsigned long long *builds)
 {
     cl_scene sc;
     cl_sim s;
@@ -124,25 +148,33 @@ static void same_digests(const char *base, const char *what, long steps)
     CHECK(run_digest(yaml, 1, steps, ref, &b_local) == 0, "%s: local run", what);
     CHECK(run_digest(yaml, 0, steps, hex, &b_whole) == 0, "%s: whole-rebuild run", what);
     CHECK(strcmp(ref, hex) == 0, "%s: same digest refreshed locally and rebuilt whole", what);
-    CHECK(b_local < b_whole, "%s: fewer builds when refreshed locally (%llu vs %llu)", what, b_local, b_whole);
+    CHECK(b_local < b_whole, "%s: fewer builds when refreshed locally (%llu vs %llu)", what,
+          b_local, b_whole);
     const char *skins[] = {"0.2 um", "1.5 um"};
     for (int k = 0; k < 2; k++) {
         snprintf(yaml, sizeof yaml, "%sneighbours: {skin: %s}\n", base, skins[k]);
-        CHECK(run_digest(yaml, 1, steps, hex, &b) == 0 && strcmp(ref, hex) == 0, "%s: same digest with skin %s", what, skins[k]);
+        CHECK(run_digest(yaml, 1, steps, hex, &b) == 0 && strcmp(ref, hex) == 0,
+              "%s: same digest with skin %s", what, skins[k]);
     }
 }
 
 int main(void)
 {
-    const char *flat = "seed: 5\nsurface: {kind: plane}\n"
-                       "effects: {growth: {rate: 20 um/h}, division: {length: 4 um}, contact: {}, noise: {}}\n"
-                       "integrator: {dt: 0.072 s}\ninitial: {kind: random, count: 40, radius: 8 um}\nstop: {steps: 1}\n";
+    const char *flat =
+        "seed: 5\nsurface: {kind: plane}\n"
+        "effects: {growth: {rate: 20 um/h}, division: {length: 4 um}, contact: {}, noise: {}}\n"
+        "integrator: {dt: 0.072 s}\ninitial: {kind: random, count: 40, radius: 8 um}\nstop: "
+        "{steps: 1}\n";
     const char *channel = "seed: 6\nsurface: {kind: plane}\n"
-                          "effects: {growth: {rate: 20 um/h}, division: {length: 4 um}, contact: {}, noise: {}, channel: {width: 12 um, outlet: 30 um}}\n"
-                          "integrator: {dt: 0.072 s}\ninitial: {kind: random, count: 20, radius: 5 um}\nstop: {steps: 1}\n";
-    const char *sphere = "seed: 7\nsurface: {kind: sphere, radius: 8 um}\n"
-                         "effects: {growth: {rate: 20 um/h}, division: {length: 4 um}, contact: {}, noise: {}}\n"
-                         "integrator: {dt: 0.072 s}\ninitial: {kind: random, count: 25, radius: 6 um}\nstop: {steps: 1}\n";
+                          "effects: {growth: {rate: 20 um/h}, division: {length: 4 um}, contact: "
+                          "{}, noise: {}, channel: {width: 12 um, outlet: 30 um}}\n"
+                          "integrator: {dt: 0.072 s}\ninitial: {kind: random, count: 20, radius: 5 "
+                          "um}\nstop: {steps: 1}\n";
+    const char *sphere =
+        "seed: 7\nsurface: {kind: sphere, radius: 8 um}\n"
+        "effects: {growth: {rate: 20 um/h}, division: {length: 4 um}, contact: {}, noise: {}}\n"
+        "integrator: {dt: 0.072 s}\ninitial: {kind: random, count: 25, radius: 6 um}\nstop: "
+        "{steps: 1}\n";
     audit_run(flat, 20000, 20, "flat");
     audit_run(channel, 20000, 20, "channel");
     audit_run(sphere, 15000, 20, "sphere");

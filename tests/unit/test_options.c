@@ -44,8 +44,9 @@ static int run(args *a, char *msg, size_t size, const char *const *argv_in)
     a->jobs = 1;
     a->every = 2;
     table(a, opts);
-    const cli_spec spec = {"colony test", "[FILE]", 0, 1, "Tests the parser.", "colony test -j 2",
-                           .opts = opts, .one = &a->one};
+    const cli_spec spec = {
+        "colony test", "[FILE]",      0, 1, "Tests the parser.", "colony test -j 2",
+        .opts = opts,  .one = &a->one};
     char *argv[16];
     int argc = 0;
     for (; argv_in[argc]; argc++) argv[argc] = (char *)argv_in[argc];

@@ -14,14 +14,32 @@ static void sample(cl_outcome *o)
     strcpy(o->status, "done");
     memset(o->digest, '0', 64);
     strcpy(o->error, "");
-    o->steps = 453241; o->sim_time = 9.064823; o->coverage = 0.6; o->cells = 130;
-    o->wall_s = 7.25; o->started = 1.7e9; o->finished = 1.7e9 + 7.25;
-    strcpy(o->host, "node 01"); strcpy(o->slurm_job, "12_3");
-    o->frames = 3; o->k_g = 0.1 / 3; o->rho_rate = -1e-300; o->gamma = 1.0 / 7; o->dt_min = 2e-5; o->dt_max = 2e-5;
-    o->rho_rate_bulk = 0.106; o->rho_rate_paper = 1.0 / 3; o->rho_rate_flux = NAN; /* flux: not measured (off a sphere) */
+    o->steps = 453241;
+    o->sim_time = 9.064823;
+    o->coverage = 0.6;
+    o->cells = 130;
+    o->wall_s = 7.25;
+    o->started = 1.7e9;
+    o->finished = 1.7e9 + 7.25;
+    strcpy(o->host, "node 01");
+    strcpy(o->slurm_job, "12_3");
+    o->frames = 3;
+    o->k_g = 0.1 / 3;
+    o->rho_rate = -1e-300;
+    o->gamma = 1.0 / 7;
+    o->dt_min = 2e-5;
+    o->dt_max = 2e-5;
+    o->rho_rate_bulk = 0.106;
+    o->rho_rate_paper = 1.0 / 3;
+    o->rho_rate_flux = NAN; /* flux: not measured (off a sphere) */
     cl_error e;
     for (int k = 0; k < 5; k++) {
-        cl_outcome_slice s = {.frame = k, .target = 0.2 * k, .slice = k, .coord = 0.1 * k, .n = k, .value = 1.0 / (k + 3)};
+        cl_outcome_slice s = {.frame = k,
+                              .target = 0.2 * k,
+                              .slice = k,
+                              .coord = 0.1 * k,
+                              .n = k,
+                              .value = 1.0 / (k + 3)};
         strcpy(s.observable, "S");
         cl_outcome_add_slice(o, &s, &e);
     }
@@ -37,18 +55,29 @@ int main(void)
     CHECK(text && len == strlen(text), "formats");
     cl_error_clear(&e);
     CHECK(cl_outcome_parse(text, len, "x/outcome.txt", &r, &e) == 0, "reads back: %s", e.msg);
-    CHECK(!strcmp(r.key, o.key) && !strcmp(r.digest, o.digest) && !strcmp(r.status, "done"), "key, digest, status");
-    CHECK(r.steps == o.steps && r.cells == o.cells && r.sim_time == o.sim_time && r.k_g == o.k_g && r.rho_rate == o.rho_rate && r.gamma == o.gamma, "numbers read back exactly");
-    CHECK(r.rho_rate_bulk == o.rho_rate_bulk && r.rho_rate_paper == o.rho_rate_paper && isnan(r.rho_rate_flux), "the three rho_dot/rho read back, nan as not measured");
-    CHECK(!strcmp(r.host, "node_01") && !strcmp(r.slurm_job, "12_3"), "host (spaces replaced) and Slurm task");
-    CHECK(r.nslices == 5 && r.slices[4].value == 1.0 / 7 && !strcmp(r.slices[2].observable, "S"), "slice rows");
+    CHECK(!strcmp(r.key, o.key) && !strcmp(r.digest, o.digest) && !strcmp(r.status, "done"),
+          "key, digest, status");
+    CHECK(r.steps == o.steps && r.cells == o.cells && r.sim_time == o.sim_time && r.k_g == o.k_g &&
+              r.rho_rate == o.rho_rate && r.gamma == o.gamma,
+          "numbers read back exactly");
+    CHECK(r.rho_rate_bulk == o.rho_rate_bulk && r.rho_rate_paper == o.rho_rate_paper &&
+              isnan(r.rho_rate_flux),
+          "the three rho_dot/rho read back, nan as not measured");
+    CHECK(!strcmp(r.host, "node_01") && !strcmp(r.slurm_job, "12_3"),
+          "host (spaces replaced) and Slurm task");
+    CHECK(r.nslices == 5 && r.slices[4].value == 1.0 / 7 && !strcmp(r.slices[2].observable, "S"),
+          "slice rows");
     CHECK(!strcmp(r.sha256, o.sha256), "checksum");
     cl_outcome_free(&r);
     /* an error with newlines and percent signs survives */
-    strcpy(o.status, "failed"); o.digest[0] = 0; strcpy(o.error, "line 1\nline 2: 100% wrong\t!");
+    strcpy(o.status, "failed");
+    o.digest[0] = 0;
+    strcpy(o.error, "line 1\nline 2: 100% wrong\t!");
     free(text);
     text = cl_outcome_format(&o, &len);
-    CHECK(cl_outcome_parse(text, len, "x", &r, &e) == 0 && !strcmp(r.error, o.error) && !r.digest[0], "error text round trip: '%s'", r.error);
+    CHECK(cl_outcome_parse(text, len, "x", &r, &e) == 0 && !strcmp(r.error, o.error) &&
+              !r.digest[0],
+          "error text round trip: '%s'", r.error);
     cl_outcome_free(&r);
     /* every truncation is refused, naming the file */
     int refused = 0;
@@ -56,7 +85,9 @@ int main(void)
         char *copy = malloc(n ? n : 1); /* exactly n bytes: ASan catches a read past them */
         memcpy(copy, text, n);
         cl_error_clear(&e);
-        if (cl_outcome_parse(copy, n, "cut.txt", &r, &e) != 0 && !strcmp(e.file, "cut.txt") && e.line >= 1) refused++;
+        if (cl_outcome_parse(copy, n, "cut.txt", &r, &e) != 0 && !strcmp(e.file, "cut.txt") &&
+            e.line >= 1)
+            refused++;
         else cl_outcome_free(&r);
         free(copy);
     }
@@ -75,13 +106,18 @@ int main(void)
     CHECK(refused == (int)len, "every edited byte refused (%d of %zu)", refused, len);
     /* a file that is not an outcome at all */
     cl_error_clear(&e);
-    CHECK(cl_outcome_parse("hello\n", 6, "other.txt", &r, &e) != 0 && strstr(e.msg, "not a colony outcome file"), "foreign file: %s", e.msg);
+    CHECK(cl_outcome_parse("hello\n", 6, "other.txt", &r, &e) != 0 &&
+              strstr(e.msg, "not a colony outcome file"),
+          "foreign file: %s", e.msg);
     /* a done outcome without a digest is refused even with a good checksum */
-    strcpy(o.status, "done"); o.digest[0] = 0; o.error[0] = 0;
+    strcpy(o.status, "done");
+    o.digest[0] = 0;
+    o.error[0] = 0;
     free(text);
     text = cl_outcome_format(&o, &len);
     cl_error_clear(&e);
-    CHECK(cl_outcome_parse(text, len, "x", &r, &e) != 0 && e.line == 4, "done without a digest refused at line 4: %d %s", e.line, e.msg);
+    CHECK(cl_outcome_parse(text, len, "x", &r, &e) != 0 && e.line == 4,
+          "done without a digest refused at line 4: %d %s", e.line, e.msg);
     free(text);
     cl_outcome_free(&o);
     return T_DONE();

@@ -24,7 +24,7 @@ static void keys_are_the_decoders(void)
               n, k->name ? k->name : "(end)", (*e)->name);
         if (!k->name) return;
         CHECK(k->type == CL_K_MAP && k->sub == (*e)->keys && k->off == (*e)->on &&
-                      !strcmp(k->doc, (*e)->doc),
+                  !strcmp(k->doc, (*e)->doc),
               "effects.%s is the effect's own table, flag and help", (*e)->name);
         for (const cl_key *p = (*e)->keys; p->name; p++) {
             char path[128], hint[400];
@@ -119,7 +119,7 @@ static void effects_check_their_own(void)
           "channel refuses a width its cells span");
     cl_scene sc;
     CHECK(load_scene(&sc, BASE "effects: {contact: {stiffness: 2 MPa}, wall: {radius: 20 um}}\n") ==
-                  0,
+              0,
           "wall scene decodes");
     CHECK(sc.wall.stiffness == sc.contact.stiffness,
           "the wall takes the contact's stiffness unless given");

@@ -30,17 +30,25 @@ static void test_daughters_on_top(void)
     /* cell 1 divides at the first step; cell 2 lies exactly on its backbone,
      * so both daughters are born overlapping it with r = 0 (the crossing
      * fallback normal) */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {growth: {}, division: {length: 6 um}, contact: {}}\n"
-                          "initial: {kind: list, cells: [{position: [0 um, 0 um], length: 5.99999 um}, {position: [0 um, 0 um], length: 2.5 um}]}\n"
-                          "stop: {steps: 1}\n") != 0) { CHECK(0, "scene"); return; }
+    if (make_sim(
+            &s, &sc,
+            "surface: {kind: plane}\neffects: {growth: {}, division: {length: 6 um}, contact: {}}\n"
+            "initial: {kind: list, cells: [{position: [0 um, 0 um], length: 5.99999 um}, "
+            "{position: [0 um, 0 um], length: 2.5 um}]}\n"
+            "stop: {steps: 1}\n") != 0) {
+        CHECK(0, "scene");
+        return;
+    }
     double late;
     int rc = run_watch(&s, 4000, 2000, &late, &err);
     CHECK(rc == 0, "daughters on top: runs (%s)", err.msg);
     CHECK(s.c.n == 3, "divided once: %zu cells", s.c.n);
     CHECK(s.guard.overlap <= s.d0 * (1 + 1e-12), "overlap never beyond d0: %g", s.guard.overlap);
-    CHECK(s.guard.overlap > 0.9 * s.d0, "the daughters were born fully overlapping: %g", s.guard.overlap);
+    CHECK(s.guard.overlap > 0.9 * s.d0, "the daughters were born fully overlapping: %g",
+          s.guard.overlap);
     CHECK(late < 0.05 * s.d0, "pushed apart: overlap %g d0 after 2000 steps", late / s.d0);
-    printf("daughters on top: overlap %.3g d0 at birth, %.3g d0 after 2000 steps, stability %.3g\n", s.guard.overlap / s.d0, late / s.d0, s.guard.stability);
+    printf("daughters on top: overlap %.3g d0 at birth, %.3g d0 after 2000 steps, stability %.3g\n",
+           s.guard.overlap / s.d0, late / s.d0, s.guard.stability);
     CHECK(s.guard.stability < 2.0, "stable at the paper's dt: %g", s.guard.stability);
     cl_sim_free(&s);
     cl_scene_free(&sc);
@@ -53,9 +61,12 @@ static void test_inserted_cell(void)
     cl_error err = {0};
     /* the cell at the origin overlaps the one above, the one below and the
      * one beyond its tip by d0/2 each */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {contact: {}}\n"
-                          "initial: {kind: list, cells: [{position: [0 um, 0 um], length: 2.5 um}, {position: [0 um, 0.5 um], length: 2.5 um},"
-                          " {position: [0 um, -0.5 um], length: 2.5 um}, {position: [3 um, 0 um], length: 2.5 um}]}\nstop: {steps: 1}\n") != 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {contact: {}}\n"
+                 "initial: {kind: list, cells: [{position: [0 um, 0 um], length: 2.5 um}, "
+                 "{position: [0 um, 0.5 um], length: 2.5 um},"
+                 " {position: [0 um, -0.5 um], length: 2.5 um}, {position: [3 um, 0 um], length: "
+                 "2.5 um}]}\nstop: {steps: 1}\n") != 0) {
         CHECK(0, "scene");
         return;
     }
@@ -69,7 +80,8 @@ static void test_inserted_cell(void)
     CHECK(rc == 0, "inserted cell: runs (%s)", err.msg);
     CHECK(first <= 0.5 * s.d0 + 1e-12, "overlap bounded by its start");
     CHECK(late < 0.05 * s.d0, "relaxed: overlap %g d0", late / s.d0);
-    for (size_t i = 0; i < s.c.n; i++) CHECK(fabs(s.c.x[3 * i + 2]) == 0.0 && s.c.u[3 * i + 2] == 0.0, "stays in the plane");
+    for (size_t i = 0; i < s.c.n; i++)
+        CHECK(fabs(s.c.x[3 * i + 2]) == 0.0 && s.c.u[3 * i + 2] == 0.0, "stays in the plane");
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
@@ -93,14 +105,18 @@ static void test_poles_pipeline(const char *tmp)
     snprintf(dir, sizeof dir, "%s/poles", tmp);
     /* a cell exactly at each pole, one lying along the axis through the
      * other's neighbourhood, with noise, analysis and output on */
-    int rc = run_file("surface: {kind: sphere, radius: 10 um}\neffects: {growth: {}, division: {}, contact: {}, noise: {form: white}}\n"
-                      "initial: {kind: list, cells: [{position: [0 um, 0 um, 10 um]}, {position: [0 um, 0 um, -10 um], angle: 90 deg},"
+    int rc = run_file("surface: {kind: sphere, radius: 10 um}\neffects: {growth: {}, division: {}, "
+                      "contact: {}, noise: {form: white}}\n"
+                      "initial: {kind: list, cells: [{position: [0 um, 0 um, 10 um]}, {position: "
+                      "[0 um, 0 um, -10 um], angle: 90 deg},"
                       " {position: [0 um, 1 um, 10 um]}]}\n"
-                      "stop: {time: 0.5 h}\noutput: {frame_every: 0.1 h, stress: true}\nanalysis: {every: 0.1 h, coverages: []}\n",
+                      "stop: {time: 0.5 h}\noutput: {frame_every: 0.1 h, stress: true}\nanalysis: "
+                      "{every: 0.1 h, coverages: []}\n",
                       dir, &sum, &err);
     CHECK(rc == 0, "poles: whole pipeline runs (%s)", err.msg);
     CHECK(sum.frames == 5 || sum.frames == 6, "poles: analysed frames %d", sum.frames);
-    CHECK(sum.guard.radius_error < 1e-9 && sum.guard.axis_error < 1e-12, "poles: invariants %g %g", sum.guard.radius_error, sum.guard.axis_error);
+    CHECK(sum.guard.radius_error < 1e-9 && sum.guard.axis_error < 1e-12, "poles: invariants %g %g",
+          sum.guard.radius_error, sum.guard.axis_error);
     char path[600];
     snprintf(path, sizeof path, "%s/result.h5", dir);
     CHECK(access(path, F_OK) == 0, "poles: result written");
@@ -113,39 +129,53 @@ static void test_edges(const char *tmp)
     char dir[512];
     /* a channel whose two cells push each other out through both outlets */
     snprintf(dir, sizeof dir, "%s/empty-channel", tmp);
-    int rc = run_file("surface: {kind: plane}\neffects: {contact: {}, channel: {width: 4 um, outlet: 0.4 um}}\n"
-                      "initial: {kind: list, cells: [{position: [-0.3 um, 0 um], angle: 90 deg, length: 0.5 um},"
-                      " {position: [0.3 um, 0 um], angle: 90 deg, length: 0.5 um}]}\n"
-                      "stop: {time: 0.2 h}\nanalysis: {every: 0.05 h, coverages: []}\n", dir, &sum, &err);
+    int rc = run_file(
+        "surface: {kind: plane}\neffects: {contact: {}, channel: {width: 4 um, outlet: 0.4 um}}\n"
+        "initial: {kind: list, cells: [{position: [-0.3 um, 0 um], angle: 90 deg, length: 0.5 um},"
+        " {position: [0.3 um, 0 um], angle: 90 deg, length: 0.5 um}]}\n"
+        "stop: {time: 0.2 h}\nanalysis: {every: 0.05 h, coverages: []}\n",
+        dir, &sum, &err);
     CHECK(rc == 0, "empty channel runs (%s)", err.msg);
-    CHECK(sum.cells == 0 && sum.removed == 2, "empty channel: %zu cells, %llu removed", sum.cells, (unsigned long long)sum.removed);
+    CHECK(sum.cells == 0 && sum.removed == 2, "empty channel: %zu cells, %llu removed", sum.cells,
+          (unsigned long long)sum.removed);
     /* a lone cell that never touches another */
     snprintf(dir, sizeof dir, "%s/lone", tmp);
-    rc = run_file("surface: {kind: plane}\neffects: {growth: {}, contact: {}, noise: {}}\ninitial: {kind: single}\n"
-                  "stop: {time: 0.2 h}\nanalysis: {every: 0.1 h}\n", dir, &sum, &err);
+    rc = run_file("surface: {kind: plane}\neffects: {growth: {}, contact: {}, noise: {}}\ninitial: "
+                  "{kind: single}\n"
+                  "stop: {time: 0.2 h}\nanalysis: {every: 0.1 h}\n",
+                  dir, &sum, &err);
     CHECK(rc == 0, "lone cell runs (%s)", err.msg);
-    CHECK(sum.cells == 1 && sum.guard.overlap == 0.0 && sum.guard.stability == 0.0, "lone cell: no contact");
+    CHECK(sum.cells == 1 && sum.guard.overlap == 0.0 && sum.guard.stability == 0.0,
+          "lone cell: no contact");
     /* the sphere radius just above the tip-lift limit for l_d = 6 um
      * (R > (l_d^2 - d0^2) / (4 d0) = 8.75 um) */
     snprintf(dir, sizeof dir, "%s/tiplift", tmp);
-    rc = run_file("surface: {kind: sphere, radius: 8.7501 um}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\ninitial: {kind: single}\n"
-                  "stop: {cells: 40}\n", dir, &sum, &err);
+    rc = run_file("surface: {kind: sphere, radius: 8.7501 um}\neffects: {growth: {}, division: {}, "
+                  "contact: {}, noise: {}}\ninitial: {kind: single}\n"
+                  "stop: {cells: 40}\n",
+                  dir, &sum, &err);
     CHECK(rc == 0, "sphere at the tip-lift limit runs (%s)", err.msg);
     /* a division length just above d0: newborns of backbone 0.01 um, whose
      * rotation is stiff; the fixed step either stays stable or stops with
      * the guard's message; the adaptive step stays stable */
     snprintf(dir, sizeof dir, "%s/short-fixed", tmp);
-    rc = run_file("surface: {kind: plane}\neffects: {growth: {}, division: {length: 1.02 um}, contact: {}}\ninitial: {kind: single}\n"
-                  "stop: {cells: 64}\n", dir, &sum, &err);
-    CHECK(rc == 0 || (rc == CL_ENUMERIC && strstr(err.msg, "unstable at step")), "short cells, fixed step: %s", rc ? err.msg : "ran");
+    rc = run_file("surface: {kind: plane}\neffects: {growth: {}, division: {length: 1.02 um}, "
+                  "contact: {}}\ninitial: {kind: single}\n"
+                  "stop: {cells: 64}\n",
+                  dir, &sum, &err);
+    CHECK(rc == 0 || (rc == CL_ENUMERIC && strstr(err.msg, "unstable at step")),
+          "short cells, fixed step: %s", rc ? err.msg : "ran");
     printf("short cells, fixed step: %s\n", rc ? err.msg : "ran to 64 cells");
     snprintf(dir, sizeof dir, "%s/short-adaptive", tmp);
-    rc = run_file("surface: {kind: plane}\neffects: {growth: {}, division: {length: 1.02 um}, contact: {}}\ninitial: {kind: single}\n"
-                  "integrator: {method: adaptive, dt_min: 1e-6 s}\nstop: {cells: 64}\n", dir, &sum, &err);
+    rc = run_file("surface: {kind: plane}\neffects: {growth: {}, division: {length: 1.02 um}, "
+                  "contact: {}}\ninitial: {kind: single}\n"
+                  "integrator: {method: adaptive, dt_min: 1e-6 s}\nstop: {cells: 64}\n",
+                  dir, &sum, &err);
     CHECK(rc == 0, "short cells, adaptive: runs (%s)", err.msg);
     CHECK(sum.guard.stability <= 2.0, "short cells, adaptive: stability %g", sum.guard.stability);
-    printf("short cells, adaptive: %llu steps, dt %.3g..%.3g s, %llu repeated, stability %.3g\n", (unsigned long long)sum.steps,
-           sum.guard.dt_lo * 3600, sum.guard.dt_hi * 3600, (unsigned long long)sum.guard.rejected, sum.guard.stability);
+    printf("short cells, adaptive: %llu steps, dt %.3g..%.3g s, %llu repeated, stability %.3g\n",
+           (unsigned long long)sum.steps, sum.guard.dt_lo * 3600, sum.guard.dt_hi * 3600,
+           (unsigned long long)sum.guard.rejected, sum.guard.stability);
 }
 
 /* Before the first step the virial is zero, not garbage: a frame analysed
@@ -155,8 +185,12 @@ static void test_virial_at_start(void)
 {
     cl_scene sc;
     cl_sim s;
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {contact: {}}\noutput: {stress: true}\n"
-                          "initial: {kind: random, count: 50, radius: 10 um}\nstop: {steps: 1}\n") != 0) { CHECK(0, "scene"); return; }
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {contact: {}}\noutput: {stress: true}\n"
+                 "initial: {kind: random, count: 50, radius: 10 um}\nstop: {steps: 1}\n") != 0) {
+        CHECK(0, "scene");
+        return;
+    }
     int zero = 1;
     for (size_t q = 0; q < 9 * s.c.n; q++) zero &= s.virial[q] == 0.0;
     CHECK(zero, "virial zero before the first force evaluation");
@@ -171,37 +205,47 @@ static void test_guard_messages(void)
     cl_error err = {0};
     /* a packed ring stepped at 100x the paper's dt: the guard stops it and
      * names the step, the cells and the remedy */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}}\n"
-                          "initial: {kind: ring, count: 12, radius: 4.2 um, length: 2.5 um}\nintegrator: {dt: 7.2 s}\nstop: {steps: 1}\n") != 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}}\n"
+                 "initial: {kind: ring, count: 12, radius: 4.2 um, length: 2.5 um}\nintegrator: "
+                 "{dt: 7.2 s}\nstop: {steps: 1}\n") != 0) {
         CHECK(0, "scene");
         return;
     }
     int rc = 0;
     for (long k = 0; k < 20000 && !rc; k++) rc = cl_sim_step(&s, &err);
     CHECK(rc == CL_ENUMERIC, "dt x 100 stops: rc %d", rc);
-    CHECK(strstr(err.msg, "unstable at step ") && strstr(err.msg, "between cells ") && strstr(err.msg, "lower integrator.dt or use the adaptive integrator"),
+    CHECK(strstr(err.msg, "unstable at step ") && strstr(err.msg, "between cells ") &&
+              strstr(err.msg, "lower integrator.dt or use the adaptive integrator"),
           "message: %s", err.msg);
     cl_sim_free(&s);
     cl_scene_free(&sc);
     /* the overlap limit, when set, stops the run with its own message */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {contact: {}}\nguards: {max_overlap: 0.3 um}\n"
-                          "initial: {kind: list, cells: [{position: [0 um, 0 um]}, {position: [0 um, 0.5 um]}]}\nstop: {steps: 1}\n") != 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {contact: {}}\nguards: {max_overlap: 0.3 um}\n"
+                 "initial: {kind: list, cells: [{position: [0 um, 0 um]}, {position: [0 um, 0.5 "
+                 "um]}]}\nstop: {steps: 1}\n") != 0) {
         CHECK(0, "scene");
         return;
     }
     rc = cl_sim_step(&s, &err);
-    CHECK(rc == CL_ENUMERIC && strstr(err.msg, "overlap 0.5 d0 between cells 1 and 2 exceeds guards.max_overlap"), "overlap limit: %s", err.msg);
+    CHECK(rc == CL_ENUMERIC &&
+              strstr(err.msg, "overlap 0.5 d0 between cells 1 and 2 exceeds guards.max_overlap"),
+          "overlap limit: %s", err.msg);
     cl_sim_free(&s);
     cl_scene_free(&sc);
     /* a non-finite position is named by its cell */
-    if (make_sim(&s, &sc, "surface: {kind: plane}\neffects: {contact: {}}\ninitial: {kind: list, cells: [{position: [0 um, 0 um]}, {position: [5 um, 0 um]}]}\n"
-                          "stop: {steps: 1}\n") != 0) {
+    if (make_sim(&s, &sc,
+                 "surface: {kind: plane}\neffects: {contact: {}}\ninitial: {kind: list, cells: "
+                 "[{position: [0 um, 0 um]}, {position: [5 um, 0 um]}]}\n"
+                 "stop: {steps: 1}\n") != 0) {
         CHECK(0, "scene");
         return;
     }
     s.c.x[3] = NAN;
     rc = cl_sim_check_invariants(&s, &err);
-    CHECK(rc == CL_ENUMERIC && strstr(err.msg, "cell 2 has a non-finite"), "NaN named: %s", err.msg);
+    CHECK(rc == CL_ENUMERIC && strstr(err.msg, "cell 2 has a non-finite"), "NaN named: %s",
+          err.msg);
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
@@ -211,17 +255,24 @@ static void test_guard_messages(void)
  * the implicit step's solver sums in fixed point, like the contacts. */
 static void test_order_independence(void)
 {
-    static const char *const methods[] = {"euler", "heun", "adaptive, tolerance: 0.01 um", "euler_stable", "implicit, dt: 0.36 s"};
+    static const char *const methods[] = {"euler", "heun", "adaptive, tolerance: 0.01 um",
+                                          "euler_stable", "implicit, dt: 0.36 s"};
     for (int m = 0; m < 5; m++) {
         char yaml[1024], a[65] = "", b[65] = "", c[65] = "";
         for (int run = 0; run < 3; run++) {
             snprintf(yaml, sizeof yaml,
-                     "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {form: white}}\n"
-                     "initial: {kind: random, count: 70, radius: 19 um, length: 5.9 um}\nstop: {steps: 1}\nseed: 4\n"
-                     "integrator: {method: %s}\nneighbours: {skin: %s}\n", methods[m], run == 1 ? "0.25 um" : "0.5 um");
+                     "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
+                     "noise: {form: white}}\n"
+                     "initial: {kind: random, count: 70, radius: 19 um, length: 5.9 um}\nstop: "
+                     "{steps: 1}\nseed: 4\n"
+                     "integrator: {method: %s}\nneighbours: {skin: %s}\n",
+                     methods[m], run == 1 ? "0.25 um" : "0.5 um");
             cl_scene sc;
             cl_sim s;
-            if (make_sim(&s, &sc, yaml) != 0) { CHECK(0, "scene %s", methods[m]); return; }
+            if (make_sim(&s, &sc, yaml) != 0) {
+                CHECK(0, "scene %s", methods[m]);
+                return;
+            }
             run_steps(&s, 300);
             if (run == 2) {
                 uint32_t *order = malloc(s.c.n * sizeof *order);

@@ -5,7 +5,12 @@
 #include "helpers.h"
 #include <string.h>
 
-typedef struct { char digest[65]; cl_guard_record g; size_t n; uint64_t builds; } outcome;
+typedef struct {
+    char digest[65];
+    cl_guard_record g;
+    size_t n;
+    uint64_t builds;
+} outcome;
 
 static int run(const char *yaml, int threads, long steps, outcome *o)
 {
@@ -27,45 +32,75 @@ static int run(const char *yaml, int threads, long steps, outcome *o)
 static void same_for_all_counts(const char *what, const char *yaml, long steps, int touching)
 {
     outcome one, o;
-    if (run(yaml, 1, steps, &one)) { CHECK(0, "%s: runs on one thread", what); return; }
+    if (run(yaml, 1, steps, &one)) {
+        CHECK(0, "%s: runs on one thread", what);
+        return;
+    }
     for (int t = 2; t <= 3; t++) {
-        if (run(yaml, t, steps, &o)) { CHECK(0, "%s: runs on %d threads", what, t); continue; }
-        CHECK(!strcmp(o.digest, one.digest), "%s: digest on %d threads equals one thread's (%.16s vs %.16s)", what, t, o.digest, one.digest);
-        CHECK(o.g.stability == one.g.stability && o.g.stability_bound == one.g.stability_bound && o.g.overlap == one.g.overlap &&
-                  o.g.overlap_step == one.g.overlap_step && o.g.stability_step == one.g.stability_step,
+        if (run(yaml, t, steps, &o)) {
+            CHECK(0, "%s: runs on %d threads", what, t);
+            continue;
+        }
+        CHECK(!strcmp(o.digest, one.digest),
+              "%s: digest on %d threads equals one thread's (%.16s vs %.16s)", what, t, o.digest,
+              one.digest);
+        CHECK(o.g.stability == one.g.stability && o.g.stability_bound == one.g.stability_bound &&
+                  o.g.overlap == one.g.overlap && o.g.overlap_step == one.g.overlap_step &&
+                  o.g.stability_step == one.g.stability_step,
               "%s: guard figures on %d threads equal one thread's", what, t);
     }
-    printf("%s: %zu cells after %ld steps, %llu list builds, digest %.16s\n", what, one.n, steps, (unsigned long long)one.builds, one.digest);
-    if (touching) CHECK(one.g.overlap > 0, "%s: cells were in contact (the test exercises the contact sums)", what);
+    printf("%s: %zu cells after %ld steps, %llu list builds, digest %.16s\n", what, one.n, steps,
+           (unsigned long long)one.builds, one.digest);
+    if (touching)
+        CHECK(one.g.overlap > 0, "%s: cells were in contact (the test exercises the contact sums)",
+              what);
 }
 
 int main(void)
 {
     cl_threads_min_cells = 1; /* split even these small colonies */
     same_for_all_counts("plane, random, white noise",
-                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {form: white}}\n"
-                        "initial: {kind: random, count: 300, radius: 28 um, length: 2.5 um}\nstop: {steps: 150}\nseed: 3\n", 150, 1);
+                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
+                        "noise: {form: white}}\n"
+                        "initial: {kind: random, count: 300, radius: 28 um, length: 2.5 um}\nstop: "
+                        "{steps: 150}\nseed: 3\n",
+                        150, 1);
     same_for_all_counts("plane with stress (virial kernel)",
-                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\noutput: {stress: true}\n"
-                        "initial: {kind: random, count: 300, radius: 28 um, length: 2.5 um}\nstop: {steps: 100}\nseed: 4\n", 100, 1);
+                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
+                        "noise: {}}\noutput: {stress: true}\n"
+                        "initial: {kind: random, count: 300, radius: 28 um, length: 2.5 um}\nstop: "
+                        "{steps: 100}\nseed: 4\n",
+                        100, 1);
     same_for_all_counts("channel (periodic kernel)",
-                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}, channel: {width: 60 um, outlet: 30 um}}\n"
-                        "initial: {kind: random, count: 200, radius: 23 um, length: 2.5 um}\nstop: {steps: 100}\nseed: 5\n", 100, 1);
+                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
+                        "noise: {}, channel: {width: 60 um, outlet: 30 um}}\n"
+                        "initial: {kind: random, count: 200, radius: 23 um, length: 2.5 um}\nstop: "
+                        "{steps: 100}\nseed: 5\n",
+                        100, 1);
     same_for_all_counts("sphere",
-                        "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
-                        "initial: {kind: random, count: 90, radius: 14 um, length: 2.5 um}\nstop: {steps: 150}\nseed: 2\n", 150, 0); /* sphere: the per-cell loops; its cells do not touch yet */
+                        "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, division: "
+                        "{}, contact: {}, noise: {}}\n"
+                        "initial: {kind: random, count: 90, radius: 14 um, length: 2.5 um}\nstop: "
+                        "{steps: 150}\nseed: 2\n",
+                        150, 0); /* sphere: the per-cell loops; its cells do not touch yet */
     same_for_all_counts("heun",
-                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, noise: {}}\nintegrator: {method: heun}\n"
-                        "initial: {kind: random, count: 300, radius: 28 um, length: 2.5 um}\nstop: {steps: 60}\nseed: 6\n", 60, 1);
+                        "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
+                        "noise: {}}\nintegrator: {method: heun}\n"
+                        "initial: {kind: random, count: 300, radius: 28 um, length: 2.5 um}\nstop: "
+                        "{steps: 60}\nseed: 6\n",
+                        60, 1);
 
     cl_error err;
     int n = 0;
     CHECK(cl_threads_parse("3", "--threads", &n, &err) == 0 && n == 3, "parses 3");
-    CHECK(cl_threads_parse("0", "--threads", &n, &err) != 0 && strstr(err.msg, "--threads") && strstr(err.msg, "1 to"), "refuses 0, naming the option: %s", err.msg);
+    CHECK(cl_threads_parse("0", "--threads", &n, &err) != 0 && strstr(err.msg, "--threads") &&
+              strstr(err.msg, "1 to"),
+          "refuses 0, naming the option: %s", err.msg);
     CHECK(cl_threads_parse("2x", "--threads", &n, &err) != 0, "refuses 2x");
     CHECK(cl_threads_parse("", "--threads", &n, &err) != 0, "refuses an empty count");
     setenv("COLONY_THREADS", "lots", 1);
-    CHECK(cl_threads_default(&n, &err) != 0 && strstr(err.msg, "COLONY_THREADS"), "a bad COLONY_THREADS is refused, naming it: %s", err.msg);
+    CHECK(cl_threads_default(&n, &err) != 0 && strstr(err.msg, "COLONY_THREADS"),
+          "a bad COLONY_THREADS is refused, naming it: %s", err.msg);
     setenv("COLONY_THREADS", "2", 1);
     CHECK(cl_threads_default(&n, &err) == 0 && n == 2, "COLONY_THREADS=2 gives 2");
     unsetenv("COLONY_THREADS");
