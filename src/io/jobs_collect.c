@@ -143,6 +143,20 @@ int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error 
     return rc;
 }
 
+/* the row at st (id, key, dir, the Slurm job or outcome checksum, status), appended to l */
+static int push_job_row(sqlite3_stmt *st, cl_job_list *l, cl_error *err)
+{
+    int rc = cl_job_list_push(l, err);
+    if (rc) return rc;
+    cl_job_row *j = &l->v[l->n - 1];
+    j->id = sqlite3_column_int64(st, 0);
+    cl_sql_text(st, 1, j->key, sizeof j->key);
+    j->dir = cl_sql_dup(st, 2);
+    cl_sql_text(st, 3, j->slurm_job, sizeof j->slurm_job);
+    cl_sql_text(st, 4, j->status, sizeof j->status);
+    return j->dir ? 0 : cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+}
+
 /* the job whose key starts with prefix (a run directory's name), appended to l */
 static int job_by_prefix(cl_db *db, sqlite3_stmt *st, const char *prefix, cl_job_list *l,
                          int *found, cl_error *err)
@@ -156,16 +170,8 @@ static int job_by_prefix(cl_db *db, sqlite3_stmt *st, const char *prefix, cl_job
     int r = sqlite3_step(st);
     if (r == SQLITE_DONE) return 0;
     if (r != SQLITE_ROW) return cl_db_fail(db, r, "look up a job", err);
-    int rc = cl_job_list_push(l, err);
-    if (rc) return rc;
-    cl_job_row *j = &l->v[l->n - 1];
-    j->id = sqlite3_column_int64(st, 0);
-    cl_sql_text(st, 1, j->key, sizeof j->key);
-    j->dir = cl_sql_dup(st, 2);
-    cl_sql_text(st, 3, j->slurm_job, sizeof j->slurm_job);
-    cl_sql_text(st, 4, j->status, sizeof j->status);
     *found = 1;
-    return j->dir ? 0 : cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+    return push_job_row(st, l, err);
 }
 
 /* the candidates of colony collect: every unfinished job on Slurm; slurm_job holds the
@@ -180,17 +186,7 @@ static int list_all(cl_db *db, cl_job_list *l, cl_error *err)
     if (rc) return rc;
     int r;
     while ((r = sqlite3_step(st)) == SQLITE_ROW) {
-        if ((rc = cl_job_list_push(l, err)) != 0) break;
-        cl_job_row *j = &l->v[l->n - 1];
-        j->id = sqlite3_column_int64(st, 0);
-        cl_sql_text(st, 1, j->key, sizeof j->key);
-        j->dir = cl_sql_dup(st, 2);
-        cl_sql_text(st, 3, j->slurm_job, sizeof j->slurm_job);
-        cl_sql_text(st, 4, j->status, sizeof j->status);
-        if (!j->dir) {
-            rc = cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
-            break;
-        }
+        if ((rc = push_job_row(st, l, err)) != 0) break;
     }
     if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list jobs to collect", err);
     sqlite3_finalize(st);
