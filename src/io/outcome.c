@@ -282,71 +282,71 @@ static int whole(double x)
     return isfinite(x) && x >= 0 && x < 9.007199254740992e15 && x == floor(x);
 }
 
-int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *o, cl_error *err)
+/* key, status, digest, error */
+static int parse_header(reader *r, cl_outcome *o)
 {
-    cl_outcome_init(o);
-    reader r = {.buf = buf, .name = name ? name : "(outcome)", .len = len, .err = err};
     const char *s;
-    int rc = 0;
-    if (next_line(&r) != 0 || strcmp(r.text, "colony-outcome 2") != 0) {
-        if (!r.line) r.line = 1;
-        return cl_fail_at(err, CL_EINPUT, r.name, 1, 1,
-                          "not a colony outcome file (expected the first line 'colony-outcome 2')");
-    }
-    if (!(s = expect(&r, "key"))) goto fail;
+    if (!(s = expect(r, "key"))) return 1;
     if (!is_hex64(s)) {
-        bad(&r, "the %s is not 64 lowercase hex digits", "key");
-        goto fail;
+        bad(r, "the %s is not 64 lowercase hex digits", "key");
+        return 1;
     }
     snprintf(o->key, sizeof o->key, "%s", s);
-    if (!(s = expect(&r, "status"))) goto fail;
+    if (!(s = expect(r, "status"))) return 1;
     if (strcmp(s, "done") && strcmp(s, "failed") && strcmp(s, "interrupted")) {
-        bad(&r, "status must be done, failed or interrupted%s", "");
-        goto fail;
+        bad(r, "status must be done, failed or interrupted%s", "");
+        return 1;
     }
     snprintf(o->status, sizeof o->status, "%s", s);
-    if (!(s = expect(&r, "digest"))) goto fail;
+    if (!(s = expect(r, "digest"))) return 1;
     if (strcmp(s, "-") && !is_hex64(s)) {
-        bad(&r, "the %s is neither '-' nor 64 lowercase hex digits", "digest");
-        goto fail;
+        bad(r, "the %s is neither '-' nor 64 lowercase hex digits", "digest");
+        return 1;
     }
     snprintf(o->digest, sizeof o->digest, "%s", strcmp(s, "-") ? s : "");
     if (!strcmp(o->status, "done") && !o->digest[0]) {
-        bad(&r, "a done job must have a %s", "digest");
-        goto fail;
+        bad(r, "a done job must have a %s", "digest");
+        return 1;
     }
-    if (!(s = expect(&r, "error"))) goto fail;
+    if (!(s = expect(r, "error"))) return 1;
     if (strcmp(s, "-") && unescape(s, o->error, sizeof o->error) != 0) {
-        bad(&r, "a malformed %%XX escape or an over-long %s", "error");
-        goto fail;
+        bad(r, "a malformed %%XX escape or an over-long %s", "error");
+        return 1;
     }
+    return 0;
+}
+
+/* progress, timing, where, summary, rates */
+static int parse_figures(reader *r, cl_outcome *o)
+{
+    const char *s;
     double v[12];
-    if (!(s = expect(&r, "progress")) || numbers(&r, s, v, 4, "progress")) goto fail;
+    if (!(s = expect(r, "progress")) || numbers(r, s, v, 4, "progress")) return 1;
     if (!whole(v[0]) || !whole(v[3]) || !isfinite(v[1]) || !isfinite(v[2])) {
-        bad(&r, "the %s figures are out of range", "progress");
-        goto fail;
+        bad(r, "the %s figures are out of range", "progress");
+        return 1;
     }
     o->steps = (uint64_t)v[0];
     o->sim_time = v[1];
     o->coverage = v[2];
     o->cells = (uint64_t)v[3];
-    if (!(s = expect(&r, "timing")) || numbers(&r, s, v, 3, "timing")) goto fail;
+    if (!(s = expect(r, "timing")) || numbers(r, s, v, 3, "timing")) return 1;
     if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || v[0] < 0) {
-        bad(&r, "the %s figures are out of range", "timing");
-        goto fail;
+        bad(r, "the %s figures are out of range", "timing");
+        return 1;
     }
     o->wall_s = v[0];
     o->started = v[1];
     o->finished = v[2];
-    if (!(s = expect(&r, "where"))) goto fail;
+    if (!(s = expect(r, "where"))) return 1;
     if (where_words(s, o) != 0) {
-        bad(&r, "expected 'where HOST SLURM_JOB'%s", "");
-        goto fail;
+        bad(r, "expected 'where HOST SLURM_JOB'%s", "");
+        return 1;
     }
-    if (!(s = expect(&r, "summary")) || numbers(&r, s, v, 12, "summary")) goto fail;
+    if (!(s = expect(r, "summary")) || numbers(r, s, v, 12, "summary")) return 1;
     if (!whole(v[0]) || v[0] > 1e6 || !whole(v[11])) {
-        bad(&r, "the %s frame count or rejected steps are out of range", "summary");
-        goto fail;
+        bad(r, "the %s frame count or rejected steps are out of range", "summary");
+        return 1;
     }
     o->frames = (int)v[0];
     o->k_g = v[1];
@@ -360,63 +360,69 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
     o->dt_min = v[9];
     o->dt_max = v[10];
     o->rejected = (uint64_t)v[11];
-    if (!(s = expect(&r, "rates")) || numbers(&r, s, v, 3, "rates")) goto fail;
+    if (!(s = expect(r, "rates")) || numbers(r, s, v, 3, "rates")) return 1;
     if (isinf(v[0]) || isinf(v[1]) || isinf(v[2])) {
-        bad(&r, "the %s are infinite", "rates");
-        goto fail;
+        bad(r, "the %s are infinite", "rates");
+        return 1;
     }
     o->rho_rate_bulk = v[0];
     o->rho_rate_paper = v[1];
     o->rho_rate_flux = v[2];
+    return 0;
+}
+
+/* the slice rows, then the end line with the checksum of all before it */
+static int parse_rows(reader *r, cl_outcome *o)
+{
     for (;;) {
-        size_t at = r.pos;
-        int k = next_line(&r);
+        size_t at = r->pos;
+        int k = next_line(r);
         if (k == -1) {
-            r.line++;
-            bad(&r, "the file ends early: expected an '%s' line (the checksum)", "end");
-            goto fail;
+            r->line++;
+            bad(r, "the file ends early: expected an '%s' line (the checksum)", "end");
+            return 1;
         }
-        if (k < 0) goto fail;
-        if (!strncmp(r.text, "end ", 4)) {
-            const char *sum = r.text + 4;
+        if (k < 0) return 1;
+        if (!strncmp(r->text, "end ", 4)) {
+            const char *sum = r->text + 4;
             if (!is_hex64(sum)) {
-                bad(&r, "the %s checksum is not 64 lowercase hex digits", "end");
-                goto fail;
+                bad(r, "the %s checksum is not 64 lowercase hex digits", "end");
+                return 1;
             }
-            if (r.pos != len) {
-                r.line++;
-                bad(&r, "data after the '%s' line", "end");
-                goto fail;
+            if (r->pos != r->len) {
+                r->line++;
+                bad(r, "data after the '%s' line", "end");
+                return 1;
             }
             cl_sha256 h;
             unsigned char d[32];
             cl_sha256_init(&h);
-            cl_sha256_update(&h, buf, at);
+            cl_sha256_update(&h, r->buf, at);
             cl_sha256_final(&h, d);
             cl_sha256_hex(d, o->sha256);
             if (strcmp(o->sha256, sum) != 0) {
-                bad(&r,
+                bad(r,
                     "the checksum does not match the contents (the %s is corrupted or was edited)",
                     "file");
-                goto fail;
+                return 1;
             }
             return 0;
         }
-        if (strncmp(r.text, "slice ", 6) != 0) {
-            bad(&r, "expected a 'slice' or an '%s' line", "end");
-            goto fail;
+        if (strncmp(r->text, "slice ", 6) != 0) {
+            bad(r, "expected a 'slice' or an '%s' line", "end");
+            return 1;
         }
         cl_outcome_slice sl = {0};
         char obs[64];
         double f, tg, si, co, n, val;
-        if (slice_fields(r.text + 6, &f, &tg, &si, &co, obs, sizeof obs, &n, &val) != 0) {
-            bad(&r, "expected 'slice FRAME TARGET SLICE COORD OBSERVABLE N VALUE'%s", "");
-            goto fail;
+        if (slice_fields(r->text + 6, &f, &tg, &si, &co, obs, sizeof obs, &n, &val) != 0) {
+            bad(r, "expected 'slice FRAME TARGET SLICE COORD OBSERVABLE N VALUE'%s", "");
+            return 1;
         }
         if (!whole(f) || f > 1e6 || !whole(si) || si > 1e9 || !isfinite(tg) || !isfinite(co) ||
             !isfinite(n) || !isfinite(val) || strlen(obs) >= sizeof sl.observable) {
-            bad(&r, "a %s row with a value out of range or not finite", "slice");
-            goto fail;
+            bad(r, "a %s row with a value out of range or not finite", "slice");
+            return 1;
         }
         sl.frame = (int)f;
         sl.target = tg;
@@ -425,9 +431,20 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
         sl.n = n;
         sl.value = val;
         snprintf(sl.observable, sizeof sl.observable, "%s", obs);
-        if ((rc = cl_outcome_add_slice(o, &sl, err)) != 0) goto fail;
+        if (cl_outcome_add_slice(o, &sl, r->err) != 0) return 1;
     }
-fail:
+}
+
+int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *o, cl_error *err)
+{
+    cl_outcome_init(o);
+    reader r = {.buf = buf, .name = name ? name : "(outcome)", .len = len, .err = err};
+    if (next_line(&r) != 0 || strcmp(r.text, "colony-outcome 2") != 0) {
+        if (!r.line) r.line = 1;
+        return cl_fail_at(err, CL_EINPUT, r.name, 1, 1,
+                          "not a colony outcome file (expected the first line 'colony-outcome 2')");
+    }
+    if (parse_header(&r, o) == 0 && parse_figures(&r, o) == 0 && parse_rows(&r, o) == 0) return 0;
     cl_outcome_free(o);
     return err->code ? err->code : CL_EINPUT;
 }
