@@ -420,114 +420,115 @@ static int load_scene_file(loader *L, const char *path, const cl_ynode *scene)
     return rc;
 }
 
+/* sweep: NAME, one path component */
+static int read_name(loader *L, const char *path, const cl_ynode *root)
+{
+    cl_sweep *sw = L->sw;
+    const cl_ynode *name = cl_ymap_get(root, "sweep");
+    if (!name || name->kind != CL_Y_SCALAR || !name->text[0])
+        return fail(L, path, name ? name->line : root->line, name ? name->column : root->column,
+                    "the sweep needs a name: sweep: NAME");
+    if (!cl_name_is_path_component(name->text))
+        return fail(L, path, name->line, name->column,
+                    "sweep name '%s' may hold letters, digits, '-', '_' and '.' only, and may not "
+                    "start with '.'",
+                    name->text);
+    if (strlen(name->text) >= sizeof sw->name)
+        return fail(L, path, name->line, name->column,
+                    "sweep name is %zu characters long (at most %zu)", strlen(name->text),
+                    sizeof sw->name - 1);
+    snprintf(sw->name, sizeof sw->name, "%s", name->text);
+    return 0;
+}
+
+/* scene: a scene file's path, or an inline scene, into L->base */
+static int read_scene(loader *L, const char *path, const cl_ynode *root)
+{
+    const cl_ynode *scene = cl_ymap_get(root, "scene");
+    if (!scene)
+        return fail(L, path, root->line, root->column,
+                    "missing key 'scene' (a scene file's path, or an inline scene)");
+    if (scene->kind == CL_Y_SCALAR) return load_scene_file(L, path, scene);
+    if (scene->kind != CL_Y_MAP)
+        return fail(L, path, scene->line, scene->column, "scene must be a path or a map");
+    L->base.file = strdup(path);
+    L->base.root = cl_ynode_copy(scene);
+    if (!L->base.file || !L->base.root) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    return 0;
+}
+
+/* checkpoint: {every_steps: K, every_seconds: W} (by default by wall time only: the cost
+ * stays a fixed fraction of any job) */
+static int read_checkpoint(loader *L, const char *path, const cl_ynode *ck)
+{
+    cl_sweep *sw = L->sw;
+    sw->ckpt_steps = 0;
+    sw->ckpt_seconds = 60.0;
+    if (!ck) return 0;
+    if (ck->kind != CL_Y_MAP)
+        return fail(L, path, ck->line, ck->column,
+                    "checkpoint must be a map {every_steps: K, every_seconds: W}");
+    for (size_t i = 0; i < ck->n; i++) {
+        const cl_ynode *v = ck->items[i];
+        char *end;
+        double x = v->kind == CL_Y_SCALAR ? strtod(v->text, &end) : -1;
+        int bad = v->kind != CL_Y_SCALAR || *end || end == v->text || !(x > 0) || !isfinite(x);
+        /* below 2^53 a whole double converts to a long exactly; beyond it (1e19) the conversion
+         * is undefined */
+        if (!strcmp(ck->keys[i], "every_steps") && !bad && x <= 9007199254740992.0 && x == floor(x))
+            sw->ckpt_steps = (long)x;
+        else if (!strcmp(ck->keys[i], "every_seconds") && !bad) sw->ckpt_seconds = x;
+        else if (strcmp(ck->keys[i], "every_steps") && strcmp(ck->keys[i], "every_seconds"))
+            return fail(L, path, ck->key_line[i], ck->key_column[i],
+                        "unknown key '%s' in checkpoint (expected every_steps, every_seconds)",
+                        ck->keys[i]);
+        else
+            return fail(L, path, v->line, v->column, "checkpoint.%s must be a positive %s",
+                        ck->keys[i],
+                        strcmp(ck->keys[i], "every_steps") ? "finite number of seconds"
+                                                           : "whole number up to 2^53");
+    }
+    return 0;
+}
+
+/* the jobs: each of cases (over the top level's set, axes and zip), or the top level alone */
+static int expand_cases(loader *L, const char *path, const cl_ynode *root, const case_spec *top)
+{
+    const cl_ynode *cases = cl_ymap_get(root, "cases");
+    if (!cases) return expand_case(L, top, NULL);
+    if (cases->kind != CL_Y_SEQ || cases->n == 0)
+        return fail(L, path, cases->line, cases->column,
+                    "cases must be a non-empty list of {set, axes, zip}");
+    int rc = 0;
+    for (size_t i = 0; i < cases->n && !rc; i++) {
+        case_spec cs = {0};
+        rc = read_case(L, cases->items[i], &cs, 0);
+        if (!rc) rc = expand_case(L, top, &cs);
+        free_case(&cs);
+    }
+    return rc;
+}
+
 static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limits lim,
                 cl_error *err)
 {
     memset(sw, 0, sizeof *sw);
     snprintf(sw->file, sizeof sw->file, "%s", path);
-    sw->ckpt_steps =
-        0; /* by default by wall time only: the cost stays a fixed fraction of any job */
-    sw->ckpt_seconds = 60.0;
     loader L = {.sw = sw, .err = err, .lim = lim};
     int rc =
         text ? cl_ydoc_load_string(&L.doc, text, path, err) : cl_ydoc_load_file(&L.doc, path, err);
     if (rc) return rc;
     const cl_ynode *root = L.doc.root;
     case_spec top = {0};
-    if (!root) {
+    if (!root)
         rc = cl_fail_at(err, CL_EINPUT, path, 1, 1,
                         "empty sweep (expected keys sweep, scene, axes)");
-        goto out;
-    }
-    if ((rc = read_case(&L, root, &top, 1)) != 0) goto out;
-    const cl_ynode *name = cl_ymap_get(root, "sweep"), *scene = cl_ymap_get(root, "scene"),
-                   *ck = cl_ymap_get(root, "checkpoint");
-    if (!name || name->kind != CL_Y_SCALAR || !name->text[0]) {
-        rc = fail(&L, path, name ? name->line : root->line, name ? name->column : root->column,
-                  "the sweep needs a name: sweep: NAME");
-        goto out;
-    }
-    if (!cl_name_is_path_component(name->text)) {
-        rc = fail(&L, path, name->line, name->column,
-                  "sweep name '%s' may hold letters, digits, '-', '_' and '.' only, and may not "
-                  "start with '.'",
-                  name->text);
-        goto out;
-    }
-    if (strlen(name->text) >= sizeof sw->name) {
-        rc = fail(&L, path, name->line, name->column,
-                  "sweep name is %zu characters long (at most %zu)", strlen(name->text),
-                  sizeof sw->name - 1);
-        goto out;
-    }
-    snprintf(sw->name, sizeof sw->name, "%s", name->text);
-    if (!scene) {
-        rc = fail(&L, path, root->line, root->column,
-                  "missing key 'scene' (a scene file's path, or an inline scene)");
-        goto out;
-    }
-    if (scene->kind == CL_Y_SCALAR) {
-        if ((rc = load_scene_file(&L, path, scene)) != 0) goto out;
-    } else if (scene->kind == CL_Y_MAP) {
-        L.base.file = strdup(path);
-        L.base.root = cl_ynode_copy(scene);
-        if (!L.base.file || !L.base.root) {
-            rc = cl_fail(err, CL_ENOMEM, "out of memory");
-            goto out;
-        }
-    } else {
-        rc = fail(&L, path, scene->line, scene->column, "scene must be a path or a map");
-        goto out;
-    }
-    if (ck) {
-        if (ck->kind != CL_Y_MAP) {
-            rc = fail(&L, path, ck->line, ck->column,
-                      "checkpoint must be a map {every_steps: K, every_seconds: W}");
-            goto out;
-        }
-        for (size_t i = 0; i < ck->n; i++) {
-            const cl_ynode *v = ck->items[i];
-            char *end;
-            double x = v->kind == CL_Y_SCALAR ? strtod(v->text, &end) : -1;
-            int bad = v->kind != CL_Y_SCALAR || *end || end == v->text || !(x > 0) || !isfinite(x);
-            /* below 2^53 a whole double converts to a long exactly; beyond it (1e19) the conversion
-             * is undefined */
-            if (!strcmp(ck->keys[i], "every_steps") && !bad && x <= 9007199254740992.0 &&
-                x == floor(x))
-                sw->ckpt_steps = (long)x;
-            else if (!strcmp(ck->keys[i], "every_seconds") && !bad) sw->ckpt_seconds = x;
-            else if (strcmp(ck->keys[i], "every_steps") && strcmp(ck->keys[i], "every_seconds")) {
-                rc = fail(&L, path, ck->key_line[i], ck->key_column[i],
-                          "unknown key '%s' in checkpoint (expected every_steps, every_seconds)",
-                          ck->keys[i]);
-                goto out;
-            } else {
-                rc = fail(&L, path, v->line, v->column, "checkpoint.%s must be a positive %s",
-                          ck->keys[i],
-                          strcmp(ck->keys[i], "every_steps") ? "finite number of seconds"
-                                                             : "whole number up to 2^53");
-                goto out;
-            }
-        }
-    }
-    if ((rc = cl_sweep_slurm_read(cl_ymap_get(root, "slurm"), &sw->slurm, err)) != 0) goto out;
-    const cl_ynode *cases = cl_ymap_get(root, "cases");
-    if (cases) {
-        if (cases->kind != CL_Y_SEQ || cases->n == 0) {
-            rc = fail(&L, path, cases->line, cases->column,
-                      "cases must be a non-empty list of {set, axes, zip}");
-            goto out;
-        }
-        for (size_t i = 0; i < cases->n && !rc; i++) {
-            case_spec cs = {0};
-            rc = read_case(&L, cases->items[i], &cs, 0);
-            if (!rc) rc = expand_case(&L, &top, &cs);
-            free_case(&cs);
-        }
-    } else {
-        rc = expand_case(&L, &top, NULL);
-    }
-out:
+    if (!rc) rc = read_case(&L, root, &top, 1);
+    if (!rc) rc = read_name(&L, path, root);
+    if (!rc) rc = read_scene(&L, path, root);
+    if (!rc) rc = read_checkpoint(&L, path, cl_ymap_get(root, "checkpoint"));
+    if (!rc) rc = cl_sweep_slurm_read(cl_ymap_get(root, "slurm"), &sw->slurm, err);
+    if (!rc) rc = expand_cases(&L, path, root, &top);
     if (rc) {
         cl_ydoc_error_context(&L.doc, err);
         cl_ydoc_error_context(&L.base, err);
