@@ -85,7 +85,7 @@ static const cl_key guards_keys[] = {
 
 static const cl_key neighbours_keys[] = {
     {"skin", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(neighbours.skin), 0, "0.5 um", 0,
-     "Verlet skin: lists are rebuilt when a tip moves by half of it"},
+     "Verlet skin: a cell's neighbours are found again when one of its tips moves by half of it"},
     {NULL}};
 
 static const cl_key initial_keys[] = {
