@@ -8,7 +8,9 @@ cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE',
   '-DCL_VERSION="' + meson.project_version() + '"', language : 'c')
 # fp-contract off: results must be bit-identical between builds and runs
-add_project_arguments(cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno'), language : 'c')
+add_project_arguments(cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno', '-Wno-psabi'), language : 'c')
+# -Wno-psabi: core/lanes.h's vectors stay inside the program (no ABI between builds)
+add_project_link_arguments(cc.get_supported_link_arguments('-Wno-psabi'), language : 'c')
 
 m_dep = cc.find_library('m', required : true)
 yaml_dep = dependency('yaml-0.1')

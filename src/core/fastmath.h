@@ -32,4 +32,19 @@ static inline void cl_sincos_turn(double u, double *s, double *c)
     *s = q == 0 ? sx : q == 1 ? cx : q == 2 ? -sx : -cx;
     *c = q == 0 ? cx : q == 1 ? -sx : q == 2 ? -cx : sx;
 }
+
+/* CL_VECTOR_CLONES: a loop free of branches compiled twice, for the baseline
+ * x86-64 (SSE2, two doubles per instruction) and for AVX2 (four), the one
+ * that runs picked when the program starts by what the processor has. The
+ * bits are the same: the same IEEE operations lane by lane, and no fused
+ * multiply-add (the build turns contraction off, and AVX2 alone brings no
+ * FMA). Elsewhere (another compiler or processor), or built with
+ * -DCL_NO_VECTOR_CLONES (to check that both give the same digests), it is
+ * an ordinary function. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(CL_NO_VECTOR_CLONES)
+#define CL_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CL_VECTOR_CLONES
+#endif
 #endif

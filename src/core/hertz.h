@@ -33,9 +33,47 @@ static inline double cl_hertz_magnitude(double h, double d0, double stiffness)
 void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const double xj[3],
                               const double uj[3], const double n_surf[3], double N[3]);
 
-/* cl_hertz_pair's body, inline for the contact kernel's inner loop. */
+#include "lanes.h"
 #include "segment.h"
 #include "vec3.h"
+#define HZ_NAME cl_hertz_force
+#define HZ_T double
+#define HZ_SEL(m, a, b) ((m) ? (a) : (b))
+#define HZ_K(x) (x)
+#define HZ_SQRT(x) sqrt(x)
+#include "hertz_force.inc"
+#undef HZ_NAME
+#undef HZ_T
+#undef HZ_SEL
+#undef HZ_K
+#undef HZ_SQRT
+/* the same for CL_LANES contacts at once */
+#define HZ_NAME cl_hertz_force_lanes
+#define HZ_T cl_lane
+#define HZ_SEL(m, a, b) cl_lane_sel((m), (a), (b))
+#define HZ_K(x) cl_lane_of(x)
+#define HZ_SQRT(x) cl_lane_sqrt(x)
+#include "hertz_force.inc"
+#undef HZ_NAME
+#undef HZ_T
+#undef HZ_SEL
+#undef HZ_K
+#undef HZ_SQRT
+
+/* The unit normal of a contact whose closest points are *cp. */
+static inline void cl_hertz_normal(const double xi[3], const double ui[3], const double xj[3],
+                                   const double uj[3], double d0, const double n_surf[3],
+                                   const cl_closest *cp, double N[3])
+{
+    if (cp->r > 1e-12 * d0) {
+        cl_copy(cp->d, N);
+        cl_scale(1.0 / cp->r, N);
+    } else {
+        cl_hertz_fallback_normal(xi, ui, xj, uj, n_surf, N);
+    }
+}
+
+/* cl_hertz_pair's body, inline. */
 static inline int cl_hertz_pair_inline(const double xi[3], const double ui[3], double li,
                                        const double xj[3], const double uj[3], double lj, double d0,
                                        double stiffness, const double n_surf[3], cl_contact *out)
@@ -44,25 +82,9 @@ static inline int cl_hertz_pair_inline(const double xi[3], const double ui[3], d
     if (!cl_segment_within_inline(xi, ui, 0.5 * li, xj, uj, 0.5 * lj, d0, &cp)) return 0;
     double h = d0 - cp.r;
     if (!(h > 0.0)) return 0;
-    double pi[3], pj[3], N[3];
-    cl_axpy(xi, cp.s, ui, pi);
-    cl_axpy(xj, cp.t, uj, pj);
-    if (cp.r > 1e-12 * d0) {
-        cl_sub(pi, pj, N);
-        cl_scale(1.0 / cp.r, N);
-    } else {
-        cl_hertz_fallback_normal(xi, ui, xj, uj, n_surf, N);
-    }
-    double mag = cl_hertz_magnitude(h, d0, stiffness);
-    out->f[0] = mag * N[0];
-    out->f[1] = mag * N[1];
-    out->f[2] = mag * N[2];
-    double ci[3], cj[3];
-    cl_axpy(xi, cp.sc, ui, ci);
-    cl_axpy(xj, cp.tc, uj, cj);
-    out->c[0] = 0.5 * (ci[0] + cj[0]);
-    out->c[1] = 0.5 * (ci[1] + cj[1]);
-    out->c[2] = 0.5 * (ci[2] + cj[2]);
+    double N[3];
+    cl_hertz_normal(xi, ui, xj, uj, d0, n_surf, &cp, N);
+    cl_hertz_force(xi, ui, xj, uj, N, h, cp.sc, cp.tc, stiffness * sqrt(d0), out->f, out->c);
     out->h = h;
     return 1;
 }

@@ -20,6 +20,7 @@
  * geometry and with or without the per-cell virial, and init picks one:
  * the inner loop carries no flag for either. */
 #include "effects.h"
+#include "../core/fastmath.h"
 #include "../core/hertz.h"
 #include "../core/threads.h"
 #include "../core/vec3.h"
@@ -42,6 +43,206 @@ typedef struct {
 /* to fixed point; the caller has checked the magnitude */
 static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
 
+/* Pairs are taken in blocks of PAIR_BLOCK slots. First, in plain loops,
+ * the live pairs of the block (lower id first) and their backbones, one array
+ * per component; then, CL_LANES pairs at a time (core/lanes.h), their closest
+ * points, normals and forces, computed for every pair whether it touches or
+ * not: loops without a branch, which also let the processor overlap one
+ * pair's square roots and divisions with the next one's. Last, one by one,
+ * the sums of the pairs that touch. Each lane takes the steps a single pair
+ * would, so the bits are those of a pair-by-pair loop. */
+#define PAIR_BLOCK 64
+
+typedef struct {
+    size_t n; /* live pairs in the block */
+    uint32_t i[PAIR_BLOCK], j[PAIR_BLOCK]; /* lower id first */
+    unsigned char near[PAIR_BLOCK]; /* centres within the bounding distance */
+    /* i's centre, axis and half length, then those of the image of j nearest i */
+    double xi[3][PAIR_BLOCK], ui[3][PAIR_BLOCK], hi[PAIR_BLOCK];
+    double xj[3][PAIR_BLOCK], uj[3][PAIR_BLOCK], hj[PAIR_BLOCK];
+    /* the closest points (cl_closest's fields) */
+    double q[PAIR_BLOCK], r[PAIR_BLOCK], sc[PAIR_BLOCK], tc[PAIR_BLOCK], d[3][PAIR_BLOCK];
+    /* the normal, the force on i, the lever arms from i and from j, the
+     * torques about them, |F|^2 and the longer lever arm squared */
+    double N[3][PAIR_BLOCK], f[3][PAIR_BLOCK], ri[3][PAIR_BLOCK], rj[3][PAIR_BLOCK],
+        ti[3][PAIR_BLOCK], tj[3][PAIR_BLOCK], f2[PAIR_BLOCK], lev2[PAIR_BLOCK];
+} pair_block;
+
+/* The live pairs of slots [lo, hi), lower id first, with their backbones
+ * and whether their centres are near enough to touch. The lanes past the
+ * last pair hold zeros, on which every later step computes harmlessly. */
+static void block_gather(const cl_nlist *nl, const cl_cells *c, double d0, double period,
+                         const int periodic, size_t lo, size_t hi, pair_block *b)
+{
+    size_t n = 0;
+    for (size_t m = lo; m < hi; m++) {
+        uint32_t i = nl->pair_i[m], j = nl->pair_j[m];
+        b->i[n] = i;
+        b->j[n] = j;
+        n += !(i & CL_NL_DEAD);
+    }
+    b->n = n;
+    for (size_t q = 0; q < n; q++) {
+        const uint32_t p = b->i[q], o = b->j[q];
+        const int swap = c->id[p] > c->id[o];
+        const uint32_t i = swap ? o : p, j = swap ? p : o;
+        b->i[q] = i;
+        b->j[q] = j;
+        const double *xi = c->x + 3 * i;
+        double r[3];
+        cl_sub(xi, c->x + 3 * j, r);
+        if (periodic) r[1] = cl_min_image(r[1], period);
+        double lim = 0.5 * (c->l[i] + c->l[j]) + d0;
+        b->near[q] = !(cl_norm2(r) >= lim * lim);
+        for (int k = 0; k < 3; k++) {
+            b->xi[k][q] = xi[k];
+            b->xj[k][q] = xi[k] - r[k];
+            b->ui[k][q] = c->u[3 * i + k];
+            b->uj[k][q] = c->u[3 * j + k];
+        }
+        b->hi[q] = 0.5 * c->l[i];
+        b->hj[q] = 0.5 * c->l[j];
+    }
+    for (size_t q = n; q % CL_LANES; q++) {
+        for (int k = 0; k < 3; k++) b->xi[k][q] = b->ui[k][q] = b->xj[k][q] = b->uj[k][q] = 0.0;
+        b->hi[q] = b->hj[q] = 0.0;
+    }
+}
+
+static inline void lanes_load3(const double a[3][PAIR_BLOCK], size_t q, cl_lane v[3])
+{
+    for (int k = 0; k < 3; k++) v[k] = cl_lane_load(&a[k][q]);
+}
+static inline void lanes_store3(double a[3][PAIR_BLOCK], size_t q, const cl_lane v[3])
+{
+    for (int k = 0; k < 3; k++) cl_lane_store(&a[k][q], v[k]);
+}
+
+/* The closest points of every pair of the block and their normals (along
+ * the closest points; touching pairs too close for that get theirs in
+ * block_fallback_normals). */
+CL_VECTOR_CLONES static void block_closest(pair_block *restrict b)
+{
+    for (size_t q = 0; q < b->n; q += CL_LANES) {
+        cl_lane xi[3], ui[3], xj[3], uj[3], N[3];
+        lanes_load3(b->xi, q, xi);
+        lanes_load3(b->ui, q, ui);
+        lanes_load3(b->xj, q, xj);
+        lanes_load3(b->uj, q, uj);
+        cl_closest_lanes cp;
+        cl_segment_closest_lanes(xi, ui, cl_lane_load(&b->hi[q]), xj, uj, cl_lane_load(&b->hj[q]),
+                                 &cp);
+        cl_lane_store(&b->q[q], cp.q);
+        cl_lane_store(&b->r[q], cp.r);
+        cl_lane_store(&b->sc[q], cp.sc);
+        cl_lane_store(&b->tc[q], cp.tc);
+        lanes_store3(b->d, q, cp.d);
+        cl_lane inv = 1.0 / cp.r;
+        for (int k = 0; k < 3; k++) N[k] = cp.d[k] * inv;
+        lanes_store3(b->N, q, N);
+    }
+}
+
+/* Touching: centres near, the form within d0 (and a margin), the distance
+ * below d0 (cl_segment_within_inline and cl_hertz_pair_inline's tests). */
+static inline int block_touches(const pair_block *b, size_t q, double d0, double rcut2)
+{
+    return b->near[q] && !(b->q[q] > rcut2) && b->r[q] < d0 && d0 - b->r[q] > 0.0;
+}
+
+static inline void block_pair3(const double a[3][PAIR_BLOCK], size_t q, double v[3])
+{
+    for (int k = 0; k < 3; k++) v[k] = a[k][q];
+}
+
+/* The normals of touching pairs whose backbones meet or cross. */
+static void block_fallback_normals(pair_block *b, double d0, double rcut2, const double *n_surf)
+{
+    for (size_t q = 0; q < b->n; q++) {
+        if (b->r[q] > 1e-12 * d0 || !block_touches(b, q, d0, rcut2)) continue;
+        double xi[3], ui[3], xj[3], uj[3], N[3];
+        block_pair3(b->xi, q, xi);
+        block_pair3(b->ui, q, ui);
+        block_pair3(b->xj, q, xj);
+        block_pair3(b->uj, q, uj);
+        cl_hertz_fallback_normal(xi, ui, xj, uj, n_surf, N);
+        for (int k = 0; k < 3; k++) b->N[k][q] = N[k];
+    }
+}
+
+static inline void lanes_cross(const cl_lane a[3], const cl_lane b[3], cl_lane out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+static inline cl_lane lanes_norm2(const cl_lane a[3])
+{
+    return a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+}
+
+/* The force, lever arms and torques of every pair of the block. */
+CL_VECTOR_CLONES static void block_forces(pair_block *restrict b, double d0, double kY)
+{
+    for (size_t q = 0; q < b->n; q += CL_LANES) {
+        cl_lane xi[3], ui[3], xj[3], uj[3], N[3], f[3], c[3], ri[3], rj[3], t[3];
+        lanes_load3(b->xi, q, xi);
+        lanes_load3(b->ui, q, ui);
+        lanes_load3(b->xj, q, xj);
+        lanes_load3(b->uj, q, uj);
+        lanes_load3(b->N, q, N);
+        cl_lane h = d0 - cl_lane_load(&b->r[q]);
+        cl_hertz_force_lanes(xi, ui, xj, uj, N, h, cl_lane_load(&b->sc[q]),
+                             cl_lane_load(&b->tc[q]), kY, f, c);
+        for (int k = 0; k < 3; k++) {
+            ri[k] = c[k] - xi[k];
+            rj[k] = c[k] - xj[k];
+        }
+        cl_lane lri = lanes_norm2(ri), lrj = lanes_norm2(rj);
+        cl_lane_store(&b->lev2[q], cl_lane_sel(lri > lrj, lri, lrj));
+        cl_lane_store(&b->f2[q], lanes_norm2(f));
+        lanes_store3(b->f, q, f);
+        lanes_store3(b->ri, q, ri);
+        lanes_store3(b->rj, q, rj);
+        lanes_cross(ri, f, t);
+        lanes_store3(b->ti, q, t);
+        lanes_cross(rj, f, t);
+        lanes_store3(b->tj, q, t);
+    }
+}
+
+/* The watch's figures of one contact: the rate at which its overlap would
+ * relax alone (see the top of this file) into both cells' sums, and the
+ * first largest rate and overlap. */
+static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t q, double fm,
+                                 double h, double drag, int64_t *ai, int64_t *aj,
+                                 cl_contact_watch *watch)
+{
+    const uint32_t i = b->i[q], j = b->j[q];
+    double ti[3], tj[3];
+    block_pair3(b->ti, q, ti);
+    block_pair3(b->tj, q, tj);
+    double li = c->l[i], lj = c->l[j], fm2 = fm * fm, li3 = li * li * li, lj3 = lj * lj * lj;
+    double num = 1.5 * fm *
+                 ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 +
+                  (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
+    double den = fm2 * h * li3 * lj3 * drag;
+    double rate = den > 0.0 && num < FX_LIMIT * den ? num / den : FX_LIMIT;
+    ai[6] += fx(rate);
+    aj[6] += fx(rate);
+    if (rate > watch->pair_rate) {
+        watch->pair_rate = rate;
+        watch->pair_overlap = h;
+        watch->pair_i = c->id[i];
+        watch->pair_j = c->id[j];
+    }
+    if (h > watch->overlap) {
+        watch->overlap = h;
+        watch->overlap_i = c->id[i];
+        watch->overlap_j = c->id[j];
+    }
+}
+
 /* The pairs m in [lo, hi) into one thread's accumulators. Returns 1 on a
  * force too large for the fixed-point sums. */
 static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc,
@@ -49,87 +250,56 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
                                 const int watching, const int linearise)
 {
     const cl_cells *c = &s->c;
-    const cl_nlist *nl = &s->nl;
-    const double d0 = s->d0, Y = k->stiffness, drag = s->drag;
+    const double d0 = s->d0, kY = k->stiffness * sqrt(d0), drag = s->drag;
+    const double rcut2 = d0 * d0 + 1e-9 * (1.0 + d0 * d0); /* cl_segment_within_inline's */
     const double zhat[3] = {0.0, 0.0, 1.0};
     const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
     cl_contact_watch watch = *wp;
     int overflow = 0;
-    for (size_t m = lo; m < hi; m++) {
-        uint32_t i = nl->pair_i[m], j = nl->pair_j[m];
-        if (i & CL_NL_DEAD) continue;
-        if (c->id[i] > c->id[j]) {
-            uint32_t t = i;
-            i = j;
-            j = t;
-        }
-        const double *xi = c->x + 3 * i;
-        double r[3], xj[3];
-        cl_sub(xi, c->x + 3 * j, r);
-        if (periodic) r[1] = cl_min_image(r[1], k->period);
-        double lim = 0.5 * (c->l[i] + c->l[j]) + d0;
-        if (cl_norm2(r) >= lim * lim) continue;
-        cl_sub(xi, r, xj);
-        cl_contact ct;
-        if (!cl_hertz_pair_inline(xi, c->u + 3 * i, c->l[i], xj, c->u + 3 * j, c->l[j], d0, Y,
-                                  k->sphere ? NULL : zhat, &ct))
-            continue;
-        double ri[3], rj[3], ti[3], tj[3];
-        cl_sub(ct.c, xi, ri);
-        cl_sub(ct.c, xj, rj);
-        /* every sum term is at most |F| (1 + the longer lever arm) = bound;
-         * bound^2 <= 2 |F|^2 (1 + lever^2) decides without a square root
-         * unless the force is near the limit */
-        double lri = cl_norm2(ri), lrj = cl_norm2(rj), lev2 = lri > lrj ? lri : lrj,
-               f2 = cl_norm2(ct.f);
-        if (!(2.0 * f2 * (1.0 + lev2) < FX_LIMIT * FX_LIMIT) &&
-            !(sqrt(f2) * (1.0 + sqrt(lev2)) < FX_LIMIT)) {
-            overflow = 1;
-            continue;
-        }
-        cl_cross(ri, ct.f, ti);
-        cl_cross(rj, ct.f, tj);
-        int64_t *ai = acc + width * i, *aj = acc + width * j;
-        const double fm = watching || linearise ? cl_norm(ct.f) : 0.0;
-        if (watching) {
-            double li = c->l[i], lj = c->l[j], fm2 = fm * fm, li3 = li * li * li,
-                   lj3 = lj * lj * lj;
-            double num = 1.5 * fm *
-                         ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 +
-                          (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
-            double den = fm2 * ct.h * li3 * lj3 * drag;
-            double rate = den > 0.0 && num < FX_LIMIT * den ? num / den : FX_LIMIT;
-            ai[6] += fx(rate);
-            aj[6] += fx(rate);
-            if (rate > watch.pair_rate) {
-                watch.pair_rate = rate;
-                watch.pair_overlap = ct.h;
-                watch.pair_i = c->id[i];
-                watch.pair_j = c->id[j];
+    pair_block b;
+    for (size_t m0 = lo; m0 < hi; m0 += PAIR_BLOCK) {
+        block_gather(&s->nl, c, d0, k->period, periodic, m0,
+                     hi - m0 < PAIR_BLOCK ? hi : m0 + PAIR_BLOCK, &b);
+        block_closest(&b);
+        block_fallback_normals(&b, d0, rcut2, k->sphere ? NULL : zhat);
+        block_forces(&b, d0, kY);
+        for (size_t q = 0; q < b.n; q++) {
+            if (!block_touches(&b, q, d0, rcut2)) continue;
+            /* every sum term is at most |F| (1 + the longer lever arm) = bound;
+             * bound^2 <= 2 |F|^2 (1 + lever^2) decides without a square root
+             * unless the force is near the limit */
+            const double f2 = b.f2[q], lev2 = b.lev2[q];
+            if (!(2.0 * f2 * (1.0 + lev2) < FX_LIMIT * FX_LIMIT) &&
+                !(sqrt(f2) * (1.0 + sqrt(lev2)) < FX_LIMIT)) {
+                overflow = 1;
+                continue;
             }
-            if (ct.h > watch.overlap) {
-                watch.overlap = ct.h;
-                watch.overlap_i = c->id[i];
-                watch.overlap_j = c->id[j];
+            const uint32_t i = b.i[q], j = b.j[q];
+            int64_t *ai = acc + width * i, *aj = acc + width * j;
+            const double fm = watching || linearise ? sqrt(f2) : 0.0, h = d0 - b.r[q];
+            double f[3], ri[3], rj[3];
+            block_pair3(b.f, q, f);
+            block_pair3(b.ri, q, ri);
+            block_pair3(b.rj, q, rj);
+            if (watching) watch_contact(c, &b, q, fm, h, drag, ai, aj, &watch);
+            if (linearise && fm > 0.0) {
+                double N[3] = {f[0] / fm, f[1] / fm, f[2] / fm};
+                cl_sim_record_contact(s, i, j, 1.5 * fm / h, N, ri, rj);
             }
+            for (int d = 0; d < 3; d++) {
+                int64_t fd = fx(f[d]);
+                ai[d] += fd;
+                aj[d] -= fd;
+                ai[3 + d] += fx(b.ti[d][q]);
+                aj[3 + d] -= fx(b.tj[d][q]);
+            }
+            if (virial)
+                for (int a = 0; a < 3; a++)
+                    for (int e = 0; e < 3; e++) {
+                        ai[vo + 3 * a + e] += fx(ri[a] * f[e]);
+                        aj[vo + 3 * a + e] -= fx(rj[a] * f[e]);
+                    }
         }
-        if (linearise && fm > 0.0) {
-            double N[3] = {ct.f[0] / fm, ct.f[1] / fm, ct.f[2] / fm};
-            cl_sim_record_contact(s, i, j, 1.5 * fm / ct.h, N, ri, rj);
-        }
-        for (int d = 0; d < 3; d++) {
-            int64_t f = fx(ct.f[d]);
-            ai[d] += f;
-            aj[d] -= f;
-            ai[3 + d] += fx(ti[d]);
-            aj[3 + d] -= fx(tj[d]);
-        }
-        if (virial)
-            for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++) {
-                    ai[vo + 3 * a + b] += fx(ri[a] * ct.f[b]);
-                    aj[vo + 3 * a + b] -= fx(rj[a] * ct.f[b]);
-                }
     }
     *wp = watch;
     return overflow;

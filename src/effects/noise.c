@@ -30,7 +30,7 @@ typedef struct {
 
 /* The draws of cells [lo, lo + m): the uniform u0 that sets the magnitude
  * and the direction's sine and cosine. */
-static inline void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *restrict id, size_t m,
+CL_VECTOR_CLONES static void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *restrict id, size_t m,
                                double *restrict u0, double *restrict sn, double *restrict cs)
 {
     for (size_t q = 0; q < m; q++) {

@@ -1,0 +1,49 @@
+/* lanes.h: CL_LANES doubles computed side by side, for loops that take the
+ * same steps for many pairs or cells at once. With GCC's vector extensions
+ * a cl_lane holds four doubles: on baseline x86-64 each operation is two SSE2
+ * instructions, and a function marked CL_VECTOR_CLONES (fastmath.h) is also
+ * compiled for AVX2, where it is one. Elsewhere (clang, whose vectors of four
+ * doubles cannot pass between functions without AVX) a cl_lane is one double
+ * and the same loops run one by one. Each lane gets the bits a plain double
+ * would: the same IEEE operations, no fused multiply-add. */
+#ifndef CL_LANES_H
+#define CL_LANES_H
+#include <math.h>
+
+#if defined(__GNUC__) && !defined(__clang__)
+#define CL_LANES 4
+#pragma GCC diagnostic ignored "-Wpsabi" /* the vectors never cross a library boundary */
+typedef double cl_lane __attribute__((vector_size(32)));
+typedef long long cl_lane_mask __attribute__((vector_size(32))); /* a comparison's result */
+
+/* a where m holds, else b */
+static inline cl_lane cl_lane_sel(cl_lane_mask m, cl_lane a, cl_lane b)
+{
+    return (cl_lane)(((cl_lane_mask)a & m) | ((cl_lane_mask)b & ~m));
+}
+static inline cl_lane cl_lane_of(double x) { return (cl_lane){x, x, x, x}; }
+static inline cl_lane cl_lane_sqrt(cl_lane x)
+{
+    cl_lane r;
+    for (int k = 0; k < CL_LANES; k++) r[k] = sqrt(x[k]);
+    return r;
+}
+static inline cl_lane cl_lane_load(const double *p)
+{
+    cl_lane v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+static inline void cl_lane_store(double *p, cl_lane v) { __builtin_memcpy(p, &v, sizeof v); }
+#else
+#define CL_LANES 1
+typedef double cl_lane;
+typedef int cl_lane_mask;
+static inline cl_lane cl_lane_sel(cl_lane_mask m, cl_lane a, cl_lane b) { return m ? a : b; }
+static inline cl_lane cl_lane_of(double x) { return x; }
+static inline cl_lane cl_lane_sqrt(cl_lane x) { return sqrt(x); }
+static inline cl_lane cl_lane_load(const double *p) { return *p; }
+static inline void cl_lane_store(double *p, cl_lane v) { *p = v; }
+#endif
+
+#endif
