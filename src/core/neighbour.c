@@ -40,6 +40,8 @@ void cl_nlist_free(cl_nlist *nl)
     free(nl->bin_of);
     free(nl->bin_order);
     free(nl->movers);
+    free(nl->moved);
+    for (int t = 0; t < CL_NL_FOUND_MAX; t++) free(nl->found[t].ij);
     memset(nl, 0, sizeof *nl);
 }
 
@@ -54,8 +56,9 @@ static int reserve_cells(cl_nlist *nl, size_t n)
     if (GROW(nl->head, cap + 1) || GROW(nl->tip0, 6 * cap) || GROW(nl->xr, 3 * cap) ||
         GROW(nl->ur, 3 * cap) || GROW(nl->hr, cap) || GROW(nl->bin_next, cap) ||
         GROW(nl->bin_prev, cap) || GROW(nl->bin_of, cap) || GROW(nl->bin_order, cap) ||
-        GROW(nl->movers, cap))
+        GROW(nl->movers, cap) || GROW(nl->moved, cap))
         return -1;
+    memset(nl->moved + nl->cap_cells, 0, cap - nl->cap_cells);
     nl->cap_cells = cap;
     return 0;
 }
@@ -261,9 +264,28 @@ static int bin_offsets(const cl_nlist *nl, int d, long off[3])
     return 3;
 }
 
-/* Lists every cell j (j > i only, when later_only) whose reference is
- * within reach of cell i's, from the bins around i's. */
-static int find_partners(cl_nlist *nl, uint32_t i, int later_only)
+static int found_add(cl_nl_found *f, uint32_t i, uint32_t j)
+{
+    if (f->n + 2 > f->cap) {
+        size_t cap = f->cap ? 2 * f->cap : 256;
+        uint32_t *grown = realloc(f->ij, cap * sizeof *grown);
+        if (!grown) return -1;
+        f->ij = grown;
+        f->cap = cap;
+    }
+    f->ij[f->n++] = i;
+    f->ij[f->n++] = j;
+    return 0;
+}
+
+/* Which partners of i to list: every one (a refresh), those after i (a
+ * build), or those that are not movers before i (a parallel refresh, where
+ * the earlier of two movers lists their pair). */
+enum { PARTNERS_ALL, PARTNERS_LATER, PARTNERS_BUT_EARLIER_MOVERS };
+
+/* Adds to *f every cell j that `which` allows whose reference is within
+ * reach of cell i's, from the bins around i's. Reads the list only. */
+static int find_partners(const cl_nlist *nl, uint32_t i, int which, cl_nl_found *f)
 {
     const long *nb = nl->nb;
     long off[3][3];
@@ -283,13 +305,33 @@ static int find_partners(cl_nlist *nl, uint32_t i, int later_only)
                 if (q0 < 0 || q0 >= nb[0]) continue;
                 uint32_t q = (uint32_t)((q2 * nb[1] + q1) * nb[0] + q0);
                 for (uint32_t j = nl->bin_head[q]; j != CL_NL_END; j = nl->bin_next[j]) {
-                    if (j == i || (later_only && j < i)) continue;
-                    if (refs_within_reach(nl, i, j) && push_pair(nl, i, j) != 0) return -1;
+                    if (j == i || (j < i && (which == PARTNERS_LATER ||
+                                             (which == PARTNERS_BUT_EARLIER_MOVERS &&
+                                              nl->moved[j]))))
+                        continue;
+                    if (refs_within_reach(nl, i, j) && found_add(f, i, j) != 0) return -1;
                 }
             }
         }
     }
     return 0;
+}
+
+/* Lists the pairs *f holds, in order, and empties it. */
+static int push_found(cl_nlist *nl, cl_nl_found *f)
+{
+    for (size_t k = 0; k < f->n; k += 2)
+        if (push_pair(nl, f->ij[k], f->ij[k + 1]) != 0) return -1;
+    f->n = 0;
+    return 0;
+}
+
+/* find_partners, then the pairs into the list. */
+static int list_partners(cl_nlist *nl, uint32_t i, int which)
+{
+    cl_nl_found *f = &nl->found[0];
+    if (find_partners(nl, i, which, f) != 0) return -1;
+    return push_found(nl, f);
 }
 
 int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
@@ -309,7 +351,7 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
         for (uint32_t j = nl->bin_head[b]; j != CL_NL_END; j = nl->bin_next[j])
             nl->bin_order[k++] = j;
     for (size_t i = 0; i < n; i++)
-        if (find_partners(nl, (uint32_t)i, 1) != 0) return -1;
+        if (list_partners(nl, (uint32_t)i, PARTNERS_LATER) != 0) return -1;
     return 0;
 }
 
@@ -360,9 +402,9 @@ static size_t collect_movers(cl_nlist *nl, const cl_cells *c)
     return k;
 }
 
-/* Finds cell i's pairs again from its current backbone. Returns 1 when its
- * reference outgrew the bins (the list must be built), -1 out of memory. */
-static int refresh_cell(cl_nlist *nl, const cl_cells *c, uint32_t i)
+/* Drops cell i's pairs and makes its current backbone its reference.
+ * Returns 1 when that reference outgrew the bins (the list must be built). */
+static int drop_cell(cl_nlist *nl, const cl_cells *c, uint32_t i)
 {
     for (uint32_t p = nl->head[i]; p != CL_NL_END; p = next_of(nl, p, i))
         if (!is_dead(nl, p)) kill_pair(nl, p);
@@ -371,8 +413,53 @@ static int refresh_cell(cl_nlist *nl, const cl_cells *c, uint32_t i)
     if (2.0 * nl->hr[i] > nl->lbin) return 1;
     bin_follow(nl, i);
     nl->refreshes++;
-    return find_partners(nl, i, 0);
+    return 0;
 }
+
+/* Refreshes the nm movers one after the other. Returns as drop_cell, or -1
+ * out of memory. */
+static int refresh_in_turn(cl_nlist *nl, const cl_cells *c, size_t nm)
+{
+    for (size_t k = 0; k < nm; k++) {
+        uint32_t i = nl->movers[k];
+        int rc = drop_cell(nl, c, i);
+        if (rc == 0) rc = list_partners(nl, i, PARTNERS_ALL);
+        if (rc != 0) return rc;
+    }
+    return 0;
+}
+
+/* The same on nt threads: every mover drops its pairs and takes its new
+ * reference first, then each thread finds the partners of a contiguous share
+ * of the movers against the final references (the earlier of two movers
+ * lists their pair), and the pairs are listed in the movers' order. The list
+ * then holds the same pairs as after refresh_in_turn, in another order. */
+static int refresh_together(cl_nlist *nl, const cl_cells *c, size_t nm, int nt)
+{
+    for (size_t k = 0; k < nm; k++) {
+        int rc = drop_cell(nl, c, nl->movers[k]);
+        if (rc != 0) return rc;
+    }
+    for (size_t k = 0; k < nm; k++) nl->moved[nl->movers[k]] = 1;
+    nl->together++;
+    int failed = 0;
+#pragma omp parallel num_threads(nt) reduction(| : failed)
+    {
+        int t = cl_thread_id(), nthr = cl_thread_count();
+        size_t lo = nm * (size_t)t / (size_t)nthr, hi = nm * (size_t)(t + 1) / (size_t)nthr;
+        for (size_t k = lo; k < hi && !failed; k++)
+            failed |= find_partners(nl, nl->movers[k], PARTNERS_BUT_EARLIER_MOVERS,
+                                    &nl->found[t]) != 0;
+    }
+    for (size_t k = 0; k < nm; k++) nl->moved[nl->movers[k]] = 0;
+    for (int t = 0; t < nt; t++)
+        if (push_found(nl, &nl->found[t]) != 0) failed = 1;
+    for (int t = 0; t < nt; t++) nl->found[t].n = 0;
+    return failed ? -1 : 0;
+}
+
+/* Refreshing fewer movers than this goes one after the other. */
+#define TOGETHER_MIN_MOVERS 64
 
 int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
 {
@@ -382,11 +469,12 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
     size_t nm = collect_movers(nl, c);
     if (nm == 0) return 0;
     if (nm > n / LOCAL_SHARE) return cl_nlist_build(nl, c);
-    for (size_t k = 0; k < nm; k++) {
-        int rc = refresh_cell(nl, c, nl->movers[k]);
-        if (rc < 0) return -1;
-        if (rc > 0) return cl_nlist_build(nl, c);
-    }
+    int nt = cl_threads_for(n);
+    if (nt > CL_NL_FOUND_MAX) nt = CL_NL_FOUND_MAX;
+    int rc = nt > 1 && nm >= TOGETHER_MIN_MOVERS ? refresh_together(nl, c, nm, nt)
+                                                  : refresh_in_turn(nl, c, nm);
+    if (rc < 0) return -1;
+    if (rc > 0) return cl_nlist_build(nl, c);
     /* dropped pairs are skipped by every loop; rebuild before they dominate */
     return 2 * nl->ndead > nl->npairs ? cl_nlist_build(nl, c) : 0;
 }

@@ -37,6 +37,13 @@
 #define CL_NL_DEAD 0x80000000u /* set in pair_i and pair_j of a pair no longer listed */
 #define CL_NL_END UINT32_MAX
 
+/* Pairs found and not yet listed (one such list per thread). */
+typedef struct {
+    uint32_t *ij; /* pairs (ij[2k], ij[2k + 1]) */
+    size_t n, cap;
+} cl_nl_found;
+#define CL_NL_FOUND_MAX 16 /* threads that find pairs at once */
+
 typedef struct cl_nlist {
     double skin, d0;
     int dim3; /* bin in 3D (sphere) instead of x-y */
@@ -59,7 +66,9 @@ typedef struct cl_nlist {
     size_t cap_bins;
     uint32_t *bin_order; /* cells in bin order at the last build (for the spatial sort) */
     uint32_t *movers; /* scratch: the cells to refresh */
-    uint64_t builds, patches, refreshes;
+    unsigned char *moved; /* scratch: 1 for a mover while refreshing together, else 0 */
+    cl_nl_found found[CL_NL_FOUND_MAX];
+    uint64_t builds, patches, refreshes, together; /* together: rounds refreshed on threads */
 } cl_nlist;
 
 /* Minimum-image displacement in a direction of period L. */

@@ -34,7 +34,7 @@ typedef struct {
     double stiffness, period;
     int sphere;
     int64_t *acc; /* per thread, per cell: F (3), torque (3), the rate when watching, then W (9)
-                     with the virial */
+                     with the virial; all zero between calls (each call zeroes what it used) */
     size_t cap;
     cl_contact_watch *watch; /* per thread */
     size_t nwatch;
@@ -337,7 +337,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     if ((size_t)nt * slice > k->cap) {
         size_t cap = (size_t)nt * (slice + slice / 2 + 64);
         free(k->acc);
-        k->acc = malloc(cap * sizeof *k->acc);
+        k->acc = calloc(cap, sizeof *k->acc); /* kept zero between calls (below) */
         if (!k->acc) {
             k->cap = 0;
             s->failed_alloc = 1;
@@ -348,7 +348,6 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     int64_t *acc = k->acc;
     int overflow = 0;
     if (nt == 1) {
-        memset(acc, 0, slice * sizeof *acc);
         k->watch[0] = s->watch;
         overflow = contact_pairs(k, s, 0, npairs, acc, &k->watch[0], periodic, virial, watching,
                                  linearise);
@@ -357,9 +356,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         {
             int t = cl_thread_id(), nthr = cl_thread_count();
             int64_t *mine = acc + (size_t)t * slice;
-            memset(mine, 0, slice * sizeof *mine);
             k->watch[t] = s->watch;
-#pragma omp barrier
             size_t lo = npairs * (size_t)t / (size_t)nthr,
                    hi = npairs * (size_t)(t + 1) / (size_t)nthr;
             overflow |=
@@ -369,8 +366,11 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             for (size_t i = 0; i < n; i++) {
                 int64_t *a = acc + width * i;
                 for (int u = 1; u < nthr; u++) {
-                    const int64_t *b = acc + (size_t)u * slice + width * i;
-                    for (size_t q = 0; q < width; q++) a[q] += b[q];
+                    int64_t *b = acc + (size_t)u * slice + width * i;
+                    for (size_t q = 0; q < width; q++) {
+                        a[q] += b[q];
+                        b[q] = 0;
+                    }
                 }
             }
 #pragma omp single
@@ -395,7 +395,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     int nc = cl_threads_for(n);
 #pragma omp parallel for num_threads(nc) schedule(static) if (nc > 1)
     for (size_t i = 0; i < n; i++) {
-        const int64_t *a = acc + width * i;
+        int64_t *a = acc + width * i;
         for (int d = 0; d < 3; d++) {
             c->f[3 * i + d] += (double)a[d] / FX_SCALE;
             c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
@@ -403,6 +403,7 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
         if (virial)
             for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
         if (watching) rate[i] += (double)a[6] / FX_SCALE;
+        memset(a, 0, width * sizeof *a); /* zero for the next call, while in cache */
     }
     if (overflow) s->overflow = 1;
     s->watch = watch;

@@ -4,8 +4,11 @@
  * are within d0 + skin is listed, live, once, and in both cells' adjacency
  * lists; every tip is within skin/2 of its reference; every pair of cells
  * in contact is listed. Then the digest of a run does not depend on how the
- * list was kept: refreshed locally, rebuilt whole, or with another skin. */
+ * list was kept: refreshed locally, rebuilt whole, or with another skin.
+ * Last, many cells refreshed at once by two threads give the list one
+ * thread gives. */
 #include "core/neighbour.h"
+#include "core/threads.h"
 #include "core/segment.h"
 #include "helpers.h"
 #include <string.h>
@@ -88,7 +91,8 @@ static void check_list(const cl_sim *s, audit *a)
 }
 
 /* Grows a colony step by step, auditing the list every `every` steps. */
-static void audit_run(const char *yaml, long steps, long every, const char *what)
+static void audit_run(const char *yaml, long steps, long every, const char *what,
+                      unsigned long long *together)
 {
     cl_scene sc;
     cl_sim s;
@@ -120,6 +124,7 @@ static void audit_run(const char *yaml, long steps, long every, const char *what
            "audits\n",
            what, s.c.n, steps, (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds,
            (unsigned long long)s.nl.patches, a.checks);
+    if (together) *together = (unsigned long long)s.nl.together;
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
@@ -158,6 +163,64 @@ static void same_digests(const char *base, const char *what, long steps)
     }
 }
 
+/* Ten rounds in which 5% of 2,000 cells jump by 0.3 um (more than half the
+ * skin): on two threads the movers are refreshed together, and the list
+ * then holds exactly the pairs that one thread refreshing them in turn
+ * lists, keeping the invariant. */
+static void together_on_threads(void)
+{
+    const char *yaml =
+        "seed: 8\nsurface: {kind: plane}\n"
+        "effects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
+        "neighbours: {skin: 0.5 um}\n"
+        "initial: {kind: random, count: 2000, radius: 72 um, length: 2.5 um}\nstop: {steps: 1}\n";
+    cl_scene sc1, sc2;
+    cl_sim one, two;
+    if (make_sim(&one, &sc1, yaml) != 0 || make_sim(&two, &sc2, yaml) != 0 ||
+        run_steps(&one, 1) != 0 || run_steps(&two, 1) != 0) {
+        CHECK(0, "together: scenes");
+        return;
+    }
+    size_t min_cells = cl_threads_min_cells;
+    cl_threads_min_cells = 1;
+    audit a = {0};
+    long differ = 0;
+    int ok = 1;
+    for (int round = 0; round < 10 && ok; round++) {
+        for (size_t i = (size_t)round; i < one.c.n; i += 20) {
+            one.c.x[3 * i] += 0.3;
+            two.c.x[3 * i] += 0.3;
+        }
+        cl_threads_use(1);
+        ok = cl_nlist_update(&one.nl, &one.c) == 0;
+        cl_threads_use(2);
+        ok = ok && cl_nlist_update(&two.nl, &two.c) == 0;
+        check_list(&two, &a);
+        int bad;
+        size_t n = one.c.n;
+        unsigned char *m1 = listed_matrix(&one.nl, n, &bad), *m2 = listed_matrix(&two.nl, n, &bad);
+        for (size_t k = 0; k < n * n; k++) differ += m1[k] != m2[k];
+        free(m1);
+        free(m2);
+    }
+    cl_threads_use(1);
+    cl_threads_min_cells = min_cells;
+    CHECK(ok, "together: updates ran");
+    CHECK(two.nl.together >= 10 && one.nl.together == 0,
+          "together: movers refreshed together on two threads only (%llu, %llu rounds)",
+          (unsigned long long)two.nl.together, (unsigned long long)one.nl.together);
+    CHECK(two.nl.builds == one.nl.builds, "together: no whole builds instead (%llu vs %llu)",
+          (unsigned long long)two.nl.builds, (unsigned long long)one.nl.builds);
+    CHECK(differ == 0, "together: %ld entries differ from the list refreshed in turn", differ);
+    CHECK(a.missing == 0 && a.duplicated == 0 && a.far_tips == 0 && a.bad_adjacency == 0,
+          "together: invariant (%ld missing, %ld duplicated, %ld far tips, %ld bad adjacency)",
+          a.missing, a.duplicated, a.far_tips, a.bad_adjacency);
+    cl_sim_free(&one);
+    cl_sim_free(&two);
+    cl_scene_free(&sc1);
+    cl_scene_free(&sc2);
+}
+
 int main(void)
 {
     const char *flat =
@@ -175,11 +238,12 @@ int main(void)
         "effects: {growth: {rate: 20 um/h}, division: {length: 4 um}, contact: {}, noise: {}}\n"
         "integrator: {dt: 0.072 s}\ninitial: {kind: random, count: 25, radius: 6 um}\nstop: "
         "{steps: 1}\n";
-    audit_run(flat, 20000, 20, "flat");
-    audit_run(channel, 20000, 20, "channel");
-    audit_run(sphere, 15000, 20, "sphere");
+    audit_run(flat, 20000, 20, "flat", NULL);
+    audit_run(channel, 20000, 20, "channel", NULL);
+    audit_run(sphere, 15000, 20, "sphere", NULL);
     same_digests(flat, "flat", 20000);
     same_digests(channel, "channel", 20000);
     same_digests(sphere, "sphere", 15000);
+    together_on_threads();
     return T_DONE();
 }
