@@ -305,9 +305,9 @@ static int find_partners(const cl_nlist *nl, uint32_t i, int which, cl_nl_found 
                 if (q0 < 0 || q0 >= nb[0]) continue;
                 uint32_t q = (uint32_t)((q2 * nb[1] + q1) * nb[0] + q0);
                 for (uint32_t j = nl->bin_head[q]; j != CL_NL_END; j = nl->bin_next[j]) {
-                    if (j == i || (j < i && (which == PARTNERS_LATER ||
-                                             (which == PARTNERS_BUT_EARLIER_MOVERS &&
-                                              nl->moved[j]))))
+                    if (j == i ||
+                        (j < i && (which == PARTNERS_LATER ||
+                                   (which == PARTNERS_BUT_EARLIER_MOVERS && nl->moved[j]))))
                         continue;
                     if (refs_within_reach(nl, i, j) && found_add(f, i, j) != 0) return -1;
                 }
@@ -448,8 +448,8 @@ static int refresh_together(cl_nlist *nl, const cl_cells *c, size_t nm, int nt)
         int t = cl_thread_id(), nthr = cl_thread_count();
         size_t lo = nm * (size_t)t / (size_t)nthr, hi = nm * (size_t)(t + 1) / (size_t)nthr;
         for (size_t k = lo; k < hi && !failed; k++)
-            failed |= find_partners(nl, nl->movers[k], PARTNERS_BUT_EARLIER_MOVERS,
-                                    &nl->found[t]) != 0;
+            failed |=
+                find_partners(nl, nl->movers[k], PARTNERS_BUT_EARLIER_MOVERS, &nl->found[t]) != 0;
     }
     for (size_t k = 0; k < nm; k++) nl->moved[nl->movers[k]] = 0;
     for (int t = 0; t < nt; t++)
@@ -472,7 +472,7 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
     int nt = cl_threads_for(n);
     if (nt > CL_NL_FOUND_MAX) nt = CL_NL_FOUND_MAX;
     int rc = nt > 1 && nm >= TOGETHER_MIN_MOVERS ? refresh_together(nl, c, nm, nt)
-                                                  : refresh_in_turn(nl, c, nm);
+                                                 : refresh_in_turn(nl, c, nm);
     if (rc < 0) return -1;
     if (rc > 0) return cl_nlist_build(nl, c);
     /* dropped pairs are skipped by every loop; rebuild before they dominate */

@@ -192,8 +192,8 @@ CL_VECTOR_CLONES static void block_forces(pair_block *restrict b, double d0, dou
         lanes_load3(b->uj, q, uj);
         lanes_load3(b->N, q, N);
         cl_lane h = d0 - cl_lane_load(&b->r[q]);
-        cl_hertz_force_lanes(xi, ui, xj, uj, N, h, cl_lane_load(&b->sc[q]),
-                             cl_lane_load(&b->tc[q]), kY, f, c);
+        cl_hertz_force_lanes(xi, ui, xj, uj, N, h, cl_lane_load(&b->sc[q]), cl_lane_load(&b->tc[q]),
+                             kY, f, c);
         for (int k = 0; k < 3; k++) {
             ri[k] = c[k] - xi[k];
             rj[k] = c[k] - xj[k];
@@ -223,9 +223,9 @@ static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t 
     block_pair3(b->ti, q, ti);
     block_pair3(b->tj, q, tj);
     double li = c->l[i], lj = c->l[j], fm2 = fm * fm, li3 = li * li * li, lj3 = lj * lj * lj;
-    double num = 1.5 * fm *
-                 ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 +
-                  (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
+    double num =
+        1.5 * fm *
+        ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 + (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
     double den = fm2 * h * li3 * lj3 * drag;
     double rate = den > 0.0 && num < FX_LIMIT * den ? num / den : FX_LIMIT;
     ai[6] += fx(rate);
