@@ -60,7 +60,7 @@ analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_
 
 io_lib = static_library('colony_io',
   'src/io/strbuf.c', 'src/io/ytree.c', 'src/io/units.c', 'src/io/scene_schema.c', 'src/io/scene_yaml.c',
-  'src/io/fsutil.c', 'src/io/h5util.c', 'src/io/result_h5.c', 'src/io/result_read.c', 'src/io/db.c', 'src/io/sweep.c', 'src/io/fault.c', db_schema_c,
+  'src/io/fsutil.c', 'src/io/h5util.c', 'src/io/lookup3.c', 'src/io/result_h5.c', 'src/io/result_read.c', 'src/io/db.c', 'src/io/sweep.c', 'src/io/fault.c', db_schema_c,
   'src/io/outcome.c', 'src/io/jobs.c', 'src/io/jobs_submit.c', 'src/io/jobs_lease.c', 'src/io/jobs_results.c',
   'src/io/jobs_collect.c', 'src/io/jobs_stats.c', 'src/io/jobs_ensembles.c', 'src/io/jobs_query.c', 'src/io/sweep_slurm.c',
   dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])

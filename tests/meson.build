@@ -1,7 +1,7 @@
 # Unit tests: each program checks many things and exits non-zero on any failure.
 core_only = ['test_core_primitives', 'test_contact_geometry']
 with_io = ['test_forces', 'test_neighbour', 'test_dynamics', 'test_growth_rate', 'test_analysis', 'test_stability', 'test_density_rate']
-with_io += ['test_outcome', 'test_registry', 'test_checkpoint', 'test_jobs', 'test_division']
+with_io += ['test_outcome', 'test_registry', 'test_checkpoint', 'test_jobs', 'test_division', 'test_h5check']
 foreach t : core_only
   test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
        suite : 'unit', timeout : 600)
@@ -48,14 +48,22 @@ test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_s
 # Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start
 test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)
 test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+test('h5format', bash, args : [files('cli/h5format.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 
 # Fuzz harnesses (tests/fuzz/fuzz_*.c): each replays its regression inputs
 # (every input that ever crashed it) through replay.c's main(), in any build;
 # with -Dfuzz=true (clang) each is also a libFuzzer program, run by tools/fuzz.
+# The result harness also replays tests/fuzz/hdf5/, the files that crashed
+# HDF5 itself, which colony now refuses before HDF5 reads them.
 foreach h : ['scene', 'sweep', 'set', 'units', 'result', 'outcome']
   src = 'fuzz/fuzz_' + h + '.c'
-  test('fuzz_regress_' + h, executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc),
+  replay = executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc)
+  test('fuzz_regress_' + h, replay,
        args : [meson.current_source_dir() / 'fuzz/regress' / h], suite : 'fuzz', workdir : meson.project_source_root(), timeout : 300)
+  if h == 'result'
+    test('fuzz_hdf5_result', replay, args : [meson.current_source_dir() / 'fuzz/hdf5'], suite : 'fuzz',
+         workdir : meson.project_source_root(), timeout : 300)
+  endif
   if get_option('fuzz')
     executable('fuzz_' + h, src, dependencies : runner_dep, include_directories : inc,
                c_args : '-fsanitize=fuzzer', link_args : '-fsanitize=fuzzer')

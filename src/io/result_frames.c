@@ -80,20 +80,43 @@ static int dims_of(hid_t f, const char *path, int rank, hsize_t *d)
     return r == rank ? 0 : -1;
 }
 
-static int link_exists(hid_t f, const char *path)
+static int link_exists(hid_t f, const char *path) { return cl_h5_link_state(f, path) > 0; }
+
+/* The per-cell elements besides position and id (the last two optional). */
+static const struct {
+    const char *path;
+    int dim;
+} ELEM[] = {
+    {"/particles/cells/axis/value", 3},        {"/particles/cells/length/value", 1},
+    {"/particles/cells/growth_rate/value", 1}, {"/particles/cells/birth_time/value", 1},
+    {"/particles/cells/parent/value", 1},      {"/particles/cells/velocity/value", 3},
+    {"/particles/cells/virial/value", 9},
+};
+#define NELEM (sizeof ELEM / sizeof *ELEM)
+
+/* Every object the frames are read from that is there opens: a damaged file
+ * is said to be one (HDF5's message), not taken for a file of another kind. */
+static int objects_open(hid_t f, const char *file, cl_error *err)
 {
-    /* H5Lexists needs every parent to exist: walk them */
-    char *buf = strdup(path);
-    int yes = buf != NULL;
-    for (char *p = buf ? buf + 1 : NULL; yes && *p; p++) {
-        if (*p != '/') continue;
-        *p = 0;
-        yes = H5Lexists(f, buf, H5P_DEFAULT) > 0;
-        *p = '/';
+    static const char *const MAIN[] = {"/h5md",
+                                       "/colony",
+                                       "/particles/cells/position/value",
+                                       "/particles/cells/position/time",
+                                       "/particles/cells/position/step",
+                                       "/particles/cells/id/value"};
+    size_t nmain = sizeof MAIN / sizeof *MAIN;
+    for (size_t k = 0; k < nmain + NELEM; k++) {
+        const char *path = k < nmain ? MAIN[k] : ELEM[k - nmain].path;
+        int there = cl_h5_link_state(f, path);
+        hid_t o = there > 0 ? H5Oopen(f, path, H5P_DEFAULT) : 0;
+        if (there < 0 || o < 0) {
+            char what[96];
+            snprintf(what, sizeof what, "open %s", path);
+            return cl_h5_fail(err, file, what);
+        }
+        if (there > 0) H5Oclose(o);
     }
-    yes = yes && H5Lexists(f, buf, H5P_DEFAULT) > 0;
-    free(buf);
-    return yes;
+    return 0;
 }
 
 /* the H5MD particle frames colony writes: every per-cell element of the
@@ -101,6 +124,7 @@ static int link_exists(hid_t f, const char *path)
 static int check_layout(hid_t f, const char *file, hsize_t pd[3], cl_error *err)
 {
     hsize_t id[2], td[1], sd[1];
+    if (objects_open(f, file, err)) return err->code;
     if (!link_exists(f, "/h5md") || !link_exists(f, "/particles/cells/position/value") ||
         dims_of(f, "/particles/cells/position/value", 3, pd) ||
         dims_of(f, "/particles/cells/id/value", 2, id) ||
@@ -113,16 +137,7 @@ static int check_layout(hid_t f, const char *file, hsize_t pd[3], cl_error *err)
     /* every per-cell element has the position's (T, N) leading shape, and the
      * step index one entry per frame: what the readers and the XDMF
      * hyperslabs rely on */
-    static const struct {
-        const char *path;
-        int dim;
-    } ELEM[] = {
-        {"/particles/cells/axis/value", 3},        {"/particles/cells/length/value", 1},
-        {"/particles/cells/growth_rate/value", 1}, {"/particles/cells/birth_time/value", 1},
-        {"/particles/cells/parent/value", 1},      {"/particles/cells/velocity/value", 3},
-        {"/particles/cells/virial/value", 9},
-    };
-    for (size_t e = 0; e < sizeof ELEM / sizeof *ELEM; e++) {
+    for (size_t e = 0; e < NELEM; e++) {
         hsize_t d[3] = {0, 0, 0};
         int optional = e >= 5, rank = ELEM[e].dim > 1 ? 3 : 2;
         if (optional && !link_exists(f, ELEM[e].path)) continue;
@@ -182,15 +197,8 @@ int cl_frames_open(const char *file, cl_frames *fr, cl_error *err)
 {
     memset(fr, 0, sizeof *fr);
     cl_h5_quiet();
-    if (H5Fis_hdf5(file) <= 0) {
-        FILE *probe = fopen(file, "rb");
-        if (!probe) return cl_fail_at(err, CL_EINPUT, file, 0, 0, "cannot open the result file");
-        fclose(probe);
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
-                          "not an HDF5 file (expected a colony result.h5)");
-    }
-    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) return cl_h5_fail(err, file, "open the result file");
+    hid_t f = cl_h5_open_checked(file, H5F_ACC_RDONLY, err);
+    if (f < 0) return err->code;
     hsize_t pd[3];
     if (check_layout(f, file, pd, err)) {
         H5Fclose(f);
@@ -293,10 +301,10 @@ int cl_frames_read(const cl_frames *fr, size_t k, cl_frame_cells *c, cl_error *e
         return cl_fail(err, CL_ENOMEM, "out of memory reading frame %zu", k);
     }
     if (n == 0) return 0;
-    hid_t f = H5Fopen(fr->path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t f = cl_h5_open_checked(fr->path, H5F_ACC_RDONLY, err);
     if (f < 0) {
         cl_frame_cells_free(c);
-        return cl_h5_fail(err, fr->path, "open the result file");
+        return err->code;
     }
     int bad = read_rows(f, "/particles/cells/position/value", H5T_NATIVE_DOUBLE, k, n, 3, c->x);
     bad |= read_rows(f, "/particles/cells/axis/value", H5T_NATIVE_DOUBLE, k, n, 3, c->u);

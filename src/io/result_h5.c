@@ -265,9 +265,9 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
 {
     cl_result *r = result_new(path);
     if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
-    r->file = H5Fcreate(r->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    r->file = cl_h5_create(r->tmp, err);
     if (r->file < 0) {
-        int rc = cl_h5_fail(err, r->tmp, "create the result file");
+        int rc = err->code;
         free(r->path);
         free(r->tmp);
         free(r);
@@ -564,9 +564,11 @@ static void close_handles(cl_result *r)
     for (int e = 0; e < MAX_ELEM; e++) r->value[e] = -1;
 }
 
-static int open_handles(cl_result *r)
+/* Opens the working file r->tmp for writing, and the datasets frames go to;
+ * -1 on failure, err filled when the file itself could not be opened. */
+static int open_handles(cl_result *r, cl_error *err)
 {
-    r->file = H5Fopen(r->tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+    r->file = cl_h5_open_checked(r->tmp, H5F_ACC_RDWR, err);
     if (r->file < 0) return -1;
     r->nelem = elements(r->elem, H5Lexists(r->file, "/particles/cells/virial", H5P_DEFAULT) > 0);
     char *step = element_path(r, 0, "step"), *time = element_path(r, 0, "time");
@@ -588,6 +590,17 @@ static int open_handles(cl_result *r)
     r->frames = dims[0];
     r->nmax = dims[1];
     return 0;
+}
+
+/* open_handles, its failure in err: the file's refusal, or HDF5's message for what. */
+static int reopen(cl_result *r, const char *what, cl_error *err)
+{
+    cl_error e;
+    cl_error_clear(&e);
+    if (open_handles(r, &e) == 0) return 0;
+    if (!e.code) return cl_h5_fail(err, r->tmp, what);
+    *err = e;
+    return e.code;
 }
 
 int cl_file_sha256(const char *path, char hex[65], cl_error *err)
@@ -842,8 +855,9 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
     close_handles(r);
     int rc = cl_copy_file(r->tmp, tmp, fault, err);
     if (!rc) {
-        hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
-        if (f < 0 || cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0)
+        hid_t f = cl_h5_open_checked(tmp, H5F_ACC_RDWR, err);
+        if (f < 0) rc = err->code;
+        else if (cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0)
             rc = cl_h5_fail(err, tmp, "write the checkpoint state");
         if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the checkpoint");
         if (rc) unlink(tmp);
@@ -858,11 +872,9 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
     }
     free(tmp);
     free(prev);
-    if (open_handles(r) != 0) {
-        int r2 = cl_h5_fail(err, r->tmp, "reopen the working result file");
-        return rc ? rc : r2;
-    }
-    return rc;
+    cl_error e2;
+    int r2 = reopen(r, "reopen the working result file", rc ? &e2 : err);
+    return rc ? rc : r2;
 }
 
 static int get_attr(hid_t g, const char *name, hid_t type, void *out)
@@ -956,13 +968,28 @@ static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r, const char **wha
 /* Removes the state from the working copy of a checkpoint that has been read. */
 static int drop_checkpoint_group(const char *tmp, cl_error *err)
 {
-    hid_t f = H5Fopen(tmp, H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t f = cl_h5_open_checked(tmp, H5F_ACC_RDWR, err);
+    if (f < 0) return err->code;
     int rc = 0;
-    if (f < 0 || H5Ldelete(f, "checkpoint", H5P_DEFAULT) < 0)
+    if (H5Ldelete(f, "checkpoint", H5P_DEFAULT) < 0)
         rc = cl_h5_fail(err, tmp, "remove the checkpoint from the working result file");
-    if (f >= 0 && H5Fclose(f) < 0 && !rc)
-        rc = cl_h5_fail(err, tmp, "close the working result file");
+    if (H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the working result file");
     return rc;
+}
+
+/* The checkpoint itself is checked before it is copied, so that a refusal
+ * names it; a refusal is an I/O error, which leaves a job resumable (its
+ * checkpoint kept) rather than failed. */
+static int refused_checkpoint(const char *ckpt_path, cl_error *err)
+{
+    if (cl_h5_check_file(ckpt_path, err) == 0) return 0;
+    char msg[sizeof err->msg];
+    snprintf(msg, sizeof msg,
+             "%s; colony cannot resume from it: finish the run with the colony"
+             " that wrote it, or remove the checkpoint to start the run again",
+             err->msg);
+    snprintf(err->msg, sizeof err->msg, "%s", msg);
+    return err->code = CL_EIO;
 }
 
 int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st,
@@ -972,12 +999,13 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
     cl_result *r = result_new(path);
     if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
     r->file = r->step = r->time = -1;
-    int rc = cl_copy_file(ckpt_path, r->tmp, 0, err);
+    int rc = refused_checkpoint(ckpt_path, err);
+    if (!rc) rc = cl_copy_file(ckpt_path, r->tmp, 0, err);
     hid_t f = -1, g = -1;
     if (!rc) {
         /* read-only until the state has been read: closing a damaged file
          * opened for writing can fail in HDF5 and leave it open */
-        f = H5Fopen(r->tmp, H5F_ACC_RDONLY, H5P_DEFAULT);
+        f = cl_h5_open_checked(r->tmp, H5F_ACC_RDONLY, err);
         g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
         if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     }
@@ -991,7 +1019,7 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
     if (g >= 0) H5Gclose(g);
     if (f >= 0) H5Fclose(f);
     if (!rc) rc = drop_checkpoint_group(r->tmp, err); /* the working file is the result so far */
-    if (!rc && open_handles(r) != 0) rc = cl_h5_fail(err, r->tmp, "open the working result file");
+    if (!rc) rc = reopen(r, "open the working result file", err);
     if (rc) {
         cl_ckpt_state_free(st);
         cl_result_abort(r);

@@ -48,11 +48,14 @@ int cl_rtable_read(const char *file, const char *group, cl_rtable *t, cl_error *
 {
     memset(t, 0, sizeof *t);
     cl_h5_quiet();
-    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) return cl_h5_fail(err, file, "open the result file");
-    if (H5Lexists(f, group, H5P_DEFAULT) <= 0 && strcmp(group, "/") != 0) {
+    hid_t f = cl_h5_open_checked(file, H5F_ACC_RDONLY, err);
+    if (f < 0) return err->code;
+    int there = cl_h5_link_state(f, group);
+    if (there <= 0) {
+        int rc = there < 0 ? cl_h5_fail(err, file, "read the file's groups")
+                           : cl_fail_at(err, CL_EINPUT, file, 0, 0, "no %s in this file", group);
         H5Fclose(f);
-        return cl_fail_at(err, CL_EINPUT, file, 0, 0, "no %s in this file", group);
+        return rc;
     }
     hid_t g = H5Gopen2(f, group, H5P_DEFAULT);
     if (g < 0) {
@@ -138,10 +141,15 @@ int cl_result_frame_count(const char *file, int *count, cl_error *err)
 {
     *count = 0;
     cl_h5_quiet();
-    hid_t f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) return cl_h5_fail(err, file, "open the result file");
-    if (H5Lexists(f, "/analysis", H5P_DEFAULT) > 0 &&
-        H5Lexists(f, "/analysis/frames", H5P_DEFAULT) > 0) {
+    hid_t f = cl_h5_open_checked(file, H5F_ACC_RDONLY, err);
+    if (f < 0) return err->code;
+    int there = cl_h5_link_state(f, "/analysis/frames");
+    if (there < 0) {
+        int rc = cl_h5_fail(err, file, "read the file's groups");
+        H5Fclose(f);
+        return rc;
+    }
+    if (there) {
         hid_t g = H5Gopen2(f, "/analysis/frames", H5P_DEFAULT);
         H5G_info_t info;
         if (g >= 0 && H5Gget_info(g, &info) >= 0) *count = (int)info.nlinks;

@@ -117,11 +117,16 @@ ls -A "$tmp/s" >"$tmp/before"
 echo "not hdf5" >"$tmp/s/text.h5"
 "$colony" export "$tmp/s/text.h5" --format xdmf 2>"$tmp/err" && fail=1
 check 'grep -q "text.h5: not an HDF5 file" "$tmp/err"' "not HDF5: $(cat "$tmp/err")"
-$py -c 'import h5py, sys; h5py.File(sys.argv[1], "w").create_group("other")' "$tmp/s/other.h5"
+# HDF5 in the checksummed format colony writes (libver latest), but not a result
+$py -c 'import h5py, sys; h5py.File(sys.argv[1], "w", libver="latest").create_group("other")' "$tmp/s/other.h5"
 "$colony" export "$tmp/s/other.h5" --format xyz 2>"$tmp/err" && fail=1
 check 'grep -q "other.h5: not a colony result" "$tmp/err"' "HDF5 that is not a result: $(cat "$tmp/err")"
 "$colony" render "$tmp/s/other.h5" 2>"$tmp/err" && fail=1
 check 'grep -q "not a colony result" "$tmp/err"' "render refuses it too"
+# the same in HDF5's older format (superblock version 0), whose metadata has no checksums
+$py -c 'import h5py, sys; h5py.File(sys.argv[1], "w").create_group("other")' "$tmp/s/old.h5"
+"$colony" export "$tmp/s/old.h5" --format xyz 2>"$tmp/err" && fail=1
+check 'grep -q "old.h5: not a checksummed HDF5 file (superblock version 0; colony writes version 3" "$tmp/err"' "older HDF5 format: $(cat "$tmp/err")"
 "$colony" export "$f" --format xyz --frames 0,$T 2>"$tmp/err" && fail=1
 check 'grep -q "no frame $T .*it has $T frames" "$tmp/err"' "a frame that does not exist: $(cat "$tmp/err")"
 "$colony" render "$f" --frame 99 2>"$tmp/err" && fail=1
@@ -149,7 +154,7 @@ with h5py.File(d + "/scene.h5", "a") as h:
     g = h["/colony"]; js = g.attrs["scene"]; js = js.decode() if isinstance(js, bytes) else js
     js = js.replace('"diameter":"1', '"diameter":"-1', 1); del g.attrs["scene"]
     g.attrs.create("scene", js.encode(), dtype="S%d" % len(js))
-with h5py.File(d + "/huge.h5", "w") as h:
+with h5py.File(d + "/huge.h5", "w", libver="latest") as h:
     h.create_group("h5md"); g = h.create_group("particles/cells")
     T, N = 2**40, 2**40
     g.create_dataset("position/value", shape=(T, N, 3), dtype="f8", chunks=(1, 1, 3))
@@ -164,6 +169,6 @@ for b in step axis huge scene; do
   "$colony" render "$tmp/bad/$b.h5" --out "$tmp/bad/$b.png" 2>"$tmp/err"; rc=$?
   check '[ $rc -eq 1 ] && [ ! -e "$tmp/bad/$b.png" ]' "render of malformed $b.h5: rc $rc, $(cat "$tmp/err")"
 done
-rm -f "$tmp/s/text.h5" "$tmp/s/other.h5"
+rm -f "$tmp/s/text.h5" "$tmp/s/other.h5" "$tmp/s/old.h5"
 check '[ "$(ls -A "$tmp/s")" = "$(cat "$tmp/before")" ]' "nothing written by the failed commands: $(ls -A "$tmp/s")"
 exit $fail
