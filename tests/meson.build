@@ -1,7 +1,7 @@
 # Unit tests: each program checks many things and exits non-zero on any failure.
 core_only = ['test_core_primitives', 'test_contact_geometry']
 with_io = ['test_forces', 'test_neighbour', 'test_dynamics', 'test_growth_rate', 'test_analysis', 'test_stability', 'test_density_rate']
-with_io += ['test_outcome', 'test_registry', 'test_checkpoint', 'test_jobs', 'test_division', 'test_h5check']
+with_io += ['test_outcome', 'test_registry', 'test_checkpoint', 'test_jobs', 'test_division']
 foreach t : core_only
   test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
        suite : 'unit', timeout : 600)
@@ -10,6 +10,11 @@ foreach t : with_io
   test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),
        suite : 'unit', timeout : 900)
 endforeach
+
+# the check before HDF5 opens a file; HDF5 1.10 itself loses memory when it fails
+# on a damaged object header (a leak with a frame in libhdf5 only is suppressed)
+test('test_h5check', executable('test_h5check', 'unit/test_h5check.c', dependencies : runner_dep, include_directories : inc),
+     suite : 'unit', env : ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'fuzz/lsan-hdf5.supp'])
 
 # threads within one simulation; passive waits: the test runs more threads than this machine may have free cores
 test('test_threads', executable('test_threads', 'unit/test_threads.c', dependencies : runner_dep, include_directories : inc),

@@ -11,19 +11,23 @@
 
 void cl_h5_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
 
-static herr_t innermost(unsigned n, const H5E_error2_t *e, void *data)
+/* The error stack from where HDF5 found the error (n = 0) up to the call colony
+ * made: the first message and the last are kept. */
+static herr_t first_and_last(unsigned n, const H5E_error2_t *e, void *data)
 {
-    (void)n;
-    snprintf((char *)data, 256, "%s", e->desc ? e->desc : "");
+    char(*msg)[256] = data;
+    snprintf(msg[n == 0 ? 0 : 1], sizeof msg[0], "%s", e->desc ? e->desc : "");
     return 0;
 }
 
 int cl_h5_fail(cl_error *err, const char *path, const char *what)
 {
-    char msg[256] = "";
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, msg);
-    return cl_fail_at(err, CL_EIO, path, 0, 0, "HDF5: cannot %s%s%s", what, msg[0] ? ": " : "",
-                      msg);
+    char msg[2][256] = {"", ""};
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, first_and_last, msg);
+    const char *outer = msg[1][0] ? msg[1] : msg[0], *inner = msg[1][0] ? msg[0] : "";
+    return cl_fail_at(err, CL_EIO, path, 0, 0, "HDF5: cannot %s%s%s%s%s%s", what,
+                      outer[0] ? ": " : "", outer, inner[0] ? " (" : "", inner,
+                      inner[0] ? ")" : "");
 }
 
 char *cl_h5_str_attr(hid_t obj, const char *name)
