@@ -3,7 +3,6 @@
 #include <errno.h>
 #include <hdf5.h>
 #include <limits.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -105,45 +104,38 @@ static uint64_t le64(const unsigned char *p)
     return v;
 }
 
-static int refuse(cl_error *err, const char *path, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int refuse(cl_error *err, const char *path, const char *fmt, ...)
-{
-    char msg[600];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return cl_fail_at(err, CL_EINPUT, path, 0, 0, "%s", msg);
-}
-
 /* The superblock's version, sizes and checksum. */
 static int check_superblock(const unsigned char *b, size_t n, const char *path, cl_error *err)
 {
     if (n < sizeof SIGNATURE || memcmp(b, SIGNATURE, sizeof SIGNATURE) != 0)
-        return refuse(err, path, "not an HDF5 file (it does not begin with the HDF5 signature)");
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "not an HDF5 file (it does not begin with the HDF5 signature)");
     unsigned v = n > SB_VERSION ? b[SB_VERSION] : 0;
     if (n > SB_VERSION && v < 2)
-        return refuse(err, path,
-                      "not a checksummed HDF5 file (superblock version %u; colony writes version 3,"
-                      " whose metadata HDF5 checks): it may be from an older colony;"
-                      " `h5repack -L -f FLET %s NEW.h5` rewrites it so",
-                      v, path);
+        return cl_fail_at(
+            err, CL_EINPUT, path, 0, 0,
+            "not a checksummed HDF5 file (superblock version %u; colony writes version 3,"
+            " whose metadata HDF5 checks): it may be from an older colony;"
+            " `h5repack -L -f FLET %s NEW.h5` rewrites it so",
+            v, path);
     if (n > SB_VERSION && v > 3)
-        return refuse(err, path, "superblock version %u is not one colony reads (it writes 3)", v);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "superblock version %u is not one colony reads (it writes 3)", v);
     if (n < SB_SIZE)
-        return refuse(err, path, "truncated: %zu bytes, shorter than an HDF5 superblock", n);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "truncated: %zu bytes, shorter than an HDF5 superblock", n);
     if (b[SB_OFFSETS] != 8 || b[SB_LENGTHS] != 8)
-        return refuse(err, path,
-                      "damaged superblock: addresses of %u bytes and lengths of %u"
-                      " (colony writes 8 and 8)",
-                      b[SB_OFFSETS], b[SB_LENGTHS]);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "damaged superblock: addresses of %u bytes and lengths of %u"
+                          " (colony writes 8 and 8)",
+                          b[SB_OFFSETS], b[SB_LENGTHS]);
     uint32_t stored = (uint32_t)b[SB_CHECKSUM] | (uint32_t)b[SB_CHECKSUM + 1] << 8 |
                       (uint32_t)b[SB_CHECKSUM + 2] << 16 | (uint32_t)b[SB_CHECKSUM + 3] << 24;
     uint32_t sum = cl_lookup3(b, SB_CHECKSUM, 0);
     if (stored != sum)
-        return refuse(err, path, "damaged superblock: its checksum is %08x, its bytes give %08x",
-                      stored, sum);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "damaged superblock: its checksum is %08x, its bytes give %08x", stored,
+                          sum);
     return 0;
 }
 
@@ -163,24 +155,28 @@ static int check_layout(FILE *f, const unsigned char *b, long long size, const c
     uint64_t base = le64(b + SB_BASE), ext = le64(b + SB_EXT), eof = le64(b + SB_EOF);
     uint64_t root = le64(b + SB_ROOT);
     if (base != 0)
-        return refuse(err, path, "has a user block (base address %llu; colony writes 0)",
-                      (unsigned long long)base);
-    if (eof != (uint64_t)size)
-        return refuse(err, path,
-                      "truncated or extended: its superblock says %llu bytes, the file has %lld",
-                      (unsigned long long)eof, size);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "has a user block (base address %llu; colony writes 0)",
+                          (unsigned long long)base);
     if (b[SB_FLAGS] != 0)
-        return refuse(err, path,
-                      "was not closed by the program writing it (file consistency flags %u):"
-                      " it is still being written, or its writer stopped",
-                      b[SB_FLAGS]);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "was not closed by the program writing it (file consistency flags %u):"
+                          " it is still being written, or its writer stopped",
+                          b[SB_FLAGS]);
+    if (eof != (uint64_t)size)
+        return cl_fail_at(
+            err, CL_EINPUT, path, 0, 0,
+            "truncated or extended: its superblock says %llu bytes, the file has %lld",
+            (unsigned long long)eof, size);
     if (root >= eof || !is_v2_header(f, root))
-        return refuse(err, path, "damaged: its root group at %llu is not a version-2 object header",
-                      (unsigned long long)root);
+        return cl_fail_at(err, CL_EINPUT, path, 0, 0,
+                          "damaged: its root group at %llu is not a version-2 object header",
+                          (unsigned long long)root);
     if (ext != UNDEFINED_ADDR && (ext >= eof || !is_v2_header(f, ext)))
-        return refuse(err, path,
-                      "damaged: its superblock extension at %llu is not a version-2 object header",
-                      (unsigned long long)ext);
+        return cl_fail_at(
+            err, CL_EINPUT, path, 0, 0,
+            "damaged: its superblock extension at %llu is not a version-2 object header",
+            (unsigned long long)ext);
     return 0;
 }
 
