@@ -116,7 +116,7 @@ static int check_superblock(const unsigned char *b, size_t n, const char *path, 
             err, CL_EINPUT, path, 0, 0,
             "not a checksummed HDF5 file (superblock version %u; colony writes version 3,"
             " whose metadata HDF5 checks): it may be from an older colony;"
-            " `h5repack -L -f FLET %s NEW.h5` rewrites it so",
+            " `h5repack -L -m 2 -f FLET %s NEW.h5` rewrites it so",
             v, path);
     if (n > SB_VERSION && v > 3)
         return cl_fail_at(err, CL_EINPUT, path, 0, 0,

@@ -8,7 +8,8 @@
 # header is refused (exit 1, the file named), never a crash or a hang; so
 # are the files in tests/fuzz/hdf5/ that crashed HDF5 itself. A
 # job whose checkpoint is in the older format stays interrupted with the
-# reason, its checkpoint and its database row as they were.
+# reason, its checkpoint and its database row as they were; rewritten by
+# h5repack it resumes to the digest of the job run through.
 set -u
 colony=$1 root=$2
 . "$(dirname "$0")/lib.sh"
@@ -58,11 +59,11 @@ check '[ "$(head -c 9 "$tmp/old.h5" | tail -c 1 | od -An -tu1 | tr -d " ")" = 0 
 $T "$colony" inspect "$tmp/old.h5" --format csv >"$tmp/out" 2>"$tmp/err"; rc=$?
 check '[ $rc -eq 1 ] && [ ! -s "$tmp/out" ]' "older format: exit 1, nothing printed (got $rc)"
 check 'grep -qF "old.h5: not a checksummed HDF5 file (superblock version 0; colony writes version 3" "$tmp/err"' "older format refused: $(cat "$tmp/err")"
-check 'grep -qF "h5repack -L -f FLET $tmp/old.h5 NEW.h5" "$tmp/err"' "the message says how to rewrite it"
-h5repack -L -f FLET "$tmp/old.h5" "$tmp/new.h5" || fail=1
+check 'grep -qF "h5repack -L -m 2 -f FLET $tmp/old.h5 NEW.h5" "$tmp/err"' "the message says how to rewrite it"
+h5repack -L -m 2 -f FLET "$tmp/old.h5" "$tmp/new.h5" || fail=1
 n=$(checksummed "$tmp/new.h5") || fail=1
 "$colony" inspect "$tmp/new.h5" --format csv >"$tmp/new" || fail=1
-check 'cmp -s "$tmp/good" "$tmp/new"' "rewritten by h5repack -L -f FLET ($n objects, every one checksummed): it reads as the original"
+check 'cmp -s "$tmp/good" "$tmp/new"' "rewritten by h5repack -L -m 2 -f FLET ($n objects, every one checksummed): it reads as the original"
 
 # one changed byte: in the superblock (the extension's address, the end of
 # file), in the root group's object header, in the object header of a group
@@ -122,4 +123,12 @@ check '[ "$(q "$db" "$row")" = "$before" ]' "the job's row is as it was: $before
 err=$(q "$db" "SELECT error FROM jobs")
 check 'echo "$err" | grep -qF "checkpoint.h5: not a checksummed HDF5 file (superblock version 0" && echo "$err" | grep -qF "cannot resume from it"' "the reason is recorded: $err"
 check '[ "$(sha256sum "$ck" | cut -d" " -f1)" = "$sha" ] && [ ! -e "$(dirname "$ck")/result.h5" ]' "the checkpoint is kept, no result written"
+# rewritten by h5repack (its new checksum put in the database by hand), it
+# resumes to the digest of the job run through
+h5repack -L -m 2 -f FLET "$ck" "$tmp/ck3.h5" && mv "$tmp/ck3.h5" "$ck" || fail=1
+n=$(checksummed "$ck") || fail=1
+$py -c 'import sqlite3, sys; c = sqlite3.connect(sys.argv[1]); c.execute("UPDATE jobs SET checkpoint_sha256 = ?", (sys.argv[2],)); c.commit()' "$db" "$(sha256sum "$ck" | cut -d' ' -f1)"
+$T "$colony" run --db "$db" --quiet 2>"$tmp/err"
+want=$(q "$tmp/j.db" "SELECT digest FROM jobs")
+check '[ "$(q "$db" "SELECT status || \" \" || digest FROM jobs")" = "done $want" ] && [ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'resumed'"'"'")" = 1 ]' "the rewritten checkpoint ($n objects, every one checksummed) resumes: $(q "$db" "SELECT status, digest FROM jobs") vs $want $(cat "$tmp/err")"
 exit $fail

@@ -117,7 +117,7 @@ static void old_format(const char *path)
     H5Pclose(fapl);
     refused(path, "not a checksummed HDF5 file (superblock version 0; colony writes version 3",
             CL_EINPUT, "superblock version 0");
-    refused(path, "h5repack -L -f FLET", CL_EINPUT, "how to rewrite it");
+    refused(path, "h5repack -L -m 2 -f FLET", CL_EINPUT, "how to rewrite it");
 }
 
 /* Every single byte of the superblock changed, one at a time, is refused. */
