@@ -11,6 +11,11 @@ foreach t : with_io
        suite : 'unit', timeout : 900)
 endforeach
 
+# the check before HDF5 opens a file; HDF5 1.10 itself loses memory when it fails
+# on a damaged object header (a leak with a frame in libhdf5 only is suppressed)
+test('test_h5check', executable('test_h5check', 'unit/test_h5check.c', dependencies : runner_dep, include_directories : inc),
+     suite : 'unit', env : ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'fuzz/lsan-hdf5.supp'])
+
 # threads within one simulation; passive waits: the test runs more threads than this machine may have free cores
 test('test_threads', executable('test_threads', 'unit/test_threads.c', dependencies : runner_dep, include_directories : inc),
      suite : 'unit', timeout : 600, env : ['OMP_WAIT_POLICY=passive'])
@@ -48,14 +53,22 @@ test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_s
 # Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start
 test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)
 test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+test('h5format', bash, args : [files('cli/h5format.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 
 # Fuzz harnesses (tests/fuzz/fuzz_*.c): each replays its regression inputs
 # (every input that ever crashed it) through replay.c's main(), in any build;
 # with -Dfuzz=true (clang) each is also a libFuzzer program, run by tools/fuzz.
+# The result harness also replays tests/fuzz/hdf5/, the files that crashed
+# HDF5 itself, which colony now refuses before HDF5 reads them.
 foreach h : ['scene', 'sweep', 'set', 'units', 'result', 'outcome']
   src = 'fuzz/fuzz_' + h + '.c'
-  test('fuzz_regress_' + h, executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc),
+  replay = executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc)
+  test('fuzz_regress_' + h, replay,
        args : [meson.current_source_dir() / 'fuzz/regress' / h], suite : 'fuzz', workdir : meson.project_source_root(), timeout : 300)
+  if h == 'result'
+    test('fuzz_hdf5_result', replay, args : [meson.current_source_dir() / 'fuzz/hdf5'], suite : 'fuzz',
+         workdir : meson.project_source_root(), timeout : 300)
+  endif
   if get_option('fuzz')
     executable('fuzz_' + h, src, dependencies : runner_dep, include_directories : inc,
                c_args : '-fsanitize=fuzzer', link_args : '-fsanitize=fuzzer')
