@@ -42,11 +42,6 @@ void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const doub
 #define HZ_K(x) (x)
 #define HZ_SQRT(x) sqrt(x)
 #include "hertz_force.inc"
-#undef HZ_NAME
-#undef HZ_T
-#undef HZ_SEL
-#undef HZ_K
-#undef HZ_SQRT
 /* the same for CL_LANES contacts at once */
 #define HZ_NAME cl_hertz_force_lanes
 #define HZ_T cl_lane
@@ -54,11 +49,6 @@ void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const doub
 #define HZ_K(x) cl_lane_of(x)
 #define HZ_SQRT(x) cl_lane_sqrt(x)
 #include "hertz_force.inc"
-#undef HZ_NAME
-#undef HZ_T
-#undef HZ_SEL
-#undef HZ_K
-#undef HZ_SQRT
 
 /* The unit normal of a contact whose closest points are *cp. */
 static inline void cl_hertz_normal(const double xi[3], const double ui[3], const double xj[3],

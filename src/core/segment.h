@@ -45,14 +45,6 @@ int cl_segment_within(const double xi[3], const double ui[3], double hi, const d
 #define SEG_K(x) (x)
 #define SEG_SQRT(x) sqrt(x)
 #include "segment_closest.inc"
-#undef SEG_NAME
-#undef SEG_FN
-#undef SEG_T
-#undef SEG_M
-#undef SEG_OUT
-#undef SEG_SEL
-#undef SEG_K
-#undef SEG_SQRT
 
 #include "lanes.h"
 /* cl_segment_closest_all for CL_LANES pairs at once, lane by lane the same bits */
@@ -68,14 +60,6 @@ typedef struct {
 #define SEG_K(x) cl_lane_of(x)
 #define SEG_SQRT(x) cl_lane_sqrt(x)
 #include "segment_closest.inc"
-#undef SEG_NAME
-#undef SEG_FN
-#undef SEG_T
-#undef SEG_M
-#undef SEG_OUT
-#undef SEG_SEL
-#undef SEG_K
-#undef SEG_SQRT
 
 /* The closest points when the form's minimum is within rcut2 (else 0). */
 static inline int cl_segment_closest_impl(const double xi[3], const double ui[3], double hi,

@@ -10,7 +10,8 @@
  *   SEG_K(x)        the constant x as a SEG_T
  *   SEG_SQRT(x)     the square root
  * Both versions take the same IEEE operations in the same order, so each
- * lane gives the bits the scalar version gives for that pair.
+ * lane gives the bits the scalar version gives for that pair. The file
+ * undefines them at its end, ready for the next instance.
  *
  * Every candidate is computed and the best one selected without a branch:
  * the interior point first when it lies inside the box, then the four edges
@@ -89,3 +90,11 @@ static inline void SEG_NAME(const SEG_T xi[3], const SEG_T ui[3], SEG_T hi, cons
     out->sc = SEG_SEL(blend, beta * bs + (1.0 - beta) * sm, bs);
     out->tc = SEG_SEL(blend, beta * bt + (1.0 - beta) * tm, bt);
 }
+#undef SEG_NAME
+#undef SEG_FN
+#undef SEG_T
+#undef SEG_M
+#undef SEG_OUT
+#undef SEG_SEL
+#undef SEG_K
+#undef SEG_SQRT
