@@ -5,7 +5,7 @@
  * operations in the same order. The includer defines HZ_NAME, HZ_T,
  * HZ_SEL(m, a, b), HZ_K(x) and HZ_SQRT(x) as segment_closest.inc's SEG_*,
  * and the file undefines them at its end. */
-static inline void HZ_NAME(const HZ_T xi[3], const HZ_T ui[3], const HZ_T xj[3], const HZ_T uj[3],
+CL_LANE_INLINE void HZ_NAME(const HZ_T xi[3], const HZ_T ui[3], const HZ_T xj[3], const HZ_T uj[3],
                            const HZ_T N[3], HZ_T h, HZ_T sc, HZ_T tc, double kY, HZ_T f[3],
                            HZ_T c[3])
 {

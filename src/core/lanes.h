@@ -10,6 +10,15 @@
 #define CL_LANES_H
 #include <math.h>
 
+/* The lane helpers and the bodies written for lanes are always inlined:
+ * an unoptimised or sanitizer build would otherwise pass the vectors through
+ * memory to functions compiled without AVX, many times slower. */
+#if defined(__GNUC__)
+#define CL_LANE_INLINE static inline __attribute__((always_inline))
+#else
+#define CL_LANE_INLINE static inline
+#endif
+
 #if defined(__GNUC__) && !defined(__clang__)
 #define CL_LANES 4
 #pragma GCC diagnostic ignored "-Wpsabi" /* the vectors never cross a library boundary */
@@ -17,33 +26,33 @@ typedef double cl_lane __attribute__((vector_size(32)));
 typedef long long cl_lane_mask __attribute__((vector_size(32))); /* a comparison's result */
 
 /* a where m holds, else b */
-static inline cl_lane cl_lane_sel(cl_lane_mask m, cl_lane a, cl_lane b)
+CL_LANE_INLINE cl_lane cl_lane_sel(cl_lane_mask m, cl_lane a, cl_lane b)
 {
     return (cl_lane)(((cl_lane_mask)a & m) | ((cl_lane_mask)b & ~m));
 }
-static inline cl_lane cl_lane_of(double x) { return (cl_lane){x, x, x, x}; }
-static inline cl_lane cl_lane_sqrt(cl_lane x)
+CL_LANE_INLINE cl_lane cl_lane_of(double x) { return (cl_lane){x, x, x, x}; }
+CL_LANE_INLINE cl_lane cl_lane_sqrt(cl_lane x)
 {
     cl_lane r;
     for (int k = 0; k < CL_LANES; k++) r[k] = sqrt(x[k]);
     return r;
 }
-static inline cl_lane cl_lane_load(const double *p)
+CL_LANE_INLINE cl_lane cl_lane_load(const double *p)
 {
     cl_lane v;
     __builtin_memcpy(&v, p, sizeof v);
     return v;
 }
-static inline void cl_lane_store(double *p, cl_lane v) { __builtin_memcpy(p, &v, sizeof v); }
+CL_LANE_INLINE void cl_lane_store(double *p, cl_lane v) { __builtin_memcpy(p, &v, sizeof v); }
 #else
 #define CL_LANES 1
 typedef double cl_lane;
 typedef int cl_lane_mask;
-static inline cl_lane cl_lane_sel(cl_lane_mask m, cl_lane a, cl_lane b) { return m ? a : b; }
-static inline cl_lane cl_lane_of(double x) { return x; }
-static inline cl_lane cl_lane_sqrt(cl_lane x) { return sqrt(x); }
-static inline cl_lane cl_lane_load(const double *p) { return *p; }
-static inline void cl_lane_store(double *p, cl_lane v) { *p = v; }
+CL_LANE_INLINE cl_lane cl_lane_sel(cl_lane_mask m, cl_lane a, cl_lane b) { return m ? a : b; }
+CL_LANE_INLINE cl_lane cl_lane_of(double x) { return x; }
+CL_LANE_INLINE cl_lane cl_lane_sqrt(cl_lane x) { return sqrt(x); }
+CL_LANE_INLINE cl_lane cl_lane_load(const double *p) { return *p; }
+CL_LANE_INLINE void cl_lane_store(double *p, cl_lane v) { *p = v; }
 #endif
 
 #endif

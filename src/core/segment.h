@@ -33,6 +33,7 @@ int cl_segment_within(const double xi[3], const double ui[3], double hi, const d
                       const double uj[3], double hj, double rcut, cl_closest *out);
 
 /* The bodies, inline for the contact kernel's inner loop. */
+#include "lanes.h"
 #include "vec3.h"
 /* cl_segment_closest_all: every field of *out, with out->q the quadratic
  * form's minimum and out->d the vector between the closest points. */
@@ -46,7 +47,6 @@ int cl_segment_within(const double xi[3], const double ui[3], double hi, const d
 #define SEG_SQRT(x) sqrt(x)
 #include "segment_closest.inc"
 
-#include "lanes.h"
 /* cl_segment_closest_all for CL_LANES pairs at once, lane by lane the same bits */
 typedef struct {
     cl_lane r, s, t, sc, tc, q, d[3];

@@ -16,19 +16,19 @@
  * Every candidate is computed and the best one selected without a branch:
  * the interior point first when it lies inside the box, then the four edges
  * in turn, the earliest of equal minima kept. */
-static inline SEG_T SEG_FN(clamp)(SEG_T v, SEG_T lo, SEG_T hi)
+CL_LANE_INLINE SEG_T SEG_FN(clamp)(SEG_T v, SEG_T lo, SEG_T hi)
 {
     return SEG_SEL(v < lo, lo, SEG_SEL(v > hi, hi, v));
 }
 
 /* |r + s ui - t uj|^2 written with the dot products. */
-static inline SEG_T SEG_FN(dist2)(SEG_T rr, SEG_T d1, SEG_T d2, SEG_T c, SEG_T s, SEG_T t)
+CL_LANE_INLINE SEG_T SEG_FN(dist2)(SEG_T rr, SEG_T d1, SEG_T d2, SEG_T c, SEG_T s, SEG_T t)
 {
     SEG_T v = rr + s * s + t * t + 2.0 * s * d1 - 2.0 * t * d2 - 2.0 * s * t * c;
     return SEG_SEL(v > 0.0, v, SEG_K(0.0));
 }
 
-static inline void SEG_NAME(const SEG_T xi[3], const SEG_T ui[3], SEG_T hi, const SEG_T xj[3],
+CL_LANE_INLINE void SEG_NAME(const SEG_T xi[3], const SEG_T ui[3], SEG_T hi, const SEG_T xj[3],
                             const SEG_T uj[3], SEG_T hj, SEG_OUT *out)
 {
     SEG_T r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};

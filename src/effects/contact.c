@@ -109,11 +109,11 @@ static void block_gather(const cl_nlist *nl, const cl_cells *c, double d0, doubl
     }
 }
 
-static inline void lanes_load3(const double a[3][PAIR_BLOCK], size_t q, cl_lane v[3])
+CL_LANE_INLINE void lanes_load3(const double a[3][PAIR_BLOCK], size_t q, cl_lane v[3])
 {
     for (int k = 0; k < 3; k++) v[k] = cl_lane_load(&a[k][q]);
 }
-static inline void lanes_store3(double a[3][PAIR_BLOCK], size_t q, const cl_lane v[3])
+CL_LANE_INLINE void lanes_store3(double a[3][PAIR_BLOCK], size_t q, const cl_lane v[3])
 {
     for (int k = 0; k < 3; k++) cl_lane_store(&a[k][q], v[k]);
 }
@@ -170,13 +170,13 @@ static void block_fallback_normals(pair_block *b, double d0, double rcut2, const
     }
 }
 
-static inline void lanes_cross(const cl_lane a[3], const cl_lane b[3], cl_lane out[3])
+CL_LANE_INLINE void lanes_cross(const cl_lane a[3], const cl_lane b[3], cl_lane out[3])
 {
     out[0] = a[1] * b[2] - a[2] * b[1];
     out[1] = a[2] * b[0] - a[0] * b[2];
     out[2] = a[0] * b[1] - a[1] * b[0];
 }
-static inline cl_lane lanes_norm2(const cl_lane a[3])
+CL_LANE_INLINE cl_lane lanes_norm2(const cl_lane a[3])
 {
     return a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
 }
