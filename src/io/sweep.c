@@ -300,8 +300,11 @@ static int add_job(loader *L, assignment *as, int nas)
     return 0;
 }
 
-/* Expands one case: set values, the product of all axes, times the zip. */
-static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
+/* Expands one case: set values, the product of all axes, times the zip.
+ * `where` (in file `path`) is the case, or the sweep without cases: errors
+ * about a case with neither axes nor zip point there. */
+static int expand_case(loader *L, const case_spec *top, const case_spec *cs, const char *path,
+                       const cl_ynode *where)
 {
     const axis *ax[2 * MAX_AXES], *zp[2 * MAX_AXES];
     int nax = 0, nzip = 0;
@@ -321,8 +324,9 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs)
     size_t size = zlen;
     for (int i = 0; i < nax && size <= max; i++) size = ax[i]->n > max ? max + 1 : size * ax[i]->n;
     if (size > max || L->planned + size > max) {
-        const axis *at = nax ? ax[nax - 1] : zp[0];
-        return fail(L, at->file, at->key_line, at->key_column,
+        const axis *at = nax ? ax[nax - 1] : nzip ? zp[0] : NULL;
+        return fail(L, at ? at->file : path, at ? at->key_line : where->line,
+                    at ? at->key_column : where->column,
                     "the sweep expands to more than %zu jobs (%s%zu in this case): "
                     "split it into several sweeps, or use fewer values",
                     max, size > max ? "over " : "", size > max ? max : size);
@@ -495,7 +499,7 @@ static int read_checkpoint(loader *L, const char *path, const cl_ynode *ck)
 static int expand_cases(loader *L, const char *path, const cl_ynode *root, const case_spec *top)
 {
     const cl_ynode *cases = cl_ymap_get(root, "cases");
-    if (!cases) return expand_case(L, top, NULL);
+    if (!cases) return expand_case(L, top, NULL, path, root);
     if (cases->kind != CL_Y_SEQ || cases->n == 0)
         return fail(L, path, cases->line, cases->column,
                     "cases must be a non-empty list of {set, axes, zip}");
@@ -503,7 +507,7 @@ static int expand_cases(loader *L, const char *path, const cl_ynode *root, const
     for (size_t i = 0; i < cases->n && !rc; i++) {
         case_spec cs = {0};
         rc = read_case(L, cases->items[i], &cs, 0);
-        if (!rc) rc = expand_case(L, top, &cs);
+        if (!rc) rc = expand_case(L, top, &cs, path, cases->items[i]);
         free_case(&cs);
     }
     return rc;

@@ -87,6 +87,12 @@ scene: $scene
 cases:
   - {axes: {seed: {from: 1, to: 60000}}}
   - {axes: {seed: {from: 1, to: 60000}}}"
+# the case past the limit has neither axes nor zip: the error points at the case itself
+sweep past_limit_without_axes "5:5: the sweep expands to more than 100000 jobs (1 in this case)" "sweep: x
+scene: $scene
+cases:
+  - {axes: {seed: {from: 1, to: 100000}}}
+  - {set: {stop.coverage: 0.2}}"
 # a sweep within the limit, with duplicates across cases, expands and counts each job once
 write dups "sweep: d
 scene: $scene
