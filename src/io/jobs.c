@@ -23,6 +23,26 @@ int cl_sql_prepare(cl_db *db, const char *sql, sqlite3_stmt **st, const char *wh
     return cl_db_fail(db, rc, what, err);
 }
 
+const char *cl_sql_col_text(sqlite3_stmt *st, int col)
+{
+    const unsigned char *t = sqlite3_column_text(st, col);
+    return t ? (const char *)t : "";
+}
+
+int cl_sql_each_row(cl_db *db, sqlite3_stmt *st, const char *sweep,
+                    int (*read)(sqlite3_stmt *st, void *walk), void *walk, const char *what,
+                    cl_error *err)
+{
+    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
+    else sqlite3_bind_null(st, 1);
+    int r, rc = 0;
+    while ((r = sqlite3_step(st)) == SQLITE_ROW)
+        if ((rc = read(st, walk)) != 0) break;
+    if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, what, err);
+    sqlite3_finalize(st);
+    return rc;
+}
+
 int cl_sql_step_done(cl_db *db, sqlite3_stmt *st, const char *what, cl_error *err)
 {
     int r = sqlite3_step(st);

@@ -21,6 +21,26 @@ int cl_jobs_sweep_size(cl_db *db, const char *sweep, size_t *total, size_t *done
     return r == SQLITE_ROW ? 0 : cl_db_fail(db, r, "aggregate", err);
 }
 
+typedef struct {
+    int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err);
+    void *ctx;
+    cl_error *err;
+} slice_walk;
+static int read_slice_stat(sqlite3_stmt *st, void *walk)
+{
+    slice_walk *w = walk;
+    cl_slice_stat row = {
+        .grp = cl_sql_col_text(st, 0),
+        .observable = cl_sql_col_text(st, 3),
+        .target = sqlite3_column_double(st, 1),
+        .slice = (long)sqlite3_column_int64(st, 2),
+        .coord = sqlite3_column_double(st, 4),
+        .n = sqlite3_column_double(st, 5),
+        .value = sqlite3_column_double(st, 6),
+    };
+    return w->fn(w->ctx, &row, w->err);
+}
+
 int cl_jobs_each_slice_stat(cl_db *db, const char *sweep,
                             int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err), void *ctx,
                             cl_error *err)
@@ -30,25 +50,9 @@ int cl_jobs_each_slice_stat(cl_db *db, const char *sweep,
                     "'done' ORDER BY j.grp, s.target, s.slice, s.observable, j.id";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "aggregate", err);
-    if (rc) return rc;
-    sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
-    int r;
-    while ((r = sqlite3_step(st)) == SQLITE_ROW) {
-        const unsigned char *g = sqlite3_column_text(st, 0), *ob = sqlite3_column_text(st, 3);
-        cl_slice_stat row = {
-            .grp = g ? (const char *)g : "",
-            .observable = ob ? (const char *)ob : "",
-            .target = sqlite3_column_double(st, 1),
-            .slice = (long)sqlite3_column_int64(st, 2),
-            .coord = sqlite3_column_double(st, 4),
-            .n = sqlite3_column_double(st, 5),
-            .value = sqlite3_column_double(st, 6),
-        };
-        if ((rc = fn(ctx, &row, err)) != 0) break;
-    }
-    if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "read slice statistics", err);
-    sqlite3_finalize(st);
-    return rc;
+    return rc ? rc
+              : cl_sql_each_row(db, st, sweep, read_slice_stat, &(slice_walk){fn, ctx, err},
+                                "read slice statistics", err);
 }
 
 struct cl_ensemble_writer {
@@ -111,6 +115,27 @@ static double or_nan(sqlite3_stmt *st, int col)
     return sqlite3_column_type(st, col) == SQLITE_NULL ? NAN : sqlite3_column_double(st, col);
 }
 
+typedef struct {
+    int (*fn)(void *ctx, const cl_group_summary *g);
+    void *ctx;
+} group_walk;
+static int read_group(sqlite3_stmt *st, void *walk)
+{
+    group_walk *w = walk;
+    cl_group_summary s = {
+        .grp = cl_sql_col_text(st, 0),
+        .jobs = sqlite3_column_int(st, 1),
+        .done = sqlite3_column_int(st, 2),
+        .has_summary = sqlite3_column_type(st, 3) != SQLITE_NULL,
+        .k_g = sqlite3_column_double(st, 3),
+        .rho_bulk = sqlite3_column_double(st, 4),
+        .gamma = sqlite3_column_double(st, 5),
+        .rho_paper = or_nan(st, 6),
+        .rho_flux = or_nan(st, 7),
+    };
+    return w->fn(w->ctx, &s);
+}
+
 int cl_jobs_each_group(cl_db *db, const char *sweep,
                        int (*fn)(void *ctx, const cl_group_summary *g), void *ctx, cl_error *err)
 {
@@ -120,25 +145,7 @@ int cl_jobs_each_group(cl_db *db, const char *sweep,
         "s ON s.job = j.id AND j.status = 'done' WHERE j.sweep = ? GROUP BY j.grp ORDER BY j.grp";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "aggregate", err);
-    if (rc) return rc;
-    sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
-    int r;
-    while ((r = sqlite3_step(st)) == SQLITE_ROW) {
-        const unsigned char *g = sqlite3_column_text(st, 0);
-        cl_group_summary s = {
-            .grp = g ? (const char *)g : "",
-            .jobs = sqlite3_column_int(st, 1),
-            .done = sqlite3_column_int(st, 2),
-            .has_summary = sqlite3_column_type(st, 3) != SQLITE_NULL,
-            .k_g = sqlite3_column_double(st, 3),
-            .rho_bulk = sqlite3_column_double(st, 4),
-            .gamma = sqlite3_column_double(st, 5),
-            .rho_paper = or_nan(st, 6),
-            .rho_flux = or_nan(st, 7),
-        };
-        if ((rc = fn(ctx, &s)) != 0) break;
-    }
-    if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "aggregate", err);
-    sqlite3_finalize(st);
-    return rc;
+    return rc ? rc
+              : cl_sql_each_row(db, st, sweep, read_group, &(group_walk){fn, ctx}, "aggregate",
+                                err);
 }

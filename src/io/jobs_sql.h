@@ -10,6 +10,14 @@
 int cl_sql_prepare(cl_db *db, const char *sql, sqlite3_stmt **st, const char *what, cl_error *err);
 /* Steps a bound statement to completion, then resets it for its next use. */
 int cl_sql_step_done(cl_db *db, sqlite3_stmt *st, const char *what, cl_error *err);
+/* A text column, "" for NULL (valid until the statement steps again). */
+const char *cl_sql_col_text(sqlite3_stmt *st, int col);
+/* Steps st (its ?1 bound to sweep, NULL for none) through its rows, calling
+ * read for each until one returns non-zero, then finalizes it; a failed step
+ * fills err ("cannot <what>: ..."). */
+int cl_sql_each_row(cl_db *db, sqlite3_stmt *st, const char *sweep,
+                    int (*read)(sqlite3_stmt *st, void *walk), void *walk, const char *what,
+                    cl_error *err);
 /* A text column into a fixed buffer, or a heap copy ("" for NULL; NULL when out of memory). */
 void cl_sql_text(sqlite3_stmt *st, int col, char *out, size_t size);
 char *cl_sql_dup(sqlite3_stmt *st, int col);

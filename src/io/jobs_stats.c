@@ -2,27 +2,6 @@
  * the running jobs' progress and the last errors. */
 #include "jobs_sql.h"
 
-static const char *col_text(sqlite3_stmt *st, int col)
-{
-    const unsigned char *t = sqlite3_column_text(st, col);
-    return t ? (const char *)t : "";
-}
-
-/* steps st (its ?1 bound to sweep) through its rows, calling read for each */
-static int each_row(cl_db *db, sqlite3_stmt *st, const char *sweep,
-                    int (*read)(sqlite3_stmt *st, void *walk), void *walk, const char *what,
-                    cl_error *err)
-{
-    if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
-    else sqlite3_bind_null(st, 1);
-    int r, rc = 0;
-    while ((r = sqlite3_step(st)) == SQLITE_ROW)
-        if ((rc = read(st, walk)) != 0) break;
-    if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, what, err);
-    sqlite3_finalize(st);
-    return rc;
-}
-
 typedef struct {
     int (*fn)(void *ctx, const cl_sweep_status *);
     void *ctx;
@@ -31,7 +10,7 @@ static int read_status(sqlite3_stmt *st, void *walk)
 {
     status_walk *w = walk;
     cl_sweep_status s = {
-        .sweep = col_text(st, 0),
+        .sweep = cl_sql_col_text(st, 0),
         .jobs = sqlite3_column_int(st, 1),
         .pending = sqlite3_column_int(st, 2),
         .running = sqlite3_column_int(st, 3),
@@ -54,7 +33,8 @@ int cl_jobs_each_sweep_status(cl_db *db, const char *sweep,
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the jobs", err);
     return rc ? rc
-              : each_row(db, st, sweep, read_status, &(status_walk){fn, ctx}, "read the jobs", err);
+              : cl_sql_each_row(db, st, sweep, read_status, &(status_walk){fn, ctx},
+                                "read the jobs", err);
 }
 
 typedef struct {
@@ -65,13 +45,13 @@ static int read_running(sqlite3_stmt *st, void *walk)
 {
     running_walk *w = walk;
     cl_running_job j = {
-        .key = col_text(st, 0),
-        .sweep = col_text(st, 1),
+        .key = cl_sql_col_text(st, 0),
+        .sweep = cl_sql_col_text(st, 1),
         .step = sqlite3_column_int64(st, 2),
         .sim_time = sqlite3_column_double(st, 3),
         .coverage = sqlite3_column_double(st, 4),
         .cells = sqlite3_column_int(st, 5),
-        .owner = col_text(st, 6),
+        .owner = cl_sql_col_text(st, 6),
         .lease_expired = sqlite3_column_int(st, 7),
     };
     return w->fn(w->ctx, &j);
@@ -86,8 +66,8 @@ int cl_jobs_each_running(cl_db *db, const char *sweep,
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the running jobs", err);
     return rc ? rc
-              : each_row(db, st, sweep, read_running, &(running_walk){fn, ctx},
-                         "read the running jobs", err);
+              : cl_sql_each_row(db, st, sweep, read_running, &(running_walk){fn, ctx},
+                                "read the running jobs", err);
 }
 
 typedef struct {
@@ -97,10 +77,10 @@ typedef struct {
 static int read_error(sqlite3_stmt *st, void *walk)
 {
     error_walk *w = walk;
-    cl_job_error e = {.key = col_text(st, 0),
-                      .sweep = col_text(st, 1),
-                      .status = col_text(st, 2),
-                      .error = col_text(st, 3)};
+    cl_job_error e = {.key = cl_sql_col_text(st, 0),
+                      .sweep = cl_sql_col_text(st, 1),
+                      .status = cl_sql_col_text(st, 2),
+                      .error = cl_sql_col_text(st, 3)};
     return w->fn(w->ctx, &e);
 }
 
@@ -114,5 +94,6 @@ int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
     int rc = cl_sql_prepare(db, q, &st, "read the last errors", err);
     if (rc) return rc;
     sqlite3_bind_int(st, 2, limit);
-    return each_row(db, st, sweep, read_error, &(error_walk){fn, ctx}, "read the last errors", err);
+    return cl_sql_each_row(db, st, sweep, read_error, &(error_walk){fn, ctx},
+                           "read the last errors", err);
 }
