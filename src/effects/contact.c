@@ -33,12 +33,21 @@
 typedef struct {
     double stiffness, period;
     int sphere;
-    int64_t *acc; /* per thread, per cell: F (3), torque (3), the rate when watching, then W (9)
-                     with the virial; all zero between calls (each call zeroes what it used) */
+    int64_t *acc; /* per cell: F (3), torque (3), the rate when watching, then W (9) with the
+                     virial; on threads, followed by one such slice per thread for the cells
+                     it does not own; all zero between calls (each call zeroes what it used) */
     size_t cap;
+    unsigned char *touched; /* per thread, per block of TOUCH_CELLS cells: 1 when its slice
+                               there is not zero (threaded calls only; zero between calls) */
+    size_t cap_touched;
     cl_contact_watch *watch; /* per thread */
     size_t nwatch;
 } contact_ctx;
+
+/* Threads mark the blocks of cells of their own slices that they wrote, so
+ * that adding them up reads only those. */
+#define TOUCH_SHIFT 6
+#define TOUCH_CELLS ((size_t)1 << TOUCH_SHIFT)
 
 /* to fixed point; the caller has checked the magnitude */
 static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
@@ -245,9 +254,12 @@ static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t 
 
 /* The pairs m in [lo, hi) into one thread's accumulators. Returns 1 on a
  * force too large for the fixed-point sums. */
+/* Cells in [own_lo, own_lo + own_n) are summed into acc, the others into
+ * spill, whose blocks are marked in touched (one thread: every cell owned). */
 static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc,
-                                cl_contact_watch *wp, const int periodic, const int virial,
-                                const int watching, const int linearise)
+                                size_t own_lo, size_t own_n, int64_t *spill,
+                                unsigned char *touched, cl_contact_watch *wp, const int periodic,
+                                const int virial, const int watching, const int linearise)
 {
     const cl_cells *c = &s->c;
     const double d0 = s->d0, kY = k->stiffness * sqrt(d0), drag = s->drag;
@@ -276,6 +288,14 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
             }
             const uint32_t i = b.i[q], j = b.j[q];
             int64_t *ai = acc + width * i, *aj = acc + width * j;
+            if ((size_t)(i - own_lo) >= own_n) {
+                ai = spill + width * i;
+                touched[i >> TOUCH_SHIFT] = 1;
+            }
+            if ((size_t)(j - own_lo) >= own_n) {
+                aj = spill + width * j;
+                touched[j >> TOUCH_SHIFT] = 1;
+            }
             const double fm = watching || linearise ? sqrt(f2) : 0.0, h = d0 - b.r[q];
             double f[3], ri[3], rj[3];
             block_pair3(b.f, q, f);
@@ -305,12 +325,102 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
     return overflow;
 }
 
+/* Cell i's sums (a, its accumulators) into its force, torque, virial and
+ * rate, and a zeroed for the next call. */
+static inline void add_cell_sums(cl_sim *s, int64_t *a, size_t i, size_t width, size_t vo,
+                                 const int virial, const int watching, double *rate)
+{
+    cl_cells *c = &s->c;
+    for (int d = 0; d < 3; d++) {
+        c->f[3 * i + d] += (double)a[d] / FX_SCALE;
+        c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
+    }
+    if (virial)
+        for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
+    if (watching) rate[i] += (double)a[6] / FX_SCALE;
+    memset(a, 0, width * sizeof *a); /* while in cache */
+}
+
+/* Adds the threads' slices of block bk (those that marked it) to the
+ * shared accumulators, zeroes them and clears the marks. */
+static inline void add_spills(int64_t *acc, size_t slice, unsigned char *touched, size_t nblocks,
+                              int nt, size_t bk, size_t len, size_t off)
+{
+    int64_t *restrict a = acc + off;
+    for (int u = 0; u < nt; u++) {
+        if (!touched[(size_t)u * nblocks + bk]) continue;
+        int64_t *restrict b = acc + (size_t)(u + 1) * slice + off;
+        for (size_t q = 0; q < len; q++) a[q] += b[q];
+        memset(b, 0, len * sizeof *b);
+        touched[(size_t)u * nblocks + bk] = 0;
+    }
+}
+
+/* The first largest pair rate and overlap over the threads' watches, in
+ * thread order: that of one thread going through all pairs. */
+static cl_contact_watch merged_watch(const cl_contact_watch *w, int nt)
+{
+    cl_contact_watch watch = w[0];
+    for (int t = 1; t < nt; t++) {
+        if (w[t].pair_rate > watch.pair_rate) {
+            watch.pair_rate = w[t].pair_rate;
+            watch.pair_overlap = w[t].pair_overlap;
+            watch.pair_i = w[t].pair_i;
+            watch.pair_j = w[t].pair_j;
+        }
+        if (w[t].overlap > watch.overlap) {
+            watch.overlap = w[t].overlap;
+            watch.overlap_i = w[t].overlap_i;
+            watch.overlap_j = w[t].overlap_j;
+        }
+    }
+    return watch;
+}
+
+/* Grows the per-thread arrays for nt threads of `width` sums over n cells;
+ * 0, or -1 out of memory. */
+static int reserve_threads(contact_ctx *k, int nt, size_t n, size_t width)
+{
+    if ((size_t)nt > k->nwatch) {
+        cl_contact_watch *w = realloc(k->watch, (size_t)nt * sizeof *w);
+        if (!w) return -1;
+        k->watch = w;
+        k->nwatch = (size_t)nt;
+    }
+    const size_t slice = n * width, slices = nt > 1 ? (size_t)nt + 1 : 1;
+    if (slices * slice > k->cap) {
+        size_t cap = slices * (slice + slice / 2 + 64);
+        free(k->acc);
+        k->acc = calloc(cap, sizeof *k->acc); /* kept zero between calls */
+        if (!k->acc) {
+            k->cap = 0;
+            return -1;
+        }
+        k->cap = cap;
+    }
+    const size_t nmark = (size_t)nt * ((n + TOUCH_CELLS - 1) / TOUCH_CELLS);
+    if (nt > 1 && nmark > k->cap_touched) {
+        size_t cap = nmark + nmark / 2 + 64;
+        free(k->touched);
+        k->touched = calloc(cap, 1); /* kept zero between calls */
+        if (!k->touched) {
+            k->cap_touched = 0;
+            return -1;
+        }
+        k->cap_touched = cap;
+    }
+    return 0;
+}
+
 /* Threads (core/threads.h) each take a contiguous share of the pairs into
- * their own accumulators, which are then added per cell: integer sums, so
- * the forces do not depend on the thread count. Each thread's watch keeps
- * its share's first maximum, and merging them in thread order keeps the
- * first maximum over all pairs, as one thread would. The implicit step's
- * linearisation is recorded on one thread. */
+ * the accumulators: those of the cells it owns (a share of the blocks of
+ * cells) directly, the others' into its own slice, marking the blocks it
+ * writes there; then each thread adds the marked slices of its blocks to
+ * them and turns its cells' sums into forces:
+ * integer sums, so the forces do not depend on the thread count. Each
+ * thread's watch keeps its share's first maximum, and merging them in
+ * thread order keeps the first maximum over all pairs, as one thread
+ * would. The implicit step's linearisation is recorded on one thread. */
 static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial,
                                   const int watching)
 {
@@ -318,95 +428,50 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     const size_t n = c->n, npairs = s->nl.npairs;
     const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
     double *rate = cl_sim_contact_rates(s);
-    if (watching && !rate) {
+    const int linearise = cl_sim_linearising(s);
+    int nt = linearise ? 1 : cl_threads_for(n);
+    if ((watching && !rate) || reserve_threads(k, nt, n, width) != 0) {
         s->failed_alloc = 1;
         return;
     }
-    const int linearise = cl_sim_linearising(s);
-    int nt = linearise ? 1 : cl_threads_for(n);
-    if ((size_t)nt > k->nwatch) {
-        cl_contact_watch *w = realloc(k->watch, (size_t)nt * sizeof *w);
-        if (!w) {
-            s->failed_alloc = 1;
-            return;
-        }
-        k->watch = w;
-        k->nwatch = (size_t)nt;
-    }
-    const size_t slice = n * width;
-    if ((size_t)nt * slice > k->cap) {
-        size_t cap = (size_t)nt * (slice + slice / 2 + 64);
-        free(k->acc);
-        k->acc = calloc(cap, sizeof *k->acc); /* kept zero between calls (below) */
-        if (!k->acc) {
-            k->cap = 0;
-            s->failed_alloc = 1;
-            return;
-        }
-        k->cap = cap;
-    }
     int64_t *acc = k->acc;
+    const size_t slice = n * width, nblocks = (n + TOUCH_CELLS - 1) / TOUCH_CELLS;
     int overflow = 0;
     if (nt == 1) {
         k->watch[0] = s->watch;
-        overflow = contact_pairs(k, s, 0, npairs, acc, &k->watch[0], periodic, virial, watching,
-                                 linearise);
+        overflow = contact_pairs(k, s, 0, npairs, acc, 0, n, NULL, NULL, &k->watch[0], periodic,
+                                 virial, watching, linearise);
+        for (size_t i = 0; i < n; i++)
+            add_cell_sums(s, acc + width * i, i, width, vo, virial, watching, rate);
     } else {
+        unsigned char *touched = k->touched;
 #pragma omp parallel num_threads(nt) reduction(| : overflow)
         {
             int t = cl_thread_id(), nthr = cl_thread_count();
-            int64_t *mine = acc + (size_t)t * slice;
             k->watch[t] = s->watch;
             size_t lo = npairs * (size_t)t / (size_t)nthr,
                    hi = npairs * (size_t)(t + 1) / (size_t)nthr;
-            overflow |=
-                contact_pairs(k, s, lo, hi, mine, &k->watch[t], periodic, virial, watching, 0);
+            /* the thread owns the cells of its share of the blocks (pairs are
+             * listed roughly in cell order, so its pairs are mostly theirs) */
+            size_t b0 = nblocks * (size_t)t / (size_t)nthr,
+                   b1 = nblocks * (size_t)(t + 1) / (size_t)nthr;
+            size_t own_lo = b0 * TOUCH_CELLS, own_hi = b1 * TOUCH_CELLS < n ? b1 * TOUCH_CELLS : n;
+            overflow |= contact_pairs(k, s, lo, hi, acc, own_lo, own_hi - own_lo,
+                                      acc + (size_t)(t + 1) * slice, touched + (size_t)t * nblocks,
+                                      &k->watch[t], periodic, virial, watching, 0);
 #pragma omp barrier
-#pragma omp for schedule(static)
-            for (size_t i = 0; i < n; i++) {
-                int64_t *a = acc + width * i;
-                for (int u = 1; u < nthr; u++) {
-                    int64_t *b = acc + (size_t)u * slice + width * i;
-                    for (size_t q = 0; q < width; q++) {
-                        a[q] += b[q];
-                        b[q] = 0;
-                    }
-                }
+            for (size_t bk = b0; bk < b1; bk++) {
+                size_t c0 = bk * TOUCH_CELLS, c1 = c0 + TOUCH_CELLS < n ? c0 + TOUCH_CELLS : n;
+                add_spills(acc, slice, touched, nblocks, nthr, bk, width * (c1 - c0), width * c0);
+                for (size_t i = c0; i < c1; i++)
+                    add_cell_sums(s, acc + width * i, i, width, vo, virial, watching, rate);
             }
-#pragma omp single
+#pragma omp single nowait
             nt = nthr;
         }
     }
-    cl_contact_watch watch = k->watch[0];
-    for (int t = 1; t < nt; t++) {
-        const cl_contact_watch *w = &k->watch[t];
-        if (w->pair_rate > watch.pair_rate) {
-            watch.pair_rate = w->pair_rate;
-            watch.pair_overlap = w->pair_overlap;
-            watch.pair_i = w->pair_i;
-            watch.pair_j = w->pair_j;
-        }
-        if (w->overlap > watch.overlap) {
-            watch.overlap = w->overlap;
-            watch.overlap_i = w->overlap_i;
-            watch.overlap_j = w->overlap_j;
-        }
-    }
-    int nc = cl_threads_for(n);
-#pragma omp parallel for num_threads(nc) schedule(static) if (nc > 1)
-    for (size_t i = 0; i < n; i++) {
-        int64_t *a = acc + width * i;
-        for (int d = 0; d < 3; d++) {
-            c->f[3 * i + d] += (double)a[d] / FX_SCALE;
-            c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
-        }
-        if (virial)
-            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
-        if (watching) rate[i] += (double)a[6] / FX_SCALE;
-        memset(a, 0, width * sizeof *a); /* zero for the next call, while in cache */
-    }
     if (overflow) s->overflow = 1;
-    s->watch = watch;
+    s->watch = merged_watch(k->watch, nt);
 }
 
 /* the watch is computed on the steps that ask for it (sim.h: watch_due) */
@@ -425,6 +490,7 @@ static void contact_fini(void *ctx)
 {
     contact_ctx *k = ctx;
     free(k->acc);
+    free(k->touched);
     free(k->watch);
     free(k);
 }

@@ -2,16 +2,18 @@
  * torques keep only theirs, so positions and axes stay in the plane exactly
  * under the Euler step; nothing needs re-projecting. */
 #include "effects.h"
+#include "../core/threads.h"
 
 static void plane_constrain(void *ctx, cl_sim *s)
 {
     (void)ctx;
     cl_cells *c = &s->c;
-    for (size_t i = 0; i < c->n; i++) {
+    const int nt = cl_threads_for(c->n);
+    CL_FOR_CELLS(i, c->n, {
         c->f[3 * i + 2] = 0.0;
         c->t[3 * i] = 0.0;
         c->t[3 * i + 1] = 0.0;
-    }
+    });
 }
 
 const cl_effect_ops cl_effect_plane = {

@@ -458,6 +458,7 @@ static int finish_run(run *r, cl_error *err)
     sum->cells = s->c.n;
     sum->removed = s->removed;
     sum->rebuilds = s->nl.builds;
+    sum->refreshes = s->nl.refreshes;
     sum->frames = (int)r->an.n;
     sum->guard = s->guard;
     if (!r->res) return 0;
