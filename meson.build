@@ -45,7 +45,7 @@ core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
   'src/core/scene.c', 'src/core/sim.c', 'src/core/initial.c', 'src/core/threads.c',
-  'src/core/stages.c', 'src/core/guards.c', 'src/core/integrator.c', 'src/core/integrator_kit.c',
+  'src/core/stages.c', 'src/core/guards.c', 'src/core/contact_operator.c', 'src/core/fastest_mode.c', 'src/core/integrator.c', 'src/core/integrator_kit.c',
   integrate_sources,
   dependencies : [m_dep, omp_dep])
 core_dep = declare_dependency(link_with : core_lib, dependencies : [m_dep, omp_dep], include_directories : inc)

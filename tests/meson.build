@@ -1,7 +1,7 @@
 # Unit tests: each program checks many things and exits non-zero on any failure.
 core_only = ['test_core_primitives', 'test_contact_geometry']
 with_io = ['test_forces', 'test_neighbour', 'test_dynamics', 'test_growth_rate', 'test_analysis', 'test_stability', 'test_density_rate']
-with_io += ['test_outcome', 'test_registry', 'test_checkpoint', 'test_jobs', 'test_division']
+with_io += ['test_outcome', 'test_registry', 'test_checkpoint', 'test_jobs', 'test_division', 'test_fastest_mode']
 foreach t : core_only
   test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
        suite : 'unit', timeout : 600)

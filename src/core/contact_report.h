@@ -35,6 +35,7 @@ typedef struct {
     double *rate; /* per cell, on watched evaluations; NULL when out of memory */
     size_t rate_cap;
     cl_jacobian *jac; /* where to record linearisations; NULL: nobody asked */
+    cl_jacobian *record_next; /* the next force evaluation records into it (then NULL) */
 } cl_contact_report;
 
 static inline void cl_jacobian_add(cl_jacobian *J, uint32_t i, uint32_t j, double k,

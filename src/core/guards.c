@@ -48,6 +48,42 @@ static int fail_unstable(const cl_sim *s, double dt, double stab, const char *de
                    dt * 3600.0, method, stab, sc->guards.stability);
 }
 
+/* The contacts' fastest mode (fastest_mode.h) is past guards.stability at
+ * the fixed step dt. */
+static int fail_unstable_mode(const cl_sim *s, double dt, double stab, double rate,
+                              const char *deep, cl_error *err)
+{
+    const cl_scene *sc = s->scene;
+    const cl_contact_watch *w = &s->watch;
+    return cl_fail(err, CL_ENUMERIC,
+                   "unstable at step %llu (t = %g h): the contacts' fastest mode (cells pushing "
+                   "against each other in opposition, over all %zu contacts) relaxes in %.3g s "
+                   "(the fastest single contact alone: %.3g s; deepest now: %s); the fixed step "
+                   "%.3g s (%s) is %.3g times that, over the limit guards.stability = %g: lower "
+                   "integrator.dt or use euler_stable, adaptive or implicit",
+                   (unsigned long long)s->step, s->t, s->mode.jac.n, 3600.0 / rate,
+                   w->pair_rate > 0 ? 3600.0 / w->pair_rate : INFINITY, deep, dt * 3600.0,
+                   cl_integrators[sc->integrator.method].name, stab, sc->guards.stability);
+}
+
+/* On the steps the step loop asked for it (s->mode_due), the fastest mode
+ * of the contacts this step's first evaluation linearised (estimated by the
+ * step loop after the move, s->mode_rate): a better lower bound on
+ * dt lambda than the fastest pair's, kept in g->stability. */
+static int check_fastest_mode(cl_sim *s, double dt, const char *deep, cl_error *err)
+{
+    cl_guard_record *g = &s->guard;
+    double rate = s->mode_rate;
+    if (rate < 0) return cl_fail(err, CL_ENOMEM, "out of memory for the stability check");
+    double stab = dt * rate;
+    if (stab > g->stability) {
+        g->stability = stab;
+        g->stability_step = s->step;
+    }
+    if (stab > s->scene->guards.stability) return fail_unstable_mode(s, dt, stab, rate, deep, err);
+    return 0;
+}
+
 int cl_guards_check_step(cl_sim *s, double dt, cl_error *err)
 {
     const cl_scene *sc = s->scene;
@@ -72,6 +108,8 @@ int cl_guards_check_step(cl_sim *s, double dt, cl_error *err)
     const unsigned flags = cl_integrators[sc->integrator.method].flags;
     if (stab > sc->guards.stability && !(flags & CL_INTEGRATOR_A_STABLE))
         return fail_unstable(s, dt, stab, deep, err);
+    int rc;
+    if (s->mode_due && (rc = check_fastest_mode(s, dt, deep, err)) != 0) return rc;
     if (sc->guards.max_overlap > 0 && deepest > sc->guards.max_overlap)
         return cl_fail(err, CL_ENUMERIC,
                        "unstable at step %llu (t = %g h): %s exceeds guards.max_overlap = %.3g d0; "

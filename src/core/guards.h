@@ -17,7 +17,10 @@ typedef struct cl_sim cl_sim;
  * Gershgorin; contact_report.h) an upper bound. An explicit step is
  * unstable past dt * lambda = 2, so dt * pair_rate > 2 is surely unstable
  * (the guard) and dt * rate < 2 surely stable (what the variable steps keep
- * to). Also the largest overlaps between cells and with the wall, with
+ * to). The fixed explicit steps also estimate lambda itself now and then,
+ * once dt * rate has passed the limit (fastest_mode.h): a far better lower
+ * bound than the fastest pair where cells press on each other from several
+ * sides. Also the largest overlaps between cells and with the wall, with
  * their cells. */
 typedef struct {
     double pair_rate, pair_overlap;
@@ -32,7 +35,8 @@ typedef struct {
 
 /* The guards' figures over the run so far (written into the results). */
 typedef struct {
-    double stability; /* largest dt * pair_rate (a lower bound on dt * lambda) */
+    double stability; /* largest lower bound on dt * lambda: dt * pair_rate or dt * the fastest
+                         mode's rate */
     uint64_t stability_step;
     double stability_bound; /* largest dt * rate (an upper bound) */
     double overlap; /* largest overlap, um */

@@ -131,9 +131,24 @@ static int neighbour_upkeep(cl_sim *s, cl_error *err)
 int cl_sim_step(cl_sim *s, cl_error *err)
 {
     /* the contacts are watched every step at a variable dt, every 8th at a fixed one */
-    s->watch_due = cl_integrator_variable(s->scene->integrator.method) || (s->step & 7) == 0;
+    const cl_scene *sc = s->scene;
+    s->watch_due = cl_integrator_variable(sc->integrator.method) || (s->step & 7) == 0;
+    /* a fixed explicit step whose bound has passed the limit: is it unstable? */
+    s->mode_due = s->watch_due && s->step % CL_MODE_EVERY == 0 &&
+                  !(cl_integrators[sc->integrator.method].flags &
+                    (CL_INTEGRATOR_VARIABLE_DT | CL_INTEGRATOR_A_STABLE)) &&
+                  s->guard.stability_bound > sc->guards.stability;
+    if (s->mode_due) {
+        s->mode.jac.n = 0;
+        s->mode.jac.failed = 0;
+        s->report.record_next = &s->mode.jac;
+    }
     int rc = cl_integrate(s, err);
     if (rc) return rc;
+    /* before divisions and removals renumber the cells the linearisation names */
+    if (s->mode_due)
+        s->mode_rate =
+            s->mode.jac.failed ? -1.0 : cl_fastest_mode_rate(&s->mode, s, &s->mode.jac);
     const double dt = s->dt;
     cl_stages_run(s, CL_STAGE_GROW);
     s->topology_changed = 0;
@@ -163,6 +178,7 @@ void cl_sim_free(cl_sim *s)
     free(s->virial);
     free(s->report.rate);
     cl_integrator_scratch_free(&s->integrator_scratch);
+    cl_mode_scratch_free(&s->mode);
     memset(s, 0, sizeof *s);
 }
 

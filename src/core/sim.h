@@ -23,6 +23,7 @@
 #include "cells.h"
 #include "contact_report.h"
 #include "error.h"
+#include "fastest_mode.h"
 #include "guards.h"
 #include "integrator.h"
 #include "neighbour.h"
@@ -35,6 +36,9 @@
 #define CL_MAX_EFFECTS 16
 #define CL_SORT_MIN_CELLS 1024
 #define CL_SORT_EVERY_BUILDS 16
+/* Fixed explicit steps estimate the contacts' fastest mode every this many
+ * steps once dt times the watch's upper bound has passed guards.stability. */
+#define CL_MODE_EVERY 4096
 
 enum { CL_NEEDS_NEIGHBOURS = 1u << 0 };
 
@@ -60,6 +64,9 @@ struct cl_sim {
     double t_end; /* variable steps: do not step past this time (0: no limit) */
     cl_contact_watch watch; /* this step's contacts, when watch_due */
     int watch_due; /* compute the watch this step (set by the step loop) */
+    int mode_due; /* also estimate the fastest mode this step (guards.c, fastest_mode.h) */
+    double mode_rate; /* its estimate (1/h), -1 out of memory: set after the move */
+    cl_mode_scratch mode;
     cl_contact_report report; /* where contacts report rates and linearisations */
     cl_guard_record guard;
     cl_integrator_scratch integrator_scratch; /* the integrator's own buffers */

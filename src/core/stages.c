@@ -1,6 +1,7 @@
 /* stages.c: the effects' stage functions run over a simulation (stages.h). */
 #include "stages.h"
 #include "sim.h"
+#include "threads.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -46,13 +47,23 @@ static void watch_fastest_cell(cl_sim *s)
 void cl_sim_evaluate_forces(cl_sim *s)
 {
     cl_cells *c = &s->c;
-    memset(c->f, 0, 3 * c->n * sizeof *c->f);
-    memset(c->t, 0, 3 * c->n * sizeof *c->t);
-    if (s->want_virial) memset(s->virial, 0, 9 * c->n * sizeof *s->virial);
+    const int nt = cl_threads_for(c->n), virial = s->want_virial;
+    /* zeroed by the threads that go on to write these cells */
+    CL_FOR_CELLS(i, c->n, {
+        for (int d = 0; d < 3; d++) c->f[3 * i + d] = c->t[3 * i + d] = 0.0;
+        if (virial)
+            for (int q = 0; q < 9; q++) s->virial[9 * i + q] = 0.0;
+    });
     memset(&s->watch, 0, sizeof s->watch);
     if (s->watch_due) zero_contact_rates(s);
+    cl_jacobian *once = s->report.record_next;
+    if (once) {
+        s->report.jac = once;
+        s->report.record_next = NULL;
+    }
     cl_stages_run(s, CL_STAGE_FORCE);
     cl_stages_run(s, CL_STAGE_CONSTRAIN);
+    if (once) s->report.jac = NULL;
     if (s->watch_due && s->report.rate) watch_fastest_cell(s);
 }
 

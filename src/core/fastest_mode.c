@@ -1,0 +1,102 @@
+/* fastest_mode.c: the contacts' fastest relaxation mode by Lanczos
+ * iteration (fastest_mode.h). */
+#include "fastest_mode.h"
+#include "contact_operator.h"
+#include "sim.h"
+#include <math.h>
+#include <stdlib.h>
+
+/* A start value in [-1, 1) for component q of the cell with this id. */
+static double start_value(uint64_t id, int q)
+{
+    uint64_t z = id * 8 + (uint64_t)q + 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1p-52 - 1.0;
+}
+
+/* Eigenvalues of the tridiagonal matrix below x (the Sturm count). */
+static int below(const double *a, const double *b, int k, double x)
+{
+    int count = 0;
+    double q = 1.0;
+    for (int i = 0; i < k; i++) {
+        double off = i > 0 ? b[i - 1] * b[i - 1] / q : 0.0;
+        q = a[i] - x - off;
+        if (q == 0.0) q = -1e-300; /* x is an eigenvalue of the leading block: count it */
+        if (q < 0.0) count++;
+    }
+    return count;
+}
+
+double cl_tridiagonal_max(const double *a, const double *b, int k)
+{
+    if (k <= 0) return 0.0;
+    double lo = INFINITY, hi = -INFINITY; /* Gershgorin's interval */
+    for (int i = 0; i < k; i++) {
+        double r = (i > 0 ? fabs(b[i - 1]) : 0.0) + (i + 1 < k ? fabs(b[i]) : 0.0);
+        if (a[i] - r < lo) lo = a[i] - r;
+        if (a[i] + r > hi) hi = a[i] + r;
+    }
+    for (int it = 0; it < 200 && hi - lo > 1e-13 * fmax(fabs(lo), fabs(hi)); it++) {
+        double mid = 0.5 * (lo + hi);
+        if (below(a, b, k, mid) == k) hi = mid; /* every eigenvalue below mid */
+        else lo = mid;
+    }
+    return hi;
+}
+
+double cl_fastest_mode_rate(cl_mode_scratch *ms, const cl_sim *s, const cl_jacobian *jac)
+{
+    const size_t n = s->c.n, m = 6 * n;
+    if (n == 0 || jac->n == 0) return 0.0;
+    size_t need = 3 * m + cl_contact_op_size(n, jac->n);
+    if (need > ms->cap) {
+        double *p = realloc(ms->mem, (need + need / 2) * sizeof *p);
+        if (!p) return -1.0;
+        ms->mem = p;
+        ms->cap = need + need / 2;
+    }
+    double *prev = ms->mem, *v = prev + m, *w = v + m;
+    cl_contact_op op;
+    cl_contact_op_place(&op, n, jac->n, w + m);
+    cl_contact_op_setup(&op, s);
+    for (size_t i = 0; i < n; i++)
+        for (int q = 0; q < 6; q++) {
+            v[6 * i + q] = start_value(s->c.id[i], q);
+            prev[6 * i + q] = 0.0;
+        }
+    cl_contact_op_project(&op, v);
+    double norm = sqrt(cl_contact_op_dot(v, v, m));
+    if (!(norm > 0.0)) return 0.0;
+    for (size_t k = 0; k < m; k++) v[k] /= norm;
+    double alpha[CL_MODE_LANCZOS_STEPS], beta[CL_MODE_LANCZOS_STEPS];
+    double beta_prev = 0.0;
+    int steps = 0;
+    while (steps < CL_MODE_LANCZOS_STEPS) {
+        cl_contact_op_apply(&op, jac, 0, 1.0, v, w); /* w = A v */
+        double a = cl_contact_op_dot(w, v, m);
+        if (!isfinite(a)) return INFINITY;
+        alpha[steps++] = a;
+        for (size_t k = 0; k < m; k++) w[k] -= a * v[k] + beta_prev * prev[k];
+        double b = sqrt(cl_contact_op_dot(w, w, m));
+        if (!(b > 1e-12 * fabs(a))) break; /* an invariant subspace: its values are exact */
+        beta[steps - 1] = b;
+        for (size_t k = 0; k < m; k++) {
+            prev[k] = v[k];
+            v[k] = w[k] / b;
+        }
+        beta_prev = b;
+    }
+    return cl_tridiagonal_max(alpha, beta, steps);
+}
+
+void cl_mode_scratch_free(cl_mode_scratch *ms)
+{
+    free(ms->jac.e);
+    free(ms->mem);
+    ms->jac.e = NULL;
+    ms->mem = NULL;
+    ms->cap = 0;
+}
