@@ -395,10 +395,25 @@ static size_t collect_movers(cl_nlist *nl, const cl_cells *c)
             if (tip_moved(nl, c, i, lim2)) mv[k++] = (uint32_t)i;
         return k;
     }
-#pragma omp parallel for num_threads(nt) schedule(static)
-    for (size_t i = 0; i < n; i++) mv[i] = (uint32_t)tip_moved(nl, c, i, lim2);
-    for (size_t i = 0; i < n; i++) /* in place: k <= i */
-        if (mv[i]) mv[k++] = (uint32_t)i;
+    /* each thread lists the movers of its share in place, at the share's
+     * start; the shares' lists are then moved together, in order */
+    size_t count[CL_NL_FOUND_MAX];
+    const int nshare = nt < CL_NL_FOUND_MAX ? nt : CL_NL_FOUND_MAX;
+#pragma omp parallel num_threads(nshare)
+    {
+        int t = cl_thread_id(), nthr = cl_thread_count();
+        size_t lo = n * (size_t)t / (size_t)nthr, hi = n * (size_t)(t + 1) / (size_t)nthr, m = lo;
+        for (size_t i = lo; i < hi; i++)
+            if (tip_moved(nl, c, i, lim2)) mv[m++] = (uint32_t)i;
+        count[t] = m - lo;
+#pragma omp barrier
+#pragma omp single
+        for (int u = 0; u < nthr; u++) {
+            size_t from = n * (size_t)u / (size_t)nthr;
+            memmove(mv + k, mv + from, count[u] * sizeof *mv);
+            k += count[u];
+        }
+    }
     return k;
 }
 
