@@ -53,10 +53,10 @@ double cl_fastest_mode_rate(cl_mode_scratch *ms, const cl_sim *s, const cl_jacob
     if (n == 0 || jac->n == 0) return 0.0;
     size_t need = 3 * m + cl_contact_op_size(n, jac->n);
     if (need > ms->cap) {
-        double *p = realloc(ms->mem, (need + need / 2) * sizeof *p);
+        double *p = realloc(ms->mem, need * sizeof *p);
         if (!p) return -1.0;
         ms->mem = p;
-        ms->cap = need + need / 2;
+        ms->cap = need;
     }
     double *prev = ms->mem, *v = prev + m, *w = v + m;
     cl_contact_op op;
@@ -97,6 +97,7 @@ void cl_mode_scratch_free(cl_mode_scratch *ms)
     free(ms->jac.e);
     free(ms->mem);
     ms->jac.e = NULL;
+    ms->jac.cap = 0; /* jac.n stays: the guard's message counts the contacts */
     ms->mem = NULL;
     ms->cap = 0;
 }

@@ -32,5 +32,6 @@ double cl_fastest_mode_rate(cl_mode_scratch *ms, const cl_sim *s, const cl_jacob
 /* The largest eigenvalue of the symmetric tridiagonal matrix with diagonal
  * a[0..k) and off-diagonal b[0..k-1), by bisection on Sturm counts. */
 double cl_tridiagonal_max(const double *a, const double *b, int k);
+/* Frees the linearisation's entries and the vectors (jac.n is kept). */
 void cl_mode_scratch_free(cl_mode_scratch *ms);
 #endif

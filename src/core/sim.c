@@ -134,7 +134,7 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     const cl_scene *sc = s->scene;
     s->watch_due = cl_integrator_variable(sc->integrator.method) || (s->step & 7) == 0;
     /* a fixed explicit step whose bound has passed the limit: is it unstable? */
-    s->mode_due = s->watch_due && s->step % CL_MODE_EVERY == 0 &&
+    s->mode_due = s->watch_due && s->step % CL_MODE_EVERY == 0 && s->c.n <= CL_MODE_MAX_CELLS &&
                   !(cl_integrators[sc->integrator.method].flags &
                     (CL_INTEGRATOR_VARIABLE_DT | CL_INTEGRATOR_A_STABLE)) &&
                   s->guard.stability_bound > sc->guards.stability;
@@ -146,9 +146,11 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     int rc = cl_integrate(s, err);
     if (rc) return rc;
     /* before divisions and removals renumber the cells the linearisation names */
-    if (s->mode_due)
+    if (s->mode_due) {
         s->mode_rate =
             s->mode.jac.failed ? -1.0 : cl_fastest_mode_rate(&s->mode, s, &s->mode.jac);
+        cl_mode_scratch_free(&s->mode); /* a few times an hour of simulated time: no need to keep */
+    }
     const double dt = s->dt;
     cl_stages_run(s, CL_STAGE_GROW);
     s->topology_changed = 0;

@@ -37,8 +37,12 @@
 #define CL_SORT_MIN_CELLS 1024
 #define CL_SORT_EVERY_BUILDS 16
 /* Fixed explicit steps estimate the contacts' fastest mode every this many
- * steps once dt times the watch's upper bound has passed guards.stability. */
+ * steps once dt times the watch's upper bound has passed guards.stability,
+ * in colonies of up to CL_MODE_MAX_CELLS cells (its scratch, some 600 bytes
+ * per cell while it runs, stays under 10 MB; larger colonies keep the
+ * fastest pair's bound). */
 #define CL_MODE_EVERY 4096
+#define CL_MODE_MAX_CELLS 16384
 
 enum { CL_NEEDS_NEIGHBOURS = 1u << 0 };
 
