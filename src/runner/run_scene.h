@@ -36,7 +36,7 @@ typedef struct {
 
 typedef struct {
     double wall_s, t, coverage;
-    uint64_t steps, cell_steps, removed, rebuilds, refreshes;
+    uint64_t steps, cell_steps, removed, rebuilds, refreshes, pairs; /* pairs: listed at the end */
     size_t cells;
     int frames; /* analysed frames */
     double analysis_s; /* wall time spent analysing and writing frames */
