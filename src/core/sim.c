@@ -149,7 +149,7 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     if (s->mode_due) {
         s->mode_rate =
             s->mode.jac.failed ? -1.0 : cl_fastest_mode_rate(&s->mode, s, &s->mode.jac);
-        cl_mode_scratch_free(&s->mode); /* a few times an hour of simulated time: no need to keep */
+        cl_mode_scratch_free(&s->mode); /* needed once in CL_MODE_EVERY steps: not kept */
     }
     const double dt = s->dt;
     cl_stages_run(s, CL_STAGE_GROW);

@@ -252,10 +252,10 @@ static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t 
     }
 }
 
-/* The pairs m in [lo, hi) into one thread's accumulators. Returns 1 on a
- * force too large for the fixed-point sums. */
-/* Cells in [own_lo, own_lo + own_n) are summed into acc, the others into
- * spill, whose blocks are marked in touched (one thread: every cell owned). */
+/* The pairs m in [lo, hi) into one thread's accumulators: those of the
+ * cells in [own_lo, own_lo + own_n) into acc, the others into spill, whose
+ * blocks are marked in touched (one thread: every cell owned). Returns 1
+ * on a force too large for the fixed-point sums. */
 static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc,
                                 size_t own_lo, size_t own_n, int64_t *spill,
                                 unsigned char *touched, cl_contact_watch *wp, const int periodic,
