@@ -2,18 +2,18 @@
  * iteration (fastest_mode.h). */
 #include "fastest_mode.h"
 #include "contact_operator.h"
+#include "rng.h"
 #include "sim.h"
 #include <math.h>
 #include <stdlib.h>
 
-/* A start value in [-1, 1) for component q of the cell with this id. */
+/* A start value in (-1, 1] for component q (0..5) of the cell with this id:
+ * a draw keyed by the id, not by the seed or the step, so the estimate is a
+ * function of the state alone. */
 static double start_value(uint64_t id, int q)
 {
-    uint64_t z = id * 8 + (uint64_t)q + 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1p-52 - 1.0;
+    cl_rng4 r = cl_philox(0, id, (uint64_t)(q / 4), CL_RNG_MODE_START);
+    return 2.0 * cl_u01(r.v[q % 4]) - 1.0;
 }
 
 /* Eigenvalues of the tridiagonal matrix below x (the Sturm count). */

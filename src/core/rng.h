@@ -11,6 +11,7 @@ typedef enum {
     CL_RNG_NOISE = 2, /* per-step noise force */
     CL_RNG_INITIAL = 3, /* initial conditions */
     CL_RNG_TILT = 4, /* a daughter's tilt at division: keyed by her id, step 0 */
+    CL_RNG_MODE_START = 5, /* the fastest-mode estimate's start vector: keyed by id, steps 0 and 1 */
 } cl_rng_purpose;
 
 typedef struct {
