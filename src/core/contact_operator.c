@@ -19,16 +19,17 @@ void cl_contact_op_place(cl_contact_op *op, size_t n, size_t m, double *mem)
     op->acc = (int64_t *)(op->g + m);
 }
 
-void cl_contact_op_setup(cl_contact_op *op, const cl_sim *s)
+void cl_contact_op_setup(cl_contact_op *op, const cl_sim *s, const uint32_t *cells)
 {
     const cl_cells *c = &s->c;
     const int sphere = s->scene->surface.kind == CL_SURFACE_SPHERE;
     const double inv_drag = 1.0 / s->drag;
-    for (size_t i = 0; i < c->n; i++) {
+    for (size_t k = 0; k < op->n; k++) {
+        size_t i = cells ? cells[k] : k;
         double l = c->l[i];
-        op->mt[i] = sqrt(inv_drag / l);
-        op->mr[i] = sqrt(12.0 * inv_drag / (l * l * l));
-        double *nv = op->nrm + 3 * i;
+        op->mt[k] = sqrt(inv_drag / l);
+        op->mr[k] = sqrt(12.0 * inv_drag / (l * l * l));
+        double *nv = op->nrm + 3 * k;
         if (sphere) {
             cl_copy(c->x + 3 * i, nv);
             cl_scale(1.0 / cl_norm(nv), nv);

@@ -34,8 +34,9 @@ typedef struct {
 size_t cl_contact_op_size(size_t n, size_t m);
 /* Points op's arrays into mem (cl_contact_op_size(n, m) doubles). */
 void cl_contact_op_place(cl_contact_op *op, size_t n, size_t m, double *mem);
-/* The mobilities and normals of s's cells now. */
-void cl_contact_op_setup(cl_contact_op *op, const cl_sim *s);
+/* The mobilities and normals now of s's cells cells[0..op->n) (cells
+ * NULL: its first op->n cells, in order). */
+void cl_contact_op_setup(cl_contact_op *op, const cl_sim *s, const uint32_t *cells);
 /* out = p + dt A p (plus_identity: the implicit step's matrix), else dt A p. */
 void cl_contact_op_apply(const cl_contact_op *op, const cl_jacobian *jac, int plus_identity,
                          double dt, const double *p, double *out);

@@ -24,11 +24,17 @@ typedef struct {
     double k, N[3], ri[3], rj[3];
 } cl_jac_entry;
 
-/* The linearisations recorded by one force evaluation. */
+/* The linearisations recorded by one force evaluation. With a subset, only
+ * those of the subset's cells, numbered in it (subset[cell], or
+ * CL_JAC_OUTSIDE), and a contact with a cell outside it recorded as one
+ * with a wall: the outside cell held still. The subset's operator is then
+ * the principal submatrix of the whole colony's. */
+#define CL_JAC_OUTSIDE UINT32_MAX
 typedef struct cl_jacobian {
     cl_jac_entry *e;
     size_t n, cap;
     int failed; /* an entry did not fit in memory */
+    const uint32_t *subset; /* per cell, its index in the subset; NULL: every cell */
 } cl_jacobian;
 
 typedef struct {
@@ -59,6 +65,23 @@ static inline void cl_jacobian_add(cl_jacobian *J, uint32_t i, uint32_t j, doubl
         e->N[d] = N[d];
         e->ri[d] = ri[d];
         e->rj[d] = rj ? rj[d] : 0.0;
+    }
+}
+/* Contact (i, j) (j = CL_JAC_WALL: with the wall) into J, through its subset. */
+static inline void cl_jacobian_record(cl_jacobian *J, uint32_t i, uint32_t j, double k,
+                                      const double N[3], const double ri[3], const double rj[3])
+{
+    if (!J->subset) {
+        cl_jacobian_add(J, i, j, k, N, ri, rj);
+        return;
+    }
+    uint32_t a = J->subset[i], b = j == CL_JAC_WALL ? CL_JAC_OUTSIDE : J->subset[j];
+    if (a != CL_JAC_OUTSIDE)
+        cl_jacobian_add(J, a, b == CL_JAC_OUTSIDE ? CL_JAC_WALL : b, k, N, ri,
+                        b == CL_JAC_OUTSIDE ? NULL : rj);
+    else if (b != CL_JAC_OUTSIDE) { /* j alone inside: as seen from j, the normal reversed */
+        const double Nj[3] = {-N[0], -N[1], -N[2]};
+        cl_jacobian_add(J, b, CL_JAC_WALL, k, Nj, rj, NULL);
     }
 }
 #endif

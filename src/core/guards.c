@@ -55,13 +55,19 @@ static int fail_unstable_mode(const cl_sim *s, double dt, double stab, double ra
 {
     const cl_scene *sc = s->scene;
     const cl_contact_watch *w = &s->watch;
+    char over[128];
+    if (s->mode.partial)
+        snprintf(over, sizeof over,
+                 "over the %zu contacts of the %zu cells nearest the colony's centre",
+                 s->mode.jac.n, s->mode.nsub);
+    else snprintf(over, sizeof over, "over all %zu contacts", s->mode.jac.n);
     return cl_fail(err, CL_ENUMERIC,
                    "unstable at step %llu (t = %g h): the contacts' fastest mode (cells pushing "
-                   "against each other in opposition, over all %zu contacts) relaxes in %.3g s "
+                   "against each other in opposition, %s) relaxes in %.3g s "
                    "(the fastest single contact alone: %.3g s; deepest now: %s); the fixed step "
                    "%.3g s (%s) is %.3g times that, over the limit guards.stability = %g: lower "
                    "integrator.dt or use euler_stable, adaptive or implicit",
-                   (unsigned long long)s->step, s->t, s->mode.jac.n, 3600.0 / rate,
+                   (unsigned long long)s->step, s->t, over, 3600.0 / rate,
                    w->pair_rate > 0 ? 3600.0 / w->pair_rate : INFINITY, deep, dt * 3600.0,
                    cl_integrators[sc->integrator.method].name, stab, sc->guards.stability);
 }

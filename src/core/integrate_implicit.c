@@ -74,7 +74,7 @@ static int reserve_vectors(implicit_scratch *k, size_t n, cg_vectors *v)
 static void implicit_setup(const cl_sim *s, double dt, cg_vectors *v)
 {
     const cl_cells *c = &s->c;
-    cl_contact_op_setup(&v->op, s);
+    cl_contact_op_setup(&v->op, s, NULL);
     const double *mt = v->op.mt, *mr = v->op.mr;
     double *b = v->b;
     for (size_t i = 0; i < c->n; i++)

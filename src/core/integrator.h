@@ -72,7 +72,7 @@ void cl_integrator_scratch_free(cl_integrator_scratch *k);
 #undef CL_INTEGRATOR
 /* v = F/(l zeta), w = 12 tau/(l^3 zeta), from the forces just evaluated */
 void cl_integrator_velocities(cl_sim *s);
-/* x += dt v, u += dt w x u (renormalised), from the forces just evaluated */
+/* v and w as above, then x += dt v, u += dt w x u (renormalised) */
 void cl_integrator_euler_move(cl_sim *s, double dt);
 /* The variable steps' dt: within [lo, hi], and not past s->t_end. */
 double cl_integrator_bounded_dt(const cl_sim *s, double dt, double lo, double hi);

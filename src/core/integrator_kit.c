@@ -25,27 +25,34 @@ void cl_integrator_scratch_free(cl_integrator_scratch *k)
     k->release = NULL;
 }
 
+/* Cell i's velocity and angular velocity from its force and torque. */
+static inline void rod_velocities(cl_cells *c, size_t i, double inv_drag)
+{
+    double l = c->l[i];
+    double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
+    for (int d = 0; d < 3; d++) {
+        c->v[3 * i + d] = mob * c->f[3 * i + d];
+        c->w[3 * i + d] = rmob * c->t[3 * i + d];
+    }
+}
+
 void cl_integrator_velocities(cl_sim *s)
 {
     cl_cells *c = &s->c;
     const double inv_drag = 1.0 / s->drag;
     const int nt = cl_threads_for(c->n);
-    CL_FOR_CELLS(i, c->n, {
-        double l = c->l[i];
-        double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
-        for (int d = 0; d < 3; d++) {
-            c->v[3 * i + d] = mob * c->f[3 * i + d];
-            c->w[3 * i + d] = rmob * c->t[3 * i + d];
-        }
-    });
+    CL_FOR_CELLS(i, c->n, rod_velocities(c, i, inv_drag););
 }
 
+/* One pass: each cell's velocities, then its move (a second pass over the
+ * cells would read back what the first just wrote). */
 void cl_integrator_euler_move(cl_sim *s, double dt)
 {
     cl_cells *c = &s->c;
-    cl_integrator_velocities(s);
+    const double inv_drag = 1.0 / s->drag;
     const int nt = cl_threads_for(c->n);
     CL_FOR_CELLS(i, c->n, {
+        rod_velocities(c, i, inv_drag);
         double *x = c->x + 3 * i, *u = c->u + 3 * i;
         const double *v = c->v + 3 * i, *w = c->w + 3 * i;
         for (int d = 0; d < 3; d++) x[d] += dt * v[d];

@@ -134,21 +134,19 @@ int cl_sim_step(cl_sim *s, cl_error *err)
     const cl_scene *sc = s->scene;
     s->watch_due = cl_integrator_variable(sc->integrator.method) || (s->step & 7) == 0;
     /* a fixed explicit step whose bound has passed the limit: is it unstable? */
-    s->mode_due = s->watch_due && s->step % CL_MODE_EVERY == 0 && s->c.n <= CL_MODE_MAX_CELLS &&
+    s->mode_due = s->watch_due && s->step % CL_MODE_EVERY == 0 &&
                   !(cl_integrators[sc->integrator.method].flags &
                     (CL_INTEGRATOR_VARIABLE_DT | CL_INTEGRATOR_A_STABLE)) &&
                   s->guard.stability_bound > sc->guards.stability;
     if (s->mode_due) {
-        s->mode.jac.n = 0;
-        s->mode.jac.failed = 0;
+        cl_fastest_mode_prepare(&s->mode, s); /* out of memory: jac.failed, reported below */
         s->report.record_next = &s->mode.jac;
     }
     int rc = cl_integrate(s, err);
     if (rc) return rc;
     /* before divisions and removals renumber the cells the linearisation names */
     if (s->mode_due) {
-        s->mode_rate =
-            s->mode.jac.failed ? -1.0 : cl_fastest_mode_rate(&s->mode, s, &s->mode.jac);
+        s->mode_rate = s->mode.jac.failed ? -1.0 : cl_fastest_mode_rate(&s->mode, s, &s->mode.jac);
         cl_mode_scratch_free(&s->mode); /* needed once in CL_MODE_EVERY steps: not kept */
     }
     const double dt = s->dt;

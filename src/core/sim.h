@@ -37,12 +37,9 @@
 #define CL_SORT_MIN_CELLS 1024
 #define CL_SORT_EVERY_BUILDS 16
 /* Fixed explicit steps estimate the contacts' fastest mode every this many
- * steps once dt times the watch's upper bound has passed guards.stability,
- * in colonies of up to CL_MODE_MAX_CELLS cells (its scratch, some 600 bytes
- * per cell while it runs, stays under 10 MB; larger colonies keep the
- * fastest pair's bound). */
+ * steps once dt times the watch's upper bound has passed guards.stability
+ * (fastest_mode.h: on at most CL_MODE_MAX_CELLS cells). */
 #define CL_MODE_EVERY 4096
-#define CL_MODE_MAX_CELLS 16384
 
 enum { CL_NEEDS_NEIGHBOURS = 1u << 0 };
 
@@ -108,7 +105,7 @@ static inline int cl_sim_linearising(const cl_sim *s) { return s->report.jac != 
 static inline void cl_sim_record_contact(cl_sim *s, uint32_t i, uint32_t j, double k,
                                          const double N[3], const double ri[3], const double rj[3])
 {
-    cl_jacobian_add(s->report.jac, i, j, k, N, ri, rj);
+    cl_jacobian_record(s->report.jac, i, j, k, N, ri, rj);
 }
 
 /* Sets up an empty simulation of the scene (no effects yet). */

@@ -4,7 +4,9 @@
  * (between the pair's rate and the watch's upper bound, independent of the
  * cells' memory order), and the guard that stops a fixed explicit step
  * whose fastest mode is past the limit while every single contact is
- * within it. */
+ * within it; and the same on a subset of the cells (a colony larger than
+ * the estimate takes): the principal submatrix's closed form, never above
+ * the whole colony's, independent of memory order. */
 #include "helpers.h"
 #include "core/fastest_mode.h"
 #include <math.h>
@@ -29,8 +31,7 @@ static void test_tridiagonal(void)
 /* The linearisation of s's contacts now, with the watch. */
 static void linearise(cl_sim *s)
 {
-    s->mode.jac.n = 0;
-    s->mode.jac.failed = 0;
+    CHECK(cl_fastest_mode_prepare(&s->mode, s) == 0, "prepared");
     s->report.record_next = &s->mode.jac;
     s->watch_due = 1;
     cl_sim_evaluate_forces(s);
@@ -57,6 +58,24 @@ static void test_chain(void)
     /* along the axis K = k [[1,-1,0],[-1,2,-1],[0,-1,1]] at equal mobility:
      * eigenvalues 0, 1, 3 times k mu; a pair alone relaxes at 2 k mu */
     CHECK_NEAR(mode / s.watch.pair_rate, 1.5, 1e-9, "chain of three: fastest mode over pair");
+    CHECK(!s.mode.partial && s.mode.nsub == 3, "all three cells taken");
+
+    /* on two cells: the middle one (nearest the centre) and the end one of
+     * lower id, the other end held still. Along the axis that principal
+     * submatrix is k [[1,-1],[-1,2]]: its largest eigenvalue (3 + sqrt 5)/2
+     * times k mu, against the pair's 2 k mu */
+    cl_mode_max_cells = 2;
+    linearise(&s);
+    CHECK(s.mode.partial && s.mode.nsub == 2 && s.mode.jac.n == 2,
+          "two cells, both contacts of the middle one: %zu cells, %zu contacts", s.mode.nsub,
+          s.mode.jac.n);
+    CHECK(s.mode.cells[0] == 1 && s.mode.cells[1] == 0, "the middle cell, then the first end");
+    double sub = cl_fastest_mode_rate(&s.mode, &s, &s.mode.jac);
+    CHECK_NEAR(sub / s.watch.pair_rate, (3.0 + sqrt(5.0)) / 4.0, 1e-9,
+               "principal submatrix of the chain: fastest mode over pair");
+    CHECK(sub <= mode, "never above the whole chain's: %g vs %g", sub, mode);
+    cl_mode_scratch_free(&s.mode);
+    cl_mode_max_cells = CL_MODE_MAX_CELLS;
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
@@ -77,7 +96,8 @@ static void test_colony(void)
         if (run_steps(&s, 1000) != 0) break;
     linearise(&s);
     double mode = cl_fastest_mode_rate(&s.mode, &s, &s.mode.jac);
-    printf("colony of %zu cells: %zu contacts; rates (1/h): pair %.4g, fastest mode %.4g, bound %.4g\n",
+    printf("colony of %zu cells: %zu contacts; rates (1/h): pair %.4g, fastest mode %.4g, bound "
+           "%.4g\n",
            s.c.n, s.mode.jac.n, s.watch.pair_rate, mode, s.watch.rate);
     CHECK(mode >= s.watch.pair_rate * (1 - 1e-6), "mode %g at least the pair's rate %g", mode,
           s.watch.pair_rate);
@@ -89,10 +109,31 @@ static void test_colony(void)
     uint32_t *order = malloc(s.c.n * sizeof *order);
     for (size_t i = 0; i < s.c.n; i++) order[i] = (uint32_t)(s.c.n - 1 - i);
     CHECK(cl_cells_permute(&s.c, order) == 0 && cl_nlist_build(&s.nl, &s.c) == 0, "permuted");
-    free(order);
     linearise(&s);
     double again = cl_fastest_mode_rate(&s.mode, &s, &s.mode.jac);
     CHECK(again == mode, "memory order does not matter: %.17g vs %.17g", again, mode);
+
+    /* half the colony, the other half held still */
+    size_t all_contacts = s.mode.jac.n;
+    cl_mode_max_cells = s.c.n / 2;
+    linearise(&s);
+    double half = cl_fastest_mode_rate(&s.mode, &s, &s.mode.jac);
+    printf("its %zu central cells: %zu contacts, fastest mode %.4g (1/h)\n", s.mode.nsub,
+           s.mode.jac.n, half);
+    CHECK(s.mode.partial && s.mode.nsub == s.c.n / 2 && s.mode.jac.n < all_contacts,
+          "a subset: %zu cells, %zu of %zu contacts", s.mode.nsub, s.mode.jac.n, all_contacts);
+    CHECK(half <= mode * (1 + 1e-9), "the subset's %g is not above the colony's %g", half, mode);
+    CHECK(half > 0.8 * mode, "the central cells hold most of the fastest mode: %g of %g", half,
+          mode);
+    for (size_t i = 0; i < s.c.n; i++) order[i] = (uint32_t)(s.c.n - 1 - i);
+    CHECK(cl_cells_permute(&s.c, order) == 0 && cl_nlist_build(&s.nl, &s.c) == 0, "permuted");
+    linearise(&s);
+    double half_again = cl_fastest_mode_rate(&s.mode, &s, &s.mode.jac);
+    CHECK(half_again == half, "the subset does not depend on memory order: %.17g vs %.17g",
+          half_again, half);
+    free(order);
+    cl_mode_max_cells = CL_MODE_MAX_CELLS;
+    linearise(&s);
 
     /* the guard: a step within the limit for every single contact but not
      * for the fastest mode */
@@ -120,8 +161,21 @@ static void test_colony(void)
     s.guard.stability_bound = 3.0;
     cl_error_clear(&err);
     rc = cl_sim_step(&s, &err);
-    CHECK(rc == CL_ENUMERIC && strstr(err.msg, "fastest mode"), "the step loop stops: rc %d %s",
-          rc, err.msg);
+    CHECK(rc == CL_ENUMERIC && strstr(err.msg, "fastest mode"), "the step loop stops: rc %d %s", rc,
+          err.msg);
+    /* in a colony larger than the estimate takes, on its central cells */
+    cl_mode_max_cells = s.c.n / 2;
+    s.step = 2 * CL_MODE_EVERY;
+    s.dt = 2.0 * 1.2 / mode;
+    s.guard.stability = 0;
+    cl_error_clear(&err);
+    rc = cl_sim_step(&s, &err);
+    printf("%s\n", err.msg);
+    CHECK(rc == CL_ENUMERIC && strstr(err.msg, "fastest mode") &&
+              strstr(err.msg, "cells nearest the colony's centre"),
+          "the subset's estimate stops it too, and says so: rc %d %s", rc, err.msg);
+    cl_mode_max_cells = CL_MODE_MAX_CELLS;
+    s.dt = dt;
     s.step = CL_MODE_EVERY + 8; /* watched, but not a multiple: no estimate */
     s.guard.stability = 0;
     cl_error_clear(&err);
