@@ -45,21 +45,30 @@ void cl_integrator_velocities(cl_sim *s)
 }
 
 /* One pass: each cell's velocities, then its move (a second pass over the
- * cells would read back what the first just wrote). */
+ * cells would read back what the first just wrote). restrict lets the
+ * compiler take several cells at a time. */
 void cl_integrator_euler_move(cl_sim *s, double dt)
 {
     cl_cells *c = &s->c;
     const double inv_drag = 1.0 / s->drag;
+    const double *restrict f = c->f, *restrict t = c->t, *restrict l = c->l;
+    double *restrict v = c->v, *restrict w = c->w, *restrict x = c->x, *restrict u = c->u;
     const int nt = cl_threads_for(c->n);
     CL_FOR_CELLS(i, c->n, {
-        rod_velocities(c, i, inv_drag);
-        double *x = c->x + 3 * i, *u = c->u + 3 * i;
-        const double *v = c->v + 3 * i, *w = c->w + 3 * i;
-        for (int d = 0; d < 3; d++) x[d] += dt * v[d];
-        double du[3];
-        cl_cross(w, u, du);
-        cl_axpy(u, dt, du, u);
-        cl_scale(1.0 / cl_norm(u), u);
+        double mob = inv_drag / l[i], rmob = 12.0 * inv_drag / (l[i] * l[i] * l[i]);
+        double vi[3], wi[3], ui[3], du[3];
+        for (int d = 0; d < 3; d++) {
+            vi[d] = mob * f[3 * i + d];
+            wi[d] = rmob * t[3 * i + d];
+            ui[d] = u[3 * i + d];
+            v[3 * i + d] = vi[d];
+            w[3 * i + d] = wi[d];
+            x[3 * i + d] += dt * vi[d];
+        }
+        cl_cross(wi, ui, du);
+        cl_axpy(ui, dt, du, ui);
+        cl_scale(1.0 / cl_norm(ui), ui);
+        for (int d = 0; d < 3; d++) u[3 * i + d] = ui[d];
     });
 }
 

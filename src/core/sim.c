@@ -1,6 +1,7 @@
 #include "sim.h"
 #include "rng.h"
 #include "sha256.h"
+#include "threads.h"
 #include "vec3.h"
 #include <math.h>
 #include <stdio.h>
@@ -183,12 +184,20 @@ void cl_sim_free(cl_sim *s)
 }
 
 /* The sum of lengths in fixed point (2^-32 um), exact and so independent
- * of the order of the cells: the coverage that stops a run cannot depend on
- * memory order. */
+ * of the order of the cells (and of the threads that share it): the
+ * coverage that stops a run cannot depend on memory order. The runner
+ * takes it after every step, so it is split like the step's loops. */
 double cl_sim_total_area(const cl_sim *s)
 {
+    const size_t n = s->c.n;
+    const double *l = s->c.l;
+    const int nt = cl_threads_for(n);
     int64_t sum = 0;
-    for (size_t i = 0; i < s->c.n; i++) sum += (int64_t)llrint(s->c.l[i] * 4294967296.0);
+    if (nt > 1) {
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(+ : sum)
+        for (size_t i = 0; i < n; i++) sum += (int64_t)llrint(l[i] * 4294967296.0);
+    } else
+        for (size_t i = 0; i < n; i++) sum += (int64_t)llrint(l[i] * 4294967296.0);
     return (double)s->c.n * cl_cell_area(0.0, s->d0) + s->d0 * ((double)sum / 4294967296.0);
 }
 
