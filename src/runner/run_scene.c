@@ -302,6 +302,10 @@ typedef struct {
     uint64_t cell_steps, ckpt_step;
     double t0, last_draw, last_ckpt, last_beat; /* wall clock */
     double cov0, cov;
+    /* two marks (wall clock, cell-steps) of the progress line, 30 to 60 s
+     * apart: the ETA takes the rate since the older one */
+    double mark_t[2];
+    uint64_t mark_cs[2];
 } run;
 
 /* Continues from the checkpoint: the working result file and the state. */
@@ -406,7 +410,19 @@ static void draw_progress(run *r)
     double t = now_s();
     if (t - r->last_draw <= 0.25) return;
     double rate = (double)r->cell_steps / (t - r->t0 + r->wall_before);
-    double eta = eta_s(r->sc, s, r->cov, r->cov0, rate);
+    /* the ETA from the recent rate: a colony's cost per cell-step can climb
+     * as it grows (a large flat colony packs denser), and the rate since the
+     * start would promise too little */
+    if (t - r->mark_t[1] >= 30.0) {
+        r->mark_t[0] = r->mark_t[1];
+        r->mark_cs[0] = r->mark_cs[1];
+        r->mark_t[1] = t;
+        r->mark_cs[1] = r->cell_steps;
+    }
+    double recent = t - r->mark_t[0] >= 10.0
+                        ? (double)(r->cell_steps - r->mark_cs[0]) / (t - r->mark_t[0])
+                        : rate;
+    double eta = eta_s(r->sc, s, r->cov, r->cov0, recent);
     char etab[32];
     if (isfinite(eta)) snprintf(etab, sizeof etab, "%.0f s", eta);
     else snprintf(etab, sizeof etab, "?");
@@ -423,6 +439,8 @@ static int step_to_stop(run *r, cl_error *err)
     const cl_run_opts *o = r->o;
     cl_sim *s = &r->s;
     r->t0 = r->last_draw = r->last_ckpt = r->last_beat = now_s();
+    r->mark_t[0] = r->mark_t[1] = r->t0;
+    r->mark_cs[0] = r->mark_cs[1] = r->cell_steps;
     r->cov0 = r->cov = cl_sim_coverage(s);
     r->ckpt_step = s->step;
     for (;;) {
