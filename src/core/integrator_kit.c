@@ -25,14 +25,15 @@ void cl_integrator_scratch_free(cl_integrator_scratch *k)
     k->release = NULL;
 }
 
-/* Cell i's velocity and angular velocity from its force and torque. */
-static inline void rod_velocities(cl_cells *c, size_t i, double inv_drag)
+/* The velocity and angular velocity of a rod of backbone length l under
+ * force f and torque tq. */
+static inline void rod_velocities(double inv_drag, double l, const double *f, const double *tq,
+                                  double *v, double *w)
 {
-    double l = c->l[i];
     double mob = inv_drag / l, rmob = 12.0 * inv_drag / (l * l * l);
     for (int d = 0; d < 3; d++) {
-        c->v[3 * i + d] = mob * c->f[3 * i + d];
-        c->w[3 * i + d] = rmob * c->t[3 * i + d];
+        v[d] = mob * f[d];
+        w[d] = rmob * tq[d];
     }
 }
 
@@ -41,7 +42,9 @@ void cl_integrator_velocities(cl_sim *s)
     cl_cells *c = &s->c;
     const double inv_drag = 1.0 / s->drag;
     const int nt = cl_threads_for(c->n);
-    CL_FOR_CELLS(i, c->n, rod_velocities(c, i, inv_drag););
+    CL_FOR_CELLS(
+        i, c->n,
+        rod_velocities(inv_drag, c->l[i], c->f + 3 * i, c->t + 3 * i, c->v + 3 * i, c->w + 3 * i););
 }
 
 /* One pass: each cell's velocities, then its move (a second pass over the
@@ -55,11 +58,9 @@ void cl_integrator_euler_move(cl_sim *s, double dt)
     double *restrict v = c->v, *restrict w = c->w, *restrict x = c->x, *restrict u = c->u;
     const int nt = cl_threads_for(c->n);
     CL_FOR_CELLS(i, c->n, {
-        double mob = inv_drag / l[i], rmob = 12.0 * inv_drag / (l[i] * l[i] * l[i]);
         double vi[3], wi[3], ui[3], du[3];
+        rod_velocities(inv_drag, l[i], f + 3 * i, t + 3 * i, vi, wi);
         for (int d = 0; d < 3; d++) {
-            vi[d] = mob * f[3 * i + d];
-            wi[d] = rmob * t[3 * i + d];
             ui[d] = u[3 * i + d];
             v[3 * i + d] = vi[d];
             w[3 * i + d] = wi[d];
