@@ -16,9 +16,13 @@
  * in fixed point too, so the steps it sets do not depend on memory order.
  * The fixed-step schemes ask for it every 8th step only (it costs ~10% of
  * the kernel); an instability grows over many steps, so it is still seen.
- * Four kernels are compiled from one body, for open or periodic-in-y
- * geometry and with or without the per-cell virial, and init picks one:
- * the inner loop carries no flag for either. */
+ * Six kernels are compiled from one body, for open or periodic-in-y
+ * geometry, with or without the per-cell virial, on the plane or the
+ * sphere, and init picks one: the inner loop carries no flag for any. On the
+ * plane the sums skip the force's z component and the torque's x and y: the
+ * plane's constraint zeroes them after the forces (and they are zero there
+ * already, every backbone lying in the plane), so half of each pair's sums
+ * would be thrown away. */
 #include "effects.h"
 #include "../core/fastmath.h"
 #include "../core/hertz.h"
@@ -259,7 +263,8 @@ static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t 
 static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc,
                                 size_t own_lo, size_t own_n, int64_t *spill,
                                 unsigned char *touched, cl_contact_watch *wp, const int periodic,
-                                const int virial, const int watching, const int linearise)
+                                const int virial, const int planar, const int watching,
+                                const int linearise)
 {
     const cl_cells *c = &s->c;
     const double d0 = s->d0, kY = k->stiffness * sqrt(d0), drag = s->drag;
@@ -307,11 +312,15 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
                 cl_sim_record_contact(s, i, j, 1.5 * fm / h, N, ri, rj);
             }
             for (int d = 0; d < 3; d++) {
-                int64_t fd = fx(f[d]);
-                ai[d] += fd;
-                aj[d] -= fd;
-                ai[3 + d] += fx(b.ti[d][q]);
-                aj[3 + d] -= fx(b.tj[d][q]);
+                if (!planar || d < 2) {
+                    int64_t fd = fx(f[d]);
+                    ai[d] += fd;
+                    aj[d] -= fd;
+                }
+                if (!planar || d == 2) {
+                    ai[3 + d] += fx(b.ti[d][q]);
+                    aj[3 + d] -= fx(b.tj[d][q]);
+                }
             }
             if (virial)
                 for (int a = 0; a < 3; a++)
@@ -328,12 +337,13 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
 /* Cell i's sums (a, its accumulators) into its force, torque, virial and
  * rate, and a zeroed for the next call. */
 static inline void add_cell_sums(cl_sim *s, int64_t *a, size_t i, size_t width, size_t vo,
-                                 const int virial, const int watching, double *rate)
+                                 const int virial, const int planar, const int watching,
+                                 double *rate)
 {
     cl_cells *c = &s->c;
     for (int d = 0; d < 3; d++) {
-        c->f[3 * i + d] += (double)a[d] / FX_SCALE;
-        c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
+        if (!planar || d < 2) c->f[3 * i + d] += (double)a[d] / FX_SCALE;
+        if (!planar || d == 2) c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
     }
     if (virial)
         for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
@@ -422,7 +432,7 @@ static int reserve_threads(contact_ctx *k, int nt, size_t n, size_t width)
  * thread order keeps the first maximum over all pairs, as one thread
  * would. The implicit step's linearisation is recorded on one thread. */
 static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial,
-                                  const int watching)
+                                  const int planar, const int watching)
 {
     cl_cells *c = &s->c;
     const size_t n = c->n, npairs = s->nl.npairs;
@@ -440,9 +450,9 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     if (nt == 1) {
         k->watch[0] = s->watch;
         overflow = contact_pairs(k, s, 0, npairs, acc, 0, n, NULL, NULL, &k->watch[0], periodic,
-                                 virial, watching, linearise);
+                                 virial, planar, watching, linearise);
         for (size_t i = 0; i < n; i++)
-            add_cell_sums(s, acc + width * i, i, width, vo, virial, watching, rate);
+            add_cell_sums(s, acc + width * i, i, width, vo, virial, planar, watching, rate);
     } else {
         unsigned char *touched = k->touched;
 #pragma omp parallel num_threads(nt) reduction(| : overflow)
@@ -458,13 +468,13 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             size_t own_lo = b0 * TOUCH_CELLS, own_hi = b1 * TOUCH_CELLS < n ? b1 * TOUCH_CELLS : n;
             overflow |= contact_pairs(k, s, lo, hi, acc, own_lo, own_hi - own_lo,
                                       acc + (size_t)(t + 1) * slice, touched + (size_t)t * nblocks,
-                                      &k->watch[t], periodic, virial, watching, 0);
+                                      &k->watch[t], periodic, virial, planar, watching, 0);
 #pragma omp barrier
             for (size_t bk = b0; bk < b1; bk++) {
                 size_t c0 = bk * TOUCH_CELLS, c1 = c0 + TOUCH_CELLS < n ? c0 + TOUCH_CELLS : n;
                 add_spills(acc, slice, touched, nblocks, nthr, bk, width * (c1 - c0), width * c0);
                 for (size_t i = c0; i < c1; i++)
-                    add_cell_sums(s, acc + width * i, i, width, vo, virial, watching, rate);
+                    add_cell_sums(s, acc + width * i, i, width, vo, virial, planar, watching, rate);
             }
 #pragma omp single nowait
             nt = nthr;
@@ -475,16 +485,18 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
 }
 
 /* the watch is computed on the steps that ask for it (sim.h: watch_due) */
-#define WATCHED(name, periodic, virial)                                \
-    static void name(void *ctx, cl_sim *s)                             \
-    {                                                                  \
-        if (s->watch_due) contact_kernel(ctx, s, periodic, virial, 1); \
-        else contact_kernel(ctx, s, periodic, virial, 0);              \
+#define WATCHED(name, periodic, virial, planar)                                \
+    static void name(void *ctx, cl_sim *s)                                     \
+    {                                                                          \
+        if (s->watch_due) contact_kernel(ctx, s, periodic, virial, planar, 1); \
+        else contact_kernel(ctx, s, periodic, virial, planar, 0);              \
     }
-WATCHED(contact_open, 0, 0)
-WATCHED(contact_periodic, 1, 0)
-WATCHED(contact_open_virial, 0, 1)
-WATCHED(contact_periodic_virial, 1, 1)
+WATCHED(contact_open, 0, 0, 1)
+WATCHED(contact_periodic, 1, 0, 1)
+WATCHED(contact_open_virial, 0, 1, 1)
+WATCHED(contact_periodic_virial, 1, 1, 1)
+WATCHED(contact_sphere, 0, 0, 0)
+WATCHED(contact_sphere_virial, 0, 1, 0)
 
 static void contact_fini(void *ctx)
 {
@@ -497,14 +509,15 @@ static void contact_fini(void *ctx)
 
 static int contact_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
 {
-    static const cl_stage_fn kernels[2][2] = {{contact_open, contact_open_virial},
-                                              {contact_periodic, contact_periodic_virial}};
+    static const cl_stage_fn kernels[3][2] = {{contact_open, contact_open_virial},
+                                              {contact_periodic, contact_periodic_virial},
+                                              {contact_sphere, contact_sphere_virial}};
     contact_ctx *k = calloc(1, sizeof *k);
     if (!k) return cl_fail(err, CL_ENOMEM, "out of memory");
     k->stiffness = s->scene->contact.stiffness;
     k->period = s->scene->channel.on ? s->scene->channel.period : 0.0;
     k->sphere = s->scene->surface.kind == CL_SURFACE_SPHERE;
-    stage[CL_STAGE_FORCE] = kernels[s->scene->channel.on != 0][s->want_virial != 0];
+    stage[CL_STAGE_FORCE] = kernels[k->sphere ? 2 : s->scene->channel.on != 0][s->want_virial != 0];
     *ctx = k;
     return 0;
 }
