@@ -160,7 +160,21 @@ CL_VECTOR_CLONES static void block_closest(pair_block *restrict b)
  * below d0 (cl_segment_within_inline and cl_hertz_pair_inline's tests). */
 static inline int block_touches(const pair_block *b, size_t q, double d0, double rcut2)
 {
-    return b->near[q] && !(b->q[q] > rcut2) && b->r[q] < d0 && d0 - b->r[q] > 0.0;
+    return (b->near[q] != 0) & !(b->q[q] > rcut2) & (b->r[q] < d0) & (d0 - b->r[q] > 0.0);
+}
+
+/* The slots of the block's touching pairs, in order, into t; returns their
+ * count. Without a branch: about a third of the listed pairs do not touch,
+ * in no order a processor can predict. */
+static inline size_t block_touching(const pair_block *b, double d0, double rcut2,
+                                    unsigned char t[PAIR_BLOCK])
+{
+    size_t m = 0;
+    for (size_t q = 0; q < b->n; q++) {
+        t[m] = (unsigned char)q;
+        m += (size_t)block_touches(b, q, d0, rcut2);
+    }
+    return m;
 }
 
 static inline void block_pair3(const double a[3][PAIR_BLOCK], size_t q, double v[3])
@@ -280,8 +294,10 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
         block_closest(&b);
         block_fallback_normals(&b, d0, rcut2, k->sphere ? NULL : zhat);
         block_forces(&b, d0, kY);
-        for (size_t q = 0; q < b.n; q++) {
-            if (!block_touches(&b, q, d0, rcut2)) continue;
+        unsigned char touching[PAIR_BLOCK];
+        const size_t nt = block_touching(&b, d0, rcut2, touching);
+        for (size_t w = 0; w < nt; w++) {
+            const size_t q = touching[w];
             /* every sum term is at most |F| (1 + the longer lever arm) = bound;
              * bound^2 <= 2 |F|^2 (1 + lever^2) decides without a square root
              * unless the force is near the limit */
