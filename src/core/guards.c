@@ -109,14 +109,16 @@ int cl_guards_check_step(cl_sim *s, double dt, cl_error *err)
         g->overlap = deepest;
         g->overlap_step = s->step;
     }
+    const unsigned flags = cl_integrators[sc->integrator.method].flags;
+    const int unstable = stab > sc->guards.stability && !(flags & CL_INTEGRATOR_A_STABLE),
+              too_deep = sc->guards.max_overlap > 0 && deepest > sc->guards.max_overlap;
+    if (!unstable && !too_deep && !s->mode_due) return 0; /* the usual step: nothing to say */
     char deep[96];
     describe_deepest(s, deep, sizeof deep);
-    const unsigned flags = cl_integrators[sc->integrator.method].flags;
-    if (stab > sc->guards.stability && !(flags & CL_INTEGRATOR_A_STABLE))
-        return fail_unstable(s, dt, stab, deep, err);
+    if (unstable) return fail_unstable(s, dt, stab, deep, err);
     int rc;
     if (s->mode_due && (rc = check_fastest_mode(s, dt, deep, err)) != 0) return rc;
-    if (sc->guards.max_overlap > 0 && deepest > sc->guards.max_overlap)
+    if (too_deep)
         return cl_fail(err, CL_ENUMERIC,
                        "unstable at step %llu (t = %g h): %s exceeds guards.max_overlap = %.3g d0; "
                        "the step %.3g s (%s) may exceed the contact time scale here: lower "
