@@ -2,7 +2,9 @@
  * Noise draws one direction per cell per step; libm's sincos was a sixth of
  * a sphere run. For an angle 2 pi u (u in [0, 1)) this reduces to an octant
  * and sums the Taylor series to degree 13/14 (error below 3e-14), with
- * plain arithmetic only, so it gives the same bits on every machine. */
+ * plain arithmetic only, so it gives the same bits on every machine.
+ * Also the attributes the kernels are compiled with (CL_FLAGS_INLINE,
+ * CL_VECTOR_CLONES). */
 #ifndef CL_FASTMATH_H
 #define CL_FASTMATH_H
 #include <math.h>
@@ -32,6 +34,15 @@ static inline void cl_sincos_turn(double u, double *s, double *c)
     *s = q == 0 ? sx : q == 1 ? cx : q == 2 ? -sx : -cx;
     *c = q == 0 ? cx : q == 1 ? -sx : q == 2 ? -cx : sx;
 }
+
+/* CL_FLAGS_INLINE: a body written once for several values of constant
+ * flags, inlined into each caller that fixes them, so every copy is
+ * compiled without the flags' tests. */
+#if defined(__GNUC__)
+#define CL_FLAGS_INLINE static inline __attribute__((always_inline))
+#else
+#define CL_FLAGS_INLINE static inline
+#endif
 
 /* CL_VECTOR_CLONES: a loop free of branches compiled twice, for the baseline
  * x86-64 (SSE2, two doubles per instruction) and for AVX2 (four), the one

@@ -18,7 +18,9 @@
  * the kernel); an instability grows over many steps, so it is still seen.
  * Six kernels are compiled from one body, for open or periodic-in-y
  * geometry, with or without the per-cell virial, on the plane or the
- * sphere, and init picks one: the inner loop carries no flag for any. On the
+ * sphere, each with and without the watch, and init picks one: neither the
+ * pair loop nor the cell sums carry a flag for any, on one thread or many
+ * (the threads call the kernel's own loops through pointers). On the
  * plane the sums skip the force's z component and the torque's x and y: the
  * plane's constraint zeroes them after the forces (and they are zero there
  * already, every backbone lying in the plane), so half of each pair's sums
@@ -274,11 +276,11 @@ static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t 
  * cells in [own_lo, own_lo + own_n) into acc, the others into spill, whose
  * blocks are marked in touched (one thread: every cell owned). Returns 1
  * on a force too large for the fixed-point sums. */
-static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc,
-                                size_t own_lo, size_t own_n, int64_t *spill,
-                                unsigned char *touched, cl_contact_watch *wp, const int periodic,
-                                const int virial, const int planar, const int watching,
-                                const int linearise)
+CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi,
+                                  int64_t *acc, size_t own_lo, size_t own_n, int64_t *spill,
+                                  unsigned char *touched, cl_contact_watch *wp, const int periodic,
+                                  const int virial, const int planar, const int watching,
+                                  const int linearise)
 {
     const cl_cells *c = &s->c;
     const double d0 = s->d0, kY = k->stiffness * sqrt(d0), drag = s->drag;
@@ -350,21 +352,24 @@ static inline int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size
     return overflow;
 }
 
-/* Cell i's sums (a, its accumulators) into its force, torque, virial and
- * rate, and a zeroed for the next call. */
-static inline void add_cell_sums(cl_sim *s, int64_t *a, size_t i, size_t width, size_t vo,
-                                 const int virial, const int planar, const int watching,
-                                 double *rate)
+/* The sums of cells [c0, c1) (acc, their accumulators) into their forces,
+ * torques, virials and rates, and the accumulators zeroed for the next call. */
+CL_FLAGS_INLINE void cell_sums(cl_sim *s, int64_t *acc, size_t c0, size_t c1, double *rate,
+                               const int virial, const int planar, const int watching)
 {
     cl_cells *c = &s->c;
-    for (int d = 0; d < 3; d++) {
-        if (!planar || d < 2) c->f[3 * i + d] += (double)a[d] / FX_SCALE;
-        if (!planar || d == 2) c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
+    const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
+    for (size_t i = c0; i < c1; i++) {
+        int64_t *a = acc + width * i;
+        for (int d = 0; d < 3; d++) {
+            if (!planar || d < 2) c->f[3 * i + d] += (double)a[d] / FX_SCALE;
+            if (!planar || d == 2) c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
+        }
+        if (virial)
+            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
+        if (watching) rate[i] += (double)a[6] / FX_SCALE;
+        memset(a, 0, width * sizeof *a); /* while in cache */
     }
-    if (virial)
-        for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
-    if (watching) rate[i] += (double)a[6] / FX_SCALE;
-    memset(a, 0, width * sizeof *a); /* while in cache */
 }
 
 /* Adds the threads' slices of block bk (those that marked it) to the
@@ -438,6 +443,24 @@ static int reserve_threads(contact_ctx *k, int nt, size_t n, size_t width)
     return 0;
 }
 
+/* One kernel: its pair loop and its cell sums, each compiled for the
+ * kernel's flags (CONTACT_KERNEL below), so neither carries a flag. */
+typedef struct {
+    int (*pairs)(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc, size_t own_lo,
+                 size_t own_n, int64_t *spill, unsigned char *touched, cl_contact_watch *wp);
+    void (*sums)(cl_sim *s, int64_t *acc, size_t c0, size_t c1, double *rate);
+    int periodic, virial, planar, watching;
+} contact_variant;
+
+/* The implicit step's linearisation (rare): one thread, the flags at run time. */
+static __attribute__((noinline)) int linearised_pairs(const contact_ctx *k, cl_sim *s,
+                                                      const contact_variant *v, size_t npairs,
+                                                      int64_t *acc, cl_contact_watch *wp)
+{
+    return contact_pairs(k, s, 0, npairs, acc, 0, s->c.n, NULL, NULL, wp, v->periodic, v->virial,
+                         v->planar, v->watching, 1);
+}
+
 /* Threads (core/threads.h) each take a contiguous share of the pairs into
  * the accumulators: those of the cells it owns (a share of the blocks of
  * cells) directly, the others' into its own slice, marking the blocks it
@@ -447,16 +470,15 @@ static int reserve_threads(contact_ctx *k, int nt, size_t n, size_t width)
  * thread's watch keeps its share's first maximum, and merging them in
  * thread order keeps the first maximum over all pairs, as one thread
  * would. The implicit step's linearisation is recorded on one thread. */
-static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic, const int virial,
-                                  const int planar, const int watching)
+static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
 {
     cl_cells *c = &s->c;
     const size_t n = c->n, npairs = s->nl.npairs;
-    const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
+    const size_t width = (v->watching ? 7 : 6) + (v->virial ? 9 : 0);
     double *rate = cl_sim_contact_rates(s);
     const int linearise = cl_sim_linearising(s);
     int nt = linearise ? 1 : cl_threads_for(n);
-    if ((watching && !rate) || reserve_threads(k, nt, n, width) != 0) {
+    if ((v->watching && !rate) || reserve_threads(k, nt, n, width) != 0) {
         s->failed_alloc = 1;
         return;
     }
@@ -465,10 +487,9 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     int overflow = 0;
     if (nt == 1) {
         k->watch[0] = s->watch;
-        overflow = contact_pairs(k, s, 0, npairs, acc, 0, n, NULL, NULL, &k->watch[0], periodic,
-                                 virial, planar, watching, linearise);
-        for (size_t i = 0; i < n; i++)
-            add_cell_sums(s, acc + width * i, i, width, vo, virial, planar, watching, rate);
+        overflow = linearise ? linearised_pairs(k, s, v, npairs, acc, &k->watch[0])
+                             : v->pairs(k, s, 0, npairs, acc, 0, n, NULL, NULL, &k->watch[0]);
+        v->sums(s, acc, 0, n, rate);
     } else {
         unsigned char *touched = k->touched;
 #pragma omp parallel num_threads(nt) reduction(| : overflow)
@@ -482,15 +503,14 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
             size_t b0 = nblocks * (size_t)t / (size_t)nthr,
                    b1 = nblocks * (size_t)(t + 1) / (size_t)nthr;
             size_t own_lo = b0 * TOUCH_CELLS, own_hi = b1 * TOUCH_CELLS < n ? b1 * TOUCH_CELLS : n;
-            overflow |= contact_pairs(k, s, lo, hi, acc, own_lo, own_hi - own_lo,
-                                      acc + (size_t)(t + 1) * slice, touched + (size_t)t * nblocks,
-                                      &k->watch[t], periodic, virial, planar, watching, 0);
+            overflow |=
+                v->pairs(k, s, lo, hi, acc, own_lo, own_hi - own_lo, acc + (size_t)(t + 1) * slice,
+                         touched + (size_t)t * nblocks, &k->watch[t]);
 #pragma omp barrier
             for (size_t bk = b0; bk < b1; bk++) {
                 size_t c0 = bk * TOUCH_CELLS, c1 = c0 + TOUCH_CELLS < n ? c0 + TOUCH_CELLS : n;
                 add_spills(acc, slice, touched, nblocks, nthr, bk, width * (c1 - c0), width * c0);
-                for (size_t i = c0; i < c1; i++)
-                    add_cell_sums(s, acc + width * i, i, width, vo, virial, planar, watching, rate);
+                v->sums(s, acc, c0, c1, rate);
             }
 #pragma omp single nowait
             nt = nthr;
@@ -500,19 +520,36 @@ static inline void contact_kernel(contact_ctx *k, cl_sim *s, const int periodic,
     s->watch = merged_watch(k->watch, nt);
 }
 
-/* the watch is computed on the steps that ask for it (sim.h: watch_due) */
-#define WATCHED(name, periodic, virial, planar)                                \
-    static void name(void *ctx, cl_sim *s)                                     \
-    {                                                                          \
-        if (s->watch_due) contact_kernel(ctx, s, periodic, virial, planar, 1); \
-        else contact_kernel(ctx, s, periodic, virial, planar, 0);              \
+/* One kernel's pair loop and cell sums for the given flags. */
+#define CONTACT_VARIANT(name, periodic, virial, planar, watching)                                \
+    static int name##_pairs(const contact_ctx *k, cl_sim *s, size_t lo, size_t hi, int64_t *acc, \
+                            size_t own_lo, size_t own_n, int64_t *spill, unsigned char *touched, \
+                            cl_contact_watch *wp)                                                \
+    {                                                                                            \
+        return contact_pairs(k, s, lo, hi, acc, own_lo, own_n, spill, touched, wp, periodic,     \
+                             virial, planar, watching, 0);                                       \
+    }                                                                                            \
+    static void name##_sums(cl_sim *s, int64_t *acc, size_t c0, size_t c1, double *rate)         \
+    {                                                                                            \
+        cell_sums(s, acc, c0, c1, rate, virial, planar, watching);                               \
+    }                                                                                            \
+    static const contact_variant name = {name##_pairs, name##_sums, periodic,                    \
+                                         virial,       planar,      watching};
+
+/* A stage: the kernel with the watch on the steps that ask for it (sim.h: watch_due). */
+#define CONTACT_KERNEL(name, periodic, virial, planar)                          \
+    CONTACT_VARIANT(name##_quiet, periodic, virial, planar, 0)                  \
+    CONTACT_VARIANT(name##_watched, periodic, virial, planar, 1)                \
+    static void name(void *ctx, cl_sim *s)                                      \
+    {                                                                           \
+        contact_kernel(ctx, s, s->watch_due ? &name##_watched : &name##_quiet); \
     }
-WATCHED(contact_open, 0, 0, 1)
-WATCHED(contact_periodic, 1, 0, 1)
-WATCHED(contact_open_virial, 0, 1, 1)
-WATCHED(contact_periodic_virial, 1, 1, 1)
-WATCHED(contact_sphere, 0, 0, 0)
-WATCHED(contact_sphere_virial, 0, 1, 0)
+CONTACT_KERNEL(contact_open, 0, 0, 1)
+CONTACT_KERNEL(contact_periodic, 1, 0, 1)
+CONTACT_KERNEL(contact_open_virial, 0, 1, 1)
+CONTACT_KERNEL(contact_periodic_virial, 1, 1, 1)
+CONTACT_KERNEL(contact_sphere, 0, 0, 0)
+CONTACT_KERNEL(contact_sphere_virial, 0, 1, 0)
 
 static void contact_fini(void *ctx)
 {

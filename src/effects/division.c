@@ -9,6 +9,7 @@
  * sphere) for ever. */
 #include "effects.h"
 #include "../core/rng.h"
+#include "../core/threads.h"
 #include "../core/vec3.h"
 #include <math.h>
 #include <stdlib.h>
@@ -73,12 +74,27 @@ void cl_cell_divide(cl_sim *s, size_t i)
     }
 }
 
+/* Whether any cell is longer than ld, on the threads (most steps have none,
+ * and a scan on one thread would be the step's only serial pass over the
+ * cells). */
+static int any_longer(const cl_cells *c, double ld, int nt)
+{
+    const size_t n = c->n;
+    const double *l = c->l;
+    int any = 0;
+#pragma omp parallel for num_threads(nt) schedule(static) reduction(| : any)
+    for (size_t i = 0; i < n; i++) any |= l[i] > ld;
+    return any;
+}
+
 /* Cells that divide in the same step do so in ascending id, so the new ids
  * do not depend on where the cells sit in memory. */
 static void divide_long_cells(void *ctx, cl_sim *s)
 {
     double ld = *(const double *)ctx;
     size_t n0 = s->c.n, m = 0;
+    const int nt = cl_threads_for(n0);
+    if (nt > 1 && !any_longer(&s->c, ld, nt)) return;
     size_t buf[64], *due = buf;
     for (size_t i = 0; i < n0; i++) {
         if (!(s->c.l[i] > ld)) continue;

@@ -30,8 +30,9 @@ typedef struct {
 
 /* The draws of cells [lo, lo + m): the uniform u0 that sets the magnitude
  * and the direction's sine and cosine. */
-CL_VECTOR_CLONES static void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *restrict id, size_t m,
-                               double *restrict u0, double *restrict sn, double *restrict cs)
+CL_VECTOR_CLONES static void noise_draws(uint64_t seed, uint64_t draw, const uint64_t *restrict id,
+                                         size_t m, double *restrict u0, double *restrict sn,
+                                         double *restrict cs)
 {
     for (size_t q = 0; q < m; q++) {
         cl_rng4 r = cl_philox_inline(seed, id[q], draw, CL_RNG_NOISE);
@@ -40,8 +41,8 @@ CL_VECTOR_CLONES static void noise_draws(uint64_t seed, uint64_t draw, const uin
     }
 }
 
-static inline void noise_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t m, const int sphere,
-                               const int white)
+CL_FLAGS_INLINE void noise_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t m,
+                                 const int sphere, const int white)
 {
     cl_cells *c = &s->c;
     double u0[NOISE_BLOCK], sn[NOISE_BLOCK], cs[NOISE_BLOCK];
@@ -62,7 +63,12 @@ static inline void noise_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t 
     }
 }
 
-static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const int white)
+/* One form's blocks, compiled for it: called through a pointer from the
+ * threads' loop, whose outlined body would otherwise take the flags at run
+ * time. */
+typedef void (*noise_block_fn)(const noise_ctx *k, cl_sim *s, size_t lo, size_t m);
+
+static inline void noise_kernel(noise_ctx *k, cl_sim *s, noise_block_fn block, const int white)
 {
     const size_t n = s->c.n, nblocks = (n + NOISE_BLOCK - 1) / NOISE_BLOCK;
     if (white && s->dt != k->sigma_dt) {
@@ -72,14 +78,20 @@ static inline void noise_kernel(noise_ctx *k, cl_sim *s, const int sphere, const
     const int nt = cl_threads_for(n);
     CL_FOR_CELLS(bk, nblocks, {
         size_t lo = bk * NOISE_BLOCK;
-        noise_block(k, s, lo, n - lo < NOISE_BLOCK ? n - lo : NOISE_BLOCK, sphere, white);
+        block(k, s, lo, n - lo < NOISE_BLOCK ? n - lo : NOISE_BLOCK);
     });
 }
 
-static void noise_plane_step(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 0, 0); }
-static void noise_plane_white(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 0, 1); }
-static void noise_sphere_step(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 1, 0); }
-static void noise_sphere_white(void *ctx, cl_sim *s) { noise_kernel(ctx, s, 1, 1); }
+#define NOISE_KERNEL(name, sphere, white)                                        \
+    static void name##_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t m) \
+    {                                                                            \
+        noise_block(k, s, lo, m, sphere, white);                                 \
+    }                                                                            \
+    static void name(void *ctx, cl_sim *s) { noise_kernel(ctx, s, name##_block, white); }
+NOISE_KERNEL(noise_plane_step, 0, 0)
+NOISE_KERNEL(noise_plane_white, 0, 1)
+NOISE_KERNEL(noise_sphere_step, 1, 0)
+NOISE_KERNEL(noise_sphere_white, 1, 1)
 
 static int noise_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
 {
