@@ -12,7 +12,15 @@ export COLONY_LEASE_S=1
 q() { "$colony" query --db "$1" --format csv "$2" | tail -n +2; }
 printf 'sweep: k\nscene: %s/jobs/scenes/demo.yaml\nset: {stop.coverage: 0.5, output.frame_every: 2 h, analysis.coverages: [0.1, 0.5]}\ncheckpoint: {every_steps: 20000, every_seconds: 0.2}\naxes: {seed: {from: 1, to: 6}}\n' "$root" >"$tmp/k.yaml"
 mkdir -p "$tmp/ref" "$tmp/kill"
+t0=$(date +%s%N)
 "$colony" submit "$tmp/k.yaml" --db "$tmp/ref/c.db" >/dev/null && "$colony" run --db "$tmp/ref/c.db" -j 2 --quiet || { echo "reference run failed"; exit 1; }
+# the kills' moments scale with this machine's time for the whole sweep, and
+# with fewer kills each, the more there are, so that most rounds start with
+# work left on a fast machine and a slow one alike, and with 25 kills or 100
+# (not under 0.25 s: a run killed before its first checkpoint saves nothing)
+span=$((($(date +%s%N) - t0) / 1000000 * 25 / (8 * kills)))
+[ "$span" -lt 250 ] && span=250
+[ "$span" -gt 30000 ] && span=30000
 q "$tmp/ref/c.db" "SELECT key, digest FROM jobs ORDER BY key" >"$tmp/ref.txt"
 check '[ "$(grep -c ",[0-9a-f]\{64\}$" "$tmp/ref.txt")" = 6 ]' "reference: 6 digests"
 db=$tmp/kill/c.db
@@ -23,8 +31,8 @@ for i in $(seq 1 "$kills"); do
   # a kill can only hit a run that has work: count the rounds that start with jobs left
   [ "$(q "$db" "SELECT count(*) FROM jobs WHERE status != 'done'")" != 0 ] && live=$((live + 1))
   setsid "$colony" run --db "$db" -j 2 --quiet 2>/dev/null & pid=$!
-  # a moment from 0.05 s to 1.5 s into the run
-  sleep "$(printf '0.%03d' $((50 + RANDOM % 950)))"; [ $((RANDOM % 3)) -eq 0 ] && sleep 0.5
+  # a moment from 0.05 s to 0.05 s + span into the run
+  ms=$((50 + RANDOM % span)); sleep "$((ms / 1000)).$(printf '%03d' $((ms % 1000)))"
   if kill -0 $pid 2>/dev/null; then kill -KILL -- -$pid 2>/dev/null; hit=$((hit + 1)); fi
   wait $pid 2>/dev/null
   sleep 1.1 # the killed workers' leases expire
