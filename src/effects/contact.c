@@ -40,8 +40,9 @@ typedef struct {
     double stiffness, period;
     int sphere;
     int64_t *acc; /* per cell: F (3), torque (3), the rate when watching, then W (9) with the
-                     virial; on threads, followed by one such slice per thread for the cells
-                     it does not own; all zero between calls (each call zeroes what it used) */
+                     virial; on threads, followed by one spill slice per thread for the cells
+                     it does not own (spill_index); all zero between calls (each call zeroes
+                     what it used) */
     size_t cap;
     unsigned char *touched; /* per thread, per block of TOUCH_CELLS cells: 1 when its slice
                                there is not zero (threaded calls only; zero between calls) */
@@ -54,6 +55,27 @@ typedef struct {
  * that adding them up reads only those. */
 #define TOUCH_SHIFT 6
 #define TOUCH_CELLS ((size_t)1 << TOUCH_SHIFT)
+
+/* Thread t of nt owns the cells of its share of the blocks of TOUCH_CELLS
+ * cells: [*lo, *lo + *count). Shares are contiguous and in thread order. */
+static inline void owned_cells(size_t n, int t, int nt, size_t *lo, size_t *count)
+{
+    const size_t nblocks = (n + TOUCH_CELLS - 1) / TOUCH_CELLS;
+    size_t b0 = nblocks * (size_t)t / (size_t)nt, b1 = nblocks * (size_t)(t + 1) / (size_t)nt;
+    size_t hi = b1 * TOUCH_CELLS < n ? b1 * TOUCH_CELLS : n;
+    *lo = b0 * TOUCH_CELLS;
+    *count = hi - *lo;
+}
+
+/* A thread's spill slice holds only the cells it does not own, in order:
+ * cell i (outside [own_lo, own_lo + own_n)) is at this index. The slices
+ * follow one another, thread u's starting after the n - own_n of each
+ * thread before it, u n - own_lo(u) cells in all; nt threads' slices
+ * together hold (nt - 1) n cells. */
+static inline size_t spill_index(size_t i, size_t own_lo, size_t own_n)
+{
+    return i < own_lo ? i : i - own_n;
+}
 
 /* to fixed point; the caller has checked the magnitude */
 static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
@@ -312,11 +334,11 @@ CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, si
             const uint32_t i = b.i[q], j = b.j[q];
             int64_t *ai = acc + width * i, *aj = acc + width * j;
             if ((size_t)(i - own_lo) >= own_n) {
-                ai = spill + width * i;
+                ai = spill + width * spill_index(i, own_lo, own_n);
                 touched[i >> TOUCH_SHIFT] = 1;
             }
             if ((size_t)(j - own_lo) >= own_n) {
-                aj = spill + width * j;
+                aj = spill + width * spill_index(j, own_lo, own_n);
                 touched[j >> TOUCH_SHIFT] = 1;
             }
             const double fm = watching || linearise ? sqrt(f2) : 0.0, h = d0 - b.r[q];
@@ -372,15 +394,20 @@ CL_FLAGS_INLINE void cell_sums(cl_sim *s, int64_t *acc, size_t c0, size_t c1, do
     }
 }
 
-/* Adds the threads' slices of block bk (those that marked it) to the
- * shared accumulators, zeroes them and clears the marks. */
-static inline void add_spills(int64_t *acc, size_t slice, unsigned char *touched, size_t nblocks,
-                              int nt, size_t bk, size_t len, size_t off)
+/* Adds the threads' spill slices of block bk, cells [c0, c1) (those that
+ * marked it; the block's owner has none there) to the shared accumulators,
+ * zeroes them and clears the marks. */
+static inline void add_spills(int64_t *acc, size_t n, size_t width, unsigned char *touched,
+                              size_t nblocks, int nt, size_t bk, size_t c0, size_t c1)
 {
-    int64_t *restrict a = acc + off;
+    int64_t *restrict a = acc + width * c0;
+    const size_t len = width * (c1 - c0);
     for (int u = 0; u < nt; u++) {
         if (!touched[(size_t)u * nblocks + bk]) continue;
-        int64_t *restrict b = acc + (size_t)(u + 1) * slice + off;
+        size_t lo, own;
+        owned_cells(n, u, nt, &lo, &own);
+        int64_t *restrict b =
+            acc + width * (n + (size_t)u * n - lo) + width * spill_index(c0, lo, own);
         for (size_t q = 0; q < len; q++) a[q] += b[q];
         memset(b, 0, len * sizeof *b);
         touched[(size_t)u * nblocks + bk] = 0;
@@ -418,9 +445,11 @@ static int reserve_threads(contact_ctx *k, int nt, size_t n, size_t width)
         k->watch = w;
         k->nwatch = (size_t)nt;
     }
-    const size_t slice = n * width, slices = nt > 1 ? (size_t)nt + 1 : 1;
+    /* the shared sums and nt - 1 cells' worth of spills, with room for an
+     * eighth more cells before the next allocation */
+    const size_t slice = n * width, slices = (size_t)nt;
     if (slices * slice > k->cap) {
-        size_t cap = slices * (slice + slice / 2 + 64);
+        size_t cap = slices * (slice + slice / 8 + 64);
         free(k->acc);
         k->acc = calloc(cap, sizeof *k->acc); /* kept zero between calls */
         if (!k->acc) {
@@ -483,7 +512,7 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
         return;
     }
     int64_t *acc = k->acc;
-    const size_t slice = n * width, nblocks = (n + TOUCH_CELLS - 1) / TOUCH_CELLS;
+    const size_t nblocks = (n + TOUCH_CELLS - 1) / TOUCH_CELLS;
     int overflow = 0;
     if (nt == 1) {
         k->watch[0] = s->watch;
@@ -500,16 +529,15 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
                    hi = npairs * (size_t)(t + 1) / (size_t)nthr;
             /* the thread owns the cells of its share of the blocks (pairs are
              * listed roughly in cell order, so its pairs are mostly theirs) */
-            size_t b0 = nblocks * (size_t)t / (size_t)nthr,
-                   b1 = nblocks * (size_t)(t + 1) / (size_t)nthr;
-            size_t own_lo = b0 * TOUCH_CELLS, own_hi = b1 * TOUCH_CELLS < n ? b1 * TOUCH_CELLS : n;
-            overflow |=
-                v->pairs(k, s, lo, hi, acc, own_lo, own_hi - own_lo, acc + (size_t)(t + 1) * slice,
-                         touched + (size_t)t * nblocks, &k->watch[t]);
+            size_t own_lo, own_n;
+            owned_cells(n, t, nthr, &own_lo, &own_n);
+            int64_t *spill = acc + width * (n + (size_t)t * n - own_lo);
+            overflow |= v->pairs(k, s, lo, hi, acc, own_lo, own_n, spill,
+                                 touched + (size_t)t * nblocks, &k->watch[t]);
 #pragma omp barrier
-            for (size_t bk = b0; bk < b1; bk++) {
+            for (size_t bk = own_lo / TOUCH_CELLS; bk * TOUCH_CELLS < own_lo + own_n; bk++) {
                 size_t c0 = bk * TOUCH_CELLS, c1 = c0 + TOUCH_CELLS < n ? c0 + TOUCH_CELLS : n;
-                add_spills(acc, slice, touched, nblocks, nthr, bk, width * (c1 - c0), width * c0);
+                add_spills(acc, n, width, touched, nblocks, nthr, bk, c0, c1);
                 v->sums(s, acc, c0, c1, rate);
             }
 #pragma omp single nowait
