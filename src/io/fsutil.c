@@ -1,5 +1,6 @@
 #include "fsutil.h"
 #include "fault.h"
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <libgen.h>
@@ -112,5 +113,29 @@ int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err)
         rc = cl_fail_at(err, CL_EIO, dst, 0, 0, "cannot close: %s", strerror(errno));
     close(in);
     if (rc) unlink(dst);
+    return rc;
+}
+
+int cl_remove_prefixed(const char *dir, const char *prefix, cl_error *err)
+{
+    DIR *d = opendir(dir);
+    if (!d) return cl_fail_at(err, CL_EIO, dir, 0, 0, "cannot read directory: %s", strerror(errno));
+    const size_t np = strlen(prefix);
+    int rc = 0;
+    struct dirent *e;
+    while (!rc && (e = readdir(d)) != NULL) {
+        if (strncmp(e->d_name, prefix, np) != 0) continue;
+        size_t len = strlen(dir) + strlen(e->d_name) + 2;
+        char *path = malloc(len);
+        if (!path) {
+            rc = cl_fail(err, CL_ENOMEM, "out of memory");
+            break;
+        }
+        snprintf(path, len, "%s/%s", dir, e->d_name);
+        if (unlink(path) != 0 && errno != ENOENT)
+            rc = cl_fail_at(err, CL_EIO, path, 0, 0, "cannot remove: %s", strerror(errno));
+        free(path);
+    }
+    closedir(d);
     return rc;
 }

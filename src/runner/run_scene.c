@@ -341,6 +341,10 @@ static int open_output(run *r, cl_error *err)
         return cl_fail_at(err, CL_EINPUT, o->out_dir, 0, 0,
                           "output directory path too long (at most %zu bytes)",
                           sizeof r->sum->result - sizeof "/result.h5");
+    /* a job's directory belongs to the worker holding its lease: the working
+     * files of an earlier attempt that was killed go */
+    if (o->checkpoint && (rc = cl_remove_prefixed(o->out_dir, "result.h5.tmp.", err)) != 0)
+        return rc;
     if (o->resume && o->checkpoint) return resume_run(r, err);
     char *json = cl_scene_to_json(r->sc);
     rc = cl_result_open(&r->res, r->sum->result, &r->s, json, err);

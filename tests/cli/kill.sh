@@ -43,6 +43,9 @@ check 'cmp -s "$tmp/ref.txt" "$tmp/got.txt"' "digests after $kills kills equal t
 check '[ "$(q "$db" "SELECT count(*) FROM jobs WHERE status = '"'"'done'"'"'")" = 6 ]' "every job done"
 check '[ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'done'"'"'")" = 6 ]' "every job done once"
 check '[ "$(sqlite3 "$db" "PRAGMA integrity_check")" = ok ]' "integrity_check ok"
+# a killed attempt's working files go when the job is next taken up
+stale=$(find "$tmp/kill" -name '*.tmp*' | head -3)
+check '[ -z "$stale" ]' "no working file of a killed attempt is left behind: $stale"
 attempts=$(q "$db" "SELECT sum(attempts) FROM jobs")
 check '[ "$live" -ge 8 ] && [ "$hit" -ge $((live * 2 / 3)) ]' "most kills hit a running colony run ($hit of the $live rounds that started with jobs left; at least 8 such rounds)"
 echo "kill: $kills kills (seed $seed), $live with jobs left, $hit while running, $attempts attempts for 6 jobs, all digests equal"
