@@ -966,14 +966,34 @@ static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r, const char **wha
 }
 
 /* Removes the state from the working copy of a checkpoint that has been read. */
-static int drop_checkpoint_group(const char *tmp, cl_error *err)
+/* The working result file from a checkpoint: every object at the top of the
+ * checkpoint but its state, copied into a new file. (Copying the whole file
+ * and deleting the state left the state's space in it: HDF5 does not give
+ * back the space of a deleted object, so the working file, every later
+ * checkpoint and the published result grew by one state for every resume.) */
+static int copy_result_so_far(const char *ckpt_path, const char *tmp, cl_error *err)
 {
-    hid_t f = cl_h5_open_checked(tmp, H5F_ACC_RDWR, err);
-    if (f < 0) return err->code;
-    int rc = 0;
-    if (H5Ldelete(f, "checkpoint", H5P_DEFAULT) < 0)
-        rc = cl_h5_fail(err, tmp, "remove the checkpoint from the working result file");
-    if (H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the working result file");
+    hid_t src = cl_h5_open_checked(ckpt_path, H5F_ACC_RDONLY, err);
+    if (src < 0) return err->code;
+    hid_t dst = cl_h5_create(tmp, err);
+    int rc = dst < 0 ? err->code : 0;
+    H5G_info_t gi;
+    if (!rc && H5Gget_info(src, &gi) < 0)
+        rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
+    for (hsize_t k = 0; !rc && k < gi.nlinks; k++) {
+        char name[256];
+        ssize_t len = H5Lget_name_by_idx(src, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name,
+                                         H5P_DEFAULT);
+        if (len < 0 || (size_t)len >= sizeof name)
+            rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
+        else if (strcmp(name, "checkpoint") != 0 &&
+                 H5Ocopy(src, name, dst, name, H5P_DEFAULT, H5P_DEFAULT) < 0)
+            rc = cl_h5_fail(err, tmp, "copy the result so far from the checkpoint");
+    }
+    if (dst >= 0 && H5Fclose(dst) < 0 && !rc)
+        rc = cl_h5_fail(err, tmp, "close the working result file");
+    H5Fclose(src);
+    if (rc) unlink(tmp);
     return rc;
 }
 
@@ -1000,12 +1020,9 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
     if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
     r->file = r->step = r->time = -1;
     int rc = refused_checkpoint(ckpt_path, err);
-    if (!rc) rc = cl_copy_file(ckpt_path, r->tmp, 0, err);
     hid_t f = -1, g = -1;
     if (!rc) {
-        /* read-only until the state has been read: closing a damaged file
-         * opened for writing can fail in HDF5 and leave it open */
-        f = cl_h5_open_checked(r->tmp, H5F_ACC_RDONLY, err);
+        f = cl_h5_open_checked(ckpt_path, H5F_ACC_RDONLY, err);
         g = f >= 0 ? H5Gopen2(f, "checkpoint", H5P_DEFAULT) : -1;
         if (g < 0) rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     }
@@ -1018,7 +1035,7 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
                   : cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
     if (g >= 0) H5Gclose(g);
     if (f >= 0) H5Fclose(f);
-    if (!rc) rc = drop_checkpoint_group(r->tmp, err); /* the working file is the result so far */
+    if (!rc) rc = copy_result_so_far(ckpt_path, r->tmp, err);
     if (!rc) rc = reopen(r, "open the working result file", err);
     if (rc) {
         cl_ckpt_state_free(st);

@@ -16,6 +16,9 @@ q() { "$colony" query --db "$1" --format csv "$2" | tail -n +2; }
 "$colony" run --db "$tmp/ref.db" --quiet || { echo "reference run failed"; exit 1; }
 ref=$(q "$tmp/ref.db" "SELECT digest FROM jobs")
 check '[ ${#ref} -eq 64 ]' "reference digest: $ref"
+# bytes of an HDF5 file that no object uses (h5stat's "unaccounted space")
+unaccounted() { h5stat -S "$1" | sed -n 's/.*Unaccounted space: *\([0-9]*\) bytes.*/\1/p'; }
+ref_dead=$(unaccounted "$(q "$tmp/ref.db" "SELECT result FROM jobs")")
 # the same scene through colony simulate gives the same digest
 sim=$("$colony" simulate "$root/jobs/scenes/demo.yaml" --set stop.coverage=0.6 --no-output --quiet | sed 's/.*digest=//')
 check '[ "$sim" = "$ref" ]' "simulate and run agree: $sim vs $ref"
@@ -47,6 +50,10 @@ for sig in TERM KILL; do
     d=$(q "$db" "SELECT digest FROM jobs")
     check '[ "$d" = "$ref" ]' "SIG$sig after ${delay}s, resumed: digest $d vs $ref"
     resumed=$(q "$db" "SELECT count(*) FROM events WHERE kind = 'resumed'")
+    # the resumed result holds no more dead space than the uninterrupted one
+    # (the checkpoint's state, dropped on resume, must not stay in the file)
+    dead=$(unaccounted "$(q "$db" "SELECT result FROM jobs")")
+    check '[ -n "$dead" ] && [ "$dead" -le $((ref_dead + 8192)) ]' "SIG$sig after ${delay}s, resumed: result.h5 holds $dead bytes of unused space, the uninterrupted one $ref_dead"
     [ "$st" != done ] && check '[ "$resumed" -ge 1 ] || [ "$sig" = KILL ]' "resume logged (SIG$sig after ${delay}s)"
   done
 done
