@@ -77,6 +77,12 @@ static inline size_t spill_index(size_t i, size_t own_lo, size_t own_n)
     return i < own_lo ? i : i - own_n;
 }
 
+/* Thread u's spill slice in acc (sums of `width` per cell over n cells). */
+static inline int64_t *spill_slice(int64_t *acc, size_t n, size_t width, int u, size_t own_lo)
+{
+    return acc + width * (n + (size_t)u * n - own_lo);
+}
+
 /* to fixed point; the caller has checked the magnitude */
 static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
 
@@ -406,8 +412,7 @@ static inline void add_spills(int64_t *acc, size_t n, size_t width, unsigned cha
         if (!touched[(size_t)u * nblocks + bk]) continue;
         size_t lo, own;
         owned_cells(n, u, nt, &lo, &own);
-        int64_t *restrict b =
-            acc + width * (n + (size_t)u * n - lo) + width * spill_index(c0, lo, own);
+        int64_t *restrict b = spill_slice(acc, n, width, u, lo) + width * spill_index(c0, lo, own);
         for (size_t q = 0; q < len; q++) a[q] += b[q];
         memset(b, 0, len * sizeof *b);
         touched[(size_t)u * nblocks + bk] = 0;
@@ -531,9 +536,9 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
              * listed roughly in cell order, so its pairs are mostly theirs) */
             size_t own_lo, own_n;
             owned_cells(n, t, nthr, &own_lo, &own_n);
-            int64_t *spill = acc + width * (n + (size_t)t * n - own_lo);
-            overflow |= v->pairs(k, s, lo, hi, acc, own_lo, own_n, spill,
-                                 touched + (size_t)t * nblocks, &k->watch[t]);
+            overflow |=
+                v->pairs(k, s, lo, hi, acc, own_lo, own_n, spill_slice(acc, n, width, t, own_lo),
+                         touched + (size_t)t * nblocks, &k->watch[t]);
 #pragma omp barrier
             for (size_t bk = own_lo / TOUCH_CELLS; bk * TOUCH_CELLS < own_lo + own_n; bk++) {
                 size_t c0 = bk * TOUCH_CELLS, c1 = c0 + TOUCH_CELLS < n ? c0 + TOUCH_CELLS : n;
