@@ -965,7 +965,6 @@ static int read_state(hid_t g, cl_ckpt_state *st, cl_result *r, const char **wha
     return bad;
 }
 
-/* Removes the state from the working copy of a checkpoint that has been read. */
 /* The working result file from a checkpoint: every object at the top of the
  * checkpoint but its state, copied into a new file. (Copying the whole file
  * and deleting the state left the state's space in it: HDF5 does not give
@@ -978,6 +977,7 @@ static int copy_result_so_far(const char *ckpt_path, const char *tmp, cl_error *
     hid_t dst = cl_h5_create(tmp, err);
     int rc = dst < 0 ? err->code : 0;
     H5G_info_t gi;
+    memset(&gi, 0, sizeof gi);
     if (!rc && H5Gget_info(src, &gi) < 0)
         rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     for (hsize_t k = 0; !rc && k < gi.nlinks; k++) {
