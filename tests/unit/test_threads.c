@@ -83,12 +83,13 @@ int main(void)
                         "initial: {kind: random, count: 90, radius: 14 um, length: 2.5 um}\nstop: "
                         "{steps: 150}\nseed: 2\n",
                         150, 0); /* sphere: the per-cell loops; its cells do not touch yet */
-    same_for_all_counts("sphere, fast growth (sphere kernel)",
-                        "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {rate: 1000 um/h}, "
-                        "division: {}, contact: {}, noise: {}}\n"
-                        "initial: {kind: random, count: 90, radius: 14 um, length: 2.5 um}\nstop: "
-                        "{steps: 150}\nseed: 2\n",
-                        150, 1);
+    same_for_all_counts(
+        "sphere, fast growth (sphere kernel)",
+        "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {rate: 1000 um/h}, "
+        "division: {}, contact: {}, noise: {}}\n"
+        "initial: {kind: random, count: 90, radius: 14 um, length: 2.5 um}\nstop: "
+        "{steps: 150}\nseed: 2\n",
+        150, 1);
     same_for_all_counts("heun",
                         "surface: {kind: plane}\neffects: {growth: {}, division: {}, contact: {}, "
                         "noise: {}}\nintegrator: {method: heun}\n"
