@@ -1,5 +1,6 @@
 #include "fsutil.h"
 #include "fault.h"
+#include "strbuf.h"
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -125,13 +126,11 @@ int cl_remove_prefixed(const char *dir, const char *prefix, cl_error *err)
     struct dirent *e;
     while (!rc && (e = readdir(d)) != NULL) {
         if (strncmp(e->d_name, prefix, np) != 0) continue;
-        size_t len = strlen(dir) + strlen(e->d_name) + 2;
-        char *path = malloc(len);
+        char *path = cl_strdupf("%s/%s", dir, e->d_name);
         if (!path) {
             rc = cl_fail(err, CL_ENOMEM, "out of memory");
             break;
         }
-        snprintf(path, len, "%s/%s", dir, e->d_name);
         if (unlink(path) != 0 && errno != ENOENT)
             rc = cl_fail_at(err, CL_EIO, path, 0, 0, "cannot remove: %s", strerror(errno));
         free(path);

@@ -147,7 +147,7 @@ static cl_result *result_new(const char *path)
         free(r);
         return NULL;
     }
-    snprintf(r->tmp, tl, "%s.tmp.%ld", path, (long)getpid());
+    snprintf(r->tmp, tl, "%s" CL_RESULT_WORKING "%ld", path, (long)getpid());
     return r;
 }
 

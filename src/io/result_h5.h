@@ -21,6 +21,9 @@
 #include "../core/sim.h"
 #include "../core/table.h"
 
+/* A result at PATH is written as PATH CL_RESULT_WORKING <pid> until it is published. */
+#define CL_RESULT_WORKING ".tmp."
+
 typedef struct cl_result cl_result;
 
 int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json,

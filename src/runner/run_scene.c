@@ -343,7 +343,8 @@ static int open_output(run *r, cl_error *err)
                           sizeof r->sum->result - sizeof "/result.h5");
     /* a job's directory belongs to the worker holding its lease: the working
      * files of an earlier attempt that was killed go */
-    if (o->checkpoint && (rc = cl_remove_prefixed(o->out_dir, "result.h5.tmp.", err)) != 0)
+    if (o->checkpoint &&
+        (rc = cl_remove_prefixed(o->out_dir, "result.h5" CL_RESULT_WORKING, err)) != 0)
         return rc;
     if (o->resume && o->checkpoint) return resume_run(r, err);
     char *json = cl_scene_to_json(r->sc);
