@@ -51,12 +51,12 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
                  " frames=%d analysis=%.4f s k_g=%.4f rho_rate=%.4f gamma=%.4f", sum.frames,
                  sum.analysis_s, sum.k_g, sum.rho_rate, sum.gamma);
     printf("simulated %s: t=%.6g h steps=%llu cells=%zu removed=%llu coverage=%.4f wall=%.3f s "
-           "cell-steps/s=%.4g list-builds=%llu list-refreshes=%llu list-pairs=%llu%s result=%s digest=%s\n",
+           "cell-steps/s=%.4g list-builds=%llu list-refreshes=%llu list-pairs=%llu list-skin=%.4g um%s result=%s digest=%s\n",
            scene_path, sum.t, (unsigned long long)sum.steps, sum.cells,
            (unsigned long long)sum.removed, sum.coverage, sum.wall_s,
            sum.wall_s > 0 ? (double)sum.cell_steps / sum.wall_s : 0.0,
            (unsigned long long)sum.rebuilds,
-           (unsigned long long)sum.refreshes, (unsigned long long)sum.pairs, frames, sum.result[0] ? sum.result : "-", sum.digest);
+           (unsigned long long)sum.refreshes, (unsigned long long)sum.pairs, sum.skin, frames, sum.result[0] ? sum.result : "-", sum.digest);
     return 0;
 }
 

@@ -11,12 +11,21 @@
 /* The bins allow references this much longer than the longest at a build,
  * so that growth does not force a build as soon as one cell outgrows it. */
 #define LENGTH_HEADROOM 1.05
+/* Each level of the skin is this much wider than the one below; there are
+ * SKIN_LEVELS above the scene's (1.25^6 = 3.8 times it). */
+#define SKIN_STEP 1.25
+#define SKIN_LEVELS 6
+/* Below this many cells the skin is not widened: a small colony's upkeep is
+ * cheap in absolute terms, and its few pairs make the ratio jumpy (a build
+ * of n cells makes n^2/2 tests while the list holds about n pairs). */
+#define SKIN_WIDEN_MIN_CELLS 1024
 
 void cl_nlist_init(cl_nlist *nl, double d0, double skin, int dim3, int periodic_y, double period_y)
 {
     memset(nl, 0, sizeof *nl);
     nl->d0 = d0;
-    nl->skin = skin;
+    nl->skin = nl->skin_min = skin;
+    nl->skin_levels = SKIN_LEVELS;
     nl->dim3 = dim3;
     nl->periodic_y = periodic_y;
     nl->period_y = period_y;
@@ -309,6 +318,7 @@ static int find_partners(const cl_nlist *nl, uint32_t i, int which, cl_nl_found 
                         (j < i && (which == PARTNERS_LATER ||
                                    (which == PARTNERS_BUT_EARLIER_MOVERS && nl->moved[j]))))
                         continue;
+                    f->tests++;
                     if (refs_within_reach(nl, i, j) && found_add(f, i, j) != 0) return -1;
                 }
             }
@@ -476,10 +486,10 @@ static int refresh_together(cl_nlist *nl, const cl_cells *c, size_t nm, int nt)
 /* Refreshing fewer movers than this goes one after the other. */
 #define TOGETHER_MIN_MOVERS 64
 
-int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
+/* Refreshes the movers, or builds the whole list when that is cheaper. */
+static int update_locally(cl_nlist *nl, const cl_cells *c)
 {
     const size_t n = c->n;
-    if (!nl->local) return cl_nlist_stale(nl, c) ? cl_nlist_build(nl, c) : 0;
     if (reserve_cells(nl, n) != 0) return -1;
     size_t nm = collect_movers(nl, c);
     if (nm == 0) return 0;
@@ -492,6 +502,54 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
     if (rc > 0) return cl_nlist_build(nl, c);
     /* dropped pairs are skipped by every loop; rebuild before they dominate */
     return 2 * nl->ndead > nl->npairs ? cl_nlist_build(nl, c) : 0;
+}
+
+/* Reach tests made so far, on every thread. */
+static uint64_t tests_made(const cl_nlist *nl)
+{
+    uint64_t t = 0;
+    for (int k = 0; k < CL_NL_FOUND_MAX; k++) t += nl->found[k].tests;
+    return t;
+}
+
+/* The skin's level for the next window, from this one's upkeep: `tests`
+ * reach tests (refreshes and the builds they forced) against `pairs`, the
+ * listed pairs the contact loop went through. A tip jitters or drifts; a
+ * skin that it crosses every few steps makes the upkeep grow past the
+ * contact loop itself (each refresh tests some hundred references), and one
+ * level wider makes crossings rarer at a cost of a few more listed pairs.
+ * So: one level wider when the upkeep passed a quarter of the pairs, one
+ * narrower when it stayed under 1/64 of them (the factor of 16 between the
+ * two keeps a level from flickering). Small colonies stay as they are. */
+static int skin_level_for(int level, int levels, size_t cells, uint64_t tests, uint64_t pairs)
+{
+    if (4 * tests > pairs && level < levels && cells >= SKIN_WIDEN_MIN_CELLS) return level + 1;
+    if (64 * tests < pairs && level > 0) return level - 1;
+    return level;
+}
+
+int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
+{
+    if (!nl->local) return cl_nlist_stale(nl, c) ? cl_nlist_build(nl, c) : 0;
+    uint64_t before = tests_made(nl);
+    if (update_locally(nl, c) != 0) return -1;
+    nl->window_tests += tests_made(nl) - before;
+    nl->window_pairs += nl->npairs;
+    if (++nl->window_updates < CL_NL_WINDOW) return 0;
+    int level =
+        skin_level_for(nl->skin_level, nl->skin_levels, c->n, nl->window_tests, nl->window_pairs);
+    nl->window_updates = nl->window_pairs = nl->window_tests = 0;
+    if (level == nl->skin_level) return 0;
+    if (level > nl->skin_level) nl->widened++;
+    else nl->narrowed++;
+    nl->skin_level = level;
+    nl->skin = nl->skin_min * pow(SKIN_STEP, level);
+    /* every reference is taken again with the new reach; the build's tests
+     * count toward the next window */
+    before = tests_made(nl);
+    if (cl_nlist_build(nl, c) != 0) return -1;
+    nl->window_tests = tests_made(nl) - before;
+    return 0;
 }
 
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h)

@@ -24,6 +24,12 @@
  * hers, plus the pair of the two. Each cell's pairs are linked (adjacency
  * lists) for these patches; dropped pairs are marked dead in place.
  *
+ * The skin is the scene's at the start. Where tips cross half of it every
+ * few steps (the jitter of cells packed deep in a large colony, or a fast
+ * drift) the refreshes cost more than the contacts; every CL_NL_WINDOW
+ * updates the list weighs its upkeep against the pairs it lists and widens
+ * the skin a level (a build) or narrows it back toward the scene's.
+ *
  * What the list holds besides the pairs in contact, and in which order, is
  * not reproducible (it depends on when cells were refreshed): force loops
  * must sum in a way that does not depend on it (effects/contact.c sums
@@ -41,11 +47,18 @@
 typedef struct {
     uint32_t *ij; /* pairs (ij[2k], ij[2k + 1]) */
     size_t n, cap;
+    uint64_t tests; /* reference pairs tested for reach, ever */
 } cl_nl_found;
 #define CL_NL_FOUND_MAX 16 /* threads that find pairs at once */
+#define CL_NL_WINDOW 128 /* updates over which the skin's upkeep is weighed */
 
 typedef struct cl_nlist {
     double skin, d0;
+    /* the skin in use is skin_min (the scene's) times 1.25^skin_level, the
+     * level (0 ... skin_levels) chosen by cl_nlist_update; skin_levels = 0
+     * keeps the scene's skin */
+    double skin_min;
+    int skin_level, skin_levels;
     int dim3; /* bin in 3D (sphere) instead of x-y */
     int periodic_y;
     double period_y;
@@ -69,6 +82,12 @@ typedef struct cl_nlist {
     unsigned char *moved; /* scratch: 1 for a mover while refreshing together, else 0 */
     cl_nl_found found[CL_NL_FOUND_MAX];
     uint64_t builds, patches, refreshes, together; /* together: rounds refreshed on threads */
+    /* the current window of updates for the skin's choice: updates in it,
+     * the listed pairs summed over them (what the contact loop goes
+     * through), and the reach tests the updates made (refreshes and the
+     * builds they needed) */
+    uint64_t window_updates, window_pairs, window_tests;
+    uint64_t widened, narrowed; /* the skin's changes */
 } cl_nlist;
 
 /* Minimum-image displacement in a direction of period L. */
@@ -80,8 +99,9 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c);
 /* True when some tip moved more than skin/2 from its reference. */
 int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c);
 /* Brings the list up to date: refreshes each cell whose tip moved more than
- * skin/2 from its reference (or builds the whole list when that is cheaper).
- * Returns -1 when out of memory. */
+ * skin/2 from its reference (or builds the whole list when that is cheaper),
+ * and every CL_NL_WINDOW updates chooses the skin again (a new skin means a
+ * build). Returns -1 when out of memory. */
 int cl_nlist_update(cl_nlist *nl, const cl_cells *c);
 /* After cell i divided into daughters at i (toward +u) and m (toward -u):
  * h is the mother's half length and d0 the diameter. */

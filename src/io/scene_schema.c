@@ -85,7 +85,9 @@ static const cl_key guards_keys[] = {
 
 static const cl_key neighbours_keys[] = {
     {"skin", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(neighbours.skin), 0, "0.5 um", 0,
-     "Verlet skin: a cell's neighbours are found again when one of its tips moves by half of it"},
+     "Verlet skin: a cell's neighbours are found again when one of its tips moves by half of it; "
+     "the narrowest the list uses (it widens the skin while refreshes cost more than a quarter of "
+     "the contact pairs' work, in a colony of 1,024 cells or more, up to 3.8 times)"},
     {NULL}};
 
 static const cl_key initial_keys[] = {

@@ -483,6 +483,7 @@ static int finish_run(run *r, cl_error *err)
     sum->rebuilds = s->nl.builds;
     sum->refreshes = s->nl.refreshes;
     sum->pairs = s->nl.npairs - s->nl.ndead;
+    sum->skin = s->nl.skin;
     sum->frames = (int)r->an.n;
     sum->guard = s->guard;
     if (!r->res) return 0;

@@ -35,7 +35,7 @@ typedef struct {
 } cl_run_opts;
 
 typedef struct {
-    double wall_s, t, coverage;
+    double wall_s, t, coverage, skin; /* skin: the neighbour list's at the end */
     uint64_t steps, cell_steps, removed, rebuilds, refreshes, pairs; /* pairs: listed at the end */
     size_t cells;
     int frames; /* analysed frames */

@@ -5,8 +5,8 @@
  * lists; every tip is within skin/2 of its reference; every pair of cells
  * in contact is listed. Then the digest of a run does not depend on how the
  * list was kept: refreshed locally, rebuilt whole, or with another skin.
- * Last, many cells refreshed at once by two threads give the list one
- * thread gives. */
+ * Many cells refreshed at once by two threads give the list one thread
+ * gives. Last, the skin widens while cells move fast and narrows back. */
 #include "core/neighbour.h"
 #include "core/threads.h"
 #include "core/segment.h"
@@ -221,6 +221,74 @@ static void together_on_threads(void)
     cl_scene_free(&sc2);
 }
 
+/* 1,200 cells squeezed to overlap (their random placement scaled by 0.6)
+ * fly apart, refreshing far more often than the contacts are summed: the
+ * skin widens, and narrows back once they settle. The list keeps its
+ * invariant through both, and the digest is that of a run that keeps the
+ * scene's skin, and of one rebuilt whole. */
+static int squeezed(cl_sim *s, cl_scene *sc, int levels, int local)
+{
+    const char *yaml = "seed: 10\nsurface: {kind: plane}\n"
+                       "effects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
+                       "neighbours: {skin: 0.5 um}\n"
+                       "initial: {kind: random, count: 1200, radius: 60 um, length: 2.5 um}\n"
+                       "stop: {steps: 1}\n";
+    if (make_sim(s, sc, yaml) != 0) return -1;
+    for (size_t i = 0; i < s->c.n; i++) {
+        s->c.x[3 * i] *= 0.6;
+        s->c.x[3 * i + 1] *= 0.6;
+    }
+    s->nl.skin_levels = levels;
+    s->nl.local = local;
+    return cl_nlist_build(&s->nl, &s->c);
+}
+
+static void skin_follows_upkeep(long steps)
+{
+    cl_scene sc;
+    cl_sim s;
+    if (squeezed(&s, &sc, 6, 1) != 0) {
+        CHECK(0, "skin: scene");
+        return;
+    }
+    audit a = {0};
+    cl_error err;
+    int ok = 1, top = 0;
+    for (long k = 0; k < steps && ok; k++) {
+        ok = cl_sim_step(&s, &err) == 0;
+        if (s.nl.skin_level > top) top = s.nl.skin_level;
+        if (ok && k % 97 == 0) check_list(&s, &a);
+    }
+    CHECK(ok, "skin: ran %ld steps", steps);
+    printf("skin: %zu cells, %ld steps, widest level %d, widened %llu, narrowed %llu, final %g um, "
+           "%llu refreshes, %llu builds\n",
+           s.c.n, steps, top, (unsigned long long)s.nl.widened, (unsigned long long)s.nl.narrowed,
+           s.nl.skin, (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds);
+    CHECK(s.nl.widened >= 1, "skin: widened while the cells fly apart");
+    CHECK(s.nl.narrowed >= s.nl.widened && s.nl.skin == s.nl.skin_min,
+          "skin: back to the scene's once they settle (%g um)", s.nl.skin);
+    CHECK(a.missing == 0 && a.duplicated == 0 && a.far_tips == 0 && a.bad_adjacency == 0 &&
+              a.contacts_missing == 0,
+          "skin: invariant (%ld missing, %ld duplicated, %ld far tips, %ld bad adjacency, %ld "
+          "contacts missing, %ld audits)",
+          a.missing, a.duplicated, a.far_tips, a.bad_adjacency, a.contacts_missing, a.checks);
+    char ref[65], hex[65];
+    sim_digest_hex(&s, ref);
+    cl_sim_free(&s);
+    cl_scene_free(&sc);
+    for (int local = 1; local >= 0; local--) {
+        if (squeezed(&s, &sc, 0, local) != 0 || run_steps(&s, steps) != 0) {
+            CHECK(0, "skin: fixed-skin run");
+            return;
+        }
+        sim_digest_hex(&s, hex);
+        CHECK(strcmp(ref, hex) == 0 && s.nl.widened == 0 && s.nl.skin == s.nl.skin_min,
+              "skin: same digest with the scene's skin kept (%s)", local ? "local" : "whole");
+        cl_sim_free(&s);
+        cl_scene_free(&sc);
+    }
+}
+
 int main(void)
 {
     const char *flat =
@@ -245,5 +313,6 @@ int main(void)
     same_digests(channel, "channel", 20000);
     same_digests(sphere, "sphere", 15000);
     together_on_threads();
+    skin_follows_upkeep(3000);
     return T_DONE();
 }
