@@ -186,13 +186,15 @@ static int write_guards(cl_result *res, const cl_sim *s, cl_error *err)
     return cl_result_table(res, "/guards", &t, err);
 }
 
-static void progress_of(const cl_sim *s, double cov, double wall, cl_run_progress *p)
+static void progress_of(const cl_sim *s, double cov, double wall, double wall_before,
+                        cl_run_progress *p)
 {
     p->step = s->step;
     p->t = s->t;
     p->coverage = cov;
     p->cells = s->c.n;
     p->wall_s = wall;
+    p->attempt_s = wall - wall_before;
 }
 
 /* The runner's whole state, as a checkpoint stores it. */
@@ -270,7 +272,8 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
 
 static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state *an,
                           const cl_run_opts *o, double next_frame, double next_series,
-                          uint64_t cell_steps, double wall, double cov, int count, cl_error *err)
+                          uint64_t cell_steps, double wall, double wall_before, double cov,
+                          int count, cl_error *err)
 {
     cl_ckpt_state st;
     double *fbuf = malloc((6 * an->n + 1) * sizeof *fbuf);
@@ -282,7 +285,7 @@ static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state 
     free(fbuf);
     if (!rc && o->on_checkpoint) {
         cl_run_progress p;
-        progress_of(s, cov, wall, &p);
+        progress_of(s, cov, wall, wall_before, &p);
         rc = o->on_checkpoint(o->ctx, o->checkpoint, sha, &p, err);
     }
     return rc;
@@ -393,14 +396,14 @@ static int checkpoint_due(run *r, int interrupted, cl_error *err)
     int rc = 0;
     if (due && s->step != r->ckpt_step) {
         rc = checkpoint_now(r->res, s, &r->an, o, r->next_frame, r->next_series, r->cell_steps,
-                            wall, r->cov, ++r->sum->checkpoints, err);
+                            wall, r->wall_before, r->cov, ++r->sum->checkpoints, err);
         if (rc) return rc;
         r->ckpt_step = s->step;
         r->last_ckpt = now_s();
     }
     if (o->on_heartbeat && t - r->last_beat >= o->heartbeat_s) {
         cl_run_progress p;
-        progress_of(s, r->cov, wall, &p);
+        progress_of(s, r->cov, wall, r->wall_before, &p);
         if ((rc = o->on_heartbeat(o->ctx, &p, err)) != 0) return rc;
         r->last_beat = t;
     }
@@ -473,7 +476,8 @@ static int finish_run(run *r, cl_error *err)
     unsigned char dg[32];
     cl_sim_digest(s, dg);
     cl_sha256_hex(dg, sum->digest);
-    sum->wall_s = r->wall_before + now_s() - r->t0;
+    sum->attempt_s = now_s() - r->t0;
+    sum->wall_s = r->wall_before + sum->attempt_s;
     sum->t = s->t;
     sum->coverage = r->cov;
     sum->steps = s->step;

@@ -12,7 +12,9 @@
 
 typedef struct {
     uint64_t step;
-    double t, coverage, wall_s;
+    /* wall_s: the state's wall time, the runs before a resume included (as
+     * the checkpoint carried it); attempt_s: this process's run alone */
+    double t, coverage, wall_s, attempt_s;
     size_t cells;
 } cl_run_progress;
 
@@ -35,7 +37,8 @@ typedef struct {
 } cl_run_opts;
 
 typedef struct {
-    double wall_s, t, coverage, skin; /* skin: the neighbour list's at the end */
+    double wall_s, attempt_s, t, coverage; /* wall_s and attempt_s as in cl_run_progress */
+    double skin; /* the neighbour list's at the end */
     uint64_t steps, cell_steps, removed, rebuilds, refreshes, pairs; /* pairs: listed at the end */
     size_t cells;
     int frames; /* analysed frames */

@@ -210,7 +210,7 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
     snprintf(t->prev_sha, sizeof t->prev_sha, "%s", t->cur_sha);
     snprintf(t->cur_sha, sizeof t->cur_sha, "%s", sha);
     char *fin = job_file(t, "checkpoint.sums"), *tmp = fin ? cl_strdupf("%s.tmp", fin) : NULL;
-    int rc = tmp ? write_sums(t, tmp, t->wall_before + p->wall_s, err)
+    int rc = tmp ? write_sums(t, tmp, t->wall_before + p->attempt_s, err)
                  : cl_fail(err, CL_ENOMEM, "out of memory");
     if (!rc) rc = on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
     free(fin);
@@ -420,7 +420,7 @@ static int run_locked(task_job *t, const char *host, const char *tid, volatile s
     o.sim_time = sum.t;
     o.coverage = sum.coverage;
     o.cells = sum.cells;
-    o.wall_s = t->wall_before + sum.wall_s;
+    o.wall_s = t->wall_before + sum.attempt_s;
     if (!jrc) jrc = record_done(&o, &sum, &e);
     if (jrc) {
         int resumable = jrc == CL_EINTR || jrc == CL_EIO;

@@ -23,7 +23,7 @@ static cl_job_progress progress_of(const run_ctx *c, const cl_run_progress *p)
                              .t = p->t,
                              .coverage = p->coverage,
                              .cells = p->cells,
-                             .wall_s = c->job->wall_before + p->wall_s};
+                             .wall_s = c->job->wall_before + p->attempt_s};
 }
 
 static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
@@ -105,7 +105,7 @@ static cl_job_summary summary_of(const cl_claimed_job *job, const cl_run_summary
         .steps = s->steps,
         .rejected = s->guard.rejected,
         .sim_time = s->t,
-        .wall_s = job->wall_before + s->wall_s,
+        .wall_s = job->wall_before + s->attempt_s,
         .stability = s->guard.stability,
         .max_overlap = s->guard.overlap,
         .dt_min = s->guard.dt_lo,
@@ -118,7 +118,8 @@ static cl_job_summary summary_of(const cl_claimed_job *job, const cl_run_summary
 
 static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
 {
-    cl_run_progress p = {sum->steps, sum->t, sum->coverage, sum->wall_s, sum->cells};
+    cl_run_progress p = {sum->steps,  sum->t,         sum->coverage,
+                         sum->wall_s, sum->attempt_s, sum->cells};
     cl_job_progress jp = progress_of(c, &p);
     cl_job_summary js = summary_of(c->job, sum);
     return cl_jobs_finish(c->db, &c->lease, &jp, sum->result, sum->digest, &js, err);

@@ -2,8 +2,8 @@
 # Exact resume: a job stopped by SIGTERM, and another by SIGKILL, at several
 # points (including in the middle of a checkpoint write, and a disk that
 # fills during one), then resumed, ends with the same final-state digest as
-# the same job run uninterrupted. A corrupted checkpoint falls back to the
-# previous one.
+# the same job run uninterrupted, and a job's wall time counts each attempt
+# once. A corrupted checkpoint falls back to the previous one.
 set -u
 colony=$1 root=$2
 . "$(dirname "$0")/lib.sh"
@@ -24,9 +24,10 @@ sim=$("$colony" simulate "$root/jobs/scenes/demo.yaml" --set stop.coverage=0.6 -
 check '[ "$sim" = "$ref" ]' "simulate and run agree: $sim vs $ref"
 
 finish() { # db: run until done (resuming), at most 6 times
+  local i now
   for i in 1 2 3 4 5 6; do
-    st=$(q "$1" "SELECT status FROM jobs")
-    [ "$st" = done ] && return 0
+    now=$(q "$1" "SELECT status FROM jobs")
+    [ "$now" = done ] && return 0
     sleep 1.1 # let a dead worker's lease expire
     "$colony" run --db "$1" --quiet
   done
@@ -55,6 +56,15 @@ for sig in TERM KILL; do
     dead=$(unaccounted "$(q "$db" "SELECT result FROM jobs")")
     check '[ -n "$dead" ] && [ "$dead" -le $((ref_dead + 8192)) ]' "SIG$sig after ${delay}s, resumed: result.h5 holds $dead bytes of unused space, the uninterrupted one $ref_dead"
     [ "$st" != done ] && check '[ "$resumed" -ge 1 ] || [ "$sig" = KILL ]' "resume logged (SIG$sig after ${delay}s)"
+    # stopped cleanly, the job's wall time (each attempt once) is the result's
+    # (the runs that made its state): not the first attempt counted twice
+    if [ "$sig" = TERM ] && [ "$st" = interrupted ]; then
+      rw=$(h5dump -m %.6f -a /colony/wall_s "$(q "$db" "SELECT result FROM jobs")" | sed -n 's/.*(0): *//p')
+      for tab in jobs summaries; do
+        w=$(q "$db" "SELECT wall_s FROM $tab")
+        check 'awk -v a="$w" -v b="$rw" "BEGIN { exit !(b > 0 && a < b + 0.2 && a > b - 0.2) }"' "SIGTERM after ${delay}s, resumed: $tab.wall_s $w s, the result's wall_s $rw s"
+      done
+    fi
   done
 done
 

@@ -95,6 +95,11 @@ for c in T R K L; do
   d=$(q "$tmp/$c/colony.db" "SELECT digest FROM jobs")
   check '[ "$d" = "$ref_long" ]' "($c) resumed through Slurm: digest $d vs $ref_long"
   check 'grep -q "(resuming)" "$tmp/$c/runs/slurm/logs/"*.out' "($c) the second run resumed from a checkpoint"
+  if [ "$c" = T ]; then # stopped cleanly: each attempt's wall time counted once, as in the result
+    rw=$(h5dump -m %.6f -a /colony/wall_s "$(q "$tmp/$c/colony.db" "SELECT result FROM jobs")" | sed -n 's/.*(0): *//p')
+    w=$(q "$tmp/$c/colony.db" "SELECT wall_s FROM jobs")
+    check 'awk -v a="$w" -v b="$rw" "BEGIN { exit !(b > 0 && a < b + 0.2 && a > b - 0.2) }"' "($c) the job's wall_s $w s is the result's $rw s"
+  fi
   out=$("$colony" slurm submit --failed --db "$tmp/$c/colony.db" 2>&1)
   check 'grep -q "nothing to submit" <<<"$out"' "($c) --failed after everything is done submits nothing: $out"
 done
