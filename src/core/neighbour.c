@@ -39,6 +39,7 @@ void cl_nlist_free(cl_nlist *nl)
     free(nl->next_i);
     free(nl->next_j);
     free(nl->head);
+    free(nl->chunk_live);
     free(nl->tip0);
     free(nl->xr);
     free(nl->ur);
@@ -75,14 +76,17 @@ static int reserve_cells(cl_nlist *nl, size_t n)
 static int push_pair(cl_nlist *nl, uint32_t i, uint32_t j)
 {
     if (nl->npairs == nl->cap_pairs) {
-        size_t cap = nl->cap_pairs ? 2 * nl->cap_pairs : 1024;
+        size_t cap = nl->cap_pairs ? 2 * nl->cap_pairs : CL_NL_CHUNK;
         void *grown;
+        size_t had = nl->cap_pairs / CL_NL_CHUNK, chunks = cap / CL_NL_CHUNK;
         if (GROW(nl->pair_i, cap) || GROW(nl->pair_j, cap) || GROW(nl->next_i, cap) ||
-            GROW(nl->next_j, cap))
+            GROW(nl->next_j, cap) || GROW(nl->chunk_live, chunks))
             return -1;
+        memset(nl->chunk_live + had, 0, (chunks - had) * sizeof *nl->chunk_live);
         nl->cap_pairs = cap;
     }
     size_t p = nl->npairs++;
+    nl->chunk_live[p / CL_NL_CHUNK]++;
     nl->pair_i[p] = i;
     nl->pair_j[p] = j;
     nl->next_i[p] = nl->head[i];
@@ -108,6 +112,7 @@ static inline void kill_pair(cl_nlist *nl, uint32_t p)
     nl->pair_i[p] |= CL_NL_DEAD;
     nl->pair_j[p] |= CL_NL_DEAD;
     nl->ndead++;
+    nl->chunk_live[p / CL_NL_CHUNK]--;
 }
 
 /* Cell i's reference becomes its current backbone. */
@@ -350,6 +355,9 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
     if (reserve_cells(nl, n) != 0) return -1;
     nl->builds++;
     for (size_t i = 0; i < n; i++) nl->head[i] = CL_NL_END;
+    if (nl->npairs)
+        memset(nl->chunk_live, 0,
+               ((nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK) * sizeof *nl->chunk_live);
     nl->npairs = nl->ndead = 0;
     if (n == 0) return 0;
     if (grid_setup(nl, c) != 0) return -1;
@@ -550,6 +558,20 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
     if (cl_nlist_build(nl, c) != 0) return -1;
     nl->window_tests = tests_made(nl) - before;
     return 0;
+}
+
+size_t cl_nlist_share_start(const cl_nlist *nl, int t, int nt)
+{
+    if (t <= 0) return 0;
+    if (t >= nt) return nl->npairs;
+    const uint64_t want = (uint64_t)(nl->npairs - nl->ndead) * (uint64_t)t / (uint64_t)nt;
+    const size_t chunks = (nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK;
+    uint64_t before = 0;
+    for (size_t k = 0; k < chunks; k++) {
+        if (before >= want) return k * CL_NL_CHUNK;
+        before += nl->chunk_live[k];
+    }
+    return nl->npairs;
 }
 
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h)

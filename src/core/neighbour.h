@@ -50,6 +50,7 @@ typedef struct {
     uint64_t tests; /* reference pairs tested for reach, ever */
 } cl_nl_found;
 #define CL_NL_FOUND_MAX 16 /* threads that find pairs at once */
+#define CL_NL_CHUNK 4096 /* pair slots per chunk of the live counts */
 #define CL_NL_WINDOW 128 /* updates over which the skin's upkeep is weighed */
 
 typedef struct cl_nlist {
@@ -67,6 +68,7 @@ typedef struct cl_nlist {
         *pair_j; /* pair p joins cells pair_i[p] and pair_j[p] (with CL_NL_DEAD set: gone) */
     uint32_t *next_i, *next_j; /* the next pair in the adjacency list of pair_i[p], of pair_j[p] */
     uint32_t *head; /* per cell: its first pair, or CL_NL_END */
+    uint32_t *chunk_live; /* live pairs in slots [k CL_NL_CHUNK, (k + 1) CL_NL_CHUNK) */
     size_t npairs, ndead, cap_pairs, cap_cells;
     /* per cell, its reference backbone: both tips (6n: +h then -h), and the
      * same as centre (3n), unit axis (3n) and half length (n) */
@@ -106,6 +108,11 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c);
 /* After cell i divided into daughters at i (toward +u) and m (toward -u):
  * h is the mother's half length and d0 the diameter. */
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h);
+
+/* The first pair slot of share t of nt (t = nt: the end): contiguous
+ * shares of the slots that hold equal numbers of live pairs to within a
+ * chunk, however the dropped pairs lie. */
+size_t cl_nlist_share_start(const cl_nlist *nl, int t, int nt);
 
 void cl_nlist_free(cl_nlist *nl);
 #endif

@@ -495,7 +495,7 @@ static __attribute__((noinline)) int linearised_pairs(const contact_ctx *k, cl_s
                          v->planar, v->watching, 1);
 }
 
-/* Threads (core/threads.h) each take a contiguous share of the pairs into
+/* Threads (core/threads.h) each take a contiguous share of the live pairs into
  * the accumulators: those of the cells it owns (a share of the blocks of
  * cells) directly, the others' into its own slice, marking the blocks it
  * writes there; then each thread adds the marked slices of its blocks to
@@ -530,8 +530,10 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
         {
             int t = cl_thread_id(), nthr = cl_thread_count();
             k->watch[t] = s->watch;
-            size_t lo = npairs * (size_t)t / (size_t)nthr,
-                   hi = npairs * (size_t)(t + 1) / (size_t)nthr;
+            /* equal numbers of live pairs: refreshes leave dropped pairs
+             * bunched where the jittering cells' pairs were appended */
+            size_t lo = cl_nlist_share_start(&s->nl, t, nthr),
+                   hi = cl_nlist_share_start(&s->nl, t + 1, nthr);
             /* the thread owns the cells of its share of the blocks (pairs are
              * listed roughly in cell order, so its pairs are mostly theirs) */
             size_t own_lo, own_n;

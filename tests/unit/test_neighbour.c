@@ -6,7 +6,9 @@
  * in contact is listed. Then the digest of a run does not depend on how the
  * list was kept: refreshed locally, rebuilt whole, or with another skin.
  * Many cells refreshed at once by two threads give the list one thread
- * gives. Last, the skin widens while cells move fast and narrows back. */
+ * gives. The skin widens while cells move fast and narrows back. Last, the
+ * threads' shares of the pairs hold equal numbers of live pairs however the
+ * dropped ones lie. */
 #include "core/neighbour.h"
 #include "core/threads.h"
 #include "core/segment.h"
@@ -54,8 +56,32 @@ static unsigned char *listed_matrix(const cl_nlist *nl, size_t n, int *bad_adjac
 }
 
 typedef struct {
-    long missing, duplicated, contacts_missing, far_tips, bad_adjacency, checks;
+    long missing, duplicated, contacts_missing, far_tips, bad_adjacency, bad_chunks, unbalanced,
+        checks;
 } audit;
+
+/* The live counts per chunk are right, and 2 or 3 threads' shares of the
+ * slots are contiguous and hold equal numbers of live pairs to a chunk. */
+static void check_shares(const cl_nlist *nl, audit *a)
+{
+    size_t chunks = (nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK;
+    for (size_t k = 0; k < chunks; k++) {
+        uint32_t live = 0;
+        for (size_t p = k * CL_NL_CHUNK; p < (k + 1) * CL_NL_CHUNK && p < nl->npairs; p++)
+            live += !(nl->pair_i[p] & CL_NL_DEAD);
+        a->bad_chunks += live != nl->chunk_live[k];
+    }
+    const double total = (double)(nl->npairs - nl->ndead);
+    for (int nt = 2; nt <= 3; nt++)
+        for (int t = 0; t < nt; t++) {
+            size_t lo = cl_nlist_share_start(nl, t, nt), hi = cl_nlist_share_start(nl, t + 1, nt);
+            size_t live = 0;
+            for (size_t p = lo; p < hi; p++) live += !(nl->pair_i[p] & CL_NL_DEAD);
+            if (lo > hi || (t == 0 && lo != 0) || (t == nt - 1 && hi != nl->npairs) ||
+                fabs((double)live - total / nt) > CL_NL_CHUNK)
+                a->unbalanced++;
+        }
+}
 
 static void check_list(const cl_sim *s, audit *a)
 {
@@ -86,6 +112,7 @@ static void check_list(const cl_sim *s, audit *a)
                 a->contacts_missing++;
         }
     }
+    check_shares(nl, a);
     a->checks++;
     free(m);
 }
@@ -117,6 +144,9 @@ static void audit_run(const char *yaml, long steps, long every, const char *what
           a.far_tips);
     CHECK(a.bad_adjacency == 0, "%s: %ld adjacency lists out of step with the pairs", what,
           a.bad_adjacency);
+    CHECK(a.bad_chunks == 0 && a.unbalanced == 0,
+          "%s: live counts per chunk (%ld wrong) and threads' shares (%ld unbalanced)", what,
+          a.bad_chunks, a.unbalanced);
     CHECK(s.nl.refreshes > 100,
           "%s: cells refreshed one by one (%llu refreshes, %llu builds, %zu cells)", what,
           (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds, s.c.n);
@@ -212,9 +242,11 @@ static void together_on_threads(void)
     CHECK(two.nl.builds == one.nl.builds, "together: no whole builds instead (%llu vs %llu)",
           (unsigned long long)two.nl.builds, (unsigned long long)one.nl.builds);
     CHECK(differ == 0, "together: %ld entries differ from the list refreshed in turn", differ);
-    CHECK(a.missing == 0 && a.duplicated == 0 && a.far_tips == 0 && a.bad_adjacency == 0,
-          "together: invariant (%ld missing, %ld duplicated, %ld far tips, %ld bad adjacency)",
-          a.missing, a.duplicated, a.far_tips, a.bad_adjacency);
+    CHECK(a.missing == 0 && a.duplicated == 0 && a.far_tips == 0 && a.bad_adjacency == 0 &&
+              a.bad_chunks == 0 && a.unbalanced == 0,
+          "together: invariant (%ld missing, %ld duplicated, %ld far tips, %ld bad adjacency, "
+          "%ld bad chunks, %ld unbalanced shares)",
+          a.missing, a.duplicated, a.far_tips, a.bad_adjacency, a.bad_chunks, a.unbalanced);
     cl_sim_free(&one);
     cl_sim_free(&two);
     cl_scene_free(&sc1);
@@ -268,10 +300,11 @@ static void skin_follows_upkeep(long steps)
     CHECK(s.nl.narrowed >= s.nl.widened && s.nl.skin == s.nl.skin_min,
           "skin: back to the scene's once they settle (%g um)", s.nl.skin);
     CHECK(a.missing == 0 && a.duplicated == 0 && a.far_tips == 0 && a.bad_adjacency == 0 &&
-              a.contacts_missing == 0,
+              a.contacts_missing == 0 && a.bad_chunks == 0 && a.unbalanced == 0,
           "skin: invariant (%ld missing, %ld duplicated, %ld far tips, %ld bad adjacency, %ld "
-          "contacts missing, %ld audits)",
-          a.missing, a.duplicated, a.far_tips, a.bad_adjacency, a.contacts_missing, a.checks);
+          "contacts missing, %ld bad chunks, %ld unbalanced shares, %ld audits)",
+          a.missing, a.duplicated, a.far_tips, a.bad_adjacency, a.contacts_missing, a.bad_chunks,
+          a.unbalanced, a.checks);
     char ref[65], hex[65];
     sim_digest_hex(&s, ref);
     cl_sim_free(&s);
@@ -287,6 +320,45 @@ static void skin_follows_upkeep(long steps)
         cl_sim_free(&s);
         cl_scene_free(&sc);
     }
+}
+
+/* 20,000 cells, the same 1,000 of them refreshed in ten rounds: their new
+ * pairs go to the end of the slots and die there at the next round, so
+ * halving the slots would give one thread far more live pairs than the
+ * other; the shares by live count stay equal to a chunk. */
+static void shares_with_bunched_drops(void)
+{
+    const char *yaml = "seed: 11\nsurface: {kind: plane}\n"
+                       "effects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
+                       "neighbours: {skin: 0.5 um}\n"
+                       "initial: {kind: random, count: 20000, radius: 229 um, length: 2.5 um}\n"
+                       "stop: {steps: 1}\n";
+    cl_scene sc;
+    cl_sim s;
+    if (make_sim(&s, &sc, yaml) != 0) {
+        CHECK(0, "shares: scene");
+        return;
+    }
+    int ok = 1;
+    uint64_t builds = s.nl.builds;
+    for (int round = 0; round < 10 && ok; round++) {
+        for (size_t i = 0; i < s.c.n; i += 20) s.c.x[3 * i] += round % 2 ? -0.3 : 0.3;
+        ok = cl_nlist_update(&s.nl, &s.c) == 0;
+    }
+    const cl_nlist *nl = &s.nl;
+    size_t half = nl->npairs / 2, first = 0, live = nl->npairs - nl->ndead;
+    for (size_t p = 0; p < half; p++) first += !(nl->pair_i[p] & CL_NL_DEAD);
+    audit a = {0};
+    check_shares(nl, &a);
+    CHECK(ok && nl->builds == builds && nl->refreshes >= 10000,
+          "shares: ten rounds refreshed (%llu)", (unsigned long long)nl->refreshes);
+    CHECK((double)first - 0.5 * (double)live > CL_NL_CHUNK,
+          "shares: the slots' first half holds most live pairs (%zu of %zu)", first, live);
+    CHECK(a.bad_chunks == 0 && a.unbalanced == 0,
+          "shares: live counts per chunk (%ld wrong), shares by live count (%ld unbalanced)",
+          a.bad_chunks, a.unbalanced);
+    cl_sim_free(&s);
+    cl_scene_free(&sc);
 }
 
 int main(void)
@@ -314,5 +386,6 @@ int main(void)
     same_digests(sphere, "sphere", 15000);
     together_on_threads();
     skin_follows_upkeep(3000);
+    shares_with_bunched_drops();
     return T_DONE();
 }
