@@ -564,12 +564,15 @@ size_t cl_nlist_share_start(const cl_nlist *nl, int t, int nt)
 {
     if (t <= 0) return 0;
     if (t >= nt) return nl->npairs;
-    const uint64_t want = (uint64_t)(nl->npairs - nl->ndead) * (uint64_t)t / (uint64_t)nt;
+    /* the share starts at the slot of live pair number `want` (from 0) */
+    uint64_t want = (uint64_t)(nl->npairs - nl->ndead) * (uint64_t)t / (uint64_t)nt;
     const size_t chunks = (nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK;
-    uint64_t before = 0;
     for (size_t k = 0; k < chunks; k++) {
-        if (before >= want) return k * CL_NL_CHUNK;
-        before += nl->chunk_live[k];
+        if (want < nl->chunk_live[k]) {
+            for (size_t p = k * CL_NL_CHUNK;; p++)
+                if (!(nl->pair_i[p] & CL_NL_DEAD) && want-- == 0) return p;
+        }
+        want -= nl->chunk_live[k];
     }
     return nl->npairs;
 }

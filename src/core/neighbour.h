@@ -50,7 +50,7 @@ typedef struct {
     uint64_t tests; /* reference pairs tested for reach, ever */
 } cl_nl_found;
 #define CL_NL_FOUND_MAX 16 /* threads that find pairs at once */
-#define CL_NL_CHUNK 4096 /* pair slots per chunk of the live counts */
+#define CL_NL_CHUNK 1024 /* pair slots per chunk of the live counts */
 #define CL_NL_WINDOW 128 /* updates over which the skin's upkeep is weighed */
 
 typedef struct cl_nlist {
@@ -110,8 +110,8 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c);
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h);
 
 /* The first pair slot of share t of nt (t = nt: the end): contiguous
- * shares of the slots that hold equal numbers of live pairs to within a
- * chunk, however the dropped pairs lie. */
+ * shares of the slots whose numbers of live pairs differ by at most one,
+ * however the dropped pairs lie (found through the counts per chunk). */
 size_t cl_nlist_share_start(const cl_nlist *nl, int t, int nt);
 
 void cl_nlist_free(cl_nlist *nl);

@@ -61,7 +61,7 @@ typedef struct {
 } audit;
 
 /* The live counts per chunk are right, and 2 or 3 threads' shares of the
- * slots are contiguous and hold equal numbers of live pairs to a chunk. */
+ * slots are contiguous and hold equal numbers of live pairs (to one). */
 static void check_shares(const cl_nlist *nl, audit *a)
 {
     size_t chunks = (nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK;
@@ -78,7 +78,7 @@ static void check_shares(const cl_nlist *nl, audit *a)
             size_t live = 0;
             for (size_t p = lo; p < hi; p++) live += !(nl->pair_i[p] & CL_NL_DEAD);
             if (lo > hi || (t == 0 && lo != 0) || (t == nt - 1 && hi != nl->npairs) ||
-                fabs((double)live - total / nt) > CL_NL_CHUNK)
+                fabs((double)live - total / nt) > 1.0)
                 a->unbalanced++;
         }
 }
@@ -325,7 +325,7 @@ static void skin_follows_upkeep(long steps)
 /* 20,000 cells, the same 1,000 of them refreshed in ten rounds: their new
  * pairs go to the end of the slots and die there at the next round, so
  * halving the slots would give one thread far more live pairs than the
- * other; the shares by live count stay equal to a chunk. */
+ * other; the shares by live count stay equal. */
 static void shares_with_bunched_drops(void)
 {
     const char *yaml = "seed: 11\nsurface: {kind: plane}\n"
@@ -352,7 +352,7 @@ static void shares_with_bunched_drops(void)
     check_shares(nl, &a);
     CHECK(ok && nl->builds == builds && nl->refreshes >= 10000,
           "shares: ten rounds refreshed (%llu)", (unsigned long long)nl->refreshes);
-    CHECK((double)first - 0.5 * (double)live > CL_NL_CHUNK,
+    CHECK((double)first - 0.5 * (double)live > 4096,
           "shares: the slots' first half holds most live pairs (%zu of %zu)", first, live);
     CHECK(a.bad_chunks == 0 && a.unbalanced == 0,
           "shares: live counts per chunk (%ld wrong), shares by live count (%ld unbalanced)",
