@@ -542,7 +542,7 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
     uint64_t before = tests_made(nl);
     if (update_locally(nl, c) != 0) return -1;
     nl->window_tests += tests_made(nl) - before;
-    nl->window_pairs += nl->npairs;
+    nl->window_pairs += nl->npairs - nl->ndead;
     if (++nl->window_updates < CL_NL_WINDOW) return 0;
     int level =
         skin_level_for(nl->skin_level, nl->skin_levels, c->n, nl->window_tests, nl->window_pairs);

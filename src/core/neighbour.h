@@ -85,7 +85,7 @@ typedef struct cl_nlist {
     cl_nl_found found[CL_NL_FOUND_MAX];
     uint64_t builds, patches, refreshes, together; /* together: rounds refreshed on threads */
     /* the current window of updates for the skin's choice: updates in it,
-     * the listed pairs summed over them (what the contact loop goes
+     * the live pairs summed over them (what the contact loop goes
      * through), and the reach tests the updates made (refreshes and the
      * builds they needed) */
     uint64_t window_updates, window_pairs, window_tests;
