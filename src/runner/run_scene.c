@@ -332,6 +332,9 @@ static int resume_run(run *r, cl_error *err)
     return rc;
 }
 
+/* The result file's name in its directory. */
+#define RESULT_NAME "result.h5"
+
 /* The result file: out_dir/result.h5, new or (resuming) from the checkpoint. */
 static int open_output(run *r, cl_error *err)
 {
@@ -339,15 +342,15 @@ static int open_output(run *r, cl_error *err)
     if (!o->out_dir) return 0;
     int rc = cl_mkdir_p(o->out_dir, err);
     if (rc) return rc;
-    int len = snprintf(r->sum->result, sizeof r->sum->result, "%s/result.h5", o->out_dir);
+    int len = snprintf(r->sum->result, sizeof r->sum->result, "%s/" RESULT_NAME, o->out_dir);
     if (len < 0 || (size_t)len >= sizeof r->sum->result)
         return cl_fail_at(err, CL_EINPUT, o->out_dir, 0, 0,
                           "output directory path too long (at most %zu bytes)",
-                          sizeof r->sum->result - sizeof "/result.h5");
+                          sizeof r->sum->result - sizeof "/" RESULT_NAME);
     /* a job's directory belongs to the worker holding its lease: the working
      * files of an earlier attempt that was killed go */
     if (o->checkpoint &&
-        (rc = cl_remove_prefixed(o->out_dir, "result.h5" CL_RESULT_WORKING, err)) != 0)
+        (rc = cl_remove_prefixed(o->out_dir, RESULT_NAME CL_RESULT_WORKING, err)) != 0)
         return rc;
     if (o->resume && o->checkpoint) return resume_run(r, err);
     char *json = cl_scene_to_json(r->sc);
