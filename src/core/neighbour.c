@@ -8,6 +8,8 @@
 /* Refreshing more than this share of the colony's cells at once (1/8) costs
  * more than building the whole list. */
 #define LOCAL_SHARE 8
+/* The list squeezes out its dead pairs once they pass 1/DEAD_SHARE of its slots. */
+#define DEAD_SHARE 4
 /* The bins allow references this much longer than the longest at a build,
  * so that growth does not force a build as soon as one cell outgrows it. */
 #define LENGTH_HEADROOM 1.05
@@ -494,6 +496,37 @@ static int refresh_together(cl_nlist *nl, const cl_cells *c, size_t nm, int nt)
 /* Refreshing fewer movers than this goes one after the other. */
 #define TOGETHER_MIN_MOVERS 64
 
+/* Drops the dead pairs' slots: the live pairs move down in their order, and
+ * each cell's adjacency list is threaded again, in the order it had (pairs
+ * are put at the head of a list, so a list runs from the latest slot). The
+ * list then holds the same pairs, and the same references, with none dead. */
+static void compact_pairs(cl_nlist *nl, size_t ncells)
+{
+    size_t q = 0;
+    for (size_t p = 0; p < nl->npairs; p++) {
+        if (is_dead(nl, p)) continue;
+        nl->pair_i[q] = nl->pair_i[p];
+        nl->pair_j[q] = nl->pair_j[p];
+        q++;
+    }
+    for (size_t i = 0; i < ncells; i++) nl->head[i] = CL_NL_END;
+    for (size_t p = 0; p < q; p++) {
+        uint32_t i = nl->pair_i[p], j = nl->pair_j[p];
+        nl->next_i[p] = nl->head[i];
+        nl->head[i] = (uint32_t)p;
+        nl->next_j[p] = nl->head[j];
+        nl->head[j] = (uint32_t)p;
+    }
+    const size_t chunks = (nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK;
+    for (size_t k = 0; k < chunks; k++) {
+        size_t lo = k * CL_NL_CHUNK;
+        nl->chunk_live[k] = (uint32_t)(q > lo ? (q - lo < CL_NL_CHUNK ? q - lo : CL_NL_CHUNK) : 0);
+    }
+    nl->npairs = q;
+    nl->ndead = 0;
+    nl->compactions++;
+}
+
 /* Refreshes the movers, or builds the whole list when that is cheaper. */
 static int update_locally(cl_nlist *nl, const cl_cells *c)
 {
@@ -508,8 +541,10 @@ static int update_locally(cl_nlist *nl, const cl_cells *c)
                                                  : refresh_in_turn(nl, c, nm);
     if (rc < 0) return -1;
     if (rc > 0) return cl_nlist_build(nl, c);
-    /* dropped pairs are skipped by every loop; rebuild before they dominate */
-    return 2 * nl->ndead > nl->npairs ? cl_nlist_build(nl, c) : 0;
+    /* dropped pairs are skipped by every loop, and their slots are memory
+     * the list keeps: squeeze them out before they pass a quarter */
+    if (DEAD_SHARE * nl->ndead > nl->npairs) compact_pairs(nl, n);
+    return 0;
 }
 
 /* Reach tests made so far, on every thread. */

@@ -84,6 +84,7 @@ typedef struct cl_nlist {
     unsigned char *moved; /* scratch: 1 for a mover while refreshing together, else 0 */
     cl_nl_found found[CL_NL_FOUND_MAX];
     uint64_t builds, patches, refreshes, together; /* together: rounds refreshed on threads */
+    uint64_t compactions; /* times the dead pairs were squeezed out */
     /* the current window of updates for the skin's choice: updates in it,
      * the live pairs summed over them (what the contact loop goes
      * through), and the reach tests the updates made (refreshes and the

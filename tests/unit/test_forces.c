@@ -159,8 +159,11 @@ int main(void)
                         "um}\nstop: {steps: 1}\nneighbours: {skin: 0.3 um}\n";
     if (make_sim(&s, &sc, grown) == 0) {
         run_steps(&s, 60000);
-        CHECK(s.nl.builds > 10, "list rebuilt during the run (%llu)",
-              (unsigned long long)s.nl.builds);
+        CHECK(s.nl.builds + s.nl.compactions > 10 && s.nl.refreshes > 100,
+              "list rebuilt, refreshed and squeezed during the run (%llu builds, %llu "
+              "refreshes, %llu squeezes)",
+              (unsigned long long)s.nl.builds, (unsigned long long)s.nl.refreshes,
+              (unsigned long long)s.nl.compactions);
         CHECK(s.c.n > 100, "colony grew (%zu)", s.c.n);
         compare(&s, 20, 0, "grown channel");
         cl_sim_free(&s);

@@ -150,10 +150,10 @@ static void audit_run(const char *yaml, long steps, long every, const char *what
     CHECK(s.nl.refreshes > 100,
           "%s: cells refreshed one by one (%llu refreshes, %llu builds, %zu cells)", what,
           (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds, s.c.n);
-    printf("%s: %zu cells, %ld steps, %llu refreshes, %llu builds, %llu division patches, %ld "
-           "audits\n",
+    printf("%s: %zu cells, %ld steps, %llu refreshes, %llu builds, %llu squeezes, %llu division "
+           "patches, %ld audits\n",
            what, s.c.n, steps, (unsigned long long)s.nl.refreshes, (unsigned long long)s.nl.builds,
-           (unsigned long long)s.nl.patches, a.checks);
+           (unsigned long long)s.nl.compactions, (unsigned long long)s.nl.patches, a.checks);
     if (together) *together = (unsigned long long)s.nl.together;
     cl_sim_free(&s);
     cl_scene_free(&sc);
@@ -196,7 +196,7 @@ static void same_digests(const char *base, const char *what, long steps)
 /* Ten rounds in which 5% of 2,000 cells jump by 0.3 um (more than half the
  * skin): on two threads the movers are refreshed together, and the list
  * then holds exactly the pairs that one thread refreshing them in turn
- * lists, keeping the invariant. */
+ * lists, keeping the invariant, also after its dead pairs are squeezed out. */
 static void together_on_threads(void)
 {
     const char *yaml =
@@ -241,6 +241,9 @@ static void together_on_threads(void)
           (unsigned long long)two.nl.together, (unsigned long long)one.nl.together);
     CHECK(two.nl.builds == one.nl.builds, "together: no whole builds instead (%llu vs %llu)",
           (unsigned long long)two.nl.builds, (unsigned long long)one.nl.builds);
+    CHECK(two.nl.compactions > 0 && two.nl.compactions == one.nl.compactions,
+          "together: dead pairs squeezed out, audited after (%llu and %llu times)",
+          (unsigned long long)two.nl.compactions, (unsigned long long)one.nl.compactions);
     CHECK(differ == 0, "together: %ld entries differ from the list refreshed in turn", differ);
     CHECK(a.missing == 0 && a.duplicated == 0 && a.far_tips == 0 && a.bad_adjacency == 0 &&
               a.bad_chunks == 0 && a.unbalanced == 0,
@@ -322,15 +325,17 @@ static void skin_follows_upkeep(long steps)
     }
 }
 
-/* 20,000 cells, the same 1,000 of them refreshed in ten rounds: their new
+/* 20,000 cells, the same 1,000 of them refreshed in three rounds: their new
  * pairs go to the end of the slots and die there at the next round, so
  * halving the slots would give one thread far more live pairs than the
- * other; the shares by live count stay equal. */
+ * other; the shares by live count stay equal. Then seven rounds more: the
+ * dead pairs pass a quarter of the slots and are squeezed out, and the
+ * shares still hold equal live counts. */
 static void shares_with_bunched_drops(void)
 {
     const char *yaml = "seed: 11\nsurface: {kind: plane}\n"
                        "effects: {growth: {}, division: {}, contact: {}, noise: {}}\n"
-                       "neighbours: {skin: 0.5 um}\n"
+                       "neighbours: {skin: 1.5 um}\n"
                        "initial: {kind: random, count: 20000, radius: 229 um, length: 2.5 um}\n"
                        "stop: {steps: 1}\n";
     cl_scene sc;
@@ -341,21 +346,30 @@ static void shares_with_bunched_drops(void)
     }
     int ok = 1;
     uint64_t builds = s.nl.builds;
-    for (int round = 0; round < 10 && ok; round++) {
-        for (size_t i = 0; i < s.c.n; i += 20) s.c.x[3 * i] += round % 2 ? -0.3 : 0.3;
-        ok = cl_nlist_update(&s.nl, &s.c) == 0;
-    }
     const cl_nlist *nl = &s.nl;
-    size_t half = nl->npairs / 2, first = 0, live = nl->npairs - nl->ndead;
-    for (size_t p = 0; p < half; p++) first += !(nl->pair_i[p] & CL_NL_DEAD);
+    for (int round = 0; round < 10 && ok; round++) {
+        for (size_t i = 0; i < s.c.n; i += 20) s.c.x[3 * i] += round % 2 ? -0.8 : 0.8;
+        ok = cl_nlist_update(&s.nl, &s.c) == 0;
+        if (round != 2) continue;
+        size_t half = nl->npairs / 2, first = 0, live = nl->npairs - nl->ndead;
+        for (size_t p = 0; p < half; p++) first += !(nl->pair_i[p] & CL_NL_DEAD);
+        audit a = {0};
+        check_shares(nl, &a);
+        CHECK(ok && nl->compactions == 0 && nl->refreshes >= 3000,
+              "shares: three rounds refreshed (%llu)", (unsigned long long)nl->refreshes);
+        CHECK((double)first - 0.5 * (double)live > 4096,
+              "shares: the slots' first half holds most live pairs (%zu of %zu)", first, live);
+        CHECK(a.bad_chunks == 0 && a.unbalanced == 0,
+              "shares: live counts per chunk (%ld wrong), shares by live count (%ld unbalanced)",
+              a.bad_chunks, a.unbalanced);
+    }
     audit a = {0};
     check_shares(nl, &a);
-    CHECK(ok && nl->builds == builds && nl->refreshes >= 10000,
-          "shares: ten rounds refreshed (%llu)", (unsigned long long)nl->refreshes);
-    CHECK((double)first - 0.5 * (double)live > 4096,
-          "shares: the slots' first half holds most live pairs (%zu of %zu)", first, live);
+    CHECK(ok && nl->builds == builds && nl->compactions > 0 && 4 * nl->ndead <= nl->npairs,
+          "shares: dead pairs squeezed out without a build (%llu times, %zu of %zu slots dead)",
+          (unsigned long long)nl->compactions, nl->ndead, nl->npairs);
     CHECK(a.bad_chunks == 0 && a.unbalanced == 0,
-          "shares: live counts per chunk (%ld wrong), shares by live count (%ld unbalanced)",
+          "shares: after squeezing, live counts per chunk (%ld wrong), shares (%ld unbalanced)",
           a.bad_chunks, a.unbalanced);
     cl_sim_free(&s);
     cl_scene_free(&sc);
