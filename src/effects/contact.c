@@ -39,10 +39,9 @@
 typedef struct {
     double stiffness, period;
     int sphere;
-    int64_t *acc; /* per cell: F (3), torque (3), the rate when watching, then W (9) with the
-                     virial; on threads, followed by one spill slice per thread for the cells
-                     it does not own (spill_index); all zero between calls (each call zeroes
-                     what it used) */
+    int64_t *acc; /* per cell, the sums of acc_layout; on threads, followed by one spill
+                     slice per thread for the cells it does not own (spill_index); all zero
+                     between calls (each call zeroes what it used) */
     size_t cap;
     unsigned char *touched; /* per thread, per block of TOUCH_CELLS cells: 1 when its slice
                                there is not zero (threaded calls only; zero between calls) */
@@ -50,6 +49,24 @@ typedef struct {
     cl_contact_watch *watch; /* per thread */
     size_t nwatch;
 } contact_ctx;
+
+/* Where a cell's sums sit among its accumulators: the force's components
+ * (x and y on the plane, where the z component is never summed), the
+ * torque's (z only on the plane), the contact rate when watching, then the
+ * virial's 9 when asked for. */
+typedef struct {
+    size_t torque, rate, virial, width;
+} acc_layout;
+
+static inline acc_layout layout_of(int planar, int watching, int virial)
+{
+    acc_layout L;
+    L.torque = planar ? 2 : 3;
+    L.rate = L.torque + (planar ? 1 : 3);
+    L.virial = L.rate + (watching ? 1 : 0);
+    L.width = L.virial + (virial ? 9 : 0);
+    return L;
+}
 
 /* Threads mark the blocks of cells of their own slices that they wrote, so
  * that adding them up reads only those. */
@@ -272,7 +289,7 @@ CL_VECTOR_CLONES static void block_forces(pair_block *restrict b, double d0, dou
  * relax alone (see the top of this file) into both cells' sums, and the
  * first largest rate and overlap. */
 static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t q, double fm,
-                                 double h, double drag, int64_t *ai, int64_t *aj,
+                                 double h, double drag, int64_t *ri_acc, int64_t *rj_acc,
                                  cl_contact_watch *watch)
 {
     const uint32_t i = b->i[q], j = b->j[q];
@@ -285,8 +302,8 @@ static inline void watch_contact(const cl_cells *c, const pair_block *b, size_t 
         ((li * li * fm2 + 12.0 * cl_norm2(ti)) * lj3 + (lj * lj * fm2 + 12.0 * cl_norm2(tj)) * li3);
     double den = fm2 * h * li3 * lj3 * drag;
     double rate = den > 0.0 && num < FX_LIMIT * den ? num / den : FX_LIMIT;
-    ai[6] += fx(rate);
-    aj[6] += fx(rate);
+    *ri_acc += fx(rate);
+    *rj_acc += fx(rate);
     if (rate > watch->pair_rate) {
         watch->pair_rate = rate;
         watch->pair_overlap = h;
@@ -314,7 +331,8 @@ CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, si
     const double d0 = s->d0, kY = k->stiffness * sqrt(d0), drag = s->drag;
     const double rcut2 = d0 * d0 + 1e-9 * (1.0 + d0 * d0); /* cl_segment_within_inline's */
     const double zhat[3] = {0.0, 0.0, 1.0};
-    const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
+    const acc_layout L = layout_of(planar, watching, virial);
+    const size_t width = L.width;
     cl_contact_watch watch = *wp;
     int overflow = 0;
     pair_block b;
@@ -352,7 +370,7 @@ CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, si
             block_pair3(b.f, q, f);
             block_pair3(b.ri, q, ri);
             block_pair3(b.rj, q, rj);
-            if (watching) watch_contact(c, &b, q, fm, h, drag, ai, aj, &watch);
+            if (watching) watch_contact(c, &b, q, fm, h, drag, ai + L.rate, aj + L.rate, &watch);
             if (linearise && fm > 0.0) {
                 double N[3] = {f[0] / fm, f[1] / fm, f[2] / fm};
                 cl_sim_record_contact(s, i, j, 1.5 * fm / h, N, ri, rj);
@@ -364,15 +382,16 @@ CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, si
                     aj[d] -= fd;
                 }
                 if (!planar || d == 2) {
-                    ai[3 + d] += fx(b.ti[d][q]);
-                    aj[3 + d] -= fx(b.tj[d][q]);
+                    const size_t o = L.torque + (planar ? 0 : (size_t)d);
+                    ai[o] += fx(b.ti[d][q]);
+                    aj[o] -= fx(b.tj[d][q]);
                 }
             }
             if (virial)
                 for (int a = 0; a < 3; a++)
                     for (int e = 0; e < 3; e++) {
-                        ai[vo + 3 * a + e] += fx(ri[a] * f[e]);
-                        aj[vo + 3 * a + e] -= fx(rj[a] * f[e]);
+                        ai[L.virial + 3 * a + e] += fx(ri[a] * f[e]);
+                        aj[L.virial + 3 * a + e] -= fx(rj[a] * f[e]);
                     }
         }
     }
@@ -386,16 +405,18 @@ CL_FLAGS_INLINE void cell_sums(cl_sim *s, int64_t *acc, size_t c0, size_t c1, do
                                const int virial, const int planar, const int watching)
 {
     cl_cells *c = &s->c;
-    const size_t vo = watching ? 7 : 6, width = vo + (virial ? 9 : 0);
+    const acc_layout L = layout_of(planar, watching, virial);
+    const size_t width = L.width;
     for (size_t i = c0; i < c1; i++) {
         int64_t *a = acc + width * i;
         for (int d = 0; d < 3; d++) {
             if (!planar || d < 2) c->f[3 * i + d] += (double)a[d] / FX_SCALE;
-            if (!planar || d == 2) c->t[3 * i + d] += (double)a[3 + d] / FX_SCALE;
+            if (!planar || d == 2)
+                c->t[3 * i + d] += (double)a[L.torque + (planar ? 0 : d)] / FX_SCALE;
         }
         if (virial)
-            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[vo + q] / FX_SCALE;
-        if (watching) rate[i] += (double)a[6] / FX_SCALE;
+            for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[L.virial + q] / FX_SCALE;
+        if (watching) rate[i] += (double)a[L.rate] / FX_SCALE;
         memset(a, 0, width * sizeof *a); /* while in cache */
     }
 }
@@ -508,11 +529,13 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
 {
     cl_cells *c = &s->c;
     const size_t n = c->n, npairs = s->nl.npairs;
-    const size_t width = (v->watching ? 7 : 6) + (v->virial ? 9 : 0);
+    const size_t width = layout_of(v->planar, v->watching, v->virial).width;
+    /* room for the watched steps' sums from the start (the others use less) */
+    const size_t widest = layout_of(v->planar, 1, v->virial).width;
     double *rate = cl_sim_contact_rates(s);
     const int linearise = cl_sim_linearising(s);
     int nt = linearise ? 1 : cl_threads_for(n);
-    if ((v->watching && !rate) || reserve_threads(k, nt, n, width) != 0) {
+    if ((v->watching && !rate) || reserve_threads(k, nt, n, widest) != 0) {
         s->failed_alloc = 1;
         return;
     }
