@@ -2,6 +2,9 @@
  * main dispatches to one cmd_*.c per subcommand through a table (git-style). */
 #include "commands.h"
 #include "../core/error.h"
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -57,8 +60,25 @@ void cli_report(const cl_error *err)
             err->column > 0 ? err->column - 1 : 0, "");
 }
 
+/* Large arrays in mappings of their own. glibc maps blocks from 128 KiB up,
+ * but raises that threshold to the size of any mapped block freed (up to
+ * 32 MiB): from then on a colony's per-cell arrays and pair lists come from
+ * the heap, where growing one copies it and leaves its old room resident
+ * (a two-thread job growing to 100,000 cells peaked 16 MB higher, a sixth).
+ * With the threshold fixed they stay mapped: they grow in place, room not
+ * yet used costs nothing, and what is freed goes back to the system. The
+ * steps keep their arrays from one step to the next, so this costs them
+ * no system calls. */
+static void keep_large_arrays_mapped(void)
+{
+#ifdef __GLIBC__
+    mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+#endif
+}
+
 int main(int argc, char **argv)
 {
+    keep_large_arrays_mapped();
     int version = 0;
     const cli_option opts[] = {
         {"version", 0, CLI_FLAG, NULL, "print the version", .flag = &version}, {0}};
