@@ -75,6 +75,16 @@ static int reserve_cells(cl_nlist *nl, size_t n)
     return 0;
 }
 
+/* Puts live pair p at the head of both its cells' adjacency lists. */
+static inline void link_pair(cl_nlist *nl, uint32_t p)
+{
+    uint32_t i = nl->pair_i[p], j = nl->pair_j[p];
+    nl->next_i[p] = nl->head[i];
+    nl->head[i] = p;
+    nl->next_j[p] = nl->head[j];
+    nl->head[j] = p;
+}
+
 static int push_pair(cl_nlist *nl, uint32_t i, uint32_t j)
 {
     if (nl->npairs == nl->cap_pairs) {
@@ -91,10 +101,7 @@ static int push_pair(cl_nlist *nl, uint32_t i, uint32_t j)
     nl->chunk_live[p / CL_NL_CHUNK]++;
     nl->pair_i[p] = i;
     nl->pair_j[p] = j;
-    nl->next_i[p] = nl->head[i];
-    nl->head[i] = (uint32_t)p;
-    nl->next_j[p] = nl->head[j];
-    nl->head[j] = (uint32_t)p;
+    link_pair(nl, (uint32_t)p);
     return 0;
 }
 
@@ -510,13 +517,7 @@ static void compact_pairs(cl_nlist *nl, size_t ncells)
         q++;
     }
     for (size_t i = 0; i < ncells; i++) nl->head[i] = CL_NL_END;
-    for (size_t p = 0; p < q; p++) {
-        uint32_t i = nl->pair_i[p], j = nl->pair_j[p];
-        nl->next_i[p] = nl->head[i];
-        nl->head[i] = (uint32_t)p;
-        nl->next_j[p] = nl->head[j];
-        nl->head[j] = (uint32_t)p;
-    }
+    for (size_t p = 0; p < q; p++) link_pair(nl, (uint32_t)p);
     const size_t chunks = (nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK;
     for (size_t k = 0; k < chunks; k++) {
         size_t lo = k * CL_NL_CHUNK;
