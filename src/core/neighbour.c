@@ -503,19 +503,43 @@ static int refresh_together(cl_nlist *nl, const cl_cells *c, size_t nm, int nt)
 /* Refreshing fewer movers than this goes one after the other. */
 #define TOGETHER_MIN_MOVERS 64
 
-/* Drops the dead pairs' slots: the live pairs move down in their order, and
- * each cell's adjacency list is threaded again, in the order it had (pairs
- * are put at the head of a list, so a list runs from the latest slot). The
- * list then holds the same pairs, and the same references, with none dead. */
+/* The lower of pair p's two cells. */
+static inline uint32_t pair_first(const cl_nlist *nl, size_t p)
+{
+    uint32_t i = nl->pair_i[p] & ~CL_NL_DEAD, j = nl->pair_j[p] & ~CL_NL_DEAD;
+    return i < j ? i : j;
+}
+
+/* Drops the dead pairs' slots and puts the live ones in the order of their
+ * lower cell, as a build lists them (a stable counting sort: pairs of one
+ * cell keep their order), so that the contact loop reads the cells in
+ * order again and each thread's share of the pairs is mostly its own
+ * cells'. The sorted pairs go into the adjacency arrays, which are threaded
+ * again anyway, and the arrays then trade places; the counts use the heads.
+ * The list holds the same pairs, and the same references, with none dead. */
 static void compact_pairs(cl_nlist *nl, size_t ncells)
 {
+    uint32_t *start = nl->head; /* ncells + 1 entries */
+    memset(start, 0, (ncells + 1) * sizeof *start);
     size_t q = 0;
     for (size_t p = 0; p < nl->npairs; p++) {
         if (is_dead(nl, p)) continue;
-        nl->pair_i[q] = nl->pair_i[p];
-        nl->pair_j[q] = nl->pair_j[p];
+        start[pair_first(nl, p) + 1]++;
         q++;
     }
+    for (size_t i = 0; i < ncells; i++) start[i + 1] += start[i];
+    for (size_t p = 0; p < nl->npairs; p++) {
+        if (is_dead(nl, p)) continue;
+        uint32_t to = start[pair_first(nl, p)]++;
+        nl->next_i[to] = nl->pair_i[p];
+        nl->next_j[to] = nl->pair_j[p];
+    }
+    uint32_t *t = nl->pair_i;
+    nl->pair_i = nl->next_i;
+    nl->next_i = t;
+    t = nl->pair_j;
+    nl->pair_j = nl->next_j;
+    nl->next_j = t;
     for (size_t i = 0; i < ncells; i++) nl->head[i] = CL_NL_END;
     for (size_t p = 0; p < q; p++) link_pair(nl, (uint32_t)p);
     const size_t chunks = (nl->npairs + CL_NL_CHUNK - 1) / CL_NL_CHUNK;

@@ -325,12 +325,20 @@ static void skin_follows_upkeep(long steps)
     }
 }
 
+/* The lower of pair p's two cells. */
+static uint32_t lower_cell(const cl_nlist *nl, size_t p)
+{
+    uint32_t i = nl->pair_i[p] & ~CL_NL_DEAD, j = nl->pair_j[p] & ~CL_NL_DEAD;
+    return i < j ? i : j;
+}
+
 /* 20,000 cells, the same 1,000 of them refreshed in three rounds: their new
  * pairs go to the end of the slots and die there at the next round, so
  * halving the slots would give one thread far more live pairs than the
  * other; the shares by live count stay equal. Then seven rounds more: the
- * dead pairs pass a quarter of the slots and are squeezed out, and the
- * shares still hold equal live counts. */
+ * dead pairs pass a quarter of the slots and are squeezed out, the live
+ * ones sorted by their lower cell, and the shares still hold equal live
+ * counts. */
 static void shares_with_bunched_drops(void)
 {
     const char *yaml = "seed: 11\nsurface: {kind: plane}\n"
@@ -347,9 +355,17 @@ static void shares_with_bunched_drops(void)
     int ok = 1;
     uint64_t builds = s.nl.builds;
     const cl_nlist *nl = &s.nl;
+    long unsorted = 0, squeezed = 0;
     for (int round = 0; round < 10 && ok; round++) {
         for (size_t i = 0; i < s.c.n; i += 20) s.c.x[3 * i] += round % 2 ? -0.8 : 0.8;
+        uint64_t before = nl->compactions;
         ok = cl_nlist_update(&s.nl, &s.c) == 0;
+        if (nl->compactions != before) {
+            /* just squeezed: in the order of the pairs' lower cells, as a build lists them */
+            squeezed++;
+            for (size_t p = 1; p < nl->npairs; p++)
+                unsorted += lower_cell(nl, p) < lower_cell(nl, p - 1);
+        }
         if (round != 2) continue;
         size_t half = nl->npairs / 2, first = 0, live = nl->npairs - nl->ndead;
         for (size_t p = 0; p < half; p++) first += !(nl->pair_i[p] & CL_NL_DEAD);
@@ -371,6 +387,10 @@ static void shares_with_bunched_drops(void)
     CHECK(a.bad_chunks == 0 && a.unbalanced == 0,
           "shares: after squeezing, live counts per chunk (%ld wrong), shares (%ld unbalanced)",
           a.bad_chunks, a.unbalanced);
+    CHECK(squeezed > 0 && unsorted == 0,
+          "shares: each squeeze leaves the pairs in their lower cells' order (%ld out of order "
+          "after %ld squeezes)",
+          unsorted, squeezed);
     cl_sim_free(&s);
     cl_scene_free(&sc);
 }
