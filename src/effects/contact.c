@@ -68,6 +68,12 @@ static inline acc_layout layout_of(int planar, int watching, int virial)
     return L;
 }
 
+/* The slot of the torque's component d (on the plane only z is kept). */
+static inline size_t torque_slot(acc_layout L, int planar, int d)
+{
+    return L.torque + (planar ? 0 : (size_t)d);
+}
+
 /* Threads mark the blocks of cells of their own slices that they wrote, so
  * that adding them up reads only those. */
 #define TOUCH_SHIFT 6
@@ -382,7 +388,7 @@ CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, si
                     aj[d] -= fd;
                 }
                 if (!planar || d == 2) {
-                    const size_t o = L.torque + (planar ? 0 : (size_t)d);
+                    const size_t o = torque_slot(L, planar, d);
                     ai[o] += fx(b.ti[d][q]);
                     aj[o] -= fx(b.tj[d][q]);
                 }
@@ -412,7 +418,7 @@ CL_FLAGS_INLINE void cell_sums(cl_sim *s, int64_t *acc, size_t c0, size_t c1, do
         for (int d = 0; d < 3; d++) {
             if (!planar || d < 2) c->f[3 * i + d] += (double)a[d] / FX_SCALE;
             if (!planar || d == 2)
-                c->t[3 * i + d] += (double)a[L.torque + (planar ? 0 : d)] / FX_SCALE;
+                c->t[3 * i + d] += (double)a[torque_slot(L, planar, d)] / FX_SCALE;
         }
         if (virial)
             for (int q = 0; q < 9; q++) s->virial[9 * i + q] += (double)a[L.virial + q] / FX_SCALE;
