@@ -503,10 +503,10 @@ static int refresh_together(cl_nlist *nl, const cl_cells *c, size_t nm, int nt)
 /* Refreshing fewer movers than this goes one after the other. */
 #define TOGETHER_MIN_MOVERS 64
 
-/* The lower of pair p's two cells. */
+/* The lower of live pair p's two cells. */
 static inline uint32_t pair_first(const cl_nlist *nl, size_t p)
 {
-    uint32_t i = nl->pair_i[p] & ~CL_NL_DEAD, j = nl->pair_j[p] & ~CL_NL_DEAD;
+    uint32_t i = nl->pair_i[p], j = nl->pair_j[p];
     return i < j ? i : j;
 }
 
