@@ -117,6 +117,13 @@ int cl_copy_file(const char *src, const char *dst, int fault, cl_error *err)
     return rc;
 }
 
+int cl_remove_file(const char *path, cl_error *err)
+{
+    if (unlink(path) != 0 && errno != ENOENT)
+        return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot remove: %s", strerror(errno));
+    return 0;
+}
+
 int cl_remove_prefixed(const char *dir, const char *prefix, cl_error *err)
 {
     DIR *d = opendir(dir);
@@ -131,8 +138,7 @@ int cl_remove_prefixed(const char *dir, const char *prefix, cl_error *err)
             rc = cl_fail(err, CL_ENOMEM, "out of memory");
             break;
         }
-        if (unlink(path) != 0 && errno != ENOENT)
-            rc = cl_fail_at(err, CL_EIO, path, 0, 0, "cannot remove: %s", strerror(errno));
+        rc = cl_remove_file(path, err);
         free(path);
     }
     closedir(d);

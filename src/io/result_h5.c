@@ -846,7 +846,7 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
 {
     if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0)
         return cl_h5_fail(err, r->tmp, "flush the working result file");
-    char *tmp = with_suffix(ckpt_path, ".tmp"), *prev = with_suffix(ckpt_path, ".prev");
+    char *tmp = with_suffix(ckpt_path, CL_CKPT_WORKING), *prev = with_suffix(ckpt_path, ".prev");
     if (!tmp || !prev) {
         free(tmp);
         free(prev);

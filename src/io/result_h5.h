@@ -23,6 +23,8 @@
 
 /* A result at PATH is written as PATH CL_RESULT_WORKING <pid> until it is published. */
 #define CL_RESULT_WORKING ".tmp."
+/* A checkpoint at PATH is written as PATH CL_CKPT_WORKING until it is published. */
+#define CL_CKPT_WORKING ".tmp"
 
 typedef struct cl_result cl_result;
 
@@ -58,7 +60,7 @@ typedef struct {
 } cl_ckpt_state;
 
 /* Publishes a checkpoint at ckpt_path: closes the working file, copies it
- * with the state added to ckpt_path.tmp, fsyncs, keeps the previous
+ * with the state added to ckpt_path CL_CKPT_WORKING, fsyncs, keeps the previous
  * checkpoint as ckpt_path.prev, renames into place, fsyncs the directory,
  * reopens the working file. Fills sha256 with the checksum of the published
  * file. fault: for tests, 1 = die by SIGKILL half-way through the copy,

@@ -5,6 +5,7 @@
 #include "../effects/effects.h"
 #include "../io/fsutil.h"
 #include "../io/result_h5.h"
+#include "../io/strbuf.h"
 #include "../io/scene_yaml.h"
 #include <math.h>
 #include <stdio.h>
@@ -335,6 +336,20 @@ static int resume_run(run *r, cl_error *err)
 /* The result file's name in its directory. */
 #define RESULT_NAME "result.h5"
 
+/* A job's directory belongs to the worker holding its lease: the working
+ * files of an earlier attempt that was killed go, the result's and the
+ * checkpoint's (killed while writing one). */
+static int discard_killed_attempt(const cl_run_opts *o, cl_error *err)
+{
+    int rc = cl_remove_prefixed(o->out_dir, RESULT_NAME CL_RESULT_WORKING, err);
+    if (rc) return rc;
+    char *ck = cl_strdupf("%s" CL_CKPT_WORKING, o->checkpoint);
+    if (!ck) return cl_fail(err, CL_ENOMEM, "out of memory");
+    rc = cl_remove_file(ck, err);
+    free(ck);
+    return rc;
+}
+
 /* The result file: out_dir/result.h5, new or (resuming) from the checkpoint. */
 static int open_output(run *r, cl_error *err)
 {
@@ -347,11 +362,7 @@ static int open_output(run *r, cl_error *err)
         return cl_fail_at(err, CL_EINPUT, o->out_dir, 0, 0,
                           "output directory path too long (at most %zu bytes)",
                           sizeof r->sum->result - sizeof "/" RESULT_NAME);
-    /* a job's directory belongs to the worker holding its lease: the working
-     * files of an earlier attempt that was killed go */
-    if (o->checkpoint &&
-        (rc = cl_remove_prefixed(o->out_dir, RESULT_NAME CL_RESULT_WORKING, err)) != 0)
-        return rc;
+    if (o->checkpoint && (rc = discard_killed_attempt(o, err)) != 0) return rc;
     if (o->resume && o->checkpoint) return resume_run(r, err);
     char *json = cl_scene_to_json(r->sc);
     rc = cl_result_open(&r->res, r->sum->result, &r->s, json, err);

@@ -74,8 +74,12 @@ db=$tmp/k.db
 ( COLONY_FAULT=ckpt-kill=3 "$colony" run --db "$db" --quiet 2>/dev/null ) 2>/dev/null
 check '[ "$(q "$db" "SELECT status FROM jobs")" = running ]' "killed during a checkpoint write: job still marked running"
 check 'ls "$(q "$db" "SELECT dir FROM jobs")"/checkpoint.h5.tmp >/dev/null 2>&1' "the half-written checkpoint is left as .tmp"
+# no checkpoint falls due in the attempt that resumes it (the cadence turned
+# off in the database), so none is written over the half-written one
+sqlite3 "$db" "UPDATE sweeps SET ckpt_every_steps = 0, ckpt_every_seconds = 0"
 finish "$db"
 check '[ "$(q "$db" "SELECT digest FROM jobs")" = "$ref" ]' "killed during a checkpoint write, resumed: same digest"
+check '! ls "$(q "$db" "SELECT dir FROM jobs")"/*.tmp* >/dev/null 2>&1' "the half-written checkpoint goes when the job is taken up again: $(ls "$(q "$db" "SELECT dir FROM jobs")")"
 check '[ "$(q "$db" "SELECT count(*) FROM events WHERE kind = '"'"'resumed'"'"'")" -ge 1 ]' "resumed from the previous checkpoint"
 
 # the disk fills during checkpoint 2: the job is interrupted, resumable
