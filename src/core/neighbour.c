@@ -596,6 +596,12 @@ static int skin_level_for(int level, int levels, size_t cells, uint64_t tests, u
     return level;
 }
 
+void cl_nlist_set_skin_level(cl_nlist *nl, int level)
+{
+    nl->skin_level = level < 0 ? 0 : level > nl->skin_levels ? nl->skin_levels : level;
+    nl->skin = nl->skin_min * pow(SKIN_STEP, nl->skin_level);
+}
+
 int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
 {
     if (!nl->local) return cl_nlist_stale(nl, c) ? cl_nlist_build(nl, c) : 0;
@@ -610,8 +616,7 @@ int cl_nlist_update(cl_nlist *nl, const cl_cells *c)
     if (level == nl->skin_level) return 0;
     if (level > nl->skin_level) nl->widened++;
     else nl->narrowed++;
-    nl->skin_level = level;
-    nl->skin = nl->skin_min * pow(SKIN_STEP, level);
+    cl_nlist_set_skin_level(nl, level);
     /* every reference is taken again with the new reach; the build's tests
      * count toward the next window */
     before = tests_made(nl);

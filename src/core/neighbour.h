@@ -106,6 +106,10 @@ int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c);
  * and every CL_NL_WINDOW updates chooses the skin again (a new skin means a
  * build). Returns -1 when out of memory. */
 int cl_nlist_update(cl_nlist *nl, const cl_cells *c);
+/* Sets the skin to the scene's times 1.25^level, level clamped to
+ * 0 ... skin_levels (a resumed run takes the level it had); the next build
+ * takes it up. */
+void cl_nlist_set_skin_level(cl_nlist *nl, int level);
 /* After cell i divided into daughters at i (toward +u) and m (toward -u):
  * h is the mother's half length and d0 the diameter. */
 int cl_nlist_divided(cl_nlist *nl, const cl_cells *c, size_t i, size_t m, double h);

@@ -676,15 +676,17 @@ static void *get_array(hid_t g, const char *name, hid_t type, size_t elem_size, 
 /* The checkpoint's scalars: attributes of /checkpoint, each a member of
  * cl_ckpt_state stored as a double or (integers) an unsigned 64-bit value.
  * One list for writing and reading. */
-#define STATE_ATTR(name, member)                                                     \
-    {                                                                                \
-        name, offsetof(cl_ckpt_state, member), sizeof(((cl_ckpt_state *)0)->member), \
-            _Generic(((cl_ckpt_state *)0)->member, double : 1, default : 0)          \
+#define STATE_ATTR_OF(name, member, optional)                                         \
+    {                                                                                 \
+        name, offsetof(cl_ckpt_state, member), sizeof(((cl_ckpt_state *)0)->member),  \
+            _Generic(((cl_ckpt_state *)0)->member, double : 1, default : 0), optional \
     }
+#define STATE_ATTR(name, member) STATE_ATTR_OF(name, member, 0)
 typedef struct {
     const char *name;
     size_t off, size;
     int is_double;
+    int optional; /* missing from checkpoints written before it was kept: left 0 */
 } state_attr;
 static const state_attr STATE_ATTRS[] = {
     STATE_ATTR("step", step),
@@ -714,8 +716,10 @@ static const state_attr STATE_ATTRS[] = {
     STATE_ATTR("guard_floored", guard.floored),
     STATE_ATTR("guard_stability_bound", guard.stability_bound),
     STATE_ATTR("guard_iterations", guard.iterations),
+    STATE_ATTR_OF("list_skin_level", skin_level, 1),
 };
 #undef STATE_ATTR
+#undef STATE_ATTR_OF
 #define NSTATE_ATTRS (sizeof STATE_ATTRS / sizeof STATE_ATTRS[0])
 
 /* The analysed frames' scalars: datasets of nframes values; the optional
@@ -893,6 +897,7 @@ static int get_state_attrs(hid_t g, cl_ckpt_state *st)
     for (size_t k = 0; k < NSTATE_ATTRS; k++) {
         void *p = (char *)st + STATE_ATTRS[k].off;
         unsigned long long u = 0;
+        if (STATE_ATTRS[k].optional && H5Aexists(g, STATE_ATTRS[k].name) == 0) continue;
         if (STATE_ATTRS[k].is_double) bad |= get_attr(g, STATE_ATTRS[k].name, H5T_NATIVE_DOUBLE, p);
         else if (!(bad |= get_attr(g, STATE_ATTRS[k].name, H5T_NATIVE_ULLONG, &u)))
             store_uint(p, STATE_ATTRS[k].size, u);

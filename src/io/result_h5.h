@@ -47,6 +47,7 @@ typedef struct {
     double dt; /* the next step (adaptive) */
     uint64_t draw; /* the random draws' key */
     cl_guard_record guard;
+    int skin_level; /* the neighbour list's skin (cl_nlist): 0 from an older checkpoint */
     cl_cells cells; /* n cells; only the fields marked CL_CELL_CKPT (cell_fields.def)
                        are stored. Written: the simulation's own arrays, lent;
                        read: malloc'd (all fields; the others zero) */

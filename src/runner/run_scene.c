@@ -214,6 +214,7 @@ static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opt
     st->dt = s->dt;
     st->draw = s->draw;
     st->guard = s->guard;
+    st->skin_level = s->nl.skin_level;
     st->cells = s->c; /* lent: the writer reads the fields marked CL_CELL_CKPT */
     st->next_cov = an->next_cov;
     st->next_every = an->next_every;
@@ -252,6 +253,7 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
     s->dt = s->dt_next = st->dt;
     s->draw = st->draw;
     s->guard = st->guard;
+    cl_nlist_set_skin_level(&s->nl, st->skin_level); /* the list is built below */
     an->next_cov = st->next_cov;
     an->next_every = st->next_every;
     if (frames_reserve(an, st->nframes, err)) return CL_ENOMEM;

@@ -98,6 +98,7 @@ static void sample_state(cl_ckpt_state *st, const cl_sim *s, double *fbuf)
                                   .rejected = 3,
                                   .floored = 4,
                                   .iterations = 5};
+    st->skin_level = 3;
     st->cells = s->c;
     st->next_cov = 2;
     st->next_every = 1.5;
@@ -130,6 +131,7 @@ static void check_state(const cl_ckpt_state *got, const cl_ckpt_state *want)
               got->draw == want->draw,
           "time, wall time, dt, draw");
     CHECK(memcmp(&got->guard, &want->guard, sizeof got->guard) == 0, "guard record");
+    CHECK(got->skin_level == want->skin_level, "skin level: %d", got->skin_level);
     CHECK(got->next_cov == want->next_cov && got->next_every == want->next_every &&
               got->next_frame == want->next_frame && got->next_series == want->next_series,
           "next due");
@@ -182,6 +184,27 @@ static void refused(const char *ckpt_path, const char *res_path, const char *nam
     char tmp[160];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", res_path, (long)getpid());
     CHECK(access(tmp, F_OK) != 0 && access(res_path, F_OK) != 0, "no working file left");
+    if (rc == 0) {
+        cl_ckpt_state_free(&got);
+        cl_result_abort(r);
+    }
+}
+
+/* A checkpoint written before the list's skin was kept resumes at the
+ * scene's skin (level 0). */
+static void without_skin_level(const char *ckpt_path, const char *res_path)
+{
+    hid_t f = H5Fopen(ckpt_path, H5F_ACC_RDWR, H5P_DEFAULT);
+    CHECK(f >= 0 && H5Adelete_by_name(f, "/checkpoint", "list_skin_level", H5P_DEFAULT) >= 0,
+          "drop list_skin_level from the checkpoint");
+    if (f >= 0) H5Fclose(f);
+    cl_result *r = NULL;
+    cl_ckpt_state got;
+    cl_error err;
+    cl_error_clear(&err);
+    int rc = cl_result_resume(&r, res_path, ckpt_path, &got, &err);
+    CHECK(rc == 0 && got.skin_level == 0, "older checkpoint: rc %d (%s), skin level %d", rc,
+          err.msg, rc == 0 ? got.skin_level : -1);
     if (rc == 0) {
         cl_ckpt_state_free(&got);
         cl_result_abort(r);
@@ -247,6 +270,7 @@ static void round_trip(size_t ncells)
         cl_ckpt_state_free(&got);
         cl_result_abort(res2);
     }
+    if (!rc) without_skin_level(ckpt_path, res2_path);
     if (!rc && ncells > 0) damaged(ckpt_path, res2_path, ncells);
     if (res) cl_result_abort(res);
     unlink(ckpt_path);

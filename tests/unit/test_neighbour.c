@@ -325,6 +325,25 @@ static void skin_follows_upkeep(long steps)
     }
 }
 
+/* A skin level set from outside (a resumed run's, or a damaged
+ * checkpoint's) stays within the list's levels, and sets the skin as the
+ * list's own choice would. */
+static void skin_level_clamped(void)
+{
+    cl_nlist nl;
+    cl_nlist_init(&nl, 1.0, 0.5, 0, 0, 0.0);
+    cl_nlist_set_skin_level(&nl, 2);
+    CHECK(nl.skin_level == 2 && fabs(nl.skin - 0.5 * 1.25 * 1.25) < 1e-15,
+          "skin level 2: %d, %g um", nl.skin_level, nl.skin);
+    cl_nlist_set_skin_level(&nl, 1 << 30);
+    CHECK(nl.skin_level == nl.skin_levels && nl.skin > 0.5 && nl.skin < 0.5 * 4.0,
+          "skin level past the widest: %d of %d, %g um", nl.skin_level, nl.skin_levels, nl.skin);
+    cl_nlist_set_skin_level(&nl, -5);
+    CHECK(nl.skin_level == 0 && nl.skin == nl.skin_min, "skin level below the scene's: %d, %g um",
+          nl.skin_level, nl.skin);
+    cl_nlist_free(&nl);
+}
+
 /* The lower of pair p's two cells. */
 static uint32_t lower_cell(const cl_nlist *nl, size_t p)
 {
@@ -420,6 +439,7 @@ int main(void)
     same_digests(sphere, "sphere", 15000);
     together_on_threads();
     skin_follows_upkeep(3000);
+    skin_level_clamped();
     shares_with_bunched_drops();
     return T_DONE();
 }
