@@ -111,8 +111,9 @@ echo "hello" >"$tmp/junk.db"
 check 'grep -q "not a colony database" "$tmp/err"' "junk file refused: $(cat "$tmp/err")"
 
 # a database locked past the busy timeout: a clear error, nothing written
-(sqlite3 "$db" "BEGIN IMMEDIATE; INSERT INTO events(time, kind) VALUES ('x', 'lock'); SELECT 1;" ".shell sleep 3" "ROLLBACK;" >/dev/null) &
-sleep 0.5
+# (the submit starts once the lock is held, however slowly sqlite3 starts)
+(sqlite3 "$db" "BEGIN IMMEDIATE; INSERT INTO events(time, kind) VALUES ('x', 'lock'); SELECT 1;" ".shell touch '$tmp/held'; sleep 3" "ROLLBACK;" >/dev/null) &
+for _ in $(seq 100); do [ -e "$tmp/held" ] && break; sleep 0.05; done
 write locked "sweep: l
 scene: $scene
 axes: {seed: [77], stop.coverage: [0.1]}"
