@@ -845,12 +845,24 @@ static char *with_suffix(const char *path, const char *suffix)
     return cl_strbuf_take(&b);
 }
 
+/* A checkpoint at PATH is written as PATH CKPT_WORKING until it is published. */
+#define CKPT_WORKING ".tmp"
+
+int cl_result_checkpoint_discard_working(const char *ckpt_path, cl_error *err)
+{
+    char *tmp = with_suffix(ckpt_path, CKPT_WORKING);
+    if (!tmp) return cl_fail(err, CL_ENOMEM, "out of memory");
+    int rc = cl_remove_file(tmp, err);
+    free(tmp);
+    return rc;
+}
+
 int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault,
                          char sha256[65], cl_error *err)
 {
     if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0)
         return cl_h5_fail(err, r->tmp, "flush the working result file");
-    char *tmp = with_suffix(ckpt_path, CL_CKPT_WORKING), *prev = with_suffix(ckpt_path, ".prev");
+    char *tmp = with_suffix(ckpt_path, CKPT_WORKING), *prev = with_suffix(ckpt_path, ".prev");
     if (!tmp || !prev) {
         free(tmp);
         free(prev);

@@ -23,8 +23,6 @@
 
 /* A result at PATH is written as PATH CL_RESULT_WORKING <pid> until it is published. */
 #define CL_RESULT_WORKING ".tmp."
-/* A checkpoint at PATH is written as PATH CL_CKPT_WORKING until it is published. */
-#define CL_CKPT_WORKING ".tmp"
 
 typedef struct cl_result cl_result;
 
@@ -61,13 +59,16 @@ typedef struct {
 } cl_ckpt_state;
 
 /* Publishes a checkpoint at ckpt_path: closes the working file, copies it
- * with the state added to ckpt_path CL_CKPT_WORKING, fsyncs, keeps the previous
+ * with the state added to ckpt_path.tmp, fsyncs, keeps the previous
  * checkpoint as ckpt_path.prev, renames into place, fsyncs the directory,
  * reopens the working file. Fills sha256 with the checksum of the published
  * file. fault: for tests, 1 = die by SIGKILL half-way through the copy,
  * 2 = fail as if the disk were full; 0 in normal use. */
 int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt_path, int fault,
                          char sha256[65], cl_error *err);
+/* Removes the half-written ckpt_path.tmp of a run killed while publishing a
+ * checkpoint, if there is one; 0 when none is left. */
+int cl_result_checkpoint_discard_working(const char *ckpt_path, cl_error *err);
 /* Starts a working result file from a checkpoint; fills *st (arrays
  * malloc'd, free with cl_ckpt_state_free). */
 int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, cl_ckpt_state *st,

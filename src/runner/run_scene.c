@@ -5,7 +5,6 @@
 #include "../effects/effects.h"
 #include "../io/fsutil.h"
 #include "../io/result_h5.h"
-#include "../io/strbuf.h"
 #include "../io/scene_yaml.h"
 #include <math.h>
 #include <stdio.h>
@@ -344,12 +343,7 @@ static int resume_run(run *r, cl_error *err)
 static int discard_killed_attempt(const cl_run_opts *o, cl_error *err)
 {
     int rc = cl_remove_prefixed(o->out_dir, RESULT_NAME CL_RESULT_WORKING, err);
-    if (rc) return rc;
-    char *ck = cl_strdupf("%s" CL_CKPT_WORKING, o->checkpoint);
-    if (!ck) return cl_fail(err, CL_ENOMEM, "out of memory");
-    rc = cl_remove_file(ck, err);
-    free(ck);
-    return rc;
+    return rc ? rc : cl_result_checkpoint_discard_working(o->checkpoint, err);
 }
 
 /* The result file: out_dir/result.h5, new or (resuming) from the checkpoint. */
