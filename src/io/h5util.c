@@ -29,6 +29,15 @@ int cl_h5_fail(cl_error *err, const char *path, const char *what)
                       inner[0] ? ")" : "");
 }
 
+int cl_h5_attr_single(hid_t a)
+{
+    hid_t sp = H5Aget_space(a);
+    if (sp < 0) return 0;
+    hssize_t np = H5Sget_simple_extent_npoints(sp);
+    H5Sclose(sp);
+    return np == 1;
+}
+
 char *cl_h5_str_attr(hid_t obj, const char *name)
 {
     if (H5Aexists(obj, name) <= 0) return NULL;
@@ -36,7 +45,7 @@ char *cl_h5_str_attr(hid_t obj, const char *name)
     if (a < 0) return NULL;
     hid_t t = H5Aget_type(a);
     char *buf = NULL;
-    if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
+    if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t) && cl_h5_attr_single(a)) {
         size_t n = H5Tget_size(t);
         buf = n < ((size_t)1 << 30) ? calloc(n + 1, 1) : NULL;
         if (buf && H5Aread(a, t, buf) < 0) {

@@ -20,6 +20,10 @@ int cl_h5_fail(cl_error *err, const char *path, const char *what);
 /* obj's fixed-length string attribute name, NUL-terminated (malloc'd); NULL
  * when it is absent, not such a string, unreadable, or memory runs out. */
 char *cl_h5_str_attr(hid_t obj, const char *name);
+/* 1 when attribute a holds exactly one value (a scalar, or a simple
+ * dataspace of one point): what every reader of one value must check before
+ * H5Aread, which writes as many values as the attribute holds. */
+int cl_h5_attr_single(hid_t a);
 /* Whether the link path (absolute, or relative to loc) exists: 1 yes, 0 no
  * (it or a parent is missing), -1 when HDF5 cannot tell (a damaged file):
  * H5Lexists itself needs every parent to exist. */

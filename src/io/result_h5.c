@@ -898,7 +898,7 @@ static int get_attr(hid_t g, const char *name, hid_t type, void *out)
     if (H5Aexists(g, name) <= 0) return 1;
     hid_t a = H5Aopen(g, name, H5P_DEFAULT);
     if (a < 0) return 1;
-    int bad = H5Aread(a, type, out) < 0;
+    int bad = !cl_h5_attr_single(a) || H5Aread(a, type, out) < 0;
     H5Aclose(a);
     return bad;
 }
@@ -923,7 +923,7 @@ static void get_key(hid_t g, cl_ckpt_state *st)
     hid_t a = H5Aopen(g, "key", H5P_DEFAULT);
     if (a >= 0) {
         hid_t t = H5Aget_type(a);
-        if (H5Tget_size(t) < sizeof key) H5Aread(a, t, key);
+        if (H5Tget_size(t) < sizeof key && cl_h5_attr_single(a)) H5Aread(a, t, key);
         H5Tclose(t);
         H5Aclose(a);
     }

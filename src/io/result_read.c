@@ -25,7 +25,7 @@ static herr_t each_attr(hid_t loc, const char *name, const H5A_info_t *info, voi
     hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
     hid_t ty = H5Aget_type(a);
     H5T_class_t cls = H5Tget_class(ty);
-    if ((cls == H5T_FLOAT || cls == H5T_INTEGER) && t->nattrs < CL_RT_MAX) {
+    if ((cls == H5T_FLOAT || cls == H5T_INTEGER) && t->nattrs < CL_RT_MAX && cl_h5_attr_single(a)) {
         double v;
         if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0) {
             snprintf(t->attr_name[t->nattrs], sizeof t->attr_name[0], "%s", name);
