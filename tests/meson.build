@@ -28,6 +28,7 @@ endforeach
 
 # CLI tests
 bash = find_program('bash')
+python3 = find_program('/usr/bin/python3')
 foreach f : run_command('sh', '-c', 'ls ' + meson.current_source_dir() / 'scenes/bad/*.yaml', check : true).stdout().strip().split('\n')
   name = f.split('/')[-1].replace('.yaml', '')
   test('bad_scene_' + name, bash, args : [files('cli/bad_scene.sh'), colony, f], suite : 'cli',
@@ -68,6 +69,10 @@ foreach h : ['scene', 'sweep', 'set', 'units', 'result', 'outcome']
   if h == 'result'
     test('fuzz_hdf5_result', replay, args : [meson.current_source_dir() / 'fuzz/hdf5'], suite : 'fuzz',
          workdir : meson.project_source_root(), timeout : 300)
+    # well-formed files with one object of the wrong shape or type, made from
+    # a result and a checkpoint that colony writes (tests/fuzz/shapes.py)
+    test('fuzz_shapes_result', python3, args : [files('fuzz/shapes.py'), colony, replay, meson.project_source_root()],
+         suite : 'fuzz', timeout : 600)
   endif
   if get_option('fuzz')
     executable('fuzz_' + h, src, dependencies : runner_dep, include_directories : inc,

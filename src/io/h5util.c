@@ -38,6 +38,47 @@ int cl_h5_attr_single(hid_t a)
     return np == 1;
 }
 
+typedef struct {
+    const char *object;
+    char *where;
+    size_t size;
+} vlen_search;
+
+static herr_t vlen_attr(hid_t obj, const char *name, const H5A_info_t *info, void *data)
+{
+    (void)info;
+    vlen_search *v = data;
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    hid_t t = a < 0 ? -1 : H5Aget_type(a);
+    int vlen = t < 0 || H5Tdetect_class(t, H5T_VLEN) != 0 ||
+               (H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) != 0);
+    if (t >= 0) H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
+    if (vlen)
+        snprintf(v->where, v->size, "%s%s%s", v->object, strcmp(v->object, "/") ? "/" : "", name);
+    return vlen ? 1 : 0;
+}
+
+static herr_t object_vlen_attrs(hid_t root, const char *name, const H5O_info_t *info, void *data)
+{
+    vlen_search *v = data;
+    if (!info->num_attrs) return 0;
+    hid_t o = H5Oopen(root, name, H5P_DEFAULT);
+    if (o < 0) return -1;
+    v->object = name;
+    herr_t r = H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, NULL, vlen_attr, v);
+    H5Oclose(o);
+    return r;
+}
+
+int cl_h5_find_vlen_attr(hid_t file, char *where, size_t size)
+{
+    vlen_search v = {"/", where, size};
+    herr_t r =
+        H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_NATIVE, object_vlen_attrs, &v, H5O_INFO_NUM_ATTRS);
+    return r < 0 ? -1 : r > 0 ? 1 : 0;
+}
+
 char *cl_h5_str_attr(hid_t obj, const char *name)
 {
     if (H5Aexists(obj, name) <= 0) return NULL;

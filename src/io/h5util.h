@@ -24,6 +24,11 @@ char *cl_h5_str_attr(hid_t obj, const char *name);
  * dataspace of one point): what every reader of one value must check before
  * H5Aread, which writes as many values as the attribute holds. */
 int cl_h5_attr_single(hid_t a);
+/* 1 when some object in the file holds an attribute of variable length
+ * (colony writes fixed-length ones only), its path and name in where; 0
+ * when none does, -1 when the file cannot be walked. H5Ocopy in HDF5
+ * before 1.14.4 crashes copying such an attribute from dense storage. */
+int cl_h5_find_vlen_attr(hid_t file, char *where, size_t size);
 /* Whether the link path (absolute, or relative to loc) exists: 1 yes, 0 no
  * (it or a parent is missing), -1 when HDF5 cannot tell (a damaged file):
  * H5Lexists itself needs every parent to exist. */

@@ -919,15 +919,9 @@ static int get_state_attrs(hid_t g, cl_ckpt_state *st)
 
 static void get_key(hid_t g, cl_ckpt_state *st)
 {
-    char key[80] = "";
-    hid_t a = H5Aopen(g, "key", H5P_DEFAULT);
-    if (a >= 0) {
-        hid_t t = H5Aget_type(a);
-        if (H5Tget_size(t) < sizeof key && cl_h5_attr_single(a)) H5Aread(a, t, key);
-        H5Tclose(t);
-        H5Aclose(a);
-    }
-    snprintf(st->key, sizeof st->key, "%s", key);
+    char *key = cl_h5_str_attr(g, "key");
+    snprintf(st->key, sizeof st->key, "%s", key ? key : "");
+    free(key);
 }
 
 /* The n cells' fields marked CL_CELL_CKPT, into c (allocated here); *what:
@@ -995,7 +989,14 @@ static int copy_result_so_far(const char *ckpt_path, const char *tmp, cl_error *
     int rc = dst < 0 ? err->code : 0;
     H5G_info_t gi;
     memset(&gi, 0, sizeof gi);
-    if (!rc && H5Gget_info(src, &gi) < 0)
+    char vlen[300];
+    int found = rc ? 0 : cl_h5_find_vlen_attr(src, vlen, sizeof vlen);
+    if (found > 0)
+        rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0,
+                        "not a checkpoint colony wrote: attribute %s is of variable length"
+                        " (colony writes fixed-length ones)",
+                        vlen);
+    else if (found < 0 || (!rc && H5Gget_info(src, &gi) < 0))
         rc = cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "not a readable checkpoint");
     for (hsize_t k = 0; !rc && k < gi.nlinks; k++) {
         char name[256];
