@@ -63,7 +63,8 @@ test('h5format', bash, args : [files('cli/h5format.sh'), colony, meson.project_s
 # HDF5 itself, which colony now refuses before HDF5 reads them.
 foreach h : ['scene', 'sweep', 'set', 'units', 'result', 'outcome']
   src = 'fuzz/fuzz_' + h + '.c'
-  replay = executable('replay_' + h, src, 'fuzz/replay.c', dependencies : runner_dep, include_directories : inc)
+  deps = h == 'result' ? [runner_dep, viewers_dep] : [runner_dep] # result: the frames' reader too
+  replay = executable('replay_' + h, src, 'fuzz/replay.c', dependencies : deps, include_directories : inc)
   test('fuzz_regress_' + h, replay,
        args : [meson.current_source_dir() / 'fuzz/regress' / h], suite : 'fuzz', workdir : meson.project_source_root(), timeout : 300)
   if h == 'result'
@@ -75,7 +76,7 @@ foreach h : ['scene', 'sweep', 'set', 'units', 'result', 'outcome']
          suite : 'fuzz', timeout : 600)
   endif
   if get_option('fuzz')
-    executable('fuzz_' + h, src, dependencies : runner_dep, include_directories : inc,
+    executable('fuzz_' + h, src, dependencies : deps, include_directories : inc,
                c_args : '-fsanitize=fuzzer', link_args : '-fsanitize=fuzzer')
   endif
 endforeach

@@ -84,6 +84,13 @@ int cl_rtable_read(const char *file, const char *group, cl_rtable *t, cl_error *
                             tok, rank);
             break;
         }
+        if (t->ncols > 0 && n != t->nrows) { /* every reader indexes all columns by one row count */
+            H5Dclose(d);
+            rc = cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                            "%s/%s has %llu rows where the table's first column has %zu", group,
+                            tok, (unsigned long long)n, t->nrows);
+            break;
+        }
         double *v = malloc((n ? n : 1) * sizeof *v);
         if (!v || (n && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)) {
             free(v);

@@ -1,5 +1,6 @@
 /* The result and checkpoint reader: the input is written to a file and read
- * as a result (its tables, its frame count) and as a checkpoint. Most of
+ * as a result (its tables, its frame count, its slice rows, its particle
+ * frames' index and first and last frame) and as a checkpoint. Most of
  * what this reaches is the HDF5 library's own parsing.
  *
  * Speed: the reader's API takes paths, so the input is still a file, but in
@@ -9,6 +10,7 @@
  * and zero a fresh metadata cache. */
 #include "fuzz.h"
 #include "io/h5util.h"
+#include "io/result_frames.h"
 #include "io/result_h5.h"
 #include "io/result_read.h"
 #include <stdio.h>
@@ -21,6 +23,28 @@ static void remove_dir(void)
 {
     unlink(in_path);
     rmdir(dir);
+}
+
+static int count_row(void *ctx, const cl_slice_row *r, cl_error *err)
+{
+    (void)r;
+    (void)err;
+    ++*(long *)ctx;
+    return 0;
+}
+
+/* The particle frames as the exporters and the renderer read them. */
+static void read_frames(void)
+{
+    cl_error err = {0};
+    cl_frames fr;
+    if (cl_frames_open(in_path, &fr, &err) != 0) return;
+    size_t last[2] = {0, fr.nframes ? fr.nframes - 1 : 0};
+    for (int k = 0; k < (fr.nframes > 1 ? 2 : (int)fr.nframes); k++) {
+        cl_frame_cells c;
+        if (cl_frames_read(&fr, last[k], &c, &err) == 0) cl_frame_cells_free(&c);
+    }
+    cl_frames_free(&fr);
 }
 
 static void set_up_once(void)
@@ -52,6 +76,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (cl_rtable_read(in_path, *g, &t, &err) == 0) cl_rtable_free(&t);
     int count;
     cl_result_frame_count(in_path, &count, &err);
+    long rows = 0;
+    cl_result_slice_rows(in_path, count_row, &rows, &err);
+    read_frames();
     /* as a checkpoint: resuming reads it into a temporary copy of the result */
     cl_result *r = NULL;
     cl_ckpt_state st;

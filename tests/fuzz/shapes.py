@@ -8,8 +8,9 @@ colony wrote, it makes one file per (object, change): every attribute
 turned into an array, a long string, an empty (null) dataspace, a
 variable-length string, or removed; every dataset given another rank, a
 string type, no rows, more or fewer rows, a scalar, or integers. Each file
-is read by the result harness (tables, frame count, resume from it as a
-checkpoint), in batches; a crash or a sanitizer report fails the test.
+is read by the result harness (tables, frame count, slice rows, particle
+frames, and a resume from it as a checkpoint), in batches; a crash or a
+sanitizer report fails the test, naming the object and the change.
 
 usage: shapes.py COLONY REPLAY_RESULT ROOT
 """
