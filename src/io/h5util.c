@@ -54,8 +54,9 @@ static herr_t vlen_attr(hid_t obj, const char *name, const H5A_info_t *info, voi
                (H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) != 0);
     if (t >= 0) H5Tclose(t);
     if (a >= 0) H5Aclose(a);
-    if (vlen)
-        snprintf(v->where, v->size, "%s%s%s", v->object, strcmp(v->object, "/") ? "/" : "", name);
+    if (vlen) /* the root object's name is "." */
+        snprintf(v->where, v->size, "/%s%s%s", strcmp(v->object, ".") ? v->object : "",
+                 strcmp(v->object, ".") ? "/" : "", name);
     return vlen ? 1 : 0;
 }
 
@@ -73,7 +74,7 @@ static herr_t object_vlen_attrs(hid_t root, const char *name, const H5O_info_t *
 
 int cl_h5_find_vlen_attr(hid_t file, char *where, size_t size)
 {
-    vlen_search v = {"/", where, size};
+    vlen_search v = {".", where, size};
     herr_t r =
         H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_NATIVE, object_vlen_attrs, &v, H5O_INFO_NUM_ATTRS);
     return r < 0 ? -1 : r > 0 ? 1 : 0;
