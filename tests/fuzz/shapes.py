@@ -95,16 +95,20 @@ def replay(harness, batch_dir, names):
     fail (kept in $SHAPES_KEEP when set)."""
     if subprocess.run([harness, batch_dir], capture_output=True).returncode == 0:
         return True
+    alone = 0
     for k, what in enumerate(names):
         path = f"{batch_dir}/{k:03d}.h5"
         p = subprocess.run([harness, path], capture_output=True, text=True)
         if p.returncode != 0:
+            alone += 1
             report = [ln for ln in p.stderr.splitlines() if "ERROR" in ln or "runtime error" in ln]
             print(f"FAILED: {what}: exit {p.returncode} {report[:1]}")
             if os.environ.get("SHAPES_KEEP"):
                 keep = os.environ["SHAPES_KEEP"]
                 os.makedirs(keep, exist_ok=True)
                 shutil.copy(path, os.path.join(keep, what.replace("/", "_").replace(" ", "-") + ".h5"))
+    if not alone:
+        print(f"FAILED: a batch failed where each of its files alone passed: {', '.join(names)}")
     return False
 
 
