@@ -55,8 +55,8 @@ int cl_mkdir_p(const char *dir, cl_error *err)
     char *buf = strdup(dir);
     if (!buf) return cl_fail(err, CL_ENOMEM, "out of memory");
     int rc = 0;
-    for (char *p = buf + 1; *p && !rc; p++) {
-        if (*p != '/') continue;
+    for (char *p = buf; *p && !rc; p++) { /* each parent (not the root) first */
+        if (*p != '/' || p == buf) continue;
         *p = 0;
         rc = make_dir(buf, err);
         *p = '/';

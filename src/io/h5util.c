@@ -105,8 +105,8 @@ int cl_h5_link_state(hid_t loc, const char *path)
     char *buf = strdup(path);
     if (!buf) return -1;
     int state = 1;
-    for (char *p = buf + 1; state > 0 && *p; p++) { /* every parent first */
-        if (*p != '/') continue;
+    for (char *p = buf; state > 0 && *p; p++) { /* every parent (not the root) first */
+        if (*p != '/' || p == buf) continue;
         *p = 0;
         state = H5Lexists(loc, buf, H5P_DEFAULT);
         *p = '/';

@@ -28,9 +28,13 @@ static int read_claimed(sqlite3_stmt *st, cl_claimed_job *job, cl_error *err)
     job->ckpt_steps = (long)sqlite3_column_int64(st, 9);
     job->ckpt_seconds = sqlite3_column_double(st, 10);
     job->attempts = sqlite3_column_int(st, 11);
-    return job->dir && job->ckpt && job->scene
-               ? 0
-               : cl_fail(err, CL_ENOMEM, "out of memory claiming a job");
+    if (!job->dir || !job->ckpt || !job->scene)
+        return cl_fail(err, CL_ENOMEM, "out of memory claiming a job");
+    /* what submit writes: a damaged row is refused before anything is made from it */
+    if (!job->dir[0] || !job->scene[0])
+        return cl_fail(err, CL_EINPUT, "the database is damaged: job %.16s has no %s", job->key,
+                       job->dir[0] ? "scene" : "directory");
+    return 0;
 }
 
 /* the claim's one statement; job->id stays 0 when no job is left */

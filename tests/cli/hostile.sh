@@ -117,4 +117,21 @@ printf 'surface: {kind: plane}\neffects: {growth: {}}\ninitial: {kind: single}\n
 refused pipe "$tmp/pipe.yaml:4:8: unknown key 'cels' in stop" "$colony" scene "$tmp/pipe.yaml"
 check 'grep -qF "| stop: {cels: 10}" "$tmp/err"' "pipe: the line is shown from the text read: $(cat "$tmp/err")"
 wait
+
+# a damaged database row (a job with no directory, or no scene, as a hand
+# edit might leave it): colony run refuses the job and changes nothing
+write small "sweep: e
+scene: $scene
+set: {stop.coverage: 0.05}
+axes: {seed: [1]}"
+"$colony" submit "$tmp/small.yaml" --db "$tmp/e0.db" >/dev/null || fail=1
+for col in dir scene; do
+  cp "$tmp/e0.db" "$tmp/e.db"
+  sqlite3 "$tmp/e.db" "UPDATE jobs SET $col = ''"
+  before=$(sqlite3 "$tmp/e.db" "SELECT status, attempts FROM jobs; SELECT count(*) FROM events")
+  refused "empty jobs.$col" "the database is damaged: job" "$colony" run --db "$tmp/e.db" --quiet
+  check 'grep -qF "has no $([ $col = dir ] && echo directory || echo scene)" "$tmp/err"' "empty jobs.$col: named: $(cat "$tmp/err")"
+  check '[ "$(sqlite3 "$tmp/e.db" "SELECT status, attempts FROM jobs; SELECT count(*) FROM events")" = "$before" ]' "empty jobs.$col: the row and the events unchanged"
+  check '[ ! -e "$tmp/runs" ]' "empty jobs.$col: no job directory made"
+done
 exit $fail

@@ -3,6 +3,7 @@
  * the first job and logs it; writes under a lease stop once another worker
  * holds it; a finish that fails part-way leaves no row of it behind; giving
  * up, status counts and colony query's sink see what was written. */
+#include "io/fsutil.h"
 #include "io/jobs.h"
 #include "t.h"
 #include <stdlib.h>
@@ -153,6 +154,17 @@ int main(void)
           "query kinds: %d cols %d nulls %d numbers", s.cols, s.nulls, s.numbers);
     CHECK(!strncmp(q1(&db, "SELEC 1", &s), "error: ", 7) && strstr(s.first, "syntax"),
           "a bad query is refused: %s", s.first);
+    /* a job's directory, made with its parents; an empty one (a damaged row) is an error */
+    char nested[160], parent[160];
+    snprintf(parent, sizeof parent, "%s/runs", dir);
+    snprintf(nested, sizeof nested, "%s/runs/abc/", dir);
+    CHECK(cl_mkdir_p(nested, &e) == 0 && access(nested, W_OK) == 0, "mkdir -p: %s", e.msg);
+    CHECK(cl_mkdir_p(nested, &e) == 0, "mkdir -p again: %s", e.msg);
+    cl_error_clear(&e);
+    CHECK(cl_mkdir_p("", &e) != 0 && e.msg[0], "an empty directory name is refused");
+    snprintf(nested, sizeof nested, "%s/runs/abc", dir);
+    rmdir(nested);
+    rmdir(parent);
     cl_db_close(&db);
     unlink(path);
     char wal[160];
