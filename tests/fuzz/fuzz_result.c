@@ -39,10 +39,10 @@ static void read_frames(void)
     cl_error err = {0};
     cl_frames fr;
     if (cl_frames_open(in_path, &fr, &err) != 0) return;
-    size_t last[2] = {0, fr.nframes ? fr.nframes - 1 : 0};
+    size_t first_last[2] = {0, fr.nframes ? fr.nframes - 1 : 0};
     for (int k = 0; k < (fr.nframes > 1 ? 2 : (int)fr.nframes); k++) {
         cl_frame_cells c;
-        if (cl_frames_read(&fr, last[k], &c, &err) == 0) cl_frame_cells_free(&c);
+        if (cl_frames_read(&fr, first_last[k], &c, &err) == 0) cl_frame_cells_free(&c);
     }
     cl_frames_free(&fr);
 }
