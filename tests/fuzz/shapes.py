@@ -65,17 +65,21 @@ def set_dataset(f, path, change):
         new.attrs[k] = v
 
 
-def edits(base):
-    """Every (kind, object path, attribute name or None, change) for base."""
+def edits(base, checkpoint):
+    """Every (kind, object path, attribute name or None, change) for base. In
+    a checkpoint, the objects besides /checkpoint are the result so far, which
+    the result's own edits cover: there only what copying them meets (an
+    attribute of variable length)."""
     objects = []
     with h5py.File(base, "r") as f:
         f.visititems(lambda name, o: objects.append((name, isinstance(o, h5py.Dataset))))
         for path in ["/"] + [p for p, _ in objects]:
             for a in f[path].attrs:
                 for c in ATTR_CHANGES:
-                    yield ("attr", path, a, c)
+                    if not checkpoint or path.startswith("checkpoint") or c == "vlen":
+                        yield ("attr", path, a, c)
     for path, is_dataset in objects:
-        if is_dataset:
+        if is_dataset and (not checkpoint or path.startswith("checkpoint")):
             for c in DATASET_CHANGES:
                 yield ("dataset", path, None, c)
 
@@ -147,7 +151,7 @@ def main():
         batch_dir = f"{tmp}/batch"
         for base in bases:
             pending = []
-            for edit in list(edits(base)):
+            for edit in list(edits(base, base is bases[1])):
                 os.makedirs(batch_dir, exist_ok=True)
                 name = f"{len(pending):03d}.h5"
                 make(base, f"{batch_dir}/{name}", edit)
