@@ -50,10 +50,14 @@ static herr_t vlen_attr(hid_t obj, const char *name, const H5A_info_t *info, voi
     vlen_search *v = data;
     hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
     hid_t t = a < 0 ? -1 : H5Aget_type(a);
-    int vlen = t < 0 || H5Tdetect_class(t, H5T_VLEN) != 0 ||
+    if (t < 0) { /* unreadable: the walk fails, rather than call it variable */
+        if (a >= 0) H5Aclose(a);
+        return -1;
+    }
+    int vlen = H5Tdetect_class(t, H5T_VLEN) != 0 ||
                (H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) != 0);
-    if (t >= 0) H5Tclose(t);
-    if (a >= 0) H5Aclose(a);
+    H5Tclose(t);
+    H5Aclose(a);
     if (vlen) /* the root object's name is "." */
         snprintf(v->where, v->size, "/%s%s%s", strcmp(v->object, ".") ? v->object : "",
                  strcmp(v->object, ".") ? "/" : "", name);
