@@ -37,10 +37,13 @@ foreach line : fs.read('src/core/integrators.def').split('\n')
   endif
 endforeach
 
-# Each layer is its own static library; dependencies point one way:
-# cli -> runner -> io -> core; effects and analysis depend on core alone.
-# io reads the effects' parts of the scene file (their keys and checks,
-# effects/effects.def) from the effects library, which needs nothing of io.
+# Each layer is its own static library, one folder each; dependencies point one way:
+#   cli -> runner -> jobdb, results, input, view -> base -> core
+#   effects and analysis depend on core alone.
+# Each storage and input layer holds at most one outside library: input
+# libyaml, results HDF5, jobdb SQLite, view cairo; base none.
+# input reads the effects' parts of the scene file (their keys and checks,
+# effects/effects.def) from the effects library, which needs nothing of input.
 core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
@@ -60,31 +63,49 @@ analysis_lib = static_library('colony_analysis',
   dependencies : core_dep)
 analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_dep)
 
-io_lib = static_library('colony_io',
-  'src/io/strbuf.c', 'src/io/ytree.c', 'src/io/units.c', 'src/io/scene_schema.c', 'src/io/scene_yaml.c',
-  'src/io/fsutil.c', 'src/io/h5util.c', 'src/io/lookup3.c', 'src/io/result_h5.c', 'src/io/result_read.c', 'src/io/db.c', 'src/io/sweep.c', 'src/io/fault.c', db_schema_c,
-  'src/io/outcome.c', 'src/io/jobs.c', 'src/io/jobs_submit.c', 'src/io/jobs_lease.c', 'src/io/jobs_results.c',
-  'src/io/jobs_collect.c', 'src/io/jobs_stats.c', 'src/io/jobs_ensembles.c', 'src/io/jobs_query.c', 'src/io/sweep_slurm.c',
-  dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])
-io_dep = declare_dependency(link_with : io_lib,
-  dependencies : [effects_dep, yaml_dep, hdf5_dep, sqlite_dep, threads_dep])
+# base: strings, files written whole, the fault layer's counter
+base_lib = static_library('colony_base', 'src/base/strbuf.c', 'src/base/fsutil.c', 'src/base/fault.c',
+  dependencies : core_dep)
+base_dep = declare_dependency(link_with : base_lib, dependencies : core_dep)
+
+# input: YAML scene and sweep files, units, the scene's schema and canonical JSON (libyaml)
+input_lib = static_library('colony_input',
+  'src/input/ytree.c', 'src/input/units.c', 'src/input/scene_schema.c', 'src/input/scene_yaml.c',
+  'src/input/sweep.c', 'src/input/sweep_slurm.c',
+  dependencies : [base_dep, effects_dep, yaml_dep])
+input_dep = declare_dependency(link_with : input_lib, dependencies : [base_dep, effects_dep, yaml_dep])
+
+# results: the HDF5 result and checkpoint files, the only code that knows their layout
+results_lib = static_library('colony_results',
+  'src/results/h5util.c', 'src/results/lookup3.c', 'src/results/result_h5.c', 'src/results/result_read.c',
+  'src/results/result_frames.c',
+  dependencies : [base_dep, hdf5_dep])
+results_dep = declare_dependency(link_with : results_lib, dependencies : [base_dep, hdf5_dep])
+
+# jobdb: the job database (SQLite): jobs, leases, outcome files and their import, ensembles
+jobdb_lib = static_library('colony_jobdb',
+  'src/jobdb/db.c', 'src/jobdb/db_fault.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/jobs.c',
+  'src/jobdb/jobs_submit.c', 'src/jobdb/jobs_lease.c', 'src/jobdb/jobs_results.c', 'src/jobdb/jobs_collect.c',
+  'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/sweep_progress.c',
+  dependencies : [base_dep, sqlite_dep, threads_dep])
+jobdb_dep = declare_dependency(link_with : jobdb_lib, dependencies : [base_dep, sqlite_dep, threads_dep])
+
+# view: what people look at: export for other tools, pictures (cairo) and movies
+cairo_dep = dependency('cairo')
+view_lib = static_library('colony_view', 'src/view/export.c', 'src/view/export_xdmf.c',
+  'src/view/export_xyz.c', 'src/view/export_lammps.c', 'src/view/render.c', dependencies : [results_dep, cairo_dep])
+view_dep = declare_dependency(link_with : view_lib, dependencies : [results_dep, cairo_dep])
 
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
   'src/runner/slurm.c', 'src/runner/slurm_task.c',
-  dependencies : [io_dep, effects_dep, analysis_dep])
-runner_dep = declare_dependency(link_with : runner_lib, dependencies : [io_dep, effects_dep, analysis_dep])
-
-# export and render: the particle frames for other tools, and pictures (cairo)
-cairo_dep = dependency('cairo')
-viewers_lib = static_library('colony_viewers', 'src/io/result_frames.c', 'src/io/export.c', 'src/io/export_xdmf.c',
-  'src/io/export_xyz.c', 'src/io/export_lammps.c', 'src/io/render.c', 'src/io/sweep_progress.c', dependencies : [io_dep, cairo_dep])
-viewers_dep = declare_dependency(link_with : viewers_lib, dependencies : [io_dep, cairo_dep])
+  dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep])
+runner_dep = declare_dependency(link_with : runner_lib, dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep])
 
 colony = executable('colony',
   'src/cli/main.c', 'src/cli/options.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
   'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_scene.c',
   'src/cli/cmd_export.c', 'src/cli/cmd_render.c', 'src/cli/cmd_slurm.c', 'src/cli/cmd_collect.c',
-  dependencies : [runner_dep, viewers_dep], install : true)
+  dependencies : [runner_dep, view_dep], install : true)
 
 subdir('tests')

@@ -1,7 +1,7 @@
 -- colony's job database (SQLite). Version 5 (version 1 lacked the summaries'
 -- guard columns, version 2 the jobs' Slurm columns, version 3 the three rho_dot/rho
--- columns, version 4 had slice_stats with a rowid; src/io/db.c migrates them).
--- This file is compiled into the program (src/io/db.c applies it to a new
+-- columns, version 4 had slice_stats with a rowid; src/jobdb/db.c migrates them).
+-- This file is compiled into the program (src/jobdb/db.c applies it to a new
 -- database and records PRAGMA user_version = 5); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.

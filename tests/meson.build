@@ -44,10 +44,10 @@ test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_sourc
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('viewers', bash, args : [files('cli/viewers.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
-test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependencies : viewers_dep, include_directories : inc),
+test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependencies : view_dep, include_directories : inc),
      suite : 'unit')
 test('test_options', executable('test_options', 'unit/test_options.c', '../src/cli/options.c',
-                                dependencies : io_dep, include_directories : inc), suite : 'unit')
+                                dependencies : input_dep, include_directories : inc), suite : 'unit')
 test('options', bash, args : [files('cli/options.sh'), colony], suite : 'cli')
 test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')
 test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
@@ -63,7 +63,7 @@ test('h5format', bash, args : [files('cli/h5format.sh'), colony, meson.project_s
 # HDF5 itself, which colony now refuses before HDF5 reads them.
 foreach h : ['scene', 'sweep', 'set', 'units', 'result', 'outcome']
   src = 'fuzz/fuzz_' + h + '.c'
-  deps = h == 'result' ? [runner_dep, viewers_dep] : [runner_dep] # result: the frames' reader too
+  deps = h == 'result' ? [runner_dep, view_dep] : [runner_dep] # result: the frames' reader too
   replay = executable('replay_' + h, src, 'fuzz/replay.c', dependencies : deps, include_directories : inc)
   test('fuzz_regress_' + h, replay,
        args : [meson.current_source_dir() / 'fuzz/regress' / h], suite : 'fuzz', workdir : meson.project_source_root(), timeout : 300)

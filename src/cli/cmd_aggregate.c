@@ -1,6 +1,6 @@
 #include "commands.h"
-#include "../io/db.h"
-#include "../io/strbuf.h"
+#include "../jobdb/db.h"
+#include "../base/strbuf.h"
 #include "../runner/aggregate.h"
 #include <errno.h>
 #include <stdio.h>

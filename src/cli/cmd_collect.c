@@ -1,7 +1,7 @@
 #include "commands.h"
-#include "../io/db.h"
-#include "../io/jobs.h"
-#include "../io/strbuf.h"
+#include "../jobdb/db.h"
+#include "../jobdb/jobs.h"
+#include "../base/strbuf.h"
 #include "../runner/submit.h"
 #include <limits.h>
 #include <stdlib.h>

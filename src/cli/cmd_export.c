@@ -1,6 +1,6 @@
 #include "commands.h"
-#include "../io/export.h"
-#include "../io/strbuf.h"
+#include "../view/export.h"
+#include "../base/strbuf.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

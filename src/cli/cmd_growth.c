@@ -1,6 +1,6 @@
 #include "commands.h"
 #include "../analysis/growth_rate.h"
-#include "../io/units.h"
+#include "../input/units.h"
 #include <stdio.h>
 #include <string.h>
 

@@ -1,6 +1,6 @@
 #include "commands.h"
 #include "../analysis/frame.h"
-#include "../io/result_read.h"
+#include "../results/result_read.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

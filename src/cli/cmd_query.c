@@ -1,6 +1,6 @@
 #include "commands.h"
-#include "../io/db.h"
-#include "../io/jobs.h"
+#include "../jobdb/db.h"
+#include "../jobdb/jobs.h"
 #include <stdio.h>
 #include <string.h>
 

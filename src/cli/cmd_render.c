@@ -1,7 +1,7 @@
 #include "commands.h"
-#include "../io/fsutil.h"
-#include "../io/render.h"
-#include "../io/strbuf.h"
+#include "../base/fsutil.h"
+#include "../view/render.h"
+#include "../base/strbuf.h"
 #include <errno.h>
 #include <math.h>
 #include <spawn.h>

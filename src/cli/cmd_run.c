@@ -1,7 +1,7 @@
 #include "commands.h"
 #include "../core/threads.h"
-#include "../io/db.h"
-#include "../io/sweep_progress.h"
+#include "../jobdb/db.h"
+#include "../jobdb/sweep_progress.h"
 #include "../runner/worker.h"
 #include <errno.h>
 #include <signal.h>

@@ -1,5 +1,5 @@
 #include "commands.h"
-#include "../io/scene_yaml.h"
+#include "../input/scene_yaml.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

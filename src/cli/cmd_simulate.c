@@ -1,6 +1,6 @@
 #include "commands.h"
-#include "../io/scene_yaml.h"
-#include "../io/strbuf.h"
+#include "../input/scene_yaml.h"
+#include "../base/strbuf.h"
 #include "../runner/run_scene.h"
 #include "../core/threads.h"
 #include <stdio.h>

@@ -3,11 +3,11 @@
  * the array tasks). */
 #include "commands.h"
 #include "../core/threads.h"
-#include "../io/db.h"
-#include "../io/fsutil.h"
-#include "../io/jobs.h"
-#include "../io/strbuf.h"
-#include "../io/sweep.h"
+#include "../jobdb/db.h"
+#include "../base/fsutil.h"
+#include "../jobdb/jobs.h"
+#include "../base/strbuf.h"
+#include "../input/sweep.h"
 #include "../runner/slurm.h"
 #include "../runner/submit.h"
 #include <errno.h>

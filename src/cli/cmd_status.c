@@ -1,7 +1,7 @@
 #include "commands.h"
-#include "../io/db.h"
-#include "../io/jobs.h"
-#include "../io/sweep_progress.h"
+#include "../jobdb/db.h"
+#include "../jobdb/jobs.h"
+#include "../jobdb/sweep_progress.h"
 #include <time.h>
 #include <unistd.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 #include "commands.h"
-#include "../io/db.h"
-#include "../io/sweep.h"
+#include "../jobdb/db.h"
+#include "../input/sweep.h"
 #include "../runner/submit.h"
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,7 +1,7 @@
 #include "commands.h"
 #include "../analysis/theory.h"
-#include "../io/result_read.h"
-#include "../io/units.h"
+#include "../results/result_read.h"
+#include "../input/units.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

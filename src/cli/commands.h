@@ -2,7 +2,7 @@
 #ifndef CL_COMMANDS_H
 #define CL_COMMANDS_H
 #include "options.h"
-#include "../io/db.h"
+#include "../jobdb/db.h"
 int cmd_simulate(int argc, char **argv);
 int cmd_schema(int argc, char **argv);
 int cmd_growth(int argc, char **argv);

@@ -1,6 +1,6 @@
 /* options.c: argv against a command's option table (options.h). */
 #include "options.h"
-#include "../io/units.h"
+#include "../input/units.h"
 #include <errno.h>
 #include <limits.h>
 #include <math.h>

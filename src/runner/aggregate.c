@@ -1,6 +1,6 @@
 #include "aggregate.h"
 #include "../analysis/welford.h"
-#include "../io/jobs.h"
+#include "../jobdb/jobs.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

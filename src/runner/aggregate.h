@@ -8,7 +8,7 @@
  * partly finished sweep: each group says how many seeds it holds. */
 #ifndef CL_AGGREGATE_H
 #define CL_AGGREGATE_H
-#include "../io/db.h"
+#include "../jobdb/db.h"
 #include <stdio.h>
 
 typedef struct {

@@ -3,9 +3,9 @@
 #include "../analysis/frame.h"
 #include "../core/sha256.h"
 #include "../effects/effects.h"
-#include "../io/fsutil.h"
-#include "../io/result_h5.h"
-#include "../io/scene_yaml.h"
+#include "../base/fsutil.h"
+#include "../results/result_h5.h"
+#include "../input/scene_yaml.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

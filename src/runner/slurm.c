@@ -1,6 +1,6 @@
 #include "slurm.h"
-#include "../io/fsutil.h"
-#include "../io/strbuf.h"
+#include "../base/fsutil.h"
+#include "../base/strbuf.h"
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>

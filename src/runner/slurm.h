@@ -11,8 +11,8 @@
 #ifndef CL_SLURM_H
 #define CL_SLURM_H
 #include "../core/error.h"
-#include "../io/jobs.h"
-#include "../io/sweep_slurm.h"
+#include "../jobdb/jobs.h"
+#include "../input/sweep_slurm.h"
 #include <signal.h>
 
 /* Runs argv (argv[0] looked up in PATH), capturing stdout (caller frees *out,

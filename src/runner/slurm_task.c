@@ -1,12 +1,12 @@
 /* The array task's side of running on Slurm: no database, only the job's
  * run directory (see slurm.h). */
 #include "slurm.h"
-#include "../io/fsutil.h"
-#include "../io/outcome.h"
-#include "../io/result_h5.h"
-#include "../io/result_read.h"
-#include "../io/scene_yaml.h"
-#include "../io/strbuf.h"
+#include "../base/fsutil.h"
+#include "../jobdb/outcome.h"
+#include "../results/result_h5.h"
+#include "../results/result_read.h"
+#include "../input/scene_yaml.h"
+#include "../base/strbuf.h"
 #include "run_scene.h"
 #include <errno.h>
 #include <fcntl.h>

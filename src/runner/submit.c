@@ -1,6 +1,6 @@
 #include "submit.h"
-#include "../io/jobs.h"
-#include "../io/strbuf.h"
+#include "../jobdb/jobs.h"
+#include "../base/strbuf.h"
 #include <libgen.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,8 +1,8 @@
 /* submit.h: recording a sweep's jobs in the database, in one transaction. */
 #ifndef CL_SUBMIT_H
 #define CL_SUBMIT_H
-#include "../io/db.h"
-#include "../io/sweep.h"
+#include "../jobdb/db.h"
+#include "../input/sweep.h"
 
 typedef struct {
     size_t added, existing;

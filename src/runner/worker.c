@@ -1,8 +1,9 @@
 #include "worker.h"
-#include "../io/jobs.h"
-#include "../io/result_h5.h"
-#include "../io/scene_yaml.h"
-#include "../io/strbuf.h"
+#include "../jobdb/jobs.h"
+#include "../results/result_h5.h"
+#include "../results/result_read.h"
+#include "../input/scene_yaml.h"
+#include "../base/strbuf.h"
 #include "run_scene.h"
 #include <stdio.h>
 #include <stdlib.h>
@@ -116,13 +117,20 @@ static cl_job_summary summary_of(const cl_claimed_job *job, const cl_run_summary
     };
 }
 
+/* The slice rows the database records for a finished job: its result file's. */
+static int result_slice_rows(void *result, cl_slice_row_fn row, void *ctx, cl_error *err)
+{
+    return cl_result_slice_rows(result, row, ctx, err);
+}
+
 static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
 {
     cl_run_progress p = {sum->steps,  sum->t,         sum->coverage,
                          sum->wall_s, sum->attempt_s, sum->cells};
     cl_job_progress jp = progress_of(c, &p);
     cl_job_summary js = summary_of(c->job, sum);
-    return cl_jobs_finish(c->db, &c->lease, &jp, sum->result, sum->digest, &js, err);
+    cl_slice_source rows = {result_slice_rows, (void *)sum->result};
+    return cl_jobs_finish(c->db, &c->lease, &jp, sum->result, sum->digest, &js, rows, err);
 }
 
 /* Marks the job failed or interrupted with a reason, if still ours; a failure to

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every repository path that README.md and docs/*.md name exists (links
-# relative to the page, paths such as src/io/db.c relative to the
+# relative to the page, paths such as src/jobdb/db.c relative to the
 # repository; a * must match something), and no page points outside the
 # repository.
 # usage: doc_paths.sh ROOT

@@ -16,7 +16,7 @@ if [ -x /usr/bin/python3 ]; then
 import json, re, sys
 root = sys.argv[1]
 schema = json.load(open(root + "/schemas/sweep.schema.json"))
-src = open(root + "/src/io/sweep.c").read()
+src = open(root + "/src/input/sweep.c").read()
 top = re.search(r'top_keys\[\] = \{([^}]*)\}', src).group(1)
 case = re.search(r'case_keys\[\] = \{([^}]*)\}', src).group(1)
 names = lambda s: sorted(re.findall(r'"([a-z_]+)"', s))
@@ -24,7 +24,7 @@ ck = sorted(re.findall(r'"(every_[a-z]+)"', src))
 ok = names(top) == sorted(schema["properties"]) and names(case) == sorted(schema["properties"]["cases"]["items"]["properties"]) \
      and sorted(set(ck)) == sorted(schema["properties"]["checkpoint"]["properties"])
 if not ok:
-    sys.exit("schemas/sweep.schema.json and src/io/sweep.c disagree on the sweep's keys")
+    sys.exit("schemas/sweep.schema.json and src/input/sweep.c disagree on the sweep's keys")
 PY
 fi
 # the canonical JSON of every shipped scene decodes to the same scene (job keys are stable)

@@ -2,7 +2,7 @@
  * directory): any bytes are refused or read; what is read formats to a file
  * that reads back and formats to the same bytes again. */
 #include "fuzz.h"
-#include "io/outcome.h"
+#include "jobdb/outcome.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

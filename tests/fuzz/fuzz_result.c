@@ -9,10 +9,10 @@
  * release program), so each of the six opens an input costs does not map
  * and zero a fresh metadata cache. */
 #include "fuzz.h"
-#include "io/h5util.h"
-#include "io/result_frames.h"
-#include "io/result_h5.h"
-#include "io/result_read.h"
+#include "results/h5util.h"
+#include "results/result_frames.h"
+#include "results/result_h5.h"
+#include "results/result_read.h"
 #include <stdio.h>
 #include <sys/stat.h>
 #include <unistd.h>

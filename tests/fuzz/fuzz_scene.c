@@ -1,6 +1,6 @@
 /* The scene decoder: YAML text -> tree -> scene -> canonical JSON. */
 #include "fuzz.h"
-#include "io/scene_yaml.h"
+#include "input/scene_yaml.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

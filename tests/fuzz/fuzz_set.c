@@ -1,7 +1,7 @@
 /* The --set parser: each input line is one `key.path=value` applied to a
  * valid scene, which is then decoded. */
 #include "fuzz.h"
-#include "io/scene_yaml.h"
+#include "input/scene_yaml.h"
 
 static const char BASE[] = "surface: {kind: sphere, radius: 14 um}\neffects: {growth: {}, "
                            "division: {}, contact: {}, noise: {}}\n"

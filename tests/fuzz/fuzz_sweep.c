@@ -4,7 +4,7 @@
  * values): the same checks refuse a big sweep, but after 16 jobs instead of
  * after decoding up to 100,000 scenes, which made one input take seconds. */
 #include "fuzz.h"
-#include "io/sweep.h"
+#include "input/sweep.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

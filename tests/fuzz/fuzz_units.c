@@ -1,6 +1,6 @@
 /* The unit parser: the first byte picks the dimension, the rest is the text. */
 #include "fuzz.h"
-#include "io/units.h"
+#include "input/units.h"
 #include <math.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

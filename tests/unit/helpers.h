@@ -4,7 +4,7 @@
 #include "core/sha256.h"
 #include "core/vec3.h"
 #include "effects/effects.h"
-#include "io/scene_yaml.h"
+#include "input/scene_yaml.h"
 #include "t.h"
 #include <stdio.h>
 #include <stdlib.h>

@@ -5,8 +5,8 @@
  * ends in the same state, with the same analysed frames, as one that ran
  * through. */
 #include "helpers.h"
-#include "io/result_h5.h"
-#include "io/result_read.h"
+#include "results/result_h5.h"
+#include "results/result_read.h"
 #include "runner/run_scene.h"
 #include <hdf5.h>
 #include <stdint.h>

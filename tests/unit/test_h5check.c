@@ -6,8 +6,8 @@
  * its superblock changed, and one whose root object header has a byte
  * changed are refused with a message naming the file and what was expected,
  * without a crash, and HDF5 is never asked to open what the check refused. */
-#include "io/h5util.h"
-#include "io/lookup3.h"
+#include "results/h5util.h"
+#include "results/lookup3.h"
 #include "t.h"
 #include <stdio.h>
 #include <stdlib.h>

@@ -3,8 +3,8 @@
  * the first job and logs it; writes under a lease stop once another worker
  * holds it; a finish that fails part-way leaves no row of it behind; giving
  * up, status counts and colony query's sink see what was written. */
-#include "io/fsutil.h"
-#include "io/jobs.h"
+#include "base/fsutil.h"
+#include "jobdb/jobs.h"
 #include "t.h"
 #include <stdlib.h>
 #include <string.h>
@@ -77,6 +77,17 @@ static int count_status(void *ctx, const cl_sweep_status *s)
     return 0;
 }
 
+/* A source of slice rows that yields one row and then fails, as a result
+   file damaged after its first frame would. */
+static int one_row_then_fail(void *src, cl_slice_row_fn row, void *ctx, cl_error *err)
+{
+    (void)src;
+    cl_slice_row r = {.frame = 0, .target = 1, .slice = 0, .coord = 0.1, .observable = "S",
+                      .n = 3, .value = 0.5};
+    int rc = row(ctx, &r, err);
+    return rc ? rc : cl_fail(err, CL_EIO, "/nowhere/result.h5: cannot be opened");
+}
+
 int main(void)
 {
     char dir[] = "/tmp/colony-test-jobs.XXXXXX", path[128];
@@ -118,12 +129,15 @@ int main(void)
     CHECK(!strcmp(q1(&db, "SELECT checkpoint_sha256 FROM jobs WHERE id = 1", &s), "ab"),
           "checkpoint's checksum (%s)", s.first);
 
-    /* a finish whose result file is missing fails after its row and summary were written:
-       none of it stays */
+    /* a finish whose slice rows fail part way (its result file unreadable) fails after its
+       row, its summary and a slice row were written: none of it stays */
     cl_job_summary sum = {
         .frames = 1, .k_g = 0.5, .cells = 3, .steps = 5, .sim_time = 0.5, .wall_s = 1.5};
-    CHECK(cl_jobs_finish(&db, &l, &p, "/nowhere/result.h5", "00", &sum, &e) != 0,
-          "a finish without a result file fails");
+    cl_slice_source broken = {one_row_then_fail, NULL};
+    CHECK(cl_jobs_finish(&db, &l, &p, "/nowhere/result.h5", "00", &sum, broken, &e) != 0,
+          "a finish whose slice rows fail fails");
+    CHECK(!strcmp(q1(&db, "SELECT count(*) FROM slice_stats", &s), "0"),
+          "no slice row left behind (%s)", s.first);
     CHECK(!strcmp(q1(&db, "SELECT status FROM jobs WHERE id = 1", &s), "running"),
           "the job is still running (%s)", s.first);
     CHECK(!strcmp(q1(&db, "SELECT count(*) FROM summaries", &s), "0"),

@@ -2,7 +2,7 @@
  * both spellings, the messages for each way an argument can be wrong, and
  * the --help text written from the same table. */
 #include "cli/options.h"
-#include "io/units.h"
+#include "input/units.h"
 #include "t.h"
 #include <stdlib.h>
 #include <string.h>

@@ -1,7 +1,7 @@
 /* Outcome files: what a task writes reads back exactly; anything else
  * (truncated, edited, foreign, malformed at any byte) is refused with the
  * file's name and a line, and cl_outcome_parse never reads past its buffer. */
-#include "io/outcome.h"
+#include "jobdb/outcome.h"
 #include "t.h"
 #include <stdlib.h>
 #include <string.h>

@@ -3,7 +3,7 @@
  * effects.<name>, the JSON Schema's, and nothing else is there; the stages
  * run in the registry's order; each effect's check refuses what it owns. */
 #include "helpers.h"
-#include "io/scene_schema.h"
+#include "input/scene_schema.h"
 #include <string.h>
 
 static const cl_key *effects_map(void)

@@ -1,8 +1,8 @@
 /* The viewers' geometry: the orientation quaternion takes z-hat to the axis
  * (LAMMPS' and OVITO's body frame), S = cos 2 alpha against the scene's basis,
  * the in-plane virial pressure of an isotropic compression, frame selections. */
-#include "io/export.h"
-#include "io/render.h"
+#include "view/export.h"
+#include "view/render.h"
 #include "t.h"
 #include <math.h>
 #include <stdio.h>

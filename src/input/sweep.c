@@ -1,7 +1,7 @@
 #include "sweep.h"
 #include "../core/sha256.h"
 #include "scene_yaml.h"
-#include "strbuf.h"
+#include "../base/strbuf.h"
 #include <ctype.h>
 #include <errno.h>
 #include <limits.h>

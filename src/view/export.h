@@ -9,7 +9,7 @@
  * are complete: an error leaves nothing behind. */
 #ifndef CL_EXPORT_H
 #define CL_EXPORT_H
-#include "result_frames.h"
+#include "../results/result_frames.h"
 #include <stdio.h>
 
 typedef enum { CL_EXPORT_XDMF, CL_EXPORT_XYZ, CL_EXPORT_LAMMPS } cl_export_format;

@@ -16,6 +16,7 @@
 #define CL_JOBS_H
 #include "db.h"
 #include "outcome.h"
+#include "../core/slice_row.h"
 #include <stdint.h>
 #include <stdio.h>
 
@@ -146,10 +147,12 @@ typedef struct {
     double rho_rate_bulk, rho_rate_paper, rho_rate_flux; /* flux: not finite off a sphere (NULL) */
 } cl_job_summary;
 
-/* The job done, in one transaction: its row, its summary, the slice rows read
- * from the result file (those of an earlier attempt replaced), its event. */
+/* The job done, in one transaction: its row (result is the result file's
+ * path), its summary, the slice rows of its result from rows (those of an
+ * earlier attempt replaced), its event. */
 int cl_jobs_finish(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *result,
-                   const char *digest, const cl_job_summary *s, cl_error *err);
+                   const char *digest, const cl_job_summary *s, cl_slice_source rows,
+                   cl_error *err);
 /* Marks the job failed or interrupted with a reason (if still this owner's),
  * and logs the reason as an event of that kind, in one transaction. */
 int cl_jobs_give_up(cl_db *db, const cl_lease *l, const char *status, const char *reason,

@@ -1,36 +1,10 @@
-#include "fault.h"
+/* db_fault.c: the SQLite VFS shim of the fault layer (tests only): the
+ * default VFS with every write, truncate and sync counted by cl_fault_io, so
+ * an injected failure can hit the database as it hits the result files. */
+#include "db_fault.h"
+#include "../base/fault.h"
 #include <sqlite3.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-static long fault_n = -1, fault_count;
-static const char *fault_trace;
-
-static int active(void)
-{
-    if (fault_n < 0) {
-        const char *n = getenv("COLONY_FAULT_IO");
-        fault_trace = getenv("COLONY_FAULT_IO_TRACE");
-        fault_n = n && atol(n) > 0 ? atol(n) : 0;
-        if (fault_trace && !fault_trace[0]) fault_trace = NULL;
-    }
-    return fault_n > 0 || fault_trace;
-}
-
-int cl_fault_io(const char *what)
-{
-    if (!active()) return 0;
-    long k = ++fault_count;
-    if (fault_trace) {
-        FILE *f = fopen(fault_trace, "a");
-        if (f) {
-            fprintf(f, "%ld %s%s\n", k, what, k == fault_n ? " (fails)" : "");
-            fclose(f);
-        }
-    }
-    return k == fault_n;
-}
+#include <stddef.h>
 
 /* ---- the SQLite VFS shim: the default VFS, with writes and syncs counted ---- */
 
@@ -184,7 +158,7 @@ static sqlite3_vfs shim_vfs;
 
 void cl_fault_sqlite_install(void)
 {
-    if (!active() || real_vfs) return;
+    if (!cl_fault_active() || real_vfs) return;
     real_vfs = sqlite3_vfs_find(NULL);
     if (!real_vfs) return;
     shim_vfs = (sqlite3_vfs){

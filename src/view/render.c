@@ -1,6 +1,6 @@
 #include "render.h"
-#include "fsutil.h"
-#include "strbuf.h"
+#include "../base/fsutil.h"
+#include "../base/strbuf.h"
 #include <cairo.h>
 #include <math.h>
 #include <stdio.h>

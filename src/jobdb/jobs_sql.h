@@ -1,6 +1,6 @@
 /* jobs_sql.h: what the job database's operations (jobs*.c) share: reading
  * columns, binding optional values and stepping a statement with its result
- * checked. Private to src/io/. */
+ * checked. Private to src/jobdb/. */
 #ifndef CL_JOBS_SQL_H
 #define CL_JOBS_SQL_H
 #include "jobs.h"

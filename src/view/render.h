@@ -3,7 +3,7 @@
  * caps), back to front, coloured by a per-cell value with a colour bar. */
 #ifndef CL_RENDER_H
 #define CL_RENDER_H
-#include "result_frames.h"
+#include "../results/result_frames.h"
 
 typedef enum { CL_COLOR_S, CL_COLOR_GROWTH, CL_COLOR_PRESSURE } cl_color_by;
 

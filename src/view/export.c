@@ -2,8 +2,8 @@
  * temporary name first; all are renamed into place only when every one is
  * complete, so an error leaves no file behind. */
 #include "export.h"
-#include "fsutil.h"
-#include "strbuf.h"
+#include "../base/fsutil.h"
+#include "../base/strbuf.h"
 #include <errno.h>
 #include <libgen.h>
 #include <stdio.h>

@@ -1,7 +1,7 @@
 #include "result_h5.h"
-#include "fault.h"
-#include "fsutil.h"
-#include "strbuf.h"
+#include "../base/fault.h"
+#include "../base/fsutil.h"
+#include "../base/strbuf.h"
 #include "../core/sha256.h"
 #include <errno.h>
 #include <fcntl.h>

@@ -1,7 +1,7 @@
 #include "outcome.h"
 #include "../core/sha256.h"
-#include "fsutil.h"
-#include "strbuf.h"
+#include "../base/fsutil.h"
+#include "../base/strbuf.h"
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>

@@ -3,6 +3,7 @@
 #ifndef CL_RESULT_READ_H
 #define CL_RESULT_READ_H
 #include "../core/error.h"
+#include "../core/slice_row.h"
 #include <stddef.h>
 
 #define CL_RT_MAX 40
@@ -28,21 +29,11 @@ const char *cl_rtable_sattr(const cl_rtable *t, const char *name);
 /* Number of analysed frames in the file (0 when it has no analysis). */
 int cl_result_frame_count(const char *file, int *count, cl_error *err);
 
-/* One slice value of an analysed frame: what a sweep's database (slice_stats)
- * and a Slurm task's outcome file hold per job. */
-typedef struct {
-    int frame; /* the analysed frame's index */
-    double target; /* its target coverage (or time) */
-    long slice;
-    double coord; /* the slice's coordinate: theta (rad), r or x (um) */
-    const char *observable; /* valid during the callback only */
-    double n, value; /* cells in the slice, the slice mean */
-} cl_slice_row;
 /* Calls row(ctx, &r, err) for every slice value of every analysed frame of
  * file (frame by frame, observable by observable, slice by slice) and stops at
  * the first non-zero return, which it returns. A value that is not finite is
  * an error naming the frame, slice and observable. */
 int cl_result_slice_rows(const char *file,
-                         int (*row)(void *ctx, const cl_slice_row *r, cl_error *err), void *ctx,
+                         cl_slice_row_fn row, void *ctx,
                          cl_error *err);
 #endif

@@ -3,7 +3,7 @@
  *
  *   COLONY_FAULT_IO=N          the N-th write or sync of this process fails
  *                              (EIO): the database's writes and syncs (a
- *                              SQLite VFS shim), and the result and
+ *                              SQLite VFS shim, jobdb/db_fault.h), and the result and
  *                              checkpoint files' dataset writes, flushes,
  *                              fsyncs and renames
  *   COLONY_FAULT_IO_TRACE=FILE each of those appends one line, "N what", to FILE
@@ -14,7 +14,6 @@
 
 /* Counts one write or sync named what; 1 when it is the one to fail. */
 int cl_fault_io(const char *what);
-/* Installs the VFS shim as SQLite's default when COLONY_FAULT_IO or
- * COLONY_FAULT_IO_TRACE is set (once; before the first sqlite3_open). */
-void cl_fault_sqlite_install(void);
+/* 1 when COLONY_FAULT_IO or COLONY_FAULT_IO_TRACE is set. */
+int cl_fault_active(void);
 #endif

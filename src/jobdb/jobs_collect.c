@@ -1,7 +1,7 @@
 /* jobs_collect.c: importing the outcome files that jobs run away from the
  * database (Slurm array tasks) leave in their run directories. */
 #include "jobs_sql.h"
-#include "strbuf.h"
+#include "../base/strbuf.h"
 #include <dirent.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,7 +1,6 @@
 /* jobs_lease.c: a worker's jobs: claiming one, and every write while it
  * holds the job's lease (heartbeat, checkpoint, finish, giving up). */
 #include "jobs_sql.h"
-#include "result_read.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -154,7 +153,7 @@ int cl_jobs_checkpoint(cl_db *db, cl_lease *l, const cl_job_progress *p, const c
     return rc;
 }
 
-/* Per-slice statistics of every frame, from the result file. */
+/* Per-slice statistics of every frame, from the runner's source of rows. */
 typedef struct {
     cl_db *db;
     sqlite3_stmt *st;
@@ -168,7 +167,7 @@ static int record_slice(void *ctx, const cl_slice_row *r, cl_error *err)
                                r->observable, r->n, r->value, err);
 }
 
-static int record_slices(cl_db *db, int64_t job, const char *result, cl_error *err)
+static int record_slices(cl_db *db, int64_t job, cl_slice_source rows, cl_error *err)
 {
     slice_sink k = {.db = db, .job = job};
     int rc = cl_sql_prepare(db, CL_SQL_SLICE_DELETE, &k.st, "record slice statistics", err);
@@ -179,7 +178,7 @@ static int record_slices(cl_db *db, int64_t job, const char *result, cl_error *e
     if (rc) return rc;
     if ((rc = cl_sql_prepare(db, CL_SQL_SLICE_INSERT, &k.st, "record slice statistics", err)) != 0)
         return rc;
-    rc = cl_result_slice_rows(result, record_slice, &k, err);
+    rc = rows.each(rows.src, record_slice, &k, err);
     sqlite3_finalize(k.st);
     return rc;
 }
@@ -196,7 +195,8 @@ static int record_summary(cl_db *db, int64_t job, const cl_job_summary *s, cl_er
 }
 
 int cl_jobs_finish(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *result,
-                   const char *digest, const cl_job_summary *s, cl_error *err)
+                   const char *digest, const cl_job_summary *s, cl_slice_source rows,
+                   cl_error *err)
 {
     int rc = cl_db_begin(db, err);
     if (rc) return rc;
@@ -204,7 +204,7 @@ int cl_jobs_finish(cl_db *db, cl_lease *l, const cl_job_progress *p, const char 
         db, l, "status = 'done', lease_owner = NULL, result = ?10, digest = ?11, finished = ?1", p,
         result, digest, err);
     if (!rc) rc = record_summary(db, l->id, s, err);
-    if (!rc) rc = record_slices(db, l->id, result, err);
+    if (!rc) rc = record_slices(db, l->id, rows, err);
     if (!rc) {
         char msg[300];
         snprintf(msg, sizeof msg, "done: %llu steps, %zu cells, t = %.4g h, digest %.16s",

@@ -1,5 +1,5 @@
 #include "db.h"
-#include "fault.h"
+#include "db_fault.h"
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -81,7 +81,7 @@ static const char *const MIGRATIONS[] = {
     "REAL; "
     "ALTER TABLE summaries ADD COLUMN dt_min REAL; ALTER TABLE summaries ADD COLUMN dt_max REAL; "
     "ALTER TABLE summaries ADD COLUMN rejected INTEGER",
-    /* 2 -> 3: running on Slurm (src/io/jobs.c): the array task a job was given, and the checksum of
+    /* 2 -> 3: running on Slurm (src/jobdb/jobs.c): the array task a job was given, and the checksum of
        the outcome file last imported from its run directory (so an outcome is imported once) */
     "ALTER TABLE jobs ADD COLUMN slurm_job TEXT; ALTER TABLE jobs ADD COLUMN outcome_sha256 TEXT",
     /* 3 -> 4: the three estimates of rho_dot/rho (rho_rate stays, the bulk one) */

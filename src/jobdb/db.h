@@ -11,7 +11,7 @@
 
 #define CL_DB_VERSION 5
 
-/* The connection is SQLite's, but only src/io/ speaks SQL to it: the job
+/* The connection is SQLite's, but only src/jobdb/ speaks SQL to it: the job
  * database's operations are in jobs.h. */
 typedef struct cl_db {
     struct sqlite3 *h;
@@ -24,7 +24,7 @@ const char *cl_db_default_path(const char *flag);
  * the file and schema when missing (submit does; others need an existing one). */
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err);
 void cl_db_close(cl_db *db);
-/* Runs SQL text of src/io/ (never user input), statement after statement. */
+/* Runs SQL text of src/jobdb/ (never user input), statement after statement. */
 int cl_db_exec(cl_db *db, const char *sql, cl_error *err);
 /* BEGIN IMMEDIATE: a transaction that may write, so writers queue at its start. */
 int cl_db_begin(cl_db *db, cl_error *err);
