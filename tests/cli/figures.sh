@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The figure scripts (tools/figures, tools/accuracy-report) on a small
-# database made by tiny real runs of the reproduction's sweeps (a small
-# sphere, two seeds per division length, and small flat scenes): every
-# figure is drawn, every panel has data, the report is written, and a
-# database without the sweeps is refused by name.
+# tools/figures (the colony_tools package) on a small database made by
+# tiny real runs of the reproduction's sweeps (a small sphere, two seeds per
+# division length, and small flat scenes): every figure is drawn, every
+# panel has data, the report is written and links to the notes written by
+# hand (not a copy of them), and a database without the sweeps is refused
+# by name.
 set -u
 colony=$(cd "$(dirname "$1")" && pwd)/$(basename "$1") root=$2
 . "$(dirname "$0")/lib.sh"
@@ -64,6 +65,12 @@ check 'grep -q "2a coverage 0.2 from x: [1-9]" "$tmp/panels.txt"' "pictures hold
   --command test > /dev/null 2> "$tmp/report.err"
 check '[ $? -eq 0 ] && grep -q "k_g measured" "$tmp/repro.md" && grep -q "| 6 um | 2 |" "$tmp/repro.md"' "report written: $(cat "$tmp/report.err")"
 check 'grep -q "fig4-strain.png" "$tmp/repro.md"' "report shows the figures"
+printf '# Notes of the run\n\nA sentence only the notes hold.\n' > "$tmp/notes.md"
+/usr/bin/python3 "$root/tools/figures" report --db "$db" --out "$out" --colony "$colony" --prefix t- --doc "$tmp/repro.md" --jobs 2 \
+  --command test --notes "$tmp/notes.md" > /dev/null 2> "$tmp/report.err"
+check '[ $? -eq 0 ] && tail -3 "$tmp/repro.md" | grep -qxF "Written by hand after the run: [notes.md](notes.md)." && grep -qx "## Notes of the run" "$tmp/repro.md"' \
+  "report links to the notes: $(tail -3 "$tmp/repro.md") $(cat "$tmp/report.err")"
+check '! grep -q "only the notes hold" "$tmp/repro.md"' "report does not copy the notes"
 # the wrong database: every panel is reported empty, and the exit status says so
 "$colony" submit "$tmp/t-flat-inward.yaml" --db "$tmp/other.db" > /dev/null
 /usr/bin/python3 "$root/tools/figures" theta-dot --db "$tmp/other.db" --out "$tmp/o" --colony "$colony" --prefix t- > /dev/null 2>&1

@@ -1,10 +1,7 @@
-"""colony_data: what the report tools (tools/figures, tools/accuracy-report)
-read from a colony database and its result files, written once.
-
-A tool next to this file imports it with
-
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import colony_data
+"""data: what the report tools (tools/figures, tools/accuracy-report) read
+from a colony database and its result files, written once: the read-only
+connection, done groups, ensemble profiles, summaries, a result's scene (with
+its cell diameter d0), and `colony theory`.
 
 Debian's python3-numpy and python3-h5py only.
 """
