@@ -77,7 +77,7 @@ input_dep = declare_dependency(link_with : input_lib, dependencies : [base_dep, 
 
 # results: the HDF5 result and checkpoint files, the only code that knows their layout
 results_lib = static_library('colony_results',
-  'src/results/h5util.c', 'src/results/lookup3.c', 'src/results/result_h5.c', 'src/results/result_read.c',
+  'src/results/h5util.c', 'src/results/lookup3.c', 'src/results/result_h5.c', 'src/results/result_checkpoint.c', 'src/results/result_read.c',
   'src/results/result_frames.c',
   dependencies : [base_dep, hdf5_dep])
 results_dep = declare_dependency(link_with : results_lib, dependencies : [base_dep, hdf5_dep])
@@ -93,11 +93,12 @@ jobdb_dep = declare_dependency(link_with : jobdb_lib, dependencies : [base_dep, 
 # view: what people look at: export for other tools, pictures (cairo) and movies
 cairo_dep = dependency('cairo')
 view_lib = static_library('colony_view', 'src/view/export.c', 'src/view/export_xdmf.c',
-  'src/view/export_xyz.c', 'src/view/export_lammps.c', 'src/view/render.c', dependencies : [results_dep, cairo_dep])
+  'src/view/export_xyz.c', 'src/view/export_lammps.c', 'src/view/render.c', 'src/view/movie.c', dependencies : [results_dep, cairo_dep])
 view_dep = declare_dependency(link_with : view_lib, dependencies : [results_dep, cairo_dep])
 
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
-  'src/runner/slurm.c', 'src/runner/slurm_task.c',
+  'src/runner/slurm.c', 'src/runner/slurm_task.c', 'src/runner/collect.c', 'src/runner/slurm_submit.c',
+  'src/runner/pool.c', 'src/runner/stop.c',
   dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep])
 runner_dep = declare_dependency(link_with : runner_lib, dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep])
 
@@ -105,7 +106,7 @@ colony = executable('colony',
   'src/cli/main.c', 'src/cli/options.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
   'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_scene.c',
-  'src/cli/cmd_export.c', 'src/cli/cmd_render.c', 'src/cli/cmd_slurm.c', 'src/cli/cmd_collect.c',
+  'src/cli/cmd_export.c', 'src/cli/cmd_render.c', 'src/cli/cmd_slurm.c', 'src/cli/cmd_slurm_status.c', 'src/cli/cmd_collect.c',
   dependencies : [runner_dep, view_dep], install : true)
 
 subdir('tests')

@@ -1,3 +1,8 @@
+/* density_rate.c: the three estimates of rho_dot/rho (density_rate.h), from
+ * frames already computed (frame.c); nothing here touches a simulation. A
+ * frame at the same time as the one before it counts once (one step can
+ * reach more than one target), and a shortage of frames, or of memory for the
+ * fit, gives 0 with *used = 0. */
 #include "density_rate.h"
 #include <math.h>
 #include <stdlib.h>

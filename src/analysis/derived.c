@@ -1,3 +1,8 @@
+/* derived.c: a finished run's per-job figures (derived.h), from its time
+ * series and analysed frames; it reads them and the scene, nothing else.
+ * A figure that cannot be had is 0: k_g with fewer than two points of
+ * N >= 10, every gamma while k_g is 0, each rate without enough frames, the
+ * predicted k_g unless growth and division are both on. */
 #include "derived.h"
 #include "density_rate.h"
 #include "growth_rate.h"

@@ -1,3 +1,9 @@
+/* frame.c: one analysed frame (frame.h), computed on the calling thread from
+ * a simulation it only reads. quantities.def gives each quantity's name,
+ * unit and per-cell formula; this file adds the geometry: local bases, the
+ * slices (a cell outside them counts in the nearest end one), the bulk region
+ * and, on a sphere, the caps' area budgets. cl_frame_compute overwrites *f
+ * without freeing it; out of memory it leaves f empty and returns CL_ENOMEM. */
 #include "frame.h"
 #include "density_rate.h"
 #include "growth_rate.h"

@@ -1,3 +1,8 @@
+/* growth_rate.c: the measured and predicted growth rates (growth_rate.h).
+ * The fit also skips points with n <= 0. The Euler-Lotka root takes a fixed
+ * amount of work: 200 bisections over [0, 10 ln2 g0(1+w) / c], c = (l_d + d0)/2,
+ * with E[exp(-k tau)] by Simpson's rule on 2000 intervals, so the same
+ * arguments always give the same bits. */
 #include "growth_rate.h"
 #include <math.h>
 

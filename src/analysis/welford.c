@@ -1,3 +1,6 @@
+/* welford.c: the spreads of a Welford accumulator (welford.h, where adding
+ * and merging are inline). Both use the sample variance m2 / (n - 1) and are
+ * 0, not NaN, for fewer than two values. */
 #include "welford.h"
 #include <math.h>
 

@@ -1,3 +1,9 @@
+/* fsutil.c: files made durable, copied or removed (fsutil.h). A failure is
+ * CL_EIO naming the path and strerror (CL_ENOMEM for memory); an injected
+ * failure (fault.h, tests only) reads as EIO. The directory's fsync after a
+ * rename is best effort: the file is in place once rename succeeds.
+ * cl_copy_file removes a partial dst on error; cl_mkdir_p takes any existing
+ * path, directory or not, as made. */
 #include "fsutil.h"
 #include "fault.h"
 #include "strbuf.h"

@@ -1,3 +1,7 @@
+/* strbuf.c: the growable string (strbuf.h). The buffer doubles from 256
+ * bytes and is NUL-terminated after every addition; a format vsnprintf cannot
+ * write counts as running out of memory (sticky: the string is lost).
+ * cl_strbuf_take of a buffer never added to hands over an allocated "". */
 #include "strbuf.h"
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,3 +1,6 @@
+/* colony aggregate SWEEP: the ensemble statistics over the seeds of each
+ * parameter group, as a table or CSV; computed by the runner (runner/aggregate.h)
+ * from the database, after its outcomes are collected. */
 #include "commands.h"
 #include "../jobdb/db.h"
 #include "../base/strbuf.h"

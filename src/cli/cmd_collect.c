@@ -1,20 +1,16 @@
+/* colony collect, and the collection every database command makes first
+ * (the rule itself is the runner's: runner/collect.h). */
 #include "commands.h"
-#include "../jobdb/db.h"
-#include "../jobdb/jobs.h"
-#include "../base/strbuf.h"
-#include "../runner/submit.h"
-#include <limits.h>
-#include <stdlib.h>
+#include "../runner/collect.h"
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 #include <sys/stat.h>
 
 int cli_open_collected(cl_db *db, const char *dbflag, int readonly)
 {
     cl_error err;
-    cli_collect(cl_db_default_path(dbflag), 0); /* a failure is reported, and the command goes on */
-    if (cl_db_open(db, cl_db_default_path(dbflag), readonly, 0, &err) == 0) return 0;
+    cl_error_clear(&err);
+    if (cl_open_collected(db, cl_db_default_path(dbflag), readonly, stderr, cli_report, &err) == 0)
+        return 0;
     cli_report(&err);
     return 1;
 }
@@ -23,28 +19,10 @@ int cli_collect(const char *db_path, int verbose)
 {
     /* colony collect (verbose) looks at every job on Slurm; the implicit collections, only at the
      * inbox */
-    struct stat st;
-    if (stat(db_path, &st) != 0) return 0; /* no database: the command itself says so */
-    char *runs = cl_runs_dir_dup(db_path),
-         *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
-    free(runs);
-    if (!inbox) {
-        fprintf(stderr, "colony: error: out of memory\n");
-        return -1;
-    }
-    cl_db db;
+    cl_collect_counts n;
     cl_error err;
     cl_error_clear(&err);
-    if (cl_db_open(&db, db_path, 0, 0, &err)) {
-        cli_report(&err);
-        free(inbox);
-        return -1;
-    }
-    cl_collect_counts n;
-    int rc = cl_jobs_collect(&db, verbose ? NULL : inbox, stderr, &n, &err);
-    cl_db_close(&db);
-    free(inbox);
-    if (rc) {
+    if (cl_collect_outcomes(db_path, verbose, stderr, &n, &err)) {
         cli_report(&err);
         return -1;
     }
@@ -57,7 +35,6 @@ int cli_collect(const char *db_path, int verbose)
                 n.refused ? " (some refused: see above; colony collect retries)" : "");
     return n.refused > 0 ? 1 : 0;
 }
-
 static const char COLLECT_ABOUT[] =
     "Imports the outcome files that Slurm array tasks (colony slurm submit) left in their jobs'\n"
     "run directories: status, digest, summary and slice rows, one transaction per outcome. An\n"

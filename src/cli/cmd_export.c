@@ -1,3 +1,6 @@
+/* colony export: a result's particle frames for other tools (XDMF, extended
+ * XYZ, LAMMPS dump); the options and the frame selection's text, the writing is
+ * the view layer's (view/export.h). */
 #include "commands.h"
 #include "../view/export.h"
 #include "../base/strbuf.h"

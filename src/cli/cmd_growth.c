@@ -1,3 +1,5 @@
+/* colony growth: the colony's exponential growth rate from a scene's growth
+ * law (the paper's formula and the Euler-Lotka rate), from analysis/growth_rate.h. */
 #include "commands.h"
 #include "../analysis/growth_rate.h"
 #include "../input/units.h"

@@ -1,5 +1,9 @@
+/* colony inspect: what a result file holds, read through results/result_read.h:
+ * its analysed frames and derived values, one frame's slice table, or a column
+ * of it, as text or CSV. Reads only; never writes the file. */
 #include "commands.h"
 #include "../analysis/frame.h"
+#include "../results/result_layout.h"
 #include "../results/result_read.h"
 #include <math.h>
 #include <stdio.h>
@@ -98,7 +102,7 @@ static int list_frames(const char *file, int count, const cl_rtable *a, fmt f)
     for (int k = 0; k < count; k++) {
         char path[64];
         cl_rtable t;
-        snprintf(path, sizeof path, "/analysis/frames/%03d/slices", k);
+        cl_result_frame_table(path, sizeof path, k, "slices");
         if (cl_rtable_read(file, path, &t, &err)) {
             cli_report(&err);
             return 1;
@@ -153,7 +157,7 @@ static int show_frame(const char *file, int index, const cl_rtable *a, fmt f)
     cl_error err;
     char path[64];
     cl_rtable t;
-    snprintf(path, sizeof path, "/analysis/frames/%03d/slices", index);
+    cl_result_frame_table(path, sizeof path, index, "slices");
     if (cl_rtable_read(file, path, &t, &err)) {
         cli_report(&err);
         return 1;
@@ -250,7 +254,7 @@ int cmd_inspect(int argc, char **argv)
         return 1;
     }
     cl_rtable a;
-    if (cl_rtable_read(file, "/analysis", &a, &err)) {
+    if (cl_rtable_read(file, CL_RESULT_ANALYSIS, &a, &err)) {
         cli_report(&err);
         return 1;
     }
@@ -263,7 +267,7 @@ int cmd_inspect(int argc, char **argv)
             for (int k = 0; k < count; k++) {
                 char path[64];
                 cl_rtable t;
-                snprintf(path, sizeof path, "/analysis/frames/%03d/slices", k);
+                cl_result_frame_table(path, sizeof path, k, "slices");
                 if (cl_rtable_read(file, path, &t, &err)) {
                     cli_report(&err);
                     cl_rtable_free(&a);

@@ -1,3 +1,5 @@
+/* colony query SQL: a statement on a read-only connection to the job
+ * database, printed as a table, CSV or JSON; the outcomes are collected first. */
 #include "commands.h"
 #include "../jobdb/db.h"
 #include "../jobdb/jobs.h"

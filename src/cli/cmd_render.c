@@ -1,18 +1,12 @@
+/* colony render: options for one picture or a movie of a result; the drawing
+ * and the ffmpeg call are the view layer's (view/movie.h). */
 #include "commands.h"
-#include "../base/fsutil.h"
-#include "../view/render.h"
-#include "../base/strbuf.h"
-#include <errno.h>
+#include "../view/movie.h"
 #include <math.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <time.h>
-#include <unistd.h>
-
-extern char **environ;
 
 static const char RENDER_ABOUT[] =
     "Draws one particle frame as a PNG: every cell a capsule (its spherocylinder seen from the\n"
@@ -23,58 +17,6 @@ static const char RENDER_ABOUT[] =
     "first, last). D: the drawn diameter in um (default the cells' own). --out defaults to\n"
     "RESULT's folder, frame-K.png. --movie DIR writes every frame as DIR/frame-NNNN.png on one\n"
     "colour scale, and DIR/movie.mp4 when ffmpeg is installed.";
-
-static int spawn_ffmpeg(const char *in, const char *tmp, const char *mp4)
-{
-    char *args[] = {"ffmpeg",
-                    "-nostdin",
-                    "-y",
-                    "-loglevel",
-                    "error",
-                    "-framerate",
-                    "8",
-                    "-i",
-                    (char *)in,
-                    "-vf",
-                    "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                    "-pix_fmt",
-                    "yuv420p",
-                    "-f",
-                    "mp4",
-                    (char *)tmp,
-                    NULL};
-    pid_t pid;
-    int rc = posix_spawnp(&pid, "ffmpeg", NULL, NULL, args, environ);
-    if (rc == ENOENT) {
-        fprintf(stderr, "colony render: ffmpeg not found: PNG frames only\n");
-        return 0;
-    }
-    int status = 0;
-    if (rc == 0)
-        while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-    if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || rename(tmp, mp4) != 0) {
-        fprintf(stderr, "colony render: ffmpeg failed on %s: PNG frames only\n", in);
-        unlink(tmp);
-        return 1;
-    }
-    return 0;
-}
-
-/* DIR/movie.mp4 from DIR/frame-NNNN.png with ffmpeg, run without a shell (a
- * folder name may hold quotes or spaces), written under a temporary name. */
-static int make_movie(const char *dir)
-{
-    char *in = cl_strdupf("%s/frame-%%04d.png", dir), *tmp = cl_strdupf("%s/movie.mp4.tmp", dir);
-    char *mp4 = cl_strdupf("%s/movie.mp4", dir);
-    int rc = 1;
-    if (in && tmp && mp4) rc = spawn_ffmpeg(in, tmp, mp4);
-    else fprintf(stderr, "colony render: out of memory\n");
-    if (!rc && access(mp4, F_OK) == 0) printf("movie: %s\n", mp4);
-    free(in);
-    free(tmp);
-    free(mp4);
-    return rc;
-}
 
 typedef struct {
     const char *file, *frame, *out, *movie, *view, *color;
@@ -105,48 +47,6 @@ static int parse_range(const char *v, void *dest, char *why, size_t size)
     return 0;
 }
 
-/* one colour scale for a movie of pressures: the last frame's */
-static int movie_scale(const cl_frames *f, cl_render_opts *o, cl_error *err)
-{
-    cl_frame_cells c;
-    int rc = cl_frames_read(f, f->nframes - 1, &c, err);
-    if (rc) return rc;
-    double *v = malloc((c.n ? c.n : 1) * sizeof *v);
-    if (!v) rc = cl_fail(err, CL_ENOMEM, "out of memory");
-    else if (!(rc = cl_cell_values(f, &c, o->color, v, err)))
-        cl_color_range(f, o->color, v, c.n, &o->lo, &o->hi);
-    free(v);
-    cl_frame_cells_free(&c);
-    return rc;
-}
-
-/* where frame k is drawn (caller frees) */
-static char *frame_path(const render_args *a, size_t k)
-{
-    if (a->movie) return cl_strdupf("%s/frame-%04zu.png", a->movie, k);
-    if (a->out) return cl_strdupf("%s", a->out);
-    const char *slash = strrchr(a->file, '/');
-    return cl_strdupf("%.*s/frame-%zu.png", slash ? (int)(slash - a->file) : 1,
-                      slash ? a->file : ".", k);
-}
-
-/* draws the frames idx[0..n); *path: the last picture's (caller frees) */
-static int draw(const render_args *a, const cl_frames *f, const size_t *idx, size_t n,
-                size_t *cells, char **path, cl_error *err)
-{
-    int rc = 0;
-    for (size_t s = 0; s < n && !rc; s++) {
-        cl_frame_cells c;
-        if ((rc = cl_frames_read(f, idx[s], &c, err))) break;
-        free(*path);
-        if (!(*path = frame_path(a, idx[s]))) rc = cl_fail(err, CL_ENOMEM, "out of memory");
-        else rc = cl_render_png(f, &c, idx[s], &a->o, *path, err);
-        *cells = c.n;
-        cl_frame_cells_free(&c);
-    }
-    return rc;
-}
-
 static double since(const struct timespec *t0)
 {
     struct timespec t1;
@@ -160,33 +60,23 @@ static int render(render_args *a)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     cl_error err;
     cl_error_clear(&err);
-    cl_frames f;
-    if (cl_frames_open(a->file, &f, &err)) {
-        cli_report(&err);
-        return 1;
-    }
-    size_t *idx = NULL, n = 0, cells = 0;
-    char *path = NULL;
-    int rc = cl_frames_select(&f, a->movie ? "all" : a->frame, &idx, &n, &err);
-    if (!rc && !a->movie && n != 1)
-        rc = cl_fail(&err, CL_EINPUT,
-                     "--frame takes one frame (an index, first or last); --movie draws them all");
-    if (!rc && a->movie) rc = cl_mkdir_p(a->movie, &err);
-    if (!rc && a->movie && !(a->o.hi > a->o.lo) && a->o.color == CL_COLOR_PRESSURE)
-        rc = movie_scale(&f, &a->o, &err);
-    if (!rc) rc = draw(a, &f, idx, n, &cells, &path, &err);
+    cl_render_request r = {a->file, a->frame, a->out, a->movie, a->o};
+    cl_render_done d;
+    int rc = cl_render_frames(&r, &d, &err);
     double wall = since(&t0);
     if (rc) cli_report(&err);
     else if (a->movie) {
-        printf("rendered %zu frames of %s into %s/frame-NNNN.png in %.3f s\n", n, a->file, a->movie,
-               wall);
-        rc = make_movie(a->movie);
+        printf("rendered %zu frames of %s into %s/frame-NNNN.png in %.3f s\n", d.frames, a->file,
+               a->movie, wall);
+        int made;
+        char *mp4 = NULL;
+        rc = cl_movie_encode(a->movie, stderr, &made, &mp4);
+        if (made) printf("movie: %s\n", mp4);
+        free(mp4);
     } else
-        printf("rendered frame %zu of %s (t = %.4g h, %zu cells) in %.3f s: %s\n", idx[0], a->file,
-               f.time[idx[0]], cells, wall, path);
-    free(path);
-    free(idx);
-    cl_frames_free(&f);
+        printf("rendered frame %zu of %s (t = %.4g h, %zu cells) in %.3f s: %s\n", d.first,
+               a->file, d.t, d.cells, wall, d.path);
+    cl_render_done_free(&d);
     return rc ? 1 : 0;
 }
 

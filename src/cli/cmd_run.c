@@ -1,32 +1,29 @@
+/* colony run: the options of a local sweep run (workers, threads per job,
+ * which jobs) and its progress line; the workers are the runner's
+ * (runner/pool.h, runner/worker.h). */
 #include "commands.h"
 #include "../core/threads.h"
 #include "../jobdb/db.h"
 #include "../jobdb/sweep_progress.h"
+#include "../runner/pool.h"
+#include "../runner/stop.h"
 #include "../runner/worker.h"
-#include <errno.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 /* Set by SIGINT/SIGTERM: the running job finishes its step, checkpoints,
  * is marked interrupted, and the worker exits. */
-static volatile sig_atomic_t stop_requested;
-static void on_signal(int sig)
-{
-    (void)sig;
-    stop_requested = 1;
-}
+static volatile sig_atomic_t *stop_requested;
 
-static int worker(const cl_worker_opts *o)
+static int worker(void *ctx)
 {
+    const cl_worker_opts *o = ctx;
     cl_error err;
     cl_error_clear(&err);
     cl_worker_counts n;
-    int rc = cl_worker_run(o, &stop_requested, &n, &err);
+    int rc = cl_worker_run(o, stop_requested, &n, &err);
     if (rc) {
         cli_report(&err);
         return 1;
@@ -39,6 +36,12 @@ static int worker(const cl_worker_opts *o)
 
 /* On a terminal: one line for the whole sweep, redrawn every second from the
  * database while the workers run (they are quiet then). */
+typedef struct {
+    cl_sweep_progress p;
+    const cl_worker_opts *o;
+    int workers;
+} progress_line;
+
 static void show_progress(cl_sweep_progress *p, const cl_worker_opts *o, int workers, int final)
 {
     cl_db db;
@@ -50,6 +53,12 @@ static void show_progress(cl_sweep_progress *p, const cl_worker_opts *o, int wor
         fprintf(stderr, "\r\033[Kcolony run: %s%s", line, final ? "\n" : "");
     }
     cl_db_close(&db);
+}
+
+static void tick(void *ctx)
+{
+    progress_line *l = ctx;
+    show_progress(&l->p, l->o, l->workers, 0);
 }
 
 /* Threads per job so that workers x threads fits the cores this process may use. */
@@ -127,57 +136,18 @@ int cmd_run(int argc, char **argv)
         return 1;
     }
     cl_db_close(&db);
-    cli_on_stop_signals(on_signal);
+    stop_requested = cl_stop_on_signals();
     int progress = !o.quiet && isatty(STDERR_FILENO);
     if (nproc == 1 && !progress) return worker(&o);
-    cl_sweep_progress prog;
-    cl_sweep_progress_init(&prog);
+    progress_line line = {.o = &o, .workers = nproc};
+    cl_sweep_progress_init(&line.p);
     if (progress) {
         o.quiet = 1;
-        show_progress(&prog, &o, nproc, 0);
+        show_progress(&line.p, &o, nproc, 0);
     }
-    pid_t kids[256];
-    for (int k = 0; k < nproc; k++) {
-        pid_t p = fork();
-        if (p < 0) {
-            perror("colony run: fork");
-            nproc = k;
-            break;
-        }
-        if (p == 0) _exit(worker(&o));
-        kids[k] = p;
-    }
-    int worst = 0, forwarded = 0;
-    for (int done = 0; done < nproc;) {
-        int status;
-        pid_t p = waitpid(-1, &status, progress ? WNOHANG : 0);
-        if (p == 0) { /* progress: nothing exited yet */
-            struct timespec second = {1, 0};
-            nanosleep(&second, NULL);
-            if (stop_requested && !forwarded) {
-                for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM);
-                forwarded = 1;
-            }
-            show_progress(&prog, &o, nproc, 0);
-            continue;
-        }
-        if (p < 0) {
-            if (errno == EINTR) {
-                if (stop_requested && !forwarded) {
-                    for (int k = 0; k < nproc; k++) kill(kids[k], SIGTERM);
-                    forwarded = 1;
-                }
-                continue;
-            }
-            break;
-        }
-        done++;
-        int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
-        if (code > worst) worst = code;
-    }
-    if (progress) {
-        show_progress(&prog, &o, nproc, 1);
-        cl_sweep_progress_free(&prog);
-    }
+    cl_pool pool = {nproc, worker, &o, progress ? tick : NULL, &line, stop_requested};
+    int worst = cl_pool_run(&pool);
+    if (progress) show_progress(&line.p, &o, nproc, 1);
+    cl_sweep_progress_free(&line.p);
     return worst;
 }

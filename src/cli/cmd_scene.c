@@ -1,3 +1,5 @@
+/* colony scene: a scene file checked and printed as canonical JSON, the text
+ * whose SHA-256 is a sweep job's key (input/scene_yaml.h). */
 #include "commands.h"
 #include "../input/scene_yaml.h"
 #include <stdio.h>

@@ -1,3 +1,5 @@
+/* colony schema: the JSON Schema of scene or sweep files, generated from the
+ * decoder's own key tables (input/scene_schema.h). */
 #include "commands.h"
 #include "../input/scene_yaml.h"
 #include <stdio.h>

@@ -1,3 +1,6 @@
+/* colony simulate: one scene run to its stop without a database (runner/run_scene.h);
+ * the options (--set, --out, --threads, progress) and the summary line ending in
+ * the final state's digest. */
 #include "commands.h"
 #include "../input/scene_yaml.h"
 #include "../base/strbuf.h"

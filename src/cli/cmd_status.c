@@ -1,3 +1,6 @@
+/* colony status: jobs by status per sweep, running jobs' progress, last errors
+ * and time left, once or redrawn (--watch); read from the database after its
+ * outcomes are collected. */
 #include "commands.h"
 #include "../jobdb/db.h"
 #include "../jobdb/jobs.h"

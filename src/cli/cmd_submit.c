@@ -1,3 +1,6 @@
+/* colony submit SWEEP.yaml: a sweep file checked, expanded into jobs and
+ * recorded in one transaction by the runner (runner/submit.h); prints what was
+ * added and what existed. */
 #include "commands.h"
 #include "../jobdb/db.h"
 #include "../input/sweep.h"

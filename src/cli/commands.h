@@ -17,6 +17,7 @@ int cmd_aggregate(int argc, char **argv);
 int cmd_export(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_slurm(int argc, char **argv);
+int cmd_slurm_status(int argc, char **argv); /* colony slurm status */
 int cmd_collect(int argc, char **argv);
 /* The --db option every database command takes. */
 #define CLI_DB_OPTION(dest)                                                             \
@@ -33,6 +34,4 @@ int cli_open_collected(cl_db *db, const char *dbflag, int readonly);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */
 struct cl_error;
 void cli_report(const struct cl_error *err);
-/* SIGINT and SIGTERM call handler (a running job checkpoints and stops). */
-void cli_on_stop_signals(void (*handler)(int));
 #endif

@@ -116,13 +116,3 @@ int main(int argc, char **argv)
     cli_list_free(&rest);
     return 2;
 }
-
-void cli_on_stop_signals(void (*handler)(int))
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = handler;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}

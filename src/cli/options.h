@@ -15,7 +15,7 @@ typedef enum {
     CLI_INT, /* *num, a whole number in [min, max] (max <= min: no upper bound) */
     CLI_DOUBLE, /* *real, a finite number */
     CLI_CHOICE, /* *flag = the index of the value in choices ("table|csv|json") */
-    CLI_QUANTITY, /* *real, a quantity with a unit of dimension dim (io/units.h), internal units */
+    CLI_QUANTITY, /* *real, a quantity with a unit of dimension dim (input/units.h), internal units */
     CLI_CUSTOM, /* parse(value, dest, why, size) decides; expects says what it wants */
 } cli_kind;
 

@@ -1,3 +1,8 @@
+/* cells.c: the cell arrays (cells.h). Every operation over all fields is
+ * written from cell_fields.def, and a static check holds each field to
+ * uint64_t or double, the only types the writers know. Capacity doubles from
+ * 64; a failed reserve leaves the cells as they were (some arrays perhaps
+ * larger). No bounds are checked: indices and the order passed in are trusted. */
 #include "cells.h"
 #include <math.h>
 #include <stdlib.h>

@@ -1,3 +1,6 @@
+/* error.c: filling and formatting cl_error (error.h). A NULL err is allowed
+ * (the code is still returned); each failure replaces the whole record, so the
+ * last one wins, and a message or file name too long for its field is cut. */
 #include "error.h"
 #include <stdio.h>
 #include <string.h>

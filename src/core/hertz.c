@@ -1,3 +1,7 @@
+/* hertz.c: the out-of-line parts of the Hertz contact (hertz.h): the
+ * fallback normal for backbones that touch or cross, and cl_hertz_pair for
+ * callers outside the contact kernel, which inlines the same body
+ * (cl_hertz_pair_inline), so both give the same bits. */
 #include "hertz.h"
 #include "segment.h"
 #include "vec3.h"

@@ -1,3 +1,8 @@
+/* initial.c: the cells a run starts from (initial.h), pushed in the scene's
+ * order with fresh ids and put on the surface (on a sphere, a cell at the
+ * origin goes to the north pole). Random placement keys each try by
+ * (seed, cell number, try) and takes the first that touches no placed cell;
+ * a cell that fits nowhere in 10000 tries refuses the scene (CL_EINPUT). */
 #include "initial.h"
 #include "rng.h"
 #include "segment.h"

@@ -1,3 +1,9 @@
+/* neighbour.c: the Verlet list of neighbour.h. A build or a compaction lists
+ * pairs by their lower cell, and bins keep their cells in index order. A
+ * refresh on threads (64 movers or more, at most CL_NL_FOUND_MAX threads,
+ * each finding into its own buffer) lists the same pairs as one thread, in
+ * another order. Out of memory a call returns -1, and the list is unusable
+ * until cl_nlist_build succeeds. */
 #include "threads.h"
 #include "neighbour.h"
 #include "segment.h"

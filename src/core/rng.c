@@ -1,3 +1,6 @@
+/* rng.c: out-of-line copies of the inline Philox draws (rng.h), for callers
+ * outside hot loops and for the known-answer tests; they give the same bits
+ * as the inline versions. */
 #include "rng.h"
 
 cl_rng4 cl_philox(uint64_t seed, uint64_t id, uint64_t step, uint32_t purpose)

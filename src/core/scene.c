@@ -1,3 +1,7 @@
+/* scene.c: what is computed from a decoded scene (scene.h), and the two calls
+ * through which an effect's scene check reaches the decoder (scene_key.h; a
+ * message is cut at 700 bytes). No decoding happens here. cl_scene_free
+ * frees only the initial cell list, the one thing a scene holds on the heap. */
 #include "scene.h"
 #include <math.h>
 #include <stdarg.h>

@@ -1,5 +1,5 @@
 /* scene.h: a decoded scene, in internal units (um, h, Pa; forces in
- * Pa*um^2 = pN). Plain data: io/scene_yaml.c fills it from a YAML file,
+ * Pa*um^2 = pN). Plain data: input/scene_yaml.c fills it from a YAML file,
  * effects read their parameters from it, the core reads the geometry. */
 #ifndef CL_SCENE_H
 #define CL_SCENE_H
@@ -27,7 +27,7 @@ typedef enum {
     CL_ORIENT_RADIAL = 2
 } cl_orientation;
 /* Observables an analysis can compute: X(ID, name) gives the bit CL_OBS_<ID>
- * and the name in analysis.observables (io/scene_schema.c), in this order;
+ * and the name in analysis.observables (input/scene_schema.c), in this order;
  * analysis/quantities.def says which quantities each computes. */
 #define CL_OBSERVABLES(X) \
     X(ORDER, order)       \

@@ -3,7 +3,7 @@
  * scene file: its type, unit, range, default and help text. The effects own
  * their tables (effects/<name>.c, listed in effects/effects.def); the scene
  * decoder, the JSON Schema and the canonical JSON of a scene are all read
- * from the tables (io/scene_schema.c), so they cannot drift apart. */
+ * from the tables (input/scene_schema.c), so they cannot drift apart. */
 #ifndef CL_SCENE_KEY_H
 #define CL_SCENE_KEY_H
 #include <math.h>
@@ -11,7 +11,7 @@
 
 struct cl_scene;
 
-/* The dimension of a quantity ("14 um" is a length); io/units.c parses them. */
+/* The dimension of a quantity ("14 um" is a length); input/units.c parses them. */
 typedef enum {
     CL_DIM_NONE,
     CL_DIM_LENGTH,

@@ -1,3 +1,6 @@
+/* segment.c: out-of-line entry points to the closest-points code segment.h
+ * inlines (segment_closest.inc), for callers outside the contact kernel: the
+ * same operations, so the same bits. */
 #include "segment.h"
 #include "vec3.h"
 

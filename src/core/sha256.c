@@ -1,3 +1,7 @@
+/* sha256.c: a plain, portable FIPS 180-4 SHA-256 (sha256.h): the same digest
+ * on any host byte order. Input is buffered in 64-byte blocks; cl_sha256_final
+ * spends the state (cl_sha256_init starts again). Not constant-time: it
+ * checksums states and files, nothing secret. */
 #include "sha256.h"
 #include <stdio.h>
 #include <string.h>

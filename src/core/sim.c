@@ -1,3 +1,9 @@
+/* sim.c: a simulation's life (init, effects, ready, step, free) and the step
+ * loop of sim.h. It also owns what must not depend on memory order or
+ * threads: the total area (lengths summed in 2^-32 um fixed point) and the
+ * digest (cells by ascending id, -0 as +0). An error found after the move
+ * (memory, overflow, guards) is returned once step and time have advanced:
+ * after any error the simulation is fit only to be freed. */
 #include "sim.h"
 #include "rng.h"
 #include "sha256.h"

@@ -1,3 +1,6 @@
+/* surface.c: the sphere's local basis and projection (surface.h). Neither
+ * returns a NaN: at x = 0 the basis is the north pole's and the projection
+ * leaves x where it is, and an axis along the normal becomes theta-hat. */
 #include "surface.h"
 #include "vec3.h"
 

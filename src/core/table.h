@@ -1,6 +1,6 @@
 /* table.h: a named table of columns with units and numeric attributes.
  * Pure data, the interface between what is computed (analysis) and where it
- * is stored (io: HDF5 result files, and the sweep database): the producer
+ * is stored (results: HDF5 result files; jobdb: the sweep database): the producer
  * points columns at its arrays, the writer copies them out. */
 #ifndef CL_TABLE_H
 #define CL_TABLE_H

@@ -1,3 +1,8 @@
+/* threads.c: the process-wide thread count (threads.h): one static value, set
+ * before a run and read by every loop, so cl_threads_use is not for calling
+ * while loops run. OpenMP's dynamic adjustment is turned off, so a parallel
+ * loop gets the threads asked for. The core count is the CPU affinity where
+ * the system reports it, else the online processors. */
 #define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include "threads.h"
 #include <errno.h>

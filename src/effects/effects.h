@@ -3,7 +3,7 @@
  * the stage functions of exactly the effects the scene lists (effects.def),
  * places the initial cells and builds the neighbour list.
  * cl_effect_scenes lists the effects' parts of the scene file, which the
- * scene decoder reads (io/scene_schema.c). */
+ * scene decoder reads (input/scene_schema.c). */
 #ifndef CL_EFFECTS_H
 #define CL_EFFECTS_H
 #include "../core/scene_key.h"

@@ -1,3 +1,8 @@
+/* registry.c: the scene compiler and the table of the effects' scene parts
+ * (effects.h). The effects effects.def turns on for a scene are sorted by
+ * their order number (stably: equal numbers keep the file's order) and added;
+ * then the cells are placed and the simulation made ready. On any failure the
+ * half-built simulation is freed: the caller has nothing to clean up. */
 #include "effects.h"
 #include "../core/initial.h"
 

@@ -1,3 +1,9 @@
+/* db.c: opening, migrating and closing the job database (db.h), and the
+ * error text every jobdb operation reports. Creation or migration and the
+ * version bump are one BEGIN IMMEDIATE transaction, so a file is at one
+ * version or the other. A read-only open takes any version up to
+ * CL_DB_VERSION as it is (nothing migrated). A file with tables but no
+ * version is refused, never written. */
 #include "db.h"
 #include "db_fault.h"
 #include <sqlite3.h>

@@ -1,3 +1,7 @@
+/* jobs.c: job listings, the Slurm array tasks of jobs and the event log
+ * (jobs.h), and the statement helpers every jobs*.c shares (jobs_sql.h). A
+ * listing is in job id order (sweep by sweep when sweeps are named) and is
+ * whole or empty: on any failure it is freed. */
 #include "jobs_sql.h"
 #include <stdlib.h>
 #include <string.h>

@@ -1,3 +1,9 @@
+/* outcome.c: writing and parsing outcome files (outcome.h). The writer
+ * escapes the error text and turns blanks in the host, Slurm job and
+ * observable names into '_', so that every line parses back. The parser takes
+ * the lines in their written order, checks each field's range and the `end`
+ * checksum, and on any refusal frees the slice rows it read (the other
+ * fields of o are then meaningless). */
 #include "outcome.h"
 #include "../core/sha256.h"
 #include "../base/fsutil.h"

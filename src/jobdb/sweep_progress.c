@@ -1,3 +1,8 @@
+/* sweep_progress.c: a sweep's progress line (sweep_progress.h). Each sample
+ * reads every job of the sweep and keeps its step and cell count, so the rate
+ * counts only the steps made between samples (a job first seen later counts
+ * from step 0). The ETA assumes each job left takes the done jobs' mean wall
+ * time; before any is done it is unknown. */
 #include "sweep_progress.h"
 #include <sqlite3.h>
 #include <stdio.h>

@@ -1,3 +1,8 @@
+/* h5util.c: the HDF5 helpers and the check before every open (h5util.h). The
+ * superblock, and the object headers it points at, are read with stdio, never
+ * through HDF5; only when they pass does cl_h5_open_checked call H5Fopen. An
+ * HDF5 error keeps the outermost and innermost messages of its stack, and
+ * nothing is printed. */
 #include "h5util.h"
 #include "lookup3.h"
 #include <errno.h>

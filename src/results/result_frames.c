@@ -1,3 +1,9 @@
+/* result_frames.c: a result's frame index and frames (result_frames.h). Before
+ * anything is read, every per-cell element must have the position's (T, N)
+ * leading shape, or the file is refused as not a colony result. A frame's
+ * cells are its leading rows with id >= 0. Geometry and sizes come from a
+ * plain text search of the scene's canonical JSON, with defaults for a key
+ * that is absent. Each cl_frames_read opens (and checks) the file anew. */
 #include "result_frames.h"
 #include "h5util.h"
 #include <errno.h>
@@ -355,11 +361,100 @@ static long parse_index(const char *s, const char *end, int *ok)
     return v;
 }
 
+/* One item of a selection as frames: a, a + s, ... below b. */
+typedef struct {
+    long a, b, s;
+} frame_span;
+
+/* Why an item of a selection was refused (SPAN_OK: it was not). */
+enum { SPAN_OK, SPAN_UNREADABLE, SPAN_NO_FRAME, SPAN_BAD_START };
+
+/* An index K or -K, p[0..e), of T frames; a K naming no frame is left in
+ * sp->a as written, for the message. */
+static int index_span(const char *p, const char *e, long T, frame_span *sp)
+{
+    int ok = 1;
+    long a = parse_index(p, e, &ok);
+    sp->a = a;
+    if (!ok) return SPAN_UNREADABLE;
+    if (a >= T || a < -T) return SPAN_NO_FRAME;
+    if (a < 0) a += T;
+    *sp = (frame_span){a, a + 1, 1};
+    return SPAN_OK;
+}
+
+/* A range A:B[:S], p[0..e) with c1 its first colon, of T frames: an end
+ * omitted is 0 or T, negatives count from the end, B past the end is T. */
+static int range_span(const char *p, const char *c1, const char *e, long T, frame_span *sp)
+{
+    const char *c2 = memchr(c1 + 1, ':', (size_t)(e - c1 - 1));
+    const char *bend = c2 ? c2 : e;
+    int oka = 1, okb = 1, oks = 1;
+    long a = c1 > p ? parse_index(p, c1, &oka) : 0;
+    long b = bend > c1 + 1 ? parse_index(c1 + 1, bend, &okb) : T;
+    long s = c2 && e > c2 + 1 ? parse_index(c2 + 1, e, &oks) : 1;
+    if (!(oka && okb && oks && s > 0)) return SPAN_UNREADABLE;
+    if (a < 0) a += T;
+    if (b < 0) b += T;
+    if (b > T) b = T;
+    if (a < 0 || a >= T) return SPAN_BAD_START;
+    *sp = (frame_span){a, b, s};
+    return SPAN_OK;
+}
+
+/* One comma-separated item, p[0..len), of T frames. */
+static int item_span(const char *p, size_t len, long T, frame_span *sp)
+{
+    if (len == 3 && !strncmp(p, "all", 3)) *sp = (frame_span){0, T, 1};
+    else if (len == 5 && !strncmp(p, "first", 5)) *sp = (frame_span){0, 1, 1};
+    else if (len == 4 && !strncmp(p, "last", 4)) *sp = (frame_span){T - 1, T, 1};
+    else {
+        const char *c1 = memchr(p, ':', len);
+        return c1 ? range_span(p, c1, p + len, T, sp) : index_span(p, p + len, T, sp);
+    }
+    return SPAN_OK;
+}
+
+/* The error for item p[0..len) that item_span refused with why. */
+static int span_fail(const cl_frames *f, const char *p, size_t len, int why, const frame_span *sp,
+                     cl_error *err)
+{
+    long T = (long)f->nframes;
+    if (why == SPAN_NO_FRAME)
+        return cl_fail(err, CL_EINPUT,
+                       "no frame %ld in %s (it has %ld frames: 0 to %ld, or -1 for the last)",
+                       sp->a, f->path, T, T - 1);
+    if (why == SPAN_BAD_START)
+        return cl_fail(err, CL_EINPUT,
+                       "range '%.*s' starts at a frame that %s does not have (it has %ld frames)",
+                       (int)len, p, f->path, T);
+    return cl_fail(err, CL_EINPUT,
+                   "cannot read frame selection '%.*s' (expected all, first, last, an "
+                   "index such as 3 or -1, or a range such as 0:10:2)",
+                   (int)len, p);
+}
+
+/* Appends the frames of sp to (*out)[0..*n), growing it (*cap); -1 when out
+ * of memory, *out still the caller's to free. */
+static int append_span(size_t **out, size_t *n, size_t *cap, const frame_span *sp)
+{
+    const long b = sp->b, s = sp->s;
+    for (long k = sp->a; k < b; k = (b - k > s) ? k + s : b) { /* no k + s past LONG_MAX */
+        if (*n == *cap) {
+            size_t *grown = realloc(*out, 2 * *cap * sizeof **out);
+            if (!grown) return -1;
+            *out = grown;
+            *cap *= 2;
+        }
+        (*out)[(*n)++] = (size_t)k;
+    }
+    return 0;
+}
+
 int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *nidx, cl_error *err)
 {
     *idx = NULL;
     *nidx = 0;
-    long T = (long)f->nframes;
     size_t cap = 16, n = 0;
     size_t *out = malloc(cap * sizeof *out);
     if (!out) return cl_fail(err, CL_ENOMEM, "out of memory");
@@ -368,69 +463,14 @@ int cl_frames_select(const cl_frames *f, const char *sel, size_t **idx, size_t *
         const char *e = strchr(p, ',');
         if (!e) e = p + strlen(p);
         size_t len = (size_t)(e - p);
-        long a, b, s = 1;
-        int ok = 1;
-        if (len == 3 && !strncmp(p, "all", 3)) {
-            a = 0;
-            b = T;
-        } else if (len == 5 && !strncmp(p, "first", 5)) {
-            a = 0;
-            b = 1;
-        } else if (len == 4 && !strncmp(p, "last", 4)) {
-            a = T - 1;
-            b = T;
-        } else {
-            const char *c1 = memchr(p, ':', len);
-            if (!c1) {
-                a = parse_index(p, e, &ok);
-                if (ok && (a >= T || a < -T)) {
-                    free(out);
-                    return cl_fail(
-                        err, CL_EINPUT,
-                        "no frame %ld in %s (it has %ld frames: 0 to %ld, or -1 for the last)", a,
-                        f->path, T, T - 1);
-                }
-                if (a < 0) a += T;
-                b = a + 1;
-            } else {
-                const char *c2 = memchr(c1 + 1, ':', (size_t)(e - c1 - 1));
-                const char *bend = c2 ? c2 : e;
-                int oka = 1, okb = 1, oks = 1;
-                a = c1 > p ? parse_index(p, c1, &oka) : 0;
-                b = bend > c1 + 1 ? parse_index(c1 + 1, bend, &okb) : T;
-                if (c2 && e > c2 + 1) s = parse_index(c2 + 1, e, &oks);
-                ok = oka && okb && oks && s > 0;
-                if (a < 0) a += T;
-                if (b < 0) b += T;
-                if (b > T) b = T;
-                if (ok && (a < 0 || a >= T)) {
-                    free(out);
-                    return cl_fail(
-                        err, CL_EINPUT,
-                        "range '%.*s' starts at a frame that %s does not have (it has %ld frames)",
-                        (int)len, p, f->path, T);
-                }
-            }
-        }
-        if (!ok) {
+        frame_span sp;
+        int why = item_span(p, len, (long)f->nframes, &sp), rc = 0;
+        if (why != SPAN_OK) rc = span_fail(f, p, len, why, &sp, err);
+        else if (append_span(&out, &n, &cap, &sp) != 0)
+            rc = cl_fail(err, CL_ENOMEM, "out of memory");
+        if (rc) {
             free(out);
-            return cl_fail(err, CL_EINPUT,
-                           "cannot read frame selection '%.*s' (expected all, first, last, an "
-                           "index such as 3 or -1, or a range such as 0:10:2)",
-                           (int)len, p);
-        }
-        for (long k = a;
-             k<b; k = b - k> s ? k + s : b) { /* no k + s past LONG_MAX for a huge step */
-            if (n == cap) {
-                size_t *grown = realloc(out, 2 * cap * sizeof *out);
-                if (!grown) {
-                    free(out);
-                    return cl_fail(err, CL_ENOMEM, "out of memory");
-                }
-                out = grown;
-                cap *= 2;
-            }
-            out[n++] = (size_t)k;
+            return rc;
         }
         p = *e ? e + 1 : e;
     }

@@ -1,4 +1,11 @@
+/* result_read.c: tables of a result read back whole (result_read.h). Limits
+ * are silent: columns past CL_RT_MAX or past 4 KiB of the `columns` list, and
+ * attributes past the table's slots, are not read; names and strings are cut
+ * to their fields. Every column read must have the first one's rows. Analysed
+ * frames are /analysis/frames/000, 001, ...; their slice values are the
+ * columns after coordinate, area and n. Each call opens the file anew. */
 #include "result_read.h"
+#include "result_layout.h"
 #include "h5util.h"
 #include <hdf5.h>
 #include <math.h>
@@ -150,14 +157,14 @@ int cl_result_frame_count(const char *file, int *count, cl_error *err)
     cl_h5_quiet();
     hid_t f = cl_h5_open_checked(file, H5F_ACC_RDONLY, err);
     if (f < 0) return err->code;
-    int there = cl_h5_link_state(f, "/analysis/frames");
+    int there = cl_h5_link_state(f, CL_RESULT_FRAMES);
     if (there < 0) {
         int rc = cl_h5_fail(err, file, "read the file's groups");
         H5Fclose(f);
         return rc;
     }
     if (there) {
-        hid_t g = H5Gopen2(f, "/analysis/frames", H5P_DEFAULT);
+        hid_t g = H5Gopen2(f, CL_RESULT_FRAMES, H5P_DEFAULT);
         H5G_info_t info;
         if (g >= 0 && H5Gget_info(g, &info) >= 0) *count = (int)info.nlinks;
         if (g >= 0) H5Gclose(g);
@@ -175,7 +182,7 @@ int cl_result_slice_rows(const char *file,
     for (int f = 0; f < count && !rc; f++) {
         char path[64];
         cl_rtable t;
-        snprintf(path, sizeof path, "/analysis/frames/%03d/slices", f);
+        cl_result_frame_table(path, sizeof path, f, "slices");
         if ((rc = cl_rtable_read(file, path, &t, err)) != 0) break;
         double target = cl_rtable_attr(&t, "target_coverage");
         if (isnan(target)) target = cl_rtable_attr(&t, "target_time");

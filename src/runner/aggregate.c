@@ -1,3 +1,8 @@
+/* aggregate.c: a sweep's ensembles: the slice values of each parameter
+ * group's jobs (the same scene but for the seed) combined per frame, slice and
+ * observable (Welford's sums) into mean, standard deviation and standard
+ * error, stored in the ensembles table and written as CSV; and each group's
+ * spread of the per-job summaries. */
 #include "aggregate.h"
 #include "../analysis/welford.h"
 #include "../jobdb/jobs.h"

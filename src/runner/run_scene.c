@@ -1,3 +1,8 @@
+/* run_scene.c: one scene run to its stop: the simulation stepped, frames and
+ * analysis written to the result file, checkpoints at the sweep's cadence and on
+ * a stop request, and a run resumed from a checkpoint ending with the digest an
+ * uninterrupted run has. The one place the core, the analysis and the result
+ * file meet. */
 #include "run_scene.h"
 #include "../analysis/derived.h"
 #include "../analysis/frame.h"
@@ -5,6 +10,7 @@
 #include "../effects/effects.h"
 #include "../base/fsutil.h"
 #include "../results/result_h5.h"
+#include "../results/result_layout.h"
 #include "../input/scene_yaml.h"
 #include <math.h>
 #include <stdio.h>
@@ -83,9 +89,9 @@ static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double
     cl_table cells, slices;
     cl_frame_tables(f, &cells, &slices);
     char path[128];
-    snprintf(path, sizeof path, "/analysis/frames/%03zu/cells", a->n - 1);
+    cl_result_frame_table(path, sizeof path, (long)a->n - 1, "cells");
     int rc = cl_result_table(res, path, &cells, err);
-    snprintf(path, sizeof path, "/analysis/frames/%03zu/slices", a->n - 1);
+    cl_result_frame_table(path, sizeof path, (long)a->n - 1, "slices");
     if (!rc) rc = cl_result_table(res, path, &slices, err);
     cl_frame_release_arrays(f);
     return rc;
@@ -145,13 +151,13 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     cl_table_attr(&t, "k_g_paper", "1/h", d.k_g_paper);
     cl_table_attr(&t, "k_g_euler_lotka", "1/h", d.k_g_euler_lotka);
     cl_table_attr(&t, "frames", "", (double)a->n);
-    int rc = cl_result_table(res, "/analysis", &t, err);
+    int rc = cl_result_table(res, CL_RESULT_ANALYSIS, &t, err);
     char obs[128];
     if (!rc)
-        rc = cl_result_group_attr(res, "/analysis", "geometry",
+        rc = cl_result_group_attr(res, CL_RESULT_ANALYSIS, "geometry",
                                   cl_geometry_name(cl_scene_geometry(sc)), err);
     if (!rc)
-        rc = cl_result_group_attr(res, "/analysis", "observables",
+        rc = cl_result_group_attr(res, CL_RESULT_ANALYSIS, "observables",
                                   observable_list(sc->analysis.observables, obs, sizeof obs), err);
     sum->k_g = d.k_g;
     sum->rho_rate = d.rho_rate;
@@ -183,7 +189,7 @@ static int write_guards(cl_result *res, const cl_sim *s, cl_error *err)
     cl_table_attr(&t, "rejected_steps", "", (double)g->rejected);
     cl_table_attr(&t, "floored_steps", "", (double)g->floored);
     cl_table_attr(&t, "solver_iterations", "", (double)g->iterations);
-    return cl_result_table(res, "/guards", &t, err);
+    return cl_result_table(res, CL_RESULT_GUARDS, &t, err);
 }
 
 static void progress_of(const cl_sim *s, double cov, double wall, double wall_before,

@@ -1,3 +1,6 @@
+/* slurm.c: what the submit host writes for Slurm (each job's scene.json and
+ * task.txt, the batch script), the programs it runs without a shell (sbatch,
+ * scontrol, sacct) and the parsing of what they print. */
 #include "slurm.h"
 #include "../base/fsutil.h"
 #include "../base/strbuf.h"

@@ -1,3 +1,6 @@
+/* submit.c: a sweep's jobs recorded in the database, keyed by the SHA-256 of
+ * their canonical scene, so a sweep submitted twice adds nothing; their run
+ * directories lie in runs/ beside the database. */
 #include "submit.h"
 #include "../jobdb/jobs.h"
 #include "../base/strbuf.h"

@@ -1,3 +1,7 @@
+/* worker.c: one worker of colony run: claims a job with a lease, runs it
+ * with heartbeats and checkpoints (run_scene.h), and records its result,
+ * summary and slice rows, or why it stopped; a lost lease stops it without
+ * writing. */
 #include "worker.h"
 #include "../jobdb/jobs.h"
 #include "../results/result_h5.h"

@@ -1,3 +1,8 @@
+/* render.c: one particle frame as a PNG (render.h), drawn with cairo. Cells
+ * on the far side of a sphere are skipped; the rest are drawn back to front
+ * (equal depths in index order, so a frame always gives the same picture),
+ * each as two round-capped strokes: a dark outline, then its colour. The PNG
+ * goes to a temporary name (with the pid) and is published by cl_publish_file. */
 #include "render.h"
 #include "../base/fsutil.h"
 #include "../base/strbuf.h"

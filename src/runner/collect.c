@@ -1,0 +1,48 @@
+/* collect.c: outcome files imported before a database command reads the
+ * database (status, query, aggregate, slurm submit and status), so a job run
+ * on Slurm is seen as soon as its outcome is in the inbox. */
+#include "collect.h"
+#include "submit.h"
+#include "../base/strbuf.h"
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+int cl_collect_outcomes(const char *db_path, int all, FILE *log, cl_collect_counts *n,
+                        cl_error *err)
+{
+    memset(n, 0, sizeof *n);
+    struct stat st;
+    if (stat(db_path, &st) != 0) return 0; /* no database: the command itself says so */
+    char *runs = cl_runs_dir_dup(db_path),
+         *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
+    free(runs);
+    if (!inbox) return cl_fail(err, CL_ENOMEM, "out of memory");
+    cl_db db;
+    int rc = cl_db_open(&db, db_path, 0, 0, err);
+    if (!rc) {
+        rc = cl_jobs_collect(&db, all ? NULL : inbox, log, n, err);
+        cl_db_close(&db);
+    }
+    free(inbox);
+    return rc;
+}
+
+int cl_collect_inbox(const char *db_path, FILE *log, cl_error *err)
+{
+    cl_collect_counts n;
+    int rc = cl_collect_outcomes(db_path, 0, log, &n, err);
+    if (!rc && (n.imported || n.refused))
+        fprintf(log, "collected %zu outcome%s%s\n", n.imported, n.imported == 1 ? "" : "s",
+                n.refused ? " (some refused: see above; colony collect retries)" : "");
+    return rc;
+}
+
+int cl_open_collected(cl_db *db, const char *db_path, int readonly, FILE *log,
+                      void (*report)(const cl_error *), cl_error *err)
+{
+    cl_error cerr;
+    cl_error_clear(&cerr);
+    if (cl_collect_inbox(db_path, log, &cerr)) report(&cerr);
+    return cl_db_open(db, db_path, readonly, 0, err);
+}
