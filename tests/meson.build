@@ -1,33 +1,44 @@
-# Unit tests: each program checks many things and exits non-zero on any failure.
-core_only = ['test_core_primitives', 'test_contact_geometry']
-with_io = ['test_forces', 'test_neighbour', 'test_dynamics', 'test_growth_rate', 'test_analysis', 'test_stability', 'test_density_rate']
-with_io += ['test_outcome', 'test_registry', 'test_checkpoint', 'test_jobs', 'test_division', 'test_fastest_mode']
-foreach t : core_only
-  test(t, executable(t, 'unit/' + t + '.c', dependencies : core_dep, include_directories : inc),
-       suite : 'unit', timeout : 600)
+# Unit tests are found by convention: every tests/unit/test_NAME.c is a
+# program that checks many things and exits non-zero on any failure. It is
+# linked with the runner (and so every layer below it) and runs in the suite
+# 'unit', unless it is named in one of the lists below. A file added after
+# the build was configured is caught by the test unit_tests_listed.
+bash = find_program('bash')
+unit_sources = run_command('sh', '-c', 'cd ' + meson.current_source_dir() / 'unit' + ' && ls test_*.c',
+                           check : true).stdout().strip().split('\n')
+unit_core_only = ['test_core_primitives', 'test_contact_geometry'] # the core alone
+unit_view = ['test_viewers'] # export and render
+unit_physics = ['test_sphere_colony', 'test_integrators'] # real colonies: slower, release build only
+unit_env = {
+  # the check before HDF5 opens a file; HDF5 1.10 itself loses memory when it fails
+  # on a damaged object header (a leak with a frame in libhdf5 only is suppressed)
+  'test_h5check' : ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'fuzz/lsan-hdf5.supp'],
+  # threads within one simulation; passive waits: the test runs more threads than
+  # this machine may have free cores
+  'test_threads' : ['OMP_WAIT_POLICY=passive'],
+}
+unit_names = []
+foreach f : unit_sources
+  t = f.replace('.c', '')
+  unit_names += t
+  srcs = ['unit/' + f]
+  deps = runner_dep
+  if unit_core_only.contains(t)
+    deps = core_dep
+  elif unit_view.contains(t)
+    deps = view_dep
+  elif t == 'test_options' # the option parser of the CLI, with the units it reads
+    srcs += '../src/cli/options.c'
+    deps = input_dep
+  endif
+  test(t, executable(t, srcs, dependencies : deps, include_directories : inc),
+       suite : unit_physics.contains(t) ? 'physics' : 'unit', timeout : 900,
+       env : unit_env.get(t, []))
 endforeach
-foreach t : with_io
-  test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),
-       suite : 'unit', timeout : 900)
-endforeach
-
-# the check before HDF5 opens a file; HDF5 1.10 itself loses memory when it fails
-# on a damaged object header (a leak with a frame in libhdf5 only is suppressed)
-test('test_h5check', executable('test_h5check', 'unit/test_h5check.c', dependencies : runner_dep, include_directories : inc),
-     suite : 'unit', env : ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'fuzz/lsan-hdf5.supp'])
-
-# threads within one simulation; passive waits: the test runs more threads than this machine may have free cores
-test('test_threads', executable('test_threads', 'unit/test_threads.c', dependencies : runner_dep, include_directories : inc),
-     suite : 'unit', timeout : 600, env : ['OMP_WAIT_POLICY=passive'])
-
-# Physics on real colonies: slower, so they run in the release build only
-foreach t : ['test_sphere_colony', 'test_integrators']
-  test(t, executable(t, 'unit/' + t + '.c', dependencies : runner_dep, include_directories : inc),
-       suite : 'physics', timeout : 900)
-endforeach
+test('unit_tests_listed', bash, args : [files('cli/unit_listed.sh'), meson.current_source_dir() / 'unit', ' '.join(unit_names)],
+     suite : 'unit')
 
 # CLI tests
-bash = find_program('bash')
 python3 = find_program('/usr/bin/python3')
 foreach f : run_command('sh', '-c', 'ls ' + meson.current_source_dir() / 'scenes/bad/*.yaml', check : true).stdout().strip().split('\n')
   name = f.split('/')[-1].replace('.yaml', '')
@@ -44,10 +55,6 @@ test('schema', bash, args : [files('cli/schema.sh'), colony, meson.project_sourc
 test('figures', bash, args : [files('cli/figures.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('viewers', bash, args : [files('cli/viewers.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
-test('test_viewers', executable('test_viewers', 'unit/test_viewers.c', dependencies : view_dep, include_directories : inc),
-     suite : 'unit')
-test('test_options', executable('test_options', 'unit/test_options.c', '../src/cli/options.c',
-                                dependencies : input_dep, include_directories : inc), suite : 'unit')
 test('options', bash, args : [files('cli/options.sh'), colony], suite : 'cli')
 test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')
 test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
