@@ -74,8 +74,8 @@ static int render(render_args *a)
         if (made) printf("movie: %s\n", mp4);
         free(mp4);
     } else
-        printf("rendered frame %zu of %s (t = %.4g h, %zu cells) in %.3f s: %s\n", d.first,
-               a->file, d.t, d.cells, wall, d.path);
+        printf("rendered frame %zu of %s (t = %.4g h, %zu cells) in %.3f s: %s\n", d.first, a->file,
+               d.t, d.cells, wall, d.path);
     cl_render_done_free(&d);
     return rc ? 1 : 0;
 }

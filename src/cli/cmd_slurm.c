@@ -10,7 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 /* words only: no spaces or shell characters, so the script quotes nothing */
 static int safe(const char *s, const char *what)
 {
@@ -66,7 +65,6 @@ static int flags_section(const submit_flags *c, cl_sweep_slurm *s)
     }
     return 0;
 }
-
 
 static const char SUBMIT_ABOUT[] =
     "Hands a sweep's unfinished jobs to Slurm as job arrays. SWEEP is a sweep file (submitted to\n"

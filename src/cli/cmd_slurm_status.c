@@ -81,4 +81,3 @@ int cmd_slurm_status(int argc, char **argv)
     cl_job_list_free(&l);
     return 0;
 }
-

@@ -195,8 +195,7 @@ static int record_summary(cl_db *db, int64_t job, const cl_job_summary *s, cl_er
 }
 
 int cl_jobs_finish(cl_db *db, cl_lease *l, const cl_job_progress *p, const char *result,
-                   const char *digest, const cl_job_summary *s, cl_slice_source rows,
-                   cl_error *err)
+                   const char *digest, const cl_job_summary *s, cl_slice_source rows, cl_error *err)
 {
     int rc = cl_db_begin(db, err);
     if (rc) return rc;

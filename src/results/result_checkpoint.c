@@ -20,7 +20,6 @@
 #include <string.h>
 #include <unistd.h>
 
-
 static void close_handles(cl_result *r)
 {
     for (int e = 0; e < r->nelem; e++)

@@ -35,7 +35,6 @@ int rw_elements(element out[MAX_ELEM], int with_virial)
     return n;
 }
 
-
 int rw_attr_str(hid_t loc, const char *name, const char *value)
 {
     hid_t t = H5Tcopy(H5T_C_S1);

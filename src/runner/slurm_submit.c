@@ -117,7 +117,8 @@ static void override(cl_sweep_slurm *s, const cl_sweep_slurm *cli)
     if (cli->f[0]) snprintf(s->f, sizeof s->f, "%s", cli->f);
     OVR(time)
     OVR(partition)
-    OVR(account) OVR(qos) OVR(mem)
+    OVR(account)
+    OVR(qos) OVR(mem)
 #undef OVR
         if (cli->max_running) s->max_running = cli->max_running;
     if (cli->chunk) s->chunk = cli->chunk;
@@ -169,7 +170,8 @@ static int take_target(submission *u, const char *target, size_t t, const char *
         cl_sweep_free(&sw);
         return rc;
     }
-    if (!u->dry) fprintf(u->out, "%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
+    if (!u->dry)
+        fprintf(u->out, "%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
     if (t == 0 || !u->o.s.time[0]) u->o.s = sw.slurm;
     u->names[t] = strdup(sw.name);
     cl_sweep_free(&sw);
@@ -243,9 +245,10 @@ static int pick_jobs(submission *u, int have_slurm)
     }
     cl_slurm_states_free(&st);
     if (given)
-        fprintf(u->out, "%zu unfinished jobs were given to Slurm already (colony slurm status; --failed "
-               "resubmits those that ended)\n",
-               given);
+        fprintf(u->out,
+                "%zu unfinished jobs were given to Slurm already (colony slurm status; --failed "
+                "resubmits those that ended)\n",
+                given);
     if (live) fprintf(u->out, "%zu jobs are still pending or running on Slurm: left alone\n", live);
     return 0;
 }
@@ -258,7 +261,8 @@ static int prepare_dirs(submission *u)
     u->logdir = u->runs ? cl_strdupf("%s/slurm/logs", u->runs) : NULL;
     if (!u->runs || !u->sdir || !u->logdir) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
     if (!cl_slurm_word_ok(u->runs) || !cl_slurm_word_ok(u->self))
-        return cl_fail(&u->err, CL_EINPUT, "%s has a space or shell character: the batch script cannot name it",
+        return cl_fail(&u->err, CL_EINPUT,
+                       "%s has a space or shell character: the batch script cannot name it",
                        !cl_slurm_word_ok(u->runs) ? u->runs : u->self);
     if (u->dry) return 0;
     int rc = cl_mkdir_p(u->logdir, &u->err);
@@ -339,13 +343,14 @@ static int submit_array(submission *u, const char *sweep, size_t first, size_t e
     int rc = text ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
     char id[64];
     if (!rc && u->dry)
-        fprintf(u->out, "# %s: %zu jobs in %zu array tasks (%zu per task); the script would be %s\n%s",
-               sweep, njobs, ntasks, K, script, text);
+        fprintf(u->out,
+                "# %s: %zu jobs in %zu array tasks (%zu per task); the script would be %s\n%s",
+                sweep, njobs, ntasks, K, script, text);
     else if (!rc && !(rc = write_files(u, list, script, text, first, end, K, ntasks, &u->err)) &&
              !(rc = sbatch(script, id, sizeof id, &u->err)) &&
              !(rc = record_array(u, id, first, end, K)))
-        fprintf(u->out, "%s: submitted %zu jobs as array %s (%zu tasks%s%s)\n", sweep, njobs, id, ntasks,
-               K > 1 ? ", chunked" : "", u->o.s.max_running ? ", throttled" : "");
+        fprintf(u->out, "%s: submitted %zu jobs as array %s (%zu tasks%s%s)\n", sweep, njobs, id,
+                ntasks, K > 1 ? ", chunked" : "", u->o.s.max_running ? ", throttled" : "");
     free(list);
     free(script);
     free(text);
@@ -374,7 +379,8 @@ static int submit_arrays(submission *u)
 }
 
 /* everything after the options: the database, the sweeps, the jobs, the arrays */
-static int submit(submission *u, const char *const *targets, size_t ntargets, const cl_sweep_slurm *cli)
+static int submit(submission *u, const char *const *targets, size_t ntargets,
+                  const cl_sweep_slurm *cli)
 {
     int any_file = 0, have_slurm = 0, acct = 0;
     for (size_t t = 0; t < ntargets; t++) any_file |= is_file(targets[t]);
@@ -401,7 +407,6 @@ static int submit(submission *u, const char *const *targets, size_t ntargets, co
     int rc = prepare_dirs(u);
     return rc ? rc : submit_arrays(u);
 }
-
 
 int cl_slurm_submit(const cl_slurm_submission *s, cl_error *err)
 {
@@ -460,8 +465,7 @@ int cl_slurm_cancel(const char *db_path, const char *sweep, char (**ids)[64], si
         argv[2] = "--quiet";
         cl_error e2;
         cl_slurm_capture(argv, NULL, &status, &e2);
-    } else if (!rc)
-        rc = cl_fail(err, CL_EIO, "scancel failed (exit %d)", status);
+    } else if (!rc) rc = cl_fail(err, CL_EIO, "scancel failed (exit %d)", status);
     free(argv);
     return rc;
 }

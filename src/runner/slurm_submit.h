@@ -33,8 +33,7 @@ size_t cl_slurm_arrays(const cl_job_list *l, int not_done_only, char (**ids)[64]
 int cl_slurm_query_jobs(const cl_job_list *l, cl_slurm_states *st, cl_error *err);
 /* What a job given to Slurm is now: pending, running, completed, failed,
  * timed out, cancelled, interrupted or lost; *reason: Slurm's or the job's. */
-const char *cl_slurm_job_state(const cl_job_row *j, const cl_slurm_states *st,
-                               const char **reason);
+const char *cl_slurm_job_state(const cl_job_row *j, const cl_slurm_states *st, const char **reason);
 /* scancel (SIGTERM to the batch shell, then the pending tasks) of the
  * arrays holding unfinished jobs of sweep (or of all); *ids, *n: those
  * arrays (caller frees *ids). */

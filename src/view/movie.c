@@ -90,9 +90,23 @@ void cl_render_done_free(cl_render_done *d)
 
 static int spawn_ffmpeg(const char *in, const char *tmp, const char *mp4, FILE *log, int *made)
 {
-    char *args[] = {"ffmpeg", "-nostdin", "-y",   "-loglevel", "error", "-framerate",
-                    "8",      "-i",       (char *)in, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                    "-pix_fmt", "yuv420p", "-f",  "mp4",       (char *)tmp, NULL};
+    char *args[] = {"ffmpeg",
+                    "-nostdin",
+                    "-y",
+                    "-loglevel",
+                    "error",
+                    "-framerate",
+                    "8",
+                    "-i",
+                    (char *)in,
+                    "-vf",
+                    "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                    "-pix_fmt",
+                    "yuv420p",
+                    "-f",
+                    "mp4",
+                    (char *)tmp,
+                    NULL};
     pid_t pid;
     int rc = posix_spawnp(&pid, "ffmpeg", NULL, NULL, args, environ);
     if (rc == ENOENT) {
