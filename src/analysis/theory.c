@@ -1,3 +1,7 @@
+/* theory.c: the strain-element theory's predictions at one point of each
+ * geometry (velocity, net strain rate E, predicted order <S>, whether E
+ * has no negative component), and the length a run gives each geometry's
+ * profile (sphere or wall radius, channel outlet, a free colony's reach). */
 #include "theory.h"
 #include <math.h>
 
@@ -47,4 +51,24 @@ cl_theory_point cl_theory_at(cl_geometry g, double coord, double k_g, double rho
     p.s_pred = k_g > 0 ? 2.0 * (p.e11 / k_g + gamma) - 1.0 : NAN;
     p.valid = p.e11 >= 0.0 && p.e22 >= 0.0;
     return p;
+}
+
+double cl_theory_run_length(cl_geometry g, const cl_theory_run *r)
+{
+    if (g != r->geometry) return 0.0;
+    switch (g) {
+        case CL_GEOM_SPHERE: return r->sphere_radius;
+        case CL_GEOM_INWARD: return r->wall_radius;
+        case CL_GEOM_CHANNEL: return r->outlet;
+        case CL_GEOM_UNCONFINED: return r->colony_radius;
+    }
+    return 0.0;
+}
+
+double cl_theory_colony_radius(const double *r, const double *cells, int n)
+{
+    const double half = n > 1 ? 0.5 * (r[1] - r[0]) : r[0];
+    for (int k = n - 1; k >= 0; k--)
+        if (cells[k] > 0) return r[k] + half;
+    return 0.0;
 }

@@ -26,4 +26,24 @@ typedef struct {
 cl_theory_point cl_theory_at(cl_geometry g, double coord, double k_g, double rho_rate,
                              double wall_radius);
 const char *cl_geometry_name(cl_geometry g);
+
+/* What a run gives the theory besides its rates: its geometry and lengths
+ * (um), as its scene has them, and for a free colony the radius it reached. */
+typedef struct {
+    cl_geometry geometry;
+    double sphere_radius; /* the sphere's R */
+    double wall_radius; /* the inward geometry's wall R */
+    double outlet; /* the channel's outlets, at x = +-outlet */
+    double colony_radius; /* unconfined: the outer edge of the last analysed frame's occupied
+                             rings; 0 when unknown */
+} cl_theory_run;
+
+/* The length a geometry's profile spans (the sphere's radius, the wall's,
+ * the channel's outlet x_o, the colony's radius) in run r; 0 when g is not
+ * the run's geometry or the run does not give it. */
+double cl_theory_run_length(cl_geometry g, const cl_theory_run *r);
+/* A free colony's radius from the rings of an analysed frame: the outer
+ * edge of the outermost ring with cells (centres r[k], k < n, evenly
+ * spaced; cells[k] cells in ring k); 0 when no ring has cells. */
+double cl_theory_colony_radius(const double *r, const double *cells, int n);
 #endif

@@ -217,7 +217,7 @@ static int show_frame(const char *file, int index, const cl_rtable *a, fmt f)
 }
 
 static const char INSPECT_EXAMPLE[] =
-    "colony inspect out/sphere/result.h5 --frame 1.0 --format csv";
+    "colony inspect out/demo/result.h5 --frame 1.0 --format csv";
 
 int cmd_inspect(int argc, char **argv)
 {

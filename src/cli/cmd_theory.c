@@ -1,5 +1,10 @@
+/* cmd_theory.c: `colony theory`: parses the options, takes k_g, the rates
+ * and (unless given) the geometry's length from a --from run, and prints
+ * the theory's profile (analysis/theory.c) as a table, CSV or JSON. */
 #include "commands.h"
+#include "../results/result_frames.h"
 #include "../analysis/theory.h"
+#include "../results/result_layout.h"
 #include "../results/result_read.h"
 #include "../input/units.h"
 #include <math.h>
@@ -51,6 +56,55 @@ static int parse_geometry(const char *v, cl_geometry *g)
     }
     cli_unknown(stderr, "colony theory", "geometry", v, names);
     return -1;
+}
+
+/* The run's geometry and lengths, from the scene stored in its result */
+static int read_run_lengths(const char *file, cl_theory_run *run, cl_error *err)
+{
+    cl_frames fr;
+    if (cl_frames_open(file, &fr, err)) return err->code;
+    *run = (cl_theory_run){
+        .geometry = fr.geometry == CL_FRAMES_SPHERE ? CL_GEOM_SPHERE
+                    : fr.geometry == CL_FRAMES_WALL  ? CL_GEOM_INWARD
+                    : fr.geometry == CL_FRAMES_CHANNEL ? CL_GEOM_CHANNEL
+                                                       : CL_GEOM_UNCONFINED,
+        .sphere_radius = fr.geometry == CL_FRAMES_SPHERE ? fr.radius : 0.0,
+        .wall_radius = fr.geometry == CL_FRAMES_WALL ? fr.radius : 0.0,
+        .outlet = fr.geometry == CL_FRAMES_CHANNEL ? fr.channel_outlet : 0.0};
+    cl_frames_free(&fr);
+    int frames = 0;
+    if (run->geometry != CL_GEOM_UNCONFINED || cl_result_frame_count(file, &frames, err))
+        return 0;
+    char path[64];
+    cl_rtable s;
+    cl_result_frame_table(path, sizeof path, frames - 1, "slices");
+    if (frames > 0 && cl_rtable_read(file, path, &s, err) == 0) {
+        const double *r = cl_rtable_col(&s, "r"), *n = cl_rtable_col(&s, "n");
+        if (r && n) run->colony_radius = cl_theory_colony_radius(r, n, (int)s.nrows);
+        cl_rtable_free(&s);
+    }
+    return 0;
+}
+
+/* The length the profile spans: --radius, else the run's, else 14 um */
+static int choose_length(theory_args *t)
+{
+    if (!isnan(t->R)) return 0;
+    t->R = 14.0;
+    if (!t->from) return 0;
+    cl_error err;
+    cl_theory_run run;
+    if (read_run_lengths(t->from, &run, &err)) {
+        cli_report(&err);
+        return 1;
+    }
+    t->R = cl_theory_run_length(t->g, &run);
+    if (t->R > 0) return 0;
+    if (run.geometry != t->g)
+        fprintf(stderr, "colony theory: %s is a run of the %s geometry, not %s: give --radius\n",
+                t->from, cl_geometry_name(run.geometry), cl_geometry_name(t->g));
+    else fprintf(stderr, "colony theory: %s gives no colony radius: give --radius\n", t->from);
+    return 1;
 }
 
 /* k_g and the named rate from the --from run's derived quantities */
@@ -125,11 +179,11 @@ static void print_theory(const theory_args *t)
 
 static const char THEORY_EXAMPLE[] =
     "colony theory sphere --k-g 0.59 --rho-rate 0.34 --slices 20\n"
-    "colony theory sphere --from out/sphere/result.h5 --rho-rate paper --slices 20";
+    "colony theory sphere --from out/demo/result.h5 --rho-rate paper --slices 20";
 
 int cmd_theory(int argc, char **argv)
 {
-    theory_args t = {.g = CL_GEOM_SPHERE, .kg = NAN, .rr = 0.0, .R = 14.0, .points = 21};
+    theory_args t = {.g = CL_GEOM_SPHERE, .kg = NAN, .rr = 0.0, .R = NAN, .points = 21};
     const char *geometry = NULL;
     const cli_option opts[] = {
         {"k-g", 0, CLI_DOUBLE, "K",
@@ -142,11 +196,14 @@ int cmd_theory(int argc, char **argv)
          "(the paper's top-half fit over coverages 0.2-1.0) or flux (the top half's area\n"
          "budget from the velocities)",
          .parse = parse_rate, .dest = &t, .expects = "a value in 1/h or bulk, paper or flux"},
-        {"from", 0, CLI_PATH, "FILE", "a run's result.h5, whose derived quantities the names read",
+        {"from", 0, CLI_PATH, "FILE",
+         "a run's result.h5: its k_g, the estimates the names read, and its\n"
+         "geometry's length",
          .str = &t.from},
         {"radius", 0, CLI_QUANTITY, "L",
-         "sphere radius, wall radius (inward), outlet x_o (channel) or colony radius\n(default 14 "
-         "um)",
+         "sphere radius, wall radius (inward), outlet x_o (channel) or colony radius\n"
+         "(default: the --from run's, from its scene or, unconfined, its last analysed\n"
+         "frame; else 14 um)",
          .real = &t.R, .dim = CL_DIM_LENGTH},
         {"points", 0, CLI_INT, "N", "evenly spaced points (default 21)", .num = &t.points,
          .min = 2},
@@ -169,6 +226,7 @@ int cmd_theory(int argc, char **argv)
         return 2;
     }
     if (t.from && read_run(&t)) return 1;
+    if (choose_length(&t)) return 1;
     if (isnan(t.kg)) t.kg = 0.594;
     if (!(t.kg > 0) || !(t.R > 0)) {
         fprintf(stderr, "colony theory: need k_g > 0 and radius > 0\n");

@@ -1,3 +1,7 @@
+/* scene_schema.c: the table of every scene key (name, type, unit, range,
+ * default, where it goes in cl_scene, help text), with the effects' maps
+ * filled in once from effects/effects.def. The decoder, the canonical JSON
+ * and the JSON Schema all read it, so they cannot disagree. */
 #include "scene_schema.h"
 #include "../core/scene.h"
 #include "../effects/effects.h"

@@ -1,8 +1,13 @@
+/* scene_yaml.c: the scene decoder. Fills a cl_scene from a YAML tree
+ * (defaults first, then every given key checked against the key table of
+ * scene_schema.c), then checks the whole scene; every error points at the
+ * file, line and column of the key or value that is wrong (for a value put
+ * there by --set or a sweep, at that value). cl_scene_load adds the --set
+ * overrides. A scene that fails is freed: nothing half-decoded escapes. */
 #include "scene_yaml.h"
-#include "scene_schema.h"
+#include "scene_private.h"
 #include "../core/initial.h"
 #include "../effects/effects.h"
-#include "../base/strbuf.h"
 #include "units.h"
 #include "../core/integrator.h"
 #include <ctype.h>
@@ -22,7 +27,7 @@ static const char *const INITIAL_USES[] = {
     [CL_INIT_RANDOM] = "kind count radius length",
 };
 
-static int initial_uses(int kind, const char *name)
+int cl_scene_initial_uses(int kind, const char *name)
 {
     const char *u = INITIAL_USES[kind];
     size_t l = strlen(name);
@@ -179,7 +184,7 @@ static int decode_vec(decoder *d, const cl_key *k, const cl_ynode *n, double *ou
     return 0;
 }
 
-static const cl_key cell_keys[] = {
+const cl_key cl_scene_cell_keys[] = {
     {"position", CL_K_VEC, CL_DIM_LENGTH, NAN, NAN, 0, 0, NULL, NULL,
      (long)offsetof(cl_init_cell, x), 0, NULL, 1, "centre"},
     {"angle", CL_K_QTY, CL_DIM_ANGLE, NAN, NAN, 0, 0, NULL, NULL,
@@ -203,7 +208,7 @@ static int decode_cells(decoder *d, const cl_key *k, const cl_ynode *n, cl_scene
         c->length = NAN;
         char where[64];
         snprintf(where, sizeof where, "initial.cells[%zu]", i);
-        int rc = decode_map(d, cell_keys, n->items[i], (char *)c, where);
+        int rc = decode_map(d, cl_scene_cell_keys, n->items[i], (char *)c, where);
         if (rc) return rc;
     }
     return 0;
@@ -372,6 +377,15 @@ static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *ba
     return cl_fail(d->err, CL_EINTERNAL, "bad key type");
 }
 
+/* Where errors about key i of map n point: the key, or, for a value put
+ * there by --set or a sweep (its key's line is the base scene's), the value. */
+static seen_key key_place(const cl_key *k, const cl_ynode *n, size_t i)
+{
+    const cl_ynode *v = n->items[i];
+    if (v->placed) return (seen_key){k, v, v->file, v->line, v->column};
+    return (seen_key){k, v, n->file, n->key_line[i], n->key_column[i]};
+}
+
 static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *base,
                       const char *where)
 {
@@ -383,7 +397,8 @@ static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *
         if (!k) {
             char hint[400];
             suggest(table, n->keys[i], hint, sizeof hint);
-            return cl_fail_at(d->err, CL_EINPUT, n->file, n->key_line[i], n->key_column[i],
+            const seen_key at = key_place(NULL, n, i);
+            return cl_fail_at(d->err, CL_EINPUT, at.file, at.line, at.column,
                               "unknown key '%s' in %s (%s)", n->keys[i], where, hint);
         }
         if (d->nseen == d->capseen) {
@@ -393,7 +408,7 @@ static int decode_map(decoder *d, const cl_key *table, const cl_ynode *n, char *
             d->seen = sk;
             d->capseen = cap;
         }
-        d->seen[d->nseen++] = (seen_key){k, n->items[i], n->file, n->key_line[i], n->key_column[i]};
+        d->seen[d->nseen++] = key_place(k, n, i);
         int rc = decode_value(d, k, n->items[i], base);
         if (rc) return rc;
     }
@@ -450,7 +465,7 @@ static int fail_key(decoder *d, const cl_key *k, const cl_ynode *fallback, const
     return fail_node(d, fallback, "%s", msg);
 }
 
-static const cl_key *key_at(const char *path)
+const cl_key *cl_scene_key_at(const char *path)
 {
     const cl_key *table = cl_scene_key_table(), *k = NULL;
     char buf[128];
@@ -468,14 +483,14 @@ static const cl_key *key_at(const char *path)
 /* The decoder's side of an effect's check (core/scene_key.h). */
 static int check_given(void *dec, const char *path)
 {
-    const cl_key *k = key_at(path);
+    const cl_key *k = cl_scene_key_at(path);
     return k && seen(dec, k);
 }
 
 static int check_fail(void *dec, const char *path, const char *msg)
 {
     decoder *d = dec;
-    return fail_key(d, key_at(path), d->root, "%s", msg);
+    return fail_key(d, cl_scene_key_at(path), d->root, "%s", msg);
 }
 
 /* Each effect the scene lists checks its own keys (effects/<name>.c). */
@@ -493,11 +508,11 @@ static int check_effects(decoder *d, cl_scene *sc)
 static int check_surface(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
     const int sphere = sc->surface.kind == CL_SURFACE_SPHERE;
-    if (sphere && !seen(d, key_at("surface.radius")))
-        return fail_key(d, key_at("surface"), root,
+    if (sphere && !seen(d, cl_scene_key_at("surface.radius")))
+        return fail_key(d, cl_scene_key_at("surface"), root,
                         "a sphere needs surface.radius (such as 'radius: 14 um')");
-    if (!sphere && seen(d, key_at("surface.radius")))
-        return fail_key(d, key_at("surface.radius"), root,
+    if (!sphere && seen(d, cl_scene_key_at("surface.radius")))
+        return fail_key(d, cl_scene_key_at("surface.radius"), root,
                         "surface.radius is only for a sphere (surface.kind is plane; use "
                         "effects.wall for a circular boundary)");
     return 0;
@@ -506,10 +521,10 @@ static int check_surface(decoder *d, const cl_scene *sc, const cl_ynode *root)
 static int check_integrator(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
     const cl_key *K;
-    for (const cl_key *ik = key_at("integrator")->sub; ik->name; ik++) {
+    for (const cl_key *ik = cl_scene_key_at("integrator")->sub; ik->name; ik++) {
         char path[64], readers[128];
         snprintf(path, sizeof path, "integrator.%s", ik->name);
-        if (!seen(d, K = key_at(path)) || integrator_uses(sc->integrator.method, ik->name))
+        if (!seen(d, K = cl_scene_key_at(path)) || integrator_uses(sc->integrator.method, ik->name))
             continue;
         cl_integrator_readers(ik->name, readers, sizeof readers);
         return fail_key(d, K, root, "integrator.%s is not used by method %s (only %s %s it)",
@@ -518,12 +533,12 @@ static int check_integrator(decoder *d, const cl_scene *sc, const cl_ynode *root
     }
     if (cl_integrator_variable(sc->integrator.method)) {
         if (!(sc->integrator.dt_min < sc->integrator.dt_max))
-            return fail_key(d, key_at("integrator.dt_min"), root,
+            return fail_key(d, cl_scene_key_at("integrator.dt_min"), root,
                             "integrator.dt_min (%g s) must be below dt_max (%g s)",
                             sc->integrator.dt_min * 3600.0, sc->integrator.dt_max * 3600.0);
         if (sc->noise.on && sc->noise.form == CL_NOISE_PER_STEP)
             return fail_key(
-                d, (K = key_at("effects.noise.form")) && seen(d, K) ? K : key_at("effects.noise"),
+                d, (K = cl_scene_key_at("effects.noise.form")) && seen(d, K) ? K : cl_scene_key_at("effects.noise"),
                 root,
                 "integrator %s changes dt, and per_step noise depends on dt: use noise form: white "
                 "(dt-consistent)",
@@ -539,14 +554,14 @@ static const char *const INITIAL_KINDS[] = {"single", "list", "ring", "random"};
 static int check_initial_keys(decoder *d, cl_scene *sc, const cl_ynode *root)
 {
     const cl_key *K;
-    if (!seen(d, key_at("initial.length"))) sc->initial.length = cl_newborn_length(sc);
+    if (!seen(d, cl_scene_key_at("initial.length"))) sc->initial.length = cl_newborn_length(sc);
     for (const char *const *nm = (const char *const[]){"position", "angle", "length", "count",
                                                        "radius", "orientation", "cells", NULL};
          *nm; nm++) {
         char path[64];
         snprintf(path, sizeof path, "initial.%s", *nm);
-        K = key_at(path);
-        if (seen(d, K) && !initial_uses(sc->initial.kind, *nm))
+        K = cl_scene_key_at(path);
+        if (seen(d, K) && !cl_scene_initial_uses(sc->initial.kind, *nm))
             return fail_key(d, K, root,
                             "initial.%s is not used by initial kind '%s' (it takes: %s)", *nm,
                             INITIAL_KINDS[sc->initial.kind], INITIAL_USES[sc->initial.kind] + 5);
@@ -562,22 +577,22 @@ static int check_initial(decoder *d, cl_scene *sc, const cl_ynode *root)
     if (rc) return rc;
     int kind = sc->initial.kind;
     if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) &&
-        (!seen(d, key_at("initial.count")) || !seen(d, key_at("initial.radius"))))
-        return fail_key(d, key_at("initial.kind"), root, "initial kind '%s' needs count and radius",
+        (!seen(d, cl_scene_key_at("initial.count")) || !seen(d, cl_scene_key_at("initial.radius"))))
+        return fail_key(d, cl_scene_key_at("initial.kind"), root, "initial kind '%s' needs count and radius",
                         INITIAL_KINDS[kind]);
-    if (kind == CL_INIT_LIST && !seen(d, key_at("initial.cells")))
-        return fail_key(d, key_at("initial.kind"), root,
+    if (kind == CL_INIT_LIST && !seen(d, cl_scene_key_at("initial.cells")))
+        return fail_key(d, cl_scene_key_at("initial.kind"), root,
                         "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
     if (kind == CL_INIT_RING && sphere)
-        return fail_key(d, key_at("initial.kind"), root,
+        return fail_key(d, cl_scene_key_at("initial.kind"), root,
                         "initial kind 'ring' is for flat scenes (place cells near a wall)");
-    if (kind == CL_INIT_RING && !seen(d, key_at("initial.orientation")))
+    if (kind == CL_INIT_RING && !seen(d, cl_scene_key_at("initial.orientation")))
         sc->initial.orientation = CL_ORIENT_TANGENTIAL;
     if (kind == CL_INIT_LIST)
         for (int i = 0; i < sc->initial.ncells; i++)
             if (isnan(sc->initial.cells[i].length))
                 sc->initial.cells[i].length = sc->initial.length;
-    if (kind == CL_INIT_SINGLE && !sphere && seen(d, K = key_at("initial.position")) &&
+    if (kind == CL_INIT_SINGLE && !sphere && seen(d, K = cl_scene_key_at("initial.position")) &&
         sc->initial.position[2] != 0.0)
         return fail_key(d, K, root, "initial.position has z = %g um, but the plane is z = 0",
                         sc->initial.position[2]);
@@ -592,7 +607,7 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
     const double d0 = sc->cells.diameter, R = sc->surface.radius;
     double lmax = cl_scene_longest_cell(sc), lift = sqrt(R * R + 0.25 * lmax * lmax) - R;
     if (!(lift < 0.5 * d0))
-        return fail_key(d, key_at("surface.radius"), root,
+        return fail_key(d, cl_scene_key_at("surface.radius"), root,
                         "sphere radius %g um is too small for cells of length %g um: their tips "
                         "lift %.3g um off the surface, "
                         "which must stay below d0/2 = %g um (expected a radius above %.3g um)",
@@ -600,12 +615,12 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
     const int list = sc->initial.kind == CL_INIT_LIST;
     int n =
         list ? sc->initial.ncells
-             : (sc->initial.kind == CL_INIT_SINGLE && seen(d, key_at("initial.position")) ? 1 : 0);
+             : (sc->initial.kind == CL_INIT_SINGLE && seen(d, cl_scene_key_at("initial.position")) ? 1 : 0);
     for (int i = 0; i < n; i++) {
         const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         if (!(fabs(r - R) <= 0.5 * d0))
-            return fail_key(d, key_at(list ? "initial.cells" : "initial.position"), root,
+            return fail_key(d, cl_scene_key_at(list ? "initial.cells" : "initial.position"), root,
                             "initial cell %d lies %g um from the centre, off the sphere of radius "
                             "%g um (expected within d0/2 = %g um of it)",
                             i, r, R, 0.5 * d0);
@@ -616,10 +631,10 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
 static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
     if (sc->stop.coverage == 0 && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
-        return fail_key(d, key_at("stop"), root,
+        return fail_key(d, cl_scene_key_at("stop"), root,
                         "stop needs at least one of coverage, cells, time, steps");
     if (sc->stop.coverage > 0 && cl_scene_reference_area(sc) == 0.0)
-        return fail_key(d, key_at("stop.coverage"), root,
+        return fail_key(d, cl_scene_key_at("stop.coverage"), root,
                         "stop.coverage needs a bounded surface (a sphere, a wall or a channel); a "
                         "free colony has none (use cells or time)");
     /* Coverage sums the cells' areas, so above 1 they must overlap. For rods
@@ -629,13 +644,13 @@ static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
      * backbones) stops describing a monolayer. Runs towards it end by their
      * guards or not at all, so a stop at coverage >= 2 cannot be met. */
     if (sc->stop.coverage >= CL_MAX_REACHABLE_COVERAGE)
-        return fail_key(d, key_at("stop.coverage"), root,
+        return fail_key(d, cl_scene_key_at("stop.coverage"), root,
                         "stop.coverage = %g cannot be reached: coverage %g or more means every "
                         "cell's backbone inside its neighbours' bodies (expected below %g)",
                         sc->stop.coverage, CL_MAX_REACHABLE_COVERAGE, CL_MAX_REACHABLE_COVERAGE);
     if (sc->stop.coverage > 0 && !sc->growth.on && sc->stop.cells == 0 && sc->stop.time == 0 &&
         sc->stop.steps == 0)
-        return fail_key(d, key_at("stop.coverage"), root,
+        return fail_key(d, cl_scene_key_at("stop.coverage"), root,
                         "stop.coverage cannot be reached without effects.growth (the cells' area "
                         "never changes): add growth, or a stop on time or steps");
     return 0;
@@ -646,14 +661,14 @@ static int check_analysis(decoder *d, cl_scene *sc, const cl_ynode *root)
     const cl_key *K;
     if (!sc->analysis.on) return 0;
     if (sc->analysis.ncoverages > 0 && cl_scene_reference_area(sc) == 0.0) {
-        if (seen(d, K = key_at("analysis.coverages")))
+        if (seen(d, K = cl_scene_key_at("analysis.coverages")))
             return fail_key(d, K, root,
                             "analysis.coverages needs a bounded surface; a free colony has no "
                             "coverage (use analysis.every, and coverages: [])");
         sc->analysis.ncoverages = 0; /* the default list does not apply to a free colony */
     }
     if (sc->analysis.ncoverages == 0 && sc->analysis.every == 0)
-        return fail_key(d, key_at("analysis"), root,
+        return fail_key(d, cl_scene_key_at("analysis"), root,
                         "analysis needs coverages or every (when to analyse)");
     if (sc->analysis.observables & CL_OBS_PRESSURE) sc->output.stress = 1;
     return 0;
@@ -702,7 +717,7 @@ int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int n
     for (int i = 0; i < nsets && !rc; i++) {
         const char *eq = strchr(sets[i], '=');
         if (!eq) {
-            rc = cl_fail_at(err, CL_EINPUT, "--set", 1, 1, "'%s' is not key.path=value", sets[i]);
+            rc = cl_fail_at(err, CL_EINPUT, "--set", 0, 0, "'%s' is not key.path=value", sets[i]);
             break;
         }
         char key[256];
@@ -715,159 +730,6 @@ int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int n
     return rc;
 }
 
-/* ---- JSON: the canonical scene and the schema ---- */
-
-static void json_str(cl_strbuf *b, const char *s)
-{
-    cl_strbuf_add(b, "\"");
-    for (; *s; s++) {
-        if (*s == '"' || *s == '\\') cl_strbuf_addf(b, "\\%c", *s);
-        else if ((unsigned char)*s < 0x20) cl_strbuf_addf(b, "\\u%04x", *s);
-        else cl_strbuf_addf(b, "%c", *s);
-    }
-    cl_strbuf_add(b, "\"");
-}
-
-static void enum_name(const char *choices, int idx, char *out, size_t size)
-{
-    const char *p = choices;
-    for (int i = 0; i < idx && p; i++) {
-        p = strchr(p, '|');
-        if (p) p++;
-    }
-    if (!p) {
-        snprintf(out, size, "?");
-        return;
-    }
-    const char *e = strchr(p, '|');
-    snprintf(out, size, "%.*s", (int)(e ? e - p : (long)strlen(p)), p);
-}
-
-static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl_scene *sc);
-
-/* The shortest decimal that reads back as the same double. */
-static void shortest(char *out, size_t size, double v)
-{
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(out, size, "%.*g", prec, v);
-        if (strtod(out, NULL) == v) return;
-    }
-}
-
-static const cl_key *initial_keys_table(void) { return key_at("initial")->sub; }
-static const cl_key *integrator_keys_table(void) { return key_at("integrator")->sub; }
-
-/* A key with no default holding 0 was not given (0 is out of range for
- * all of them, or means "never"). */
-static int unset_optional(const cl_key *k, const char *base)
-{
-    if (k->dflt || k->required) return 0;
-    const void *f = base + k->off;
-    if (k->type == CL_K_NUMBER || k->type == CL_K_QTY) return *(const double *)f == 0.0;
-    if (k->type == CL_K_INT) return k->size == 4 ? *(const int *)f == 0 : *(const long *)f == 0;
-    if (k->type == CL_K_VEC) {
-        const double *v = f;
-        return v[0] == 0 && v[1] == 0 && v[2] == 0;
-    }
-    return 0;
-}
-
-static void json_map(cl_strbuf *b, const cl_key *table, const char *base, const cl_scene *sc)
-{
-    cl_strbuf_add(b, "{");
-    int first = 1;
-    for (const cl_key *k = table; k->name; k++) {
-        if (k->type == CL_K_MAP && k->off >= 0 && !*(const int *)(base + k->off)) continue;
-        if (table == initial_keys_table() && !initial_uses(sc->initial.kind, k->name)) continue;
-        if (table == integrator_keys_table() && !integrator_uses(sc->integrator.method, k->name))
-            continue;
-        if (k->type != CL_K_MAP && k->type != CL_K_CELLS && unset_optional(k, base)) continue;
-        if (!first) cl_strbuf_add(b, ",");
-        first = 0;
-        json_str(b, k->name);
-        cl_strbuf_add(b, ":");
-        json_value(b, k, base, sc);
-    }
-    cl_strbuf_add(b, "}");
-}
-
-static void json_value(cl_strbuf *b, const cl_key *k, const char *base, const cl_scene *sc)
-{
-    const void *f = base + k->off;
-    char tmp[64];
-    switch (k->type) {
-        case CL_K_NUMBER:
-            shortest(tmp, sizeof tmp, *(const double *)f);
-            cl_strbuf_add(b, tmp);
-            break;
-        case CL_K_INT:
-            if (k->size == 4) cl_strbuf_addf(b, "%d", *(const int *)f);
-            else if (strcmp(k->name, "seed") == 0)
-                cl_strbuf_addf(b, "%llu", (unsigned long long)*(const uint64_t *)f);
-            else cl_strbuf_addf(b, "%ld", *(const long *)f);
-            break;
-        case CL_K_QTY: {
-            char num[40];
-            shortest(num, sizeof num, *(const double *)f);
-            snprintf(tmp, sizeof tmp, "%s %s", num, cl_dim_unit(k->dim));
-            json_str(b, tmp);
-            break;
-        }
-        case CL_K_ENUM:
-            enum_name(k->choices, *(const int *)f, tmp, sizeof tmp);
-            json_str(b, tmp);
-            break;
-        case CL_K_BOOL: cl_strbuf_add(b, *(const int *)f ? "true" : "false"); break;
-        case CL_K_STRING: json_str(b, (const char *)f); break;
-        case CL_K_VEC: {
-            const double *v = f;
-            cl_strbuf_add(b, "[");
-            for (int i = 0; i < 3; i++) {
-                char num[40];
-                shortest(num, sizeof num, v[i]);
-                snprintf(tmp, sizeof tmp, "%s %s", num, cl_dim_unit(k->dim));
-                if (i) cl_strbuf_add(b, ",");
-                json_str(b, tmp);
-            }
-            cl_strbuf_add(b, "]");
-            break;
-        }
-        case CL_K_CELLS:
-            cl_strbuf_add(b, "[");
-            for (int i = 0; i < sc->initial.ncells; i++) {
-                if (i) cl_strbuf_add(b, ",");
-                json_map(b, cell_keys, (const char *)&sc->initial.cells[i], sc);
-            }
-            cl_strbuf_add(b, "]");
-            break;
-        case CL_K_MAP: json_map(b, k->sub, base, sc); break;
-        case CL_K_NUMLIST: {
-            const double *v = f;
-            int cnt = *(const int *)(base + k->size);
-            cl_strbuf_add(b, "[");
-            for (int i = 0; i < cnt; i++) {
-                char num[40];
-                shortest(num, sizeof num, v[i]);
-                cl_strbuf_addf(b, "%s%s", i ? "," : "", num);
-            }
-            cl_strbuf_add(b, "]");
-            break;
-        }
-        case CL_K_ENUMSET: {
-            unsigned mask = *(const unsigned *)f;
-            cl_strbuf_add(b, "[");
-            for (int i = 0, first = 1; i < 32; i++) {
-                if (!(mask & (1u << i))) continue;
-                enum_name(k->choices, i, tmp, sizeof tmp);
-                if (!first) cl_strbuf_add(b, ",");
-                first = 0;
-                json_str(b, tmp);
-            }
-            cl_strbuf_add(b, "]");
-            break;
-        }
-    }
-}
 
 int cl_scene_check_path(const char *path, char *hint, unsigned long size)
 {
@@ -894,157 +756,3 @@ int cl_scene_check_path(const char *path, char *hint, unsigned long size)
     return 0;
 }
 
-char *cl_scene_path_json(const cl_scene *sc, const char *path)
-{
-    const cl_key *k = key_at(path);
-    if (!k) return NULL;
-    cl_strbuf b = {0};
-    json_value(&b, k, (const char *)sc, sc);
-    return cl_strbuf_take(&b);
-}
-
-char *cl_scene_to_json(const cl_scene *sc)
-{
-    cl_strbuf b = {0};
-    json_map(&b, cl_scene_key_table(), (const char *)sc, sc);
-    return cl_strbuf_take(&b);
-}
-
-static void schema_props(cl_strbuf *b, const cl_key *table, int indent);
-
-/* ["a", "b"] from "a|b" */
-static void schema_names(cl_strbuf *b, const char *choices)
-{
-    char name[64];
-    cl_strbuf_add(b, "[");
-    for (int i = 0;; i++) {
-        enum_name(choices, i, name, sizeof name);
-        if (!strcmp(name, "?")) break;
-        if (i) cl_strbuf_add(b, ", ");
-        json_str(b, name);
-    }
-    cl_strbuf_add(b, "]");
-}
-
-static void schema_key(cl_strbuf *b, const cl_key *k, int ind)
-{
-    cl_strbuf_addf(b, "{\n%*s\"description\": ", ind + 2, "");
-    char doc[600];
-    if (k->type == CL_K_QTY || k->type == CL_K_VEC)
-        snprintf(doc, sizeof doc, "%s; %s with its unit, such as '%s'", k->doc, cl_dim_name(k->dim),
-                 cl_dim_example(k->dim));
-    else snprintf(doc, sizeof doc, "%s", k->doc);
-    json_str(b, doc);
-    switch (k->type) {
-        case CL_K_NUMBER:
-        case CL_K_INT:
-            cl_strbuf_addf(b, ",\n%*s\"type\": \"%s\"", ind + 2, "",
-                           k->type == CL_K_INT ? "integer" : "number");
-            if (!isnan(k->lo))
-                cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "",
-                               k->lo_open ? "exclusiveMinimum" : "minimum", k->lo);
-            if (!isnan(k->hi))
-                cl_strbuf_addf(b, ",\n%*s\"%s\": %.17g", ind + 2, "",
-                               k->hi_open ? "exclusiveMaximum" : "maximum", k->hi);
-            break;
-        case CL_K_QTY:
-            cl_strbuf_addf(b,
-                           ",\n%*s\"type\": \"string\",\n%*s\"pattern\": "
-                           "\"^\\\\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\\\\s*\\\\S+\"",
-                           ind + 2, "", ind + 2, "");
-            break;
-        case CL_K_ENUM:
-            cl_strbuf_addf(b, ",\n%*s\"enum\": ", ind + 2, "");
-            schema_names(b, k->choices);
-            break;
-        case CL_K_BOOL: cl_strbuf_addf(b, ",\n%*s\"type\": \"boolean\"", ind + 2, ""); break;
-        case CL_K_STRING: cl_strbuf_addf(b, ",\n%*s\"type\": \"string\"", ind + 2, ""); break;
-        case CL_K_VEC:
-            cl_strbuf_addf(b,
-                           ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 2,\n%*s\"maxItems\": "
-                           "3,\n%*s\"items\": {\"type\": \"string\"}",
-                           ind + 2, "", ind + 2, "", ind + 2, "", ind + 2, "");
-            break;
-        case CL_K_CELLS:
-            cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"minItems\": 1,\n%*s\"items\": ",
-                           ind + 2, "", ind + 2, "", ind + 2, "");
-            schema_props(b, cell_keys, ind + 2);
-            break;
-        case CL_K_NUMLIST:
-            cl_strbuf_addf(b,
-                           ",\n%*s\"type\": \"array\",\n%*s\"maxItems\": 16,\n%*s\"items\": "
-                           "{\"type\": \"number\", \"exclusiveMinimum\": 0}",
-                           ind + 2, "", ind + 2, "", ind + 2, "");
-            break;
-        case CL_K_ENUMSET:
-            cl_strbuf_addf(b, ",\n%*s\"type\": \"array\",\n%*s\"items\": {\"enum\": ", ind + 2, "",
-                           ind + 2, "");
-            schema_names(b, k->choices);
-            cl_strbuf_add(b, "}");
-            break;
-        case CL_K_MAP:
-            cl_strbuf_add(b, ",\n");
-            cl_strbuf_addf(b, "%*s\"anyOf\": [{\"type\": \"null\"}, ", ind + 2, "");
-            schema_props(b, k->sub, ind + 2);
-            cl_strbuf_add(b, "]");
-            break;
-    }
-    if (k->dflt) {
-        cl_strbuf_addf(b, ",\n%*s\"default\": ", ind + 2, "");
-        if (k->type == CL_K_NUMBER || k->type == CL_K_INT || k->type == CL_K_BOOL)
-            cl_strbuf_add(b, k->dflt);
-        else if (k->type == CL_K_ENUMSET) { /* [a, b] -> ["a", "b"] */ cl_strbuf_add(b, "[");
-            char buf[256];
-            snprintf(buf, sizeof buf, "%s", k->dflt + 1);
-            buf[strcspn(buf, "]")] = 0;
-            char *save = NULL;
-            int first = 1;
-            for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
-                if (!first) cl_strbuf_add(b, ", ");
-                first = 0;
-                json_str(b, tok);
-            }
-            cl_strbuf_add(b, "]");
-        } else if (k->type == CL_K_NUMLIST) cl_strbuf_add(b, k->dflt);
-        else json_str(b, k->dflt);
-    }
-    cl_strbuf_addf(b, "\n%*s}", ind, "");
-}
-
-static void schema_props(cl_strbuf *b, const cl_key *table, int ind)
-{
-    cl_strbuf_addf(
-        b, "{\n%*s\"type\": \"object\",\n%*s\"additionalProperties\": false,\n%*s\"properties\": {",
-        ind + 2, "", ind + 2, "", ind + 2, "");
-    int first = 1;
-    for (const cl_key *k = table; k->name; k++) {
-        cl_strbuf_addf(b, "%s\n%*s", first ? "" : ",", ind + 4, "");
-        first = 0;
-        json_str(b, k->name);
-        cl_strbuf_add(b, ": ");
-        schema_key(b, k, ind + 4);
-    }
-    cl_strbuf_addf(b, "\n%*s}", ind + 2, "");
-    int nreq = 0;
-    for (const cl_key *k = table; k->name; k++) {
-        if (!k->required) continue;
-        cl_strbuf_addf(b, nreq++ ? ", " : ",\n%*s\"required\": [", ind + 2, "");
-        json_str(b, k->name);
-    }
-    if (nreq) cl_strbuf_add(b, "]");
-    cl_strbuf_addf(b, "\n%*s}", ind, "");
-}
-
-char *cl_scene_json_schema(void)
-{
-    cl_strbuf b = {0};
-    cl_strbuf_add(&b,
-                  "{\n  \"$schema\": \"https://json-schema.org/draft/2020-12/schema\",\n  "
-                  "\"title\": \"colony scene\",\n"
-                  "  \"description\": \"A scene for `colony simulate`. Generated by `colony schema "
-                  "scene` from src/input/scene_schema.c and the effects' files "
-                  "(src/effects/effects.def).\",\n  \"allOf\": [");
-    schema_props(&b, cl_scene_key_table(), 2);
-    cl_strbuf_add(&b, "]\n}\n");
-    return cl_strbuf_take(&b);
-}

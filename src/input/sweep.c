@@ -1,3 +1,9 @@
+/* sweep.c: sweep files. Reads the name, base scene, checkpoint cadence and
+ * slurm section, expands the cases, axes and zips into jobs (last axis
+ * fastest, within the size limits), decodes and validates every job's
+ * scene, and keys each job by the SHA-256 of its canonical JSON, once per
+ * key. A refused job is reported where its value was given, with the job's
+ * parameters. */
 #include "sweep.h"
 #include "../core/sha256.h"
 #include "scene_yaml.h"
@@ -222,19 +228,68 @@ static int grow_slots(loader *L)
     return 0;
 }
 
-static int add_job(loader *L, assignment *as, int nas)
+/* A value as the sweep file writes it, in brief: a scalar's text, a list
+ * or map in flow style */
+static void brief_value(cl_strbuf *b, const cl_ynode *v)
 {
-    cl_sweep *sw = L->sw;
+    if (v->kind == CL_Y_SCALAR) {
+        cl_strbuf_add(b, v->text);
+        return;
+    }
+    cl_strbuf_add(b, v->kind == CL_Y_MAP ? "{" : "[");
+    for (size_t k = 0; k < v->n; k++) {
+        if (k) cl_strbuf_add(b, ", ");
+        if (v->kind == CL_Y_MAP) cl_strbuf_addf(b, "%s: ", v->keys[k]);
+        brief_value(b, v->items[k]);
+    }
+    cl_strbuf_add(b, v->kind == CL_Y_MAP ? "}" : "]");
+}
+
+/* Names the job whose scene was refused at the front of the message:
+ * "job seed=3, surface.radius=7 um: ...", parameters by path. */
+static void name_job(loader *L, assignment *as, int nas)
+{
+    qsort(as, (size_t)nas, sizeof *as, by_path);
+    cl_strbuf b = {0};
+    cl_strbuf_add(&b, "job ");
+    for (int i = 0; i < nas; i++) {
+        cl_strbuf v = {0};
+        brief_value(&v, as[i].value);
+        char *t = cl_strbuf_take(&v);
+        if (!t) break;
+        cl_strbuf_addf(&b, "%s%s=%.40s%s", i ? ", " : "", as[i].path, t,
+                       strlen(t) > 40 ? "..." : "");
+        free(t);
+    }
+    char *prefix = cl_strbuf_take(&b);
+    if (!prefix) return;
+    char msg[sizeof L->err->msg];
+    snprintf(msg, sizeof msg, "%s", L->err->msg);
+    snprintf(L->err->msg, sizeof L->err->msg, "%.300s: %s", prefix, msg);
+    free(prefix);
+}
+
+/* The job's scene: the base with the job's assignments, decoded */
+static int job_scene(loader *L, assignment *as, int nas, cl_scene *sc)
+{
     cl_ydoc d = {0};
     d.file = L->base.file;
     d.root = cl_ynode_copy(L->base.root);
     if (L->base.root && !d.root) return cl_fail(L->err, CL_ENOMEM, "out of memory");
     int rc = 0;
     for (int i = 0; i < nas && !rc; i++) rc = cl_ydoc_set_node(&d, as[i].path, as[i].value, L->err);
-    cl_scene sc;
-    if (!rc) rc = cl_scene_decode(&sc, &d, L->err);
+    if (!rc) rc = cl_scene_decode(sc, &d, L->err);
     d.file = NULL; /* owned by the base */
     cl_ydoc_free(&d);
+    if (rc == CL_EINPUT) name_job(L, as, nas);
+    return rc;
+}
+
+static int add_job(loader *L, assignment *as, int nas)
+{
+    cl_sweep *sw = L->sw;
+    cl_scene sc;
+    int rc = job_scene(L, as, nas, &sc);
     if (rc) return rc;
     qsort(as, (size_t)nas, sizeof *as, by_path);
     cl_strbuf p = {0}, g = {0};

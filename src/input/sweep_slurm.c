@@ -1,3 +1,8 @@
+/* sweep_slurm.c: a sweep file's optional `slurm:` section, read into
+ * cl_sweep_slurm: known keys only; the counts whole numbers from 1 to
+ * 1,000,000; every word Slurm receives verbatim (the values, each
+ * sbatch_args option, which must start with "--") free of spaces, quotes
+ * and shell metacharacters. */
 #include "sweep_slurm.h"
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,3 +1,7 @@
+/* units.c: quantities with units ("14 um", "3 um/h", "200 Pa*h"): parses a
+ * number and a product of units, checks its dimension against the one the
+ * key wants and converts it to the internal units (um, h, Pa, pN, rad);
+ * a wrong or missing unit is refused with a reason and an example. */
 #include "units.h"
 #include <ctype.h>
 #include <math.h>

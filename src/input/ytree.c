@@ -1,3 +1,8 @@
+/* ytree.c: YAML text (at most 16 MiB, one document) as a tree of maps,
+ * lists and scalars, each node with its file, line and column, built from
+ * libyaml's events; aliases, anchors, duplicate keys, non-scalar keys and
+ * nesting deeper than 64 are refused. Also the --set overrides: a value
+ * put at a dotted path, creating maps on the way. */
 #include "ytree.h"
 #include <errno.h>
 #include <stdio.h>
@@ -73,108 +78,120 @@ static int parse_error(builder *b)
                       p->context ? " " : "", p->context ? p->context : "");
 }
 
+static int fail_mark(builder *b, const yaml_mark_t *m, const char *msg)
+{
+    return cl_fail_at(b->err, CL_EINPUT, b->file, (int)m->line + 1, (int)m->column + 1, "%s", msg);
+}
+
+static int build(builder *b, yaml_event_t *ev, cl_ynode **out);
+
+static int build_scalar(builder *b, const yaml_event_t *ev, cl_ynode **out)
+{
+    if (ev->data.scalar.anchor)
+        return fail_mark(b, &ev->start_mark, "YAML anchors are not supported (write the value out)");
+    cl_ynode *n = node_new(CL_Y_SCALAR, b->file, &ev->start_mark);
+    if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
+    n->text = strdup((const char *)ev->data.scalar.value);
+    n->plain = ev->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+    if (!n->text) {
+        node_free(n);
+        return cl_fail(b->err, CL_ENOMEM, "out of memory");
+    }
+    *out = n;
+    return 0;
+}
+
+/* A map's key, from event *e (deleted here), and the event of its value
+ * into *e; *key is malloc'd. */
+static int read_key(builder *b, const cl_ynode *map, yaml_event_t *e, char **key, int *kl,
+                    int *kc)
+{
+    int rc = 0;
+    *key = NULL;
+    *kl = (int)e->start_mark.line + 1;
+    *kc = (int)e->start_mark.column + 1;
+    if (e->type != YAML_SCALAR_EVENT)
+        rc = fail_mark(b, &e->start_mark, "a key must be a plain name, not a list or map");
+    else if (cl_ymap_get(map, (const char *)e->data.scalar.value))
+        rc = cl_fail_at(b->err, CL_EINPUT, b->file, *kl, *kc, "duplicate key '%s'",
+                        (const char *)e->data.scalar.value);
+    else if (!(*key = strdup((const char *)e->data.scalar.value)))
+        rc = cl_fail(b->err, CL_ENOMEM, "out of memory");
+    yaml_event_delete(e);
+    if (rc) return rc;
+    if (!yaml_parser_parse(&b->p, e)) {
+        free(*key);
+        *key = NULL;
+        return parse_error(b);
+    }
+    return 0;
+}
+
+/* Reads the entries of list or map n up to its end event. */
+static int build_entries(builder *b, cl_ynode *n)
+{
+    const int is_map = n->kind == CL_Y_MAP;
+    for (;;) {
+        yaml_event_t e;
+        if (!yaml_parser_parse(&b->p, &e)) return parse_error(b);
+        if (e.type == YAML_SEQUENCE_END_EVENT || e.type == YAML_MAPPING_END_EVENT) {
+            yaml_event_delete(&e);
+            return 0;
+        }
+        char *key = NULL;
+        int kl = 0, kc = 0;
+        if (is_map) {
+            int rc = read_key(b, n, &e, &key, &kl, &kc);
+            if (rc) return rc;
+        }
+        cl_ynode *child;
+        int rc = build(b, &e, &child);
+        yaml_event_delete(&e);
+        if (rc == 0 && node_append(n, key, kl, kc, child) != 0) {
+            node_free(child);
+            rc = cl_fail(b->err, CL_ENOMEM, "out of memory");
+        }
+        if (rc) {
+            if (rc != CL_ENOMEM || key) free(key);
+            return rc;
+        }
+    }
+}
+
+static int build_collection(builder *b, const yaml_event_t *ev, cl_ynode **out)
+{
+    int is_map = ev->type == YAML_MAPPING_START_EVENT;
+    if ((is_map ? ev->data.mapping_start.anchor : ev->data.sequence_start.anchor))
+        return fail_mark(b, &ev->start_mark, "YAML anchors are not supported (write the value out)");
+    if (b->depth >= CL_YAML_MAX_DEPTH)
+        return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
+                          (int)ev->start_mark.column + 1, "lists and maps nested deeper than %d levels",
+                          CL_YAML_MAX_DEPTH);
+    cl_ynode *n = node_new(is_map ? CL_Y_MAP : CL_Y_SEQ, b->file, &ev->start_mark);
+    if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
+    b->depth++;
+    int rc = build_entries(b, n);
+    if (rc) {
+        node_free(n);
+        return rc;
+    }
+    b->depth--;
+    *out = n;
+    return 0;
+}
+
 /* Reads one node whose first event is *ev (consumed by the caller). */
 static int build(builder *b, yaml_event_t *ev, cl_ynode **out)
 {
     *out = NULL;
     switch (ev->type) {
         case YAML_ALIAS_EVENT:
-            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
-                              (int)ev->start_mark.column + 1,
-                              "YAML aliases are not supported (write the value out)");
-        case YAML_SCALAR_EVENT: {
-            if (ev->data.scalar.anchor)
-                return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
-                                  (int)ev->start_mark.column + 1,
-                                  "YAML anchors are not supported (write the value out)");
-            cl_ynode *n = node_new(CL_Y_SCALAR, b->file, &ev->start_mark);
-            if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
-            n->text = strdup((const char *)ev->data.scalar.value);
-            n->plain = ev->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
-            if (!n->text) {
-                node_free(n);
-                return cl_fail(b->err, CL_ENOMEM, "out of memory");
-            }
-            *out = n;
-            return 0;
-        }
+            return fail_mark(b, &ev->start_mark,
+                             "YAML aliases are not supported (write the value out)");
+        case YAML_SCALAR_EVENT: return build_scalar(b, ev, out);
         case YAML_SEQUENCE_START_EVENT:
-        case YAML_MAPPING_START_EVENT: {
-            int is_map = ev->type == YAML_MAPPING_START_EVENT;
-            if ((is_map ? ev->data.mapping_start.anchor : ev->data.sequence_start.anchor))
-                return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
-                                  (int)ev->start_mark.column + 1,
-                                  "YAML anchors are not supported (write the value out)");
-            if (b->depth >= CL_YAML_MAX_DEPTH)
-                return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
-                                  (int)ev->start_mark.column + 1,
-                                  "lists and maps nested deeper than %d levels", CL_YAML_MAX_DEPTH);
-            cl_ynode *n = node_new(is_map ? CL_Y_MAP : CL_Y_SEQ, b->file, &ev->start_mark);
-            if (!n) return cl_fail(b->err, CL_ENOMEM, "out of memory");
-            b->depth++;
-            for (;;) {
-                yaml_event_t e;
-                if (!yaml_parser_parse(&b->p, &e)) {
-                    node_free(n);
-                    return parse_error(b);
-                }
-                if (e.type == YAML_SEQUENCE_END_EVENT || e.type == YAML_MAPPING_END_EVENT) {
-                    yaml_event_delete(&e);
-                    break;
-                }
-                char *key = NULL;
-                int kl = 0, kc = 0;
-                if (is_map) {
-                    if (e.type != YAML_SCALAR_EVENT) {
-                        int rc = cl_fail_at(b->err, CL_EINPUT, b->file, (int)e.start_mark.line + 1,
-                                            (int)e.start_mark.column + 1,
-                                            "a key must be a plain name, not a list or map");
-                        yaml_event_delete(&e);
-                        node_free(n);
-                        return rc;
-                    }
-                    kl = (int)e.start_mark.line + 1;
-                    kc = (int)e.start_mark.column + 1;
-                    if (cl_ymap_get(n, (const char *)e.data.scalar.value)) {
-                        int rc =
-                            cl_fail_at(b->err, CL_EINPUT, b->file, kl, kc, "duplicate key '%s'",
-                                       (const char *)e.data.scalar.value);
-                        yaml_event_delete(&e);
-                        node_free(n);
-                        return rc;
-                    }
-                    key = strdup((const char *)e.data.scalar.value);
-                    yaml_event_delete(&e);
-                    if (!key) {
-                        node_free(n);
-                        return cl_fail(b->err, CL_ENOMEM, "out of memory");
-                    }
-                    if (!yaml_parser_parse(&b->p, &e)) {
-                        free(key);
-                        node_free(n);
-                        return parse_error(b);
-                    }
-                }
-                cl_ynode *child;
-                int rc = build(b, &e, &child);
-                yaml_event_delete(&e);
-                if (rc == 0 && node_append(n, key, kl, kc, child) != 0) {
-                    node_free(child);
-                    rc = cl_fail(b->err, CL_ENOMEM, "out of memory");
-                }
-                if (rc) {
-                    if (rc != CL_ENOMEM || key) free(key);
-                    node_free(n);
-                    return rc;
-                }
-            }
-            b->depth--;
-            *out = n;
-            return 0;
-        }
-        default:
-            return cl_fail_at(b->err, CL_EINPUT, b->file, (int)ev->start_mark.line + 1,
-                              (int)ev->start_mark.column + 1, "unexpected YAML event");
+        case YAML_MAPPING_START_EVENT: return build_collection(b, ev, out);
+        default: return fail_mark(b, &ev->start_mark, "unexpected YAML event");
     }
 }
 
@@ -331,10 +348,15 @@ cl_ynode *cl_ymap_get(const cl_ynode *map, const char *key)
     return NULL;
 }
 
+/* Points n and everything under it at file, with no line (a --set value) */
 static void retarget(cl_ynode *n, const char *file)
 {
     n->file = file;
-    for (size_t k = 0; k < n->n; k++) retarget(n->items[k], file);
+    n->line = n->column = 0;
+    for (size_t k = 0; k < n->n; k++) {
+        if (n->kind == CL_Y_MAP) n->key_line[k] = n->key_column[k] = 0;
+        retarget(n->items[k], file);
+    }
 }
 
 cl_ynode *cl_ynode_copy(const cl_ynode *n)
@@ -382,6 +404,7 @@ static int put_at_path(cl_ydoc *doc, const char *path, cl_ynode *val, cl_error *
         }
     }
     cl_ynode *cur = doc->root;
+    val->placed = 1;
     char *p = strdup(path);
     if (!p) {
         node_free(val);
@@ -415,9 +438,13 @@ static int put_at_path(cl_ydoc *doc, const char *path, cl_ynode *val, cl_error *
             break;
         }
         if (k == cur->n) {
-            yaml_mark_t m = {0, (size_t)(val->line > 0 ? val->line - 1 : 0),
-                             (size_t)(val->column > 0 ? val->column - 1 : 0)};
+            yaml_mark_t m = {0, 0, 0};
             cl_ynode *child = node_new(CL_Y_MAP, val->file, &m);
+            if (child) {
+                child->line = val->line;
+                child->column = val->column;
+                child->placed = 1;
+            }
             char *key = strdup(tok);
             if (!child || !key || node_append(cur, key, val->line, val->column, child) != 0) {
                 free(key);
@@ -444,13 +471,18 @@ int cl_ydoc_set_node(cl_ydoc *doc, const char *path, const cl_ynode *value, cl_e
 int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err)
 {
     if (!path[0])
-        return cl_fail_at(err, CL_EINPUT, "--set", 1, 1,
+        return cl_fail_at(err, CL_EINPUT, "--set", 0, 0,
                           "empty key path (expected key.path=value)");
     cl_ydoc vd;
-    char name[300];
-    snprintf(name, sizeof name, "--set %s", path);
+    char name[200];
+    const int tl = (int)strlen(text);
+    snprintf(name, sizeof name, "--set %.100s=%.*s%s", path, tl > 60 ? 57 : tl, text,
+             tl > 60 ? "..." : "");
     int rc = cl_ydoc_load_string(&vd, text, name, err);
-    if (rc) return rc;
+    if (rc) {
+        if (err && !strcmp(err->file, name)) err->line = err->column = 0; /* one argument */
+        return rc;
+    }
     cl_ynode *val = vd.root;
     vd.root = NULL;
     if (!val) { /* an empty value is an empty string */

@@ -20,6 +20,9 @@ typedef struct cl_ynode {
     char **keys; /* map keys */
     int *key_line, *key_column;
     struct cl_ynode **items; /* seq items or map values */
+    int placed; /* put at its path by cl_ydoc_set or cl_ydoc_set_node (as are the maps made on
+                   the way there): the place to point at about its key, whose line in the map
+                   is another file's */
 } cl_ynode;
 
 /* Limits on what the reader accepts: the size of one file and the depth
@@ -47,7 +50,9 @@ void cl_ydoc_error_context(const cl_ydoc *doc, cl_error *err);
 /* The value under key in a map, or NULL. */
 cl_ynode *cl_ymap_get(const cl_ynode *map, const char *key);
 /* Parses `text` as a YAML value and puts it at the dotted path, creating
- * maps on the way: the `--set key.path=value` of the command line. */
+ * maps on the way: the `--set key.path=value` of the command line. Errors
+ * about the value are placed at the file "--set key.path=value" (no line:
+ * the value is one argument). */
 int cl_ydoc_set(cl_ydoc *doc, const char *path, const char *text, cl_error *err);
 /* The same with a copy of a node from another tree (which must outlive doc:
  * the copy keeps pointing at its file name, so errors point at it). */

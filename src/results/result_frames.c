@@ -41,7 +41,7 @@ static double scene_number(const char *json, const char *anchor, const char *key
 
 static int read_scene(hid_t f, cl_frames *fr)
 {
-    fr->geometry = CL_GEOM_PLANE;
+    fr->geometry = CL_FRAMES_PLANE;
     fr->diameter = 1.0;
     fr->growth_rate = 3.0;
     fr->growth_spread = 0.5;
@@ -51,13 +51,13 @@ static int read_scene(hid_t f, cl_frames *fr)
     char *json = cl_h5_str_attr(g, "scene");
     if (json) {
         if (strstr(json, "\"kind\":\"sphere\"")) {
-            fr->geometry = CL_GEOM_SPHERE;
+            fr->geometry = CL_FRAMES_SPHERE;
             fr->radius = scene_number(json, "\"surface\":", "\"radius\":", 0);
         } else if (strstr(json, "\"wall\":{")) {
-            fr->geometry = CL_GEOM_WALL;
+            fr->geometry = CL_FRAMES_WALL;
             fr->radius = scene_number(json, "\"wall\":", "\"radius\":", 0);
         } else if (strstr(json, "\"channel\":{")) {
-            fr->geometry = CL_GEOM_CHANNEL;
+            fr->geometry = CL_FRAMES_CHANNEL;
             fr->channel_width = scene_number(json, "\"channel\":", "\"width\":", 0);
             fr->channel_outlet = scene_number(json, "\"channel\":", "\"outlet\":", 0);
         }

@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-typedef enum { CL_GEOM_SPHERE, CL_GEOM_PLANE, CL_GEOM_WALL, CL_GEOM_CHANNEL } cl_geometry;
+typedef enum { CL_FRAMES_SPHERE, CL_FRAMES_PLANE, CL_FRAMES_WALL, CL_FRAMES_CHANNEL } cl_frames_geometry;
 
 typedef struct {
     char *path; /* the file (malloc'd) */
@@ -18,7 +18,7 @@ typedef struct {
     long long *step; /* (T) */
     size_t *count; /* cells in each frame: its leading rows */
     int has_virial, has_velocity;
-    cl_geometry geometry;
+    cl_frames_geometry geometry;
     double radius; /* sphere radius, wall radius (um); 0 otherwise */
     double diameter; /* cell diameter d0 (um) */
     double growth_rate, growth_spread; /* g0 (um/h) and w, for colour scales */

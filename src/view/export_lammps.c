@@ -29,7 +29,7 @@ int cl_write_lammps_frame(FILE *o, const cl_frames *f, const cl_frame_cells *c, 
 {
     (void)k;
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-    if (f->geometry == CL_GEOM_SPHERE && f->radius > 0) {
+    if (f->geometry == CL_FRAMES_SPHERE && f->radius > 0) {
         for (int d = 0; d < 3; d++) {
             lo[d] = -f->radius - f->diameter;
             hi[d] = f->radius + f->diameter;
@@ -45,13 +45,13 @@ int cl_write_lammps_frame(FILE *o, const cl_frames *f, const cl_frame_cells *c, 
         hi[2] = fmax(hi[2], f->diameter);
         /* the channel is periodic in y with period L_y, centres wrapped into [-L_y/2, L_y/2): the
          * periodic (pp) bounds are that period, not the cells' extent */
-        if (f->geometry == CL_GEOM_CHANNEL && f->channel_width > 0) {
+        if (f->geometry == CL_FRAMES_CHANNEL && f->channel_width > 0) {
             lo[1] = -0.5 * f->channel_width;
             hi[1] = 0.5 * f->channel_width;
         }
     }
     fprintf(o, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\n", c->step, c->n);
-    fprintf(o, "ITEM: BOX BOUNDS %s %s ff\n", "ff", f->geometry == CL_GEOM_CHANNEL ? "pp" : "ff");
+    fprintf(o, "ITEM: BOX BOUNDS %s %s ff\n", "ff", f->geometry == CL_FRAMES_CHANNEL ? "pp" : "ff");
     for (int d = 0; d < 3; d++) fprintf(o, "%.10g %.10g\n", lo[d], hi[d]);
     fprintf(o, "ITEM: ATOMS id type x y z quatw quati quatj quatk shapex shapey shapez length "
                "growth_rate parent\n");

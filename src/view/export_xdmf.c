@@ -53,7 +53,7 @@ int cl_write_xdmf(FILE *o, const cl_frames *f, const char *h5ref, const size_t *
             h5ref);
     fprintf(o, "<Xdmf Version=\"2.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n  <Domain>\n");
     fprintf(o, "    <Information Name=\"cell_diameter_um\" Value=\"%.10g\"/>\n", f->diameter);
-    if (f->geometry == CL_GEOM_SPHERE)
+    if (f->geometry == CL_FRAMES_SPHERE)
         fprintf(o, "    <Information Name=\"sphere_radius_um\" Value=\"%.10g\"/>\n", f->radius);
     fprintf(o, "    <Grid Name=\"cells\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (size_t s = 0; s < nsel; s++) {

@@ -11,7 +11,7 @@ int cl_write_xyz_frame(FILE *o, const cl_frames *f, const cl_frame_cells *c, siz
             "growth_rate:R:1:birth_time:R:1:id:I:1:parent:I:1%s ",
             c->v ? ":velo:R:3" : "");
     fprintf(o, "Time=%.17g Step=%lld Frame=%zu pbc=\"F F F\" units=\"um h\"", c->time, c->step, k);
-    if (f->geometry == CL_GEOM_SPHERE) fprintf(o, " sphere_radius=%.10g", f->radius);
+    if (f->geometry == CL_FRAMES_SPHERE) fprintf(o, " sphere_radius=%.10g", f->radius);
     fprintf(o, "\n");
     for (size_t i = 0; i < c->n; i++) {
         const double *x = c->x + 3 * i, *u = c->u + 3 * i;

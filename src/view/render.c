@@ -52,15 +52,15 @@ double cl_order_S(const double u[3], const double e[3])
     return uu > 0 ? 2.0 * ue * ue / uu - 1.0 : 0.0;
 }
 
-void cl_reference_direction(cl_geometry g, const double x[3], const double centre[3], double e[3])
+void cl_reference_direction(cl_frames_geometry g, const double x[3], const double centre[3], double e[3])
 {
-    if (g == CL_GEOM_CHANNEL) {
+    if (g == CL_FRAMES_CHANNEL) {
         e[0] = 1;
         e[1] = 0;
         e[2] = 0;
         return;
     }
-    if (g == CL_GEOM_SPHERE) {
+    if (g == CL_FRAMES_SPHERE) {
         double rho = hypot(x[0], x[1]), r = sqrt(rho * rho + x[2] * x[2]);
         double ct = r > 0 ? x[2] / r : 1, st = r > 0 ? rho / r : 0;
         double cp = rho > 0 ? x[0] / rho : 1, sp = rho > 0 ? x[1] / rho : 0;
@@ -75,10 +75,10 @@ void cl_reference_direction(cl_geometry g, const double x[3], const double centr
     e[2] = 0;
 }
 
-double cl_cell_pressure(const double W[9], const double x[3], cl_geometry g, double l, double d0)
+double cl_cell_pressure(const double W[9], const double x[3], cl_frames_geometry g, double l, double d0)
 {
     double n[3] = {0, 0, 1};
-    if (g == CL_GEOM_SPHERE) {
+    if (g == CL_FRAMES_SPHERE) {
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         if (r > 0)
             for (int d = 0; d < 3; d++) n[d] = x[d] / r;
@@ -98,7 +98,7 @@ int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, 
                           "this result has no per-cell virial, so no pressure (run the scene with "
                           "output.stress: true, or an analysis with the pressure observable)");
     double centre[3] = {0, 0, 0};
-    if (f->geometry == CL_GEOM_PLANE && c->n) {
+    if (f->geometry == CL_FRAMES_PLANE && c->n) {
         for (size_t i = 0; i < c->n; i++)
             for (int d = 0; d < 2; d++) centre[d] += c->x[3 * i + d];
         for (int d = 0; d < 2; d++) centre[d] /= (double)c->n;
@@ -233,7 +233,7 @@ static void frame_view(const cl_frames *f, const cl_frame_cells *c, const double
     memcpy(v->right, right, sizeof right);
     /* extent: the sphere, or the cells' projected tips about their centre */
     v->cx = v->cy = v->half = 0;
-    v->sphere = f->geometry == CL_GEOM_SPHERE && f->radius > 0;
+    v->sphere = f->geometry == CL_FRAMES_SPHERE && f->radius > 0;
     if (v->sphere) v->half = f->radius + d0;
     else {
         double mnx = INFINITY, mxx = -INFINITY, mny = INFINITY, mxy = -INFINITY;

@@ -27,10 +27,10 @@ double cl_order_S(const double u[3], const double e[3]);
 /* The scene's reference direction at centre x: theta-hat on a sphere
  * (x-hat at the poles, its limit along phi = 0), r-hat about centre on a
  * free colony or inside a wall, x-hat in a channel. */
-void cl_reference_direction(cl_geometry g, const double x[3], const double centre[3], double e[3]);
+void cl_reference_direction(cl_frames_geometry g, const double x[3], const double centre[3], double e[3]);
 /* In-plane virial pressure p = -(tr W - n.W.n) / (2 a), a = l d0 + pi d0^2 / 4,
  * n the surface normal at x (Pa). */
-double cl_cell_pressure(const double W[9], const double x[3], cl_geometry g, double l, double d0);
+double cl_cell_pressure(const double W[9], const double x[3], cl_frames_geometry g, double l, double d0);
 /* The value each cell is coloured by (val has c->n entries). Pressure needs
  * a result written with output.stress: true. */
 int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, double *val,

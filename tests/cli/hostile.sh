@@ -103,7 +103,7 @@ $T "$colony" submit "$tmp/dups.yaml" --db "$tmp/d.db" --dry-run >"$tmp/out" 2>"$
 check 'grep -q "sweep d: 5000 jobs" "$tmp/out"' "overlapping cases count each job once: $(cat "$tmp/out" "$tmp/err" | head -c 300)"
 
 # --set: names are one path component, never a way out of the output directory
-refused set_name_path "--set name:1:1: name '../../x' must be one path component" "$colony" simulate "$scene" --set name=../../x --quiet
+refused set_name_path "--set name=../../x: name '../../x' must be one path component" "$colony" simulate "$scene" --set name=../../x --quiet
 check '[ ! -e "$tmp/../x" ] && [ ! -e out/../../x ]' "nothing written outside"
 # a 50,000-deep flow sequence: refused at the depth limit, no stack overflow
 /usr/bin/python3 -c 'import sys; sys.stdout.write("surface: " + "[" * 50000 + "]" * 50000 + "\n")' >"$tmp/deep.yaml"

@@ -41,7 +41,7 @@ check 'h5dump -H -d /particles/cells/virial/value "$tmp/v/result.h5" | grep -q "
 "$colony" simulate "$scenes/sphere.yaml" --set stop.coverage=lots --out "$tmp/bad" --quiet 2>"$tmp/err"
 rc=$?
 check '[ $rc -eq 1 ]' "bad --set exits 1"
-check 'grep -qF -- "--set stop.coverage:1:1: coverage must be a plain number" "$tmp/err"' "bad --set message: $(cat "$tmp/err")"
+check 'grep -qF -- "--set stop.coverage=lots: coverage must be a plain number" "$tmp/err"' "bad --set message: $(cat "$tmp/err")"
 check '[ ! -e "$tmp/bad" ]' "bad --set writes nothing"
 "$colony" simulate "$scenes/sphere.yaml" --set surface.radus=3um --out "$tmp/bad" --quiet 2>"$tmp/err"
 check 'grep -qF "did you mean '"'"'radius'"'"'" "$tmp/err"' "unknown --set key suggests: $(cat "$tmp/err")"

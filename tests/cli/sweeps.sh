@@ -80,7 +80,7 @@ axes:
 bad not_a_list "3:7: axes must be a map of parameter paths" "sweep: x
 scene: $scene
 axes: [seed, 1]"
-bad bad_value "4:29: length: missing unit" "sweep: x
+bad bad_value "4:29: job effects.division.length=4: length: missing unit" "sweep: x
 scene: $scene
 axes:
   effects.division.length: [4]"

@@ -59,7 +59,7 @@ int main(void)
     double x[3] = {R * sin(th) * cos(ph), R * sin(th) * sin(ph), R * cos(th)};
     double that[3] = {cos(th) * cos(ph), cos(th) * sin(ph), -sin(th)},
            phat[3] = {-sin(ph), cos(ph), 0};
-    cl_reference_direction(CL_GEOM_SPHERE, x, centre, e);
+    cl_reference_direction(CL_FRAMES_SPHERE, x, centre, e);
     CHECK_NEAR(e[0] * that[0] + e[1] * that[1] + e[2] * that[2], 1.0, 1e-12,
                "theta-hat on the sphere");
     CHECK_NEAR(cl_order_S(that, e), 1.0, 1e-12, "S along theta-hat");
@@ -68,14 +68,14 @@ int main(void)
                       (that[2] + phat[2]) / sqrt(2)};
     CHECK_NEAR(cl_order_S(diag, e), 0.0, 1e-12, "S at 45 degrees");
     double pole[3] = {0, 0, R};
-    cl_reference_direction(CL_GEOM_SPHERE, pole, centre, e);
+    cl_reference_direction(CL_FRAMES_SPHERE, pole, centre, e);
     CHECK(e[0] == 1 && e[1] == 0 && e[2] == 0,
           "theta-hat at the north pole is its limit along phi = 0 (x-hat)");
     double flat[3] = {3, 4, 0}, c2[3] = {0, 0, 0}, rad[3] = {0.6, 0.8, 0}, tan_[3] = {-0.8, 0.6, 0};
-    cl_reference_direction(CL_GEOM_PLANE, flat, c2, e);
+    cl_reference_direction(CL_FRAMES_PLANE, flat, c2, e);
     CHECK_NEAR(cl_order_S(rad, e), 1.0, 1e-12, "radial cell on a free colony");
     CHECK_NEAR(cl_order_S(tan_, e), -1.0, 1e-12, "tangential cell on a free colony");
-    cl_reference_direction(CL_GEOM_CHANNEL, flat, c2, e);
+    cl_reference_direction(CL_FRAMES_CHANNEL, flat, c2, e);
     CHECK_NEAR(cl_order_S(rad, e), 2 * 0.36 - 1, 1e-12, "channel: against x-hat");
 
     /* pressure: W = -p a (I - n n) in the tangent plane gives p back, whatever the normal part */
@@ -84,10 +84,10 @@ int main(void)
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             W[3 * i + j] = -p * a * ((i == j) - nrm[i] * nrm[j]) + 77.0 * nrm[i] * nrm[j];
-    CHECK_NEAR(cl_cell_pressure(W, x, CL_GEOM_SPHERE, l, d0), p, 1e-9,
+    CHECK_NEAR(cl_cell_pressure(W, x, CL_FRAMES_SPHERE, l, d0), p, 1e-9,
                "isotropic in-plane compression");
     double Wf[9] = {-p * a, 0, 0, 0, -p * a, 0, 0, 0, 5};
-    CHECK_NEAR(cl_cell_pressure(Wf, flat, CL_GEOM_PLANE, l, d0), p, 1e-9, "flat: the xy part");
+    CHECK_NEAR(cl_cell_pressure(Wf, flat, CL_FRAMES_PLANE, l, d0), p, 1e-9, "flat: the xy part");
 
     /* selections */
     cl_frames f = {.path = "x.h5", .nframes = 10};
@@ -124,7 +124,7 @@ int main(void)
     {
         cl_frames ch = {.path = "ch.h5",
                         .nframes = 1,
-                        .geometry = CL_GEOM_CHANNEL,
+                        .geometry = CL_FRAMES_CHANNEL,
                         .diameter = 1,
                         .channel_width = 30,
                         .channel_outlet = 40};
