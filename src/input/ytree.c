@@ -230,6 +230,25 @@ static int load(builder *b, cl_ynode **root)
     return rc;
 }
 
+/* Parses doc->text (doc->len bytes) into doc->root; on failure the error gets
+ * its line's text and doc is freed. */
+static int parse_text(cl_ydoc *doc, cl_error *err)
+{
+    builder b = {.file = doc->file, .err = err};
+    if (!yaml_parser_initialize(&b.p)) {
+        cl_ydoc_free(doc);
+        return cl_fail(err, CL_ENOMEM, "out of memory");
+    }
+    yaml_parser_set_input_string(&b.p, (const unsigned char *)doc->text, doc->len);
+    int rc = load(&b, &doc->root);
+    yaml_parser_delete(&b.p);
+    if (rc) {
+        cl_ydoc_error_context(doc, err);
+        cl_ydoc_free(doc);
+    }
+    return rc;
+}
+
 int cl_ydoc_load_string(cl_ydoc *doc, const char *text, const char *name, cl_error *err)
 {
     memset(doc, 0, sizeof *doc);
@@ -240,19 +259,7 @@ int cl_ydoc_load_string(cl_ydoc *doc, const char *text, const char *name, cl_err
         cl_ydoc_free(doc);
         return cl_fail(err, CL_ENOMEM, "out of memory");
     }
-    builder b = {.file = doc->file, .err = err};
-    if (!yaml_parser_initialize(&b.p)) {
-        cl_ydoc_free(doc);
-        return cl_fail(err, CL_ENOMEM, "out of memory");
-    }
-    yaml_parser_set_input_string(&b.p, (const unsigned char *)text, doc->len);
-    int rc = load(&b, &doc->root);
-    yaml_parser_delete(&b.p);
-    if (rc) {
-        cl_ydoc_error_context(doc, err);
-        cl_ydoc_free(doc);
-    }
-    return rc;
+    return parse_text(doc, err);
 }
 
 int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err)
@@ -298,19 +305,7 @@ int cl_ydoc_load_file(cl_ydoc *doc, const char *path, cl_error *err)
     }
     doc->text = text;
     doc->len = len;
-    builder b = {.file = doc->file, .err = err};
-    if (!yaml_parser_initialize(&b.p)) {
-        cl_ydoc_free(doc);
-        return cl_fail(err, CL_ENOMEM, "out of memory");
-    }
-    yaml_parser_set_input_string(&b.p, (const unsigned char *)text, len);
-    int rc = load(&b, &doc->root);
-    yaml_parser_delete(&b.p);
-    if (rc) {
-        cl_ydoc_error_context(doc, err);
-        cl_ydoc_free(doc);
-    }
-    return rc;
+    return parse_text(doc, err);
 }
 
 void cl_ydoc_error_context(const cl_ydoc *doc, cl_error *err)
