@@ -65,6 +65,7 @@ test('bench_summary', bash, args : [files('cli/bench_summary.sh'), colony, meson
 test('help_examples', bash, args : [files('cli/help_examples.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300, is_parallel : false)
 test('theory_from', bash, args : [files('cli/theory_from.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('sweep_errors', bash, args : [files('cli/sweep_errors.sh'), colony, meson.project_source_root()], suite : 'cli')
+test('query_safety', bash, args : [files('cli/query_safety.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 120)
 test('h5format', bash, args : [files('cli/h5format.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 
 # Fuzz harnesses (tests/fuzz/fuzz_*.c): each replays its regression inputs

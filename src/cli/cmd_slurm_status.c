@@ -1,8 +1,10 @@
 /* colony slurm status: each job given to Slurm as Slurm sees it now, counted
  * per sweep; the states and their rules are the runner's
- * (runner/slurm_submit.h). */
+ * (runner/slurm_submit.h). Names, task ids and Slurm's reasons are printed
+ * in their printable form (base/textsafe.h). */
 #include "commands.h"
 #include "../runner/slurm_submit.h"
+#include "../base/textsafe.h"
 #include <stdio.h>
 #include <string.h>
 
@@ -59,7 +61,9 @@ int cmd_slurm_status(int argc, char **argv)
             for (int k = 0; k < NS; k++) count[k] += !strcmp(s, STATES[k]);
             end++;
         }
-        printf("%-20s %6zu", l.v[first].sweep, end - first);
+        cl_text_shown t = {0};
+        printf("%-20s %6zu", cl_text_show(&t, l.v[first].sweep), end - first);
+        cl_text_shown_free(&t);
         for (int s = 0; s < NS; s++) printf(" %11zu", count[s]);
         printf("\n");
         first = end;
@@ -73,8 +77,11 @@ int cmd_slurm_status(int argc, char **argv)
         if (!shown++)
             printf("\n%-16s %-12s %-14s %-11s %s\n", "job", "sweep", "slurm task", "state",
                    "reason");
-        printf("%-16.16s %-12s %-14s %-11s %s\n", l.v[k].key, l.v[k].sweep, l.v[k].slurm_job, s,
-               why);
+        cl_text_shown t = {0};
+        printf("%-16.16s %-12s %-14s %-11s %s\n", cl_text_show(&t, l.v[k].key),
+               cl_text_show(&t, l.v[k].sweep), cl_text_show(&t, l.v[k].slurm_job), s,
+               cl_text_show(&t, why));
+        cl_text_shown_free(&t);
     }
     printf("\n(Slurm's state from %s)\n", st.source ? st.source : "scontrol");
     cl_slurm_states_free(&st);

@@ -1,10 +1,12 @@
 /* colony status: jobs by status per sweep, running jobs' progress, last errors
  * and time left, once or redrawn (--watch); read from the database after its
- * outcomes are collected. */
+ * outcomes are collected. Every value from the database is printed in its
+ * printable form (base/textsafe.h): a job's error cannot drive the terminal. */
 #include "commands.h"
 #include "../jobdb/db.h"
 #include "../jobdb/jobs.h"
 #include "../jobdb/sweep_progress.h"
+#include "../base/textsafe.h"
 #include <time.h>
 #include <unistd.h>
 #include <stdio.h>
@@ -19,8 +21,10 @@ static int print_sweep(void *ctx, const cl_sweep_status *s)
     else if (s->done > 0 && s->mean_done_wall > 0)
         snprintf(eta, sizeof eta, "~%.0f s",
                  s->mean_done_wall * left / (s->running > 0 ? s->running : 1));
-    printf("%-20s %6d %8d %8d %11d %6d %7d %12s\n", s->sweep, s->jobs, s->pending, s->running,
-           s->interrupted, s->done, s->failed, eta);
+    cl_text_shown t = {0};
+    printf("%-20s %6d %8d %8d %11d %6d %7d %12s\n", cl_text_show(&t, s->sweep), s->jobs, s->pending,
+           s->running, s->interrupted, s->done, s->failed, eta);
+    cl_text_shown_free(&t);
     return 0;
 }
 
@@ -29,9 +33,12 @@ static int print_running(void *ctx, const cl_running_job *j)
     int *first = ctx;
     if (*first) printf("\nrunning:\n");
     *first = 0;
-    printf("  %.16s %-12s step %-9lld t = %-8.3g h coverage %-6.3f cells %-6d %s%s\n", j->key,
-           j->sweep, j->step, j->sim_time, j->coverage, j->cells, j->owner,
+    cl_text_shown t = {0};
+    printf("  %.16s %-12s step %-9lld t = %-8.3g h coverage %-6.3f cells %-6d %s%s\n",
+           cl_text_show(&t, j->key), cl_text_show(&t, j->sweep), j->step, j->sim_time, j->coverage,
+           j->cells, cl_text_show(&t, j->owner),
            j->lease_expired ? " (lease expired: will be resumed)" : "");
+    cl_text_shown_free(&t);
     return 0;
 }
 
@@ -40,7 +47,10 @@ static int print_error(void *ctx, const cl_job_error *e)
     int *first = ctx;
     if (*first) printf("\nlast errors:\n");
     *first = 0;
-    printf("  %.16s %-12s %-11s %s\n", e->key, e->sweep, e->status, e->error);
+    cl_text_shown t = {0};
+    printf("  %.16s %-12s %-11s %s\n", cl_text_show(&t, e->key), cl_text_show(&t, e->sweep),
+           cl_text_show(&t, e->status), cl_text_show(&t, e->error));
+    cl_text_shown_free(&t);
     return 0;
 }
 
@@ -52,7 +62,11 @@ static int status_tables(cl_db *db, const char *sweep, cl_error *err)
            "interrupted", "done", "failed", "ETA");
     int rc = cl_jobs_each_sweep_status(db, sweep, print_sweep, &rows, err);
     if (rc) return rc;
-    if (rows == 0) printf("(no jobs%s%s)\n", sweep ? " in sweep " : "", sweep ? sweep : "");
+    if (rows == 0) {
+        cl_text_shown t = {0};
+        printf("(no jobs%s%s)\n", sweep ? " in sweep " : "", sweep ? cl_text_show(&t, sweep) : "");
+        cl_text_shown_free(&t);
+    }
     long on_slurm = 0;
     if ((rc = cl_jobs_count_on_slurm(db, sweep, &on_slurm, err)) != 0) return rc;
     if (on_slurm > 0)

@@ -2,16 +2,21 @@
  * error text every jobdb operation reports. Creation or migration and the
  * version bump are one BEGIN IMMEDIATE transaction, so a file is at one
  * version or the other. A read-only open takes any version up to
- * CL_DB_VERSION as it is (nothing migrated). A file with tables but no
- * version is refused, never written. */
+ * CL_DB_VERSION as it is (nothing migrated) and writes nothing: it opens
+ * the file as a mode=ro URI, or immutable=1 when there is no -wal file and the
+ * folder cannot be written (then SQLite could not make the -shm file that a
+ * WAL database needs, and no writer can be at work there). A file with tables
+ * but no version is refused, never written. */
 #include "db.h"
 #include "db_fault.h"
+#include <ctype.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 extern const char cl_db_schema_sql[]; /* schemas/db.sql, embedded by the build */
 
@@ -168,6 +173,44 @@ static int prepare_connection(cl_db *db, int readonly, cl_error *err)
     return v == CL_DB_VERSION ? 0 : create_or_migrate(db, err);
 }
 
+/* The folder that holds path (a heap copy; NULL when out of memory). */
+static char *folder_of(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash) return strdup(".");
+    if (slash == path) return strdup("/");
+    return strndup(path, (size_t)(slash - path));
+}
+
+int cl_db_can_write(const char *path)
+{
+    char *dir = folder_of(path);
+    int ok = dir && access(path, W_OK) == 0 && access(dir, W_OK) == 0;
+    free(dir);
+    return ok;
+}
+
+/* "file:PATH?mode=ro", or "?immutable=1" (see above), with PATH percent-encoded. */
+static char *readonly_uri(const char *path)
+{
+    char *wal = malloc(strlen(path) + 5), *dir = folder_of(path);
+    struct stat st;
+    int immutable = wal && dir && (sprintf(wal, "%s-wal", path), stat(wal, &st) != 0) &&
+                    access(dir, W_OK) != 0;
+    free(wal);
+    free(dir);
+    size_t n = strlen(path);
+    char *uri = malloc(3 * n + 32), *o = uri;
+    if (!uri) return NULL;
+    o += sprintf(o, "file:");
+    while (path[0] == '/' && path[1] == '/') path++; /* "file://" would name a host */
+    for (const unsigned char *p = (const unsigned char *)path; *p; p++)
+        if (isalnum(*p) || strchr("/._-~", *p)) *o++ = (char)*p;
+        else o += sprintf(o, "%%%02X", *p);
+    sprintf(o, "%s", immutable ? "?immutable=1" : "?mode=ro");
+    return uri;
+}
+
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err)
 {
     memset(db, 0, sizeof *db);
@@ -179,11 +222,18 @@ int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *
         return cl_fail_at(
             err, CL_EINPUT, path, 0, 0,
             "no such database (submit a sweep first: colony submit SWEEP.yaml, or give --db)");
-    if (!(db->path = strdup(path)))
+    char *uri = readonly ? readonly_uri(path) : NULL;
+    if (!(db->path = strdup(path)) || (readonly && !uri)) {
+        free(uri);
+        free(db->path);
+        db->path = NULL;
         return cl_fail(err, CL_ENOMEM, "out of memory opening %s", path);
+    }
     cl_fault_sqlite_install(); /* tests only: inert unless COLONY_FAULT_IO is set */
-    int flags = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    int rc = sqlite3_open_v2(path, &db->h, flags, NULL);
+    int flags = readonly ? SQLITE_OPEN_READONLY | SQLITE_OPEN_URI
+                         : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    int rc = sqlite3_open_v2(readonly ? uri : path, &db->h, flags, NULL);
+    free(uri);
     if (rc != SQLITE_OK) rc = cl_db_fail(db, rc, "open the database", err);
     else rc = prepare_connection(db, readonly, err);
     if (rc) cl_db_close(db);

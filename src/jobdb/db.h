@@ -20,9 +20,14 @@ typedef struct cl_db {
 } cl_db;
 
 const char *cl_db_default_path(const char *flag);
-/* readonly: open with SQLITE_OPEN_READONLY (for colony query); create: make
- * the file and schema when missing (submit does; others need an existing one). */
+/* readonly: open read-only and write nothing, not even in a WAL database's
+ * folder (status, query): a database in a read-only folder can be read;
+ * create: make the file and schema when missing (submit does; others need
+ * an existing one). */
 int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *err);
+/* Whether this process may write the database at path and its folder (where
+ * SQLite keeps the -wal and -shm files). */
+int cl_db_can_write(const char *path);
 void cl_db_close(cl_db *db);
 /* Runs SQL text of src/jobdb/ (never user input), statement after statement. */
 int cl_db_exec(cl_db *db, const char *sql, cl_error *err);

@@ -1,6 +1,8 @@
 /* collect.c: outcome files imported before a database command reads the
  * database (status, query, aggregate, slurm submit and status), so a job run
- * on Slurm is seen as soon as its outcome is in the inbox. */
+ * on Slurm is seen as soon as its outcome is in the inbox. A database this
+ * process cannot write (a read-only folder, another user's file) is read
+ * without that collection: a note says so when an inbox is there. */
 #include "collect.h"
 #include "submit.h"
 #include "../base/strbuf.h"
@@ -30,6 +32,19 @@ int cl_collect_outcomes(const char *db_path, int all, FILE *log, cl_collect_coun
 
 int cl_collect_inbox(const char *db_path, FILE *log, cl_error *err)
 {
+    struct stat st;
+    if (stat(db_path, &st) == 0 && !cl_db_can_write(db_path)) {
+        char *runs = cl_runs_dir_dup(db_path),
+             *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
+        if (inbox && stat(inbox, &st) == 0)
+            fprintf(log,
+                    "note: %s cannot be written here, so the outcomes in %s were not collected "
+                    "first (colony collect where it can be written)\n",
+                    db_path, inbox);
+        free(runs);
+        free(inbox);
+        return 0;
+    }
     cl_collect_counts n;
     int rc = cl_collect_outcomes(db_path, 0, log, &n, err);
     if (!rc && (n.imported || n.refused))

@@ -13,7 +13,9 @@ int cl_collect_outcomes(const char *db_path, int all, FILE *log, cl_collect_coun
                         cl_error *err);
 
 /* The collection a database command makes first: the inbox only, the
- * counts said on log when anything was imported or refused. */
+ * counts said on log when anything was imported or refused. A database this
+ * process cannot write is skipped (0), with a note on log when it has an
+ * inbox. */
 int cl_collect_inbox(const char *db_path, FILE *log, cl_error *err);
 
 /* Collects (the inbox only; a failure is given to report and the command

@@ -429,12 +429,8 @@ int cl_slurm_jobs_given(const char *db_path, const char *sweep, int collect, cl_
                         cl_error *err)
 {
     cl_db db;
-    int rc = cl_db_open(&db, db_path, 0, 0, err);
-    if (rc) return rc;
-    if (collect && (rc = cl_collect_inbox(db_path, stderr, err)) != 0) {
-        cl_db_close(&db);
-        return rc;
-    }
+    int rc = collect ? cl_collect_inbox(db_path, stderr, err) : 0;
+    if (rc || (rc = cl_db_open(&db, db_path, 1, 0, err)) != 0) return rc;
     rc = cl_jobs_on_slurm(&db, sweep, l, err);
     cl_db_close(&db);
     return rc;
