@@ -92,8 +92,8 @@ static const char *const MIGRATIONS[] = {
     "REAL; "
     "ALTER TABLE summaries ADD COLUMN dt_min REAL; ALTER TABLE summaries ADD COLUMN dt_max REAL; "
     "ALTER TABLE summaries ADD COLUMN rejected INTEGER",
-    /* 2 -> 3: running on Slurm (src/jobdb/jobs.c): the array task a job was given, and the checksum of
-       the outcome file last imported from its run directory (so an outcome is imported once) */
+    /* 2 -> 3: running on Slurm (src/jobdb/jobs.c): the array task a job was given, and the checksum
+       of the outcome file last imported from its run directory (so an outcome is imported once) */
     "ALTER TABLE jobs ADD COLUMN slurm_job TEXT; ALTER TABLE jobs ADD COLUMN outcome_sha256 TEXT",
     /* 3 -> 4: the three estimates of rho_dot/rho (rho_rate stays, the bulk one) */
     "ALTER TABLE summaries ADD COLUMN rho_rate_bulk REAL; ALTER TABLE summaries ADD COLUMN "
@@ -195,8 +195,8 @@ static char *readonly_uri(const char *path)
 {
     char *wal = malloc(strlen(path) + 5), *dir = folder_of(path);
     struct stat st;
-    int immutable = wal && dir && (sprintf(wal, "%s-wal", path), stat(wal, &st) != 0) &&
-                    access(dir, W_OK) != 0;
+    int immutable =
+        wal && dir && (sprintf(wal, "%s-wal", path), stat(wal, &st) != 0) && access(dir, W_OK) != 0;
     free(wal);
     free(dir);
     size_t n = strlen(path);

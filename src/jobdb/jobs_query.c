@@ -18,17 +18,19 @@ typedef struct {
 } query_guard;
 
 /* pragmas that only read; those of the second list may name a table or an index */
-static const char *const READ_PRAGMAS[] = {
-    "application_id", "auto_vacuum", "compile_options", "collation_list", "data_version",
-    "database_list", "encoding", "foreign_keys", "freelist_count", "function_list",
-    "journal_mode", "module_list", "page_count", "page_size", "pragma_list", "schema_version",
-    "user_version", NULL};
+static const char *const READ_PRAGMAS[] = {"application_id", "auto_vacuum",  "compile_options",
+                                           "collation_list", "data_version", "database_list",
+                                           "encoding",       "foreign_keys", "freelist_count",
+                                           "function_list",  "journal_mode", "module_list",
+                                           "page_count",     "page_size",    "pragma_list",
+                                           "schema_version", "user_version", NULL};
 static const char *const NAMED_PRAGMAS[] = {
-    "foreign_key_check", "foreign_key_list", "index_info", "index_list", "index_xinfo",
-    "integrity_check", "quick_check", "table_info", "table_list", "table_xinfo", NULL};
+    "foreign_key_check", "foreign_key_list", "index_info",  "index_list",
+    "index_xinfo",       "integrity_check",  "quick_check", "table_info",
+    "table_list",        "table_xinfo",      NULL};
 /* functions that load code, read or write files, or change a tokenizer */
-static const char *const DENIED_FUNCTIONS[] = {"load_extension", "writefile", "readfile", "edit",
-                                               "fts3_tokenizer", NULL};
+static const char *const DENIED_FUNCTIONS[] = {"load_extension", "writefile",      "readfile",
+                                               "edit",           "fts3_tokenizer", NULL};
 
 static int listed(const char *const *list, const char *name)
 {
@@ -40,29 +42,29 @@ static int listed(const char *const *list, const char *name)
 static int allow(int action, const char *a3, const char *a4, query_guard *g)
 {
     switch (action) {
-    case SQLITE_SELECT:
-    case SQLITE_READ:
-    case SQLITE_RECURSIVE: return SQLITE_OK;
-    case SQLITE_UPDATE: /* SQLite's own check when a table-valued function (pragma_table_info)
-                           is set up; a real UPDATE of the schema table is refused as a write */
-        return a3 && (!strcmp(a3, "sqlite_master") || !strcmp(a3, "sqlite_temp_master"))
-                   ? SQLITE_OK
-                   : SQLITE_DENY;
-    case SQLITE_FUNCTION:
-        if (!listed(DENIED_FUNCTIONS, a4)) return SQLITE_OK;
-        snprintf(g->why, sizeof g->why, "it calls %s()", a4);
-        return SQLITE_DENY;
-    case SQLITE_PRAGMA:
-        if (listed(NAMED_PRAGMAS, a3) || (!a4 && listed(READ_PRAGMAS, a3))) return SQLITE_OK;
-        snprintf(g->why, sizeof g->why, "PRAGMA %s%s%.64s %s", a3 ? a3 : "?", a4 ? " = " : "",
-                 a4 ? a4 : "", a4 ? "sets" : "is not one known to only read");
-        return SQLITE_DENY;
-    case SQLITE_ATTACH:
-    case SQLITE_DETACH:
-        snprintf(g->why, sizeof g->why, "it %s a database file",
-                 action == SQLITE_ATTACH ? "attaches" : "detaches");
-        return SQLITE_DENY;
-    default: return SQLITE_DENY; /* said as "it is not a query that only reads" */
+        case SQLITE_SELECT:
+        case SQLITE_READ:
+        case SQLITE_RECURSIVE: return SQLITE_OK;
+        case SQLITE_UPDATE: /* SQLite's own check when a table-valued function (pragma_table_info)
+                               is set up; a real UPDATE of the schema table is refused as a write */
+            return a3 && (!strcmp(a3, "sqlite_master") || !strcmp(a3, "sqlite_temp_master"))
+                       ? SQLITE_OK
+                       : SQLITE_DENY;
+        case SQLITE_FUNCTION:
+            if (!listed(DENIED_FUNCTIONS, a4)) return SQLITE_OK;
+            snprintf(g->why, sizeof g->why, "it calls %s()", a4);
+            return SQLITE_DENY;
+        case SQLITE_PRAGMA:
+            if (listed(NAMED_PRAGMAS, a3) || (!a4 && listed(READ_PRAGMAS, a3))) return SQLITE_OK;
+            snprintf(g->why, sizeof g->why, "PRAGMA %s%s%.64s %s", a3 ? a3 : "?", a4 ? " = " : "",
+                     a4 ? a4 : "", a4 ? "sets" : "is not one known to only read");
+            return SQLITE_DENY;
+        case SQLITE_ATTACH:
+        case SQLITE_DETACH:
+            snprintf(g->why, sizeof g->why, "it %s a database file",
+                     action == SQLITE_ATTACH ? "attaches" : "detaches");
+            return SQLITE_DENY;
+        default: return SQLITE_DENY; /* said as "it is not a query that only reads" */
     }
 }
 
@@ -102,8 +104,8 @@ static int refuse(cl_error *err, int index, const char *word, const char *why)
 
 /* Prepares the statement at sql (the index-th of the text) and checks that it only reads;
  * *st is NULL when only blanks and comments are left. */
-static int prepare_checked(cl_db *db, query_guard *g, const char *sql, int index,
-                           sqlite3_stmt **st, const char **tail, cl_error *err)
+static int prepare_checked(cl_db *db, query_guard *g, const char *sql, int index, sqlite3_stmt **st,
+                           const char **tail, cl_error *err)
 {
     char word[24];
     first_word(sql, word, sizeof word);
@@ -159,8 +161,7 @@ static int prepare_query(cl_db *db, query_guard *g, const char *sql, sqlite3_stm
 }
 
 /* one row's values as text ("" for NULL, blobs as hex in hex[c]), and their kinds */
-static int read_row(sqlite3_stmt *st, int nc, cl_value_kind *kinds, const char **values,
-                    char **hex)
+static int read_row(sqlite3_stmt *st, int nc, cl_value_kind *kinds, const char **values, char **hex)
 {
     for (int c = 0; c < nc; c++) {
         int t = sqlite3_column_type(st, c);

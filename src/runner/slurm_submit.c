@@ -118,7 +118,8 @@ static void override(cl_sweep_slurm *s, const cl_sweep_slurm *cli)
     OVR(time)
     OVR(partition)
     OVR(account)
-    OVR(qos) OVR(mem)
+    OVR(qos)
+    OVR(mem)
 #undef OVR
         if (cli->max_running) s->max_running = cli->max_running;
     if (cli->chunk) s->chunk = cli->chunk;

@@ -21,7 +21,9 @@ int main(void)
     check_shown("over\rwrite", "over\\rwrite");
     check_shown("fake\nline\ttab", "fake\\nline\\ttab");
     check_shown("del\x7f", "del\\x7f");
-    check_shown("\xc2\x9b" "31m", "\\u009b31m"); /* C1 CSI as UTF-8 */
+    check_shown("\xc2\x9b"
+                "31m",
+                "\\u009b31m"); /* C1 CSI as UTF-8 */
     check_shown("caf\xc3\xa9 \xce\xb8 \xe2\x86\x92", "caf\xc3\xa9 \xce\xb8 \xe2\x86\x92");
     check_shown("bad\xff\xc0\xaf", "bad\\xff\\xc0\\xaf"); /* not UTF-8, an overlong '/' */
     check_shown("\xed\xa0\x80", "\\xed\\xa0\\x80"); /* a surrogate */
