@@ -62,7 +62,7 @@ test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_s
 test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)
 test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('bench_summary', bash, args : [files('cli/bench_summary.sh'), colony, meson.project_source_root()], suite : 'cli')
-test('help_examples', bash, args : [files('cli/help_examples.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300, is_parallel : false)
+test('help_examples', bash, args : [files('cli/help_examples.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('theory_from', bash, args : [files('cli/theory_from.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('sweep_errors', bash, args : [files('cli/sweep_errors.sh'), colony, meson.project_source_root()], suite : 'cli')
 test('query_safety', bash, args : [files('cli/query_safety.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 120)
