@@ -262,10 +262,11 @@ static int by_id(const void *a, const void *b)
     return x < y ? -1 : (x > y);
 }
 
-void cl_sim_digest(const cl_sim *s, unsigned char out[32])
+int cl_sim_digest(const cl_sim *s, unsigned char out[32])
 {
     const cl_cells *c = &s->c;
     id_index *order = malloc((c->n ? c->n : 1) * sizeof *order);
+    if (!order) return CL_ENOMEM; /* never a digest of the counters alone */
     cl_sha256 h;
     cl_sha256_init(&h);
     cl_sha256_update(&h, "colony-state-v1", 15);
@@ -274,24 +275,23 @@ void cl_sim_digest(const cl_sim *s, unsigned char out[32])
     put_u64(&h, c->n);
     put_u64(&h, s->next_id);
     put_u64(&h, s->removed);
-    if (order) {
-        for (size_t i = 0; i < c->n; i++) {
-            order[i].id = c->id[i];
-            order[i].i = i;
-        }
-        qsort(order, c->n, sizeof *order, by_id);
-        /* each cell: its fields marked CL_CELL_DIGEST, in cell_fields.def's order */
+    for (size_t i = 0; i < c->n; i++) {
+        order[i].id = c->id[i];
+        order[i].i = i;
+    }
+    qsort(order, c->n, sizeof *order, by_id);
+    /* each cell: its fields marked CL_CELL_DIGEST, in cell_fields.def's order */
 #define PUT_VALUE(v) _Generic((v), uint64_t : put_u64, double : put_f64)(&h, (v))
 #define CL_CELL_FIELD(name, ctype, comp, flags, ckpt, elem, unit, doc) \
     if ((flags)&CL_CELL_DIGEST)                                        \
         for (size_t d = 0; d < (comp); d++) PUT_VALUE(c->name[(comp)*i + d]);
-        for (size_t k = 0; k < c->n; k++) {
-            size_t i = order[k].i;
+    for (size_t k = 0; k < c->n; k++) {
+        size_t i = order[k].i;
 #include "cell_fields.def"
-        }
+    }
 #undef CL_CELL_FIELD
 #undef PUT_VALUE
-        free(order);
-    }
+    free(order);
     cl_sha256_final(&h, out);
+    return 0;
 }

@@ -129,6 +129,7 @@ double cl_sim_growth_rate(const cl_sim *s, uint64_t id);
 double cl_sim_time_after_step(const cl_sim *s);
 /* SHA-256 of the canonical state: step, time, counters, and every cell's
  * id, parent, position, axis, length, growth rate and birth time, cells in
- * ascending id, numbers as little-endian IEEE 754 bytes. */
-void cl_sim_digest(const cl_sim *s, unsigned char out[32]);
+ * ascending id, numbers as little-endian IEEE 754 bytes. 0, or CL_ENOMEM
+ * (out unset) when the cells' order cannot be allocated. */
+int cl_sim_digest(const cl_sim *s, unsigned char out[32]);
 #endif

@@ -490,7 +490,7 @@ static int finish_run(run *r, cl_error *err)
     cl_run_summary *sum = r->sum;
     const cl_sim *s = &r->s;
     unsigned char dg[32];
-    cl_sim_digest(s, dg);
+    if (cl_sim_digest(s, dg)) return cl_fail(err, CL_ENOMEM, "out of memory for the state digest");
     cl_sha256_hex(dg, sum->digest);
     sum->attempt_s = now_s() - r->t0;
     sum->wall_s = r->wall_before + sum->attempt_s;

@@ -51,8 +51,8 @@ static inline int run_steps(cl_sim *s, long n)
 /* The final-state digest of a simulation, as hex. */
 static inline void sim_digest_hex(const cl_sim *s, char hex[65])
 {
-    unsigned char d[32];
-    cl_sim_digest(s, d);
+    unsigned char d[32] = {0};
+    if (cl_sim_digest(s, d)) fprintf(stderr, "out of memory for the state digest\n");
     cl_sha256_hex(d, hex);
 }
 
