@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/scenes.md documents every scene key the decoder accepts, in exactly
 # the table tools/scene-keys generates from the schema (so from the keys'
-# own tables: io/scene_schema.c and each effect's file).
+# own tables: input/scene_schema.c and each effect's file).
 set -u
 colony=$1 root=$2
 fail=0

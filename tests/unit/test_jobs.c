@@ -1,4 +1,4 @@
-/* The job database's operations (io/jobs.h) on a fresh database: a
+/* The job database's operations (jobdb/jobs.h) on a fresh database: a
  * submission is all or nothing and a dry run writes nothing; a claim takes
  * the first job and logs it; writes under a lease stop once another worker
  * holds it; a finish that fails part-way leaves no row of it behind; giving

@@ -4,7 +4,7 @@
   tools/scene-keys --colony build/colony --write    rewrite it in docs/scenes.md
 
 The schema (`colony schema scene`) is generated from the keys' own tables
-(src/io/scene_schema.c, and each effect's file for effects.<name>), so the
+(src/input/scene_schema.c, and each effect's file for effects.<name>), so the
 documentation, the decoder and the schema come from one source;
 tests/cli/scene_keys.sh checks that docs/scenes.md holds exactly this table.
 """
