@@ -105,7 +105,7 @@ int cmd_status(int argc, char **argv)
     const cli_option opts[] = {
         {"sweep", 0, CLI_STRING, "NAME", "only this sweep", .str = &sweep},
         CLI_DB_OPTION(&dbflag),
-        {"watch", 0, CLI_DOUBLE, "SECONDS", "redraw every SECONDS (default 2) until no job is left",
+        {"watch", 0, CLI_DOUBLE, "SECONDS", "redraw every SECONDS (0.1 to 86400, default 2) until no job is left",
          .real = &every, .flag = &watch, .optional = 1},
         {0},
     };
@@ -114,8 +114,9 @@ int cmd_status(int argc, char **argv)
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (!watch) return status_once(dbflag, sweep);
-    if (!(every > 0)) {
-        fprintf(stderr, "colony status: --watch expects a positive number, got '%g'\n", every);
+    if (!(every >= 0.1 && every <= 86400)) { /* each redraw reads the whole database */
+        fprintf(stderr, "colony status: --watch expects SECONDS from 0.1 to 86400, got '%g'\n",
+                every);
         return 2;
     }
     cl_sweep_progress p;

@@ -26,4 +26,7 @@ check '! grep -q "cell-steps/s |" pipe.out && grep -q "colony run: job .* done" 
 timeout 20 "$colony" status --db a.db --watch 1 >watch.out 2>&1
 check '[ $? -eq 0 ] && grep -q "^3/3 done, 0 running, 0 left, 0 failed | .* | ETA finished$" watch.out' "status --watch ends at a finished sweep: $(tail -1 watch.out)"
 "$colony" status --db a.db --watch x 2>/dev/null >/dev/null; check '[ $? -eq 2 ]' "status --watch x: a bad argument"
+# a redraw reads the whole database: not hundreds of times a second
+timeout 5 "$colony" status --db a.db --watch 1e-9 >/dev/null 2>watch.err; rc=$?
+check '[ $rc -eq 2 ] && grep -q "from 0.1 to 86400" watch.err' "status --watch 1e-9 is refused: $(cat watch.err)"
 exit $fail
