@@ -15,24 +15,20 @@ int cli_open_collected(cl_db *db, const char *dbflag, int readonly)
     return 1;
 }
 
-int cli_collect(const char *db_path, int verbose)
+/* every job on Slurm looked at (the implicit collections look only at the inbox): 0, 1 when a
+ * file was refused, -1 on an error (reported) */
+static int collect_all(const char *db_path)
 {
-    /* colony collect (verbose) looks at every job on Slurm; the implicit collections, only at the
-     * inbox */
     cl_collect_counts n;
     cl_error err;
     cl_error_clear(&err);
-    if (cl_collect_outcomes(db_path, verbose, stderr, &n, &err)) {
+    if (cl_collect_outcomes(db_path, 1, stderr, &n, &err)) {
         cli_report(&err);
         return -1;
     }
-    if (verbose)
-        printf("collected %zu outcome%s (%zu already imported, %zu refused, %zu jobs on Slurm "
-               "without one yet)\n",
-               n.imported, n.imported == 1 ? "" : "s", n.unchanged, n.refused, n.pending);
-    else if (n.imported || n.refused)
-        fprintf(stderr, "collected %zu outcome%s%s\n", n.imported, n.imported == 1 ? "" : "s",
-                n.refused ? " (some refused: see above; colony collect retries)" : "");
+    printf("collected %zu outcome%s (%zu already imported, %zu refused, %zu jobs on Slurm "
+           "without one yet)\n",
+           n.imported, n.imported == 1 ? "" : "s", n.unchanged, n.refused, n.pending);
     return n.refused > 0 ? 1 : 0;
 }
 static const char COLLECT_ABOUT[] =
@@ -56,6 +52,6 @@ int cmd_collect(int argc, char **argv)
         fprintf(stderr, "colony: error: %s: no such database\n", path);
         return 1;
     }
-    int rc = cli_collect(path, 1);
+    int rc = collect_all(path);
     return rc < 0 ? 1 : rc;
 }

@@ -25,10 +25,7 @@ int cmd_collect(int argc, char **argv);
         "db", 0, CLI_PATH, "FILE", "the database (default ./colony.db, or $COLONY_DB)", \
             .str = (dest)                                                               \
     }
-/* colony collect on db_path (nothing when it does not exist): 0, 1 when a file was refused, -1 on
- * error (reported). */
-int cli_collect(const char *db_path, int verbose);
-/* Imports the outcomes of jobs run on Slurm first (cli_collect), then opens the database
+/* Imports the outcomes of jobs run on Slurm first (runner/collect.h), then opens the database
  * (--db's value, or the default); 1 after reporting a failure to open it. */
 int cli_open_collected(cl_db *db, const char *dbflag, int readonly);
 /* Prints err as "file:line:column: error: ..." with the source line and a caret. */

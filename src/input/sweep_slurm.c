@@ -12,14 +12,15 @@ static const char *const KEYS[] = {
     "time",        "partition", "account",        "qos",         "mem", "cpus_per_task",
     "max_running", "chunk",     "signal_seconds", "sbatch_args", NULL};
 
-/* text Slurm takes verbatim: no spaces, quotes or shell metacharacters */
-static int safe_word(const char *s)
+int cl_slurm_word_ok(const char *s)
 {
-    if (!s[0]) return 0;
     for (const char *c = s; *c; c++)
         if (*c <= ' ' || strchr("'\"`$\\;&|<>(){}*?!#~", *c)) return 0;
     return 1;
 }
+
+/* a value of the section: one word, not empty */
+static int safe_word(const char *s) { return s[0] && cl_slurm_word_ok(s); }
 
 int cl_sweep_slurm_read(const cl_ynode *n, cl_sweep_slurm *out, cl_error *err)
 {

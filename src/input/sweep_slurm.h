@@ -21,4 +21,7 @@ typedef struct {
 
 /* Reads the section (n may be NULL: nothing given); errors name file, line, column. */
 int cl_sweep_slurm_read(const cl_ynode *n, cl_sweep_slurm *out, cl_error *err);
+/* 1 when s is text Slurm and the batch script take verbatim, unquoted: no
+ * space, control, quote or shell character (the empty text passes). */
+int cl_slurm_word_ok(const char *s);
 #endif

@@ -10,20 +10,28 @@
 #include <string.h>
 #include <sys/stat.h>
 
+/* The folder of markers that Slurm tasks leave for the submit host (caller frees; NULL when out
+ * of memory). */
+static char *inbox_of(const char *db_path)
+{
+    char *runs = cl_runs_dir_dup(db_path),
+         *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
+    free(runs);
+    return inbox;
+}
+
 int cl_collect_outcomes(const char *db_path, int all, FILE *log, cl_collect_counts *n,
                         cl_error *err)
 {
     memset(n, 0, sizeof *n);
     struct stat st;
     if (stat(db_path, &st) != 0) return 0; /* no database: the command itself says so */
-    char *runs = cl_runs_dir_dup(db_path),
-         *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
-    free(runs);
-    if (!inbox) return cl_fail(err, CL_ENOMEM, "out of memory");
+    char *inbox = all ? NULL : inbox_of(db_path); /* all: every job on Slurm, no inbox */
+    if (!all && !inbox) return cl_fail(err, CL_ENOMEM, "out of memory");
     cl_db db;
     int rc = cl_db_open(&db, db_path, 0, 0, err);
     if (!rc) {
-        rc = cl_jobs_collect(&db, all ? NULL : inbox, log, n, err);
+        rc = cl_jobs_collect(&db, inbox, log, n, err);
         cl_db_close(&db);
     }
     free(inbox);
@@ -34,14 +42,12 @@ int cl_collect_inbox(const char *db_path, FILE *log, cl_error *err)
 {
     struct stat st;
     if (stat(db_path, &st) == 0 && !cl_db_can_write(db_path)) {
-        char *runs = cl_runs_dir_dup(db_path),
-             *inbox = runs ? cl_strdupf("%s/slurm/inbox", runs) : NULL;
+        char *inbox = inbox_of(db_path);
         if (inbox && stat(inbox, &st) == 0)
             fprintf(log,
                     "note: %s cannot be written here, so the outcomes in %s were not collected "
                     "first (colony collect where it can be written)\n",
                     db_path, inbox);
-        free(runs);
         free(inbox);
         return 0;
     }

@@ -121,7 +121,7 @@ static void override(cl_sweep_slurm *s, const cl_sweep_slurm *cli)
     OVR(qos)
     OVR(mem)
 #undef OVR
-        if (cli->max_running) s->max_running = cli->max_running;
+    if (cli->max_running) s->max_running = cli->max_running;
     if (cli->chunk) s->chunk = cli->chunk;
     if (cli->cpus_per_task) s->cpus_per_task = cli->cpus_per_task;
     if (cli->signal_seconds) s->signal_seconds = cli->signal_seconds;
@@ -261,10 +261,13 @@ static int prepare_dirs(submission *u)
     u->sdir = u->runs ? cl_strdupf("%s/slurm", u->runs) : NULL;
     u->logdir = u->runs ? cl_strdupf("%s/slurm/logs", u->runs) : NULL;
     if (!u->runs || !u->sdir || !u->logdir) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
-    if (!cl_slurm_word_ok(u->runs) || !cl_slurm_word_ok(u->self))
+    const char *unsafe = !cl_slurm_word_ok(u->runs)   ? u->runs
+                         : !cl_slurm_word_ok(u->self) ? u->self
+                                                      : NULL;
+    if (unsafe)
         return cl_fail(&u->err, CL_EINPUT,
                        "%s has a space or shell character: the batch script cannot name it",
-                       !cl_slurm_word_ok(u->runs) ? u->runs : u->self);
+                       unsafe);
     if (u->dry) return 0;
     int rc = cl_mkdir_p(u->logdir, &u->err);
     for (size_t k = 0; k < u->npick && !rc; k++)
@@ -417,13 +420,6 @@ int cl_slurm_submit(const cl_slurm_submission *s, cl_error *err)
     if (rc) *err = u.err;
     submission_free(&u);
     return rc ? (rc < 0 ? rc : CL_EINPUT) : 0;
-}
-
-int cl_slurm_word_ok(const char *s)
-{
-    for (const char *c = s; *c; c++)
-        if (*c <= ' ' || strchr("'\"`$\\;&|<>(){}*?!#~", *c)) return 0;
-    return 1;
 }
 
 int cl_slurm_jobs_given(const char *db_path, const char *sweep, int collect, cl_job_list *l,

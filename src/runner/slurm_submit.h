@@ -18,10 +18,6 @@ typedef struct {
 
 int cl_slurm_submit(const cl_slurm_submission *s, cl_error *err);
 
-/* 1 when s is one word the batch script can hold unquoted: no space, control
- * or shell character. */
-int cl_slurm_word_ok(const char *s);
-
 /* The jobs given to Slurm, of one sweep or all (sweep NULL), with outcomes
  * collected first when collect. */
 int cl_slurm_jobs_given(const char *db_path, const char *sweep, int collect, cl_job_list *l,
