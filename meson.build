@@ -65,7 +65,7 @@ analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_
 
 # base: strings, files written whole, the fault layer's counter
 base_lib = static_library('colony_base', 'src/base/strbuf.c', 'src/base/fsutil.c', 'src/base/fault.c',
-  'src/base/textsafe.c',
+  'src/base/textsafe.c', 'src/base/peak_memory.c',
   dependencies : core_dep)
 base_dep = declare_dependency(link_with : base_lib, dependencies : core_dep)
 

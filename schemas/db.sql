@@ -1,8 +1,9 @@
--- colony's job database (SQLite). Version 5 (version 1 lacked the summaries'
+-- colony's job database (SQLite). Version 6 (version 1 lacked the summaries'
 -- guard columns, version 2 the jobs' Slurm columns, version 3 the three rho_dot/rho
--- columns, version 4 had slice_stats with a rowid; src/jobdb/db.c migrates them).
+-- columns, version 4 had slice_stats with a rowid, version 5 lacked the summaries'
+-- cost columns; src/jobdb/db.c migrates them).
 -- This file is compiled into the program (src/jobdb/db.c applies it to a new
--- database and records PRAGMA user_version = 5); a database of a newer
+-- database and records PRAGMA user_version = 6); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
 
@@ -78,7 +79,10 @@ CREATE TABLE summaries (                -- per-job derived quantities
     rejected    INTEGER,                -- adaptive: steps repeated at a smaller dt
     rho_rate_bulk REAL,                 -- 1/h, rho_dot/rho three ways (docs/model.md): bulk compression (= rho_rate),
     rho_rate_paper REAL,                -- the paper's top-half fit over coverages 0.2-1.0,
-    rho_rate_flux REAL                  -- the top half's area budget from the velocities (sphere; else NULL)
+    rho_rate_flux REAL,                 -- the top half's area budget from the velocities (sphere; else NULL)
+    cell_steps  INTEGER,                -- what the attempt that finished the job cost: cells x steps it took,
+    attempt_s   REAL,                   -- s, its wall time,
+    peak_memory_mib REAL                -- MiB, its peak resident memory (NULL: not measured)
 );
 
 CREATE TABLE slice_stats (              -- per job, frame, slice and observable: the slice mean

@@ -111,6 +111,10 @@ static const char *const MIGRATIONS[] = {
     "INSERT INTO slice_stats SELECT job, frame, target, slice, coord, observable, n, value FROM "
     "slice_stats_v4 ORDER BY job, frame, slice, observable; "
     "DROP TABLE slice_stats_v4",
+    /* 5 -> 6: what a job cost: the cell-steps, wall time and peak resident memory of the attempt
+       that finished it (colony report; NULL for jobs finished before) */
+    "ALTER TABLE summaries ADD COLUMN cell_steps INTEGER; ALTER TABLE summaries ADD COLUMN "
+    "attempt_s REAL; ALTER TABLE summaries ADD COLUMN peak_memory_mib REAL",
 };
 
 /* A new file gets the schema; an older version is migrated; one transaction. */

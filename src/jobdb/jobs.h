@@ -145,6 +145,8 @@ typedef struct {
     uint64_t cells, steps, rejected;
     double sim_time, wall_s, stability, max_overlap, dt_min, dt_max;
     double rho_rate_bulk, rho_rate_paper, rho_rate_flux; /* flux: not finite off a sphere (NULL) */
+    uint64_t cell_steps; /* the finishing attempt's cost: cell-steps, wall time, peak memory */
+    double attempt_s, peak_memory_mib; /* peak_memory_mib: NaN when not measured (NULL) */
 } cl_job_summary;
 
 /* The job done, in one transaction: its row (result is the result file's

@@ -33,6 +33,9 @@ static cl_job_summary summary_of(const cl_outcome *o)
         .rho_rate_bulk = o->rho_rate_bulk,
         .rho_rate_paper = o->rho_rate_paper,
         .rho_rate_flux = o->rho_rate_flux,
+        .cell_steps = o->cell_steps,
+        .attempt_s = o->attempt_s,
+        .peak_memory_mib = o->peak_memory_mib,
     };
 }
 

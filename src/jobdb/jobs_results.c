@@ -22,6 +22,10 @@ void cl_sql_bind_summary(sqlite3_stmt *st, int64_t job, const cl_job_summary *s)
                     s->rho_rate_flux}; /* flux: NULL off a sphere */
     for (int k = 0; k < 3; k++)
         cl_sql_bind_num(st, 17 + k, r3[k], s->frames > 0 && isfinite(r3[k]));
+    sqlite3_bind_int64(st, 20, (sqlite3_int64)s->cell_steps);
+    cl_sql_bind_num(st, 21, s->attempt_s, isfinite(s->attempt_s) && s->attempt_s >= 0);
+    cl_sql_bind_num(st, 22, s->peak_memory_mib,
+                    isfinite(s->peak_memory_mib) && s->peak_memory_mib > 0);
 }
 
 int cl_sql_insert_slice(cl_db *db, sqlite3_stmt *st, int64_t job, int frame, double target,

@@ -19,7 +19,11 @@
 
 #define MAX_LINE 4096
 
-void cl_outcome_init(cl_outcome *o) { memset(o, 0, sizeof *o); }
+void cl_outcome_init(cl_outcome *o)
+{
+    memset(o, 0, sizeof *o);
+    o->peak_memory_mib = NAN;
+}
 
 void cl_outcome_free(cl_outcome *o)
 {
@@ -93,7 +97,7 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
     char host[128], job[64];
     word(host, sizeof host, o->host);
     word(job, sizeof job, o->slurm_job);
-    cl_strbuf_addf(&b, "colony-outcome 2\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status,
+    cl_strbuf_addf(&b, "colony-outcome 3\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status,
                    o->digest[0] ? o->digest : "-");
     if (o->error[0]) escape(&b, o->error);
     else cl_strbuf_add(&b, "-");
@@ -108,6 +112,8 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
                    (unsigned long long)o->rejected);
     cl_strbuf_addf(&b, "rates %.17g %.17g %.17g\n", o->rho_rate_bulk, o->rho_rate_paper,
                    o->rho_rate_flux);
+    cl_strbuf_addf(&b, "cost %llu %.17g %.17g\n", (unsigned long long)o->cell_steps, o->attempt_s,
+                   o->peak_memory_mib);
     for (size_t k = 0; k < o->nslices; k++) {
         const cl_outcome_slice *s = &o->slices[k];
         char obs[32];
@@ -170,7 +176,7 @@ int cl_outcome_write(const char *dir, cl_outcome *o, cl_error *err)
 typedef struct {
     const char *buf, *name;
     size_t len, pos;
-    int line;
+    int line, version; /* version: the file's format, 2 or 3 */
     char text[MAX_LINE];
     cl_error *err;
 } reader;
@@ -322,7 +328,23 @@ static int parse_header(reader *r, cl_outcome *o)
     return 0;
 }
 
-/* progress, timing, where, summary, rates */
+/* what the attempt cost (format 3 on; format 2 files leave them unknown) */
+static int parse_cost(reader *r, cl_outcome *o)
+{
+    const char *s;
+    double v[3];
+    if (!(s = expect(r, "cost")) || numbers(r, s, v, 3, "cost")) return 1;
+    if (!whole(v[0]) || !(v[1] >= 0) || !isfinite(v[1]) || isinf(v[2]) || v[2] <= 0) {
+        bad(r, "the %s figures are out of range", "cost");
+        return 1;
+    }
+    o->cell_steps = (uint64_t)v[0];
+    o->attempt_s = v[1];
+    o->peak_memory_mib = v[2];
+    return 0;
+}
+
+/* progress, timing, where, summary, rates, cost */
 static int parse_figures(reader *r, cl_outcome *o)
 {
     const char *s;
@@ -374,7 +396,7 @@ static int parse_figures(reader *r, cl_outcome *o)
     o->rho_rate_bulk = v[0];
     o->rho_rate_paper = v[1];
     o->rho_rate_flux = v[2];
-    return 0;
+    return r->version >= 3 ? parse_cost(r, o) : 0;
 }
 
 /* the slice rows, then the end line with the checksum of all before it */
@@ -445,11 +467,12 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
 {
     cl_outcome_init(o);
     reader r = {.buf = buf, .name = name ? name : "(outcome)", .len = len, .err = err};
-    if (next_line(&r) != 0 || strcmp(r.text, "colony-outcome 2") != 0) {
-        if (!r.line) r.line = 1;
+    if (next_line(&r) == 0 && !strcmp(r.text, "colony-outcome 3")) r.version = 3;
+    else if (r.line == 1 && !strcmp(r.text, "colony-outcome 2")) r.version = 2;
+    else
         return cl_fail_at(err, CL_EINPUT, r.name, 1, 1,
-                          "not a colony outcome file (expected the first line 'colony-outcome 2')");
-    }
+                          "not a colony outcome file (expected the first line 'colony-outcome 3', "
+                          "or 2 from an older colony)");
     if (parse_header(&r, o) == 0 && parse_figures(&r, o) == 0 && parse_rows(&r, o) == 0) return 0;
     cl_outcome_free(o);
     return err->code ? err->code : CL_EINPUT;

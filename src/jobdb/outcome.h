@@ -4,7 +4,7 @@
  * <job dir>/outcome.txt, written by temp + fsync + rename, is text, one
  * record per line, fields separated by single spaces:
  *
- *   colony-outcome 2
+ *   colony-outcome 3        (2: written by an older colony, without the cost line)
  *   key <64 hex>              the job's key (a file is imported only into its own job)
  *   status done|failed|interrupted
  *   digest <64 hex>|-
@@ -12,10 +12,12 @@
  *   progress <steps> <sim_time h> <coverage> <cells>
  *   timing <wall_s> <started unix> <finished unix>
  *   where <host> <slurm job id>|-
- *   summary <frames> k_g rho_rate gamma density_strain k_g_paper k_g_euler_lotka stability
- * max_overlap dt_min dt_max rejected rates <rho_rate_bulk> <rho_rate_paper> <rho_rate_flux>   (1/h;
- * nan where not measured) slice <frame> <target> <slice> <coord> <observable> <n> <value>    (any
- * number) end <sha256 of every byte before this line>
+ *   summary <frames> <k_g> <rho_rate> <gamma> <density_strain> <k_g_paper>
+ *           <k_g_euler_lotka> <stability> <max_overlap> <dt_min> <dt_max> <rejected>
+ *   rates <rho_rate_bulk> <rho_rate_paper> <rho_rate_flux>   (1/h; nan where not measured)
+ *   cost <cell_steps> <attempt_s> <peak_memory_mib|nan>      (the finishing attempt's)
+ *   slice <frame> <target> <slice> <coord> <observable> <n> <value>   (any number of them)
+ *   end <sha256 of every byte before this line>
  *
  * Numbers are printed with 17 significant digits so they read back exactly.
  * The parser is a pure function over a buffer: it refuses anything that is not
@@ -53,6 +55,8 @@ typedef struct {
         rho_rate_flux; /* the three estimates of rho_dot/rho; nan: not measured */
     double stability, max_overlap, dt_min, dt_max;
     uint64_t rejected;
+    uint64_t cell_steps; /* the attempt's cost; unknown (0, 0, NaN) in a format-2 file */
+    double attempt_s, peak_memory_mib;
     cl_outcome_slice *slices;
     size_t nslices, capslices;
     char sha256[65]; /* the file's checksum (the `end` line), set by parse and write */

@@ -9,6 +9,7 @@
 #include "../core/sha256.h"
 #include "../effects/effects.h"
 #include "../base/fsutil.h"
+#include "../base/peak_memory.h"
 #include "../results/result_h5.h"
 #include "../results/result_layout.h"
 #include "../input/scene_yaml.h"
@@ -506,6 +507,7 @@ static int finish_run(run *r, cl_error *err)
     sum->skin = s->nl.skin;
     sum->frames = (int)r->an.n;
     sum->guard = s->guard;
+    sum->peak_memory_mib = cl_peak_memory_mib();
     if (!r->res) return 0;
     int rc = write_guards(r->res, s, err);
     if (!rc && r->sc->analysis.on) rc = write_derived(&r->an, r->res, r->sc, sum, err);
@@ -519,6 +521,8 @@ int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, 
 {
     run r = {.sc = sc, .o = o, .sum = sum};
     memset(sum, 0, sizeof *sum);
+    sum->peak_memory_mib = NAN;
+    cl_peak_memory_reset(); /* a worker runs job after job: each its own peak */
     int rc = cl_scene_compile(&r.s, sc, err);
     if (rc) return rc;
     rc = open_output(&r, err);

@@ -53,6 +53,7 @@ typedef struct {
         rho_rate_flux; /* the three rho_dot/rho (analysis/density_rate.h); flux NaN off a sphere */
     int checkpoints;
     cl_guard_record guard; /* the run-time guards' figures */
+    double peak_memory_mib; /* this attempt's peak resident memory (NaN: unknown) */
 } cl_run_summary;
 
 int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, cl_error *err);

@@ -369,6 +369,9 @@ static int record_done(cl_outcome *o, const cl_run_summary *sum, cl_error *e)
     o->dt_min = sum->guard.dt_lo;
     o->dt_max = sum->guard.dt_hi;
     o->rejected = sum->guard.rejected;
+    o->cell_steps = sum->cell_steps;
+    o->attempt_s = sum->attempt_s;
+    o->peak_memory_mib = sum->peak_memory_mib;
     int rc = add_slices(o, sum->result, e);
     if (rc) {
         cl_outcome_free(o);

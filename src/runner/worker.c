@@ -118,6 +118,9 @@ static cl_job_summary summary_of(const cl_claimed_job *job, const cl_run_summary
         .rho_rate_bulk = s->rho_rate_bulk,
         .rho_rate_paper = s->rho_rate_paper,
         .rho_rate_flux = s->rho_rate_flux,
+        .cell_steps = s->cell_steps,
+        .attempt_s = s->attempt_s,
+        .peak_memory_mib = s->peak_memory_mib,
     };
 }
 

@@ -2,6 +2,7 @@
  * (truncated, edited, foreign, malformed at any byte) is refused with the
  * file's name and a line, and cl_outcome_parse never reads past its buffer. */
 #include "jobdb/outcome.h"
+#include "core/sha256.h"
 #include "t.h"
 #include <stdlib.h>
 #include <string.h>
@@ -32,6 +33,9 @@ static void sample(cl_outcome *o)
     o->rho_rate_bulk = 0.106;
     o->rho_rate_paper = 1.0 / 3;
     o->rho_rate_flux = NAN; /* flux: not measured (off a sphere) */
+    o->cell_steps = 58912345;
+    o->attempt_s = 7.0 / 3;
+    o->peak_memory_mib = 41.5;
     cl_error e;
     for (int k = 0; k < 5; k++) {
         cl_outcome_slice s = {.frame = k,
@@ -43,6 +47,49 @@ static void sample(cl_outcome *o)
         strcpy(s.observable, "S");
         cl_outcome_add_slice(o, &s, &e);
     }
+}
+
+/* text with its end line's checksum made right (text ends "end <64 hex>\n") */
+static void reseal(char *text)
+{
+    char *end = strstr(text, "\nend ") + 1;
+    cl_sha256 h;
+    unsigned char d[32];
+    cl_sha256_init(&h);
+    cl_sha256_update(&h, text, (size_t)(end - text));
+    cl_sha256_final(&h, d);
+    cl_sha256_hex(d, end + 4);
+    end[68] = '\n';
+}
+
+/* a format-2 file (an older colony's: no cost line) still reads, its cost unknown; a
+   format-3 file without the line, or with an impossible one, does not */
+static void check_older_format(const char *v3)
+{
+    cl_outcome r;
+    cl_error e;
+    char *old = strdup(v3), *cost = strstr(old, "\ncost ") + 1;
+    memmove(cost, strchr(cost, '\n') + 1, strlen(strchr(cost, '\n') + 1) + 1);
+    old[15] = '2';
+    reseal(old);
+    cl_error_clear(&e);
+    CHECK(cl_outcome_parse(old, strlen(old), "v2", &r, &e) == 0 && r.cell_steps == 0 &&
+              isnan(r.peak_memory_mib),
+          "format 2 reads, cost unknown: %s", e.msg);
+    cl_outcome_free(&r);
+    old[15] = '3';
+    reseal(old);
+    cl_error_clear(&e);
+    CHECK(cl_outcome_parse(old, strlen(old), "v3", &r, &e) != 0 && strstr(e.msg, "'cost'"),
+          "format 3 without the cost line refused: %s", e.msg);
+    free(old);
+    char *neg = strdup(v3), *c = strstr(neg, "\ncost ") + 6;
+    *c = '-'; /* a negative cell-step count */
+    reseal(neg);
+    cl_error_clear(&e);
+    CHECK(cl_outcome_parse(neg, strlen(neg), "neg", &r, &e) != 0 && strstr(e.msg, "cost"),
+          "a cost out of range refused: %s", e.msg);
+    free(neg);
 }
 
 int main(void)
@@ -68,7 +115,11 @@ int main(void)
     CHECK(r.nslices == 5 && r.slices[4].value == 1.0 / 7 && !strcmp(r.slices[2].observable, "S"),
           "slice rows");
     CHECK(!strcmp(r.sha256, o.sha256), "checksum");
+    CHECK(r.cell_steps == o.cell_steps && r.attempt_s == o.attempt_s &&
+              r.peak_memory_mib == o.peak_memory_mib,
+          "the attempt's cost reads back");
     cl_outcome_free(&r);
+    check_older_format(text);
     /* an error with newlines and percent signs survives */
     strcpy(o.status, "failed");
     o.digest[0] = 0;
