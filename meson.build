@@ -65,7 +65,7 @@ analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_
 
 # base: strings, files written whole, the fault layer's counter
 base_lib = static_library('colony_base', 'src/base/strbuf.c', 'src/base/fsutil.c', 'src/base/fault.c',
-  'src/base/textsafe.c', 'src/base/peak_memory.c',
+  'src/base/textsafe.c', 'src/base/peak_memory.c', 'src/base/json_text.c',
   dependencies : core_dep)
 base_dep = declare_dependency(link_with : base_lib, dependencies : core_dep)
 
@@ -87,7 +87,7 @@ results_dep = declare_dependency(link_with : results_lib, dependencies : [base_d
 jobdb_lib = static_library('colony_jobdb',
   'src/jobdb/db.c', 'src/jobdb/db_fault.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/jobs.c',
   'src/jobdb/jobs_submit.c', 'src/jobdb/jobs_lease.c', 'src/jobdb/jobs_results.c', 'src/jobdb/jobs_collect.c',
-  'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/sweep_progress.c',
+  'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/jobs_report.c', 'src/jobdb/sweep_progress.c',
   dependencies : [base_dep, sqlite_dep, threads_dep])
 jobdb_dep = declare_dependency(link_with : jobdb_lib, dependencies : [base_dep, sqlite_dep, threads_dep])
 
@@ -97,16 +97,26 @@ view_lib = static_library('colony_view', 'src/view/export.c', 'src/view/export_x
   'src/view/export_xyz.c', 'src/view/export_lammps.c', 'src/view/render.c', 'src/view/movie.c', dependencies : [results_dep, cairo_dep])
 view_dep = declare_dependency(link_with : view_lib, dependencies : [results_dep, cairo_dep])
 
+# the report page's files, compiled into the program (colony report writes them out)
+report_page_c = []
+foreach f : [['cl_report_index_html', 'index.html'], ['cl_report_report_js', 'report.js'],
+             ['cl_report_report_css', 'report.css'], ['cl_report_uplot_js', 'vendor/uPlot.iife.min.js'],
+             ['cl_report_uplot_css', 'vendor/uPlot.min.css'], ['cl_report_uplot_license', 'vendor/LICENSE']]
+  report_page_c += custom_target(f[0], input : 'src/view/report/' + f[1], output : f[0] + '.c',
+    command : [embed, f[0], '@INPUT@', '@OUTPUT@'])
+endforeach
+
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
   'src/runner/slurm.c', 'src/runner/slurm_task.c', 'src/runner/collect.c', 'src/runner/slurm_submit.c',
-  'src/runner/pool.c', 'src/runner/stop.c',
-  dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep])
-runner_dep = declare_dependency(link_with : runner_lib, dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep])
+  'src/runner/pool.c', 'src/runner/stop.c', 'src/runner/report.c', 'src/runner/report_run.c',
+  'src/runner/report_science.c', report_page_c,
+  dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep, view_dep])
+runner_dep = declare_dependency(link_with : runner_lib, dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep, view_dep])
 
 colony = executable('colony',
   'src/cli/main.c', 'src/cli/options.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
-  'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_scene.c',
+  'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_report.c', 'src/cli/cmd_scene.c',
   'src/cli/cmd_export.c', 'src/cli/cmd_render.c', 'src/cli/cmd_slurm.c', 'src/cli/cmd_slurm_status.c', 'src/cli/cmd_collect.c',
   dependencies : [runner_dep, view_dep], install : true)
 

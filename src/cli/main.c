@@ -26,6 +26,7 @@ static const struct {
     {"status", cmd_status, "jobs by status per sweep, running jobs' progress, last errors, ETA"},
     {"query", cmd_query, "run SQL on a read-only connection to the database"},
     {"aggregate", cmd_aggregate, "ensemble statistics over the seeds of each parameter group"},
+    {"report", cmd_report, "write a page for the browser: how the sweeps ran and what they found"},
     {"inspect", cmd_inspect,
      "print a result file's analysed frames, per-slice tables and derived quantities"},
     {"theory", cmd_theory, "print the strain-element theory's predictions for a geometry"},

@@ -3,12 +3,14 @@
 #include "jobs_sql.h"
 #include "../base/strbuf.h"
 #include <dirent.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 static cl_job_summary summary_of(const cl_outcome *o)
@@ -61,8 +63,8 @@ static int import_prepare(cl_db *db, import_stmts *s, cl_error *err)
         "UPDATE jobs SET status = ?1, digest = CASE WHEN ?1 = 'done' THEN ?2 ELSE digest END, "
         "result = CASE WHEN ?1 = 'done' THEN dir || '/result.h5' ELSE result END, error = ?3, step "
         "= ?4, sim_time = ?5, coverage = ?6, cells = ?7, wall_s = ?8, outcome_sha256 = ?9, updated "
-        "= ?10, finished = CASE WHEN ?1 = 'done' THEN ?10 ELSE finished END, started = "
-        "COALESCE(started, ?10), attempts = attempts + 1, lease_owner = NULL, lease_expires = NULL "
+        "= ?10, finished = CASE WHEN ?1 = 'done' THEN ?14 ELSE finished END, started = "
+        "COALESCE(started, ?13), attempts = attempts + 1, lease_owner = NULL, lease_expires = NULL "
         "WHERE id = ?11 AND key = ?12 AND status != 'done' AND outcome_sha256 IS NOT ?9";
     const char *sql[] = {
         up, CL_SQL_SUMMARY_INSERT, CL_SQL_SLICE_DELETE, CL_SQL_SLICE_INSERT,
@@ -96,11 +98,24 @@ static int import_done_rows(cl_db *db, import_stmts *s, int64_t id, const cl_out
     return rc;
 }
 
-/* imports one outcome into job id, inside the caller's transaction */
+/* unix time t (an outcome's, from the host that ran it) as ISO 8601 UTC, or fallback when
+   t is not a time between 1970 and the year 5138 */
+static void iso_or(double t, const char *fallback, char out[32])
+{
+    struct tm tm;
+    time_t s = (time_t)t;
+    if (!(t > 0 && t < 1e11) || !gmtime_r(&s, &tm) || !strftime(out, 32, "%Y-%m-%dT%H:%M:%SZ", &tm))
+        snprintf(out, 32, "%s", fallback);
+}
+
+/* imports one outcome into job id, inside the caller's transaction; the job's start and
+   finish are the run's own, as the outcome gives them */
 static int import_one(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *o, cl_error *err)
 {
-    char now[32];
+    char now[32], started[32], finished[32];
     cl_db_now(now);
+    iso_or(o->started, now, started);
+    iso_or(o->finished, now, finished);
     sqlite3_stmt *st = s->up;
     sqlite3_bind_text(st, 1, o->status, -1, SQLITE_STATIC);
     cl_sql_bind_text_or_null(st, 2, o->digest);
@@ -114,6 +129,8 @@ static int import_one(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *
     sqlite3_bind_text(st, 10, now, -1, SQLITE_STATIC);
     sqlite3_bind_int64(st, 11, id);
     sqlite3_bind_text(st, 12, o->key, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 13, started, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 14, finished, -1, SQLITE_STATIC);
     int rc = cl_sql_step_done(db, st, "import an outcome", err);
     if (rc) return rc;
     if (sqlite3_changes(db->h) != 1)

@@ -31,10 +31,8 @@ static int name_set(name_buf *b, const char *s, cl_error *err)
 
 /* The ensemble being accumulated: one (group, target, slice, observable) over the seeds. */
 typedef struct {
-    cl_ensemble_writer *w;
-    const char *sweep;
-    FILE *csv;
-    cl_aggregate_counts *counts;
+    int (*fn)(void *ctx, const cl_ensemble_row *r, cl_error *err);
+    void *ctx;
     name_buf grp, obs;
     double target, coord;
     long slice;
@@ -42,15 +40,7 @@ typedef struct {
     int have;
 } ensemble;
 
-static void csv_row(FILE *csv, const char *sweep, const cl_ensemble_row *r)
-{
-    fprintf(csv, "%s,\"", sweep);
-    for (const char *c = r->grp; *c; c++) fputs(*c == '"' ? "\"\"" : (char[]){*c, 0}, csv);
-    fprintf(csv, "\",%.10g,%ld,%.10g,%s,%.0f,%.10g,%.10g,%.10g\n", r->target, r->slice, r->coord,
-            r->observable, r->seeds, r->mean, r->std, r->sem);
-}
-
-/* Writes the ensemble accumulated so far (none when no job had cells there). */
+/* Hands on the ensemble accumulated so far (none when no job had cells there). */
 static int ensemble_close(ensemble *e, cl_error *err)
 {
     if (!e->have) return 0;
@@ -67,11 +57,7 @@ static int ensemble_close(ensemble *e, cl_error *err)
         .std = cl_welford_std(&e->acc),
         .sem = cl_welford_sem(&e->acc),
     };
-    int rc = cl_jobs_ensemble_put(e->w, &r, err);
-    if (rc) return rc;
-    if (e->csv) csv_row(e->csv, e->sweep, &r);
-    e->counts->rows++;
-    return 0;
+    return e->fn(e->ctx, &r, err);
 }
 
 /* One job's slice value: a new ensemble starts where the key changes. A slice where
@@ -97,18 +83,53 @@ static int ensemble_add(void *ctx, const cl_slice_stat *r, cl_error *err)
     return 0;
 }
 
+int cl_each_ensemble(cl_db *db, const char *sweep,
+                     int (*fn)(void *ctx, const cl_ensemble_row *r, cl_error *err), void *ctx,
+                     cl_error *err)
+{
+    ensemble e = {.fn = fn, .ctx = ctx};
+    int rc = cl_jobs_each_slice_stat(db, sweep, ensemble_add, &e, err);
+    if (!rc) rc = ensemble_close(&e, err);
+    free(e.grp.s);
+    free(e.obs.s);
+    return rc;
+}
+
+static void csv_row(FILE *csv, const char *sweep, const cl_ensemble_row *r)
+{
+    fprintf(csv, "%s,\"", sweep);
+    for (const char *c = r->grp; *c; c++) fputs(*c == '"' ? "\"\"" : (char[]){*c, 0}, csv);
+    fprintf(csv, "\",%.10g,%ld,%.10g,%s,%.0f,%.10g,%.10g,%.10g\n", r->target, r->slice, r->coord,
+            r->observable, r->seeds, r->mean, r->std, r->sem);
+}
+
+/* where aggregate's ensembles go: the table, and the CSV when asked */
+typedef struct {
+    cl_ensemble_writer *w;
+    const char *sweep;
+    FILE *csv;
+    cl_aggregate_counts *counts;
+} ensemble_out;
+
+static int ensemble_store(void *ctx, const cl_ensemble_row *r, cl_error *err)
+{
+    ensemble_out *o = ctx;
+    int rc = cl_jobs_ensemble_put(o->w, r, err);
+    if (rc) return rc;
+    if (o->csv) csv_row(o->csv, o->sweep, r);
+    o->counts->rows++;
+    return 0;
+}
+
 static int write_ensembles(cl_db *db, const char *sweep, FILE *csv, cl_aggregate_counts *counts,
                            cl_error *err)
 {
-    ensemble e = {.sweep = sweep, .csv = csv, .counts = counts};
-    int rc = cl_jobs_ensembles_replace(db, sweep, &e.w, err);
+    ensemble_out o = {.sweep = sweep, .csv = csv, .counts = counts};
+    int rc = cl_jobs_ensembles_replace(db, sweep, &o.w, err);
     if (rc) return rc;
     if (csv) fprintf(csv, "sweep,group,target,slice,coord,observable,seeds,mean,std,sem\n");
-    rc = cl_jobs_each_slice_stat(db, sweep, ensemble_add, &e, err);
-    if (!rc) rc = ensemble_close(&e, err);
-    cl_jobs_ensembles_close(e.w);
-    free(e.grp.s);
-    free(e.obs.s);
+    rc = cl_each_ensemble(db, sweep, ensemble_store, &o, err);
+    cl_jobs_ensembles_close(o.w);
     return rc;
 }
 

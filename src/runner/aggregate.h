@@ -8,13 +8,18 @@
  * partly finished sweep: each group says how many seeds it holds. */
 #ifndef CL_AGGREGATE_H
 #define CL_AGGREGATE_H
-#include "../jobdb/db.h"
+#include "../jobdb/jobs.h"
 #include <stdio.h>
 
 typedef struct {
     size_t groups, jobs_done, jobs_total, rows;
 } cl_aggregate_counts;
 
+/* The ensembles of sweep, computed from its done jobs' slice rows (nothing
+ * written), handed to fn by group, target, slice and observable. */
+int cl_each_ensemble(cl_db *db, const char *sweep,
+                     int (*fn)(void *ctx, const cl_ensemble_row *r, cl_error *err), void *ctx,
+                     cl_error *err);
 /* csv: when not NULL, the ensemble rows are also written there. */
 int cl_aggregate(cl_db *db, const char *sweep, FILE *csv, FILE *report, cl_aggregate_counts *counts,
                  cl_error *err);

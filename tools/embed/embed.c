@@ -1,5 +1,6 @@
-/* embed: writes a file as a C string constant, so schemas/db.sql is compiled
- * into the program and cannot drift from it. usage: embed NAME IN OUT */
+/* embed: writes a file as a C string constant, so schemas/db.sql and the
+ * report page's files are compiled into the program and cannot drift from
+ * them. usage: embed NAME IN OUT */
 #include <stdio.h>
 
 int main(int argc, char **argv)
@@ -11,7 +12,7 @@ int main(int argc, char **argv)
     int ch;
     while ((ch = fgetc(in)) != EOF) {
         if (ch == '\n') fputs("\\n\"\n\"", out);
-        else if (ch == '"' || ch == '\\') fprintf(out, "\\%c", ch);
+        else if (ch == '"' || ch == '\\' || ch == '?') fprintf(out, "\\%c", ch); /* ? : no trigraphs */
         else if (ch < 0x20) fprintf(out, "\\%03o", ch);
         else fputc(ch, out);
     }
