@@ -1,43 +1,97 @@
-/* colony export: a result's particle frames for other tools (XDMF, extended
- * XYZ, LAMMPS dump); the options and the frame selection's text, the writing is
- * the view layer's (view/export.h). */
+/* colony export: a result's particle frames for other tools (VTK XML for
+ * ParaView, XDMF, extended XYZ, LAMMPS dump); the options and the frame
+ * selection's text, the writing is the view layer's (view/export.h). */
 #include "commands.h"
 #include "../view/export.h"
-#include "../base/strbuf.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const char EXPORT_ABOUT[] =
     "Writes a result's particle frames for other tools (docs/viewers.md):\n"
-    "  xdmf    an XDMF sidecar over the result's own datasets (no copy): ParaView, VisIt\n"
-    "  xyz     extended XYZ: OVITO, ASE, VMD, MDAnalysis\n"
-    "  lammps  a LAMMPS dump with orientation quaternion and shape: OVITO, VMD, MDAnalysis\n"
+    "  vtk     (default) cells.pvd, a ParaView collection of one VTK PolyData file per frame\n"
+    "          (in cells/): ParaView opens it with no reader to choose\n"
+    "  xdmf    an XDMF 2 sidecar over the result's own datasets (no copy): VisIt, ParaView's\n"
+    "          XDMF Reader\n"
+    "  xyz     extended XYZ: ASE, MDAnalysis, OVITO, VMD\n"
+    "  lammps  a LAMMPS dump with orientation quaternion and shape: MDAnalysis, OVITO, VMD\n"
     "SEL: all (default), first, last, an index (-1 is the last), a range A:B[:STEP] (B excluded),\n"
-    "or a comma-separated list of these. --out defaults to RESULT's folder, cells.xmf / cells.xyz\n"
-    "/ cells.lammpstrj; for xyz and lammps a name with one %d (cells-%04d.xyz) writes one file\n"
-    "per frame (what MDAnalysis needs: it reads a fixed number of atoms per file). Nothing is\n"
-    "written on error.";
+    "or a comma-separated list of these; a frame named twice is written once. --out defaults to\n"
+    "RESULT's folder: cells.pvd, cells.xmf, cells.xyz or cells.lammpstrj. For xyz and lammps a\n"
+    "name with one %d (cells-%04d.xyz) writes one file per frame. MDAnalysis reads one cell\n"
+    "count per file, so xyz and lammps frames whose counts differ go to one file per frame\n"
+    "(default cells-%04d.xyz), one named file of them is refused, and --pad writes one file\n"
+    "with every frame filled up to the largest count by dummy cells (species X, dump type 2,\n"
+    "at z = 1e6 um). Nothing is written on error.";
 
-/* RESULT's folder/cells.EXT (caller frees) */
-static char *default_out(const char *file, cl_export_format fmt)
+static const char EXPORT_EXAMPLE[] = "colony export out/sphere/result.h5\n"
+                                     "colony export out/sphere/result.h5 --format xdmf\n"
+                                     "colony export out/sphere/result.h5 --format xyz --frames -1 "
+                                     "--out last.xyz";
+
+static int parse_format(const char *name, cl_export_format *fmt)
 {
-    const char *slash = strrchr(file, '/');
-    int dirlen = slash ? (int)(slash - file) : 1;
-    return cl_strdupf("%.*s/cells.%s", dirlen, slash ? file : ".", cl_export_extension(fmt));
+    if (!name) {
+        *fmt = CL_EXPORT_VTK;
+        return 0;
+    }
+    if (!cl_export_format_parse(name, fmt)) return 0;
+    fprintf(stderr, "colony export: unknown format '%s' (expected vtk, xdmf, xyz or lammps)\n",
+            name);
+    return 2;
 }
 
-static const char EXPORT_EXAMPLE[] =
-    "colony export out/sphere/result.h5 --format xdmf\n"
-    "colony export out/sphere/result.h5 --format xyz --frames -1 --out last.xyz";
+/* Says where frames of differing cell counts went when --out was left to its default. */
+static void note_per_frame(const cl_frames *f, const size_t *idx, size_t n, const char *out)
+{
+    size_t lo, hi;
+    cl_export_count_range(f, idx, n, &lo, &hi);
+    printf("the cell count varies from %zu to %zu, and MDAnalysis reads one count per file: one "
+           "file per frame, %s (--pad writes one file padded to %zu cells)\n",
+           lo, hi, out, hi);
+}
+
+static int export_frames(const char *file, cl_export_format fmt, const char *fmtname,
+                         const char *sel, const char *out, int pad)
+{
+    cl_error err;
+    cl_error_clear(&err);
+    cl_frames f;
+    if (cl_frames_open(file, &f, &err)) return cli_report(&err), 1;
+    size_t *idx = NULL, n = 0;
+    char *def = NULL;
+    int rc = cl_frames_select(&f, sel, &idx, &n, &err);
+    if (!rc) n = cl_export_unique_frames(idx, n);
+    if (!rc && !out && !(out = def = cl_export_default_out(file, fmt, &f, idx, n, pad)))
+        rc = cl_fail(&err, CL_ENOMEM, "out of memory");
+    if (!rc) rc = cl_export(&f, fmt, idx, n, out, pad, &err);
+    if (rc) cli_report(&err);
+    else {
+        int traj = fmt == CL_EXPORT_XYZ || fmt == CL_EXPORT_LAMMPS;
+        if (def && traj && !pad && cl_export_counts_vary(&f, idx, n))
+            note_per_frame(&f, idx, n, out);
+        printf("exported %zu frame%s of %s (%zu to %zu cells, t = %.4g to %.4g h) as %s: %s\n", n,
+               n == 1 ? "" : "s", file, f.count[idx[0]], f.count[idx[n - 1]], f.time[idx[0]],
+               f.time[idx[n - 1]], fmtname, out);
+    }
+    free(def);
+    free(idx);
+    cl_frames_free(&f);
+    return rc ? 1 : 0;
+}
 
 int cmd_export(int argc, char **argv)
 {
     const char *file = NULL, *fmtname = NULL, *sel = "all", *out = NULL;
+    int pad = 0;
     const cli_option opts[] = {
-        {"format", 0, CLI_STRING, "xdmf|xyz|lammps", "what to write (required)", .str = &fmtname},
+        {"format", 0, CLI_STRING, "vtk|xdmf|xyz|lammps", "what to write (default vtk)",
+         .str = &fmtname},
         {"frames", 0, CLI_STRING, "SEL", "which frames (default all)", .str = &sel},
         {"out", 0, CLI_PATH, "PATH", "where to write (default: RESULT's folder)", .str = &out},
+        {"pad", 0, CLI_FLAG, NULL,
+         "xyz, lammps: one file, frames padded to the largest count with dummy cells",
+         .flag = &pad},
         {0},
     };
     const cli_spec spec = {"colony export", "RESULT.h5",  1,           1, EXPORT_ABOUT,
@@ -45,46 +99,6 @@ int cmd_export(int argc, char **argv)
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     cl_export_format fmt;
-    if (!fmtname) {
-        fprintf(stderr, "colony export: missing --format (xdmf, xyz or lammps)\n");
-        return 2;
-    }
-    if (cl_export_format_parse(fmtname, &fmt)) {
-        fprintf(stderr, "colony export: unknown format '%s' (expected xdmf, xyz or lammps)\n",
-                fmtname);
-        return 2;
-    }
-    cl_error err;
-    cl_error_clear(&err);
-    cl_frames f;
-    if (cl_frames_open(file, &f, &err)) {
-        cli_report(&err);
-        return 1;
-    }
-    size_t *idx, n;
-    if (cl_frames_select(&f, sel, &idx, &n, &err)) {
-        cli_report(&err);
-        cl_frames_free(&f);
-        return 1;
-    }
-    char *def = out ? NULL : default_out(file, fmt);
-    if (!out && !def) {
-        fprintf(stderr, "colony export: out of memory\n");
-        free(idx);
-        cl_frames_free(&f);
-        return 1;
-    }
-    if (!out) out = def;
-    int rc = cl_export(&f, fmt, idx, n, out, &err);
-    if (rc) cli_report(&err);
-    else {
-        size_t first = f.count[idx[0]], last = f.count[idx[n - 1]];
-        printf("exported %zu frame%s of %s (%zu to %zu cells, t = %.4g to %.4g h) as %s: %s\n", n,
-               n == 1 ? "" : "s", file, first, last, f.time[idx[0]], f.time[idx[n - 1]], fmtname,
-               out);
-    }
-    free(def);
-    free(idx);
-    cl_frames_free(&f);
-    return rc ? 1 : 0;
+    if (parse_format(fmtname, &fmt)) return 2;
+    return export_frames(file, fmt, fmtname ? fmtname : "vtk", sel, out, pad);
 }

@@ -13,7 +13,8 @@
 
 int cl_export_format_parse(const char *name, cl_export_format *fmt)
 {
-    if (!strcmp(name, "xdmf")) *fmt = CL_EXPORT_XDMF;
+    if (!strcmp(name, "vtk")) *fmt = CL_EXPORT_VTK;
+    else if (!strcmp(name, "xdmf")) *fmt = CL_EXPORT_XDMF;
     else if (!strcmp(name, "xyz")) *fmt = CL_EXPORT_XYZ;
     else if (!strcmp(name, "lammps")) *fmt = CL_EXPORT_LAMMPS;
     else return -1;
@@ -22,7 +23,63 @@ int cl_export_format_parse(const char *name, cl_export_format *fmt)
 
 const char *cl_export_extension(cl_export_format fmt)
 {
-    return fmt == CL_EXPORT_XDMF ? "xmf" : fmt == CL_EXPORT_XYZ ? "xyz" : "lammpstrj";
+    switch (fmt) {
+        case CL_EXPORT_VTK: return "pvd";
+        case CL_EXPORT_XDMF: return "xmf";
+        case CL_EXPORT_XYZ: return "xyz";
+        default: return "lammpstrj";
+    }
+}
+
+static int is_trajectory(cl_export_format fmt)
+{
+    return fmt == CL_EXPORT_XYZ || fmt == CL_EXPORT_LAMMPS;
+}
+
+size_t cl_export_unique_frames(size_t *sel, size_t nsel)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < nsel; i++) {
+        int again = 0;
+        for (size_t j = 0; j < n && !again; j++) again = sel[j] == sel[i];
+        if (!again) sel[n++] = sel[i];
+    }
+    return n;
+}
+
+void cl_export_count_range(const cl_frames *f, const size_t *sel, size_t nsel, size_t *lo,
+                           size_t *hi)
+{
+    *lo = nsel ? f->count[sel[0]] : 0;
+    *hi = *lo;
+    for (size_t s = 1; s < nsel; s++) {
+        if (f->count[sel[s]] < *lo) *lo = f->count[sel[s]];
+        if (f->count[sel[s]] > *hi) *hi = f->count[sel[s]];
+    }
+}
+
+int cl_export_counts_vary(const cl_frames *f, const size_t *sel, size_t nsel)
+{
+    size_t lo, hi;
+    cl_export_count_range(f, sel, nsel, &lo, &hi);
+    return lo != hi;
+}
+
+static size_t largest_count(const cl_frames *f, const size_t *sel, size_t nsel)
+{
+    size_t lo, hi;
+    cl_export_count_range(f, sel, nsel, &lo, &hi);
+    return hi;
+}
+
+char *cl_export_default_out(const char *result, cl_export_format fmt, const cl_frames *f,
+                            const size_t *sel, size_t nsel, int pad)
+{
+    const char *slash = strrchr(result, '/');
+    int dirlen = slash ? (int)(slash - result) : 1;
+    int per_frame = is_trajectory(fmt) && !pad && cl_export_counts_vary(f, sel, nsel);
+    return cl_strdupf("%.*s/cells%s.%s", dirlen, slash ? result : ".", per_frame ? "-%04d" : "",
+                      cl_export_extension(fmt));
 }
 
 /* Whether pattern has exactly one %d-style conversion (%d, %4d, %04d) and no other '%'. */
@@ -59,31 +116,90 @@ static char *h5_reference(const char *result, const char *out)
     return ref;
 }
 
-static int write_one(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
-                     const char *out, const char *tmp, cl_error *err)
+FILE *cl_export_files_open(cl_export_files *b, const char *name, cl_error *err)
 {
+    if (b->n == b->cap) {
+        size_t cap = b->cap ? 2 * b->cap : 16;
+        char **names = realloc(b->names, cap * sizeof *names);
+        if (names) b->names = names;
+        char **tmps = names ? realloc(b->tmps, cap * sizeof *tmps) : NULL;
+        if (tmps) b->tmps = tmps;
+        if (!names || !tmps) return cl_fail(err, CL_ENOMEM, "out of memory"), NULL;
+        b->cap = cap;
+    }
+    char *nm = strdup(name), *tmp = cl_strdupf("%s.tmp.%ld", name, (long)getpid());
+    if (!nm || !tmp) {
+        free(nm);
+        free(tmp);
+        return cl_fail(err, CL_ENOMEM, "out of memory"), NULL;
+    }
     FILE *o = fopen(tmp, "w");
-    if (!o) return cl_fail_at(err, CL_EIO, out, 0, 0, "cannot create: %s", strerror(errno));
+    if (!o) {
+        cl_fail_at(err, CL_EIO, name, 0, 0, "cannot create: %s", strerror(errno));
+        free(nm);
+        free(tmp);
+        return NULL;
+    }
+    b->names[b->n] = nm;
+    b->tmps[b->n++] = tmp;
+    return o;
+}
+
+int cl_export_files_close(const cl_export_files *b, FILE *o, int rc, cl_error *err)
+{
+    const char *name = b->names[b->n - 1];
+    if (rc == 1) rc = cl_fail_at(err, CL_EIO, name, 0, 0, "cannot write: %s", strerror(errno));
+    if (fclose(o) != 0 && !rc)
+        rc = cl_fail_at(err, CL_EIO, name, 0, 0, "cannot write: %s", strerror(errno));
+    return rc;
+}
+
+int cl_export_files_finish(cl_export_files *b, int rc, cl_error *err)
+{
+    size_t i = 0;
+    for (; i < b->n && !rc; i++) rc = cl_publish_file(b->tmps[i], b->names[i], err);
+    if (rc) i = i ? i - 1 : 0; /* the one whose rename failed is still there */
+    for (size_t j = 0; j < b->n; j++) {
+        if (rc && j >= i) unlink(b->tmps[j]);
+        free(b->names[j]);
+        free(b->tmps[j]);
+    }
+    free(b->names);
+    free(b->tmps);
+    *b = (cl_export_files){0};
+    return rc;
+}
+
+/* One frame into an open xyz or lammps file; 1 when writing failed (errno). */
+static int write_frame(FILE *o, const cl_frames *f, cl_export_format fmt, size_t k, size_t pad,
+                       cl_error *err)
+{
+    cl_frame_cells c;
+    int rc = cl_frames_read(f, k, &c, err);
+    if (rc) return rc;
+    size_t rows = pad > c.n ? pad : c.n;
+    int w = fmt == CL_EXPORT_XYZ ? cl_write_xyz_frame_padded(o, f, &c, k, rows)
+                                 : cl_write_lammps_frame_padded(o, f, &c, k, rows);
+    cl_frame_cells_free(&c);
+    return w ? 1 : 0;
+}
+
+/* One file of frames sel[0..nsel): an XDMF sidecar, or xyz or lammps frames padded to pad rows. */
+static int write_file(cl_export_files *b, const cl_frames *f, cl_export_format fmt,
+                      const size_t *sel, size_t nsel, const char *out, size_t pad, cl_error *err)
+{
+    FILE *o = cl_export_files_open(b, out, err);
+    if (!o) return err->code;
     int rc = 0;
     if (fmt == CL_EXPORT_XDMF) {
         char *ref = h5_reference(f->path, out);
         if (!ref) rc = cl_fail(err, CL_ENOMEM, "out of memory");
-        else if (cl_write_xdmf(o, f, ref, sel, nsel))
-            rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
+        else if (cl_write_xdmf(o, f, ref, sel, nsel)) rc = 1;
         free(ref);
     } else {
-        for (size_t s = 0; s < nsel && !rc; s++) {
-            cl_frame_cells c;
-            if ((rc = cl_frames_read(f, sel[s], &c, err))) break;
-            int w = fmt == CL_EXPORT_XYZ ? cl_write_xyz_frame(o, f, &c, sel[s])
-                                         : cl_write_lammps_frame(o, f, &c, sel[s]);
-            if (w) rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
-            cl_frame_cells_free(&c);
-        }
+        for (size_t s = 0; s < nsel && !rc; s++) rc = write_frame(o, f, fmt, sel[s], pad, err);
     }
-    if (fclose(o) != 0 && !rc)
-        rc = cl_fail_at(err, CL_EIO, out, 0, 0, "cannot write: %s", strerror(errno));
-    return rc;
+    return cl_export_files_close(b, o, rc, err);
 }
 
 /* the file of frame k for a per-frame pattern (cells-%04d.xyz); caller frees */
@@ -98,50 +214,73 @@ static char *frame_name(const char *pattern, int k)
     return s;
 }
 
-/* writes each file under a temporary name (tmps[i], NULL for a name written already) */
-static int write_all(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
-                     const char *out, int pat, char **names, char **tmps, size_t nfiles,
-                     cl_error *err)
+static int write_per_frame(cl_export_files *b, const cl_frames *f, cl_export_format fmt,
+                           const size_t *sel, size_t nsel, const char *pattern, cl_error *err)
 {
     int rc = 0;
-    for (size_t i = 0; i < nfiles && !rc; i++) {
-        names[i] = pat ? frame_name(out, (int)sel[i]) : strdup(out);
-        if (!names[i]) return cl_fail(err, CL_ENOMEM, "out of memory");
-        /* a frame selected twice ("0,0", "first,0") is one file, written once */
-        int again = 0;
-        for (size_t j = 0; j < i && !again; j++) again = tmps[j] && !strcmp(names[j], names[i]);
-        if (again) continue;
-        if (!(tmps[i] = cl_strdupf("%s.tmp.%ld", names[i], (long)getpid())))
-            return cl_fail(err, CL_ENOMEM, "out of memory");
-        rc = write_one(f, fmt, pat ? sel + i : sel, pat ? 1 : nsel, names[i], tmps[i], err);
+    for (size_t s = 0; s < nsel && !rc; s++) {
+        char *name = frame_name(pattern, (int)sel[s]);
+        rc = name ? write_file(b, f, fmt, sel + s, 1, name, 0, err)
+                  : cl_fail(err, CL_ENOMEM, "out of memory");
+        free(name);
     }
     return rc;
 }
 
-int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
-              const char *out, cl_error *err)
+/* How out, the format and pad go together; 0 or an error naming out. */
+static int check_output(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
+                        const char *out, int pat, int pad, cl_error *err)
 {
-    int pat = is_pattern(out);
+    const char *ext = cl_export_extension(fmt);
     if (pat < 0)
         return cl_fail(err, CL_EINPUT,
                        "output name '%s': a per-frame pattern takes one %%d conversion (such as "
-                       "cells-%%04d.xyz) and no other %%",
-                       out);
-    if (pat && fmt == CL_EXPORT_XDMF)
+                       "cells-%%04d.%s) and no other %%",
+                       out, ext);
+    if (pat && !is_trajectory(fmt))
+        return cl_fail(err, CL_EINPUT, "%s writes one file for all frames: '%s' has a %%d pattern",
+                       fmt == CL_EXPORT_VTK ? "vtk" : "xdmf", out);
+    if (pad && !is_trajectory(fmt))
         return cl_fail(err, CL_EINPUT,
-                       "xdmf writes one file for all frames: '%s' has a %%d pattern", out);
-    size_t nfiles = pat ? nsel : 1;
-    char **names = calloc(nfiles, sizeof *names), **tmps = calloc(nfiles, sizeof *tmps);
-    int rc = names && tmps ? write_all(f, fmt, sel, nsel, out, pat, names, tmps, nfiles, err)
-                           : cl_fail(err, CL_ENOMEM, "out of memory");
-    for (size_t i = 0; i < nfiles && !rc; i++)
-        if (tmps[i]) rc = cl_publish_file(tmps[i], names[i], err);
-    for (size_t i = 0; names && tmps && i < nfiles; i++) {
-        if (rc && tmps[i]) unlink(tmps[i]);
-        free(names[i]);
-        free(tmps[i]);
+                       "--pad applies to xyz and lammps, whose readers need one "
+                       "cell count per file");
+    if (pad && pat)
+        return cl_fail(err, CL_EINPUT,
+                       "--pad writes one file of all frames: '%s' has a %%d pattern", out);
+    size_t lo, hi;
+    cl_export_count_range(f, sel, nsel, &lo, &hi);
+    if (is_trajectory(fmt) && !pat && !pad && lo != hi) {
+        return cl_fail_at(err, CL_EINPUT, out, 0, 0,
+                          "the selected frames hold %zu to %zu cells, and MDAnalysis reads one "
+                          "cell count per file: put a %%d in --out for one file per frame "
+                          "(such as cells-%%04d.%s), or add --pad for one file padded to %zu "
+                          "cells with dummy cells",
+                          lo, hi, ext, hi);
     }
-    free(names);
-    free(tmps);
+    return 0;
+}
+
+static int write_files(cl_export_files *b, const cl_frames *f, cl_export_format fmt,
+                       const size_t *sel, size_t nsel, const char *out, int pat, int pad,
+                       cl_error *err)
+{
+    if (fmt == CL_EXPORT_VTK) return cl_export_vtk(f, sel, nsel, out, err);
+    if (pat) return write_per_frame(b, f, fmt, sel, nsel, out, err);
+    return write_file(b, f, fmt, sel, nsel, out, pad ? largest_count(f, sel, nsel) : 0, err);
+}
+
+int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
+              const char *out, int pad, cl_error *err)
+{
+    size_t *uniq = malloc((nsel ? nsel : 1) * sizeof *uniq);
+    if (!uniq) return cl_fail(err, CL_ENOMEM, "out of memory");
+    memcpy(uniq, sel, nsel * sizeof *uniq);
+    nsel = cl_export_unique_frames(uniq, nsel);
+    int pat = is_pattern(out);
+    int rc = check_output(f, fmt, uniq, nsel, out, pat, pad, err);
+    cl_export_files b = {0};
+    if (!rc) rc = write_files(&b, f, fmt, uniq, nsel, out, pat, pad, err);
+    rc = cl_export_files_finish(&b, rc, err);
+    free(uniq);
     return rc;
 }

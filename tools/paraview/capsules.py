@@ -1,38 +1,50 @@
-# Draws a colony exported by `colony export RESULT.h5 --format xdmf` as
-# capsules in ParaView: each cell a tube from x - (l/2) u to x + (l/2) u of
-# radius d0/2 with a sphere on each end, coloured by S = cos 2 alpha
-# (against theta-hat on a sphere, x-hat on flat scenes) or any per-cell array.
+# Draws a colony exported by `colony export RESULT.h5` (cells.pvd, the default
+# vtk format, or cells.xmf with --format xdmf) as capsules in ParaView: each
+# cell a tube from x - (l/2) u to x + (l/2) u of radius d0/2 with a sphere on
+# each end, coloured by S = cos 2 alpha (against theta-hat on a sphere, x-hat
+# on flat scenes) or any per-cell array.
 #
-#   xvfb-run -a pvbatch tools/paraview/capsules.py out/sphere/cells.xmf --out sphere.png [--frame -1] [--color S]
+#   xvfb-run -a pvbatch tools/paraview/capsules.py out/sphere/cells.pvd --out sphere.png [--frame -1] [--color S]
 #
-# In the ParaView GUI: open the .xmf with "XDMF Reader", then View > Python
-# Shell > Run Script with this file (it draws into the active view and
-# prints what it read). Prints "frames T, first N0 points, last N1 points".
+# The .pvd is opened with OpenDataFile, no reader named (ParaView picks its
+# PVD reader); a .xmf with the XDMF Reader (OpenDataFile would pick Xdmf3,
+# which reads none of its hyperslabs). In the ParaView GUI: open the file,
+# then View > Python Shell > Run Script with this file (it draws into the
+# active view and prints what it read). Prints "frames T, first N0 points,
+# last N1 points".
 import argparse, re, sys
 from paraview.simple import *
 
 ap = argparse.ArgumentParser()
-ap.add_argument("xmf")
+ap.add_argument("file", help="cells.pvd (colony export) or cells.xmf (colony export --format xdmf)")
 ap.add_argument("--out", default=None, help="PNG to write (default: only draw)")
 ap.add_argument("--frame", type=int, default=-1, help="time step index (default the last)")
 ap.add_argument("--color", default="S", help="S or a per-cell array: length, growth_rate, birth_time, id")
 ap.add_argument("--size", type=int, default=800)
 args = ap.parse_args([a for a in sys.argv[1:]])
 
-text = open(args.xmf).read()
-def info(name, default):
-    m = re.search(r'Name="%s" Value="([^"]+)"' % name, text)
-    return float(m.group(1)) if m else default
-d0, radius = info("cell_diameter_um", 1.0), info("sphere_radius_um", 0.0)
-
-reader = XDMFReader(FileNames=[args.xmf])
-reader.PointArrayStatus = ["axis", "length", "growth_rate", "birth_time", "id", "parent"]
+if args.file.endswith(".xmf"):
+    reader = XDMFReader(FileNames=[args.file])
+    reader.PointArrayStatus = ["axis", "length", "growth_rate", "birth_time", "id", "parent"]
+else:
+    reader = OpenDataFile(args.file)
+    if reader is None:
+        sys.exit("capsules.py: ParaView has no reader for %s" % args.file)
 times = list(reader.TimestepValues) or [0.0]
 counts = []
 for t in (times[0], times[-1]):
     reader.UpdatePipeline(t)
     counts.append(reader.GetDataInformation().GetNumberOfPoints())
 print("frames %d, first %d points, last %d points" % (len(times), counts[0], counts[1]))
+
+# the cell diameter and the sphere's radius: the .pvd's field data, the .xmf's Information
+def info(name, default):
+    if args.file.endswith(".xmf"):
+        m = re.search(r'Name="%s" Value="([^"]+)"' % name, open(args.file).read())
+        return float(m.group(1)) if m else default
+    return reader.FieldData[name].GetRange()[0] if name in reader.FieldData.keys() else default
+d0, radius = info("cell_diameter_um", 1.0), info("sphere_radius_um", 0.0)
+print("cell diameter %g um, sphere radius %g um" % (d0, radius))
 
 # cells -> segments: 2 points and one line per cell, the arrays copied to both ends, plus S
 segments = ProgrammableFilter(Input=reader)
