@@ -29,6 +29,10 @@ typedef struct {
     int (*fn)(void *ctx, const cl_report_event *e);
     void *ctx;
 } event_walk;
+typedef struct {
+    int (*fn)(void *ctx, const cl_report_slice *s);
+    void *ctx;
+} slice_walk;
 
 static int read_sweep(sqlite3_stmt *st, void *w)
 {
@@ -124,4 +128,30 @@ int cl_jobs_each_attempt_event(cl_db *db, const char *sweep,
     int rc = cl_sql_prepare(db, q, &st, "read the events", err);
     event_walk w = {fn, ctx};
     return rc ? rc : cl_sql_each_row(db, st, sweep, read_event, &w, "read the events", err);
+}
+
+static int read_slice(sqlite3_stmt *st, void *w)
+{
+    slice_walk *k = w;
+    cl_report_slice s = {.job = sqlite3_column_int64(st, 0),
+                         .target = sqlite3_column_double(st, 1),
+                         .slice = (long)sqlite3_column_int64(st, 2),
+                         .observable = cl_sql_col_text(st, 3),
+                         .coord = sqlite3_column_double(st, 4),
+                         .n = sqlite3_column_double(st, 5),
+                         .value = sqlite3_column_double(st, 6)};
+    return k->fn(k->ctx, &s);
+}
+
+int cl_jobs_each_done_slice(cl_db *db, const char *sweep,
+                            int (*fn)(void *ctx, const cl_report_slice *s), void *ctx,
+                            cl_error *err)
+{
+    const char *q = "SELECT s.job, s.target, s.slice, s.observable, s.coord, s.n, s.value FROM "
+                    "jobs j JOIN slice_stats s ON s.job = j.id WHERE j.sweep = ?1 AND j.status = "
+                    "'done'";
+    sqlite3_stmt *st;
+    int rc = cl_sql_prepare(db, q, &st, "read the slice rows", err);
+    slice_walk w = {fn, ctx};
+    return rc ? rc : cl_sql_each_row(db, st, sweep, read_slice, &w, "read the slice rows", err);
 }

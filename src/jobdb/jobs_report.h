@@ -29,6 +29,18 @@ int cl_jobs_each_report_job(cl_db *db, const char *sweep,
 
 typedef struct {
     int64_t job;
+    const char *observable;
+    double target, coord, n, value;
+    long slice;
+} cl_report_slice;
+/* The slice rows of sweep's done jobs, in no promised order (none is sorted:
+ * this is one pass over the rows). */
+int cl_jobs_each_done_slice(cl_db *db, const char *sweep,
+                            int (*fn)(void *ctx, const cl_report_slice *s), void *ctx,
+                            cl_error *err);
+
+typedef struct {
+    int64_t job;
     const char *time, *kind, *message; /* time: UTC, ISO 8601 */
 } cl_report_event;
 /* The events that begin or end attempts (claimed, done, failed, interrupted,

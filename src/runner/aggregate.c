@@ -60,9 +60,7 @@ static int ensemble_close(ensemble *e, cl_error *err)
     return e->fn(e->ctx, &r, err);
 }
 
-/* One job's slice value: a new ensemble starts where the key changes. A slice where
-   the job had no cells adds nothing, except to rho_local, whose value 0 there is a
-   measurement. */
+/* One job's slice value: a new ensemble starts where the key changes. */
 static int ensemble_add(void *ctx, const cl_slice_stat *r, cl_error *err)
 {
     ensemble *e = ctx;
@@ -79,8 +77,13 @@ static int ensemble_add(void *ctx, const cl_slice_stat *r, cl_error *err)
         memset(&e->acc, 0, sizeof e->acc);
         e->have = 1;
     }
-    if (r->n > 0 || !strcmp(r->observable, "rho_local")) cl_welford_add(&e->acc, r->value);
+    if (cl_ensemble_takes(r->observable, r->n)) cl_welford_add(&e->acc, r->value);
     return 0;
+}
+
+int cl_ensemble_takes(const char *observable, double n)
+{
+    return n > 0 || !strcmp(observable, "rho_local");
 }
 
 int cl_each_ensemble(cl_db *db, const char *sweep,

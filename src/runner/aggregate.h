@@ -15,6 +15,10 @@ typedef struct {
     size_t groups, jobs_done, jobs_total, rows;
 } cl_aggregate_counts;
 
+/* Whether a job's slice value counts in its ensemble: a slice where the job had
+ * no cells (n = 0) adds nothing, except to rho_local, whose value 0 there is a
+ * measurement. */
+int cl_ensemble_takes(const char *observable, double n);
 /* The ensembles of sweep, computed from its done jobs' slice rows (nothing
  * written), handed to fn by group, target, slice and observable. */
 int cl_each_ensemble(cl_db *db, const char *sweep,

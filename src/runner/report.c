@@ -124,6 +124,7 @@ static void free_report(cl_report *r)
     for (size_t k = 0; k < r->nattempts; k++) free(r->attempts[k].worker);
     free(r->attempts);
     cl_report_free_groups(r);
+    free(r->done);
     cl_strbuf_free(&r->jobs);
 }
 

@@ -44,6 +44,12 @@ typedef struct {
     long done_timed, workers;
 } cl_report_sweep_stats;
 
+/* a done job and its group, for the slice rows that name only the job */
+typedef struct {
+    int64_t job;
+    size_t group;
+} cl_report_done_job;
+
 typedef struct {
     const cl_report_opts *o;
     cl_db *db;
@@ -55,6 +61,8 @@ typedef struct {
     cl_report_attempt *attempts;
     size_t nattempts, capattempts;
     size_t reading; /* the sweep whose events are being read */
+    cl_report_done_job *done; /* by job id */
+    size_t ndone, capdone;
     cl_strbuf jobs; /* the jobs table's rows, as JSON arrays */
     size_t njobs, nprofiles, nrenders;
     cl_error *err;

@@ -293,6 +293,19 @@ static void job_row(cl_report *r, const cl_report_job *j, long group, const char
     r->njobs++;
 }
 
+static int remember_done(cl_report *r, int64_t job, size_t group)
+{
+    if (r->ndone == r->capdone) {
+        size_t cap = r->capdone ? 2 * r->capdone : 256;
+        cl_report_done_job *v = realloc(r->done, cap * sizeof *v);
+        if (!v) return -1;
+        r->done = v;
+        r->capdone = cap;
+    }
+    r->done[r->ndone++] = (cl_report_done_job){job, group};
+    return 0;
+}
+
 static int add_job(void *ctx, const cl_report_job *j)
 {
     cl_report *r = ctx;
@@ -305,6 +318,7 @@ static int add_job(void *ctx, const cl_report_job *j)
     g->jobs++;
     if (!strcmp(j->status, "done")) {
         g->done++;
+        if (remember_done(r, j->id, (size_t)(g - r->groups))) return oom(r);
         const double v[CL_REPORT_SUMMARIES] = {j->k_g, j->rho_rate_bulk, j->rho_rate_paper,
                                                j->rho_rate_flux, j->gamma};
         for (int k = 0; k < CL_REPORT_SUMMARIES; k++)
@@ -316,6 +330,12 @@ static int add_job(void *ctx, const cl_report_job *j)
     }
     job_row(r, j, (long)(g - r->groups), worker);
     return r->jobs.oom ? oom(r) : 0;
+}
+
+static int by_done_job(const void *pa, const void *pb)
+{
+    const cl_report_done_job *a = pa, *b = pb;
+    return a->job < b->job ? -1 : a->job > b->job;
 }
 
 static int by_job(const void *pa, const void *pb)
@@ -338,6 +358,7 @@ int cl_report_read_run(cl_report *r)
     for (size_t k = 0; !rc && k < r->nsweeps; k++)
         if ((rc = cl_jobs_each_report_job(r->db, r->sweeps[k].name, add_job, r, r->err)) == 0)
             rc = r->rc;
+    if (!rc) qsort(r->done, r->ndone, sizeof *r->done, by_done_job);
     return rc;
 }
 

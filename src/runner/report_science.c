@@ -105,55 +105,108 @@ static void write_groups(cl_report *r, cl_strbuf *b)
 
 /* ---- the profiles ---- */
 
+/* the ensembles being accumulated, one pass over the slice rows: a hash table keyed by
+   (group, target, slice, observable), each entry Welford's sums over the seeds */
+typedef struct {
+    size_t group;
+    double target, coord;
+    long slice;
+    int obs; /* index into names */
+    int used;
+    cl_welford acc;
+} ens_entry;
+
+typedef struct {
+    cl_report *r;
+    ens_entry *e;
+    size_t cap, n; /* cap: a power of two */
+    char names[64][32]; /* the observables seen */
+    int nnames, last;
+    cl_error *err;
+} ens_table;
+
+static int observable_index(ens_table *t, const char *name)
+{
+    if (t->last < t->nnames && !strcmp(t->names[t->last], name)) return t->last;
+    for (int k = 0; k < t->nnames; k++)
+        if (!strcmp(t->names[k], name)) return t->last = k;
+    if (t->nnames == 64 || strlen(name) >= sizeof t->names[0]) return -1;
+    snprintf(t->names[t->nnames], sizeof t->names[0], "%s", name);
+    return t->last = t->nnames++;
+}
+
+static size_t entry_hash(size_t group, double target, long slice, int obs)
+{
+    uint64_t bits;
+    memcpy(&bits, &target, sizeof bits);
+    uint64_t h = (uint64_t)group * 0x9e3779b97f4a7c15ull ^ bits * 0xbf58476d1ce4e5b9ull ^
+                 (uint64_t)slice * 0x94d049bb133111ebull ^ (uint64_t)obs;
+    return (size_t)(h ^ (h >> 31));
+}
+
+static ens_entry *entry_of(ens_table *t, size_t group, double target, long slice, int obs)
+{
+    size_t m = t->cap - 1, k = entry_hash(group, target, slice, obs) & m;
+    for (;; k = (k + 1) & m) {
+        ens_entry *e = &t->e[k];
+        if (!e->used ||
+            (e->group == group && e->target == target && e->slice == slice && e->obs == obs))
+            return e;
+    }
+}
+
+static int table_grow(ens_table *t)
+{
+    ens_table bigger = *t;
+    bigger.cap = t->cap ? 2 * t->cap : 4096;
+    if (!(bigger.e = calloc(bigger.cap, sizeof *bigger.e))) return -1;
+    for (size_t k = 0; k < t->cap; k++)
+        if (t->e[k].used)
+            *entry_of(&bigger, t->e[k].group, t->e[k].target, t->e[k].slice, t->e[k].obs) = t->e[k];
+    free(t->e);
+    *t = bigger;
+    return 0;
+}
+
+static const cl_report_done_job *done_job(const cl_report *r, int64_t job)
+{
+    size_t lo = 0, hi = r->ndone;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (r->done[mid].job < job) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo < r->ndone && r->done[lo].job == job ? &r->done[lo] : NULL;
+}
+
+static int add_slice(void *ctx, const cl_report_slice *s)
+{
+    ens_table *t = ctx;
+    const cl_report_done_job *d = done_job(t->r, s->job);
+    int obs = observable_index(t, s->observable);
+    if (!d || obs < 0 || !isfinite(s->target)) return 0; /* not a job read, or an odd name */
+    if (2 * (t->n + 1) > t->cap && table_grow(t))
+        return cl_fail(t->err, CL_ENOMEM, "out of memory writing the report");
+    ens_entry *e = entry_of(t, d->group, s->target, s->slice, obs);
+    if (!e->used) {
+        *e = (ens_entry){.group = d->group,
+                         .target = s->target,
+                         .coord = s->coord,
+                         .slice = s->slice,
+                         .obs = obs,
+                         .used = 1};
+        t->n++;
+    }
+    if (cl_ensemble_takes(s->observable, s->n)) cl_welford_add(&e->acc, s->value);
+    return 0;
+}
+
 typedef struct {
     size_t group;
     double target, coord, seeds, mean, sem;
     long slice;
-    char observable[32];
+    const char *observable;
 } ens_row;
-
-typedef struct {
-    cl_report *r;
-    size_t first, end; /* the sweep's groups: [first, end) */
-    size_t at; /* the group last matched */
-    ens_row *v;
-    size_t n, cap;
-} ens_rows;
-
-static int find_group(ens_rows *e, const char *grp)
-{
-    const cl_report_group *g = e->r->groups;
-    if (e->at < e->end && !strcmp(g[e->at].grp, grp)) return 0;
-    for (size_t k = e->first; k < e->end; k++)
-        if (!strcmp(g[k].grp, grp)) {
-            e->at = k;
-            return 0;
-        }
-    return -1;
-}
-
-static int keep_row(void *ctx, const cl_ensemble_row *row, cl_error *err)
-{
-    ens_rows *e = ctx;
-    if (find_group(e, row->grp) != 0) return 0; /* a group none of whose jobs were read */
-    if (e->n == e->cap) {
-        size_t cap = e->cap ? 2 * e->cap : 256;
-        ens_row *v = realloc(e->v, cap * sizeof *v);
-        if (!v) return cl_fail(err, CL_ENOMEM, "out of memory writing the report");
-        e->v = v;
-        e->cap = cap;
-    }
-    ens_row *w = &e->v[e->n++];
-    *w = (ens_row){.group = e->at,
-                   .target = row->target,
-                   .coord = row->coord,
-                   .seeds = row->seeds,
-                   .mean = row->mean,
-                   .sem = row->sem,
-                   .slice = row->slice};
-    snprintf(w->observable, sizeof w->observable, "%s", row->observable);
-    return 0;
-}
 
 static int by_profile(const void *pa, const void *pb)
 {
@@ -278,41 +331,58 @@ static void write_profile(cl_report *r, cl_strbuf *b, const group_scene *s, cons
     r->nprofiles++;
 }
 
-static void write_profiles_of(cl_report *r, cl_strbuf *b, ens_rows *e)
+static void write_profiles_of(cl_report *r, cl_strbuf *b, ens_row *v, size_t n)
 {
-    qsort(e->v, e->n, sizeof *e->v, by_profile);
+    qsort(v, n, sizeof *v, by_profile);
     group_scene s = {0};
     size_t scene_group = (size_t)-1;
     int frame = 0;
-    for (size_t a = 0; a < e->n;) {
+    for (size_t a = 0; a < n;) {
         size_t z = a + 1;
-        while (z < e->n && e->v[z].group == e->v[a].group && e->v[z].target == e->v[a].target &&
-               !strcmp(e->v[z].observable, e->v[a].observable))
+        while (z < n && v[z].group == v[a].group && v[z].target == v[a].target &&
+               !strcmp(v[z].observable, v[a].observable))
             z++;
-        if (e->v[a].group != scene_group) {
-            scene_group = e->v[a].group;
+        if (v[a].group != scene_group) {
+            scene_group = v[a].group;
             s = scene_of(&r->groups[scene_group]);
             frame = 0;
-        } else if (e->v[a].target != e->v[a - 1].target) frame++;
-        write_profile(r, b, &s, e->v + a, z - a, frame);
+        } else if (v[a].target != v[a - 1].target) frame++;
+        write_profile(r, b, &s, v + a, z - a, frame);
         a = z;
     }
+}
+
+/* the ensembles of one sweep's groups, as rows with their mean and standard error */
+static int sweep_profiles(cl_report *r, cl_strbuf *b, const char *sweep)
+{
+    ens_table t = {.r = r, .err = r->err};
+    int rc = cl_jobs_each_done_slice(r->db, sweep, add_slice, &t, r->err);
+    ens_row *v = rc ? NULL : malloc((t.n ? t.n : 1) * sizeof *v);
+    if (!rc && !v) rc = cl_fail(r->err, CL_ENOMEM, "out of memory writing the report");
+    size_t n = 0;
+    for (size_t k = 0; !rc && k < t.cap; k++) {
+        const ens_entry *e = &t.e[k];
+        if (!e->used || e->acc.n == 0) continue;
+        v[n++] = (ens_row){.group = e->group,
+                           .target = e->target,
+                           .coord = e->coord,
+                           .seeds = e->acc.n,
+                           .mean = e->acc.mean,
+                           .sem = cl_welford_sem(&e->acc),
+                           .slice = e->slice,
+                           .observable = t.names[e->obs]};
+    }
+    if (!rc) write_profiles_of(r, b, v, n);
+    free(v);
+    free(t.e);
+    return rc;
 }
 
 static int write_profiles(cl_report *r, cl_strbuf *b)
 {
     cl_strbuf_add(b, ",\n\"profiles\":[");
     int rc = 0;
-    for (size_t k = 0; !rc && k < r->nsweeps; k++) {
-        ens_rows e = {.r = r};
-        while (e.first < r->ngroups && strcmp(r->groups[e.first].sweep, r->sweeps[k].name))
-            e.first++;
-        e.end = e.at = e.first;
-        while (e.end < r->ngroups && !strcmp(r->groups[e.end].sweep, r->sweeps[k].name)) e.end++;
-        rc = cl_each_ensemble(r->db, r->sweeps[k].name, keep_row, &e, r->err);
-        if (!rc) write_profiles_of(r, b, &e);
-        free(e.v);
-    }
+    for (size_t k = 0; !rc && k < r->nsweeps; k++) rc = sweep_profiles(r, b, r->sweeps[k].name);
     cl_strbuf_add(b, "]");
     return rc;
 }
