@@ -57,6 +57,8 @@ test('viewers', bash, args : [files('cli/viewers.sh'), colony, meson.project_sou
 test('python_docs', bash, args : [files('cli/python_docs.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600)
 test('options', bash, args : [files('cli/options.sh'), colony], suite : 'cli')
 test('doc_paths', bash, args : [files('cli/doc_paths.sh'), meson.project_source_root()], suite : 'cli')
+test('report', bash, args : [files('cli/report.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+test('report_browser', bash, args : [files('cli/report_browser.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 400)
 test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 # Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start
 test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)

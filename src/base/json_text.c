@@ -53,5 +53,5 @@ void cl_json_number(cl_strbuf *b, double x)
 {
     if (!isfinite(x)) cl_strbuf_add(b, "null");
     else if (x == floor(x) && fabs(x) < 1e15) cl_strbuf_addf(b, "%.0f", x);
-    else cl_strbuf_addf(b, "%.10g", x);
+    else cl_strbuf_addf(b, "%.7g", x);
 }

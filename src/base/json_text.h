@@ -11,6 +11,7 @@
 
 /* s as a JSON string; a NULL s is written as null. */
 void cl_json_text(cl_strbuf *b, const char *s);
-/* x with 10 significant digits, or null when it is not finite. */
+/* x with 7 significant digits (what a reader of a page or a plot needs; integers below
+ * 1e15 exactly), or null when it is not finite. */
 void cl_json_number(cl_strbuf *b, double x);
 #endif

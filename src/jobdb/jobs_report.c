@@ -4,6 +4,7 @@
 #include "jobs_report.h"
 #include "jobs_sql.h"
 #include <math.h>
+#include <stdio.h>
 
 /* the events of an attempt's life that are neither warnings nor its end */
 #define ROUTINE_EVENTS \
@@ -87,22 +88,46 @@ static int read_job(sqlite3_stmt *st, void *w)
     return k->fn(k->ctx, &j);
 }
 
+/* "s.col" when the database's table has the column, else "NULL": a read-only connection takes an
+   older database as it is, and the report shows what it has */
+static const char *column_or_null(cl_db *db, const char *table, const char *col, const char *expr)
+{
+    sqlite3_stmt *st;
+    int have = 0;
+    if (sqlite3_prepare_v2(db->h, "SELECT 1 FROM pragma_table_info(?1) WHERE name = ?2", -1, &st,
+                           NULL) == SQLITE_OK) {
+        sqlite3_bind_text(st, 1, table, -1, SQLITE_STATIC);
+        sqlite3_bind_text(st, 2, col, -1, SQLITE_STATIC);
+        have = sqlite3_step(st) == SQLITE_ROW;
+    }
+    sqlite3_finalize(st);
+    return have ? expr : "NULL";
+}
+
 int cl_jobs_each_report_job(cl_db *db, const char *sweep,
                             int (*fn)(void *ctx, const cl_report_job *j), void *ctx, cl_error *err)
 {
-    const char *q =
+    char q[2048];
+    snprintf(
+        q, sizeof q,
         "WITH ev AS (SELECT job, sum(kind = 'resumed') AS resumes, "
         "sum(kind NOT IN (" ROUTINE_EVENTS ", " END_EVENTS ")) AS warnings FROM events "
         "GROUP BY job) "
         "SELECT j.id, j.sweep, j.grp, j.seed, j.status, j.attempts, j.error, j.started, "
-        "j.finished, j.result, j.scene, j.slurm_job, j.wall_s, j.cells, j.sim_time, "
+        "j.finished, j.result, j.scene, %s, j.wall_s, j.cells, j.sim_time, "
         "CASE WHEN j.status = 'done' THEN s.k_g END, CASE WHEN j.status = 'done' THEN "
-        "coalesce(s.rho_rate_bulk, s.rho_rate) END, CASE WHEN j.status = 'done' THEN "
-        "s.rho_rate_paper END, CASE WHEN j.status = 'done' THEN s.rho_rate_flux END, "
-        "CASE WHEN j.status = 'done' THEN s.gamma END, s.cell_steps, s.attempt_s, "
-        "s.peak_memory_mib, coalesce(ev.resumes, 0), coalesce(ev.warnings, 0) "
+        "coalesce(%s, s.rho_rate) END, CASE WHEN j.status = 'done' THEN %s END, "
+        "CASE WHEN j.status = 'done' THEN %s END, CASE WHEN j.status = 'done' THEN s.gamma END, "
+        "%s, %s, %s, coalesce(ev.resumes, 0), coalesce(ev.warnings, 0) "
         "FROM jobs j LEFT JOIN summaries s ON s.job = j.id LEFT JOIN ev ON ev.job = j.id "
-        "WHERE ?1 IS NULL OR j.sweep = ?1 ORDER BY j.sweep, j.grp, j.seed, j.id";
+        "WHERE ?1 IS NULL OR j.sweep = ?1 ORDER BY j.sweep, j.grp, j.seed, j.id",
+        column_or_null(db, "jobs", "slurm_job", "j.slurm_job"),
+        column_or_null(db, "summaries", "rho_rate_bulk", "s.rho_rate_bulk"),
+        column_or_null(db, "summaries", "rho_rate_paper", "s.rho_rate_paper"),
+        column_or_null(db, "summaries", "rho_rate_flux", "s.rho_rate_flux"),
+        column_or_null(db, "summaries", "cell_steps", "s.cell_steps"),
+        column_or_null(db, "summaries", "attempt_s", "s.attempt_s"),
+        column_or_null(db, "summaries", "peak_memory_mib", "s.peak_memory_mib"));
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the jobs", err);
     job_walk w = {fn, ctx};

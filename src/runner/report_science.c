@@ -297,6 +297,37 @@ static void write_theory(cl_strbuf *b, const group_scene *s, const cl_report_gro
                    k_g, rho);
 }
 
+/* an observable's unit and what it is (slice means; _aw: area-weighted) */
+static void describe(cl_strbuf *b, const group_scene *s, const char *observable)
+{
+    const char *unit = NULL, *doc = NULL;
+    int g = s->ok ? (int)s->geometry : (int)CL_GEOM_UNCONFINED, aw = 0;
+    for (int q = 0; q < CL_NQ && !unit; q++) {
+        int plain = !strcmp(observable, cl_frame_q_name(g, q));
+        aw = !plain && !strcmp(observable, cl_frame_q_name_aw(g, q));
+        if (plain || aw) {
+            unit = cl_frame_q_unit(g, q);
+            doc = cl_frame_q_doc(q);
+        }
+    }
+    if (!unit && !strcmp(observable, "rho_local")) {
+        unit = "";
+        doc = "local density: the area the cells cover over the slice's area";
+    }
+    if (!unit && !strcmp(observable, "rho_rate_cap")) {
+        unit = "1/h";
+        doc = "rho_dot/rho of the polar cap down to the slice, from its area budget";
+    }
+    cl_strbuf_add(b, ",\"unit\":");
+    cl_json_text(b, unit);
+    cl_strbuf_add(b, ",\"doc\":");
+    if (doc && aw) {
+        char *d = cl_strdupf("%s (area-weighted mean)", doc);
+        cl_json_text(b, d ? d : doc);
+        free(d);
+    } else cl_json_text(b, doc);
+}
+
 static int is_coverage(const group_scene *s, double target)
 {
     for (int k = 0; k < s->ncoverages; k++)
@@ -316,6 +347,7 @@ static void write_profile(cl_report *r, cl_strbuf *b, const group_scene *s, cons
     cl_strbuf_addf(b, ",\"target_kind\":\"%s\",\"observable\":",
                    is_coverage(s, v[0].target) ? "coverage" : "time");
     cl_json_text(b, v[0].observable);
+    describe(b, s, v[0].observable);
     cl_strbuf_addf(b, ",\"coord\":\"%s\",\"coord_unit\":\"%s\",\"x\":", coord_name(s->geometry),
                    s->geometry == CL_GEOM_SPHERE ? "rad" : "um");
     number_array(b, v, n, 0);

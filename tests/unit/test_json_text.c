@@ -54,7 +54,7 @@ int main(void)
     free(big);
     check_number(3, "3");
     check_number(-0.25, "-0.25");
-    check_number(1.0 / 3, "0.3333333333");
+    check_number(1.0 / 3, "0.3333333");
     check_number(1e300, "1e+300");
     check_number(NAN, "null");
     check_number(INFINITY, "null");
