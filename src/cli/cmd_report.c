@@ -17,7 +17,7 @@ static const char REPORT_ABOUT[] =
     "for Slurm outcomes); the page says how old its data is. Without SWEEP: every sweep.";
 
 static const char REPORT_EXAMPLE[] = "colony report --out out/report\n"
-                                     "colony report demo --out out/demo-report --db out/demo.db";
+                                     "colony report demo --out out/demo-report --renders 2";
 
 int cmd_report(int argc, char **argv)
 {

@@ -150,6 +150,7 @@ EOF
 check '[ -s out/demo-ensembles.csv ]' "aggregate --csv writes the ensembles"
 check '[ -s out/sphere/S.png ] && [ -s sphere.png ]' "render writes the pictures"
 check '[ -s out/sphere/cells.pvd ] && [ -s out/sphere/cells.xmf ] && [ -s last.xyz ]' "export writes cells.pvd, cells.xmf and last.xyz"
+check '[ -s out/demo-report/index.html ] && [ -s out/demo-report/data.js ] && [ -s out/report/data.js ]' "report writes the pages"
 check '[ -s out/sphere7/result.h5 ]' "simulate --out writes its result"
 check '[ "$(grep -c . last.xyz)" -gt 2 ]' "last.xyz holds a frame"
 exit $fail
