@@ -63,9 +63,9 @@ analysis_lib = static_library('colony_analysis',
   dependencies : core_dep)
 analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_dep)
 
-# base: strings, files written whole, the fault layer's counter
+# base: strings, files written whole, the fault layer's counter, run directories' paths and owner
 base_lib = static_library('colony_base', 'src/base/strbuf.c', 'src/base/fsutil.c', 'src/base/fault.c',
-  'src/base/textsafe.c', 'src/base/peak_memory.c',
+  'src/base/textsafe.c', 'src/base/peak_memory.c', 'src/base/runpath.c', 'src/base/runs_owner.c',
   dependencies : core_dep)
 base_dep = declare_dependency(link_with : base_lib, dependencies : core_dep)
 
@@ -85,9 +85,9 @@ results_dep = declare_dependency(link_with : results_lib, dependencies : [base_d
 
 # jobdb: the job database (SQLite): jobs, leases, outcome files and their import, ensembles
 jobdb_lib = static_library('colony_jobdb',
-  'src/jobdb/db.c', 'src/jobdb/db_fault.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/jobs.c',
+  'src/jobdb/db.c', 'src/jobdb/db_fault.c', 'src/jobdb/db_paths.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/jobs.c',
   'src/jobdb/jobs_submit.c', 'src/jobdb/jobs_lease.c', 'src/jobdb/jobs_results.c', 'src/jobdb/jobs_collect.c',
-  'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/sweep_progress.c',
+  'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/sweep_progress.c', 'src/jobdb/run_dirs.c',
   dependencies : [base_dep, sqlite_dep, threads_dep])
 jobdb_dep = declare_dependency(link_with : jobdb_lib, dependencies : [base_dep, sqlite_dep, threads_dep])
 

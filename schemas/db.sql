@@ -1,11 +1,17 @@
--- colony's job database (SQLite). Version 6 (version 1 lacked the summaries'
+-- colony's job database (SQLite). Version 7 (version 1 lacked the summaries'
 -- guard columns, version 2 the jobs' Slurm columns, version 3 the three rho_dot/rho
 -- columns, version 4 had slice_stats with a rowid, version 5 lacked the summaries'
--- cost columns; src/jobdb/db.c migrates them).
+-- cost columns, version 6 stored absolute paths and had no identity; src/jobdb/db.c
+-- migrates them, src/jobdb/db_paths.c the paths).
 -- This file is compiled into the program (src/jobdb/db.c applies it to a new
--- database and records PRAGMA user_version = 6); a database of a newer
+-- database and records PRAGMA user_version = 7); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
+
+CREATE TABLE identity (                 -- one row: the database's id, also in runs/.colony-db
+    id          TEXT NOT NULL           -- 32 hex digits, random, made with the database
+);
+INSERT INTO identity VALUES (lower(hex(randomblob(16))));
 
 CREATE TABLE sweeps (
     name        TEXT PRIMARY KEY,
@@ -33,11 +39,12 @@ CREATE TABLE jobs (
     coverage    REAL,
     cells       INTEGER,
     wall_s      REAL,                   -- wall time spent on the job, all attempts
-    dir         TEXT NOT NULL,          -- the job's directory (checkpoints, result)
-    checkpoint  TEXT,                   -- path of the last good checkpoint
+    dir         TEXT NOT NULL,          -- the job's directory (checkpoints, result): runs/<key, 16
+                                        -- digits>, relative to the database's folder
+    checkpoint  TEXT,                   -- the last good checkpoint: dir/checkpoint.h5
     checkpoint_sha256 TEXT,
     checkpoint_prev_sha256 TEXT,        -- of the one before, kept beside it
-    result      TEXT,                   -- path of result.h5 when done
+    result      TEXT,                   -- dir/result.h5 when done
     digest      TEXT,                   -- SHA-256 of the final state
     error       TEXT,                   -- why it failed (or was interrupted)
     code_version TEXT,

@@ -57,11 +57,8 @@ int cmd_submit(int argc, char **argv)
         cl_sweep_free(&sw);
         return 0;
     }
-    char *runs = cl_runs_dir_dup(path);
     cl_submit_counts n;
-    int rc = runs ? cl_submit(&db, &sw, runs, dry, verbose, &n, &err)
-                  : cl_fail(&err, CL_ENOMEM, "out of memory");
-    free(runs);
+    int rc = cl_submit(&db, &sw, dry, verbose, &n, &err);
     cl_db_close(&db);
     if (rc) {
         cli_report(&err);

@@ -9,6 +9,7 @@
  * but no version is refused, never written. */
 #include "db.h"
 #include "db_fault.h"
+#include "db_paths.h"
 #include <ctype.h>
 #include <sqlite3.h>
 #include <stdio.h>
@@ -115,6 +116,11 @@ static const char *const MIGRATIONS[] = {
        that finished it (colony report; NULL for jobs finished before) */
     "ALTER TABLE summaries ADD COLUMN cell_steps INTEGER; ALTER TABLE summaries ADD COLUMN "
     "attempt_s REAL; ALTER TABLE summaries ADD COLUMN peak_memory_mib REAL",
+    /* 6 -> 7: the database's id (also in runs/.colony-db, src/base/runs_owner.h); the paths
+       become relative to the database's folder after this (cl_db_migrate_paths) */
+    "CREATE TABLE IF NOT EXISTS identity (id TEXT NOT NULL); "
+    "INSERT INTO identity SELECT lower(hex(randomblob(16))) WHERE NOT EXISTS (SELECT 1 FROM "
+    "identity)",
 };
 
 /* A new file gets the schema; an older version is migrated; one transaction. */
@@ -140,8 +146,10 @@ static int create_or_migrate(cl_db *db, cl_error *err)
                             "not a colony database (it has tables but no colony schema version)");
         else rc = cl_db_exec(db, cl_db_schema_sql, err);
     } else {
-        for (; rc == 0 && v < CL_DB_VERSION; v++)
+        for (; rc == 0 && v < CL_DB_VERSION; v++) {
             if (MIGRATIONS[v - 1]) rc = cl_db_exec(db, MIGRATIONS[v - 1], err);
+            if (!rc && v == 6) rc = cl_db_migrate_paths(db, err);
+        }
     }
     char sql[64];
     snprintf(sql, sizeof sql, "PRAGMA user_version = %d", CL_DB_VERSION);
@@ -149,6 +157,25 @@ static int create_or_migrate(cl_db *db, cl_error *err)
     if (!rc) rc = cl_db_commit(db, err);
     if (rc) cl_db_rollback(db);
     return rc;
+}
+
+int cl_db_id(cl_db *db, char id[33], cl_error *err)
+{
+    id[0] = 0;
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db->h, "SELECT id FROM identity", -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "read the database's id", err);
+    const unsigned char *t = NULL;
+    if ((rc = sqlite3_step(st)) == SQLITE_ROW && (t = sqlite3_column_text(st, 0)) &&
+        strlen((const char *)t) == 32 && strspn((const char *)t, "0123456789abcdef") == 32)
+        memcpy(id, t, 33);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
+        return cl_db_fail(db, rc, "read the database's id", err);
+    return id[0] ? 0
+                 : cl_fail_at(err, CL_EINPUT, db->path, 0, 0,
+                              "the database is damaged: its identity table holds no id of 32 hex "
+                              "digits");
 }
 
 /* The connection's settings and schema version, once it is open. */

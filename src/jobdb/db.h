@@ -9,7 +9,7 @@
 #include "../core/error.h"
 #include <stdint.h>
 
-#define CL_DB_VERSION 6
+#define CL_DB_VERSION 7
 
 /* The connection is SQLite's, but only src/jobdb/ speaks SQL to it: the job
  * database's operations are in jobs.h. */
@@ -29,6 +29,9 @@ int cl_db_open(cl_db *db, const char *path, int readonly, int create, cl_error *
  * SQLite keeps the -wal and -shm files). */
 int cl_db_can_write(const char *path);
 void cl_db_close(cl_db *db);
+/* The database's id (32 hex digits, made with it; runs/ holds it too:
+ * base/runs_owner.h). */
+int cl_db_id(cl_db *db, char id[33], cl_error *err);
 /* Runs SQL text of src/jobdb/ (never user input), statement after statement. */
 int cl_db_exec(cl_db *db, const char *sql, cl_error *err);
 /* BEGIN IMMEDIATE: a transaction that may write, so writers queue at its start. */

@@ -11,7 +11,8 @@
  *   jobs_collect.c  importing the outcome files of jobs run on Slurm
  *   jobs_stats.c    status counts, running jobs, last errors
  *   jobs_ensembles.c  the reads and writes of colony aggregate
- *   jobs_query.c    colony query's read-only SQL */
+ *   jobs_query.c    colony query's read-only SQL
+ *   run_dirs.c      the jobs' run directories: resolved and checked, runs/ claimed */
 #ifndef CL_JOBS_H
 #define CL_JOBS_H
 #include "db.h"
@@ -65,6 +66,18 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
 /* Imports one outcome into job `id` (whose key must match), in one transaction. */
 int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err);
 
+/* ---- run directories (run_dirs.c) ---- */
+
+/* A path as a job's row stores it (runs/NAME, or a file in it) resolved
+ * against the database's folder and checked (base/runpath.h), the job
+ * named (id, key) when it is refused. is_dir: the run directory itself. */
+int cl_jobs_run_path(const cl_db *db, int64_t id, const char *key, const char *stored, int is_dir,
+                     char **out, cl_error *err);
+/* Claims the database's runs/ for it (base/runs_owner.h): refused when
+ * another database owns it. make: make runs/ when missing; otherwise a
+ * missing runs/ sets *absent (claims nothing). */
+int cl_jobs_claim_runs(cl_db *db, int make, int *absent, cl_error *err);
+
 /* ---- the event log (jobs.c) ---- */
 
 /* Appends an event (job <= 0: none), outside or inside a transaction. */
@@ -95,17 +108,23 @@ int cl_jobs_submit_end(cl_jobs_submission *s, int ok, cl_error *err);
 
 /* ---- a worker's jobs (jobs_lease.c) ---- */
 
+struct cl_claimed_job;
+
 typedef struct {
     const char *owner; /* host:pid */
     double lease_s;
     int retry_failed; /* failed jobs may be claimed too */
     const char *sweep; /* NULL: any */
+    /* called inside the claim's transaction with the claimed row (NULL: none);
+       an error undoes the claim, the row and its events as they were */
+    int (*accept)(void *ctx, const struct cl_claimed_job *job, cl_error *err);
+    void *accept_ctx;
 } cl_claim_opts;
 
-typedef struct {
+typedef struct cl_claimed_job {
     int64_t id;
     char key[65], sweep[128], ckpt_sha[65], prev_sha[65];
-    char *dir, *ckpt, *scene; /* ckpt: "" when the job has none */
+    char *dir, *ckpt, *scene; /* as stored (dir: runs/NAME); ckpt: "" when the job has none */
     long ckpt_steps;
     double ckpt_seconds, wall_before;
     int attempts;

@@ -296,9 +296,10 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
         const char *base = strrchr(j->dir, '/');
         cl_strbuf_addf(&mb, "%s/%s", c->inbox, base ? base + 1 : j->dir);
     }
-    char *path = cl_strbuf_take(&pb), *marker = c->inbox ? cl_strbuf_take(&mb) : NULL;
-    if (!path || (c->inbox && !marker)) {
-        free(path);
+    char *stored = cl_strbuf_take(&pb), *marker = c->inbox ? cl_strbuf_take(&mb) : NULL,
+         *path = NULL;
+    if (!stored || (c->inbox && !marker)) {
+        free(stored);
         free(marker);
         return cl_fail(err, CL_ENOMEM, "out of memory collecting outcomes");
     }
@@ -307,7 +308,16 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
     cl_outcome o;
     cl_error e;
     cl_error_clear(&e);
-    if (!strcmp(j->status, "done")) {
+    /* the outcome file as the row names it, under runs/ with no link on the way */
+    int bad = cl_jobs_run_path(c->db, j->id, j->key, stored, 0, &path, &e);
+    free(stored);
+    if (bad == CL_ENOMEM) rc = cl_fail(err, CL_ENOMEM, "out of memory collecting outcomes");
+    else if (bad) {
+        char buf[1400];
+        cl_error_format(&e, buf, sizeof buf);
+        if (c->report) fprintf(c->report, "colony collect: refused %s\n", buf);
+        c->counts->refused++;
+    } else if (!strcmp(j->status, "done")) {
         if (marker) unlink(marker);
         c->counts->unchanged++;
     } else if (stat(path, &sb) != 0) {

@@ -76,6 +76,7 @@ int cl_jobs_claim(cl_db *db, const cl_claim_opts *o, cl_claimed_job *job, cl_err
     int rc = cl_db_begin(db, err);
     if (rc) return rc;
     rc = claim_step(db, o, job, err);
+    if (!rc && job->id && o->accept) rc = o->accept(o->accept_ctx, job, err);
     if (!rc && job->id) {
         char msg[400];
         snprintf(msg, sizeof msg, "claimed by %s (attempt %d)", o->owner, job->attempts);

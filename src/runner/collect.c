@@ -29,9 +29,11 @@ int cl_collect_outcomes(const char *db_path, int all, FILE *log, cl_collect_coun
     char *inbox = all ? NULL : inbox_of(db_path); /* all: every job on Slurm, no inbox */
     if (!all && !inbox) return cl_fail(err, CL_ENOMEM, "out of memory");
     cl_db db;
-    int rc = cl_db_open(&db, db_path, 0, 0, err);
+    int rc = cl_db_open(&db, db_path, 0, 0, err), absent = 0;
     if (!rc) {
-        rc = cl_jobs_collect(&db, inbox, log, n, err);
+        /* runs/ is this database's (no runs/: nothing was ever run, nothing to collect) */
+        rc = cl_jobs_claim_runs(&db, 0, &absent, err);
+        if (!rc && !absent) rc = cl_jobs_collect(&db, inbox, log, n, err);
         cl_db_close(&db);
     }
     free(inbox);

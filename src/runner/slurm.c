@@ -111,15 +111,15 @@ static int write_small(const char *dir, const char *name, const char *text, cl_e
     return rc;
 }
 
-int cl_slurm_prepare_job(const cl_job_row *j, cl_error *err)
+int cl_slurm_prepare_job(const cl_job_row *j, const char *dir, cl_error *err)
 {
-    int rc = cl_mkdir_p(j->dir, err);
+    int rc = cl_mkdir_p(dir, err);
     if (rc) return rc;
     char *task = cl_strdupf("colony-task 1\nkey %s\nsweep %s\nckpt_steps %ld\nckpt_seconds %.17g\n",
                             j->key, j->sweep, j->ckpt_steps, j->ckpt_seconds);
     if (!task) return cl_fail(err, CL_ENOMEM, "out of memory");
-    rc = write_small(j->dir, "scene.json", j->scene, err);
-    if (!rc) rc = write_small(j->dir, "task.txt", task, err);
+    rc = write_small(dir, "scene.json", j->scene, err);
+    if (!rc) rc = write_small(dir, "task.txt", task, err);
     free(task);
     return rc;
 }

@@ -29,8 +29,9 @@ typedef struct {
     const char *db_path;
 } cl_slurm_submit_opts;
 
-/* Writes the files a task needs into each job's run directory (durably). */
-int cl_slurm_prepare_job(const cl_job_row *j, cl_error *err);
+/* Writes the files a task needs into job j's run directory dir (its row's
+ * dir resolved, jobdb/run_dirs.c), durably. */
+int cl_slurm_prepare_job(const cl_job_row *j, const char *dir, cl_error *err);
 /* The batch script for an array of ntasks tasks over the task list `list`. */
 char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const char *list,
                       const char *logdir, size_t ntasks);

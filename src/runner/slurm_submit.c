@@ -159,7 +159,7 @@ static void submission_free(submission *u)
 
 /* one target: a sweep file (its jobs go into the database, its slurm: section is the default)
  * or a sweep's name */
-static int take_target(submission *u, const char *target, size_t t, const char *runs)
+static int take_target(submission *u, const char *target, size_t t)
 {
     cl_sweep sw;
     cl_submit_counts c = {0};
@@ -167,7 +167,7 @@ static int take_target(submission *u, const char *target, size_t t, const char *
     if (!is_file(target))
         return (u->names[t] = strdup(target)) ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
     if ((rc = cl_sweep_load(&sw, target, &u->err))) return rc;
-    if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, runs, 0, 0, &c, &u->err))) {
+    if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, 0, 0, &c, &u->err))) {
         cl_sweep_free(&sw);
         return rc;
     }
@@ -185,11 +185,8 @@ static int take_targets(submission *u, const char *const *targets, size_t ntarge
     u->ntargets = ntargets;
     if (!(u->names = calloc(ntargets ? ntargets : 1, sizeof *u->names)))
         return cl_fail(&u->err, CL_ENOMEM, "out of memory");
-    char *runs = cl_runs_dir_dup(u->dbpath);
-    if (!runs) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
     int rc = 0;
-    for (size_t t = 0; t < ntargets && !rc; t++) rc = take_target(u, targets[t], t, runs);
-    free(runs);
+    for (size_t t = 0; t < ntargets && !rc; t++) rc = take_target(u, targets[t], t);
     return rc;
 }
 
@@ -269,14 +266,26 @@ static int prepare_dirs(submission *u)
                        "%s has a space or shell character: the batch script cannot name it",
                        unsafe);
     if (u->dry) return 0;
-    int rc = cl_mkdir_p(u->logdir, &u->err);
+    /* every picked job's directory checked before anything is made, and runs/ this database's */
+    char **dirs = calloc(u->npick ? u->npick : 1, sizeof *dirs);
+    int rc = dirs ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    for (size_t k = 0; k < u->npick && !rc; k++) {
+        const cl_job_row *j = &u->l.v[u->pick[k]];
+        rc = cl_jobs_run_path(&u->db, j->id, j->key, j->dir, 1, &dirs[k], &u->err);
+    }
+    if (!rc) rc = cl_jobs_claim_runs(&u->db, 1, NULL, &u->err);
+    if (!rc) rc = cl_mkdir_p(u->logdir, &u->err);
     for (size_t k = 0; k < u->npick && !rc; k++)
-        rc = cl_slurm_prepare_job(&u->l.v[u->pick[k]], &u->err);
+        rc = cl_slurm_prepare_job(&u->l.v[u->pick[k]], dirs[k], &u->err);
+    for (size_t k = 0; dirs && k < u->npick; k++) free(dirs[k]);
+    free(dirs);
     if (!rc) sync(); /* the run directories are on disk before any task reads them */
     return rc;
 }
 
-/* the task list: line t holds task t's job directories, tab-separated */
+/* the task list: line t holds task t's job directories, tab-separated, as the database
+   stores them (runs/NAME): a task resolves them against the folder that holds the list's
+   runs/ (slurm_task.c), so the list names the same directories wherever the project is */
 static void write_list(const submission *u, size_t first, size_t end, size_t K, size_t ntasks,
                        FILE *lf)
 {

@@ -2,6 +2,7 @@
  * run directory (see slurm.h). */
 #include "slurm.h"
 #include "../base/fsutil.h"
+#include "../base/runpath.h"
 #include "../jobdb/outcome.h"
 #include "../results/result_h5.h"
 #include "../results/result_read.h"
@@ -473,6 +474,63 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     return rc;
 }
 
+/* The project folder of a task list: the list lies in <folder>/runs/slurm/ (heap; NULL with
+   err filled when it does not). */
+static char *list_folder(const char *list, cl_error *err)
+{
+    char *real = realpath(list, NULL); /* a bare name from inside runs/slurm/ too */
+    char *slurm = cl_db_folder_dup(real ? real : list),
+         *runs = slurm ? cl_db_folder_dup(slurm) : NULL,
+         *folder = runs ? cl_db_folder_dup(runs) : NULL;
+    const char *s = slurm ? strrchr(slurm, '/') : NULL, *r = runs ? strrchr(runs, '/') : NULL;
+    int ok = folder && s && r && !strcmp(s + 1, "slurm") && !strcmp(r + 1, CL_RUNS_DIR);
+    if (!folder) cl_fail(err, CL_ENOMEM, "out of memory");
+    else if (!ok)
+        cl_fail_at(err, CL_EINPUT, list, 0, 0,
+                   "a task list lies in runs/slurm/ of its project (colony slurm submit writes "
+                   "it there), and names run directories under that runs/");
+    free(real);
+    free(slurm);
+    free(runs);
+    if (!ok) {
+        free(folder);
+        folder = NULL;
+    }
+    return folder;
+}
+
+/* Entry k of a task list's line: a run directory as the database stores it (runs/NAME),
+   or an absolute path under the project's runs/ (lists written before paths were
+   relative), resolved against the project folder and checked with the files a task
+   replaces there (base/runpath.h). */
+static int list_entry_dir(const char *list, long index, const char *folder, const char *entry,
+                          char **out, cl_error *err)
+{
+    *out = NULL;
+    char *real = entry[0] == '/' ? realpath(folder, NULL) : NULL,
+         *rel = entry[0] == '/' ? (real ? cl_runpath_relative(real, entry) : NULL) : strdup(entry),
+         *row = cl_strdupf("%s: line %ld", list, index + 1);
+    free(real);
+    int rc = row ? 0 : cl_fail(err, CL_ENOMEM, "out of memory");
+    const char *files[] = {"",           "/checkpoint.h5", "/checkpoint.h5.prev",
+                           "/result.h5", "/outcome.txt",   "/lock"};
+    for (size_t k = 0; k < sizeof files / sizeof files[0] && !rc; k++) {
+        char *stored = cl_strdupf("%s%s", rel ? rel : entry, files[k]), *p = NULL;
+        rc = stored ? cl_runpath_resolve(folder, stored, k == 0, row, &p, err)
+                    : cl_fail(err, CL_ENOMEM, "out of memory");
+        if (k == 0) *out = p;
+        else free(p);
+        free(stored);
+    }
+    if (rc) {
+        free(*out);
+        *out = NULL;
+    }
+    free(rel);
+    free(row);
+    return rc;
+}
+
 int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_task_counts *counts,
                   cl_error *err)
 {
@@ -492,15 +550,18 @@ int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_
         return cl_fail_at(err, CL_EINPUT, list, 0, 0,
                           "the task list has no line for array index %ld", index);
     }
-    int rc = 0;
-    for (char *save = NULL, *dir = strtok_r(line, "\t\n", &save); dir && !rc;
-         dir = strtok_r(NULL, "\t\n", &save)) {
+    char *folder = list_folder(list, err);
+    int rc = folder ? 0 : err->code;
+    for (char *save = NULL, *entry = strtok_r(line, "\t\n", &save); entry && !rc;
+         entry = strtok_r(NULL, "\t\n", &save)) {
         if (stop && *stop) {
             counts->interrupted++;
             continue;
         } /* left for a resubmission */
-        char status[32] = "";
-        rc = run_job(dir, stop, status, sizeof status, err);
+        char status[32] = "", *dir = NULL;
+        rc = list_entry_dir(list, index, folder, entry, &dir, err);
+        if (!rc) rc = run_job(dir, stop, status, sizeof status, err);
+        free(dir);
         if (rc) break;
         if (!strcmp(status, "done")) counts->done++;
         else if (!strcmp(status, "failed")) counts->failed++;
@@ -508,5 +569,6 @@ int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_
         else counts->skipped++;
     }
     free(line);
+    free(folder);
     return rc;
 }

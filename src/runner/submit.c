@@ -1,8 +1,9 @@
 /* submit.c: a sweep's jobs recorded in the database, keyed by the SHA-256 of
  * their canonical scene, so a sweep submitted twice adds nothing; their run
- * directories lie in runs/ beside the database. */
+ * directories lie in runs/ beside the database, recorded relative to its folder. */
 #include "submit.h"
 #include "../jobdb/jobs.h"
+#include "../base/runpath.h"
 #include "../base/strbuf.h"
 #include <libgen.h>
 #include <stdio.h>
@@ -23,8 +24,8 @@ char *cl_runs_dir_dup(const char *db_path)
 }
 
 /* One job of the sweep: counted as existing or added (and recorded unless dry). */
-static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, const char *runs_dir,
-                      int dry_run, int verbose, cl_submit_counts *counts, cl_error *err)
+static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, int dry_run, int verbose,
+                      cl_submit_counts *counts, cl_error *err)
 {
     int exists = 0, rc = cl_jobs_submit_exists(s, j->key, &exists, err);
     if (rc) return rc;
@@ -33,7 +34,7 @@ static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, const char *r
         counts->added++;
         if (!dry_run) {
             cl_strbuf b = {0};
-            cl_strbuf_addf(&b, "%s/%.16s", runs_dir, j->key);
+            cl_strbuf_addf(&b, CL_RUNS_DIR "/%.16s", j->key);
             char *dir = cl_strbuf_take(&b);
             if (!dir) return cl_fail(err, CL_ENOMEM, "out of memory recording a job");
             cl_job_record r = {.key = j->key,
@@ -53,8 +54,8 @@ static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, const char *r
     return 0;
 }
 
-int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, int verbose,
-              cl_submit_counts *counts, cl_error *err)
+int cl_submit(cl_db *db, const cl_sweep *sw, int dry_run, int verbose, cl_submit_counts *counts,
+              cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     cl_sweep_record rec = {.name = sw->name,
@@ -65,7 +66,7 @@ int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, 
     int rc = cl_jobs_submit_begin(db, &rec, !dry_run, &s, err);
     if (rc) return rc;
     for (size_t k = 0; k < sw->njobs && !rc; k++)
-        rc = submit_job(s, &sw->jobs[k], runs_dir, dry_run, verbose, counts, err);
+        rc = submit_job(s, &sw->jobs[k], dry_run, verbose, counts, err);
     int end = cl_jobs_submit_end(s, rc == 0, err);
     if (!rc) rc = end;
     if (rc) memset(counts, 0, sizeof *counts);

@@ -9,9 +9,10 @@ typedef struct {
 } cl_submit_counts;
 
 /* Jobs whose key is already in the database are left as they are. With
- * dry_run nothing is written. runs_dir: where job directories go. */
-int cl_submit(cl_db *db, const cl_sweep *sw, const char *runs_dir, int dry_run, int verbose,
-              cl_submit_counts *counts, cl_error *err);
+ * dry_run nothing is written. A job's directory is recorded as runs/<key, 16
+ * digits>, relative to the database's folder (base/runpath.h). */
+int cl_submit(cl_db *db, const cl_sweep *sw, int dry_run, int verbose, cl_submit_counts *counts,
+              cl_error *err);
 /* The directory for job directories next to a database: <db dir>/runs
  * (a heap string, NULL when out of memory). */
 char *cl_runs_dir_dup(const char *db_path);

@@ -1,7 +1,9 @@
 /* worker.c: one worker of colony run: claims a job with a lease, runs it
  * with heartbeats and checkpoints (run_scene.h), and records its result,
  * summary and slice rows, or why it stopped; a lost lease stops it without
- * writing. */
+ * writing. The job's directory is resolved and checked as it is claimed
+ * (jobdb/run_dirs.c): a row pointing outside runs/ is refused before
+ * anything is made, read or removed there. */
 #include "worker.h"
 #include "../jobdb/jobs.h"
 #include "../results/result_h5.h"
@@ -19,7 +21,44 @@ typedef struct {
     const cl_worker_opts *o;
     const cl_claimed_job *job;
     cl_lease lease;
+    const char *dir; /* the job's run directory, resolved */
 } run_ctx;
+
+/* The paths of a claimed job, resolved against the database's folder and checked. */
+typedef struct {
+    cl_db *db;
+    char *dir, *ckpt, *prev, *result;
+} job_paths;
+
+static void job_paths_free(job_paths *p)
+{
+    free(p->dir);
+    free(p->ckpt);
+    free(p->prev);
+    free(p->result);
+    p->dir = p->ckpt = p->prev = p->result = NULL;
+}
+
+/* The claim's check (inside its transaction): the run directory and the files the worker
+   reads, writes or replaces there lie under runs/ with no symbolic link on the way, and
+   runs/ is this database's; else the claim is undone. */
+static int accept_job(void *ctx, const cl_claimed_job *job, cl_error *err)
+{
+    job_paths *p = ctx;
+    job_paths_free(p);
+    char **out[] = {&p->dir, &p->ckpt, &p->prev, &p->result};
+    const char *names[] = {"", "/checkpoint.h5", "/checkpoint.h5.prev", "/result.h5"};
+    int rc = 0;
+    for (size_t k = 0; k < 4 && !rc; k++) {
+        char *stored = cl_strdupf("%s%s", job->dir, names[k]);
+        rc = stored ? cl_jobs_run_path(p->db, job->id, job->key, stored, k == 0, out[k], err)
+                    : cl_fail(err, CL_ENOMEM, "out of memory claiming a job");
+        free(stored);
+    }
+    if (!rc) rc = cl_jobs_claim_runs(p->db, 1, NULL, err);
+    if (rc) job_paths_free(p);
+    return rc;
+}
 
 /* the job's figures, its wall time counting every attempt's */
 static cl_job_progress progress_of(const run_ctx *c, const cl_run_progress *p)
@@ -43,7 +82,12 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
 {
     run_ctx *c = ctx;
     cl_job_progress jp = progress_of(c, p);
-    return cl_jobs_checkpoint(c->db, &c->lease, &jp, path, sha, err);
+    (void)path; /* recorded as the database stores it: relative to its folder */
+    char *stored = cl_strdupf("%s/checkpoint.h5", c->job->dir);
+    int rc = stored ? cl_jobs_checkpoint(c->db, &c->lease, &jp, stored, sha, err)
+                    : cl_fail(err, CL_ENOMEM, "out of memory recording a checkpoint");
+    free(stored);
+    return rc;
 }
 
 /* Whether file is present, readable and one of the checksums the database knows;
@@ -68,16 +112,19 @@ static int checkpoint_good(const cl_claimed_job *job, const char *file, cl_strbu
 }
 
 /* The newest checkpoint file whose checksum the database knows (*out, a heap
-   string), or none (*out NULL), with an event when it is not the current one. */
-static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, char **out, cl_error *err)
+   string), or none (*out NULL), with an event when it is not the current one. The
+   files are the job directory's checkpoint.h5 and its .prev (ckpt, resolved); the
+   row's checkpoint column only says whether there is one. */
+static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, const char *ckpt, char **out,
+                             cl_error *err)
 {
     *out = NULL;
     if (!job->ckpt[0]) return 0;
     cl_strbuf pb = {0}, why = {0};
-    cl_strbuf_addf(&pb, "%s.prev", job->ckpt);
+    cl_strbuf_addf(&pb, "%s.prev", ckpt);
     char *prev = cl_strbuf_take(&pb);
     if (!prev) return cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
-    const char *files[2] = {job->ckpt, prev};
+    const char *files[2] = {ckpt, prev};
     int k = 0, rc = 0;
     while (k < 2 && !checkpoint_good(job, files[k], &why)) k++;
     if (k < 2 && !(*out = strdup(files[k])))
@@ -137,7 +184,11 @@ static int finish(run_ctx *c, const cl_run_summary *sum, cl_error *err)
     cl_job_progress jp = progress_of(c, &p);
     cl_job_summary js = summary_of(c->job, sum);
     cl_slice_source rows = {result_slice_rows, (void *)sum->result};
-    return cl_jobs_finish(c->db, &c->lease, &jp, sum->result, sum->digest, &js, rows, err);
+    char *stored = cl_strdupf("%s/result.h5", c->job->dir); /* as the database stores it */
+    int rc = stored ? cl_jobs_finish(c->db, &c->lease, &jp, stored, sum->digest, &js, rows, err)
+                    : cl_fail(err, CL_ENOMEM, "out of memory recording a result");
+    free(stored);
+    return rc;
 }
 
 /* Marks the job failed or interrupted with a reason, if still ours; a failure to
@@ -178,7 +229,7 @@ static int prepare_resume(cl_db *db, const cl_claimed_job *job, const char *ckpt
                           cl_error *e)
 {
     char *from = NULL;
-    int rc = choose_checkpoint(db, job, &from, e);
+    int rc = choose_checkpoint(db, job, ckpt_path, &from, e);
     *resume = !rc && from;
     if (!rc && from && strcmp(from, ckpt_path) != 0) {
         /* resuming from the kept previous one: make it the current */
@@ -197,12 +248,12 @@ static int run_job(run_ctx *c, const cl_scene *sc, volatile sig_atomic_t *stop, 
     const cl_claimed_job *job = c->job;
     const cl_worker_opts *o = c->o;
     cl_strbuf b = {0};
-    cl_strbuf_addf(&b, "%s/checkpoint.h5", job->dir);
+    cl_strbuf_addf(&b, "%s/checkpoint.h5", c->dir);
     char *ckpt_path = cl_strbuf_take(&b);
     if (!ckpt_path) return cl_fail(e, CL_ENOMEM, "out of memory starting job %.16s", job->key);
     int resume = 0, rc = prepare_resume(c->db, job, ckpt_path, &resume, e);
     cl_run_opts ro = {
-        .out_dir = job->dir,
+        .out_dir = c->dir,
         .checkpoint = ckpt_path,
         .ckpt_every_steps = job->ckpt_steps,
         .ckpt_every_seconds = job->ckpt_seconds,
@@ -298,23 +349,30 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
     char host[256] = "localhost", owner[300];
     gethostname(host, sizeof host - 1);
     snprintf(owner, sizeof owner, "%s:%ld", host, (long)getpid());
-    cl_claim_opts co = {
-        .owner = owner, .lease_s = o->lease_s, .retry_failed = o->retry_failed, .sweep = o->sweep};
+    job_paths paths = {.db = &db};
+    cl_claim_opts co = {.owner = owner,
+                        .lease_s = o->lease_s,
+                        .retry_failed = o->retry_failed,
+                        .sweep = o->sweep,
+                        .accept = accept_job,
+                        .accept_ctx = &paths};
     long taken = 0;
     while (!rc && !(stop && *stop) && (o->limit <= 0 || taken < o->limit)) {
         cl_claimed_job job;
         if ((rc = cl_jobs_claim(&db, &co, &job, err)) != 0) break;
         if (!job.id) break;
         taken++;
-        run_ctx c = {
-            .db = &db,
-            .o = o,
-            .job = &job,
-            .lease = {.id = job.id, .key = job.key, .owner = owner, .lease_s = o->lease_s}};
+        run_ctx c = {.db = &db,
+                     .o = o,
+                     .job = &job,
+                     .lease = {.id = job.id, .key = job.key, .owner = owner, .lease_s = o->lease_s},
+                     .dir = paths.dir};
         int halt = work_on(&c, stop, counts);
         cl_claimed_job_free(&job);
+        job_paths_free(&paths);
         if (halt) break;
     }
+    job_paths_free(&paths);
     cl_db_close(&db);
     return rc;
 }

@@ -56,7 +56,7 @@ axes: {seed: [1]}
 EOF
 "$colony" submit "$tmp/sweep.yaml" --db "$tmp/j.db" >/dev/null &&
   "$colony" run --db "$tmp/j.db" --quiet || fail=1
-ck=$(q "$tmp/j.db" "SELECT checkpoint FROM jobs")
+ck=$tmp/$(q "$tmp/j.db" "SELECT checkpoint FROM jobs") # stored relative to the database's folder
 n=$(checksummed "$ck") || fail=1
 check '[ "${n:-0}" -gt 50 ]' "the checkpoint $ck: $n objects, every one checksummed"
 
@@ -129,7 +129,7 @@ mkdir "$tmp/o"
 db=$tmp/o/o.db # its jobs beside it, apart from the finished job's above
 "$colony" submit "$tmp/sweep.yaml" --db "$db" >/dev/null || fail=1
 COLONY_FAULT=ckpt-enospc=2 "$colony" run --db "$db" --quiet 2>/dev/null
-ck=$(q "$db" "SELECT checkpoint FROM jobs")
+ck=$tmp/o/$(q "$db" "SELECT checkpoint FROM jobs")
 check '[ "$(q "$db" "SELECT status FROM jobs")" = interrupted ] && [ -f "$ck" ]' \
   "a job interrupted with a checkpoint"
 h5repack "$ck" "$tmp/ck0.h5" && mv "$tmp/ck0.h5" "$ck" || fail=1

@@ -111,7 +111,7 @@ cp "$db" "$tmp/v5.db"
 sqlite3 "$tmp/v5.db" "ALTER TABLE summaries DROP COLUMN cell_steps; ALTER TABLE summaries DROP COLUMN attempt_s; ALTER TABLE summaries DROP COLUMN peak_memory_mib; PRAGMA user_version = 5" || fail=1
 jobs5=$(sqlite3 "$tmp/v5.db" "SELECT count(*) FROM jobs")
 "$colony" status --db "$tmp/v5.db" >/dev/null 2>"$tmp/err" || fail=1
-check '[ "$(sqlite3 "$tmp/v5.db" "PRAGMA user_version")" = 6 ] && sqlite3 "$tmp/v5.db" "SELECT peak_memory_mib, cell_steps, attempt_s FROM summaries" >/dev/null && [ "$(sqlite3 "$tmp/v5.db" "SELECT count(*) FROM jobs")" = "$jobs5" ] && [ "$jobs5" -gt 0 ]' "a version-5 database migrates to 6 with its $jobs5 jobs: $(cat "$tmp/err")"
+check '[ "$(sqlite3 "$tmp/v5.db" "PRAGMA user_version")" = 7 ] && sqlite3 "$tmp/v5.db" "SELECT peak_memory_mib, cell_steps, attempt_s FROM summaries" >/dev/null && [ "$(sqlite3 "$tmp/v5.db" "SELECT count(*) FROM jobs")" = "$jobs5" ] && [ "$jobs5" -gt 0 ]' "a version-5 database migrates to 7 with its $jobs5 jobs: $(cat "$tmp/err")"
 # not a colony database
 echo "hello" >"$tmp/junk.db"
 "$colony" status --db "$tmp/junk.db" 2>"$tmp/err" && fail=1
@@ -173,7 +173,7 @@ YAML
 "$colony" run --db "$db" --sweep blow --quiet
 check '[ "$(q "SELECT status FROM jobs WHERE sweep = '"'"'blow'"'"'")" = failed ]' "unstable job marked failed"
 check 'q "SELECT error FROM jobs WHERE sweep = '"'"'blow'"'"'" | grep -q "unstable at step [0-9]"' "failure names the step: $(q "SELECT error FROM jobs WHERE sweep = 'blow'")"
-check '[ -z "$(q "SELECT result FROM jobs WHERE sweep = '"'"'blow'"'"'")" ] && [ ! -e "$(q "SELECT dir FROM jobs WHERE sweep = '"'"'blow'"'"'")/result.h5" ]' "no result written for a failed job"
+check '[ -z "$(q "SELECT result FROM jobs WHERE sweep = '"'"'blow'"'"'")" ] && [ ! -e "$tmp/$(q "SELECT dir FROM jobs WHERE sweep = '"'"'blow'"'"'")/result.h5" ]' "no result written for a failed job"
 "$colony" status --db "$db" --sweep blow | grep -q "unstable at step" || { echo "FAILED: status shows the last error"; fail=1; }
 
 # query formats

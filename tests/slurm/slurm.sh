@@ -48,7 +48,7 @@ for c in T R K; do mkdir -p "$tmp/$c"; COLONY_FAULT=ckpt-sleep=500 "$colony" slu
 mkdir -p "$tmp/L"
 COLONY_FAULT=ckpt-sleep=1500 "$colony" slurm submit "$long" --db "$tmp/L/colony.db" --time 1 --signal-seconds 59 >"$tmp/L/submit.out" 2>&1
 for c in T R K L; do check 'grep -q "submitted 1 jobs as array" "$tmp/$c/submit.out"' "submit ($c): $(cat "$tmp/$c/submit.out")"; done
-dir_of() { q "$1" "SELECT dir FROM jobs"; }
+dir_of() { echo "$(dirname "$1")/$(q "$1" "SELECT dir FROM jobs")"; } # stored relative to the database's folder
 # A (below) runs beside them
 mkdir -p "$tmp/A"
 "$colony" slurm submit "$sweep" --db "$tmp/A/colony.db" --chunk 2 >"$tmp/A/submit.out" 2>&1
@@ -60,6 +60,7 @@ done
 # a second task for a job whose lock is live leaves it alone
 d=$(dir_of "$tmp/T/colony.db")
 list=$(ls "$tmp/T/runs/slurm/"*.list)
+check '[ "$(cat "$list")" = "$(q "$tmp/T/colony.db" "SELECT dir FROM jobs")" ]' "the task list names the run directory as the database does, relative: $(cat "$list")"
 before=$(stat -c %Y "$d/checkpoint.sums")
 out=$("$colony" slurm task --list "$list" --index 0 2>&1)
 check 'grep -q "running elsewhere" <<<"$out"' "a second task for a live job says so: $out"
@@ -96,7 +97,7 @@ for c in T R K L; do
   check '[ "$d" = "$ref_long" ]' "($c) resumed through Slurm: digest $d vs $ref_long"
   check 'grep -q "(resuming)" "$tmp/$c/runs/slurm/logs/"*.out' "($c) the second run resumed from a checkpoint"
   if [ "$c" = T ]; then # stopped cleanly: each attempt's wall time counted once, as in the result
-    rw=$(h5dump -m %.6f -a /colony/wall_s "$(q "$tmp/$c/colony.db" "SELECT result FROM jobs")" | sed -n 's/.*(0): *//p')
+    rw=$(h5dump -m %.6f -a /colony/wall_s "$tmp/$c/$(q "$tmp/$c/colony.db" "SELECT result FROM jobs")" | sed -n 's/.*(0): *//p')
     w=$(q "$tmp/$c/colony.db" "SELECT wall_s FROM jobs")
     check 'awk -v a="$w" -v b="$rw" "BEGIN { exit !(b > 0 && a < b + 0.2 && a > b - 0.2) }"' "($c) the job's wall_s $w s is the result's $rw s"
   fi
@@ -106,7 +107,7 @@ done
 
 # A: the sweep as a chunked array (2 jobs per task), a corrupted and a foreign outcome
 check 'grep -q "submitted 4 jobs as array .* (2 tasks, chunked" "$tmp/A/submit.out"' "chunked submit: $(cat "$tmp/A/submit.out")"
-mapfile -t dirs < <(q "$tmp/A/colony.db" "SELECT dir FROM jobs ORDER BY id")
+mapfile -t dirs < <(q "$tmp/A/colony.db" "SELECT '$tmp/A/' || dir FROM jobs ORDER BY id")
 runs=$(cat "$tmp/A/runs/slurm/logs/"*.out | grep -c ' of slurmtest')
 check '[ "$runs" -eq 4 ] && [ "$(cat "$tmp/A/runs/slurm/logs/"*.out | grep " of slurmtest" | sort -u | wc -l)" -eq 4 ]' "the chunked array ran every job once ($runs runs)"
 cp "${dirs[0]}/outcome.txt" "$tmp/good0"
@@ -118,8 +119,8 @@ check '[ $rc -eq 1 ]' "collect exits 1 when it refuses a file"
 check 'grep -q "refused ${dirs[0]}/outcome.txt:[0-9]*:1: the checksum does not match" <<<"$out"' "a corrupted outcome is refused, naming the file: $out"
 check 'grep -q "refused ${dirs[2]}/outcome.txt: the outcome of job" <<<"$out"' "a foreign outcome is refused, naming the file"
 check 'grep -q "collected 2 outcomes" <<<"$out"' "the other two are imported"
-check '[ "$(q "$tmp/A/colony.db" "SELECT count(*) FROM slice_stats s JOIN jobs j ON j.id = s.job WHERE j.dir IN ('"'${dirs[0]}', '${dirs[2]}'"')")" -eq 0 ]' "the refused jobs have no rows"
-check '[ "$(q "$tmp/A/colony.db" "SELECT status FROM jobs WHERE dir = '"'${dirs[0]}'"'")" = pending ]' "a refused job is unchanged"
+check '[ "$(q "$tmp/A/colony.db" "SELECT count(*) FROM slice_stats s JOIN jobs j ON j.id = s.job WHERE j.dir IN ('"'${dirs[0]#$tmp/A/}', '${dirs[2]#$tmp/A/}'"')")" -eq 0 ]' "the refused jobs have no rows"
+check '[ "$(q "$tmp/A/colony.db" "SELECT status FROM jobs WHERE dir = '"'${dirs[0]#$tmp/A/}'"'")" = pending ]' "a refused job is unchanged"
 cp "$tmp/good0" "${dirs[0]}/outcome.txt"; cp "$tmp/good2" "${dirs[2]}/outcome.txt"
 out=$("$colony" collect --db "$tmp/A/colony.db" 2>&1)
 check 'grep -q "collected 2 outcomes" <<<"$out"' "the repaired outcomes are imported: $out"

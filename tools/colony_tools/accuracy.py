@@ -297,14 +297,14 @@ def convergence_section(db, out, figpath):
     if not jobs:
         return None
     ref = next(j for j in jobs if json.loads(j[0]).get("name") == "reference")
-    rid, rx, ru, rl = final_states(ref[1])
+    rid, rx, ru, rl = final_states(data.run_path(db, ref[1]))
     series = {}
     for grp, result, steps, wall in jobs:
         if grp == ref[0]:
             continue
         p = json.loads(grp)
         m = p["integrator.method"]
-        ids, x, u, ln = final_states(result)
+        ids, x, u, ln = final_states(data.run_path(db, result))
         if not np.array_equal(ids, rid):
             continue
         err = np.max(np.linalg.norm(x - rx, axis=1) + 0.5 * rl * np.linalg.norm(u - ru, axis=1))

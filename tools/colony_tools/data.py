@@ -7,6 +7,7 @@ Debian's python3-numpy and python3-h5py only.
 """
 import json
 import math
+import os
 import sqlite3
 import subprocess
 
@@ -28,6 +29,13 @@ def aggregate(colony, db_path, sweeps):
         subprocess.run([colony, "aggregate", sweep, "--db", db_path], check=False, stdout=subprocess.DEVNULL)
 
 
+def run_path(db, stored):
+    """A path the jobs table stores (runs/<key>/result.h5), relative to the
+    database's folder, as a path to open."""
+    main = next(r for r in db.execute("PRAGMA database_list") if r[1] == "main")[2]
+    return os.path.join(os.path.dirname(main), stored)
+
+
 def done_groups(db, sweep):
     """The parameter groups (JSON, seed left out) with a done job, sorted."""
     return [r[0] for r in db.execute("SELECT DISTINCT grp FROM jobs WHERE sweep = ? AND status = 'done' ORDER BY grp",
@@ -36,8 +44,8 @@ def done_groups(db, sweep):
 
 def done_results(db, sweep, grp):
     """The result files of the group's done jobs, by seed."""
-    return [r[0] for r in db.execute("SELECT result FROM jobs WHERE sweep = ? AND grp = ? AND status = 'done' ORDER BY seed",
-                                     (sweep, grp))]
+    return [run_path(db, r[0]) for r in db.execute("SELECT result FROM jobs WHERE sweep = ? AND grp = ? AND status = 'done' "
+                                                   "ORDER BY seed", (sweep, grp))]
 
 
 def ensemble_rows(db, sweep, grp, target, observable=None):
