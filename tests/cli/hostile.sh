@@ -134,4 +134,74 @@ for col in dir scene; do
   check '[ "$(sqlite3 "$tmp/e.db" "SELECT status, attempts FROM jobs; SELECT count(*) FROM events")" = "$before" ]' "empty jobs.$col: the row and the events unchanged"
   check '[ ! -e "$tmp/runs" ]' "empty jobs.$col: no job directory made"
 done
+
+# paths the database stores are relative to its folder (runs/<key>) and must
+# stay under its runs/ with no symbolic link on the way; runs/ belongs to one
+# database. A job stopped deterministically: killed while writing its second
+# checkpoint (the first is the one to resume from).
+write ck "sweep: p
+scene: $scene
+set: {stop.steps: 40000}
+checkpoint: {every_steps: 10000}
+axes: {seed: [1]}"
+sha_tree() { (cd "$1" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
+killed_run() { # folder: the sweep submitted there, its job killed in its second checkpoint
+  mkdir -p "$1" && "$colony" submit "$tmp/ck.yaml" --db "$1/c.db" >/dev/null || fail=1
+  COLONY_LEASE_S=1 COLONY_FAULT=ckpt-kill=2 $T "$colony" run --db "$1/c.db" --quiet 2>/dev/null
+}
+mkdir -p "$tmp/ref" && "$colony" submit "$tmp/ck.yaml" --db "$tmp/ref/c.db" >/dev/null &&
+  "$colony" run --db "$tmp/ref/c.db" --quiet || fail=1
+ref=$(sqlite3 "$tmp/ref/c.db" "SELECT digest FROM jobs")
+check '[ "$(sqlite3 "$tmp/ref/c.db" "SELECT dir FROM jobs")" = "runs/$(sqlite3 "$tmp/ref/c.db" "SELECT substr(key, 1, 16) FROM jobs")" ]' "a job's directory is stored as runs/<key>"
+# a project moved, and one copied, resume from the checkpoint that travelled with them
+killed_run "$tmp/proj"
+mv "$tmp/proj" "$tmp/moved" && cp -a "$tmp/moved" "$tmp/copy" && sleep 1.1 # the dead worker's lease runs out
+moved_before=$(sha_tree "$tmp/moved/runs")
+for p in copy moved; do
+  $T "$colony" run --db "$tmp/$p/c.db" --quiet 2>"$tmp/err"
+  check '[ "$(sqlite3 "$tmp/$p/c.db" "SELECT status, digest FROM jobs")" = "done|$ref" ]' "$p project: done with the uninterrupted digest: $(sqlite3 "$tmp/$p/c.db" "SELECT status, digest FROM jobs") $(cat "$tmp/err")"
+  check '[ "$(sqlite3 "$tmp/$p/c.db" "SELECT message FROM events WHERE kind = '"'"'resumed'"'"'")" = "resumed from step 10240" ] && [ -z "$(sqlite3 "$tmp/$p/c.db" "SELECT 1 FROM events WHERE kind LIKE '"'"'checkpoint-%'"'"'")" ]' "$p project: resumed from its checkpoint: $(sqlite3 "$tmp/$p/c.db" "SELECT kind, message FROM events")"
+  [ $p = copy ] && check '[ "$(sha_tree "$tmp/moved/runs")" = "$moved_before" ]' "the copy ran in its own folder: the original's files untouched"
+done
+check '[ ! -e "$tmp/proj" ]' "nothing made where the project was"
+# an old (version 6) database with absolute paths under its folder migrates and resumes
+killed_run "$tmp/old"
+f=$(realpath "$tmp/old")
+sqlite3 "$tmp/old/c.db" "DROP TABLE identity; UPDATE jobs SET dir = '$f/' || dir, checkpoint = '$f/' || checkpoint; PRAGMA user_version = 6" && rm "$tmp/old/runs/.colony-db" || fail=1
+cp "$tmp/old/c.db" "$tmp/v6.db" # with the paths of another folder, once moved
+sleep 1.1
+$T "$colony" run --db "$tmp/old/c.db" --quiet 2>"$tmp/err"
+check '[ "$(sqlite3 "$tmp/old/c.db" "PRAGMA user_version; SELECT dir, checkpoint, status, digest FROM jobs")" = "$(printf "7\n%s|%s/checkpoint.h5|done|%s" "$(sqlite3 "$tmp/ref/c.db" "SELECT dir FROM jobs")" "$(sqlite3 "$tmp/ref/c.db" "SELECT dir FROM jobs")" "$ref")" ] && grep -q "resumed from step 10240" <<<"$(sqlite3 "$tmp/old/c.db" "SELECT message FROM events")"' "a version-6 database migrates its paths and resumes: $(sqlite3 "$tmp/old/c.db" "PRAGMA user_version; SELECT dir, checkpoint, status, digest FROM jobs") $(cat "$tmp/err")"
+mkdir "$tmp/v6" && mv "$tmp/v6.db" "$tmp/v6/c.db"
+before=$(sqlite3 "$tmp/v6/c.db" .dump | md5sum)
+refused "version 6, paths elsewhere" "cannot migrate to schema version 7: 1 job names a path outside" "$colony" run --db "$tmp/v6/c.db" --quiet
+check 'grep -qF "job 1 (" "$tmp/err" && grep -qF "$f/runs/" "$tmp/err"' "the migration names the row and its path: $(cat "$tmp/err")"
+check '[ "$(sqlite3 "$tmp/v6/c.db" .dump | md5sum)" = "$before" ] && [ ! -e "$tmp/v6/runs" ]' "a refused migration changes nothing"
+# rows pointing outside runs/: refused, the row and a victim's files as they were
+mkdir -p "$tmp/victim" && echo precious >"$tmp/victim/result.h5" && echo precious >"$tmp/victim/checkpoint.h5"
+victim=$(sha_tree "$tmp/victim")
+for way in absolute dotdot symlink; do
+  rm -rf "$tmp/t" && mkdir "$tmp/t" && "$colony" submit "$tmp/ck.yaml" --db "$tmp/t/c.db" >/dev/null || fail=1
+  d=$(sqlite3 "$tmp/t/c.db" "SELECT dir FROM jobs")
+  case $way in
+    absolute) sqlite3 "$tmp/t/c.db" "UPDATE jobs SET dir = '$tmp/victim'"; want="path '$tmp/victim' is refused" ;;
+    dotdot) sqlite3 "$tmp/t/c.db" "UPDATE jobs SET dir = 'runs/../../victim'"; want="path 'runs/../../victim' is refused" ;;
+    symlink) mkdir "$tmp/t/runs" && ln -s "$tmp/victim" "$tmp/t/$d"; want="$tmp/t/$d is on the way and it is a symbolic link" ;;
+  esac
+  before=$(sqlite3 "$tmp/t/c.db" "SELECT status, attempts, dir FROM jobs; SELECT count(*) FROM events")
+  refused "dir $way" "$want" "$colony" run --db "$tmp/t/c.db" --quiet
+  check 'grep -qF "c.db: job 1 (" "$tmp/err"' "dir $way: the row is named: $(cat "$tmp/err")"
+  check '[ "$(sqlite3 "$tmp/t/c.db" "SELECT status, attempts, dir FROM jobs; SELECT count(*) FROM events")" = "$before" ]' "dir $way: the row and its events as they were"
+  check '[ "$(sha_tree "$tmp/victim")" = "$victim" ]' "dir $way: the files outside are byte for byte as they were"
+done
+# two databases on one runs/: the second is refused, the first's files (its
+# job killed mid-run, its working files left) are as they were
+killed_run "$tmp/two"
+"$colony" submit "$tmp/ck.yaml" --db "$tmp/two/b.db" >/dev/null || fail=1
+first=$(sha_tree "$tmp/two/runs")
+sleep 1.1
+refused "a second database on runs/" "$tmp/two/runs belongs to another database ($(realpath "$tmp/two")/c.db" "$colony" run --db "$tmp/two/b.db" --quiet
+check 'grep -qF "not to $tmp/two/b.db" "$tmp/err"' "both databases named: $(cat "$tmp/err")"
+check '[ "$(sha_tree "$tmp/two/runs")" = "$first" ] && ls "$tmp/two/runs/"*/result.h5.tmp.* >/dev/null' "the first database's files, its working file among them, as they were"
+check '[ "$(sqlite3 "$tmp/two/b.db" "SELECT status, attempts FROM jobs")" = "pending|0" ]' "the second database's job left pending"
 exit $fail
