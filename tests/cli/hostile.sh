@@ -147,7 +147,9 @@ axes: {seed: [1]}"
 sha_tree() { (cd "$1" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
 killed_run() { # folder: the sweep submitted there, its job killed in its second checkpoint
   mkdir -p "$1" && "$colony" submit "$tmp/ck.yaml" --db "$1/c.db" >/dev/null || fail=1
-  COLONY_LEASE_S=1 COLONY_FAULT=ckpt-kill=2 $T "$colony" run --db "$1/c.db" --quiet 2>/dev/null
+  local k=$1/c.db
+  ( COLONY_LEASE_S=1 COLONY_FAULT=ckpt-kill=2 $T "$colony" run --db "$k" --quiet 2>/dev/null; : ) 2>/dev/null
+  check '[ "$(sqlite3 "$k" "SELECT status, step FROM jobs")" = "running|10240" ]' "$1: killed in its second checkpoint, the first recorded: $(sqlite3 "$k" "SELECT status, step FROM jobs")"
 }
 mkdir -p "$tmp/ref" && "$colony" submit "$tmp/ck.yaml" --db "$tmp/ref/c.db" >/dev/null &&
   "$colony" run --db "$tmp/ref/c.db" --quiet || fail=1
