@@ -9,6 +9,7 @@
 #include "../analysis/theory.h"
 #include "../analysis/welford.h"
 #include "../base/json_text.h"
+#include "../base/runpath.h"
 #include "../input/scene_yaml.h"
 #include "../view/movie.h"
 #include "../view/render.h"
@@ -428,18 +429,24 @@ int cl_report_write_science(cl_report *r, cl_strbuf *b)
 /* ---- pictures ---- */
 
 /* a picture of the group's job at DIR/render/group-K.png; a job whose result cannot be drawn
-   has none, and log says why */
+   (its path read back from the database is refused unless it lies under the database's runs/:
+   base/runpath.h) has none, and log says why */
 static void render_group(cl_report *r, cl_report_group *g, size_t k, const char *dir)
 {
     group_scene s = scene_of(g);
     cl_render_opts ro = {.color = CL_COLOR_S, .size = 480};
     cl_view_parse(s.ok && s.geometry == CL_GEOM_SPHERE ? "+x" : "top", ro.view);
     char *name = cl_strdupf("render/group-%zu.png", k), *out = cl_strdupf("%s/%s", dir, name);
-    cl_render_request q = {g->render_result, "last", out, NULL, ro};
+    char *folder = cl_db_folder_dup(r->o->db_path),
+         *row = cl_strdupf("job %lld", (long long)g->render_job);
+    char *result = NULL;
     cl_render_done d = {0};
     cl_error e;
     cl_error_clear(&e);
-    if (name && out && cl_render_frames(&q, &d, &e) == 0) {
+    int ok = name && out && folder && row &&
+             cl_runpath_resolve(folder, g->render_result, 0, row, &result, &e) == 0;
+    cl_render_request q = {result, "last", out, NULL, ro};
+    if (ok && cl_render_frames(&q, &d, &e) == 0) {
         g->render_file = name;
         name = NULL;
         r->nrenders++;
@@ -452,6 +459,9 @@ static void render_group(cl_report *r, cl_report_group *g, size_t k, const char 
     cl_render_done_free(&d);
     free(name);
     free(out);
+    free(folder);
+    free(row);
+    free(result);
 }
 
 int cl_report_render(cl_report *r, const char *dir)

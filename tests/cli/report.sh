@@ -127,6 +127,15 @@ print("text ok")
 PY
 check 'grep -q "text ok" "$tmp/hostile"' "the strings read back as the same text: $(tail -2 "$tmp/hostile")"
 
+# ---- a path read back is checked: a result outside the database's runs/ is not read ----
+first=$(sqlite3 "$db" "SELECT id FROM jobs WHERE status = 'done' ORDER BY grp, seed, id LIMIT 1")
+sql "UPDATE jobs SET result = '$tmp/elsewhere/result.h5' WHERE id = $first"
+mkdir -p "$tmp/elsewhere" && cp "$(dirname "$db")/$(sqlite3 "$db" "SELECT result FROM jobs WHERE status = 'done' AND id != $first LIMIT 1")" "$tmp/elsewhere/result.h5"
+$T "$colony" report --out "$tmp/paths" --db "$db" >/dev/null 2>"$tmp/err"
+rc=$?
+check '[ $rc -eq 0 ] && grep -q "no picture of job $first: .*refused" "$tmp/err" && [ ! -e "$tmp/paths/render/group-1.png" ] && [ -s "$tmp/paths/data.js" ]' \
+  "a result path outside runs/ is refused, the page written without its picture (rc $rc): $(cat "$tmp/err")"
+
 # ---- a bad request writes nothing ----
 $T "$colony" report nosuch --out "$tmp/none1" --db "$db" >/dev/null 2>"$tmp/err"
 rc=$?
