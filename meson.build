@@ -59,7 +59,7 @@ effects_dep = declare_dependency(link_with : effects_lib, dependencies : core_de
 
 analysis_lib = static_library('colony_analysis',
   'src/analysis/growth_rate.c', 'src/analysis/welford.c', 'src/analysis/theory.c', 'src/analysis/frame.c', 'src/analysis/derived.c',
-  'src/analysis/density_rate.c',
+  'src/analysis/density_rate.c', 'src/analysis/defect_mesh.c', 'src/analysis/defects.c',
   dependencies : core_dep)
 analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_dep)
 
