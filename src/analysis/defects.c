@@ -3,6 +3,7 @@
  * and binned in that order, so every sum runs in the same order whatever
  * order the cells came in. */
 #include "defects.h"
+#include "../core/cells.h"
 #include "../core/error.h"
 #include "../core/surface.h"
 #include "../core/vec3.h"
@@ -596,6 +597,26 @@ int cl_defects_find(cl_defects *d, const cl_defect_params *p, size_t n, const do
     if (!rc) rc = merge_defects(d, &s, p);
     cellset_free(&s);
     if (rc) cl_defects_free(d);
+    return rc;
+}
+
+cl_defect_params cl_defect_params_of_sim(const cl_sim *s)
+{
+    int sphere = s->scene->surface.kind == CL_SURFACE_SPHERE;
+    return cl_defect_params_default(s->d0, sphere ? s->scene->surface.radius : 0.0);
+}
+
+int cl_defects_of_sim(cl_defects *d, const cl_defect_params *p, const cl_sim *s)
+{
+    size_t n = s->c.n;
+    double *a = malloc((n ? n : 1) * sizeof *a);
+    if (!a) {
+        memset(d, 0, sizeof *d);
+        return CL_ENOMEM;
+    }
+    for (size_t i = 0; i < n; i++) a[i] = cl_cell_area(s->c.l[i], s->d0);
+    int rc = cl_defects_find(d, p, n, s->c.x, s->c.u, a);
+    free(a);
     return rc;
 }
 

@@ -28,6 +28,7 @@
  * bit for bit. */
 #ifndef CL_DEFECTS_H
 #define CL_DEFECTS_H
+#include "../core/sim.h"
 #include "../core/table.h"
 #include "defect_mesh.h"
 #include <stddef.h>
@@ -98,6 +99,10 @@ typedef struct {
 int cl_defects_find(cl_defects *d, const cl_defect_params *p, size_t n, const double *x,
                     const double *u, const double *a);
 void cl_defects_free(cl_defects *d);
+/* The defaults for a simulation (its d0 and, on a sphere, its radius). */
+cl_defect_params cl_defect_params_of_sim(const cl_sim *s);
+/* cl_defects_find on a simulation's cells, each of area cl_cell_area(l, d0). */
+int cl_defects_of_sim(cl_defects *d, const cl_defect_params *p, const cl_sim *s);
 
 /* The two lists as tables pointing into d: "defects_local" and "defects"
  * (x, y, z, q, S, psi, px, py, pz, spiral, kind, members), with the checks

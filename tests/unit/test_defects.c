@@ -7,9 +7,9 @@
  * wrong without the transport angle or the spherical excess; the icosphere
  * itself; and the cells' order, which changes nothing. */
 #include "analysis/defects.h"
+#include "helpers.h"
 #include "core/surface.h"
 #include "core/vec3.h"
-#include "t.h"
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -332,6 +332,51 @@ static void sphere_fields(void)
     }
 }
 
+/* Cells on the northern cap only: the pole's +1 inside, the rest
+ * undefined; the total and the winding around the defined region agree. */
+static void sphere_cap(void)
+{
+    cl_defect_params p = cl_defect_params_default(D0, RS);
+    cells all = sphere_cells(longitude, NULL, 0), cap = {0};
+    for (size_t i = 0; i < all.n; i++)
+        if (all.x[3 * i + 2] > 0.3 * RS) push(&cap, all.x + 3 * i, all.u + 3 * i);
+    cl_defects d;
+    CHECK(cl_defects_find(&d, &p, cap.n, cap.x, cap.u, cap.a) == 0, "find");
+    CHECK(!d.complete && d.ok && d.ndefined < d.mesh.nnodes / 2,
+          "cap: partly defined, checks pass");
+    CHECK_NEAR(d.total, 1.0, 1e-9, "cap: the pole's +1");
+    CHECK_NEAR(d.boundary, 1.0, 1e-9, "cap: winding around its edge");
+    CHECK(d.merged.n == 1 && d.merged.q[0] == 1.0 && d.merged.z[0] > RS - p.h,
+          "cap: +1 at the pole");
+    cl_defects_free(&d);
+    cells_free(&all);
+    cells_free(&cap);
+}
+
+/* A simulation's cells, through cl_defects_of_sim. */
+static void from_sim(void)
+{
+    cl_sim s;
+    cl_scene sc;
+    if (make_sim(&s, &sc,
+                 "surface: {kind: sphere, radius: 10 um}\neffects: {}\ninitial: {kind: random, "
+                 "count: 300, radius: 100 um, length: 1 um}\nstop: {steps: 1}\nseed: 4\n") != 0) {
+        CHECK(0, "sphere scene");
+        return;
+    }
+    cl_defect_params p = cl_defect_params_of_sim(&s);
+    CHECK(p.R == 10.0 && p.r_c == 3.0 * s.d0, "parameters of the scene: R %g, r_c %g", p.R, p.r_c);
+    cl_defects d;
+    CHECK(cl_defects_of_sim(&d, &p, &s) == 0, "defects of a simulation");
+    CHECK(d.noff == 0 && fabs(d.total - d.boundary) < 1e-6, "simulation: checks pass");
+    printf("random sphere colony: %zu cells, %zu of %zu nodes defined, %zu local, %zu merged, "
+           "total %g\n",
+           s.c.n, d.ndefined, d.mesh.nnodes, d.local.n, d.merged.n, d.total);
+    cl_defects_free(&d);
+    cl_sim_free(&s);
+    cl_scene_free(&sc);
+}
+
 static double local_sum(const cl_defects *d)
 {
     double s = 0;
@@ -466,6 +511,8 @@ int main(void)
     noise();
     sphere_fields();
     sphere_terms_matter();
+    sphere_cap();
+    from_sim();
     permutation();
     return T_DONE();
 }
