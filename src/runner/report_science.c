@@ -364,12 +364,32 @@ static void write_profile(cl_report *r, cl_strbuf *b, const group_scene *s, cons
     r->nprofiles++;
 }
 
+static int by_value(const void *pa, const void *pb)
+{
+    double a = *(const double *)pa, b = *(const double *)pb;
+    return a < b ? -1 : a > b;
+}
+
+/* the index of target among the sweep's distinct targets (sorted, nt of them) */
+static int frame_of(const double *targets, size_t nt, double target)
+{
+    size_t k = 0;
+    while (k < nt && targets[k] != target) k++;
+    return (int)k;
+}
+
 static void write_profiles_of(cl_report *r, cl_strbuf *b, ens_row *v, size_t n)
 {
     qsort(v, n, sizeof *v, by_profile);
+    double *targets = malloc((n ? n : 1) * sizeof *targets);
+    size_t nt = 0;
+    for (size_t k = 0; targets && k < n; k++) targets[nt++] = v[k].target;
+    if (targets) qsort(targets, nt, sizeof *targets, by_value);
+    size_t u = 0;
+    for (size_t k = 0; k < nt; k++)
+        if (!u || targets[k] != targets[u - 1]) targets[u++] = targets[k];
     group_scene s = {0};
     size_t scene_group = (size_t)-1;
-    int frame = 0;
     for (size_t a = 0; a < n;) {
         size_t z = a + 1;
         while (z < n && v[z].group == v[a].group && v[z].target == v[a].target &&
@@ -378,11 +398,11 @@ static void write_profiles_of(cl_report *r, cl_strbuf *b, ens_row *v, size_t n)
         if (v[a].group != scene_group) {
             scene_group = v[a].group;
             s = scene_of(&r->groups[scene_group]);
-            frame = 0;
-        } else if (v[a].target != v[a - 1].target) frame++;
-        write_profile(r, b, &s, v + a, z - a, frame);
+        }
+        write_profile(r, b, &s, v + a, z - a, targets ? frame_of(targets, u, v[a].target) : -1);
         a = z;
     }
+    free(targets);
 }
 
 /* the ensembles of one sweep's groups, as rows with their mean and standard error */

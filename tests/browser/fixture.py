@@ -7,13 +7,16 @@ and tables the page should show.
         writes DIR/data.js and DIR/render/*.png (the page's assets are not copied)
     fixture.py --expect DIR/data.js
         prints, as JSON, what the page should hold: {"plots": {kind: n},
-        "tables": {kind: n}, "renders": n, "jobs": n, "hostile": [strings]}
+        "tables": {kind: n}, "renders": n, "jobs": n, "profile_sets": [{"sweep", "frames",
+        "default", "shown": [observables by frame], "all": [with the area-weighted]}]}
 
 The page's rules that --expect follows (src/view/report/report.js):
   tables   sweeps: 1; jobs: 1; summaries: 1 when there are groups
   plots    timeline: 1 when the timeline has a row with a start; histogram: one per job
            metric (wall_s, cell_steps_per_s, peak_rss_mb) with a finite value;
-           profile: one per (sweep, frame, observable) of the profiles;
+           profile: per sweep, one per observable at the frame chosen at first (its last: frames
+           are keyed by target_kind and target, coverage before time, each ascending), less
+           the area-weighted "X_aw" of an "X" there (shown only when their toggle is on);
            summary: one per summary quantity with a finite value in a group
   renders  one picture per group whose render is a relative path inside the
            report folder (no scheme, no "..", not absolute)
@@ -43,8 +46,20 @@ HOSTILE = {
     "unit": "<i>um</i>",
     "summary": "<img src=x onerror=alert(9)>",
     "target_kind": "coverage\u0000<u>",
+    "doc": 'order <img src=x onerror="window.__pwned=8"> & more',
 }
 LONG_ERROR = "numerical failure: non-finite position at step 41237, cell 118: " + "x&<>\"'" * 820  # about 5,000 characters
+OBSERVABLES = {  # name: (unit, what it is), as colony describes them
+    "S": ("", "nematic order S = cos 2 alpha"),
+    "theta_dot": ("1/h", "velocity along e1 (on a sphere theta_dot = v.theta-hat / R)"),
+    "v_x": ("um/h", "velocity along e1"),
+    "rho_local": ("", "local density: the area the cells cover over the slice's area"),
+    "pressure": ("Pa", "pressure p = (sigma11 + sigma22)/2"),
+    "G_tt": ("1/h", "growth strain element G11 = g/(l + d0) cos^2 alpha"),
+    "G_pp": ("1/h", "growth strain element G22 = g/(l + d0) sin^2 alpha"),
+    "sigma_xx": ("Pa", "virial stress along e1, -W11/a (compression positive)"),
+    "sigma_yy": ("Pa", "virial stress along e2, -W22/a (compression positive)"),
+}
 METRICS = ("wall_s", "cell_steps_per_s", "peak_rss_mb")
 SUMMARY_UNITS = {"k_g": "1/h", "rho_rate_bulk": "1/h", "rho_rate_paper": "1/h", "rho_rate_flux": "1/h", "gamma": ""}
 JOB_COLUMNS = ["id", "sweep", "group", "seed", "status", "attempts", "resumes", "wall_s", "cell_steps",
@@ -220,11 +235,15 @@ def make(n_jobs, n_sweeps, failures, hostile, seed, outdir, slurm=False):
                 png(os.path.join(outdir, rel), rnd)
                 grp["render"] = rel
                 grp["render_job"] = next(j[0] for j in jobs if j[2] == first_group + gi and j[4] == "done")
-            # the profiles: S and theta_dot against theta at two frames (sphere), S at one (flat)
+            # the profiles, in the order colony writes them (by name): a sphere's at three
+            # coverages (the second group does not reach the last), a channel's at two times
             if grp["done"] == 0:
                 continue
-            frames = [(2, 0.5), (4, 1.0)] if s != 1 else [(3, 1.0)]
-            obs = ["S", "theta_dot"] if s != 1 else ["S"]
+            if s != 1:
+                frames = [(0, 0.5), (1, 0.75)] + ([] if gi == 1 else [(2, 1.0)])
+                kind, obs = "coverage", ["G_pp", "G_tt", "S", "S_aw", "pressure", "rho_local", "theta_dot", "theta_dot_aw"]
+            else:
+                frames, kind, obs = [(0, 2.0), (1, 4.0)], "time", ["S", "sigma_xx", "sigma_yy", "v_x"]
             for frame, target in frames:
                 for o in obs:
                     nsl = 36 if s != 1 else 24
@@ -234,24 +253,32 @@ def make(n_jobs, n_sweeps, failures, hostile, seed, outdir, slurm=False):
                     else:
                         xs = [sig(math.pi * (i + 0.5) / nsl, 4) for i in range(nsl)]
                         coord, unit = "theta", "rad"
-                    amp = 0.35 + 0.05 * ld if o == "S" else k_g * 0.6
+                    base = o[:-3] if o.endswith("_aw") else o
+                    amp = {"S": 0.35 + 0.05 * ld, "pressure": 4e4, "rho_local": 0.2}.get(base, k_g * 0.6) * (1 + 0.3 * frame)
                     mean, sem, seeds = [], [], []
                     for i, x in enumerate(xs):
-                        edge = (x / xs[-1]) * target
-                        if edge > 0.97 and i > nsl * 0.8 and o == "theta_dot":
+                        edge = (x / xs[-1]) * target / (1.0 if s != 1 else 4.0)
+                        if edge > 0.97 and i > nsl * 0.8 and base == "theta_dot":
                             mean.append(None); sem.append(None); seeds.append(0)
                             continue
-                        base = amp * math.sin(math.pi * edge) * (1 if o == "S" else math.tan(min(x, 3.0) / 2) * 0.3)
-                        mean.append(sig(base + rnd.gauss(0, 0.02), 4))
-                        sem.append(sig(abs(rnd.gauss(0.03, 0.008)) + 0.01, 3))
+                        shape = math.sin(math.pi * edge) * (1 if base != "theta_dot" else math.tan(min(x, 3.0) / 2) * 0.3)
+                        mean.append(sig(amp * shape * (0.97 if o != base else 1) + amp * rnd.gauss(0, 0.02), 4))
+                        sem.append(sig(abs(amp) * (abs(rnd.gauss(0.03, 0.008)) + 0.01), 3))
                         seeds.append(grp["done"])
                     theory = None
                     if o == "S" and s != 1:
                         tx = [sig(math.pi * i / 90, 4) for i in range(91)]
                         theory = {"x": tx, "y": [sig(amp * 1.05 * math.sin(math.pi * (x / xs[-1]) * target), 4) for x in tx],
                                   "label": HOSTILE["theory"] if hostile else "strain-element prediction"}
+                    unit_o, doc = OBSERVABLES[base]
+                    if o != base:
+                        doc += " (area-weighted mean)"
+                    if hostile and o == "S" and s == 1:
+                        doc = HOSTILE["doc"]
                     profiles.append({"sweep": name, "group": first_group + gi, "frame": frame, "target": target,
-                                     "target_kind": HOSTILE["target_kind"] if (hostile and s == 1) else "coverage", "observable": HOSTILE["observable"] if (hostile and o == "theta_dot") else o,
+                                     "target_kind": HOSTILE["target_kind"] if (hostile and s == 1) else kind,
+                                     "observable": HOSTILE["observable"] if (hostile and o == "theta_dot") else o,
+                                     "unit": unit_o, "doc": doc,
                                      "coord": coord, "coord_unit": unit, "x": xs, "mean": mean, "sem": sem, "seeds": seeds,
                                      "theory": theory})
         sweeps.append({"name": name, "file": "jobs/%s.yaml" % name, "created": iso(t0 - 600), "counts": counts, "workers": workers})
@@ -337,7 +364,8 @@ def expect(r):
     start = (tl.get("columns") or []).index("start_s") if "start_s" in (tl.get("columns") or []) else None
     plots = {"timeline": 1 if start is not None and any(finite(row[start]) for row in tl.get("rows") or []) else 0}
     plots["histogram"] = sum(1 for m in METRICS if m in cols and any(finite(row[cols.index(m)]) for row in rows))
-    plots["profile"] = len({(p.get("sweep"), p.get("frame"), p.get("observable")) for p in r.get("profiles") or []})
+    sets = expect_profiles(r)
+    plots["profile"] = sum(len(x["shown"][x["default"]]) for x in sets)
     keys = list(r.get("summary_units") or {})
     for g in groups:
         keys += [k for k in (g.get("summaries") or {}) if k not in keys]
@@ -345,7 +373,65 @@ def expect(r):
                                                   for v in list(s.get("values") or []) + [s.get("mean")]))
     tables = {"sweeps": 1, "jobs": 1, "summaries": 1 if groups else 0}
     return {"plots": plots, "tables": tables, "renders": sum(1 for g in groups if render_ok(g.get("render"))),
-            "jobs": len(rows)}
+            "jobs": len(rows), "profile_sets": sets}
+
+
+VELOCITY = ("theta_dot", "v_r", "v_x")
+E1 = {"theta": "tt", "r": "rr", "x": "xx"}  # the first component's suffix in each geometry
+
+
+def observable_order(name, coord):
+    """The page's sort key of an observable: S, the velocity, rho_local, pressure, G_*, A_*, sigma_*, the rest;
+    an area-weighted X_aw right after its X."""
+    aw = name.endswith("_aw")
+    base = name[:-3] if aw else name
+    m = re.match(r"^(G|A|sigma)_(.+)$", base, re.S)
+    rank = (0 if base == "S" else 1 if base in VELOCITY else 2 if base == "rho_local" else 3 if base == "pressure"
+            else {"G": 4, "A": 5, "sigma": 6}[m.group(1)] if m else 7)
+    return (rank, 0 if m and m.group(2) == E1.get(coord) else 1, base.encode("utf-16-be"), 1 if aw else 0)
+
+
+def expect_profiles(r):
+    """Per sweep with profiles, in the page's order: its frames (keyed by target_kind and target:
+    coverage, then time, then the others, each by target), the one chosen at first (the last), and
+    at each frame the observables plotted without the area-weighted means ("shown", with their "units"
+    and "docs") and with them ("all")."""
+    profs = [p for p in r.get("profiles") or [] if isinstance(p, dict) and isinstance(p.get("x"), list)]
+    names = [s.get("name") for s in r.get("sweeps") or []]
+    by = {}
+    for p in profs:
+        by.setdefault(p.get("sweep"), []).append(p)
+    out = []
+    for sweep in sorted(by, key=lambda s: names.index(s) if s in names else len(names)):
+        ps = by[sweep]
+        coord = next((p["coord"] for p in ps if isinstance(p.get("coord"), str) and p["coord"]), "coordinate")
+        frames = {}
+        for p in ps:
+            if finite(p.get("target")):
+                k = (p.get("target_kind") if isinstance(p.get("target_kind"), str) and p.get("target_kind") else "target", p["target"])
+            else:
+                k = ("frame", p.get("frame") if finite(p.get("frame")) else None)
+            frames.setdefault(k, []).append(p)
+        kinds = []
+        for k in frames:
+            if k[0] not in kinds:
+                kinds.append(k[0])
+        krank = lambda k: ["coverage", "time"].index(k) if k in ("coverage", "time") else 2 + kinds.index(k)
+        keys = sorted(frames, key=lambda k: (krank(k[0]), math.inf if k[1] is None else k[1]))
+        shown, every, units, docs = [], [], [], []
+        for k in keys:
+            name = lambda p: "" if p.get("observable") is None else str(p["observable"])
+            obs = list(dict.fromkeys(name(p) for p in frames[k]))
+            obs.sort(key=lambda o: observable_order(o, coord))
+            aw = lambda o: o.endswith("_aw") and o[:-3] in obs
+            first = lambda o, f: next((p[f] for p in frames[k] if name(p) == o and isinstance(p.get(f), str) and p[f]), "")
+            every.append(obs)
+            shown.append([o for o in obs if not aw(o)])
+            units.append([first(o, "unit") for o in shown[-1]])
+            docs.append([first(o, "doc") for o in shown[-1]])
+        out.append({"sweep": sweep, "frames": len(keys), "default": len(keys) - 1, "shown": shown, "all": every,
+                    "units": units, "docs": docs})
+    return out
 
 
 def main():

@@ -20,8 +20,12 @@ as one JSON object, what a test checks against the data it was made from:
                             and of coloured ones (what the plots draw)
   interact                  with --interact: sorting, paging, filtering and hovering, each
                             with what the page showed and what the data says it should
+  profiles, profile_problems  each sweep's profiles as shown (frame buttons, plots), then with
+                            the area-weighted means, another frame chosen (its plots redrawn
+                            with its data) and a group hidden; what was not as the data says
 
-usage: inspect_report.py DIR [--screenshot PNG [--full]] [--texts JSON] [--interact] [--timeout S]
+usage: inspect_report.py DIR [--screenshot PNG [--full | --clip-to SELECTOR]] [--texts JSON] [--interact]
+                         [--timeout S] [--size WxH]
 """
 import argparse
 import json
@@ -135,15 +139,95 @@ def interact(page, report):
             if tip:
                 out["timeline_tip"] = tip
                 break
-    # a profile: the legend's live values under the mouse
-    r = rect("[data-plot=profile] .u-over")
-    out["profile_legend"] = None
-    if r:
-        page.mouse_move(r[0] + r[2] * 0.5, r[1] + r[3] * 0.5)
-        time.sleep(0.05)
-        out["profile_legend"] = page.evaluate("Array.from(document.querySelectorAll('[data-plot=profile]')[0].querySelectorAll('.u-legend tr:not(.u-theory) .u-value')).map(v => v.textContent).slice(0, 3)")
-        page.mouse_move(0, 0)
     return out
+
+
+SETS = r"""(() => Array.from(document.querySelectorAll("[data-profiles]")).map((b) => {
+  const buttons = Array.from(b.querySelectorAll(".frames button")), figs = Array.from(b.querySelectorAll("[data-plot=profile]"));
+  const digest = (c) => { if (!c) return null; const s = c.toDataURL(); let h = 5381; for (let i = 0; i < s.length; i++) h = (h * 33 + s.charCodeAt(i)) | 0; return h; };
+  return {buttons: buttons.length, pressed: buttons.map((x, i) => (x.getAttribute("aria-pressed") === "true" ? i : -1)).filter((i) => i >= 0),
+          titles: figs.map((f) => f.querySelector(".plot-title").textContent), labels: figs.map((f) => f.querySelector(".plot-title").title),
+          subs: figs.map((f) => (f.querySelector(".plot-sub") || {}).textContent || ""), frames: figs.map((f) => f.getAttribute("data-frame")),
+          drawn: figs.filter((f) => f.querySelector("canvas")).length, digests: figs.map((f) => digest(f.querySelector("canvas"))),
+          aw: !!b.querySelector(".profile-bar input[type=checkbox]"), keys: Array.from(b.querySelectorAll(".keys button")).map((k) => k.textContent)};
+}))()"""
+
+
+def clip(s, n):
+    return s if len(s) <= n else s[:n - 1] + "\u2026"
+
+
+def profiles(page, report):
+    """The profiles as the page shows them at first, and after choosing another frame, the
+    area-weighted means and hiding a group; returns (what it saw, what was wrong)."""
+    want = fixture.expect_profiles(report)
+    titles = lambda names: [clip(shown(o), 40) for o in names]
+    got = page.evaluate(SETS)
+    seen = {"sets": got}
+    bad = []
+    if len(got) != len(want):
+        return seen, ["%d sweeps with profiles shown, %d expected" % (len(got), len(want))]
+    for k, (g, w) in enumerate(zip(got, want)):
+        name = "profiles of %s" % clip(shown(str(w["sweep"])), 40)
+        if g["buttons"] != w["frames"] or g["pressed"] != [w["default"]]:
+            bad.append("%s: %d frame buttons, pressed %s; expected %d, the last pressed" % (name, g["buttons"], g["pressed"], w["frames"]))
+        if g["titles"] != titles(w["shown"][w["default"]]):
+            bad.append("%s: plots %s, expected %s" % (name, g["titles"], titles(w["shown"][w["default"]])))
+        d = w["default"]
+        labels = [clip(shown(o), 40) + (" (%s)" % clip(shown(u), 16) if u else "") for o, u in zip(w["shown"][d], w["units"][d])]
+        if g["labels"] != labels or g["subs"] != [clip(shown(doc), 200) for doc in w["docs"][d]]:
+            bad.append("%s: y axes %s and subtitles %s; expected %s and %s" % (name, g["labels"], g["subs"], labels, w["docs"][d]))
+        if g["drawn"] != len(g["titles"]) or set(g["frames"]) - {str(w["default"])}:
+            bad.append("%s: %d of %d plots drawn, of frames %s" % (name, g["drawn"], len(g["titles"]), sorted(set(g["frames"]))))
+        if g["aw"] != any(a != b for a, b in zip(w["all"], w["shown"])):
+            bad.append("%s: an area-weighted toggle %s" % (name, "shown where there is none" if g["aw"] else "missing"))
+
+    def box(k, js):
+        return page.evaluate("(() => { const b = document.querySelectorAll('[data-profiles]')[%d]; %s })()" % (k, js))
+    # the area-weighted means: on, then off again
+    k = next((k for k, w in enumerate(want) if w["all"][w["default"]] != w["shown"][w["default"]]), None)
+    if k is not None:
+        flip = "const c = b.querySelector('.profile-bar input[type=checkbox]'); c.click(); return Array.from(b.querySelectorAll('[data-plot=profile] .plot-title')).map((t) => t.textContent);"
+        on, off = box(k, flip), box(k, flip)
+        w = want[k]
+        seen["aw"] = {"on": on, "off": off}
+        if on != titles(w["all"][w["default"]]) or off != titles(w["shown"][w["default"]]):
+            bad.append("area-weighted means: with them %s, expected %s; without %s" % (on, titles(w["all"][w["default"]]), off))
+    # another frame: the first; every plot redrawn with that frame's data
+    k = next((k for k, w in enumerate(want) if w["frames"] > 1), None)
+    if k is not None:
+        w, before = want[k], got[k]
+        t = box(k, "const t = performance.now(); b.querySelector('.frames button').click(); return performance.now() - t;")
+        after = page.evaluate(SETS)[k]
+        seen["switch"] = {"ms": round(t, 1), "after": after}
+        if after["pressed"] != [0] or after["titles"] != titles(w["shown"][0]) or set(after["frames"]) != {"0"} or after["drawn"] != len(after["titles"]):
+            bad.append("the first frame chosen: pressed %s, plots %s of frames %s (%d drawn); expected %s" % (
+                after["pressed"], after["titles"], sorted(set(after["frames"])), after["drawn"], titles(w["shown"][0])))
+        old = dict(zip(before["titles"], before["digests"]))
+        same = [t for t, d in zip(after["titles"], after["digests"]) if t in old and old[t] == d]
+        if same or not set(old) & set(after["titles"]):
+            bad.append("the first frame chosen: plots not redrawn with its data: %s" % same)
+    # a group hidden by its key: gone from the values under the mouse
+    k = next((k for k, g in enumerate(got) if g["keys"] and g["titles"]), None)
+    if k is not None:
+        def tip():
+            r = box(k, "const o = b.querySelector('[data-plot=profile] .u-over'); o.scrollIntoView({block: 'center'}); const r = o.getBoundingClientRect(); return [r.left, r.top, r.width, r.height];")
+            page.mouse_move(1, 1)
+            page.mouse_move(r[0] + r[2] * 0.5, r[1] + r[3] * 0.5)
+            time.sleep(0.05)
+            return box(k, "const t = b.querySelector('[data-plot=profile] .tip'); return t && t.style.display === 'block' ? t.textContent : null;")
+        tag = box(k, "return b.querySelector('.keys button .strong').textContent;")
+        t1 = tip()
+        pressed = box(k, "const x = b.querySelector('.keys button'); x.click(); return x.getAttribute('aria-pressed');")
+        t2 = tip()
+        box(k, "b.querySelector('.keys button').click();")
+        page.mouse_move(1, 1)
+        seen["hide"] = {"tag": tag, "before": t1, "after": t2, "pressed": pressed}
+        if not t1 or "\u00b1" not in t1 or tag not in t1:
+            bad.append("the values under the mouse: %r, expected %r with a mean \u00b1 SE" % (t1, tag))
+        if pressed != "false" or t2 is None or tag in t2:
+            bad.append("%r hidden (its key pressed %s): the values under the mouse still show it: %r" % (tag, pressed, t2))
+    return seen, bad
 
 
 def main():
@@ -151,6 +235,7 @@ def main():
     ap.add_argument("dir")
     ap.add_argument("--screenshot", help="save a PNG of the page's top (the header, the run, its plots) here")
     ap.add_argument("--full", action="store_true", help="the screenshot of the whole page (slower)")
+    ap.add_argument("--clip-to", metavar="SELECTOR", help="the screenshot down to the first element SELECTOR matches (a README's picture)")
     ap.add_argument("--texts", help="a JSON file: a list of strings the page must show as text")
     ap.add_argument("--interact", action="store_true")
     ap.add_argument("--timeout", type=float, default=90)
@@ -180,10 +265,12 @@ def main():
         out["csp"] = page.evaluate("(document.querySelector('meta[http-equiv=\"Content-Security-Policy\"]') || {}).content || null")
         if a.screenshot:
             page.evaluate("window.scrollTo(0, 0)")
-            page.screenshot(a.screenshot, max_height=16000 if a.full else 2400)
+            until = a.clip_to and page.evaluate("(() => { const e = document.querySelector(%s); return e ? Math.ceil(e.getBoundingClientRect().bottom + window.scrollY) + 14 : null; })()" % js(a.clip_to))
+            page.screenshot(a.screenshot, max_height=until or (16000 if a.full else 2400))
             out["nonblank"], out["coloured"] = pixels(a.screenshot)
         if a.interact:
             out["interact"] = interact(page, report)
+        out["profiles"], out["profile_problems"] = profiles(page, report)
         out["errors"] = page.errors()
         out["offsite"] = page.offsite(folder)
         out["requests"] = len(page.requests)

@@ -8,7 +8,10 @@
 # effect, look like something (a screenshot not blank), sort, page, filter
 # and hover right, and at 10,000 jobs draw its first plot within 3 s of
 # navigation with a data.js of at most 5 MB. Also a report with no jobs, and
-# a folder whose data.js is missing.
+# a folder whose data.js is missing, and the page `colony report` writes
+# for a small real sweep with a failed and an interrupted job. The profiles
+# show one frame at a time (the last at first, redrawn when another is
+# chosen), the physics first, the area-weighted means on request.
 # usage: report_browser.sh COLONY ROOT   (REPORT_SHOTS=DIR keeps screenshots of the whole pages there)
 set -u
 colony=$1 root=$(cd "$2" && pwd)
@@ -49,7 +52,22 @@ page_ok() {
   check '[ "$(q "$f" "d[\"expected\"][\"renders\"] == d[\"renders\"] == d[\"images\"]")" = True ]' "$name: pictures $(q "$f" "d[\"renders\"], d[\"images\"]"), expected $(q "$f" "d[\"expected\"][\"renders\"]")"
   check '[ "$(q "$f" "d[\"markup\"]")" = "[]" ] && [ "$(q "$f" "d[\"pwned\"]")" = None ]' "$name: no markup from the data took effect: $(q "$f" "d[\"markup\"], d[\"pwned\"]")"
   check '[ "$(q "$f" "\"connect-src '"'none'"'\" in (d[\"csp\"] or \"\") and \"default-src '"'none'"'\" in d[\"csp\"]")" = True ]' "$name: a Content-Security-Policy that forbids the network: $(q "$f" "d[\"csp\"]")"
+  check '[ "$(q "$f" "d[\"profile_problems\"]")" = "[]" ]' "$name: the profiles: a frame at a time, the physics first, the area-weighted on request, redrawn for another frame, groups hidden on a click: $(q "$f" "d[\"profile_problems\"]" | head -c 1500)"
 }
+
+# --- the real program's page: a small sweep run by colony (the demo sphere to coverage 0.3, frames
+# at 0.1, 0.2 and 0.3), one job then marked failed and one interrupted with hostile errors
+db=$tmp/real.db
+cat >"$tmp/real.yaml" <<YAML
+sweep: page-real
+scene: $root/jobs/scenes/demo.yaml
+set: {stop.coverage: 0.3, analysis.coverages: [0.1, 0.2, 0.3]}
+axes:
+  effects.division.length: [4 um, 6 um]
+  seed: {from: 1, to: 2}
+YAML
+{ timeout 120 "$colony" submit "$tmp/real.yaml" --db "$db" && timeout 120 "$colony" run -j 2 --quiet --db "$db"; } >"$tmp/real.out" 2>&1 &
+real_pid=$!
 
 # --- 60 jobs in two sweeps, with failures, interruptions and hostile strings everywhere
 make_report "$tmp/r60" --jobs 60 --failures --hostile || { echo "FAILED: fixture"; exit 1; }
@@ -65,7 +83,34 @@ if inspect hostile "$tmp/r60" --texts "$tmp/texts.json" --interact; then
   done
   check '[ "$(q "$f" "d[\"interact\"][\"failed_filter\"][\"shown\"].startswith(\"jobs 1–%d of %d (of 60)\" % ((d[\"interact\"][\"failed_filter\"][\"expected_count\"],) * 2))")" = True ]' "jobs table, only the failed: $(q "$f" "d[\"interact\"][\"failed_filter\"]")"
   check '[ "$(q "$f" "(d[\"interact\"][\"timeline_tip\"] or \"\").startswith(\"job \")")" = True ]' "the timeline names the attempt under the mouse: $(q "$f" "d[\"interact\"][\"timeline_tip\"]")"
-  check '[ "$(q "$f" "\"±\" in \" \".join(d[\"interact\"][\"profile_legend\"] or [])")" = True ]' "a profile's legend shows mean ± SE under the mouse: $(q "$f" "d[\"interact\"][\"profile_legend\"]")"
+fi
+
+# --- the real program's page: the sweep (run while the fixtures' pages are inspected), then the checks
+wait $real_pid
+check '[ "$(sqlite3 "$db" "SELECT count(*) FROM jobs WHERE status = '"'done'"'")" = 4 ]' "real: four jobs done: $(tail -3 "$tmp/real.out")"
+$py - "$db" "$tmp/real-texts.json" <<'PY'
+import json, sqlite3, sys
+failed = ('</script><script>window.__pwned=21</script><b>bold</b> <img src=x onerror="window.__pwned=22">'
+          ' \x1b[31mred\x1b[0m \x1b]0;title\x07 and\non a new line')
+interrupted = "interrupted: " + "<i>x</i> & \x1b[2J " * 312 + "end"  # about 5,000 characters
+assert len(interrupted) >= 5000
+db = sqlite3.connect(sys.argv[1])
+db.execute("UPDATE jobs SET status = 'failed', error = ? WHERE id = 1", (failed,))
+db.execute("UPDATE jobs SET status = 'interrupted', error = ?, finished = NULL WHERE id = 4", (interrupted,))
+db.commit()
+json.dump([failed, interrupted], open(sys.argv[2], "w"))
+PY
+timeout 60 "$colony" report --out "$tmp/real" --db "$db" >"$tmp/real.out" 2>&1
+check '[ -s "$tmp/real/data.js" ] && [ -s "$tmp/real/index.html" ]' "real: colony report wrote the page: $(tail -3 "$tmp/real.out")"
+if inspect real "$tmp/real" --texts "$tmp/real-texts.json"; then
+  f=$tmp/real.json
+  page_ok real
+  check '[ "$(q "$f" "d[\"texts_missing\"]")" = "[]" ]' "real: the hostile errors shown as text; missing: $(q "$f" "[s[:80] for s in d[\"texts_missing\"]]")"
+  check '[ "$(q "$f" "d[\"raw_controls\"]")" = "[]" ]' "real: control characters shown escaped, none raw: $(q "$f" "d[\"raw_controls\"]")"
+  check '[ "$(q "$f" "d[\"nonblank\"] > 0.1 and d[\"coloured\"] > 0.005")" = True ]' "real: a screenshot that is not blank: $(q "$f" "d[\"nonblank\"], d[\"coloured\"]")"
+  check '[ "$(q "$f" "[(s[\"frames\"], s[\"default\"], len(s[\"shown\"][s[\"default\"]])) for s in d[\"expected\"][\"profile_sets\"]]")" = "[(3, 2, 12)]" ]' \
+    "real: one sweep's profiles at three frames, twelve plots at the last: $(q "$f" "[(s[\"frames\"], s[\"default\"], s[\"shown\"][-1]) for s in d[\"expected\"][\"profile_sets\"]]")"
+  echo "report_browser: the real page: first plot at $(q "$f" "d[\"ready_ms\"]") ms, every plot at $(q "$f" "d[\"done_ms\"]") ms, another frame drawn in $(q "$f" "d[\"profiles\"].get(\"switch\", {}).get(\"ms\")") ms"
 fi
 
 # --- nothing to show: a sweep with no jobs (no timeline, profiles, summaries or pictures)

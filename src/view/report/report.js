@@ -13,9 +13,13 @@
  *   [data-table]  sweeps: 1; jobs: 1; summaries: 1 when there are groups
  *   [data-plot]   timeline: 1 when the timeline has a row with a start; histogram: one per job
  *                 metric (wall_s, cell_steps_per_s, peak_rss_mb) with a finite
- *                 value; profile: one per (sweep, frame, observable) of the
- *                 profiles; summary: one per summary quantity with a finite
- *                 value in a group
+ *                 value; profile: per sweep, one per observable at its chosen
+ *                 frame (at first its last: frames are keyed by target_kind and
+ *                 target, coverage before time, each ascending), less the
+ *                 area-weighted "X_aw" beside an "X" until their toggle is on;
+ *                 summary: one per summary quantity with a finite value in a group
+ *   [data-profiles]  a sweep's profiles: its frame buttons (.frames button,
+ *                 aria-pressed), its group keys (.keys button) and its plots
  *   [data-render] one per group whose render is a relative path in the folder
  * window.__reportReady (and __reportReadyMs, performance.now() at that point)
  * is set once the first plot has been drawn, window.__reportDone once every
@@ -183,8 +187,9 @@
     parent.appendChild(fig);
     return body;
   }
-  function plot(body, height, make) { // make(width) -> uPlot options and data
-    later(() => {
+  function plot(body, height, make, after, now) { // make(width) -> uPlot options and data; after(u, spec) once drawn; now: at once, not queued
+    const step = () => {
+      if (!body.isConnected) return null; // a plot taken off the page (another frame chosen) before its turn
       firstMade = true;
       const width = Math.max(260, body.clientWidth);
       let spec;
@@ -200,8 +205,11 @@
       body.classList.remove("pending");
       const u = new uPlot(spec.opts, spec.data, body);
       plots.push({ u: u, body: body, height: height });
+      if (after) after(u, spec);
       return u;
-    });
+    };
+    if (!now) { later(step); return; }
+    try { step(); } catch (e) { failed("plot", e); }
   }
   function drain() {
     const step = () => {
@@ -216,13 +224,18 @@
     };
     step();
   }
-  function hoverTip(fn) { // a uPlot hook showing fn(u, left, top) (nodes, or null for none) next to the cursor
+  function hoverTip(fn, own) { // a uPlot hook showing fn(u, left, top) (nodes, or null for none) next to the cursor;
+    // own: only while the mouse is over this plot (not when a plot it is synced with moves its cursor)
     const tip = el("div", { class: "tip" });
+    let over = !own;
     return {
-      ready: (u) => u.over.appendChild(tip),
+      ready: (u) => {
+        u.over.appendChild(tip);
+        if (own) { u.over.addEventListener("mouseenter", () => { over = true; }); u.over.addEventListener("mouseleave", () => { over = false; tip.style.display = "none"; }); }
+      },
       setCursor: (u) => {
         const { left, top } = u.cursor;
-        const kids = left === undefined || left === null || left < 0 || top < 0 ? null : fn(u, left, top);
+        const kids = !over || left === undefined || left === null || left < 0 || top < 0 ? null : fn(u, left, top);
         if (!kids) { tip.style.display = "none"; return; }
         tip.textContent = "";
         add(tip, kids);
@@ -623,75 +636,264 @@
     return PALETTE[(k < 0 ? 0 : k) % PALETTE.length];
   }
 
+  // ---------------------------------------------------------------- the profiles: a frame at a time
+  // Per sweep: a chooser of the frames (the analysis targets: coverage 0.2, 0.4, … or t = … h;
+  // the last at first), the groups (click to hide one in every plot of the sweep), and one plot
+  // per observable at the chosen frame, the physics first (observableOrder). An area-weighted
+  // mean ("S_aw", beside "S") is shown only when its toggle is on.
+  const VELOCITY = ["theta_dot", "v_r", "v_x"];
+  const E1 = { theta: "tt", r: "rr", x: "xx" }; // the first component's suffix in each geometry
+  function observableOrder(name, coord) { // a sort key: S, the velocity, rho_local, pressure, G_*, A_*, sigma_*, the rest
+    const aw = /_aw$/.test(name), base = aw ? name.slice(0, -3) : name;
+    const m = /^(G|A|sigma)_(.+)$/.exec(base);
+    const rank = base === "S" ? 0 : VELOCITY.includes(base) ? 1 : base === "rho_local" ? 2 : base === "pressure" ? 3
+      : m ? { G: 4, A: 5, sigma: 6 }[m[1]] : 7;
+    return [rank, m && m[2] === E1[coord] ? 0 : 1, base, aw ? 1 : 0];
+  }
+  function compareKeys(a, b) {
+    for (let i = 0; i < a.length; i++) {
+      if (a[i] === b[i]) continue;
+      return typeof a[i] === "number" ? a[i] - b[i] : a[i] < b[i] ? -1 : 1;
+    }
+    return 0;
+  }
+  const KIND_ORDER = ["coverage", "time"];
+  function framesOf(profs) { // the sweep's frames, in the chooser's order: [{kind, target, profs}]
+    const frames = new Map();
+    for (const p of profs) {
+      const byTarget = isNum(p.target);
+      const kind = byTarget ? (typeof p.target_kind === "string" && p.target_kind ? p.target_kind : "target") : "frame";
+      const at = byTarget ? p.target : num(p.frame);
+      const k = JSON.stringify([kind, at]);
+      if (!frames.has(k)) frames.set(k, { kind: kind, target: at, profs: [] });
+      frames.get(k).profs.push(p);
+    }
+    const kinds = [];
+    for (const f of frames.values()) if (!kinds.includes(f.kind)) kinds.push(f.kind);
+    const rank = (k) => { const i = KIND_ORDER.indexOf(k); return i < 0 ? KIND_ORDER.length + kinds.indexOf(k) : i; };
+    return Array.from(frames.values()).sort((a, b) => (rank(a.kind) - rank(b.kind)) || ((a.target === null ? Infinity : a.target) - (b.target === null ? Infinity : b.target)));
+  }
+  function decimals(vs) { // the decimals that show every value of vs (at most 4): [0.2, 1] -> 1
+    for (let d = 0; d < 4; d++) if (vs.every((v) => !isNum(v) || Math.abs(v * Math.pow(10, d) - Math.round(v * Math.pow(10, d))) < 1e-6 * Math.max(1, Math.abs(v * Math.pow(10, d))))) return d;
+    return 4;
+  }
+  function frameWords(kind, target, d) { // ["coverage", "0.2"], ["t =", "2 h"]
+    const v = isNum(target) ? (Math.abs(target) >= 1e5 || (target !== 0 && Math.abs(target) < 1e-3) ? fmt(target, 3) : target.toFixed(d)) : "—";
+    if (kind === "time") return ["t =", v + " h"];
+    return [clip(kind, 24), v];
+  }
+  function observablesAt(frame, coord) { // the frame's observables in order: [{name, list, aw}]
+    const by = new Map();
+    for (const p of frame.profs) { const k = text(p.observable); if (!by.has(k)) by.set(k, []); by.get(k).push(p); }
+    const out = Array.from(by.keys()).map((k) => ({ name: k, list: by.get(k), aw: /_aw$/.test(k) && by.has(k.slice(0, -3)) }));
+    return out.sort((a, b) => compareKeys(observableOrder(a.name, coord), observableOrder(b.name, coord)));
+  }
+  const firstText = (list, k) => { for (const p of list) if (typeof p[k] === "string" && p[k] !== "") return p[k]; return ""; };
+
   function profilePlots(parent) {
     const profs = arr(R.profiles).map(obj).filter((p) => Array.isArray(p.x));
     if (!profs.length) { parent.appendChild(note("No ensemble profiles in this report (none of its groups has finished jobs with analysed frames).")); return; }
-    const keyOf = (p) => JSON.stringify([text(p.sweep), num(p.frame), text(p.observable)]);
-    const sets = new Map();
-    for (const p of profs) { const k = keyOf(p); if (!sets.has(k)) sets.set(k, []); sets.get(k).push(p); }
-    const order = sweepOrder();
-    const keys = Array.from(sets.keys()).sort((a, b) => {
-      const A = JSON.parse(a), B = JSON.parse(b);
-      const sa = order.indexOf(A[0]), sb = order.indexOf(B[0]);
-      return (sa - sb) || ((A[1] === null ? 1e18 : A[1]) - (B[1] === null ? 1e18 : B[1]));
-    });
-    let lastSweep = null, grid = null;
-    for (const k of keys) {
-      const list = sets.get(k), p0 = list[0];
-      if (p0.sweep !== lastSweep || !grid) {
-        lastSweep = p0.sweep;
-        parent.appendChild(el("h3", { class: "sub" }, ["Profiles of ", clipped(p0.sweep, 60)]));
-        grid = el("div", { class: "plots two" });
-        parent.appendChild(grid);
-      }
-      const coord = clip(p0.coord, 24) + (p0.coord_unit ? " (" + clip(p0.coord_unit, 16) + ")" : "");
-      const sub = ["frame " + fmt(num(p0.frame)), p0.target !== undefined && p0.target !== null ? clip(p0.target_kind || "target", 20) + " " + fmt(num(p0.target)) : null,
-        list.length + " group" + (list.length > 1 ? "s" : ""), "mean ± 1 SE over the seeds"].filter(Boolean).join(" · ");
-      const theories = Array.from(new Set(list.filter((p) => Array.isArray(obj(p.theory).x)).map((p) => clip(obj(p.theory).label || "theory", 60))));
-      const body = figure("profile", clip(p0.observable, 40) + " against " + clip(p0.coord, 24), sub + (theories.length ? " · dashed: " + theories.join(", ") : ""), grid);
-      plot(body, 300, () => profileSpec(list, coord, clip(p0.observable, 40)));
-    }
+    const bySweep = new Map();
+    for (const p of profs) { const k = text(p.sweep); if (!bySweep.has(k)) bySweep.set(k, []); bySweep.get(k).push(p); }
+    const order = sweepOrder().map(text);
+    const rank = (s) => { const i = order.indexOf(s); return i < 0 ? order.length : i; };
+    Array.from(bySweep.keys()).sort((a, b) => rank(a) - rank(b)).forEach((s, k) => profileSet(parent, bySweep.get(s), k));
   }
-  function profileSpec(list, coordLabel, obsLabel) {
+  function profileSet(parent, profs, setNo) {
+    const sweep = profs[0].sweep;
+    const frames = framesOf(profs);
+    const coordName = firstText(profs, "coord") || "coordinate", coordUnit = firstText(profs, "coord_unit");
+    const coord = clip(coordName, 24) + (coordUnit ? " (" + clip(coordUnit, 16) + ")" : "");
+    // the groups: each a colour, and a key to hide it by
+    const gkeys = new Map(); // String(p.group) -> {key, g, colour}
+    for (const p of profs) {
+      const key = text(p.group);
+      if (gkeys.has(key)) continue;
+      const g = groupOf(p.sweep, p.group) || { label: "group " + key, sweep: p.sweep };
+      gkeys.set(key, { key: key, g: g, colour: colourOf(g), tag: groups.includes(g) ? groupNo(g) : "G?" });
+    }
+    const st = { frame: frames.length - 1, aw: false, hidden: new Set() };
+    const live = []; // this set's plots: {u, body, height, groups: Map key -> [series]}
+    const box = el("div", { class: "profile-set", "data-profiles": "" });
+    parent.appendChild(box);
+    box.appendChild(el("h3", { class: "sub" }, ["Profiles of ", clipped(sweep, 60)]));
+
+    // the frame chooser: the targets of each kind, as buttons
+    const bar = el("div", { class: "profile-bar" });
+    const chooser = el("div", { class: "frames", role: "group", "aria-label": "frame" });
+    const buttons = [];
+    const kinds = [];
+    for (const f of frames) if (!kinds.includes(f.kind)) kinds.push(f.kind);
+    for (const kind of kinds) {
+      const mine = frames.filter((f) => f.kind === kind);
+      const d = decimals(mine.map((f) => f.target));
+      const seg = el("span", { class: "seg-group" }, el("span", { class: "seg-label", text: frameWords(kind, 0, 0)[0] }));
+      for (const f of mine) {
+        const i = frames.indexOf(f), w = frameWords(kind, f.target, d);
+        f.words = w.join(" ");
+        const b = el("button", { type: "button", class: "seg", "aria-pressed": "false", title: "the frame at " + w.join(" "), on: { click: () => { if (st.frame !== i) { st.frame = i; draw(); } } } }, w[1]);
+        buttons.push(b);
+        seg.appendChild(b);
+      }
+      chooser.appendChild(seg);
+    }
+    bar.appendChild(chooser);
+    const hasAw = frames.some((f) => observablesAt(f, coordName).some((o) => o.aw));
+    if (hasAw) {
+      const cb = el("input", { type: "checkbox" });
+      cb.addEventListener("change", () => { st.aw = cb.checked; draw(); });
+      bar.appendChild(el("label", { class: "toggle", title: "also the means weighted by the cells' areas (S_aw beside S, …)" }, [cb, " area-weighted means"]));
+    }
+    bar.appendChild(el("span", { class: "spacer" }));
+    const status = el("span", { class: "muted small frame-note" });
+    bar.appendChild(status);
+    box.appendChild(bar);
+
+    // the groups' keys: click to hide or show a group in every plot of the sweep
+    const anyTheory = profs.some((p) => Array.isArray(obj(p.theory).x));
+    const varying = varyingLabels(Array.from(gkeys.values()));
+    const keys = el("div", { class: "keys" });
+    for (const gk of gkeys.values()) {
+      const b = el("button", { type: "button", class: "key", "aria-pressed": "true", title: text(gk.g.label).slice(0, 2000) + " (click to hide or show)" },
+        [el("span", { class: "swatch" }), el("span", { class: "strong", text: gk.tag + " " }), clip(varying.get(gk.key) || shortLabel(text(gk.g.label)), 80)]);
+      b.firstChild.style.background = gk.colour;
+      b.addEventListener("click", () => {
+        const show = st.hidden.has(gk.key);
+        if (show) st.hidden.delete(gk.key); else st.hidden.add(gk.key);
+        b.setAttribute("aria-pressed", show ? "true" : "false");
+        for (const p of live) for (const si of p.groups.get(gk.key) || []) p.u.setSeries(si, { show: show });
+      });
+      keys.appendChild(b);
+    }
+    box.appendChild(keys);
+    let theory = "";
+    if (anyTheory) { // the theory's label by group: one when they are all the same
+      const by = new Map();
+      for (const p of profs) { const th = obj(p.theory); if (Array.isArray(th.x) && !by.has(text(p.group))) by.set(text(p.group), clip(th.label || "theory", 120)); }
+      const labels = Array.from(new Set(by.values()));
+      theory = "; dashed: " + (labels.length === 1 ? labels[0] : Array.from(gkeys.values()).filter((gk) => by.has(gk.key)).map((gk) => gk.tag + " " + by.get(gk.key)).join(", "));
+    }
+    box.appendChild(el("p", { class: "caption", text: "Against " + coord + ": each group's mean over its seeds, a band of ± 1 standard error" + theory +
+      ". Hover for the values, drag to zoom, double-click to reset; click a group to hide it." }));
+    const grid = el("div", { class: "plots three" });
+    box.appendChild(grid);
+
+    function draw() {
+      for (const p of live.splice(0)) { p.u.destroy(); const i = plots.indexOf(p); if (i >= 0) plots.splice(i, 1); }
+      grid.textContent = "";
+      buttons.forEach((b, i) => { b.setAttribute("aria-pressed", i === st.frame ? "true" : "false"); b.classList.toggle("on", i === st.frame); });
+      const f = frames[st.frame];
+      const here = new Set(f.profs.map((p) => text(p.group)));
+      const missing = Array.from(gkeys.values()).filter((gk) => !here.has(gk.key)).map((gk) => gk.tag);
+      status.textContent = missing.length ? missing.join(", ") + (missing.length > 1 ? " have" : " has") + " no frame at " + f.words : "";
+      const obs = observablesAt(f, coordName).filter((o) => st.aw || !o.aw);
+      for (const o of obs) {
+        const unit = firstText(o.list, "unit"), doc = firstText(o.list, "doc");
+        const body = figure("profile", clip(o.name, 40), doc ? clip(doc, 200) : null, grid);
+        const fig = body.parentNode, yLabel = clip(o.name, 40) + (unit ? " (" + clip(unit, 16) + ")" : "");
+        fig.setAttribute("data-frame", String(st.frame));
+        fig.querySelector(".plot-title").title = yLabel; // its unit, as the y axis (a canvas) shows it
+        const th = o.list.filter((p) => Array.isArray(obj(p.theory).x));
+        if (th.length) {
+          const labels = Array.from(new Set(th.map((p) => text(obj(p.theory).label || "theory")))).join("; ");
+          fig.firstChild.appendChild(el("span", { class: "theory-key", title: labels.slice(0, 2000), text: "theory" }));
+        }
+        plot(body, 230, () => profileSpec(o.list, coord, yLabel, gkeys, st.hidden, setNo), (u, spec) => {
+          const rec = plots[plots.length - 1];
+          rec.groups = spec.groups;
+          live.push(rec);
+        }, drawn);
+      }
+      if (!obs.length) grid.appendChild(note("No profile at this frame."));
+      drawn = true;
+    }
+    let drawn = false; // the first draw goes through the page's queue, a redraw is at once
+    draw();
+  }
+  function paramsOf(g) { // a group's swept parameters, {path: value}, or null
+    let v = g.params;
+    if (typeof v === "string") { try { v = JSON.parse(v); } catch (e) { return null; } }
+    return v && typeof v === "object" && !Array.isArray(v) ? v : null;
+  }
+  function varyingLabels(gks) { // key -> "division.length=4 um": the parameters that differ among the groups (a sweep's set: keys are in every label)
+    const out = new Map();
+    const ps = gks.map((gk) => paramsOf(gk.g));
+    if (gks.length < 2 || ps.some((p) => !p)) return out;
+    const val = (v) => (typeof v === "string" ? v : JSON.stringify(v));
+    const names = [];
+    for (const p of ps) for (const k of Object.keys(p)) if (!names.includes(k)) names.push(k);
+    const differ = names.filter((k) => new Set(ps.map((p) => (own(p, k) ? val(p[k]) : "\u0000none"))).size > 1);
+    if (!differ.length) return out;
+    gks.forEach((gk, i) => out.set(gk.key, shortLabel(differ.map((k) => k + "=" + (own(ps[i], k) ? val(ps[i][k]) : "—")).join(", "))));
+    return out;
+  }
+  function tickValues(u, splits) { return splits.map((v) => (v === 0 ? "0" : Math.abs(v) >= 1e6 || Math.abs(v) < 1e-3 ? Number(v.toPrecision(3)).toExponential().replace("e+", "e") : Math.abs(v) >= 1000 ? INT.format(v) : String(Number(v.toPrecision(4))))); }
+  const tickSize = (u, values) => (values ? 14 + 6.6 * Math.max(2, ...values.map((v) => String(v).length)) : 40);
+  function profileSpec(list, coordLabel, yLabel, gkeys, hidden, setNo) {
     // x: the union of the groups' (and theories') coordinates; a value a curve lacks is
     // undefined (spanned), a null of its own is a gap
     const xs = new Set();
     for (const p of list) {
       arr(p.x).forEach((v) => isNum(v) && xs.add(v));
-      const th = obj(p.theory);
-      arr(th.x).forEach((v) => isNum(v) && xs.add(v));
+      arr(obj(p.theory).x).forEach((v) => isNum(v) && xs.add(v));
     }
     const X = Array.from(xs).sort((a, b) => a - b);
     const at = new Map(X.map((v, i) => [v, i]));
-    const data = [X], series = [{ label: coordLabel, value: (u, v) => fmt(v, 4) }], sems = [null], partner = new Map();
+    const data = [X], series = [{ label: coordLabel }];
+    const byGroup = new Map(), lines = [];
     const align = (x, y) => { const out = new Array(X.length); arr(x).forEach((v, i) => { if (isNum(v)) out[at.get(v)] = isNum(arr(y)[i]) ? y[i] : null; }); return out; };
     list.forEach((p) => {
-      const g = groupOf(p.sweep, p.group) || { label: "group " + text(p.group), sweep: p.sweep };
-      const c = colourOf(g);
+      const gk = gkeys.get(text(p.group));
+      const c = gk.colour, show = !hidden.has(gk.key);
       const mean = align(p.x, p.mean), sem = align(p.x, p.sem), seeds = Array.isArray(p.seeds) ? align(p.x, p.seeds) : null;
-      const si = data.length;
-      data.push(mean); sems.push(sem);
-      series.push({
-        label: clip(g.label, 70), stroke: c, width: 1.8, fill: alpha(c, 0.16), spanGaps: false,
-        paths: bandPaths(sem), points: { size: 4, fill: c },
-        value: (u, v, s, i) => (v === null || v === undefined ? "—" : fmt(v, 3) + " ± " + fmt(sem[i], 2) + (seeds && isNum(seeds[i]) ? " (" + seeds[i] + ")" : isNum(p.seeds) ? " (" + p.seeds + ")" : "")),
-      });
+      const line = { gk: gk, si: data.length, sem: sem, seeds: seeds, n: isNum(p.seeds) ? p.seeds : null, th: null, thLabel: null };
+      data.push(mean);
+      series.push({ label: gk.tag, stroke: c, width: 1.8, fill: alpha(c, 0.16), spanGaps: false, show: show, paths: bandPaths(sem), points: { size: 4, fill: c } });
       const th = obj(p.theory);
       if (Array.isArray(th.x) && arr(th.y).length) {
         data.push(align(th.x, th.y));
-        partner.set(si, data.length - 1);
-        series.push({ label: clip(th.label || "theory", 40) + " (" + clip(g.label, 40) + ")", class: "u-theory", stroke: c, width: 1.4, dash: [6, 4], spanGaps: false, points: { show: false }, value: (u, v) => fmt(v, 3) });
+        line.th = data.length - 1;
+        line.thLabel = clip(th.label || "theory", 80);
+        series.push({ label: "theory " + gk.tag, stroke: c, width: 1.4, dash: [6, 4], spanGaps: false, show: show, points: { show: false } });
       }
+      byGroup.set(gk.key, (byGroup.get(gk.key) || []).concat(line.th === null ? [line.si] : [line.si, line.th]));
+      lines.push(line);
     });
+    const own = (si) => { const o = []; data[si].forEach((v, j) => { if (v !== undefined) o.push(j); }); return o; };
+    const nearest = (idx, x) => { // of a curve's own points (idx, ascending), the nearest to x
+      let lo = 0, hi = idx.length - 1;
+      if (hi < 0) return -1;
+      while (lo < hi) { const m = (lo + hi) >> 1; if (X[idx[m]] < x) lo = m + 1; else hi = m; }
+      return lo > 0 && Math.abs(X[idx[lo - 1]] - x) <= Math.abs(X[idx[lo]] - x) ? idx[lo - 1] : idx[lo];
+    };
+    for (const ln of lines) { ln.own = own(ln.si); ln.thOwn = ln.th === null ? [] : own(ln.th); }
+    const tip = hoverTip((u) => {
+      const c = u.cursor.idx;
+      if (c === null || c === undefined) return null;
+      const rows = [el("div", { class: "strong", text: coordLabel + " = " + fmt(X[c], 4) })];
+      for (const ln of lines) {
+        if (!u.series[ln.si].show) continue;
+        const i = nearest(ln.own, X[c]);
+        const v = i < 0 ? null : data[ln.si][i], n = i < 0 ? null : ln.seeds ? ln.seeds[i] : ln.n;
+        const sw = el("span", { class: "swatch" });
+        sw.style.background = ln.gk.colour;
+        rows.push(el("div", null, [sw, ln.gk.tag + " ", isNum(v) ? fmt(v, 3) + " ± " + fmt(ln.sem[i], 2) : "—",
+          isNum(v) && isNum(n) ? el("span", { class: "muted", text: " (" + fmtInt(n) + " seed" + (n === 1 ? "" : "s") + ")" }) : null]));
+        const j = nearest(ln.thOwn, X[c]);
+        if (j >= 0 && isNum(data[ln.th][j])) rows.push(el("div", { class: "muted", title: ln.thLabel, text: "   theory " + fmt(data[ln.th][j], 3) }));
+      }
+      return rows;
+    }, true);
     return {
       data: data,
+      groups: byGroup,
       opts: {
         scales: { x: { time: false } },
-        axes: [axis({ label: coordLabel }), axis({ label: obsLabel, size: 54 })],
+        axes: [axis({ label: coordLabel, size: 36, labelSize: 20, values: tickValues }), axis({ label: yLabel, size: tickSize, labelSize: 22, values: tickValues })],
         series: series,
-        cursor: { drag: { x: true, y: false }, points: { size: 6 } },
-        legend: { show: true, live: true },
-        hooks: { setSeries: [(u, si, o) => { if (partner.has(si) && o && o.show !== undefined) u.setSeries(partner.get(si), { show: o.show }); }] },
+        cursor: { drag: { x: true, y: false }, points: { size: 6 }, sync: { key: "colony-profiles-" + setNo } },
+        legend: { show: false },
+        hooks: { ready: [tip.ready], setCursor: [tip.setCursor] },
       },
     };
   }
@@ -848,17 +1050,17 @@
     document.getElementById("loading").remove();
     header();
     const run = section("run", "The run", "How the sweeps ran: jobs by status, the time each took and what is left, every worker's attempts, and how long, fast and large the jobs were.");
+    const sci = section("science", "The science", "Each sweep's slice profiles at the frame you choose, then each group's summaries and, where rendered, a picture of one of its colonies.");
     const jobs = section("jobs", "Jobs", "Every job of the sweeps. Click a column to sort by it, an error to read it whole.");
-    const sci = section("science", "The science", "Each group's ensemble mean over its seeds against the slice coordinate, with a band of ±1 standard error and the theory dashed where there is one; click a group in a legend to hide it. Then each group's summaries and, where rendered, a picture of one of its colonies.");
     const part = (name, f) => queue.push(() => { try { f(); } catch (e) { failed(name, e); } });
     part("sweeps", () => sweepsTable(run));
     part("timeline", () => timelinePlot(run));
     part("histograms", () => histograms(run));
-    part("jobs", () => jobsTable(jobs));
     part("profiles", () => profilePlots(sci));
     part("summaries", () => { sci.appendChild(el("h3", { class: "sub", text: "Per-group summaries" })); summariesTable(sci); });
     part("summary plots", () => summaryPlots(sci));
     part("pictures", () => { sci.appendChild(el("h3", { class: "sub", text: "Pictures" })); renders(sci); });
+    part("jobs", () => jobsTable(jobs));
   }
 
   if (R !== RAW) {
