@@ -4,6 +4,7 @@
  * never followed; the folder above runs/ is the database's own and is
  * taken as it is. */
 #include "runpath.h"
+#include "names.h"
 #include "strbuf.h"
 #include "textsafe.h"
 #include <errno.h>
@@ -19,25 +20,16 @@ char *cl_db_folder_dup(const char *db_path)
     return strndup(db_path, (size_t)(slash - db_path));
 }
 
-static int name_char(char c)
-{
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-           c == '_' || c == '.';
-}
-
 int cl_runpath_well_formed(const char *stored)
 {
     size_t n = strlen(CL_RUNS_DIR);
     if (strncmp(stored, CL_RUNS_DIR "/", n + 1) != 0) return 0;
     const char *p = stored + n + 1;
-    for (;;) { /* one component: a plain name, not starting with '.' */
-        if (!*p || *p == '.' || *p == '/') return 0;
-        while (*p && *p != '/') {
-            if (!name_char(*p)) return 0;
-            p++;
-        }
-        if (!*p) return 1;
-        p++;
+    for (;;) { /* one component: a name (names.h) */
+        size_t n = strcspn(p, "/");
+        if (!cl_name_ok_n(p, n)) return 0;
+        if (!p[n]) return 1;
+        p += n + 1;
     }
 }
 

@@ -9,6 +9,7 @@
 #include "../core/initial.h"
 #include "../effects/effects.h"
 #include "units.h"
+#include "../base/names.h"
 #include "../core/integrator.h"
 #include <ctype.h>
 #include <errno.h>
@@ -214,13 +215,7 @@ static int decode_cells(decoder *d, const cl_key *k, const cl_ynode *n, cl_scene
     return 0;
 }
 
-int cl_name_is_path_component(const char *s)
-{
-    if (!s[0] || s[0] == '.') return 0;
-    for (; *s; s++)
-        if (!isalnum((unsigned char)*s) && *s != '-' && *s != '_' && *s != '.') return 0;
-    return 1;
-}
+int cl_name_is_path_component(const char *s) { return cl_name_ok(s); }
 
 static int parse_int_text(const char *t, long double *v)
 {
@@ -538,7 +533,10 @@ static int check_integrator(decoder *d, const cl_scene *sc, const cl_ynode *root
                             sc->integrator.dt_min * 3600.0, sc->integrator.dt_max * 3600.0);
         if (sc->noise.on && sc->noise.form == CL_NOISE_PER_STEP)
             return fail_key(
-                d, (K = cl_scene_key_at("effects.noise.form")) && seen(d, K) ? K : cl_scene_key_at("effects.noise"),
+                d,
+                (K = cl_scene_key_at("effects.noise.form")) && seen(d, K)
+                    ? K
+                    : cl_scene_key_at("effects.noise"),
                 root,
                 "integrator %s changes dt, and per_step noise depends on dt: use noise form: white "
                 "(dt-consistent)",
@@ -578,8 +576,8 @@ static int check_initial(decoder *d, cl_scene *sc, const cl_ynode *root)
     int kind = sc->initial.kind;
     if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) &&
         (!seen(d, cl_scene_key_at("initial.count")) || !seen(d, cl_scene_key_at("initial.radius"))))
-        return fail_key(d, cl_scene_key_at("initial.kind"), root, "initial kind '%s' needs count and radius",
-                        INITIAL_KINDS[kind]);
+        return fail_key(d, cl_scene_key_at("initial.kind"), root,
+                        "initial kind '%s' needs count and radius", INITIAL_KINDS[kind]);
     if (kind == CL_INIT_LIST && !seen(d, cl_scene_key_at("initial.cells")))
         return fail_key(d, cl_scene_key_at("initial.kind"), root,
                         "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
@@ -615,7 +613,9 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
     const int list = sc->initial.kind == CL_INIT_LIST;
     int n =
         list ? sc->initial.ncells
-             : (sc->initial.kind == CL_INIT_SINGLE && seen(d, cl_scene_key_at("initial.position")) ? 1 : 0);
+             : (sc->initial.kind == CL_INIT_SINGLE && seen(d, cl_scene_key_at("initial.position"))
+                    ? 1
+                    : 0);
     for (int i = 0; i < n; i++) {
         const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
@@ -730,7 +730,6 @@ int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int n
     return rc;
 }
 
-
 int cl_scene_check_path(const char *path, char *hint, unsigned long size)
 {
     const cl_key *table = cl_scene_key_table();
@@ -755,4 +754,3 @@ int cl_scene_check_path(const char *path, char *hint, unsigned long size)
     }
     return 0;
 }
-

@@ -8,6 +8,7 @@
 #include "../core/sha256.h"
 #include "scene_yaml.h"
 #include "../base/strbuf.h"
+#include "../base/names.h"
 #include <ctype.h>
 #include <errno.h>
 #include <limits.h>
@@ -487,15 +488,15 @@ static int read_name(loader *L, const char *path, const cl_ynode *root)
     if (!name || name->kind != CL_Y_SCALAR || !name->text[0])
         return fail(L, path, name ? name->line : root->line, name ? name->column : root->column,
                     "the sweep needs a name: sweep: NAME");
-    if (!cl_name_is_path_component(name->text))
-        return fail(L, path, name->line, name->column,
-                    "sweep name '%s' may hold letters, digits, '-', '_' and '.' only, and may not "
-                    "start with '.'",
-                    name->text);
     if (strlen(name->text) >= sizeof sw->name)
         return fail(L, path, name->line, name->column,
                     "sweep name is %zu characters long (at most %zu)", strlen(name->text),
                     sizeof sw->name - 1);
+    if (!cl_name_ok(name->text))
+        return fail(L, path, name->line, name->column,
+                    "sweep name '%s' may hold letters, digits, '-', '_' and '.' only, and may not "
+                    "start with '.'",
+                    name->text);
     snprintf(sw->name, sizeof sw->name, "%s", name->text);
     return 0;
 }
