@@ -4,6 +4,9 @@
 #include "slurm.h"
 #include "../base/fsutil.h"
 #include "../base/strbuf.h"
+#include "../base/names.h"
+#include "../base/shquote.h"
+#include "../base/textsafe.h"
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -124,9 +127,45 @@ int cl_slurm_prepare_job(const cl_job_row *j, const char *dir, cl_error *err)
     return rc;
 }
 
-char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const char *list,
-                      const char *logdir, size_t ntasks)
+int cl_slurm_sbatch_path_ok(const char *s) { return cl_sh_text_ok(s) && !strpbrk(s, " '\"\\#"); }
+
+/* a path in an #SBATCH filename option: '%' doubled, so Slurm reads it literally */
+static void add_pattern_literal(cl_strbuf *b, const char *path)
 {
+    for (const char *p = path; *p; p++) cl_strbuf_add(b, *p == '%' ? "%%" : (char[2]){*p, 0});
+}
+
+/* every value the script takes, checked again here: NULL when all pass, else what failed */
+static const char *script_refusal(const cl_slurm_submit_opts *o, const char *sweep,
+                                  const char *list, const char *logdir)
+{
+    const cl_sweep_slurm *s = &o->s;
+    if (!cl_name_ok(sweep)) return "the sweep's name";
+    if (!cl_sh_text_ok(o->colony)) return "colony's own path";
+    if (!cl_sh_text_ok(list)) return "the task list's path";
+    if (!cl_slurm_sbatch_path_ok(logdir)) return "the log folder's path";
+    const char *words[] = {s->time, s->partition, s->account, s->qos, s->mem};
+    for (size_t k = 0; k < sizeof words / sizeof words[0]; k++)
+        if (!cl_slurm_word_ok(words[k])) return "a Slurm option";
+    for (int k = 0; k < s->nargs; k++)
+        if (!s->args[k][0] || !cl_slurm_word_ok(s->args[k])) return "an sbatch argument";
+    return NULL;
+}
+
+char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const char *list,
+                      const char *logdir, size_t ntasks, cl_error *err)
+{
+    const char *refused = script_refusal(o, sweep, list, logdir);
+    if (refused) {
+        char shown[160];
+        cl_text_printable(sweep, shown, sizeof shown);
+        cl_fail(err, CL_EINPUT,
+                "the batch script for sweep '%s' is not written: %s holds characters it cannot "
+                "name (names: " CL_NAME_RULE "; paths: no control characters, and no space, "
+                "quote, backslash or '#' in runs/)",
+                shown, refused);
+        return NULL;
+    }
     const cl_sweep_slurm *s = &o->s;
     cl_strbuf b = {0};
     cl_strbuf_addf(&b,
@@ -137,7 +176,9 @@ char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const ch
     if (s->max_running > 0)
         cl_strbuf_addf(&b, "#SBATCH --array=0-%zu%%%d\n", ntasks - 1, s->max_running);
     else cl_strbuf_addf(&b, "#SBATCH --array=0-%zu\n", ntasks - 1);
-    cl_strbuf_addf(&b, "#SBATCH --output=%s/%%A_%%a.out\n#SBATCH --open-mode=append\n", logdir);
+    cl_strbuf_add(&b, "#SBATCH --output=");
+    add_pattern_literal(&b, logdir);
+    cl_strbuf_add(&b, "/%A_%a.out\n#SBATCH --open-mode=append\n");
     cl_strbuf_addf(&b, "#SBATCH --signal=B:TERM@%d\n#SBATCH --requeue\n",
                    s->signal_seconds > 0 ? s->signal_seconds : 120);
     if (s->time[0]) cl_strbuf_addf(&b, "#SBATCH --time=%s\n", s->time);
@@ -149,9 +190,14 @@ char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const ch
     for (int k = 0; k < s->nargs; k++) cl_strbuf_addf(&b, "#SBATCH %s\n", s->args[k]);
     cl_strbuf_add(&b, "export COLONY_THREADS=${SLURM_CPUS_PER_TASK:-1}\n");
     /* exec: the batch shell becomes the task, so --signal=B:TERM reaches it */
-    cl_strbuf_addf(&b, "exec '%s' slurm task --list '%s' --index \"$SLURM_ARRAY_TASK_ID\"\n",
-                   o->colony, list);
-    return cl_strbuf_take(&b);
+    cl_strbuf_add(&b, "exec ");
+    cl_sh_quote(&b, o->colony);
+    cl_strbuf_add(&b, " slurm task --list ");
+    cl_sh_quote(&b, list);
+    cl_strbuf_add(&b, " --index \"$SLURM_ARRAY_TASK_ID\"\n");
+    char *text = cl_strbuf_take(&b);
+    if (!text) cl_fail(err, CL_ENOMEM, "out of memory");
+    return text;
 }
 
 /* ---- Slurm's state ---- */

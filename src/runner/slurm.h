@@ -32,9 +32,19 @@ typedef struct {
 /* Writes the files a task needs into job j's run directory dir (its row's
  * dir resolved, jobdb/run_dirs.c), durably. */
 int cl_slurm_prepare_job(const cl_job_row *j, const char *dir, cl_error *err);
-/* The batch script for an array of ntasks tasks over the task list `list`. */
+/* The batch script for an array of ntasks tasks over the task list `list`
+ * (heap). Every value is checked again before it is written: the sweep's name
+ * (names.h), the paths (no control character; logdir, which an #SBATCH line
+ * names, cl_slurm_sbatch_path_ok), the option words (cl_slurm_word_ok); the
+ * paths on the exec line are single-quoted, and '%' in --output is doubled
+ * (Slurm expands %A, %j, ... in file names). NULL, with err set, when one
+ * fails. */
 char *cl_slurm_script(const cl_slurm_submit_opts *o, const char *sweep, const char *list,
-                      const char *logdir, size_t ntasks);
+                      const char *logdir, size_t ntasks, cl_error *err);
+/* Whether path can be written in an #SBATCH line: no control character, and
+ * none of what sbatch's own parser of those lines reads as syntax (space,
+ * quotes, backslash, '#'). */
+int cl_slurm_sbatch_path_ok(const char *path);
 
 /* The Slurm state of array tasks ("ARRAY_INDEX"), from sacct when
  * accounting works, else from scontrol. */

@@ -9,6 +9,9 @@
 #include "submit.h"
 #include "../base/strbuf.h"
 #include "../base/fsutil.h"
+#include "../base/names.h"
+#include "../base/shquote.h"
+#include "../base/textsafe.h"
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -43,9 +46,14 @@ static int sbatch(const char *script_path, char *id, size_t size, cl_error *err)
     return 0;
 }
 
+/* the array of task "ARRAY_INDEX" as read back from the database; "" unless both are
+   numbers (the value becomes an argument of scancel and squeue: never an option) */
 static void array_of(const char *task, char *out, size_t size)
 {
-    snprintf(out, size, "%s", task);
+    size_t a = strspn(task, "0123456789");
+    int ok = a > 0 && task[a] == '_' && task[a + 1] &&
+             strspn(task + a + 1, "0123456789") == strlen(task + a + 1);
+    snprintf(out, size, "%s", ok ? task : "");
     out[strcspn(out, "_")] = 0;
 }
 
@@ -58,6 +66,7 @@ size_t cl_slurm_arrays(const cl_job_list *l, int not_done_only, char (**ids)[64]
         if (!l->v[k].slurm_job[0] || (not_done_only && !strcmp(l->v[k].status, "done"))) continue;
         char a[64];
         array_of(l->v[k].slurm_job, a, sizeof a);
+        if (!a[0]) continue;
         int seen = 0;
         for (size_t i = 0; i < n && !seen; i++) seen = !strcmp((*ids)[i], a);
         if (!seen) snprintf((*ids)[n++], 64, "%s", a);
@@ -164,8 +173,13 @@ static int take_target(submission *u, const char *target, size_t t)
     cl_sweep sw;
     cl_submit_counts c = {0};
     int rc = 0;
-    if (!is_file(target))
+    if (!is_file(target)) {
+        if (!cl_name_ok(target))
+            return cl_fail(&u->err, CL_EINPUT,
+                           "%s is neither a sweep file nor a sweep's name (" CL_NAME_RULE ")",
+                           target);
         return (u->names[t] = strdup(target)) ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    }
     if ((rc = cl_sweep_load(&sw, target, &u->err))) return rc;
     if ((!u->dry || u->scratch) && (rc = cl_submit(&u->db, &sw, 0, 0, &c, &u->err))) {
         cl_sweep_free(&sw);
@@ -251,6 +265,30 @@ static int pick_jobs(submission *u, int have_slurm)
     return 0;
 }
 
+static int is_key(const char *s) { return strlen(s) == 64 && strspn(s, "0123456789abcdef") == 64; }
+
+/* the picked rows' names and keys, read back from the database, checked again before any of
+   them reaches a file name, a task file or the batch script: a refused row submits nothing */
+static int check_rows(submission *u)
+{
+    for (size_t k = 0; k < u->npick; k++) {
+        const cl_job_row *j = &u->l.v[u->pick[k]];
+        const char *what = !is_key(j->key)         ? "its key is not 64 hex digits"
+                           : !cl_name_ok(j->sweep) ? "its sweep's name is not a name (" CL_NAME_RULE
+                                                     ")"
+                                                   : NULL;
+        if (!what) continue;
+        cl_text_shown t = {0};
+        cl_fail(&u->err, CL_EINPUT,
+                "%s: job %lld (key '%s', sweep '%s') is refused: %s; nothing was submitted",
+                u->dbpath, (long long)j->id, cl_text_show(&t, j->key), cl_text_show(&t, j->sweep),
+                what);
+        cl_text_shown_free(&t);
+        return CL_EINPUT;
+    }
+    return 0;
+}
+
 /* the runs, slurm and log folders; the picked jobs' run directories, on disk */
 static int prepare_dirs(submission *u)
 {
@@ -258,12 +296,13 @@ static int prepare_dirs(submission *u)
     u->sdir = u->runs ? cl_strdupf("%s/slurm", u->runs) : NULL;
     u->logdir = u->runs ? cl_strdupf("%s/slurm/logs", u->runs) : NULL;
     if (!u->runs || !u->sdir || !u->logdir) return cl_fail(&u->err, CL_ENOMEM, "out of memory");
-    const char *unsafe = !cl_slurm_word_ok(u->runs)   ? u->runs
-                         : !cl_slurm_word_ok(u->self) ? u->self
-                                                      : NULL;
+    const char *unsafe = !cl_slurm_sbatch_path_ok(u->runs) ? u->runs
+                         : !cl_sh_text_ok(u->self)         ? u->self
+                                                           : NULL;
     if (unsafe)
         return cl_fail(&u->err, CL_EINPUT,
-                       "%s has a space or shell character: the batch script cannot name it",
+                       "%s has a space, quote, backslash, '#' or control character: the batch "
+                       "script cannot name it",
                        unsafe);
     if (u->dry) return 0;
     /* every picked job's directory checked before anything is made, and runs/ this database's */
@@ -352,8 +391,9 @@ static int submit_array(submission *u, const char *sweep, size_t first, size_t e
            ntasks = (njobs + K - 1) / K;
     char *list = cl_strdupf("%s/%s-%s-%d-%ld.list", u->sdir, sweep, stamp, narray, (long)getpid());
     char *script = cl_strdupf("%s/%s-%s-%d-%ld.sh", u->sdir, sweep, stamp, narray, (long)getpid());
-    char *text = list && script ? cl_slurm_script(&u->o, sweep, list, u->logdir, ntasks) : NULL;
-    int rc = text ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    int rc = list && script ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    char *text = rc ? NULL : cl_slurm_script(&u->o, sweep, list, u->logdir, ntasks, &u->err);
+    if (!rc && !text) rc = u->err.code ? u->err.code : CL_EINPUT;
     char id[64];
     if (!rc && u->dry)
         fprintf(u->out,
@@ -417,7 +457,8 @@ static int submit(submission *u, const char *const *targets, size_t ntargets,
         fprintf(u->out, "nothing to submit\n");
         return 0;
     }
-    int rc = prepare_dirs(u);
+    int rc = check_rows(u);
+    if (!rc) rc = prepare_dirs(u);
     return rc ? rc : submit_arrays(u);
 }
 

@@ -2,6 +2,7 @@
  * run directory (see slurm.h). */
 #include "slurm.h"
 #include "../base/fsutil.h"
+#include "../base/names.h"
 #include "../base/runpath.h"
 #include "../jobdb/outcome.h"
 #include "../results/result_h5.h"
@@ -86,12 +87,13 @@ static int read_task(task_job *t, cl_error *err)
     }
     int ok = sscanf(s, "colony-task 1\nkey %64s\nsweep %127s\nckpt_steps %ld\nckpt_seconds %lf",
                     t->key, t->sweep, &t->ckpt_steps, &t->ckpt_seconds) == 4 &&
-             strlen(t->key) == 64;
+             strlen(t->key) == 64 && strspn(t->key, "0123456789abcdef") == 64 &&
+             cl_name_ok(t->sweep);
     free(s);
     int rc = ok ? 0
                 : cl_fail_at(err, CL_EINPUT, path, 1, 1,
-                             "not a colony task file (expected colony-task 1, key, sweep, "
-                             "ckpt_steps, ckpt_seconds)");
+                             "not a colony task file (expected colony-task 1, key of 64 hex "
+                             "digits, sweep name, ckpt_steps, ckpt_seconds)");
     free(path);
     if (rc) return rc;
     /* the checkpoint checksums this task's earlier incarnations recorded */

@@ -206,4 +206,40 @@ refused "a second database on runs/" "$tmp/two/runs belongs to another database 
 check 'grep -qF "not to $tmp/two/b.db" "$tmp/err"' "both databases named: $(cat "$tmp/err")"
 check '[ "$(sha_tree "$tmp/two/runs")" = "$first" ] && ls "$tmp/two/runs/"*/result.h5.tmp.* >/dev/null' "the first database's files, its working file among them, as they were"
 check '[ "$(sqlite3 "$tmp/two/b.db" "SELECT status, attempts FROM jobs")" = "pending|0" ]' "the second database's job left pending"
+# The Slurm batch script: values from the database re-checked, paths quoted, '%' doubled
+slurm_sweep=$root/tests/sweeps/slurm.yaml
+set_row() { # db, SQL with one ? for the value, value
+  /usr/bin/python3 -c 'import sqlite3, sys; c = sqlite3.connect(sys.argv[1]); c.execute(sys.argv[2], (sys.argv[3],)); c.commit()' "$@"
+}
+rename_sweep() { # db, name: the sweep and its jobs renamed behind colony's back
+  /usr/bin/python3 -c 'import sqlite3, sys; c = sqlite3.connect(sys.argv[1]); c.execute("UPDATE sweeps SET name = ?", (sys.argv[2],)); c.execute("UPDATE jobs SET sweep = ?", (sys.argv[2],)); c.commit()' "$1" "$2"
+}
+mkdir -p "$tmp/ss"
+"$colony" submit "$slurm_sweep" --db "$tmp/ss/c.db" >/dev/null || fail=1
+for name in "x'\$(touch $tmp/pwned)'" '../../../escape' "$(printf 'a\n#SBATCH --uid=0')"; do
+  rename_sweep "$tmp/ss/c.db" "$name"
+  refused "sweep name from the database ($name)" "is refused: its sweep's name is not a name" "$colony" slurm submit --dry-run --db "$tmp/ss/c.db"
+  check 'grep -qF "$tmp/ss/c.db: job 1 (key" "$tmp/err" && ! grep -q "^#SBATCH" "$tmp/out"' "sweep name '$name': the row named, no script: $(head -c 300 "$tmp/err")"
+done
+check '[ ! -e "$tmp/pwned" ] && [ ! -e "$tmp/escape" ] && [ ! -e "$tmp/ss/runs" ]' "no name from the database ran or wrote anything"
+rename_sweep "$tmp/ss/c.db" slurmtest
+set_row "$tmp/ss/c.db" "UPDATE jobs SET key = ? WHERE id = 2" "$(printf '%062d\nab' 0)"
+refused "a key with a newline from the database" "its key is not 64 hex digits" "$colony" slurm submit --dry-run --db "$tmp/ss/c.db"
+# a project whose path holds '%' or '$(...)': the script names it literally
+for p in "p%A%%j" 'q$(touch${IFS}pwned)'; do
+  mkdir -p "$tmp/$p"
+  "$colony" submit "$slurm_sweep" --db "$tmp/$p/c.db" >/dev/null || fail=1
+  $T "$colony" slurm submit --dry-run --db "$tmp/$p/c.db" >"$tmp/out" 2>"$tmp/err"; rc=$?
+  check '[ $rc -eq 0 ]' "project '$p': a dry run (rc $rc: $(head -c 300 "$tmp/err"))"
+  check 'grep -qxF "#SBATCH --output=${tmp//%/%%}/${p//%/%%}/runs/slurm/logs/%A_%a.out" "$tmp/out"' "project '$p': '%' doubled in --output: $(grep output "$tmp/out")"
+  sed -n '/^#!\/bin\/bash/,$p' "$tmp/out" >"$tmp/script.sh"
+  (cd "$tmp" && SLURM_ARRAY_TASK_ID=0 timeout 20 bash "$tmp/script.sh" >"$tmp/script.out" 2>&1)
+  check 'grep -qF -- "$tmp/$p/runs/slurm/" "$tmp/script.out" && [ ! -e "$tmp/pwned" ]' "project '$p': the script passes the path as it is and runs nothing in it: $(head -c 300 "$tmp/script.out")"
+done
+# an array id from the database is never an option of scancel
+mkdir -p "$tmp/bin"
+printf '#!/bin/sh\necho "$@" >>%s/scancel.args\n' "$tmp" >"$tmp/bin/scancel"; chmod +x "$tmp/bin/scancel"
+set_row "$tmp/ss/c.db" "UPDATE jobs SET slurm_job = ?" "--user=root_0"
+PATH=$tmp/bin:$PATH $T "$colony" slurm cancel --db "$tmp/ss/c.db" >"$tmp/out" 2>&1
+check '! grep -q -- "--user" "$tmp/scancel.args" 2>/dev/null' "slurm_job '--user=root_0' never reaches scancel: $(cat "$tmp/scancel.args" 2>/dev/null)"
 exit $fail
