@@ -85,7 +85,7 @@ results_dep = declare_dependency(link_with : results_lib, dependencies : [base_d
 
 # jobdb: the job database (SQLite): jobs, leases, outcome files and their import, ensembles
 jobdb_lib = static_library('colony_jobdb',
-  'src/jobdb/db.c', 'src/jobdb/db_fault.c', 'src/jobdb/db_paths.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/jobs.c',
+  'src/jobdb/db.c', 'src/jobdb/db_fault.c', 'src/jobdb/db_paths.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/outcome_check.c', 'src/jobdb/jobs.c',
   'src/jobdb/jobs_submit.c', 'src/jobdb/jobs_lease.c', 'src/jobdb/jobs_results.c', 'src/jobdb/jobs_collect.c',
   'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/jobs_report.c', 'src/jobdb/sweep_progress.c',
   'src/jobdb/run_dirs.c',

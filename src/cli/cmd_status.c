@@ -54,6 +54,18 @@ static int print_error(void *ctx, const cl_job_error *e)
     return 0;
 }
 
+static int print_refusal(void *ctx, const cl_job_error *e)
+{
+    int *first = ctx;
+    if (*first) printf("\nrefused outcome files (colony collect):\n");
+    *first = 0;
+    cl_text_shown t = {0};
+    printf("  %.16s %-12s %s\n", cl_text_show(&t, e->key), cl_text_show(&t, e->sweep),
+           cl_text_show(&t, e->error));
+    cl_text_shown_free(&t);
+    return 0;
+}
+
 /* the counts per sweep, the jobs on Slurm, the running jobs and the last errors */
 static int status_tables(cl_db *db, const char *sweep, cl_error *err)
 {
@@ -75,7 +87,9 @@ static int status_tables(cl_db *db, const char *sweep, cl_error *err)
                on_slurm, on_slurm == 1 ? "" : "s");
     if ((rc = cl_jobs_each_running(db, sweep, print_running, &first, err)) != 0) return rc;
     first = 1;
-    return cl_jobs_each_last_error(db, sweep, 10, print_error, &first, err);
+    if ((rc = cl_jobs_each_last_error(db, sweep, 10, print_error, &first, err)) != 0) return rc;
+    first = 1;
+    return cl_jobs_each_refused_outcome(db, sweep, 10, print_refusal, &first, err);
 }
 
 static int status_once(const char *dbflag, const char *sweep)
@@ -105,8 +119,9 @@ int cmd_status(int argc, char **argv)
     const cli_option opts[] = {
         {"sweep", 0, CLI_STRING, "NAME", "only this sweep", .str = &sweep},
         CLI_DB_OPTION(&dbflag),
-        {"watch", 0, CLI_DOUBLE, "SECONDS", "redraw every SECONDS (0.1 to 86400, default 2) until no job is left",
-         .real = &every, .flag = &watch, .optional = 1},
+        {"watch", 0, CLI_DOUBLE, "SECONDS",
+         "redraw every SECONDS (0.1 to 86400, default 2) until no job is left", .real = &every,
+         .flag = &watch, .optional = 1},
         {0},
     };
     const cli_spec spec = {"colony status", NULL, 0, 0, STATUS_ABOUT, "colony status --sweep demo",

@@ -27,6 +27,8 @@ typedef struct {
     char *dir, *scene, *error;
     long ckpt_steps;
     double ckpt_seconds;
+    int on_slurm,
+        leased; /* collect's candidates: given to Slurm; running under a live local lease */
 } cl_job_row;
 
 typedef struct {
@@ -207,6 +209,11 @@ int cl_jobs_each_running(cl_db *db, const char *sweep,
 /* The last `limit` errors of failed or interrupted jobs, newest first. */
 int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
                             int (*fn)(void *ctx, const cl_job_error *e), void *ctx, cl_error *err);
+/* The last `limit` outcome files colony collect refused (events of kind
+ * 'refused'), newest first; status is "refused", error the reason. */
+int cl_jobs_each_refused_outcome(cl_db *db, const char *sweep, int limit,
+                                 int (*fn)(void *ctx, const cl_job_error *e), void *ctx,
+                                 cl_error *err);
 
 /* ---- colony aggregate (jobs_ensembles.c), inside the caller's transaction ---- */
 

@@ -1,6 +1,7 @@
 /* jobs_collect.c: importing the outcome files that jobs run away from the
  * database (Slurm array tasks) leave in their run directories. */
 #include "jobs_sql.h"
+#include "outcome_check.h"
 #include "../base/strbuf.h"
 #include <dirent.h>
 #include <stdio.h>
@@ -174,6 +175,8 @@ static int push_job_row(sqlite3_stmt *st, cl_job_list *l, cl_error *err)
     j->dir = cl_sql_dup(st, 2);
     cl_sql_text(st, 3, j->slurm_job, sizeof j->slurm_job);
     cl_sql_text(st, 4, j->status, sizeof j->status);
+    j->on_slurm = sqlite3_column_int(st, 5);
+    j->leased = sqlite3_column_int(st, 6);
     return j->dir ? 0 : cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
 }
 
@@ -200,10 +203,13 @@ static int list_all(cl_db *db, cl_job_list *l, cl_error *err)
 {
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db,
-                            "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs "
+                            "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status, slurm_job "
+                            "IS NOT NULL, status = "
+                            "'running' AND lease_expires > ?3 FROM jobs "
                             "WHERE slurm_job IS NOT NULL AND status != 'done' ORDER BY id",
                             &st, "list jobs to collect", err);
     if (rc) return rc;
+    sqlite3_bind_double(st, 3, cl_db_unix_now());
     int r;
     while ((r = sqlite3_step(st)) == SQLITE_ROW) {
         if ((rc = push_job_row(st, l, err)) != 0) break;
@@ -220,9 +226,12 @@ static int list_inbox(cl_db *db, const char *inbox, cl_job_list *l, cl_error *er
     if (!d) return 0; /* nothing was ever submitted to Slurm here */
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db,
-                            "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status FROM jobs "
+                            "SELECT id, key, dir, COALESCE(outcome_sha256, ''), status, slurm_job "
+                            "IS NOT NULL, status = "
+                            "'running' AND lease_expires > ?3 FROM jobs "
                             "WHERE key >= ?1 AND key < ?2 ORDER BY key LIMIT 1",
                             &st, "list jobs to collect", err);
+    if (!rc) sqlite3_bind_double(st, 3, cl_db_unix_now());
     struct dirent *e;
     while (!rc && (e = readdir(d)) != NULL) {
         if (strlen(e->d_name) != 16 || strspn(e->d_name, "0123456789abcdef") != 16) continue;
@@ -304,6 +313,63 @@ static int import_in_batch(collection *c, const cl_job_row *j, const cl_outcome 
     return 0;
 }
 
+/* a refused outcome: a line on the report and an event of the job (once per message), which
+   colony status shows */
+static void refuse(collection *c, const cl_job_row *j, const char *msg)
+{
+    if (c->report) fprintf(c->report, "colony collect: refused %s\n", msg);
+    c->counts->refused++;
+    sqlite3_stmt *st;
+    cl_error e;
+    if (cl_sql_prepare(c->db,
+                       "INSERT INTO events(job, time, kind, message) SELECT ?1, ?2, 'refused', ?3 "
+                       "WHERE NOT EXISTS (SELECT 1 FROM events WHERE job = ?1 AND kind = "
+                       "'refused' AND message = ?3)",
+                       &st, "record a refused outcome", &e))
+        return;
+    char now[32];
+    cl_db_now(now);
+    sqlite3_bind_int64(st, 1, j->id);
+    sqlite3_bind_text(st, 2, now, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 3, msg, -1, SQLITE_STATIC);
+    cl_sql_step_done(c->db, st, "record a refused outcome", &e);
+    sqlite3_finalize(st);
+}
+
+static void refuse_error(collection *c, const cl_job_row *j, const cl_error *e)
+{
+    char buf[1400];
+    cl_error_format(e, buf, sizeof buf);
+    refuse(c, j, buf);
+}
+
+/* why an outcome is not this job's to take now: never given to Slurm, or running here */
+static const char *not_owned(const cl_job_row *j)
+{
+    if (!j->on_slurm)
+        return "the job was never given to Slurm (jobs.slurm_job is empty), so no task of "
+               "colony's wrote this outcome";
+    if (j->leased)
+        return "the job is running under a live lease of a local worker (colony run), which "
+               "owns its directory";
+    return NULL;
+}
+
+/* a done outcome's result file: under the run directory (the one rule) and a regular file */
+static int result_present(collection *c, const cl_job_row *j, cl_error *e)
+{
+    char *stored = cl_strdupf("%s/result.h5", j->dir), *path = NULL;
+    if (!stored) return cl_fail(e, CL_ENOMEM, "out of memory collecting outcomes");
+    int rc = cl_jobs_run_path(c->db, j->id, j->key, stored, 0, &path, e);
+    struct stat sb;
+    if (!rc && (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size == 0))
+        rc = cl_fail_at(e, CL_EINPUT, path, 0, 0,
+                        "the outcome says done, but the job's result file is not there");
+    free(stored);
+    free(path);
+    return rc;
+}
+
 /* one candidate: skipped, refused, already imported, or imported */
 static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
 {
@@ -329,33 +395,41 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
     int bad = cl_jobs_run_path(c->db, j->id, j->key, stored, 0, &path, &e);
     free(stored);
     if (bad == CL_ENOMEM) rc = cl_fail(err, CL_ENOMEM, "out of memory collecting outcomes");
-    else if (bad) {
-        char buf[1400];
-        cl_error_format(&e, buf, sizeof buf);
-        if (c->report) fprintf(c->report, "colony collect: refused %s\n", buf);
-        c->counts->refused++;
-    } else if (!strcmp(j->status, "done")) {
+    else if (bad) refuse_error(c, j, &e);
+    else if (!strcmp(j->status, "done")) {
         if (marker) unlink(marker);
         c->counts->unchanged++;
     } else if (stat(path, &sb) != 0) {
         c->counts->pending++;
+    } else if (not_owned(j)) {
+        cl_strbuf mb2 = {0};
+        cl_strbuf_addf(&mb2, "%s: %s", path, not_owned(j));
+        char *msg = cl_strbuf_take(&mb2);
+        refuse(c, j, msg ? msg : "an outcome (out of memory)");
+        free(msg);
+        if (marker && !j->on_slurm) unlink(marker); /* collect (all) never looks there again */
     } else if (cl_outcome_read(path, &o, &e) != 0) {
-        char buf[1400];
-        cl_error_format(&e, buf, sizeof buf);
-        if (c->report) fprintf(c->report, "colony collect: refused %s\n", buf);
-        c->counts->refused++;
+        refuse_error(c, j, &e);
     } else {
         if (strcmp(o.key, j->key) != 0) {
-            if (c->report)
-                fprintf(c->report,
-                        "colony collect: refused %s: the outcome of job %.16s, not of this "
-                        "directory's job %.16s\n",
-                        path, o.key, j->key);
-            c->counts->refused++;
+            char msg[1400];
+            snprintf(msg, sizeof msg,
+                     "%s: the outcome of job %.16s, not of this directory's job %.16s", path, o.key,
+                     j->key);
+            refuse(c, j, msg);
         } else if (!strcmp(o.sha256, j->slurm_job)) {
             c->counts->unchanged++;
             if (marker) unlink(marker);
-        } else rc = import_in_batch(c, j, &o, &marker, err);
+        } else if (cl_outcome_check(&o, path, &e) != 0 ||
+                   (!strcmp(o.status, "done") && result_present(c, j, &e) != 0)) {
+            if (e.code == CL_ENOMEM) rc = cl_fail(err, CL_ENOMEM, "out of memory collecting");
+            else refuse_error(c, j, &e);
+        } else if ((rc = import_in_batch(c, j, &o, &marker, &e)) != 0 && c->fail == 1) {
+            /* undone alone (a row the database refuses): this file is refused, the rest go on */
+            rc = 0;
+            c->fail = 0;
+            refuse_error(c, j, &e);
+        } else if (rc) *err = e;
         cl_outcome_free(&o);
     }
     free(path);

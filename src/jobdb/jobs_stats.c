@@ -97,3 +97,18 @@ int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
     return cl_sql_each_row(db, st, sweep, read_error, &(error_walk){fn, ctx},
                            "read the last errors", err);
 }
+
+int cl_jobs_each_refused_outcome(cl_db *db, const char *sweep, int limit,
+                                 int (*fn)(void *ctx, const cl_job_error *e), void *ctx,
+                                 cl_error *err)
+{
+    const char *q = "SELECT j.key, j.sweep, 'refused', e.message FROM events e JOIN jobs j ON j.id "
+                    "= e.job WHERE e.kind = 'refused' AND (?1 IS NULL OR j.sweep = ?1) ORDER BY "
+                    "e.id DESC LIMIT ?2";
+    sqlite3_stmt *st;
+    int rc = cl_sql_prepare(db, q, &st, "read the refused outcomes", err);
+    if (rc) return rc;
+    sqlite3_bind_int(st, 2, limit);
+    return cl_sql_each_row(db, st, sweep, read_error, &(error_walk){fn, ctx},
+                           "read the refused outcomes", err);
+}

@@ -242,4 +242,36 @@ printf '#!/bin/sh\necho "$@" >>%s/scancel.args\n' "$tmp" >"$tmp/bin/scancel"; ch
 set_row "$tmp/ss/c.db" "UPDATE jobs SET slurm_job = ?" "--user=root_0"
 PATH=$tmp/bin:$PATH $T "$colony" slurm cancel --db "$tmp/ss/c.db" >"$tmp/out" 2>&1
 check '! grep -q -- "--user" "$tmp/scancel.args" 2>/dev/null' "slurm_job '--user=root_0' never reaches scancel: $(cat "$tmp/scancel.args" 2>/dev/null)"
+# Outcome files collect does not own: a job never given to Slurm, and one whose outcome
+# (checksum valid) holds a duplicate slice row or an infinite figure
+outcome() { # file, key, status, digest, summary, slice lines...
+  /usr/bin/python3 - "$@" <<'PY'
+import hashlib, sys
+f, key, status, digest, summary = sys.argv[1:6]
+t = (f"colony-outcome 3\nkey {key}\nstatus {status}\ndigest {digest}\nerror -\nprogress 10 0.01 0.1 3\n"
+     f"timing 1 1700000000 1700000001\nwhere node1 4711_0\nsummary {summary}\nrates nan nan nan\ncost 30 1 nan\n")
+t += "".join(s + "\n" for s in sys.argv[6:])
+open(f, "w").write(t + "end " + hashlib.sha256(t.encode()).hexdigest() + "\n")
+PY
+}
+mkdir -p "$tmp/own"
+"$colony" submit "$tmp/ck.yaml" --db "$tmp/own/c.db" >/dev/null || fail=1
+key=$(sqlite3 "$tmp/own/c.db" "SELECT key FROM jobs") d=$tmp/own/runs/${key:0:16}
+mkdir -p "$d" "$tmp/own/runs/slurm/inbox" && : >"$d/result.h5" && echo forged >"$d/result.h5"
+"$colony" collect --db "$tmp/own/c.db" >/dev/null 2>&1 # runs/ claimed by this database
+outcome "$d/outcome.txt" "$key" done "$(printf '%064d' 7)" "1 1 1 1 1 1 1 1 1 1 1 0" "slice 0 0.1 0 0 S 3 0.5"
+: >"$tmp/own/runs/slurm/inbox/${key:0:16}"
+$T "$colony" status --db "$tmp/own/c.db" >"$tmp/out" 2>"$tmp/err"
+check '[ "$(sqlite3 "$tmp/own/c.db" "SELECT status, digest IS NULL FROM jobs")" = "pending|1" ]' "a planted outcome does not finish a job never given to Slurm: $(sqlite3 "$tmp/own/c.db" "SELECT status, digest FROM jobs")"
+check 'grep -qF "never given to Slurm" "$tmp/err" && grep -qF "refused outcome files" "$tmp/out"' "the refusal is said and shown by status: $(cat "$tmp/err" "$tmp/out" | head -c 400)"
+sqlite3 "$tmp/own/c.db" "UPDATE jobs SET slurm_job = '4711_0'"
+for bad in dup inf; do
+  case $bad in
+    dup) outcome "$d/outcome.txt" "$key" done "$(printf '%064d' 7)" "1 1 1 1 1 1 1 1 1 1 1 0" "slice 0 0.1 0 0 S 3 0.5" "slice 0 0.1 0 0 S 3 0.5"; want="two slice rows" ;;
+    inf) outcome "$d/outcome.txt" "$key" done "$(printf '%064d' 7)" "1 inf 1 1 1 1 1 1 1 1 1 0" "slice 0 0.1 0 0 S 3 1e308"; want="out of range or not finite" ;;
+  esac
+  $T "$colony" collect --db "$tmp/own/c.db" >"$tmp/out" 2>&1; rc=$?
+  check '[ $rc -eq 1 ] && grep -qF "$d/outcome.txt" "$tmp/out" && grep -qF "$want" "$tmp/out"' "$bad outcome refused by name (rc $rc): $(head -c 400 "$tmp/out")"
+  check '[ "$(sqlite3 "$tmp/own/c.db" "SELECT status FROM jobs; SELECT count(*) FROM slice_stats")" = "$(printf "pending\n0")" ]' "$bad outcome: nothing imported"
+done
 exit $fail

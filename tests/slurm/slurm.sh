@@ -52,6 +52,22 @@ dir_of() { echo "$(dirname "$1")/$(q "$1" "SELECT dir FROM jobs")"; } # stored r
 # A (below) runs beside them
 mkdir -p "$tmp/A"
 "$colony" slurm submit "$sweep" --db "$tmp/A/colony.db" --chunk 2 >"$tmp/A/submit.out" 2>&1
+# H: a project whose path holds '%' and '$(...)' (Slurm expands one in --output, a shell the
+# other): its task runs, logs where the script says, and nothing in the path is run
+H="$tmp/H%A%j\$(touch\${IFS}pwned)"
+mkdir -p "$H"
+printf 'sweep: hpath\nscene: %s/jobs/scenes/demo.yaml\nslurm: {time: "5:00"}\nset: {stop.steps: 200}\n' "$root" >"$tmp/hpath.yaml"
+(cd "$tmp" && "$colony" slurm submit "$tmp/hpath.yaml" --db "$H/colony.db" >"$tmp/H.out" 2>&1)
+check 'grep -q "submitted 1 jobs as array" "$tmp/H.out"' "a project path with '%' and '\$(' is submitted: $(cat "$tmp/H.out")"
+# N: sweep names edited in the database: refused before anything reaches Slurm or the disk
+mkdir -p "$tmp/N"
+"$colony" submit "$tmp/hpath.yaml" --db "$tmp/N/colony.db" >/dev/null
+for name in "x'\$(touch $tmp/pwned)'" '../../../escape'; do
+  /usr/bin/python3 -c 'import sqlite3, sys; c = sqlite3.connect(sys.argv[1]); c.execute("UPDATE sweeps SET name = ?", (sys.argv[2],)); c.execute("UPDATE jobs SET sweep = ?", (sys.argv[2],)); c.commit()' "$tmp/N/colony.db" "$name"
+  out=$(cd "$tmp" && "$colony" slurm submit --db "$tmp/N/colony.db" 2>&1); rc=$?
+  check '[ $rc -eq 1 ] && grep -q "is refused: its sweep.s name is not a name" <<<"$out"' "sweep name '$name' from the database is refused (rc $rc): $out"
+done
+check '[ -z "$(q "$tmp/N/colony.db" "SELECT slurm_job FROM jobs WHERE slurm_job IS NOT NULL")" ] && [ ! -e "$tmp/N/runs/slurm" ] && ! compgen -G "$tmp/escape*" >/dev/null' "a refused name submits nothing and writes nothing"
 for c in T R K; do
   d=$(dir_of "$tmp/$c/colony.db")
   check 'until_true "[ -s $d/checkpoint.sums ] && [ -f $d/lock ]" 60' "($c) the task is running and has checkpointed"
@@ -135,4 +151,10 @@ ens="SELECT grp, target, slice, observable, seeds, quote(mean), quote(std) FROM 
 check '[ -n "$(q "$tmp/A/colony.db" "$ens")" ] && [ "$(q "$tmp/A/colony.db" "$ens")" = "$(q "$tmp/ref/colony.db" "$ens")" ]' "aggregate gives the same ensembles as after colony run"
 out=$("$colony" slurm submit "$sweep" --db "$tmp/A/colony.db" 2>&1)
 check 'grep -q "nothing to submit" <<<"$out"' "submitting a finished sweep again submits nothing: $out"
+# H: done, its log in the folder the script names, nothing run from the path (slurmctld and the
+# task both ran in $tmp)
+check 'until_true "[ -n \"\$(ls \"\$H\"/runs/*/outcome.txt 2>/dev/null)\" ]" 60' "(H) the task in a '%' and '\$(' project writes its outcome"
+"$colony" collect --db "$H/colony.db" >/dev/null 2>&1
+check '[ "$(q "$H/colony.db" "SELECT status FROM jobs")" = done ] && ls "$H/runs/slurm/logs/"*_0.out >/dev/null' "(H) done, logged under the project's own path: $(ls "$H/runs/slurm/logs/" 2>&1)"
+check '[ ! -e "$tmp/pwned" ] && [ ! -e "$H/pwned" ] && [ ! -e "$root/pwned" ] && [ ! -e "$tmp/cluster/pwned" ]' "nothing in a path or name ran: $(ls -d "$tmp"/pwned "$tmp"/cluster/pwned 2>/dev/null)"
 exit $fail
