@@ -65,7 +65,7 @@ analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_
 
 # base: strings, files written whole, the fault layer's counter, run directories' paths and owner
 base_lib = static_library('colony_base', 'src/base/strbuf.c', 'src/base/fsutil.c', 'src/base/fault.c',
-  'src/base/textsafe.c', 'src/base/peak_memory.c', 'src/base/json_text.c', 'src/base/runpath.c', 'src/base/runs_owner.c',
+  'src/base/textsafe.c', 'src/base/peak_memory.c', 'src/base/json_text.c', 'src/base/runpath.c', 'src/base/names.c', 'src/base/shquote.c', 'src/base/runs_owner.c',
   dependencies : core_dep)
 base_dep = declare_dependency(link_with : base_lib, dependencies : core_dep)
 
@@ -85,7 +85,7 @@ results_dep = declare_dependency(link_with : results_lib, dependencies : [base_d
 
 # jobdb: the job database (SQLite): jobs, leases, outcome files and their import, ensembles
 jobdb_lib = static_library('colony_jobdb',
-  'src/jobdb/db.c', 'src/jobdb/db_fault.c', 'src/jobdb/db_paths.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/jobs.c',
+  'src/jobdb/db.c', 'src/jobdb/db_fault.c', 'src/jobdb/db_paths.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/outcome_check.c', 'src/jobdb/jobs.c',
   'src/jobdb/jobs_submit.c', 'src/jobdb/jobs_lease.c', 'src/jobdb/jobs_results.c', 'src/jobdb/jobs_collect.c',
   'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/jobs_report.c', 'src/jobdb/sweep_progress.c',
   'src/jobdb/run_dirs.c',

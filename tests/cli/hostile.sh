@@ -206,4 +206,72 @@ refused "a second database on runs/" "$tmp/two/runs belongs to another database 
 check 'grep -qF "not to $tmp/two/b.db" "$tmp/err"' "both databases named: $(cat "$tmp/err")"
 check '[ "$(sha_tree "$tmp/two/runs")" = "$first" ] && ls "$tmp/two/runs/"*/result.h5.tmp.* >/dev/null' "the first database's files, its working file among them, as they were"
 check '[ "$(sqlite3 "$tmp/two/b.db" "SELECT status, attempts FROM jobs")" = "pending|0" ]' "the second database's job left pending"
+# The Slurm batch script: values from the database re-checked, paths quoted, '%' doubled
+slurm_sweep=$root/tests/sweeps/slurm.yaml
+set_row() { # db, SQL with one ? for the value, value
+  /usr/bin/python3 -c 'import sqlite3, sys; c = sqlite3.connect(sys.argv[1]); c.execute(sys.argv[2], (sys.argv[3],)); c.commit()' "$@"
+}
+rename_sweep() { # db, name: the sweep and its jobs renamed behind colony's back
+  /usr/bin/python3 -c 'import sqlite3, sys; c = sqlite3.connect(sys.argv[1]); c.execute("UPDATE sweeps SET name = ?", (sys.argv[2],)); c.execute("UPDATE jobs SET sweep = ?", (sys.argv[2],)); c.commit()' "$1" "$2"
+}
+mkdir -p "$tmp/ss"
+"$colony" submit "$slurm_sweep" --db "$tmp/ss/c.db" >/dev/null || fail=1
+for name in "x'\$(touch $tmp/pwned)'" '../../../escape' "$(printf 'a\n#SBATCH --uid=0')"; do
+  rename_sweep "$tmp/ss/c.db" "$name"
+  refused "sweep name from the database ($name)" "is refused: its sweep's name is not a name" "$colony" slurm submit --dry-run --db "$tmp/ss/c.db"
+  check 'grep -qF "$tmp/ss/c.db: job 1 (key" "$tmp/err" && ! grep -q "^#SBATCH" "$tmp/out"' "sweep name '$name': the row named, no script: $(head -c 300 "$tmp/err")"
+done
+check '[ ! -e "$tmp/pwned" ] && [ ! -e "$tmp/escape" ] && [ ! -e "$tmp/ss/runs" ]' "no name from the database ran or wrote anything"
+rename_sweep "$tmp/ss/c.db" slurmtest
+set_row "$tmp/ss/c.db" "UPDATE jobs SET key = ? WHERE id = 2" "$(printf '%062d\nab' 0)"
+refused "a key with a newline from the database" "its key is not 64 hex digits" "$colony" slurm submit --dry-run --db "$tmp/ss/c.db"
+# a project whose path holds '%' or '$(...)': the script names it literally
+for p in "p%A%%j" 'q$(touch${IFS}pwned)'; do
+  mkdir -p "$tmp/$p"
+  "$colony" submit "$slurm_sweep" --db "$tmp/$p/c.db" >/dev/null || fail=1
+  $T "$colony" slurm submit --dry-run --db "$tmp/$p/c.db" >"$tmp/out" 2>"$tmp/err"; rc=$?
+  check '[ $rc -eq 0 ]' "project '$p': a dry run (rc $rc: $(head -c 300 "$tmp/err"))"
+  check 'grep -qxF "#SBATCH --output=${tmp//%/%%}/${p//%/%%}/runs/slurm/logs/%A_%a.out" "$tmp/out"' "project '$p': '%' doubled in --output: $(grep output "$tmp/out")"
+  sed -n '/^#!\/bin\/bash/,$p' "$tmp/out" >"$tmp/script.sh"
+  (cd "$tmp" && SLURM_ARRAY_TASK_ID=0 timeout 20 bash "$tmp/script.sh" >"$tmp/script.out" 2>&1)
+  check 'grep -qF -- "$tmp/$p/runs/slurm/" "$tmp/script.out" && [ ! -e "$tmp/pwned" ]' "project '$p': the script passes the path as it is and runs nothing in it: $(head -c 300 "$tmp/script.out")"
+done
+# an array id from the database is never an option of scancel
+mkdir -p "$tmp/bin"
+printf '#!/bin/sh\necho "$@" >>%s/scancel.args\n' "$tmp" >"$tmp/bin/scancel"; chmod +x "$tmp/bin/scancel"
+set_row "$tmp/ss/c.db" "UPDATE jobs SET slurm_job = ?" "--user=root_0"
+PATH=$tmp/bin:$PATH $T "$colony" slurm cancel --db "$tmp/ss/c.db" >"$tmp/out" 2>&1
+check '! grep -q -- "--user" "$tmp/scancel.args" 2>/dev/null' "slurm_job '--user=root_0' never reaches scancel: $(cat "$tmp/scancel.args" 2>/dev/null)"
+# Outcome files collect does not own: a job never given to Slurm, and one whose outcome
+# (checksum valid) holds a duplicate slice row or an infinite figure
+outcome() { # file, key, status, digest, summary, slice lines...
+  /usr/bin/python3 - "$@" <<'PY'
+import hashlib, sys
+f, key, status, digest, summary = sys.argv[1:6]
+t = (f"colony-outcome 3\nkey {key}\nstatus {status}\ndigest {digest}\nerror -\nprogress 10 0.01 0.1 3\n"
+     f"timing 1 1700000000 1700000001\nwhere node1 4711_0\nsummary {summary}\nrates nan nan nan\ncost 30 1 nan\n")
+t += "".join(s + "\n" for s in sys.argv[6:])
+open(f, "w").write(t + "end " + hashlib.sha256(t.encode()).hexdigest() + "\n")
+PY
+}
+mkdir -p "$tmp/own"
+"$colony" submit "$tmp/ck.yaml" --db "$tmp/own/c.db" >/dev/null || fail=1
+key=$(sqlite3 "$tmp/own/c.db" "SELECT key FROM jobs") d=$tmp/own/runs/${key:0:16}
+mkdir -p "$d" "$tmp/own/runs/slurm/inbox" && : >"$d/result.h5" && echo forged >"$d/result.h5"
+"$colony" collect --db "$tmp/own/c.db" >/dev/null 2>&1 # runs/ claimed by this database
+outcome "$d/outcome.txt" "$key" done "$(printf '%064d' 7)" "1 1 1 1 1 1 1 1 1 1 1 0" "slice 0 0.1 0 0 S 3 0.5"
+: >"$tmp/own/runs/slurm/inbox/${key:0:16}"
+$T "$colony" status --db "$tmp/own/c.db" >"$tmp/out" 2>"$tmp/err"
+check '[ "$(sqlite3 "$tmp/own/c.db" "SELECT status, digest IS NULL FROM jobs")" = "pending|1" ]' "a planted outcome does not finish a job never given to Slurm: $(sqlite3 "$tmp/own/c.db" "SELECT status, digest FROM jobs")"
+check 'grep -qF "never given to Slurm" "$tmp/err" && grep -qF "refused outcome files" "$tmp/out"' "the refusal is said and shown by status: $(cat "$tmp/err" "$tmp/out" | head -c 400)"
+sqlite3 "$tmp/own/c.db" "UPDATE jobs SET slurm_job = '4711_0'"
+for bad in dup inf; do
+  case $bad in
+    dup) outcome "$d/outcome.txt" "$key" done "$(printf '%064d' 7)" "1 1 1 1 1 1 1 1 1 1 1 0" "slice 0 0.1 0 0 S 3 0.5" "slice 0 0.1 0 0 S 3 0.5"; want="two slice rows" ;;
+    inf) outcome "$d/outcome.txt" "$key" done "$(printf '%064d' 7)" "1 inf 1 1 1 1 1 1 1 1 1 0" "slice 0 0.1 0 0 S 3 1e308"; want="out of range or not finite" ;;
+  esac
+  $T "$colony" collect --db "$tmp/own/c.db" >"$tmp/out" 2>&1; rc=$?
+  check '[ $rc -eq 1 ] && grep -qF "$d/outcome.txt" "$tmp/out" && grep -qF "$want" "$tmp/out"' "$bad outcome refused by name (rc $rc): $(head -c 400 "$tmp/out")"
+  check '[ "$(sqlite3 "$tmp/own/c.db" "SELECT status FROM jobs; SELECT count(*) FROM slice_stats")" = "$(printf "pending\n0")" ]' "$bad outcome: nothing imported"
+done
 exit $fail
