@@ -13,7 +13,8 @@
     X(CL_ENOMEM, -3, "out of memory")       \
     X(CL_ENUMERIC, -4, "numerical failure") \
     X(CL_EINTERNAL, -5, "internal error")   \
-    X(CL_EINTR, -6, "interrupted")
+    X(CL_EINTR, -6, "interrupted")          \
+    X(CL_ESTALL, -7, "no progress")
 
 typedef enum {
 #define CL_ERR_ENUM(name, value, text) name = value,

@@ -92,6 +92,7 @@ typedef struct cl_scene {
     } integrator;
     struct {
         double stability, max_overlap;
+        double no_progress; /* lifetimes; 0: not given, CL_NO_PROGRESS_LIFETIMES */
     } guards;
     struct {
         double skin;
@@ -130,6 +131,10 @@ typedef struct cl_scene {
     } analysis;
 } cl_scene;
 
+/* The bound guards.no_progress takes when the scene does not give it, in
+ * lifetimes of the slowest newborn (cl_scene_slowest_lifetime). */
+#define CL_NO_PROGRESS_LIFETIMES 10
+
 void cl_scene_free(cl_scene *s);
 /* Area of the surface the coverage is measured against; 0 where there is
  * none (a free colony on the plane). */
@@ -137,4 +142,23 @@ double cl_scene_reference_area(const cl_scene *s);
 /* The longest backbone the scene starts with or grows to: the division
  * length, or the longest initial cell. */
 double cl_scene_longest_cell(const cl_scene *sc);
+/* The number of cells the scene starts with. */
+long cl_scene_initial_count(const cl_scene *sc);
+/* The initial cells' coverage (their area over the reference area; 0 on a
+ * free colony). */
+double cl_scene_initial_coverage(const cl_scene *sc);
+/* Whether cells elongate: effects.growth on with a rate above 0. */
+int cl_scene_grows(const cl_scene *sc);
+/* The most cells a scene without growth can hold: each initial cell
+ * longer than l_d splits, and its pieces again while longer (division
+ * conserves tip-to-tip length); the initial count without division. */
+double cl_scene_most_cells_without_growth(const cl_scene *sc);
+/* The longest a newborn lives: from (l_d - d0)/2 to l_d at the slowest
+ * rate a newborn draws, (l_d + d0) / (2 g0 (1 - w)), in hours; INFINITY
+ * when the scene does not grow. */
+double cl_scene_slowest_lifetime(const cl_scene *sc);
+/* Whether every stop the scene gives is on the colony's cells or
+ * coverage, so that only its growth can end the run (no stop.time or
+ * stop.steps). */
+int cl_scene_stops_on_growth_only(const cl_scene *sc);
 #endif

@@ -14,6 +14,8 @@
 #define NOLIM CL_NOLIM
 #define POS CL_POS
 #define NONNEG CL_NONNEG
+#define STR_(x) #x
+#define STR(x) STR_(x)
 
 static const cl_key surface_keys[] = {
     {"kind", CL_K_ENUM, 0, NOLIM, "plane|sphere", NULL, OFF(surface.kind), 0, NULL, 1,
@@ -85,6 +87,12 @@ static const cl_key guards_keys[] = {
      "schemes' stability limit)"},
     {"max_overlap", CL_K_QTY, CL_DIM_LENGTH, NONNEG, NULL, NULL, OFF(guards.max_overlap), 0, "0 um",
      0, "stop when any overlap exceeds this (0 um: no limit; overlaps are always reported)"},
+    {"no_progress", CL_K_NUMBER, 0, POS, NULL, NULL, OFF(guards.no_progress), 0, NULL, 0,
+     "a run whose stops are all on cells or coverage fails when none of them has progressed (a "
+     "new largest cell count; the coverage up by a thousandth of itself) for this many lifetimes "
+     "of "
+     "the slowest newborn, (l_d + d0) / (2 g0 (1 - w)) (default " STR(
+         CL_NO_PROGRESS_LIFETIMES) ")"},
     {NULL}};
 
 static const cl_key neighbours_keys[] = {

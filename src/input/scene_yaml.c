@@ -538,7 +538,10 @@ static int check_integrator(decoder *d, const cl_scene *sc, const cl_ynode *root
                             sc->integrator.dt_min * 3600.0, sc->integrator.dt_max * 3600.0);
         if (sc->noise.on && sc->noise.form == CL_NOISE_PER_STEP)
             return fail_key(
-                d, (K = cl_scene_key_at("effects.noise.form")) && seen(d, K) ? K : cl_scene_key_at("effects.noise"),
+                d,
+                (K = cl_scene_key_at("effects.noise.form")) && seen(d, K)
+                    ? K
+                    : cl_scene_key_at("effects.noise"),
                 root,
                 "integrator %s changes dt, and per_step noise depends on dt: use noise form: white "
                 "(dt-consistent)",
@@ -578,8 +581,8 @@ static int check_initial(decoder *d, cl_scene *sc, const cl_ynode *root)
     int kind = sc->initial.kind;
     if ((kind == CL_INIT_RING || kind == CL_INIT_RANDOM) &&
         (!seen(d, cl_scene_key_at("initial.count")) || !seen(d, cl_scene_key_at("initial.radius"))))
-        return fail_key(d, cl_scene_key_at("initial.kind"), root, "initial kind '%s' needs count and radius",
-                        INITIAL_KINDS[kind]);
+        return fail_key(d, cl_scene_key_at("initial.kind"), root,
+                        "initial kind '%s' needs count and radius", INITIAL_KINDS[kind]);
     if (kind == CL_INIT_LIST && !seen(d, cl_scene_key_at("initial.cells")))
         return fail_key(d, cl_scene_key_at("initial.kind"), root,
                         "initial kind 'list' needs cells: [{position: [x, y]}, ...]");
@@ -615,7 +618,9 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
     const int list = sc->initial.kind == CL_INIT_LIST;
     int n =
         list ? sc->initial.ncells
-             : (sc->initial.kind == CL_INIT_SINGLE && seen(d, cl_scene_key_at("initial.position")) ? 1 : 0);
+             : (sc->initial.kind == CL_INIT_SINGLE && seen(d, cl_scene_key_at("initial.position"))
+                    ? 1
+                    : 0);
     for (int i = 0; i < n; i++) {
         const double *x = list ? sc->initial.cells[i].x : sc->initial.position;
         double r = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
@@ -626,6 +631,75 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
                             i, r, R, 0.5 * d0);
     }
     return 0;
+}
+
+/* What keeps a scene's cells from growing, for a message. */
+static const char *no_growth_words(const cl_scene *sc)
+{
+    return sc->growth.on ? "with effects.growth.rate 0 um/h" : "without effects.growth";
+}
+
+/* What would make them grow. */
+static const char *growth_remedy(const cl_scene *sc)
+{
+    return sc->growth.on ? "give effects.growth a rate above 0" : "add effects.growth";
+}
+
+/* Whether stop.cells can never be met; if so, why (into why). A stop the
+ * initial cells already meet is met at once. */
+static int cells_unreachable(const cl_scene *sc, char *why, size_t size)
+{
+    const long n0 = cl_scene_initial_count(sc);
+    if (sc->stop.cells <= n0) return 0;
+    if (!sc->division.on) {
+        snprintf(why, size,
+                 "stop.cells = %ld cannot be reached without effects.division (the colony keeps "
+                 "its %ld initial cell%s): add division, or a stop on time or steps",
+                 sc->stop.cells, n0, n0 == 1 ? "" : "s");
+        return 1;
+    }
+    const double most = cl_scene_most_cells_without_growth(sc);
+    if (cl_scene_grows(sc) || (double)sc->stop.cells <= most) return 0;
+    snprintf(why, size,
+             "stop.cells = %ld cannot be reached %s: the cells never grow to the division length "
+             "%g um, so the colony never holds more than %.0f cell%s: %s, or a stop on time or "
+             "steps",
+             sc->stop.cells, no_growth_words(sc), sc->division.length, most, most == 1 ? "" : "s",
+             growth_remedy(sc));
+    return 1;
+}
+
+/* Whether stop.coverage can never be met; if so, why. Without growth the
+ * cells' area never rises (a division loses d0^2 (1 - pi/4), an outlet
+ * removes cells). */
+static int coverage_unreachable(const cl_scene *sc, char *why, size_t size)
+{
+    const double cov0 = cl_scene_initial_coverage(sc);
+    if (cov0 >= sc->stop.coverage || cl_scene_grows(sc)) return 0;
+    snprintf(why, size,
+             "stop.coverage cannot be reached %s (the cells' area never grows, and the initial "
+             "cells cover %.3g): %s, or a stop on time or steps",
+             no_growth_words(sc), cov0, growth_remedy(sc));
+    return 1;
+}
+
+/* A scene whose every stop can never be met would run for ever: refused at
+ * the first such stop (the stops combine by "any": time and steps are
+ * always met). */
+static int check_stop_reachable(decoder *d, const cl_scene *sc, const cl_ynode *root)
+{
+    if (!cl_scene_stops_on_growth_only(sc)) return 0;
+    char cov_why[400] = "", cells_why[400] = "";
+    const int cov_never =
+        sc->stop.coverage > 0 && coverage_unreachable(sc, cov_why, sizeof cov_why);
+    const int cells_never =
+        sc->stop.cells > 0 && cells_unreachable(sc, cells_why, sizeof cells_why);
+    if ((sc->stop.coverage > 0 && !cov_never) || (sc->stop.cells > 0 && !cells_never)) return 0;
+    if (cov_never && cells_never)
+        return fail_key(d, cl_scene_key_at("stop.coverage"), root, "%s; and %s", cov_why,
+                        cells_why);
+    return fail_key(d, cl_scene_key_at(cov_never ? "stop.coverage" : "stop.cells"), root, "%s",
+                    cov_never ? cov_why : cells_why);
 }
 
 static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
@@ -648,12 +722,7 @@ static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
                         "stop.coverage = %g cannot be reached: coverage %g or more means every "
                         "cell's backbone inside its neighbours' bodies (expected below %g)",
                         sc->stop.coverage, CL_MAX_REACHABLE_COVERAGE, CL_MAX_REACHABLE_COVERAGE);
-    if (sc->stop.coverage > 0 && !sc->growth.on && sc->stop.cells == 0 && sc->stop.time == 0 &&
-        sc->stop.steps == 0)
-        return fail_key(d, cl_scene_key_at("stop.coverage"), root,
-                        "stop.coverage cannot be reached without effects.growth (the cells' area "
-                        "never changes): add growth, or a stop on time or steps");
-    return 0;
+    return check_stop_reachable(d, sc, root);
 }
 
 static int check_analysis(decoder *d, cl_scene *sc, const cl_ynode *root)
@@ -730,7 +799,6 @@ int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int n
     return rc;
 }
 
-
 int cl_scene_check_path(const char *path, char *hint, unsigned long size)
 {
     const cl_key *table = cl_scene_key_table();
@@ -755,4 +823,3 @@ int cl_scene_check_path(const char *path, char *hint, unsigned long size)
     }
     return 0;
 }
-

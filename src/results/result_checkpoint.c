@@ -184,6 +184,9 @@ static const state_attr STATE_ATTRS[] = {
     STATE_ATTR("guard_stability_bound", guard.stability_bound),
     STATE_ATTR("guard_iterations", guard.iterations),
     STATE_ATTR_OF("list_skin_level", skin_level, 1),
+    STATE_ATTR_OF("stall_t", stall_t, 1),
+    STATE_ATTR_OF("stall_cells", stall_cells, 1),
+    STATE_ATTR_OF("stall_coverage", stall_coverage, 1),
 };
 #undef STATE_ATTR
 #undef STATE_ATTR_OF

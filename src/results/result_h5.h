@@ -46,6 +46,8 @@ typedef struct {
     uint64_t draw; /* the random draws' key */
     cl_guard_record guard;
     int skin_level; /* the neighbour list's skin (cl_nlist): 0 from an older checkpoint */
+    double stall_t, stall_coverage; /* the last progress towards the stop (runner/stall.h) */
+    uint64_t stall_cells; /* its largest count; 0 from an older checkpoint */
     cl_cells cells; /* n cells; only the fields marked CL_CELL_CKPT (cell_fields.def)
                        are stored. Written: the simulation's own arrays, lent;
                        read: malloc'd (all fields; the others zero) */

@@ -13,6 +13,7 @@
 #include "../results/result_h5.h"
 #include "../results/result_layout.h"
 #include "../input/scene_yaml.h"
+#include "stall.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -280,14 +281,17 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
 }
 
 static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state *an,
-                          const cl_run_opts *o, double next_frame, double next_series,
-                          uint64_t cell_steps, double wall, double wall_before, double cov,
-                          int count, cl_error *err)
+                          const cl_stall_mark *mark, const cl_run_opts *o, double next_frame,
+                          double next_series, uint64_t cell_steps, double wall, double wall_before,
+                          double cov, int count, cl_error *err)
 {
     cl_ckpt_state st;
     double *fbuf = malloc((6 * an->n + 1) * sizeof *fbuf);
     if (!fbuf) return cl_fail(err, CL_ENOMEM, "out of memory");
     state_of(s, an, o, next_frame, next_series, cell_steps, wall, &st, fbuf);
+    st.stall_t = mark->t;
+    st.stall_cells = mark->cells;
+    st.stall_coverage = mark->coverage;
     int fault = count == o->fault_kill_at ? 1 : (count == o->fault_enospc_at ? 2 : 0);
     char sha[65];
     int rc = cl_result_checkpoint(res, &st, o->checkpoint, fault, sha, err);
@@ -314,6 +318,7 @@ typedef struct {
     uint64_t cell_steps, ckpt_step;
     double t0, last_draw, last_ckpt, last_beat; /* wall clock */
     double cov0, cov;
+    cl_stall_mark stall; /* the last progress towards the stop; cells 0: not marked yet */
     /* two marks (wall clock, cell-steps) of the progress line, 30 to 60 s
      * apart: the ETA takes the rate since the older one */
     double mark_t[2];
@@ -335,6 +340,7 @@ static int resume_run(run *r, cl_error *err)
     r->next_series = st.next_series;
     r->cell_steps = st.cell_steps;
     r->wall_before = st.wall_s;
+    r->stall = (cl_stall_mark){st.stall_t, st.stall_cells, st.stall_coverage};
     r->sum->resumed_at_step_valid = 1;
     r->sum->resumed_at_step = st.step;
     cl_ckpt_state_free(&st);
@@ -412,8 +418,9 @@ static int checkpoint_due(run *r, int interrupted, cl_error *err)
         (o->ckpt_every_seconds > 0 && t - r->last_ckpt >= o->ckpt_every_seconds);
     int rc = 0;
     if (due && s->step != r->ckpt_step) {
-        rc = checkpoint_now(r->res, s, &r->an, o, r->next_frame, r->next_series, r->cell_steps,
-                            wall, r->wall_before, r->cov, ++r->sum->checkpoints, err);
+        rc =
+            checkpoint_now(r->res, s, &r->an, &r->stall, o, r->next_frame, r->next_series,
+                           r->cell_steps, wall, r->wall_before, r->cov, ++r->sum->checkpoints, err);
         if (rc) return rc;
         r->ckpt_step = s->step;
         r->last_ckpt = now_s();
@@ -458,6 +465,23 @@ static void draw_progress(run *r)
     r->last_draw = t;
 }
 
+/* A run that can no longer reach its stop (stall.h) fails, with a
+ * checkpoint of where it stood (for inspection). */
+static int stall_due(run *r, cl_error *err)
+{
+    int rc = cl_stall_check(&r->stall, &r->s, r->cov, err);
+    if (rc != CL_ESTALL) return rc;
+    cl_error ckpt_err;
+    cl_error_clear(&ckpt_err);
+    if (checkpoint_due(r, 1, &ckpt_err) != 0) {
+        char why[1200], msg[sizeof err->msg];
+        cl_error_format(&ckpt_err, why, sizeof why);
+        snprintf(msg, sizeof msg, "%s (and its checkpoint failed: %s)", err->msg, why);
+        memcpy(err->msg, msg, sizeof msg);
+    }
+    return rc;
+}
+
 /* Steps until the stop condition, writing what is due on the way. */
 static int step_to_stop(run *r, cl_error *err)
 {
@@ -468,10 +492,13 @@ static int step_to_stop(run *r, cl_error *err)
     r->mark_cs[0] = r->mark_cs[1] = r->cell_steps;
     r->cov0 = r->cov = cl_sim_coverage(s);
     r->ckpt_step = s->step;
+    if (r->stall.cells == 0)
+        cl_stall_mark_now(&r->stall, s, r->cov); /* new, or an older checkpoint */
     for (;;) {
         int stop = reached_stop(r->sc, s, r->cov), rc;
         if ((rc = write_due(r, stop, err)) != 0) return rc;
         if (stop) return 0;
+        if ((rc = stall_due(r, err)) != 0) return rc;
         int interrupted = o->stop && *o->stop;
         if ((rc = checkpoint_due(r, interrupted, err)) != 0) return rc;
         if (interrupted)
