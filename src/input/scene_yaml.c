@@ -628,6 +628,75 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
     return 0;
 }
 
+/* What keeps a scene's cells from growing, for a message. */
+static const char *no_growth_words(const cl_scene *sc)
+{
+    return sc->growth.on ? "with effects.growth.rate 0 um/h" : "without effects.growth";
+}
+
+/* What would make them grow. */
+static const char *growth_remedy(const cl_scene *sc)
+{
+    return sc->growth.on ? "give effects.growth a rate above 0" : "add effects.growth";
+}
+
+/* Whether stop.cells can never be met; if so, why (into why). A stop the
+ * initial cells already meet is met at once. */
+static int cells_unreachable(const cl_scene *sc, char *why, size_t size)
+{
+    const long n0 = cl_scene_initial_count(sc);
+    if (sc->stop.cells <= n0) return 0;
+    if (!sc->division.on) {
+        snprintf(why, size,
+                 "stop.cells = %ld cannot be reached without effects.division (the colony keeps "
+                 "its %ld initial cell%s): add division, or a stop on time or steps",
+                 sc->stop.cells, n0, n0 == 1 ? "" : "s");
+        return 1;
+    }
+    const double most = cl_scene_most_cells_without_growth(sc);
+    if (cl_scene_grows(sc) || (double)sc->stop.cells <= most) return 0;
+    snprintf(why, size,
+             "stop.cells = %ld cannot be reached %s: the cells never grow to the division length "
+             "%g um, so the colony never holds more than %.0f cell%s: %s, or a stop on time or "
+             "steps",
+             sc->stop.cells, no_growth_words(sc), sc->division.length, most, most == 1 ? "" : "s",
+             growth_remedy(sc));
+    return 1;
+}
+
+/* Whether stop.coverage can never be met; if so, why. Without growth the
+ * cells' area never rises (a division loses d0^2 (1 - pi/4), an outlet
+ * removes cells). */
+static int coverage_unreachable(const cl_scene *sc, char *why, size_t size)
+{
+    const double cov0 = cl_scene_initial_coverage(sc);
+    if (cov0 >= sc->stop.coverage || cl_scene_grows(sc)) return 0;
+    snprintf(why, size,
+             "stop.coverage cannot be reached %s (the cells' area never grows, and the initial "
+             "cells cover %.3g): %s, or a stop on time or steps",
+             no_growth_words(sc), cov0, growth_remedy(sc));
+    return 1;
+}
+
+/* A scene whose every stop can never be met would run for ever: refused at
+ * the first such stop (the stops combine by "any": time and steps are
+ * always met). */
+static int check_stop_reachable(decoder *d, const cl_scene *sc, const cl_ynode *root)
+{
+    if (!cl_scene_stops_on_growth_only(sc)) return 0;
+    char cov_why[400] = "", cells_why[400] = "";
+    const int cov_never =
+        sc->stop.coverage > 0 && coverage_unreachable(sc, cov_why, sizeof cov_why);
+    const int cells_never =
+        sc->stop.cells > 0 && cells_unreachable(sc, cells_why, sizeof cells_why);
+    if ((sc->stop.coverage > 0 && !cov_never) || (sc->stop.cells > 0 && !cells_never)) return 0;
+    if (cov_never && cells_never)
+        return fail_key(d, cl_scene_key_at("stop.coverage"), root, "%s; and %s", cov_why,
+                        cells_why);
+    return fail_key(d, cl_scene_key_at(cov_never ? "stop.coverage" : "stop.cells"), root, "%s",
+                    cov_never ? cov_why : cells_why);
+}
+
 static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
     if (sc->stop.coverage == 0 && sc->stop.cells == 0 && sc->stop.time == 0 && sc->stop.steps == 0)
@@ -648,12 +717,7 @@ static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
                         "stop.coverage = %g cannot be reached: coverage %g or more means every "
                         "cell's backbone inside its neighbours' bodies (expected below %g)",
                         sc->stop.coverage, CL_MAX_REACHABLE_COVERAGE, CL_MAX_REACHABLE_COVERAGE);
-    if (sc->stop.coverage > 0 && !sc->growth.on && sc->stop.cells == 0 && sc->stop.time == 0 &&
-        sc->stop.steps == 0)
-        return fail_key(d, cl_scene_key_at("stop.coverage"), root,
-                        "stop.coverage cannot be reached without effects.growth (the cells' area "
-                        "never changes): add growth, or a stop on time or steps");
-    return 0;
+    return check_stop_reachable(d, sc, root);
 }
 
 static int check_analysis(decoder *d, cl_scene *sc, const cl_ynode *root)
