@@ -42,8 +42,8 @@ db=$tmp/stall.db
 check '[ "$(q "$db" "SELECT status FROM jobs")" = failed ]' "the job is failed: $(q "$db" "SELECT status FROM jobs")"
 err=$(q "$db" "SELECT error FROM jobs")
 check '[[ "$err" == *"no progress towards stop.cells = 10 at step $step10 "* ]]' "the job's error is the reason: $err"
-ckpt=$(q "$db" "SELECT checkpoint FROM jobs")
-check '[ -n "$ckpt" ] && [ -f "$ckpt" ]' "the job's checkpoint is kept: '$ckpt'"
+ckpt=$tmp/$(q "$db" "SELECT checkpoint FROM jobs")  # stored relative to the database's folder
+check '[ "$ckpt" != "$tmp/" ] && [ -f "$ckpt" ]' "the job's checkpoint is kept: '$ckpt'"
 check '[ "$(h5dump -a /checkpoint/step "$ckpt" 2>/dev/null | sed -n "s/.*(0): \([0-9]*\).*/\1/p")" = "$step10" ]' \
   "the checkpoint holds the step it stopped at ($step10)"
 check '[ "$(h5dump -a /checkpoint/stall_cells "$ckpt" 2>/dev/null | sed -n "s/.*(0): \([0-9]*\).*/\1/p")" = 2 ]' \
