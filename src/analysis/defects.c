@@ -606,6 +606,21 @@ cl_defect_params cl_defect_params_of_sim(const cl_sim *s)
     return cl_defect_params_default(s->d0, sphere ? s->scene->surface.radius : 0.0);
 }
 
+cl_defect_params cl_defect_params_of_scene(const cl_sim *s)
+{
+    cl_defect_params p = cl_defect_params_of_sim(s);
+    const double radius = s->scene->analysis.defects.radius,
+                 spacing = s->scene->analysis.defects.spacing,
+                 cover = s->scene->analysis.defects.cover, merge = s->scene->analysis.defects.merge,
+                 ring = s->scene->analysis.defects.ring;
+    if (radius > 0) p.r_c = radius;
+    p.h = spacing > 0 ? spacing : 0.5 * p.r_c;
+    if (cover > 0) p.cover_min = cover;
+    p.d_merge = merge > 0 ? merge : p.r_c;
+    p.r_ring = ring > 0 ? ring : p.r_c;
+    return p;
+}
+
 int cl_defects_of_sim(cl_defects *d, const cl_defect_params *p, const cl_sim *s)
 {
     size_t n = s->c.n;

@@ -101,6 +101,10 @@ int cl_defects_find(cl_defects *d, const cl_defect_params *p, size_t n, const do
 void cl_defects_free(cl_defects *d);
 /* The defaults for a simulation (its d0 and, on a sphere, its radius). */
 cl_defect_params cl_defect_params_of_sim(const cl_sim *s);
+/* The parameters a scene asks for (analysis.defects; each key not given, or
+ * 0, its default for the simulation's d0 as above, the spacing, merge and
+ * ring distances from the radius chosen). */
+cl_defect_params cl_defect_params_of_scene(const cl_sim *s);
 /* cl_defects_find on a simulation's cells, each of area cl_cell_area(l, d0). */
 int cl_defects_of_sim(cl_defects *d, const cl_defect_params *p, const cl_sim *s);
 

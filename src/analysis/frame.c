@@ -217,8 +217,13 @@ void cl_frame_release_arrays(cl_frame *f)
     free(f->count);
     free(f->rho_local);
     free(f->rho_rate_cap);
+    free(f->defects_plus);
+    free(f->defects_minus);
+    free(f->defects_charge);
+    cl_defects_free(&f->defects);
     f->id = f->slice = NULL;
     f->coord = f->area = f->count = f->rho_local = f->rho_rate_cap = NULL;
+    f->defects_plus = f->defects_minus = f->defects_charge = NULL;
     for (int q = 0; q < CL_NQ; q++) {
         free(f->q[q]);
         free(f->mean[q]);
@@ -276,8 +281,26 @@ void cl_frame_tables(const cl_frame *f, cl_table *cells, cl_table *slices)
             cl_table_col(slices, cl_frame_q_name_aw(f->geometry, q),
                          cl_frame_q_unit(f->geometry, q), f->mean_aw[q]);
     if (f->rho_rate_cap) cl_table_col(slices, "rho_rate_cap", "1/h", f->rho_rate_cap);
+    if (f->obs & CL_OBS_DEFECTS) {
+        cl_table_col(slices, "defects_plus", "1/um^2", f->defects_plus);
+        cl_table_col(slices, "defects_minus", "1/um^2", f->defects_minus);
+        cl_table_col(slices, "defects_charge", "1/um^2", f->defects_charge);
+    }
     frame_attrs(f, cells);
     frame_attrs(f, slices);
+}
+
+int cl_frame_defect_tables(const cl_frame *f, cl_table *local, cl_table *merged)
+{
+    if (!(f->obs & CL_OBS_DEFECTS)) return 0;
+    cl_defects_tables(&f->defects, &f->defect_params, local, merged);
+    cl_table *both[2] = {local, merged};
+    for (int k = 0; k < 2; k++) {
+        cl_table_attr(both[k], "nodes", "", (double)f->defects.mesh.nnodes);
+        cl_table_attr(both[k], "defined", "", (double)f->defects.ndefined);
+        cl_table_attr(both[k], "ncharged", "", (double)f->defects.ncharged);
+    }
+    return 1;
 }
 
 /* The velocity-field estimate of rho_dot/rho on a sphere (density_rate.h):
@@ -396,6 +419,12 @@ static int frame_alloc(cl_frame *f, size_t nn)
     }
     if (!oom && f->geometry == CL_GEOM_SPHERE)
         oom |= !(f->rho_rate_cap = calloc(K, sizeof *f->rho_rate_cap));
+    if (!oom && (f->obs & CL_OBS_DEFECTS)) {
+        f->defects_plus = calloc(K, sizeof *f->defects_plus);
+        f->defects_minus = calloc(K, sizeof *f->defects_minus);
+        f->defects_charge = calloc(K, sizeof *f->defects_charge);
+        oom |= !f->defects_plus || !f->defects_minus || !f->defects_charge;
+    }
     return !oom;
 }
 
@@ -532,6 +561,33 @@ static double bulk_packing(const cl_frame *f, const cl_scene *sc, const slicing 
     return bulk_region > 0 ? bulk_area_sum / bulk_region : 0.0;
 }
 
+/* The defects observable: the defects of the frame's cells (none below
+ * CL_FRAME_DEFECTS_MIN cells: an empty result that passes its check) and the
+ * local defects' densities per slice. Returns 0 when out of memory. */
+static int frame_defects(cl_frame *f, const cl_sim *s, const slicing *sl)
+{
+    f->defect_params = cl_defect_params_of_scene(s);
+    memset(&f->defects, 0, sizeof f->defects);
+    f->defects.ok = 1;
+    if (s->c.n >= CL_FRAME_DEFECTS_MIN && cl_defects_of_sim(&f->defects, &f->defect_params, s))
+        return 0;
+    f->defects_failed = f->defects.ok ? 0.0 : 1.0;
+    const cl_defect_list *l = &f->defects.local;
+    for (size_t i = 0; i < l->n; i++) {
+        double x[3] = {l->x[i], l->y[i], l->z[i]}, bulk;
+        int k = cell_slice(f, s->scene, sl, x, &bulk);
+        if (l->q[i] == 0.5) f->defects_plus[k] += 1.0;
+        if (l->q[i] == -0.5) f->defects_minus[k] += 1.0;
+        f->defects_charge[k] += l->q[i];
+    }
+    for (int k = 0; k < f->nslices; k++) {
+        f->defects_plus[k] /= f->area[k];
+        f->defects_minus[k] /= f->area[k];
+        f->defects_charge[k] /= f->area[k];
+    }
+    return 1;
+}
+
 int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
 {
     frame_header(f, s, target, by_time);
@@ -547,6 +603,8 @@ int cl_frame_compute(cl_frame *f, const cl_sim *s, double target, int by_time)
         f->rho_rate_flux = NAN;
         ok = f->geometry != CL_GEOM_SPHERE || cap_budgets(f, s, cell_a);
         f->rho_bulk = bulk_packing(f, s->scene, &sl, bulk_area_sum);
+        f->defects_failed = NAN;
+        if (ok && (f->obs & CL_OBS_DEFECTS)) ok = frame_defects(f, s, &sl);
     }
     free(cell_a);
     free(slice_a);

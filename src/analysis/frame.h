@@ -33,6 +33,7 @@
 #define CL_FRAME_H
 #include "../core/sim.h"
 #include "../core/table.h"
+#include "defects.h"
 #include "theory.h"
 #include <stddef.h>
 #include <stdint.h>
@@ -67,7 +68,18 @@ typedef struct cl_frame {
     double *mean_aw[CL_NQ]; /* area-weighted means, sum a_i q_i / sum a_i (the quantities
                                cl_q_area_weighted names) */
     double *rho_rate_cap; /* sphere: the area budget of the cap above the slice's lower edge, 1/h */
+    /* the defects observable (CL_OBS_DEFECTS): the director's defects and
+     * the parameters they were found with (empty below CL_FRAME_DEFECTS_MIN
+     * cells), and per slice the local defects of charge +1/2 and -1/2 and
+     * their net charge, each per unit of the slice's area (1/um^2) */
+    cl_defects defects;
+    cl_defect_params defect_params;
+    double *defects_plus, *defects_minus, *defects_charge;
+    double defects_failed; /* 1: the topological check failed, 0: it passed, NaN: not run */
 } cl_frame;
+
+/* Fewer cells than this give a frame empty defect tables (nothing to check). */
+#define CL_FRAME_DEFECTS_MIN 2
 
 /* Whether a quantity also gets an area-weighted slice mean (S, the velocity
  * along e1 and the strain elements). */
@@ -86,6 +98,11 @@ void cl_frame_release_arrays(cl_frame *f);
  * coordinate, area, n, rho_local and the means), with the frame's scalars
  * as attributes of both. */
 void cl_frame_tables(const cl_frame *f, cl_table *cells, cl_table *slices);
+/* The frame's defects as the tables "defects_local" and "defects"
+ * (cl_defects_tables, with the mesh's nodes and those defined as the
+ * attributes `nodes` and `defined`); 0 when the frame has no defects
+ * observable. */
+int cl_frame_defect_tables(const cl_frame *f, cl_table *local, cl_table *merged);
 /* Column names for a geometry: the coordinate ("theta", "r", "x") and each
  * quantity ("theta_dot", "G_tt", ...). */
 const char *cl_frame_coord_name(int geometry);

@@ -3,6 +3,7 @@
  * of it, as text or CSV. Reads only; never writes the file. */
 #include "commands.h"
 #include "../analysis/frame.h"
+#include "../base/json_text.h"
 #include "../results/result_layout.h"
 #include "../results/result_read.h"
 #include <math.h>
@@ -31,7 +32,13 @@ static const char INSPECT_ABOUT[] =
     "(per-cell means), then S_aw, theta_dot_aw, G_tt_aw, ... (area-weighted means) and, on a "
     "sphere,\n"
     "rho_rate_cap (the area budget of the cap above the slice's lower edge), with r or x in place\n"
-    "of theta and that scene's basis on flat scenes, then the derived quantities.\n";
+    "of theta and that scene's basis on flat scenes, then the derived quantities.\n"
+    "With --defects (a scene whose analysis.observables names defects): each frame's merged\n"
+    "topological defects, or the one frame --frame or --index picks: position x, y, z (um),\n"
+    "charge q, local order S, the comet direction psi of a +1/2 (rad, from e1 toward e2) and the\n"
+    "kind of a +1 (aster, vortex, spiral), after the frame's checks: the total charge (+2 on a\n"
+    "covered sphere), ok, the largest deviation of a charge from a multiple of 1/2, the mesh's\n"
+    "nodes defined, complete, the local defects and the pairs annihilated.\n";
 
 static void print_derived(const cl_rtable *a, fmt f)
 {
@@ -216,8 +223,122 @@ static int show_frame(const char *file, int index, const cl_rtable *a, fmt f)
     return 0;
 }
 
-static const char INSPECT_EXAMPLE[] =
-    "colony inspect out/demo/result.h5 --frame 1.0 --format csv";
+static const char *defect_kind(double q, double kind)
+{
+    static const char *const names[] = {"-", "aster", "vortex", "spiral"};
+    if (q != 1.0) return "";
+    return kind >= 1 && kind <= 3 ? names[(int)kind] : names[0];
+}
+
+/* A value for json: the number, or null when it is not finite. */
+static void json_num(double v)
+{
+    if (isfinite(v)) printf("%.10g", v);
+    else printf("null");
+}
+
+static void defect_checks(int index, const cl_rtable *m, const cl_rtable *l, fmt f)
+{
+    static const char *const keys[] = {"total", "ok",       "max_dev",      "noff",    "defined",
+                                       "nodes", "complete", "nannihilated", "boundary"};
+    const char *warn = cl_rtable_sattr(m, "warning");
+    if (f == FMT_JSON) {
+        printf("{\"index\": %d, \"local\": %zu", index, l->nrows);
+        for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) {
+            printf(", \"%s\": ", keys[k]);
+            json_num(cl_rtable_attr(m, keys[k]));
+        }
+        cl_strbuf b = {0};
+        cl_json_text(&b, warn);
+        char *w = cl_strbuf_take(&b);
+        printf(", \"warning\": %s", w ? w : "null");
+        free(w);
+        return;
+    }
+    if (f == FMT_CSV) {
+        printf("# frame %d: local=%zu", index, l->nrows);
+        for (size_t k = 0; k < sizeof keys / sizeof *keys; k++)
+            printf(" %s=%.10g", keys[k], cl_rtable_attr(m, keys[k]));
+        printf("%s%s\n", warn ? " warning=" : "", warn ? warn : "");
+        return;
+    }
+    printf("frame %d: %zu defects (%zu local, %g pairs annihilated), total charge %.4g, %s, "
+           "max deviation %.3g, %g of %g nodes defined%s\n",
+           index, m->nrows, l->nrows, cl_rtable_attr(m, "nannihilated"), cl_rtable_attr(m, "total"),
+           cl_rtable_attr(m, "ok") == 1 ? "ok" : "CHECK FAILED", cl_rtable_attr(m, "max_dev"),
+           cl_rtable_attr(m, "defined"), cl_rtable_attr(m, "nodes"),
+           cl_rtable_attr(m, "complete") == 1 ? " (complete)" : "");
+    if (warn) printf("warning: %s\n", warn);
+}
+
+static void defect_rows(int index, const cl_rtable *m, fmt f)
+{
+    static const char *const cols[] = {"x", "y", "z", "q", "S", "psi", "kind"};
+    const double *c[7];
+    for (int k = 0; k < 7; k++) c[k] = cl_rtable_col(m, cols[k]);
+    if (f == FMT_TABLE)
+        printf("%8s %8s %8s %5s %6s %8s %7s\n", "x", "y", "z", "q", "S", "psi", "kind");
+    if (f == FMT_JSON) printf(", \"defects\": [");
+    for (size_t r = 0; r < m->nrows; r++) {
+        double v[7];
+        for (int k = 0; k < 7; k++) v[k] = c[k] ? c[k][r] : NAN;
+        const char *kind = defect_kind(v[3], v[6]);
+        if (f == FMT_CSV) {
+            printf("%d,%.10g,%.10g,%.10g,%g,%.10g,", index, v[0], v[1], v[2], v[3], v[4]);
+            if (isfinite(v[5])) printf("%.10g", v[5]);
+            printf(",%s\n", kind);
+        } else if (f == FMT_JSON) {
+            printf("%s{\"x\": %.10g, \"y\": %.10g, \"z\": %.10g, \"q\": %g, \"S\": %.10g, "
+                   "\"psi\": ",
+                   r ? ", " : "", v[0], v[1], v[2], v[3], v[4]);
+            json_num(v[5]);
+            printf(", \"kind\": \"%s\"}", kind);
+        } else {
+            printf("%8.3f %8.3f %8.3f %+5.1f %6.3f ", v[0], v[1], v[2], v[3], v[4]);
+            if (isfinite(v[5])) printf("%8.3f", v[5]);
+            else printf("%8s", "");
+            printf(" %7s\n", kind);
+        }
+    }
+    if (f == FMT_JSON) printf("]}");
+}
+
+/* --defects: frame index's defects (index < 0: every frame's). */
+static int show_defects(const char *file, int count, int index, fmt f)
+{
+    int from = index < 0 ? 0 : index, to = index < 0 ? count : index + 1;
+    if (f == FMT_CSV) printf("frame,x,y,z,q,S,psi,kind\n");
+    if (f == FMT_JSON) printf("{\"frames\": [");
+    for (int k = from; k < to; k++) {
+        char pm[64], pl[64];
+        cl_rtable m, l;
+        cl_error err;
+        cl_result_frame_table(pm, sizeof pm, k, "defects");
+        cl_result_frame_table(pl, sizeof pl, k, "defects_local");
+        if (cl_rtable_read(file, pm, &m, &err)) {
+            fprintf(stderr,
+                    "colony inspect: frame %d of %s has no defects (the scene's "
+                    "analysis.observables did not name defects)\n",
+                    k, file);
+            return 1;
+        }
+        if (cl_rtable_read(file, pl, &l, &err)) {
+            cl_rtable_free(&m);
+            cli_report(&err);
+            return 1;
+        }
+        if (f == FMT_JSON && k > from) printf(", ");
+        if (f == FMT_TABLE && k > from) printf("\n");
+        defect_checks(k, &m, &l, f);
+        defect_rows(k, &m, f);
+        cl_rtable_free(&m);
+        cl_rtable_free(&l);
+    }
+    if (f == FMT_JSON) printf("]}\n");
+    return 0;
+}
+
+static const char INSPECT_EXAMPLE[] = "colony inspect out/demo/result.h5 --frame 1.0 --format csv";
 
 int cmd_inspect(int argc, char **argv)
 {
@@ -226,13 +347,16 @@ int cmd_inspect(int argc, char **argv)
     int index = -1;
     fmt f = FMT_TABLE;
     long index_arg = -1;
-    int fi = FMT_TABLE;
+    int fi = FMT_TABLE, defects = 0;
     const cli_option opts[] = {
         {"frame", 0, CLI_DOUBLE, "COVERAGE",
          "the per-slice table of the frame nearest this coverage", .real = &want},
         {"index", 0, CLI_INT, "K", "the per-slice table of frame K", .num = &index_arg},
         {"format", 0, CLI_CHOICE, NULL, "how rows are printed (default table)", .flag = &fi,
          .choices = "table|csv|json"},
+        {"defects", 0, CLI_FLAG, NULL,
+         "the topological defects and their checks (every frame, or the one picked)",
+         .flag = &defects},
         {0},
     };
     const cli_spec spec = {"colony inspect", "RESULT.h5",  1,           1, INSPECT_ABOUT,
@@ -259,7 +383,9 @@ int cmd_inspect(int argc, char **argv)
         return 1;
     }
     int rc;
-    if (isnan(want) && index < 0) {
+    if (defects && isnan(want) && index < 0) {
+        rc = show_defects(file, count, -1, f);
+    } else if (isnan(want) && index < 0) {
         rc = list_frames(file, count, &a, f);
     } else {
         if (index < 0) { /* the frame whose target coverage is nearest */
@@ -291,7 +417,7 @@ int cmd_inspect(int argc, char **argv)
             cl_rtable_free(&a);
             return 1;
         }
-        rc = show_frame(file, index, &a, f);
+        rc = defects ? show_defects(file, count, index, f) : show_frame(file, index, &a, f);
     }
     cl_rtable_free(&a);
     return rc;

@@ -28,10 +28,13 @@ typedef enum {
 } cl_orientation;
 /* Observables an analysis can compute: X(ID, name) gives the bit CL_OBS_<ID>
  * and the name in analysis.observables (input/scene_schema.c), in this order;
- * analysis/quantities.def says which quantities each computes. */
-#define CL_OBSERVABLES(X) \
-    X(ORDER, order)       \
+ * analysis/quantities.def says which quantities each computes. The default
+ * (analysis.observables not given) is CL_OBSERVABLES_DEFAULT: every one but
+ * defects, which a scene asks for by name (analysis/defects.h). */
+#define CL_OBSERVABLES_DEFAULT(X) \
+    X(ORDER, order)               \
     X(VELOCITY, velocity) X(DENSITY, density) X(PRESSURE, pressure) X(STRAIN, strain)
+#define CL_OBSERVABLES(X) CL_OBSERVABLES_DEFAULT(X) X(DEFECTS, defects)
 #define CL_OBS_INDEX_(id, name) CL_OBS_INDEX_##id,
 enum { CL_OBSERVABLES(CL_OBS_INDEX_) CL_NOBS };
 #undef CL_OBS_INDEX_
@@ -127,6 +130,10 @@ typedef struct cl_scene {
         double bin_width; /* free colony: width of the rings in r */
         double bulk_min_coverage; /* frames used for rho_dot/rho */
         double velocity_window; /* running average of v and omega (0: the last step's) */
+        struct {
+            int on; /* analysis.defects given (the observable is CL_OBS_DEFECTS) */
+            double radius, spacing, cover, merge, ring; /* 0: the default for d0 */
+        } defects;
     } analysis;
 } cl_scene;
 

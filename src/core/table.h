@@ -8,7 +8,7 @@
 #include <stdint.h>
 
 #define CL_TABLE_MAX_COLS 32
-#define CL_TABLE_MAX_ATTRS 16
+#define CL_TABLE_MAX_ATTRS 24
 
 typedef struct {
     const char *name, *unit;

@@ -135,12 +135,29 @@ static const cl_key output_keys[] = {
      "also write a particle frame at every analysed frame (pictures at the coverage targets)"},
     {NULL}};
 
-/* "order|velocity|..." and the default, every one: "[order, velocity, ..., ]"
- * (a trailing comma is valid in a YAML flow list), from core/scene.h's list. */
+/* "order|velocity|..." and the default, every one but defects: "[order,
+ * velocity, ..., ]" (a trailing comma is valid in a YAML flow list), from
+ * core/scene.h's lists. */
 #define OBS_NAME(id, name) "|" #name
 #define OBS_ITEM(id, name) #name ", "
 #define OBSERVABLE_NAMES ("" CL_OBSERVABLES(OBS_NAME) + 1)
-#define ALL_OBSERVABLES "[" CL_OBSERVABLES(OBS_ITEM) "]"
+#define DEFAULT_OBSERVABLES "[" CL_OBSERVABLES_DEFAULT(OBS_ITEM) "]"
+
+/* analysis.defects: the defect analysis' parameters (analysis/defects.h,
+ * docs/model.md). None has a default in the table: 0 stands for the one
+ * derived from d0, so the canonical JSON names only what a scene gave. */
+static const cl_key defects_keys[] = {
+    {"radius", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.defects.radius), 0, NULL, 0,
+     "coarse-graining radius r_c of the director (default 3 d0)"},
+    {"spacing", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.defects.spacing), 0, NULL, 0,
+     "mesh spacing h, at most the radius (default radius/2)"},
+    {"cover", CL_K_NUMBER, 0, 0.0, 1.0, 1, 0, NULL, NULL, OFF(analysis.defects.cover), 0, NULL, 0,
+     "least covered fraction of a node's disc for the node to be defined (default 0.5)"},
+    {"merge", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.defects.merge), 0, NULL, 0,
+     "local defects closer than this are merged (default: the radius)"},
+    {"ring", CL_K_QTY, CL_DIM_LENGTH, POS, NULL, NULL, OFF(analysis.defects.ring), 0, NULL, 0,
+     "radius of the ring that orients +1/2 and classifies +1 defects (default: the radius)"},
+    {NULL}};
 
 static const cl_key analysis_keys[] = {
     {"coverages", CL_K_NUMLIST, 0, POS, NULL, NULL, OFF(analysis.coverages),
@@ -149,7 +166,9 @@ static const cl_key analysis_keys[] = {
     {"every", CL_K_QTY, CL_DIM_TIME, POS, NULL, NULL, OFF(analysis.every), 0, NULL, 0,
      "also analyse every this much simulated time"},
     {"observables", CL_K_ENUMSET, 0, NOLIM, OBSERVABLE_NAMES, NULL, OFF(analysis.observables), 0,
-     ALL_OBSERVABLES, 0, "what to compute (pressure switches on the per-cell virial)"},
+     DEFAULT_OBSERVABLES, 0,
+     "what to compute (pressure switches on the per-cell virial; defects, never on by default, "
+     "finds the director's topological defects)"},
     {"slices", CL_K_INT, 0, 1.0, 10000.0, 0, 0, NULL, NULL, OFF(analysis.slices),
      SZ(analysis.slices), "20", 0,
      "number of slices: equal-area on a sphere, rings inside a wall, bins in x in a channel"},
@@ -160,6 +179,8 @@ static const cl_key analysis_keys[] = {
      "velocities and rotation rates are running averages over this time (0 s: the last step's)"},
     {"bulk_min_coverage", CL_K_NUMBER, 0, NONNEG, NULL, NULL, OFF(analysis.bulk_min_coverage), 0,
      "0.6", 0, "frames at or above this coverage give rho_dot/rho"},
+    {"defects", CL_K_MAP, 0, NOLIM, NULL, defects_keys, OFF(analysis.defects.on), 0, NULL, 0,
+     "parameters of the defects observable (analysis.observables must name it)"},
     {NULL}};
 
 static const cl_key scene_keys[] = {

@@ -656,6 +656,26 @@ static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
     return 0;
 }
 
+/* analysis.defects: only with the defects observable, and a mesh no coarser
+ * than the coarse-graining (the director must turn by much less than pi/2
+ * along an edge for the winding to be unambiguous, docs/model.md). */
+static int check_defects(decoder *d, const cl_scene *sc, const cl_ynode *root)
+{
+    const cl_key *K = cl_scene_key_at("analysis.defects");
+    if (sc->analysis.defects.on && !(sc->analysis.observables & CL_OBS_DEFECTS))
+        return fail_key(d, K, root,
+                        "analysis.defects sets the defects observable's parameters, but "
+                        "analysis.observables does not name defects (add it to the list)");
+    double r_c =
+        sc->analysis.defects.radius > 0 ? sc->analysis.defects.radius : 3.0 * sc->cells.diameter;
+    if (sc->analysis.defects.spacing > r_c)
+        return fail_key(d, cl_scene_key_at("analysis.defects.spacing"), root,
+                        "analysis.defects.spacing = %g um is coarser than the radius %g um (the "
+                        "mesh must resolve the coarse-grained director: at most the radius)",
+                        sc->analysis.defects.spacing, r_c);
+    return 0;
+}
+
 static int check_analysis(decoder *d, cl_scene *sc, const cl_ynode *root)
 {
     const cl_key *K;
@@ -671,7 +691,7 @@ static int check_analysis(decoder *d, cl_scene *sc, const cl_ynode *root)
         return fail_key(d, cl_scene_key_at("analysis"), root,
                         "analysis needs coverages or every (when to analyse)");
     if (sc->analysis.observables & CL_OBS_PRESSURE) sc->output.stress = 1;
-    return 0;
+    return check_defects(d, sc, root);
 }
 
 /* The checks that need the whole scene, in the order their errors are
@@ -710,6 +730,7 @@ int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err)
 }
 
 int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int nsets, cl_error *err)
+
 {
     cl_ydoc doc;
     int rc = cl_ydoc_load_file(&doc, path, err);
@@ -730,11 +751,11 @@ int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int n
     return rc;
 }
 
-
 int cl_scene_check_path(const char *path, char *hint, unsigned long size)
 {
     const cl_key *table = cl_scene_key_table();
     char buf[256], where[256] = "the scene";
+
     snprintf(buf, sizeof buf, "%s", path);
     char *save = NULL;
     hint[0] = 0;
@@ -755,4 +776,3 @@ int cl_scene_check_path(const char *path, char *hint, unsigned long size)
     }
     return 0;
 }
-

@@ -203,6 +203,7 @@ static const frame_array_name FRAME_ARRAYS[] = {
     {"f_n", offsetof(cl_ckpt_state, f_n), 0},
     {"f_target", offsetof(cl_ckpt_state, f_target), 1},
     {"f_rho_rate_flux", offsetof(cl_ckpt_state, f_rho_rate_flux), 1},
+    {"f_defects_failed", offsetof(cl_ckpt_state, f_defects_failed), 1},
 };
 #define NFRAME_ARRAYS (sizeof FRAME_ARRAYS / sizeof FRAME_ARRAYS[0])
 

@@ -55,6 +55,8 @@ typedef struct {
     double *f_time, *f_coverage, *f_rho_bulk, *f_n;
     double *f_target, *f_rho_rate_flux; /* target (by time: -1 - t); the top half's flux rate. NULL
                                            from an older checkpoint */
+    double *f_defects_failed; /* 1: the frame's defects failed their check, 0: passed, NaN: not
+                                 analysed; NULL from an older checkpoint */
     char key[65]; /* the job's key: a checkpoint resumes only its own job */
 } cl_ckpt_state;
 

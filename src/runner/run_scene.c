@@ -75,6 +75,29 @@ static int frames_reserve(analysis_state *a, size_t n, cl_error *err)
     return 0;
 }
 
+/* The frame's two defect tables, when it has the observable; a frame whose
+ * topological check failed says so on both. */
+static int write_defects(cl_result *res, const cl_frame *f, long k, cl_error *err)
+{
+    cl_table local, merged;
+    if (!cl_frame_defect_tables(f, &local, &merged)) return 0;
+    char path[2][128];
+    cl_result_frame_table(path[0], sizeof path[0], k, "defects_local");
+    cl_result_frame_table(path[1], sizeof path[1], k, "defects");
+    int rc = cl_result_table(res, path[0], &local, err);
+    if (!rc) rc = cl_result_table(res, path[1], &merged, err);
+    if (rc || f->defects.ok) return rc;
+    char msg[256];
+    snprintf(msg, sizeof msg,
+             "topological check failed: total charge %.6g, boundary winding %.6g, %zu charges off "
+             "a multiple of 1/2 (largest deviation %.3g)%s",
+             f->defects.total, f->defects.boundary, f->defects.noff, f->defects.max_dev,
+             f->defects.complete && f->defect_params.R > 0 ? ", on a covered sphere (expected 2)"
+                                                           : "");
+    for (int t = 0; t < 2 && !rc; t++) rc = cl_result_group_attr(res, path[t], "warning", msg, err);
+    return rc;
+}
+
 static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double target,
                       int by_time, cl_error *err)
 {
@@ -94,6 +117,7 @@ static int take_frame(analysis_state *a, cl_result *res, const cl_sim *s, double
     int rc = cl_result_table(res, path, &cells, err);
     cl_result_frame_table(path, sizeof path, (long)a->n - 1, "slices");
     if (!rc) rc = cl_result_table(res, path, &slices, err);
+    if (!rc) rc = write_defects(res, f, (long)a->n - 1, err);
     cl_frame_release_arrays(f);
     return rc;
 }
@@ -116,14 +140,25 @@ static int analyse_due(analysis_state *a, cl_result *res, const cl_sim *s, doubl
 
 static const char *observable_list(unsigned obs, char *buf, size_t size)
 {
-    static const char *const names[] = {"order", "velocity", "density", "pressure", "strain"};
+#define OBS_NAME(id, name) #name,
+    static const char *const names[] = {CL_OBSERVABLES(OBS_NAME)};
+#undef OBS_NAME
     size_t off = 0;
     buf[0] = 0;
-    for (int i = 0; i < 5; i++)
+    for (int i = 0; i < CL_NOBS; i++)
         if (obs & (1u << i))
             off += (size_t)snprintf(buf + off, off < size ? size - off : 0, "%s%s", off ? "," : "",
                                     names[i]);
     return buf;
+}
+
+/* Frames whose defects failed their topological check (frames from a
+ * checkpoint that did not keep it count as passed). */
+static double defect_check_failures(const analysis_state *a)
+{
+    double n = 0;
+    for (size_t k = 0; k < a->n; k++) n += a->frames[k].defects_failed == 1.0;
+    return n;
 }
 
 static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, cl_run_summary *sum,
@@ -152,6 +187,8 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     cl_table_attr(&t, "k_g_paper", "1/h", d.k_g_paper);
     cl_table_attr(&t, "k_g_euler_lotka", "1/h", d.k_g_euler_lotka);
     cl_table_attr(&t, "frames", "", (double)a->n);
+    if (sc->analysis.observables & CL_OBS_DEFECTS)
+        cl_table_attr(&t, "defect_check_failed", "", defect_check_failures(a));
     int rc = cl_result_table(res, CL_RESULT_ANALYSIS, &t, err);
     char obs[128];
     if (!rc)
@@ -233,6 +270,7 @@ static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opt
     st->f_n = fbuf + 3 * an->n;
     st->f_target = fbuf + 4 * an->n;
     st->f_rho_rate_flux = fbuf + 5 * an->n;
+    st->f_defects_failed = fbuf + 6 * an->n;
     for (size_t k = 0; k < an->n; k++) {
         fbuf[k] = an->frames[k].time;
         fbuf[an->n + k] = an->frames[k].coverage;
@@ -241,6 +279,7 @@ static void state_of(const cl_sim *s, const analysis_state *an, const cl_run_opt
         fbuf[4 * an->n + k] = an->frames[k].by_time ? -1.0 - an->frames[k].target
                                                     : an->frames[k].target; /* by time: < 0 */
         fbuf[5 * an->n + k] = an->frames[k].rho_rate_flux;
+        fbuf[6 * an->n + k] = an->frames[k].defects_failed;
     }
     snprintf(st->key, sizeof st->key, "%s", o->key ? o->key : "");
 }
@@ -274,6 +313,7 @@ static int restore(cl_sim *s, analysis_state *an, const cl_ckpt_state *st, cl_er
         an->frames[k].by_time = tg < 0;
         an->frames[k].target = tg < 0 ? -1.0 - tg : tg;
         an->frames[k].rho_rate_flux = st->f_rho_rate_flux ? st->f_rho_rate_flux[k] : NAN;
+        an->frames[k].defects_failed = st->f_defects_failed ? st->f_defects_failed[k] : NAN;
     }
     an->n = st->nframes;
     return cl_sim_ready(s, err);
@@ -285,7 +325,7 @@ static int checkpoint_now(cl_result *res, const cl_sim *s, const analysis_state 
                           int count, cl_error *err)
 {
     cl_ckpt_state st;
-    double *fbuf = malloc((6 * an->n + 1) * sizeof *fbuf);
+    double *fbuf = malloc((7 * an->n + 1) * sizeof *fbuf);
     if (!fbuf) return cl_fail(err, CL_ENOMEM, "out of memory");
     state_of(s, an, o, next_frame, next_series, cell_steps, wall, &st, fbuf);
     int fault = count == o->fault_kill_at ? 1 : (count == o->fault_enospc_at ? 2 : 0);
