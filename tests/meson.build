@@ -47,6 +47,7 @@ foreach f : run_command('sh', '-c', 'ls ' + meson.current_source_dir() / 'scenes
 endforeach
 test('simulate', bash, args : [files('cli/simulate.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
 test('inspect', bash, args : [files('cli/inspect.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
+test('defects', bash, args : [files('cli/defects.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('sweeps', bash, args : [files('cli/sweeps.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('concurrency', bash, args : [files('cli/concurrency.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('resume', bash, args : [files('cli/resume.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 600, is_parallel : false)
