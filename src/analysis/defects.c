@@ -5,6 +5,7 @@
 #include "defects.h"
 #include "../core/cells.h"
 #include "../core/error.h"
+#include "../core/scene.h"
 #include "../core/surface.h"
 #include "../core/vec3.h"
 #include <math.h>
@@ -16,7 +17,7 @@ cl_defect_params cl_defect_params_default(double d0, double R)
     cl_defect_params p;
     memset(&p, 0, sizeof p);
     p.R = R;
-    p.r_c = 3.0 * d0;
+    p.r_c = CL_DEFECT_RADIUS_D0 * d0;
     p.h = 0.5 * p.r_c;
     p.cover_min = 0.5;
     p.d_merge = p.r_c;

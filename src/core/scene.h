@@ -138,6 +138,10 @@ typedef struct cl_scene {
     } analysis;
 } cl_scene;
 
+/* The defects observable's coarse-graining radius when analysis.defects.radius
+ * is not given, in cell diameters d0 (analysis/defects.h, docs/model.md). */
+#define CL_DEFECT_RADIUS_D0 3.0
+
 /* The bound guards.no_progress takes when the scene does not give it, in
  * lifetimes of the slowest newborn (cl_scene_slowest_lifetime). */
 #define CL_NO_PROGRESS_LIFETIMES 10

@@ -215,8 +215,6 @@ static int decode_cells(decoder *d, const cl_key *k, const cl_ynode *n, cl_scene
     return 0;
 }
 
-int cl_name_is_path_component(const char *s) { return cl_name_ok(s); }
-
 static int parse_int_text(const char *t, long double *v)
 {
     errno = 0;
@@ -355,7 +353,7 @@ static int decode_value(decoder *d, const cl_key *k, const cl_ynode *n, char *ba
             if (need_scalar(d, k, n, "a string")) return CL_EINPUT;
             if (strlen(n->text) >= (size_t)k->size)
                 return fail_node(d, n, "%s is longer than %d characters", k->name, k->size - 1);
-            if (!strcmp(k->name, "name") && !cl_name_is_path_component(n->text))
+            if (!strcmp(k->name, "name") && !cl_name_ok(n->text))
                 return fail_node(d, n,
                                  "name '%s' must be one path component: letters, digits, '-', '_' "
                                  "and '.', not starting with '.'",
@@ -628,73 +626,13 @@ static int check_on_sphere(decoder *d, const cl_scene *sc, const cl_ynode *root)
     return 0;
 }
 
-/* What keeps a scene's cells from growing, for a message. */
-static const char *no_growth_words(const cl_scene *sc)
-{
-    return sc->growth.on ? "with effects.growth.rate 0 um/h" : "without effects.growth";
-}
-
-/* What would make them grow. */
-static const char *growth_remedy(const cl_scene *sc)
-{
-    return sc->growth.on ? "give effects.growth a rate above 0" : "add effects.growth";
-}
-
-/* Whether stop.cells can never be met; if so, why (into why). A stop the
- * initial cells already meet is met at once. */
-static int cells_unreachable(const cl_scene *sc, char *why, size_t size)
-{
-    const long n0 = cl_scene_initial_count(sc);
-    if (sc->stop.cells <= n0) return 0;
-    if (!sc->division.on) {
-        snprintf(why, size,
-                 "stop.cells = %ld cannot be reached without effects.division (the colony keeps "
-                 "its %ld initial cell%s): add division, or a stop on time or steps",
-                 sc->stop.cells, n0, n0 == 1 ? "" : "s");
-        return 1;
-    }
-    const double most = cl_scene_most_cells_without_growth(sc);
-    if (cl_scene_grows(sc) || (double)sc->stop.cells <= most) return 0;
-    snprintf(why, size,
-             "stop.cells = %ld cannot be reached %s: the cells never grow to the division length "
-             "%g um, so the colony never holds more than %.0f cell%s: %s, or a stop on time or "
-             "steps",
-             sc->stop.cells, no_growth_words(sc), sc->division.length, most, most == 1 ? "" : "s",
-             growth_remedy(sc));
-    return 1;
-}
-
-/* Whether stop.coverage can never be met; if so, why. Without growth the
- * cells' area never rises (a division loses d0^2 (1 - pi/4), an outlet
- * removes cells). */
-static int coverage_unreachable(const cl_scene *sc, char *why, size_t size)
-{
-    const double cov0 = cl_scene_initial_coverage(sc);
-    if (cov0 >= sc->stop.coverage || cl_scene_grows(sc)) return 0;
-    snprintf(why, size,
-             "stop.coverage cannot be reached %s (the cells' area never grows, and the initial "
-             "cells cover %.3g): %s, or a stop on time or steps",
-             no_growth_words(sc), cov0, growth_remedy(sc));
-    return 1;
-}
-
 /* A scene whose every stop can never be met would run for ever: refused at
- * the first such stop (the stops combine by "any": time and steps are
- * always met). */
+ * the first such stop (scene_stops.c says which, and why). */
 static int check_stop_reachable(decoder *d, const cl_scene *sc, const cl_ynode *root)
 {
-    if (!cl_scene_stops_on_growth_only(sc)) return 0;
-    char cov_why[400] = "", cells_why[400] = "";
-    const int cov_never =
-        sc->stop.coverage > 0 && coverage_unreachable(sc, cov_why, sizeof cov_why);
-    const int cells_never =
-        sc->stop.cells > 0 && cells_unreachable(sc, cells_why, sizeof cells_why);
-    if ((sc->stop.coverage > 0 && !cov_never) || (sc->stop.cells > 0 && !cells_never)) return 0;
-    if (cov_never && cells_never)
-        return fail_key(d, cl_scene_key_at("stop.coverage"), root, "%s; and %s", cov_why,
-                        cells_why);
-    return fail_key(d, cl_scene_key_at(cov_never ? "stop.coverage" : "stop.cells"), root, "%s",
-                    cov_never ? cov_why : cells_why);
+    char why[1000];
+    const char *key = cl_scene_unreachable_stop(sc, why, sizeof why);
+    return key ? fail_key(d, cl_scene_key_at(key), root, "%s", why) : 0;
 }
 
 static int check_stop(decoder *d, const cl_scene *sc, const cl_ynode *root)
@@ -730,8 +668,8 @@ static int check_defects(decoder *d, const cl_scene *sc, const cl_ynode *root)
         return fail_key(d, K, root,
                         "analysis.defects sets the defects observable's parameters, but "
                         "analysis.observables does not name defects (add it to the list)");
-    double r_c =
-        sc->analysis.defects.radius > 0 ? sc->analysis.defects.radius : 3.0 * sc->cells.diameter;
+    double r_c = sc->analysis.defects.radius > 0 ? sc->analysis.defects.radius
+                                                 : CL_DEFECT_RADIUS_D0 * sc->cells.diameter;
     if (sc->analysis.defects.spacing > r_c)
         return fail_key(d, cl_scene_key_at("analysis.defects.spacing"), root,
                         "analysis.defects.spacing = %g um is coarser than the radius %g um (the "
@@ -794,7 +732,6 @@ int cl_scene_decode(cl_scene *sc, const cl_ydoc *doc, cl_error *err)
 }
 
 int cl_scene_load(cl_scene *sc, const char *path, const char *const *sets, int nsets, cl_error *err)
-
 {
     cl_ydoc doc;
     int rc = cl_ydoc_load_file(&doc, path, err);
@@ -819,7 +756,6 @@ int cl_scene_check_path(const char *path, char *hint, unsigned long size)
 {
     const cl_key *table = cl_scene_key_table();
     char buf[256], where[256] = "the scene";
-
     snprintf(buf, sizeof buf, "%s", path);
     char *save = NULL;
     hint[0] = 0;

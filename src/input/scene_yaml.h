@@ -23,9 +23,6 @@ int cl_scene_check_path(const char *path, char *hint, unsigned long size);
 /* The canonical JSON of one key's decoded value ("6 um" -> "\"6 um\""),
  * malloc'd; NULL when the path is not a key. */
 char *cl_scene_path_json(const cl_scene *sc, const char *path);
-/* Whether s can name a directory under another: non-empty, letters,
- * digits, '-', '_' and '.' only, not starting with '.' (so never "." or ".."). */
-int cl_name_is_path_component(const char *s);
 /* The JSON Schema of scene files (draft 2020-12); malloc'd. */
 char *cl_scene_json_schema(void);
 #endif

@@ -28,13 +28,16 @@ const char *cl_db_default_path(const char *flag)
     return env && env[0] ? env : "colony.db";
 }
 
-void cl_db_now(char out[32])
+void cl_db_now(char out[32]) { cl_db_iso_time(cl_db_unix_now(), out); }
+
+int cl_db_iso_time(double t, char out[32])
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_REALTIME, &ts);
     struct tm tm;
-    gmtime_r(&ts.tv_sec, &tm);
-    strftime(out, 32, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    time_t s = (time_t)t;
+    out[0] = 0;
+    if (!(t > 0 && t < 1e11) || !gmtime_r(&s, &tm) || !strftime(out, 32, "%Y-%m-%dT%H:%M:%SZ", &tm))
+        return -1;
+    return 0;
 }
 
 double cl_db_unix_now(void)

@@ -43,4 +43,7 @@ int cl_db_fail(cl_db *db, int rc, const char *what, cl_error *err);
 /* Current UTC time, ISO 8601, and unix seconds. */
 void cl_db_now(char out[32]);
 double cl_db_unix_now(void);
+/* Unix time t as ISO 8601 UTC, the form of the database's times; 0, or -1 (out "") when t is
+ * not a time between 1970 and the year 5138 (a value read back from a file or a row). */
+int cl_db_iso_time(double t, char out[32]);
 #endif

@@ -99,24 +99,14 @@ static int import_done_rows(cl_db *db, import_stmts *s, int64_t id, const cl_out
     return rc;
 }
 
-/* unix time t (an outcome's, from the host that ran it) as ISO 8601 UTC, or fallback when
-   t is not a time between 1970 and the year 5138 */
-static void iso_or(double t, const char *fallback, char out[32])
-{
-    struct tm tm;
-    time_t s = (time_t)t;
-    if (!(t > 0 && t < 1e11) || !gmtime_r(&s, &tm) || !strftime(out, 32, "%Y-%m-%dT%H:%M:%SZ", &tm))
-        snprintf(out, 32, "%s", fallback);
-}
-
 /* imports one outcome into job id, inside the caller's transaction; the job's start and
    finish are the run's own, as the outcome gives them */
 static int import_one(cl_db *db, import_stmts *s, int64_t id, const cl_outcome *o, cl_error *err)
 {
     char now[32], started[32], finished[32];
     cl_db_now(now);
-    iso_or(o->started, now, started);
-    iso_or(o->finished, now, finished);
+    if (cl_db_iso_time(o->started, started)) snprintf(started, sizeof started, "%s", now);
+    if (cl_db_iso_time(o->finished, finished)) snprintf(finished, sizeof finished, "%s", now);
     sqlite3_stmt *st = s->up;
     sqlite3_bind_text(st, 1, o->status, -1, SQLITE_STATIC);
     cl_sql_bind_text_or_null(st, 2, o->digest);

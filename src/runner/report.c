@@ -75,13 +75,6 @@ static int make_folders(const char *dir, cl_error *err)
     return 0;
 }
 
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_REALTIME, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* when the database last changed: the file's or its write-ahead log's time */
 static double db_modified(const char *path)
 {
@@ -98,8 +91,8 @@ static void write_header(cl_report *r, cl_strbuf *b)
 {
     char gen[32], mod[32], abs[PATH_MAX];
     double modified = db_modified(r->o->db_path);
-    cl_report_iso_time(r->now, gen);
-    cl_report_iso_time(modified, mod);
+    cl_db_iso_time(r->now, gen);
+    cl_db_iso_time(modified, mod);
     cl_strbuf_add(b, "window.COLONY_REPORT = {\"format\":1,\"colony\":");
     cl_json_text(b, r->o->version);
     cl_strbuf_add(b, ",\"generated\":");
@@ -154,7 +147,7 @@ int cl_report_write(const cl_report_opts *o, cl_report_counts *n, cl_error *err)
     cl_db db;
     int rc = cl_db_open(&db, o->db_path, 1, 0, err);
     if (rc) return rc;
-    cl_report r = {.o = o, .db = &db, .now = now_s(), .err = err};
+    cl_report r = {.o = o, .db = &db, .now = cl_db_unix_now(), .err = err};
     cl_strbuf data = {0};
     rc = build_data(&r, &data);
     cl_db_close(&db);

@@ -80,6 +80,4 @@ void cl_report_free_groups(cl_report *r);
 
 /* an ISO 8601 UTC time ("2026-12-22T06:59:48Z") as unix s; NaN when it is not one */
 double cl_report_unix_time(const char *iso);
-/* unix s as ISO 8601 UTC into out; "" when not finite */
-void cl_report_iso_time(double t, char out[32]);
 #endif

@@ -38,15 +38,6 @@ double cl_report_unix_time(const char *iso)
     return t == (time_t)-1 ? NAN : (double)t;
 }
 
-void cl_report_iso_time(double t, char out[32])
-{
-    struct tm tm;
-    time_t s = (time_t)t;
-    out[0] = 0;
-    if (isfinite(t) && t > 0 && t < 1e11 && gmtime_r(&s, &tm))
-        strftime(out, 32, "%Y-%m-%dT%H:%M:%SZ", &tm);
-}
-
 static int oom(cl_report *r)
 {
     if (!r->rc) r->rc = cl_fail(r->err, CL_ENOMEM, "out of memory writing the report");
@@ -367,7 +358,7 @@ int cl_report_read_run(cl_report *r)
 static void json_time(cl_strbuf *b, double t)
 {
     char iso[32];
-    cl_report_iso_time(t, iso);
+    cl_db_iso_time(t, iso);
     cl_json_text(b, iso[0] ? iso : NULL);
 }
 

@@ -247,21 +247,14 @@ static group_scene scene_of(const cl_report_group *g)
     return s;
 }
 
-static const char *coord_name(cl_geometry g)
-{
-    return g == CL_GEOM_SPHERE ? "theta" : g == CL_GEOM_CHANNEL ? "x" : "r";
-}
-
 /* the theory's value of observable at x, NaN where it has none or does not hold */
 static double theory_value(const group_scene *s, const char *observable, double x, double k_g,
                            double rho_rate)
 {
     cl_theory_point p = cl_theory_at(s->geometry, x, k_g, rho_rate, s->wall_radius);
-    if (!strcmp(observable, "S")) return p.valid ? p.s_pred : NAN;
-    const char *vel = s->geometry == CL_GEOM_SPHERE    ? "theta_dot"
-                      : s->geometry == CL_GEOM_CHANNEL ? "v_x"
-                                                       : "v_r";
-    return !strcmp(observable, vel) ? p.velocity : NAN;
+    if (!strcmp(observable, cl_frame_q_name((int)s->geometry, CL_Q_S)))
+        return p.valid ? p.s_pred : NAN;
+    return !strcmp(observable, cl_frame_q_name((int)s->geometry, CL_Q_VEL1)) ? p.velocity : NAN;
 }
 
 static void number_array(cl_strbuf *b, const ens_row *v, size_t n, int which)
@@ -349,8 +342,9 @@ static void write_profile(cl_report *r, cl_strbuf *b, const group_scene *s, cons
                    is_coverage(s, v[0].target) ? "coverage" : "time");
     cl_json_text(b, v[0].observable);
     describe(b, s, v[0].observable);
-    cl_strbuf_addf(b, ",\"coord\":\"%s\",\"coord_unit\":\"%s\",\"x\":", coord_name(s->geometry),
-                   s->geometry == CL_GEOM_SPHERE ? "rad" : "um");
+    cl_strbuf_addf(
+        b, ",\"coord\":\"%s\",\"coord_unit\":\"%s\",\"x\":", cl_frame_coord_name((int)s->geometry),
+        s->geometry == CL_GEOM_SPHERE ? "rad" : "um");
     number_array(b, v, n, 0);
     cl_strbuf_add(b, ",\"mean\":");
     number_array(b, v, n, 1);
