@@ -65,7 +65,7 @@ analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_
 
 # base: strings, files written whole, the fault layer's counter, run directories' paths and owner
 base_lib = static_library('colony_base', 'src/base/strbuf.c', 'src/base/fsutil.c', 'src/base/fault.c',
-  'src/base/textsafe.c', 'src/base/peak_memory.c', 'src/base/json_text.c', 'src/base/runpath.c', 'src/base/names.c', 'src/base/shquote.c', 'src/base/runs_owner.c',
+  'src/base/textsafe.c', 'src/base/peak_memory.c', 'src/base/json_text.c', 'src/base/runpath.c', 'src/base/names.c', 'src/base/shquote.c', 'src/base/runs_owner.c', 'src/base/workfile.c', 'src/base/rundir.c',
   dependencies : core_dep)
 base_dep = declare_dependency(link_with : base_lib, dependencies : core_dep)
 

@@ -1,9 +1,11 @@
 /* fault.c: the counter behind injected I/O failures (tests only): which
  * write or sync of this process fails, and the trace of every one counted. */
 #include "fault.h"
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static long fault_n = -1, fault_count;
 static const char *fault_trace;
@@ -31,4 +33,20 @@ int cl_fault_io(const char *what)
         }
     }
     return k == fault_n;
+}
+
+void cl_fault_stop(const char *point)
+{
+    const char *want = getenv("COLONY_FAULT_STOP_AT");
+    if (!want || !want[0]) return;
+    size_t n = strcspn(want, ":");
+    if (strlen(point) != n || strncmp(want, point, n) != 0) return;
+    static long seen;
+    long nth = want[n] == ':' ? atol(want + n + 1) : 1;
+    if (++seen != (nth > 0 ? nth : 1)) return;
+    fprintf(stderr,
+            "colony: process %ld stopped at %s (COLONY_FAULT_STOP_AT); SIGCONT continues it\n",
+            (long)getpid(), point);
+    fflush(stderr);
+    raise(SIGSTOP);
 }

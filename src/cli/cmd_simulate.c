@@ -1,6 +1,7 @@
 /* colony simulate: one scene run to its stop without a database (runner/run_scene.h);
  * the options (--set, --out, --threads, progress) and the summary line ending in
  * the final state's digest. */
+#include "../base/rundir.h"
 #include "commands.h"
 #include "../input/scene_yaml.h"
 #include "../base/strbuf.h"
@@ -36,12 +37,22 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
         cl_scene_free(&sc);
         return 1;
     }
-    cl_run_opts o = {.out_dir = no_output ? NULL
-                                : out     ? out
-                                          : outbuf,
+    /* the output directory made and held, so that a swap of its name mid-run changes nothing */
+    cl_rundir rd = {.fd = -1};
+    if (!no_output) rc = cl_rundir_open_given(out ? out : outbuf, &rd, &err);
+    cl_run_opts o = {.out_dir = no_output ? NULL : cl_rundir_path(&rd),
                      .progress = !quiet && isatty(2)};
     cl_run_summary sum;
-    rc = cl_run_scene(&sc, &o, &sum, &err);
+    memset(&sum, 0, sizeof sum);
+    if (!rc) rc = cl_run_scene(&sc, &o, &sum, &err);
+    cl_rundir_unmask(&rd, &err);
+    size_t nv = strlen(rd.via);
+    if (!rc && nv && !strncmp(sum.result, rd.via, nv)) { /* its name, not the /proc path */
+        char shown[sizeof sum.result];
+        snprintf(shown, sizeof shown, "%s%s", rd.shown, sum.result + nv);
+        snprintf(sum.result, sizeof sum.result, "%s", shown);
+    }
+    cl_rundir_close(&rd);
     free(outbuf);
     cl_scene_free(&sc);
     if (rc) {
@@ -54,12 +65,14 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
                  " frames=%d analysis=%.4f s k_g=%.4f rho_rate=%.4f gamma=%.4f", sum.frames,
                  sum.analysis_s, sum.k_g, sum.rho_rate, sum.gamma);
     printf("simulated %s: t=%.6g h steps=%llu cells=%zu removed=%llu coverage=%.4f wall=%.3f s "
-           "cell-steps/s=%.4g list-builds=%llu list-refreshes=%llu list-pairs=%llu list-skin=%.4g um%s result=%s digest=%s\n",
+           "cell-steps/s=%.4g list-builds=%llu list-refreshes=%llu list-pairs=%llu list-skin=%.4g "
+           "um%s result=%s digest=%s\n",
            scene_path, sum.t, (unsigned long long)sum.steps, sum.cells,
            (unsigned long long)sum.removed, sum.coverage, sum.wall_s,
            sum.wall_s > 0 ? (double)sum.cell_steps / sum.wall_s : 0.0,
-           (unsigned long long)sum.rebuilds,
-           (unsigned long long)sum.refreshes, (unsigned long long)sum.pairs, sum.skin, frames, sum.result[0] ? sum.result : "-", sum.digest);
+           (unsigned long long)sum.rebuilds, (unsigned long long)sum.refreshes,
+           (unsigned long long)sum.pairs, sum.skin, frames, sum.result[0] ? sum.result : "-",
+           sum.digest);
     return 0;
 }
 

@@ -16,6 +16,7 @@
 #ifndef CL_JOBS_H
 #define CL_JOBS_H
 #include "db.h"
+#include "../base/rundir.h"
 #include "outcome.h"
 #include "../core/slice_row.h"
 #include <stdint.h>
@@ -75,6 +76,11 @@ int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error 
  * named (id, key) when it is refused. is_dir: the run directory itself. */
 int cl_jobs_run_path(const cl_db *db, int64_t id, const char *key, const char *stored, int is_dir,
                      char **out, cl_error *err);
+/* The job's run directory (stored: runs/NAME) opened and held, made when
+ * missing, each component from runs/ on refused when it is a link
+ * (base/rundir.h). */
+int cl_jobs_run_dir_open(const cl_db *db, int64_t id, const char *key, const char *stored,
+                         cl_rundir *d, cl_error *err);
 /* Claims the database's runs/ for it (base/runs_owner.h): refused when
  * another database owns it. make: make runs/ when missing; otherwise a
  * missing runs/ sets *absent (claims nothing). */

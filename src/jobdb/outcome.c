@@ -6,6 +6,7 @@
  * fields of o are then meaningless). */
 #include "outcome.h"
 #include "../core/sha256.h"
+#include "../base/workfile.h"
 #include "../base/fsutil.h"
 #include "../base/strbuf.h"
 #include <errno.h>
@@ -136,38 +137,15 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
     return cl_strbuf_take(&b);
 }
 
-/* text[0..len) as the whole of the file tmp */
-static int write_text(const char *tmp, const char *text, size_t len, cl_error *err)
-{
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
-    int rc = 0;
-    for (size_t off = 0; off < len;) {
-        ssize_t w = write(fd, text + off, len - off);
-        if (w < 0) {
-            rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
-            break;
-        }
-        off += (size_t)w;
-    }
-    if (close(fd) != 0 && !rc)
-        rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot close: %s", strerror(errno));
-    return rc;
-}
-
 int cl_outcome_write(const char *dir, cl_outcome *o, cl_error *err)
 {
-    char *path = cl_strdupf("%s/%s", dir, CL_OUTCOME_FILE),
-         *tmp = path ? cl_strdupf("%s.tmp", path) : NULL;
+    char *path = cl_strdupf("%s/%s", dir, CL_OUTCOME_FILE);
     size_t len = 0;
-    char *text = tmp ? cl_outcome_format(o, &len) : NULL;
-    int rc = text ? write_text(tmp, text, len, err)
+    char *text = path ? cl_outcome_format(o, &len) : NULL;
+    int rc = text ? cl_write_file_whole(path, text, len, 1, err)
                   : cl_fail(err, CL_ENOMEM, "out of memory formatting %s", path ? path : dir);
     free(text);
-    if (!rc) rc = cl_publish_file(tmp, path, err);
-    if (rc && tmp) unlink(tmp);
     free(path);
-    free(tmp);
     return rc;
 }
 

@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static void close_handles(cl_result *r)
@@ -65,7 +66,8 @@ static int reopen(cl_result *r, const char *what, cl_error *err)
     cl_error e;
     cl_error_clear(&e);
     if (open_handles(r, &e) == 0) return 0;
-    if (!e.code) return cl_h5_fail(err, r->tmp, what);
+    if (!e.code) return cl_h5_fail(err, r->work.name, what);
+    rw_name_working(r, &e);
     *err = e;
     return e.code;
 }
@@ -316,15 +318,39 @@ static char *with_suffix(const char *path, const char *suffix)
     return cl_strbuf_take(&b);
 }
 
-/* A checkpoint at PATH is written as PATH CKPT_WORKING until it is published. */
-#define CKPT_WORKING ".tmp"
-
+/* A checkpoint at PATH is written under a working name PATH.tmp.XXXXXX
+ * (workfile.h) until it is published; older versions used PATH.tmp. */
 int cl_result_checkpoint_discard_working(const char *ckpt_path, cl_error *err)
 {
-    char *tmp = with_suffix(ckpt_path, CKPT_WORKING);
-    if (!tmp) return cl_fail(err, CL_ENOMEM, "out of memory");
-    int rc = cl_remove_file(tmp, err);
-    free(tmp);
+    const char *slash = strrchr(ckpt_path, '/');
+    char *dir = slash ? strndup(ckpt_path, (size_t)(slash - ckpt_path)) : strdup("."),
+         *prefix = with_suffix(slash ? slash + 1 : ckpt_path, ".tmp");
+    int rc = dir && prefix ? cl_remove_prefixed(dir, prefix, err)
+                           : cl_fail(err, CL_ENOMEM, "out of memory");
+    free(dir);
+    free(prefix);
+    return rc;
+}
+
+/* The working result file copied, with the state added, into a working
+ * checkpoint (w); 0 or the failure, w discarded then. */
+static int write_working_checkpoint(cl_result *r, const cl_ckpt_state *st, cl_workfile *w,
+                                    int fault, cl_error *err)
+{
+    const char *via = cl_workfile_path(w);
+    int rc = cl_copy_file(r->tmp, via, fault, err);
+    if (!rc) {
+        hid_t f = cl_h5_open_checked(via, H5F_ACC_RDWR, err);
+        if (f < 0) rc = err->code;
+        else if (cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0)
+            rc = cl_h5_fail(err, w->name, "write the checkpoint state");
+        if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, w->name, "close the checkpoint");
+    }
+    if (rc) {
+        if (w->via[0]) cl_error_rename_path(err, w->via, w->name);
+        rw_name_working(r, err);
+        cl_workfile_discard(w);
+    }
     return rc;
 }
 
@@ -332,32 +358,28 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
                          char sha256[65], cl_error *err)
 {
     if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0)
-        return cl_h5_fail(err, r->tmp, "flush the working result file");
-    char *tmp = with_suffix(ckpt_path, CKPT_WORKING), *prev = with_suffix(ckpt_path, ".prev");
-    if (!tmp || !prev) {
-        free(tmp);
-        free(prev);
-        return cl_fail(err, CL_ENOMEM, "out of memory");
-    }
+        return cl_h5_fail(err, r->work.name, "flush the working result file");
+    char *prev = with_suffix(ckpt_path, ".prev");
+    if (!prev) return cl_fail(err, CL_ENOMEM, "out of memory");
     close_handles(r);
-    int rc = cl_copy_file(r->tmp, tmp, fault, err);
-    if (!rc) {
-        hid_t f = cl_h5_open_checked(tmp, H5F_ACC_RDWR, err);
-        if (f < 0) rc = err->code;
-        else if (cl_fault_io("h5 checkpoint write") || write_state(f, r, st) != 0)
-            rc = cl_h5_fail(err, tmp, "write the checkpoint state");
-        if (f >= 0 && H5Fclose(f) < 0 && !rc) rc = cl_h5_fail(err, tmp, "close the checkpoint");
-        if (rc) unlink(tmp);
-    }
+    cl_workfile w;
+    int rc = cl_workfile_create(&w, ckpt_path, err);
+    if (!rc) rc = write_working_checkpoint(r, st, &w, fault, err);
+    /* the checksum of what is published, read through the descriptor */
+    if (!rc && (rc = cl_file_sha256(cl_workfile_path(&w), sha256, err)) != 0)
+        cl_workfile_discard(&w);
+    if (!rc) cl_fault_stop("checkpoint-written");
+    if (!rc && (rc = cl_workfile_check(&w, ckpt_path, err)) != 0) cl_workfile_discard(&w);
     if (!rc) {
         /* keep the previous checkpoint beside the new one */
-        if (access(ckpt_path, F_OK) == 0 && rename(ckpt_path, prev) != 0)
+        struct stat sb;
+        if (lstat(ckpt_path, &sb) == 0 && rename(ckpt_path, prev) != 0) {
             rc = cl_fail_at(err, CL_EIO, prev, 0, 0, "cannot keep the previous checkpoint: %s",
                             strerror(errno));
-        if (!rc) rc = cl_publish_file(tmp, ckpt_path, err);
-        if (!rc) rc = cl_file_sha256(ckpt_path, sha256, err);
+            cl_workfile_discard(&w);
+        }
+        if (!rc) rc = cl_workfile_publish(&w, ckpt_path, err);
     }
-    free(tmp);
     free(prev);
     cl_error e2;
     int r2 = reopen(r, "reopen the working result file", rc ? &e2 : err);
@@ -482,7 +504,6 @@ static int copy_result_so_far(const char *ckpt_path, const char *tmp, cl_error *
     if (dst >= 0 && H5Fclose(dst) < 0 && !rc)
         rc = cl_h5_fail(err, tmp, "close the working result file");
     H5Fclose(src);
-    if (rc) unlink(tmp);
     return rc;
 }
 
@@ -505,10 +526,11 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
                      cl_error *err)
 {
     memset(st, 0, sizeof *st);
-    cl_result *r = rw_result_new(path);
-    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
+    cl_result *r = NULL;
+    int rc = rw_result_new(path, &r, err);
+    if (rc) return rc;
     r->file = r->step = r->time = -1;
-    int rc = refused_checkpoint(ckpt_path, err);
+    rc = refused_checkpoint(ckpt_path, err);
     hid_t f = -1, g = -1;
     if (!rc) {
         f = cl_h5_open_checked(ckpt_path, H5F_ACC_RDONLY, err);
@@ -524,7 +546,7 @@ int cl_result_resume(cl_result **out, const char *path, const char *ckpt_path, c
                   : cl_fail_at(err, CL_EIO, ckpt_path, 0, 0, "checkpoint is incomplete or damaged");
     if (g >= 0) H5Gclose(g);
     if (f >= 0) H5Fclose(f);
-    if (!rc) rc = copy_result_so_far(ckpt_path, r->tmp, err);
+    if (!rc && (rc = copy_result_so_far(ckpt_path, r->tmp, err)) != 0) rw_name_working(r, err);
     if (!rc) rc = reopen(r, "open the working result file", err);
     if (rc) {
         cl_ckpt_state_free(st);

@@ -112,23 +112,30 @@ static hid_t extensible(hid_t loc, const char *name, hid_t type, int rank, const
     return d;
 }
 
-/* A result writer for path, working under path.tmp.<pid>. */
-cl_result *rw_result_new(const char *path)
+/* A result writer for path, its working file created beside it. */
+int rw_result_new(const char *path, cl_result **out, cl_error *err)
 {
     cl_h5_quiet();
+    *out = NULL;
     cl_result *r = calloc(1, sizeof *r);
-    if (!r) return NULL;
-    r->path = strdup(path);
-    size_t tl = strlen(path) + 32;
-    r->tmp = malloc(tl);
-    if (!r->path || !r->tmp) {
-        free(r->path);
-        free(r->tmp);
+    if (!r || !(r->path = strdup(path))) {
         free(r);
-        return NULL;
+        return cl_fail(err, CL_ENOMEM, "out of memory");
     }
-    snprintf(r->tmp, tl, "%s" CL_RESULT_WORKING "%ld", path, (long)getpid());
-    return r;
+    int rc = cl_workfile_create(&r->work, path, err);
+    if (rc) {
+        free(r->path);
+        free(r);
+        return rc;
+    }
+    r->tmp = cl_workfile_path(&r->work);
+    *out = r;
+    return 0;
+}
+
+void rw_name_working(const cl_result *r, cl_error *err)
+{
+    if (r->work.via[0]) cl_error_rename_path(err, r->work.via, r->work.name);
 }
 
 /* /h5md: the format's version, author and creator. */
@@ -243,14 +250,15 @@ static int write_colony(hid_t file, const cl_sim *sim, const char *scene_json)
 int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const char *scene_json,
                    cl_error *err)
 {
-    cl_result *r = rw_result_new(path);
-    if (!r) return cl_fail(err, CL_ENOMEM, "out of memory");
+    cl_result *r = NULL;
+    int rc0 = rw_result_new(path, &r, err);
+    if (rc0) return rc0;
     r->file = cl_h5_create(r->tmp, err);
     if (r->file < 0) {
+        rw_name_working(r, err);
         int rc = err->code;
-        free(r->path);
-        free(r->tmp);
-        free(r);
+        r->file = -1;
+        cl_result_abort(r);
         return rc;
     }
     int bad = write_h5md(r->file);
@@ -263,7 +271,7 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
     bad |= write_colony(r->file, sim, scene_json);
     *out = r;
     if (bad || r->step < 0 || r->time < 0) {
-        int rc = cl_h5_fail(err, r->tmp, "lay out the result file");
+        int rc = cl_h5_fail(err, r->work.name, "lay out the result file");
         cl_result_abort(r);
         *out = NULL;
         return rc;
@@ -335,7 +343,7 @@ int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
     if (!bad)
         bad |= append1(r->step, H5T_NATIVE_LLONG, f, &step) |
                append1(r->time, H5T_NATIVE_DOUBLE, f, &t);
-    if (bad) return cl_h5_fail(err, r->tmp, "write a frame");
+    if (bad) return cl_h5_fail(err, r->work.name, "write a frame");
     r->frames++;
     return 0;
 }
@@ -434,9 +442,9 @@ static hid_t group_path_open(hid_t file, const char *path)
 
 int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err)
 {
-    if (cl_fault_io("h5 table write")) return cl_h5_fail(err, r->tmp, "write a table");
+    if (cl_fault_io("h5 table write")) return cl_h5_fail(err, r->work.name, "write a table");
     hid_t g = group_path_open(r->file, group_path);
-    if (g < 0) return cl_h5_fail(err, r->tmp, "create a table group");
+    if (g < 0) return cl_h5_fail(err, r->work.name, "create a table group");
     int bad = 0;
     cl_strbuf cols = {0};
     for (int c = 0; c < t->ncols; c++) {
@@ -457,18 +465,18 @@ int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_
     for (int a = 0; a < t->nattrs; a++)
         bad |= rw_attr_num(g, t->attr[a].name, H5T_NATIVE_DOUBLE, &t->attr[a].value, 1);
     H5Gclose(g);
-    return bad ? cl_h5_fail(err, r->tmp, "write a table") : 0;
+    return bad ? cl_h5_fail(err, r->work.name, "write a table") : 0;
 }
 
 int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value,
                          cl_error *err)
 {
     hid_t g = group_path_open(r->file, group_path);
-    if (g < 0) return cl_h5_fail(err, r->tmp, "create a group");
+    if (g < 0) return cl_h5_fail(err, r->work.name, "create a group");
     int bad = H5Aexists(g, name) > 0 ? H5Adelete(g, name) < 0 : 0;
     bad |= rw_attr_str(g, name, value);
     H5Gclose(g);
-    return bad ? cl_h5_fail(err, r->tmp, "write an attribute") : 0;
+    return bad ? cl_h5_fail(err, r->work.name, "write an attribute") : 0;
 }
 
 static void release(cl_result *r)
@@ -503,19 +511,18 @@ int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, dou
         H5Gclose(col);
     }
     if (bad) {
-        int rc = cl_h5_fail(err, r->tmp, "write the summary");
+        int rc = cl_h5_fail(err, r->work.name, "write the summary");
         cl_result_abort(r);
         return rc;
     }
     if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) {
-        int rc = cl_h5_fail(err, r->tmp, "flush the result file");
+        int rc = cl_h5_fail(err, r->work.name, "flush the result file");
         cl_result_abort(r);
         return rc;
     }
     release(r);
-    int rc = cl_publish_file(r->tmp, r->path, err);
-    if (rc) unlink(r->tmp);
-    free(r->tmp);
+    cl_fault_stop("result-written");
+    int rc = cl_workfile_publish(&r->work, r->path, err);
     free(r->path);
     free(r);
     return rc;
@@ -525,8 +532,7 @@ void cl_result_abort(cl_result *r)
 {
     if (!r) return;
     release(r);
-    unlink(r->tmp);
-    free(r->tmp);
+    cl_workfile_discard(&r->work);
     free(r->path);
     free(r);
 }

@@ -20,9 +20,10 @@
 #include "../core/error.h"
 #include "../core/sim.h"
 #include "../core/table.h"
+#include "../base/workfile.h"
 
-/* A result at PATH is written as PATH CL_RESULT_WORKING <pid> until it is published. */
-#define CL_RESULT_WORKING ".tmp."
+/* A result at PATH is written as PATH CL_RESULT_WORKING XXXXXX (workfile.h) until it is published. */
+#define CL_RESULT_WORKING CL_WORKFILE_SUFFIX
 
 typedef struct cl_result cl_result;
 

@@ -3,6 +3,7 @@
  * result_checkpoint.c writes checkpoints and resumes from them). */
 #ifndef CL_RESULT_WRITER_H
 #define CL_RESULT_WRITER_H
+#include "../base/workfile.h"
 #include "result_h5.h"
 #include <hdf5.h>
 
@@ -27,15 +28,19 @@ struct cl_result {
     double *ts_t, *ts_n, *ts_cov, *ts_area, *ts_removed;
     long long *ts_step;
     size_t ts_len, ts_cap;
-    char *tmp, *path;
+    cl_workfile work; /* the working file, published over path at close */
+    const char *tmp; /* the path that opens it (cl_workfile_path); messages name work.name */
+    char *path;
 };
 
 /* The elements of a result, in the order of cell_fields.def, the virial last. */
 int rw_elements(element out[MAX_ELEM], int with_virial);
 /* The path of element e's dataset what ("step", "time", "value"); caller frees. */
 char *rw_element_path(const cl_result *r, int e, const char *what);
-/* A result writer for path, working under path.tmp.<pid>. */
-cl_result *rw_result_new(const char *path);
+/* A result writer for path, its working file created (workfile.h). */
+int rw_result_new(const char *path, cl_result **out, cl_error *err);
+/* err from opening r's working file by its /proc path, naming its working name instead. */
+void rw_name_working(const cl_result *r, cl_error *err);
 /* A scalar string attribute; a numeric attribute of n values. */
 int rw_attr_str(hid_t loc, const char *name, const char *value);
 int rw_attr_num(hid_t loc, const char *name, hid_t type, const void *v, hsize_t n);

@@ -5,6 +5,7 @@
  * is never written through), fsynced and renamed into place; data.js goes
  * last, so a page is never shown with half its data. */
 #include "report_private.h"
+#include "../base/workfile.h"
 #include "../base/fsutil.h"
 #include "../base/json_text.h"
 #include <errno.h>
@@ -28,29 +29,14 @@ static const struct {
     {"vendor/uPlot.min.css", cl_report_uplot_css}, {"vendor/LICENSE", cl_report_uplot_license},
 };
 
-/* dir/name, written whole: a new file beside it, then renamed over it */
+/* dir/name, written whole (base/workfile.h) */
 static int write_whole(const char *dir, const char *name, const char *data, size_t len,
                        cl_error *err)
 {
     char *path = cl_strdupf("%s/%s", dir, name);
-    char *tmp = cl_strdupf("%s/%s.tmp.%ld", dir, name, (long)getpid());
-    int rc = 0;
-    if (!path || !tmp) rc = cl_fail(err, CL_ENOMEM, "out of memory writing the report");
-    int fd = rc ? -1 : open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (!rc && fd < 0)
-        rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
-    for (size_t at = 0; !rc && at < len;) {
-        ssize_t w = write(fd, data + at, len - at);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
-        else at += (size_t)w;
-    }
-    if (fd >= 0 && close(fd) != 0 && !rc)
-        rc = cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
-    if (!rc) rc = cl_publish_file(tmp, path, err);
-    if (rc && fd >= 0) unlink(tmp);
+    int rc = path ? cl_write_file_whole(path, data, len, 1, err)
+                  : cl_fail(err, CL_ENOMEM, "out of memory writing the report");
     free(path);
-    free(tmp);
     return rc;
 }
 

@@ -2,6 +2,7 @@
  * task.txt, the batch script), the programs it runs without a shell (sbatch,
  * scontrol, sacct) and the parsing of what they print. */
 #include "slurm.h"
+#include "../base/workfile.h"
 #include "../base/fsutil.h"
 #include "../base/strbuf.h"
 #include "../base/names.h"
@@ -89,28 +90,13 @@ int cl_slurm_config(long *max_array_size, int *accounting, cl_error *err)
     return 0;
 }
 
-/* temp + rename; the caller syncs once for many (syncfs) */
-static int write_file(const char *tmp, const char *path, const char *text, cl_error *err)
-{
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
-    size_t len = strlen(text);
-    ssize_t w = write(fd, text, len);
-    int bad = w != (ssize_t)len;
-    if (close(fd) != 0) bad = 1;
-    if (bad || rename(tmp, path) != 0) {
-        unlink(tmp);
-        return cl_fail_at(err, CL_EIO, path, 0, 0, "cannot write: %s", strerror(errno));
-    }
-    return 0;
-}
-
+/* dir/name written whole; not synced: the caller syncs once for many (syncfs) */
 static int write_small(const char *dir, const char *name, const char *text, cl_error *err)
 {
-    char *path = cl_strdupf("%s/%s", dir, name), *tmp = path ? cl_strdupf("%s.tmp", path) : NULL;
-    int rc = tmp ? write_file(tmp, path, text, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    char *path = cl_strdupf("%s/%s", dir, name);
+    int rc = path ? cl_write_file_whole(path, text, strlen(text), 0, err)
+                  : cl_fail(err, CL_ENOMEM, "out of memory");
     free(path);
-    free(tmp);
     return rc;
 }
 

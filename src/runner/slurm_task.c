@@ -1,6 +1,8 @@
 /* The array task's side of running on Slurm: no database, only the job's
  * run directory (see slurm.h). */
 #include "slurm.h"
+#include "../base/rundir.h"
+#include "../base/workfile.h"
 #include "../base/fsutil.h"
 #include "../base/names.h"
 #include "../base/runpath.h"
@@ -22,7 +24,8 @@
 #include <unistd.h>
 
 typedef struct {
-    const char *dir; /* the job's run directory */
+    const char *dir; /* the job's run directory, held: the path that reaches it */
+    const cl_rundir *rd; /* the held directory (its name for messages: rd->shown) */
     char key[65], sweep[128];
     long ckpt_steps;
     double ckpt_seconds;
@@ -189,20 +192,19 @@ static int on_heartbeat(void *ctx, const cl_run_progress *p, cl_error *err)
     (void)p;
     task_job *t = ctx;
     if (futimens(t->lock_fd, NULL) != 0)
-        return cl_fail(err, CL_EIO, "cannot renew the lock's heartbeat in %s: %s", t->dir,
+        return cl_fail(err, CL_EIO, "cannot renew the lock's heartbeat in %s: %s", t->rd->shown,
                        strerror(errno));
     return 0;
 }
 
-static int write_sums(const task_job *t, const char *tmp, double wall, cl_error *err)
+static int write_sums(const task_job *t, const char *path, double wall, cl_error *err)
 {
-    FILE *f = fopen(tmp, "w");
-    if (!f) return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot create: %s", strerror(errno));
-    fprintf(f, "current %s\nprevious %s\nwall %.17g\n", t->cur_sha,
-            t->prev_sha[0] ? t->prev_sha : "-", wall);
-    if (fclose(f) != 0)
-        return cl_fail_at(err, CL_EIO, tmp, 0, 0, "cannot write: %s", strerror(errno));
-    return 0;
+    char *text = cl_strdupf("current %s\nprevious %s\nwall %.17g\n", t->cur_sha,
+                            t->prev_sha[0] ? t->prev_sha : "-", wall);
+    int rc = text ? cl_write_file_whole(path, text, strlen(text), 1, err)
+                  : cl_fail(err, CL_ENOMEM, "out of memory");
+    free(text);
+    return rc;
 }
 
 static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_run_progress *p,
@@ -212,12 +214,10 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
     task_job *t = ctx;
     snprintf(t->prev_sha, sizeof t->prev_sha, "%s", t->cur_sha);
     snprintf(t->cur_sha, sizeof t->cur_sha, "%s", sha);
-    char *fin = job_file(t, "checkpoint.sums"), *tmp = fin ? cl_strdupf("%s.tmp", fin) : NULL;
-    int rc = tmp ? write_sums(t, tmp, t->wall_before + p->attempt_s, err)
-                 : cl_fail(err, CL_ENOMEM, "out of memory");
-    if (!rc) rc = on_heartbeat(ctx, p, err) ? err->code : cl_publish_file(tmp, fin, err);
+    char *fin = job_file(t, "checkpoint.sums");
+    int rc = fin ? on_heartbeat(ctx, p, err) : cl_fail(err, CL_ENOMEM, "out of memory");
+    if (!rc) rc = write_sums(t, fin, t->wall_before + p->attempt_s, err);
     free(fin);
-    free(tmp);
     /* tests: COLONY_FAULT=ckpt-sleep=MS makes a job last long enough for Slurm's time-limit signal
      */
     const char *fe = getenv("COLONY_FAULT"), *q = fe ? strstr(fe, "ckpt-sleep=") : NULL;
@@ -428,6 +428,7 @@ static int run_locked(task_job *t, const char *host, const char *tid, volatile s
     o.cells = sum.cells;
     o.wall_s = t->wall_before + sum.attempt_s;
     if (!jrc) jrc = record_done(&o, &sum, &e);
+    cl_rundir_unmask(t->rd, &e);
     if (jrc) {
         int resumable = jrc == CL_EINTR || jrc == CL_EIO;
         snprintf(o.status, sizeof o.status, "%s", resumable ? "interrupted" : "failed");
@@ -438,7 +439,8 @@ static int run_locked(task_job *t, const char *host, const char *tid, volatile s
     o.finished = now_s();
     if (!isfinite(o.k_g)) o.k_g = 0;
     int rc = cl_outcome_write(t->dir, &o, err);
-    if (!rc) notify_inbox(t->dir);
+    cl_rundir_unmask(t->rd, err);
+    if (!rc) notify_inbox(t->rd->shown);
     fprintf(stderr, "colony slurm task: job %.16s %s: %s\n", t->key, o.status,
             o.error[0] ? o.error : o.digest);
     snprintf(status, ssize, "%s", o.status);
@@ -447,14 +449,15 @@ static int run_locked(task_job *t, const char *host, const char *tid, volatile s
 }
 
 /* Runs one job; returns 0 with *status set to what the outcome says (or "busy"/"skipped"). */
-static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, size_t ssize,
+static int run_job(const cl_rundir *rd, volatile sig_atomic_t *stop, char *status, size_t ssize,
                    cl_error *err)
 {
-    task_job t = {.dir = dir, .lock_fd = -1};
+    task_job t = {.dir = cl_rundir_path(rd), .rd = rd, .lock_fd = -1};
     char host[128] = "localhost", tid[64];
     gethostname(host, sizeof host - 1);
     snprintf(t.me, sizeof t.me, "%s %ld %s", host, (long)getpid(), slurm_task_id(tid, sizeof tid));
     int rc = read_task(&t, err);
+    cl_rundir_unmask(rd, err);
     if (rc) return rc;
     if (done_already(&t)) {
         snprintf(status, ssize, "skipped");
@@ -463,6 +466,7 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     }
     char holder[400];
     int busy = take_lock(&t, holder, sizeof holder, err);
+    cl_rundir_unmask(rd, err);
     if (busy < 0) return busy;
     if (busy) {
         snprintf(status, ssize, "busy");
@@ -473,6 +477,7 @@ static int run_job(const char *dir, volatile sig_atomic_t *stop, char *status, s
     }
     rc = run_locked(&t, host, tid, stop, status, ssize, err);
     drop_lock(&t);
+    cl_rundir_unmask(rd, err);
     return rc;
 }
 
@@ -506,9 +511,10 @@ static char *list_folder(const char *list, cl_error *err)
    relative), resolved against the project folder and checked with the files a task
    replaces there (base/runpath.h). */
 static int list_entry_dir(const char *list, long index, const char *folder, const char *entry,
-                          char **out, cl_error *err)
+                          cl_rundir *out, cl_error *err)
 {
-    *out = NULL;
+    memset(out, 0, sizeof *out);
+    out->fd = -1;
     char *real = entry[0] == '/' ? realpath(folder, NULL) : NULL,
          *rel = entry[0] == '/' ? (real ? cl_runpath_relative(real, entry) : NULL) : strdup(entry),
          *row = cl_strdupf("%s: line %ld", list, index + 1);
@@ -520,14 +526,11 @@ static int list_entry_dir(const char *list, long index, const char *folder, cons
         char *stored = cl_strdupf("%s%s", rel ? rel : entry, files[k]), *p = NULL;
         rc = stored ? cl_runpath_resolve(folder, stored, k == 0, row, &p, err)
                     : cl_fail(err, CL_ENOMEM, "out of memory");
-        if (k == 0) *out = p;
-        else free(p);
+        free(p);
         free(stored);
     }
-    if (rc) {
-        free(*out);
-        *out = NULL;
-    }
+    /* checked: now opened and held, so that a swap of its name later changes nothing */
+    if (!rc) rc = cl_rundir_open(folder, rel ? rel : entry, 0, row, out, err);
     free(rel);
     free(row);
     return rc;
@@ -560,10 +563,11 @@ int cl_slurm_task(const char *list, long index, volatile sig_atomic_t *stop, cl_
             counts->interrupted++;
             continue;
         } /* left for a resubmission */
-        char status[32] = "", *dir = NULL;
-        rc = list_entry_dir(list, index, folder, entry, &dir, err);
-        if (!rc) rc = run_job(dir, stop, status, sizeof status, err);
-        free(dir);
+        char status[32] = "";
+        cl_rundir rd;
+        rc = list_entry_dir(list, index, folder, entry, &rd, err);
+        if (!rc) rc = run_job(&rd, stop, status, sizeof status, err);
+        cl_rundir_close(&rd);
         if (rc) break;
         if (!strcmp(status, "done")) counts->done++;
         else if (!strcmp(status, "failed")) counts->failed++;

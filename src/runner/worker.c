@@ -9,6 +9,7 @@
 #include "../results/result_h5.h"
 #include "../results/result_read.h"
 #include "../input/scene_yaml.h"
+#include "../base/rundir.h"
 #include "../base/strbuf.h"
 #include "run_scene.h"
 #include <stdio.h>
@@ -21,17 +22,20 @@ typedef struct {
     const cl_worker_opts *o;
     const cl_claimed_job *job;
     cl_lease lease;
-    const char *dir; /* the job's run directory, resolved */
+    const char *dir; /* the job's run directory, held: the path that reaches it */
+    const cl_rundir *rd;
 } run_ctx;
 
 /* The paths of a claimed job, resolved against the database's folder and checked. */
 typedef struct {
     cl_db *db;
-    char *dir, *ckpt, *prev, *result;
+    char *dir, *ckpt, *prev, *result; /* for messages */
+    cl_rundir rd; /* the directory, held once checked (base/rundir.h) */
 } job_paths;
 
 static void job_paths_free(job_paths *p)
 {
+    cl_rundir_close(&p->rd);
     free(p->dir);
     free(p->ckpt);
     free(p->prev);
@@ -56,6 +60,7 @@ static int accept_job(void *ctx, const cl_claimed_job *job, cl_error *err)
         free(stored);
     }
     if (!rc) rc = cl_jobs_claim_runs(p->db, 1, NULL, err);
+    if (!rc) rc = cl_jobs_run_dir_open(p->db, job->id, job->key, job->dir, &p->rd, err);
     if (rc) job_paths_free(p);
     return rc;
 }
@@ -92,31 +97,33 @@ static int on_checkpoint(void *ctx, const char *path, const char *sha, const cl_
 
 /* Whether file is present, readable and one of the checksums the database knows;
    why it is not is appended to why. */
-static int checkpoint_good(const cl_claimed_job *job, const char *file, cl_strbuf *why)
+static int checkpoint_good(const cl_claimed_job *job, const char *file, const char *shown,
+                           cl_strbuf *why)
 {
     char sha[65];
     cl_error e;
     if (access(file, F_OK) != 0) {
-        cl_strbuf_addf(why, "%s is missing; ", file);
+        cl_strbuf_addf(why, "%s is missing; ", shown);
         return 0;
     }
     if (cl_file_sha256(file, sha, &e) != 0) {
-        cl_strbuf_addf(why, "%s unreadable; ", file);
+        cl_strbuf_addf(why, "%s unreadable; ", shown);
         return 0;
     }
     if ((job->ckpt_sha[0] && !strcmp(sha, job->ckpt_sha)) ||
         (job->prev_sha[0] && !strcmp(sha, job->prev_sha)))
         return 1;
-    cl_strbuf_addf(why, "%s fails its checksum (truncated or corrupted); ", file);
+    cl_strbuf_addf(why, "%s fails its checksum (truncated or corrupted); ", shown);
     return 0;
 }
 
 /* The newest checkpoint file whose checksum the database knows (*out, a heap
    string), or none (*out NULL), with an event when it is not the current one. The
-   files are the job directory's checkpoint.h5 and its .prev (ckpt, resolved); the
-   row's checkpoint column only says whether there is one. */
-static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, const char *ckpt, char **out,
-                             cl_error *err)
+   files are the job directory's checkpoint.h5 and its .prev (ckpt, in the held
+   directory; shown, its name for messages); the row's checkpoint column only says
+   whether there is one. */
+static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, const char *ckpt,
+                             const char *const shown[2], char **out, cl_error *err)
 {
     *out = NULL;
     if (!job->ckpt[0]) return 0;
@@ -126,11 +133,11 @@ static int choose_checkpoint(cl_db *db, const cl_claimed_job *job, const char *c
     if (!prev) return cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
     const char *files[2] = {ckpt, prev};
     int k = 0, rc = 0;
-    while (k < 2 && !checkpoint_good(job, files[k], &why)) k++;
+    while (k < 2 && !checkpoint_good(job, files[k], shown[k], &why)) k++;
     if (k < 2 && !(*out = strdup(files[k])))
         rc = cl_fail(err, CL_ENOMEM, "out of memory choosing a checkpoint");
     if (!rc && (k > 0 || why.n > 0)) {
-        if (k < 2) cl_strbuf_addf(&why, "resuming from %s", files[k]);
+        if (k < 2) cl_strbuf_addf(&why, "resuming from %s", shown[k]);
         else cl_strbuf_add(&why, "starting again from the beginning");
         char *msg = cl_strbuf_take(&why);
         rc = msg ? cl_jobs_event(db, job->id, k < 2 ? "checkpoint-fallback" : "checkpoint-lost",
@@ -225,11 +232,15 @@ static int decode_scene(const cl_claimed_job *job, cl_scene *sc, cl_error *e)
 
 /* Where the job starts: its checkpoint when one is good (the kept previous one made the
    current), else the beginning. */
-static int prepare_resume(cl_db *db, const cl_claimed_job *job, const char *ckpt_path, int *resume,
-                          cl_error *e)
+static int prepare_resume(const run_ctx *c, const char *ckpt_path, int *resume, cl_error *e)
 {
-    char *from = NULL;
-    int rc = choose_checkpoint(db, job, ckpt_path, &from, e);
+    char *from = NULL, *prev = cl_strdupf("%s/checkpoint.h5.prev", c->rd->shown),
+         *cur = cl_strdupf("%s/checkpoint.h5", c->rd->shown);
+    const char *shown[2] = {cur, prev};
+    int rc = prev && cur ? choose_checkpoint(c->db, c->job, ckpt_path, shown, &from, e)
+                         : cl_fail(e, CL_ENOMEM, "out of memory choosing a checkpoint");
+    free(prev);
+    free(cur);
     *resume = !rc && from;
     if (!rc && from && strcmp(from, ckpt_path) != 0) {
         /* resuming from the kept previous one: make it the current */
@@ -251,7 +262,7 @@ static int run_job(run_ctx *c, const cl_scene *sc, volatile sig_atomic_t *stop, 
     cl_strbuf_addf(&b, "%s/checkpoint.h5", c->dir);
     char *ckpt_path = cl_strbuf_take(&b);
     if (!ckpt_path) return cl_fail(e, CL_ENOMEM, "out of memory starting job %.16s", job->key);
-    int resume = 0, rc = prepare_resume(c->db, job, ckpt_path, &resume, e);
+    int resume = 0, rc = prepare_resume(c, ckpt_path, &resume, e);
     cl_run_opts ro = {
         .out_dir = c->dir,
         .checkpoint = ckpt_path,
@@ -273,6 +284,7 @@ static int run_job(run_ctx *c, const cl_scene *sc, volatile sig_atomic_t *stop, 
         fprintf(stderr, "colony run: job %.16s of %s%s\n", job->key, job->sweep,
                 resume ? " (resuming)" : "");
     if (!rc) rc = cl_run_scene(sc, &ro, sum, e);
+    cl_rundir_unmask(c->rd, e);
     if (!rc && resume) {
         char msg[200];
         snprintf(msg, sizeof msg, "resumed from step %llu",
@@ -336,6 +348,7 @@ static int work_on(run_ctx *c, volatile sig_atomic_t *stop, cl_worker_counts *co
     int jrc = run_job(c, &sc, stop, &sum, &e);
     cl_scene_free(&sc);
     if (!jrc) jrc = finish(c, &sum, &e);
+    cl_rundir_unmask(c->rd, &e);
     return after_job(c, jrc, &sum, &e, counts);
 }
 
@@ -366,7 +379,8 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
                      .o = o,
                      .job = &job,
                      .lease = {.id = job.id, .key = job.key, .owner = owner, .lease_s = o->lease_s},
-                     .dir = paths.dir};
+                     .dir = cl_rundir_path(&paths.rd),
+                     .rd = &paths.rd};
         int halt = work_on(&c, stop, counts);
         cl_claimed_job_free(&job);
         job_paths_free(&paths);

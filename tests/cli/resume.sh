@@ -77,7 +77,7 @@ db=$tmp/k/c.db
 "$colony" submit "$sweep" --db "$db" >/dev/null
 ( COLONY_FAULT=ckpt-kill=3 "$colony" run --db "$db" --quiet 2>/dev/null ) 2>/dev/null
 check '[ "$(q "$db" "SELECT status FROM jobs")" = running ]' "killed during a checkpoint write: job still marked running"
-check 'ls "$(at "$db" "SELECT dir FROM jobs")"/checkpoint.h5.tmp >/dev/null 2>&1' "the half-written checkpoint is left as .tmp"
+check 'ls "$(at "$db" "SELECT dir FROM jobs")"/checkpoint.h5.tmp.* >/dev/null 2>&1' "the half-written checkpoint is left under its working name"
 # no checkpoint falls due in the attempt that resumes it (the cadence turned
 # off in the database), so none is written over the half-written one
 sqlite3 "$db" "UPDATE sweeps SET ckpt_every_steps = 0, ckpt_every_seconds = 0"

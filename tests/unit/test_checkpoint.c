@@ -8,6 +8,7 @@
 #include "results/result_h5.h"
 #include "results/result_read.h"
 #include "runner/run_scene.h"
+#include <glob.h>
 #include <hdf5.h>
 #include <stdint.h>
 #include <string.h>
@@ -181,9 +182,12 @@ static void refused(const char *ckpt_path, const char *res_path, const char *nam
           "refused: rc %d, %s: %s", rc, err.file, err.msg);
     CHECK(got.cells.n == 0 && got.cells.id == NULL && got.f_time == NULL,
           "nothing half-read is kept");
-    char tmp[160];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", res_path, (long)getpid());
-    CHECK(access(tmp, F_OK) != 0 && access(res_path, F_OK) != 0, "no working file left");
+    char pattern[200];
+    snprintf(pattern, sizeof pattern, "%s.tmp.*", res_path);
+    glob_t g;
+    int left = glob(pattern, 0, NULL, &g) == 0 ? (int)g.gl_pathc : 0;
+    if (left || g.gl_pathv) globfree(&g);
+    CHECK(left == 0 && access(res_path, F_OK) != 0, "no working file left (%d)", left);
     if (rc == 0) {
         cl_ckpt_state_free(&got);
         cl_result_abort(r);
