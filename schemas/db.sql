@@ -1,10 +1,11 @@
--- colony's job database (SQLite). Version 7 (version 1 lacked the summaries'
+-- colony's job database (SQLite). Version 8 (version 1 lacked the summaries'
 -- guard columns, version 2 the jobs' Slurm columns, version 3 the three rho_dot/rho
 -- columns, version 4 had slice_stats with a rowid, version 5 lacked the summaries'
--- cost columns, version 6 stored absolute paths and had no identity; src/jobdb/db.c
--- migrates them, src/jobdb/db_paths.c the paths).
+-- cost columns, version 6 stored absolute paths and had no identity, version 7 had
+-- no sweep_jobs: a job was in one sweep only; src/jobdb/db.c migrates them,
+-- src/jobdb/db_paths.c the paths).
 -- This file is compiled into the program (src/jobdb/db.c applies it to a new
--- database and records PRAGMA user_version = 7); a database of a newer
+-- database and records PRAGMA user_version = 8); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
 
@@ -24,7 +25,8 @@ CREATE TABLE sweeps (
 CREATE TABLE jobs (
     id          INTEGER PRIMARY KEY,
     key         TEXT NOT NULL UNIQUE,   -- SHA-256 of the canonical scene JSON
-    sweep       TEXT NOT NULL REFERENCES sweeps(name),
+    sweep       TEXT NOT NULL REFERENCES sweeps(name), -- the sweep that first submitted it;
+                                        -- every sweep it is in: sweep_jobs
     status      TEXT NOT NULL DEFAULT 'pending'
                 CHECK (status IN ('pending', 'running', 'interrupted', 'done', 'failed')),
     params      TEXT NOT NULL,          -- canonical JSON of the swept parameters (path -> value)
@@ -57,6 +59,14 @@ CREATE TABLE jobs (
 );
 CREATE INDEX jobs_claim ON jobs(status, id);
 CREATE INDEX jobs_sweep ON jobs(sweep, grp);
+
+CREATE TABLE sweep_jobs (               -- each sweep's jobs: a job (one scene, one key) is in
+    sweep       TEXT NOT NULL REFERENCES sweeps(name), -- every sweep that submitted it, and
+    job         INTEGER NOT NULL REFERENCES jobs(id),  -- runs once for all of them
+    params      TEXT NOT NULL,          -- its swept parameters in this sweep (canonical JSON)
+    grp         TEXT NOT NULL,          -- the same less the seed: its group in this sweep
+    PRIMARY KEY (sweep, job)
+) WITHOUT ROWID;
 
 CREATE TABLE events (
     id          INTEGER PRIMARY KEY,

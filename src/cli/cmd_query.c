@@ -62,14 +62,16 @@ static void json_string(const char *s)
 
 static const char QUERY_ABOUT[] =
     "Runs one SQL statement that only reads (SELECT, WITH, EXPLAIN, pragmas that read) on a\n"
-    "read-only connection to the database (tables: sweeps, jobs, events, summaries, slice_stats,\n"
-    "ensembles; schemas/db.sql). Refused before anything runs: a text of more than one statement,\n"
-    "a statement that writes (VACUUM INTO too), ATTACH, DETACH, pragmas that set, functions that\n"
-    "load code or touch files. Blobs are printed as hex. table shows control characters escaped\n"
-    "(\\x1b, \\n); csv has a header row; json is an array of objects, Inf and NaN as null.";
+    "read-only connection to the database (tables: sweeps, jobs, sweep_jobs, events, summaries,\n"
+    "slice_stats, ensembles; schemas/db.sql). Refused before anything runs: a text of more than\n"
+    "one statement, a statement that writes (VACUUM INTO too), ATTACH, DETACH, pragmas that set,\n"
+    "functions that load code or touch files. Blobs are printed as hex. table shows control\n"
+    "characters escaped (\\x1b, \\n); csv has a header row; json is an array of objects, Inf and\n"
+    "NaN as null.";
 
 static const char QUERY_EXAMPLE[] =
-    "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE sweep = 'demo'\"";
+    "colony query --format csv \"SELECT key, status, digest FROM jobs WHERE id IN (SELECT job FROM "
+    "sweep_jobs WHERE sweep = 'demo')\"";
 
 typedef struct {
     int f, started, rows;

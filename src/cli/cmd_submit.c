@@ -13,7 +13,8 @@ static const char SUBMIT_ABOUT[] =
     "Validates a sweep file, expands it into jobs and records them in the database (default\n"
     "./colony.db, or $COLONY_DB) in one transaction. A job's key is the SHA-256 of its canonical\n"
     "scene: submitting the same sweep twice adds nothing, and a changed parameter adds exactly\n"
-    "the new jobs. Prints what was added and what already existed; --list shows every job;\n"
+    "the new jobs. A job another sweep submitted already becomes this sweep's too: it runs once\n"
+    "and counts in both. Prints what was added and what already existed; --list shows every job;\n"
     "--dry-run writes nothing.";
 
 int cmd_submit(int argc, char **argv)
@@ -65,8 +66,12 @@ int cmd_submit(int argc, char **argv)
         cl_sweep_free(&sw);
         return 1;
     }
-    printf("sweep %s: %zu jobs; %s %zu, %zu already existed (%s)\n", sw.name, sw.njobs,
-           dry ? "would add" : "added", n.added, n.existing, path);
+    printf("sweep %s: %zu jobs; %s %zu, %zu already existed", sw.name, sw.njobs,
+           dry ? "would add" : "added", n.added, n.existing);
+    if (n.joined)
+        printf("; %zu of those %s another sweep's and %s this one's too", n.joined,
+               dry ? "are" : "were", dry ? "would be" : "are now");
+    printf(" (%s)\n", path);
     cl_sweep_free(&sw);
     return 0;
 }

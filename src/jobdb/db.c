@@ -5,11 +5,13 @@
  * CL_DB_VERSION as it is (nothing migrated) and writes nothing: it opens
  * the file as a mode=ro URI, or immutable=1 when there is no -wal file and the
  * folder cannot be written (then SQLite could not make the -shm file that a
- * WAL database needs, and no writer can be at work there). A file with tables
- * but no version is refused, never written. */
+ * WAL database needs, and no writer can be at work there); one older than
+ * version 8 reads sweep_jobs as a view of its jobs' one sweep each. A file
+ * with tables but no version is refused, never written. */
 #include "db.h"
 #include "db_fault.h"
 #include "db_paths.h"
+#include "../base/textsafe.h"
 #include <ctype.h>
 #include <sqlite3.h>
 #include <stdio.h>
@@ -124,7 +126,52 @@ static const char *const MIGRATIONS[] = {
     "CREATE TABLE IF NOT EXISTS identity (id TEXT NOT NULL); "
     "INSERT INTO identity SELECT lower(hex(randomblob(16))) WHERE NOT EXISTS (SELECT 1 FROM "
     "identity)",
+    /* 7 -> 8: a job may be in several sweeps (the same scene submitted under two names), with
+       its parameters and group in each: every job is in the sweep that submitted it (jobs.sweep,
+       kept as the first), with the parameters it had; check_job_sweeps has made sure each of
+       those names a sweep (a membership there already, as in a copy of a newer database
+       marked older, stays) */
+    "CREATE TABLE IF NOT EXISTS sweep_jobs (sweep TEXT NOT NULL REFERENCES sweeps(name), job "
+    "INTEGER NOT NULL REFERENCES jobs(id), params TEXT NOT NULL, grp TEXT NOT NULL, PRIMARY KEY "
+    "(sweep, job)) WITHOUT ROWID; "
+    "INSERT INTO sweep_jobs(sweep, job, params, grp) SELECT sweep, id, params, grp FROM jobs "
+    "WHERE true ORDER BY sweep, id ON CONFLICT(sweep, job) DO NOTHING",
 };
+
+/* What the read-only connection to a database older than version 8 reads as sweep_jobs: each
+   job in its one sweep (a view of the connection's own, in memory: the file is not written). */
+static const char OLD_SWEEP_JOBS[] =
+    "PRAGMA temp_store = MEMORY; CREATE TEMP VIEW sweep_jobs(sweep, job, params, grp) AS SELECT "
+    "sweep, id, params, grp FROM main.jobs";
+
+/* Before 7 -> 8: every job's sweep has its row in sweeps (the membership refers to it); a job
+   naming another sweep is refused, named, and nothing is migrated. */
+static int check_job_sweeps(cl_db *db, cl_error *err)
+{
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db->h,
+                                "SELECT id, key, sweep, count(*) OVER () FROM jobs WHERE sweep NOT "
+                                "IN (SELECT name FROM sweeps) ORDER BY id LIMIT 1",
+                                -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "read the jobs' sweeps", err);
+    int r = sqlite3_step(st);
+    if (r == SQLITE_ROW) {
+        const char *key = (const char *)sqlite3_column_text(st, 1),
+                   *sweep = (const char *)sqlite3_column_text(st, 2);
+        long long n = sqlite3_column_int64(st, 3);
+        cl_text_shown t = {0};
+        rc = cl_fail_at(err, CL_EINPUT, db->path, 0, 0,
+                        "cannot migrate to schema version %d: job %lld (%.16s) names sweep '%s', "
+                        "which has no row in the sweeps table (%lld such job%s); nothing was "
+                        "changed",
+                        CL_DB_VERSION, (long long)sqlite3_column_int64(st, 0),
+                        cl_text_show(&t, key ? key : ""), cl_text_show(&t, sweep ? sweep : ""), n,
+                        n == 1 ? "" : "s");
+        cl_text_shown_free(&t);
+    } else if (r != SQLITE_DONE) rc = cl_db_fail(db, r, "read the jobs' sweeps", err);
+    sqlite3_finalize(st);
+    return rc;
+}
 
 /* A new file gets the schema; an older version is migrated; one transaction. */
 static int create_or_migrate(cl_db *db, cl_error *err)
@@ -150,7 +197,8 @@ static int create_or_migrate(cl_db *db, cl_error *err)
         else rc = cl_db_exec(db, cl_db_schema_sql, err);
     } else {
         for (; rc == 0 && v < CL_DB_VERSION; v++) {
-            if (MIGRATIONS[v - 1]) rc = cl_db_exec(db, MIGRATIONS[v - 1], err);
+            if (v == 7) rc = check_job_sweeps(db, err);
+            if (!rc && MIGRATIONS[v - 1]) rc = cl_db_exec(db, MIGRATIONS[v - 1], err);
             if (!rc && v == 6) rc = cl_db_migrate_paths(db, err);
         }
     }
@@ -199,7 +247,8 @@ static int prepare_connection(cl_db *db, int readonly, cl_error *err)
     if (readonly)
         return v == 0
                    ? cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (no schema)")
-                   : 0;
+               : v < 8 ? cl_db_exec(db, OLD_SWEEP_JOBS, err)
+                       : 0;
     if ((rc = cl_db_exec(
              db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL",
              err)) != 0)

@@ -1,7 +1,8 @@
 /* jobs.c: job listings, the Slurm array tasks of jobs and the event log
  * (jobs.h), and the statement helpers every jobs*.c shares (jobs_sql.h). A
- * listing is in job id order (sweep by sweep when sweeps are named) and is
- * whole or empty: on any failure it is freed. */
+ * listing is in job id order (sweep by sweep when sweeps are named, a job
+ * shared by two of them under the first) and is whole or empty: on any
+ * failure it is freed. */
 #include "jobs_sql.h"
 #include <stdlib.h>
 #include <string.h>
@@ -105,14 +106,53 @@ int cl_job_list_push(cl_job_list *l, cl_error *err)
     return 0;
 }
 
+static int by_id_then_place(const void *pa, const void *pb)
+{
+    const int64_t *a = pa, *b = pb; /* pairs: id, place in the listing */
+    if (a[0] != b[0]) return a[0] < b[0] ? -1 : 1;
+    return a[1] < b[1] ? -1 : a[1] > b[1];
+}
+
+/* a job listed under more than one sweep kept only where it came first (under the first of the
+   sweeps named that has it) */
+static int drop_repeats(cl_job_list *l, cl_error *err)
+{
+    int64_t(*p)[2] = malloc((l->n ? l->n : 1) * sizeof *p);
+    char *drop = calloc(l->n ? l->n : 1, 1);
+    if (!p || !drop) {
+        free(p);
+        free(drop);
+        return cl_fail(err, CL_ENOMEM, "out of memory listing jobs");
+    }
+    for (size_t k = 0; k < l->n; k++) p[k][0] = l->v[k].id, p[k][1] = (int64_t)k;
+    qsort(p, l->n, sizeof *p, by_id_then_place);
+    for (size_t k = 1; k < l->n; k++)
+        if (p[k][0] == p[k - 1][0]) drop[p[k][1]] = 1;
+    size_t n = 0;
+    for (size_t k = 0; k < l->n; k++) {
+        if (!drop[k]) {
+            l->v[n++] = l->v[k];
+            continue;
+        }
+        free(l->v[k].dir);
+        free(l->v[k].scene);
+        free(l->v[k].error);
+    }
+    l->n = n;
+    free(p);
+    free(drop);
+    return 0;
+}
+
 int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int with_scene,
                        cl_job_list *out, cl_error *err)
 {
     memset(out, 0, sizeof *out);
     const char *q =
-        "SELECT j.id, j.key, j.sweep, j.status, j.slurm_job, j.dir, CASE WHEN ?1 THEN j.scene END, "
-        "s.ckpt_every_steps, s.ckpt_every_seconds FROM jobs j JOIN sweeps s ON s.name = j.sweep "
-        "WHERE j.status != 'done' AND (?2 IS NULL OR j.sweep = ?2) ORDER BY j.id";
+        "SELECT j.id, j.key, coalesce(?2, j.sweep), j.status, j.slurm_job, j.dir, CASE WHEN ?1 "
+        "THEN j.scene END, s.ckpt_every_steps, s.ckpt_every_seconds FROM jobs j JOIN sweeps s ON "
+        "s.name = coalesce(?2, j.sweep) WHERE j.status != 'done' AND (?2 IS NULL OR j.id IN "
+        "(SELECT job FROM sweep_jobs WHERE sweep = ?2)) ORDER BY j.id";
     sqlite3_stmt *st;
     int rc = sqlite3_prepare_v2(db->h, q, -1, &st, NULL);
     if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list the unfinished jobs", err);
@@ -137,6 +177,7 @@ int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int wi
         if (!rc && r != SQLITE_DONE) rc = cl_db_fail(db, r, "list the unfinished jobs", err);
     }
     sqlite3_finalize(st);
+    if (!rc && nsweeps > 1) rc = drop_repeats(out, err);
     if (rc) cl_job_list_free(out);
     return rc;
 }
@@ -147,8 +188,9 @@ int cl_jobs_on_slurm(cl_db *db, const char *sweep, cl_job_list *out, cl_error *e
     sqlite3_stmt *st;
     int rc = sqlite3_prepare_v2(
         db->h,
-        "SELECT id, key, sweep, status, slurm_job, dir, COALESCE(error, '') FROM jobs WHERE "
-        "slurm_job IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY id",
+        "SELECT id, key, coalesce(?1, sweep), status, slurm_job, dir, COALESCE(error, '') FROM "
+        "jobs WHERE slurm_job IS NOT NULL AND (?1 IS NULL OR id IN (SELECT job FROM sweep_jobs "
+        "WHERE sweep = ?1)) ORDER BY id",
         -1, &st, NULL);
     if (rc != SQLITE_OK) return cl_db_fail(db, rc, "list the jobs given to Slurm", err);
     if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
@@ -174,10 +216,11 @@ int cl_jobs_count_on_slurm(cl_db *db, const char *sweep, long *n, cl_error *err)
 {
     *n = 0;
     sqlite3_stmt *st;
-    int rc = sqlite3_prepare_v2(db->h,
-                                "SELECT count(*) FROM jobs WHERE slurm_job IS NOT NULL AND status "
-                                "!= 'done' AND (?1 IS NULL OR sweep = ?1)",
-                                -1, &st, NULL);
+    int rc = sqlite3_prepare_v2(
+        db->h,
+        "SELECT count(*) FROM jobs WHERE slurm_job IS NOT NULL AND status != 'done' AND (?1 IS "
+        "NULL OR id IN (SELECT job FROM sweep_jobs WHERE sweep = ?1))",
+        -1, &st, NULL);
     if (rc != SQLITE_OK) return cl_db_fail(db, rc, "count the jobs on Slurm", err);
     if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
     else sqlite3_bind_null(st, 1);

@@ -12,7 +12,13 @@
  *   jobs_stats.c    status counts, running jobs, last errors
  *   jobs_ensembles.c  the reads and writes of colony aggregate
  *   jobs_query.c    colony query's read-only SQL
- *   run_dirs.c      the jobs' run directories: resolved and checked, runs/ claimed */
+ *   run_dirs.c      the jobs' run directories: resolved and checked, runs/ claimed
+ *
+ * A job may be in several sweeps (the same scene, hence key, submitted under
+ * each: sweep_jobs); it runs once and counts in each. Whatever takes a sweep
+ * reads that sweep's jobs, and a row's sweep is then the one asked for; a
+ * listing of every sweep's jobs (NULL) has each job once, its sweep the first
+ * that submitted it (jobs.sweep), while counts per sweep count it in each. */
 #ifndef CL_JOBS_H
 #define CL_JOBS_H
 #include "db.h"
@@ -38,8 +44,9 @@ typedef struct {
 
 void cl_job_list_free(cl_job_list *l);
 
-/* Jobs of the given sweeps (all when nsweeps = 0) that are not done.
- * with_scene: also load each job's scene. */
+/* Jobs of the given sweeps (all when nsweeps = 0) that are not done, each once: a job of
+ * several of them is listed under the first that has it (its sweep and checkpoint settings
+ * that sweep's). with_scene: also load each job's scene. */
 int cl_jobs_unfinished(cl_db *db, const char *const *sweeps, int nsweeps, int with_scene,
                        cl_job_list *out, cl_error *err);
 /* Jobs given to Slurm (slurm_job set), of one sweep or all, any status. */
@@ -102,9 +109,16 @@ typedef struct {
  * or updated; without it (a dry run) only cl_jobs_submit_exists may be used. */
 int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sweep, int write,
                          cl_jobs_submission **out, cl_error *err);
-int cl_jobs_submit_exists(cl_jobs_submission *s, const char *key, int *exists, cl_error *err);
-/* Records a new job (left alone if its key exists) and its 'submitted' event. */
+/* Whether the job of key exists, and whether it is one of this sweep's already. */
+int cl_jobs_submit_exists(cl_jobs_submission *s, const char *key, int *exists, int *member,
+                          cl_error *err);
+/* Records a new job (its key must not exist), as one of this sweep's (with its parameters and
+ * group), and its 'submitted' event. */
 int cl_jobs_submit_add(cl_jobs_submission *s, const cl_job_record *job, cl_error *err);
+/* Makes the existing job of job->key one of this sweep's too (sweep_jobs: with job->params and
+ * job->grp, its parameters and group in this sweep; the other fields are not read), with a
+ * 'submitted' event "also in sweep NAME: params"; a job already the sweep's is left as it is. */
+int cl_jobs_submit_join(cl_jobs_submission *s, const cl_job_record *job, cl_error *err);
 /* Ends it: committed when ok, else rolled back (nothing of it stays); frees s. */
 int cl_jobs_submit_end(cl_jobs_submission *s, int ok, cl_error *err);
 
@@ -116,7 +130,7 @@ typedef struct {
     const char *owner; /* host:pid */
     double lease_s;
     int retry_failed; /* failed jobs may be claimed too */
-    const char *sweep; /* NULL: any */
+    const char *sweep; /* NULL: any; else only that sweep's jobs, with its checkpoint settings */
     /* called inside the claim's transaction with the claimed row (NULL: none);
        an error undoes the claim, the row and its events as they were */
     int (*accept)(void *ctx, const struct cl_claimed_job *job, cl_error *err);

@@ -1,5 +1,6 @@
 /* jobs_ensembles.c: the reads and writes of colony aggregate: a sweep's size,
- * its done jobs' slice rows in order, its ensemble rows and its groups. */
+ * its done jobs' slice rows in order, its ensemble rows and its groups. A
+ * sweep's jobs are its members (sweep_jobs), grouped by their group in it. */
 #include "jobs_sql.h"
 #include <math.h>
 #include <stdlib.h>
@@ -8,7 +9,9 @@ int cl_jobs_sweep_size(cl_db *db, const char *sweep, size_t *total, size_t *done
 {
     *total = *done = 0;
     sqlite3_stmt *st;
-    int rc = cl_sql_prepare(db, "SELECT count(*), sum(status = 'done') FROM jobs WHERE sweep = ?",
+    int rc = cl_sql_prepare(db,
+                            "SELECT count(*), sum(j.status = 'done') FROM sweep_jobs m JOIN jobs j "
+                            "ON j.id = m.job WHERE m.sweep = ?",
                             &st, "aggregate", err);
     if (rc) return rc;
     sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);
@@ -45,9 +48,10 @@ int cl_jobs_each_slice_stat(cl_db *db, const char *sweep,
                             int (*fn)(void *ctx, const cl_slice_stat *r, cl_error *err), void *ctx,
                             cl_error *err)
 {
-    const char *q = "SELECT j.grp, s.target, s.slice, s.observable, s.coord, s.n, s.value FROM "
-                    "slice_stats s JOIN jobs j ON j.id = s.job WHERE j.sweep = ? AND j.status = "
-                    "'done' ORDER BY j.grp, s.target, s.slice, s.observable, j.id";
+    const char *q = "SELECT m.grp, s.target, s.slice, s.observable, s.coord, s.n, s.value FROM "
+                    "sweep_jobs m JOIN jobs j ON j.id = m.job JOIN slice_stats s ON s.job = j.id "
+                    "WHERE m.sweep = ? AND j.status = 'done' ORDER BY m.grp, s.target, s.slice, "
+                    "s.observable, j.id";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "aggregate", err);
     return rc ? rc
@@ -140,9 +144,10 @@ int cl_jobs_each_group(cl_db *db, const char *sweep,
                        int (*fn)(void *ctx, const cl_group_summary *g), void *ctx, cl_error *err)
 {
     const char *q =
-        "SELECT j.grp, count(*), sum(j.status = 'done'), avg(s.k_g), avg(s.rho_rate_bulk), "
-        "avg(s.gamma), avg(s.rho_rate_paper), avg(s.rho_rate_flux) FROM jobs j LEFT JOIN summaries "
-        "s ON s.job = j.id AND j.status = 'done' WHERE j.sweep = ? GROUP BY j.grp ORDER BY j.grp";
+        "SELECT m.grp, count(*), sum(j.status = 'done'), avg(s.k_g), avg(s.rho_rate_bulk), "
+        "avg(s.gamma), avg(s.rho_rate_paper), avg(s.rho_rate_flux) FROM sweep_jobs m JOIN jobs j "
+        "ON j.id = m.job LEFT JOIN summaries s ON s.job = j.id AND j.status = 'done' WHERE m.sweep "
+        "= ? GROUP BY m.grp ORDER BY m.grp";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "aggregate", err);
     return rc ? rc

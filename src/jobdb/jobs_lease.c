@@ -43,11 +43,12 @@ static int claim_step(cl_db *db, const cl_claim_opts *o, cl_claimed_job *job, cl
         "UPDATE jobs SET status = 'running', attempts = attempts + 1, lease_owner = ?1, "
         "lease_expires = ?2, started = COALESCE(started, ?3), updated = ?3, error = NULL WHERE id "
         "= (SELECT id FROM jobs WHERE (status IN ('pending', 'interrupted') OR (status = 'running' "
-        "AND lease_expires < ?4) OR (?5 AND status = 'failed')) AND (?6 IS NULL OR sweep = ?6) "
-        "ORDER BY id LIMIT 1) RETURNING id, key, sweep, dir, checkpoint, checkpoint_sha256, "
+        "AND lease_expires < ?4) OR (?5 AND status = 'failed')) AND (?6 IS NULL OR EXISTS (SELECT "
+        "1 FROM sweep_jobs m WHERE m.sweep = ?6 AND m.job = jobs.id)) ORDER BY id LIMIT 1) "
+        "RETURNING id, key, coalesce(?6, sweep), dir, checkpoint, checkpoint_sha256, "
         "checkpoint_prev_sha256, scene, COALESCE(wall_s, 0), (SELECT ckpt_every_steps FROM sweeps "
-        "WHERE name = jobs.sweep), (SELECT ckpt_every_seconds FROM sweeps WHERE name = "
-        "jobs.sweep), attempts";
+        "WHERE name = coalesce(?6, jobs.sweep)), (SELECT ckpt_every_seconds FROM sweeps WHERE name "
+        "= coalesce(?6, jobs.sweep)), attempts";
     double now = cl_db_unix_now();
     char iso[32];
     cl_db_now(iso);

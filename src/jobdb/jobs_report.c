@@ -108,26 +108,26 @@ int cl_jobs_each_report_job(cl_db *db, const char *sweep,
                             int (*fn)(void *ctx, const cl_report_job *j), void *ctx, cl_error *err)
 {
     char q[2048];
-    snprintf(
-        q, sizeof q,
-        "WITH ev AS (SELECT job, sum(kind = 'resumed') AS resumes, "
-        "sum(kind NOT IN (" ROUTINE_EVENTS ", " END_EVENTS ")) AS warnings FROM events "
-        "GROUP BY job) "
-        "SELECT j.id, j.sweep, j.grp, j.seed, j.status, j.attempts, j.error, j.started, "
-        "j.finished, j.result, j.scene, %s, j.wall_s, j.cells, j.sim_time, "
-        "CASE WHEN j.status = 'done' THEN s.k_g END, CASE WHEN j.status = 'done' THEN "
-        "coalesce(%s, s.rho_rate) END, CASE WHEN j.status = 'done' THEN %s END, "
-        "CASE WHEN j.status = 'done' THEN %s END, CASE WHEN j.status = 'done' THEN s.gamma END, "
-        "%s, %s, %s, coalesce(ev.resumes, 0), coalesce(ev.warnings, 0) "
-        "FROM jobs j LEFT JOIN summaries s ON s.job = j.id LEFT JOIN ev ON ev.job = j.id "
-        "WHERE ?1 IS NULL OR j.sweep = ?1 ORDER BY j.sweep, j.grp, j.seed, j.id",
-        column_or_null(db, "jobs", "slurm_job", "j.slurm_job"),
-        column_or_null(db, "summaries", "rho_rate_bulk", "s.rho_rate_bulk"),
-        column_or_null(db, "summaries", "rho_rate_paper", "s.rho_rate_paper"),
-        column_or_null(db, "summaries", "rho_rate_flux", "s.rho_rate_flux"),
-        column_or_null(db, "summaries", "cell_steps", "s.cell_steps"),
-        column_or_null(db, "summaries", "attempt_s", "s.attempt_s"),
-        column_or_null(db, "summaries", "peak_memory_mib", "s.peak_memory_mib"));
+    snprintf(q, sizeof q,
+             "WITH ev AS (SELECT job, sum(kind = 'resumed') AS resumes, "
+             "sum(kind NOT IN (" ROUTINE_EVENTS ", " END_EVENTS
+             ")) AS warnings FROM events GROUP BY job) SELECT j.id, coalesce(?1, j.sweep), "
+             "coalesce(m.grp, j.grp), j.seed, j.status, j.attempts, j.error, j.started, "
+             "j.finished, j.result, j.scene, %s, j.wall_s, j.cells, j.sim_time, CASE WHEN j.status "
+             "= 'done' THEN s.k_g END, CASE WHEN j.status = 'done' THEN coalesce(%s, s.rho_rate) "
+             "END, CASE WHEN j.status = 'done' THEN %s END, CASE WHEN j.status = 'done' THEN %s "
+             "END, CASE WHEN j.status = 'done' THEN s.gamma END, %s, %s, %s, coalesce(ev.resumes, "
+             "0), coalesce(ev.warnings, 0) FROM jobs j LEFT JOIN sweep_jobs m ON m.job = j.id AND "
+             "m.sweep = coalesce(?1, j.sweep) LEFT JOIN summaries s ON s.job = j.id LEFT JOIN ev "
+             "ON ev.job = j.id WHERE (?1 IS NULL OR j.id IN (SELECT job FROM sweep_jobs WHERE "
+             "sweep = ?1)) ORDER BY 2, 3, j.seed, j.id",
+             column_or_null(db, "jobs", "slurm_job", "j.slurm_job"),
+             column_or_null(db, "summaries", "rho_rate_bulk", "s.rho_rate_bulk"),
+             column_or_null(db, "summaries", "rho_rate_paper", "s.rho_rate_paper"),
+             column_or_null(db, "summaries", "rho_rate_flux", "s.rho_rate_flux"),
+             column_or_null(db, "summaries", "cell_steps", "s.cell_steps"),
+             column_or_null(db, "summaries", "attempt_s", "s.attempt_s"),
+             column_or_null(db, "summaries", "peak_memory_mib", "s.peak_memory_mib"));
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the jobs", err);
     job_walk w = {fn, ctx};
@@ -146,9 +146,10 @@ int cl_jobs_each_attempt_event(cl_db *db, const char *sweep,
                                int (*fn)(void *ctx, const cl_report_event *e), void *ctx,
                                cl_error *err)
 {
-    const char *q = "SELECT e.job, e.time, e.kind, e.message FROM events e JOIN jobs j ON j.id = "
-                    "e.job WHERE (?1 IS NULL OR j.sweep = ?1) AND e.kind IN ('claimed', "
-                    "'slurm-submitted', 'collected', " END_EVENTS ") ORDER BY e.job, e.id";
+    const char *q =
+        "SELECT e.job, e.time, e.kind, e.message FROM events e JOIN jobs j ON j.id = e.job WHERE "
+        "(?1 IS NULL OR j.id IN (SELECT job FROM sweep_jobs WHERE sweep = ?1)) AND e.kind IN "
+        "('claimed', 'slurm-submitted', 'collected', " END_EVENTS ") ORDER BY e.job, e.id";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the events", err);
     event_walk w = {fn, ctx};
@@ -173,8 +174,8 @@ int cl_jobs_each_done_slice(cl_db *db, const char *sweep,
                             cl_error *err)
 {
     const char *q = "SELECT s.job, s.target, s.slice, s.observable, s.coord, s.n, s.value FROM "
-                    "jobs j JOIN slice_stats s ON s.job = j.id WHERE j.sweep = ?1 AND j.status = "
-                    "'done'";
+                    "jobs j JOIN slice_stats s ON s.job = j.id WHERE j.status = 'done' AND j.id IN "
+                    "(SELECT job FROM sweep_jobs WHERE sweep = ?1)";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the slice rows", err);
     slice_walk w = {fn, ctx};

@@ -6,6 +6,11 @@
 #include "jobs.h"
 #include <sqlite3.h>
 
+/* A job is in every sweep that submitted it (sweep_jobs). A statement that takes a sweep
+ * parameter P (NULL: every sweep) selects the jobs "(P IS NULL OR id IN (SELECT job FROM
+ * sweep_jobs WHERE sweep = P))", and names as a row's sweep "coalesce(P, sweep)": the sweep
+ * asked for, else the job's first (jobs.sweep), so that each job comes once. */
+
 /* Prepares sql; on failure fills err ("cannot <what>: ...") and *st = NULL. */
 int cl_sql_prepare(cl_db *db, const char *sql, sqlite3_stmt **st, const char *what, cl_error *err);
 /* Steps a bound statement to completion, then resets it for its next use. */

@@ -1,5 +1,6 @@
-/* jobs_stats.c: what colony status shows: the jobs of each sweep by status,
- * the running jobs' progress and the last errors. */
+/* jobs_stats.c: what colony status shows: the jobs of each sweep by status
+ * (a job shared by two sweeps counts in both), the running jobs' progress
+ * and the last errors (each job once). */
 #include "jobs_sql.h"
 
 typedef struct {
@@ -26,10 +27,11 @@ int cl_jobs_each_sweep_status(cl_db *db, const char *sweep,
                               int (*fn)(void *ctx, const cl_sweep_status *s), void *ctx,
                               cl_error *err)
 {
-    const char *q = "SELECT sweep, count(*), sum(status = 'pending'), sum(status = 'running'), "
-                    "sum(status = 'interrupted'), sum(status = 'done'), sum(status = 'failed'), "
-                    "avg(CASE WHEN status = 'done' THEN wall_s END) FROM jobs WHERE (?1 IS NULL OR "
-                    "sweep = ?1) GROUP BY sweep ORDER BY sweep";
+    const char *q =
+        "SELECT m.sweep, count(*), sum(j.status = 'pending'), sum(j.status = 'running'), "
+        "sum(j.status = 'interrupted'), sum(j.status = 'done'), sum(j.status = 'failed'), "
+        "avg(CASE WHEN j.status = 'done' THEN j.wall_s END) FROM sweep_jobs m JOIN jobs j ON j.id "
+        "= m.job WHERE (?1 IS NULL OR m.sweep = ?1) GROUP BY m.sweep ORDER BY m.sweep";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the jobs", err);
     return rc ? rc
@@ -60,9 +62,10 @@ static int read_running(sqlite3_stmt *st, void *walk)
 int cl_jobs_each_running(cl_db *db, const char *sweep,
                          int (*fn)(void *ctx, const cl_running_job *j), void *ctx, cl_error *err)
 {
-    const char *q = "SELECT key, sweep, step, sim_time, coverage, cells, lease_owner, "
-                    "lease_expires < (julianday('now') - 2440587.5) * 86400.0 FROM jobs WHERE "
-                    "status = 'running' AND (?1 IS NULL OR sweep = ?1) ORDER BY id";
+    const char *q = "SELECT key, coalesce(?1, sweep), step, sim_time, coverage, cells, "
+                    "lease_owner, lease_expires < (julianday('now') - 2440587.5) * 86400.0 FROM "
+                    "jobs WHERE status = 'running' AND (?1 IS NULL OR id IN (SELECT job FROM "
+                    "sweep_jobs WHERE sweep = ?1)) ORDER BY id";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the running jobs", err);
     return rc ? rc
@@ -87,9 +90,9 @@ static int read_error(sqlite3_stmt *st, void *walk)
 int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
                             int (*fn)(void *ctx, const cl_job_error *e), void *ctx, cl_error *err)
 {
-    const char *q =
-        "SELECT key, sweep, status, error FROM jobs WHERE status IN ('failed', 'interrupted') AND "
-        "error IS NOT NULL AND (?1 IS NULL OR sweep = ?1) ORDER BY updated DESC LIMIT ?2";
+    const char *q = "SELECT key, coalesce(?1, sweep), status, error FROM jobs WHERE status IN "
+                    "('failed', 'interrupted') AND error IS NOT NULL AND (?1 IS NULL OR id IN "
+                    "(SELECT job FROM sweep_jobs WHERE sweep = ?1)) ORDER BY updated DESC LIMIT ?2";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the last errors", err);
     if (rc) return rc;
@@ -102,9 +105,9 @@ int cl_jobs_each_refused_outcome(cl_db *db, const char *sweep, int limit,
                                  int (*fn)(void *ctx, const cl_job_error *e), void *ctx,
                                  cl_error *err)
 {
-    const char *q = "SELECT j.key, j.sweep, 'refused', e.message FROM events e JOIN jobs j ON j.id "
-                    "= e.job WHERE e.kind = 'refused' AND (?1 IS NULL OR j.sweep = ?1) ORDER BY "
-                    "e.id DESC LIMIT ?2";
+    const char *q = "SELECT j.key, coalesce(?1, j.sweep), 'refused', e.message FROM events e JOIN "
+                    "jobs j ON j.id = e.job WHERE e.kind = 'refused' AND (?1 IS NULL OR j.id IN "
+                    "(SELECT job FROM sweep_jobs WHERE sweep = ?1)) ORDER BY e.id DESC LIMIT ?2";
     sqlite3_stmt *st;
     int rc = cl_sql_prepare(db, q, &st, "read the refused outcomes", err);
     if (rc) return rc;

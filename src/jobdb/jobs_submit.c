@@ -1,5 +1,7 @@
 /* jobs_submit.c: recording a sweep and its jobs (colony submit), in one
- * transaction, with the statements prepared once for all the jobs. */
+ * transaction, with the statements prepared once for all the jobs. A job is
+ * in every sweep that submitted it (sweep_jobs); its row, run and results
+ * are one, whichever sweep first submitted it (jobs.sweep). */
 #include "jobs_sql.h"
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,13 +12,14 @@ struct cl_jobs_submission {
     const char *sweep;
     int write;
     char now[32];
-    sqlite3_stmt *exists, *ins, *ev;
+    sqlite3_stmt *exists, *ins, *member, *ev;
 };
 
 static void submission_free(cl_jobs_submission *s)
 {
     sqlite3_finalize(s->exists);
     sqlite3_finalize(s->ins);
+    sqlite3_finalize(s->member);
     sqlite3_finalize(s->ev);
     free(s);
 }
@@ -52,8 +55,10 @@ int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sw, int write, cl_job
     s->sweep = sw->name;
     s->write = write;
     cl_db_now(s->now);
-    int rc =
-        cl_sql_prepare(db, "SELECT 1 FROM jobs WHERE key = ?", &s->exists, "look up a job", err);
+    int rc = cl_sql_prepare(db,
+                            "SELECT EXISTS (SELECT 1 FROM sweep_jobs m WHERE m.sweep = ?2 AND "
+                            "m.job = jobs.id) FROM jobs WHERE key = ?1",
+                            &s->exists, "look up a job", err);
     if (!rc && write && (rc = cl_db_begin(db, err)) == 0) {
         rc = record_sweep(s, sw, err);
         if (!rc)
@@ -62,6 +67,13 @@ int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sw, int write, cl_job
                                 "code_version, created, updated) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
                                 "?, ?) ON CONFLICT(key) DO NOTHING",
                                 &s->ins, "record the sweep", err);
+        if (!rc)
+            rc =
+                cl_sql_prepare(db,
+                               "INSERT INTO sweep_jobs(sweep, job, params, grp) SELECT ?1, id, ?3, "
+                               "?4 FROM jobs WHERE key = ?2 ON CONFLICT(sweep, job) DO NOTHING "
+                               "RETURNING job",
+                               &s->member, "record the sweep", err);
         if (!rc)
             rc = cl_sql_prepare(
                 db, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'submitted', ?)",
@@ -76,22 +88,46 @@ int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sw, int write, cl_job
     return 0;
 }
 
-int cl_jobs_submit_exists(cl_jobs_submission *s, const char *key, int *exists, cl_error *err)
+int cl_jobs_submit_exists(cl_jobs_submission *s, const char *key, int *exists, int *member,
+                          cl_error *err)
 {
     sqlite3_stmt *st = s->exists;
     sqlite3_bind_text(st, 1, key, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, s->sweep, -1, SQLITE_STATIC);
     int r = sqlite3_step(st);
-    sqlite3_reset(st);
     *exists = r == SQLITE_ROW;
+    *member = r == SQLITE_ROW && sqlite3_column_int(st, 0);
+    sqlite3_reset(st);
     return r == SQLITE_ROW || r == SQLITE_DONE ? 0 : cl_db_fail(s->db, r, "look up a job", err);
 }
 
-static int log_submitted(cl_jobs_submission *s, int64_t id, const char *params, cl_error *err)
+/* the job of j's key made one of the sweep's, with j's parameters and group in it; *id: the
+   job's id when it was not one before, else 0 */
+static int add_member(cl_jobs_submission *s, const cl_job_record *j, int64_t *id, cl_error *err)
+{
+    sqlite3_stmt *st = s->member;
+    sqlite3_bind_text(st, 1, s->sweep, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, j->key, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 3, j->params, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 4, j->grp, -1, SQLITE_STATIC);
+    *id = 0;
+    int r = sqlite3_step(st);
+    if (r == SQLITE_ROW) {
+        *id = sqlite3_column_int64(st, 0);
+        r = sqlite3_step(st);
+    }
+    sqlite3_reset(st);
+    return r == SQLITE_DONE ? 0 : cl_db_fail(s->db, r, "record the sweep's jobs", err);
+}
+
+/* the job's 'submitted' event: how (as new, or also in this sweep) and with what */
+static int log_submitted(cl_jobs_submission *s, int64_t id, const char *how, const char *params,
+                         cl_error *err)
 {
     char now[32];
     cl_db_now(now);
     char msg[600];
-    snprintf(msg, sizeof msg, "submitted with sweep %s: %s", s->sweep, params);
+    snprintf(msg, sizeof msg, "%s sweep %s: %s", how, s->sweep, params);
     sqlite3_bind_int64(s->ev, 1, id);
     sqlite3_bind_text(s->ev, 2, now, -1, SQLITE_STATIC);
     sqlite3_bind_text(s->ev, 3, msg, -1, SQLITE_STATIC);
@@ -113,7 +149,19 @@ int cl_jobs_submit_add(cl_jobs_submission *s, const cl_job_record *j, cl_error *
     sqlite3_bind_text(st, 9, s->now, -1, SQLITE_STATIC);
     sqlite3_bind_text(st, 10, s->now, -1, SQLITE_STATIC);
     int rc = cl_sql_step_done(s->db, st, "record a job", err);
-    return rc ? rc : log_submitted(s, sqlite3_last_insert_rowid(s->db->h), j->params, err);
+    if (!rc && sqlite3_changes(s->db->h) != 1)
+        rc = cl_fail_at(err, CL_EINTERNAL, s->db->path, 0, 0, "job %.16s exists already", j->key);
+    int64_t id = 0;
+    if (!rc) rc = add_member(s, j, &id, err);
+    return rc ? rc : log_submitted(s, id, "submitted with", j->params, err);
+}
+
+int cl_jobs_submit_join(cl_jobs_submission *s, const cl_job_record *j, cl_error *err)
+{
+    if (!s->write) return cl_fail(err, CL_EINTERNAL, "a dry run records no job");
+    int64_t id = 0;
+    int rc = add_member(s, j, &id, err);
+    return rc || !id ? rc : log_submitted(s, id, "also in", j->params, err);
 }
 
 int cl_jobs_submit_end(cl_jobs_submission *s, int ok, cl_error *err)

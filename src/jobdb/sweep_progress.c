@@ -30,8 +30,9 @@ int cl_sweep_progress_sample(cl_sweep_progress *p, cl_db *db, const char *sweep,
                              cl_error *err)
 {
     sqlite3_stmt *st;
-    const char *q = "SELECT id, status, coalesce(step, 0), coalesce(cells, 0), coalesce(wall_s, 0) "
-                    "FROM jobs WHERE (?1 IS NULL OR sweep = ?1)";
+    const char *q =
+        "SELECT id, status, coalesce(step, 0), coalesce(cells, 0), coalesce(wall_s, 0) FROM jobs "
+        "WHERE (?1 IS NULL OR id IN (SELECT job FROM sweep_jobs WHERE sweep = ?1))";
     if (sqlite3_prepare_v2(db->h, q, -1, &st, NULL) != SQLITE_OK)
         return cl_db_fail(db, sqlite3_errcode(db->h), "read the jobs' progress", err);
     if (sweep) sqlite3_bind_text(st, 1, sweep, -1, SQLITE_STATIC);

@@ -27,7 +27,8 @@ typedef struct {
     cl_report_values summary[CL_REPORT_SUMMARIES];
 } cl_report_group;
 
-/* one attempt at a job: from its claim (or Slurm submission) to its end */
+/* one attempt at a job: from its claim (or Slurm submission) to its end; a job shared by two
+   sweeps has its attempts once for each (sweep tells them apart) */
 typedef struct {
     int64_t job;
     size_t sweep, order; /* the index of its sweep; the order its events came in */
@@ -44,10 +45,11 @@ typedef struct {
     long done_timed, workers;
 } cl_report_sweep_stats;
 
-/* a done job and its group, for the slice rows that name only the job */
+/* a done job and its group in one sweep, for the slice rows that name only the job (a job
+   shared by two sweeps is a done job of each, in a group of each) */
 typedef struct {
     int64_t job;
-    size_t group;
+    size_t sweep, group;
 } cl_report_done_job;
 
 typedef struct {
@@ -61,7 +63,7 @@ typedef struct {
     cl_report_attempt *attempts;
     size_t nattempts, capattempts;
     size_t reading; /* the sweep whose events are being read */
-    cl_report_done_job *done; /* by job id */
+    cl_report_done_job *done; /* by job id, then sweep */
     size_t ndone, capdone;
     cl_strbuf jobs; /* the jobs table's rows, as JSON arrays */
     size_t njobs, nprofiles, nrenders;

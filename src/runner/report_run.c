@@ -165,17 +165,18 @@ static int add_event(void *ctx, const cl_report_event *e)
     return 0;
 }
 
-/* the attempts of job (contiguous: the events come by job) */
-static cl_report_attempt *attempts_of(cl_report *r, int64_t job, size_t *n)
+/* the attempts of job as read for sweep k (contiguous: they are sorted by job, then sweep) */
+static cl_report_attempt *attempts_of(cl_report *r, int64_t job, size_t k, size_t *n)
 {
     size_t lo = 0, hi = r->nattempts;
     while (lo < hi) {
         size_t mid = (lo + hi) / 2;
-        if (r->attempts[mid].job < job) lo = mid + 1;
+        const cl_report_attempt *a = &r->attempts[mid];
+        if (a->job < job || (a->job == job && a->sweep < k)) lo = mid + 1;
         else hi = mid;
     }
     size_t end = lo;
-    while (end < r->nattempts && r->attempts[end].job == job) end++;
+    while (end < r->nattempts && r->attempts[end].job == job && r->attempts[end].sweep == k) end++;
     *n = end - lo;
     return r->attempts + lo;
 }
@@ -220,10 +221,10 @@ static cl_report_group *group_of(cl_report *r, const cl_report_job *j)
 }
 
 /* the attempts' ends for a job now known to be running or not */
-static const char *settle_attempts(cl_report *r, const cl_report_job *j)
+static const char *settle_attempts(cl_report *r, const cl_report_job *j, size_t sweep)
 {
     size_t n;
-    cl_report_attempt *a = attempts_of(r, j->id, &n);
+    cl_report_attempt *a = attempts_of(r, j->id, sweep, &n);
     for (size_t k = 0; k < n; k++)
         if (!a[k].outcome[0])
             snprintf(a[k].outcome, sizeof a[k].outcome, "%s",
@@ -238,6 +239,7 @@ static const char *settle_attempts(cl_report *r, const cl_report_job *j)
 
 static void count_job(cl_report *r, const cl_report_job *j, cl_report_sweep_stats *s)
 {
+    size_t sweep = (size_t)(s - r->sweeps);
     int k = status_index(j->status);
     if (k >= 0) s->counts[k]++;
     if (isfinite(j->wall_s) && j->wall_s > 0) s->cpu_s += j->wall_s;
@@ -246,7 +248,7 @@ static void count_job(cl_report *r, const cl_report_job *j, cl_report_sweep_stat
         s->done_timed++;
     }
     size_t n;
-    cl_report_attempt *a = attempts_of(r, j->id, &n);
+    cl_report_attempt *a = attempts_of(r, j->id, sweep, &n);
     for (size_t q = 0; q < n; q++) {
         if (isfinite(a[q].start) && !(a[q].start >= s->started)) s->started = a[q].start;
         if (isfinite(a[q].end) && !(a[q].end <= s->finished)) s->finished = a[q].end;
@@ -284,7 +286,7 @@ static void job_row(cl_report *r, const cl_report_job *j, long group, const char
     r->njobs++;
 }
 
-static int remember_done(cl_report *r, int64_t job, size_t group)
+static int remember_done(cl_report *r, int64_t job, size_t sweep, size_t group)
 {
     if (r->ndone == r->capdone) {
         size_t cap = r->capdone ? 2 * r->capdone : 256;
@@ -293,7 +295,7 @@ static int remember_done(cl_report *r, int64_t job, size_t group)
         r->done = v;
         r->capdone = cap;
     }
-    r->done[r->ndone++] = (cl_report_done_job){job, group};
+    r->done[r->ndone++] = (cl_report_done_job){job, sweep, group};
     return 0;
 }
 
@@ -304,12 +306,13 @@ static int add_job(void *ctx, const cl_report_job *j)
     cl_report_group *g = group_of(r, j);
     if (!g) return oom(r);
     if (!s) return 0;
-    const char *worker = settle_attempts(r, j);
+    const char *worker = settle_attempts(r, j, (size_t)(s - r->sweeps));
     count_job(r, j, s);
     g->jobs++;
     if (!strcmp(j->status, "done")) {
         g->done++;
-        if (remember_done(r, j->id, (size_t)(g - r->groups))) return oom(r);
+        if (remember_done(r, j->id, (size_t)(s - r->sweeps), (size_t)(g - r->groups)))
+            return oom(r);
         const double v[CL_REPORT_SUMMARIES] = {j->k_g, j->rho_rate_bulk, j->rho_rate_paper,
                                                j->rho_rate_flux, j->gamma};
         for (int k = 0; k < CL_REPORT_SUMMARIES; k++)
@@ -326,13 +329,15 @@ static int add_job(void *ctx, const cl_report_job *j)
 static int by_done_job(const void *pa, const void *pb)
 {
     const cl_report_done_job *a = pa, *b = pb;
-    return a->job < b->job ? -1 : a->job > b->job;
+    if (a->job != b->job) return a->job < b->job ? -1 : 1;
+    return a->sweep < b->sweep ? -1 : a->sweep > b->sweep;
 }
 
 static int by_job(const void *pa, const void *pb)
 {
     const cl_report_attempt *a = pa, *b = pb;
     if (a->job != b->job) return a->job < b->job ? -1 : 1;
+    if (a->sweep != b->sweep) return a->sweep < b->sweep ? -1 : 1;
     return a->order < b->order ? -1 : a->order > b->order;
 }
 
@@ -344,7 +349,8 @@ int cl_report_read_run(cl_report *r)
         if ((rc = cl_jobs_each_attempt_event(r->db, r->sweeps[k].name, add_event, r, r->err)) == 0)
             rc = r->rc;
     }
-    /* the events came sweep by sweep: the attempts by job (and in their order) for attempts_of */
+    /* the events came sweep by sweep: the attempts by job, then sweep (a job shared by two
+       sweeps was read for each), and in their order, for attempts_of */
     if (!rc) qsort(r->attempts, r->nattempts, sizeof *r->attempts, by_job);
     for (size_t k = 0; !rc && k < r->nsweeps; k++)
         if ((rc = cl_jobs_each_report_job(r->db, r->sweeps[k].name, add_job, r, r->err)) == 0)
@@ -417,7 +423,8 @@ static void write_sweep(cl_report *r, cl_strbuf *b, cl_report_sweep_stats *s, si
     cl_strbuf_addf(b, ",\"workers\":%ld}", s->workers);
 }
 
-/* the attempts as seconds since the first one began */
+/* the attempts as seconds since the first one began; a job shared by sweeps ran once: its
+   attempts as read for the first of them */
 static void write_timeline(cl_report *r, cl_strbuf *b)
 {
     double t0 = NAN;
@@ -428,10 +435,11 @@ static void write_timeline(cl_report *r, cl_strbuf *b)
     json_time(b, t0);
     cl_strbuf_add(b, ",\"columns\":[\"job\",\"worker\",\"start_s\",\"end_s\",\"outcome\"],"
                      "\"rows\":[");
-    size_t n = 0;
+    size_t n = 0, first = 0; /* first: where the attempts of this attempt's job begin */
     for (size_t k = 0; k < r->nattempts; k++) {
         const cl_report_attempt *a = &r->attempts[k];
-        if (!isfinite(a->start)) continue;
+        if (a->job != r->attempts[first].job) first = k;
+        if (!isfinite(a->start) || a->sweep != r->attempts[first].sweep) continue;
         double end = isfinite(a->end) ? a->end : !strcmp(a->outcome, "running") ? r->now : NAN;
         json_sep(b, n++);
         cl_strbuf_addf(b, "\n[%lld,", (long long)a->job);

@@ -119,6 +119,7 @@ typedef struct {
 
 typedef struct {
     cl_report *r;
+    size_t sweep; /* the index of the sweep whose slice rows these are */
     ens_entry *e;
     size_t cap, n; /* cap: a power of two */
     char names[64][32]; /* the observables seen */
@@ -169,21 +170,23 @@ static int table_grow(ens_table *t)
     return 0;
 }
 
-static const cl_report_done_job *done_job(const cl_report *r, int64_t job)
+/* done job `job` as read for sweep k (with its group in that sweep) */
+static const cl_report_done_job *done_job(const cl_report *r, int64_t job, size_t k)
 {
     size_t lo = 0, hi = r->ndone;
     while (lo < hi) {
         size_t mid = (lo + hi) / 2;
-        if (r->done[mid].job < job) lo = mid + 1;
+        const cl_report_done_job *d = &r->done[mid];
+        if (d->job < job || (d->job == job && d->sweep < k)) lo = mid + 1;
         else hi = mid;
     }
-    return lo < r->ndone && r->done[lo].job == job ? &r->done[lo] : NULL;
+    return lo < r->ndone && r->done[lo].job == job && r->done[lo].sweep == k ? &r->done[lo] : NULL;
 }
 
 static int add_slice(void *ctx, const cl_report_slice *s)
 {
     ens_table *t = ctx;
-    const cl_report_done_job *d = done_job(t->r, s->job);
+    const cl_report_done_job *d = done_job(t->r, s->job, t->sweep);
     int obs = observable_index(t, s->observable);
     if (!d || obs < 0 || !isfinite(s->target)) return 0; /* not a job read, or an odd name */
     if (2 * (t->n + 1) > t->cap && table_grow(t))
@@ -400,10 +403,10 @@ static void write_profiles_of(cl_report *r, cl_strbuf *b, ens_row *v, size_t n)
 }
 
 /* the ensembles of one sweep's groups, as rows with their mean and standard error */
-static int sweep_profiles(cl_report *r, cl_strbuf *b, const char *sweep)
+static int sweep_profiles(cl_report *r, cl_strbuf *b, size_t k)
 {
-    ens_table t = {.r = r, .err = r->err};
-    int rc = cl_jobs_each_done_slice(r->db, sweep, add_slice, &t, r->err);
+    ens_table t = {.r = r, .sweep = k, .err = r->err};
+    int rc = cl_jobs_each_done_slice(r->db, r->sweeps[k].name, add_slice, &t, r->err);
     ens_row *v = rc ? NULL : malloc((t.n ? t.n : 1) * sizeof *v);
     if (!rc && !v) rc = cl_fail(r->err, CL_ENOMEM, "out of memory writing the report");
     size_t n = 0;
@@ -429,7 +432,7 @@ static int write_profiles(cl_report *r, cl_strbuf *b)
 {
     cl_strbuf_add(b, ",\n\"profiles\":[");
     int rc = 0;
-    for (size_t k = 0; !rc && k < r->nsweeps; k++) rc = sweep_profiles(r, b, r->sweeps[k].name);
+    for (size_t k = 0; !rc && k < r->nsweeps; k++) rc = sweep_profiles(r, b, k);
     cl_strbuf_add(b, "]");
     return rc;
 }

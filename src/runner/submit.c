@@ -1,6 +1,8 @@
 /* submit.c: a sweep's jobs recorded in the database, keyed by the SHA-256 of
- * their canonical scene, so a sweep submitted twice adds nothing; their run
- * directories lie in runs/ beside the database, recorded relative to its folder. */
+ * their canonical scene, so a sweep submitted twice adds nothing and a job
+ * another sweep submitted already becomes this sweep's too (it runs once);
+ * their run directories lie in runs/ beside the database, recorded relative
+ * to its folder. */
 #include "submit.h"
 #include "../jobdb/jobs.h"
 #include "../base/runpath.h"
@@ -27,10 +29,14 @@ char *cl_runs_dir_dup(const char *db_path)
 static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, int dry_run, int verbose,
                       cl_submit_counts *counts, cl_error *err)
 {
-    int exists = 0, rc = cl_jobs_submit_exists(s, j->key, &exists, err);
+    int exists = 0, member = 0, rc = cl_jobs_submit_exists(s, j->key, &exists, &member, err);
     if (rc) return rc;
-    if (exists) counts->existing++;
-    else {
+    if (exists) {
+        counts->existing++;
+        counts->joined += !member;
+        cl_job_record r = {.key = j->key, .params = j->params, .grp = j->grp};
+        if (!member && !dry_run && (rc = cl_jobs_submit_join(s, &r, err)) != 0) return rc;
+    } else {
         counts->added++;
         if (!dry_run) {
             cl_strbuf b = {0};
@@ -49,8 +55,11 @@ static int submit_job(cl_jobs_submission *s, const cl_job_spec *j, int dry_run, 
         }
     }
     if (verbose)
-        printf("  %s %.16s %s\n", exists ? "exists" : (dry_run ? "would add" : "added "), j->key,
-               j->params);
+        printf("  %s %.16s %s\n",
+               !exists  ? (dry_run ? "would add" : "added ")
+               : member ? "exists"
+                        : (dry_run ? "would join" : "joined"),
+               j->key, j->params);
     return 0;
 }
 

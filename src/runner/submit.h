@@ -6,9 +6,11 @@
 
 typedef struct {
     size_t added, existing;
+    size_t joined; /* of the existing: those another sweep had, now this one's too */
 } cl_submit_counts;
 
-/* Jobs whose key is already in the database are left as they are. With
+/* Jobs whose key is already in the database are left as they are, and
+ * become the sweep's jobs too when another sweep submitted them. With
  * dry_run nothing is written. A job's directory is recorded as runs/<key, 16
  * digits>, relative to the database's folder (base/runpath.h). */
 int cl_submit(cl_db *db, const cl_sweep *sw, int dry_run, int verbose, cl_submit_counts *counts,

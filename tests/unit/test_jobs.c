@@ -46,9 +46,9 @@ static const char *q1(cl_db *db, const char *sql, sink_seen *s)
     return s->first;
 }
 
-static int submit(cl_db *db, int write, int n, cl_error *e)
+static int submit_as(cl_db *db, const char *name, int write, int n, cl_error *e)
 {
-    cl_sweep_record sw = {.name = "t", .file = "t.yaml", .ckpt_steps = 10, .ckpt_seconds = 60};
+    cl_sweep_record sw = {.name = name, .file = "t.yaml", .ckpt_steps = 10, .ckpt_seconds = 60};
     cl_jobs_submission *s;
     int rc = cl_jobs_submit_begin(db, &sw, write, &s, e);
     if (rc) return rc;
@@ -56,8 +56,8 @@ static int submit(cl_db *db, int write, int n, cl_error *e)
         char key[65];
         memset(key, 'a' + k, 64);
         key[64] = 0;
-        int exists = 0;
-        rc = cl_jobs_submit_exists(s, key, &exists, e);
+        int exists = 0, member = 0;
+        rc = cl_jobs_submit_exists(s, key, &exists, &member, e);
         cl_job_record j = {.key = key,
                            .params = "{seed: 1}",
                            .grp = "{}",
@@ -65,9 +65,15 @@ static int submit(cl_db *db, int write, int n, cl_error *e)
                            .dir = "/nowhere",
                            .seed = (uint64_t)k};
         if (!rc && !exists && write) rc = cl_jobs_submit_add(s, &j, e);
+        else if (!rc && !member && write) rc = cl_jobs_submit_join(s, &j, e);
     }
     int end = cl_jobs_submit_end(s, rc == 0, e);
     return rc ? rc : end;
+}
+
+static int submit(cl_db *db, int write, int n, cl_error *e)
+{
+    return submit_as(db, "t", write, n, e);
 }
 
 static int count_status(void *ctx, const cl_sweep_status *s)
@@ -82,8 +88,8 @@ static int count_status(void *ctx, const cl_sweep_status *s)
 static int one_row_then_fail(void *src, cl_slice_row_fn row, void *ctx, cl_error *err)
 {
     (void)src;
-    cl_slice_row r = {.frame = 0, .target = 1, .slice = 0, .coord = 0.1, .observable = "S",
-                      .n = 3, .value = 0.5};
+    cl_slice_row r = {
+        .frame = 0, .target = 1, .slice = 0, .coord = 0.1, .observable = "S", .n = 3, .value = 0.5};
     int rc = row(ctx, &r, err);
     return rc ? rc : cl_fail(err, CL_EIO, "/nowhere/result.h5: cannot be opened");
 }
@@ -108,6 +114,23 @@ int main(void)
     CHECK(submit(&db, 1, 3, &e) == 0, "submit again: %s", e.msg);
     CHECK(!strcmp(q1(&db, "SELECT count(*) FROM jobs", &s), "3"),
           "existing jobs stay, one more (%s)", s.first);
+    /* the same jobs under another sweep: no new job, each one of both sweeps */
+    CHECK(submit_as(&db, "u", 1, 2, &e) == 0, "submit as another sweep: %s", e.msg);
+    CHECK(!strcmp(q1(&db,
+                     "SELECT (SELECT count(*) FROM jobs) || ' ' || group_concat(sweep || job, ',') "
+                     "FROM sweep_jobs",
+                     &s),
+                  "3 t1,t2,t3,u1,u2"),
+          "two jobs of both sweeps (%s)", s.first);
+    CHECK(!strcmp(q1(&db, "SELECT message FROM events WHERE job = 2 ORDER BY id DESC", &s),
+                  "also in sweep u: {seed: 1}"),
+          "its event (%s)", s.first);
+    size_t total = 0, done = 0;
+    CHECK(cl_jobs_sweep_size(&db, "u", &total, &done, &e) == 0 && total == 2,
+          "sweep u has its 2 jobs (%zu)", total);
+    CHECK(submit_as(&db, "u", 1, 2, &e) == 0 &&
+              !strcmp(q1(&db, "SELECT count(*) FROM sweep_jobs", &s), "5"),
+          "submitted again: nothing more (%s)", s.first);
 
     cl_claim_opts co = {.owner = "me:1", .lease_s = 60};
     cl_claimed_job job;
@@ -159,9 +182,12 @@ int main(void)
     cl_claimed_job_free(&job);
 
     int v[4] = {0};
-    CHECK(cl_jobs_each_sweep_status(&db, NULL, count_status, v, &e) == 0, "status: %s", e.msg);
+    CHECK(cl_jobs_each_sweep_status(&db, "t", count_status, v, &e) == 0, "status: %s", e.msg);
     CHECK(v[0] == 3 && v[1] == 2 && v[2] == 0 && v[3] == 1, "status counts %d %d %d %d", v[0], v[1],
           v[2], v[3]);
+    CHECK(cl_jobs_each_sweep_status(&db, "u", count_status, v, &e) == 0 && v[0] == 2 && v[1] == 1 &&
+              v[3] == 1,
+          "sweep u counts the job it shares: %d %d %d %d", v[0], v[1], v[2], v[3]);
 
     q1(&db, "SELECT NULL, 1, 2.5, 'x'", &s);
     CHECK(s.cols == 4 && s.rows == 1 && s.nulls == 1 && s.numbers == 2,
