@@ -108,7 +108,7 @@ foreach f : [['cl_report_index_html', 'index.html'], ['cl_report_report_js', 're
 endforeach
 
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
-  'src/runner/slurm.c', 'src/runner/slurm_task.c', 'src/runner/collect.c', 'src/runner/slurm_submit.c',
+  'src/runner/slurm.c', 'src/runner/slurm_task.c', 'src/runner/collect.c', 'src/runner/collect_checks.c', 'src/runner/slurm_submit.c',
   'src/runner/pool.c', 'src/runner/stop.c', 'src/runner/stall.c', 'src/runner/report.c', 'src/runner/report_run.c',
   'src/runner/report_science.c', report_page_c,
   dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep, view_dep])

@@ -65,6 +65,7 @@ test('progress', bash, args : [files('cli/progress.sh'), colony, meson.project_s
 # Slurm: a private cluster (munged, slurmctld, slurmd) under a temporary directory; fails if it cannot start
 test('slurm', bash, args : [files('slurm/slurm.sh'), colony, meson.project_source_root()], suite : 'slurm', timeout : 400, is_parallel : false)
 test('hostile', bash, args : [files('cli/hostile.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+test('outcome_trust', bash, args : [files('cli/outcome_trust.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 120)
 test('bench_summary', bash, args : [files('cli/bench_summary.sh'), colony, meson.project_source_root()], suite : 'cli')
 test('help_examples', bash, args : [files('cli/help_examples.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('theory_from', bash, args : [files('cli/theory_from.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)

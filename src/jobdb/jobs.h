@@ -54,6 +54,17 @@ typedef struct {
     size_t imported, unchanged, refused, pending;
 } cl_collect_counts;
 
+/* What collect checks through the layers above it, which read the scene and
+ * the result file (NULL, or a NULL member: not checked). */
+typedef struct {
+    /* 0 when o's frames and slice rows are ones a run of scene_json (the job's canonical
+       scene, jobs.scene) can make; else err names file and the row */
+    int (*rows)(const char *scene_json, const cl_outcome *o, const char *file, cl_error *err);
+    /* 0 when the result file at path holds the final-state digest `digest`; else err names
+       path and what differs */
+    int (*result)(const char *path, const char *digest, cl_error *err);
+} cl_collect_checks;
+
 /* Imports every new outcome file of the jobs handed to Slurm, one
  * transaction per outcome; a file already imported (same checksum) or one
  * of a job already done is left alone. A malformed or foreign file is
@@ -62,9 +73,11 @@ typedef struct {
  * directory once its outcome is written; with it, only those jobs are looked
  * at (what status, query and aggregate do: no stat per job), and each marker
  * is removed once its outcome is imported or known. inbox NULL: every
- * unfinished job on Slurm is looked at (colony collect). */
-int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts,
-                    cl_error *err);
+ * unfinished job on Slurm is looked at (colony collect). An outcome is also
+ * refused when checks refuse its rows (against the job's scene) or a done
+ * one's result file. */
+int cl_jobs_collect(cl_db *db, const char *inbox, const cl_collect_checks *checks, FILE *report,
+                    cl_collect_counts *counts, cl_error *err);
 /* Imports one outcome into job `id` (whose key must match), in one transaction. */
 int cl_jobs_import_outcome(cl_db *db, int64_t id, const cl_outcome *o, cl_error *err);
 

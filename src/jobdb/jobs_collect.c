@@ -243,9 +243,11 @@ enum { COLLECT_BATCH = 128 };
 typedef struct {
     cl_db *db;
     const char *inbox;
+    const cl_collect_checks *checks;
     FILE *report;
     cl_collect_counts *counts;
     import_stmts s;
+    sqlite3_stmt *scene; /* a job's scene, for checks->rows; prepared at its first use */
     int in_tx, fail; /* fail: an import failed and was undone; the batch before it is kept */
     size_t batch, nmarkers;
     char *markers[COLLECT_BATCH];
@@ -345,18 +347,54 @@ static const char *not_owned(const cl_job_row *j)
     return NULL;
 }
 
-/* a done outcome's result file: under the run directory (the one rule) and a regular file */
-static int result_present(collection *c, const cl_job_row *j, cl_error *e)
+/* o's frames and slice rows against the job's own scene (jobs.scene), where checks->rows is
+   given and o has any (a failed outcome has none, whatever its scene) */
+static int rows_fit_scene(collection *c, const cl_job_row *j, const cl_outcome *o, const char *path,
+                          cl_error *e)
+{
+    if (!c->checks || !c->checks->rows || (o->frames == 0 && o->nslices == 0)) return 0;
+    if (!c->scene && cl_sql_prepare(c->db, "SELECT scene FROM jobs WHERE id = ?", &c->scene,
+                                    "read a job's scene", e))
+        return e->code;
+    sqlite3_bind_int64(c->scene, 1, j->id);
+    int r = sqlite3_step(c->scene), rc;
+    const char *scene = r == SQLITE_ROW ? (const char *)sqlite3_column_text(c->scene, 0) : NULL;
+    if (r != SQLITE_ROW && r != SQLITE_DONE) rc = cl_db_fail(c->db, r, "read a job's scene", e);
+    else if (!scene || !scene[0])
+        rc = cl_fail_at(e, CL_EINPUT, c->db->path, 0, 0,
+                        "the database is damaged: job %.16s (id %lld) has no scene to check %s "
+                        "against",
+                        j->key, (long long)j->id, path);
+    else rc = c->checks->rows(scene, o, path, e);
+    sqlite3_reset(c->scene);
+    return rc;
+}
+
+/* a done outcome's result file: under the run directory (the one rule), a regular file, and
+   holding the outcome's digest where checks->result is given; a refusal names the outcome
+   file (at outcome) and the result file */
+static int result_present(collection *c, const cl_job_row *j, const cl_outcome *o,
+                          const char *outcome, cl_error *e)
 {
     char *stored = cl_strdupf("%s/result.h5", j->dir), *path = NULL;
     if (!stored) return cl_fail(e, CL_ENOMEM, "out of memory collecting outcomes");
     int rc = cl_jobs_run_path(c->db, j->id, j->key, stored, 0, &path, e);
-    struct stat sb;
-    if (!rc && (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size == 0))
-        rc = cl_fail_at(e, CL_EINPUT, path, 0, 0,
-                        "the outcome says done, but the job's result file is not there");
     free(stored);
+    if (rc) return rc;
+    struct stat sb;
+    cl_error re;
+    cl_error_clear(&re);
+    if (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size == 0)
+        rc = cl_fail_at(&re, CL_EINPUT, path, 0, 0,
+                        "the outcome says done, but the job's result file is not there");
+    else if (c->checks && c->checks->result) rc = c->checks->result(path, o->digest, &re);
     free(path);
+    if (rc == CL_ENOMEM) return cl_fail(e, CL_ENOMEM, "out of memory collecting outcomes");
+    if (rc) {
+        char why[1000];
+        cl_error_format(&re, why, sizeof why);
+        rc = cl_fail_at(e, CL_EINPUT, outcome, 0, 0, "refused: %s", why);
+    }
     return rc;
 }
 
@@ -410,8 +448,8 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
         } else if (!strcmp(o.sha256, j->slurm_job)) {
             c->counts->unchanged++;
             if (marker) unlink(marker);
-        } else if (cl_outcome_check(&o, path, &e) != 0 ||
-                   (!strcmp(o.status, "done") && result_present(c, j, &e) != 0)) {
+        } else if (cl_outcome_check(&o, path, &e) != 0 || rows_fit_scene(c, j, &o, path, &e) != 0 ||
+                   (!strcmp(o.status, "done") && result_present(c, j, &o, path, &e) != 0)) {
             if (e.code == CL_ENOMEM) rc = cl_fail(err, CL_ENOMEM, "out of memory collecting");
             else refuse_error(c, j, &e);
         } else if ((rc = import_in_batch(c, j, &o, &marker, &e)) != 0 && c->fail == 1) {
@@ -427,8 +465,8 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
     return rc;
 }
 
-int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_counts *counts,
-                    cl_error *err)
+int cl_jobs_collect(cl_db *db, const char *inbox, const cl_collect_checks *checks, FILE *report,
+                    cl_collect_counts *counts, cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     /* a larger page cache for the slice rows' index, and fewer WAL checkpoints (each one fsyncs) */
@@ -443,13 +481,14 @@ int cl_jobs_collect(cl_db *db, const char *inbox, FILE *report, cl_collect_count
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
 #endif
-    collection c = {.db = db, .inbox = inbox, .report = report, .counts = counts};
+    collection c = {.db = db, .inbox = inbox, .checks = checks, .report = report, .counts = counts};
     for (size_t k = 0; k < l.n && !rc; k++) {
         rc = collect_job(&c, &l.v[k], err);
         if (c.in_tx && (c.batch == COLLECT_BATCH || rc)) commit_batch(&c, &rc, err);
     }
     if (c.in_tx) commit_batch(&c, &rc, err);
     import_finalize(&c.s);
+    sqlite3_finalize(c.scene);
     drop_markers(&c, 0);
     cl_job_list_free(&l);
     return rc;

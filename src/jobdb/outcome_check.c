@@ -2,6 +2,7 @@
  * run can produce (outcome_check.h). */
 #include "outcome_check.h"
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -102,4 +103,157 @@ int cl_outcome_check(const cl_outcome *o, const char *file, cl_error *err)
                           "refused: two slice rows for frame %d, target %.17g, slice %ld, %s",
                           d->frame, d->target, d->slice, d->observable);
     return 0;
+}
+
+/* ---- against the job's scene ---- */
+
+static int near(double a, double b, double scale)
+{
+    return a == b || fabs(a - b) <= CL_OUTCOME_TARGET_TOLERANCE * scale;
+}
+
+/* the coverage target t is (its index; -1: none) */
+static int coverage_slot(const cl_outcome_scene *sc, double t)
+{
+    for (int j = 0; j < sc->ncoverages; j++)
+        if (near(t, sc->coverages[j], fabs(sc->coverages[j]))) return j;
+    return -1;
+}
+
+/* the step k of the time cadence, k every, that t is (-1: none) */
+static long long time_slot(const cl_outcome_scene *sc, double t)
+{
+    if (!(sc->every > 0) || !(t >= 0)) return -1;
+    if (sc->until > 0 && t > sc->until * (1.0 + CL_OUTCOME_TARGET_TOLERANCE)) return -1;
+    double k = nearbyint(t / sc->every);
+    if (!(k <= 9e15)) return -1;
+    return near(t, k * sc->every, fmax(k, 1.0) * sc->every) ? (long long)k : -1;
+}
+
+static int observable_index(const cl_outcome_scene *sc, const char *name, int hint)
+{
+    if (hint >= 0 && hint < sc->nobservables && !strcmp(sc->observables[hint], name)) return hint;
+    for (int k = 0; k < sc->nobservables; k++)
+        if (!strcmp(sc->observables[k], name)) return k;
+    return -1;
+}
+
+/* one analysed frame as the rows give it: its index, its target and the scene's analysis it
+   is (slot: a coverage target's index, or the coverages' count plus the cadence's step; cap:
+   how many frames the scene takes there, two where a coverage and a time target coincide) */
+typedef struct {
+    int frame;
+    double target;
+    long long slot;
+    int cap;
+} frame_use;
+
+static int by_frame(const void *a, const void *b)
+{
+    const frame_use *x = a, *y = b;
+    if (x->frame != y->frame) return x->frame < y->frame ? -1 : 1;
+    return x->target < y->target ? -1 : (x->target > y->target ? 1 : 0);
+}
+
+static int by_slot(const void *a, const void *b)
+{
+    const frame_use *x = a, *y = b;
+    if (x->slot != y->slot) return x->slot < y->slot ? -1 : 1;
+    return x->frame < y->frame ? -1 : (x->frame > y->frame ? 1 : 0);
+}
+
+/* 0 when row s is one the scene makes (its frame appended to u); else what is wrong, in why */
+static int row_refused(const cl_outcome_scene *sc, const cl_outcome_slice *s, int *hint,
+                       frame_use *u, size_t *nu, char *why, size_t size)
+{
+    int ob = observable_index(sc, s->observable, *hint);
+    if (ob < 0) {
+        snprintf(why, size, "the job's scene does not analyse %s", s->observable);
+        return 1;
+    }
+    *hint = ob;
+    if (s->slice < 0 || s->slice >= sc->slices) {
+        snprintf(why, size, "its slice index is not below the scene's %ld slices", sc->slices);
+        return 1;
+    }
+    int cov = coverage_slot(sc, s->target);
+    long long step = time_slot(sc, s->target);
+    if (cov < 0 && step < 0) {
+        snprintf(why, size,
+                 "its target is none of the scene's %d coverage targets%s%s (analysis.coverages, "
+                 "analysis.every)",
+                 sc->ncoverages, sc->every > 0 ? " nor a multiple of its time cadence" : "",
+                 sc->every > 0 && sc->until > 0 ? " up to its stop.time" : "");
+        return 1;
+    }
+    if (*nu == 0 || u[*nu - 1].frame != s->frame || u[*nu - 1].target != s->target)
+        u[(*nu)++] = (frame_use){s->frame, s->target, cov >= 0 ? cov : sc->ncoverages + step,
+                                 (cov >= 0) + (step >= 0)};
+    return 0;
+}
+
+/* the frames the rows give, each with one target and no target more often than the scene
+   takes it */
+static int check_frames(frame_use *u, size_t nu, const char *file, cl_error *err)
+{
+    qsort(u, nu, sizeof *u, by_frame);
+    size_t n = 0;
+    for (size_t k = 0; k < nu; k++) {
+        if (n && u[n - 1].frame == u[k].frame && u[n - 1].target == u[k].target) continue;
+        if (n && u[n - 1].frame == u[k].frame)
+            return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                              "refused: frame %d has slice rows for two targets, %.17g and %.17g",
+                              u[k].frame, u[n - 1].target, u[k].target);
+        u[n++] = u[k];
+    }
+    qsort(u, n, sizeof *u, by_slot);
+    for (size_t k = 0, run = 1; k + 1 < n; k++) {
+        run = u[k + 1].slot == u[k].slot ? run + 1 : 1;
+        if (run > (size_t)u[k + 1].cap)
+            return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                              "refused: frames %d and %d both have target %.17g, which the job's "
+                              "scene analyses %s",
+                              u[k].frame, u[k + 1].frame, u[k + 1].target,
+                              u[k + 1].cap == 1 ? "once" : "twice (a coverage and a time)");
+    }
+    return 0;
+}
+
+int cl_outcome_check_scene(const cl_outcome *o, const cl_outcome_scene *sc, const char *file,
+                           cl_error *err)
+{
+    double most_frames = sc->analysed ? sc->ncoverages + sc->time_frames : 0;
+    if (!sc->analysed && (o->frames != 0 || o->nslices != 0))
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                          "refused: %d analysed frames and %zu slice rows, but the job's scene has "
+                          "no analysis",
+                          o->frames, o->nslices);
+    if (o->frames > most_frames)
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                          "refused: %d analysed frames, but the job's scene takes at most %.0f (%d "
+                          "coverage targets and %.0f on its time cadence)",
+                          o->frames, most_frames, sc->ncoverages, sc->time_frames);
+    double most_rows =
+        fmin((double)o->frames, most_frames) * (double)sc->slices * (double)sc->nobservables;
+    if ((double)o->nslices > most_rows)
+        return cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                          "refused: %zu slice rows, but the job's scene makes at most %.0f (%d "
+                          "frames of %ld slices and %d observables)",
+                          o->nslices, most_rows, o->frames, sc->slices, sc->nobservables);
+    if (o->nslices == 0) return 0;
+    frame_use *u = malloc(o->nslices * sizeof *u);
+    if (!u) return cl_fail(err, CL_ENOMEM, "out of memory checking %s", file);
+    size_t nu = 0;
+    int hint = -1, rc = 0;
+    for (size_t k = 0; k < o->nslices && !rc; k++) {
+        const cl_outcome_slice *s = &o->slices[k];
+        char why[200];
+        if (row_refused(sc, s, &hint, u, &nu, why, sizeof why))
+            rc = cl_fail_at(err, CL_EINPUT, file, 0, 0,
+                            "refused: slice row %zu (frame %d, target %.17g, slice %ld, %s): %s",
+                            k + 1, s->frame, s->target, s->slice, s->observable, why);
+    }
+    if (!rc) rc = check_frames(u, nu, file, err);
+    free(u);
+    return rc;
 }

@@ -19,4 +19,34 @@
  * words, no two rows for one frame, target, slice and observable); else
  * CL_EINPUT naming file and the first row or figure refused. */
 int cl_outcome_check(const cl_outcome *o, const char *file, cl_error *err);
+
+/* What the analysis of a job's scene can put in an outcome: its frames, their
+ * targets, slices and observables (the runner fills it from the job's scene,
+ * runner/collect_checks.h). */
+typedef struct {
+    int analysed; /* the scene has an analysis; without one, no frame and no slice row */
+    const char *const *observables; /* the slice tables' value columns: "S", "rho_local", ... */
+    int nobservables;
+    long slices; /* the slices of a frame: exactly these where the surface fixes them, else at
+                    most */
+    const double *coverages; /* the coverage targets, each analysed once */
+    int ncoverages;
+    double every; /* the time cadence, h (0: none): targets 0, every, 2 every, ... */
+    double until; /* time targets at most this, h (stop.time; 0: no bound) */
+    double time_frames; /* the most frames the cadence takes (INFINITY: no bound) */
+} cl_outcome_scene;
+
+/* A slice row's target matches a scene's coverage or time target within this
+ * relative difference (a run writes them exactly; the cadence adds up). */
+#define CL_OUTCOME_TARGET_TOLERANCE 1e-9
+
+/* 0 when o's frames and slice rows are ones a run of the scene sc can make:
+ * at most sc's frames (none without analysis) and rows (frames times slices
+ * times observables), every row's observable one sc analyses, its slice index
+ * below sc's slices, its target one of sc's coverage or time targets, one
+ * target per frame and no target taken by more frames than sc takes it; else
+ * CL_EINPUT naming file, the first row refused and what was wrong (CL_ENOMEM
+ * when out of memory). A pure function. */
+int cl_outcome_check_scene(const cl_outcome *o, const cl_outcome_scene *sc, const char *file,
+                           cl_error *err);
 #endif

@@ -4,6 +4,7 @@
  * process cannot write (a read-only folder, another user's file) is read
  * without that collection: a note says so when an inbox is there. */
 #include "collect.h"
+#include "collect_checks.h"
 #include "submit.h"
 #include "../base/strbuf.h"
 #include <stdlib.h>
@@ -33,7 +34,7 @@ int cl_collect_outcomes(const char *db_path, int all, FILE *log, cl_collect_coun
     if (!rc) {
         /* runs/ is this database's (no runs/: nothing was ever run, nothing to collect) */
         rc = cl_jobs_claim_runs(&db, 0, &absent, err);
-        if (!rc && !absent) rc = cl_jobs_collect(&db, inbox, log, n, err);
+        if (!rc && !absent) rc = cl_jobs_collect(&db, inbox, &cl_collect_all_checks, log, n, err);
         cl_db_close(&db);
     }
     free(inbox);
