@@ -95,7 +95,7 @@ jobdb_dep = declare_dependency(link_with : jobdb_lib, dependencies : [base_dep, 
 # view: what people look at: export for other tools, pictures (cairo) and movies
 cairo_dep = dependency('cairo')
 view_lib = static_library('colony_view', 'src/view/export.c', 'src/view/export_vtk.c', 'src/view/export_xdmf.c',
-  'src/view/export_xyz.c', 'src/view/export_lammps.c', 'src/view/render.c', 'src/view/movie.c', dependencies : [results_dep, cairo_dep])
+  'src/view/export_xyz.c', 'src/view/export_lammps.c', 'src/view/render.c', 'src/view/movie.c', 'src/view/frame_defects.c', dependencies : [results_dep, cairo_dep])
 view_dep = declare_dependency(link_with : view_lib, dependencies : [results_dep, cairo_dep])
 
 # the report page's files, compiled into the program (colony report writes them out)

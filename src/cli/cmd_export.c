@@ -22,7 +22,11 @@ static const char EXPORT_ABOUT[] =
     "count per file, so xyz and lammps frames whose counts differ go to one file per frame\n"
     "(default cells-%04d.xyz), one named file of them is refused, and --pad writes one file\n"
     "with every frame filled up to the largest count by dummy cells (species X, dump type 2,\n"
-    "at z = 1e6 um). Nothing is written on error.";
+    "at z = 1e6 um). A result whose scene's analysis.observables named defects also gets the\n"
+    "topological defects of every selected frame whose state was analysed, as a second set of\n"
+    "points: vtk NAME-defects.pvd over NAME-defects/ (charge, kind, orientation, S, members),\n"
+    "xyz one file per frame, STEM-defects-KKKK.xyz; xdmf and lammps carry the cells only.\n"
+    "Nothing is written on error.";
 
 static const char EXPORT_EXAMPLE[] = "colony export out/sphere/result.h5\n"
                                      "colony export out/sphere/result.h5 --format xdmf\n"
@@ -51,6 +55,25 @@ static void note_per_frame(const cl_frames *f, const size_t *idx, size_t n, cons
            lo, hi, out, hi);
 }
 
+/* Where the defects went, or why none were written. */
+static void note_defects(const cl_frames *f, cl_export_format fmt, const cl_export_done *d)
+{
+    if (d->defects)
+        printf("defects of %zu analysed frame%s: %s\n", d->defect_frames,
+               d->defect_frames == 1 ? "" : "s", d->defects);
+    else if (d->has_defects)
+        printf("defects: none written: no selected frame's state was analysed "
+               "(output.analysis_frames: true writes a frame at every analysed state)\n");
+    else if (fmt == CL_EXPORT_XDMF || fmt == CL_EXPORT_LAMMPS) {
+        cl_defect_index ix;
+        cl_error err;
+        if (!cl_defect_index_open(f->path, &ix, &err) && ix.n)
+            printf("defects: not written: --format vtk and xyz export them, xdmf and lammps the "
+                   "cells only\n");
+        cl_defect_index_free(&ix);
+    }
+}
+
 static int export_frames(const char *file, cl_export_format fmt, const char *fmtname,
                          const char *sel, const char *out, int pad)
 {
@@ -64,7 +87,8 @@ static int export_frames(const char *file, cl_export_format fmt, const char *fmt
     if (!rc) n = cl_export_unique_frames(idx, n);
     if (!rc && !out && !(out = def = cl_export_default_out(file, fmt, &f, idx, n, pad)))
         rc = cl_fail(&err, CL_ENOMEM, "out of memory");
-    if (!rc) rc = cl_export(&f, fmt, idx, n, out, pad, &err);
+    cl_export_done done = {0};
+    if (!rc) rc = cl_export(&f, fmt, idx, n, out, pad, &done, &err);
     if (rc) cli_report(&err);
     else {
         int traj = fmt == CL_EXPORT_XYZ || fmt == CL_EXPORT_LAMMPS;
@@ -73,7 +97,9 @@ static int export_frames(const char *file, cl_export_format fmt, const char *fmt
         printf("exported %zu frame%s of %s (%zu to %zu cells, t = %.4g to %.4g h) as %s: %s\n", n,
                n == 1 ? "" : "s", file, f.count[idx[0]], f.count[idx[n - 1]], f.time[idx[0]],
                f.time[idx[n - 1]], fmtname, out);
+        note_defects(&f, fmt, &done);
     }
+    cl_export_done_free(&done);
     free(def);
     free(idx);
     cl_frames_free(&f);

@@ -16,7 +16,12 @@ static const char RENDER_ABOUT[] =
     "written with output.stress), with a colour bar. K: an index (default -1, the last frame;\n"
     "first, last). D: the drawn diameter in um (default the cells' own). --out defaults to\n"
     "RESULT's folder, frame-K.png. --movie DIR writes every frame as DIR/frame-NNNN.png on one\n"
-    "colour scale, and DIR/movie.mp4 when ffmpeg is installed.";
+    "colour scale, and DIR/movie.mp4 when ffmpeg is installed. A result whose scene's\n"
+    "analysis.observables named defects has its topological defects marked on every frame whose\n"
+    "state was analysed (output.analysis_frames: true makes every analysed state a frame): +1/2\n"
+    "a magenta comet (a dot, its tail along the comet direction), -1/2 a cyan trefoil, +1 an\n"
+    "orange ring (an aster with spokes, a vortex with a second ring); --no-defects leaves them\n"
+    "out (docs/viewers.md).";
 
 typedef struct {
     const char *file, *frame, *out, *movie, *view, *color;
@@ -54,6 +59,20 @@ static double since(const struct timespec *t0)
     return (double)(t1.tv_sec - t0->tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
 }
 
+/* what became of the defects: how many were marked, or why none were */
+static void note_defects(const render_args *a, const cl_render_done *d)
+{
+    if (!d->has_defects) return;
+    if (a->movie)
+        printf("defects marked on %zu of %zu frames (the frames whose state was analysed)\n",
+               d->marked_frames, d->frames);
+    else if (d->analysed) printf("defects: %zu marked (on the visible side)\n", d->marked);
+    else
+        printf("defects: none marked: frame %zu's state was not analysed (output.analysis_frames: "
+               "true writes a frame at every analysed state)\n",
+               d->first);
+}
+
 static int render(render_args *a)
 {
     struct timespec t0;
@@ -76,6 +95,7 @@ static int render(render_args *a)
     } else
         printf("rendered frame %zu of %s (t = %.4g h, %zu cells) in %.3f s: %s\n", d.first, a->file,
                d.t, d.cells, wall, d.path);
+    if (!rc) note_defects(a, &d);
     cl_render_done_free(&d);
     return rc ? 1 : 0;
 }
@@ -105,6 +125,9 @@ int cmd_render(int argc, char **argv)
          .str = &a.out},
         {"movie", 0, CLI_PATH, "DIR", "every frame into DIR, and DIR/movie.mp4 (not with --out)",
          .str = &a.movie},
+        {"no-defects", 0, CLI_FLAG, NULL,
+         "do not mark the topological defects (marked by default where the result has them)",
+         .flag = &a.o.hide_defects},
         {0},
     };
     const cli_spec spec = {"colony render", "RESULT.h5",   1, 1, RENDER_ABOUT, RENDER_EXAMPLE,

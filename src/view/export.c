@@ -170,6 +170,38 @@ int cl_export_files_finish(cl_export_files *b, int rc, cl_error *err)
     return rc;
 }
 
+void cl_export_done_free(cl_export_done *d)
+{
+    free(d->defects);
+    *d = (cl_export_done){0};
+}
+
+char *cl_export_defects_name(const char *out, cl_export_format fmt)
+{
+    size_t n = strlen(out);
+    if (fmt == CL_EXPORT_VTK)
+        return n > 4 && !strcmp(out + n - 4, ".pvd")
+                   ? cl_strdupf("%.*s-defects.pvd", (int)(n - 4), out)
+                   : cl_strdupf("%s-defects.pvd", out);
+    const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
+    const char *dot = strrchr(base, '.');
+    size_t len = dot && dot > base ? (size_t)(dot - base) : strlen(base);
+    char *stem = cl_strdupf("%.*s", (int)len, base);
+    if (!stem) return NULL;
+    char *pct = strchr(stem, '%');
+    if (pct) { /* the conversion out, and the separator before it */
+        char *end = pct + 1;
+        while (*end >= '0' && *end <= '9') end++;
+        if (*end == 'd') end++;
+        if (pct > stem && strchr("-_.", pct[-1])) pct--;
+        memmove(pct, end, strlen(end) + 1);
+    }
+    char *name = cl_strdupf("%.*s%s%sdefects-%%04d.%s", slash ? (int)(base - out) : 0, out, stem,
+                            *stem ? "-" : "", cl_export_extension(fmt));
+    free(stem);
+    return name;
+}
+
 /* One frame into an open xyz or lammps file; 1 when writing failed (errno). */
 static int write_frame(FILE *o, const cl_frames *f, cl_export_format fmt, size_t k, size_t pad,
                        cl_error *err)
@@ -264,14 +296,49 @@ static int write_files(cl_export_files *b, const cl_frames *f, cl_export_format 
                        const size_t *sel, size_t nsel, const char *out, int pat, int pad,
                        cl_error *err)
 {
-    if (fmt == CL_EXPORT_VTK) return cl_export_vtk(f, sel, nsel, out, err);
     if (pat) return write_per_frame(b, f, fmt, sel, nsel, out, err);
     return write_file(b, f, fmt, sel, nsel, out, pad ? largest_count(f, sel, nsel) : 0, err);
 }
 
-int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
-              const char *out, int pad, cl_error *err)
+/* Every selected frame's defects as an xyz file of its own, where its state was analysed and
+   it has any (MDAnalysis cannot read an XYZ file of no atoms). */
+static int write_xyz_defects(cl_export_files *b, const cl_frames *f, const cl_defect_index *ix,
+                             const size_t *sel, size_t nsel, const char *out, cl_export_done *done,
+                             cl_error *err)
 {
+    char *pattern = cl_export_defects_name(out, CL_EXPORT_XYZ);
+    int rc = pattern ? 0 : cl_fail(err, CL_ENOMEM, "out of memory");
+    size_t n = 0;
+    for (size_t s = 0; s < nsel && !rc; s++) {
+        cl_frame_defects d;
+        int found = 0;
+        if ((rc = cl_frame_defects_of(f, ix, sel[s], &d, &found, err)) || !found) continue;
+        if (!d.n) {
+            cl_frame_defects_free(&d);
+            continue;
+        }
+        char *name = frame_name(pattern, (int)sel[s]);
+        FILE *o = name ? cl_export_files_open(b, name, err) : NULL;
+        if (!name) rc = cl_fail(err, CL_ENOMEM, "out of memory");
+        else if (!o) rc = err->code;
+        else rc = cl_export_files_close(b, o, cl_write_xyz_defects(o, f, &d, sel[s]) ? 1 : 0, err);
+        n += !rc;
+        free(name);
+        cl_frame_defects_free(&d);
+    }
+    if (!rc && n && done) {
+        done->defect_frames = n;
+        done->defects = pattern;
+        pattern = NULL;
+    }
+    free(pattern);
+    return rc;
+}
+
+int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
+              const char *out, int pad, cl_export_done *done, cl_error *err)
+{
+    if (done) *done = (cl_export_done){0};
     size_t *uniq = malloc((nsel ? nsel : 1) * sizeof *uniq);
     if (!uniq) return cl_fail(err, CL_ENOMEM, "out of memory");
     memcpy(uniq, sel, nsel * sizeof *uniq);
@@ -279,8 +346,17 @@ int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_
     int pat = is_pattern(out);
     int rc = check_output(f, fmt, uniq, nsel, out, pat, pad, err);
     cl_export_files b = {0};
-    if (!rc) rc = write_files(&b, f, fmt, uniq, nsel, out, pat, pad, err);
+    cl_defect_index ix = {0};
+    if (!rc && (fmt == CL_EXPORT_VTK || fmt == CL_EXPORT_XYZ))
+        rc = cl_defect_index_open(f->path, &ix, err);
+    if (done) done->has_defects = ix.n > 0;
+    if (!rc && fmt == CL_EXPORT_VTK) rc = cl_export_vtk(f, uniq, nsel, out, &ix, done, err);
+    else if (!rc) rc = write_files(&b, f, fmt, uniq, nsel, out, pat, pad, err);
+    if (!rc && fmt == CL_EXPORT_XYZ && ix.n)
+        rc = write_xyz_defects(&b, f, &ix, uniq, nsel, out, done, err);
     rc = cl_export_files_finish(&b, rc, err);
+    if (rc && done) cl_export_done_free(done);
+    cl_defect_index_free(&ix);
     free(uniq);
     return rc;
 }

@@ -14,11 +14,21 @@
  * frames whose counts differ go to one file per frame (a %d in the name) or,
  * with pad, to one file padded with dummy cells; one plain file of differing
  * counts is refused. A frame selected twice is written once.
+ * A result whose analysis named the defects observable also gets, for every
+ * selected frame whose state was analysed (frame_defects.h), its merged
+ * topological defects as a second set of points: with vtk a second
+ * collection beside the first, NAME-defects.pvd over NAME-defects/frame-KKKK.vtp
+ * (the defects as vertices; point data charge, kind, orientation, S,
+ * members); with xyz one extended XYZ file per such frame that has any
+ * defect (MDAnalysis reads no file of no atoms), STEM-defects-KKKK.xyz
+ * (species X; charge, kind, orientation, S, members);
+ * xdmf and lammps carry the cells only.
  * Files are written under a temporary name and renamed into place when all
  * are complete: an error leaves nothing behind. */
 #ifndef CL_EXPORT_H
 #define CL_EXPORT_H
 #include "../results/result_frames.h"
+#include "frame_defects.h"
 #include <stdio.h>
 
 typedef enum { CL_EXPORT_VTK, CL_EXPORT_XDMF, CL_EXPORT_XYZ, CL_EXPORT_LAMMPS } cl_export_format;
@@ -45,13 +55,26 @@ int cl_export_counts_vary(const cl_frames *f, const size_t *sel, size_t nsel);
  * counts vary (unless pad). */
 char *cl_export_default_out(const char *result, cl_export_format fmt, const cl_frames *f,
                             const size_t *sel, size_t nsel, int pad);
+/* What an export wrote besides the cells. */
+typedef struct {
+    int has_defects; /* the result has defect tables */
+    size_t defect_frames; /* frames whose defects were written */
+    char *defects; /* their .pvd, or the xyz files' name pattern (malloc'd; NULL: none) */
+} cl_export_done;
+void cl_export_done_free(cl_export_done *d);
+/* Where the defects of an export to out go (caller frees): for vtk NAME.pvd ->
+ * NAME-defects.pvd; for xyz out's folder and STEM-defects-%04d.xyz, STEM its
+ * file name without the extension, without a %d conversion and the '-', '_'
+ * or '.' before it ("defects-%04d.xyz" when nothing is left). */
+char *cl_export_defects_name(const char *out, cl_export_format fmt);
 /* Writes frames sel[0..nsel) of f to out; for xyz and lammps an out with one
  * printf-style %d conversion (such as cells-%04d.xyz) writes one file per
  * frame, named by frame index; pad (xyz and lammps, one file) fills every frame
  * up to the largest count with dummy cells. A vtk out ends in .pvd; its frames
- * go to the folder of the same name without .pvd. */
+ * go to the folder of the same name without .pvd. vtk and xyz also write the
+ * defects (above). done (may be NULL) says what else was written. */
 int cl_export(const cl_frames *f, cl_export_format fmt, const size_t *sel, size_t nsel,
-              const char *out, int pad, cl_error *err);
+              const char *out, int pad, cl_export_done *done, cl_error *err);
 
 /* The files of one export, each written under a temporary name, all renamed
  * into place by cl_export_files_finish (or all removed on an error). */
@@ -78,8 +101,11 @@ int cl_write_xyz_frame_padded(FILE *out, const cl_frames *f, const cl_frame_cell
                               size_t rows);
 int cl_write_lammps_frame_padded(FILE *out, const cl_frames *f, const cl_frame_cells *c, size_t k,
                                  size_t rows);
+/* A frame's merged defects as extended XYZ (one block, species X). */
+int cl_write_xyz_defects(FILE *out, const cl_frames *f, const cl_frame_defects *d, size_t k);
+/* The cells' collection, and with ix (may be NULL) the defects' beside it. */
 int cl_export_vtk(const cl_frames *f, const size_t *sel, size_t nsel, const char *pvd,
-                  cl_error *err);
+                  const cl_defect_index *ix, cl_export_done *done, cl_error *err);
 /* The unit quaternion (w, x, y, z) of the rotation taking z-hat to the unit
  * axis u: the body frame of LAMMPS and OVITO's cylinders and spherocylinders. */
 void cl_axis_quaternion(const double u[3], double q[4]);

@@ -39,19 +39,28 @@ static char *frame_path(const cl_render_request *r, size_t k)
                       slash ? r->file : ".", k);
 }
 
-/* draws the frames idx[0..n) */
+/* draws the frames idx[0..n), each with its defects when ix has them */
 static int draw(const cl_render_request *r, const cl_render_opts *o, const cl_frames *f,
-                const size_t *idx, size_t n, cl_render_done *d, cl_error *err)
+                const cl_defect_index *ix, const size_t *idx, size_t n, cl_render_done *d,
+                cl_error *err)
 {
     int rc = 0;
     for (size_t s = 0; s < n && !rc; s++) {
         cl_frame_cells c;
+        cl_frame_defects fd;
+        int found = 0;
         if ((rc = cl_frames_read(f, idx[s], &c, err))) break;
+        if (!o->hide_defects) rc = cl_frame_defects_of(f, ix, idx[s], &fd, &found, err);
         free(d->path);
-        if (!(d->path = frame_path(r, idx[s]))) rc = cl_fail(err, CL_ENOMEM, "out of memory");
-        else rc = cl_render_png(f, &c, idx[s], o, d->path, err);
+        d->path = NULL;
+        if (!rc && !(d->path = frame_path(r, idx[s])))
+            rc = cl_fail(err, CL_ENOMEM, "out of memory");
+        if (!rc) rc = cl_render_png(f, &c, idx[s], found ? &fd : NULL, o, d->path, &d->marked, err);
+        d->analysed = found;
+        d->marked_frames += (size_t)found;
         d->cells = c.n;
         d->frames++;
+        if (found) cl_frame_defects_free(&fd);
         cl_frame_cells_free(&c);
     }
     return rc;
@@ -72,7 +81,11 @@ int cl_render_frames(const cl_render_request *r, cl_render_done *d, cl_error *er
     if (!rc && r->movie) rc = cl_mkdir_p(r->movie, err);
     if (!rc && r->movie && !(o.hi > o.lo) && o.color == CL_COLOR_PRESSURE)
         rc = movie_scale(&f, &o, err);
-    if (!rc) rc = draw(r, &o, &f, idx, n, d, err);
+    cl_defect_index ix = {0};
+    if (!rc && !o.hide_defects) rc = cl_defect_index_open(r->file, &ix, err);
+    d->has_defects = ix.n > 0;
+    if (!rc) rc = draw(r, &o, &f, &ix, idx, n, d, err);
+    cl_defect_index_free(&ix);
     if (!rc && n) {
         d->first = idx[0];
         d->t = f.time[idx[0]];

@@ -19,10 +19,15 @@ typedef struct {
     double t; /* its time (h) */
     size_t cells; /* the last picture's cells */
     char *path; /* the last picture's path (caller frees: cl_render_done_free) */
+    int has_defects; /* the result has defect tables (its analysis named defects) */
+    int analysed; /* the last picture's state was analysed: its defects were known */
+    size_t marked; /* defects marked on the last picture (0 with hide_defects) */
+    size_t marked_frames; /* pictures with their defects known */
 } cl_render_done;
 
 /* Draws the frame asked for, or with r->movie every frame into that folder
- * (made if missing). */
+ * (made if missing), each with the defects of its state when the result has
+ * them (frame_defects.h) and r->o.hide_defects is 0. */
 int cl_render_frames(const cl_render_request *r, cl_render_done *done, cl_error *err);
 void cl_render_done_free(cl_render_done *d);
 

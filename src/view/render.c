@@ -1,8 +1,11 @@
 /* render.c: one particle frame as a PNG (render.h), drawn with cairo. Cells
  * on the far side of a sphere are skipped; the rest are drawn back to front
  * (equal depths in index order, so a frame always gives the same picture),
- * each as two round-capped strokes: a dark outline, then its colour. The PNG
- * goes to a temporary name (with the pid) and is published by cl_publish_file. */
+ * each as two round-capped strokes: a dark outline, then its colour. Defect
+ * glyphs go over the cells, shaped in the surface's tangent plane at the
+ * defect and projected like the cells (foreshortened toward a sphere's limb).
+ * The PNG goes to a temporary name (with the pid) and is published by
+ * cl_publish_file. */
 #include "render.h"
 #include "../base/fsutil.h"
 #include "../base/strbuf.h"
@@ -52,7 +55,8 @@ double cl_order_S(const double u[3], const double e[3])
     return uu > 0 ? 2.0 * ue * ue / uu - 1.0 : 0.0;
 }
 
-void cl_reference_direction(cl_frames_geometry g, const double x[3], const double centre[3], double e[3])
+void cl_reference_direction(cl_frames_geometry g, const double x[3], const double centre[3],
+                            double e[3])
 {
     if (g == CL_FRAMES_CHANNEL) {
         e[0] = 1;
@@ -75,7 +79,8 @@ void cl_reference_direction(cl_frames_geometry g, const double x[3], const doubl
     e[2] = 0;
 }
 
-double cl_cell_pressure(const double W[9], const double x[3], cl_frames_geometry g, double l, double d0)
+double cl_cell_pressure(const double W[9], const double x[3], cl_frames_geometry g, double l,
+                        double d0)
 {
     double n[3] = {0, 0, 1};
     if (g == CL_FRAMES_SPHERE) {
@@ -308,6 +313,217 @@ static void draw_cells(cairo_t *cr, const cl_frames *f, const cl_frame_cells *c,
     }
 }
 
+const double cl_glyph_plus_half[3] = {0.95, 0.10, 0.85};
+const double cl_glyph_minus_half[3] = {0.00, 0.85, 0.95};
+const double cl_glyph_plus_one[3] = {1.00, 0.60, 0.00};
+
+/* a point of the picture: x (um) projected */
+static void to_screen(const view_frame *v, const double x[3], double *sx, double *sy)
+{
+    *sx = v->ox + v->scale * (dot3(x, v->right) - v->cx);
+    *sy = v->oy - v->scale * (dot3(x, v->up) - v->cy);
+}
+
+/* a glyph's frame: its centre, two unit tangents and its size L (um) */
+typedef struct {
+    double x[3], t1[3], t2[3], L;
+    const view_frame *v;
+} glyph_frame;
+
+/* the point (a, b) L of the glyph's tangent plane, on the picture */
+static void glyph_point(const glyph_frame *g, double a, double b, double *sx, double *sy)
+{
+    double p[3];
+    for (int d = 0; d < 3; d++) p[d] = g->x[d] + g->L * (a * g->t1[d] + b * g->t2[d]);
+    to_screen(g->v, p, sx, sy);
+}
+
+/* a circle of radius r (units of L) about the glyph's centre as a closed path */
+static void glyph_circle(cairo_t *cr, const glyph_frame *g, double r)
+{
+    for (int k = 0; k < 48; k++) {
+        double a = 2 * M_PI * k / 48, sx, sy;
+        glyph_point(g, r * cos(a), r * sin(a), &sx, &sy);
+        if (k) cairo_line_to(cr, sx, sy);
+        else cairo_move_to(cr, sx, sy);
+    }
+    cairo_close_path(cr);
+}
+
+/* a segment from radius r0 to r1 (units of L) at angle a, as a path */
+static void glyph_ray(cairo_t *cr, const glyph_frame *g, double a, double r0, double r1)
+{
+    double sx, sy;
+    glyph_point(g, r0 * cos(a), r0 * sin(a), &sx, &sy);
+    cairo_move_to(cr, sx, sy);
+    glyph_point(g, r1 * cos(a), r1 * sin(a), &sx, &sy);
+    cairo_line_to(cr, sx, sy);
+}
+
+/* strokes the current path twice: a black outline 2.5 pixels wider, then rgb w wide */
+static void outlined_stroke(cairo_t *cr, const double rgb[3], double w)
+{
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, w + 2.5);
+    cairo_stroke_preserve(cr);
+    cairo_set_source_rgb(cr, rgb[0], rgb[1], rgb[2]);
+    cairo_set_line_width(cr, w);
+    cairo_stroke(cr);
+}
+
+/* fills the current path with rgb, outlined in black */
+static void outlined_fill(cairo_t *cr, const double rgb[3])
+{
+    cairo_set_source_rgb(cr, rgb[0], rgb[1], rgb[2]);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.5);
+    cairo_stroke(cr);
+}
+
+static const double *glyph_colour(double q)
+{
+    return q == 0.5 ? cl_glyph_plus_half : q < 0 ? cl_glyph_minus_half : cl_glyph_plus_one;
+}
+
+/* which of the legend's three classes a charge is in: +1/2, negative, other positive */
+static int glyph_class(double q) { return q == 0.5 ? 0 : q < 0 ? 1 : 2; }
+
+/* the comet of a +1/2: a round head at the defect, tapering to its tail along t1 */
+static void draw_comet(cairo_t *cr, const glyph_frame *g)
+{
+    double r = 0.35, tip = 1.8, beta = acos(r / tip), sx, sy;
+    glyph_point(g, tip, 0, &sx, &sy);
+    cairo_move_to(cr, sx, sy);
+    for (int k = 0; k <= 40; k++) {
+        double a = beta + (2 * M_PI - 2 * beta) * k / 40;
+        glyph_point(g, r * cos(a), r * sin(a), &sx, &sy);
+        cairo_line_to(cr, sx, sy);
+    }
+    cairo_close_path(cr);
+    outlined_fill(cr, cl_glyph_plus_half);
+}
+
+/* the body of a glyph of charge q and kind (its centre dot comes later) */
+static void draw_glyph_body(cairo_t *cr, const glyph_frame *g, double q, int64_t kind, double w)
+{
+    const double *rgb = glyph_colour(q);
+    if (q == 0.5) {
+        draw_comet(cr, g);
+        return;
+    }
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    if (q < 0) { /* a -n/2 defect's director has n + 2 arms */
+        int arms = (int)lround(2 - 2 * q);
+        for (int k = 0; k < arms; k++) glyph_ray(cr, g, M_PI / 2 + 2 * M_PI * k / arms, 0, 1.0);
+        outlined_stroke(cr, rgb, w);
+        return;
+    }
+    glyph_circle(cr, g, 0.7);
+    outlined_stroke(cr, rgb, w);
+    if (q == 1 && kind == 1) /* aster: spokes outward */
+        for (int k = 0; k < 8; k++) {
+            glyph_ray(cr, g, 2 * M_PI * k / 8, 0.95, 1.35);
+            outlined_stroke(cr, rgb, 0.7 * w);
+        }
+    if (q == 1 && kind == 2) { /* vortex: a second ring inside */
+        glyph_circle(cr, g, 0.4);
+        outlined_stroke(cr, rgb, 0.7 * w);
+    }
+    if (q != 1) {
+        char label[32];
+        double sx, sy;
+        snprintf(label, sizeof label, "%+g", q);
+        glyph_point(g, 0.9, -0.9, &sx, &sy);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        cairo_set_font_size(cr, 13);
+        cairo_move_to(cr, sx, sy);
+        cairo_show_text(cr, label);
+    }
+}
+
+/* the glyph's frame at defect i: t1 its comet direction for a +1/2, else
+ * the surface's first basis vector (x-hat, or theta-hat on a sphere) */
+static void glyph_frame_at(const cl_frames *f, const cl_frame_defects *d, size_t i,
+                           const view_frame *v, double L, glyph_frame *g)
+{
+    double n[3] = {0, 0, 1}, zero[3] = {0, 0, 0};
+    const double *x = d->x + 3 * i, *p = d->p + 3 * i;
+    memcpy(g->x, x, sizeof g->x);
+    g->L = L;
+    g->v = v;
+    if (v->sphere) {
+        double r = sqrt(dot3(x, x));
+        for (int k = 0; k < 3; k++) n[k] = r > 0 ? x[k] / r : (k == 2);
+    }
+    if (d->q[i] == 0.5 && isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]))
+        memcpy(g->t1, p, sizeof g->t1);
+    else if (v->sphere) cl_reference_direction(f->geometry, x, zero, g->t1);
+    else {
+        g->t1[0] = 1;
+        g->t1[1] = g->t1[2] = 0;
+    }
+    g->t2[0] = n[1] * g->t1[2] - n[2] * g->t1[1];
+    g->t2[1] = n[2] * g->t1[0] - n[0] * g->t1[2];
+    g->t2[2] = n[0] * g->t1[1] - n[1] * g->t1[0];
+}
+
+/* the glyphs' size L in pixels: 1.5 cell diameters, within 2-4.5% of the picture's height */
+static double glyph_pixels(const view_frame *v, double d0, int H)
+{
+    double lo = fmax(10.0, 0.02 * H), hi = fmax(10.0, 0.045 * H);
+    return fmin(fmax(1.5 * d0 * v->scale, lo), hi);
+}
+
+/* every defect on the visible side: the bodies, then the centre dots; returns how many,
+   and how many of each class in count */
+static size_t draw_defects(cairo_t *cr, const cl_frames *f, const cl_frame_defects *d,
+                           const view_frame *v, const double *dv, double d0, int H, size_t count[3])
+{
+    double Lpx = glyph_pixels(v, d0, H), w = fmax(2.5, 0.16 * Lpx);
+    size_t drawn = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < d->n; i++) {
+            if (!isfinite(d->q[i]) || d->q[i] == 0) continue;
+            if (v->sphere && dot3(d->x + 3 * i, dv) <= 0) continue; /* the far side */
+            glyph_frame g;
+            glyph_frame_at(f, d, i, v, Lpx / v->scale, &g);
+            if (pass == 0) {
+                draw_glyph_body(cr, &g, d->q[i], d->kind[i], w);
+                count[glyph_class(d->q[i])]++;
+                drawn++;
+                continue;
+            }
+            double sx, sy, r = (d->q[i] == 0.5 ? 0.35 : d->q[i] < 0 ? 0.28 : 0.2) * Lpx;
+            to_screen(v, d->x + 3 * i, &sx, &sy);
+            cairo_new_path(cr);
+            cairo_arc(cr, sx, sy, fmax(r, 3.5), 0, 2 * M_PI);
+            outlined_fill(cr, glyph_colour(d->q[i]));
+        }
+    return drawn;
+}
+
+/* what the glyphs mean and how many of each are drawn, under the colour bar, when there is room */
+static void glyph_legend(cairo_t *cr, const size_t count[3], double x0, double y0, int H)
+{
+    static const char *const label[3] = {"+1/2", "-1/2", "+1"};
+    static const double q[3] = {0.5, -0.5, 1};
+    if (H < 400) return;
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 12);
+    for (int k = 0; k < 3; k++) {
+        double y = y0 + 0.035 * H * k, r = 5;
+        cairo_new_path(cr);
+        cairo_arc(cr, x0 + r, y - 4, r, 0, 2 * M_PI);
+        outlined_fill(cr, glyph_colour(q[k]));
+        char s[48];
+        snprintf(s, sizeof s, "%s: %zu", label[k], count[k]);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        cairo_move_to(cr, x0 + 2 * r + 6, y);
+        cairo_show_text(cr, s);
+    }
+}
+
 static void draw_title(cairo_t *cr, size_t k, const cl_frame_cells *c)
 {
     char title[160];
@@ -335,9 +551,12 @@ static int write_png(cairo_surface_t *surf, const char *out, cl_error *err)
     return rc;
 }
 
-int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o,
-                  const char *out, cl_error *err)
+int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k,
+                  const cl_frame_defects *defects, const cl_render_opts *o, const char *out,
+                  size_t *marked, cl_error *err)
 {
+    if (marked) *marked = 0;
+    if (o->hide_defects) defects = NULL;
     int H = o->size > 0 ? o->size : 800, bar = H / 6 > 110 ? H / 6 : 110, W = H + bar;
     double d0 = o->diameter > 0 ? o->diameter : f->diameter;
     double *val = malloc((c->n ? c->n : 1) * sizeof *val);
@@ -364,7 +583,11 @@ int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const c
     cairo_paint(cr);
     if (v.sphere) draw_sphere(cr, f, &v);
     draw_cells(cr, f, c, o, &v, val, lo, hi, key, d0);
+    size_t count[3] = {0, 0, 0};
+    size_t nmarked = defects ? draw_defects(cr, f, defects, &v, o->view, d0, H, count) : 0;
+    if (marked) *marked = nmarked;
     colour_bar(cr, o->color, lo, hi, H + 0.2 * bar, 0.15 * H, 0.22 * bar, 0.7 * H);
+    if (defects) glyph_legend(cr, count, H + 0.12 * bar, 0.9 * H, H);
     draw_title(cr, k, c);
     cairo_status_t drawn = cairo_status(cr);
     cairo_destroy(cr);

@@ -4,6 +4,7 @@
 #ifndef CL_RENDER_H
 #define CL_RENDER_H
 #include "../results/result_frames.h"
+#include "frame_defects.h"
 
 typedef enum { CL_COLOR_S, CL_COLOR_GROWTH, CL_COLOR_PRESSURE } cl_color_by;
 
@@ -13,6 +14,7 @@ typedef struct {
     double diameter; /* drawn diameter (um); 0: the cells' own d0 */
     int size; /* the picture's height in pixels (its width adds the colour bar) */
     double lo, hi; /* colour range; lo >= hi: the value's natural range */
+    int hide_defects; /* 1: no defect glyphs even where the result has them */
 } cl_render_opts;
 
 /* "+x", "-x", "+y", "-y", "+z", "-z" or "top" (= +z); -1 otherwise. */
@@ -27,10 +29,12 @@ double cl_order_S(const double u[3], const double e[3]);
 /* The scene's reference direction at centre x: theta-hat on a sphere
  * (x-hat at the poles, its limit along phi = 0), r-hat about centre on a
  * free colony or inside a wall, x-hat in a channel. */
-void cl_reference_direction(cl_frames_geometry g, const double x[3], const double centre[3], double e[3]);
+void cl_reference_direction(cl_frames_geometry g, const double x[3], const double centre[3],
+                            double e[3]);
 /* In-plane virial pressure p = -(tr W - n.W.n) / (2 a), a = l d0 + pi d0^2 / 4,
  * n the surface normal at x (Pa). */
-double cl_cell_pressure(const double W[9], const double x[3], cl_frames_geometry g, double l, double d0);
+double cl_cell_pressure(const double W[9], const double x[3], cl_frames_geometry g, double l,
+                        double d0);
 /* The value each cell is coloured by (val has c->n entries). Pressure needs
  * a result written with output.stress: true. */
 int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, double *val,
@@ -40,7 +44,21 @@ int cl_cell_values(const cl_frames *f, const cl_frame_cells *c, cl_color_by by, 
 void cl_color_range(const cl_frames *f, cl_color_by by, const double *val, size_t n, double *lo,
                     double *hi);
 
-/* Draws frame k (its cells c) and writes a PNG at out (temp + rename). */
-int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k, const cl_render_opts *o,
-                  const char *out, cl_error *err);
+/* The glyphs' colours (RGB in [0, 1]): a +1/2 comet, a -1/2 trefoil, a +1
+ * ring (and any other charge: positive rings, negative stars). */
+extern const double cl_glyph_plus_half[3], cl_glyph_minus_half[3], cl_glyph_plus_one[3];
+
+/* Draws frame k (its cells c) and writes a PNG at out (temp + rename). With
+ * defects (NULL: none) each defect on the visible side is marked over the
+ * cells, its glyph drawn in the surface's tangent plane and projected like
+ * the cells: a +1/2 as a comet (a dot with a tail toward its p), a -1/2 as a
+ * trefoil (three arms at 120 degrees; a -q/2 has 2 + q arms), a +1 as a ring
+ * (an aster with spokes outward, a vortex with a second ring inside), other
+ * positive charges as a ring labelled with the charge; every glyph's centre
+ * is a dot of its colour drawn after all bodies, so the defect's position
+ * always shows its own colour. *marked (may be NULL) gets how many were
+ * drawn. */
+int cl_render_png(const cl_frames *f, const cl_frame_cells *c, size_t k,
+                  const cl_frame_defects *defects, const cl_render_opts *o, const char *out,
+                  size_t *marked, cl_error *err);
 #endif
