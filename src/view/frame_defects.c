@@ -23,13 +23,12 @@ static int names(const char *list, const char *word)
     return 0;
 }
 
-/* whether the result's analysis named the defects observable */
-static int has_defects(const char *file, int *yes, cl_error *err)
+/* whether the result's analysis named the defects observable (*yes), and its analysed frames */
+static int has_defects(const char *file, int *yes, int *count, cl_error *err)
 {
-    int count = 0;
     *yes = 0;
-    int rc = cl_result_frame_count(file, &count, err);
-    if (rc || count == 0) return rc;
+    int rc = cl_result_frame_count(file, count, err);
+    if (rc || *count <= 0) return rc;
     cl_rtable a;
     if ((rc = cl_rtable_read(file, CL_RESULT_ANALYSIS, &a, err))) return rc;
     const char *obs = cl_rtable_sattr(&a, "observables");
@@ -42,9 +41,8 @@ int cl_defect_index_open(const char *file, cl_defect_index *ix, cl_error *err)
 {
     memset(ix, 0, sizeof *ix);
     int yes = 0, count = 0;
-    int rc = has_defects(file, &yes, err);
-    if (!rc && yes) rc = cl_result_frame_count(file, &count, err);
-    if (rc || !yes || count <= 0) return rc;
+    int rc = has_defects(file, &yes, &count, err);
+    if (rc || !yes) return rc;
     ix->step = malloc((size_t)count * sizeof *ix->step);
     if (!ix->step) return cl_fail(err, CL_ENOMEM, "out of memory");
     for (int k = 0; k < count && !rc; k++) {
