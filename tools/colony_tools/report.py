@@ -282,8 +282,30 @@ def notes_title(path):
     return "Notes"
 
 
+KEPT_BEGIN, KEPT_END = "<!-- begin kept: ", "<!-- end kept: "
+
+
+def kept_blocks(path):
+    """The blocks of the document at path that other tools or people wrote
+    (between "<!-- begin kept: NAME -->" and "<!-- end kept: NAME -->"), kept
+    when the document is written anew."""
+    if not os.path.exists(path):
+        return []
+    out, doc = [], open(path).read()
+    while KEPT_BEGIN in doc:
+        start = doc.index(KEPT_BEGIN)
+        name = doc[start + len(KEPT_BEGIN):].split(" -->", 1)[0]
+        end_marker = "%s%s -->" % (KEPT_END, name)
+        if end_marker not in doc[start:]:
+            break
+        end = doc.index(end_marker, start) + len(end_marker)
+        out.append(doc[start:end] + "\n")
+        doc = doc[end:]
+    return out
+
+
 def closing_sections(d, L):
-    """The figures that were drawn, the commands, and the link to the notes."""
+    """The figures that were drawn, the kept blocks, the commands, and the link to the notes."""
     a = d.args
     here = os.path.dirname(os.path.abspath(a.doc))
     rel = os.path.relpath(d.out, here)
@@ -291,6 +313,7 @@ def closing_sections(d, L):
     for f, cap in FIGURES:
         if os.path.exists(os.path.join(d.out, f)):
             L.append("%s:\n\n![%s](%s/%s)\n" % (cap, cap, rel, f))
+    L.extend(kept_blocks(a.doc))
     L.append("## Commands\n")
     L.append("```\n%s\n/usr/bin/python3 tools/figures all --db %s --out %s\n```\n" % (a.command, a.db, d.out))
     if a.notes:
