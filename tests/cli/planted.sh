@@ -133,4 +133,30 @@ wait
 check '[ -f "$tmp/sim2.moved/result.h5" ]' "simulate's result is in the directory it opened"
 check '! grep -q /proc/ "$tmp/err.sim2"' "messages name the directory, not a /proc path"
 untouched "simulate's directory swapped mid-run"
+
+# 6. colony slurm task (Slurm replaced by stubs that only take the submission): a
+#    checkpoint's working file swapped for a link and links at outcome.txt and
+#    checkpoint.sums mid-run; the outcome replaces its link, the sums too
+mkdir -p "$tmp/bin"
+printf '#!/bin/sh\necho 4242\n' >"$tmp/bin/sbatch"
+printf '#!/bin/sh\n[ "$1 $2" = "show config" ] && { echo "MaxArraySize = 1001"; exit 0; }\nexit 1\n' >"$tmp/bin/scontrol"
+chmod +x "$tmp/bin/sbatch" "$tmp/bin/scontrol"
+d=$(project "$tmp/p6")
+PATH=$tmp/bin:$PATH "$colony" slurm submit resume --db "$tmp/p6/c.db" >"$tmp/out.p6" 2>&1 || fail=1
+list=$(ls "$tmp"/p6/runs/slurm/*.list 2>/dev/null | head -1)
+check '[ -n "$list" ] && [ -f "$d/task.txt" ]' "the task list and the job's task file: $(head -c 300 "$tmp/out.p6")"
+COLONY_FAULT_STOP_AT=checkpoint-written:2 start_stopped p6 "$colony" slurm task --list "$list" --index 0
+check '[ -n "$pid" ]' "the task stopped in its second checkpoint: $(head -c 300 "$tmp/err.p6")"
+for f in "$d"/checkpoint.h5.tmp.*; do rm -f "$f" && ln -s "$tmp/victim" "$f"; done
+rm -f "$d/checkpoint.sums" && ln -s "$tmp/victim" "$d/checkpoint.sums"
+ln -s "$tmp/victim" "$d/outcome.txt"
+kill -CONT "$pid"
+wait
+check '[ -f "$d/outcome.txt" ] && [ ! -L "$d/outcome.txt" ] && grep -q "^status interrupted" "$d/outcome.txt" && grep -q "replaced while it was written" "$d/outcome.txt"' \
+  "the task's outcome replaced the planted link and says why it stopped: $(head -c 300 "$d/outcome.txt" 2>&1)"
+untouched "slurm task: working files and outcome swapped for links mid-run"
+rm -f "$d"/checkpoint.h5.tmp.* "$d/checkpoint.sums"
+"$colony" slurm task --list "$list" --index 0 2>"$tmp/err.p6b"
+check 'grep -q "^status done" "$d/outcome.txt" && grep -q "^digest $ref" "$d/outcome.txt"' "the task run again: done with the undisturbed digest ($(tail -c 300 "$tmp/err.p6b"))"
+untouched "slurm task run again"
 exit $fail
