@@ -67,6 +67,7 @@ CREATE TABLE sweep_jobs (               -- each sweep's jobs: a job (one scene, 
     grp         TEXT NOT NULL,          -- the same less the seed: its group in this sweep
     PRIMARY KEY (sweep, job)
 ) WITHOUT ROWID;
+CREATE INDEX sweep_jobs_grp ON sweep_jobs(sweep, grp); -- a sweep's jobs in the order of its groups
 
 CREATE TABLE events (
     id          INTEGER PRIMARY KEY,

@@ -47,6 +47,18 @@ static int names_fd(const char *path, int fd)
            a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
+/* whether via (/proc/self/fd/N) opens fd's file: looked at once per process */
+static int proc_reaches(int fd, const char *via)
+{
+    static int known = -1;
+    if (known < 0) {
+        struct stat a, b;
+        known = stat(via, &b) == 0 && fstat(fd, &a) == 0 && a.st_ino == b.st_ino &&
+                a.st_dev == b.st_dev;
+    }
+    return known;
+}
+
 int cl_workfile_create(cl_workfile *w, const char *final_path, cl_error *err)
 {
     memset(w, 0, sizeof *w);
@@ -61,10 +73,7 @@ int cl_workfile_create(cl_workfile *w, const char *final_path, cl_error *err)
             w->fd = fd;
             w->name = name;
             snprintf(w->via, sizeof w->via, "/proc/self/fd/%d", fd);
-            struct stat a, b;
-            if (stat(w->via, &b) != 0 || fstat(fd, &a) != 0 || a.st_ino != b.st_ino ||
-                a.st_dev != b.st_dev)
-                w->via[0] = 0; /* no /proc: the name opens it */
+            if (!proc_reaches(fd, w->via)) w->via[0] = 0; /* no /proc: the name opens it */
             return 0;
         }
         int e = errno;

@@ -135,7 +135,8 @@ static const char *const MIGRATIONS[] = {
     "INTEGER NOT NULL REFERENCES jobs(id), params TEXT NOT NULL, grp TEXT NOT NULL, PRIMARY KEY "
     "(sweep, job)) WITHOUT ROWID; "
     "INSERT INTO sweep_jobs(sweep, job, params, grp) SELECT sweep, id, params, grp FROM jobs "
-    "WHERE true ORDER BY sweep, id ON CONFLICT(sweep, job) DO NOTHING",
+    "WHERE true ORDER BY sweep, id ON CONFLICT(sweep, job) DO NOTHING; "
+    "CREATE INDEX IF NOT EXISTS sweep_jobs_grp ON sweep_jobs(sweep, grp)",
 };
 
 /* What the read-only connection to a database older than version 8 reads as sweep_jobs: each

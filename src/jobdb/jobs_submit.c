@@ -12,13 +12,14 @@ struct cl_jobs_submission {
     const char *sweep;
     int write;
     char now[32];
-    sqlite3_stmt *exists, *ins, *member, *ev;
+    sqlite3_stmt *exists, *ins, *id, *member, *ev;
 };
 
 static void submission_free(cl_jobs_submission *s)
 {
     sqlite3_finalize(s->exists);
     sqlite3_finalize(s->ins);
+    sqlite3_finalize(s->id);
     sqlite3_finalize(s->member);
     sqlite3_finalize(s->ev);
     free(s);
@@ -67,13 +68,15 @@ int cl_jobs_submit_begin(cl_db *db, const cl_sweep_record *sw, int write, cl_job
                                 "code_version, created, updated) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
                                 "?, ?) ON CONFLICT(key) DO NOTHING",
                                 &s->ins, "record the sweep", err);
+        /* no RETURNING: it would open a statement journal for every job */
         if (!rc)
-            rc =
-                cl_sql_prepare(db,
-                               "INSERT INTO sweep_jobs(sweep, job, params, grp) SELECT ?1, id, ?3, "
-                               "?4 FROM jobs WHERE key = ?2 ON CONFLICT(sweep, job) DO NOTHING "
-                               "RETURNING job",
-                               &s->member, "record the sweep", err);
+            rc = cl_sql_prepare(db, "SELECT id FROM jobs WHERE key = ?", &s->id, "look up a job",
+                                err);
+        if (!rc)
+            rc = cl_sql_prepare(db,
+                                "INSERT INTO sweep_jobs(sweep, job, params, grp) VALUES (?1, ?2, "
+                                "?3, ?4) ON CONFLICT(sweep, job) DO NOTHING",
+                                &s->member, "record the sweep", err);
         if (!rc)
             rc = cl_sql_prepare(
                 db, "INSERT INTO events(job, time, kind, message) VALUES (?, ?, 'submitted', ?)",
@@ -101,23 +104,31 @@ int cl_jobs_submit_exists(cl_jobs_submission *s, const char *key, int *exists, i
     return r == SQLITE_ROW || r == SQLITE_DONE ? 0 : cl_db_fail(s->db, r, "look up a job", err);
 }
 
-/* the job of j's key made one of the sweep's, with j's parameters and group in it; *id: the
-   job's id when it was not one before, else 0 */
-static int add_member(cl_jobs_submission *s, const cl_job_record *j, int64_t *id, cl_error *err)
+/* the job of j's key (its id: known, or 0 to look it up) made one of the sweep's, with j's
+   parameters and group in it; *id: the job's id when it was not one before, else 0 */
+static int add_member(cl_jobs_submission *s, const cl_job_record *j, int64_t known, int64_t *id,
+                      cl_error *err)
 {
+    *id = 0;
+    int r = SQLITE_ROW;
+    if (!known) {
+        sqlite3_bind_text(s->id, 1, j->key, -1, SQLITE_STATIC);
+        r = sqlite3_step(s->id);
+        if (r == SQLITE_ROW) known = sqlite3_column_int64(s->id, 0);
+        sqlite3_reset(s->id);
+        if (r == SQLITE_DONE) return 0; /* no such job: nothing to join */
+        if (r != SQLITE_ROW) return cl_db_fail(s->db, r, "look up a job", err);
+    }
     sqlite3_stmt *st = s->member;
     sqlite3_bind_text(st, 1, s->sweep, -1, SQLITE_STATIC);
-    sqlite3_bind_text(st, 2, j->key, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 2, known);
     sqlite3_bind_text(st, 3, j->params, -1, SQLITE_STATIC);
     sqlite3_bind_text(st, 4, j->grp, -1, SQLITE_STATIC);
-    *id = 0;
-    int r = sqlite3_step(st);
-    if (r == SQLITE_ROW) {
-        *id = sqlite3_column_int64(st, 0);
-        r = sqlite3_step(st);
-    }
+    r = sqlite3_step(st);
     sqlite3_reset(st);
-    return r == SQLITE_DONE ? 0 : cl_db_fail(s->db, r, "record the sweep's jobs", err);
+    if (r != SQLITE_DONE) return cl_db_fail(s->db, r, "record the sweep's jobs", err);
+    if (sqlite3_changes(s->db->h) == 1) *id = known;
+    return 0;
 }
 
 /* the job's 'submitted' event: how (as new, or also in this sweep) and with what */
@@ -152,7 +163,7 @@ int cl_jobs_submit_add(cl_jobs_submission *s, const cl_job_record *j, cl_error *
     if (!rc && sqlite3_changes(s->db->h) != 1)
         rc = cl_fail_at(err, CL_EINTERNAL, s->db->path, 0, 0, "job %.16s exists already", j->key);
     int64_t id = 0;
-    if (!rc) rc = add_member(s, j, &id, err);
+    if (!rc) rc = add_member(s, j, sqlite3_last_insert_rowid(s->db->h), &id, err);
     return rc ? rc : log_submitted(s, id, "submitted with", j->params, err);
 }
 
@@ -160,7 +171,7 @@ int cl_jobs_submit_join(cl_jobs_submission *s, const cl_job_record *j, cl_error 
 {
     if (!s->write) return cl_fail(err, CL_EINTERNAL, "a dry run records no job");
     int64_t id = 0;
-    int rc = add_member(s, j, &id, err);
+    int rc = add_member(s, j, 0, &id, err);
     return rc || !id ? rc : log_submitted(s, id, "also in", j->params, err);
 }
 
