@@ -100,7 +100,8 @@ CREATE TABLE summaries (                -- per-job derived quantities
     rho_rate_flux REAL,                 -- the top half's area budget from the velocities (sphere; else NULL)
     cell_steps  INTEGER,                -- what the attempt that finished the job cost: cells x steps it took,
     attempt_s   REAL,                   -- s, its wall time,
-    peak_memory_mib REAL                -- MiB, its peak resident memory (NULL: not measured)
+    peak_memory_mib REAL,               -- MiB, its peak resident memory (NULL: not measured)
+    defect_check_failed INTEGER         -- analysed frames whose defects failed their topological check (NULL: defects not analysed)
 );
 
 CREATE TABLE slice_stats (              -- per job, frame, slice and observable: the slice mean

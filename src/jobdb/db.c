@@ -137,6 +137,7 @@ static const char *const MIGRATIONS[] = {
     "INSERT INTO sweep_jobs(sweep, job, params, grp) SELECT sweep, id, params, grp FROM jobs "
     "WHERE true ORDER BY sweep, id ON CONFLICT(sweep, job) DO NOTHING; "
     "CREATE INDEX IF NOT EXISTS sweep_jobs_grp ON sweep_jobs(sweep, grp)",
+    /* (and summaries.defect_check_failed: add_missing_column, after this) */
 };
 
 /* What the read-only connection to a database older than version 8 reads as sweep_jobs: each
@@ -174,6 +175,25 @@ static int check_job_sweeps(cl_db *db, cl_error *err)
     return rc;
 }
 
+/* table gains column (declared as decl) unless it has it: a file marked older than it is
+   (a copy of a newer database relabelled) migrates too */
+static int add_missing_column(cl_db *db, const char *table, const char *column, const char *decl,
+                              cl_error *err)
+{
+    char sql[256];
+    snprintf(sql, sizeof sql, "SELECT 1 FROM pragma_table_info('%s') WHERE name = '%s'", table,
+             column);
+    sqlite3_stmt *st;
+    int rc = sqlite3_prepare_v2(db->h, sql, -1, &st, NULL);
+    if (rc != SQLITE_OK) return cl_db_fail(db, rc, "read the schema", err);
+    int r = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (r == SQLITE_ROW) return 0;
+    if (r != SQLITE_DONE) return cl_db_fail(db, r, "read the schema", err);
+    snprintf(sql, sizeof sql, "ALTER TABLE %s ADD COLUMN %s %s", table, column, decl);
+    return cl_db_exec(db, sql, err);
+}
+
 /* A new file gets the schema; an older version is migrated; one transaction. */
 static int create_or_migrate(cl_db *db, cl_error *err)
 {
@@ -201,6 +221,9 @@ static int create_or_migrate(cl_db *db, cl_error *err)
             if (v == 7) rc = check_job_sweeps(db, err);
             if (!rc && MIGRATIONS[v - 1]) rc = cl_db_exec(db, MIGRATIONS[v - 1], err);
             if (!rc && v == 6) rc = cl_db_migrate_paths(db, err);
+            /* the frames whose defects failed their topological check (NULL: not analysed) */
+            if (!rc && v == 7)
+                rc = add_missing_column(db, "summaries", "defect_check_failed", "INTEGER", err);
         }
     }
     char sql[64];

@@ -201,6 +201,7 @@ typedef struct {
     double rho_rate_bulk, rho_rate_paper, rho_rate_flux; /* flux: not finite off a sphere (NULL) */
     uint64_t cell_steps; /* the finishing attempt's cost: cell-steps, wall time, peak memory */
     double attempt_s, peak_memory_mib; /* peak_memory_mib: NaN when not measured (NULL) */
+    double defect_check_failed; /* frames whose defects failed their check; NaN: not analysed */
 } cl_job_summary;
 
 /* The job done, in one transaction: its row (result is the result file's

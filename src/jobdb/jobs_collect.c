@@ -4,6 +4,7 @@
 #include "outcome_check.h"
 #include "../base/strbuf.h"
 #include <dirent.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +40,7 @@ static cl_job_summary summary_of(const cl_outcome *o)
         .cell_steps = o->cell_steps,
         .attempt_s = o->attempt_s,
         .peak_memory_mib = o->peak_memory_mib,
+        .defect_check_failed = o->frames > 0 ? o->defect_check_failed : NAN,
     };
 }
 

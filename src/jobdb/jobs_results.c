@@ -26,6 +26,8 @@ void cl_sql_bind_summary(sqlite3_stmt *st, int64_t job, const cl_job_summary *s)
     cl_sql_bind_num(st, 21, s->attempt_s, isfinite(s->attempt_s) && s->attempt_s >= 0);
     cl_sql_bind_num(st, 22, s->peak_memory_mib,
                     isfinite(s->peak_memory_mib) && s->peak_memory_mib > 0);
+    cl_sql_bind_num(st, 23, s->defect_check_failed,
+                    isfinite(s->defect_check_failed) && s->defect_check_failed >= 0);
 }
 
 int cl_sql_insert_slice(cl_db *db, sqlite3_stmt *st, int64_t job, int frame, double target,

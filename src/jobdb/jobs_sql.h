@@ -42,7 +42,8 @@ void cl_sql_bind_summary(sqlite3_stmt *st, int64_t job, const cl_job_summary *s)
     "INSERT OR REPLACE INTO summaries(job, k_g, rho_rate, gamma, density_strain, k_g_paper, "     \
     "k_g_euler_lotka, cells, sim_time, steps, wall_s, stability, max_overlap, dt_min, dt_max, "   \
     "rejected, rho_rate_bulk, rho_rate_paper, rho_rate_flux, cell_steps, attempt_s, "             \
-    "peak_memory_mib) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+    "peak_memory_mib, defect_check_failed) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, " \
+    "?, ?, ?, ?, ?, ?, ?)"
 #define CL_SQL_SLICE_DELETE "DELETE FROM slice_stats WHERE job = ?"
 #define CL_SQL_SLICE_INSERT                                                                       \
     "INSERT INTO slice_stats(job, frame, target, slice, coord, observable, n, value) VALUES (?, " \

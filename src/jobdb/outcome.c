@@ -24,6 +24,7 @@ void cl_outcome_init(cl_outcome *o)
 {
     memset(o, 0, sizeof *o);
     o->peak_memory_mib = NAN;
+    o->defect_check_failed = NAN;
 }
 
 void cl_outcome_free(cl_outcome *o)
@@ -98,7 +99,7 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
     char host[128], job[64];
     word(host, sizeof host, o->host);
     word(job, sizeof job, o->slurm_job);
-    cl_strbuf_addf(&b, "colony-outcome 3\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status,
+    cl_strbuf_addf(&b, "colony-outcome 4\nkey %s\nstatus %s\ndigest %s\nerror ", o->key, o->status,
                    o->digest[0] ? o->digest : "-");
     if (o->error[0]) escape(&b, o->error);
     else cl_strbuf_add(&b, "-");
@@ -115,6 +116,7 @@ char *cl_outcome_format(cl_outcome *o, size_t *len)
                    o->rho_rate_flux);
     cl_strbuf_addf(&b, "cost %llu %.17g %.17g\n", (unsigned long long)o->cell_steps, o->attempt_s,
                    o->peak_memory_mib);
+    cl_strbuf_addf(&b, "checks %.17g\n", o->defect_check_failed);
     for (size_t k = 0; k < o->nslices; k++) {
         const cl_outcome_slice *s = &o->slices[k];
         char obs[32];
@@ -154,7 +156,7 @@ int cl_outcome_write(const char *dir, cl_outcome *o, cl_error *err)
 typedef struct {
     const char *buf, *name;
     size_t len, pos;
-    int line, version; /* version: the file's format, 2 or 3 */
+    int line, version; /* version: the file's format, 2, 3 or 4 */
     char text[MAX_LINE];
     cl_error *err;
 } reader;
@@ -322,7 +324,21 @@ static int parse_cost(reader *r, cl_outcome *o)
     return 0;
 }
 
-/* progress, timing, where, summary, rates, cost */
+/* the checks' counts (format 4 on; older files leave them unknown) */
+static int parse_checks(reader *r, cl_outcome *o)
+{
+    const char *s;
+    double v[1];
+    if (!(s = expect(r, "checks")) || numbers(r, s, v, 1, "checks")) return 1;
+    if (!isnan(v[0]) && !whole(v[0])) {
+        bad(r, "the %s figures are out of range", "checks");
+        return 1;
+    }
+    o->defect_check_failed = v[0];
+    return 0;
+}
+
+/* progress, timing, where, summary, rates, cost, checks */
 static int parse_figures(reader *r, cl_outcome *o)
 {
     const char *s;
@@ -374,7 +390,8 @@ static int parse_figures(reader *r, cl_outcome *o)
     o->rho_rate_bulk = v[0];
     o->rho_rate_paper = v[1];
     o->rho_rate_flux = v[2];
-    return r->version >= 3 ? parse_cost(r, o) : 0;
+    if (r->version >= 3 && parse_cost(r, o)) return 1;
+    return r->version >= 4 ? parse_checks(r, o) : 0;
 }
 
 /* the slice rows, then the end line with the checksum of all before it */
@@ -445,12 +462,13 @@ int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *
 {
     cl_outcome_init(o);
     reader r = {.buf = buf, .name = name ? name : "(outcome)", .len = len, .err = err};
-    if (next_line(&r) == 0 && !strcmp(r.text, "colony-outcome 3")) r.version = 3;
+    if (next_line(&r) == 0 && !strcmp(r.text, "colony-outcome 4")) r.version = 4;
+    else if (r.line == 1 && !strcmp(r.text, "colony-outcome 3")) r.version = 3;
     else if (r.line == 1 && !strcmp(r.text, "colony-outcome 2")) r.version = 2;
     else
         return cl_fail_at(err, CL_EINPUT, r.name, 1, 1,
-                          "not a colony outcome file (expected the first line 'colony-outcome 3', "
-                          "or 2 from an older colony)");
+                          "not a colony outcome file (expected the first line 'colony-outcome 4', "
+                          "or 3 or 2 from an older colony)");
     if (parse_header(&r, o) == 0 && parse_figures(&r, o) == 0 && parse_rows(&r, o) == 0) return 0;
     cl_outcome_free(o);
     return err->code ? err->code : CL_EINPUT;

@@ -4,7 +4,7 @@
  * <job dir>/outcome.txt, written by temp + fsync + rename, is text, one
  * record per line, fields separated by single spaces:
  *
- *   colony-outcome 3        (2: written by an older colony, without the cost line)
+ *   colony-outcome 4        (3: without the checks line; 2: without the cost line either)
  *   key <64 hex>              the job's key (a file is imported only into its own job)
  *   status done|failed|interrupted
  *   digest <64 hex>|-
@@ -16,6 +16,8 @@
  *           <k_g_euler_lotka> <stability> <max_overlap> <dt_min> <dt_max> <rejected>
  *   rates <rho_rate_bulk> <rho_rate_paper> <rho_rate_flux>   (1/h; nan where not measured)
  *   cost <cell_steps> <attempt_s> <peak_memory_mib|nan>      (the finishing attempt's)
+ *   checks <defect_check_failed|nan>   (frames whose defects failed their topological check;
+ *                                       nan: the scene does not analyse defects)
  *   slice <frame> <target> <slice> <coord> <observable> <n> <value>   (any number of them)
  *   end <sha256 of every byte before this line>
  *
@@ -57,6 +59,7 @@ typedef struct {
     uint64_t rejected;
     uint64_t cell_steps; /* the attempt's cost; unknown (0, 0, NaN) in a format-2 file */
     double attempt_s, peak_memory_mib;
+    double defect_check_failed; /* NaN: not analysed, or a file of format 2 or 3 */
     cl_outcome_slice *slices;
     size_t nslices, capslices;
     char sha256[65]; /* the file's checksum (the `end` line), set by parse and write */

@@ -26,6 +26,8 @@ static const char *figure_refused(const cl_outcome *o)
         if (!bounded_or_nan(v[k])) return "summary or rates: a value infinite or out of range";
     if (!bounded(o->attempt_s) || !(isnan(o->peak_memory_mib) || bounded(o->peak_memory_mib)))
         return "cost: the attempt's time or memory";
+    if (!isnan(o->defect_check_failed) && !(o->defect_check_failed <= (double)o->frames))
+        return "checks: more frames failed than were analysed";
     return NULL;
 }
 

@@ -188,8 +188,11 @@ static int write_derived(analysis_state *a, cl_result *res, const cl_scene *sc, 
     cl_table_attr(&t, "k_g_paper", "1/h", d.k_g_paper);
     cl_table_attr(&t, "k_g_euler_lotka", "1/h", d.k_g_euler_lotka);
     cl_table_attr(&t, "frames", "", (double)a->n);
-    if (sc->analysis.observables & CL_OBS_DEFECTS)
-        cl_table_attr(&t, "defect_check_failed", "", defect_check_failures(a));
+    sum->defect_check_failed = NAN;
+    if (sc->analysis.observables & CL_OBS_DEFECTS) {
+        sum->defect_check_failed = defect_check_failures(a);
+        cl_table_attr(&t, "defect_check_failed", "", sum->defect_check_failed);
+    }
     int rc = cl_result_table(res, CL_RESULT_ANALYSIS, &t, err);
     char obs[128];
     if (!rc)

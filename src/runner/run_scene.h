@@ -54,6 +54,7 @@ typedef struct {
     int checkpoints;
     cl_guard_record guard; /* the run-time guards' figures */
     double peak_memory_mib; /* this attempt's peak resident memory (NaN: unknown) */
+    double defect_check_failed; /* frames whose defects failed their check (NaN: not analysed) */
 } cl_run_summary;
 
 int cl_run_scene(const cl_scene *sc, const cl_run_opts *o, cl_run_summary *sum, cl_error *err);

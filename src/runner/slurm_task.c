@@ -375,6 +375,7 @@ static int record_done(cl_outcome *o, const cl_run_summary *sum, cl_error *e)
     o->cell_steps = sum->cell_steps;
     o->attempt_s = sum->attempt_s;
     o->peak_memory_mib = sum->peak_memory_mib;
+    o->defect_check_failed = sum->frames > 0 ? sum->defect_check_failed : NAN;
     int rc = add_slices(o, sum->result, e);
     if (rc) {
         cl_outcome_free(o);

@@ -175,6 +175,7 @@ static cl_job_summary summary_of(const cl_claimed_job *job, const cl_run_summary
         .cell_steps = s->cell_steps,
         .attempt_s = s->attempt_s,
         .peak_memory_mib = s->peak_memory_mib,
+        .defect_check_failed = s->frames > 0 ? s->defect_check_failed : NAN,
     };
 }
 

@@ -195,8 +195,18 @@ q() { "$colony" query --db "$db" --format csv "$1" | tail -n +2; }
 for c in defects_plus defects_minus defects_charge; do
   check '[ "$(q "SELECT count(*) FROM slice_stats WHERE observable = '"'"$c"'"'")" = 20 ]' "$c in slice_stats"
 done
+check '[ "$(q "SELECT defect_check_failed FROM summaries")" = 0 ]' "the summary counts the frames whose defects failed their check: none"
 "$colony" aggregate d --db "$db" >/dev/null || fail=1
 check '[ "$(q "SELECT count(*) FROM ensembles WHERE sweep = '"'"'d'"'"' AND observable = '"'"'defects_charge'"'"'")" -gt 0 ]' "defects_charge in ensembles"
+
+# a scene without defects: the summary's count is NULL, not 0 (nothing was checked)
+cat >"$tmp/sw2.yaml" <<EOF
+sweep: n
+scene: $scenes/demo.yaml
+set: {analysis: {coverages: [0.3]}, stop.coverage: 0.3}
+EOF
+"$colony" submit "$tmp/sw2.yaml" --db "$db" >/dev/null && "$colony" run --db "$db" --sweep n -j 1 --quiet || fail=1
+check '[ "$(q "SELECT count(*) FROM summaries s JOIN jobs j ON j.id = s.job WHERE j.sweep = '"'"'n'"'"' AND s.defect_check_failed IS NULL")" = 1 ]' "no defects analysed: the count is NULL"
 
 # scenes without defects keep their canonical JSON and digests
 check '[ "$("$colony" scene "$scenes/demo.yaml" | sha256sum | cut -c1-16)" = 5e655e35e4e5eca5 ]' "demo's canonical JSON unchanged"

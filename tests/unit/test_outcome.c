@@ -36,6 +36,7 @@ static void sample(cl_outcome *o)
     o->cell_steps = 58912345;
     o->attempt_s = 7.0 / 3;
     o->peak_memory_mib = 41.5;
+    o->defect_check_failed = 1;
     cl_error e;
     for (int k = 0; k < 5; k++) {
         cl_outcome_slice s = {.frame = k,
@@ -62,13 +63,36 @@ static void reseal(char *text)
     end[68] = '\n';
 }
 
-/* a format-2 file (an older colony's: no cost line) still reads, its cost unknown; a
-   format-3 file without the line, or with an impossible one, does not */
-static void check_older_format(const char *v3)
+/* the text without its line starting with tag (a newline and tag, e.g. "\ncost ") */
+static void drop_line(char *text, const char *tag)
+{
+    char *at = strstr(text, tag) + 1;
+    memmove(at, strchr(at, '\n') + 1, strlen(strchr(at, '\n') + 1) + 1);
+}
+
+/* a format-3 file (no checks line) and a format-2 one (no cost line either) of an older
+   colony still read, what they lack unknown; a newer format without those lines, or with an
+   impossible one, does not */
+static void check_older_format(const char *v4)
 {
     cl_outcome r;
     cl_error e;
-    char *old = strdup(v3), *cost = strstr(old, "\ncost ") + 1;
+    char *v3 = strdup(v4);
+    drop_line(v3, "\nchecks ");
+    v3[15] = '3';
+    reseal(v3);
+    cl_error_clear(&e);
+    CHECK(cl_outcome_parse(v3, strlen(v3), "v3", &r, &e) == 0 && isnan(r.defect_check_failed) &&
+              r.cell_steps > 0,
+          "format 3 reads, its checks unknown: %s", e.msg);
+    cl_outcome_free(&r);
+    v3[15] = '4';
+    reseal(v3);
+    cl_error_clear(&e);
+    CHECK(cl_outcome_parse(v3, strlen(v3), "v4", &r, &e) != 0 && strstr(e.msg, "'checks'"),
+          "format 4 without the checks line refused: %s", e.msg);
+    v3[15] = '3';
+    char *old = v3, *cost = strstr(old, "\ncost ") + 1;
     memmove(cost, strchr(cost, '\n') + 1, strlen(strchr(cost, '\n') + 1) + 1);
     old[15] = '2';
     reseal(old);
@@ -83,7 +107,14 @@ static void check_older_format(const char *v3)
     CHECK(cl_outcome_parse(old, strlen(old), "v3", &r, &e) != 0 && strstr(e.msg, "'cost'"),
           "format 3 without the cost line refused: %s", e.msg);
     free(old);
-    char *neg = strdup(v3), *c = strstr(neg, "\ncost ") + 6;
+    char *many = strdup(v4), *k = strstr(many, "\nchecks ") + 8;
+    *k = '-'; /* a negative count */
+    reseal(many);
+    cl_error_clear(&e);
+    CHECK(cl_outcome_parse(many, strlen(many), "neg", &r, &e) != 0 && strstr(e.msg, "checks"),
+          "a check count out of range refused: %s", e.msg);
+    free(many);
+    char *neg = strdup(v4), *c = strstr(neg, "\ncost ") + 6;
     *c = '-'; /* a negative cell-step count */
     reseal(neg);
     cl_error_clear(&e);
@@ -116,7 +147,7 @@ int main(void)
           "slice rows");
     CHECK(!strcmp(r.sha256, o.sha256), "checksum");
     CHECK(r.cell_steps == o.cell_steps && r.attempt_s == o.attempt_s &&
-              r.peak_memory_mib == o.peak_memory_mib,
+              r.peak_memory_mib == o.peak_memory_mib && r.defect_check_failed == 1,
           "the attempt's cost reads back");
     cl_outcome_free(&r);
     check_older_format(text);
