@@ -8,7 +8,7 @@ unit_sources = run_command('sh', '-c', 'cd ' + meson.current_source_dir() / 'uni
                            check : true).stdout().strip().split('\n')
 unit_core_only = ['test_core_primitives', 'test_contact_geometry'] # the core alone
 unit_view = ['test_viewers'] # export and render
-unit_physics = ['test_sphere_colony', 'test_integrators'] # real colonies: slower, release build only
+unit_physics = ['test_sphere_colony', 'test_integrators', 'test_growth_rate'] # real colonies: slower, release build only
 unit_env = {
   # the check before HDF5 opens a file; HDF5 1.10 itself loses memory when it fails
   # on a damaged object header (a leak with a frame in libhdf5 only is suppressed)

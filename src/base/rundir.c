@@ -123,7 +123,7 @@ void cl_rundir_unmask(const cl_rundir *d, cl_error *err)
 
 void cl_rundir_close(cl_rundir *d)
 {
-    if (d->fd >= 0) close(d->fd);
+    if (d->fd >= 0 && d->shown) close(d->fd); /* only what cl_rundir_open* opened */
     free(d->shown);
     memset(d, 0, sizeof *d);
     d->fd = -1;

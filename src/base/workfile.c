@@ -134,6 +134,14 @@ static int publish(cl_workfile *w, const char *final_path, int durable, cl_error
     } else if (injected("rename") || rename(w->name, final_path) != 0)
         rc = cl_fail_at(err, CL_EIO, final_path, 0, 0, "cannot rename into place: %s",
                         strerror(errno));
+    else if (!names_fd(final_path, w->fd)) {
+        /* swapped between the check and the rename: what was renamed is not this file */
+        unlink(final_path);
+        rc = cl_fail_at(err, CL_EIO, w->name, 0, 0,
+                        "the working file was replaced while it was published (by a link or "
+                        "another file): %s removed, not published",
+                        final_path);
+    }
     if (rc) {
         cl_workfile_discard(w);
         return rc;
@@ -184,7 +192,9 @@ static void replace_in(char *s, size_t n, const char *from, const char *to)
             cl_strbuf_add(&b, p);
             break;
         }
-        cl_strbuf_addf(&b, "%.*s%s", (int)(q - p), p, to);
+        /* "/proc/self/fd/4" is not the start of "/proc/self/fd/40" */
+        int whole = !(q[lf] >= '0' && q[lf] <= '9');
+        cl_strbuf_addf(&b, "%.*s%s", (int)(q - p), p, whole ? to : from);
         if (!q[lf]) break;
     }
     char *t = cl_strbuf_take(&b);

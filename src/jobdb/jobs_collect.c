@@ -453,6 +453,7 @@ static int collect_job(collection *c, const cl_job_row *j, cl_error *err)
         } else if (cl_outcome_check(&o, path, &e) != 0 || rows_fit_scene(c, j, &o, path, &e) != 0 ||
                    (!strcmp(o.status, "done") && result_present(c, j, &o, path, &e) != 0)) {
             if (e.code == CL_ENOMEM) rc = cl_fail(err, CL_ENOMEM, "out of memory collecting");
+            else if (e.code != CL_EINPUT) *err = e, rc = e.code; /* the database failed: stop */
             else refuse_error(c, j, &e);
         } else if ((rc = import_in_batch(c, j, &o, &marker, &e)) != 0 && c->fail == 1) {
             /* undone alone (a row the database refuses): this file is refused, the rest go on */

@@ -47,6 +47,18 @@ int cl_outcome_add_slice(cl_outcome *o, const cl_outcome_slice *s, cl_error *err
     return 0;
 }
 
+int cl_outcome_add_slice_row(void *o, const cl_slice_row *r, cl_error *err)
+{
+    cl_outcome_slice s = {.frame = r->frame,
+                          .target = r->target,
+                          .slice = r->slice,
+                          .coord = r->coord,
+                          .n = r->n,
+                          .value = r->value};
+    snprintf(s.observable, sizeof s.observable, "%s", r->observable);
+    return cl_outcome_add_slice(o, &s, err);
+}
+
 static int is_hex64(const char *s)
 {
     if (strlen(s) != 64) return 0;

@@ -27,6 +27,7 @@
 #ifndef CL_OUTCOME_H
 #define CL_OUTCOME_H
 #include "../core/error.h"
+#include "../core/slice_row.h"
 #include <stddef.h>
 #include <stdint.h>
 
@@ -68,6 +69,8 @@ typedef struct {
 void cl_outcome_init(cl_outcome *o);
 void cl_outcome_free(cl_outcome *o);
 int cl_outcome_add_slice(cl_outcome *o, const cl_outcome_slice *s, cl_error *err);
+/* The same for a slice row as a result file gives it (cl_slice_row_fn, ctx: the outcome). */
+int cl_outcome_add_slice_row(void *o, const cl_slice_row *r, cl_error *err);
 /* Parses buf[0..len) (need not be NUL-terminated); name is used in messages. */
 int cl_outcome_parse(const char *buf, size_t len, const char *name, cl_outcome *o, cl_error *err);
 /* Reads and parses a file (at most 256 MiB). */

@@ -66,7 +66,7 @@ static int reopen(cl_result *r, const char *what, cl_error *err)
     cl_error e;
     cl_error_clear(&e);
     if (open_handles(r, &e) == 0) return 0;
-    if (!e.code) return cl_h5_fail(err, r->work.name, what);
+    if (!e.code) return rw_fail(r, err, what);
     rw_name_working(r, &e);
     *err = e;
     return e.code;
@@ -358,7 +358,7 @@ int cl_result_checkpoint(cl_result *r, const cl_ckpt_state *st, const char *ckpt
                          char sha256[65], cl_error *err)
 {
     if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0)
-        return cl_h5_fail(err, r->work.name, "flush the working result file");
+        return rw_fail(r, err, "flush the working result file");
     char *prev = with_suffix(ckpt_path, ".prev");
     if (!prev) return cl_fail(err, CL_ENOMEM, "out of memory");
     close_handles(r);

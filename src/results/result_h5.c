@@ -138,6 +138,13 @@ void rw_name_working(const cl_result *r, cl_error *err)
     if (r->work.via[0]) cl_error_rename_path(err, r->work.via, r->work.name);
 }
 
+int rw_fail(const cl_result *r, cl_error *err, const char *what)
+{
+    int rc = cl_h5_fail(err, r->work.name, what);
+    rw_name_working(r, err); /* HDF5's own words name the file by the path it was opened by */
+    return rc;
+}
+
 /* /h5md: the format's version, author and creator. */
 static int write_h5md(hid_t file)
 {
@@ -271,7 +278,7 @@ int cl_result_open(cl_result **out, const char *path, const cl_sim *sim, const c
     bad |= write_colony(r->file, sim, scene_json);
     *out = r;
     if (bad || r->step < 0 || r->time < 0) {
-        int rc = cl_h5_fail(err, r->work.name, "lay out the result file");
+        int rc = rw_fail(r, err, "lay out the result file");
         cl_result_abort(r);
         *out = NULL;
         return rc;
@@ -343,7 +350,7 @@ int cl_result_frame(cl_result *r, const cl_sim *sim, cl_error *err)
     if (!bad)
         bad |= append1(r->step, H5T_NATIVE_LLONG, f, &step) |
                append1(r->time, H5T_NATIVE_DOUBLE, f, &t);
-    if (bad) return cl_h5_fail(err, r->work.name, "write a frame");
+    if (bad) return rw_fail(r, err, "write a frame");
     r->frames++;
     return 0;
 }
@@ -442,9 +449,9 @@ static hid_t group_path_open(hid_t file, const char *path)
 
 int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_error *err)
 {
-    if (cl_fault_io("h5 table write")) return cl_h5_fail(err, r->work.name, "write a table");
+    if (cl_fault_io("h5 table write")) return rw_fail(r, err, "write a table");
     hid_t g = group_path_open(r->file, group_path);
-    if (g < 0) return cl_h5_fail(err, r->work.name, "create a table group");
+    if (g < 0) return rw_fail(r, err, "create a table group");
     int bad = 0;
     cl_strbuf cols = {0};
     for (int c = 0; c < t->ncols; c++) {
@@ -465,18 +472,18 @@ int cl_result_table(cl_result *r, const char *group_path, const cl_table *t, cl_
     for (int a = 0; a < t->nattrs; a++)
         bad |= rw_attr_num(g, t->attr[a].name, H5T_NATIVE_DOUBLE, &t->attr[a].value, 1);
     H5Gclose(g);
-    return bad ? cl_h5_fail(err, r->work.name, "write a table") : 0;
+    return bad ? rw_fail(r, err, "write a table") : 0;
 }
 
 int cl_result_group_attr(cl_result *r, const char *group_path, const char *name, const char *value,
                          cl_error *err)
 {
     hid_t g = group_path_open(r->file, group_path);
-    if (g < 0) return cl_h5_fail(err, r->work.name, "create a group");
+    if (g < 0) return rw_fail(r, err, "create a group");
     int bad = H5Aexists(g, name) > 0 ? H5Adelete(g, name) < 0 : 0;
     bad |= rw_attr_str(g, name, value);
     H5Gclose(g);
-    return bad ? cl_h5_fail(err, r->work.name, "write an attribute") : 0;
+    return bad ? rw_fail(r, err, "write an attribute") : 0;
 }
 
 static void release(cl_result *r)
@@ -511,12 +518,12 @@ int cl_result_close(cl_result *r, const cl_sim *sim, const char *digest_hex, dou
         H5Gclose(col);
     }
     if (bad) {
-        int rc = cl_h5_fail(err, r->work.name, "write the summary");
+        int rc = rw_fail(r, err, "write the summary");
         cl_result_abort(r);
         return rc;
     }
     if (cl_fault_io("h5 flush") || H5Fflush(r->file, H5F_SCOPE_GLOBAL) < 0) {
-        int rc = cl_h5_fail(err, r->work.name, "flush the result file");
+        int rc = rw_fail(r, err, "flush the result file");
         cl_result_abort(r);
         return rc;
     }

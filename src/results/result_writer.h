@@ -41,6 +41,8 @@ char *rw_element_path(const cl_result *r, int e, const char *what);
 int rw_result_new(const char *path, cl_result **out, cl_error *err);
 /* err from opening r's working file by its /proc path, naming its working name instead. */
 void rw_name_working(const cl_result *r, cl_error *err);
+/* cl_h5_fail for r's working file (what could not be done), named by its working name. */
+int rw_fail(const cl_result *r, cl_error *err, const char *what);
 /* A scalar string attribute; a numeric attribute of n values. */
 int rw_attr_str(hid_t loc, const char *name, const char *value);
 int rw_attr_num(hid_t loc, const char *name, hid_t type, const void *v, hsize_t n);

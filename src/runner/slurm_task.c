@@ -263,21 +263,9 @@ static int choose_checkpoint(const task_job *t, char **out, cl_strbuf *why)
     return cl_strbuf_str(why) ? 0 : -1;
 }
 
-static int add_slice(void *ctx, const cl_slice_row *r, cl_error *err)
-{
-    cl_outcome_slice s = {.frame = r->frame,
-                          .target = r->target,
-                          .slice = r->slice,
-                          .coord = r->coord,
-                          .n = r->n,
-                          .value = r->value};
-    snprintf(s.observable, sizeof s.observable, "%s", r->observable);
-    return cl_outcome_add_slice(ctx, &s, err);
-}
-
 static int add_slices(cl_outcome *o, const char *result, cl_error *err)
 {
-    return cl_result_slice_rows(result, add_slice, o, err);
+    return cl_result_slice_rows(result, cl_outcome_add_slice_row, o, err);
 }
 
 /* whether the job's outcome file says it is done already */

@@ -363,7 +363,7 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
     char host[256] = "localhost", owner[300];
     gethostname(host, sizeof host - 1);
     snprintf(owner, sizeof owner, "%s:%ld", host, (long)getpid());
-    job_paths paths = {.db = &db};
+    job_paths paths = {.db = &db, .rd = {.fd = -1}};
     cl_claim_opts co = {.owner = owner,
                         .lease_s = o->lease_s,
                         .retry_failed = o->retry_failed,

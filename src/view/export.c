@@ -196,8 +196,13 @@ char *cl_export_defects_name(const char *out, cl_export_format fmt)
         if (pct > stem && strchr("-_.", pct[-1])) pct--;
         memmove(pct, end, strlen(end) + 1);
     }
-    char *name = cl_strdupf("%.*s%s%sdefects-%%04d.%s", slash ? (int)(base - out) : 0, out, stem,
-                            *stem ? "-" : "", cl_export_extension(fmt));
+    cl_strbuf dir = {
+        0}; /* a '%' in the folder's name doubled: the pattern's one conversion is ours */
+    for (const char *p = out; slash && p < base; p++)
+        cl_strbuf_add(&dir, *p == '%' ? "%%" : (char[2]){*p, 0});
+    char *name = cl_strdupf("%s%s%sdefects-%%04d.%s", dir.s ? dir.s : "", stem, *stem ? "-" : "",
+                            cl_export_extension(fmt));
+    free(dir.s);
     free(stem);
     return name;
 }

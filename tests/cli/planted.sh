@@ -72,6 +72,7 @@ untouched "link at result.h5 before"
 d=$(project "$tmp/p2")
 COLONY_FAULT_STOP_AT=checkpoint-written:3 start_stopped p2 "$colony" run --db "$tmp/p2/c.db" --quiet
 check '[ -n "$pid" ]' "the run stopped in its third checkpoint: $(head -c 300 "$tmp/err.p2")"
+check '[ -n "$pid" ] && [ ! -d "/proc/$pid/fd/0" ]' "the worker's standard input is still its own, not the held run directory"
 swapped=0
 for f in "$d"/*.tmp.*; do
   [ -f "$f" ] || continue

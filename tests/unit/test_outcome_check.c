@@ -207,18 +207,6 @@ static void scene_columns(void)
     }
 }
 
-static int add_row(void *ctx, const cl_slice_row *r, cl_error *err)
-{
-    cl_outcome_slice s = {.frame = r->frame,
-                          .target = r->target,
-                          .slice = r->slice,
-                          .coord = r->coord,
-                          .n = r->n,
-                          .value = r->value};
-    snprintf(s.observable, sizeof s.observable, "%s", r->observable);
-    return cl_outcome_add_slice(ctx, &s, err);
-}
-
 /* a real run's rows (coverage and time frames) pass; its result file holds its digest */
 static void real_run(void)
 {
@@ -248,7 +236,7 @@ static void real_run(void)
     cl_outcome o;
     cl_outcome_init(&o);
     o.frames = sum.frames;
-    if (!rc) rc = cl_result_slice_rows(sum.result, add_row, &o, &e);
+    if (!rc) rc = cl_result_slice_rows(sum.result, cl_outcome_add_slice_row, &o, &e);
     CHECK(rc == 0 && o.nslices > 0, "its slice rows: %s", e.msg);
     int by_time = 0, by_coverage = 0;
     for (size_t k = 0; k < o.nslices; k++) {
