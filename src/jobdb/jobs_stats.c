@@ -87,31 +87,36 @@ static int read_error(sqlite3_stmt *st, void *walk)
     return w->fn(w->ctx, &e);
 }
 
+/* The rows of q (?1: the sweep or NULL, ?2: limit) as cl_job_errors to fn; what names the read. */
+static int each_error_row(cl_db *db, const char *q, const char *what, const char *sweep, int limit,
+                          int (*fn)(void *ctx, const cl_job_error *e), void *ctx, cl_error *err)
+{
+    sqlite3_stmt *st;
+    int rc = cl_sql_prepare(db, q, &st, what, err);
+    if (rc) return rc;
+    sqlite3_bind_int(st, 2, limit);
+    return cl_sql_each_row(db, st, sweep, read_error, &(error_walk){fn, ctx}, what, err);
+}
+
 int cl_jobs_each_last_error(cl_db *db, const char *sweep, int limit,
                             int (*fn)(void *ctx, const cl_job_error *e), void *ctx, cl_error *err)
 {
-    const char *q = "SELECT key, coalesce(?1, sweep), status, error FROM jobs WHERE status IN "
-                    "('failed', 'interrupted') AND error IS NOT NULL AND (?1 IS NULL OR id IN "
-                    "(SELECT job FROM sweep_jobs WHERE sweep = ?1)) ORDER BY updated DESC LIMIT ?2";
-    sqlite3_stmt *st;
-    int rc = cl_sql_prepare(db, q, &st, "read the last errors", err);
-    if (rc) return rc;
-    sqlite3_bind_int(st, 2, limit);
-    return cl_sql_each_row(db, st, sweep, read_error, &(error_walk){fn, ctx},
-                           "read the last errors", err);
+    return each_error_row(
+        db,
+        "SELECT key, coalesce(?1, sweep), status, error FROM jobs WHERE status IN ('failed', "
+        "'interrupted') AND error IS NOT NULL AND (?1 IS NULL OR id IN (SELECT job FROM "
+        "sweep_jobs WHERE sweep = ?1)) ORDER BY updated DESC LIMIT ?2",
+        "read the last errors", sweep, limit, fn, ctx, err);
 }
 
 int cl_jobs_each_refused_outcome(cl_db *db, const char *sweep, int limit,
                                  int (*fn)(void *ctx, const cl_job_error *e), void *ctx,
                                  cl_error *err)
 {
-    const char *q = "SELECT j.key, coalesce(?1, j.sweep), 'refused', e.message FROM events e JOIN "
-                    "jobs j ON j.id = e.job WHERE e.kind = 'refused' AND (?1 IS NULL OR j.id IN "
-                    "(SELECT job FROM sweep_jobs WHERE sweep = ?1)) ORDER BY e.id DESC LIMIT ?2";
-    sqlite3_stmt *st;
-    int rc = cl_sql_prepare(db, q, &st, "read the refused outcomes", err);
-    if (rc) return rc;
-    sqlite3_bind_int(st, 2, limit);
-    return cl_sql_each_row(db, st, sweep, read_error, &(error_walk){fn, ctx},
-                           "read the refused outcomes", err);
+    return each_error_row(
+        db,
+        "SELECT j.key, coalesce(?1, j.sweep), 'refused', e.message FROM events e JOIN jobs j ON "
+        "j.id = e.job WHERE e.kind = 'refused' AND (?1 IS NULL OR j.id IN (SELECT job FROM "
+        "sweep_jobs WHERE sweep = ?1)) ORDER BY e.id DESC LIMIT ?2",
+        "read the refused outcomes", sweep, limit, fn, ctx, err);
 }
