@@ -1,11 +1,12 @@
--- colony's job database (SQLite). Version 8 (version 1 lacked the summaries'
+-- colony's job database (SQLite). Version 9 (version 1 lacked the summaries'
 -- guard columns, version 2 the jobs' Slurm columns, version 3 the three rho_dot/rho
 -- columns, version 4 had slice_stats with a rowid, version 5 lacked the summaries'
 -- cost columns, version 6 stored absolute paths and had no identity, version 7 had
--- no sweep_jobs: a job was in one sweep only; src/jobdb/db.c migrates them,
+-- no sweep_jobs: a job was in one sweep only, version 8 had no precision targets
+-- and cost models; src/jobdb/db.c migrates them,
 -- src/jobdb/db_paths.c the paths).
 -- This file is compiled into the program (src/jobdb/db.c applies it to a new
--- database and records PRAGMA user_version = 8); a database of a newer
+-- database and records PRAGMA user_version = 9); a database of a newer
 -- version is refused. Queries in the README rely on the jobs table's
 -- columns key, sweep, status, params, digest and error.
 
@@ -128,4 +129,37 @@ CREATE TABLE ensembles (                -- colony aggregate: over the seeds of a
     std         REAL NOT NULL,
     sem         REAL NOT NULL,
     PRIMARY KEY (sweep, grp, target, slice, observable)
+);
+
+CREATE TABLE precision_groups (         -- a sweep's precision targets: one per group of a sweep
+    sweep       TEXT NOT NULL REFERENCES sweeps(name), -- that asked for an error bar in place
+    grp         TEXT NOT NULL,          -- of a seed range (docs/sweeps.md)
+    target      TEXT NOT NULL,          -- canonical JSON: observables, frame, slices, error, seeds
+    first_seed  INTEGER NOT NULL,       -- the group's seeds are first_seed, first_seed + 1, ...
+    pilot       INTEGER NOT NULL,       -- seeds run before the decision
+    max_seeds   INTEGER NOT NULL,       -- the most seeds the group may take
+    seeds       INTEGER,                -- NULL until the pilot is done: the seeds it takes
+    decided     TEXT,                   -- UTC, when seeds was decided
+    reason      TEXT,                   -- how: the slice that set it, or why it stops at the maximum
+    PRIMARY KEY (sweep, grp)
+) WITHOUT ROWID;
+
+CREATE TABLE precision_seeds (          -- a precision group's seeds beyond its pilot, held until
+    sweep       TEXT NOT NULL,          -- the pilot decides how many of them become jobs
+    grp         TEXT NOT NULL,
+    seed        INTEGER NOT NULL,
+    key         TEXT NOT NULL,          -- as jobs.key, params, scene
+    params      TEXT NOT NULL,
+    scene       TEXT NOT NULL,
+    PRIMARY KEY (sweep, grp, seed),
+    FOREIGN KEY (sweep, grp) REFERENCES precision_groups(sweep, grp)
+) WITHOUT ROWID;
+
+CREATE TABLE cost_models (              -- what a cell-step costs on a machine: colony calibrate,
+    id          INTEGER PRIMARY KEY,    -- or fitted on the finished jobs
+    host        TEXT NOT NULL,          -- the host it was measured on
+    cpu         TEXT NOT NULL,          -- its processor's model name
+    created     TEXT NOT NULL,          -- UTC, ISO 8601
+    source      TEXT NOT NULL,          -- 'calibrate' or 'jobs'
+    model       TEXT NOT NULL           -- canonical JSON of the fitted parameters
 );

@@ -138,6 +138,18 @@ static const char *const MIGRATIONS[] = {
     "WHERE true ORDER BY sweep, id ON CONFLICT(sweep, job) DO NOTHING; "
     "CREATE INDEX IF NOT EXISTS sweep_jobs_grp ON sweep_jobs(sweep, grp)",
     /* (and summaries.defect_check_failed: add_missing_column, after this) */
+    /* 8 -> 9: precision targets (a sweep's groups that ask for an error bar, and the seeds they
+       hold back until their pilot decides) and the cost models of machines */
+    "CREATE TABLE IF NOT EXISTS precision_groups (sweep TEXT NOT NULL REFERENCES sweeps(name), "
+    "grp TEXT NOT NULL, target TEXT NOT NULL, first_seed INTEGER NOT NULL, pilot INTEGER NOT "
+    "NULL, max_seeds INTEGER NOT NULL, seeds INTEGER, decided TEXT, reason TEXT, PRIMARY KEY "
+    "(sweep, grp)) WITHOUT ROWID; "
+    "CREATE TABLE IF NOT EXISTS precision_seeds (sweep TEXT NOT NULL, grp TEXT NOT NULL, seed "
+    "INTEGER NOT NULL, key TEXT NOT NULL, params TEXT NOT NULL, scene TEXT NOT NULL, PRIMARY KEY "
+    "(sweep, grp, seed), FOREIGN KEY (sweep, grp) REFERENCES precision_groups(sweep, grp)) "
+    "WITHOUT ROWID; "
+    "CREATE TABLE IF NOT EXISTS cost_models (id INTEGER PRIMARY KEY, host TEXT NOT NULL, cpu "
+    "TEXT NOT NULL, created TEXT NOT NULL, source TEXT NOT NULL, model TEXT NOT NULL)",
 };
 
 /* What the read-only connection to a database older than version 8 reads as sweep_jobs: each
@@ -145,6 +157,15 @@ static const char *const MIGRATIONS[] = {
 static const char OLD_SWEEP_JOBS[] =
     "PRAGMA temp_store = MEMORY; CREATE TEMP VIEW sweep_jobs(sweep, job, params, grp) AS SELECT "
     "sweep, id, params, grp FROM main.jobs";
+
+/* What the read-only connection to a database older than version 9 reads as its precision
+   targets and cost models: none (empty tables of the connection's own, in memory). */
+static const char OLD_PRECISION[] =
+    "PRAGMA temp_store = MEMORY; CREATE TEMP TABLE precision_groups (sweep TEXT, grp TEXT, target "
+    "TEXT, first_seed INTEGER, pilot INTEGER, max_seeds INTEGER, seeds INTEGER, decided TEXT, "
+    "reason TEXT); CREATE TEMP TABLE precision_seeds (sweep TEXT, grp TEXT, seed INTEGER, key "
+    "TEXT, params TEXT, scene TEXT); CREATE TEMP TABLE cost_models (id INTEGER PRIMARY KEY, host "
+    "TEXT, cpu TEXT, created TEXT, source TEXT, model TEXT)";
 
 /* Before 7 -> 8: every job's sweep has its row in sweeps (the membership refers to it); a job
    naming another sweep is refused, named, and nothing is migrated. */
@@ -268,11 +289,12 @@ static int prepare_connection(cl_db *db, int readonly, cl_error *err)
                           "database schema version %d is newer than this colony understands (%d): "
                           "use a newer colony, or another --db",
                           v, CL_DB_VERSION);
-    if (readonly)
-        return v == 0
-                   ? cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (no schema)")
-               : v < 8 ? cl_db_exec(db, OLD_SWEEP_JOBS, err)
-                       : 0;
+    if (readonly) {
+        if (v == 0)
+            return cl_fail_at(err, CL_EINPUT, db->path, 0, 0, "not a colony database (no schema)");
+        if (v < 8 && (rc = cl_db_exec(db, OLD_SWEEP_JOBS, err)) != 0) return rc;
+        return v < 9 ? cl_db_exec(db, OLD_PRECISION, err) : 0;
+    }
     if ((rc = cl_db_exec(
              db, "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL",
              err)) != 0)

@@ -9,7 +9,7 @@
 #include "../core/error.h"
 #include <stdint.h>
 
-#define CL_DB_VERSION 8
+#define CL_DB_VERSION 9
 
 /* The connection is SQLite's, but only src/jobdb/ speaks SQL to it: the job
  * database's operations are in jobs.h. */

@@ -173,7 +173,7 @@ sqlite3 "$tmp/old/c.db" "DROP TABLE identity; UPDATE jobs SET dir = '$f/' || dir
 cp "$tmp/old/c.db" "$tmp/v6.db" # with the paths of another folder, once moved
 sleep 1.1
 $T "$colony" run --db "$tmp/old/c.db" --quiet 2>"$tmp/err"
-check '[ "$(sqlite3 "$tmp/old/c.db" "PRAGMA user_version; SELECT dir, checkpoint, status, digest FROM jobs")" = "$(printf "8\n%s|%s/checkpoint.h5|done|%s" "$(sqlite3 "$tmp/ref/c.db" "SELECT dir FROM jobs")" "$(sqlite3 "$tmp/ref/c.db" "SELECT dir FROM jobs")" "$ref")" ] && grep -q "resumed from step 10240" <<<"$(sqlite3 "$tmp/old/c.db" "SELECT message FROM events")"' "a version-6 database migrates its paths and resumes: $(sqlite3 "$tmp/old/c.db" "PRAGMA user_version; SELECT dir, checkpoint, status, digest FROM jobs") $(cat "$tmp/err")"
+check '[ "$(sqlite3 "$tmp/old/c.db" "PRAGMA user_version; SELECT dir, checkpoint, status, digest FROM jobs")" = "$(printf "9\n%s|%s/checkpoint.h5|done|%s" "$(sqlite3 "$tmp/ref/c.db" "SELECT dir FROM jobs")" "$(sqlite3 "$tmp/ref/c.db" "SELECT dir FROM jobs")" "$ref")" ] && grep -q "resumed from step 10240" <<<"$(sqlite3 "$tmp/old/c.db" "SELECT message FROM events")"' "a version-6 database migrates its paths and resumes: $(sqlite3 "$tmp/old/c.db" "PRAGMA user_version; SELECT dir, checkpoint, status, digest FROM jobs") $(cat "$tmp/err")"
 mkdir "$tmp/v6" && mv "$tmp/v6.db" "$tmp/v6/c.db"
 before=$(sqlite3 "$tmp/v6/c.db" .dump | md5sum)
 refused "version 6, paths elsewhere" "cannot migrate to schema version 7: 1 job names a path outside" "$colony" run --db "$tmp/v6/c.db" --quiet

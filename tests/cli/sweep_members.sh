@@ -89,7 +89,7 @@ rc=$?
 check '[ $rc -eq 0 ] && [ "$(q "$tmp/v7/c.db" "PRAGMA user_version")" = 7 ] && grep -q "\"name\":\"beta\",[^}]*\"done\":1" "$tmp/v7page/data.js"' \
   "a read-only command reads a version-7 database as it is: $(cat "$tmp/err")"
 "$colony" status --db "$tmp/v7/c.db" >"$tmp/out" 2>"$tmp/err" || fail=1
-check '[ "$(q "$tmp/v7/c.db" "PRAGMA user_version")" = 8 ] && [ "$(members "$tmp/v7/c.db")" = "alpha1 alpha2 beta3" ] && grep -Eq "^beta +1 " "$tmp/out"' \
+check '[ "$(q "$tmp/v7/c.db" "PRAGMA user_version")" = 9 ] && [ "$(members "$tmp/v7/c.db")" = "alpha1 alpha2 beta3" ] && grep -Eq "^beta +1 " "$tmp/out"' \
   "a version-7 database migrates, each job in its sweep: $(members "$tmp/v7/c.db") $(cat "$tmp/err")"
 "$colony" submit "$tmp/beta.yaml" --db "$tmp/v7/c.db" >"$tmp/out" || fail=1
 check 'grep -q "added 0, 3 already existed; 2 of those were" "$tmp/out" && [ "$(members "$tmp/v7/c.db")" = "alpha1 alpha2 beta1 beta2 beta3" ]' \
@@ -98,6 +98,6 @@ q "$tmp/v7/bad.db" "UPDATE jobs SET sweep = 'gone' WHERE id = 2"
 dump=$(q "$tmp/v7/bad.db" .dump | md5sum)
 "$colony" run --db "$tmp/v7/bad.db" --quiet 2>"$tmp/err"
 rc=$?
-check '[ $rc -eq 1 ] && grep -q "cannot migrate to schema version 8: job 2 ([0-9a-f]*) names sweep .gone., which has no row in the sweeps table" "$tmp/err" && [ "$(q "$tmp/v7/bad.db" .dump | md5sum)" = "$dump" ]' \
+check '[ $rc -eq 1 ] && grep -q "cannot migrate to schema version 9: job 2 ([0-9a-f]*) names sweep .gone., which has no row in the sweeps table" "$tmp/err" && [ "$(q "$tmp/v7/bad.db" .dump | md5sum)" = "$dump" ]' \
   "a job naming a missing sweep is refused, named, and nothing changed: $(cat "$tmp/err")"
 exit $fail

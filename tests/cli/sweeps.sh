@@ -111,7 +111,7 @@ cp "$db" "$tmp/v5.db"
 sqlite3 "$tmp/v5.db" "ALTER TABLE summaries DROP COLUMN cell_steps; ALTER TABLE summaries DROP COLUMN attempt_s; ALTER TABLE summaries DROP COLUMN peak_memory_mib; PRAGMA user_version = 5" || fail=1
 jobs5=$(sqlite3 "$tmp/v5.db" "SELECT count(*) FROM jobs")
 "$colony" status --db "$tmp/v5.db" >/dev/null 2>"$tmp/err" || fail=1
-check '[ "$(sqlite3 "$tmp/v5.db" "PRAGMA user_version")" = 8 ] && sqlite3 "$tmp/v5.db" "SELECT peak_memory_mib, cell_steps, attempt_s FROM summaries" >/dev/null && [ "$(sqlite3 "$tmp/v5.db" "SELECT count(*) FROM jobs")" = "$jobs5" ] && [ "$jobs5" -gt 0 ]' "a version-5 database migrates to 8 with its $jobs5 jobs: $(cat "$tmp/err")"
+check '[ "$(sqlite3 "$tmp/v5.db" "PRAGMA user_version")" = 9 ] && sqlite3 "$tmp/v5.db" "SELECT peak_memory_mib, cell_steps, attempt_s FROM summaries" >/dev/null && [ "$(sqlite3 "$tmp/v5.db" "SELECT count(*) FROM jobs")" = "$jobs5" ] && [ "$jobs5" -gt 0 ]' "a version-5 database migrates to 9 with its $jobs5 jobs: $(cat "$tmp/err")"
 # not a colony database
 echo "hello" >"$tmp/junk.db"
 "$colony" status --db "$tmp/junk.db" 2>"$tmp/err" && fail=1
