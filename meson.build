@@ -59,7 +59,7 @@ effects_dep = declare_dependency(link_with : effects_lib, dependencies : core_de
 
 analysis_lib = static_library('colony_analysis',
   'src/analysis/growth_rate.c', 'src/analysis/welford.c', 'src/analysis/theory.c', 'src/analysis/frame.c', 'src/analysis/derived.c',
-  'src/analysis/density_rate.c', 'src/analysis/defect_mesh.c', 'src/analysis/defects.c',
+  'src/analysis/density_rate.c', 'src/analysis/defect_mesh.c', 'src/analysis/defects.c', 'src/analysis/precision.c',
   dependencies : core_dep)
 analysis_dep = declare_dependency(link_with : analysis_lib, dependencies : core_dep)
 
@@ -88,7 +88,7 @@ jobdb_lib = static_library('colony_jobdb',
   'src/jobdb/db.c', 'src/jobdb/db_fault.c', 'src/jobdb/db_paths.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/outcome_check.c', 'src/jobdb/jobs.c',
   'src/jobdb/jobs_submit.c', 'src/jobdb/jobs_lease.c', 'src/jobdb/jobs_results.c', 'src/jobdb/jobs_collect.c',
   'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/jobs_report.c', 'src/jobdb/sweep_progress.c',
-  'src/jobdb/run_dirs.c',
+  'src/jobdb/run_dirs.c', 'src/jobdb/jobs_precision.c',
   dependencies : [base_dep, sqlite_dep, threads_dep])
 jobdb_dep = declare_dependency(link_with : jobdb_lib, dependencies : [base_dep, sqlite_dep, threads_dep])
 
@@ -108,7 +108,7 @@ foreach f : [['cl_report_index_html', 'index.html'], ['cl_report_report_js', 're
 endforeach
 
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
-  'src/runner/slurm.c', 'src/runner/slurm_task.c', 'src/runner/collect.c', 'src/runner/collect_checks.c', 'src/runner/slurm_submit.c',
+  'src/runner/slurm.c', 'src/runner/slurm_task.c', 'src/runner/collect.c', 'src/runner/collect_checks.c', 'src/runner/precision.c', 'src/runner/slurm_submit.c',
   'src/runner/pool.c', 'src/runner/stop.c', 'src/runner/stall.c', 'src/runner/report.c', 'src/runner/report_run.c',
   'src/runner/report_science.c', report_page_c,
   dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep, view_dep])

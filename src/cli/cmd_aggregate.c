@@ -5,6 +5,7 @@
 #include "../jobdb/db.h"
 #include "../base/strbuf.h"
 #include "../runner/aggregate.h"
+#include "../runner/precision.h"
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,20 +33,25 @@ static int aggregate(const char *dbflag, const char *sweep, const char *csv, con
     }
     cl_aggregate_counts n;
     int rc = cl_aggregate(&db, sweep, out, stdout, &n, &err);
-    cl_db_close(&db);
     if (out && fclose(out) != 0 && !rc) rc = cl_fail_at(&err, CL_EIO, tmp, 0, 0, "cannot write");
     if (rc) {
+        cl_db_close(&db);
         if (csv) remove(tmp);
         cli_report(&err);
         return 1;
     }
     if (csv && rename(tmp, csv) != 0) {
+        cl_db_close(&db);
         fprintf(stderr, "colony: error: %s: cannot rename into place\n", csv);
         return 1;
     }
     printf("aggregated %s: %zu of %zu jobs done, %zu groups, %zu ensemble rows%s%s\n", sweep,
            n.jobs_done, n.jobs_total, n.groups, n.rows, csv ? ", CSV in " : "", csv ? csv : "");
-    return 0;
+    /* the groups with a precision target: how far each is from it */
+    rc = cl_precision_print_status(&db, sweep, stdout, &err);
+    cl_db_close(&db);
+    if (rc) cli_report(&err);
+    return rc ? 1 : 0;
 }
 
 static const char AGGREGATE_EXAMPLE[] = "colony aggregate demo --csv out/demo-ensembles.csv";

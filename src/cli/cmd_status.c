@@ -6,6 +6,7 @@
 #include "../jobdb/db.h"
 #include "../jobdb/jobs.h"
 #include "../jobdb/sweep_progress.h"
+#include "../runner/precision.h"
 #include "../base/textsafe.h"
 #include <time.h>
 #include <unistd.h>
@@ -85,6 +86,7 @@ static int status_tables(cl_db *db, const char *sweep, cl_error *err)
         printf("\n%ld unfinished job%s handed to Slurm: colony slurm status shows their Slurm "
                "state and reason\n",
                on_slurm, on_slurm == 1 ? "" : "s");
+    if ((rc = cl_precision_print_status(db, sweep, stdout, err)) != 0) return rc;
     if ((rc = cl_jobs_each_running(db, sweep, print_running, &first, err)) != 0) return rc;
     first = 1;
     if ((rc = cl_jobs_each_last_error(db, sweep, 10, print_error, &first, err)) != 0) return rc;

@@ -44,6 +44,11 @@ int cmd_submit(int argc, char **argv)
         cli_report(&err);
         return 1;
     }
+    if (cl_submit_check(&sw, &err)) { /* before a database is made */
+        cli_report(&err);
+        cl_sweep_free(&sw);
+        return 1;
+    }
     const char *path = cl_db_default_path(dbflag);
     cl_db db;
     if (cl_db_open(&db, path, 0, !dry, &err)) {
@@ -52,9 +57,14 @@ int cmd_submit(int argc, char **argv)
             cl_sweep_free(&sw);
             return 1;
         }
-        /* a dry run against no database: everything would be new */
-        printf("sweep %s: %zu jobs; would add %zu (no database at %s yet)\n", sw.name, sw.njobs,
-               sw.njobs, path);
+        /* a dry run against no database: everything would be new, but the held seeds */
+        size_t held = 0;
+        for (size_t k = 0; k < sw.njobs; k++) held += sw.jobs[k].held != 0;
+        printf("sweep %s: %zu jobs; would add %zu", sw.name, sw.njobs, sw.njobs - held);
+        if (held)
+            printf("; %zu seed%s held back until the pilot of %s precision target decides", held,
+                   held == 1 ? "" : "s", held == 1 ? "its" : "their");
+        printf(" (no database at %s yet)\n", path);
         cl_sweep_free(&sw);
         return 0;
     }
@@ -71,6 +81,9 @@ int cmd_submit(int argc, char **argv)
     if (n.joined)
         printf("; %zu of those %s another sweep's and %s this one's too", n.joined,
                dry ? "are" : "were", dry ? "would be" : "are now");
+    if (n.held)
+        printf("; %zu seed%s held back until the pilot of %s precision target decides", n.held,
+               n.held == 1 ? "" : "s", n.held == 1 ? "its" : "their");
     printf(" (%s)\n", path);
     cl_sweep_free(&sw);
     return 0;

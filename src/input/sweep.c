@@ -9,6 +9,7 @@
 #include "scene_yaml.h"
 #include "../base/strbuf.h"
 #include "../base/names.h"
+#include "units.h"
 #include <ctype.h>
 #include <errno.h>
 #include <limits.h>
@@ -36,6 +37,8 @@ typedef struct {
     int nzip;
     axis set[MAX_AXES]; /* fixed values: n = 1 */
     int nset;
+    int precision; /* 1 + the index of its precision target in the sweep's; 0: none */
+    const cl_ynode *precision_node;
 } case_spec;
 
 typedef struct {
@@ -286,7 +289,7 @@ static int job_scene(loader *L, assignment *as, int nas, cl_scene *sc)
     return rc;
 }
 
-static int add_job(loader *L, assignment *as, int nas)
+static int add_job(loader *L, assignment *as, int nas, int precision, int held)
 {
     cl_sweep *sw = L->sw;
     cl_scene sc;
@@ -312,7 +315,9 @@ static int add_job(loader *L, assignment *as, int nas)
     cl_job_spec js = {.params = cl_strbuf_take(&p),
                       .grp = cl_strbuf_take(&g),
                       .scene = cl_scene_to_json(&sc),
-                      .seed = sc.seed};
+                      .seed = sc.seed,
+                      .precision = precision,
+                      .held = held};
     cl_scene_free(&sc);
     if (!js.params || !js.grp || !js.scene) {
         free(js.params);
@@ -336,10 +341,24 @@ static int add_job(loader *L, assignment *as, int nas)
     }
     size_t slot = key_slot(L, js.key);
     if (L->slots[slot]) {
+        /* the same job from two cases: its seeds may come from one precision target only */
+        const cl_job_spec *had = &sw->jobs[L->slots[slot] - 1];
+        const char *a = had->precision ? sw->targets[had->precision - 1].json : "",
+                   *b = precision ? sw->targets[precision - 1].json : "";
+        int rc = 0;
+        if (strcmp(a, b) != 0) {
+            const cl_precision *t = &sw->targets[(precision ? precision : had->precision) - 1];
+            rc = fail(L, t->file, t->at.line, t->at.column,
+                      "job %.200s comes from this precision target and from %s: a group's "
+                      "seeds come from one precision target or from the sweep's seeds",
+                      js.params,
+                      precision && had->precision ? "another precision target"
+                                                  : "seeds given elsewhere");
+        }
         free(js.params);
         free(js.grp);
         free(js.scene);
-        return 0;
+        return rc;
     }
     if ((sw->njobs & (sw->njobs - 1)) == 0) { /* capacity doubles at each power of two */
         cl_job_spec *jobs = realloc(sw->jobs, (sw->njobs ? 2 * sw->njobs : 1) * sizeof *jobs);
@@ -359,15 +378,79 @@ static int add_job(loader *L, assignment *as, int nas)
 /* Expands one case: set values, the product of all axes, times the zip.
  * `where` (in file `path`) is the case, or the sweep without cases: errors
  * about a case with neither axes nor zip point there. */
+static int expand_case_with(loader *L, const case_spec *top, const case_spec *cs, const char *path,
+                            const cl_ynode *where, axis *seeds);
 static int expand_case(loader *L, const case_spec *top, const case_spec *cs, const char *path,
                        const cl_ynode *where)
 {
-    const axis *ax[2 * MAX_AXES], *zp[2 * MAX_AXES];
+    axis seeds = {0};
+    int rc = expand_case_with(L, top, cs, path, where, &seeds);
+    free(seeds.values);
+    return rc;
+}
+
+/* The seed axis of a precision target: first ... first + max - 1 (an error where the case or
+   the sweep gives seeds as well). */
+static int precision_seed_axis(loader *L, const case_spec *top, const case_spec *cs, int precision,
+                               axis *out)
+{
+    const cl_precision *p = &L->sw->targets[precision - 1];
+    const cl_ynode *pn = cs && cs->precision ? cs->precision_node : top->precision_node;
+    const case_spec *both[2] = {top, cs};
+    for (int c = 0; c < 2; c++) {
+        if (!both[c]) continue;
+        const axis *lists[3] = {both[c]->set, both[c]->ax, both[c]->zip};
+        int counts[3] = {both[c]->nset, both[c]->nax, both[c]->nzip};
+        for (int l = 0; l < 3; l++)
+            for (int i = 0; i < counts[l]; i++)
+                if (!strcmp(lists[l][i].path, "seed"))
+                    return fail(L, lists[l][i].file, lists[l][i].key_line, lists[l][i].key_column,
+                                "seed is given here and by the precision target at line %d, "
+                                "column %d: a precision target chooses the seeds (give one or "
+                                "the other)",
+                                p->at.line, p->at.column);
+    }
+    out->path = "seed";
+    out->file = pn->file;
+    out->key_line = p->at_max.line;
+    out->key_column = p->at_max.column;
+    out->n = (size_t)p->max;
+    out->values = malloc(out->n * sizeof *out->values);
+    if (!out->values) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    for (size_t k = 0; k < out->n; k++) {
+        cl_ynode *n = calloc(1, sizeof *n);
+        if (!n || !own(L, n)) {
+            free(n);
+            return cl_fail(L->err, CL_ENOMEM, "out of memory");
+        }
+        n->kind = CL_Y_SCALAR;
+        n->plain = 1;
+        n->file = pn->file;
+        n->line = p->at_max.line;
+        n->column = p->at_max.column;
+        if (!(n->text = malloc(32))) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+        snprintf(n->text, 32, "%lld", p->first_seed + (long long)k);
+        out->values[k] = n;
+    }
+    return 0;
+}
+
+static int expand_case_with(loader *L, const case_spec *top, const case_spec *cs, const char *path,
+                            const cl_ynode *where, axis *seeds)
+{
+    const axis *ax[2 * MAX_AXES + 1], *zp[2 * MAX_AXES];
     int nax = 0, nzip = 0;
     for (int i = 0; i < top->nax; i++) ax[nax++] = &top->ax[i];
     for (int i = 0; cs && i < cs->nax; i++) ax[nax++] = &cs->ax[i];
     for (int i = 0; i < top->nzip; i++) zp[nzip++] = &top->zip[i];
     for (int i = 0; cs && i < cs->nzip; i++) zp[nzip++] = &cs->zip[i];
+    /* a precision target (the case's, else the sweep's) gives the seeds: the last axis */
+    int precision = cs && cs->precision ? cs->precision : top->precision;
+    if (precision) {
+        int rc = precision_seed_axis(L, top, cs, precision, seeds);
+        if (rc) return rc;
+        ax[nax++] = seeds;
+    }
     size_t zlen = nzip ? zp[0]->n : 1;
     for (int i = 1; i < nzip; i++)
         if (zp[i]->n != zlen)
@@ -415,7 +498,9 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs, con
                 for (int k = 0; k < nu; k++) dup |= !strcmp(uniq[k].path, as[i].path);
                 if (!dup) uniq[nu++] = as[i];
             }
-            int rc = add_job(L, uniq, nu);
+            /* the seed axis of a precision target is the last: past the pilot, held back */
+            int held = precision && idx[nax - 1] >= (size_t)L->sw->targets[precision - 1].pilot;
+            int rc = add_job(L, uniq, nu, precision, held);
             if (rc) {
                 free(as);
                 free(uniq);
@@ -431,11 +516,270 @@ static int expand_case(loader *L, const case_spec *top, const case_spec *cs, con
     return 0;
 }
 
+/* ---- precision targets ---- */
+
+static cl_sweep_at at_node(const cl_ynode *n) { return (cl_sweep_at){n->line, n->column}; }
+
+/* a finite number (plain text, no unit) */
+static int parse_number(const cl_ynode *v, double *x)
+{
+    if (v->kind != CL_Y_SCALAR) return -1;
+    char *end;
+    errno = 0;
+    *x = strtod(v->text, &end);
+    return errno || end == v->text || *end || !isfinite(*x) ? -1 : 0;
+}
+
+static int read_observables(loader *L, const cl_ynode *v, cl_precision *p)
+{
+    size_t n = v->kind == CL_Y_SEQ ? v->n : 1;
+    if ((v->kind != CL_Y_SEQ && v->kind != CL_Y_SCALAR) || n == 0 || n > CL_PRECISION_MAX_OBS)
+        return fail(L, v->file, v->line, v->column,
+                    "precision.observable must be a slice table's column (such as S) or a list "
+                    "of 1 to %d of them",
+                    CL_PRECISION_MAX_OBS);
+    for (size_t k = 0; k < n; k++) {
+        const cl_ynode *o = v->kind == CL_Y_SEQ ? v->items[k] : v;
+        size_t len = o->kind == CL_Y_SCALAR ? strlen(o->text) : 0;
+        if (len == 0 || len >= sizeof p->observables[0] ||
+            strspn(o->text, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+                len)
+            return fail(L, o->file, o->line, o->column,
+                        "precision.observable: expected a column name of letters, digits and '_' "
+                        "(such as S or theta_dot), at most %zu characters",
+                        sizeof p->observables[0] - 1);
+        snprintf(p->observables[k], sizeof p->observables[k], "%s", o->text);
+        p->at_observable[k] = at_node(o);
+    }
+    p->nobservables = (int)n;
+    return 0;
+}
+
+static int read_frame(loader *L, const cl_ynode *v, cl_precision *p)
+{
+    p->at_frame = at_node(v);
+    if (v->kind != CL_Y_MAP || v->n != 1 ||
+        (strcmp(v->keys[0], "coverage") && strcmp(v->keys[0], "time")))
+        return fail(L, v->file, v->line, v->column,
+                    "precision.frame must be {coverage: C} or {time: T} (an analysed frame of "
+                    "the scene, such as {coverage: 1.0} or {time: 11 h})");
+    const cl_ynode *x = v->items[0];
+    p->at_frame = at_node(x);
+    p->by_time = !strcmp(v->keys[0], "time");
+    if (p->by_time) {
+        char why[200];
+        if (x->kind != CL_Y_SCALAR ||
+            cl_parse_quantity(x->text, CL_DIM_TIME, &p->frame, why, sizeof why) != 0 ||
+            !(p->frame >= 0) || !isfinite(p->frame))
+            return fail(L, x->file, x->line, x->column,
+                        "precision.frame.time must be a time of at least 0, such as 11 h");
+    } else if (parse_number(x, &p->frame) != 0 || !(p->frame > 0))
+        return fail(L, x->file, x->line, x->column,
+                    "precision.frame.coverage must be a number above 0, such as 1.0");
+    return 0;
+}
+
+static int read_slices(loader *L, const cl_ynode *v, cl_precision *p)
+{
+    p->at_slices = at_node(v);
+    if (v->kind == CL_Y_SCALAR) {
+        static const char *const names[] = {"all", "upper-half", "lower-half"};
+        for (int k = 0; k < 3; k++)
+            if (!strcmp(v->text, names[k])) {
+                p->slices_kind = k;
+                return 0;
+            }
+    } else if (v->kind == CL_Y_MAP) {
+        const cl_ynode *from = cl_ymap_get(v, "from"), *to = cl_ymap_get(v, "to");
+        long long a, b;
+        if (from && to && v->n == 2 && from->kind == CL_Y_SCALAR && to->kind == CL_Y_SCALAR &&
+            parse_whole(from->text, &a) == 0 && parse_whole(to->text, &b) == 0) {
+            if (a < 0 || b < a || b > LONG_MAX)
+                return fail(L, to->file, to->line, to->column,
+                            "precision.slices: from %lld to %lld is no range of slices (slices "
+                            "count from 0, and to may not be below from)",
+                            a, b);
+            p->slices_kind = CL_SLICES_RANGE;
+            p->slice_from = (long)a;
+            p->slice_to = (long)b;
+            return 0;
+        }
+    }
+    return fail(L, v->file, v->line, v->column,
+                "precision.slices must be all, upper-half, lower-half or {from: A, to: B} "
+                "(slice indices, inclusive)");
+}
+
+static int read_error(loader *L, const cl_ynode *v, int relative, cl_precision *p)
+{
+    p->at_error = at_node(v);
+    p->relative = relative;
+    double x = -1;
+    int pct = 0;
+    if (v->kind == CL_Y_SCALAR && relative) {
+        size_t len = strlen(v->text);
+        pct = len > 1 && v->text[len - 1] == '%';
+        if (pct) {
+            char buf[64];
+            snprintf(buf, sizeof buf, "%.*s", (int)(len - 1), v->text);
+            cl_ynode t = *v;
+            t.text = buf;
+            if (parse_number(&t, &x) != 0) x = -1;
+            x /= 100;
+        } else if (parse_number(v, &x) != 0) x = -1;
+    } else if (parse_number(v, &x) != 0) x = -1;
+    if (relative && !(x > 0 && x < 1))
+        return fail(L, v->file, v->line, v->column,
+                    "precision.relative_error must be above 0 and below 1 (a fraction of the "
+                    "slice's mean, such as 0.05 or 5%%)");
+    if (!relative && !(x > 0))
+        return fail(L, v->file, v->line, v->column,
+                    "precision.standard_error must be a number above 0 (in the observable's "
+                    "unit, such as 0.02 for S)");
+    p->error = x;
+    return 0;
+}
+
+static int read_seed_count(loader *L, const cl_ynode *v, const char *what, long long lo,
+                           long long hi, long long *out)
+{
+    if (v->kind != CL_Y_SCALAR || parse_whole(v->text, out) != 0 || *out < lo || *out > hi)
+        return fail(L, v->file, v->line, v->column,
+                    "precision.seeds.%s must be a whole number from %lld to %lld", what, lo, hi);
+    return 0;
+}
+
+static int read_seeds(loader *L, const cl_ynode *v, cl_precision *p)
+{
+    if (v->kind != CL_Y_MAP)
+        return fail(L, v->file, v->line, v->column,
+                    "precision.seeds must be {pilot: P, max: M} (and first: F, default 1)");
+    p->first_seed = 1;
+    const cl_ynode *pilot = NULL, *max = NULL;
+    for (size_t i = 0; i < v->n; i++) {
+        const cl_ynode *x = v->items[i];
+        long long w;
+        int rc = 0;
+        if (!strcmp(v->keys[i], "pilot")) {
+            pilot = x;
+            if (!(rc = read_seed_count(L, x, "pilot", 2, (long long)L->lim.max_axis, &w)))
+                p->pilot = (long)w;
+        } else if (!strcmp(v->keys[i], "max")) {
+            max = x;
+            if (!(rc = read_seed_count(L, x, "max", 2, (long long)L->lim.max_axis, &w)))
+                p->max = (long)w;
+        } else if (!strcmp(v->keys[i], "first")) {
+            if (!(rc = read_seed_count(L, x, "first", 0, LLONG_MAX - (long long)L->lim.max_axis,
+                                       &w)))
+                p->first_seed = w;
+        } else
+            return fail(L, v->file, v->key_line[i], v->key_column[i],
+                        "unknown key '%s' in precision.seeds (expected pilot, max, first)",
+                        v->keys[i]);
+        if (rc) return rc;
+    }
+    if (!pilot || !max)
+        return fail(L, v->file, v->line, v->column,
+                    "precision.seeds needs pilot and max, such as {pilot: 8, max: 96}");
+    p->at_pilot = at_node(pilot);
+    p->at_max = at_node(max);
+    if (p->max < p->pilot)
+        return fail(L, max->file, max->line, max->column,
+                    "precision.seeds.max (%ld) is below the pilot (%ld): the maximum may not be "
+                    "below the minimum",
+                    p->max, p->pilot);
+    return 0;
+}
+
+/* the target's canonical JSON: its keys as a sweep file writes them, sorted, every default
+   spelled out (read back by cl_precision_parse_json) */
+static char *precision_json(const cl_precision *p)
+{
+    cl_strbuf b = {0};
+    if (p->by_time)
+        cl_strbuf_addf(&b, "{\"frame\":{\"time\":\"%.17g h\"},\"observable\":[", p->frame);
+    else cl_strbuf_addf(&b, "{\"frame\":{\"coverage\":%.17g},\"observable\":[", p->frame);
+    for (int k = 0; k < p->nobservables; k++)
+        cl_strbuf_addf(&b, "%s\"%s\"", k ? "," : "", p->observables[k]);
+    cl_strbuf_add(&b, "],");
+    if (p->relative) cl_strbuf_addf(&b, "\"relative_error\":%.17g,", p->error);
+    cl_strbuf_addf(&b, "\"seeds\":{\"first\":%lld,\"max\":%ld,\"pilot\":%ld},\"slices\":",
+                   p->first_seed, p->max, p->pilot);
+    static const char *const names[] = {"\"all\"", "\"upper-half\"", "\"lower-half\""};
+    if (p->slices_kind == CL_SLICES_RANGE)
+        cl_strbuf_addf(&b, "{\"from\":%ld,\"to\":%ld}", p->slice_from, p->slice_to);
+    else cl_strbuf_add(&b, names[p->slices_kind]);
+    if (!p->relative) cl_strbuf_addf(&b, ",\"standard_error\":%.17g", p->error);
+    cl_strbuf_add(&b, "}");
+    return cl_strbuf_take(&b);
+}
+
+/* precision: {...} of a case (or of the sweep) into the sweep's targets; c->precision names it */
+static int read_precision(loader *L, const cl_ynode *v, case_spec *c)
+{
+    if (!v) return 0;
+    cl_sweep *sw = L->sw;
+    if (v->kind != CL_Y_MAP)
+        return fail(L, v->file, v->line, v->column,
+                    "precision must be a map {observable, frame, slices, standard_error or "
+                    "relative_error, seeds}");
+    cl_precision p = {.at = at_node(v)};
+    snprintf(p.file, sizeof p.file, "%s", v->file ? v->file : sw->file);
+    const cl_ynode *error = NULL;
+    int seen[6] = {0};
+    static const char *const keys[] = {"observable",     "frame", "slices", "standard_error",
+                                       "relative_error", "seeds", NULL};
+    for (size_t i = 0; i < v->n; i++) {
+        int k = 0;
+        while (keys[k] && strcmp(keys[k], v->keys[i])) k++;
+        if (!keys[k])
+            return fail(L, v->file, v->key_line[i], v->key_column[i],
+                        "unknown key '%s' in precision (expected observable, frame, slices, "
+                        "standard_error, relative_error, seeds)",
+                        v->keys[i]);
+        const cl_ynode *x = v->items[i];
+        int rc = 0;
+        switch (k) {
+            case 0: rc = read_observables(L, x, &p); break;
+            case 1: rc = read_frame(L, x, &p); break;
+            case 2: rc = read_slices(L, x, &p); break;
+            case 3:
+            case 4:
+                if (error)
+                    return fail(L, v->file, v->key_line[i], v->key_column[i],
+                                "precision takes standard_error or relative_error, not both");
+                error = x;
+                rc = read_error(L, x, k == 4, &p);
+                break;
+            default: rc = read_seeds(L, x, &p); break;
+        }
+        if (rc) return rc;
+        seen[k] = 1;
+    }
+    const char *missing = !seen[0]   ? "observable (such as S)"
+                          : !seen[1] ? "frame (such as {coverage: 1.0})"
+                          : !error   ? "standard_error or relative_error"
+                          : !seen[5] ? "seeds ({pilot: P, max: M})"
+                                     : NULL;
+    if (missing) return fail(L, v->file, v->line, v->column, "precision needs %s", missing);
+    if (!(p.json = precision_json(&p))) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    cl_precision *t = realloc(sw->targets, (sw->ntargets + 1) * sizeof *t);
+    if (!t) {
+        free(p.json);
+        return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    }
+    sw->targets = t;
+    t[sw->ntargets++] = p;
+    c->precision = (int)sw->ntargets;
+    c->precision_node = v;
+    return 0;
+}
+
 static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
 {
-    static const char *const top_keys[] = {"sweep", "scene", "checkpoint", "axes", "zip",
-                                           "cases", "set",   "slurm",      NULL};
-    static const char *const case_keys[] = {"set", "axes", "zip", NULL};
+    static const char *const top_keys[] = {"sweep", "scene", "checkpoint", "axes",      "zip",
+                                           "cases", "set",   "slurm",      "precision", NULL};
+    static const char *const case_keys[] = {"set", "axes", "zip", "precision", NULL};
     const char *const *keys = top ? top_keys : case_keys;
     if (n->kind != CL_Y_MAP)
         return fail(L, n->file, n->line, n->column, "%s must be a map", top ? "a sweep" : "a case");
@@ -456,6 +800,7 @@ static int read_case(loader *L, const cl_ynode *n, case_spec *c, int top)
     int rc = read_axes(L, cl_ymap_get(n, "set"), c->set, &c->nset, 1, "set");
     if (!rc) rc = read_axes(L, cl_ymap_get(n, "axes"), c->ax, &c->nax, 0, "axes");
     if (!rc) rc = read_axes(L, cl_ymap_get(n, "zip"), c->zip, &c->nzip, 0, "zip");
+    if (!rc) rc = read_precision(L, cl_ymap_get(n, "precision"), c);
     return rc;
 }
 
@@ -569,6 +914,47 @@ static int expand_cases(loader *L, const char *path, const cl_ynode *root, const
     return rc;
 }
 
+/* job indices by group, then by target (its JSON; none first) */
+static const cl_sweep *by_group_sweep;
+static int by_group(const void *a, const void *b)
+{
+    const cl_job_spec *x = &by_group_sweep->jobs[*(const size_t *)a],
+                      *y = &by_group_sweep->jobs[*(const size_t *)b];
+    int c = strcmp(x->grp, y->grp);
+    if (c) return c;
+    const char *tx = x->precision ? by_group_sweep->targets[x->precision - 1].json : "",
+               *ty = y->precision ? by_group_sweep->targets[y->precision - 1].json : "";
+    return strcmp(tx, ty);
+}
+
+/* A group's seeds come from one place: one precision target, or the sweep's seeds (an error
+   naming the target otherwise). */
+static int check_groups(loader *L)
+{
+    cl_sweep *sw = L->sw;
+    if (!sw->ntargets || sw->njobs < 2) return 0;
+    size_t *order = malloc(sw->njobs * sizeof *order);
+    if (!order) return cl_fail(L->err, CL_ENOMEM, "out of memory");
+    for (size_t k = 0; k < sw->njobs; k++) order[k] = k;
+    by_group_sweep = sw;
+    qsort(order, sw->njobs, sizeof *order, by_group);
+    int rc = 0;
+    for (size_t k = 1; k < sw->njobs && !rc; k++) {
+        const cl_job_spec *a = &sw->jobs[order[k - 1]], *b = &sw->jobs[order[k]];
+        if (strcmp(a->grp, b->grp) || a->precision == b->precision) continue;
+        const char *ja = a->precision ? sw->targets[a->precision - 1].json : "",
+                   *jb = b->precision ? sw->targets[b->precision - 1].json : "";
+        if (!strcmp(ja, jb)) continue;
+        const cl_precision *t = &sw->targets[(b->precision ? b->precision : a->precision) - 1];
+        rc = fail(L, t->file, t->at.line, t->at.column,
+                  "group %.200s gets its seeds from this precision target and from %s: a group's "
+                  "seeds come from one precision target or from the sweep's seeds",
+                  b->grp, a->precision ? "another precision target" : "seeds given elsewhere");
+    }
+    free(order);
+    return rc;
+}
+
 static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limits lim,
                 cl_error *err)
 {
@@ -589,6 +975,7 @@ static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limit
     if (!rc) rc = read_checkpoint(&L, path, cl_ymap_get(root, "checkpoint"));
     if (!rc) rc = cl_sweep_slurm_read(cl_ymap_get(root, "slurm"), &sw->slurm, err);
     if (!rc) rc = expand_cases(&L, path, root, &top);
+    if (!rc) rc = check_groups(&L);
     if (rc) {
         cl_ydoc_error_context(&L.doc, err);
         cl_ydoc_error_context(&L.base, err);
@@ -600,6 +987,27 @@ static int load(cl_sweep *sw, const char *path, const char *text, cl_sweep_limit
     cl_ydoc_free(&L.base);
     cl_ydoc_free(&L.doc);
     if (rc) cl_sweep_free(sw);
+    return rc;
+}
+
+int cl_precision_parse_json(const char *json, const char *name, cl_precision *out, cl_error *err)
+{
+    memset(out, 0, sizeof *out);
+    cl_sweep sw;
+    memset(&sw, 0, sizeof sw);
+    snprintf(sw.file, sizeof sw.file, "%s", name);
+    loader L = {.sw = &sw, .err = err, .lim = CL_SWEEP_LIMITS};
+    int rc = cl_ydoc_load_string(&L.doc, json, name, err);
+    if (rc) return rc;
+    case_spec c = {0};
+    rc = L.doc.root ? read_precision(&L, L.doc.root, &c)
+                    : cl_fail_at(err, CL_EINPUT, name, 1, 1, "an empty precision target");
+    if (!rc) {
+        *out = sw.targets[0];
+        snprintf(out->file, sizeof out->file, "%s", name);
+        free(sw.targets);
+    }
+    cl_ydoc_free(&L.doc);
     return rc;
 }
 
@@ -629,4 +1037,8 @@ void cl_sweep_free(cl_sweep *sw)
     free(sw->jobs);
     sw->jobs = NULL;
     sw->njobs = 0;
+    for (size_t i = 0; i < sw->ntargets; i++) free(sw->targets[i].json);
+    free(sw->targets);
+    sw->targets = NULL;
+    sw->ntargets = 0;
 }

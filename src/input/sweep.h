@@ -12,6 +12,12 @@
  *   cases:                          # the sweep is the union of its cases
  *     - {set: {effects.division.length: 6 um}, axes: {seed: {from: 1, to: 48}}}
  *     - {set: {effects.division.length: 3 um}, axes: {seed: {from: 1, to: 12}}}
+ *   precision:                      # in place of a seed range, at the top or in a case:
+ *     observable: S                 # the slice means to make precise (one or a list)
+ *     frame: {coverage: 1.0}        # the analysed frame ({time: 11 h} on a cadence)
+ *     slices: upper-half            # all, upper-half, lower-half or {from: A, to: B}
+ *     standard_error: 0.02          # or relative_error: 5% (of the slice's mean)
+ *     seeds: {pilot: 8, max: 96}    # seeds first (default 1) ... first + max - 1
  *
  * Expansion is deterministic. Every job's scene is decoded and validated
  * (errors point at the sweep file's line and column where the value came
@@ -40,12 +46,40 @@ typedef struct {
 } cl_sweep_limits;
 #define CL_SWEEP_LIMITS ((cl_sweep_limits){CL_SWEEP_MAX_AXIS, CL_SWEEP_MAX_JOBS})
 
+/* A precision target (docs/sweeps.md): the group's seeds are first,
+ * first + 1, ...; the first `pilot` run, and their spread decides how many
+ * of the rest (up to max in all) the group takes. Where each field was
+ * written, for the errors of checks that need the scene (runner/precision.h). */
+#define CL_PRECISION_MAX_OBS 8
+typedef struct {
+    int line, column;
+} cl_sweep_at;
+typedef struct {
+    char observables[CL_PRECISION_MAX_OBS][32];
+    int nobservables;
+    int by_time; /* frame: 0 a coverage target, 1 a time (h) on the analysis cadence */
+    double frame;
+    int slices_kind; /* CL_SLICES_* */
+    long slice_from, slice_to; /* CL_SLICES_RANGE: inclusive */
+    double error; /* the standard error to reach: absolute, or a fraction of |mean| */
+    int relative;
+    long long first_seed;
+    long pilot, max;
+    char file[1024];
+    cl_sweep_at at, at_observable[CL_PRECISION_MAX_OBS], at_frame, at_slices, at_error, at_pilot,
+        at_max;
+    char *json; /* canonical JSON of the target (precision_groups.target) */
+} cl_precision;
+enum { CL_SLICES_ALL = 0, CL_SLICES_UPPER_HALF, CL_SLICES_LOWER_HALF, CL_SLICES_RANGE };
+
 typedef struct {
     char key[65];
     char *params; /* canonical JSON {"path": value, ...}, paths sorted */
     char *grp; /* the same without "seed" */
     char *scene; /* canonical JSON of the decoded scene */
     uint64_t seed;
+    int precision; /* 1 + its index in cl_sweep.targets; 0: seeds given by the sweep */
+    int held; /* a precision target's seed beyond the pilot: held back until it decides */
 } cl_job_spec;
 
 typedef struct {
@@ -56,6 +90,8 @@ typedef struct {
     cl_sweep_slurm slurm; /* the `slurm:` section: defaults for colony slurm submit */
     cl_job_spec *jobs;
     size_t njobs;
+    cl_precision *targets; /* the precision targets of its cases (or of the sweep) */
+    size_t ntargets;
 } cl_sweep;
 
 int cl_sweep_load(cl_sweep *sw, const char *path, cl_error *err);
@@ -66,4 +102,7 @@ int cl_sweep_load_string(cl_sweep *sw, const char *text, const char *name, cl_er
 int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name,
                                 cl_sweep_limits lim, cl_error *err);
 void cl_sweep_free(cl_sweep *sw);
+/* A precision target from its canonical JSON (cl_precision.json, as the database keeps it),
+ * checked as a sweep file's would be; errors name `name`. out->json stays NULL. */
+int cl_precision_parse_json(const char *json, const char *name, cl_precision *out, cl_error *err);
 #endif

@@ -141,6 +141,53 @@ int cl_jobs_submit_join(cl_jobs_submission *s, const cl_job_record *job, cl_erro
 /* Ends it: committed when ok, else rolled back (nothing of it stays); frees s. */
 int cl_jobs_submit_end(cl_jobs_submission *s, int ok, cl_error *err);
 
+/* ---- precision targets (jobs_precision.c) ---- */
+
+/* A group's precision target as recorded (precision_groups). */
+typedef struct {
+    const char *grp, *target; /* canonical JSON */
+    long long first_seed;
+    long pilot, max;
+} cl_precision_record;
+/* Records group t->grp's target in the submission's sweep, unless it is there already with
+ * the same target; *seeds: the seeds the group was decided to take, or -1 while its pilot
+ * runs. Another target recorded for the group is refused (CL_EINPUT) naming both. */
+int cl_jobs_submit_precision(cl_jobs_submission *s, const cl_precision_record *t, long *seeds,
+                             cl_error *err);
+/* Holds back job j (a seed beyond its group's pilot) until the group's pilot decides. */
+int cl_jobs_submit_hold(cl_jobs_submission *s, const cl_job_record *j, cl_error *err);
+
+/* A precision group with its pilot's state. */
+typedef struct {
+    char sweep[128];
+    char *grp, *target, *reason, *decided;
+    long long first_seed;
+    long pilot, max, seeds; /* seeds: -1 until decided */
+    long jobs, done, failed, waiting; /* the group's jobs in the sweep: all, done, failed, the
+                                         rest (pending, running, interrupted) */
+    long running; /* of the rest, those running */
+    long held; /* seeds held back */
+    double mean_attempt_s; /* of its done jobs (NAN: none measured) */
+    char first_failed[17]; /* the key (16 digits) of a failed job of the group, "" if none */
+} cl_precision_group;
+typedef struct {
+    cl_precision_group *v;
+    size_t n, cap;
+} cl_precision_groups;
+void cl_precision_groups_free(cl_precision_groups *l);
+/* The precision groups of sweep (NULL: every sweep), by sweep and group. */
+int cl_jobs_precision_groups(cl_db *db, const char *sweep, cl_precision_groups *out, cl_error *err);
+/* Settles a group: records that it takes `seeds` seeds (and why), makes its held seeds below
+ * first_seed + seeds jobs of its sweep (a key another sweep has already is joined) and drops
+ * the rest; one transaction. A held row whose key is not the SHA-256 of its scene, or whose
+ * seed is out of the group's range, refuses the whole decision (CL_EINPUT, nothing changed).
+ * *added: the jobs made or joined; 0 with nothing done when another process settled it first. */
+/* The canonical scene of one job of group grp in sweep (the lowest seed's): a heap string,
+ * or NULL in *scene when the group has no job. */
+int cl_jobs_group_scene(cl_db *db, const char *sweep, const char *grp, char **scene, cl_error *err);
+int cl_jobs_precision_settle(cl_db *db, const char *sweep, const char *grp, long seeds,
+                             const char *reason, long *added, cl_error *err);
+
 /* ---- a worker's jobs (jobs_lease.c) ---- */
 
 struct cl_claimed_job;

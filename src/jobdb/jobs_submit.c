@@ -3,6 +3,7 @@
  * in every sweep that submitted it (sweep_jobs); its row, run and results
  * are one, whichever sweep first submitted it (jobs.sweep). */
 #include "jobs_sql.h"
+#include "../base/textsafe.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -184,4 +185,67 @@ int cl_jobs_submit_end(cl_jobs_submission *s, int ok, cl_error *err)
     }
     submission_free(s);
     return ok ? rc : 0;
+}
+
+int cl_jobs_submit_precision(cl_jobs_submission *s, const cl_precision_record *t, long *seeds,
+                             cl_error *err)
+{
+    *seeds = -1;
+    sqlite3_stmt *st;
+    int rc = cl_sql_prepare(
+        s->db, "SELECT target, seeds FROM precision_groups WHERE sweep = ? AND grp = ?", &st,
+        "read the precision targets", err);
+    if (rc) return rc;
+    sqlite3_bind_text(st, 1, s->sweep, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, t->grp, -1, SQLITE_STATIC);
+    int r = sqlite3_step(st), found = r == SQLITE_ROW;
+    if (found) {
+        const char *had = cl_sql_col_text(st, 0);
+        if (strcmp(had, t->target) != 0) {
+            cl_text_shown sh = {0};
+            rc = cl_fail_at(err, CL_EINPUT, s->db->path, 0, 0,
+                            "group %.300s of sweep %s was submitted with the precision target "
+                            "%.400s, not %.400s: give the new target a new sweep name (the "
+                            "jobs they share run once)",
+                            cl_text_show(&sh, t->grp), s->sweep, cl_text_show(&sh, had), t->target);
+            cl_text_shown_free(&sh);
+        } else if (sqlite3_column_type(st, 1) != SQLITE_NULL)
+            *seeds = (long)sqlite3_column_int64(st, 1);
+    } else if (r != SQLITE_DONE) rc = cl_db_fail(s->db, r, "read the precision targets", err);
+    sqlite3_finalize(st);
+    if (rc || found || !s->write) return rc;
+    if ((rc = cl_sql_prepare(s->db,
+                             "INSERT INTO precision_groups(sweep, grp, target, first_seed, pilot, "
+                             "max_seeds) VALUES (?, ?, ?, ?, ?, ?)",
+                             &st, "record a precision target", err)) != 0)
+        return rc;
+    sqlite3_bind_text(st, 1, s->sweep, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, t->grp, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 3, t->target, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 4, t->first_seed);
+    sqlite3_bind_int64(st, 5, t->pilot);
+    sqlite3_bind_int64(st, 6, t->max);
+    rc = cl_sql_step_done(s->db, st, "record a precision target", err);
+    sqlite3_finalize(st);
+    return rc;
+}
+
+int cl_jobs_submit_hold(cl_jobs_submission *s, const cl_job_record *j, cl_error *err)
+{
+    if (!s->write) return cl_fail(err, CL_EINTERNAL, "a dry run records no job");
+    sqlite3_stmt *st;
+    int rc = cl_sql_prepare(s->db,
+                            "INSERT INTO precision_seeds(sweep, grp, seed, key, params, scene) "
+                            "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING",
+                            &st, "hold back a seed", err);
+    if (rc) return rc;
+    sqlite3_bind_text(st, 1, s->sweep, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, j->grp, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 3, (sqlite3_int64)j->seed);
+    sqlite3_bind_text(st, 4, j->key, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 5, j->params, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 6, j->scene, -1, SQLITE_STATIC);
+    rc = cl_sql_step_done(s->db, st, "hold back a seed", err);
+    sqlite3_finalize(st);
+    return rc;
 }

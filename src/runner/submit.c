@@ -4,7 +4,9 @@
  * their run directories lie in runs/ beside the database, recorded relative
  * to its folder. */
 #include "submit.h"
+#include "precision.h"
 #include "../jobdb/jobs.h"
+#include "../input/scene_yaml.h"
 #include "../base/runpath.h"
 #include "../base/strbuf.h"
 #include <libgen.h>
@@ -23,6 +25,50 @@ char *cl_runs_dir_dup(const char *db_path)
     free(real);
     free(copy);
     return cl_strbuf_take(&b);
+}
+
+/* job j's precision target checked against j's scene */
+static int check_target(const cl_sweep *sw, const cl_job_spec *j, cl_error *err)
+{
+    cl_ydoc doc;
+    cl_scene sc;
+    int rc = cl_ydoc_load_string(&doc, j->scene, "jobs.scene", err);
+    if (rc) return rc;
+    rc = cl_scene_decode(&sc, &doc, err);
+    cl_ydoc_free(&doc);
+    if (rc) return rc;
+    rc = cl_precision_check(&sw->targets[j->precision - 1], &sc, err);
+    cl_scene_free(&sc);
+    return rc;
+}
+
+int cl_submit_check(const cl_sweep *sw, cl_error *err)
+{
+    const char *grp = NULL;
+    int rc = 0;
+    for (size_t k = 0; k < sw->njobs && !rc; k++) {
+        const cl_job_spec *j = &sw->jobs[k];
+        if (!j->precision || (grp && !strcmp(grp, j->grp))) continue;
+        rc = check_target(sw, j, err);
+        grp = j->grp;
+    }
+    return rc;
+}
+
+/* A precision group's target checked against the scene of its first job and recorded;
+ *seeds: what the group was decided to take (-1: its pilot has not decided yet). */
+static int submit_target(cl_jobs_submission *s, const cl_sweep *sw, const cl_job_spec *j,
+                         long *seeds, cl_error *err)
+{
+    const cl_precision *t = &sw->targets[j->precision - 1];
+    int rc = check_target(sw, j, err);
+    if (rc) return rc;
+    cl_precision_record r = {.grp = j->grp,
+                             .target = t->json,
+                             .first_seed = t->first_seed,
+                             .pilot = t->pilot,
+                             .max = t->max};
+    return cl_jobs_submit_precision(s, &r, seeds, err);
 }
 
 /* One job of the sweep: counted as existing or added (and recorded unless dry). */
@@ -74,8 +120,34 @@ int cl_submit(cl_db *db, const cl_sweep *sw, int dry_run, int verbose, cl_submit
     cl_jobs_submission *s;
     int rc = cl_jobs_submit_begin(db, &rec, !dry_run, &s, err);
     if (rc) return rc;
-    for (size_t k = 0; k < sw->njobs && !rc; k++)
-        rc = submit_job(s, &sw->jobs[k], dry_run, verbose, counts, err);
+    /* a precision group's jobs come one after the other (its seeds are the last axis) */
+    const char *grp = NULL;
+    long seeds = -1;
+    for (size_t k = 0; k < sw->njobs && !rc; k++) {
+        const cl_job_spec *j = &sw->jobs[k];
+        if (j->precision && (!grp || strcmp(grp, j->grp) != 0)) {
+            rc = submit_target(s, sw, j, &seeds, err);
+            grp = j->grp;
+            if (rc) break;
+        }
+        long long index =
+            j->precision ? (long long)j->seed - sw->targets[j->precision - 1].first_seed : 0;
+        if (j->held && seeds < 0) { /* until the pilot decides */
+            counts->held++;
+            if (!dry_run) {
+                cl_job_record r = {.key = j->key,
+                                   .params = j->params,
+                                   .grp = j->grp,
+                                   .scene = j->scene,
+                                   .seed = j->seed};
+                rc = cl_jobs_submit_hold(s, &r, err);
+            }
+            if (verbose && !rc)
+                printf("  %s %.16s %s\n", dry_run ? "would hold" : "held  ", j->key, j->params);
+        } else if (j->held && index >= seeds) /* beyond what the pilot decided */
+            counts->dropped++;
+        else rc = submit_job(s, j, dry_run, verbose, counts, err);
+    }
     int end = cl_jobs_submit_end(s, rc == 0, err);
     if (!rc) rc = end;
     if (rc) memset(counts, 0, sizeof *counts);

@@ -5,6 +5,7 @@
  * (jobdb/run_dirs.c): a row pointing outside runs/ is refused before
  * anything is made, read or removed there. */
 #include "worker.h"
+#include "precision.h"
 #include "../jobdb/jobs.h"
 #include "../results/result_h5.h"
 #include "../results/result_read.h"
@@ -15,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 typedef struct {
@@ -353,6 +355,23 @@ static int work_on(run_ctx *c, volatile sig_atomic_t *stop, cl_worker_counts *co
     return after_job(c, jrc, &sum, &e, counts);
 }
 
+/* When no job is left to claim: decides the precision groups whose pilot is done. *more: 1
+   when that added jobs, or when a pilot still runs elsewhere (after a pause of a second, to
+   look again). */
+static int precision_next(cl_db *db, const cl_worker_opts *o, volatile sig_atomic_t *stop,
+                          int *more, cl_error *err)
+{
+    cl_precision_counts pc;
+    int rc = cl_precision_advance(db, o->sweep, o->quiet ? NULL : stderr, &pc, err);
+    if (rc) return rc;
+    *more = pc.added > 0 || pc.running > 0;
+    if (!pc.added && pc.running && !(stop && *stop)) {
+        struct timespec second = {1, 0};
+        nanosleep(&second, NULL);
+    }
+    return 0;
+}
+
 int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worker_counts *counts,
                   cl_error *err)
 {
@@ -374,7 +393,13 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
     while (!rc && !(stop && *stop) && (o->limit <= 0 || taken < o->limit)) {
         cl_claimed_job job;
         if ((rc = cl_jobs_claim(&db, &co, &job, err)) != 0) break;
-        if (!job.id) break;
+        if (!job.id) {
+            /* out of jobs: a precision group whose pilot is done may add some; one whose pilot
+               another worker still runs is waited for */
+            int more = 0;
+            if ((rc = precision_next(&db, o, stop, &more, err)) != 0 || !more) break;
+            continue;
+        }
         taken++;
         run_ctx c = {.db = &db,
                      .o = o,
