@@ -5,6 +5,7 @@
  * in the database (an array the database cannot record is cancelled); the
  * Slurm state of the jobs given to it, and cancelling their arrays. */
 #include "slurm_submit.h"
+#include "precision.h"
 #include "collect.h"
 #include "submit.h"
 #include "../base/strbuf.h"
@@ -185,8 +186,13 @@ static int take_target(submission *u, const char *target, size_t t)
         cl_sweep_free(&sw);
         return rc;
     }
-    if (!u->dry)
-        fprintf(u->out, "%s: added %zu jobs, %zu already existed\n", sw.name, c.added, c.existing);
+    if (!u->dry) {
+        fprintf(u->out, "%s: added %zu jobs, %zu already existed", sw.name, c.added, c.existing);
+        if (c.held)
+            fprintf(u->out, "; %zu seed%s held back until the pilot of %s precision target decides",
+                    c.held, c.held == 1 ? "" : "s", c.held == 1 ? "its" : "their");
+        fprintf(u->out, "\n");
+    }
     if (t == 0 || !u->o.s.time[0]) u->o.s = sw.slurm;
     u->names[t] = strdup(sw.name);
     cl_sweep_free(&sw);
@@ -431,6 +437,33 @@ static int submit_arrays(submission *u)
     return rc;
 }
 
+/* The precision groups of the sweeps whose pilot is done (collected) decided, the seeds they
+   take made jobs to submit now; *waiting: the groups whose pilot is not done yet. There is no
+   daemon to do it when the pilot's arrays end: the next slurm submit does. */
+static int decide_pilots(submission *u, size_t *waiting)
+{
+    *waiting = 0;
+    for (size_t t = 0; t < u->ntargets; t++) {
+        cl_precision_counts pc;
+        if (cl_precision_advance(&u->db, u->names[t], u->out, &pc, &u->err)) return -1;
+        *waiting += pc.waiting + pc.blocked;
+    }
+    return 0;
+}
+
+static void say_waiting(const submission *u, size_t waiting)
+{
+    if (!waiting) return;
+    fprintf(u->out,
+            "%zu precision group%s wait%s for %s pilot: once its jobs have finished, run colony "
+            "slurm submit",
+            waiting, waiting == 1 ? "" : "s", waiting == 1 ? "s" : "",
+            waiting == 1 ? "its" : "their");
+    for (size_t t = 0; t < u->ntargets; t++) fprintf(u->out, " %s", u->names[t]);
+    fprintf(u->out, " again: it collects them, decides the seeds each group takes and submits "
+                    "those (colony status shows the pilots)\n");
+}
+
 /* everything after the options: the database, the sweeps, the jobs, the arrays */
 static int submit(submission *u, const char *const *targets, size_t ntargets,
                   const cl_sweep_slurm *cli)
@@ -449,17 +482,22 @@ static int submit(submission *u, const char *const *targets, size_t ntargets,
     u->o.colony = u->self;
     u->o.db_path = u->dbpath;
     if (!u->dry && cl_collect_inbox(u->dbpath, stderr, &u->err)) return -1;
+    size_t waiting = 0;
+    if (!u->dry && decide_pilots(u, &waiting)) return -1;
     if (cl_jobs_unfinished(&u->db, (const char *const *)u->names, (int)u->ntargets, 1, &u->l,
                            &u->err))
         return -1;
     if (cluster_config(u, &have_slurm, &acct) || pick_jobs(u, have_slurm)) return -1;
     if (u->npick == 0) {
         fprintf(u->out, "nothing to submit\n");
+        say_waiting(u, waiting);
         return 0;
     }
     int rc = check_rows(u);
     if (!rc) rc = prepare_dirs(u);
-    return rc ? rc : submit_arrays(u);
+    if (!rc) rc = submit_arrays(u);
+    if (!rc) say_waiting(u, waiting);
+    return rc;
 }
 
 int cl_slurm_submit(const cl_slurm_submission *s, cl_error *err)

@@ -52,6 +52,13 @@ dir_of() { echo "$(dirname "$1")/$(q "$1" "SELECT dir FROM jobs")"; } # stored r
 # A (below) runs beside them
 mkdir -p "$tmp/A"
 "$colony" slurm submit "$sweep" --db "$tmp/A/colony.db" --chunk 2 >"$tmp/A/submit.out" 2>&1
+# P: a precision sweep: the pilot's array now, the rest once a later slurm submit has decided
+mkdir -p "$tmp/P" "$tmp/Pref"
+psweep=$root/tests/sweeps/slurm-precision.yaml
+"$colony" submit "$psweep" --db "$tmp/Pref/colony.db" >/dev/null && "$colony" run -j 2 --db "$tmp/Pref/colony.db" --quiet || fail=1
+"$colony" slurm submit "$psweep" --db "$tmp/P/colony.db" >"$tmp/P/submit.out" 2>&1
+check 'grep -q "added 6 jobs, 0 already existed; 6 seeds held back until the pilot" "$tmp/P/submit.out" && grep -q "submitted 6 jobs as array" "$tmp/P/submit.out" && grep -q "2 precision groups wait for their pilot: once its jobs have finished, run colony slurm submit slurmprec again" "$tmp/P/submit.out"' \
+  "(P) the pilot goes to Slurm, the rest waits: $(cat "$tmp/P/submit.out")"
 # H: a project whose path holds '%' and '$(...)' (Slurm expands one in --output, a shell the
 # other): its task runs, logs where the script says, and nothing in the path is run
 H="$tmp/H%A%j\$(touch\${IFS}pwned)"
@@ -157,4 +164,17 @@ check 'until_true "[ -n \"\$(ls \"\$H\"/runs/*/outcome.txt 2>/dev/null)\" ]" 60'
 "$colony" collect --db "$H/colony.db" >/dev/null 2>&1
 check '[ "$(q "$H/colony.db" "SELECT status FROM jobs")" = done ] && ls "$H/runs/slurm/logs/"*_0.out >/dev/null' "(H) done, logged under the project's own path: $(ls "$H/runs/slurm/logs/" 2>&1)"
 check '[ ! -e "$tmp/pwned" ] && [ ! -e "$H/pwned" ] && [ ! -e "$root/pwned" ] && [ ! -e "$tmp/cluster/pwned" ]' "nothing in a path or name ran: $(ls -d "$tmp"/pwned "$tmp"/cluster/pwned 2>/dev/null)"
+# P: the pilot's outcomes, then a second submit decides and submits the rest, a third has nothing
+poutcomes() { [ "$(ls "$tmp"/P/runs/*/outcome.txt 2>/dev/null | wc -l)" -ge "$1" ]; }
+check 'until_true "poutcomes 6" 180' "(P) the pilot's tasks write their outcomes"
+out=$("$colony" slurm submit "$psweep" --db "$tmp/P/colony.db" 2>&1)
+check 'grep -q "collected 6 outcomes" <<<"$out" && grep -q "group effects.growth.spread=0.3: 6 seeds, 3 more jobs: cannot be met within 6 seeds" <<<"$out" && grep -q "submitted 6 jobs as array" <<<"$out"' \
+  "(P) the second slurm submit collects the pilot, decides and submits the rest: $out"
+check 'until_true "poutcomes 12" 180' "(P) the second array's tasks write their outcomes"
+out=$("$colony" slurm submit "$psweep" --db "$tmp/P/colony.db" 2>&1)
+check 'grep -q "nothing to submit" <<<"$out" && ! grep -q "precision group" <<<"$out"' "(P) a third slurm submit has nothing left: $out"
+pjobs() { q "$1" "SELECT key || ' ' || status || ' ' || digest FROM jobs ORDER BY key; SELECT grp || ' ' || seeds FROM precision_groups ORDER BY grp"; }
+arrays=$(q "$tmp/P/colony.db" "SELECT count(DISTINCT substr(slurm_job, 1, instr(slurm_job, '_') - 1)) FROM jobs")
+check '[ -n "$(pjobs "$tmp/Pref/colony.db")" ] && [ "$(pjobs "$tmp/P/colony.db")" = "$(pjobs "$tmp/Pref/colony.db")" ] && [ "$arrays" = 2 ]' \
+  "(P) the precision sweep ran as $arrays arrays and ends with the jobs and digests of colony run"
 exit $fail
