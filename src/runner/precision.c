@@ -453,7 +453,7 @@ static int print_row(void *ctx, const cl_precision_status *s)
     if (!p->rows++)
         fprintf(p->out,
                 "\nprecision targets (standard error at the worst slice of each group):\n"
-                "  %-12s %-36s %-16s %-22s %-22s %s\n",
+                "  %-22s %-30s %-16s %-22s %-22s %s\n",
                 "sweep", "group", "seeds done", "reached / target", "projected seeds", "CPU left");
     cl_text_shown sh = {0};
     char seeds[40], se[64], proj[48], left[32], label[300];
@@ -467,7 +467,7 @@ static int print_row(void *ctx, const cl_precision_status *s)
         snprintf(proj, sizeof proj, "%ld%s", s->projected, s->unmet ? " (max: unmet)" : "");
     else snprintf(proj, sizeof proj, "?");
     duration(left, sizeof left, s->time_left_s);
-    fprintf(p->out, "  %-12s %-36s %-16s %-22s %-22s %s\n", cl_text_show(&sh, g->sweep),
+    fprintf(p->out, "  %-22s %-30s %-16s %-22s %-22s %s\n", cl_text_show(&sh, g->sweep),
             cl_text_show(&sh, label), seeds, se, proj, left);
     if (g->failed && g->seeds < 0)
         fprintf(p->out,
