@@ -321,49 +321,100 @@ int cl_precision_advance(cl_db *db, const char *sweep, FILE *report, cl_precisio
 
 /* ---- status ---- */
 
+/* the slice sets of one sweep's groups, sorted by group as the database sorts them */
+typedef struct {
+    slice_set *sets;
+    size_t n;
+} set_index;
+
+static int take_row_of_any(void *ctx, const cl_ensemble_row *r, cl_error *err)
+{
+    const set_index *x = ctx;
+    size_t lo = 0, hi = x->n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        int c = strcmp(r->grp, x->sets[mid].grp);
+        if (c == 0) return x->sets[mid].t ? take_row(&x->sets[mid], r, err) : 0;
+        if (c < 0) hi = mid;
+        else lo = mid + 1;
+    }
+    return 0;
+}
+
+/* where group g stands, from its target and its done jobs' slices */
+static void group_status(const cl_precision_group *g, const group_target *gt, const slice_set *s,
+                         cl_precision_status *st)
+{
+    st->error = gt->t.error;
+    st->relative = gt->t.relative;
+    if (s->n == 0 || g->done < 2) return;
+    double worst = -1;
+    for (size_t i = 0; i < s->n; i++) {
+        double goal = cl_precision_goal(&s->v[i], gt->t.error, gt->t.relative),
+               ratio = cl_precision_reached(&s->v[i]) / goal;
+        if (isfinite(ratio) && ratio > worst) {
+            worst = ratio;
+            st->reached = cl_precision_reached(&s->v[i]);
+            st->goal = goal;
+            snprintf(st->worst, sizeof st->worst, "%s", s->label[i]);
+        }
+    }
+    if (g->seeds >= 0) st->projected = g->seeds; /* decided: what runs */
+    else { /* a preview: the rule over the pilot seeds done so far */ cl_precision_decision d;
+        cl_precision_decide(s->v, s->n, g->done, g->max, gt->t.error, gt->t.relative, &d);
+        st->projected = d.seeds < g->pilot ? g->pilot : d.seeds;
+        st->unmet = d.unmet;
+    }
+    long left = st->projected - g->done;
+    if (isfinite(g->mean_attempt_s))
+        st->time_left_s = (double)(left > 0 ? left : 0) * g->mean_attempt_s;
+}
+
+/* the groups [a, b) of l, all of one sweep: their targets, one pass over the sweep's
+   ensembles, and each one's status handed to fn */
+static int sweep_status(cl_db *db, const cl_precision_groups *l, size_t a, size_t b,
+                        int (*fn)(void *ctx, const cl_precision_status *s), void *ctx,
+                        cl_error *err)
+{
+    size_t n = b - a;
+    group_target *gts = calloc(n, sizeof *gts);
+    slice_set *sets = calloc(n, sizeof *sets);
+    char(*problem)[400] = calloc(n, sizeof *problem);
+    int rc = gts && sets && problem ? 0 : cl_fail(err, CL_ENOMEM, "out of memory");
+    for (size_t k = 0; !rc && k < n; k++) {
+        const cl_precision_group *g = &l->v[a + k];
+        cl_error e;
+        cl_error_clear(&e);
+        int r = read_target(db, g, &gts[k], &e);
+        sets[k] = (slice_set){
+            .grp = g->grp, .t = r ? NULL : &gts[k].t, .from = gts[k].from, .to = gts[k].to};
+        if (r == CL_ENOMEM) rc = (*err = e, r);
+        else if (r) cl_error_format(&e, problem[k], sizeof problem[k]);
+    }
+    if (!rc) rc = cl_each_ensemble(db, l->v[a].sweep, take_row_of_any, &(set_index){sets, n}, err);
+    for (size_t k = 0; !rc && k < n; k++) {
+        cl_precision_status st = {
+            .g = &l->v[a + k], .reached = NAN, .projected = -1, .time_left_s = NAN};
+        if (sets[k].t) group_status(&l->v[a + k], &gts[k], &sets[k], &st);
+        snprintf(st.problem, sizeof st.problem, "%s", problem[k]);
+        rc = fn(ctx, &st);
+    }
+    for (size_t k = 0; sets && k < n; k++) slice_set_free(&sets[k]);
+    free(gts);
+    free(sets);
+    free(problem);
+    return rc;
+}
+
 int cl_precision_each_status(cl_db *db, const char *sweep,
                              int (*fn)(void *ctx, const cl_precision_status *s), void *ctx,
                              cl_error *err)
 {
     cl_precision_groups l;
     int rc = cl_jobs_precision_groups(db, sweep, &l, err);
-    for (size_t k = 0; !rc && k < l.n; k++) {
-        const cl_precision_group *g = &l.v[k];
-        cl_precision_status st = {.g = g, .reached = NAN, .projected = -1, .time_left_s = NAN};
-        group_target gt;
-        cl_error e;
-        cl_error_clear(&e);
-        int r = read_target(db, g, &gt, &e);
-        if (r == 0) {
-            st.error = gt.t.error;
-            st.relative = gt.t.relative;
-            slice_set s;
-            r = group_slices(db, g, &gt, &s, &e);
-            if (!r && s.n > 0 && g->done >= 2) {
-                double worst = -1;
-                for (size_t i = 0; i < s.n; i++) {
-                    double goal = cl_precision_goal(&s.v[i], gt.t.error, gt.t.relative),
-                           ratio = cl_precision_reached(&s.v[i]) / goal;
-                    if (isfinite(ratio) && ratio > worst) {
-                        worst = ratio;
-                        st.reached = cl_precision_reached(&s.v[i]);
-                        st.goal = goal;
-                        snprintf(st.worst, sizeof st.worst, "%s", s.label[i]);
-                    }
-                }
-                cl_precision_decision d;
-                cl_precision_decide(s.v, s.n, g->done, g->max, gt.t.error, gt.t.relative, &d);
-                long lo = g->seeds >= 0 ? g->seeds : g->pilot;
-                st.projected = d.seeds < lo ? lo : d.seeds;
-                st.unmet = d.unmet;
-                long left = st.projected - g->done;
-                if (isfinite(g->mean_attempt_s))
-                    st.time_left_s = (double)(left > 0 ? left : 0) * g->mean_attempt_s;
-            }
-            slice_set_free(&s);
-        }
-        if (r == CL_ENOMEM) rc = (*err = e, r);
-        else if (!rc) rc = fn(ctx, &st);
+    for (size_t a = 0, b; !rc && a < l.n; a = b) {
+        for (b = a + 1; b < l.n && !strcmp(l.v[b].sweep, l.v[a].sweep);) b++;
+        rc = sweep_status(db, &l, a, b, fn, ctx, err);
     }
     cl_precision_groups_free(&l);
     return rc;
@@ -469,7 +520,9 @@ static int print_row(void *ctx, const cl_precision_status *s)
     duration(left, sizeof left, s->time_left_s);
     fprintf(p->out, "  %-22s %-30s %-16s %-22s %-22s %s\n", cl_text_show(&sh, g->sweep),
             cl_text_show(&sh, label), seeds, se, proj, left);
-    if (g->failed && g->seeds < 0)
+    if (s->problem[0])
+        fprintf(p->out, "    its target cannot be read: %s\n", cl_text_show(&sh, s->problem));
+    else if (g->failed && g->seeds < 0)
         fprintf(p->out,
                 "    its pilot waits for job %s, which failed (colony run --retry-failed)\n",
                 g->first_failed);

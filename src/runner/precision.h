@@ -45,9 +45,11 @@ typedef struct {
     double reached; /* the standard error now at the worst slice (NAN: none yet) */
     double goal; /* that slice's goal */
     char worst[48]; /* "S slice 7" */
-    long projected; /* seeds the spread so far asks for, within [pilot, max] (-1: unknown) */
-    int unmet; /* the spread so far asks for more than max */
+    long projected; /* decided: the seeds it takes; before: what the rule gives over the pilot
+                       seeds done so far, within [pilot, max] (-1: unknown) */
+    int unmet; /* before the decision: the spread so far asks for more than max */
     double time_left_s; /* CPU seconds the projected seeds still take (NAN: unknown) */
+    char problem[400]; /* why its target or scene cannot be read back ("": none) */
 } cl_precision_status;
 
 /* The status of every precision group of sweep (NULL: every sweep), handed to fn in order. */

@@ -132,4 +132,8 @@ q "$tmp/f/c.db" "UPDATE precision_seeds SET scene = replace(scene, '\"seed\":9',
 "$colony" run -j 1 --db "$tmp/f/c.db" 2>"$tmp/err" >/dev/null
 check 'grep -q "the held seed 9 of group .* is damaged (its key is not the SHA-256 of its scene): nothing was changed" "$tmp/err" && [ "$(q "$tmp/f/c.db" "SELECT count(*) FROM precision_groups WHERE seeds IS NULL")" = 2 ] && [ "$(q "$tmp/f/c.db" "SELECT count(*) FROM jobs")" = 8 ]' \
   "a planted held seed is refused and nothing is added: $(cat "$tmp/err")"
+q "$tmp/f/c.db" "UPDATE precision_groups SET target = '{\"observable\": \"S\", \"frame\": {\"coverage\": 0.9}, \"standard_error\": 0.1, \"seeds\": {\"pilot\": 4, \"max\": 12}}' WHERE grp LIKE '%spread\":0.3,%'"
+"$colony" status --db "$tmp/f/c.db" >"$tmp/out" 2>&1; rc=$?
+check '[ $rc -eq 0 ] && grep -q "its target cannot be read: .*precision_groups.target of sweep prec.*no frame at coverage 0.9" "$tmp/out"' \
+  "a target edited in the database into one its scene cannot have is named by status: $(cat "$tmp/out")"
 exit $fail
