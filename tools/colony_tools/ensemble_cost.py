@@ -122,8 +122,12 @@ def section(db, label_of, out):
     for e in TOTALS:
         if best[e]:
             out.append("- total error ± %g: cheapest **%s** with %d seeds, %.0f CPU min." % (e, best[e][0], best[e][2], best[e][1] / 60))
-    out.append("\nTwelve seeds bound a setting's bias only to about ±%.2f in S here: a faster setting can be shown to stay "
-               "within a total error of a few hundredths only by an accuracy study with as many seeds as the target itself "
-               "needs; until then the reference step with the seeds above is the one choice known to meet it.\n" % (
-                   1.96 * math.sqrt(2) * s_max / math.sqrt(12)))
+    runs_per_setting = min(cpu_per_run(db, "accuracy", g)[1] or 0 for g in groups)
+    resolve = 1.96 * math.sqrt(2) * s_max / math.sqrt(max(runs_per_setting, 2))
+    if all(best[e] is None or best[e][0] == label_of(ref) for e in TOTALS):
+        out.append("\nWith %d seeds per setting, a bias can be bounded only to about ±%.2f in S (1.96 standard errors of a "
+                   "difference of two such ensembles), far above the totals asked for: no faster setting can be shown to "
+                   "meet them, and the reference step with the seeds above is the one choice known to. Showing that a "
+                   "faster step stays within ±E needs an accuracy study whose ensembles are themselves precise to well "
+                   "below E.\n" % (runs_per_setting, resolve))
     return True
