@@ -15,7 +15,9 @@ static const char SUBMIT_ABOUT[] =
     "scene: submitting the same sweep twice adds nothing, and a changed parameter adds exactly\n"
     "the new jobs. A job another sweep submitted already becomes this sweep's too: it runs once\n"
     "and counts in both. Prints what was added and what already existed; --list shows every job;\n"
-    "--dry-run writes nothing.";
+    "--dry-run writes nothing. A sweep may ask for a standard error instead of a seed range\n"
+    "(precision:): its pilot seeds are recorded now, the rest held back until the pilot decides\n"
+    "how many each group takes (docs/sweeps.md).";
 
 int cmd_submit(int argc, char **argv)
 {

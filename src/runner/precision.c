@@ -178,6 +178,12 @@ static int read_target(cl_db *db, const cl_precision_group *g, group_target *gt,
     if (rc) return rc;
     free(gt->t.json);
     gt->t.json = NULL;
+    if (gt->t.pilot != g->pilot || gt->t.max != g->max || gt->t.first_seed != g->first_seed)
+        return cl_fail_at(err, CL_EINPUT, name, 0, 0,
+                          "the row's seeds (first %lld, pilot %ld, max %ld) disagree with its "
+                          "target's (first %lld, pilot %ld, max %ld)",
+                          g->first_seed, g->pilot, g->max, gt->t.first_seed, gt->t.pilot,
+                          gt->t.max);
     char *scene = NULL;
     if ((rc = cl_jobs_group_scene(db, g->sweep, g->grp, &scene, err)) != 0) return rc;
     if (!scene) return cl_fail_at(err, CL_EINPUT, name, 0, 0, "the group has no job");
