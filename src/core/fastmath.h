@@ -44,17 +44,19 @@ static inline void cl_sincos_turn(double u, double *s, double *c)
 #define CL_FLAGS_INLINE static inline
 #endif
 
-/* CL_VECTOR_CLONES: a loop free of branches compiled twice, for the baseline
- * x86-64 (SSE2, two doubles per instruction) and for AVX2 (four), the one
- * that runs picked when the program starts by what the processor has. The
- * bits are the same: the same IEEE operations lane by lane, and no fused
- * multiply-add (the build turns contraction off, and AVX2 alone brings no
- * FMA). Elsewhere (another compiler or processor), or built with
- * -DCL_NO_VECTOR_CLONES (to check that both give the same digests), it is
- * an ordinary function. */
+/* CL_VECTOR_CLONES: a loop free of branches compiled three times, for the
+ * baseline x86-64 (SSE2, two doubles per instruction), for AVX2 (four) and
+ * for x86-64-v4 (AVX-512: loops the compiler vectorises itself take eight,
+ * and four-double lanes get 32 registers and mask registers for their
+ * comparisons), the one that runs picked when the program starts by what
+ * the processor has. The bits are the same: the same IEEE operations lane
+ * by lane, and no fused multiply-add (the build turns contraction off, so
+ * the FMA that x86-64-v4 brings is never used). Elsewhere (another
+ * compiler or processor), or built with -DCL_NO_VECTOR_CLONES (to check
+ * that all give the same digests), it is an ordinary function. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
     !defined(CL_NO_VECTOR_CLONES)
-#define CL_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define CL_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define CL_VECTOR_CLONES
 #endif
