@@ -44,6 +44,26 @@ CL_LANE_INLINE cl_lane cl_lane_load(const double *p)
     return v;
 }
 CL_LANE_INLINE void cl_lane_store(double *p, cl_lane v) { __builtin_memcpy(p, &v, sizeof v); }
+CL_LANE_INLINE cl_lane cl_lane_nearbyint(cl_lane x)
+{
+    cl_lane r;
+    for (int k = 0; k < CL_LANES; k++) r[k] = nearbyint(x[k]);
+    return r;
+}
+/* Rows to columns: r[a][b] becomes r[b][a] (four unpacks and four lane
+ * moves on AVX2). */
+CL_LANE_INLINE void cl_lane_transpose(cl_lane r[CL_LANES])
+{
+    typedef long long idx __attribute__((vector_size(32)));
+    cl_lane t0 = __builtin_shuffle(r[0], r[1], (idx){0, 4, 2, 6}),
+            t1 = __builtin_shuffle(r[0], r[1], (idx){1, 5, 3, 7}),
+            t2 = __builtin_shuffle(r[2], r[3], (idx){0, 4, 2, 6}),
+            t3 = __builtin_shuffle(r[2], r[3], (idx){1, 5, 3, 7});
+    r[0] = __builtin_shuffle(t0, t2, (idx){0, 1, 4, 5});
+    r[1] = __builtin_shuffle(t1, t3, (idx){0, 1, 4, 5});
+    r[2] = __builtin_shuffle(t0, t2, (idx){2, 3, 6, 7});
+    r[3] = __builtin_shuffle(t1, t3, (idx){2, 3, 6, 7});
+}
 #else
 #define CL_LANES 1
 typedef double cl_lane;
@@ -53,6 +73,8 @@ CL_LANE_INLINE cl_lane cl_lane_of(double x) { return x; }
 CL_LANE_INLINE cl_lane cl_lane_sqrt(cl_lane x) { return sqrt(x); }
 CL_LANE_INLINE cl_lane cl_lane_load(const double *p) { return *p; }
 CL_LANE_INLINE void cl_lane_store(double *p, cl_lane v) { *p = v; }
+CL_LANE_INLINE cl_lane cl_lane_nearbyint(cl_lane x) { return nearbyint(x); }
+CL_LANE_INLINE void cl_lane_transpose(cl_lane r[CL_LANES]) { (void)r; }
 #endif
 
 #endif

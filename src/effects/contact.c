@@ -48,6 +48,8 @@ typedef struct {
     size_t cap_touched;
     cl_contact_watch *watch; /* per thread */
     size_t nwatch;
+    double *rec; /* per cell its record (CELL_REC), then one of zeros */
+    size_t cap_rec; /* records */
 } contact_ctx;
 
 /* Where a cell's sums sit among its accumulators: the force's components
@@ -109,20 +111,38 @@ static inline int64_t *spill_slice(int64_t *acc, size_t n, size_t width, int u, 
 /* to fixed point; the caller has checked the magnitude */
 static inline int64_t fx(double v) { return (int64_t)llrint(v * FX_SCALE); }
 
-/* Pairs are taken in blocks of PAIR_BLOCK slots. First, in plain loops,
- * the live pairs of the block (lower id first) and their backbones, one array
- * per component; then, CL_LANES pairs at a time (core/lanes.h), their closest
- * points, normals and forces, computed for every pair whether it touches or
- * not: loops without a branch, which also let the processor overlap one
- * pair's square roots and divisions with the next one's. Last, one by one,
- * the sums of the pairs that touch. Each lane takes the steps a single pair
- * would, so the bits are those of a pair-by-pair loop. */
+/* Pairs are taken in blocks of PAIR_BLOCK slots. First, in a plain loop,
+ * the live pairs of the block; then, CL_LANES pairs at a time (core/lanes.h),
+ * their cells' records (below) turned from rows into lanes, each pair put
+ * lower id first, whether their centres are near enough to touch, their
+ * closest points, normals and forces, computed for every pair whether it
+ * touches or not: loops without a branch, which also let the processor
+ * overlap one pair's square roots and divisions with the next one's. Last,
+ * one by one, the sums of the pairs that touch. Each lane takes the steps a
+ * single pair would, so the bits are those of a pair-by-pair loop. */
 #define PAIR_BLOCK 64
+
+/* A cell's record, written once per force evaluation so that a pair's two
+ * cells are read as a few whole rows: centre, axis, half length and id (as
+ * a double: exact below 2^53, and ordered as the ids are). */
+#define CELL_REC 8
+enum { REC_X = 0, REC_U = 3, REC_H = 6, REC_ID = 7 };
+
+static inline void cell_record(const cl_cells *c, size_t i, double *rec)
+{
+    double *r = rec + CELL_REC * i;
+    for (int k = 0; k < 3; k++) {
+        r[REC_X + k] = c->x[3 * i + k];
+        r[REC_U + k] = c->u[3 * i + k];
+    }
+    r[REC_H] = 0.5 * c->l[i];
+    r[REC_ID] = (double)c->id[i];
+}
 
 typedef struct {
     size_t n; /* live pairs in the block */
     uint32_t i[PAIR_BLOCK], j[PAIR_BLOCK]; /* lower id first */
-    unsigned char near[PAIR_BLOCK]; /* centres within the bounding distance */
+    double near[PAIR_BLOCK]; /* 1: centres within the bounding distance, else 0 */
     /* i's centre, axis and half length, then those of the image of j nearest i */
     double xi[3][PAIR_BLOCK], ui[3][PAIR_BLOCK], hi[PAIR_BLOCK];
     double xj[3][PAIR_BLOCK], uj[3][PAIR_BLOCK], hj[PAIR_BLOCK];
@@ -134,47 +154,6 @@ typedef struct {
         ti[3][PAIR_BLOCK], tj[3][PAIR_BLOCK], f2[PAIR_BLOCK], lev2[PAIR_BLOCK];
 } pair_block;
 
-/* The live pairs of slots [lo, hi), lower id first, with their backbones
- * and whether their centres are near enough to touch. The lanes past the
- * last pair hold zeros, on which every later step computes harmlessly. */
-static void block_gather(const cl_nlist *nl, const cl_cells *c, double d0, double period,
-                         const int periodic, size_t lo, size_t hi, pair_block *b)
-{
-    size_t n = 0;
-    for (size_t m = lo; m < hi; m++) {
-        uint32_t i = nl->pair_i[m], j = nl->pair_j[m];
-        b->i[n] = i;
-        b->j[n] = j;
-        n += !(i & CL_NL_DEAD);
-    }
-    b->n = n;
-    for (size_t q = 0; q < n; q++) {
-        const uint32_t p = b->i[q], o = b->j[q];
-        const int swap = c->id[p] > c->id[o];
-        const uint32_t i = swap ? o : p, j = swap ? p : o;
-        b->i[q] = i;
-        b->j[q] = j;
-        const double *xi = c->x + 3 * i;
-        double r[3];
-        cl_sub(xi, c->x + 3 * j, r);
-        if (periodic) r[1] = cl_min_image(r[1], period);
-        double lim = 0.5 * (c->l[i] + c->l[j]) + d0;
-        b->near[q] = !(cl_norm2(r) >= lim * lim);
-        for (int k = 0; k < 3; k++) {
-            b->xi[k][q] = xi[k];
-            b->xj[k][q] = xi[k] - r[k];
-            b->ui[k][q] = c->u[3 * i + k];
-            b->uj[k][q] = c->u[3 * j + k];
-        }
-        b->hi[q] = 0.5 * c->l[i];
-        b->hj[q] = 0.5 * c->l[j];
-    }
-    for (size_t q = n; q % CL_LANES; q++) {
-        for (int k = 0; k < 3; k++) b->xi[k][q] = b->ui[k][q] = b->xj[k][q] = b->uj[k][q] = 0.0;
-        b->hi[q] = b->hj[q] = 0.0;
-    }
-}
-
 CL_LANE_INLINE void lanes_load3(const double a[3][PAIR_BLOCK], size_t q, cl_lane v[3])
 {
     for (int k = 0; k < 3; k++) v[k] = cl_lane_load(&a[k][q]);
@@ -184,20 +163,76 @@ CL_LANE_INLINE void lanes_store3(double a[3][PAIR_BLOCK], size_t q, const cl_lan
     for (int k = 0; k < 3; k++) cl_lane_store(&a[k][q], v[k]);
 }
 
-/* The closest points of every pair of the block and their normals (along
- * the closest points; touching pairs too close for that get theirs in
- * block_fallback_normals). */
-CL_VECTOR_CLONES static void block_closest(pair_block *restrict b)
+/* The records of cells idx[0 .. CL_LANES) as lanes: field[f][k] is field
+ * f of cell idx[k]. */
+CL_LANE_INLINE void lanes_records(const double *rec, const uint32_t *idx, cl_lane field[CELL_REC])
 {
-    for (size_t q = 0; q < b->n; q += CL_LANES) {
-        cl_lane xi[3], ui[3], xj[3], uj[3], N[3];
-        lanes_load3(b->xi, q, xi);
-        lanes_load3(b->ui, q, ui);
-        lanes_load3(b->xj, q, xj);
-        lanes_load3(b->uj, q, uj);
+    for (int h = 0; h < CELL_REC; h += CL_LANES) {
+        cl_lane row[CL_LANES];
+        for (int k = 0; k < CL_LANES; k++)
+            row[k] = cl_lane_load(rec + CELL_REC * (size_t)idx[k] + h);
+        cl_lane_transpose(row);
+        for (int k = 0; k < CL_LANES; k++) field[h + k] = row[k];
+    }
+}
+
+/* The live pairs of slots [lo, hi), lower id first, with their backbones
+ * (the image of j nearest i), whether their centres are near enough to
+ * touch, their closest points and their normals (along the closest points;
+ * touching pairs too close for that get theirs in block_fallback_normals).
+ * The lanes past the last pair read the record of zeros (pad), on which
+ * every later step computes harmlessly. */
+CL_VECTOR_CLONES static void block_gather_closest(const cl_nlist *nl, const double *restrict rec,
+                                                  uint32_t pad, double d0, double period,
+                                                  int periodic, size_t lo, size_t hi,
+                                                  pair_block *restrict b)
+{
+    size_t n = 0;
+    for (size_t m = lo; m < hi; m++) {
+        uint32_t i = nl->pair_i[m], j = nl->pair_j[m];
+        b->i[n] = i;
+        b->j[n] = j;
+        n += !(i & CL_NL_DEAD);
+    }
+    b->n = n;
+    for (size_t q = n; q % CL_LANES; q++) b->i[q] = b->j[q] = pad;
+    for (size_t q = 0; q < n; q += CL_LANES) {
+        cl_lane A[CELL_REC], B[CELL_REC];
+        lanes_records(rec, b->i + q, A);
+        lanes_records(rec, b->j + q, B);
+        const cl_lane_mask swap = A[REC_ID] > B[REC_ID];
+        cl_lane xi[3], ui[3], xj[3], uj[3], r[3], N[3];
+        for (int k = 0; k < 3; k++) {
+            xi[k] = cl_lane_sel(swap, B[REC_X + k], A[REC_X + k]);
+            xj[k] = cl_lane_sel(swap, A[REC_X + k], B[REC_X + k]);
+            ui[k] = cl_lane_sel(swap, B[REC_U + k], A[REC_U + k]);
+            uj[k] = cl_lane_sel(swap, A[REC_U + k], B[REC_U + k]);
+            r[k] = xi[k] - xj[k];
+        }
+        if (periodic) r[1] = r[1] - period * cl_lane_nearbyint(r[1] / period); /* cl_min_image */
+        for (int k = 0; k < 3; k++) xj[k] = xi[k] - r[k];
+        const cl_lane hi_ = cl_lane_sel(swap, B[REC_H], A[REC_H]),
+                      hj_ = cl_lane_sel(swap, A[REC_H], B[REC_H]);
+        /* hi + hj is (l_i + l_j) / 2 exactly: halving is exact */
+        const cl_lane lim = (hi_ + hj_) + d0;
+        const cl_lane r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        cl_lane_store(&b->near[q], cl_lane_sel(r2 >= lim * lim, cl_lane_of(0.0), cl_lane_of(1.0)));
+        double sw[CL_LANES];
+        cl_lane_store(sw, cl_lane_sel(swap, cl_lane_of(1.0), cl_lane_of(0.0)));
+        for (int k = 0; k < CL_LANES; k++) {
+            const uint32_t p = b->i[q + k], o = b->j[q + k];
+            const int s = sw[k] != 0.0;
+            b->i[q + k] = s ? o : p;
+            b->j[q + k] = s ? p : o;
+        }
+        lanes_store3(b->xi, q, xi);
+        lanes_store3(b->xj, q, xj);
+        lanes_store3(b->ui, q, ui);
+        lanes_store3(b->uj, q, uj);
+        cl_lane_store(&b->hi[q], hi_);
+        cl_lane_store(&b->hj[q], hj_);
         cl_closest_lanes cp;
-        cl_segment_closest_lanes(xi, ui, cl_lane_load(&b->hi[q]), xj, uj, cl_lane_load(&b->hj[q]),
-                                 &cp);
+        cl_segment_closest_lanes(xi, ui, hi_, xj, uj, hj_, &cp);
         cl_lane_store(&b->q[q], cp.q);
         cl_lane_store(&b->r[q], cp.r);
         cl_lane_store(&b->sc[q], cp.sc);
@@ -213,7 +248,7 @@ CL_VECTOR_CLONES static void block_closest(pair_block *restrict b)
  * below d0 (cl_segment_within_inline and cl_hertz_pair_inline's tests). */
 static inline int block_touches(const pair_block *b, size_t q, double d0, double rcut2)
 {
-    return (b->near[q] != 0) & !(b->q[q] > rcut2) & (b->r[q] < d0) & (d0 - b->r[q] > 0.0);
+    return (b->near[q] != 0.0) & !(b->q[q] > rcut2) & (b->r[q] < d0) & (d0 - b->r[q] > 0.0);
 }
 
 /* The slots of the block's touching pairs, in order, into t; returns their
@@ -343,9 +378,8 @@ CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, si
     int overflow = 0;
     pair_block b;
     for (size_t m0 = lo; m0 < hi; m0 += PAIR_BLOCK) {
-        block_gather(&s->nl, c, d0, k->period, periodic, m0,
-                     hi - m0 < PAIR_BLOCK ? hi : m0 + PAIR_BLOCK, &b);
-        block_closest(&b);
+        block_gather_closest(&s->nl, k->rec, (uint32_t)c->n, d0, k->period, periodic, m0,
+                             hi - m0 < PAIR_BLOCK ? hi : m0 + PAIR_BLOCK, &b);
         block_fallback_normals(&b, d0, rcut2, k->sphere ? NULL : zhat);
         block_forces(&b, d0, kY);
         unsigned char touching[PAIR_BLOCK];
@@ -490,6 +524,16 @@ static int reserve_threads(contact_ctx *k, int nt, size_t n, size_t width)
         }
         k->cap = cap;
     }
+    if (n + 1 > k->cap_rec) {
+        size_t cap = n + 1 + n / 8 + 64;
+        free(k->rec);
+        k->rec = aligned_alloc(64, cap * CELL_REC * sizeof *k->rec);
+        if (!k->rec) {
+            k->cap_rec = 0;
+            return -1;
+        }
+        k->cap_rec = cap;
+    }
     const size_t nmark = (size_t)nt * ((n + TOUCH_CELLS - 1) / TOUCH_CELLS);
     if (nt > 1 && nmark > k->cap_touched) {
         size_t cap = nmark + nmark / 2 + 64;
@@ -548,7 +592,10 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
     int64_t *acc = k->acc;
     const size_t nblocks = (n + TOUCH_CELLS - 1) / TOUCH_CELLS;
     int overflow = 0;
+    double *rec = k->rec;
+    for (int q = 0; q < CELL_REC; q++) rec[CELL_REC * n + q] = 0.0; /* the pad lanes' */
     if (nt == 1) {
+        for (size_t i = 0; i < n; i++) cell_record(c, i, rec);
         k->watch[0] = s->watch;
         overflow = linearise ? linearised_pairs(k, s, v, npairs, acc, &k->watch[0])
                              : v->pairs(k, s, 0, npairs, acc, 0, n, NULL, NULL, &k->watch[0]);
@@ -558,6 +605,8 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
 #pragma omp parallel num_threads(nt) reduction(| : overflow)
         {
             int t = cl_thread_id(), nthr = cl_thread_count();
+#pragma omp for schedule(static)
+            for (size_t i = 0; i < n; i++) cell_record(c, i, rec);
             k->watch[t] = s->watch;
             /* equal numbers of live pairs: refreshes leave dropped pairs
              * bunched where the jittering cells' pairs were appended */
@@ -621,6 +670,7 @@ static void contact_fini(void *ctx)
     free(k->acc);
     free(k->touched);
     free(k->watch);
+    free(k->rec);
     free(k);
 }
 
