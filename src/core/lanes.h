@@ -64,6 +64,27 @@ CL_LANE_INLINE void cl_lane_transpose(cl_lane r[CL_LANES])
     r[2] = __builtin_shuffle(t0, t2, (idx){2, 3, 6, 7});
     r[3] = __builtin_shuffle(t1, t3, (idx){2, 3, 6, 7});
 }
+/* CL_LANES 3-vectors stored one after another (x0 y0 z0 x1 ...) as the
+ * lanes of their components, v[d][k] = a[3 k + d], and back. */
+CL_LANE_INLINE void cl_lane_load3(const double *a, cl_lane v[3])
+{
+    typedef long long idx __attribute__((vector_size(32)));
+    cl_lane A = cl_lane_load(a), B = cl_lane_load(a + 4), C = cl_lane_load(a + 8);
+    v[0] = __builtin_shuffle(__builtin_shuffle(A, B, (idx){0, 3, 6, 7}), C, (idx){0, 1, 2, 5});
+    v[1] = __builtin_shuffle(__builtin_shuffle(A, B, (idx){1, 4, 7, 7}), C, (idx){0, 1, 2, 6});
+    v[2] = __builtin_shuffle(__builtin_shuffle(A, B, (idx){2, 5, 5, 5}), C, (idx){0, 1, 4, 7});
+}
+CL_LANE_INLINE void cl_lane_store3(double *a, const cl_lane v[3])
+{
+    typedef long long idx __attribute__((vector_size(32)));
+    const cl_lane X = v[0], Y = v[1], Z = v[2];
+    cl_lane_store(
+        a, __builtin_shuffle(__builtin_shuffle(X, Y, (idx){0, 4, 1, 5}), Z, (idx){0, 1, 4, 2}));
+    cl_lane_store(
+        a + 4, __builtin_shuffle(__builtin_shuffle(Y, Z, (idx){1, 5, 2, 6}), X, (idx){0, 1, 6, 2}));
+    cl_lane_store(
+        a + 8, __builtin_shuffle(__builtin_shuffle(Z, X, (idx){2, 7, 3, 7}), Y, (idx){0, 1, 7, 2}));
+}
 #else
 #define CL_LANES 1
 typedef double cl_lane;
@@ -75,6 +96,14 @@ CL_LANE_INLINE cl_lane cl_lane_load(const double *p) { return *p; }
 CL_LANE_INLINE void cl_lane_store(double *p, cl_lane v) { *p = v; }
 CL_LANE_INLINE cl_lane cl_lane_nearbyint(cl_lane x) { return nearbyint(x); }
 CL_LANE_INLINE void cl_lane_transpose(cl_lane r[CL_LANES]) { (void)r; }
+CL_LANE_INLINE void cl_lane_load3(const double *a, cl_lane v[3])
+{
+    for (int d = 0; d < 3; d++) v[d] = a[d];
+}
+CL_LANE_INLINE void cl_lane_store3(double *a, const cl_lane v[3])
+{
+    for (int d = 0; d < 3; d++) a[d] = v[d];
+}
 #endif
 
 #endif

@@ -15,20 +15,19 @@ static int sphere_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_
     return 0;
 }
 
+/* Cells in blocks of SPHERE_BLOCK, split between threads, each block in
+ * lanes (core/surface.h). */
+#define SPHERE_BLOCK 256
+
 static void sphere_constrain(void *ctx, cl_sim *s)
 {
     (void)ctx;
     cl_cells *c = &s->c;
-    const int nt = cl_threads_for(c->n);
-    CL_FOR_CELLS(i, c->n, {
-        double *x = c->x + 3 * i, *f = c->f + 3 * i, *t = c->t + 3 * i;
-        double n[3] = {x[0], x[1], x[2]};
-        cl_scale(1.0 / cl_norm(n), n);
-        cl_axpy(f, -cl_dot(f, n), n, f);
-        double tn = cl_dot(t, n);
-        t[0] = tn * n[0];
-        t[1] = tn * n[1];
-        t[2] = tn * n[2];
+    const size_t n = c->n, nblocks = (n + SPHERE_BLOCK - 1) / SPHERE_BLOCK;
+    const int nt = cl_threads_for(n);
+    CL_FOR_CELLS(bk, nblocks, {
+        size_t lo = bk * SPHERE_BLOCK, m = n - lo < SPHERE_BLOCK ? n - lo : SPHERE_BLOCK;
+        cl_sphere_tangent_cells(c->x + 3 * lo, c->f + 3 * lo, c->t + 3 * lo, m);
     });
 }
 
@@ -36,8 +35,12 @@ static void sphere_project_all(void *ctx, cl_sim *s)
 {
     double R = *(const double *)ctx;
     cl_cells *c = &s->c;
-    const int nt = cl_threads_for(c->n);
-    CL_FOR_CELLS(i, c->n, cl_sphere_project(c->x + 3 * i, c->u + 3 * i, R););
+    const size_t n = c->n, nblocks = (n + SPHERE_BLOCK - 1) / SPHERE_BLOCK;
+    const int nt = cl_threads_for(n);
+    CL_FOR_CELLS(bk, nblocks, {
+        size_t lo = bk * SPHERE_BLOCK, m = n - lo < SPHERE_BLOCK ? n - lo : SPHERE_BLOCK;
+        cl_sphere_project_cells(c->x + 3 * lo, c->u + 3 * lo, m, R);
+    });
 }
 
 const cl_effect_ops cl_effect_sphere = {
