@@ -139,6 +139,32 @@ static inline void cell_record(const cl_cells *c, size_t i, double *rec)
     r[REC_ID] = (double)c->id[i];
 }
 
+/* The records of cells [lo, lo + m), CL_LANES at a time: the fields as
+ * lanes, turned into rows. */
+CL_VECTOR_CLONES static void cell_records(const cl_cells *restrict c, size_t lo, size_t m,
+                                          double *restrict rec)
+{
+    size_t i = lo;
+    for (; i + CL_LANES <= lo + m; i += CL_LANES) {
+        cl_lane F[CELL_REC];
+        cl_lane_load3(c->x + 3 * i, F + REC_X);
+        cl_lane_load3(c->u + 3 * i, F + REC_U);
+        F[REC_H] = 0.5 * cl_lane_load(c->l + i);
+        double id[CL_LANES];
+        for (int k = 0; k < CL_LANES; k++) id[k] = (double)c->id[i + k];
+        F[REC_ID] = cl_lane_load(id);
+        for (int h = 0; h < CELL_REC; h += CL_LANES) {
+            cl_lane row[CL_LANES];
+            for (int k = 0; k < CL_LANES; k++) row[k] = F[h + k];
+            cl_lane_transpose(row);
+            for (int k = 0; k < CL_LANES; k++)
+                cl_lane_store(rec + CELL_REC * (i + (size_t)k) + h, row[k]);
+        }
+    }
+    for (; i < lo + m; i++) cell_record(c, i, rec);
+}
+#define RECORD_BLOCK 256
+
 typedef struct {
     size_t n; /* live pairs in the block */
     uint32_t i[PAIR_BLOCK], j[PAIR_BLOCK]; /* lower id first */
@@ -595,7 +621,7 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
     double *rec = k->rec;
     for (int q = 0; q < CELL_REC; q++) rec[CELL_REC * n + q] = 0.0; /* the pad lanes' */
     if (nt == 1) {
-        for (size_t i = 0; i < n; i++) cell_record(c, i, rec);
+        cell_records(c, 0, n, rec);
         k->watch[0] = s->watch;
         overflow = linearise ? linearised_pairs(k, s, v, npairs, acc, &k->watch[0])
                              : v->pairs(k, s, 0, npairs, acc, 0, n, NULL, NULL, &k->watch[0]);
@@ -606,7 +632,10 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
         {
             int t = cl_thread_id(), nthr = cl_thread_count();
 #pragma omp for schedule(static)
-            for (size_t i = 0; i < n; i++) cell_record(c, i, rec);
+            for (size_t bk = 0; bk < (n + RECORD_BLOCK - 1) / RECORD_BLOCK; bk++) {
+                const size_t lo = bk * RECORD_BLOCK;
+                cell_records(c, lo, n - lo < RECORD_BLOCK ? n - lo : RECORD_BLOCK, rec);
+            }
             k->watch[t] = s->watch;
             /* equal numbers of live pairs: refreshes leave dropped pairs
              * bunched where the jittering cells' pairs were appended */
