@@ -14,6 +14,7 @@
 #include "../core/threads.h"
 #include "effects.h"
 #include "../core/fastmath.h"
+#include "../core/lanes.h"
 #include "../core/rng.h"
 #include "../core/vec3.h"
 #include <stdlib.h>
@@ -41,26 +42,65 @@ CL_VECTOR_CLONES static void noise_draws(uint64_t seed, uint64_t draw, const uin
     }
 }
 
+/* One cell's force from its magnitude and direction: along a cos + p sin,
+ * p = n x u, n the surface's normal. */
+static inline void noise_force(double mag, double sn, double cs, const double *x, const double *u,
+                               double *f, const int sphere)
+{
+    double a = mag * cs, b = mag * sn;
+    double n[3] = {0.0, 0.0, 1.0}, p[3];
+    if (sphere) {
+        cl_copy(x, n);
+        cl_scale(1.0 / cl_norm(n), n);
+    }
+    cl_cross(n, u, p);
+    for (int d = 0; d < 3; d++) f[d] += a * u[d] + b * p[d];
+}
+
+/* noise_force for cells [0, m) (arrays from their first cell), CL_LANES at
+ * a time (core/lanes.h), with its operations. */
+CL_VECTOR_CLONES static void noise_forces(const double *restrict mag, const double *restrict sn,
+                                          const double *restrict cs, const double *restrict x,
+                                          const double *restrict u, double *restrict f, size_t m,
+                                          int sphere)
+{
+    size_t q = 0;
+    for (; q + CL_LANES <= m; q += CL_LANES) {
+        const cl_lane M = cl_lane_load(mag + q), A = M * cl_lane_load(cs + q),
+                      B = M * cl_lane_load(sn + q);
+        cl_lane U[3], F[3], N[3], P[3];
+        cl_lane_load3(u + 3 * q, U);
+        cl_lane_load3(f + 3 * q, F);
+        if (sphere) {
+            cl_lane_load3(x + 3 * q, N);
+            const cl_lane s = 1.0 / cl_lane_sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+            for (int d = 0; d < 3; d++) N[d] = N[d] * s;
+        } else {
+            N[0] = cl_lane_of(0.0);
+            N[1] = cl_lane_of(0.0);
+            N[2] = cl_lane_of(1.0);
+        }
+        P[0] = N[1] * U[2] - N[2] * U[1];
+        P[1] = N[2] * U[0] - N[0] * U[2];
+        P[2] = N[0] * U[1] - N[1] * U[0];
+        for (int d = 0; d < 3; d++) F[d] = F[d] + (A * U[d] + B * P[d]);
+        cl_lane_store3(f + 3 * q, F);
+    }
+    for (; q < m; q++) {
+        if (sphere) noise_force(mag[q], sn[q], cs[q], x + 3 * q, u + 3 * q, f + 3 * q, 1);
+        else noise_force(mag[q], sn[q], cs[q], x + 3 * q, u + 3 * q, f + 3 * q, 0);
+    }
+}
+
 CL_FLAGS_INLINE void noise_block(const noise_ctx *k, cl_sim *s, size_t lo, size_t m,
                                  const int sphere, const int white)
 {
     cl_cells *c = &s->c;
-    double u0[NOISE_BLOCK], sn[NOISE_BLOCK], cs[NOISE_BLOCK];
+    double u0[NOISE_BLOCK], sn[NOISE_BLOCK], cs[NOISE_BLOCK], mag[NOISE_BLOCK];
     noise_draws(k->seed, s->draw, c->id + lo, m, u0, sn, cs);
-    for (size_t q = 0; q < m; q++) {
-        size_t i = lo + q;
-        double mag = white ? k->sigma * sqrt(-2.0 * log(u0[q])) : k->amplitude * u0[q];
-        double a = mag * cs[q], b = mag * sn[q];
-        const double *u = c->u + 3 * i;
-        double n[3] = {0.0, 0.0, 1.0}, p[3];
-        if (sphere) {
-            cl_copy(c->x + 3 * i, n);
-            cl_scale(1.0 / cl_norm(n), n);
-        }
-        cl_cross(n, u, p);
-        double *f = c->f + 3 * i;
-        for (int d = 0; d < 3; d++) f[d] += a * u[d] + b * p[d];
-    }
+    for (size_t q = 0; q < m; q++)
+        mag[q] = white ? k->sigma * sqrt(-2.0 * log(u0[q])) : k->amplitude * u0[q];
+    noise_forces(mag, sn, cs, c->x + 3 * lo, c->u + 3 * lo, c->f + 3 * lo, m, sphere);
 }
 
 /* One form's blocks, compiled for it: called through a pointer from the
