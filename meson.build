@@ -47,7 +47,7 @@ endforeach
 core_lib = static_library('colony_core',
   'src/core/error.c', 'src/core/rng.c', 'src/core/sha256.c', 'src/core/cells.c',
   'src/core/segment.c', 'src/core/hertz.c', 'src/core/neighbour.c', 'src/core/surface.c',
-  'src/core/scene.c', 'src/core/sim.c', 'src/core/initial.c', 'src/core/threads.c',
+  'src/core/scene.c', 'src/core/forecast.c', 'src/core/forecast_cost.c', 'src/core/sim.c', 'src/core/initial.c', 'src/core/threads.c',
   'src/core/stages.c', 'src/core/guards.c', 'src/core/contact_operator.c', 'src/core/fastest_mode.c', 'src/core/integrator.c', 'src/core/integrator_kit.c',
   integrate_sources,
   dependencies : [m_dep, omp_dep])
@@ -87,7 +87,7 @@ results_dep = declare_dependency(link_with : results_lib, dependencies : [base_d
 jobdb_lib = static_library('colony_jobdb',
   'src/jobdb/db.c', 'src/jobdb/db_fault.c', 'src/jobdb/db_paths.c', db_schema_c, 'src/jobdb/outcome.c', 'src/jobdb/outcome_check.c', 'src/jobdb/jobs.c',
   'src/jobdb/jobs_submit.c', 'src/jobdb/jobs_lease.c', 'src/jobdb/jobs_results.c', 'src/jobdb/jobs_collect.c',
-  'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/jobs_report.c', 'src/jobdb/sweep_progress.c',
+  'src/jobdb/jobs_stats.c', 'src/jobdb/jobs_ensembles.c', 'src/jobdb/jobs_query.c', 'src/jobdb/jobs_report.c', 'src/jobdb/sweep_progress.c', 'src/jobdb/jobs_cost.c',
   'src/jobdb/run_dirs.c',
   dependencies : [base_dep, sqlite_dep, threads_dep])
 jobdb_dep = declare_dependency(link_with : jobdb_lib, dependencies : [base_dep, sqlite_dep, threads_dep])
@@ -110,7 +110,7 @@ endforeach
 runner_lib = static_library('colony_runner', 'src/runner/run_scene.c', 'src/runner/submit.c', 'src/runner/worker.c', 'src/runner/aggregate.c',
   'src/runner/slurm.c', 'src/runner/slurm_task.c', 'src/runner/collect.c', 'src/runner/collect_checks.c', 'src/runner/slurm_submit.c',
   'src/runner/pool.c', 'src/runner/stop.c', 'src/runner/stall.c', 'src/runner/report.c', 'src/runner/report_run.c',
-  'src/runner/report_science.c', report_page_c,
+  'src/runner/report_science.c', 'src/runner/cost.c', 'src/runner/cost_check.c', report_page_c,
   dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep, view_dep])
 runner_dep = declare_dependency(link_with : runner_lib, dependencies : [input_dep, results_dep, jobdb_dep, effects_dep, analysis_dep, view_dep])
 
@@ -118,7 +118,7 @@ colony = executable('colony',
   'src/cli/main.c', 'src/cli/options.c', 'src/cli/cmd_simulate.c', 'src/cli/cmd_schema.c', 'src/cli/cmd_growth.c',
   'src/cli/cmd_inspect.c', 'src/cli/cmd_theory.c', 'src/cli/cmd_submit.c', 'src/cli/cmd_run.c', 'src/cli/cmd_status.c',
   'src/cli/cmd_query.c', 'src/cli/cmd_aggregate.c', 'src/cli/cmd_report.c', 'src/cli/cmd_scene.c',
-  'src/cli/cmd_export.c', 'src/cli/cmd_render.c', 'src/cli/cmd_slurm.c', 'src/cli/cmd_slurm_status.c', 'src/cli/cmd_collect.c',
+  'src/cli/cmd_export.c', 'src/cli/cmd_render.c', 'src/cli/cmd_slurm.c', 'src/cli/cmd_slurm_status.c', 'src/cli/cmd_collect.c', 'src/cli/cmd_calibrate.c',
   dependencies : [runner_dep, view_dep], install : true)
 
 subdir('tests')

@@ -5,6 +5,7 @@
 #include "../jobdb/db.h"
 #include "../input/sweep.h"
 #include "../runner/submit.h"
+#include "../runner/cost.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,7 +16,10 @@ static const char SUBMIT_ABOUT[] =
     "scene: submitting the same sweep twice adds nothing, and a changed parameter adds exactly\n"
     "the new jobs. A job another sweep submitted already becomes this sweep's too: it runs once\n"
     "and counts in both. Prints what was added and what already existed; --list shows every job;\n"
-    "--dry-run writes nothing.";
+    "--dry-run writes nothing, and predicts each job's steps, peak cells, cell-steps and wall "
+    "time\n"
+    "(with --list) and the sweep's totals (jobs, cell-steps, CPU-hours, the longest job) from\n"
+    "this machine's cost model (colony calibrate; docs/cost.md).";
 
 int cmd_submit(int argc, char **argv)
 {
@@ -55,13 +59,15 @@ int cmd_submit(int argc, char **argv)
         /* a dry run against no database: everything would be new */
         printf("sweep %s: %zu jobs; would add %zu (no database at %s yet)\n", sw.name, sw.njobs,
                sw.njobs, path);
+        int bad = cl_cost_sweep_report(NULL, &sw, verbose, stdout, &err);
+        if (bad) cli_report(&err);
         cl_sweep_free(&sw);
-        return 0;
+        return bad ? 1 : 0;
     }
     cl_submit_counts n;
     int rc = cl_submit(&db, &sw, dry, verbose, &n, &err);
-    cl_db_close(&db);
     if (rc) {
+        cl_db_close(&db);
         cli_report(&err);
         cl_sweep_free(&sw);
         return 1;
@@ -72,6 +78,9 @@ int cmd_submit(int argc, char **argv)
         printf("; %zu of those %s another sweep's and %s this one's too", n.joined,
                dry ? "are" : "were", dry ? "would be" : "are now");
     printf(" (%s)\n", path);
+    /* a dry run: what the sweep's jobs will cost, priced by this machine's model */
+    if (dry && (rc = cl_cost_sweep_report(&db, &sw, verbose, stdout, &err)) != 0) cli_report(&err);
+    cl_db_close(&db);
     cl_sweep_free(&sw);
-    return 0;
+    return rc ? 1 : 0;
 }

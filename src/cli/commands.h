@@ -20,6 +20,7 @@ int cmd_render(int argc, char **argv);
 int cmd_slurm(int argc, char **argv);
 int cmd_slurm_status(int argc, char **argv); /* colony slurm status */
 int cmd_collect(int argc, char **argv);
+int cmd_calibrate(int argc, char **argv);
 /* The --db option every database command takes. */
 #define CLI_DB_OPTION(dest)                                                             \
     {                                                                                   \

@@ -38,6 +38,8 @@ static const struct {
      "draw a result's frame (or every frame, a movie) as a PNG picture of capsules"},
     {"growth", cmd_growth,
      "print the predicted colony growth rate for division length and growth rates"},
+    {"calibrate", cmd_calibrate,
+     "measure what a run costs on this machine, for the predictions of submit and run"},
 };
 
 #define NCOMMANDS (sizeof COMMANDS / sizeof *COMMANDS)

@@ -301,4 +301,60 @@ typedef struct {
 } cl_query_sink;
 /* Runs the first statement of a user's SQL (on a read-only connection). */
 int cl_jobs_query(cl_db *db, const char *sql, const cl_query_sink *sink, cl_error *err);
+
+/* ---- what runs cost: cost models and the runs they are fitted on (jobs_cost.c) ---- */
+
+#include "../core/forecast_cost.h"
+
+typedef struct {
+    int64_t id;
+    char host[256], cpu[256], created[32], source[16]; /* source: 'calibrate' or 'jobs' */
+    cl_cost_model model;
+} cl_cost_model_row;
+
+/* Records r (created: now, UTC; the model as its canonical JSON); sets r->id. */
+int cl_jobs_cost_model_add(cl_db *db, cl_cost_model_row *r, cl_error *err);
+/* The newest row of host whose model reads back whole and in range
+ * (cl_cost_model_check); each newer row that does not is named on warn (its
+ * id and what is wrong) and passed over. *found = 0 when none is. */
+int cl_jobs_cost_model_newest(cl_db *db, const char *host, FILE *warn, cl_cost_model_row *out,
+                              int *found, cl_error *err);
+
+/* A done job with a summary: what its finishing attempt cost. */
+typedef struct {
+    int64_t id;
+    const char *key, *sweep, *scene, *result; /* scene: canonical JSON; result: as stored */
+    double cells, steps, cell_steps, attempt_s, wall_s, sim_time;
+} cl_cost_run;
+/* The done jobs of the sweeps named in `sweeps` (comma-separated; NULL: every sweep) whose one
+ * attempt did all the work (attempt_s within 2 % of wall_s), newest first, at most limit
+ * (0: all). */
+int cl_jobs_each_cost_run(cl_db *db, const char *sweeps, long limit,
+                          int (*fn)(void *ctx, const cl_cost_run *r), void *ctx, cl_error *err);
+
+/* Reads a job's stored scene (canonical JSON) into a cl_scene. */
+typedef int (*cl_scene_reader)(const char *json, cl_scene *sc, cl_error *err);
+/* The forecast's fields of a canonical scene, read with SQLite's JSON functions, for code
+ * below the input layer (the progress line); the initial cell list is not read (a list
+ * counts as cells of the mean length). -1 when a field is missing or not in internal units. */
+int cl_jobs_forecast_scene(const char *json, cl_scene *sc, cl_error *err);
+
+/* The cost model fitted on the done jobs of `sweeps` (NULL: all; at most the newest 500),
+ * their scenes read with read; *fitted = 0 (why says so) when fewer than 3 are usable. */
+int cl_jobs_cost_fit(cl_db *db, const char *sweeps, cl_scene_reader read, cl_cost_model *m,
+                     int *fitted, char *why, size_t size, cl_error *err);
+
+/* Which model predicts, and the sentence that names it. */
+typedef enum { CL_COST_FROM_ROW, CL_COST_FROM_JOBS, CL_COST_FROM_DEFAULT } cl_cost_from;
+typedef struct {
+    cl_cost_model m;
+    int from; /* cl_cost_from */
+    char source[600]; /* "cost model: colony calibrate on HOST (CPU) at DATE", ... */
+} cl_cost_choice;
+/* A fit on this database's done jobs when CL_COST_FIT_JOBS or more are usable (read NULL: not
+ * tried), else the newest valid row of host, else the built-in default; damaged rows are named
+ * on warn (NULL: passed over silently). */
+#define CL_COST_FIT_JOBS 8
+int cl_jobs_cost_choose(cl_db *db, const char *host, cl_scene_reader read, FILE *warn,
+                        cl_cost_choice *c, cl_error *err);
 #endif
