@@ -167,6 +167,35 @@ long cl_cost_propose_time(const double *task_s, size_t n, long signal_s, char *o
     return minutes * 60;
 }
 
+int cl_cost_array_price(const cl_cost_model *m, const char *const *scenes, const char *const *keys,
+                        size_t n, size_t K, long signal_s, cl_cost_array *out, cl_error *err)
+{
+    memset(out, 0, sizeof *out);
+    K = K ? K : 1;
+    size_t ntasks = (n + K - 1) / K;
+    double *task = calloc(ntasks ? ntasks : 1, sizeof *task);
+    if (!task) return cl_fail(err, CL_ENOMEM, "out of memory");
+    for (size_t k = 0; k < n; k++) {
+        cl_job_cost c;
+        int rc = cl_cost_job(m, scenes[k], &c, err);
+        if (rc) {
+            free(task);
+            return rc;
+        }
+        cl_cost_totals_add(&out->totals, keys[k], &c);
+        task[k / K] += c.wall_s;
+    }
+    if (!out->totals.unpredicted && ntasks) {
+        out->seconds = cl_cost_propose_time(task, ntasks, signal_s, out->time, sizeof out->time);
+        double *v = task;
+        qsort(v, ntasks, sizeof *v, cmp_double);
+        size_t rank = (size_t)ceil(0.95 * (double)ntasks);
+        out->q95_s = v[rank > 0 ? rank - 1 : 0];
+    }
+    free(task);
+    return 0;
+}
+
 long cl_cost_slurm_seconds(const char *t)
 {
     long f[4] = {0};

@@ -52,6 +52,17 @@ int cl_cost_sweep_report(cl_db *db, const cl_sweep *sw, int list, FILE *out, cl_
  * rounded up to whole minutes; as seconds, and as Slurm's H:MM:00 in out. */
 #define CL_COST_TIME_SAFETY 1.5
 long cl_cost_propose_time(const double *task_s, size_t n, long signal_s, char *out, size_t size);
+/* An array's jobs priced: scenes[k] and keys[k] for k < n, run K per task in that order; the
+ * proposed --time (time, seconds; "" and 0 when a job has no prediction) from its tasks. */
+typedef struct {
+    cl_cost_totals totals;
+    double q95_s; /* the tasks' 95th percentile, s */
+    long seconds;
+    char time[32];
+} cl_cost_array;
+int cl_cost_array_price(const cl_cost_model *m, const char *const *scenes, const char *const *keys,
+                        size_t n, size_t K, long signal_s, cl_cost_array *out, cl_error *err);
+
 /* Slurm's --time (M, M:S, H:M:S, D-H, D-H:M, D-H:M:S) in seconds; -1 when not one. */
 long cl_cost_slurm_seconds(const char *t);
 

@@ -7,6 +7,7 @@
 #include "slurm_submit.h"
 #include "collect.h"
 #include "submit.h"
+#include "cost.h"
 #include "../base/strbuf.h"
 #include "../base/fsutil.h"
 #include "../base/names.h"
@@ -150,6 +151,7 @@ typedef struct {
     long maxarr;
     char *self, *runs, *sdir, *logdir;
     FILE *out;
+    cl_cost_choice cost; /* what prices the arrays' tasks, to propose --time */
     cl_error err;
 } submission;
 
@@ -383,16 +385,64 @@ static int record_array(submission *u, const char *id, size_t first, size_t end,
     return rc;
 }
 
+/* The predicted cost of jobs pick[first..end), K per task: the time limit proposed from it
+   goes into opts when none was given; a given one below it is warned about. */
+static int price_array(submission *u, const char *sweep, size_t first, size_t end, size_t K,
+                       cl_slurm_submit_opts *opts)
+{
+    size_t n = end - first;
+    const char **scenes = malloc((n ? n : 1) * sizeof *scenes),
+               **keys = malloc((n ? n : 1) * sizeof *keys);
+    int rc = scenes && keys ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
+    for (size_t k = 0; !rc && k < n; k++) {
+        scenes[k] = u->l.v[u->pick[first + k]].scene;
+        keys[k] = u->l.v[u->pick[first + k]].key;
+    }
+    long signal_s = u->o.s.signal_seconds > 0 ? u->o.s.signal_seconds : 120;
+    cl_cost_array a;
+    if (!rc) rc = cl_cost_array_price(&u->cost.m, scenes, keys, n, K, signal_s, &a, &u->err);
+    free(scenes);
+    free(keys);
+    if (rc) return rc;
+    cl_cost_totals_print(u->out, sweep, &a.totals, &u->cost, "# ");
+    if (!a.seconds) {
+        fprintf(u->out, "# no --time proposed: %zu of its jobs have no prediction\n",
+                a.totals.unpredicted);
+        return 0;
+    }
+    char q[48];
+    cl_cost_duration(a.q95_s, q, sizeof q);
+    fprintf(u->out,
+            "# proposed --time=%s: the 95th percentile of its tasks' predictions (%s for %zu "
+            "job%s each) x %.1f, plus the %ld s before the limit when a task checkpoints\n",
+            a.time, q, K, K == 1 ? "" : "s", CL_COST_TIME_SAFETY, signal_s);
+    if (!opts->s.time[0]) {
+        snprintf(opts->s.time, sizeof opts->s.time, "%s", a.time);
+        fprintf(u->out, "# no --time given: %s uses the proposed --time=%s\n", sweep, a.time);
+    } else {
+        long given = cl_cost_slurm_seconds(opts->s.time);
+        if (given >= 0 && given < a.seconds)
+            fprintf(stderr,
+                    "colony slurm submit: warning: --time=%s for %s is below the predicted "
+                    "--time=%s (%s per task, x %.1f, + %ld s): its tasks may reach the limit and "
+                    "need colony slurm submit --failed\n",
+                    opts->s.time, sweep, a.time, q, CL_COST_TIME_SAFETY, signal_s);
+    }
+    return 0;
+}
+
 /* one array for jobs pick[first..end) of one sweep */
 static int submit_array(submission *u, const char *sweep, size_t first, size_t end,
                         const char *stamp, int narray)
 {
     size_t K = u->o.s.chunk > 0 ? (size_t)u->o.s.chunk : 1, njobs = end - first,
            ntasks = (njobs + K - 1) / K;
+    cl_slurm_submit_opts opts = u->o; /* this array's: its --time proposed when none was given */
+    if (price_array(u, sweep, first, end, K, &opts)) return u->err.code ? u->err.code : CL_EINPUT;
     char *list = cl_strdupf("%s/%s-%s-%d-%ld.list", u->sdir, sweep, stamp, narray, (long)getpid());
     char *script = cl_strdupf("%s/%s-%s-%d-%ld.sh", u->sdir, sweep, stamp, narray, (long)getpid());
     int rc = list && script ? 0 : cl_fail(&u->err, CL_ENOMEM, "out of memory");
-    char *text = rc ? NULL : cl_slurm_script(&u->o, sweep, list, u->logdir, ntasks, &u->err);
+    char *text = rc ? NULL : cl_slurm_script(&opts, sweep, list, u->logdir, ntasks, &u->err);
     if (!rc && !text) rc = u->err.code ? u->err.code : CL_EINPUT;
     char id[64];
     if (!rc && u->dry)
@@ -458,6 +508,7 @@ static int submit(submission *u, const char *const *targets, size_t ntargets,
         return 0;
     }
     int rc = check_rows(u);
+    if (!rc) rc = cl_cost_choose(u->scratch ? NULL : &u->db, stderr, &u->cost, &u->err);
     if (!rc) rc = prepare_dirs(u);
     return rc ? rc : submit_arrays(u);
 }
