@@ -48,6 +48,7 @@ endforeach
 test('simulate', bash, args : [files('cli/simulate.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
 test('inspect', bash, args : [files('cli/inspect.sh'), colony, meson.project_source_root() / 'jobs/scenes'], suite : 'cli', timeout : 300)
 test('defects', bash, args : [files('cli/defects.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
+test('cost', bash, args : [files('cli/cost.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('sweeps', bash, args : [files('cli/sweeps.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)
 test('sweep_members', bash, args : [files('cli/sweep_members.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 120)
 test('concurrency', bash, args : [files('cli/concurrency.sh'), colony, meson.project_source_root()], suite : 'cli', timeout : 300)

@@ -98,14 +98,15 @@ int cmd_calibrate(int argc, char **argv)
         CLI_DB_OPTION(&dbflag),
         {0},
     };
-    const cli_spec spec = {"colony calibrate",
-                           NULL,
-                           0,
-                           0,
-                           CALIBRATE_ABOUT,
-                           "colony calibrate\ncolony calibrate --from-jobs --sweep sphere-paper\n"
-                           "colony calibrate --fit flat-channel,flat-inward --predict sphere-paper",
-                           .opts = opts};
+    const cli_spec spec = {
+        "colony calibrate",
+        NULL,
+        0,
+        0,
+        CALIBRATE_ABOUT,
+        "colony calibrate --seconds 10\ncolony calibrate --from-jobs --sweep demo\n"
+        "colony calibrate --fit demo --predict demo",
+        .opts = opts};
     int done = cli_parse(&spec, argc, argv, NULL, NULL);
     if (done != CLI_GO) return done;
     if (!(seconds >= 1 && seconds <= 600)) {

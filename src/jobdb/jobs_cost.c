@@ -34,12 +34,13 @@ int cl_jobs_cost_model_add(cl_db *db, cl_cost_model_row *r, cl_error *err)
 }
 
 /* columns 5..: json_valid, then each parameter's type and value */
-#define MODEL_COLS                                                                       \
-    "json_valid(model), json_type(model, '$.step_s'), json_extract(model, '$.step_s'), " \
-    "json_type(model, '$.cell_step_s'), json_extract(model, '$.cell_step_s'), "          \
-    "json_type(model, '$.size_exponent'), json_extract(model, '$.size_exponent'), "      \
-    "json_type(model, '$.reference_cells'), json_extract(model, '$.reference_cells'), "  \
-    "json_type(model, '$.observations'), json_extract(model, '$.observations')"
+/* columns 6..: json_valid, then each parameter's type and value (NULL when not JSON) */
+#define MODEL_PARAM(name)                                                               \
+    ", CASE WHEN json_valid(model) THEN json_type(model, '$." name "') END, CASE WHEN " \
+    "json_valid(model) THEN json_extract(model, '$." name "') END"
+#define MODEL_COLS                                                       \
+    "json_valid(model)" MODEL_PARAM("step_s") MODEL_PARAM("cell_step_s") \
+        MODEL_PARAM("size_exponent") MODEL_PARAM("reference_cells") MODEL_PARAM("observations")
 
 static int is_number(sqlite3_stmt *st, int col)
 {
