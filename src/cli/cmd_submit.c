@@ -5,6 +5,7 @@
 #include "../jobdb/db.h"
 #include "../input/sweep.h"
 #include "../runner/submit.h"
+#include "../runner/cost.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,9 +16,11 @@ static const char SUBMIT_ABOUT[] =
     "scene: submitting the same sweep twice adds nothing, and a changed parameter adds exactly\n"
     "the new jobs. A job another sweep submitted already becomes this sweep's too: it runs once\n"
     "and counts in both. Prints what was added and what already existed; --list shows every job;\n"
-    "--dry-run writes nothing. A sweep may ask for a standard error instead of a seed range\n"
-    "(precision:): its pilot seeds are recorded now, the rest held back until the pilot decides\n"
-    "how many each group takes (docs/sweeps.md).";
+    "--dry-run writes nothing, and predicts each job's steps, peak cells, cell-steps and wall\n"
+    "time (with --list) and the sweep's totals (jobs, cell-steps, CPU-hours, the longest job)\n"
+    "from this machine's cost model (colony calibrate; docs/cost.md). A sweep may ask for a\n"
+    "standard error instead of a seed range (precision:): its pilot seeds are recorded now,\n"
+    "the rest held back until the pilot decides how many each group takes (docs/sweeps.md).";
 
 int cmd_submit(int argc, char **argv)
 {
@@ -67,13 +70,15 @@ int cmd_submit(int argc, char **argv)
             printf("; %zu seed%s held back until the pilot of %s precision target decides", held,
                    held == 1 ? "" : "s", held == 1 ? "its" : "their");
         printf(" (no database at %s yet)\n", path);
+        int bad = cl_cost_sweep_report(NULL, &sw, verbose, stdout, &err);
+        if (bad) cli_report(&err);
         cl_sweep_free(&sw);
-        return 0;
+        return bad ? 1 : 0;
     }
     cl_submit_counts n;
     int rc = cl_submit(&db, &sw, dry, verbose, &n, &err);
-    cl_db_close(&db);
     if (rc) {
+        cl_db_close(&db);
         cli_report(&err);
         cl_sweep_free(&sw);
         return 1;
@@ -87,6 +92,9 @@ int cmd_submit(int argc, char **argv)
         printf("; %zu seed%s held back until the pilot of %s precision target decides", n.held,
                n.held == 1 ? "" : "s", n.held == 1 ? "its" : "their");
     printf(" (%s)\n", path);
+    /* a dry run: what the sweep's jobs will cost, priced by this machine's model */
+    if (dry && (rc = cl_cost_sweep_report(&db, &sw, verbose, stdout, &err)) != 0) cli_report(&err);
+    cl_db_close(&db);
     cl_sweep_free(&sw);
-    return 0;
+    return rc ? 1 : 0;
 }
