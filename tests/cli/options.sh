@@ -8,7 +8,7 @@ set -u
 colony=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 . "$(dirname "$0")/lib.sh"
 cd "$tmp"
-cmds=(simulate submit run collect status query aggregate inspect theory scene schema export render growth
+cmds=(simulate submit run collect status query aggregate inspect theory scene schema export render growth calibrate
       "slurm submit" "slurm status" "slurm cancel" "slurm task")
 for c in "${cmds[@]}"; do
   "$colony" $c --help > help.txt 2>&1
