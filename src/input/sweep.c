@@ -471,7 +471,7 @@ static int expand_case_with(loader *L, const case_spec *top, const case_spec *cs
                     max, size > max ? "over " : "", size > max ? max : size);
     }
     L->planned += size;
-    size_t idx[2 * MAX_AXES] = {0};
+    size_t idx[2 * MAX_AXES + 1] = {0}; /* and a precision target's seed axis */
     /* every set, zip and axis of the sweep and of the case: up to 6 * MAX_AXES */
     size_t cap = (size_t)top->nset + (size_t)(cs ? cs->nset : 0) + (size_t)nzip + (size_t)nax;
     assignment *as = malloc((cap ? cap : 1) * sizeof *as),

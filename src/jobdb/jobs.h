@@ -154,6 +154,9 @@ typedef struct {
  * runs. Another target recorded for the group is refused (CL_EINPUT) naming both. */
 int cl_jobs_submit_precision(cl_jobs_submission *s, const cl_precision_record *t, long *seeds,
                              cl_error *err);
+/* 0 unless the submission's sweep already has, in group j->grp, seed j->seed as another scene
+ * (a job, or a held seed, of another key): then CL_EINPUT naming both (its base scene changed). */
+int cl_jobs_submit_seed_free(cl_jobs_submission *s, const cl_job_record *j, cl_error *err);
 /* Holds back job j (a seed beyond its group's pilot) until the group's pilot decides. */
 int cl_jobs_submit_hold(cl_jobs_submission *s, const cl_job_record *j, cl_error *err);
 
@@ -180,13 +183,15 @@ int cl_jobs_precision_groups(cl_db *db, const char *sweep, cl_precision_groups *
 /* Settles a group: records that it takes `seeds` seeds (and why), makes its held seeds below
  * first_seed + seeds jobs of its sweep (a key another sweep has already is joined) and drops
  * the rest; one transaction. A held row whose key is not the SHA-256 of its scene, or whose
- * seed is out of the group's range, refuses the whole decision (CL_EINPUT, nothing changed).
- * *added: the jobs made or joined; 0 with nothing done when another process settled it first. */
+ * seed is out of the group's range or not its scene's, or whose parameters are not the
+ * group's, refuses the whole decision (CL_EINPUT, nothing changed). *added: the jobs made or
+ * joined; *settled: 1 when this call recorded the decision, 0 (nothing done) when another
+ * process settled it first or the group's jobs are no longer all done. */
 /* The canonical scene of one job of group grp in sweep (the lowest seed's): a heap string,
  * or NULL in *scene when the group has no job. */
 int cl_jobs_group_scene(cl_db *db, const char *sweep, const char *grp, char **scene, cl_error *err);
 int cl_jobs_precision_settle(cl_db *db, const char *sweep, const char *grp, long seeds,
-                             const char *reason, long *added, cl_error *err);
+                             const char *reason, long *added, int *settled, cl_error *err);
 
 /* ---- a worker's jobs (jobs_lease.c) ---- */
 

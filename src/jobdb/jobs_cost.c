@@ -4,6 +4,7 @@
  * for the forecast, and the choice of model that names its source. */
 #include "jobs_sql.h"
 #include "../core/integrator.h"
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -196,6 +197,12 @@ static int method_named(const char *name)
     return -1;
 }
 
+/* x is a whole number from 0 to max */
+static int whole_at_most(double x, double max)
+{
+    return isfinite(x) && x >= 0 && x <= max && floor(x) == x;
+}
+
 int cl_jobs_forecast_scene(const char *json, cl_scene *sc, cl_error *err)
 {
     double radius = 0, d0 = 0, drag = 0, rate = NAN, spread = 0, ld = 0, stiff = 0, period = 0,
@@ -261,6 +268,12 @@ int cl_jobs_forecast_scene(const char *json, cl_scene *sc, cl_error *err)
     if (rc) return rc;
     if (!(d0 > 0) || !(drag > 0) || !(dt > 0))
         return cl_fail(err, CL_EINPUT, "the scene has no cell diameter, drag or dt");
+    /* counts read back as numbers: whole and in range before they become integers */
+    if (!whole_at_most(count, INT_MAX) || !whole_at_most(cells, (double)LONG_MAX / 2) ||
+        !whole_at_most(steps, (double)LONG_MAX / 2))
+        return cl_fail(err, CL_EINPUT,
+                       "the scene's initial.count, stop.cells or stop.steps is not a whole number "
+                       "in range");
     sc->surface.radius = radius;
     sc->cells.diameter = d0;
     sc->cells.drag = drag;
@@ -361,7 +374,8 @@ int cl_jobs_cost_choose(cl_db *db, const char *host, cl_scene_reader read, FILE 
     if (fitted && c->m.observations >= CL_COST_FIT_JOBS) {
         c->from = CL_COST_FROM_JOBS;
         snprintf(c->source, sizeof c->source,
-                 "cost model: fitted on %ld finished jobs of this database on %s",
+                 "cost model: fitted on %ld finished jobs of this database (on the machines "
+                 "that ran them; this is %s)",
                  c->m.observations, host);
         return 0;
     }

@@ -107,7 +107,7 @@ typedef struct {
     cl_db *db;
     const char *sweep, *grp;
     long long first_seed;
-    long seeds, added;
+    long seeds, added, pilot, max;
     char now[32];
     sqlite3_stmt *held, *ins, *id, *member, *ev;
 } settling;
@@ -132,6 +132,33 @@ static int key_of_scene(const char *key, const char *scene)
     cl_sha256_final(&h, d);
     cl_sha256_hex(d, hex);
     return !strcmp(hex, key);
+}
+
+/* whether canonical JSON text has the pair "seed":seed (followed by ',' or '}') */
+static const char *seed_pair(const char *json, long long seed, size_t *len)
+{
+    char pair[48];
+    int n = snprintf(pair, sizeof pair, "\"seed\":%lld", seed);
+    for (const char *p = strstr(json, pair); p; p = strstr(p + 1, pair))
+        if (p[n] == ',' || p[n] == '}') {
+            *len = (size_t)n;
+            return p;
+        }
+    return NULL;
+}
+
+/* whether params (canonical, with "seed":seed) less its seed is grp */
+static int params_in_group(const char *params, long long seed, const char *grp)
+{
+    size_t n, plen = strlen(params);
+    const char *p = seed_pair(params, seed, &n);
+    if (!p) return 0;
+    size_t at = (size_t)(p - params), end = at + n;
+    if (params[end] == ',') end++; /* "seed":1,"x":2 -> "x":2 */
+    else if (at > 1 && params[at - 1] == ',') at--; /* "x":2,"seed":1} -> "x":2} */
+    size_t glen = strlen(grp);
+    return glen == plen - (end - at) && !strncmp(grp, params, at) &&
+           !strcmp(grp + at, params + end);
 }
 
 /* one held seed that the group takes: a new job of the sweep, or an existing one joined */
@@ -213,14 +240,20 @@ static int take_held(settling *t, cl_error *err)
         long long seed = sqlite3_column_int64(t->held, 0);
         const char *key = cl_sql_col_text(t->held, 1), *params = cl_sql_col_text(t->held, 2),
                    *scene = cl_sql_col_text(t->held, 3);
-        if (!key_of_scene(key, scene) || seed < t->first_seed) {
+        size_t n;
+        const char *why = !key_of_scene(key, scene) ? "its key is not the SHA-256 of its scene"
+                          : seed < t->first_seed || seed - t->first_seed >= t->max
+                              ? "its seed is outside the group's range"
+                          : !seed_pair(scene, seed, &n) ? "its scene has another seed"
+                          : !params_in_group(params, seed, t->grp)
+                              ? "its parameters are not the group's with its seed"
+                              : NULL;
+        if (why) {
             cl_text_shown sh = {0};
             rc = cl_fail_at(err, CL_EINPUT, t->db->path, 0, 0,
                             "the held seed %lld of group %.300s in sweep %s is damaged (%s): "
                             "nothing was changed",
-                            seed, cl_text_show(&sh, t->grp), t->sweep,
-                            seed < t->first_seed ? "a seed below the group's first"
-                                                 : "its key is not the SHA-256 of its scene");
+                            seed, cl_text_show(&sh, t->grp), t->sweep, why);
             cl_text_shown_free(&sh);
             break;
         }
@@ -232,18 +265,24 @@ static int take_held(settling *t, cl_error *err)
 }
 
 int cl_jobs_precision_settle(cl_db *db, const char *sweep, const char *grp, long seeds,
-                             const char *reason, long *added, cl_error *err)
+                             const char *reason, long *added, int *settled, cl_error *err)
 {
     *added = 0;
+    *settled = 0;
     settling t = {.db = db, .sweep = sweep, .grp = grp, .seeds = seeds};
     cl_db_now(t.now);
     int rc = cl_db_begin(db, err);
     if (rc) return rc;
     /* settled already (by another worker meanwhile)? then nothing */
     sqlite3_stmt *st;
+    /* and its pilot still done as it was read (every job of the group done, at least the
+       pilot's): the decision is of those results */
     rc = cl_sql_prepare(db,
-                        "SELECT first_seed, seeds IS NULL FROM precision_groups WHERE sweep = ? "
-                        "AND grp = ?",
+                        "SELECT p.first_seed, p.seeds IS NULL, p.pilot, p.max_seeds, (SELECT "
+                        "count(*) FROM sweep_jobs m JOIN jobs j ON j.id = m.job WHERE m.sweep = "
+                        "p.sweep AND m.grp = p.grp AND j.status != 'done'), (SELECT count(*) FROM "
+                        "sweep_jobs m WHERE m.sweep = p.sweep AND m.grp = p.grp) FROM "
+                        "precision_groups p WHERE p.sweep = ? AND p.grp = ?",
                         &st, "read the precision targets", err);
     int open = 0;
     if (!rc) {
@@ -252,7 +291,10 @@ int cl_jobs_precision_settle(cl_db *db, const char *sweep, const char *grp, long
         int r = sqlite3_step(st);
         if (r == SQLITE_ROW) {
             t.first_seed = sqlite3_column_int64(st, 0);
-            open = sqlite3_column_int(st, 1);
+            t.pilot = (long)sqlite3_column_int64(st, 2);
+            t.max = (long)sqlite3_column_int64(st, 3);
+            open = sqlite3_column_int(st, 1) && sqlite3_column_int64(st, 4) == 0 &&
+                   sqlite3_column_int64(st, 5) >= t.pilot;
         } else if (r != SQLITE_DONE) rc = cl_db_fail(db, r, "read the precision targets", err);
         sqlite3_finalize(st);
     }
@@ -288,5 +330,6 @@ int cl_jobs_precision_settle(cl_db *db, const char *sweep, const char *grp, long
         return rc;
     }
     *added = t.added;
+    *settled = open;
     return 0;
 }

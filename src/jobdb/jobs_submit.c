@@ -249,3 +249,32 @@ int cl_jobs_submit_hold(cl_jobs_submission *s, const cl_job_record *j, cl_error 
     sqlite3_finalize(st);
     return rc;
 }
+
+int cl_jobs_submit_seed_free(cl_jobs_submission *s, const cl_job_record *j, cl_error *err)
+{
+    sqlite3_stmt *st;
+    int rc = cl_sql_prepare(
+        s->db,
+        "SELECT j.key FROM sweep_jobs m JOIN jobs j ON j.id = m.job WHERE m.sweep = ?1 AND m.grp "
+        "= ?2 AND j.seed = ?3 AND j.key != ?4 UNION ALL SELECT key FROM precision_seeds WHERE "
+        "sweep = ?1 AND grp = ?2 AND seed = ?3 AND key != ?4 LIMIT 1",
+        &st, "look up a group's seed", err);
+    if (rc) return rc;
+    sqlite3_bind_text(st, 1, s->sweep, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, j->grp, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(st, 3, (sqlite3_int64)j->seed);
+    sqlite3_bind_text(st, 4, j->key, -1, SQLITE_STATIC);
+    int r = sqlite3_step(st);
+    if (r == SQLITE_ROW) {
+        cl_text_shown sh = {0};
+        rc = cl_fail_at(err, CL_EINPUT, s->db->path, 0, 0,
+                        "seed %llu of group %.300s in sweep %s was submitted with another scene "
+                        "(job %.16s): the sweep's base scene or a fixed value changed since; "
+                        "submit the changed sweep under a new name",
+                        (unsigned long long)j->seed, cl_text_show(&sh, j->grp), s->sweep,
+                        cl_text_show(&sh, cl_sql_col_text(st, 0)));
+        cl_text_shown_free(&sh);
+    } else if (r != SQLITE_DONE) rc = cl_db_fail(s->db, r, "look up a group's seed", err);
+    sqlite3_finalize(st);
+    return rc;
+}

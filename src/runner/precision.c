@@ -39,11 +39,33 @@ static int fail_at(const cl_precision *t, cl_sweep_at at, cl_error *err, const c
     return cl_fail_at(err, CL_EINPUT, t->file, at.line, at.column, "%s", msg);
 }
 
+/* whether the scene's time cadence takes a frame at t (h) */
+static int on_cadence(const cl_outcome_expect *an, double t)
+{
+    double every = an->s.every, k = every > 0 ? t / every : NAN;
+    return every > 0 && near(k, nearbyint(k)) &&
+           !(an->s.until > 0 && t > an->s.until * (1 + CL_OUTCOME_TARGET_TOLERANCE));
+}
+
+/* a target value both a coverage frame and a time frame have: the database keeps both under
+   the same target (slice_stats.target), so their slices cannot be told apart */
+static int check_unambiguous(const cl_precision *t, const cl_outcome_expect *an, cl_error *err)
+{
+    int coverage = 0;
+    for (int k = 0; k < an->s.ncoverages; k++) coverage |= near(an->coverages[k], t->frame);
+    if (!coverage || !on_cadence(an, t->frame)) return 0;
+    return fail_at(t, t->at_frame, err,
+                   "the scene analyses both at coverage %g and at time %g h (analysis.every), "
+                   "which its slice rows keep under one target: take another frame, or drop one "
+                   "of the two from the scene's analysis",
+                   t->frame, t->frame);
+}
+
 static int check_frame(const cl_precision *t, const cl_outcome_expect *an, cl_error *err)
 {
     if (!t->by_time) {
         for (int k = 0; k < an->s.ncoverages; k++)
-            if (near(an->coverages[k], t->frame)) return 0;
+            if (near(an->coverages[k], t->frame)) return check_unambiguous(t, an, err);
         char list[300] = "none";
         size_t used = 0;
         for (int k = 0; k < an->s.ncoverages && used + 1 < sizeof list; k++)
@@ -66,7 +88,7 @@ static int check_frame(const cl_precision *t, const cl_outcome_expect *an, cl_er
         return fail_at(t, t->at_frame, err,
                        "the scene stops at %g h (stop.time), before the frame at %g h", an->s.until,
                        t->frame);
-    return 0;
+    return check_unambiguous(t, an, err);
 }
 
 static int check_slices(const cl_precision *t, const cl_scene *sc, const cl_outcome_expect *an,
@@ -275,8 +297,11 @@ static int decide(cl_db *db, const cl_precision_group *g, const char *label, FIL
     describe(&s, &d, &gt, g->pilot, g->max, why, sizeof why);
     slice_set_free(&s);
     long added = 0;
-    if ((rc = cl_jobs_precision_settle(db, g->sweep, g->grp, d.seeds, why, &added, err)) != 0)
+    int settled = 0;
+    if ((rc = cl_jobs_precision_settle(db, g->sweep, g->grp, d.seeds, why, &added, &settled,
+                                       err)) != 0)
         return rc;
+    if (!settled) return 0; /* decided elsewhere meanwhile, or its pilot changed: next time */
     c->decided++;
     c->added += (size_t)added;
     if (report) {
@@ -289,8 +314,8 @@ static int decide(cl_db *db, const cl_precision_group *g, const char *label, FIL
     return 0;
 }
 
-int cl_precision_advance(cl_db *db, const char *sweep, FILE *report, cl_precision_counts *counts,
-                         cl_error *err)
+int cl_precision_advance(cl_db *db, const char *sweep, FILE *report, FILE *warn,
+                         cl_precision_counts *counts, cl_error *err)
 {
     memset(counts, 0, sizeof *counts);
     cl_precision_groups l;
@@ -309,10 +334,10 @@ int cl_precision_advance(cl_db *db, const char *sweep, FILE *report, cl_precisio
             group_label(g, &l, label, sizeof label);
             int r = decide(db, g, label, report, counts, &e);
             if (r == CL_EINPUT) { /* damaged in the database: named, the group left undecided */
-                if (report) {
+                if (warn) {
                     char msg[1200];
                     cl_error_format(&e, msg, sizeof msg);
-                    fprintf(report, "colony: %s\n", msg);
+                    fprintf(warn, "colony: %s\n", msg);
                 }
                 counts->blocked++;
             } else if (r) {

@@ -32,10 +32,10 @@ typedef struct {
 
 /* Decides every group of sweep (NULL: every sweep) whose pilot is done, and
  * makes the seeds it takes jobs; says so on report (NULL: quiet). A damaged
- * target or held seed read back from the database is named on report and the
- * group left undecided. */
-int cl_precision_advance(cl_db *db, const char *sweep, FILE *report, cl_precision_counts *counts,
-                         cl_error *err);
+ * target or held seed read back from the database is named on warn (NULL:
+ * not) and the group left undecided (counted blocked). */
+int cl_precision_advance(cl_db *db, const char *sweep, FILE *report, FILE *warn,
+                         cl_precision_counts *counts, cl_error *err);
 
 /* How far a group is from its target, from its done jobs. */
 typedef struct {

@@ -488,30 +488,39 @@ static int submit_arrays(submission *u)
 }
 
 /* The precision groups of the sweeps whose pilot is done (collected) decided, the seeds they
-   take made jobs to submit now; *waiting: the groups whose pilot is not done yet. There is no
-   daemon to do it when the pilot's arrays end: the next slurm submit does. */
-static int decide_pilots(submission *u, size_t *waiting)
+   take made jobs to submit now; *waiting: the groups whose pilot is not done yet, *blocked:
+   those whose pilot cannot finish by itself (a failed job; a damaged row, named). There is no
+   daemon to decide when the pilot's arrays end: the next slurm submit does. */
+static int decide_pilots(submission *u, size_t *waiting, size_t *blocked)
 {
-    *waiting = 0;
+    *waiting = *blocked = 0;
     for (size_t t = 0; t < u->ntargets; t++) {
         cl_precision_counts pc;
-        if (cl_precision_advance(&u->db, u->names[t], u->out, &pc, &u->err)) return -1;
-        *waiting += pc.waiting + pc.blocked;
+        if (cl_precision_advance(&u->db, u->names[t], u->out, stderr, &pc, &u->err)) return -1;
+        *waiting += pc.waiting;
+        *blocked += pc.blocked;
     }
     return 0;
 }
 
-static void say_waiting(const submission *u, size_t waiting)
+static void say_waiting(const submission *u, size_t waiting, size_t blocked)
 {
-    if (!waiting) return;
-    fprintf(u->out,
-            "%zu precision group%s wait%s for %s pilot: once its jobs have finished, run colony "
-            "slurm submit",
-            waiting, waiting == 1 ? "" : "s", waiting == 1 ? "s" : "",
-            waiting == 1 ? "its" : "their");
-    for (size_t t = 0; t < u->ntargets; t++) fprintf(u->out, " %s", u->names[t]);
-    fprintf(u->out, " again: it collects them, decides the seeds each group takes and submits "
-                    "those (colony status shows the pilots)\n");
+    if (waiting) {
+        fprintf(u->out,
+                "%zu precision group%s wait%s for %s pilot: once its jobs have finished, run "
+                "colony slurm submit",
+                waiting, waiting == 1 ? "" : "s", waiting == 1 ? "s" : "",
+                waiting == 1 ? "its" : "their");
+        for (size_t t = 0; t < u->ntargets; t++) fprintf(u->out, " %s", u->names[t]);
+        fprintf(u->out, " again: it collects them, decides the seeds each group takes and submits "
+                        "those (colony status shows the pilots)\n");
+    }
+    if (blocked)
+        fprintf(u->out,
+                "%zu precision group%s cannot decide: a pilot job failed (colony slurm submit "
+                "--failed runs it again; colony status names it) or the group's row is damaged "
+                "(named above)\n",
+                blocked, blocked == 1 ? "" : "s");
 }
 
 /* everything after the options: the database, the sweeps, the jobs, the arrays */
@@ -532,22 +541,22 @@ static int submit(submission *u, const char *const *targets, size_t ntargets,
     u->o.colony = u->self;
     u->o.db_path = u->dbpath;
     if (!u->dry && cl_collect_inbox(u->dbpath, stderr, &u->err)) return -1;
-    size_t waiting = 0;
-    if (!u->dry && decide_pilots(u, &waiting)) return -1;
+    size_t waiting = 0, blocked = 0;
+    if (!u->dry && decide_pilots(u, &waiting, &blocked)) return -1;
     if (cl_jobs_unfinished(&u->db, (const char *const *)u->names, (int)u->ntargets, 1, &u->l,
                            &u->err))
         return -1;
     if (cluster_config(u, &have_slurm, &acct) || pick_jobs(u, have_slurm)) return -1;
     if (u->npick == 0) {
         fprintf(u->out, "nothing to submit\n");
-        say_waiting(u, waiting);
+        say_waiting(u, waiting, blocked);
         return 0;
     }
     int rc = check_rows(u);
     if (!rc) rc = cl_cost_choose(u->scratch ? NULL : &u->db, stderr, &u->cost, &u->err);
     if (!rc) rc = prepare_dirs(u);
     if (!rc) rc = submit_arrays(u);
-    if (!rc) say_waiting(u, waiting);
+    if (!rc) say_waiting(u, waiting, blocked);
     return rc;
 }
 

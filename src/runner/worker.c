@@ -356,18 +356,23 @@ static int work_on(run_ctx *c, volatile sig_atomic_t *stop, cl_worker_counts *co
 }
 
 /* When no job is left to claim: decides the precision groups whose pilot is done. *more: 1
-   when that added jobs, or when a pilot still runs elsewhere (after a pause of a second, to
-   look again). */
+   when that added jobs, or when a pilot still runs elsewhere (after a pause, to look again:
+   1 s, then longer, up to 5 s). A damaged group is named once (*warned). */
 static int precision_next(cl_db *db, const cl_worker_opts *o, volatile sig_atomic_t *stop,
-                          int *more, cl_error *err)
+                          int *more, int *waits, int *warned, cl_error *err)
 {
     cl_precision_counts pc;
-    int rc = cl_precision_advance(db, o->sweep, o->quiet ? NULL : stderr, &pc, err);
+    int rc = cl_precision_advance(db, o->sweep, o->quiet ? NULL : stderr,
+                                  o->quiet || *warned ? NULL : stderr, &pc, err);
     if (rc) return rc;
+    *warned |= pc.blocked > 0;
     *more = pc.added > 0 || pc.running > 0;
-    if (!pc.added && pc.running && !(stop && *stop)) {
-        struct timespec second = {1, 0};
-        nanosleep(&second, NULL);
+    if (pc.added) *waits = 0;
+    else if (pc.running && !(stop && *stop)) {
+        int s = *waits < 4 ? 1 << *waits : 5;
+        struct timespec pause = {s > 5 ? 5 : s, 0};
+        nanosleep(&pause, NULL);
+        (*waits)++;
     }
     return 0;
 }
@@ -390,6 +395,7 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
                         .accept = accept_job,
                         .accept_ctx = &paths};
     long taken = 0;
+    int waits = 0, warned = 0; /* for the precision targets' pilots */
     while (!rc && !(stop && *stop) && (o->limit <= 0 || taken < o->limit)) {
         cl_claimed_job job;
         if ((rc = cl_jobs_claim(&db, &co, &job, err)) != 0) break;
@@ -397,10 +403,12 @@ int cl_worker_run(const cl_worker_opts *o, volatile sig_atomic_t *stop, cl_worke
             /* out of jobs: a precision group whose pilot is done may add some; one whose pilot
                another worker still runs is waited for */
             int more = 0;
-            if ((rc = precision_next(&db, o, stop, &more, err)) != 0 || !more) break;
+            if ((rc = precision_next(&db, o, stop, &more, &waits, &warned, err)) != 0 || !more)
+                break;
             continue;
         }
         taken++;
+        waits = 0;
         run_ctx c = {.db = &db,
                      .o = o,
                      .job = &job,

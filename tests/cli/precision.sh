@@ -42,6 +42,11 @@ refuse "a standard error of 0" "bad.yaml:15:19: precision.standard_error must be
   "${good[@]:0:3}" "standard_error: 0" "${good[@]:4}"
 refuse "a maximum below the pilot" "bad.yaml:16:26: precision.seeds.max (3) is below the pilot (4)" \
   "${good[@]:0:4}" "seeds: {pilot: 4, max: 3}"
+sweep "$tmp/bad.yaml" "${good[@]}"
+sed -i 's/slices: 6, observables/slices: 6, every: 0.25 h, observables/' "$tmp/bad.yaml"
+"$colony" submit "$tmp/bad.yaml" --db "$tmp/none/c.db" >"$tmp/out" 2>&1; rc=$?
+check '[ $rc -ne 0 ] && grep -q "analyses both at coverage 0.5 and at time 0.5 h" "$tmp/out" && [ -z "$(ls -A "$tmp/none")" ]' \
+  "a coverage frame that a time frame shares is refused (its rows would mix): $(cat "$tmp/out")"
 "$colony" submit "$tmp/p.yaml" --db "$tmp/a/c.db" >/dev/null || fail=1
 before=$(q "$tmp/a/c.db" .dump | md5sum)
 refuse "a time frame without a cadence" "the scene analyses no frames by time" \
@@ -86,6 +91,13 @@ sweep "$tmp/other.yaml" "${good[@]:0:3}" "standard_error: 0.05" "${good[@]:4}"
 "$colony" submit "$tmp/other.yaml" --db "$tmp/a/c.db" >"$tmp/out" 2>&1; rc=$?
 check '[ $rc -ne 0 ] && grep -q "was submitted with the precision target .*standard_error.:0.0800.*not .*0.05" "$tmp/out" && [ "$(state "$tmp/a/c.db")" = "$ref" ]' \
   "another target for the same sweep is refused: $(cat "$tmp/out")"
+
+# the same sweep name over a changed base scene: its seeds are other scenes now
+sed "s|$root/jobs/scenes/demo.yaml|$tmp/demo2.yaml|" "$tmp/p.yaml" >"$tmp/p2.yaml"
+sed 's/drag: 200 Pa\*h/drag: 210 Pa*h/' "$root/jobs/scenes/demo.yaml" >"$tmp/demo2.yaml"
+"$colony" submit "$tmp/p2.yaml" --db "$tmp/a/c.db" >"$tmp/out" 2>&1; rc=$?
+check '[ $rc -ne 0 ] && grep -q "seed 1 of group .* in sweep prec was submitted with another scene (job [0-9a-f]*): the sweep.s base scene or a fixed value changed since" "$tmp/out" && [ "$(state "$tmp/a/c.db")" = "$ref" ]' \
+  "a changed base scene under the same sweep name is refused, nothing changed: $(cat "$tmp/out")"
 
 # ---- a synthetic observable of known spread in the pilot: the seeds the rule predicts ----
 "$colony" submit "$tmp/p.yaml" --db "$tmp/e/c.db" >/dev/null || fail=1
@@ -132,6 +144,10 @@ q "$tmp/f/c.db" "UPDATE precision_seeds SET scene = replace(scene, '\"seed\":9',
 "$colony" run -j 1 --db "$tmp/f/c.db" 2>"$tmp/err" >/dev/null
 check 'grep -q "the held seed 9 of group .* is damaged (its key is not the SHA-256 of its scene): nothing was changed" "$tmp/err" && [ "$(q "$tmp/f/c.db" "SELECT count(*) FROM precision_groups WHERE seeds IS NULL")" = 2 ] && [ "$(q "$tmp/f/c.db" "SELECT count(*) FROM jobs")" = 8 ]' \
   "a planted held seed is refused and nothing is added: $(cat "$tmp/err")"
+q "$tmp/f/c.db" "UPDATE precision_seeds SET scene = replace(scene, '\"seed\":99', '\"seed\":9') WHERE seed = 9; UPDATE precision_seeds SET params = replace(params, '\"seed\":10', '\"seed\":11') WHERE seed = 10"
+"$colony" run -j 1 --db "$tmp/f/c.db" 2>"$tmp/err" >/dev/null
+check 'grep -q "the held seed 10 of group .* is damaged (its parameters are not the group.s with its seed)" "$tmp/err" && [ "$(q "$tmp/f/c.db" "SELECT count(*) FROM jobs")" = 8 ] && [ "$(grep -c "is damaged" "$tmp/err")" -le 2 ]' \
+  "held parameters of another seed are refused, named once per worker: $(cat "$tmp/err")"
 q "$tmp/f/c.db" "UPDATE precision_groups SET target = '{\"observable\": \"S\", \"frame\": {\"coverage\": 0.9}, \"standard_error\": 0.1, \"seeds\": {\"pilot\": 4, \"max\": 12}}' WHERE grp LIKE '%spread\":0.3,%'"
 "$colony" status --db "$tmp/f/c.db" >"$tmp/out" 2>&1; rc=$?
 check '[ $rc -eq 0 ] && grep -q "its target cannot be read: .*precision_groups.target of sweep prec.*no frame at coverage 0.9" "$tmp/out"' \

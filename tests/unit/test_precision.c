@@ -56,13 +56,15 @@ static double normal(void)
 }
 
 #define NSL 3
-static void coverage(void)
+/* over `sweeps` synthetic sweeps: the pooled coverage at least pooled_min, each slice's at
+   least slice_min */
+static void coverage(int sweeps, double pooled_min, double slice_min)
 {
     const double mu[NSL] = {0.3, -0.1, 0.6}, sigma[NSL] = {0.10, 0.20, 0.15};
     const double goal = 0.03;
     const long pilot = 10, max = 400;
-    const int sweeps = 1000;
     static double x[NSL][400];
+    rng_state = 0x9e3779b97f4a7c15u * (uint64_t)sweeps; /* each set its own draws */
     long covered[NSL] = {0}, met = 0, seeds_sum = 0;
     for (int s = 0; s < sweeps; s++) {
         cl_precision_slice sl[NSL];
@@ -96,12 +98,12 @@ static void coverage(void)
        between sets of 1,000 sweeps, and the slice whose pilot sets the seeds sits lowest
        (0.935 over 20,000 sweeps: n follows its own pilot's spread) */
     long all_covered = covered[0] + covered[1] + covered[2];
-    CHECK((double)all_covered / (NSL * sweeps) >= 0.93,
-          "mean +- 1.96 SE covers the truth in %.3f of %d intervals (>= 0.93)",
-          (double)all_covered / (NSL * sweeps), NSL * sweeps);
+    CHECK((double)all_covered / (NSL * sweeps) >= pooled_min,
+          "mean +- 1.96 SE covers the truth in %.3f of %d intervals (>= %g)",
+          (double)all_covered / (NSL * sweeps), NSL * sweeps, pooled_min);
     for (int k = 0; k < NSL; k++)
-        CHECK((double)covered[k] / sweeps >= 0.91, "slice %d: covered in %.3f of %d sweeps", k,
-              (double)covered[k] / sweeps, sweeps);
+        CHECK((double)covered[k] / sweeps >= slice_min, "slice %d: covered in %.3f of %d sweeps (>= %g)",
+              k, (double)covered[k] / sweeps, sweeps, slice_min);
     /* the largest variance sets the seeds: about 0.2^2 / 0.03^2 = 44.4 */
     double mean_seeds = (double)seeds_sum / sweeps;
     CHECK(mean_seeds > 40 && mean_seeds < 50, "mean seeds %.1f near 44.4", mean_seeds);
@@ -263,7 +265,12 @@ static void syntax(void)
 int main(void)
 {
     rule();
-    coverage();
+    /* the figure asked for: 1,000 sweeps, >= 0.93 over their intervals; each slice's coverage
+       alone varies by about 0.008 between sets of 1,000 */
+    coverage(1000, 0.93, 0.91);
+    /* and tighter, over 10,000 (about 0.0025 a slice, 0.0014 pooled): each slice >= 0.925
+       (the slice whose own pilot sets n sits near 0.935), pooled >= 0.935 */
+    coverage(10000, 0.935, 0.925);
     syntax();
     return T_DONE();
 }
