@@ -50,6 +50,18 @@ void cl_hertz_fallback_normal(const double xi[3], const double ui[3], const doub
 #define HZ_SQRT(x) cl_lane_sqrt(x)
 #include "hertz_force.inc"
 
+#ifdef CL_LANES8
+/* and for CL_LANES8, in CL_WIDE_TARGET code */
+CL_WIDE_BEGIN
+#define HZ_NAME cl_hertz_force_lanes8
+#define HZ_T cl_lane8
+#define HZ_SEL(m, a, b) cl_lane8_sel((m), (a), (b))
+#define HZ_K(x) cl_lane8_of(x)
+#define HZ_SQRT(x) cl_lane8_sqrt(x)
+#include "hertz_force.inc"
+CL_WIDE_END
+#endif
+
 /* The unit normal of a contact whose closest points are *cp. */
 static inline void cl_hertz_normal(const double xi[3], const double ui[3], const double xj[3],
                                    const double uj[3], double d0, const double n_surf[3],

@@ -106,4 +106,82 @@ CL_LANE_INLINE void cl_lane_store3(double *a, const cl_lane v[3])
 }
 #endif
 
+/* CL_LANES8: eight doubles side by side, for the pair loops' AVX-512 copies
+ * (functions marked CL_WIDE_TARGET, which run only where the processor has
+ * x86-64-v4: cl_lanes8_usable). The same operations lane by lane as
+ * cl_lane's. */
+#if CL_LANES == 4 && defined(__x86_64__) && defined(__linux__) && !defined(CL_NO_VECTOR_CLONES)
+#define CL_LANES8 8
+#define CL_WIDE_TARGET __attribute__((target("arch=x86-64-v4")))
+/* CL_WIDE_BEGIN ... CL_WIDE_END: everything between compiled for x86-64-v4
+ * (the eight-lane helpers and the bodies instantiated for them) */
+#define CL_WIDE_BEGIN _Pragma("GCC push_options") _Pragma("GCC target(\"arch=x86-64-v4\")")
+#define CL_WIDE_END _Pragma("GCC pop_options")
+#include <immintrin.h>
+CL_WIDE_BEGIN
+typedef double cl_lane8 __attribute__((vector_size(64)));
+typedef long long cl_lane8_mask __attribute__((vector_size(64)));
+typedef long long cl_lane8_idx __attribute__((vector_size(64)));
+
+/* a where m holds, else b: a blend on the mask's sign bits (with the
+ * bitwise form, gcc 12 expands comparisons combined with & or | lane by
+ * lane) */
+CL_LANE_INLINE cl_lane8 cl_lane8_sel(cl_lane8_mask m, cl_lane8 a, cl_lane8 b)
+{
+    return _mm512_mask_blend_pd(_mm512_movepi64_mask((__m512i)m), b, a);
+}
+CL_LANE_INLINE cl_lane8 cl_lane8_of(double x) { return (cl_lane8){x, x, x, x, x, x, x, x}; }
+CL_LANE_INLINE cl_lane8 cl_lane8_sqrt(cl_lane8 x)
+{
+    cl_lane8 r;
+    for (int k = 0; k < 8; k++) r[k] = sqrt(x[k]);
+    return r;
+}
+CL_LANE_INLINE cl_lane8 cl_lane8_load(const double *p)
+{
+    cl_lane8 v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+CL_LANE_INLINE void cl_lane8_store(double *p, cl_lane8 v) { __builtin_memcpy(p, &v, sizeof v); }
+CL_LANE_INLINE cl_lane8 cl_lane8_nearbyint(cl_lane8 x)
+{
+    cl_lane8 r;
+    for (int k = 0; k < 8; k++) r[k] = nearbyint(x[k]);
+    return r;
+}
+/* Rows to columns, r[a][b] becomes r[b][a]: pairs, then quarters, then
+ * halves interleaved. */
+CL_LANE_INLINE void cl_lane8_transpose(cl_lane8 r[8])
+{
+    const cl_lane8_idx lo1 = {0, 8, 2, 10, 4, 12, 6, 14}, hi1 = {1, 9, 3, 11, 5, 13, 7, 15},
+                       lo2 = {0, 1, 8, 9, 4, 5, 12, 13}, hi2 = {2, 3, 10, 11, 6, 7, 14, 15},
+                       lo4 = {0, 1, 2, 3, 8, 9, 10, 11}, hi4 = {4, 5, 6, 7, 12, 13, 14, 15};
+    cl_lane8 t[8], u[8];
+    for (int a = 0; a < 8; a += 2) {
+        t[a] = __builtin_shuffle(r[a], r[a + 1], lo1);
+        t[a + 1] = __builtin_shuffle(r[a], r[a + 1], hi1);
+    }
+    for (int a = 0; a < 8; a += 4) {
+        u[a] = __builtin_shuffle(t[a], t[a + 2], lo2); /* columns 0 and 4 */
+        u[a + 1] = __builtin_shuffle(t[a + 1], t[a + 3], lo2); /* 1 and 5 */
+        u[a + 2] = __builtin_shuffle(t[a], t[a + 2], hi2); /* 2 and 6 */
+        u[a + 3] = __builtin_shuffle(t[a + 1], t[a + 3], hi2); /* 3 and 7 */
+    }
+    for (int b = 0; b < 4; b++) {
+        r[b] = __builtin_shuffle(u[b], u[b + 4], lo4);
+        r[b + 4] = __builtin_shuffle(u[b], u[b + 4], hi4);
+    }
+}
+/* Whether this processor runs CL_WIDE_TARGET code. */
+static inline int cl_lanes8_usable(void)
+{
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+           __builtin_cpu_supports("avx512cd");
+}
+CL_WIDE_END
+#endif
+
 #endif

@@ -61,6 +61,24 @@ typedef struct {
 #define SEG_SQRT(x) cl_lane_sqrt(x)
 #include "segment_closest.inc"
 
+#ifdef CL_LANES8
+/* the same for CL_LANES8 pairs, in CL_WIDE_TARGET code */
+CL_WIDE_BEGIN
+typedef struct {
+    cl_lane8 r, s, t, sc, tc, q, d[3];
+} cl_closest_lanes8;
+#define SEG_NAME cl_segment_closest_lanes8
+#define SEG_FN(name) cl_seg8_##name
+#define SEG_T cl_lane8
+#define SEG_M cl_lane8_mask
+#define SEG_OUT cl_closest_lanes8
+#define SEG_SEL(m, a, b) cl_lane8_sel((m), (a), (b))
+#define SEG_K(x) cl_lane8_of(x)
+#define SEG_SQRT(x) cl_lane8_sqrt(x)
+#include "segment_closest.inc"
+CL_WIDE_END
+#endif
+
 /* The closest points when the form's minimum is within rcut2 (else 0). */
 static inline int cl_segment_closest_impl(const double xi[3], const double ui[3], double hi,
                                           const double xj[3], const double uj[3], double hj,

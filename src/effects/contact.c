@@ -48,6 +48,7 @@ typedef struct {
     size_t cap_touched;
     cl_contact_watch *watch; /* per thread */
     size_t nwatch;
+    int wide; /* the pair blocks in eight lanes (block_closest8, block_forces8) */
     double *rec; /* per cell its record (CELL_REC), then one of zeros */
     size_t cap_rec; /* records */
 } contact_ctx;
@@ -180,38 +181,11 @@ typedef struct {
         ti[3][PAIR_BLOCK], tj[3][PAIR_BLOCK], f2[PAIR_BLOCK], lev2[PAIR_BLOCK];
 } pair_block;
 
-CL_LANE_INLINE void lanes_load3(const double a[3][PAIR_BLOCK], size_t q, cl_lane v[3])
-{
-    for (int k = 0; k < 3; k++) v[k] = cl_lane_load(&a[k][q]);
-}
-CL_LANE_INLINE void lanes_store3(double a[3][PAIR_BLOCK], size_t q, const cl_lane v[3])
-{
-    for (int k = 0; k < 3; k++) cl_lane_store(&a[k][q], v[k]);
-}
-
-/* The records of cells idx[0 .. CL_LANES) as lanes: field[f][k] is field
- * f of cell idx[k]. */
-CL_LANE_INLINE void lanes_records(const double *rec, const uint32_t *idx, cl_lane field[CELL_REC])
-{
-    for (int h = 0; h < CELL_REC; h += CL_LANES) {
-        cl_lane row[CL_LANES];
-        for (int k = 0; k < CL_LANES; k++)
-            row[k] = cl_lane_load(rec + CELL_REC * (size_t)idx[k] + h);
-        cl_lane_transpose(row);
-        for (int k = 0; k < CL_LANES; k++) field[h + k] = row[k];
-    }
-}
-
-/* The live pairs of slots [lo, hi), lower id first, with their backbones
- * (the image of j nearest i), whether their centres are near enough to
- * touch, their closest points and their normals (along the closest points;
- * touching pairs too close for that get theirs in block_fallback_normals).
- * The lanes past the last pair read the record of zeros (pad), on which
- * every later step computes harmlessly. */
-CL_VECTOR_CLONES static void block_gather_closest(const cl_nlist *nl, const double *restrict rec,
-                                                  uint32_t pad, double d0, double period,
-                                                  int periodic, size_t lo, size_t hi,
-                                                  pair_block *restrict b)
+/* The live pairs of slots [lo, hi) into the block, the lanes past the last
+ * pair (up to a multiple of width) reading the record of zeros (pad), on
+ * which every later step computes harmlessly. */
+static inline void block_collect(const cl_nlist *nl, uint32_t pad, size_t lo, size_t hi,
+                                 size_t width, pair_block *restrict b)
 {
     size_t n = 0;
     for (size_t m = lo; m < hi; m++) {
@@ -221,54 +195,27 @@ CL_VECTOR_CLONES static void block_gather_closest(const cl_nlist *nl, const doub
         n += !(i & CL_NL_DEAD);
     }
     b->n = n;
-    for (size_t q = n; q % CL_LANES; q++) b->i[q] = b->j[q] = pad;
-    for (size_t q = 0; q < n; q += CL_LANES) {
-        cl_lane A[CELL_REC], B[CELL_REC];
-        lanes_records(rec, b->i + q, A);
-        lanes_records(rec, b->j + q, B);
-        const cl_lane_mask swap = A[REC_ID] > B[REC_ID];
-        cl_lane xi[3], ui[3], xj[3], uj[3], r[3], N[3];
-        for (int k = 0; k < 3; k++) {
-            xi[k] = cl_lane_sel(swap, B[REC_X + k], A[REC_X + k]);
-            xj[k] = cl_lane_sel(swap, A[REC_X + k], B[REC_X + k]);
-            ui[k] = cl_lane_sel(swap, B[REC_U + k], A[REC_U + k]);
-            uj[k] = cl_lane_sel(swap, A[REC_U + k], B[REC_U + k]);
-            r[k] = xi[k] - xj[k];
-        }
-        if (periodic) r[1] = r[1] - period * cl_lane_nearbyint(r[1] / period); /* cl_min_image */
-        for (int k = 0; k < 3; k++) xj[k] = xi[k] - r[k];
-        const cl_lane hi_ = cl_lane_sel(swap, B[REC_H], A[REC_H]),
-                      hj_ = cl_lane_sel(swap, A[REC_H], B[REC_H]);
-        /* hi + hj is (l_i + l_j) / 2 exactly: halving is exact */
-        const cl_lane lim = (hi_ + hj_) + d0;
-        const cl_lane r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        cl_lane_store(&b->near[q], cl_lane_sel(r2 >= lim * lim, cl_lane_of(0.0), cl_lane_of(1.0)));
-        double sw[CL_LANES];
-        cl_lane_store(sw, cl_lane_sel(swap, cl_lane_of(1.0), cl_lane_of(0.0)));
-        for (int k = 0; k < CL_LANES; k++) {
-            const uint32_t p = b->i[q + k], o = b->j[q + k];
-            const int s = sw[k] != 0.0;
-            b->i[q + k] = s ? o : p;
-            b->j[q + k] = s ? p : o;
-        }
-        lanes_store3(b->xi, q, xi);
-        lanes_store3(b->xj, q, xj);
-        lanes_store3(b->ui, q, ui);
-        lanes_store3(b->uj, q, uj);
-        cl_lane_store(&b->hi[q], hi_);
-        cl_lane_store(&b->hj[q], hj_);
-        cl_closest_lanes cp;
-        cl_segment_closest_lanes(xi, ui, hi_, xj, uj, hj_, &cp);
-        cl_lane_store(&b->q[q], cp.q);
-        cl_lane_store(&b->r[q], cp.r);
-        cl_lane_store(&b->sc[q], cp.sc);
-        cl_lane_store(&b->tc[q], cp.tc);
-        lanes_store3(b->d, q, cp.d);
-        cl_lane inv = 1.0 / cp.r;
-        for (int k = 0; k < 3; k++) N[k] = cp.d[k] * inv;
-        lanes_store3(b->N, q, N);
-    }
+    for (size_t q = n; q % width; q++) b->i[q] = b->j[q] = pad;
 }
+
+#define BK_W CL_LANES
+#define BK_T cl_lane
+#define BK_M cl_lane_mask
+#define BK_L(name) cl_lane_##name
+#define BK_S(name) name
+#define BK_ATTR CL_VECTOR_CLONES
+#include "contact_block.inc"
+#ifdef CL_LANES8
+#define BK_W CL_LANES8
+#define BK_T cl_lane8
+#define BK_M cl_lane8_mask
+#define BK_L(name) cl_lane8_##name
+#define BK_S(name) name##8
+#define BK_ATTR /* CL_WIDE_BEGIN's target */
+CL_WIDE_BEGIN
+#include "contact_block.inc"
+CL_WIDE_END
+#endif
 
 /* Touching: centres near, the form within d0 (and a margin), the distance
  * below d0 (cl_segment_within_inline and cl_hertz_pair_inline's tests). */
@@ -308,47 +255,6 @@ static void block_fallback_normals(pair_block *b, double d0, double rcut2, const
         block_pair3(b->uj, q, uj);
         cl_hertz_fallback_normal(xi, ui, xj, uj, n_surf, N);
         for (int k = 0; k < 3; k++) b->N[k][q] = N[k];
-    }
-}
-
-CL_LANE_INLINE void lanes_cross(const cl_lane a[3], const cl_lane b[3], cl_lane out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
-}
-CL_LANE_INLINE cl_lane lanes_norm2(const cl_lane a[3])
-{
-    return a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-}
-
-/* The force, lever arms and torques of every pair of the block. */
-CL_VECTOR_CLONES static void block_forces(pair_block *restrict b, double d0, double kY)
-{
-    for (size_t q = 0; q < b->n; q += CL_LANES) {
-        cl_lane xi[3], ui[3], xj[3], uj[3], N[3], f[3], c[3], ri[3], rj[3], t[3];
-        lanes_load3(b->xi, q, xi);
-        lanes_load3(b->ui, q, ui);
-        lanes_load3(b->xj, q, xj);
-        lanes_load3(b->uj, q, uj);
-        lanes_load3(b->N, q, N);
-        cl_lane h = d0 - cl_lane_load(&b->r[q]);
-        cl_hertz_force_lanes(xi, ui, xj, uj, N, h, cl_lane_load(&b->sc[q]), cl_lane_load(&b->tc[q]),
-                             kY, f, c);
-        for (int k = 0; k < 3; k++) {
-            ri[k] = c[k] - xi[k];
-            rj[k] = c[k] - xj[k];
-        }
-        cl_lane lri = lanes_norm2(ri), lrj = lanes_norm2(rj);
-        cl_lane_store(&b->lev2[q], cl_lane_sel(lri > lrj, lri, lrj));
-        cl_lane_store(&b->f2[q], lanes_norm2(f));
-        lanes_store3(b->f, q, f);
-        lanes_store3(b->ri, q, ri);
-        lanes_store3(b->rj, q, rj);
-        lanes_cross(ri, f, t);
-        lanes_store3(b->ti, q, t);
-        lanes_cross(rj, f, t);
-        lanes_store3(b->tj, q, t);
     }
 }
 
@@ -404,10 +310,23 @@ CL_FLAGS_INLINE int contact_pairs(const contact_ctx *k, cl_sim *s, size_t lo, si
     int overflow = 0;
     pair_block b;
     for (size_t m0 = lo; m0 < hi; m0 += PAIR_BLOCK) {
-        block_gather_closest(&s->nl, k->rec, (uint32_t)c->n, d0, k->period, periodic, m0,
-                             hi - m0 < PAIR_BLOCK ? hi : m0 + PAIR_BLOCK, &b);
+        const size_t m1 = hi - m0 < PAIR_BLOCK ? hi : m0 + PAIR_BLOCK;
+#ifdef CL_LANES8
+        if (k->wide) {
+            block_collect(&s->nl, (uint32_t)c->n, m0, m1, CL_LANES8, &b);
+            block_closest8(k->rec, d0, k->period, periodic, &b);
+        } else
+#endif
+        {
+            block_collect(&s->nl, (uint32_t)c->n, m0, m1, CL_LANES, &b);
+            block_closest(k->rec, d0, k->period, periodic, &b);
+        }
         block_fallback_normals(&b, d0, rcut2, k->sphere ? NULL : zhat);
-        block_forces(&b, d0, kY);
+#ifdef CL_LANES8
+        if (k->wide) block_forces8(&b, d0, kY);
+        else
+#endif
+            block_forces(&b, d0, kY);
         unsigned char touching[PAIR_BLOCK];
         const size_t nt = block_touching(&b, d0, rcut2, touching);
         for (size_t w = 0; w < nt; w++) {
@@ -703,6 +622,19 @@ static void contact_fini(void *ctx)
     free(k);
 }
 
+int cl_contact_lanes = 0;
+
+/* Whether the pair blocks run in eight lanes: where the processor has
+ * AVX-512, unless cl_contact_lanes asks for four. */
+static int contact_wide(void)
+{
+#ifdef CL_LANES8
+    return cl_contact_lanes != 4 && cl_lanes8_usable();
+#else
+    return 0;
+#endif
+}
+
 static int contact_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl_error *err)
 {
     static const cl_stage_fn kernels[3][2] = {{contact_open, contact_open_virial},
@@ -713,6 +645,7 @@ static int contact_init(cl_sim *s, void **ctx, cl_stage_fn stage[CL_NSTAGES], cl
     k->stiffness = s->scene->contact.stiffness;
     k->period = s->scene->channel.on ? s->scene->channel.period : 0.0;
     k->sphere = s->scene->surface.kind == CL_SURFACE_SPHERE;
+    k->wide = contact_wide();
     stage[CL_STAGE_FORCE] = kernels[k->sphere ? 2 : s->scene->channel.on != 0][s->want_virial != 0];
     *ctx = k;
     return 0;

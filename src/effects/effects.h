@@ -27,6 +27,11 @@
 extern const cl_effect_scene *const cl_effect_scenes[];
 
 int cl_scene_compile(cl_sim *s, const cl_scene *sc, cl_error *err);
+/* The contact kernel's pair lanes for the simulations initialised after it
+ * is set (contact.c): 0, eight where the processor has AVX-512 and four
+ * otherwise; 4, four; 8, eight where the processor has AVX-512. For the
+ * tests that check each width against the scalar path. */
+extern int cl_contact_lanes;
 /* Splits cell i into two daughters (division.c). */
 void cl_cell_divide(cl_sim *s, size_t i);
 #endif

@@ -13,6 +13,7 @@
 #include "core/neighbour.h"
 #include "core/surface.h"
 #include "core/threads.h"
+#include "effects/effects.h"
 #include "helpers.h"
 #include <stdint.h>
 #include <string.h>
@@ -149,7 +150,7 @@ static void pack(cl_sim *s, int sphere, double R, double period, double half_x)
     cl_nlist_build(&s->nl, &s->c);
 }
 
-static void check_contacts(void)
+static void check_contacts_at(const char *width)
 {
     const char *flat = "surface: {kind: plane}\neffects: {contact: {}}\n"
                        "initial: {kind: random, count: 401, radius: 200 um, length: 1 um}\nstop: "
@@ -164,22 +165,53 @@ static void check_contacts(void)
     cl_sim s;
     if (make_sim(&s, &sc, flat) == 0) {
         pack(&s, 0, 0, 0, 14);
-        compare(&s, 0, 0, "flat");
+        {
+            char what[64];
+            snprintf(what, sizeof what, "flat (%s)", width);
+            compare(&s, 0, 0, what);
+        }
         cl_sim_free(&s);
         cl_scene_free(&sc);
     } else CHECK(0, "flat scene");
     if (make_sim(&s, &sc, channel) == 0) {
         pack(&s, 0, 0, 24, 8);
-        compare(&s, 24, 0, "channel");
+        {
+            char what[64];
+            snprintf(what, sizeof what, "channel (%s)", width);
+            compare(&s, 24, 0, what);
+        }
         cl_sim_free(&s);
         cl_scene_free(&sc);
     } else CHECK(0, "channel scene");
     if (make_sim(&s, &sc, sphere) == 0) {
         pack(&s, 1, 12, 0, 0);
-        compare(&s, 0, 1, "sphere");
+        {
+            char what[64];
+            snprintf(what, sizeof what, "sphere (%s)", width);
+            compare(&s, 0, 1, what);
+        }
         cl_sim_free(&s);
         cl_scene_free(&sc);
     } else CHECK(0, "sphere scene");
+}
+
+/* The contact kernel in four lanes, then in eight where the processor has
+ * AVX-512 (cl_contact_lanes). */
+static void check_contacts(void)
+{
+    cl_contact_lanes = 4;
+    check_contacts_at("four lanes");
+#ifdef CL_LANES8
+    if (cl_lanes8_usable()) {
+        cl_contact_lanes = 8;
+        check_contacts_at("eight lanes");
+    } else {
+        printf("test_lanes: eight-lane contact kernel skipped (no AVX-512 here)\n");
+    }
+#else
+    printf("test_lanes: eight-lane contact kernel skipped (not built)\n");
+#endif
+    cl_contact_lanes = 0;
 }
 
 /* Random centres and axes for n cells, with degenerate ones: the centre at
