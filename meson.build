@@ -72,7 +72,7 @@ base_dep = declare_dependency(link_with : base_lib, dependencies : core_dep)
 # input: YAML scene and sweep files, units, the scene's schema and canonical JSON (libyaml)
 input_lib = static_library('colony_input',
   'src/input/ytree.c', 'src/input/units.c', 'src/input/scene_schema.c', 'src/input/scene_yaml.c',
-  'src/input/scene_json.c', 'src/input/scene_jsonschema.c', 'src/input/scene_stops.c', 'src/input/sweep.c', 'src/input/sweep_slurm.c',
+  'src/input/scene_json.c', 'src/input/scene_jsonschema.c', 'src/input/scene_stops.c', 'src/input/sweep.c', 'src/input/sweep_precision.c', 'src/input/sweep_slurm.c',
   dependencies : [base_dep, effects_dep, yaml_dep])
 input_dep = declare_dependency(link_with : input_lib, dependencies : [base_dep, effects_dep, yaml_dep])
 

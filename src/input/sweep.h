@@ -103,6 +103,7 @@ int cl_sweep_load_string_within(cl_sweep *sw, const char *text, const char *name
                                 cl_sweep_limits lim, cl_error *err);
 void cl_sweep_free(cl_sweep *sw);
 /* A precision target from its canonical JSON (cl_precision.json, as the database keeps it),
- * checked as a sweep file's would be; errors name `name`. out->json stays NULL. */
+ * checked as a sweep file's would be; errors name `name`. out->json is its canonical JSON
+ * again (the caller frees it). */
 int cl_precision_parse_json(const char *json, const char *name, cl_precision *out, cl_error *err);
 #endif
