@@ -86,6 +86,10 @@ static int choose_threads(int nproc, const char *arg)
         }
         if (t > fit) t = fit;
     }
+    if (cl_threads_min_cells_default(&err)) {
+        cli_report(&err);
+        return -1;
+    }
     cl_threads_use(t);
     return 0;
 }

@@ -20,8 +20,9 @@ static int simulate(const char *scene_path, const cli_list *sets, const char *ou
     cl_error err;
     cl_error_clear(&err);
     int threads = 1;
-    if (threads_arg ? cl_threads_parse(threads_arg, "colony simulate: --threads", &threads, &err)
-                    : cl_threads_default(&threads, &err)) {
+    if ((threads_arg ? cl_threads_parse(threads_arg, "colony simulate: --threads", &threads, &err)
+                     : cl_threads_default(&threads, &err)) ||
+        cl_threads_min_cells_default(&err)) {
         cli_report(&err);
         return 2;
     }

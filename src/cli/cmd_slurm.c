@@ -182,7 +182,7 @@ static int slurm_task(int argc, char **argv)
     }
     int threads = 1; /* the batch script exports COLONY_THREADS from the task's --cpus-per-task */
     cl_error terr;
-    if (cl_threads_default(&threads, &terr)) {
+    if (cl_threads_default(&threads, &terr) || cl_threads_min_cells_default(&terr)) {
         cli_report(&terr);
         return 2;
     }

@@ -5,6 +5,8 @@
  * another order. Out of memory a call returns -1, and the list is unusable
  * until cl_nlist_build succeeds. */
 #include "threads.h"
+#include "fastmath.h"
+#include "lanes.h"
 #include "neighbour.h"
 #include "segment.h"
 #include "vec3.h"
@@ -414,6 +416,60 @@ int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
     return stale;
 }
 
+#if CL_LANES == 4
+/* The reference tips of cells i .. i + 3 as lanes: plus[d][k], minus[d][k]
+ * of cell i + k (tip0 holds each cell's plus then minus tip, six doubles). */
+CL_LANE_INLINE void tips_lanes(const double *tp, cl_lane plus[3], cl_lane minus[3])
+{
+    typedef long long idx __attribute__((vector_size(32)));
+    cl_lane A[3], B[3]; /* the tips in the order they are stored: +0 -0 +1 -1, +2 -2 +3 -3 */
+    cl_lane_load3(tp, A);
+    cl_lane_load3(tp + 12, B);
+    for (int d = 0; d < 3; d++) {
+        plus[d] = __builtin_shuffle(A[d], B[d], (idx){0, 2, 4, 6});
+        minus[d] = __builtin_shuffle(A[d], B[d], (idx){1, 3, 5, 7});
+    }
+}
+#endif
+
+/* The cells of [lo, hi) whose tip moved more than sqrt(lim2) from its
+ * reference, in index order, into mv; returns their count. CL_LANES cells
+ * at a time, with tip_moved's operations, so it finds the same cells. */
+CL_VECTOR_CLONES static size_t movers_in(const double *restrict x, const double *restrict u,
+                                         const double *restrict l, const double *restrict tip0,
+                                         size_t lo, size_t hi, double lim2, uint32_t *restrict mv)
+{
+    size_t i = lo, k = 0;
+#if CL_LANES == 4
+    for (; i + CL_LANES <= hi; i += CL_LANES) {
+        cl_lane X[3], U[3], P[3], M[3], a[3], b[3];
+        cl_lane_load3(x + 3 * i, X);
+        cl_lane_load3(u + 3 * i, U);
+        tips_lanes(tip0 + 6 * i, P, M);
+        const cl_lane h = 0.5 * cl_lane_load(l + i);
+        for (int d = 0; d < 3; d++) {
+            a[d] = X[d] + h * U[d] - P[d];
+            b[d] = X[d] - h * U[d] - M[d];
+        }
+        const cl_lane_mask far = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2] > lim2) |
+                                 (b[0] * b[0] + b[1] * b[1] + b[2] * b[2] > lim2);
+        if (far[0] | far[1] | far[2] | far[3])
+            for (int q = 0; q < CL_LANES; q++)
+                if (far[q]) mv[k++] = (uint32_t)(i + (size_t)q);
+    }
+#endif
+    for (; i < hi; i++) {
+        const double h = 0.5 * l[i], *tp = tip0 + 6 * i;
+        double a[3], b[3];
+        for (int d = 0; d < 3; d++) {
+            a[d] = x[3 * i + d] + h * u[3 * i + d] - tp[d];
+            b[d] = x[3 * i + d] - h * u[3 * i + d] - tp[3 + d];
+        }
+        if (cl_norm2(a) > lim2 || cl_norm2(b) > lim2) mv[k++] = (uint32_t)i;
+    }
+    return k;
+}
+
 /* Fills nl->movers with the cells whose tip moved more than skin/2 from its
  * reference, in index order; returns their count. */
 static size_t collect_movers(cl_nlist *nl, const cl_cells *c)
@@ -423,11 +479,7 @@ static size_t collect_movers(cl_nlist *nl, const cl_cells *c)
     uint32_t *mv = nl->movers;
     size_t k = 0;
     const int nt = cl_threads_for(n);
-    if (nt == 1) {
-        for (size_t i = 0; i < n; i++)
-            if (tip_moved(nl, c, i, lim2)) mv[k++] = (uint32_t)i;
-        return k;
-    }
+    if (nt == 1) return movers_in(c->x, c->u, c->l, nl->tip0, 0, n, lim2, mv);
     /* each thread lists the movers of its share in place, at the share's
      * start; the shares' lists are then moved together, in order */
     size_t count[CL_NL_FOUND_MAX];
@@ -435,10 +487,8 @@ static size_t collect_movers(cl_nlist *nl, const cl_cells *c)
 #pragma omp parallel num_threads(nshare)
     {
         int t = cl_thread_id(), nthr = cl_thread_count();
-        size_t lo = n * (size_t)t / (size_t)nthr, hi = n * (size_t)(t + 1) / (size_t)nthr, m = lo;
-        for (size_t i = lo; i < hi; i++)
-            if (tip_moved(nl, c, i, lim2)) mv[m++] = (uint32_t)i;
-        count[t] = m - lo;
+        size_t lo = n * (size_t)t / (size_t)nthr, hi = n * (size_t)(t + 1) / (size_t)nthr;
+        count[t] = movers_in(c->x, c->u, c->l, nl->tip0, lo, hi, lim2, mv + lo);
 #pragma omp barrier
 #pragma omp single
         for (int u = 0; u < nthr; u++) {

@@ -48,6 +48,9 @@ typedef struct {
     uint32_t *ij; /* pairs (ij[2k], ij[2k + 1]) */
     size_t n, cap;
     uint64_t tests; /* reference pairs tested for reach, ever */
+    /* each thread counts into its own cache line: two threads' counts in
+     * one line would pass it between their cores on every test */
+    unsigned char apart[96];
 } cl_nl_found;
 #define CL_NL_FOUND_MAX 16 /* threads that find pairs at once */
 #define CL_NL_CHUNK 1024 /* pair slots per chunk of the live counts */

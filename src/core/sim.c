@@ -5,6 +5,7 @@
  * (memory, overflow, guards) is returned once step and time have advanced:
  * after any error the simulation is fit only to be freed. */
 #include "sim.h"
+#include "fastmath.h"
 #include "rng.h"
 #include "sha256.h"
 #include "threads.h"
@@ -114,8 +115,13 @@ static int neighbour_upkeep(cl_sim *s, cl_error *err)
 {
     cl_cells *c = &s->c;
     size_t grown = (size_t)(s->nl.patches - s->sorted_patches);
-    size_t many = c->n / 8 > 1024 ? c->n / 8 : 1024;
-    int sort_due = c->n >= CL_SORT_MIN_CELLS &&
+    /* on threads sooner, and below CL_SORT_MIN_CELLS too: each thread's
+     * share of the pairs should be between its own cells, and the newborns
+     * appended at the end are anywhere in space */
+    const int threaded = cl_threads_for(c->n) > 1;
+    size_t many =
+        threaded ? (c->n / 64 > 64 ? c->n / 64 : 64) : (c->n / 8 > 1024 ? c->n / 8 : 1024);
+    int sort_due = (threaded || c->n >= CL_SORT_MIN_CELLS) &&
                    (s->nl.builds - s->sorted_at >= CL_SORT_EVERY_BUILDS || grown >= many);
     if (!sort_due && !s->rebuild_due) {
         if (cl_nlist_update(&s->nl, c) != 0)
@@ -193,6 +199,32 @@ void cl_sim_free(cl_sim *s)
  * of the order of the cells (and of the threads that share it): the
  * coverage that stops a run cannot depend on memory order. The runner
  * takes it after every step, so it is split like the step's loops. */
+/* The sum over cells [lo, hi) of llrint(l * 2^32). Below 2^51 in magnitude
+ * adding 1.5 * 2^52 rounds a double to a whole number as llrint does (to
+ * nearest, ties to even) and leaves it in the low bits, a form the
+ * compiler vectorises; any length beyond that (far beyond a cell's) takes
+ * llrint itself. */
+CL_VECTOR_CLONES static int64_t fixed_length_sum(const double *restrict l, size_t lo, size_t hi)
+{
+    const double magic = 0x1.8p52;
+    uint64_t sum = 0, magic_bits;
+    memcpy(&magic_bits, &magic, sizeof magic_bits);
+    int big = 0;
+    for (size_t i = lo; i < hi; i++) {
+        const double v = l[i] * 4294967296.0, y = v + magic;
+        uint64_t bits;
+        memcpy(&bits, &y, sizeof bits);
+        sum += bits - magic_bits;
+        big |= !(fabs(v) < 0x1p51);
+    }
+    if (big) {
+        int64_t exact = 0;
+        for (size_t i = lo; i < hi; i++) exact += (int64_t)llrint(l[i] * 4294967296.0);
+        return exact;
+    }
+    return (int64_t)sum;
+}
+
 double cl_sim_total_area(const cl_sim *s)
 {
     const size_t n = s->c.n;
@@ -200,10 +232,12 @@ double cl_sim_total_area(const cl_sim *s)
     const int nt = cl_threads_for(n);
     int64_t sum = 0;
     if (nt > 1) {
-#pragma omp parallel for num_threads(nt) schedule(static) reduction(+ : sum)
-        for (size_t i = 0; i < n; i++) sum += (int64_t)llrint(l[i] * 4294967296.0);
-    } else
-        for (size_t i = 0; i < n; i++) sum += (int64_t)llrint(l[i] * 4294967296.0);
+#pragma omp parallel num_threads(nt) reduction(+ : sum)
+        {
+            const size_t t = (size_t)cl_thread_id(), m = (size_t)cl_thread_count();
+            sum += fixed_length_sum(l, n * t / m, n * (t + 1) / m);
+        }
+    } else sum = fixed_length_sum(l, 0, n);
     return (double)s->c.n * cl_cell_area(0.0, s->d0) + s->d0 * ((double)sum / 4294967296.0);
 }
 

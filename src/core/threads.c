@@ -39,6 +39,25 @@ int cl_threads_default(int *n, cl_error *err)
     return cl_threads_parse(e, "environment variable COLONY_THREADS", n, err);
 }
 
+int cl_threads_min_cells_default(cl_error *err)
+{
+    const char *e = getenv("COLONY_THREADS_MIN_CELLS");
+    if (!e || !*e) {
+        cl_threads_min_cells = CL_THREADS_MIN_CELLS;
+        return 0;
+    }
+    char *end;
+    errno = 0;
+    long long v = strtoll(e, &end, 10);
+    if (end == e || *end || errno || v < 1 || v > CL_THREADS_MIN_CELLS_MAX)
+        return cl_fail(err, CL_EINPUT,
+                       "environment variable COLONY_THREADS_MIN_CELLS: '%s' is not a cell count: "
+                       "expected a whole number from 1 to %d",
+                       e, CL_THREADS_MIN_CELLS_MAX);
+    cl_threads_min_cells = (size_t)v;
+    return 0;
+}
+
 void cl_threads_use(int n)
 {
     if (n < 1) n = 1;

@@ -10,15 +10,20 @@
 #include <stddef.h>
 
 #define CL_THREADS_MAX 256
-/* Below this many cells a loop runs on one thread (the fork-join costs more). */
+/* Below this many cells a loop runs on one thread (the fork-join costs more):
+ * measured by tools/bench --threads-threshold. */
 #define CL_THREADS_MIN_CELLS 2048
-extern size_t
-    cl_threads_min_cells; /* CL_THREADS_MIN_CELLS; tests lower it to split small colonies */
+#define CL_THREADS_MIN_CELLS_MAX 1000000000
+extern size_t cl_threads_min_cells; /* CL_THREADS_MIN_CELLS, $COLONY_THREADS_MIN_CELLS, or lowered
+                                       by tests to split small colonies */
 
 /* Parses a thread count (1 to CL_THREADS_MAX); `what` names its source in the error. */
 int cl_threads_parse(const char *text, const char *what, int *n, cl_error *err);
 /* $COLONY_THREADS when set (validated), else 1. */
 int cl_threads_default(int *n, cl_error *err);
+/* The threshold from $COLONY_THREADS_MIN_CELLS when set (validated), else
+ * CL_THREADS_MIN_CELLS: a machine's own measurement can replace ours. */
+int cl_threads_min_cells_default(cl_error *err);
 /* Uses n threads from now on (in this process and in processes forked later). */
 void cl_threads_use(int n);
 int cl_threads_in_use(void);

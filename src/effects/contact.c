@@ -43,8 +43,9 @@ typedef struct {
                      slice per thread for the cells it does not own (spill_index); all zero
                      between calls (each call zeroes what it used) */
     size_t cap;
-    unsigned char *touched; /* per thread, per block of TOUCH_CELLS cells: 1 when its slice
-                               there is not zero (threaded calls only; zero between calls) */
+    /* per thread (mark_stride bytes each), per block of TOUCH_CELLS cells: 1 when
+     * its slice there is not zero (threaded calls only; zero between calls) */
+    unsigned char *touched;
     size_t cap_touched;
     cl_contact_watch *watch; /* per thread */
     size_t nwatch;
@@ -91,6 +92,15 @@ static inline void owned_cells(size_t n, int t, int nt, size_t *lo, size_t *coun
     size_t hi = b1 * TOUCH_CELLS < n ? b1 * TOUCH_CELLS : n;
     *lo = b0 * TOUCH_CELLS;
     *count = hi - *lo;
+}
+
+/* A thread's marks take whole cache lines of their own: two threads marking
+ * blocks in one line would pass it back and forth between their cores on
+ * every mark. */
+#define MARK_LINE ((size_t)64)
+static inline size_t mark_stride(size_t nblocks)
+{
+    return (nblocks + MARK_LINE - 1) / MARK_LINE * MARK_LINE;
 }
 
 /* A thread's spill slice holds only the cells it does not own, in order:
@@ -415,13 +425,13 @@ static inline void add_spills(int64_t *acc, size_t n, size_t width, unsigned cha
     int64_t *restrict a = acc + width * c0;
     const size_t len = width * (c1 - c0);
     for (int u = 0; u < nt; u++) {
-        if (!touched[(size_t)u * nblocks + bk]) continue;
+        if (!touched[(size_t)u * mark_stride(nblocks) + bk]) continue;
         size_t lo, own;
         owned_cells(n, u, nt, &lo, &own);
         int64_t *restrict b = spill_slice(acc, n, width, u, lo) + width * spill_index(c0, lo, own);
         for (size_t q = 0; q < len; q++) a[q] += b[q];
         memset(b, 0, len * sizeof *b);
-        touched[(size_t)u * nblocks + bk] = 0;
+        touched[(size_t)u * mark_stride(nblocks) + bk] = 0;
     }
 }
 
@@ -479,11 +489,12 @@ static int reserve_threads(contact_ctx *k, int nt, size_t n, size_t width)
         }
         k->cap_rec = cap;
     }
-    const size_t nmark = (size_t)nt * ((n + TOUCH_CELLS - 1) / TOUCH_CELLS);
+    const size_t nmark = (size_t)nt * mark_stride((n + TOUCH_CELLS - 1) / TOUCH_CELLS);
     if (nt > 1 && nmark > k->cap_touched) {
-        size_t cap = nmark + nmark / 2 + 64;
+        size_t cap = mark_stride(nmark + nmark / 2 + 64);
         free(k->touched);
-        k->touched = calloc(cap, 1); /* kept zero between calls */
+        k->touched = aligned_alloc(MARK_LINE, cap); /* kept zero between calls */
+        if (k->touched) memset(k->touched, 0, cap);
         if (!k->touched) {
             k->cap_touched = 0;
             return -1;
@@ -566,7 +577,7 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
             owned_cells(n, t, nthr, &own_lo, &own_n);
             overflow |=
                 v->pairs(k, s, lo, hi, acc, own_lo, own_n, spill_slice(acc, n, width, t, own_lo),
-                         touched + (size_t)t * nblocks, &k->watch[t]);
+                         touched + (size_t)t * mark_stride(nblocks), &k->watch[t]);
 #pragma omp barrier
             for (size_t bk = own_lo / TOUCH_CELLS; bk * TOUCH_CELLS < own_lo + own_n; bk++) {
                 size_t c0 = bk * TOUCH_CELLS, c1 = c0 + TOUCH_CELLS < n ? c0 + TOUCH_CELLS : n;

@@ -53,4 +53,15 @@ check '[ "$(sed -n "s/.*digest=\([0-9a-f]*\)$/\1/p" <<<"$line4")" = "$d1" ]' "--
 check '[ $rc -eq 2 ] && grep -qF -- "--threads: '"'"'0'"'"' is not a thread count" "$tmp/err"' "--threads 0 refused: $(cat "$tmp/err")"
 COLONY_THREADS=many "$colony" simulate "$scenes/sphere.yaml" --no-output --quiet 2>"$tmp/err"; rc=$?
 check '[ $rc -eq 2 ] && grep -qF "COLONY_THREADS" "$tmp/err"' "bad COLONY_THREADS refused: $(cat "$tmp/err")"
+# the size from which loops split: a machine's own measurement may replace the built-in one
+for bad in 0 -5 2k 1e3 99999999999; do
+  COLONY_THREADS_MIN_CELLS=$bad "$colony" simulate "$scenes/sphere.yaml" --no-output --quiet 2>"$tmp/err"; rc=$?
+  check '[ $rc -eq 2 ] && grep -qF "COLONY_THREADS_MIN_CELLS: '"'"'$bad'"'"' is not a cell count" "$tmp/err"' \
+    "COLONY_THREADS_MIN_CELLS=$bad refused: $(cat "$tmp/err")"
+done
+small=(--set stop.cells=150)
+d150=$("$colony" simulate "$scenes/sphere.yaml" "${small[@]}" --no-output --quiet | sed -n 's/.*digest=\([0-9a-f]*\)$/\1/p')
+line5=$(COLONY_THREADS_MIN_CELLS=16 "$colony" simulate "$scenes/sphere.yaml" "${small[@]}" --no-output --quiet --threads 2)
+check '[ -n "$d150" ] && [ "$(sed -n "s/.*digest=\([0-9a-f]*\)$/\1/p" <<<"$line5")" = "$d150" ]' \
+  "threads split from 16 cells give the same digest: $line5"
 exit $fail

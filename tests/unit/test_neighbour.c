@@ -256,6 +256,62 @@ static void together_on_threads(void)
     cl_scene_free(&sc2);
 }
 
+/* Cells whose tips moved just past, exactly at and just short of half the
+ * skin, in every lane of the movers' scan and in its tail (203 cells): the
+ * update takes a new reference for exactly the cells that tip_moved's
+ * formula, written out here, says moved further than skin/2, and for no
+ * other, on one thread and on two. */
+static void movers_at_half_skin(void)
+{
+    const char *yaml =
+        "seed: 12\nsurface: {kind: plane}\neffects: {contact: {}}\nneighbours: {skin: 0.5 um}\n"
+        "initial: {kind: random, count: 203, radius: 40 um, length: 2.5 um}\nstop: {steps: 1}\n";
+    size_t min_cells = cl_threads_min_cells;
+    cl_threads_min_cells = 1;
+    for (int threads = 1; threads <= 2; threads++) {
+        cl_scene sc;
+        cl_sim s;
+        if (make_sim(&s, &sc, yaml) != 0) {
+            CHECK(0, "movers: scene");
+            break;
+        }
+        const size_t n = s.c.n;
+        const double shift[3] = {0.25 + 1e-9, 0.25, 0.25 - 1e-9}, lim2 = 0.25 * 0.5 * 0.5;
+        unsigned char *moved = calloc(n, 1);
+        double *tip0 = malloc(6 * n * sizeof *tip0);
+        long expected = 0, wrong = 0;
+        for (size_t i = 0; i < n; i++) {
+            if (i % 17 < 3) s.c.x[3 * i] += shift[i % 17];
+            const double *x = s.c.x + 3 * i, *u = s.c.u + 3 * i, *tp = s.nl.tip0 + 6 * i;
+            double h = 0.5 * s.c.l[i], a = 0.0, b = 0.0;
+            for (int d = 0; d < 3; d++) {
+                double ad = x[d] + h * u[d] - tp[d], bd = x[d] - h * u[d] - tp[3 + d];
+                a += ad * ad;
+                b += bd * bd;
+            }
+            moved[i] = a > lim2 || b > lim2;
+            expected += moved[i];
+        }
+        memcpy(tip0, s.nl.tip0, 6 * n * sizeof *tip0);
+        unsigned long long builds = s.nl.builds;
+        cl_threads_use(threads);
+        CHECK(cl_nlist_update(&s.nl, &s.c) == 0, "movers: update on %d threads", threads);
+        cl_threads_use(1);
+        for (size_t i = 0; i < n; i++)
+            wrong += moved[i] != (memcmp(tip0 + 6 * i, s.nl.tip0 + 6 * i, 6 * sizeof *tip0) != 0);
+        CHECK(s.nl.builds == builds, "movers: refreshed, not rebuilt, on %d threads", threads);
+        CHECK(expected >= 12 && wrong == 0,
+              "movers: %ld of %ld cells that moved past half the skin (or not) wrongly refreshed "
+              "on %d threads",
+              wrong, expected, threads);
+        free(moved);
+        free(tip0);
+        cl_sim_free(&s);
+        cl_scene_free(&sc);
+    }
+    cl_threads_min_cells = min_cells;
+}
+
 /* 1,200 cells squeezed to overlap (their random placement scaled by 0.6)
  * fly apart, refreshing far more often than the contacts are summed: the
  * skin widens, and narrows back once they settle. The list keeps its
@@ -438,6 +494,7 @@ int main(void)
     same_digests(channel, "channel", 20000);
     same_digests(sphere, "sphere", 15000);
     together_on_threads();
+    movers_at_half_skin();
     skin_follows_upkeep(3000);
     skin_level_clamped();
     shares_with_bunched_drops();
