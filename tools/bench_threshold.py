@@ -66,7 +66,7 @@ def main():
     one = {n: [] for n in [sizes[0] // 2] + sizes}  # run to N on one thread
     two = {n: [] for n in sizes}  # run to N, only N/2 -> N on two threads
     whole = {1: [], 2: []}
-    digests = set()
+    digests = {}  # cells -> the digests of every run to that size (one, when threads change nothing)
     for k in range(a.rounds):
         order = (1, 2) if k % 2 == 0 else (2, 1)
         w, d = run(a.colony, sizes[0] // 2, 1)
@@ -75,12 +75,12 @@ def main():
             for t in order:
                 w, d = run(a.colony, n, 1) if t == 1 else run(a.colony, n, 2, n // 2)
                 (one if t == 1 else two)[n].append(w)
-                digests.add(d)
+                digests.setdefault(n, set()).add(d)
                 print(f"  to {n} cells on {t} thread{'s' if t > 1 else ''}: {w:.2f} s", file=sys.stderr, flush=True)
         for t in order:
             w, d = run(a.colony, sizes[-1], t, None)
             whole[t].append(w)
-            digests.add(d)
+            digests.setdefault(sizes[-1], set()).add(d)
         print(f"(round {k + 1} of {a.rounds} done)", file=sys.stderr, flush=True)
     load1 = bench_store.load()
 
@@ -108,10 +108,10 @@ def main():
     print()
     print(f"Two threads pay from {threshold:,} cells." if threshold else
           f"Two threads pay at no size up to {sizes[-1]:,} cells.")
-    dig = "the same" if len(digests) == 1 else "NOT the same"
+    dig = "the same" if all(len(v) == 1 for v in digests.values()) else "NOT the same"
     print(f"One cell → {sizes[-1]:,} on two threads with the build's threshold: {statistics.median(whole[2]):.2f} s against "
           f"{statistics.median(whole[1]):.2f} s on one, {statistics.median(ups):.2f}× ({min(ups):.2f}–{max(ups):.2f}); "
-          f"digests {dig} on every run.")
+          f"digests {dig} on one and two threads at every size.")
     print(f"\nload average before: {load0}, after: {load1}")
     if a.record:
         load = f"{load0} before, {load1} after"

@@ -105,7 +105,9 @@ static const char RUN_ABOUT[] =
     "(--quiet: nothing).\n\n"
     "Each job runs on T threads (results do not depend on T): --threads T, else $COLONY_THREADS,\n"
     "else the cores this process may use divided by N; N x T never exceeds those cores\n"
-    "($COLONY_THREADS is lowered to fit; an explicit --threads that does not fit is refused).";
+    "($COLONY_THREADS is lowered to fit; an explicit --threads that does not fit is refused).\n"
+    "Loops over fewer cells than $COLONY_THREADS_MIN_CELLS (default " CL_THREADS_MIN_CELLS_TEXT
+    ") stay on one thread.";
 
 int cmd_run(int argc, char **argv)
 {

@@ -100,7 +100,9 @@ int cmd_simulate(int argc, char **argv)
          .str = &out},
         {"no-output", 0, CLI_FLAG, NULL, "run without writing a result file", .flag = &no_output},
         {"threads", 0, CLI_STRING, "N",
-         "threads for this run (default: $COLONY_THREADS, else 1);\nresults do not depend on it",
+         "threads for this run (default: $COLONY_THREADS, else 1);\nresults do not depend on it; "
+         "loops over fewer cells than\n$COLONY_THREADS_MIN_CELLS "
+         "(default " CL_THREADS_MIN_CELLS_TEXT ") stay on one thread",
          .str = &threads_arg},
         {"quiet", 0, CLI_FLAG, NULL, "no progress line", .flag = &quiet},
         {0},

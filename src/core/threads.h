@@ -13,6 +13,9 @@
 /* Below this many cells a loop runs on one thread (the fork-join costs more):
  * measured by tools/bench --threads-threshold. */
 #define CL_THREADS_MIN_CELLS 2048
+#define CL_THREADS_TEXT_(x) #x
+#define CL_THREADS_TEXT(x) CL_THREADS_TEXT_(x)
+#define CL_THREADS_MIN_CELLS_TEXT CL_THREADS_TEXT(CL_THREADS_MIN_CELLS) /* for help texts */
 #define CL_THREADS_MIN_CELLS_MAX 1000000000
 extern size_t cl_threads_min_cells; /* CL_THREADS_MIN_CELLS, $COLONY_THREADS_MIN_CELLS, or lowered
                                        by tests to split small colonies */

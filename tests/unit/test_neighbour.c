@@ -257,7 +257,8 @@ static void together_on_threads(void)
 }
 
 /* Cells whose tips moved just past, exactly at and just short of half the
- * skin, in every lane of the movers' scan and in its tail (203 cells): the
+ * skin, by both tips or by one, in every lane of the movers' scan and in its
+ * tail (403 cells): the
  * update takes a new reference for exactly the cells that tip_moved's
  * formula, written out here, says moved further than skin/2, and for no
  * other, on one thread and on two. */
@@ -265,7 +266,7 @@ static void movers_at_half_skin(void)
 {
     const char *yaml =
         "seed: 12\nsurface: {kind: plane}\neffects: {contact: {}}\nneighbours: {skin: 0.5 um}\n"
-        "initial: {kind: random, count: 203, radius: 40 um, length: 2.5 um}\nstop: {steps: 1}\n";
+        "initial: {kind: random, count: 403, radius: 56 um, length: 2.5 um}\nstop: {steps: 1}\n";
     size_t min_cells = cl_threads_min_cells;
     cl_threads_min_cells = 1;
     for (int threads = 1; threads <= 2; threads++) {
@@ -281,7 +282,19 @@ static void movers_at_half_skin(void)
         double *tip0 = malloc(6 * n * sizeof *tip0);
         long expected = 0, wrong = 0;
         for (size_t i = 0; i < n; i++) {
-            if (i % 17 < 3) s.c.x[3 * i] += shift[i % 17];
+            /* of every 51 cells, 0, 1, 2: both tips along x; 17, 18, 19:
+             * only the plus tip, 34, 35, 36: only the minus tip, the cell
+             * shortened by the shift (so that no reference outgrows the
+             * bins); the last three alternate */
+            const size_t r = i % 51, tail = i + 3 >= n;
+            const double d = shift[tail ? n - 1 - i : r % 17];
+            if (r < 3 && !tail) {
+                s.c.x[3 * i] += d;
+            } else if ((r >= 17 && r < 20) || (r >= 34 && r < 37) || tail) {
+                const double side = (tail ? (n - i) % 2 : r < 34) ? -0.5 : 0.5;
+                for (int e = 0; e < 3; e++) s.c.x[3 * i + e] += side * d * s.c.u[3 * i + e];
+                s.c.l[i] -= d;
+            }
             const double *x = s.c.x + 3 * i, *u = s.c.u + 3 * i, *tp = s.nl.tip0 + 6 * i;
             double h = 0.5 * s.c.l[i], a = 0.0, b = 0.0;
             for (int d = 0; d < 3; d++) {
@@ -300,7 +313,7 @@ static void movers_at_half_skin(void)
         for (size_t i = 0; i < n; i++)
             wrong += moved[i] != (memcmp(tip0 + 6 * i, s.nl.tip0 + 6 * i, 6 * sizeof *tip0) != 0);
         CHECK(s.nl.builds == builds, "movers: refreshed, not rebuilt, on %d threads", threads);
-        CHECK(expected >= 12 && wrong == 0,
+        CHECK(expected >= 17 && wrong == 0,
               "movers: %ld of %ld cells that moved past half the skin (or not) wrongly refreshed "
               "on %d threads",
               wrong, expected, threads);

@@ -113,5 +113,32 @@ int main(void)
     unsetenv("COLONY_THREADS");
     CHECK(cl_threads_default(&n, &err) == 0 && n == 1, "the default is one thread");
     CHECK(cl_threads_cores() >= 1, "at least one core");
+    /* the size from which loops split: the machine's own measurement, else ours */
+    setenv("COLONY_THREADS_MIN_CELLS", "512", 1);
+    CHECK(cl_threads_min_cells_default(&err) == 0 && cl_threads_min_cells == 512 &&
+              cl_threads_for(511) == 1,
+          "COLONY_THREADS_MIN_CELLS=512 sets the threshold");
+    cl_threads_use(2);
+    CHECK(cl_threads_for(512) == 2 && cl_threads_for(511) == 1,
+          "loops of 512 cells split, of 511 not");
+    cl_threads_use(1);
+    const char *bad[] = {"0", "-3", "many", "12k", " ", "1e3", "99999999999", ""};
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+        setenv("COLONY_THREADS_MIN_CELLS", bad[k], 1);
+        const size_t before = cl_threads_min_cells;
+        int rc = cl_threads_min_cells_default(&err);
+        /* an empty value is the same as none */
+        if (!*bad[k])
+            CHECK(rc == 0 && cl_threads_min_cells == CL_THREADS_MIN_CELLS,
+                  "an empty COLONY_THREADS_MIN_CELLS gives the built-in threshold");
+        else
+            CHECK(rc != 0 && strstr(err.msg, "COLONY_THREADS_MIN_CELLS") &&
+                      cl_threads_min_cells == before,
+                  "COLONY_THREADS_MIN_CELLS='%s' refused, naming it, the threshold kept: %s",
+                  bad[k], err.msg);
+    }
+    unsetenv("COLONY_THREADS_MIN_CELLS");
+    CHECK(cl_threads_min_cells_default(&err) == 0 && cl_threads_min_cells == CL_THREADS_MIN_CELLS,
+          "unset, the built-in threshold (%zu)", cl_threads_min_cells);
     return T_DONE();
 }
