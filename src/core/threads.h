@@ -11,8 +11,9 @@
 
 #define CL_THREADS_MAX 256
 /* Below this many cells a loop runs on one thread (the fork-join costs more):
- * measured by tools/bench --threads-threshold. */
-#define CL_THREADS_MIN_CELLS 2048
+ * on the 2-core VM where tools/bench --threads-threshold measured it, two
+ * threads won at no doubling up to 4,096 cells (2,048 -> 4,096: 1.01x). */
+#define CL_THREADS_MIN_CELLS 4096
 #define CL_THREADS_TEXT_(x) #x
 #define CL_THREADS_TEXT(x) CL_THREADS_TEXT_(x)
 #define CL_THREADS_MIN_CELLS_TEXT CL_THREADS_TEXT(CL_THREADS_MIN_CELLS) /* for help texts */
