@@ -13,7 +13,7 @@ ratios new/old, and whether the digests of the final states agree. With
 --record, each scenario's median wall time of the new build and its ratio to
 the old are appended to docs/benchmarks.tsv (tools/bench_store.py).
 """
-import argparse, datetime, os, re, statistics, subprocess, sys, time
+import argparse, datetime, os, statistics, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_store  # noqa: E402
@@ -43,13 +43,7 @@ def run_once(binary, name):
         cmd = [os.path.join(ROOT, "tools", "bench-runner")]
     else:
         env, cmd = os.environ, [binary] + args
-    t0 = time.perf_counter()
-    p = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    if p.returncode != 0:
-        sys.exit(f"bench: {' '.join(cmd)} failed (exit {p.returncode}):\n{p.stderr.strip()[-2000:]}")
-    m = re.search(r"digest=([0-9a-f]+)", p.stdout)
-    return wall, (m.group(1) if m else "-")
+    return bench_store.timed_run(cmd, ROOT, env)
 
 
 def fmt(x):

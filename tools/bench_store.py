@@ -58,6 +58,18 @@ def load():
     return " ".join(open("/proc/loadavg").read().split()[:3])
 
 
+def timed_run(cmd, cwd, env=None):
+    """(wall seconds, digest of the summary line or '-') of one run of CMD; exits with its error on failure."""
+    import time
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"bench: {' '.join(cmd)} failed (exit {p.returncode}):\n{p.stderr.strip()[-2000:]}")
+    m = re.search(r"digest=([0-9a-f]+)", p.stdout)
+    return wall, (m.group(1) if m else "-")
+
+
 def clean(s):
     return re.sub(r"[\t\r\n]+", " ", str(s)).strip()
 

@@ -17,7 +17,7 @@ $COLONY_THREADS_MIN_CELLS when set), and whether the digests agree. With
 --record, the threshold and the whole run's speed-up go to
 docs/benchmarks.tsv (tools/bench_store.py).
 """
-import argparse, os, re, statistics, subprocess, sys, time
+import argparse, os, statistics, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_store  # noqa: E402
@@ -32,13 +32,7 @@ def run(binary, cells, threads, min_cells=None):
         env["COLONY_THREADS_MIN_CELLS"] = str(min_cells)
     cmd = [binary, "simulate", "jobs/scenes/flat.yaml", "--set", f"stop.cells={cells}", "--threads", str(threads),
            "--no-output", "--quiet"]
-    t0 = time.perf_counter()
-    p = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    if p.returncode != 0:
-        sys.exit(f"bench: {' '.join(cmd)} failed (exit {p.returncode}):\n{p.stderr.strip()[-2000:]}")
-    m = re.search(r"digest=([0-9a-f]+)", p.stdout)
-    return wall, (m.group(1) if m else "-")
+    return bench_store.timed_run(cmd, ROOT, env)
 
 
 def main():

@@ -195,10 +195,6 @@ void cl_sim_free(cl_sim *s)
     memset(s, 0, sizeof *s);
 }
 
-/* The sum of lengths in fixed point (2^-32 um), exact and so independent
- * of the order of the cells (and of the threads that share it): the
- * coverage that stops a run cannot depend on memory order. The runner
- * takes it after every step, so it is split like the step's loops. */
 /* The sum over cells [lo, hi) of llrint(l * 2^32). Below 2^51 in magnitude
  * adding 1.5 * 2^52 rounds a double to a whole number as llrint does (to
  * nearest, ties to even) and leaves it in the low bits, a form the
@@ -225,6 +221,10 @@ CL_VECTOR_CLONES static int64_t fixed_length_sum(const double *restrict l, size_
     return (int64_t)sum;
 }
 
+/* The sum of lengths in fixed point (2^-32 um), exact and so independent
+ * of the order of the cells (and of the threads that share it): the
+ * coverage that stops a run cannot depend on memory order. The runner
+ * takes it after every step, so it is split like the step's loops. */
 double cl_sim_total_area(const cl_sim *s)
 {
     const size_t n = s->c.n;

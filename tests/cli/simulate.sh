@@ -59,9 +59,11 @@ for bad in 0 -5 2k 1e3 99999999999; do
   check '[ $rc -eq 2 ] && grep -qF "COLONY_THREADS_MIN_CELLS: '"'"'$bad'"'"' is not a cell count" "$tmp/err"' \
     "COLONY_THREADS_MIN_CELLS=$bad refused: $(cat "$tmp/err")"
 done
-small=(--set stop.cells=150)
-d150=$("$colony" simulate "$scenes/sphere.yaml" "${small[@]}" --no-output --quiet | sed -n 's/.*digest=\([0-9a-f]*\)$/\1/p')
-line5=$(COLONY_THREADS_MIN_CELLS=16 "$colony" simulate "$scenes/sphere.yaml" "${small[@]}" --no-output --quiet --threads 2)
-check '[ -n "$d150" ] && [ "$(sed -n "s/.*digest=\([0-9a-f]*\)$/\1/p" <<<"$line5")" = "$d150" ]' \
-  "threads split from 16 cells give the same digest: $line5"
+# threads from one cell on: the same digest (few steps, and waiting threads asleep, so that a busy
+# machine does not make two spinning threads crawl)
+short=(--set stop.steps=20000)  # 36 cells, some touching
+dshort=$("$colony" simulate "$scenes/inward.yaml" "${short[@]}" --no-output --quiet | sed -n 's/.*digest=\([0-9a-f]*\)$/\1/p')
+line5=$(OMP_WAIT_POLICY=passive COLONY_THREADS_MIN_CELLS=1 "$colony" simulate "$scenes/inward.yaml" "${short[@]}" --no-output --quiet --threads 2)
+check '[ -n "$dshort" ] && [ "$(sed -n "s/.*digest=\([0-9a-f]*\)$/\1/p" <<<"$line5")" = "$dshort" ]' \
+  "threads split from one cell give the same digest: $line5"
 exit $fail

@@ -7,14 +7,17 @@
  * sphere, on one thread and two; the sphere's projections and the Euler
  * move against their one-cell forms, tails and degenerate cells included;
  * the lanes' 3-vector loads and stores. */
+#include "core/cells.h"
 #include "core/hertz.h"
 #include "core/integrator.h"
 #include "core/lanes.h"
 #include "core/neighbour.h"
+#include "core/sim.h"
 #include "core/surface.h"
 #include "core/threads.h"
 #include "effects/effects.h"
 #include "helpers.h"
+#include <math.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -323,10 +326,57 @@ static void check_move(void)
     cl_scene_free(&sc);
 }
 
+/* The exact length sum behind coverage (cl_sim_total_area), vectorised, is
+ * llrint's to the bit: lengths on the 2^-32 um grid's half points (ties,
+ * both parities), random ones, zero, and, in a second colony, one length
+ * past 2^19 um, where the vectorised form gives way to llrint itself; on
+ * one thread and on two. */
+static void check_length_sum(void)
+{
+    const char *yaml = "seed: 3\nsurface: {kind: plane}\neffects: {contact: {}}\n"
+                       "initial: {kind: random, count: 203, radius: 40 um, length: 2.5 um}\n"
+                       "stop: {steps: 1}\n";
+    for (int big = 0; big <= 1; big++) {
+        cl_scene sc;
+        cl_sim s;
+        if (make_sim(&s, &sc, yaml) != 0) {
+            CHECK(0, "length sum: scene");
+            return;
+        }
+        uint64_t r = 12345;
+        for (size_t i = 0; i < s.c.n; i++) {
+            r = r * 6364136223846793005ULL + 1442695040888963407ULL;
+            double frac = (double)(r >> 40) / 16777216.0;
+            if (i % 3 == 0) s.c.l[i] = ((double)(r >> 44) + 0.5) / 4294967296.0 + 2.0; /* a tie */
+            else if (i % 3 == 1) s.c.l[i] = 1.0 + 3.0 * frac;
+            else s.c.l[i] = i % 2 ? 0.0 : frac * 1e-9;
+        }
+        if (big) s.c.l[100] = 600000.0; /* 0.6 m: l * 2^32 past 2^51 */
+        int64_t sum = 0;
+        for (size_t i = 0; i < s.c.n; i++) sum += (int64_t)llrint(s.c.l[i] * 4294967296.0);
+        const double want =
+            (double)s.c.n * cl_cell_area(0.0, s.d0) + s.d0 * ((double)sum / 4294967296.0);
+        size_t min_cells = cl_threads_min_cells;
+        for (int t = 1; t <= 2; t++) {
+            cl_threads_min_cells = t > 1 ? 1 : CL_THREADS_MIN_CELLS;
+            cl_threads_use(t);
+            const double got = cl_sim_total_area(&s);
+            CHECK(memcmp(&got, &want, sizeof got) == 0,
+                  "length sum%s on %d threads: %.17g, llrint's %.17g", big ? " past 2^51" : "", t,
+                  got, want);
+        }
+        cl_threads_use(1);
+        cl_threads_min_cells = min_cells;
+        cl_sim_free(&s);
+        cl_scene_free(&sc);
+    }
+}
+
 int main(void)
 {
     check_contacts();
     check_cells();
     check_move();
+    check_length_sum();
     return T_DONE();
 }
