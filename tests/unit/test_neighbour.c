@@ -286,14 +286,13 @@ static void movers_at_half_skin(void)
              * only the plus tip, 34, 35, 36: only the minus tip, the cell
              * shortened by the shift (so that no reference outgrows the
              * bins); the last three alternate */
-            const size_t r = i % 51, tail = i + 3 >= n;
-            const double d = shift[tail ? n - 1 - i : r % 17];
-            if (r < 3 && !tail) {
-                s.c.x[3 * i] += d;
-            } else if ((r >= 17 && r < 20) || (r >= 34 && r < 37) || tail) {
+            const size_t r = i % 51, tail = i + 3 >= n, k = tail ? n - 1 - i : r % 17;
+            if (k < 3 && r < 3 && !tail) {
+                s.c.x[3 * i] += shift[k];
+            } else if (k < 3) {
                 const double side = (tail ? (n - i) % 2 : r < 34) ? -0.5 : 0.5;
-                for (int e = 0; e < 3; e++) s.c.x[3 * i + e] += side * d * s.c.u[3 * i + e];
-                s.c.l[i] -= d;
+                for (int e = 0; e < 3; e++) s.c.x[3 * i + e] += side * shift[k] * s.c.u[3 * i + e];
+                s.c.l[i] -= shift[k];
             }
             const double *x = s.c.x + 3 * i, *u = s.c.u + 3 * i, *tp = s.nl.tip0 + 6 * i;
             double h = 0.5 * s.c.l[i], a = 0.0, b = 0.0;
