@@ -390,15 +390,22 @@ int cl_nlist_build(cl_nlist *nl, const cl_cells *c)
     return 0;
 }
 
-static inline int tip_moved(const cl_nlist *nl, const cl_cells *c, size_t i, double lim2)
+/* Whether a cell (centre x, axis u, length l) has a tip further than
+ * sqrt(lim2) from its reference tips tp (plus, then minus). */
+static inline int tips_past(const double *x, const double *u, double l, const double *tp,
+                            double lim2)
 {
-    const double *x = c->x + 3 * i, *u = c->u + 3 * i, *tp = nl->tip0 + 6 * i;
-    double h = 0.5 * c->l[i], a[3], b[3];
+    double h = 0.5 * l, a[3], b[3];
     for (int d = 0; d < 3; d++) {
         a[d] = x[d] + h * u[d] - tp[d];
         b[d] = x[d] - h * u[d] - tp[3 + d];
     }
     return cl_norm2(a) > lim2 || cl_norm2(b) > lim2;
+}
+
+static inline int tip_moved(const cl_nlist *nl, const cl_cells *c, size_t i, double lim2)
+{
+    return tips_past(c->x + 3 * i, c->u + 3 * i, c->l[i], nl->tip0 + 6 * i, lim2);
 }
 
 int cl_nlist_stale(const cl_nlist *nl, const cl_cells *c)
@@ -434,7 +441,7 @@ CL_LANE_INLINE void tips_lanes(const double *tp, cl_lane plus[3], cl_lane minus[
 
 /* The cells of [lo, hi) whose tip moved more than sqrt(lim2) from its
  * reference, in index order, into mv; returns their count. CL_LANES cells
- * at a time, with tip_moved's operations, so it finds the same cells. */
+ * at a time, with tips_past's operations, so it finds the same cells. */
 CL_VECTOR_CLONES static size_t movers_in(const double *restrict x, const double *restrict u,
                                          const double *restrict l, const double *restrict tip0,
                                          size_t lo, size_t hi, double lim2, uint32_t *restrict mv)
@@ -458,15 +465,8 @@ CL_VECTOR_CLONES static size_t movers_in(const double *restrict x, const double 
                 if (far[q]) mv[k++] = (uint32_t)(i + (size_t)q);
     }
 #endif
-    for (; i < hi; i++) {
-        const double h = 0.5 * l[i], *tp = tip0 + 6 * i;
-        double a[3], b[3];
-        for (int d = 0; d < 3; d++) {
-            a[d] = x[3 * i + d] + h * u[3 * i + d] - tp[d];
-            b[d] = x[3 * i + d] - h * u[3 * i + d] - tp[3 + d];
-        }
-        if (cl_norm2(a) > lim2 || cl_norm2(b) > lim2) mv[k++] = (uint32_t)i;
-    }
+    for (; i < hi; i++)
+        if (tips_past(x + 3 * i, u + 3 * i, l[i], tip0 + 6 * i, lim2)) mv[k++] = (uint32_t)i;
     return k;
 }
 

@@ -16,12 +16,19 @@
 static int in_use = 1;
 size_t cl_threads_min_cells = CL_THREADS_MIN_CELLS;
 
-int cl_threads_parse(const char *text, const char *what, int *n, cl_error *err)
+/* text as a whole number from 1 to max into *v; 0, or -1 when it is not one */
+static int whole_in_range(const char *text, long long max, long long *v)
 {
     char *end;
     errno = 0;
-    long v = text ? strtol(text, &end, 10) : 0;
-    if (!text || end == text || *end || errno || v < 1 || v > CL_THREADS_MAX)
+    *v = text ? strtoll(text, &end, 10) : 0;
+    return !text || end == text || *end || errno || *v < 1 || *v > max ? -1 : 0;
+}
+
+int cl_threads_parse(const char *text, const char *what, int *n, cl_error *err)
+{
+    long long v;
+    if (whole_in_range(text, CL_THREADS_MAX, &v) != 0)
         return cl_fail(err, CL_EINPUT,
                        "%s: '%s' is not a thread count: expected a whole number from 1 to %d", what,
                        text ? text : "", CL_THREADS_MAX);
@@ -46,10 +53,8 @@ int cl_threads_min_cells_default(cl_error *err)
         cl_threads_min_cells = CL_THREADS_MIN_CELLS;
         return 0;
     }
-    char *end;
-    errno = 0;
-    long long v = strtoll(e, &end, 10);
-    if (end == e || *end || errno || v < 1 || v > CL_THREADS_MIN_CELLS_MAX)
+    long long v;
+    if (whole_in_range(e, CL_THREADS_MIN_CELLS_MAX, &v) != 0)
         return cl_fail(err, CL_EINPUT,
                        "environment variable COLONY_THREADS_MIN_CELLS: '%s' is not a cell count: "
                        "expected a whole number from 1 to %d",

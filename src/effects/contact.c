@@ -417,21 +417,21 @@ CL_FLAGS_INLINE void cell_sums(cl_sim *s, int64_t *acc, size_t c0, size_t c1, do
 }
 
 /* Adds the threads' spill slices of block bk, cells [c0, c1) (those that
- * marked it; the block's owner has none there) to the shared accumulators,
- * zeroes them and clears the marks. */
+ * marked it, each thread's marks stride bytes apart; the block's owner has
+ * none there) to the shared accumulators, zeroes them and clears the marks. */
 static inline void add_spills(int64_t *acc, size_t n, size_t width, unsigned char *touched,
-                              size_t nblocks, int nt, size_t bk, size_t c0, size_t c1)
+                              size_t stride, int nt, size_t bk, size_t c0, size_t c1)
 {
     int64_t *restrict a = acc + width * c0;
     const size_t len = width * (c1 - c0);
     for (int u = 0; u < nt; u++) {
-        if (!touched[(size_t)u * mark_stride(nblocks) + bk]) continue;
+        if (!touched[(size_t)u * stride + bk]) continue;
         size_t lo, own;
         owned_cells(n, u, nt, &lo, &own);
         int64_t *restrict b = spill_slice(acc, n, width, u, lo) + width * spill_index(c0, lo, own);
         for (size_t q = 0; q < len; q++) a[q] += b[q];
         memset(b, 0, len * sizeof *b);
-        touched[(size_t)u * mark_stride(nblocks) + bk] = 0;
+        touched[(size_t)u * stride + bk] = 0;
     }
 }
 
@@ -546,7 +546,7 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
         return;
     }
     int64_t *acc = k->acc;
-    const size_t nblocks = (n + TOUCH_CELLS - 1) / TOUCH_CELLS;
+    const size_t stride = mark_stride((n + TOUCH_CELLS - 1) / TOUCH_CELLS);
     int overflow = 0;
     double *rec = k->rec;
     for (int q = 0; q < CELL_REC; q++) rec[CELL_REC * n + q] = 0.0; /* the pad lanes' */
@@ -577,11 +577,11 @@ static void contact_kernel(contact_ctx *k, cl_sim *s, const contact_variant *v)
             owned_cells(n, t, nthr, &own_lo, &own_n);
             overflow |=
                 v->pairs(k, s, lo, hi, acc, own_lo, own_n, spill_slice(acc, n, width, t, own_lo),
-                         touched + (size_t)t * mark_stride(nblocks), &k->watch[t]);
+                         touched + (size_t)t * stride, &k->watch[t]);
 #pragma omp barrier
             for (size_t bk = own_lo / TOUCH_CELLS; bk * TOUCH_CELLS < own_lo + own_n; bk++) {
                 size_t c0 = bk * TOUCH_CELLS, c1 = c0 + TOUCH_CELLS < n ? c0 + TOUCH_CELLS : n;
-                add_spills(acc, n, width, touched, nblocks, nthr, bk, c0, c1);
+                add_spills(acc, n, width, touched, stride, nthr, bk, c0, c1);
                 v->sums(s, acc, c0, c1, rate);
             }
 #pragma omp single nowait

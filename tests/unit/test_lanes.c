@@ -164,38 +164,28 @@ static void check_contacts_at(const char *width)
     const char *sphere =
         "surface: {kind: sphere, radius: 12 um}\neffects: {contact: {}}\n"
         "initial: {kind: random, count: 302, radius: 40 um, length: 1 um}\nstop: {steps: 1}\n";
-    cl_scene sc;
-    cl_sim s;
-    if (make_sim(&s, &sc, flat) == 0) {
-        pack(&s, 0, 0, 0, 14);
-        {
-            char what[64];
-            snprintf(what, sizeof what, "flat (%s)", width);
-            compare(&s, 0, 0, what);
+    /* each scene, packed (pack's arguments) and compared against the scalar path */
+    const struct {
+        const char *name, *yaml;
+        int sphere;
+        double R, period, half_x;
+    } scenes[] = {{"flat", flat, 0, 0, 0, 14},
+                  {"channel", channel, 0, 0, 24, 8},
+                  {"sphere", sphere, 1, 12, 0, 0}};
+    for (size_t k = 0; k < sizeof scenes / sizeof *scenes; k++) {
+        cl_scene sc;
+        cl_sim s;
+        if (make_sim(&s, &sc, scenes[k].yaml) != 0) {
+            CHECK(0, "%s scene", scenes[k].name);
+            continue;
         }
+        pack(&s, scenes[k].sphere, scenes[k].R, scenes[k].period, scenes[k].half_x);
+        char what[64];
+        snprintf(what, sizeof what, "%s (%s)", scenes[k].name, width);
+        compare(&s, scenes[k].period, scenes[k].sphere, what);
         cl_sim_free(&s);
         cl_scene_free(&sc);
-    } else CHECK(0, "flat scene");
-    if (make_sim(&s, &sc, channel) == 0) {
-        pack(&s, 0, 0, 24, 8);
-        {
-            char what[64];
-            snprintf(what, sizeof what, "channel (%s)", width);
-            compare(&s, 24, 0, what);
-        }
-        cl_sim_free(&s);
-        cl_scene_free(&sc);
-    } else CHECK(0, "channel scene");
-    if (make_sim(&s, &sc, sphere) == 0) {
-        pack(&s, 1, 12, 0, 0);
-        {
-            char what[64];
-            snprintf(what, sizeof what, "sphere (%s)", width);
-            compare(&s, 0, 1, what);
-        }
-        cl_sim_free(&s);
-        cl_scene_free(&sc);
-    } else CHECK(0, "sphere scene");
+    }
 }
 
 /* The contact kernel in four lanes, then in eight where the processor has
