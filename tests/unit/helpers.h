@@ -2,12 +2,14 @@
 #ifndef HELPERS_H
 #define HELPERS_H
 #include "core/sha256.h"
+#include "core/stages.h"
 #include "core/vec3.h"
 #include "effects/effects.h"
 #include "input/scene_yaml.h"
 #include "t.h"
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static inline int load_scene(cl_scene *sc, const char *yaml)
 {
@@ -49,6 +51,14 @@ static inline int run_steps(cl_sim *s, long n)
 }
 
 /* The final-state digest of a simulation, as hex. */
+/* Runs the FORCE stage only, into c->f and c->t (zeroed first). */
+static inline void run_force_stage(cl_sim *s)
+{
+    memset(s->c.f, 0, 3 * s->c.n * sizeof *s->c.f);
+    memset(s->c.t, 0, 3 * s->c.n * sizeof *s->c.t);
+    cl_stages_run(s, CL_STAGE_FORCE);
+}
+
 static inline void sim_digest_hex(const cl_sim *s, char hex[65])
 {
     unsigned char d[32] = {0};

@@ -42,21 +42,12 @@ static void reference_forces(const cl_sim *s, double period, int sphere, double 
         }
 }
 
-/* Runs the FORCE stage only, into c->f and c->t. */
-static void list_forces(cl_sim *s)
-{
-    memset(s->c.f, 0, 3 * s->c.n * sizeof *s->c.f);
-    memset(s->c.t, 0, 3 * s->c.n * sizeof *s->c.t);
-    for (int k = 0; k < s->nstage[CL_STAGE_FORCE]; k++)
-        s->stage[CL_STAGE_FORCE][k].fn(s->stage[CL_STAGE_FORCE][k].ctx, s);
-}
-
 static void compare(cl_sim *s, double period, int sphere, const char *what)
 {
     size_t n = s->c.n;
     double *F = malloc(3 * n * sizeof *F), *T = malloc(3 * n * sizeof *T);
     reference_forces(s, period, sphere, F, T);
-    list_forces(s);
+    run_force_stage(s);
     double fmax = 0, tmax = 0, df = 0, dtq = 0;
     int contacts = 0;
     for (size_t k = 0; k < 3 * n; k++) {

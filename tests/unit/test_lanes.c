@@ -63,14 +63,6 @@ static void reference_forces(const cl_sim *s, double period, int sphere, double 
     free(at);
 }
 
-static void force_stage(cl_sim *s)
-{
-    memset(s->c.f, 0, 3 * s->c.n * sizeof *s->c.f);
-    memset(s->c.t, 0, 3 * s->c.n * sizeof *s->c.t);
-    for (int k = 0; k < s->nstage[CL_STAGE_FORCE]; k++)
-        s->stage[CL_STAGE_FORCE][k].fn(s->stage[CL_STAGE_FORCE][k].ctx, s);
-}
-
 /* The kernel's forces equal the reference's bit for bit (on the plane the
  * kernel sums only the force's x, y and the torque's z). */
 static void compare(cl_sim *s, double period, int sphere, const char *what)
@@ -81,7 +73,7 @@ static void compare(cl_sim *s, double period, int sphere, const char *what)
     for (int threads = 1; threads <= 2; threads++) {
         cl_threads_use(threads);
         cl_threads_min_cells = threads > 1 ? 1 : CL_THREADS_MIN_CELLS;
-        force_stage(s);
+        run_force_stage(s);
         size_t differ = 0, touching = 0;
         for (size_t k = 0; k < 3 * n; k++) {
             int d = (int)(k % 3);
